@@ -1,0 +1,125 @@
+"""Direct Clarabel formulation of the r_max margin problem (no cvxpy overhead).
+
+The bisection of :mod:`dpdesign.rmax` solves the same semidefinite program a
+dozen times with only r changing.  Through cvxpy every call costs a
+re-canonicalisation of several milliseconds; here the conic data are built once
+as ``A(r) = A_0 + r A_1`` and handed to Clarabel directly.
+
+Problem (x = [svec(P), s]):  minimise -s  subject to
+    -(A~^T P + P A~ + r L_1(P) + s I)  in PSD,
+    -(A~^T P + P A~ - r L_1(P) + s I)  in PSD,
+    trace(P) = n.
+
+Clarabel's PSD triangle cone takes the upper triangle of the slack matrix,
+stacked by columns, off-diagonal entries scaled by sqrt(2).  The formulation is
+cross-checked against the cvxpy one in the tests; every P it returns is
+verified in float64 by the caller anyway.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+try:  # pragma: no cover - import guard
+    import clarabel
+except ImportError:  # pragma: no cover
+    clarabel = None
+
+_STATUS = {
+    "Solved": "optimal",
+    "AlmostSolved": "optimal_inaccurate",
+    "PrimalInfeasible": "infeasible",
+    "AlmostPrimalInfeasible": "infeasible_inaccurate",
+    "DualInfeasible": "unbounded",
+    "AlmostDualInfeasible": "unbounded_inaccurate",
+}
+
+
+def svec_indices(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(i, j) with i <= j, ordered by column j then row i (upper triangle, column-major)."""
+    ii, jj = [], []
+    for j in range(n):
+        for i in range(j + 1):
+            ii.append(i)
+            jj.append(j)
+    return np.array(ii), np.array(jj)
+
+
+def svec(X: np.ndarray) -> np.ndarray:
+    i, j = svec_indices(X.shape[0])
+    w = np.where(i == j, 1.0, np.sqrt(2.0))
+    return w * X[i, j]
+
+
+def smat(v: np.ndarray, n: int) -> np.ndarray:
+    i, j = svec_indices(n)
+    w = np.where(i == j, 1.0, 1.0 / np.sqrt(2.0))
+    X = np.zeros((n, n))
+    X[i, j] = w * v
+    X[j, i] = w * v
+    return X
+
+
+def _basis(n: int) -> list[np.ndarray]:
+    """Symmetric basis E_k with svec(E_k) = e_k."""
+    i, j = svec_indices(n)
+    out = []
+    for a, b in zip(i, j):
+        E = np.zeros((n, n))
+        if a == b:
+            E[a, a] = 1.0
+        else:
+            E[a, b] = E[b, a] = 1.0 / np.sqrt(2.0)
+        out.append(E)
+    return out
+
+
+class DirectMarginProblem:
+    """The margin SDP of :mod:`dpdesign.rmax`, built once, solved for many r."""
+
+    solver_name = "CLARABEL-direct"
+
+    def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray):
+        if clarabel is None:  # pragma: no cover
+            raise ImportError("clarabel is not installed")
+        n = A_scaled.shape[0]
+        self.n = n
+        m = n * (n + 1) // 2
+        self.m = m
+        basis = _basis(n)
+        C0 = np.empty((m, m))
+        C1 = np.empty((m, m))
+        for k, E in enumerate(basis):
+            C0[:, k] = svec(A_scaled.T @ E + E @ A_scaled)
+            C1[:, k] = svec(E @ S_T + S_T.T @ E)
+        self._C0, self._C1 = C0, C1
+        self._sI = svec(np.eye(n))
+        i, j = svec_indices(n)
+        self._trace_row = (i == j).astype(float)
+        q = np.zeros(m + 1)
+        q[-1] = -1.0
+        self._q = q
+        self._P = sp.csc_matrix((m + 1, m + 1))
+        self._b = np.concatenate([[float(n)], np.zeros(2 * m)])
+        self._cones = [clarabel.ZeroConeT(1), clarabel.PSDTriangleConeT(n), clarabel.PSDTriangleConeT(n)]
+        self.settings = clarabel.DefaultSettings()
+        self.settings.verbose = False
+
+    def _A(self, r: float) -> sp.csc_matrix:
+        m = self.m
+        top = np.concatenate([self._trace_row, [0.0]])[None, :]
+        plus = np.hstack([self._C0 + r * self._C1, self._sI[:, None]])
+        minus = np.hstack([self._C0 - r * self._C1, self._sI[:, None]])
+        # A x + slack = b with slack in PSD means slack = -(L(P) + s I)
+        return sp.csc_matrix(np.vstack([top, plus, minus]))
+
+    def solve(self, r: float):
+        """Return (status, P (n x n) or None, margin s or None)."""
+        solver = clarabel.DefaultSolver(self._P, self._q, self._A(r), self._b, self._cones, self.settings)
+        sol = solver.solve()
+        status = _STATUS.get(str(sol.status).split(".")[-1], f"solver_error ({sol.status})")
+        x = np.asarray(sol.x)
+        if x.size != self.m + 1 or not np.all(np.isfinite(x)):
+            return status, None, None
+        return status, smat(x[: self.m], self.n), float(x[-1])

@@ -1,0 +1,69 @@
+"""Exception hierarchy of dpdesign, each class mapped to a CLI exit code.
+
+Exit codes (stable, documented in README):
+
+* 0: success; for checks, the check passed
+* 1: a check failed (``rmax check`` below the limit, ``regress`` drift)
+* 2: bad input (spec file, gain file, command-line argument)
+* 3: numerical trouble (solver error or inaccurate result that could not be
+  resolved by rescaling, retrying or falling back to another solver)
+* 4: the design problem is infeasible (certified or numerically reported)
+"""
+
+from __future__ import annotations
+
+
+class DpdesignError(Exception):
+    """Base class of every error dpdesign reports to a user."""
+
+    exit_code = 2
+
+    def __init__(self, message: str):
+        super().__init__(message)
+        self.message = message
+
+    def __str__(self) -> str:  # pragma: no cover - trivial
+        return self.message
+
+
+class InputError(DpdesignError):
+    """Bad input: a spec or gain file that cannot be used as given."""
+
+    exit_code = 2
+
+    def __init__(self, file: str | None, key: str | None, expected: str, found: str | None = None):
+        self.file = file
+        self.key = key
+        self.expected = expected
+        self.found = found
+        where = f"{file}" if file else "<input>"
+        if key:
+            where += f": at '{key}'"
+        msg = f"{where}: expected {expected}"
+        if found is not None:
+            msg += f"; found {found}"
+        super().__init__(msg)
+
+
+class SpecError(InputError):
+    """A design or vessel spec failed validation."""
+
+
+class GainFileError(InputError):
+    """A gain file failed validation."""
+
+
+class NumericalError(DpdesignError):
+    """A solver failed or returned an inaccurate result that could not be repaired."""
+
+    exit_code = 3
+
+
+class InfeasibleError(DpdesignError):
+    """The requested design or certificate does not exist (or was not found)."""
+
+    exit_code = 4
+
+
+class NotCertifiedError(NumericalError):
+    """A solver claimed success but the float64 re-check of the certificate failed."""

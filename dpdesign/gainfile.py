@@ -1,0 +1,222 @@
+"""Gain files, ``schema: dpdesign.gains/1`` (documented in docs/gain-file-format.md).
+
+A gain file is self-contained: it holds the design model (M, D, G), the gains
+Ki, Kp, Kd, Ka of the control law
+
+    tau = -Ki R^T(psi) xi - Kp R^T(psi) eta_e - Kd nu_e - Ka a_f      (5.17), (5.44)
+
+the acceleration filter (A_f, B_f, Pi), the closed-loop poles, the certified
+r_max with its bracket and certificate P, the norms, and provenance.  It is
+written atomically; loading validates every field that is used again.
+"""
+
+from __future__ import annotations
+
+import platform
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from . import __version__
+from .analysis import Analysis
+from .atomic import write_text_atomic
+from .closedloop import AccelerationFilter, ClosedLoop, closed_loop
+from .controller import Design
+from .errors import GainFileError
+from .validate import Node, check_symmetric_pd, load_yaml
+
+GAINS_SCHEMA = "dpdesign.gains/1"
+
+CONTROL_LAW = "tau = -Ki R^T(psi) xi - Kp R^T(psi) eta_e - Kd nu_e - Ka a_f"
+UNITS = {
+    "Ki": "N/(m s), N/(m s), N m/(rad s) (rows surge, sway, yaw; xi = integral of eta_e)",
+    "Kp": "N/m, N/m, N m/rad",
+    "Kd": "N s/m, N s/m, N m s/rad",
+    "Ka": "N per (m/s^2) of filtered acceleration a_f",
+    "A_f": "1/s", "B_f": "1/s", "M": "kg, kg, kg m^2", "D": "kg/s, kg m/s, kg m^2/s",
+    "rmax": "rad/s and deg/s", "poles": "rad/s (real, imaginary)",
+}
+
+
+def _mat(a: np.ndarray) -> list:
+    return [[float(x) for x in row] for row in np.atleast_2d(a)] if np.size(a) else []
+
+
+def _pkg(name: str) -> str:
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:  # pragma: no cover
+        return "unknown"
+
+
+def gain_document(design: Design, analysis: Analysis) -> dict:
+    """The gain-file mapping for a design and its analysis (no I/O)."""
+    r = analysis.rmax
+    f = design.filter
+    tun = design.tuning
+    doc = {
+        "schema": GAINS_SCHEMA,
+        "name": design.name,
+        "method": design.method,
+        "description": design.description,
+        "control_law": CONTROL_LAW,
+        "units": UNITS,
+        "vessel": {
+            "name": design.vessel.name,
+            "M": _mat(design.vessel.M), "D": _mat(design.vessel.D), "G": _mat(design.vessel.G),
+            "yaw_rate_limit_deg_s": design.vessel.yaw_rate_limit_deg_s,
+            "spec_sha256": design.vessel.sha256,
+        },
+        "gains": {"Ki": _mat(design.Ki), "Kp": _mat(design.Kp), "Kd": _mat(design.Kd),
+                  "Ka": _mat(design.Ka) if design.Ka.size else []},
+        "acceleration_filter": {
+            "type": f.kind, "T_f_s": f.T_f_s, "n_a": f.n_a,
+            "A_f": _mat(f.A_f), "B_f": _mat(f.B_f), "Pi": _mat(f.Pi),
+        },
+        "tuning": None if tun is None else {
+            "Omega_rad_s": [float(x) for x in np.diag(tun.Omega)],
+            "Lambda": [float(x) for x in np.diag(tun.Lambda)],
+            "Ki": None if tun.Ki is None else _mat(tun.Ki),
+            "Ki_bar": None if tun.Ki_bar is None else _mat(tun.Ki_bar),
+            "gain_fraction": None if tun.gain_fraction is None else [float(x) for x in tun.gain_fraction],
+            "M_a": None if design.M_a is None else _mat(design.M_a),
+        },
+        "closed_loop": {
+            "n_states": design.closed_loop.n,
+            "states": design.closed_loop.state_names,
+            "poles": [[float(p.real), float(p.imag)] for p in analysis.poles],
+        },
+        "rmax": {
+            "rad_s": r.rmax_rad_s,
+            "deg_s": r.rmax_deg_s,
+            "bracket_rad_s": [r.rmax_rad_s, r.upper_rad_s],
+            "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
+            "bracket_rel_width": r.bracket_rel_width,
+            "rtol": r.rtol,
+            "upper_reason": r.upper_reason,
+            "frozen_rate_upper_bound_rad_s": (None if not np.isfinite(r.frozen_bound_rad_s)
+                                              else r.frozen_bound_rad_s),
+            "solver": r.solver, "solver_version": r.solver_version,
+            "solves": r.solves,
+            "certificate": {"P": _mat(r.P), "check": r.check.as_dict()},
+        },
+        "norms": {
+            label: {"input": inp, "output": out, **cn.as_dict()}
+            for label, (inp, out, cn) in analysis.norms.items()
+        },
+        "provenance": {
+            "spec": str(design.spec_path) if design.spec_path else None,
+            "spec_sha256": design.spec_sha256,
+            "vessel_spec": str(design.vessel.source) if design.vessel.source else None,
+            "vessel_sha256": design.vessel.sha256,
+            "dpdesign_version": __version__,
+            "solver": r.solver, "solver_version": r.solver_version,
+            "python": platform.python_version(),
+            "numpy": _pkg("numpy"), "scipy": _pkg("scipy"), "cvxpy": _pkg("cvxpy"),
+            "clarabel": _pkg("clarabel"),
+        },
+    }
+    return doc
+
+
+class _Dumper(yaml.SafeDumper):
+    pass
+
+
+def _repr_list(dumper, data):
+    # matrices' rows on one line each: flow style for lists of scalars
+    flow = all(not isinstance(x, (list, dict)) for x in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+_Dumper.add_representer(list, _repr_list)
+
+
+def plain(obj):
+    """Recursively convert numpy scalars and arrays to plain Python for YAML/JSON."""
+    if isinstance(obj, dict):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist())
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    return obj
+
+
+def dump_gain_document(doc: dict) -> str:
+    header = (f"# dpdesign gain file ({GAINS_SCHEMA}); format: docs/gain-file-format.md\n"
+              f"# {CONTROL_LAW}\n")
+    return header + yaml.dump(plain(doc), Dumper=_Dumper, sort_keys=False, width=120)
+
+
+def write_gain_file(path: str | Path, doc: dict) -> Path:
+    return write_text_atomic(path, dump_gain_document(doc))
+
+
+@dataclass
+class GainFile:
+    """A validated gain file, enough to rebuild the closed loop."""
+
+    path: Path
+    doc: dict
+    name: str
+    M: np.ndarray
+    D: np.ndarray
+    G: np.ndarray
+    Ki: np.ndarray
+    Kp: np.ndarray
+    Kd: np.ndarray
+    Ka: np.ndarray
+    filter: AccelerationFilter
+    yaw_rate_limit_deg_s: float
+    rtol: float
+
+    def closed_loop(self) -> ClosedLoop:
+        return closed_loop(self.M, self.D, self.Ki, self.Kp, self.Kd, self.Ka, self.filter, self.G)
+
+
+def load_gain_file(path: str | Path) -> GainFile:
+    """Load and validate a gain file (exit code 2 class errors on any mismatch)."""
+    loaded = load_yaml(path, error=GainFileError, kind="gain file")
+    root = Node(loaded.data, str(path), error=GainFileError)
+    if "schema" not in loaded.data:
+        raise root.fail(f"a 'schema: {GAINS_SCHEMA}' key (is this a gain file?)", "no schema key", key="schema")
+    schema = root["schema"].string()
+    if schema != GAINS_SCHEMA:
+        raise root["schema"].fail(f"'{GAINS_SCHEMA}'", f"'{schema}'")
+    for key in ("name", "vessel", "gains", "acceleration_filter"):
+        root[key]
+    v = root["vessel"]
+    M = v["M"].matrix(3, 3)
+    check_symmetric_pd(v["M"], M, "the inertia matrix M")
+    D = v["D"].matrix(3, 3)
+    G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
+    limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
+    g = root["gains"]
+    Ki, Kp, Kd = g["Ki"].matrix(3, 3), g["Kp"].matrix(3, 3), g["Kd"].matrix(3, 3)
+    af = root["acceleration_filter"]
+    n_a = int(af["n_a"].number(nonnegative=True))
+    if n_a:
+        A_f = af["A_f"].matrix(n_a, n_a)
+        Pi = af["Pi"].matrix(cols=3)
+        B_f = af["B_f"].matrix(n_a, Pi.shape[0])
+        Ka = g["Ka"].matrix(3, n_a)
+        filt = AccelerationFilter(A_f, B_f, Pi, af["type"].string(), af["T_f_s"].number(positive=True)
+                                  if af.has("T_f_s") else None)
+    else:
+        if g.has("Ka") and g["Ka"].value not in ([], None):
+            raise g["Ka"].fail("an empty Ka for a design without acceleration feedback (n_a = 0)")
+        filt, Ka = AccelerationFilter.none(), np.zeros((3, 0))
+    rtol = 1e-3
+    if root.has("rmax") and root["rmax"].has("rtol"):
+        rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
+    return GainFile(Path(path), loaded.data, root["name"].string(), M, D, G, Ki, Kp, Kd, Ka, filt, limit, rtol)

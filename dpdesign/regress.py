@@ -1,0 +1,86 @@
+"""Regression of re-synthesised designs against committed golden gain files.
+
+What must not drift, with the tolerances printed in the output:
+
+* closed-loop poles (sorted), relative 1e-7 of max(1, |p|);
+* certified r_max: relative 3 x the bisection tolerance (the bound is certified
+  but its last digits depend on the solver's path);
+* norms (H-inf, H2, energy-to-peak): relative 1e-6;
+* raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import GainFileError
+from .validate import load_yaml
+
+POLE_RTOL = 1e-7
+NORM_RTOL = 1e-6
+GAIN_RTOL = 1e-9
+RMAX_RTOL_FACTOR = 3.0
+DETERMINISTIC_METHODS = ("pole-placement",)
+
+
+@dataclass
+class Comparison:
+    design: str
+    quantity: str
+    golden: float
+    current: float
+    rel_diff: float
+    tol: float
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.rel_diff <= self.tol)
+
+
+def _rel(a: float, b: float, floor: float = 1e-300) -> float:
+    return float(abs(a - b) / max(abs(a), abs(b), floor))
+
+
+def compare_documents(golden: dict, current: dict) -> list[Comparison]:
+    """Compare a golden gain document with a freshly synthesised one."""
+    name = current.get("name", "?")
+    out: list[Comparison] = []
+    gp = sorted((complex(*p) for p in golden["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
+    cp_ = sorted((complex(*p) for p in current["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
+    if len(gp) != len(cp_):
+        out.append(Comparison(name, "number of poles", len(gp), len(cp_), float("inf"), 0.0))
+    else:
+        worst = max((abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)), default=0.0)
+        k = int(np.argmax([abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)])) if gp else 0
+        out.append(Comparison(name, f"poles (worst: #{k})", abs(gp[k]) if gp else 0.0,
+                              abs(cp_[k]) if cp_ else 0.0, float(worst), POLE_RTOL))
+    rtol = float(golden["rmax"].get("rtol", 1e-3))
+    out.append(Comparison(name, "rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
+                          _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), RMAX_RTOL_FACTOR * rtol))
+    for label, gn in golden.get("norms", {}).items():
+        cn = current.get("norms", {}).get(label)
+        for q in ("hinf", "h2", "energy_to_peak"):
+            if cn is None:
+                out.append(Comparison(name, f"{label} {q}", gn[q], float("nan"), float("inf"), NORM_RTOL))
+            else:
+                out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), NORM_RTOL))
+    if current.get("method") in DETERMINISTIC_METHODS:
+        for g in ("Ki", "Kp", "Kd", "Ka"):
+            a = np.array(golden["gains"].get(g) or [], dtype=float)
+            b = np.array(current["gains"].get(g) or [], dtype=float)
+            if a.shape != b.shape:
+                out.append(Comparison(name, f"gain {g} shape", a.size, b.size, float("inf"), 0.0))
+                continue
+            if a.size == 0:
+                continue
+            scale = max(np.max(np.abs(a)), 1e-300)
+            out.append(Comparison(name, f"gain {g}", float(np.max(np.abs(a))), float(np.max(np.abs(b))),
+                                  float(np.max(np.abs(a - b)) / scale), GAIN_RTOL))
+    return out
+
+
+def load_golden(path: Path) -> dict:
+    return load_yaml(path, error=GainFileError, kind="golden gain file").data

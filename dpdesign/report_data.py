@@ -1,0 +1,144 @@
+"""Numbers of the reproduction report: thesis Tables 6.1 and 6.2, the T_f
+sensitivity, and the Bode data of Fig. 6.1-6.2.  Compute only; writing and
+plotting live in :mod:`dpdesign.report` and :mod:`dpdesign.plots`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .closedloop import AccelerationFilter, closed_loop
+from .gainfile import GainFile
+from .norms import energy_to_peak, freqresp, hinf_hamiltonian
+from .rmax import RmaxSolver
+from .tuning import pole_placement, virtual_mass
+
+#: Published values, thesis Table 6.1 (r_max, deg/s, model scale) and Table 6.2
+#: (normalised to PID: L2-induced and energy-to-peak gains from w1 to x and tau1).
+THESIS = {
+    "cs2-pid": {"label": "Standard PID", "rmax_deg_s": 670.0,
+                "hinf_x": 1.0, "hinf_tau": 1.0, "e2p_x": 1.0, "e2p_tau": 1.0},
+    "cs2-afb-low": {"label": "Low AFB", "rmax_deg_s": 780.0,
+                    "hinf_x": 0.56, "hinf_tau": 0.95, "e2p_x": 0.56, "e2p_tau": 1.30},
+    "cs2-afb-high": {"label": "High AFB", "rmax_deg_s": 590.0,
+                     "hinf_x": 0.34, "hinf_tau": 0.92, "e2p_x": 0.33, "e2p_tau": 1.65},
+}
+
+TF_SWEEP_S = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 4.0)
+
+
+@dataclass
+class DesignNumbers:
+    name: str
+    ka_text: str
+    rmax_deg_s: float
+    rmax_upper_deg_s: float
+    rmax_rel_width: float
+    rmax_check_ok: bool
+    limit_deg_s: float
+    hinf_x: float
+    hinf_tau: float
+    e2p_x: float
+    e2p_tau: float
+    T_f_s: float | None
+
+
+@dataclass
+class ReportData:
+    baseline: str
+    designs: list[DesignNumbers]
+    tf_sweep: list[dict] = field(default_factory=list)
+    bode: dict = field(default_factory=dict)  # name -> {"w": ..., "x": (mag_db, phase), "tau": ...}
+    rtol: float = 1e-3
+
+
+def _ka_text(gf: GainFile) -> str:
+    if gf.Ka.size == 0:
+        return "0"
+    tun = gf.doc.get("tuning") or {}
+    gam = tun.get("gain_fraction")
+    if gam is not None:
+        dofs = [int(np.argmax(row)) for row in gf.filter.Pi]
+        parts = [f"{g:g} m{d + 1}{d + 1}" for g, d in zip(gam, dofs)]
+        return "diag(" + ", ".join(parts) + ")"
+    return "custom"
+
+
+def _surge_norms(gf_cl) -> tuple[float, float, float, float]:
+    chx = gf_cl.channel("w_surge", "x")
+    cht = gf_cl.channel("w_surge", "tau_surge")
+    return (hinf_hamiltonian(chx.A, chx.B, chx.C).value, hinf_hamiltonian(cht.A, cht.B, cht.C).value,
+            energy_to_peak(chx.A, chx.B, chx.C), energy_to_peak(cht.A, cht.B, cht.C))
+
+
+def redesign_with_tf(gf: GainFile, T_f: float):
+    """The same pole-placement design (5.4.2) with another low-pass constant T_f."""
+    tun = gf.doc.get("tuning")
+    if not tun or tun.get("gain_fraction") is None or gf.filter.kind != "lowpass":
+        return None
+    measured = [int(np.argmax(row)) for row in gf.filter.Pi]
+    filt = AccelerationFilter.lowpass(T_f, measured)
+    Ka = np.zeros((3, len(measured)))
+    for k, i in enumerate(measured):
+        Ka[i, k] = tun["gain_fraction"][k] * gf.M[i, i]
+    M_a = virtual_mass(gf.M, Ka, filt.dc_gain, filt.Pi)
+    Ki = None if tun.get("Ki") is None else np.array(tun["Ki"], dtype=float)
+    Ki_bar = None if tun.get("Ki_bar") is None else np.array(tun["Ki_bar"], dtype=float)
+    pp = pole_placement(gf.M, gf.D, np.diag(tun["Omega_rad_s"]), np.diag(tun["Lambda"]), M_a, Ki=Ki, Ki_bar=Ki_bar)
+    return closed_loop(gf.M, gf.D, pp.Ki, pp.Kp, pp.Kd, Ka, filt, gf.G)
+
+
+def bode(cl, inp: str, out: str, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    ch = cl.channel(inp, out)
+    h = np.array([freqresp(ch.A, ch.B, ch.C, ch.D, wi)[0, 0] for wi in w])
+    return 20 * np.log10(np.abs(h)), np.rad2deg(np.unwrap(np.angle(h)))
+
+
+def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sweep: bool = True,
+                   progress=None) -> ReportData:
+    """Recompute every number of the report from the gain files (nothing is copied)."""
+    if baseline is None:
+        pid = [g for g in gainfiles if g.Ka.size == 0]
+        baseline = pid[0].name if pid else gainfiles[0].name
+    names = [g.name for g in gainfiles]
+    if baseline not in names:
+        raise ValueError(f"baseline '{baseline}' is not among the gain files {names}")
+    rows = []
+    w = np.logspace(-4, 2, 500)
+    bode_data = {"w": w}
+    rtol = min(g.rtol for g in gainfiles)
+    for g in gainfiles:
+        if progress:
+            progress(f"report: {g.name}: r_max and norms")
+        cl = g.closed_loop()
+        r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T)
+        hx, ht, ex, et = _surge_norms(cl)
+        rows.append(DesignNumbers(g.name, _ka_text(g), r.rmax_deg_s, r.upper_deg_s, r.bracket_rel_width,
+                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s))
+        bode_data[g.name] = {"x": bode(cl, "w_surge", "x", w), "tau": bode(cl, "w_surge", "tau_surge", w)}
+    data = ReportData(baseline, rows, bode=bode_data, rtol=rtol)
+    if tf_sweep:
+        base = next(g for g in gainfiles if g.name == baseline)
+        bx, bt, bex, bet = _surge_norms(base.closed_loop())
+        for g in gainfiles:
+            if g.Ka.size == 0:
+                continue
+            for T_f in TF_SWEEP_S:
+                cl = redesign_with_tf(g, T_f)
+                if cl is None:
+                    break
+                if progress:
+                    progress(f"report: {g.name}: T_f = {T_f:g} s")
+                hx, ht, ex, et = _surge_norms(cl)
+                r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T)
+                data.tf_sweep.append({"design": g.name, "T_f_s": T_f, "hinf_x": hx / bx, "hinf_tau": ht / bt,
+                                      "e2p_x": ex / bex, "e2p_tau": et / bet, "rmax_deg_s": r.rmax_deg_s})
+    return data
+
+
+def ratios(data: ReportData) -> dict[str, dict[str, float]]:
+    base = next(d for d in data.designs if d.name == data.baseline)
+    return {d.name: {"hinf_x": d.hinf_x / base.hinf_x, "hinf_tau": d.hinf_tau / base.hinf_tau,
+                     "e2p_x": d.e2p_x / base.e2p_x, "e2p_tau": d.e2p_tau / base.e2p_tau}
+            for d in data.designs}

@@ -1,0 +1,400 @@
+"""Certified yaw-rate bound r_max of a commutating design, thesis Corollary 5.1.
+
+The closed loop z' = (A_c + r S_T) z (5.25) is exponentially stable for all
+|r(t)| <= r_max if some P = P^T > 0 satisfies
+
+    A_c^T P + P A_c + r (P S_T + S_T^T P) < 0   and
+    A_c^T P + P A_c - r (P S_T + S_T^T P) < 0          (5.28)
+
+(linear in r, so both signs cover the whole interval).  The generalized
+eigenvalue problem (5.28) is quasi-convex in r and is solved here as a
+bisection on r of the well-posed *margin* problem
+
+    maximise s  subject to  L_+(P) <= -s I,  L_-(P) <= -s I,  trace(P) = n
+
+(homogeneous in P, so normalised; always feasible; s* > 0 iff r is
+certifiable), posed in balanced coordinates that commute with S_T (see
+:mod:`dpdesign.scaling`).  Every feasible P is *polished*: the largest r it
+proves is 1 / max |eig(L_1, -L_0)| (L_0 = A^T P + P A, L_1 = P S_T + S_T^T P).
+
+Nothing is trusted without a float64 re-check in the original coordinates:
+lambda_min(P) > 0 and lambda_max(L_+/-(P, r_max)) < 0, with a tolerance of a
+few hundred units of round-off of the matrices involved.  A step whose solve
+fails or is inaccurate is retried after rescaling and then with SCS; a step
+that still cannot be decided closes the bracket as "not certified
+(numerical)", never as "infeasible".  A rigorous upper bound comes from the
+frozen-rate test: the LMI at r implies that A_c + rho S_T is Hurwitz for every
+|rho| <= r.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import cvxpy as cp
+import numpy as np
+import scipy.linalg as sla
+
+from .errors import InfeasibleError, NotCertifiedError
+from .scaling import commuting_balance, similarity
+from .direct_sdp import DirectMarginProblem
+from .solvers import DEFAULT_SOLVERS, SolveOutcome, solve, solver_version
+
+#: default relative width of the final bracket (hi - lo) / lo
+DEFAULT_RTOL = 1e-3
+#: the certified value is the polished value reduced by this relative amount
+POLISH_BACKOFF = 1e-5
+
+
+@dataclass(frozen=True)
+class CertificateCheck:
+    """Float64 re-check of a Corollary 5.1 certificate at a given r."""
+
+    r: float
+    lambda_min_P: float
+    lambda_max_plus: float
+    lambda_max_minus: float
+    tol_P: float
+    tol_L: float
+
+    @property
+    def ok(self) -> bool:
+        return (self.lambda_min_P > self.tol_P and self.lambda_max_plus < -self.tol_L
+                and self.lambda_max_minus < -self.tol_L)
+
+    def as_dict(self) -> dict:
+        return {"r_rad_s": self.r, "lambda_min_P": self.lambda_min_P,
+                "lambda_max_plus": self.lambda_max_plus, "lambda_max_minus": self.lambda_max_minus,
+                "tol_P": self.tol_P, "tol_L": self.tol_L, "ok": self.ok}
+
+
+def lyapunov_terms(A: np.ndarray, S_T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """L_0 = A^T P + P A and L_1 = P S_T + S_T^T P of eq. (5.27)."""
+    L0 = A.T @ P + P @ A
+    L1 = P @ S_T + S_T.T @ P
+    return 0.5 * (L0 + L0.T), 0.5 * (L1 + L1.T)
+
+
+def check_certificate(A: np.ndarray, S_T: np.ndarray, P: np.ndarray, r: float) -> CertificateCheck:
+    """Eigenvalues of P and of both inequalities (5.28) at r, in float64."""
+    P = 0.5 * (P + P.T)
+    n = A.shape[0]
+    L0, L1 = lyapunov_terms(A, S_T, P)
+    Lp, Lm = L0 + r * L1, L0 - r * L1
+    eps = np.finfo(float).eps
+    normP = np.linalg.norm(P, 2)
+    normL = np.linalg.norm(A, 2) * normP * 2 + abs(r) * 2 * np.linalg.norm(S_T, 2) * normP
+    return CertificateCheck(
+        r=float(r),
+        lambda_min_P=float(np.linalg.eigvalsh(P)[0]),
+        lambda_max_plus=float(np.linalg.eigvalsh(Lp)[-1]),
+        lambda_max_minus=float(np.linalg.eigvalsh(Lm)[-1]),
+        tol_P=float(100 * n * eps * normP),
+        tol_L=float(100 * n * eps * normL),
+    )
+
+
+def polished_rate(A: np.ndarray, S_T: np.ndarray, P: np.ndarray) -> float:
+    """The largest r for which P satisfies (5.28): 1 / max |eig(L_1, -L_0)|.
+
+    Returns 0 if -L_0 is not positive definite (P proves nothing).
+    """
+    L0, L1 = lyapunov_terms(A, S_T, 0.5 * (P + P.T))
+    try:
+        mu = sla.eigh(L1, -L0, eigvals_only=True)
+    except (np.linalg.LinAlgError, sla.LinAlgError):
+        return 0.0
+    m = float(np.max(np.abs(mu))) if mu.size else 0.0
+    return float("inf") if m == 0.0 else 1.0 / m
+
+
+def frozen_rate_bound(A: np.ndarray, S_T: np.ndarray, r_start: float, cap: float) -> float:
+    """Smallest rho > 0 found where A + rho S_T or A - rho S_T is not Hurwitz.
+
+    Any such rho is a rigorous upper bound on the Corollary 5.1 r_max; returns
+    ``inf`` if none is found below ``cap``.
+    """
+    def unstable(rho: float) -> bool:
+        return max(np.max(np.linalg.eigvals(A + rho * S_T).real),
+                   np.max(np.linalg.eigvals(A - rho * S_T).real)) >= 0.0
+
+    rho_prev, rho = 0.0, max(r_start, 1e-12)
+    while rho <= cap:
+        if unstable(rho):
+            lo, hi = rho_prev, rho
+            while hi - lo > 1e-9 * hi:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
+            return hi
+        rho_prev, rho = rho, rho * 1.25
+    return float("inf")
+
+
+@dataclass
+class RmaxStep:
+    """One bisection step: the r tested and what each solver attempt said."""
+
+    r: float
+    attempts: list[dict]
+    certified: bool
+    r_certified: float | None = None
+    note: str = ""
+
+
+@dataclass
+class RmaxResult:
+    """Certified lower bound on r_max with the final bracket and its certificate."""
+
+    rmax_rad_s: float
+    upper_rad_s: float
+    upper_reason: str
+    frozen_bound_rad_s: float
+    rtol: float
+    P: np.ndarray
+    check: CertificateCheck
+    scaling: np.ndarray
+    solver: str
+    solver_version: str
+    steps: list[RmaxStep] = field(default_factory=list)
+    elapsed_s: float = 0.0
+
+    @property
+    def rmax_deg_s(self) -> float:
+        return float(np.rad2deg(self.rmax_rad_s))
+
+    @property
+    def upper_deg_s(self) -> float:
+        return float(np.rad2deg(self.upper_rad_s))
+
+    @property
+    def bracket_rel_width(self) -> float:
+        return (self.upper_rad_s - self.rmax_rad_s) / self.rmax_rad_s if self.rmax_rad_s > 0 else float("inf")
+
+    @property
+    def solves(self) -> int:
+        return sum(len(s.attempts) for s in self.steps)
+
+
+class _MarginProblem:
+    """max s s.t. A~^T P + P A~ +/- r (P S + S^T P) <= -s I, trace P = n (cvxpy, r a Parameter)."""
+
+    def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray):
+        n = A_scaled.shape[0]
+        self.n = n
+        self.P = cp.Variable((n, n), symmetric=True)
+        self.s = cp.Variable()
+        self.r = cp.Parameter(nonneg=True)
+        L0 = A_scaled.T @ self.P + self.P @ A_scaled
+        L1 = self.P @ S_T + S_T.T @ self.P
+        I = np.eye(n)
+        self.problem = cp.Problem(cp.Maximize(self.s), [
+            L0 + self.r * L1 << -self.s * I,
+            L0 - self.r * L1 << -self.s * I,
+            cp.trace(self.P) == n,
+        ])
+
+    def solve(self, r: float, solver: str):
+        self.r.value = r
+        out = solve(self.problem, solver)
+        P = self.P.value
+        s = None if self.s.value is None else float(self.s.value)
+        return out, (None if P is None else 0.5 * (P + P.T)), s
+
+
+def _merge_pairs(d: np.ndarray, n_rot: int) -> np.ndarray:
+    d = d.copy()
+    for k in range(n_rot):
+        i = 3 * k
+        g = np.sqrt(d[i] * d[i + 1])
+        d[i] = d[i + 1] = g
+    return 2.0 ** np.round(np.log2(d))
+
+
+class RmaxSolver:
+    """Bisection for Corollary 5.1 with certification, rescaling and fall-back.
+
+    Parameters: ``rtol`` is the relative width at which the bracket is final;
+    ``solvers`` the fall-back order; ``scale`` False disables balancing (only
+    for the benchmark's naive comparison and tests).
+    """
+
+    def __init__(self, rtol: float = DEFAULT_RTOL, solvers: tuple[str, ...] = DEFAULT_SOLVERS,
+                 scale: bool = True, max_steps: int = 80, direct: bool = True):
+        if not 0 < rtol < 1:
+            raise ValueError(f"rtol must be in (0, 1); got {rtol}")
+        self.rtol = rtol
+        self.solvers = tuple(solvers)
+        self.scale = scale
+        self.max_steps = max_steps
+        self.direct = direct
+
+    def solve(self, A: np.ndarray, S_T: np.ndarray, n_rotated_blocks: int = 2) -> RmaxResult:
+        t0 = time.perf_counter()
+        A = np.asarray(A, dtype=float)
+        n = A.shape[0]
+        ev = np.linalg.eigvals(A)
+        if np.max(ev.real) >= 0:
+            raise InfeasibleError(
+                f"the closed-loop matrix A_c is not Hurwitz (largest real part of its poles "
+                f"{np.max(ev.real):.4g}); no yaw rate can be certified (r_max = 0)")
+        d = commuting_balance(A, n_rotated_blocks) if self.scale else np.ones(n)
+        scalings = [d]
+        As = similarity(A, d)
+        # S_T commutes with diag(d); keep the exact matrix
+        # initial certified lower bound from the Lyapunov solution in balanced coordinates
+        P0s = sla.solve_continuous_lyapunov(As.T, -np.eye(n))
+        best_P, best_r, best_solver = None, 0.0, "lyapunov"
+        r0 = polished_rate(As, S_T, P0s)
+        steps: list[RmaxStep] = []
+        if 0 < r0 < float("inf"):
+            cand = self._certify(A, S_T, d, P0s, r0)
+            if cand is not None:
+                best_P, best_r = cand
+        scale_A = max(np.max(np.abs(ev)), 1e-12)
+        hard_hi = frozen_rate_bound(A, S_T, max(best_r, 1e-6 * scale_A), 1e8 * scale_A)
+        hi = hard_hi if np.isfinite(hard_hi) else 1e8 * scale_A
+        hi_reason = "frozen-rate eigenvalue bound (A_c +/- r S_T not Hurwitz)" if np.isfinite(hard_hi) \
+            else "search cap (no frozen-rate instability found)"
+        lo = best_r
+        problems: dict[tuple[int, str], object] = {}
+
+        def run(k: int, backend: str, r: float):
+            key = (k, "direct" if backend == "direct" else "cvxpy")
+            if key not in problems:
+                As_k = similarity(A, scalings[k])
+                problems[key] = DirectMarginProblem(As_k, S_T) if backend == "direct" else _MarginProblem(As_k, S_T)
+            prob = problems[key]
+            if backend == "direct":
+                status, Ps, s = prob.solve(r)
+                return SolveOutcome("CLARABEL", status, s), Ps, s
+            return prob.solve(r, backend)
+
+        first = "direct" if self.solvers[0] == "CLARABEL" and self.direct else self.solvers[0]
+
+        feasible_pts: list[tuple[float, float]] = []  # (r, margin) in the first scaling
+        for _ in range(self.max_steps):
+            if lo > 0 and (hi - lo) <= self.rtol * lo:
+                break
+            r = self._next_rate(lo, hi, feasible_pts)
+            step = RmaxStep(r=r, attempts=[], certified=False)
+            steps.append(step)
+            decided = False
+            plan = [(0, first)]  # (scaling index, backend)
+            rescaled = fell_back = False
+            while plan:
+                k, backend = plan.pop(0)
+                out, Ps, s = run(k, backend, r)
+                att = {"solver": "CLARABEL" if backend == "direct" else backend,
+                       "interface": "direct" if backend == "direct" else "cvxpy",
+                       "status": out.status, "margin": s, "scaling": k}
+                if out.error:
+                    att["error"] = out.error
+                step.attempts.append(att)
+                if Ps is not None and s is not None and s > 0:
+                    dk = scalings[k]
+                    rp = polished_rate(similarity(A, dk), S_T, Ps)
+                    cand = self._certify(A, S_T, dk, Ps, rp) if rp >= r * (1 - 1e-9) else None
+                    if cand is not None:
+                        P_orig, rc = cand
+                        step.r_certified = rc
+                        if rc > best_r:
+                            best_P, best_r, best_solver = P_orig, rc, att["solver"]
+                        lo = max(lo, rc)
+                        if k == 0 and out.solved:
+                            feasible_pts.append((r, s))
+                        if rc >= r:
+                            step.certified = True
+                        else:
+                            step.note = (f"certificate verified only up to {rc:.6g} rad/s "
+                                         "(float64 re-check at r failed)")
+                        decided = True
+                        break
+                if out.solved and s is not None and s <= 0:
+                    step.note = "not certifiable (solver optimal, margin <= 0)"
+                    decided = True
+                    break
+                # a rescaled attempt first (cheap), using the best certificate's diagonal
+                if not rescaled and best_P is not None and self.scale:
+                    rescaled = True
+                    dd = _merge_pairs(np.sqrt(np.abs(np.diag(best_P))), n_rotated_blocks)
+                    scalings.append(dd)
+                    plan.append((len(scalings) - 1, first))
+                    continue
+                if out.solved:
+                    # optimal with a positive margin that float64 cannot confirm: the margin is
+                    # below the verification resolution; more solvers will not change that
+                    step.note = ("not certified (solver margin below the float64 verification "
+                                 "resolution)")
+                    decided = True
+                    break
+                if not fell_back:
+                    fell_back = True
+                    if first == "direct":
+                        plan.append((0, "CLARABEL"))
+                    plan.extend((0, sv) for sv in self.solvers[1:])
+            if not step.certified:
+                if not decided:
+                    step.note = ("not certified (numerical: solver failure or inaccurate result "
+                                 "after rescaling and fall-back)")
+                hi = min(hi, r)
+                hi_reason = step.note
+        elapsed = time.perf_counter() - t0
+        if best_P is None:
+            raise NotCertifiedError(
+                "no r_max certificate could be verified in float64 (every solver attempt failed or "
+                "returned a matrix that does not satisfy Corollary 5.1); the design may be badly scaled")
+        check = check_certificate(A, S_T, best_P, best_r)
+        if not check.ok:  # pragma: no cover - _certify guarantees it
+            raise NotCertifiedError("internal: stored certificate does not re-verify")
+        return RmaxResult(
+            rmax_rad_s=best_r, upper_rad_s=hi, upper_reason=hi_reason,
+            frozen_bound_rad_s=hard_hi, rtol=self.rtol, P=best_P, check=check,
+            scaling=d, solver=best_solver,
+            solver_version=solver_version(best_solver) if best_solver != "lyapunov" else "scipy " + _scipy_version(),
+            steps=steps, elapsed_s=elapsed)
+
+    def _next_rate(self, lo: float, hi: float, pts: list[tuple[float, float]]) -> float:
+        """Next r to test: geometric bisection while the bracket is wide, then a
+        safeguarded secant step on the margin s(r) (which vanishes at r_max),
+        aimed just past the predicted root, else plain bisection."""
+        if lo <= 0:
+            return hi * 1e-3
+        if hi / lo > 2.0:
+            return float(np.sqrt(lo * hi))
+        mid = 0.5 * (lo + hi)
+        if len(pts) >= 2:
+            (r1, s1), (r2, s2) = sorted(pts)[-2:]
+            if s1 > s2 > 0 and r2 > r1:
+                root = r2 + s2 * (r2 - r1) / (s1 - s2)
+                guess = root * (1 + 0.3 * self.rtol)
+                if lo * (1 + 0.5 * self.rtol) < guess < hi * (1 - 0.5 * self.rtol):
+                    return float(guess)
+                if guess >= hi * (1 - 0.5 * self.rtol):
+                    return float(max(hi / (1 + 0.9 * self.rtol), mid))
+                return float(min(lo * (1 + 0.9 * self.rtol), mid))
+        return float(mid)
+
+    @staticmethod
+    def _certify(A: np.ndarray, S_T: np.ndarray, d: np.ndarray, Ps: np.ndarray, rp: float):
+        """Map a scaled P back (P = T P~ T) and verify it at a backed-off rate."""
+        P = d[:, None] * Ps * d[None, :]
+        if not np.isfinite(rp):
+            return None
+        for backoff in (POLISH_BACKOFF, 1e-4, 1e-3):
+            rc = rp * (1 - backoff)
+            if check_certificate(A, S_T, P, rc).ok:
+                return P, rc
+        return None
+
+
+def _scipy_version() -> str:
+    import scipy
+
+    return scipy.__version__
+
+
+def certify_rmax(A: np.ndarray, S_T: np.ndarray, rtol: float = DEFAULT_RTOL,
+                 solvers: tuple[str, ...] = DEFAULT_SOLVERS) -> RmaxResult:
+    """Certified r_max of Corollary 5.1 for the closed loop A_c (see :class:`RmaxSolver`)."""
+    return RmaxSolver(rtol=rtol, solvers=solvers).solve(A, S_T)
