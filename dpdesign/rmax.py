@@ -37,7 +37,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .errors import InfeasibleError, NotCertifiedError
-from .scaling import commuting_balance, similarity
+from .scaling import commuting_balance, merge_groups, similarity
 from .direct_sdp import DirectMarginProblem
 from .solvers import DEFAULT_SOLVERS, SolveOutcome, solve, solver_version
 
@@ -202,15 +202,6 @@ class _MarginProblem:
         return out, (None if P is None else 0.5 * (P + P.T)), s
 
 
-def _merge_pairs(d: np.ndarray, n_rot: int) -> np.ndarray:
-    d = d.copy()
-    for k in range(n_rot):
-        i = 3 * k
-        g = np.sqrt(d[i] * d[i + 1])
-        d[i] = d[i + 1] = g
-    return 2.0 ** np.round(np.log2(d))
-
-
 class RmaxSolver:
     """Bisection for Corollary 5.1 with certification, rescaling and fall-back.
 
@@ -229,7 +220,8 @@ class RmaxSolver:
         self.max_steps = max_steps
         self.direct = direct
 
-    def solve(self, A: np.ndarray, S_T: np.ndarray, n_rotated_blocks: int = 2) -> RmaxResult:
+    def solve(self, A: np.ndarray, S_T: np.ndarray) -> RmaxResult:
+        """Certified r_max for z' = (A + r S_T) z, |r| <= r_max (any S_T, e.g. (5.25) or (4.92))."""
         t0 = time.perf_counter()
         A = np.asarray(A, dtype=float)
         n = A.shape[0]
@@ -238,7 +230,7 @@ class RmaxSolver:
             raise InfeasibleError(
                 f"the closed-loop matrix A_c is not Hurwitz (largest real part of its poles "
                 f"{np.max(ev.real):.4g}); no yaw rate can be certified (r_max = 0)")
-        d = commuting_balance(A, n_rotated_blocks) if self.scale else np.ones(n)
+        d = commuting_balance(A, S_T) if self.scale else np.ones(n)
         scalings = [d]
         As = similarity(A, d)
         # S_T commutes with diag(d); keep the exact matrix
@@ -317,7 +309,7 @@ class RmaxSolver:
                 # a rescaled attempt first (cheap), using the best certificate's diagonal
                 if not rescaled and best_P is not None and self.scale:
                     rescaled = True
-                    dd = _merge_pairs(np.sqrt(np.abs(np.diag(best_P))), n_rotated_blocks)
+                    dd = merge_groups(np.sqrt(np.abs(np.diag(best_P))), S_T)
                     scalings.append(dd)
                     plan.append((len(scalings) - 1, first))
                     continue
