@@ -21,7 +21,7 @@ class Analysis:
 
 def analyze(cl: ClosedLoop, channels, rtol: float, lmi_norms: bool = True) -> Analysis:
     """Poles, r_max and norms of ``cl`` for the (input, output) ``channels``."""
-    rmax = RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T)
+    rmax = RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T, cl.mirror)
     norms = {}
     for inp, out in channels:
         ch = cl.channel(inp, out)

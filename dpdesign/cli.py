@@ -129,7 +129,7 @@ def rmax_check(
             cl = gf.closed_loop()
             lim = limit if limit is not None else gf.yaw_rate_limit_deg_s
             try:
-                r = RmaxSolver(rtol=rtol or gf.rtol).solve(cl.A, cl.S_T)
+                r = RmaxSolver(rtol=rtol or gf.rtol).solve(cl.A, cl.S_T, cl.mirror)
                 rec = {"file": str(gf.path), "name": gf.name, "rmax_rad_s": r.rmax_rad_s,
                        "rmax_deg_s": r.rmax_deg_s, "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
                        "limit_deg_s": lim, "ok": bool(r.rmax_deg_s >= lim), "certificate": r.check.as_dict(),

@@ -102,6 +102,7 @@ class ClosedLoop:
     E: np.ndarray
     K: np.ndarray
     n_a: int
+    a_f_dof: tuple[int, ...] | None = None  # DOF filtered by each a_f state (low-pass filters)
 
     @property
     def n(self) -> int:
@@ -115,6 +116,19 @@ class ClosedLoop:
     def S_T(self) -> np.ndarray:
         """blkdiag(S^T, S^T, 0_{3+n_a}) of eq. (5.25)."""
         return S_T(self.n, 2)
+
+    @property
+    def mirror(self) -> np.ndarray | None:
+        """Port-starboard signature J of the states (+1: x, u, surge; -1: y, psi, v, r, sway, yaw).
+
+        J A_c J = A_c holds when the vessel and gains have no surge-sway/yaw coupling; the
+        r_max solver checks it exactly before using the symmetry (see rmax.RmaxSolver)."""
+        sig = [1, -1, -1] * 3
+        if self.n_a:
+            if self.a_f_dof is None:
+                return None
+            sig += [1 if d == 0 else -1 for d in self.a_f_dof]
+        return np.array(sig, dtype=float)
 
     @property
     def poles(self) -> np.ndarray:
@@ -182,4 +196,7 @@ def closed_loop(M: np.ndarray, D: np.ndarray, Ki: np.ndarray, Kp: np.ndarray, Kd
         E[9:, :] = BM
     K = np.hstack([Ki, Kp, Kd, Ka])
     del Z
-    return ClosedLoop(A, E, K, n_a)
+    a_f_dof = None
+    if n_a and filt.kind == "lowpass" and n_a == filt.Pi.shape[0]:
+        a_f_dof = tuple(int(np.argmax(row)) for row in filt.Pi)
+    return ClosedLoop(A, E, K, n_a, a_f_dof)

@@ -76,33 +76,48 @@ def _basis(n: int) -> list[np.ndarray]:
 
 
 class DirectMarginProblem:
-    """The margin SDP of :mod:`dpdesign.rmax`, built once, solved for many r."""
+    """The margin SDP of :mod:`dpdesign.rmax`, built once, solved for many r.
+
+    With a ``mirror`` signature J = diag(+/-1) such that J A J = A and J S_T J = -S_T
+    (port-starboard symmetry: y, psi, v, r change sign), P -> J P J maps solutions of
+    the +r inequality onto the -r one, so by convexity one may take P = J P J and impose
+    the +r inequality only: fewer variables and one PSD cone instead of two.
+    """
 
     solver_name = "CLARABEL-direct"
 
-    def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray):
+    def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray, mirror: np.ndarray | None = None):
         if clarabel is None:  # pragma: no cover
             raise ImportError("clarabel is not installed")
         n = A_scaled.shape[0]
         self.n = n
-        m = n * (n + 1) // 2
+        full = _basis(n)
+        ii, jj = svec_indices(n)
+        if mirror is not None:
+            keep = [k for k, (a, b) in enumerate(zip(ii, jj)) if mirror[a] * mirror[b] > 0]
+        else:
+            keep = list(range(len(full)))
+        self._keep = np.array(keep)
+        basis = [full[k] for k in keep]
+        m = len(basis)
         self.m = m
-        basis = _basis(n)
-        C0 = np.empty((m, m))
-        C1 = np.empty((m, m))
+        self.mirrored = mirror is not None
+        msv = n * (n + 1) // 2
+        C0 = np.empty((msv, m))
+        C1 = np.empty((msv, m))
         for k, E in enumerate(basis):
             C0[:, k] = svec(A_scaled.T @ E + E @ A_scaled)
             C1[:, k] = svec(E @ S_T + S_T.T @ E)
         self._C0, self._C1 = C0, C1
         self._sI = svec(np.eye(n))
-        i, j = svec_indices(n)
-        self._trace_row = (i == j).astype(float)
+        self._trace_row = (ii == jj).astype(float)[self._keep]
         q = np.zeros(m + 1)
         q[-1] = -1.0
         self._q = q
         self._P = sp.csc_matrix((m + 1, m + 1))
-        self._b = np.concatenate([[float(n)], np.zeros(2 * m)])
-        self._cones = [clarabel.ZeroConeT(1), clarabel.PSDTriangleConeT(n), clarabel.PSDTriangleConeT(n)]
+        n_cones = 1 if self.mirrored else 2
+        self._b = np.concatenate([[float(n)], np.zeros(n_cones * msv)])
+        self._cones = [clarabel.ZeroConeT(1)] + [clarabel.PSDTriangleConeT(n)] * n_cones
         self.settings = clarabel.DefaultSettings()
         self.settings.verbose = False
 
@@ -110,8 +125,10 @@ class DirectMarginProblem:
         m = self.m
         top = np.concatenate([self._trace_row, [0.0]])[None, :]
         plus = np.hstack([self._C0 + r * self._C1, self._sI[:, None]])
-        minus = np.hstack([self._C0 - r * self._C1, self._sI[:, None]])
         # A x + slack = b with slack in PSD means slack = -(L(P) + s I)
+        if self.mirrored:
+            return sp.csc_matrix(np.vstack([top, plus]))
+        minus = np.hstack([self._C0 - r * self._C1, self._sI[:, None]])
         return sp.csc_matrix(np.vstack([top, plus, minus]))
 
     def solve(self, r: float):
@@ -122,4 +139,6 @@ class DirectMarginProblem:
         x = np.asarray(sol.x)
         if x.size != self.m + 1 or not np.all(np.isfinite(x)):
             return status, None, None
-        return status, smat(x[: self.m], self.n), float(x[-1])
+        v = np.zeros(self.n * (self.n + 1) // 2)
+        v[self._keep] = x[: self.m]
+        return status, smat(v, self.n), float(x[-1])

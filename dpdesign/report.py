@@ -42,7 +42,8 @@ def table61_rows(data: ReportData) -> list[dict]:
                      "thesis_rmax_deg_s": pub if pub is not None else "",
                      "ratio_to_thesis": d.rmax_deg_s / pub if pub else "",
                      "limit_deg_s": d.limit_deg_s, "ratio_to_limit": d.rmax_deg_s / d.limit_deg_s,
-                     "certificate_ok": d.rmax_check_ok})
+                     "certificate_ok": d.rmax_check_ok,
+                     "naive_raw_rmax_deg_s": d.naive_raw_rmax_deg_s if d.naive_raw_rmax_deg_s is not None else ""})
     return rows
 
 
@@ -71,27 +72,41 @@ def render_markdown(data: ReportData) -> str:
                f"`{data.baseline}`.\n")
     L.append("## Table 6.1: certified yaw-rate bound r_max (Corollary 5.1)\n")
     L.append("| design | Ka | r_max certified [deg/s] | first value not certified [deg/s] | "
-             "thesis [deg/s] | ours / thesis | ours / physical limit |")
-    L.append("|---|---|---:|---:|---:|---:|---:|")
+             "thesis [deg/s] | ours / thesis | ours / physical limit | naive raw solve [deg/s] |")
+    L.append("|---|---|---:|---:|---:|---:|---:|---:|")
     for r in t61:
         pub = r["thesis_rmax_deg_s"]
-        L.append(f"| {r['design']} | {r['Ka']} | {r['rmax_deg_s']:.1f} | {r['bracket_upper_deg_s']:.1f} | "
+        nv = r["naive_raw_rmax_deg_s"]
+        L.append(f"| {r['design']} | {r['Ka']} | {r['rmax_deg_s']:.2f} | {r['bracket_upper_deg_s']:.2f} | "
                  f"{pub if pub != '' else '—'} | {(_f(r['ratio_to_thesis'], 2) if pub != '' else '—')} | "
-                 f"{r['ratio_to_limit']:.1f} (limit {r['limit_deg_s']:g}) |")
+                 f"{r['ratio_to_limit']:.1f} (limit {r['limit_deg_s']:g}) | "
+                 f"{f'{nv:.1f}' if nv != '' else '—'} |")
     L.append("")
     L.append(f"Each r_max is a certified lower bound: the Lyapunov matrix P is stored in the gain file and was "
              f"re-verified in float64 (P > 0 and both inequalities of (5.28) negative definite at the reported "
              f"value). The bracket [certified, first value not certified] has relative width at most "
              f"{data.rtol:g}. All certificates re-verified: "
              f"{'yes' if all(r['certificate_ok'] for r in t61) else 'NO'}.\n")
+    known = [r for r in t61 if r["thesis_rmax_deg_s"] != ""]
+    ours_order = [r["design"] for r in sorted(known, key=lambda r: -r["rmax_deg_s"])]
+    pub_order = [r["design"] for r in sorted(known, key=lambda r: -r["thesis_rmax_deg_s"])]
     L.append("**Why ours differ from the thesis.** The bound of Corollary 5.1 depends on how the generalized "
-             "eigenvalue problem is posed and solved, and on design details the thesis leaves open (the filter "
-             "constant T_f, whether sway acceleration gain g2 = 0 was used for Table 6.1). We pose it in "
-             "balanced coordinates that commute with S_T (which leave r_max unchanged) and bisect a "
-             "normalised margin problem to a relative bracket of 1e-3, so the value is the best certificate "
-             "the LMI admits for these matrices, up to that tolerance. The thesis's ordering (low AFB above "
-             "PID) is not reproduced: with the shipped T_f the PID design certifies the most. The T_f sweep "
-             "below shows r_max of the AFB designs as a function of T_f.\n")
+             "eigenvalue problem is posed and solved, and on design details the thesis leaves open (the "
+             "acceleration-filter constant T_f; whether the sway gain g2 = 0 of the experiments was also used "
+             "for Table 6.1). We pose it in balanced coordinates that commute with S_T (they leave r_max "
+             "unchanged) and bisect a normalised margin problem until the bracket is within "
+             f"{data.rtol:g} relative, so each value is, up to that tolerance, the largest rate this LMI "
+             "certifies for these matrices. The thesis used Matlab's LMI Toolbox and does not say how the "
+             "problem was scaled. In the raw coordinates the slow integral action makes the Lyapunov margins "
+             "tiny, and a straightforward solve (last column: the same margin problem, unscaled, bisected "
+             "while trusting the solver's status; not a certificate) stops far below the certifiable value "
+             "and in a different order: a plausible source of the differences, which cannot be checked "
+             "without the thesis's computation.")
+    if ours_order == pub_order:
+        L.append(" The ordering of the designs agrees with the thesis.\n")
+    else:
+        L.append(f" The ordering differs: ours {' > '.join(ours_order)}, thesis {' > '.join(pub_order)}. "
+                 "The r_max column of the T_f sweep below shows how the AFB designs' bound depends on T_f.\n")
     L.append("## Table 6.2: induced gains from surge disturbance w1, normalised to PID\n")
     L.append("| design | H-inf w1→x | thesis | H-inf w1→τ1 | thesis | E2P w1→x | thesis | E2P w1→τ1 | thesis |")
     L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|")

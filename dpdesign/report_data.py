@@ -11,7 +11,7 @@ import numpy as np
 from .closedloop import AccelerationFilter, closed_loop
 from .gainfile import GainFile
 from .norms import energy_to_peak, freqresp, hinf_hamiltonian
-from .rmax import RmaxSolver
+from .rmax import RmaxSolver, naive_rmax
 from .tuning import pole_placement, virtual_mass
 
 #: Published values, thesis Table 6.1 (r_max, deg/s, model scale) and Table 6.2
@@ -42,6 +42,7 @@ class DesignNumbers:
     e2p_x: float
     e2p_tau: float
     T_f_s: float | None
+    naive_raw_rmax_deg_s: float | None = None
 
 
 @dataclass
@@ -101,6 +102,10 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
     if baseline is None:
         pid = [g for g in gainfiles if g.Ka.size == 0]
         baseline = pid[0].name if pid else gainfiles[0].name
+    # rows: baseline first, then the thesis's order, then the rest as given
+    order = list(THESIS)
+    gainfiles = sorted(gainfiles, key=lambda g: (g.name != baseline,
+                                                 order.index(g.name) if g.name in order else len(order)))
     names = [g.name for g in gainfiles]
     if baseline not in names:
         raise ValueError(f"baseline '{baseline}' is not among the gain files {names}")
@@ -112,10 +117,11 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         if progress:
             progress(f"report: {g.name}: r_max and norms")
         cl = g.closed_loop()
-        r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T)
+        r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
         hx, ht, ex, et = _surge_norms(cl)
+        naive = float(np.rad2deg(naive_rmax(cl.A, cl.S_T, g.rtol)[0])) if tf_sweep else None
         rows.append(DesignNumbers(g.name, _ka_text(g), r.rmax_deg_s, r.upper_deg_s, r.bracket_rel_width,
-                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s))
+                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s, naive))
         bode_data[g.name] = {"x": bode(cl, "w_surge", "x", w), "tau": bode(cl, "w_surge", "tau_surge", w)}
     data = ReportData(baseline, rows, bode=bode_data, rtol=rtol)
     if tf_sweep:
@@ -131,7 +137,7 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
                 if progress:
                     progress(f"report: {g.name}: T_f = {T_f:g} s")
                 hx, ht, ex, et = _surge_norms(cl)
-                r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T)
+                r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
                 data.tf_sweep.append({"design": g.name, "T_f_s": T_f, "hinf_x": hx / bx, "hinf_tau": ht / bt,
                                       "e2p_x": ex / bex, "e2p_tau": et / bet, "rmax_deg_s": r.rmax_deg_s})
     return data

@@ -30,6 +30,7 @@ frozen-rate test: the LMI at r implies that A_c + rho S_T is Hurwitz for every
 from __future__ import annotations
 
 import time
+import warnings as _warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
@@ -49,7 +50,12 @@ POLISH_BACKOFF = 1e-5
 
 @dataclass(frozen=True)
 class CertificateCheck:
-    """Float64 re-check of a Corollary 5.1 certificate at a given r."""
+    """Float64 re-check of a Corollary 5.1 certificate at a given r.
+
+    The eigenvalues are those of the matrices after an exact power-of-two
+    congruence (see :func:`check_certificate`): their signs are those of the
+    matrices in the original coordinates.
+    """
 
     r: float
     lambda_min_P: float
@@ -76,22 +82,50 @@ def lyapunov_terms(A: np.ndarray, S_T: np.ndarray, P: np.ndarray) -> tuple[np.nd
     return 0.5 * (L0 + L0.T), 0.5 * (L1 + L1.T)
 
 
-def check_certificate(A: np.ndarray, S_T: np.ndarray, P: np.ndarray, r: float) -> CertificateCheck:
-    """Eigenvalues of P and of both inequalities (5.28) at r, in float64."""
-    P = 0.5 * (P + P.T)
-    n = A.shape[0]
-    L0, L1 = lyapunov_terms(A, S_T, P)
-    Lp, Lm = L0 + r * L1, L0 - r * L1
+def _pow2_jacobi(X: np.ndarray) -> np.ndarray:
+    """Powers of two t_i ~ 1/sqrt(|X_ii|): the congruence diag(t) X diag(t) is exact in floating point."""
+    dg = np.abs(np.diag(X))
+    dg = np.where(dg > 0, dg, 1.0)
+    return 2.0 ** np.round(-0.5 * np.log2(dg))
+
+
+def _max_eig_scaled(X: np.ndarray, E: np.ndarray) -> tuple[float, float]:
+    """lambda_max of X and a rounding bound, both after an exact power-of-two congruence.
+
+    By Sylvester's law of inertia diag(t) X diag(t) has the same inertia as X; with t
+    powers of two the congruence introduces no rounding, while the eigenvalue solver's
+    error (relative to the norm) becomes small relative to the small eigenvalues.
+    ``E`` bounds the entrywise rounding error of X (|A|^T|P| + |P||A| terms).
+    """
+    t = _pow2_jacobi(X)
+    Xs = t[:, None] * X * t[None, :]
+    Es = t[:, None] * E * t[None, :]
+    n = X.shape[0]
     eps = np.finfo(float).eps
-    normP = np.linalg.norm(P, 2)
-    normL = np.linalg.norm(A, 2) * normP * 2 + abs(r) * 2 * np.linalg.norm(S_T, 2) * normP
+    tol = 4 * n * eps * (np.linalg.norm(Es, 2) + np.linalg.norm(Xs, 2))
+    return float(np.linalg.eigvalsh(0.5 * (Xs + Xs.T))[-1]), float(tol)
+
+
+def check_certificate(A: np.ndarray, S_T: np.ndarray, P: np.ndarray, r: float) -> CertificateCheck:
+    """Eigenvalues of P and of both inequalities (5.28) at r, in float64.
+
+    Each matrix is checked after an exact power-of-two congruence (same inertia);
+    the tolerance bounds the rounding of forming the matrix and of the eigensolver.
+    """
+    P = 0.5 * (P + P.T)
+    L0, L1 = lyapunov_terms(A, S_T, P)
+    aA, aP, aS = np.abs(A), np.abs(P), np.abs(S_T)
+    E = aA.T @ aP + aP @ aA + abs(r) * (aP @ aS + aS.T @ aP)
+    lam_plus, tol_plus = _max_eig_scaled(L0 + r * L1, E)
+    lam_minus, tol_minus = _max_eig_scaled(L0 - r * L1, E)
+    lam_negP, tol_P = _max_eig_scaled(-P, np.zeros_like(P))
     return CertificateCheck(
         r=float(r),
-        lambda_min_P=float(np.linalg.eigvalsh(P)[0]),
-        lambda_max_plus=float(np.linalg.eigvalsh(Lp)[-1]),
-        lambda_max_minus=float(np.linalg.eigvalsh(Lm)[-1]),
-        tol_P=float(100 * n * eps * normP),
-        tol_L=float(100 * n * eps * normL),
+        lambda_min_P=-lam_negP,
+        lambda_max_plus=lam_plus,
+        lambda_max_minus=lam_minus,
+        tol_P=tol_P,
+        tol_L=max(tol_plus, tol_minus),
     )
 
 
@@ -172,6 +206,18 @@ class RmaxResult:
         return (self.upper_rad_s - self.rmax_rad_s) / self.rmax_rad_s if self.rmax_rad_s > 0 else float("inf")
 
     @property
+    def converged(self) -> bool:
+        """True when the final bracket is within the requested relative width and its upper
+        end was not set by numerical trouble."""
+        return (self.bracket_rel_width <= self.rtol * (1 + 1e-9)
+                and not self.upper_reason.startswith("not certified (numerical"))
+
+    @property
+    def numerical_trouble(self) -> bool:
+        """True when some step could not be decided for numerical reasons."""
+        return any(s.note.startswith("not certified (numerical") for s in self.steps)
+
+    @property
     def solves(self) -> int:
         return sum(len(s.attempts) for s in self.steps)
 
@@ -220,8 +266,14 @@ class RmaxSolver:
         self.max_steps = max_steps
         self.direct = direct
 
-    def solve(self, A: np.ndarray, S_T: np.ndarray) -> RmaxResult:
-        """Certified r_max for z' = (A + r S_T) z, |r| <= r_max (any S_T, e.g. (5.25) or (4.92))."""
+    def solve(self, A: np.ndarray, S_T: np.ndarray, mirror: np.ndarray | None = None) -> RmaxResult:
+        """Certified r_max for z' = (A + r S_T) z, |r| <= r_max (any S_T, e.g. (5.25) or (4.92)).
+
+        ``mirror`` (optional) is a +/-1 signature J of the states; when J A J = A and
+        J S_T J = -S_T hold exactly (a port-starboard symmetric vessel), the margin SDP
+        uses the symmetry reduction of :class:`DirectMarginProblem`.  The certificate is
+        checked on both inequalities regardless.
+        """
         t0 = time.perf_counter()
         A = np.asarray(A, dtype=float)
         n = A.shape[0]
@@ -231,6 +283,12 @@ class RmaxSolver:
                 f"the closed-loop matrix A_c is not Hurwitz (largest real part of its poles "
                 f"{np.max(ev.real):.4g}); no yaw rate can be certified (r_max = 0)")
         d = commuting_balance(A, S_T) if self.scale else np.ones(n)
+        if mirror is not None:
+            J = np.asarray(mirror, dtype=float)
+            if not (J.shape == (n,) and np.all(np.abs(J) == 1)
+                    and np.array_equal(J[:, None] * A * J[None, :], A)
+                    and np.array_equal(J[:, None] * S_T * J[None, :], -S_T)):
+                mirror = None
         scalings = [d]
         As = similarity(A, d)
         # S_T commutes with diag(d); keep the exact matrix
@@ -239,13 +297,14 @@ class RmaxSolver:
         best_P, best_r, best_solver = None, 0.0, "lyapunov"
         r0 = polished_rate(As, S_T, P0s)
         steps: list[RmaxStep] = []
-        if 0 < r0 < float("inf"):
-            cand = self._certify(A, S_T, d, P0s, r0)
+        scale_A = max(np.max(np.abs(ev)), 1e-12)
+        cap = 1e8 * scale_A
+        if r0 > 0:
+            cand = self._certify(A, S_T, d, P0s, r0, cap)
             if cand is not None:
                 best_P, best_r = cand
-        scale_A = max(np.max(np.abs(ev)), 1e-12)
-        hard_hi = frozen_rate_bound(A, S_T, max(best_r, 1e-6 * scale_A), 1e8 * scale_A)
-        hi = hard_hi if np.isfinite(hard_hi) else 1e8 * scale_A
+        hard_hi = frozen_rate_bound(A, S_T, max(best_r, 1e-6 * scale_A), cap)
+        hi = hard_hi if np.isfinite(hard_hi) else cap
         hi_reason = "frozen-rate eigenvalue bound (A_c +/- r S_T not Hurwitz)" if np.isfinite(hard_hi) \
             else "search cap (no frozen-rate instability found)"
         lo = best_r
@@ -255,7 +314,8 @@ class RmaxSolver:
             key = (k, "direct" if backend == "direct" else "cvxpy")
             if key not in problems:
                 As_k = similarity(A, scalings[k])
-                problems[key] = DirectMarginProblem(As_k, S_T) if backend == "direct" else _MarginProblem(As_k, S_T)
+                problems[key] = (DirectMarginProblem(As_k, S_T, mirror) if backend == "direct"
+                                 else _MarginProblem(As_k, S_T))
             prob = problems[key]
             if backend == "direct":
                 status, Ps, s = prob.solve(r)
@@ -265,9 +325,12 @@ class RmaxSolver:
         first = "direct" if self.solvers[0] == "CLARABEL" and self.direct else self.solvers[0]
 
         feasible_pts: list[tuple[float, float]] = []  # (r, margin) in the first scaling
+        numerical_in_a_row = 0
         for _ in range(self.max_steps):
             if lo > 0 and (hi - lo) <= self.rtol * lo:
                 break
+            if numerical_in_a_row >= 3:
+                break  # say so (upper_reason) rather than bisect down on solver failures
             r = self._next_rate(lo, hi, feasible_pts)
             step = RmaxStep(r=r, attempts=[], certified=False)
             steps.append(step)
@@ -286,7 +349,7 @@ class RmaxSolver:
                 if Ps is not None and s is not None and s > 0:
                     dk = scalings[k]
                     rp = polished_rate(similarity(A, dk), S_T, Ps)
-                    cand = self._certify(A, S_T, dk, Ps, rp) if rp >= r * (1 - 1e-9) else None
+                    cand = self._certify(A, S_T, dk, Ps, rp, hi) if rp >= r * (1 - 1e-9) else None
                     if cand is not None:
                         P_orig, rc = cand
                         step.r_certified = rc
@@ -329,8 +392,13 @@ class RmaxSolver:
                 if not decided:
                     step.note = ("not certified (numerical: solver failure or inaccurate result "
                                  "after rescaling and fall-back)")
+                    numerical_in_a_row += 1
+                else:
+                    numerical_in_a_row = 0
                 hi = min(hi, r)
                 hi_reason = step.note
+            else:
+                numerical_in_a_row = 0
         elapsed = time.perf_counter() - t0
         if best_P is None:
             raise NotCertifiedError(
@@ -368,13 +436,14 @@ class RmaxSolver:
         return float(mid)
 
     @staticmethod
-    def _certify(A: np.ndarray, S_T: np.ndarray, d: np.ndarray, Ps: np.ndarray, rp: float):
+    def _certify(A: np.ndarray, S_T: np.ndarray, d: np.ndarray, Ps: np.ndarray, rp: float,
+                 cap: float = float("inf")):
         """Map a scaled P back (P = T P~ T) and verify it at a backed-off rate."""
         P = d[:, None] * Ps * d[None, :]
         if not np.isfinite(rp):
-            return None
+            rp = cap  # P proves every rate; certify up to the search cap
         for backoff in (POLISH_BACKOFF, 1e-4, 1e-3):
-            rc = rp * (1 - backoff)
+            rc = min(rp, cap) * (1 - backoff)
             if check_certificate(A, S_T, P, rc).ok:
                 return P, rc
         return None
@@ -384,6 +453,46 @@ def _scipy_version() -> str:
     import scipy
 
     return scipy.__version__
+
+
+def naive_rmax(A: np.ndarray, S: np.ndarray, rtol: float = 1e-3) -> tuple[float, int]:
+    """Naive reference: plain bisection in the raw coordinates, rebuilding the cvxpy problem
+    for every r and trusting the solver's status (no balancing, no polishing, no float64
+    check).  Used by the benchmark as the baseline and by the report to show how much a
+    straightforward solve of (5.28) under-certifies; its value is *not* a certificate."""
+    n = A.shape[0]
+
+    def feasible(r: float) -> bool:
+        P = cp.Variable((n, n), symmetric=True)
+        s = cp.Variable()
+        L0 = A.T @ P + P @ A
+        L1 = P @ S + S.T @ P
+        prob = cp.Problem(cp.Maximize(s), [L0 + r * L1 << -s * np.eye(n), L0 - r * L1 << -s * np.eye(n),
+                                           cp.trace(P) == n])
+        with _warnings.catch_warnings():
+            _warnings.simplefilter("ignore")
+            try:
+                prob.solve(solver="CLARABEL")
+            except cp.error.SolverError:
+                return False
+        return prob.status == cp.OPTIMAL and s.value is not None and s.value > 0
+
+    solves = 0
+    lo, hi = 0.0, 1.0
+    while True:
+        solves += 1
+        if not feasible(hi):
+            break
+        lo, hi = hi, 2 * hi
+    while hi - lo > rtol * max(lo, 1e-12):
+        mid = 0.5 * (lo + hi)
+        solves += 1
+        if feasible(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo, solves
+
 
 
 def certify_rmax(A: np.ndarray, S_T: np.ndarray, rtol: float = DEFAULT_RTOL,

@@ -1,0 +1,129 @@
+"""The CLI through typer's test runner: synth, rmax check, regress, report."""
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from dpdesign.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+SPECDIR = ROOT / "specs" / "controllers"
+GOLDEN = ROOT / "tests" / "golden"
+runner = CliRunner()
+
+
+def test_synth_json_and_files(tmp_path):
+    spec = SPECDIR / "cs2-afb-low.yaml"
+    res = runner.invoke(app, ["-q", "synth", str(spec), "-o", str(tmp_path), "--json"])
+    assert res.exit_code == 0, res.output
+    payload = json.loads(res.stdout)
+    assert payload[0]["name"] == "cs2-afb-low"
+    assert len(payload[0]["K"]) == 3 and len(payload[0]["K"][0]) == 11  # [Ki Kp Kd Ka], 9 + n_a
+    assert payload[0]["status"] == "certified"
+    gf = tmp_path / "cs2-afb-low.gains.yaml"
+    doc = yaml.safe_load(gf.read_text())
+    assert doc["schema"] == "dpdesign.gains/1"
+    assert doc["rmax"]["certificate"]["check"]["ok"] is True
+    # no temporary files left behind
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cs2-afb-low.gains.yaml"]
+
+
+def test_rmax_check_ok_and_fail_and_json(cs2_gainfiles):
+    files = [str(p) for p in cs2_gainfiles.values()]
+    res = runner.invoke(app, ["rmax", "check", *files])
+    assert res.exit_code == 0, res.output
+    assert res.output.count("OK") == 3
+    res = runner.invoke(app, ["rmax", "check", *files, "--limit", "800", "--json"])
+    assert res.exit_code == 1  # the AFB designs certify less than 800 deg/s
+    recs = json.loads(res.stdout)
+    for rec in recs:
+        assert {"rmax_rad_s", "rmax_deg_s", "limit_deg_s", "ok"} <= set(rec)
+        assert rec["limit_deg_s"] == 800
+        assert rec["ok"] == (rec["rmax_deg_s"] >= 800)
+        # the recomputed value agrees with the one stored at synthesis (bracket tolerance)
+        assert rec["rmax_deg_s"] == pytest.approx(rec["stored_rmax_deg_s"], rel=3e-3)
+    assert [r["ok"] for r in recs].count(True) == 1  # only the PID
+
+
+@pytest.mark.parametrize("content,fragment", [
+    ("schema: dpdesign.controller/1\nname: x\n", "dpdesign.gains/1"),
+    ("", "empty file"),
+    ("name: x\n", "schema"),
+])
+def test_rmax_check_bad_gain_file(tmp_path, content, fragment):
+    p = tmp_path / "bad.gains.yaml"
+    p.write_text(content)
+    res = runner.invoke(app, ["rmax", "check", str(p)])
+    assert res.exit_code == 2
+    assert fragment in res.output and "bad.gains.yaml" in res.output and "Traceback" not in res.output
+
+
+def test_rmax_check_gain_file_with_wrong_shape(tmp_path, cs2_gainfiles):
+    doc = yaml.safe_load(Path(cs2_gainfiles["cs2-afb-low"]).read_text())
+    doc["gains"]["Ka"] = [[1.0, 2.0, 3.0]]
+    p = tmp_path / "wrong.gains.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    res = runner.invoke(app, ["rmax", "check", str(p)])
+    assert res.exit_code == 2
+    assert "gains.Ka" in res.output and "3 x 2" in res.output
+
+
+def test_rmax_check_bad_limit(cs2_gainfiles):
+    res = runner.invoke(app, ["rmax", "check", str(cs2_gainfiles["cs2-pid"]), "--limit", "-5"])
+    assert res.exit_code == 2 and "positive" in res.output
+
+
+def test_regress_passes_on_shipped_designs():
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN)])
+    assert res.exit_code == 0, res.output
+    assert "0 drifted" in res.output
+
+
+def test_regress_fails_on_perturbed_golden(tmp_path):
+    gold = tmp_path / "golden"
+    shutil.copytree(GOLDEN, gold)
+    p = gold / "cs2-afb-high.gains.yaml"
+    doc = yaml.safe_load(p.read_text())
+    doc["gains"]["Kp"][0][0] *= 1.0 + 1e-6
+    doc["rmax"]["deg_s"] *= 1.01
+    p.write_text(yaml.safe_dump(doc))
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(gold), "--json"])
+    assert res.exit_code == 1
+    out = json.loads(res.stdout)
+    drifted = {(c["design"], c["quantity"]) for c in out["comparisons"] if not c["ok"]}
+    assert ("cs2-afb-high", "gain Kp") in drifted and ("cs2-afb-high", "rmax_deg_s") in drifted
+    assert all(d == "cs2-afb-high" for d, _ in drifted)
+
+
+def test_regress_missing_golden(tmp_path):
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(tmp_path)])
+    assert res.exit_code == 1 and "MISSING" in res.output
+
+
+def test_report_writes_everything(tmp_path, cs2_gainfiles):
+    files = [str(cs2_gainfiles[n]) for n in ("cs2-pid", "cs2-afb-low", "cs2-afb-high")]
+    res = runner.invoke(app, ["-q", "report", *files, "-o", str(tmp_path), "--no-sweep"])
+    assert res.exit_code == 0, res.output
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == sorted(["report.md", "table61.csv", "table62.csv", "bode_w1_x.csv", "bode_w1_x.png",
+                            "bode_w1_tau1.csv", "bode_w1_tau1.png"])
+    md = (tmp_path / "report.md").read_text()
+    assert "Table 6.1" in md and "Table 6.2" in md and "670" in md
+    assert (tmp_path / "bode_w1_x.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_report_bad_baseline(tmp_path, cs2_gainfiles):
+    res = runner.invoke(app, ["report", str(cs2_gainfiles["cs2-pid"]), "-o", str(tmp_path), "--baseline", "nope"])
+    assert res.exit_code == 2 and "nope" in res.output
+    assert not any(tmp_path.iterdir())
+
+
+def test_help_and_version():
+    res = runner.invoke(app, ["--help"])
+    assert res.exit_code == 0 and "synth" in res.output and "Exit codes" in res.output
+    res = runner.invoke(app, ["--version"])
+    assert res.exit_code == 0 and "dpdesign" in res.output
