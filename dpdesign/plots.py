@@ -37,9 +37,14 @@ def bode_png(w: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], ti
     return _png(fig)
 
 
-def tf_sweep_png(rows: list[dict]) -> bytes:
-    """Normalised norms and r_max against the acceleration-filter constant T_f."""
+def tf_sweep_png(rows: list[dict], e2p_tau_refs: dict[str, float] | None = None) -> bytes:
+    """Normalised norms and r_max against the acceleration-filter constant T_f; optional
+    horizontal reference lines (the thesis's energy-to-peak w1 -> tau1 ratios)."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    for name, val in (e2p_tau_refs or {}).items():
+        ax1.axhline(val, color="0.5", lw=0.8, ls="--")
+        ax1.annotate(f"thesis {name} e2p_tau {val:g}", (rows[0]["T_f_s"], val), fontsize=7, color="0.4",
+                     xytext=(0, 2), textcoords="offset points")
     for name in sorted({r["design"] for r in rows}):
         rr = [r for r in rows if r["design"] == name]
         T = [r["T_f_s"] for r in rr]
