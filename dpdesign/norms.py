@@ -219,26 +219,28 @@ def controllability_gramian(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return 0.5 * (W + W.T)
 
 
-def h2(A, B, C, D=None) -> float:
-    """||G||_2 = sqrt(trace(C W C^T)); infinite if D != 0."""
+def output_gramian(A, B, C, D=None) -> np.ndarray | None:
+    """C W C^T for a stable strictly proper channel (None if D != 0: both norms infinite)."""
     A, B, C = (np.asarray(x, dtype=float) for x in (A, B, C))
     _check_stable(A)
     if D is not None and np.any(np.asarray(D) != 0):
-        return float("inf")
+        return None
     A, B, C = _balance(A, B, C)
     W = controllability_gramian(A, B)
-    return float(np.sqrt(max(np.trace(C @ W @ C.T), 0.0)))
+    Y = C @ W @ C.T
+    return 0.5 * (Y + Y.T)
+
+
+def h2(A, B, C, D=None) -> float:
+    """||G||_2 = sqrt(trace(C W C^T)); infinite if D != 0."""
+    Y = output_gramian(A, B, C, D)
+    return float("inf") if Y is None else float(np.sqrt(max(np.trace(Y), 0.0)))
 
 
 def energy_to_peak(A, B, C, D=None) -> float:
     """L2 -> L-inf induced norm sqrt(lambda_max(C W C^T)) (Wilson 1989); infinite if D != 0."""
-    A, B, C = (np.asarray(x, dtype=float) for x in (A, B, C))
-    _check_stable(A)
-    if D is not None and np.any(np.asarray(D) != 0):
-        return float("inf")
-    A, B, C = _balance(A, B, C)
-    W = controllability_gramian(A, B)
-    return float(np.sqrt(max(np.linalg.eigvalsh(C @ W @ C.T)[-1], 0.0)))
+    Y = output_gramian(A, B, C, D)
+    return float("inf") if Y is None else float(np.sqrt(max(np.linalg.eigvalsh(Y)[-1], 0.0)))
 
 
 @dataclass(frozen=True)
