@@ -246,6 +246,10 @@ def report(
         _fail(exc)
 
 
+from .cli_allocate import register as _register_allocate
+_register_allocate(app)
+
+
 def main() -> None:  # console script entry point
     try:
         app()

@@ -1,0 +1,77 @@
+"""Benchmark: analytic force allocation (7.3.6, 7.4.2) against the global baseline
+(active-set enumeration per sample), one call and a 10^5-sample batch, same run.
+
+Usage: /work/venv/bin/python benchmarks/bench_allocation.py [--samples 100000] [--baseline-samples 2000]
+The baseline is timed on a subset and reported per sample (it is linear in the samples).
+"""
+
+from __future__ import annotations
+
+import os
+
+# Tiny matrices: multi-threaded BLAS only adds overhead (measured 4-5x slower batches on
+# 2 cores), so the benchmark pins one thread unless the caller says otherwise.
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from dpdesign.allocation.actuators import actuator_model
+from dpdesign.allocation.allocator import ThrustAllocator
+from dpdesign.allocation.baseline import GlobalAllocator
+from dpdesign.allocation.force import AllocationSettings, SectorAllocator
+from dpdesign.allocation.mapping import inscribed_sector_deg
+from dpdesign.vessel import load_vessel
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def best_of(fn, repeat=5):
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return min(ts)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--samples", type=int, default=100_000)
+    ap.add_argument("--baseline-samples", type=int, default=2000)
+    ap.add_argument("--vessel", default=str(ROOT / "specs" / "vessels" / "cybership2.yaml"))
+    a = ap.parse_args()
+    v = load_vessel(a.vessel)
+    m = actuator_model(v)
+    st = AllocationSettings()
+    alpha = {k: np.deg2rad(inscribed_sector_deg(m.thrusters[k])) for k in m.sector_devices}
+    ours, glob = SectorAllocator(m, st, alpha), GlobalAllocator(m, st, alpha)
+    full = ThrustAllocator(v, st)
+    tau = np.random.default_rng(0).uniform(-1, 1, (a.samples, 3)) * [1.0, 0.3, 0.2]
+    one = tau[:1]
+    n1 = 2000
+    t_one = best_of(lambda: [ours.allocate(one) for _ in range(n1)], 3) / n1
+    t_one_b = best_of(lambda: [glob.solve_one(one[0]) for _ in range(n1)], 3) / n1
+    t_one_full = best_of(lambda: [full.allocate(one) for _ in range(200)], 3) / 200
+    t_batch = best_of(lambda: ours.allocate(tau), 3)
+    nb = min(a.baseline_samples, a.samples)
+    t_b = best_of(lambda: glob.solve(tau[:nb]), 1) / nb
+    t_full = best_of(lambda: full.allocate(tau), 1)
+    r, b = ours.allocate(tau[:nb]), glob.solve(tau[:nb])
+    print(f"vessel {v.name}: {len(ours.configs)} configurations, baseline {glob.n_candidates} candidate QPs/sample")
+    print(f"check: max |cost - global| on {nb} samples = {np.max(np.abs(r.cost - b.cost)):.2e}")
+    print(f"single call  : analytic {t_one * 1e6:9.1f} us   baseline {t_one_b * 1e6:9.1f} us   "
+          f"ratio {t_one_b / t_one:7.2f}x   (full pipeline incl. inverse mapping/limits {t_one_full * 1e6:.0f} us)")
+    print(f"batch {a.samples:>6d}: analytic {t_batch:9.4f} s  = {t_batch / a.samples * 1e6:7.3f} us/sample; "
+          f"baseline {t_b * 1e6:7.1f} us/sample (on {nb}) -> {t_b * a.samples:7.1f} s est.; "
+          f"ratio per sample {t_b / (t_batch / a.samples):9.1f}x")
+    print(f"full pipeline batch (force + inverse mapping + limits): {t_full:.3f} s = "
+          f"{t_full / a.samples * 1e6:.2f} us/sample")
+
+
+if __name__ == "__main__":
+    main()

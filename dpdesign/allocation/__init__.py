@@ -1,0 +1,17 @@
+"""Thrust allocation with rudders (thesis chapter 7, Appendices D and E.2.2).
+
+Modules: :mod:`.actuators` (model (7.1)-(7.13), domains Fig. 7.4), :mod:`.force`
+(7.3.6 and 7.4.2), :mod:`.mapping` ((E.5)-(E.8) and the inverse (D.45)-(D.49)),
+:mod:`.limits` (shaft-speed and rudder limits), :mod:`.baseline` (global optimum,
+tests and benchmarks only), :mod:`.allocator` (the pipeline), :mod:`.io` (CSV),
+:mod:`.sweep` (static power sweep).
+"""
+
+from .actuators import ActuatorModel, SectorDomain, actuator_model, sector_domain
+from .allocator import AllocationResult, ThrustAllocator, allocate
+from .force import WEIGHTINGS, AllocationSettings, ForceAllocation, SectorAllocator
+from .mapping import SetPoints, forward_forces, forward_tau, inscribed_sector_deg, inverse_map
+
+__all__ = ["ActuatorModel", "SectorDomain", "actuator_model", "sector_domain", "AllocationResult",
+           "ThrustAllocator", "allocate", "WEIGHTINGS", "AllocationSettings", "ForceAllocation",
+           "SectorAllocator", "SetPoints", "forward_forces", "forward_tau", "inscribed_sector_deg", "inverse_map"]

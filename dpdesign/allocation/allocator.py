@@ -1,0 +1,119 @@
+"""Thrust allocation from commanded force to set-points: force allocation (7.3.6,
+7.4.2), inverse mapping (D.45)-(D.49), limits (:mod:`dpdesign.allocation.limits`).
+
+>>> alloc = ThrustAllocator(load_vessel("specs/vessels/cybership2.yaml"))   # doctest: +SKIP
+>>> res = alloc.allocate(tau_c)   # tau_c: (m, 3) [surge N, sway N, yaw N m]   # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..vessel import Vessel
+from .actuators import ActuatorModel, actuator_model
+from .force import AllocationSettings, ForceAllocation, SectorAllocator, active_rudders
+from .limits import check_limits, bisect_scale
+from .mapping import SetPoints, forward_tau, inscribed_sector_deg, inverse_map
+
+
+@dataclass(frozen=True)
+class AllocationResult:
+    """Set-points and diagnostics for m demands.
+
+    tau_c: the demands (m x 3); tau_allocated: the demand actually allocated after
+    limit handling; tau_produced: B F(omega, delta) through the forward model (E.5)-(E.8).
+    omega_hz (m x p) shaft speeds, rev/s; delta_rad (m x p) rudder angles.
+    saturated: (m,) a limit changed the demand (scale < 1) or held a rudder.
+    scale_xy, scale_yaw: factors applied to (surge, sway) and yaw (limits strategy).
+    rudder_limited: (m,) a rudder was held at max_rudder_angle_deg.
+    rudder: (m,) index of the thruster whose rudder was used (7.4.2), -1 for none.
+    force: the :class:`~dpdesign.allocation.force.ForceAllocation` of tau_allocated.
+    """
+
+    tau_c: np.ndarray
+    tau_allocated: np.ndarray
+    tau_produced: np.ndarray
+    omega_hz: np.ndarray
+    delta_rad: np.ndarray
+    saturated: np.ndarray
+    scale_xy: np.ndarray
+    scale_yaw: np.ndarray
+    rudder_limited: np.ndarray
+    rudder: np.ndarray
+    names: tuple[str, ...]
+    force: ForceAllocation = field(repr=False)
+
+
+class ThrustAllocator:
+    """Allocation for one vessel: everything from the vessel spec and the settings.
+
+    ``alpha_max_deg`` per rudder: ``settings.alpha_max_deg`` or, if ``None``, the sector
+    inscribed in the attainable region at the rudder limit (Fig. 7.4).
+    """
+
+    def __init__(self, vessel: Vessel, settings: AllocationSettings | None = None):
+        self.settings = settings or AllocationSettings()
+        self.model: ActuatorModel = actuator_model(vessel)
+        self.alpha_max_deg = {k: (self.settings.alpha_max_deg if self.settings.alpha_max_deg is not None
+                                  else inscribed_sector_deg(self.model.thrusters[k]))
+                              for k in self.model.sector_devices}
+        self.inscribed_deg = {k: inscribed_sector_deg(self.model.thrusters[k]) for k in self.model.sector_devices}
+        self.rudders = active_rudders(self.model, self.settings)
+        self.force = SectorAllocator(self.model, self.settings,
+                                     {k: np.deg2rad(a) for k, a in self.alpha_max_deg.items()})
+
+    def _map(self, tau: np.ndarray) -> tuple[ForceAllocation, SetPoints, np.ndarray]:
+        fa = self.force.allocate(tau)
+        sp = inverse_map(self.model, fa.F_N)
+        return fa, sp, check_limits(self.model, sp, fa.ok).ok
+
+    def allocate(self, tau_c: np.ndarray) -> AllocationResult:
+        """Allocate a time series of demands (m x 3) [surge N, sway N, yaw N m]."""
+        tau_c = np.asarray(tau_c, dtype=float)
+        if tau_c.ndim != 2 or tau_c.shape[1] != 3:
+            raise ValueError(f"tau_c must have shape (m, 3) [surge N, sway N, yaw N m]; got {tau_c.shape}")
+        if not np.all(np.isfinite(tau_c)):
+            raise ValueError("tau_c must be finite (no NaN or inf)")
+        m = tau_c.shape[0]
+        s_xy, s_n = np.ones(m), np.ones(m)
+        _, _, ok = self._map(tau_c)
+        bad = np.flatnonzero(~ok)
+        if bad.size:
+            T = tau_c[bad]
+
+            def feas_xy(s):
+                return self._map(np.column_stack([s * T[:, 0], s * T[:, 1], T[:, 2]]))[2]
+
+            yaw_ok = feas_xy(np.zeros(len(bad)))
+            sxy = np.zeros(len(bad))
+            if np.any(yaw_ok):
+                idx = np.flatnonzero(yaw_ok)
+                T1 = T[idx]
+                sxy[idx] = bisect_scale(
+                    lambda s: self._map(np.column_stack([s * T1[:, 0], s * T1[:, 1], T1[:, 2]]))[2],
+                    np.zeros(len(idx)), np.ones(len(idx)))
+            sn = np.ones(len(bad))
+            if np.any(~yaw_ok):
+                idx = np.flatnonzero(~yaw_ok)
+                T2 = T[idx]
+                sn[idx] = bisect_scale(
+                    lambda s: self._map(np.column_stack([0 * s, 0 * s, s * T2[:, 2]]))[2],
+                    np.zeros(len(idx)), np.ones(len(idx)))
+            s_xy[bad], s_n[bad] = sxy, sn
+        tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
+        fa, sp, ok = self._map(tau_a)
+        if not np.all(ok):  # pragma: no cover - bisection invariant
+            raise ArithmeticError("limit handling left samples outside the limits")
+        limited = np.any(sp.rudder_limited, axis=1)
+        return AllocationResult(
+            tau_c=tau_c, tau_allocated=tau_a, tau_produced=forward_tau(self.model, sp.omega_hz, sp.delta_rad),
+            omega_hz=sp.omega_hz, delta_rad=sp.delta_rad,
+            saturated=(s_xy < 1) | (s_n < 1) | limited, scale_xy=s_xy, scale_yaw=s_n,
+            rudder_limited=limited, rudder=fa.device, names=self.model.names, force=fa)
+
+
+def allocate(vessel: Vessel, tau_c: np.ndarray, settings: AllocationSettings | None = None) -> AllocationResult:
+    """Vectorised thrust allocation of a whole time series (m x 3) for ``vessel``."""
+    return ThrustAllocator(vessel, settings).allocate(tau_c)

@@ -1,0 +1,467 @@
+"""Force allocation with one sector-constrained device, thesis 7.3, eq. (7.14)-(7.51),
+the algorithm of 7.3.6, and the two-rudder selection of 7.4.2.
+
+For every propeller-rudder pair k a *configuration* is built in which device k is the
+sector-constrained rotatable device and every other propeller-rudder pair has its
+rudder fixed at zero (a fixed device thrusting along x, whose domain, the whole
+x-axis, is unconstrained).  Each configuration is solved analytically (7.3.6):
+
+1. ``u* = A^+ tau_c`` (7.19);
+2. if ``u*_k`` lies in D_k, done;
+3. B-frame ``p = u*_k - r_o`` (7.34); in the infeasible half-plane region containing p
+   the two boundaries are the sector edge a_1 and the negative x-axis a_2 (Fig. 7.4);
+   the cheaper one (the side of the equicost line e_l, (7.41)-(7.44)) gives the
+   minimum-norm step ``delta u_k = -W_k^-1 a_perp (a_perp^T W_k^-1 a_perp)^-1 a_perp^T p``
+   (7.35) with ``W_k^-1 = Pi_k N N^T Pi_k^T`` (7.27);
+4. continuity (7.45)-(7.51): ``gamma = c_2/|b|`` and ``Delta u_k = f(gamma/gamma_r)(p + delta u_k) - p``;
+5. if the null space moves device k in one direction only (rank Pi_k N = 1, which
+   includes dim N(A) = 1) the step is along that direction to the nearest feasible
+   boundary crossing and step 4 is skipped;
+6. ``u = u* + N (Pi_k N)^+ Delta u_k`` (7.36)-(7.37).
+
+With several propeller-rudder pairs the solution with the smallest 2-norm is kept
+(7.4.2).  Thrust magnitude limits are not considered here (Assumption 2 of 7.3); see
+:mod:`dpdesign.allocation.limits`.
+
+Notes on the derivation (the extracted thesis text is garbled in places):
+
+* The negative x-axis boundary a_2 is handled as the whole x-axis line: its W-projection
+  may land on the positive x-axis, which lies in the sector (theta_lo <= 0 <= theta_hi),
+  so it is feasible.  When the sector edge wins (J_1 < J_2) the projection lands on
+  the edge ray itself (if it landed on the opposite ray, the straight path would cross
+  the x-axis first, giving J_2 <= J_1).  Hence, for rank Pi_k N = 2 and f = 1, step 3
+  is the global optimum over D_k; the baseline module checks this independently.
+* (7.48): ``b = p + delta u_k - c_1 e_l = (c_2 + |delta u_k|) e_delta`` is the segment
+  from the equicost line through p to the boundary, so ``gamma = c_2/|b|`` is in [0, 1].
+* A region whose two boundaries are collinear (sector edge on the x-axis: alpha_max = 0,
+  or the outer side of an ``inward`` sector) has no equicost line; the projection onto
+  the x-axis is continuous there and f = 1 is used.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from math import erf
+
+import numpy as np
+from scipy.linalg import null_space
+
+from .actuators import ROTATABLE, SECTOR_LAYOUTS, ActuatorModel, SectorDomain, sector_domain
+
+_erf = np.vectorize(erf, otypes=[float])
+
+#: Weighting functions f: R>=0 -> [0, 1] of Fig. 7.9 (7.50)-(7.51).
+WEIGHTINGS = {
+    "sat": lambda s: np.clip(s, 0.0, 1.0),
+    "tanh": lambda s: np.tanh(2.0 * np.maximum(s, 0.0)),
+    "erf": lambda s: _erf(2.0 * np.maximum(s, 0.0)),
+}
+
+#: Per-sample mode codes of :class:`ForceAllocation`.
+MODE_FEASIBLE = 0        # u* already in D (step 2)
+MODE_EDGE = 1            # moved to the sector edge a_1
+MODE_AXIS = 2            # moved to the x-axis (negative x-axis boundary a_2)
+MODE_NO_SOLUTION = 3     # no feasible point reachable in this configuration
+
+
+@dataclass(frozen=True)
+class AllocationSettings:
+    """Settings of the force allocation (7.3.6), all in SI units except where named.
+
+    alpha_max_deg: feasible sector half-width (Fig. 7.4, (7.55)); ``None`` means the
+        sector inscribed in the attainable region of each rudder at its
+        ``max_rudder_angle_deg`` (:func:`~dpdesign.allocation.mapping.inscribed_sector_deg`).
+    layout: ``"inward"`` (7.4.2 experiment) or ``"symmetric"`` (Fig. 7.4).
+    r_o_N: anti-chattering offset r_o (7.56), N, default (1.5 mN, 0).
+    gamma_r: width of the continuity sector, 0 < gamma_r < 1 (7.50).
+    weighting: one of :data:`WEIGHTINGS` (Fig. 7.9).
+    rudders: names of the propeller-rudder pairs whose rudders may be used (one
+        configuration each, 7.4.2); the others keep their rudder at zero.  ``None``: all.
+    """
+
+    alpha_max_deg: float | None = None
+    layout: str = "inward"
+    r_o_N: tuple[float, float] = (1.5e-3, 0.0)
+    gamma_r: float = 0.25
+    weighting: str = "sat"
+    rudders: tuple[str, ...] | None = None
+
+    def __post_init__(self):
+        if self.alpha_max_deg is not None and not (np.isfinite(self.alpha_max_deg) and 0 <= self.alpha_max_deg < 90):
+            raise ValueError(f"alpha_max_deg must be in [0, 90); got {self.alpha_max_deg}")
+        if self.layout not in SECTOR_LAYOUTS:
+            raise ValueError(f"layout must be one of {SECTOR_LAYOUTS}; got {self.layout!r}")
+        r = np.asarray(self.r_o_N, dtype=float)
+        if r.shape != (2,) or not np.all(np.isfinite(r)) or r[0] < 0 or r[1] != 0:
+            raise ValueError(f"r_o_N must be (r_x >= 0, 0) in N (7.56); got {self.r_o_N}")
+        if not 0 < self.gamma_r < 1:
+            raise ValueError(f"gamma_r must be in (0, 1); got {self.gamma_r}")
+        if self.weighting not in WEIGHTINGS:
+            raise ValueError(f"weighting must be one of {sorted(WEIGHTINGS)}; got {self.weighting!r}")
+
+
+def _rot90(a: np.ndarray) -> np.ndarray:
+    """a_perp: a rotated by +90 deg, so a^T a_perp = 0 (7.24)."""
+    return np.array([-a[1], a[0]])
+
+
+def _e(theta: float) -> np.ndarray:
+    return np.array([np.cos(theta), np.sin(theta)])
+
+
+@dataclass(frozen=True)
+class Region:
+    """One infeasible region of D_k (between the sector edge a_1 and the negative
+    x-axis a_2), with its constant data: the step operators of (7.35) and the
+    equicost line e_l of (7.42)-(7.44) (``None`` if a_1 and a_2 are collinear)."""
+
+    a1: np.ndarray
+    a2: np.ndarray
+    s1: float            # a1_perp^T W^-1 a1_perp
+    s2: float
+    d1: np.ndarray       # W^-1 a1_perp / s1, so delta u = -d1 (a1_perp^T p)
+    d2: np.ndarray
+    e_l: np.ndarray | None
+
+
+def equicost_line(a1: np.ndarray, a2: np.ndarray, W_inv: np.ndarray) -> np.ndarray:
+    """Unit vector e_l of the equicost line between boundaries a_1 and a_2, (7.41)-(7.44).
+
+    L = a1p a1p^T / (a1p^T W^-1 a1p) - a2p a2p^T / (a2p^T W^-1 a2p); the roots of
+    e^T L e = 0, theta = arctan(-L12/L22 +- sqrt((L12/L22)^2 - L11/L22)) + j pi (7.44);
+    the one strictly inside the cone spanned by a_1 and a_2 is returned.
+    """
+    a1p, a2p = _rot90(a1), _rot90(a2)
+    L = np.outer(a1p, a1p) / (a1p @ W_inv @ a1p) - np.outer(a2p, a2p) / (a2p @ W_inv @ a2p)
+    L11, L12, L22 = L[0, 0], L[0, 1], L[1, 1]
+    cands = []
+    if abs(L22) > 1e-14 * np.abs(L).max():
+        disc = (L12 / L22) ** 2 - L11 / L22
+        for sgn in (1.0, -1.0):
+            th = np.arctan(-L12 / L22 + sgn * np.sqrt(max(disc, 0.0)))
+            cands += [th, th + np.pi, th - np.pi]
+    else:  # L22 = 0: x (L11 x + 2 L12 y) = 0, the lines x = 0 and L11 x + 2 L12 y = 0
+        cands += [np.pi / 2, -np.pi / 2, np.arctan2(-L11, 2 * L12), np.arctan2(L11, -2 * L12)]
+    cross = a1[0] * a2[1] - a1[1] * a2[0]
+    for th in cands:
+        e = _e(th)
+        # strictly inside the cone {c1 a1 + c2 a2, c1, c2 > 0}
+        c1 = (e[0] * a2[1] - e[1] * a2[0]) / cross
+        c2 = (a1[0] * e[1] - a1[1] * e[0]) / cross
+        if c1 > 1e-12 and c2 > 1e-12:
+            return e
+    raise ArithmeticError("no equicost line inside the infeasible sector (7.44)")
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One allocation problem of 7.3 with a single sector-constrained device k
+    (or none), and its constant matrices.
+
+    cols: the full extended-thrust columns used (other rudders' y-columns removed).
+    A, A_pinv: A of (7.13) restricted to ``cols`` and its pseudo-inverse (7.18).
+    N: orthonormal basis of N(A) (n_c x dim N).
+    k_cols: positions of device k's (x, y) within ``cols`` (Pi_k of (7.8)).
+    W_inv: W_k^-1 = Pi_k N N^T Pi_k^T (7.27); rank: rank of Pi_k N.
+    P: N (Pi_k N)^+ (7.32), (n_c x 2).
+    v: unit direction of range(Pi_k N) when rank = 1.
+    regions: (upper, lower) infeasible regions of D_k.
+    """
+
+    device: int | None
+    cols: np.ndarray
+    A: np.ndarray
+    A_pinv: np.ndarray
+    N: np.ndarray
+    k_cols: tuple[int, int] | None = None
+    domain: SectorDomain | None = None
+    W_inv: np.ndarray | None = None
+    rank: int = 0
+    P: np.ndarray | None = None
+    v: np.ndarray | None = None
+    regions: tuple[Region, Region] | None = None
+
+    @property
+    def null_dim(self) -> int:
+        return self.N.shape[1]
+
+
+def _region(edge: np.ndarray, W_inv: np.ndarray, rank: int) -> Region:
+    a2 = np.array([-1.0, 0.0])
+    a1p, a2p = _rot90(edge), _rot90(a2)
+    s1, s2 = float(a1p @ W_inv @ a1p), float(a2p @ W_inv @ a2p)
+    collinear = abs(edge[1]) < 1e-15
+    e_l = None
+    if rank == 2 and not collinear:
+        e_l = equicost_line(edge, a2, W_inv)
+    d1 = W_inv @ a1p / s1 if s1 > 0 else np.zeros(2)
+    d2 = W_inv @ a2p / s2 if s2 > 0 else np.zeros(2)
+    return Region(a1=edge, a2=a2, s1=s1, s2=s2, d1=d1, d2=d2, e_l=e_l)
+
+
+def build_configuration(model: ActuatorModel, device: int | None, domain: SectorDomain | None) -> Configuration:
+    """Constant matrices of one configuration: device k sector-constrained, every other
+    propeller-rudder's rudder fixed at zero (7.4.2)."""
+    cols = []
+    k_cols = None
+    for i, c in enumerate(model.columns):
+        if model.kinds[i] == ROTATABLE and i != device:
+            cols.append(c[0])  # rudder at zero: x only
+        else:
+            if i == device:
+                k_cols = (len(cols), len(cols) + 1)
+            cols.extend(c)
+    cols = np.array(cols)
+    A = model.A[:, cols]
+    A_pinv = np.linalg.pinv(A)
+    N = null_space(A)
+    if device is None:
+        return Configuration(device=None, cols=cols, A=A, A_pinv=A_pinv, N=N)
+    V = N[list(k_cols), :]                  # Pi_k N
+    W_inv = V @ V.T                           # (7.27)
+    sv = np.linalg.svd(V, compute_uv=False) if V.size else np.zeros(0)
+    rank = int(np.sum(sv > 1e-10 * max(1.0, sv.max() if sv.size else 1.0)))
+    P = N @ np.linalg.pinv(V) if V.size else np.zeros((len(cols), 2))
+    v = None
+    if rank == 1:
+        uu, _, _ = np.linalg.svd(V)
+        v = uu[:, 0]
+    regions = (_region(domain.e_hi, W_inv, rank), _region(domain.e_lo, W_inv, rank))
+    return Configuration(device=device, cols=cols, A=A, A_pinv=A_pinv, N=N, k_cols=k_cols, domain=domain,
+                         W_inv=W_inv, rank=rank, P=P, v=v, regions=regions)
+
+
+@dataclass(frozen=True)
+class ForceAllocation:
+    """Result of the force allocation for m demands.
+
+    u: normalised extended thrust (m x n), (7.7); F_N: device forces F_u u (m x n), N.
+    tau: A u (m x 3), the generalised force allocated.
+    cost: |u|^2 (7.21); config: index of the configuration kept (7.4.2), -1 if none.
+    device: thruster index of its sector device (-1: none).
+    mode: MODE_* code; gamma: (7.49) (NaN where not computed); f: f(gamma/gamma_r).
+    J_opt, J_apex: extra cost |sigma|^2 of the optimal step (7.35) and of moving device k
+        to the B-frame origin; the continuity bound is cost - |u*|^2 <= f J_opt + (1-f) J_apex.
+    cost_per_config: |u|^2 of every configuration (m x n_config; inf = no solution).
+    f_per_config: f(gamma/gamma_r) of every configuration (m x n_config; 1 = optimal step).
+    """
+
+    u: np.ndarray
+    F_N: np.ndarray
+    tau: np.ndarray
+    cost: np.ndarray
+    config: np.ndarray
+    device: np.ndarray
+    mode: np.ndarray
+    gamma: np.ndarray
+    f: np.ndarray
+    J_opt: np.ndarray
+    J_apex: np.ndarray
+    cost_star: np.ndarray
+    cost_per_config: np.ndarray = field(repr=False)
+    f_per_config: np.ndarray = field(repr=False)
+
+    @property
+    def ok(self) -> np.ndarray:
+        return self.mode != MODE_NO_SOLUTION
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def active_rudders(model: ActuatorModel, settings: AllocationSettings) -> tuple[int, ...]:
+    """Thruster indices of the propeller-rudder pairs that get a configuration (7.4.2)."""
+    if settings.rudders is None:
+        return model.sector_devices
+    names = {model.thrusters[k].name: k for k in model.sector_devices}
+    unknown = [r for r in settings.rudders if r not in names]
+    if unknown:
+        raise ValueError(f"rudders must name propeller-rudder pairs {sorted(names)}; got {unknown}")
+    return tuple(k for k in model.sector_devices if model.thrusters[k].name in settings.rudders)
+
+
+class SectorAllocator:
+    """The analytic force allocation of 7.3.6 for a vessel's actuator model.
+
+    Parameters
+    ----------
+    model: :class:`~dpdesign.allocation.actuators.ActuatorModel`.
+    settings: :class:`AllocationSettings`.
+    alpha_max_rad: per thruster, the sector half-width actually used (rad).
+    """
+
+    def __init__(self, model: ActuatorModel, settings: AllocationSettings, alpha_max_rad: dict[int, float]):
+        self.model = model
+        self.settings = settings
+        self.alpha_max_rad = dict(alpha_max_rad)
+        self._f = WEIGHTINGS[settings.weighting]
+        devs = active_rudders(model, settings)
+        if devs:
+            self.configs = tuple(
+                build_configuration(model, k, sector_domain(model, k, self.alpha_max_rad[k], settings.layout,
+                                                            settings.r_o_N))
+                for k in devs)
+        else:
+            self.configs = (build_configuration(model, None, None),)
+
+    # -- one configuration -------------------------------------------------------------
+    def _solve_config(self, cfg: Configuration, tau: np.ndarray) -> dict[str, np.ndarray]:
+        return self._steps(cfg, tau @ cfg.A_pinv.T)                   # (7.19)
+
+    def _steps(self, cfg: Configuration, u_star: np.ndarray) -> dict[str, np.ndarray]:
+        """Steps 2-6 of 7.3.6 for the unconstrained solutions u* (m x n_c)."""
+        m = u_star.shape[0]
+        out = {"u": u_star, "mode": np.zeros(m, dtype=np.int8), "gamma": np.full(m, np.nan),
+               "f": np.ones(m), "J_opt": np.zeros(m), "J_apex": np.zeros(m),
+               "cost_star": np.einsum("ij,ij->i", u_star, u_star)}
+        if cfg.device is None:
+            return out
+        dom = cfg.domain
+        kx, ky = cfg.k_cols
+        p = u_star[:, [kx, ky]] - dom.r_o[None, :]                    # B-frame (7.34)
+        e_lo, e_hi = dom.e_lo, dom.e_hi
+        in_sector = (_cross(e_lo, p) >= 0) & (_cross(p, e_hi) >= 0) & (p @ (e_lo + e_hi) >= 0)
+        on_ray = (p[:, 1] == 0) & (p[:, 0] <= 0)
+        bad = ~(in_sector | on_ray)                                    # step 2
+        if not np.any(bad):
+            return out
+        delta = np.zeros((m, 2))
+        mode = out["mode"]
+        gamma, fval = out["gamma"], out["f"]
+        upper = bad & (p[:, 1] > 0)
+        lower = bad & ~upper
+        if cfg.rank == 2:
+            for mask, reg in ((upper, cfg.regions[0]), (lower, cfg.regions[1])):
+                if not np.any(mask):
+                    continue
+                q = p[mask]
+                g1 = q @ _rot90(reg.a1)                                # a1_perp^T p
+                g2 = q @ _rot90(reg.a2)
+                J1, J2 = g1 * g1 / reg.s1, g2 * g2 / reg.s2           # (7.41)
+                pick1 = J1 < J2
+                du = np.where(pick1[:, None], -reg.d1[None, :] * g1[:, None],
+                              -reg.d2[None, :] * g2[:, None])          # (7.35)
+                mode[mask] = np.where(pick1, MODE_EDGE, MODE_AXIS)
+                out["J_opt"][mask] = np.minimum(J1, J2)               # = |N (Pi_k N)^+ du|^2
+                if reg.e_l is not None:                                # (7.45)-(7.49)
+                    el = reg.e_l
+                    ndu = np.hypot(du[:, 0], du[:, 1])
+                    small = ndu <= 1e-14 * (1.0 + np.hypot(q[:, 0], q[:, 1]))
+                    ed = du / np.where(small, 1.0, ndu)[:, None]
+                    det = el[0] * ed[:, 1] - el[1] * ed[:, 0]
+                    sing = small | (np.abs(det) < 1e-12)
+                    dets = np.where(sing, 1.0, det)
+                    c1 = (q[:, 0] * ed[:, 1] - q[:, 1] * ed[:, 0]) / dets
+                    c2 = (el[0] * q[:, 1] - el[1] * q[:, 0]) / dets
+                    b = q + du - c1[:, None] * el[None, :]
+                    nb = np.hypot(b[:, 0], b[:, 1])
+                    g = np.where(sing | (nb <= 0), 1.0, np.maximum(c2, 0.0) / np.where(nb > 0, nb, 1.0))
+                    gamma[mask] = g
+                    fv = self._f(g / self.settings.gamma_r)
+                    fval[mask] = fv
+                    du = fv[:, None] * (q + du) - q                   # (7.50)-(7.51)
+                delta[mask] = du
+        elif cfg.rank == 1:                                            # dim N(A) = 1 (step 5)
+            v = cfg.v
+            q = p[bad]
+            best = np.full(q.shape[0], np.inf)
+            which = np.full(q.shape[0], MODE_NO_SOLUTION, dtype=np.int8)
+            for a, need_ray, code in ((np.array([1.0, 0.0]), False, MODE_AXIS), (e_hi, True, MODE_EDGE),
+                                      (e_lo, True, MODE_EDGE)):
+                ap = _rot90(a)
+                den = ap @ v
+                if abs(den) < 1e-14:
+                    continue
+                s = -(q @ ap) / den                                   # crossing of line(a), (7.31)
+                land = q + s[:, None] * v[None, :]
+                okl = (land @ a >= -1e-12 * (1 + np.abs(s))) if need_ray else np.ones(len(s), dtype=bool)
+                better = okl & (np.abs(s) < np.abs(best))
+                best = np.where(better, s, best)
+                which = np.where(better, code, which)
+            found = np.isfinite(best)
+            du = np.where(found[:, None], best[:, None] * v[None, :], 0.0)
+            delta[bad] = du
+            mode[bad] = which
+            out["J_opt"][bad] = np.where(found, np.einsum("ij,ij->i", du @ cfg.P.T, du @ cfg.P.T), np.inf)
+            out["J_apex"][bad] = out["J_opt"][bad]
+        else:
+            mode[bad] = MODE_NO_SOLUTION
+            out["J_opt"][bad] = np.inf
+        if cfg.W_inv is not None and cfg.rank == 2:
+            # J_apex = p^T W_k p (the cost of Delta u_k = -p); W_k = (W_k^-1)^-1 (7.26)
+            Wk = np.linalg.inv(cfg.W_inv)
+            out["J_apex"] = np.where(bad, np.einsum("ij,jk,ik->i", p, Wk, p), 0.0)
+        out["u"] = u_star + delta @ cfg.P.T                           # (7.36)-(7.37)
+        return out
+
+    # -- all configurations (7.4.2) ---------------------------------------------------
+    def allocate(self, tau_c: np.ndarray) -> ForceAllocation:
+        """Allocate demands ``tau_c`` (m x 3: surge N, sway N, yaw N m) to extended thrust."""
+        tau = np.asarray(tau_c, dtype=float)
+        if tau.ndim != 2 or tau.shape[1] != 3:
+            raise ValueError(f"tau_c must have shape (m, 3) [surge N, sway N, yaw N m]; got {tau.shape}")
+        if not np.all(np.isfinite(tau)):
+            raise ValueError("tau_c must be finite")
+        m, n = tau.shape[0], self.model.n
+        results = [self._solve_config(c, tau) for c in self.configs]
+        costs = np.stack([np.where(r["mode"] == MODE_NO_SOLUTION, np.inf, np.einsum("ij,ij->i", r["u"], r["u"]))
+                          for r in results], axis=1)
+        best = np.argmin(costs, axis=1)
+        none = ~np.isfinite(costs[np.arange(m), best])
+        u = np.zeros((m, n))
+        fields = {k: np.zeros(m) for k in ("gamma", "f", "J_opt", "J_apex", "cost_star")}
+        mode = np.zeros(m, dtype=np.int8)
+        for j, (cfg, r) in enumerate(zip(self.configs, results)):
+            sel = best == j
+            if not np.any(sel):
+                continue
+            u[np.ix_(sel, cfg.cols)] = r["u"][sel]
+            mode[sel] = r["mode"][sel]
+            for k in fields:
+                fields[k][sel] = r[k][sel]
+        mode[none] = MODE_NO_SOLUTION
+        devices = np.array([-1 if c.device is None else c.device for c in self.configs])
+        F = u * self.model.F_u_diag[None, :]
+        return ForceAllocation(u=u, F_N=F, tau=u @ self.model.A.T, cost=np.einsum("ij,ij->i", u, u),
+                               config=np.where(none, -1, best), device=np.where(none, -1, devices[best]),
+                               mode=mode, cost_per_config=costs,
+                               f_per_config=np.stack([r["f"] for r in results], axis=1), **fields)
+
+    # -- continuity bound -----------------------------------------------------------
+    def lipschitz_bound(self, n_dir: int = 7200) -> float:
+        """An upper bound on |delta u| / |delta tau_c| of the 7.3.6 mapping within one
+        configuration (normalised u per N or N m of tau_c).
+
+        For one configuration ``u = u* + P (g(p) - p)`` with ``u* = A^+ tau``,
+        ``p = Pi_k u* - r_o`` and g the map p -> u_k^b of steps 2-5.  g is continuous and
+        positively homogeneous of degree one, so its Jacobian depends on the direction of
+        p only; its largest norm G is evaluated on ``n_dir`` directions by central
+        differences, and the bound is ``||(I - P Pi_k) A^+|| + ||P|| G ||Pi_k A^+||``.
+        The largest bound over the configurations is returned; switching between
+        configurations (7.4.2) is not covered by it.
+        """
+        bound = 0.0
+        for cfg in self.configs:
+            if cfg.device is None:
+                bound = max(bound, float(np.linalg.norm(cfg.A_pinv, 2)))
+                continue
+            Pi = np.zeros((2, len(cfg.cols)))
+            Pi[0, cfg.k_cols[0]] = Pi[1, cfg.k_cols[1]] = 1.0
+            th = np.linspace(-np.pi, np.pi, n_dir, endpoint=False)
+            dirs = np.stack([np.cos(th), np.sin(th)], axis=1)
+            h = 1e-7
+            cols = [(self._g(cfg, dirs + h * e) - self._g(cfg, dirs - h * e)) / (2 * h) for e in np.eye(2)]
+            G = float(np.max(np.linalg.norm(np.stack(cols, axis=2), ord=2, axis=(1, 2))))
+            term0 = np.linalg.norm((np.eye(len(cfg.cols)) - cfg.P @ Pi) @ cfg.A_pinv, 2)
+            bound = max(bound, float(term0 + np.linalg.norm(cfg.P, 2) * G * np.linalg.norm(Pi @ cfg.A_pinv, 2)))
+        return bound
+
+    def _g(self, cfg: Configuration, p: np.ndarray) -> np.ndarray:
+        """u_k^b = Pi_k u - r_o as a function of the B-frame p = Pi_k u* - r_o (steps 2-5)."""
+        kx, ky = cfg.k_cols
+        u_star = np.zeros((p.shape[0], len(cfg.cols)))
+        u_star[:, kx] = p[:, 0] + cfg.domain.r_o[0]
+        u_star[:, ky] = p[:, 1] + cfg.domain.r_o[1]
+        u = self._steps(cfg, u_star)["u"]
+        return u[:, [kx, ky]] - cfg.domain.r_o[None, :]
