@@ -25,7 +25,7 @@ def test_surge_sway_scaled_yaw_kept_and_tight():
     tau = np.array([[5.0, 1.0, 0.1], [-4.0, 0.5, -0.2], [0.2, 0.05, 0.01]])
     r = alloc.allocate(tau)
     assert r.saturated.tolist() == [True, True, False]
-    assert np.all(np.isfinite(r.omega_hz)) and np.all(np.abs(r.omega_hz) <= WMAX * (1 + 1e-12))
+    assert np.all(np.isfinite(r.omega_hz)) and np.all(np.abs(r.omega_hz) <= WMAX)
     np.testing.assert_array_equal(r.tau_allocated[:2, 2], tau[:2, 2])      # yaw kept
     assert np.all(r.scale_xy[:2] < 1) and np.all(r.scale_yaw == 1)
     np.testing.assert_allclose(r.tau_produced, r.tau_allocated, atol=1e-9)
@@ -43,7 +43,7 @@ def test_pure_yaw_beyond_capacity_scales_yaw():
     r = alloc.allocate(np.array([[0.0, 0.0, 5.0], [1.0, 0.0, -5.0]]))
     assert r.saturated.all() and np.all(r.scale_yaw < 1)
     np.testing.assert_array_equal(r.tau_allocated[:, :2], 0.0)
-    assert np.all(np.abs(r.omega_hz) <= WMAX * (1 + 1e-12))
+    assert np.all(np.abs(r.omega_hz) <= WMAX)
     np.testing.assert_allclose(r.tau_produced, r.tau_allocated, atol=1e-9)
 
 
@@ -62,7 +62,7 @@ def test_random_demands_never_nan_or_beyond_limits():
     tau = np.random.default_rng(0).uniform(-1, 1, (3000, 3)) * [6, 2, 1.5]
     r = alloc.allocate(tau)
     assert np.all(np.isfinite(r.omega_hz)) and np.all(np.isfinite(r.delta_rad))
-    assert np.all(np.abs(r.omega_hz) <= WMAX * (1 + 1e-12))
+    assert np.all(np.abs(r.omega_hz) <= WMAX)
     assert np.all(np.abs(r.delta_rad) <= np.deg2rad(35.0) + 1e-15)
     assert r.saturated.mean() > 0.5
 

@@ -107,9 +107,13 @@ class ThrustAllocator:
         if not np.all(ok):  # pragma: no cover - bisection invariant
             raise ArithmeticError("limit handling left samples outside the limits")
         limited = np.any(sp.rudder_limited, axis=1)
+        # the limit check allows a relative slack of 1e-12; clip so that no set-point is ever
+        # outside the spec's limits (the produced force is computed from the clipped values)
+        wmax = np.array([t.max_shaft_speed_hz for t in self.model.thrusters])
+        omega = np.clip(sp.omega_hz, -wmax[None, :], wmax[None, :])
         return AllocationResult(
-            tau_c=tau_c, tau_allocated=tau_a, tau_produced=forward_tau(self.model, sp.omega_hz, sp.delta_rad),
-            omega_hz=sp.omega_hz, delta_rad=sp.delta_rad,
+            tau_c=tau_c, tau_allocated=tau_a, tau_produced=forward_tau(self.model, omega, sp.delta_rad),
+            omega_hz=omega, delta_rad=sp.delta_rad,
             saturated=(s_xy < 1) | (s_n < 1) | limited, scale_xy=s_xy, scale_yaw=s_n,
             rudder_limited=limited, rudder=fa.device, names=self.model.names, force=fa)
 
