@@ -53,9 +53,25 @@ def _check_stable(A: np.ndarray) -> None:
                          f"a pole with real part {np.max(np.linalg.eigvals(A).real):.4g}")
 
 
-def _balance(A: np.ndarray, B: np.ndarray, C: np.ndarray):
-    _, (sc, _p) = sla.matrix_balance(A, permute=False, separate=True)
-    d = 2.0 ** np.round(np.log2(1.0 / sc))
+def _balance(A: np.ndarray, B: np.ndarray, C: np.ndarray, mode: str = "io"):
+    """Diagonal power-of-two similarity balancing A together with the input-to-output path.
+
+    The input and the output are folded into one extra node of the balanced graph,
+    [[|A|, |B| 1], [1^T |C|, 0]], so that channels whose B and C differ by many orders of
+    magnitude (w -> tau of a full-scale vessel: B ~ M^-1 ~ 1e-7, C ~ K ~ 1e9) end up with
+    comparable entries.  Norms are invariant under the similarity.
+    """
+    n = A.shape[0]
+    if mode == "state":  # balance A alone
+        _, (sc, _p) = sla.matrix_balance(A, permute=False, separate=True)
+        d = 2.0 ** np.round(np.log2(1.0 / sc))
+        return (d[:, None] * A) / d[None, :], d[:, None] * B, C / d[None, :]
+    Z = np.zeros((n + 1, n + 1))
+    Z[:n, :n] = np.abs(A)
+    Z[:n, n] = np.abs(B).sum(axis=1)
+    Z[n, :n] = np.abs(C).sum(axis=0)
+    _, (sc, _p) = sla.matrix_balance(Z, permute=False, separate=True)
+    d = 2.0 ** np.round(np.log2(sc[n] / sc[:n]))
     return (d[:, None] * A) / d[None, :], d[:, None] * B, C / d[None, :]
 
 
@@ -161,20 +177,8 @@ def hinf_sweep(A, B, C, D=None, n: int = 4000, w_min: float | None = None,
     return float(best), float(10**res.x)
 
 
-def hinf_lmi(A, B, C, D=None, solvers: tuple[str, ...] = DEFAULT_SOLVERS) -> LmiHinfResult:
-    """Bounded-real lemma (KYP, eq. (A.33)-(A.35)) in its gamma^2 form:
-
-        min t  s.t.  [[A^T P + P A + C^T C, P B + C^T D], [B^T P + D^T C, D^T D - t I]] <= 0,
-                     P >= 0,                                   ||G||_inf = sqrt(t*)
-
-    after structural pruning, balancing and normalising the channel gain; then a
-    float64 check of the matrix at (P, t (1 + delta)) for the smallest delta that passes.
-    """
-    A, B, C = (np.asarray(x, dtype=float) for x in (A, B, C))
-    D = np.zeros((C.shape[0], B.shape[1])) if D is None else np.asarray(D, dtype=float)
-    _check_stable(A)
-    A, B, C = prune_structural(A, B, C)
-    A, B, C = _balance(A, B, C)
+def _hinf_lmi_once(A, B, C, D, solvers, last):
+    """One balanced attempt of :func:`hinf_lmi`; returns (result or None, last outcome)."""
     # normalise the channel gain so that the optimum is O(1) for the solver
     g0 = max(hinf_sweep(A, B, C, D, n=200)[0], 1e-300)
     Bs, Ds = B / g0, D / g0
@@ -184,7 +188,6 @@ def hinf_lmi(A, B, C, D=None, solvers: tuple[str, ...] = DEFAULT_SOLVERS) -> Lmi
     M = cp.bmat([[A.T @ P + P @ A + C.T @ C, P @ Bs + C.T @ Ds],
                  [Bs.T @ P + Ds.T @ C, Ds.T @ Ds - t * np.eye(m)]])
     prob = cp.Problem(cp.Minimize(t), [0.5 * (M + M.T) << 0, P >> 0])
-    last = None
     for solver in solvers:
         out = solve(prob, solver)
         last = out
@@ -207,7 +210,30 @@ def hinf_lmi(A, B, C, D=None, solvers: tuple[str, ...] = DEFAULT_SOLVERS) -> Lmi
                 tol = 1e3 * np.finfo(float).eps * np.linalg.norm(Mv, 2)
                 if lam < -tol and np.linalg.eigvalsh(Pc)[0] > 0:
                     return LmiHinfResult(float(np.sqrt(tv)) * g0, float(np.sqrt(tc)) * g0, lam, solver,
-                                         out.status)
+                                         out.status), out
+    return None, last
+
+
+def hinf_lmi(A, B, C, D=None, solvers: tuple[str, ...] = DEFAULT_SOLVERS) -> LmiHinfResult:
+    """Bounded-real lemma (KYP, eq. (A.33)-(A.35)) in its gamma^2 form:
+
+        min t  s.t.  [[A^T P + P A + C^T C, P B + C^T D], [B^T P + D^T C, D^T D - t I]] <= 0,
+                     P >= 0,                                   ||G||_inf = sqrt(t*)
+
+    after structural pruning, balancing and normalising the channel gain; then a
+    float64 check of the matrix at (P, t (1 + delta)) for the smallest delta that passes.
+    """
+    A, B, C = (np.asarray(x, dtype=float) for x in (A, B, C))
+    D = np.zeros((C.shape[0], B.shape[1])) if D is None else np.asarray(D, dtype=float)
+    _check_stable(A)
+    A0, B0, C0 = prune_structural(A, B, C)
+    last = None
+    balanced = {mode: _balance(A0, B0, C0, mode) for mode in ("io", "state")}
+    for solver in solvers:  # rescale and retry with each solver before falling back to the next
+        for mode in ("io", "state"):
+            res, last = _hinf_lmi_once(*balanced[mode], D, (solver,), last)
+            if res is not None:
+                return res
     raise NotCertifiedError(
         f"bounded-real LMI: no solver returned a certificate that re-verifies in float64 "
         f"(last status: {last.status if last else 'none'})")
