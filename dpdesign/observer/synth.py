@@ -1,0 +1,88 @@
+"""Observer synthesis pipeline: spec -> gains (4.4.3) -> observer r_max (Thm 4.2)
+-> optional 4.3 structured-P check (Thm 4.1) -> gain document (no file I/O)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InfeasibleError
+from ..rmax import RmaxResult, RmaxSolver
+from .consistent import ConsistentObserver, StructuredPResult, consistent_observer, structured_p_certificate
+from .model import ObserverSystem, SimplifiedModel, observer_system
+from .spec import ObserverSpec, load_observer_spec
+from .tuning import SimplifiedTuning, tune_simplified
+
+
+@dataclass
+class ObserverDesign:
+    """The simplified observer of 4.4 designed from a spec."""
+
+    spec: ObserverSpec
+    model: SimplifiedModel
+    tuning: SimplifiedTuning
+    system: ObserverSystem
+
+
+@dataclass
+class ObserverSynthResult:
+    name: str
+    spec: Path
+    design: ObserverDesign
+    rmax: RmaxResult
+    consistent: ConsistentObserver | None
+    structured: StructuredPResult | None
+    document: dict
+
+
+def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
+    """Model and gains of the simplified observer for a loaded spec."""
+    v = spec.vessel
+    model = SimplifiedModel(v.M, v.D, v.G, spec.Tb_inv, spec.sensors, spec.position.wave,
+                            spec.velocity.wave if spec.velocity else None,
+                            spec.acceleration.wave if spec.acceleration else None)
+    tun = tune_simplified(model, spec.position.notch, spec.velocity.notch if spec.velocity else None,
+                          spec.acceleration.notch if spec.acceleration else None,
+                          spec.acceleration.weight if spec.acceleration else None, spec.omega_b, free)
+    from .assumptions import require_commuting
+
+    require_commuting("A3b", {"K11": tun.gains.K11, "K21": tun.gains.K21, "K31": tun.gains.K31},
+                      file=str(spec.path), key="wave_models.position")
+    return ObserverDesign(spec, model, tun, observer_system(model, tun.gains))
+
+
+def observer_rmax(system: ObserverSystem, rtol: float = 1e-3) -> RmaxResult:
+    """Certified observer r_max of Theorem 4.2 (4.92) with the shared certified solver."""
+    ev = np.linalg.eigvals(system.A)
+    if np.max(ev.real) >= 0:
+        raise InfeasibleError(
+            f"the observer error dynamics A_z (4.90) is not Hurwitz (largest real part {np.max(ev.real):.3g}); "
+            "Theorem 4.2 needs A_z Hurwitz.  With an acceleration weight K_f = 1 and an integrating bias the "
+            "surge/sway bias is unobservable at low frequency: use a weight below 1")
+    return RmaxSolver(rtol=rtol).solve(system.A, system.S_z, system.mirror)
+
+
+def consistent_from_spec(spec: ObserverSpec) -> ConsistentObserver:
+    """The 4.3 observer built from the same spec (its assumption checks raise on violation)."""
+    c = spec.consistent
+    v = spec.vessel
+    vel_wc = spec.velocity.notch.omega_c_rad_s if spec.velocity else None
+    return consistent_observer(v.M, v.D, v.G, c.Tb_inv, spec.sensors, spec.position.wave, spec.position.notch,
+                               vel_wc, c.accel_weight, spec.omega_b, file=str(spec.path))
+
+
+def synthesize_observer(spec_path: str | Path) -> ObserverSynthResult:
+    """Load an observer spec, tune, certify r_max and (if asked) check the 4.3 structured P."""
+    from .gainfile import observer_document
+
+    spec = load_observer_spec(spec_path)
+    design = design_observer(spec)
+    rmax = observer_rmax(design.system, spec.rmax_rtol)
+    cons = struct = None
+    if spec.consistent is not None:
+        cons = consistent_from_spec(spec)
+        struct = structured_p_certificate(cons, *spec.consistent.yaw_rate_range_rad_s)
+    doc = observer_document(design, rmax, cons, struct)
+    return ObserverSynthResult(spec.name, Path(spec_path), design, rmax, cons, struct, doc)

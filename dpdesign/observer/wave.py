@@ -1,0 +1,202 @@
+"""Linear wave models of first-order wave-induced motion, thesis (4.8)-(4.15),
+(4.98)-(4.100) and (4.103)-(4.104), and the JONSWAP sea state they are fitted to.
+
+A wave model of order m = 2p for n channels (n = 3 for the Earth-fixed
+positions, n = n_y2 or n_y3 for body-fixed velocities / accelerations) is a
+cascade of p second-order sections.  The state is stacked in n-blocks,
+x = [x_1, ..., x_m] with x_k in R^n (so for positions every 3x3 block is a
+diagonal matrix, which commutes with R(psi) when North and East share w0 and
+zeta: Assumptions A2b / A3a)::
+
+    section k (states x_{2k-1}, x_{2k}):  x_{2k-1}' = x_{2k}
+                                          x_{2k}'   = -Omega x_{2k-1} - Lambda x_{2k} + x_{2k+2}
+
+with Omega = diag(w0_i^2) (4.99), Lambda = diag(2 zeta_i w0_i) (4.100); the
+last section is driven by the disturbance, and the output is the first state,
+C = [I 0 ... 0].  For p = 2 this is exactly (4.103)-(4.104) (and the 4.3 model
+(4.9) with C_p, C_v, C_a of (4.13)-(4.15)); for p = 1 the thesis's (4.98)
+measures the second state instead, C = [0 I].  We use C = [I 0] for both
+orders: the observer's transfer functions from a measurement to the low-
+frequency estimates depend only on the wave model's characteristic polynomial
+(see :mod:`dpdesign.observer.tuning`), so the choice changes only which state
+is called "the wave motion", not the filter.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate, optimize
+
+#: gravitational acceleration used by the JONSWAP spectrum, m/s^2
+GRAVITY = 9.81
+
+
+@dataclass(frozen=True)
+class WaveModel:
+    """Wave model of ``n`` channels and order ``m`` (A, C of (4.98)/(4.103)-(4.104)).
+
+    ``omega0_rad_s`` and ``zeta`` hold one value per channel.
+    """
+
+    omega0_rad_s: np.ndarray
+    zeta: np.ndarray
+    order: int
+
+    @property
+    def n(self) -> int:
+        return int(self.omega0_rad_s.size)
+
+    @property
+    def p(self) -> int:
+        """Number of second-order sections in cascade (p = m / 2)."""
+        return self.order // 2
+
+    @property
+    def n_states(self) -> int:
+        return self.n * self.order
+
+    def channel(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """(A, c) of channel ``i`` alone, an m x m matrix and a 1 x m row."""
+        return cascade(float(self.omega0_rad_s[i]), float(self.zeta[i]), self.order)
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """A (nm x nm) and C (n x nm) in the n-block layout described in the module docstring."""
+        n, m = self.n, self.order
+        Om = np.diag(self.omega0_rad_s ** 2)
+        La = np.diag(2.0 * self.zeta * self.omega0_rad_s)
+        I = np.eye(n)
+        A = np.zeros((n * m, n * m))
+        for k in range(self.p):
+            r1, r2 = 2 * k, 2 * k + 1
+            A[r1 * n:(r1 + 1) * n, r2 * n:(r2 + 1) * n] = I
+            A[r2 * n:(r2 + 1) * n, r1 * n:(r1 + 1) * n] = -Om
+            A[r2 * n:(r2 + 1) * n, r2 * n:(r2 + 1) * n] = -La
+            if k + 1 < self.p:
+                nxt = 2 * (k + 1) + 1
+                A[r2 * n:(r2 + 1) * n, nxt * n:(nxt + 1) * n] = I
+        C = np.zeros((n, n * m))
+        C[:, :n] = I
+        return A, C
+
+    def velocity_output(self) -> np.ndarray:
+        """C_v = [0 I 0 0] of (4.14): the derivative of the first state."""
+        n = self.n
+        C = np.zeros((n, self.n_states))
+        C[:, n:2 * n] = np.eye(n)
+        return C
+
+    def acceleration_output(self) -> np.ndarray:
+        """C_a = C_v A_w (4.15): [-Omega, -Lambda, 0, I] for p = 2."""
+        A, _ = self.matrices()
+        return self.velocity_output() @ A
+
+
+def cascade(omega0: float, zeta: float, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Single-channel cascade (4.103)-(4.104): A (m x m), c (1 x m), c = [1, 0, ..., 0]."""
+    return WaveModel(np.array([omega0]), np.array([zeta]), order).matrices()
+
+
+def section_polynomial(omega0: float, zeta: float, p: int) -> np.ndarray:
+    """(s^2 + 2 zeta w0 s + w0^2)^p as numpy coefficients (highest power first)."""
+    base = np.array([1.0, 2.0 * zeta * omega0, omega0 ** 2])
+    out = np.array([1.0])
+    for _ in range(p):
+        out = np.polymul(out, base)
+    return out
+
+
+def make_wave_model(omega0, zeta, order: int, n: int) -> WaveModel:
+    """Broadcast scalar or per-channel parameters; refuse bad orders or values."""
+    if order not in (2, 4):
+        raise ValueError(f"wave model order must be 2 or 4 (a cascade of 1 or 2 second-order "
+                         f"sections, (4.98)-(4.104)); got {order}")
+    w = np.broadcast_to(np.asarray(omega0, dtype=float), (n,)).copy()
+    z = np.broadcast_to(np.asarray(zeta, dtype=float), (n,)).copy()
+    if np.any(~np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError(f"wave frequencies w0 must be positive; got {w.tolist()}")
+    if np.any(~np.isfinite(z)) or np.any(z < 0):
+        raise ValueError(f"wave damping zeta must be non-negative; got {z.tolist()}")
+    return WaveModel(w, z, order)
+
+
+# --------------------------------------------------------------------------- JONSWAP
+@dataclass(frozen=True)
+class JonswapFit:
+    """A JONSWAP sea state and the second-order wave model fitted to it.
+
+    ``omega0_rad_s`` = 2 pi / T_p (the spectral peak); ``zeta`` the relative
+    damping of the linear wave spectrum P(w) = (2 zeta w0 sigma w)^2 /
+    ((w0^2 - w^2)^2 + (2 zeta w0 w)^2) fitted to the normalised JONSWAP
+    spectrum by least squares; ``sigma`` its intensity (P(w0) = S(w0)).
+    ``hs_check_m`` = 4 sqrt(m0) of the generated spectrum (equals H_s) and
+    ``peak_check_rad_s`` its numerically located peak (equals w0).
+    """
+
+    peak_period_s: float
+    significant_height_m: float
+    gamma: float
+    omega0_rad_s: float
+    zeta: float
+    sigma: float
+    alpha: float
+    hs_check_m: float
+    peak_check_rad_s: float
+    fit_rms: float
+
+
+def jonswap(w: np.ndarray, peak_period_s: float, gamma: float = 3.3, alpha: float = 1.0) -> np.ndarray:
+    """JONSWAP wave-elevation spectrum S(w), m^2 s / rad, unscaled by default (alpha = 1).
+
+    S(w) = alpha g^2 w^-5 exp(-5/4 (w_p / w)^4) gamma^exp(-(w - w_p)^2 / (2 s^2 w_p^2)),
+    s = 0.07 for w <= w_p, 0.09 above.
+    """
+    w = np.asarray(w, dtype=float)
+    wp = 2.0 * np.pi / peak_period_s
+    out = np.zeros_like(w)
+    pos = w > 0
+    ww = w[pos]
+    sig = np.where(ww <= wp, 0.07, 0.09)
+    peak = gamma ** np.exp(-((ww - wp) ** 2) / (2.0 * sig ** 2 * wp ** 2))
+    out[pos] = alpha * GRAVITY ** 2 * ww ** -5 * np.exp(-1.25 * (wp / ww) ** 4) * peak
+    return out
+
+
+def linear_wave_spectrum(w: np.ndarray, omega0: float, zeta: float, sigma: float) -> np.ndarray:
+    """Power spectrum of the second-order wave model (Fossen's linear approximation)."""
+    w = np.asarray(w, dtype=float)
+    num = (2.0 * zeta * omega0 * sigma * w) ** 2
+    return num / ((omega0 ** 2 - w ** 2) ** 2 + (2.0 * zeta * omega0 * w) ** 2)
+
+
+def fit_jonswap(peak_period_s: float, significant_height_m: float, gamma: float = 3.3) -> JonswapFit:
+    """JONSWAP spectrum scaled to H_s (4 sqrt(m0) = H_s) and the wave model fitted to it."""
+    if not (np.isfinite(peak_period_s) and peak_period_s > 0):
+        raise ValueError(f"peak period must be positive; got {peak_period_s}")
+    if not (np.isfinite(significant_height_m) and significant_height_m > 0):
+        raise ValueError(f"significant wave height must be positive; got {significant_height_m}")
+    if not (np.isfinite(gamma) and gamma >= 1):
+        raise ValueError(f"JONSWAP peak enhancement gamma must be >= 1; got {gamma}")
+    wp = 2.0 * np.pi / peak_period_s
+
+    def m0_of(alpha: float) -> float:
+        val, _ = integrate.quad(lambda x: float(jonswap(np.array([x]), peak_period_s, gamma, alpha)[0]),
+                                0.2 * wp, 10.0 * wp, points=[wp], limit=400)
+        return val
+
+    alpha = (significant_height_m / 4.0) ** 2 / m0_of(1.0)
+    hs = 4.0 * np.sqrt(m0_of(alpha))
+    grid = np.linspace(0.3 * wp, 3.0 * wp, 4001)
+    S = jonswap(grid, peak_period_s, gamma, alpha)
+    peak = float(grid[np.argmax(S)])
+    Smax = float(jonswap(np.array([wp]), peak_period_s, gamma, alpha)[0])
+    sigma = np.sqrt(Smax)
+    Sn = S / Smax
+
+    def cost(z: float) -> float:
+        return float(np.mean((linear_wave_spectrum(grid, wp, z, 1.0) - Sn) ** 2))
+
+    res = optimize.minimize_scalar(cost, bounds=(1e-3, 1.0), method="bounded", options={"xatol": 1e-6})
+    return JonswapFit(float(peak_period_s), float(significant_height_m), float(gamma), wp, float(res.x),
+                      float(sigma), float(alpha), float(hs), peak, float(np.sqrt(res.fun)))
