@@ -12,7 +12,7 @@ from typing import List, Optional
 import typer
 
 from . import __version__
-from .errors import DpdesignError, InputError
+from .errors import DpdesignError, GainFileError, InputError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="dpdesign: certified DP controller design (Lindegaard 2003).\n\n"
@@ -67,33 +67,30 @@ def synth(
     """
     from .atomic import AtomicDirWriter
     from .gainfile import dump_gain_document
-    from .synth import synthesize
+    from .synth import synthesize_any
 
     try:
         results = []
         for spec in specs:
             t0 = time.perf_counter()
             _progress(f"synth: {spec} ...")
-            res = synthesize(spec)
-            r = res.analysis.rmax
-            _progress(f"synth: {res.design.name}: r_max = {r.rmax_deg_s:.1f} deg/s certified "
-                      f"(bracket to {r.upper_deg_s:.1f}), {len(res.analysis.norms)} channels, "
-                      f"{time.perf_counter() - t0:.2f} s")
+            res = synthesize_any(spec)
+            _progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
             results.append(res)
-        names = [r.design.name for r in results]
+        names = [r.name for r in results]
         dup = {n for n in names if names.count(n) > 1}
         if dup:
             raise InputError(None, None, "distinct design names across the specs", f"duplicates {sorted(dup)}")
         with AtomicDirWriter() as w:
             for res in results:
-                w.stage_text(out / f"{res.design.name}.gains.yaml", dump_gain_document(res.document))
+                w.stage_text(out / f"{res.name}.gains.yaml", dump_gain_document(res.document))
         for res in results:
-            _progress(f"wrote {out / (res.design.name + '.gains.yaml')}")
+            _progress(f"wrote {out / (res.name + '.gains.yaml')}")
         if json_:
             payload = []
             for res in results:
                 s = res.summary()
-                s["file"] = str(out / f"{res.design.name}.gains.yaml")
+                s["file"] = str(out / f"{res.name}.gains.yaml")
                 payload.append(s)
             typer.echo(json.dumps(payload, indent=2))
     except typer.Exit:
@@ -160,7 +157,8 @@ def rmax_check(
 
 @app.command()
 def regress(
-    specdir: Path = typer.Argument(..., help="Folder of controller specs (*.yaml)."),
+    specdirs: List[Path] = typer.Argument(..., help="Folders of controller and observer specs (*.yaml, searched "
+                                         "recursively)."),
     golden: Path = typer.Option(..., "--golden", help="Folder of golden gain files (<name>.gains.yaml)."),
     update: bool = typer.Option(False, "--update", help="Rewrite the golden files from the current synthesis."),
     json_: bool = typer.Option(False, "--json", help="Print the comparisons as JSON."),
@@ -168,32 +166,35 @@ def regress(
     """Re-synthesise every spec and compare with the golden gain files; exit 1 on drift."""
     from .atomic import AtomicDirWriter
     from .gainfile import dump_gain_document
-    from .regress import compare_documents, load_golden
-    from .synth import synthesize
+    from .regress import compare_any, load_golden
+    from .synth import synthesize_any
 
     try:
-        if not specdir.is_dir():
-            raise InputError(str(specdir), None, "a folder of controller specs", "not a folder")
-        specs = sorted(specdir.glob("*.yaml"))
-        if not specs:
-            raise InputError(str(specdir), None, "at least one *.yaml controller spec", "none")
+        specs = []
+        for specdir in specdirs:
+            if not specdir.is_dir():
+                raise InputError(str(specdir), None, "a folder of specs", "not a folder")
+            found = sorted(specdir.rglob("*.yaml"))
+            if not found:
+                raise InputError(str(specdir), None, "at least one *.yaml spec", "none")
+            specs.extend(found)
         results = []
         for s in specs:
-            _progress(f"regress: synthesising {s.name}")
-            results.append(synthesize(s))
+            _progress(f"regress: synthesising {s}")
+            results.append(synthesize_any(s))
         if update:
             with AtomicDirWriter() as w:
                 for res in results:
-                    w.stage_text(golden / f"{res.design.name}.gains.yaml", dump_gain_document(res.document))
+                    w.stage_text(golden / f"{res.name}.gains.yaml", dump_gain_document(res.document))
             typer.echo(f"updated {len(results)} golden file(s) in {golden}")
             raise typer.Exit(0)
         comps, missing = [], []
         for res in results:
-            gpath = golden / f"{res.design.name}.gains.yaml"
+            gpath = golden / f"{res.name}.gains.yaml"
             if not gpath.is_file():
                 missing.append(str(gpath))
                 continue
-            comps.extend(compare_documents(load_golden(gpath), res.document))
+            comps.extend(compare_any(load_golden(gpath), res.document))
         bad = [c for c in comps if not c.ok]
         if json_:
             typer.echo(json.dumps({"ok": not bad and not missing, "missing_golden": missing,
@@ -229,15 +230,25 @@ def report(
 ):
     """Write the Markdown report reproducing thesis Tables 6.1 and 6.2 with Bode plots."""
     from .gainfile import load_gain_file
+    from .observer.gainfile import OBSERVER_GAINS_SCHEMA, load_observer_gain_file
     from .report import write_report
     from .report_data import compute_report
+    from .report_observer import observer_numbers
+    from .validate import load_yaml
 
     try:
-        gfs = [load_gain_file(p) for p in gainfiles]
+        gfs, obs = [], []
+        for p in gainfiles:
+            schema = load_yaml(p, error=GainFileError, kind="gain file").data.get("schema")
+            if schema == OBSERVER_GAINS_SCHEMA:
+                _progress(f"report: {p}: observer (certificate re-verified)")
+                obs.append(observer_numbers(load_observer_gain_file(p)))
+            else:
+                gfs.append(load_gain_file(p))
         if baseline is not None and baseline not in [g.name for g in gfs]:
             raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
-        data = compute_report(gfs, baseline=baseline, tf_sweep=not no_sweep, progress=_progress)
-        files = write_report(data, out)
+        data = compute_report(gfs, baseline=baseline, tf_sweep=not no_sweep, progress=_progress) if gfs else None
+        files = write_report(data, out, obs)
         for f in files:
             _progress(f"wrote {f}")
     except typer.Exit:

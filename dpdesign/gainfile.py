@@ -153,8 +153,10 @@ def plain(obj):
 
 
 def dump_gain_document(doc: dict) -> str:
-    header = (f"# dpdesign gain file ({GAINS_SCHEMA}); format: docs/gain-file-format.md\n"
-              f"# {CONTROL_LAW}\n")
+    """YAML text of a gain document, with a two-line comment header naming its schema and law."""
+    schema = doc.get("schema", GAINS_SCHEMA)
+    law = doc.get("control_law") or doc.get("observer_law") or ""
+    header = f"# dpdesign gain file ({schema}); format: docs/gain-file-format.md\n# {law}\n"
     return header + yaml.dump(plain(doc), Dumper=_Dumper, sort_keys=False, width=120)
 
 

@@ -82,5 +82,54 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
     return out
 
 
+def _matrix_comparison(name: str, label: str, a, b, tol: float) -> Comparison:
+    a = np.array(a if a is not None else [], dtype=float)
+    b = np.array(b if b is not None else [], dtype=float)
+    if a.shape != b.shape:
+        return Comparison(name, f"{label} shape", a.size, b.size, float("inf"), 0.0)
+    if a.size == 0:
+        return Comparison(name, label, 0.0, 0.0, 0.0, tol)
+    scale = max(np.max(np.abs(a)), 1e-300)
+    return Comparison(name, label, float(np.max(np.abs(a))), float(np.max(np.abs(b))),
+                      float(np.max(np.abs(a - b)) / scale), tol)
+
+
+def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
+    """Observer gain files: gains and the linear observer (deterministic tuning of 4.4.3), the
+    certified observer r_max (bracket tolerance), and the structured-P verdict of Theorem 4.1."""
+    name = current.get("name", "?")
+    out = []
+    for k in sorted(set(golden.get("gains", {})) | set(current.get("gains", {}))):
+        out.append(_matrix_comparison(name, f"gain {k}", _flat(golden["gains"].get(k)),
+                                      _flat(current["gains"].get(k)), GAIN_RTOL))
+    for k in ("A", "B", "C", "D"):
+        out.append(_matrix_comparison(name, f"state_space {k}", golden["state_space"][k],
+                                      current["state_space"][k], GAIN_RTOL))
+    rtol = float(golden["rmax"].get("rtol", 1e-3))
+    out.append(Comparison(name, "rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
+                          _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), RMAX_RTOL_FACTOR * rtol))
+    gs = ((golden.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
+    cs = ((current.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
+    out.append(Comparison(name, f"structured_P status ({gs} -> {cs})", 1.0, 1.0 if gs == cs else 0.0,
+                          0.0 if gs == cs else float("inf"), 0.0))
+    return out
+
+
+def _flat(x):
+    """Gains stored as nested lists, possibly ragged-empty ([[], [], []]): as a float array."""
+    a = np.array(x if x is not None else [], dtype=object)
+    try:
+        return np.array(x if x is not None else [], dtype=float)
+    except ValueError:
+        return np.array([], dtype=float) if a.size == 0 else a
+
+
+def compare_any(golden: dict, current: dict) -> list[Comparison]:
+    """Dispatch on the gain file's schema."""
+    if current.get("schema") == "dpdesign.observer-gains/1":
+        return compare_observer_documents(golden, current)
+    return compare_documents(golden, current)
+
+
 def load_golden(path: Path) -> dict:
     return load_yaml(path, error=GainFileError, kind="golden gain file").data

@@ -158,13 +158,35 @@ def render_markdown(data: ReportData) -> str:
     return "\n".join(L)
 
 
-def write_report(data: ReportData, out_dir: str | Path) -> list[Path]:
-    """Write report.md, PNGs and CSVs atomically (all or nothing)."""
+def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None) -> list[Path]:
+    """Write report.md, PNGs and CSVs atomically (all or nothing).
+
+    ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
+    :class:`~dpdesign.report_observer.ObserverNumbers` for the observer section.
+    """
+    from .observer.plots import fig44_png, notch_sensitivity_png
+    from .report_observer import render_observer_section
+
     out = Path(out_dir)
-    w = data.bode["w"]
-    names = [d.name for d in data.designs]
+    observers = observers or []
     with AtomicDirWriter() as wr:
-        wr.stage_text(out / "report.md", render_markdown(data))
+        md = render_markdown(data) if data is not None else "# dpdesign report\n"
+        if observers:
+            md += "\n" + render_observer_section(observers)
+            md = md.replace("## Data files\n", "")  # keep the data-file list at the end
+            rows = [{"observer": o.name, "channel": k, "notch_depth_linear": v}
+                    for o in observers for k, v in o.notch_depths.items()]
+            wr.stage_text(out / "observer_notch.csv", _csv(rows))
+            for o in observers:
+                wr.stage_bytes(out / f"observer_{o.name}_fig44.png",
+                               fig44_png(o.fig44, wave_peak_hz=o.omega0_rad_s / (2 * np.pi)))
+                wr.stage_bytes(out / f"observer_{o.name}_notch.png", notch_sensitivity_png(o.sensitivity))
+        wr.stage_text(out / "report.md", md)
+        if data is None:
+            staged = [t for _, t in wr._staged]
+            return staged
+        w = data.bode["w"]
+        names = [d.name for d in data.designs]
         wr.stage_text(out / "table61.csv", _csv(table61_rows(data)))
         wr.stage_text(out / "table62.csv", _csv(table62_rows(data)))
         if data.tf_sweep:

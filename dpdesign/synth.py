@@ -36,8 +36,76 @@ class SynthResult:
         })
 
 
+    @property
+    def name(self) -> str:
+        return self.design.name
+
+    def progress_line(self) -> str:
+        r = self.analysis.rmax
+        return (f"r_max = {r.rmax_deg_s:.1f} deg/s certified (bracket to {r.upper_deg_s:.1f}), "
+                f"{len(self.analysis.norms)} norm channels")
+
+
 def synthesize(spec: str | Path) -> SynthResult:
     """Load a controller spec, design the controller, certify r_max and compute norms."""
     design = design_from_spec(spec)
     analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
     return SynthResult(Path(spec), design, analysis, gain_document(design, analysis))
+
+
+@dataclass
+class ObserverSynth:
+    """Adapter giving observer results the interface of :class:`SynthResult` for the CLI."""
+
+    inner: object
+
+    @property
+    def name(self) -> str:
+        return self.inner.name
+
+    @property
+    def document(self) -> dict:
+        return self.inner.document
+
+    def progress_line(self) -> str:
+        r = self.inner.rmax
+        s = self.inner.structured
+        extra = f", structured P: {s.classification.split(':')[0]}" if s is not None else ""
+        return f"observer r_max = {r.rmax_deg_s:.1f} deg/s certified (bracket to {r.upper_deg_s:.1f}){extra}"
+
+    def summary(self) -> dict:
+        from .gainfile import plain
+
+        d = self.inner.document
+        r = self.inner.rmax
+        return plain({"name": self.name, "spec": str(self.inner.spec), "kind": "observer", "status": "certified",
+                      "gains": d.get("gains"), "rmax_rad_s": r.rmax_rad_s, "rmax_deg_s": r.rmax_deg_s,
+                      "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
+                      "structured_P": (d.get("consistent_observer") or {}).get("structured_P", {}).get("status")})
+
+
+def spec_kind(spec: str | Path) -> str:
+    """'controller', 'lmi' or 'observer', from the spec's schema / kind / method keys."""
+    from .validate import load_yaml
+
+    data = load_yaml(spec, kind="spec").data
+    schema = data.get("schema")
+    if schema == "dpdesign.observer/1":
+        return "observer"
+    if data.get("kind") == "lti-plant" or data.get("method") == "lmi":
+        return "lmi"
+    return "controller"
+
+
+def synthesize_any(spec: str | Path):
+    """Dispatch a spec to the pole-placement design, the LMI synthesis or the observer design."""
+    kind = spec_kind(spec)
+    if kind == "observer":
+        from .observer import synthesize_observer
+
+        return ObserverSynth(synthesize_observer(spec))
+    if kind == "lmi":
+        from .lmi import synthesize_lmi
+
+        return synthesize_lmi(spec)
+    return synthesize(spec)

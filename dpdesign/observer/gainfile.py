@@ -86,10 +86,8 @@ def observer_document(design, rmax: RmaxResult, cons: ConsistentObserver | None,
 
 
 def dump_observer_document(doc: dict) -> str:
-    text = dump_gain_document(doc)
-    # replace the controller header line by the observer's
-    body = text.split("\n", 2)[2]
-    return (f"# dpdesign observer gain file ({OBSERVER_GAINS_SCHEMA})\n# {OBSERVER_LAW}\n") + body
+    """YAML text of an observer gain document (header from its schema and observer law)."""
+    return dump_gain_document(doc)
 
 
 def write_observer_gain_file(path: str | Path, doc: dict) -> Path:

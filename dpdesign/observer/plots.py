@@ -18,15 +18,20 @@ def _fig():
     return plt
 
 
-def _save(fig, path) -> Path:
+def _png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     _fig().close(fig)
-    return write_bytes_atomic(path, buf.getvalue())
+    return buf.getvalue()
 
 
 def plot_fig44(data: Fig44Data, path: str | Path, wave_peak_hz: float | None = None) -> Path:
     """Fig. 4.4-style 2x2 magnitude plots, written atomically as PNG."""
+    return write_bytes_atomic(path, fig44_png(data, wave_peak_hz))
+
+
+def fig44_png(data: Fig44Data, wave_peak_hz: float | None = None) -> bytes:
+    """Fig. 4.4-style 2x2 magnitude plots as PNG bytes."""
     plt = _fig()
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     titles = {"position": "measured position -> estimate", "heading": "heading / yaw rate -> estimate",
@@ -45,10 +50,16 @@ def plot_fig44(data: Fig44Data, path: str | Path, wave_peak_hz: float | None = N
     for ax in axes[1]:
         ax.set_xlabel("frequency [Hz]")
     fig.tight_layout()
-    return _save(fig, path)
+    return _png(fig)
 
 
 def plot_notch_sensitivity(data: NotchSensitivity, path: str | Path) -> Path:
+    """Notch sensitivity plot, written atomically as PNG."""
+    return write_bytes_atomic(path, notch_sensitivity_png(data))
+
+
+def notch_sensitivity_png(data: NotchSensitivity) -> bytes:
+    """Gain at the true wave peak against the error of the design peak period, PNG bytes."""
     plt = _fig()
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(100 * data.period_error, data.magnitude_db)
@@ -57,4 +68,4 @@ def plot_notch_sensitivity(data: NotchSensitivity, path: str | Path) -> Path:
     ax.set_title(f"notch sensitivity, {data.channel[0]} -> {data.channel[1]}", fontsize=9)
     ax.grid(True, lw=0.3)
     fig.tight_layout()
-    return _save(fig, path)
+    return _png(fig)

@@ -1,0 +1,60 @@
+"""Observer specs through the CLI: synth dispatch, regress against golden files, report section."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import yaml
+from typer.testing import CliRunner
+
+from dpdesign.cli import app
+from dpdesign.report_observer import StateSpaceView
+
+ROOT = Path(__file__).resolve().parents[1]
+OBS = ROOT / "specs" / "observers"
+GOLDEN = ROOT / "tests" / "golden"
+runner = CliRunner()
+
+
+def test_regress_observers_pass_and_perturbed_fail(tmp_path):
+    res = runner.invoke(app, ["-q", "regress", str(OBS), "--golden", str(GOLDEN)])
+    assert res.exit_code == 0, res.output
+    gold = tmp_path / "golden"
+    shutil.copytree(GOLDEN, gold)
+    p = gold / "cs2-position.gains.yaml"
+    doc = yaml.safe_load(p.read_text())
+    doc["gains"]["K21"][0][0] *= 1 + 1e-6
+    p.write_text(yaml.safe_dump(doc))
+    res = runner.invoke(app, ["-q", "regress", str(OBS), "--golden", str(gold)])
+    assert res.exit_code == 1 and "gain K21" in res.output and "DRIFT" in res.output
+
+
+def test_synth_and_report_observer(tmp_path):
+    out = tmp_path / "gains"
+    res = runner.invoke(app, ["-q", "synth", str(OBS / "cs2-position.yaml"), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    gf = out / "cs2-position.gains.yaml"
+    doc = yaml.safe_load(gf.read_text())
+    assert doc["schema"] == "dpdesign.observer-gains/1"
+    # the stored linear observer notches the wave peak w0 and passes low frequencies (Fig. 4.4)
+    view = StateSpaceView(doc)
+    w0 = doc["sea_state"]["omega0_rad_s"]
+    assert abs(view.response("y_x", "x_hat", np.array([w0]))[0]) < 1e-6
+    assert abs(abs(view.response("y_x", "x_hat", np.array([1e-3]))[0]) - 1) < 1e-3
+    rep = tmp_path / "rep"
+    res = runner.invoke(app, ["-q", "report", str(gf), "-o", str(rep)])
+    assert res.exit_code == 0, res.output
+    md = (rep / "report.md").read_text()
+    assert "Wave-filtering observers" in md and "cs2-position" in md
+    assert (rep / "observer_cs2-position_fig44.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_report_refuses_tampered_observer_certificate(tmp_path):
+    src = GOLDEN / "cs2-imu.gains.yaml"
+    doc = yaml.safe_load(src.read_text())
+    doc["rmax"]["rad_s"] *= 10  # claims ten times the certified rate
+    p = tmp_path / "t.gains.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    res = runner.invoke(app, ["report", str(p), "-o", str(tmp_path / "rep")])
+    assert res.exit_code == 2 and "certificate" in res.output
+    assert not (tmp_path / "rep").exists()
