@@ -1,5 +1,7 @@
 """Benchmark: analytic force allocation (7.3.6, 7.4.2) against the global baseline
-(active-set enumeration per sample), one call and a 10^5-sample batch, same run.
+(active-set enumeration per sample), one call and a 10^5-sample batch, same run; and the
+single-sample fast path (dpdesign.allocation.fast: ``allocate_force_one``, ``allocate_one``)
+with its largest deviation from the vectorised pipeline.
 
 Usage: /work/venv/bin/python benchmarks/bench_allocation.py [--samples 100000] [--baseline-samples 2000]
 The baseline is timed on a subset and reported per sample (it is linear in the samples).
@@ -61,6 +63,20 @@ def main() -> None:
     nb = min(a.baseline_samples, a.samples)
     t_b = best_of(lambda: glob.solve(tau[:nb]), 1) / nb
     t_full = best_of(lambda: full.allocate(tau), 1)
+    # single-sample fast path: one attainable demand (the row above) and one saturating one
+    sat_one = np.array([3.0, 0.5, 0.2])
+    n2 = 5000
+    t_f1 = best_of(lambda: [full.allocate_force_one(one[0]) for _ in range(n2)], 5) / n2
+    t_a1 = best_of(lambda: [full.allocate_one(one[0]) for _ in range(n2)], 5) / n2
+    t_s1 = best_of(lambda: [full.allocate_one(sat_one) for _ in range(n2 // 10)], 5) / (n2 // 10)
+    mix = tau[:nb] * np.where(np.arange(nb) % 2 == 0, 1.0, 6.0)[:, None]     # half saturating
+    t_mix = best_of(lambda: [full.allocate_one(t) for t in mix], 1) / nb
+    ref, fast = full.allocate(mix), [full.allocate_one(t) for t in mix]
+    w1, d1 = np.array([x.omega_hz for x in fast]), np.array([x.delta_rad for x in fast])
+    p1 = np.array([x.tau_produced for x in fast])
+    dev_w = np.max(np.abs(w1 - ref.omega_hz).max(axis=1) / np.abs(ref.omega_hz).max(axis=1))
+    dev_d = np.max(np.abs(d1 - ref.delta_rad))
+    dev_t = np.max(np.abs(p1 - ref.tau_produced).max(axis=1) / np.abs(ref.tau_produced).max(axis=1))
     r, b = ours.allocate(tau[:nb]), glob.solve(tau[:nb])
     print(f"vessel {v.name}: {len(ours.configs)} configurations, baseline {glob.n_candidates} candidate QPs/sample")
     print(f"check: max |cost - global| on {nb} samples = {np.max(np.abs(r.cost - b.cost)):.2e}")
@@ -71,6 +87,15 @@ def main() -> None:
           f"ratio per sample {t_b / (t_batch / a.samples):9.1f}x")
     print(f"full pipeline batch (force + inverse mapping + limits): {t_full:.3f} s = "
           f"{t_full / a.samples * 1e6:.2f} us/sample")
+    print(f"fast single  : force allocate_force_one {t_f1 * 1e6:7.1f} us   baseline {t_one_b * 1e6:7.1f} us   "
+          f"ratio {t_one_b / t_f1:6.2f}x   (vectorised single call {t_one / t_f1:5.1f}x slower)")
+    print(f"fast single  : full allocate_one {t_a1 * 1e6:7.1f} us (attainable), {t_s1 * 1e6:7.1f} us (saturating "
+          f"{sat_one.tolist()}); ratio to baseline single call {t_one_b / t_a1:5.2f}x / {t_one_b / t_s1:5.2f}x; "
+          f"vectorised single call {t_one_full / t_a1:5.0f}x slower")
+    print(f"fast single  : {nb} demands ({ref.saturated.mean():.0%} saturated) {t_mix * 1e6:.1f} us/call; "
+          f"max deviation "
+          f"from the vectorised batch: omega {dev_w:.1e} rel, delta {dev_d:.1e} rad, tau_produced {dev_t:.1e} rel; "
+          f"rudder choice differs on {int(np.sum(np.array([x.rudder for x in fast]) != ref.rudder))}")
 
 
 if __name__ == "__main__":

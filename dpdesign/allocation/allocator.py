@@ -3,6 +3,7 @@
 
 >>> alloc = ThrustAllocator(load_vessel("specs/vessels/cybership2.yaml"))   # doctest: +SKIP
 >>> res = alloc.allocate(tau_c)   # tau_c: (m, 3) [surge N, sway N, yaw N m]   # doctest: +SKIP
+>>> one = alloc.allocate_one((0.5, 0.1, 0.02))   # one control step, plain floats   # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import numpy as np
 
 from ..vessel import Vessel
 from .actuators import ActuatorModel, actuator_model
+from .fast import SingleForce, SinglePoint, SingleSampleAllocator
 from .force import AllocationSettings, ForceAllocation, SectorAllocator, active_rudders
 from .limits import check_limits, bisect_scale
 from .mapping import SetPoints, forward_tau, inscribed_sector_deg, inverse_map
@@ -63,6 +65,18 @@ class ThrustAllocator:
         self.rudders = active_rudders(self.model, self.settings)
         self.force = SectorAllocator(self.model, self.settings,
                                      {k: np.deg2rad(a) for k, a in self.alpha_max_deg.items()})
+        self.single = SingleSampleAllocator(self.force)
+
+    def allocate_one(self, tau_c) -> SinglePoint:
+        """One demand [surge N, sway N, yaw N m] (any sequence of 3 finite numbers): the same
+        set-points as one row of :meth:`allocate`, computed with plain floats (fast path for
+        a simulator's control step, :mod:`dpdesign.allocation.fast`)."""
+        return self.single.allocate(tau_c)
+
+    def allocate_force_one(self, tau_c) -> SingleForce:
+        """Force allocation only (7.3.6, 7.4.2) of one demand, plain floats; the same as one
+        row of ``self.force.allocate``."""
+        return self.single.force(tau_c)
 
     def _map(self, tau: np.ndarray) -> tuple[ForceAllocation, SetPoints, np.ndarray]:
         fa = self.force.allocate(tau)

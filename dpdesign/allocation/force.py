@@ -266,6 +266,23 @@ class ForceAllocation:
         return self.mode != MODE_NO_SOLUTION
 
 
+#: Relative tolerance of the two-rudder selection (7.4.2).  Costs equal to rounding are a
+#: tie, resolved in favour of the first configuration (spec order).  Ties are common: on
+#: Cybership II both rudders' lateral columns are [0, 1, l_x] (7.11), so the two
+#: configurations have the same u* and, when both are feasible, the same cost; without a
+#: tolerance the choice would follow rounding noise, which differs between batch sizes
+#: (BLAS kernels) and between the vectorised and single-sample paths.
+SELECT_RTOL = 1e-12
+
+
+def select_configuration(costs: np.ndarray) -> np.ndarray:
+    """Index of the kept configuration per row of ``costs`` (m x n_config, |u|^2, inf = no
+    solution), 7.4.2: the smallest cost, the first one among costs within
+    :data:`SELECT_RTOL` of it (0 where no configuration has a solution)."""
+    cmin = np.min(costs, axis=1, keepdims=True)
+    return np.argmax(costs <= cmin * (1.0 + SELECT_RTOL), axis=1)
+
+
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
@@ -407,7 +424,7 @@ class SectorAllocator:
         results = [self._solve_config(c, tau) for c in self.configs]
         costs = np.stack([np.where(r["mode"] == MODE_NO_SOLUTION, np.inf, np.einsum("ij,ij->i", r["u"], r["u"]))
                           for r in results], axis=1)
-        best = np.argmin(costs, axis=1)
+        best = select_configuration(costs)
         none = ~np.isfinite(costs[np.arange(m), best])
         u = np.zeros((m, n))
         fields = {k: np.zeros(m) for k in ("gamma", "f", "J_opt", "J_apex", "cost_star")}
