@@ -259,6 +259,8 @@ def report(
 
 from .cli_allocate import register as _register_allocate
 _register_allocate(app)
+from .cli_simulate import register as _register_simulate
+_register_simulate(app)
 
 
 def main() -> None:  # console script entry point

@@ -1,0 +1,62 @@
+"""The gain-file control law, discretised (thesis (5.16)-(5.17), (5.44)):
+
+    tau = -Ki R^T(psi^) xi - Kp R^T(psi^) eta_e - Kd nu_e - Ka a_f  [+ M nu_d' + D nu_d]
+    xi' = eta_e,   a_f' = A_f a_f + B_f Pi y_a
+
+with eta_e = eta^ - eta_d (heading error wrapped to (-pi, pi]), nu_e = nu^ - nu_d, sampled
+every control period T_c with zero-order hold on tau.  The integral is advanced by forward
+Euler, xi_{k+1} = xi_k + T_c eta_e,k (tau_k then depends only on xi_k, no algebraic loop),
+and the filter by its exact ZOH discretisation.  y_a is the acceleration the design
+measures (Pi selects surge, sway): the estimator's nu'^ (the thesis's experiments: "the
+estimated low-frequency acceleration", 6.3.2) or the gravity-compensated IMU signal.
+The optional feed-forward uses the gain file's design model M, D (not in the gain-file law,
+off by default).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..gainfile import GainFile
+from .estimators import zoh
+
+ACCELERATION_SOURCES = ("estimate", "imu")
+
+
+class DiscreteController:
+    """Controller state (xi, a_f) and one update per control step; inputs are not mutated."""
+
+    def __init__(self, gains: GainFile, T_c: float, feedforward: bool = False):
+        self.gains = gains
+        self.name = gains.name
+        self.T_c = T_c
+        self.Ki, self.Kp, self.Kd, self.Ka = gains.Ki, gains.Kp, gains.Kd, gains.Ka
+        f = gains.filter
+        self.n_a = f.n_a
+        if self.n_a:
+            self.Phi_f, self.Gamma_f = zoh(f.A_f, f.B_f @ f.Pi, T_c)
+        else:
+            self.Phi_f, self.Gamma_f = np.zeros((0, 0)), np.zeros((0, 3))
+        self.feedforward = feedforward
+        self.M, self.D = gains.M, gains.D
+        self.xi = np.zeros(3)
+        self.a_f = np.zeros(self.n_a)
+
+    def step(self, eta_hat: np.ndarray, nu_hat: np.ndarray, y_a: np.ndarray, eta_d: np.ndarray,
+             nu_d: np.ndarray, nud_d: np.ndarray) -> np.ndarray:
+        """tau_k (body, N, N, N m) and the state update to k + 1."""
+        eta_e = eta_hat - eta_d
+        eta_e[2] = (eta_e[2] + math.pi) % (2.0 * math.pi) - math.pi
+        nu_e = nu_hat - nu_d
+        c, s = math.cos(eta_hat[2]), math.sin(eta_hat[2])
+        RT = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        tau = -(self.Ki @ (RT @ self.xi)) - self.Kp @ (RT @ eta_e) - self.Kd @ nu_e
+        if self.n_a:
+            tau -= self.Ka @ self.a_f
+            self.a_f = self.Phi_f @ self.a_f + self.Gamma_f @ y_a
+        if self.feedforward:
+            tau += self.M @ nud_d + self.D @ nu_d
+        self.xi = self.xi + self.T_c * eta_e
+        return tau

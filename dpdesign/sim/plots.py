@@ -1,0 +1,102 @@
+"""Figures of a simulation (matplotlib, Agg backend), each a function returning PNG bytes:
+
+* :func:`fig_time_series` -- measured and LF-estimated North/East/heading with the surge
+  acceleration, like Fig. 6.4-6.6;
+* :func:`fig_performance` -- standard-deviation ellipses of North/East and RMS thrust per
+  design, like Fig. 6.8;
+* :func:`fig_thrusters` -- shaft speeds, rudder angles, normalised power and energy per
+  allocation variant, like Fig. 7.11-7.16.
+"""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .loop import SimResult  # noqa: E402
+from .metrics import energy_series, power  # noqa: E402
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def fig_time_series(res: SimResult, t_window: tuple[float, float] | None = None) -> bytes:
+    t = res.t
+    sel = slice(None) if t_window is None else (t >= t_window[0]) & (t <= t_window[1])
+    c = res.columns
+    fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    for a, (meas, est, lab) in zip(ax[:3], (("x", "x_hat", "North [m]"), ("y", "y_hat", "East [m]"),
+                                           ("psi", "psi_hat", "heading [deg]"))):
+        k = 180 / np.pi if meas == "psi" else 1.0
+        a.plot(t[sel], k * c[meas][sel], lw=0.6, label="measured (LF + WF)")
+        a.plot(t[sel], k * c[est][sel], lw=1.2, label="LF estimate")
+        a.set_ylabel(lab)
+    ax[3].plot(t[sel], c["acc_x_meas"][sel], lw=0.6, label="compensated IMU")
+    ax[3].plot(t[sel], c["udot_hat"][sel], lw=1.2, label="LF estimate")
+    ax[3].set_ylabel("surge acc. [m/s^2]")
+    ax[3].set_xlabel("time [s]")
+    ax[0].legend(loc="upper right", fontsize=8)
+    ax[3].legend(loc="upper right", fontsize=8)
+    ax[0].set_title(f"{res.scenario}: {res.label} (cf. thesis Fig. 6.4-6.6)")
+    return _png(fig)
+
+
+def fig_performance(rows: list[tuple[str, float, float, float, float]]) -> bytes:
+    """rows: (design, s_x, s_y, rms_tau1, rms_tau2), absolute values (m, N)."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    th = np.linspace(0, 2 * np.pi, 200)
+    for d, sx, sy, t1, t2 in rows:
+        a1.plot(sy * np.sin(th), sx * np.cos(th), label=d)
+    a1.set_xlabel("East s_y [m]")
+    a1.set_ylabel("North s_x [m]")
+    a1.set_aspect("equal", adjustable="datalim")
+    a1.legend(fontsize=8)
+    a1.set_title("position standard deviation (cf. Fig. 6.8)")
+    x = np.arange(len(rows))
+    a2.bar(x - 0.2, [r[3] for r in rows], 0.4, label="||tau1||_RMS")
+    a2.bar(x + 0.2, [r[4] for r in rows], 0.4, label="||tau2||_RMS")
+    a2.set_xticks(x, [r[0] for r in rows], rotation=20)
+    a2.set_ylabel("[N]")
+    a2.legend(fontsize=8)
+    return _png(fig)
+
+
+def fig_thrusters(results: list[SimResult], t_max: float | None = None) -> bytes:
+    """Shaft speeds, rudder angles, normalised power |w|^3 and energy per variant."""
+    if not results:
+        raise ValueError("no runs to plot")
+    thr = results[0].thrusters
+    fig, ax = plt.subplots(4, len(thr), figsize=(4 * len(thr), 10), sharex=True, squeeze=False)
+    pmax = {n: max(float(np.max(power(r.columns[f"omega_{n}"]))) for r in results) or 1.0 for n in thr}
+    emax = {n: max(float(energy_series(r.t, r.columns[f"omega_{n}"])[-1]) for r in results) or 1.0 for n in thr}
+    styles = ["--", "-.", ":", "-"]
+    for i, r in enumerate(results):
+        sel = slice(None) if t_max is None else r.t <= t_max
+        ls = styles[i % len(styles)]
+        lab = f"alpha_max = {r.alpha_max_deg:g} deg" if r.alpha_max_deg is not None else r.label
+        for j, n in enumerate(thr):
+            w = r.columns[f"omega_{n}"]
+            ax[0, j].plot(r.t[sel], w[sel], ls, label=lab)
+            ax[1, j].plot(r.t[sel], np.rad2deg(r.columns[f"delta_{n}"][sel]), ls)
+            ax[2, j].plot(r.t[sel], power(w[sel]) / pmax[n], ls)
+            ax[3, j].plot(r.t[sel], energy_series(r.t, w)[sel] / emax[n], ls)
+    for j, n in enumerate(thr):
+        ax[0, j].set_title(n)
+        ax[0, j].set_ylabel("shaft speed [Hz]")
+        ax[1, j].set_ylabel("rudder [deg]")
+        ax[2, j].set_ylabel("normalised power")
+        ax[3, j].set_ylabel("normalised energy")
+        ax[3, j].set_xlabel("time [s]")
+    ax[0, 0].legend(fontsize=7)
+    fig.suptitle(f"{results[0].scenario} (cf. thesis Fig. 7.11-7.16)")
+    return _png(fig)

@@ -1,0 +1,63 @@
+"""The run matrix of ``dpdesign simulate``: designs x allocation variants x seeds, run in
+parallel worker processes (multiprocessing, one run per task; each run is seeded, so the
+result does not depend on the number of workers)."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from ..gainfile import load_gain_file
+from .loop import SimResult, check_gains_match, simulate
+from .scenario import load_scenario
+
+
+@dataclass(frozen=True)
+class RunTask:
+    scenario: str
+    gain_file: str
+    seed: int
+    alpha_max_deg: float | None
+
+
+def run_matrix(scenario_path: str | Path, gain_paths: list[str | Path], seeds: int) -> list[RunTask]:
+    """Validate everything first (scenario, gain files, their match), then list the runs."""
+    scn = load_scenario(scenario_path)
+    for p in gain_paths:
+        check_gains_match(scn, load_gain_file(p))
+    return [RunTask(str(scenario_path), str(p), s, a) for p in gain_paths for a in scn.alpha_max_deg
+            for s in range(seeds)]
+
+
+def run_one(task: RunTask) -> SimResult:
+    scn = load_scenario(task.scenario)
+    return simulate(scn, load_gain_file(task.gain_file), task.seed, task.alpha_max_deg)
+
+
+def run_all(tasks: list[RunTask], workers: int, done: Callable[[int, int, SimResult], None] | None = None) -> list[SimResult]:
+    """Run ``tasks`` on ``workers`` processes (1: in this process); results in task order."""
+    out: list[SimResult | None] = [None] * len(tasks)
+    if workers <= 1 or len(tasks) == 1:
+        for i, t in enumerate(tasks):
+            out[i] = run_one(t)
+            if done:
+                done(i + 1, len(tasks), out[i])
+        return out  # type: ignore[return-value]
+    # one BLAS thread per worker: the runs are independent, oversubscription only slows them
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(min(workers, len(tasks))) as pool:
+        for n, (i, res) in enumerate(pool.imap_unordered(_indexed, list(enumerate(tasks))), start=1):
+            out[i] = res
+            if done:
+                done(n, len(tasks), res)
+    return out  # type: ignore[return-value]
+
+
+def _indexed(item: tuple[int, RunTask]) -> tuple[int, SimResult]:
+    i, t = item
+    return i, run_one(t)

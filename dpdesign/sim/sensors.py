@@ -1,0 +1,149 @@
+"""Sensors: position reference and heading (camera system, Appendix E.2: about 10 Hz,
+about 1 cm) and an IMU at the base rate with the gravity contamination of thesis 3.2.2 and
+the compensators of 3.3.
+
+IMU at the body origin (p_bI = 0), error-free specific force (3.15)-(3.18):
+
+    f = nu1' + omega x nu1 - g^b,   g^b = g [-sin(theta), sin(phi) cos(theta), cos(phi) cos(theta)]
+
+so in the horizontal plane (heave velocity neglected) f_x = u' - r v + g sin(theta),
+f_y = v' + r u - g sin(phi) cos(theta), f_z = -g cos(phi) cos(theta); roll phi and pitch
+theta are the wave-induced ones of :mod:`.waves`.  Measurement = f + bias + white noise.
+
+Compensators in front of the estimator (3.19), a^ = y_acc + g^b(phi^, theta^):
+
+* ``none``: raw accelerometer (gravity left in);
+* ``static`` (3.3.1, (3.21)-(3.29)): roll and pitch from (3.23)-(3.24) applied to the
+  accelerometer signal low-passed with time constant ``T_lp`` (the "vessel at rest"
+  assumption: removes static tilt and the accelerometer bias, not wave-induced roll/pitch);
+* ``dynamic`` (3.3.2, a vertical reference unit): roll and pitch by integrating the roll
+  and pitch gyros, corrected towards (3.23)-(3.24) with gain ``k_c`` (a complementary
+  filter, the first-order core of the DGC observer; gyro biases are not estimated).
+
+Neither removes the Coriolis term omega x nu1 (3.20).  Noise sequences are drawn once from
+the scenario seed (preallocated), delays are whole base steps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+GRAVITY = 9.81
+COMPENSATORS = ("none", "static", "dynamic")
+
+
+@dataclass(frozen=True)
+class PositionSensorSpec:
+    """Position/heading reference: rate (Hz), white-noise std [x m, y m, psi rad], delay (s)."""
+
+    rate_hz: float = 10.0
+    noise_std: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    delay_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class ImuSpec:
+    """IMU: accelerometer noise std (m/s^2) and bias [x, y] (m/s^2), gyro noise std (rad/s),
+    gravity compensator (``none``/``static``/``dynamic``), its ``T_lp`` (s) or ``k_c`` (1/s),
+    delay (s)."""
+
+    acc_noise_std: float = 0.0
+    acc_bias: tuple[float, float] = (0.0, 0.0)
+    gyro_noise_std: float = 0.0
+    compensator: str = "dynamic"
+    T_lp_s: float = 20.0
+    k_c: float = 0.05
+    delay_s: float = 0.0
+
+
+class PositionSensor:
+    """Samples eta_total + noise every ``n_rate`` base steps; a sample taken at step j is
+    delivered at step j + ``n_delay`` (None at the steps without a new sample)."""
+
+    def __init__(self, spec: PositionSensorSpec, h: float, n_steps: int, rng: np.random.Generator):
+        self.n_rate = max(1, int(round(1.0 / (spec.rate_hz * h))))
+        self.n_delay = int(round(spec.delay_s / h))
+        self.noise = (rng.standard_normal((n_steps, 3)) * np.asarray(spec.noise_std)[None, :]).tolist()
+        self._buf: list = [None] * (self.n_delay + 1)
+
+    def measure(self, k: int, eta_total: tuple) -> tuple | None:
+        nb = self.n_delay + 1
+        n = self.noise[k]
+        self._buf[k % nb] = (eta_total[0] + n[0], eta_total[1] + n[1], eta_total[2] + n[2])
+        j = k - self.n_delay          # the sample taken at step j arrives now
+        if j < 0 or j % self.n_rate != 0:
+            return None
+        return self._buf[j % nb]
+
+
+class Imu:
+    """Accelerometers (surge, sway, heave), yaw/roll/pitch gyros and the gravity compensator.
+
+    :meth:`measure` returns (a^_x, a^_y, r_m): compensated surge and sway acceleration (m/s^2)
+    and the measured yaw rate (rad/s), ``n_delay`` steps late.
+    """
+
+    def __init__(self, spec: ImuSpec, h: float, n_steps: int, rng: np.random.Generator):
+        if spec.compensator not in COMPENSATORS:
+            raise ValueError(f"compensator must be one of {COMPENSATORS}; got {spec.compensator!r}")
+        self.spec, self.h = spec, h
+        self.acc_noise = (rng.standard_normal((n_steps, 3)) * spec.acc_noise_std).tolist()
+        self.gyro_noise = (rng.standard_normal((n_steps, 3)) * spec.gyro_noise_std).tolist()
+        self.n_delay = int(round(spec.delay_s / h))
+        self._buf: list = [(0.0, 0.0, 0.0)] * (self.n_delay + 1)
+        self._lp_a = math.exp(-h / spec.T_lp_s)
+        self._f_lp: list[float] | None = None
+        self._att = [0.0, 0.0]  # roll, pitch estimates of the dynamic compensator
+
+    @staticmethod
+    def specific_force(acc_x: float, acc_y: float, u: float, v: float, r: float, phi: float,
+                       theta: float) -> tuple[float, float, float]:
+        """Error-free specific force (3.18) in the body frame (heave motion neglected)."""
+        g = GRAVITY
+        return (acc_x - r * v + g * math.sin(theta), acc_y + r * u - g * math.sin(phi) * math.cos(theta),
+                -g * math.cos(phi) * math.cos(theta))
+
+    @staticmethod
+    def attitude_from_force(fx: float, fy: float, fz: float) -> tuple[float, float]:
+        """Roll and pitch of a vessel at rest from f = -g^b, (3.22)-(3.24)."""
+        return math.atan2(-fy, -fz), math.atan2(fx, math.sqrt(fy * fy + fz * fz))
+
+    def measure(self, k: int, acc_x: float, acc_y: float, u: float, v: float, r: float,
+                phi: float, theta: float, p: float, q: float) -> tuple[float, float, float]:
+        sp = self.spec
+        fx, fy, fz = self.specific_force(acc_x, acc_y, u, v, r, phi, theta)
+        n = self.acc_noise[k]
+        fx += sp.acc_bias[0] + n[0]
+        fy += sp.acc_bias[1] + n[1]
+        fz += n[2]
+        gn = self.gyro_noise[k]
+        r_m = r + gn[0]
+        if sp.compensator == "none":
+            ax, ay = fx, fy
+        else:
+            if sp.compensator == "static":
+                if self._f_lp is None:
+                    self._f_lp = [fx, fy, fz]
+                a = self._lp_a
+                lp = self._f_lp
+                lp[0] = a * lp[0] + (1 - a) * fx
+                lp[1] = a * lp[1] + (1 - a) * fy
+                lp[2] = a * lp[2] + (1 - a) * fz
+                ph, th = self.attitude_from_force(lp[0], lp[1], lp[2])
+            else:
+                ph_a, th_a = self.attitude_from_force(fx, fy, fz)
+                att, kc, h = self._att, sp.k_c, self.h
+                att[0] += h * ((p + gn[1]) + kc * (ph_a - att[0]))
+                att[1] += h * ((q + gn[2]) + kc * (th_a - att[1]))
+                ph, th = att
+            g = GRAVITY
+            ax = fx - g * math.sin(th)                       # (3.29): a^ = y_acc + g^b(phi^, theta^)
+            ay = fy + g * math.sin(ph) * math.cos(th)
+        if self.n_delay == 0:
+            return ax, ay, r_m
+        slot = k % (self.n_delay + 1)
+        self._buf[slot] = (ax, ay, r_m)
+        return self._buf[(k - self.n_delay) % (self.n_delay + 1)] if k >= self.n_delay else self._buf[slot]
