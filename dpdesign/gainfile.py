@@ -26,7 +26,7 @@ from .atomic import write_text_atomic
 from .closedloop import AccelerationFilter, ClosedLoop, closed_loop
 from .controller import Design
 from .errors import GainFileError
-from .validate import Node, check_symmetric_pd, load_yaml
+from .validate import Node, check_symmetric_pd, display_path, load_yaml
 
 GAINS_SCHEMA = "dpdesign.gains/1"
 
@@ -108,9 +108,9 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
             for label, (inp, out, cn) in analysis.norms.items()
         },
         "provenance": {
-            "spec": str(design.spec_path) if design.spec_path else None,
+            "spec": display_path(design.spec_path),
             "spec_sha256": design.spec_sha256,
-            "vessel_spec": str(design.vessel.source) if design.vessel.source else None,
+            "vessel_spec": display_path(design.vessel.source),
             "vessel_sha256": design.vessel.sha256,
             "dpdesign_version": __version__,
             "solver": r.solver, "solver_version": r.solver_version,

@@ -275,6 +275,21 @@ def resolve_relative(base_file: str | Path, ref: str) -> Path:
     return (Path(base_file).parent / p).resolve()
 
 
+def display_path(p: str | Path | None) -> str | None:
+    """A path for provenance records: relative to the working directory when below it,
+    so that committed gain files do not carry one machine's absolute paths."""
+    if p is None:
+        return None
+    import os
+
+    ap = os.path.abspath(p)
+    try:
+        rel = os.path.relpath(ap)
+    except ValueError:  # pragma: no cover - another drive
+        return ap
+    return ap if rel.startswith("..") else rel
+
+
 def sha256_of(obj: Mapping[str, Any] | str | bytes) -> str:
     if isinstance(obj, bytes):
         return hashlib.sha256(obj).hexdigest()

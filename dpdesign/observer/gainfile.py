@@ -22,7 +22,7 @@ from ..errors import GainFileError
 from ..gainfile import dump_gain_document, plain
 from ..rmax import RmaxResult, check_certificate
 from ..solvers import solver_version
-from ..validate import Node, load_yaml
+from ..validate import Node, display_path, load_yaml
 from .consistent import ConsistentObserver, StructuredPResult
 
 OBSERVER_GAINS_SCHEMA = "dpdesign.observer-gains/1"
@@ -78,8 +78,8 @@ def observer_document(design, rmax: RmaxResult, cons: ConsistentObserver | None,
             "gains": cons.gains.as_dict(), "bias_time_constant_inverse_1_s": cons.Tb_inv,
             "structured_P": None if struct is None else {**struct.as_dict(),
                                                          "P": struct.P if struct.P is not None else None}},
-        "provenance": {"spec": str(spec.path), "spec_sha256": spec.sha256,
-                       "vessel_spec": str(v.source) if v.source else None, "dpdesign_version": __version__,
+        "provenance": {"spec": display_path(spec.path), "spec_sha256": spec.sha256,
+                       "vessel_spec": display_path(v.source), "dpdesign_version": __version__,
                        "cvxpy": solver_version("cvxpy"), "clarabel": solver_version("CLARABEL")},
     }
     return plain(doc)

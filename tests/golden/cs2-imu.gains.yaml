@@ -558,7 +558,7 @@ consistent_observer:
     - solver: CLARABEL
       status: optimal
       margin: 0.013611705292575473
-    elapsed_s: 0.1165437650001877
+    elapsed_s: 0.26178936699943733
     P:
     - [7.953423989018902, 0.0, 0.0, -0.04895752405155801, -4.882579936869929e-09, 0.0, -0.7179128402558234, -1.5529108742557776e-09,
       0.0, -0.07850639984917711, 1.0488548083522015e-09, 0.0, 3.9911835233151227, 1.8512567241668306e-08, 0.0, 0.013311188281181647,
@@ -618,7 +618,7 @@ consistent_observer:
 provenance:
   spec: specs/observers/cs2-imu.yaml
   spec_sha256: 0d35c0b579db451f47740b7ff39834a7e6e80985445446e6df2011ead41c9178
-  vessel_spec: /work/main/specs/vessels/cybership2.yaml
+  vessel_spec: specs/vessels/cybership2.yaml
   dpdesign_version: 0.1.0
   cvxpy: 1.9.3
   clarabel: 0.11.1

@@ -382,7 +382,7 @@ consistent_observer:
     - solver: CLARABEL
       status: optimal
       margin: 0.026801658507754383
-    elapsed_s: 0.03535525699999198
+    elapsed_s: 0.07276634699974238
     P:
     - [0.0413138805965479, 0.0, 0.0, -0.0011939672386136323, -2.3032219472007407e-22, 0.0, -0.001450662065215649, 3.69107435779962e-22,
       0.0, -4.136271788498966e-05, 5.919773435170841e-25, 0.0, 0.0018344702304264767, 3.3211479506930798e-21, 0.0, 0.003379330273950927,
@@ -442,7 +442,7 @@ consistent_observer:
 provenance:
   spec: specs/observers/cs2-position.yaml
   spec_sha256: 198215c9936b6ffec5cbad2cbbd509a853a5bff1f69463eb271be1a07c60143a
-  vessel_spec: /work/main/specs/vessels/cybership2.yaml
+  vessel_spec: specs/vessels/cybership2.yaml
   dpdesign_version: 0.1.0
   cvxpy: 1.9.3
   clarabel: 0.11.1
