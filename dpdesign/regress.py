@@ -44,10 +44,19 @@ def _rel(a: float, b: float, floor: float = 1e-300) -> float:
     return float(abs(a - b) / max(abs(a), abs(b), floor))
 
 
+#: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy), so for
+#: ``method: lmi`` the closed loop is compared loosely and the promises (bounds, r_max) tightly.
+LMI_POLE_RTOL = 1e-3
+LMI_NORM_RTOL = 1e-4
+
+
 def compare_documents(golden: dict, current: dict) -> list[Comparison]:
     """Compare a golden gain document with a freshly synthesised one."""
     name = current.get("name", "?")
     out: list[Comparison] = []
+    lmi = current.get("method") == "lmi"
+    pole_rtol = LMI_POLE_RTOL if lmi else POLE_RTOL
+    norm_rtol = LMI_NORM_RTOL if lmi else NORM_RTOL
     gp = sorted((complex(*p) for p in golden["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
     cp_ = sorted((complex(*p) for p in current["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
     if len(gp) != len(cp_):
@@ -56,7 +65,7 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
         worst = max((abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)), default=0.0)
         k = int(np.argmax([abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)])) if gp else 0
         out.append(Comparison(name, f"poles (worst: #{k})", abs(gp[k]) if gp else 0.0,
-                              abs(cp_[k]) if cp_ else 0.0, float(worst), POLE_RTOL))
+                              abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
     out.append(Comparison(name, "rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
                           _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), RMAX_RTOL_FACTOR * rtol))
@@ -64,9 +73,9 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
         cn = current.get("norms", {}).get(label)
         for q in ("hinf", "h2", "energy_to_peak"):
             if cn is None:
-                out.append(Comparison(name, f"{label} {q}", gn[q], float("nan"), float("inf"), NORM_RTOL))
+                out.append(Comparison(name, f"{label} {q}", gn[q], float("nan"), float("inf"), norm_rtol))
             else:
-                out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), NORM_RTOL))
+                out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), norm_rtol))
     if current.get("method") in DETERMINISTIC_METHODS:
         for g in ("Ki", "Kp", "Kd", "Ka"):
             a = np.array(golden["gains"].get(g) or [], dtype=float)

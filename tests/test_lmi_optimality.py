@@ -1,0 +1,58 @@
+"""LMI optimum vs independent Riccati optima (game Riccati bisection for H-inf, LQR for H2),
+achieved norms of the returned K, tightness (thesis (5.31), (5.33); refs in lmi_reference)."""
+
+import numpy as np
+import pytest
+
+from dpdesign.errors import InfeasibleError
+from dpdesign.lmi import DesignGoals, LmiSynthesizer
+from dpdesign.norms import h2, hinf_hamiltonian
+
+from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
+
+PLANTS = generic_plants()
+NAMES = sorted(PLANTS)
+
+
+def _ref(p, obj):
+    args = (p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
+    return hinf_riccati_optimum(*args) if obj == "hinf" else h2_riccati_optimum(*args)
+
+
+def _achieved(p, K, obj):
+    A, C = p.A - p.B_u @ K, p.C_z - p.D_zu @ K
+    return hinf_hamiltonian(A, p.B_w, C).value if obj == "hinf" else h2(A, p.B_w, C)
+
+
+def test_plants_have_cross_terms_and_one_is_ill_conditioned():
+    assert len(PLANTS) >= 5
+    for p in PLANTS.values():
+        assert np.linalg.norm(p.C_z.T @ p.D_zu) > 0
+    assert np.linalg.cond(PLANTS["random4-illscaled"].A) > 1e6
+
+
+@pytest.mark.parametrize("obj", ["hinf", "h2"])
+@pytest.mark.parametrize("name", NAMES)
+def test_optimum_matches_riccati(name, obj):
+    p = PLANTS[name]
+    ref = _ref(p, obj)
+    r = LmiSynthesizer(p, DesignGoals(obj)).solve()
+    bound = r.objective_value
+    achieved = _achieved(p, r.K, obj)
+    assert abs(bound - ref) / ref < 1e-3          # LMI optimum = Riccati optimum
+    assert abs(achieved - ref) / ref < 1e-3        # K achieves it (independent norm)
+    assert achieved <= bound                       # the bound is never below the achieved norm
+    assert bound >= ref * (1 - 1e-6)               # no bound below the true optimum
+
+
+@pytest.mark.parametrize("obj", ["hinf", "h2"])
+@pytest.mark.parametrize("name", ["random4", "random4-illscaled", "supply-vessel-dp"])
+def test_tightness(name, obj):
+    p = PLANTS[name]
+    ref = _ref(p, obj)
+    with pytest.raises(InfeasibleError) as ei:
+        LmiSynthesizer(p, DesignGoals(obj, **{f"{obj}_bound": 0.999 * ref})).solve()
+    assert ei.value.exit_code == 4
+    assert ("H-inf bound" if obj == "hinf" else "H2 bound") in ei.value.message
+    r = LmiSynthesizer(p, DesignGoals(obj, **{f"{obj}_bound": 1.001 * ref})).solve()
+    assert r.objective_value <= 1.001 * ref
