@@ -4,8 +4,8 @@ core; prints the real-time factor and the time per step of each block.
 
     /work/venv/bin/python benchmarks/bench_sim.py [GAINFILE] [--observer]
 
-``--observer`` replaces the perfect estimator by the linear observer of
-specs/observers/cs2-imu.yaml (designed on the fly).
+By default the perfect estimator replaces the scenario's; ``--observer`` keeps the scenario's
+linear observer (specs/observers/cs2-imu.yaml, designed on the fly, fed the produced thrust).
 """
 
 from __future__ import annotations
@@ -28,7 +28,10 @@ def main(argv: list[str]) -> None:
     gain = Path(args[0]) if args else ROOT / "out/gains/cs2-afb-high.gains.yaml"
     scn = load_scenario(ROOT / "specs/scenarios/cs2-head-seas.yaml")
     if "--observer" in argv:
-        scn = replace(scn, estimator="observer", observer_spec=ROOT / "specs/observers/cs2-imu.yaml")
+        scn = replace(scn, estimator="observer", observer_spec=ROOT / "specs/observers/cs2-imu.yaml",
+                      observer_gains=None, thrust_input="produced")
+    else:
+        scn = replace(scn, estimator="perfect")
     gf = load_gain_file(gain)
     t0 = time.perf_counter()
     res = simulate(scn, gf, seed=0)

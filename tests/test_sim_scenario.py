@@ -49,6 +49,8 @@ def test_shipped_scenarios_load_with_thesis_values():
     (lambda d: d["allocation"].update(alpha_max_deg=[0, 95]), "allocation.alpha_max_deg", "95"),
     (lambda d: d.update(drift={"coefficient_N_per_m2": [-1, 0, 0]}), "drift", None),
     (lambda d: d.update(estimator={"type": "kalman"}), "estimator.type", "'kalman'"),
+    (lambda d: d.update(estimator={"type": "perfect", "thrust_input": "produced"}), "estimator.thrust_input",
+     "type 'perfect'"),
     (lambda d: d["sensors"]["position"].update(noise_std=[0.1, 0.1]), "sensors.position.noise_std", "2 numbers"),
 ])
 def test_bad_scenarios_are_refused_with_key_and_found(tmp_path, mutate, key, found):

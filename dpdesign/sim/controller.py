@@ -43,10 +43,11 @@ class DiscreteController:
         self.M, self.D = gains.M, gains.D
         self.xi = np.zeros(3)
         self.a_f = np.zeros(self.n_a)
+        self._eta_e = np.zeros(3)
 
-    def step(self, eta_hat: np.ndarray, nu_hat: np.ndarray, y_a: np.ndarray, eta_d: np.ndarray,
-             nu_d: np.ndarray, nud_d: np.ndarray) -> np.ndarray:
-        """tau_k (body, N, N, N m) and the state update to k + 1."""
+    def output(self, eta_hat: np.ndarray, nu_hat: np.ndarray, eta_d: np.ndarray, nu_d: np.ndarray,
+               nud_d: np.ndarray) -> np.ndarray:
+        """tau_k (body, N, N, N m) from the current controller state (xi_k, a_f,k); no state change."""
         eta_e = eta_hat - eta_d
         eta_e[2] = (eta_e[2] + math.pi) % (2.0 * math.pi) - math.pi
         nu_e = nu_hat - nu_d
@@ -55,8 +56,20 @@ class DiscreteController:
         tau = -(self.Ki @ (RT @ self.xi)) - self.Kp @ (RT @ eta_e) - self.Kd @ nu_e
         if self.n_a:
             tau -= self.Ka @ self.a_f
-            self.a_f = self.Phi_f @ self.a_f + self.Gamma_f @ y_a
         if self.feedforward:
             tau += self.M @ nud_d + self.D @ nu_d
-        self.xi = self.xi + self.T_c * eta_e
+        self._eta_e = eta_e
+        return tau
+
+    def advance(self, y_a: np.ndarray) -> None:
+        """State update to k + 1 after :meth:`output`: xi += T_c eta_e,k, a_f by its ZOH with y_a,k."""
+        if self.n_a:
+            self.a_f = self.Phi_f @ self.a_f + self.Gamma_f @ y_a
+        self.xi = self.xi + self.T_c * self._eta_e
+
+    def step(self, eta_hat: np.ndarray, nu_hat: np.ndarray, y_a: np.ndarray, eta_d: np.ndarray,
+             nu_d: np.ndarray, nud_d: np.ndarray) -> np.ndarray:
+        """tau_k and the state update to k + 1 with an acceleration y_a known before tau_k."""
+        tau = self.output(eta_hat, nu_hat, eta_d, nu_d, nud_d)
+        self.advance(y_a)
         return tau

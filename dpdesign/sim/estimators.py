@@ -1,11 +1,23 @@
 """Pluggable state estimators for the closed loop (certainty equivalence, thesis 5.4.3,
 (5.71)-(5.72): the controller uses the estimates as if they were the states).
 
-An estimator has ``update(k, y_eta, y_acc, y_r, tau, truth) -> (eta^, nu^, nu'^)`` called
-once per base step: ``y_eta`` the newest position/heading sample or None, ``y_acc`` the
-compensated surge and sway accelerations, ``y_r`` the measured yaw rate, ``tau`` the
-commanded force of the last control step (body, N, N, N m), ``truth`` the low-frequency
-plant state and acceleration (only :class:`PerfectEstimator` may look at it).
+An estimator is called in two phases every base step k, in the order a digital DP system
+runs them:
+
+1. ``estimate(k, y_eta, y_acc, y_r, truth) -> (eta^_k, nu^_k)``: ``y_eta`` the newest
+   position/heading sample or None, ``y_acc`` the compensated surge and sway accelerations,
+   ``y_r`` the measured yaw rate, ``truth`` the low-frequency plant state and acceleration
+   (only :class:`PerfectEstimator` may look at it).  The controller then computes tau_k.
+2. ``propagate(tau_k) -> nu'^_k``: the force commanded for [t_k, t_k+1) (body, N, N, N m;
+   held between control updates); returns the acceleration estimate and advances to k + 1.
+
+The observer must be propagated with the force the plant actually receives over the step.
+Feeding it the force of the *previous* control update (a single ``update`` call before the
+controller) makes the observer's input lag the plant's by one base step at every control
+update; its acceleration output has a direct feed-through from tau (nu'^ contains
+M^-1 tau, :func:`dpdesign.observer.model.observer_system`), so with acceleration feedback
+(tau = -Ka a_f + ..., a_f driven by nu'^) that lag closes a delayed loop of gain about
+Ka M^-1 around the controller's filter.
 
 * :class:`PerfectEstimator`: the true low-frequency eta, nu, nu' (ideal wave filtering).
 * :class:`LinearObserverEstimator`: the linear observer of an observer gain file
@@ -31,10 +43,16 @@ from ..errors import GainFileError
 
 
 class Estimator(Protocol):
+    """Two phases per base step k (module docstring): :meth:`estimate` gives eta^_k, nu^_k for
+    the controller, then :meth:`propagate` receives the force tau_k the controller commands for
+    [t_k, t_k+1) and returns nu'^_k and advances to k + 1."""
+
     name: str
 
-    def update(self, k: int, y_eta, y_acc: tuple, y_r: float, tau: np.ndarray,
-               truth: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+    def estimate(self, k: int, y_eta, y_acc: tuple, y_r: float,
+                 truth: tuple) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def propagate(self, tau: np.ndarray) -> np.ndarray: ...
 
 
 class PerfectEstimator:
@@ -42,9 +60,16 @@ class PerfectEstimator:
 
     name = "perfect"
 
-    def update(self, k, y_eta, y_acc, y_r, tau, truth):
+    def __init__(self):
+        self._nud = np.zeros(3)
+
+    def estimate(self, k, y_eta, y_acc, y_r, truth):
         s, nud = truth
-        return np.array(s[:3]), np.array(s[3:]), np.array(nud)
+        self._nud = np.array(nud)
+        return np.array(s[:3]), np.array(s[3:])
+
+    def propagate(self, tau):
+        return self._nud.copy()
 
 
 def zoh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
@@ -55,6 +80,19 @@ def zoh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]
     blk[:n, n:] = B * h
     E = expm(blk)
     return E[:n, :n], E[:n, n:]
+
+
+def foh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact first-order-hold (triangle-hold) discretisation for inputs that are linear between
+    samples: x_{k+1} = Phi x_k + Gamma1 u_k + Gamma2 (u_{k+1} - u_k), with
+    [Phi, Gamma1, Gamma2] the first block row of expm([[A h, B h, 0], [0, 0, I], [0, 0, 0]])."""
+    n, m = A.shape[0], B.shape[1]
+    blk = np.zeros((n + 2 * m, n + 2 * m))
+    blk[:n, :n] = A * h
+    blk[:n, n:n + m] = B * h
+    blk[n:n + m, n + m:] = np.eye(m)
+    E = expm(blk)
+    return E[:n, :n], E[:n, n:n + m], E[:n, n + m:]
 
 
 _POS_IN = {"y_x": 0, "y_y": 1, "y_psi": 2}
@@ -107,7 +145,18 @@ class LinearObserverEstimator:
             raise GainFileError(mats.name, "state_space.inputs", f"inputs the simulator measures {sorted(known)}",
                                 f"{bad}")
         self.inputs = mats.inputs
-        self.Phi, self.Gamma = zoh(mats.A, mats.B, h)
+        taus = ("tau_surge", "tau_sway", "tau_yaw")
+        meas = [i for i, nm in enumerate(mats.inputs) if nm not in taus]
+        tcol = [i for i, nm in enumerate(mats.inputs) if nm in taus]
+        # measurements: first-order hold (samples of continuous signals); tau: zero-order hold (it
+        # is held).  The state kept is xi = x - Gamma2 y (module docstring).
+        self.Phi, G1, G2 = foh(mats.A, mats.B[:, meas], h)
+        _, Gt = zoh(mats.A, mats.B[:, tcol], h)
+        self.Gamma = np.zeros_like(mats.B)
+        self.Gamma[:, meas] = G1 + self.Phi @ G2 - G2
+        self.Gamma[:, tcol] = Gt
+        self.G2 = np.zeros_like(mats.B)
+        self.G2[:, meas] = G2
         self.C, self.D = mats.C[self._out], mats.D[self._out]
         # Earth-fixed 3-blocks: S_z[k:k+3, k:k+3] == S^T
         n = mats.A.shape[0]
@@ -118,10 +167,22 @@ class LinearObserverEstimator:
         self._u = np.zeros(len(mats.inputs))
         self._y_eta = None
         self._sel = {name: i for i, name in enumerate(mats.inputs)}
+        self._tau_idx = [(taus.index(nm), i) for i, nm in enumerate(mats.inputs) if nm in taus]
+        self._meas = [(nm, i) for i, nm in enumerate(mats.inputs) if nm not in taus]
+        self._zb = self.z
+        self._xb = self.z
+        self._cs = (1.0, 0.0)
+        self._fresh = True
+        bnames = ("b_x_hat", "b_y_hat", "b_psi_hat")
+        self._ib = [mats.outputs.index(b) for b in bnames] if all(b in mats.outputs for b in bnames) else None
+        self._Cb = mats.C[self._ib] if self._ib is not None else None
 
     def _rotate(self, z: np.ndarray, psi: float) -> np.ndarray:
         """T(psi) z: rotate every Earth-fixed (x, y) pair by R(psi)."""
-        c, s = math.cos(psi), math.sin(psi)
+        return self._rotate_cs(z, math.cos(psi), math.sin(psi))
+
+    def _rotate_cs(self, z: np.ndarray, c: float, s: float) -> np.ndarray:
+        """T(psi) z with c = cos(psi), s = sin(psi)."""
         out = z.copy()
         zx, zy = z[self._ix], z[self._iy]
         out[self._ix] = c * zx - s * zy
@@ -134,10 +195,12 @@ class LinearObserverEstimator:
         # eta block: the Earth-fixed block reproducing eta in the output map
         Ceta = self.C[:3]
         sol, *_ = np.linalg.lstsq(Ceta, np.asarray(eta0, dtype=float), rcond=None)
-        self.z = sol
+        self.z = sol                  # x (Earth frame); converted to xi at the first estimate
+        self._fresh = True
         self._y_eta = np.asarray(eta0, dtype=float)
 
-    def update(self, k, y_eta, y_acc, y_r, tau, truth):
+    def estimate(self, k, y_eta, y_acc, y_r, truth):
+        """eta^_k, nu^_k (no feed-through from u: the state part of C); stores u_k's measurements."""
         if y_eta is not None:
             self._y_eta = np.asarray(y_eta, dtype=float)
         if self._y_eta is None:
@@ -145,18 +208,42 @@ class LinearObserverEstimator:
         y = self._y_eta
         psi = float(y[2])
         c, s = math.cos(psi), math.sin(psi)
+        self._cs = (c, s)
         u, sel = self._u, self._sel
         # rotated position measurement R^T(psi) y1 (the psi component is not rotated)
         vals = {"y_x": c * y[0] + s * y[1], "y_y": -s * y[0] + c * y[1], "y_psi": y[2], "y_r": y_r,
-                "y_udot": y_acc[0], "y_vdot": y_acc[1], "tau_surge": tau[0], "tau_sway": tau[1], "tau_yaw": tau[2]}
-        for name, i in sel.items():
+                "y_udot": y_acc[0], "y_vdot": y_acc[1]}
+        for name, i in self._meas:
             u[i] = vals[name]
         zb = self._rotate(self.z, -psi)
-        est = self.C @ zb + self.D @ u
-        zb = self.Phi @ zb + self.Gamma @ u
-        self.z = self._rotate(zb, psi)
-        eta = np.array([c * est[0] - s * est[1], s * est[0] + c * est[1], est[2]])
-        return eta, est[3:6].copy(), est[6:9].copy()
+        if self._fresh:               # z held x_0: xi_0 = x_0 - Gamma2 y_0
+            zb = zb - self.G2 @ u
+            self._fresh = False
+        self._zb = zb
+        self._xb = xb = zb + self.G2 @ u
+        e6 = self.C[:6] @ xb
+        eta = np.array([c * e6[0] - s * e6[1], s * e6[0] + c * e6[1], e6[2]])
+        return eta, e6[3:6].copy()
+
+    def bias(self) -> np.ndarray | None:
+        """The Earth-fixed bias estimate b^ (N, N, N m) of the current state, if the observer outputs it."""
+        if self._ib is None:
+            return None
+        psi = float(self._y_eta[2]) if self._y_eta is not None else 0.0
+        b = self._Cb @ self._xb
+        c, s = math.cos(psi), math.sin(psi)
+        return np.array([c * b[0] - s * b[1], s * b[0] + c * b[1], b[2]])
+
+    def propagate(self, tau):
+        """nu'^_k = C_nud x_k + D_nud [y_k, tau_k]; then xi_k+1 = T(psi)(Phi xi^b_k + Gamma u_k)."""
+        u = self._u
+        for j, i in self._tau_idx:
+            u[i] = tau[j]
+        zb = self._zb
+        nud = self.C[6:9] @ self._xb + self.D[6:9] @ u
+        c, s = self._cs
+        self.z = self._rotate_cs(self.Phi @ zb + self.Gamma @ u, c, s)
+        return nud
 
 
 def observer_matrices_from_system(system, name: str = "observer") -> ObserverMatrices:

@@ -151,6 +151,7 @@ def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float
     cur, wind = scn.current, scn.wind
     every = scn.control_every
     acc_est = scn.acceleration_input == "estimate"
+    produced = scn.thrust_input == "produced"
     report_every = max(1, n // 50)
     col_t = [C[k] for k in ("x", "y", "psi")]
     col_lf = [C[k] for k in ("x_lf", "y_lf", "psi_lf", "u", "v", "r")]
@@ -177,56 +178,63 @@ def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float
         eta_t = (s[0] + cp * wp[0] - sp * wp[1], s[1] + sp * wp[0] + cp * wp[1], s[2] + wp[2])
         y_eta = pos_sensor.measure(k, eta_t)
         ax, ay, r_m = imu.measure(k, nud[0] + wa[0], nud[1] + wa[1], s[3] + wv[0], s[4] + wv[1], s[5] + wv[2],
-                                  wp[3], wp[4], wv[3], wv[4])
+                                  wp[3], wp[4])
         c2 = clock()
-        eta_h, nu_h, nud_h = est.update(k, y_eta, (ax, ay), r_m, tau_c, (s, nud))
+        eta_h, nu_h = est.estimate(k, y_eta, (ax, ay), r_m, (s, nud))
         c3 = clock()
         timings["sensors"] += c2 - c1
         timings["estimator"] += c3 - c2
-        if k % every == 0:
-            if acc_est:
-                ya[:] = nud_h
-            else:
-                ya[0], ya[1], ya[2] = ax, ay, 0.0
-            tau_c = ctrl.step(eta_h, nu_h, ya, ref.eta_d[k], ref.nu_d[k], ref.nud_d[k])
+        control = k % every == 0
+        if control:
+            tau_c = ctrl.output(eta_h, nu_h, ref.eta_d[k], ref.nu_d[k], ref.nud_d[k])
             c4 = clock()
             act.command(tau_c)
             c5 = clock()
             timings["controller"] += c4 - c3
             timings["allocation"] += c5 - c4
             c3 = c5
+        # actuator state at t_k, then the thrust produced over [t_k, t_k+1)
+        om, de = act.state()
+        for j in range(len(thr)):
+            col_om[j][k] = om[j]
+            col_de[j][k] = de[j]
+        if k < n:
+            act.track(h)
+        tau_applied = act.tau()
+        c4 = clock()
+        timings["thrusters"] += c4 - c3
+        # the observer is propagated with the force of [t_k, t_k+1): commanded or produced
+        nud_h = est.propagate(tau_applied if produced else tau_c)
+        c5 = clock()
+        timings["estimator"] += c5 - c4
+        if control:
+            if acc_est:
+                ya[:] = nud_h
+            else:
+                ya[0], ya[1], ya[2] = ax, ay, 0.0
+            ctrl.advance(ya)
+        c3 = clock()
+        timings["controller"] += c3 - c5
         # log the state at t_k
         for j in range(3):
             col_t[j][k] = eta_t[j]
             col_acc[j][k] = nud[j]
             col_tc[j][k] = tau_c[j]
+            col_tau[j][k] = tau_applied[j]
         for j in range(6):
             col_lf[j][k] = s[j]
         col_hat[0][k], col_hat[1][k], col_hat[2][k] = eta_h
         col_hat[3][k], col_hat[4][k], col_hat[5][k] = nu_h
         col_hat[6][k], col_hat[7][k], col_hat[8][k] = nud_h
         C["acc_x_meas"][k], C["acc_y_meas"][k], C["r_meas"][k] = ax, ay, r_m
-        om, de = act.state()
-        for j in range(len(thr)):
-            col_om[j][k] = om[j]
-            col_de[j][k] = de[j]
         c6 = clock()
         timings["logging"] += c6 - c3
         if k == n:
-            tp = act.tau()
-            for j in range(3):
-                col_tau[j][k] = tp[j]
             break
-        act.track(h)
-        tau_applied = act.tau()
-        for j in range(3):
-            col_tau[j][k] = tau_applied[j]
-        c7 = clock()
         tau_env = (tau_applied[0] + fk[0] + tw[0], tau_applied[1] + fk[1] + tw[1], tau_applied[2] + fk[2] + tw[2])
         s = plant.step(s, tau_env, nu_c, h)
         c8 = clock()
-        timings["thrusters"] += c7 - c6
-        timings["plant"] += c8 - c7
+        timings["plant"] += c8 - c6
         if progress is not None and k % report_every == 0:
             progress(k / n)
         if not all(map(math.isfinite, s)):

@@ -25,7 +25,9 @@ Keys (SI units; angles in degrees where the key says ``deg``):
                         ``imu`` {``acc_noise_std``, ``acc_bias`` [x, y], ``gyro_noise_std_deg_s``,
                         ``compensator`` (none/static/dynamic), ``T_lp_s``, ``k_c``, ``delay_s``}
 ``estimator``           ``type`` ``perfect`` or ``observer`` with ``observer_spec`` or
-                        ``observer_gains`` (path)
+                        ``observer_gains`` (path); ``thrust_input`` (``commanded``, default:
+                        the controller's tau_c; ``produced``: the thrust the thrusters
+                        deliver, computed from the shaft speeds and rudder angles)
 ``controller``          ``acceleration_input`` (``estimate``/``imu``), ``feedforward``
 ``reference``           ``centre_of_rotation_m`` [x, y]; ``setpoints``: list of {``time_s``,
                         ``eta`` [x m, y m, psi deg], ``ramp_s``}
@@ -56,6 +58,7 @@ from .waves import SeaState, WaveResponse
 
 SCENARIO_SCHEMA = "dpdesign.scenario/1"
 ESTIMATORS = ("perfect", "observer")
+THRUST_INPUTS = ("commanded", "produced")
 ALLOCATION_TYPES = ("thrusters", "ideal")
 _TOP = ["schema", "name", "description", "vessel", "plant", "duration_s", "analysis_start_s", "timing", "waves",
         "drift", "current", "wind", "sensors", "estimator", "controller", "reference", "allocation", "output"]
@@ -97,6 +100,7 @@ class Scenario:
     csv_every: int
     description: str = ""
     sha256: str = ""
+    thrust_input: str = "commanded"
 
     @property
     def n_steps(self) -> int:
@@ -215,10 +219,15 @@ def load_scenario(path: str | Path) -> Scenario:
                           i["k_c"].number(positive=True) if i.has("k_c") else 0.05,
                           i["delay_s"].number(nonnegative=True) if i.has("delay_s") else 0.0)
 
-    est, ospec, ogains = "perfect", None, None
+    est, ospec, ogains, thrust_in = "perfect", None, None, "commanded"
     if root.has("estimator"):
-        e = root["estimator"].mapping(["type", "observer_spec", "observer_gains"], ["type"])
+        e = root["estimator"].mapping(["type", "observer_spec", "observer_gains", "thrust_input"], ["type"])
         est = e["type"].string(ESTIMATORS)
+        if e.has("thrust_input"):
+            if est != "observer":
+                raise e["thrust_input"].fail("no thrust_input for estimator type 'perfect' (it reads no force)",
+                                             f"thrust_input with type '{est}'")
+            thrust_in = e["thrust_input"].string(THRUST_INPUTS)
         if est == "observer":
             if e.has("observer_spec") == e.has("observer_gains"):
                 raise e.fail("exactly one of observer_spec or observer_gains for estimator type 'observer'")
@@ -280,4 +289,4 @@ def load_scenario(path: str | Path) -> Scenario:
     return Scenario(name, Path(path), vessel, kind, nonlinear, coriolis, T, t0, h, int(round(ratio)), sea, ncomp,
                     resp, drift, current, wind, pos, imu, est, ospec, ogains, acc_in, ff, cor, sps, atype, alphas,
                     r_o, layout, limits, baseline, every,
-                    root["description"].string() if root.has("description") else "", loaded.sha256)
+                    root["description"].string() if root.has("description") else "", loaded.sha256, thrust_in)

@@ -19,6 +19,16 @@ Compensators in front of the estimator (3.19), a^ = y_acc + g^b(phi^, theta^):
 * ``dynamic`` (3.3.2, a vertical reference unit): roll and pitch by integrating the roll
   and pitch gyros, corrected towards (3.23)-(3.24) with gain ``k_c`` (a complementary
   filter, the first-order core of the DGC observer; gyro biases are not estimated).
+  The gyros are strapdown *angle-increment* outputs (the Litton LN-200 of Appendix E.2
+  delivers delta-angles): each sample is the integral of the body rate over the last base
+  step, i.e. for the small wave-induced angles the increment of roll and pitch, plus
+  ``h * gyro noise``.  (Integrating sampled rates by forward Euler instead, at h = 0.05 s
+  and the wave peak w0 = 8.4 rad/s, leads the true pitch by w0 h / 2 = 0.21 rad of phase:
+  a wave-frequency attitude error of 21 % of the pitch amplitude, g * 0.2 * theta, about
+  0.024 m/s^2 RMS in the head-seas scenario, ten times the low-frequency acceleration the
+  observer is meant to recover.)  The VRU starts aligned (the "init mode" of E.2, in which
+  the biases and attitude are settled before an experiment); aligning it from (3.23)-(3.24)
+  at one instant in waves would start it with the wave acceleration / g as attitude error.
 
 Neither removes the Coriolis term omega x nu1 (3.20).  Noise sequences are drawn once from
 the scenario seed (preallocated), delays are whole base steps.
@@ -96,7 +106,8 @@ class Imu:
         self._buf: list = [(0.0, 0.0, 0.0)] * (self.n_delay + 1)
         self._lp_a = math.exp(-h / spec.T_lp_s)
         self._f_lp: list[float] | None = None
-        self._att = [0.0, 0.0]  # roll, pitch estimates of the dynamic compensator
+        self._att: list[float] | None = None   # roll, pitch estimates of the dynamic compensator
+        self._prev = (0.0, 0.0)                 # true roll, pitch at the previous sample
 
     @staticmethod
     def specific_force(acc_x: float, acc_y: float, u: float, v: float, r: float, phi: float,
@@ -112,7 +123,10 @@ class Imu:
         return math.atan2(-fy, -fz), math.atan2(fx, math.sqrt(fy * fy + fz * fz))
 
     def measure(self, k: int, acc_x: float, acc_y: float, u: float, v: float, r: float,
-                phi: float, theta: float, p: float, q: float) -> tuple[float, float, float]:
+                phi: float, theta: float) -> tuple[float, float, float]:
+        """One IMU sample at step ``k``: body accelerations ``acc_x, acc_y`` (m/s^2), velocities
+        ``u, v, r`` and the true roll and pitch ``phi, theta`` (rad; the gyro angle increments
+        are their changes since the last sample)."""
         sp = self.spec
         fx, fy, fz = self.specific_force(acc_x, acc_y, u, v, r, phi, theta)
         n = self.acc_noise[k]
@@ -135,10 +149,14 @@ class Imu:
                 ph, th = self.attitude_from_force(lp[0], lp[1], lp[2])
             else:
                 ph_a, th_a = self.attitude_from_force(fx, fy, fz)
-                att, kc, h = self._att, sp.k_c, self.h
-                att[0] += h * ((p + gn[1]) + kc * (ph_a - att[0]))
-                att[1] += h * ((q + gn[2]) + kc * (th_a - att[1]))
+                kc, h = sp.k_c, self.h
+                if self._att is None:
+                    self._att, self._prev = [phi, theta], (phi, theta)
+                att, prev = self._att, self._prev
+                att[0] += (phi - prev[0]) + h * (gn[1] + kc * (ph_a - att[0]))
+                att[1] += (theta - prev[1]) + h * (gn[2] + kc * (th_a - att[1]))
                 ph, th = att
+                self._prev = (phi, theta)
             g = GRAVITY
             ax = fx - g * math.sin(th)                       # (3.29): a^ = y_acc + g^b(phi^, theta^)
             ay = fy + g * math.sin(ph) * math.cos(th)

@@ -27,9 +27,21 @@ drift:
   coefficient_N_per_m2: [-1400.0, 0.0, 0.0]
 sensors:
   position: {rate_hz: 10.0, noise_std: [0.001, 0.001, 0.1], delay_s: 0.0}
-  imu: {acc_noise_std: 0.005, acc_bias: [0.0, 0.0], gyro_noise_std_deg_s: 0.05, compensator: dynamic, k_c: 0.05}
+  # Litton LN-200 (Appendix E.2): accelerometer noise 120 micro-g = 0.0012 m/s^2 (1 sigma, Fig. 3.2);
+  # gyro angle random walk 0.1 deg/sqrt(h) (LN-200 class; not in the thesis) = 0.0075 deg/s per
+  # 20 Hz sample.  The VRU's attitude random walk, sigma_gyro sqrt(h / (2 k_c)), enters the
+  # compensated accelerations at frequencies about k_c, where the observer integrates them into
+  # nu^ (dpdesign/sim/sensors.py): with 0.05 deg/s it alone gave a 38 mm/s surge-velocity error.
+  imu: {acc_noise_std: 0.0012, acc_bias: [0.0, 0.0], gyro_noise_std_deg_s: 0.0075, compensator: dynamic, k_c: 0.05}
 estimator:
-  type: perfect           # ideal wave filtering; 'observer' with observer_spec: ../observers/cs2-imu.yaml
+  # Output feedback by certainty equivalence (5.71)-(5.72) with the simplified observer of 4.4;
+  # 'type: perfect' gives ideal wave filtering.  The observer is propagated with the thrust the
+  # thrusters produce (from shaft speeds and rudder angles): with the commanded thrust, the
+  # rate-limited thrusters' shortfall (0.55 N RMS with the high-gain AFB) acts on the observer
+  # as an unmodelled force.
+  type: observer
+  observer_spec: ../observers/cs2-imu.yaml
+  thrust_input: produced
 controller:
   acceleration_input: estimate   # the LF acceleration estimate (6.3.2)
 reference:
