@@ -150,6 +150,26 @@ def render_markdown(data: ReportData) -> str:
                  "because a slower filter passes less of the high-frequency part of the acceleration. "
                  "The thesis's 1.30 / 1.65 lie in the range the sweep covers.\n")
         L.append("![T_f sweep](tf_sweep.png)\n")
+    if data.summaries and any(s.method != "pole-placement" for s in data.summaries):
+        L.append("## Pole-placement and LMI designs compared\n")
+        L.append("Absolute numbers, recomputed from each gain file's closed loop (H-inf: Hamiltonian method; "
+                 "H2: Gramian). The LMI designs (thesis 5.3.2) state their promises in their specs and were "
+                 "certified at synthesis; the pole-placement designs (5.4.2) state none.\n")
+        L.append("| design | vessel | method | r_max [deg/s] (limit) | H-inf w1→x | H-inf w1→τ1 | H-inf w2→y | "
+                 "H-inf w3→ψ | H2 w1→x | slowest pole Re | min damping | max abs pole | LMI bound |")
+        L.append("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for s_ in data.summaries:
+            b = f"{s_.lmi_objective} {s_.lmi_bound:.4g}" if s_.lmi_bound is not None else "—"
+            L.append(f"| {s_.name} | {s_.vessel} | {s_.method} | {s_.rmax_deg_s:.1f} ({s_.limit_deg_s:g}) | "
+                     f"{s_.hinf['w1->x']:.4g} | {s_.hinf['w1->tau1']:.4g} | {s_.hinf['w2->y']:.4g} | "
+                     f"{s_.hinf['w3->psi']:.4g} | {s_.h2['w1->x']:.4g} | {s_.slowest_pole_re:.4g} | "
+                     f"{s_.min_damping:.3f} | {s_.max_abs_pole:.3g} | {b} |")
+        L.append("")
+        L.append("The LMI bound applies to the spec's weighted performance output (all channels at once), "
+                 "so it is not comparable entry by entry with the single-channel norms beside it.\n")
+        for vessel in data.other_bode:
+            slug = "".join(c if c.isalnum() else "_" for c in vessel.lower()).strip("_")
+            L.append(f"![Bode {vessel}](bode_{slug}.png)\n")
     L.append("## Bode plots (Fig. 6.1 and 6.2)\n")
     L.append("![w1 to x](bode_w1_x.png)\n")
     L.append("![w1 to tau1](bode_w1_tau1.png)\n")
@@ -205,6 +225,17 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 rows.append(row)
             wr.stage_text(out / f"{fname}.csv", _csv(rows))
             wr.stage_bytes(out / f"{fname}.png", bode_png(w, {n: data.bode[n][key] for n in names}, title))
+        for vessel, vb in data.other_bode.items():
+            slug = "".join(c if c.isalnum() else "_" for c in vessel.lower()).strip("_")
+            names_v = [k for k in vb if k != "w"]
+            wr.stage_bytes(out / f"bode_{slug}.png",
+                           bode_png(vb["w"], {n: vb[n]["x"] for n in names_v}, f"{vessel}: w1 to x"))
+        if data.summaries:
+            wr.stage_text(out / "designs.csv", _csv([
+                {"design": s_.name, "vessel": s_.vessel, "method": s_.method, "rmax_deg_s": s_.rmax_deg_s,
+                 **{f"hinf_{k}": v for k, v in s_.hinf.items()}, **{f"h2_{k}": v for k, v in s_.h2.items()},
+                 "slowest_pole_re": s_.slowest_pole_re, "min_damping": s_.min_damping,
+                 "max_abs_pole": s_.max_abs_pole} for s_ in data.summaries]))
         staged = [t for _, t in wr._staged]
     return staged
 

@@ -46,12 +46,37 @@ class DesignNumbers:
 
 
 @dataclass
+class DesignSummary:
+    """Absolute numbers of one design for the method comparison (pole placement vs LMI)."""
+
+    name: str
+    method: str
+    vessel: str
+    rmax_deg_s: float
+    limit_deg_s: float
+    hinf: dict[str, float]
+    h2: dict[str, float]
+    slowest_pole_re: float
+    min_damping: float
+    max_abs_pole: float
+    lmi_bound: float | None = None
+    lmi_objective: str | None = None
+
+
+#: channels of the comparison table: (input, output, label)
+SUMMARY_CHANNELS = (("w_surge", "x", "w1->x"), ("w_surge", "tau_surge", "w1->tau1"),
+                    ("w_sway", "y", "w2->y"), ("w_yaw", "psi", "w3->psi"))
+
+
+@dataclass
 class ReportData:
     baseline: str
     designs: list[DesignNumbers]
     tf_sweep: list[dict] = field(default_factory=list)
     bode: dict = field(default_factory=dict)  # name -> {"w": ..., "x": (mag_db, phase), "tau": ...}
     rtol: float = 1e-3
+    summaries: list[DesignSummary] = field(default_factory=list)
+    other_bode: dict = field(default_factory=dict)  # vessel name -> bode dict like ``bode``
 
 
 def _ka_text(gf: GainFile) -> str:
@@ -96,9 +121,43 @@ def bode(cl, inp: str, out: str, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return 20 * np.log10(np.abs(h)), np.rad2deg(np.unwrap(np.angle(h)))
 
 
+def summarize(g: GainFile, rmax_deg_s: float) -> DesignSummary:
+    """Absolute norms (Hamiltonian H-inf, Gramian H2) and pole statistics of one design."""
+    from .norms import h2
+
+    cl = g.closed_loop()
+    hinf, h2s = {}, {}
+    for inp, out, label in SUMMARY_CHANNELS:
+        ch = cl.channel(inp, out)
+        hinf[label] = hinf_hamiltonian(ch.A, ch.B, ch.C).value
+        h2s[label] = h2(ch.A, ch.B, ch.C)
+    p = cl.poles
+    damping = np.where(np.abs(p) > 0, -p.real / np.abs(p), 1.0)
+    lmi = (g.doc.get("lmi") or {}) if isinstance(g.doc.get("lmi"), dict) else {}
+    bounds = lmi.get("bounds") or {}
+    objective = lmi.get("objective") or (lmi.get("goals") or {}).get("objective")
+    bound = bounds.get(objective) if objective else None
+    return DesignSummary(g.name, str(g.doc.get("method", "")), str(g.doc["vessel"].get("name", "")), rmax_deg_s,
+                         g.yaw_rate_limit_deg_s, hinf, h2s, float(np.max(p.real)), float(np.min(damping)),
+                         float(np.max(np.abs(p))), bound, objective)
+
+
 def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sweep: bool = True,
                    progress=None) -> ReportData:
-    """Recompute every number of the report from the gain files (nothing is copied)."""
+    """Recompute every number of the report from the gain files (nothing is copied).
+
+    Tables 6.1-6.2 and the Bode plots of Fig. 6.1-6.2 use the designs for the baseline's
+    vessel; every design (any vessel) enters the method comparison with absolute numbers.
+    """
+    all_files = list(gainfiles)
+    if baseline is None:
+        pid = [g for g in gainfiles if g.Ka.size == 0 and g.doc.get("method") == "pole-placement"]
+        baseline = pid[0].name if pid else gainfiles[0].name
+    if baseline not in [g.name for g in gainfiles]:
+        raise ValueError(f"baseline '{baseline}' is not among the gain files {[g.name for g in gainfiles]}")
+    base_vessel = next(g for g in gainfiles if g.name == baseline).doc["vessel"].get("name")
+    others = [g for g in gainfiles if g.doc["vessel"].get("name") != base_vessel]
+    gainfiles = [g for g in gainfiles if g.doc["vessel"].get("name") == base_vessel]
     if baseline is None:
         pid = [g for g in gainfiles if g.Ka.size == 0]
         baseline = pid[0].name if pid else gainfiles[0].name
@@ -124,6 +183,16 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
                                   r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s, naive))
         bode_data[g.name] = {"x": bode(cl, "w_surge", "x", w), "tau": bode(cl, "w_surge", "tau_surge", w)}
     data = ReportData(baseline, rows, bode=bode_data, rtol=rtol)
+    rmax_of = {d.name: d.rmax_deg_s for d in rows}
+    for g in others:
+        if progress:
+            progress(f"report: {g.name}: r_max and norms ({g.doc['vessel'].get('name')})")
+        cl = g.closed_loop()
+        rmax_of[g.name] = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
+        vb = data.other_bode.setdefault(g.doc["vessel"].get("name"), {"w": np.logspace(-5, 1, 500)})
+        vb[g.name] = {"x": bode(cl, "w_surge", "x", vb["w"]), "tau": bode(cl, "w_surge", "tau_surge", vb["w"])}
+    data.summaries = [summarize(g, rmax_of[g.name]) for g in gainfiles + others]
+    del all_files
     if tf_sweep:
         base = next(g for g in gainfiles if g.name == baseline)
         bx, bt, bex, bet = _surge_norms(base.closed_loop())

@@ -110,7 +110,7 @@ def test_report_writes_everything(tmp_path, cs2_gainfiles):
     assert res.exit_code == 0, res.output
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == sorted(["report.md", "table61.csv", "table62.csv", "bode_w1_x.csv", "bode_w1_x.png",
-                            "bode_w1_tau1.csv", "bode_w1_tau1.png"])
+                            "bode_w1_tau1.csv", "bode_w1_tau1.png", "designs.csv"])
     md = (tmp_path / "report.md").read_text()
     assert "Table 6.1" in md and "Table 6.2" in md and "670" in md
     assert (tmp_path / "bode_w1_x.png").read_bytes()[:4] == b"\x89PNG"
