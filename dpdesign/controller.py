@@ -8,7 +8,7 @@ Keys and units:
 ``name``                            design name (gain file name stem)
 ``description``                     free text (optional)
 ``vessel``                          path of the vessel spec, relative to this file
-``method``                          ``pole-placement`` (5.4.2) (LMI synthesis: see issue 3)
+``method``                          ``pole-placement`` (5.4.2); ``lmi`` specs are read by dpdesign/lmi/spec.py
 ``tuning.Omega_rad_s``              diagonal of Omega (5.62), natural frequencies, rad/s
 ``tuning.Lambda``                   diagonal of Lambda (5.63), relative damping, -
 ``tuning.Ki``                       absolute integral gain (6.3): list of 3 (diagonal) or 3x3,
