@@ -107,7 +107,8 @@ def rmax_check(
     json_: bool = typer.Option(False, "--json", help="Print one JSON object per file (a list)."),
     rtol: Optional[float] = typer.Option(None, "--rtol", help="Relative bracket width (default: the file's)."),
 ):
-    """Recompute and certify r_max of each gain file and compare it with the limit.
+    """Recompute and certify r_max of each gain file (controller: Corollary 5.1; observer:
+    Theorem 4.2) and compare it with the limit.
 
     Exit 0 when every r_max >= limit, 1 when not, 2 for bad input.
     """
@@ -120,22 +121,44 @@ def rmax_check(
             raise InputError("--limit", None, "a positive yaw-rate limit in deg/s", f"{limit}")
         if rtol is not None and not (1e-6 <= rtol <= 0.1):
             raise InputError("--rtol", None, "a relative tolerance in [1e-6, 0.1]", f"{rtol}")
-        loaded = [load_gain_file(p) for p in gainfiles]
+        from .observer.gainfile import OBSERVER_GAINS_SCHEMA
+        from .validate import Node, load_yaml
+
+        jobs = []  # (path, name, A, S_T, mirror, limit from file, rtol, stored deg/s)
+        for p in gainfiles:
+            data = load_yaml(p, error=GainFileError, kind="gain file").data
+            if data.get("schema") == OBSERVER_GAINS_SCHEMA:
+                root = Node(data, str(p), error=GainFileError)
+                ss = root["state_space"]
+                A = ss["A"].matrix()
+                if A.shape[0] != A.shape[1]:
+                    raise ss["A"].fail("a square matrix", f"shape {A.shape}")
+                S_z = ss["S_z"].matrix(A.shape[0], A.shape[0])
+                lim = root["vessel"]["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
+                rt = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1) if root["rmax"].has("rtol") else 1e-3
+                jobs.append((p, root["name"].string(), A, S_z, None, lim, rt, data["rmax"].get("deg_s")))
+            else:
+                gf = load_gain_file(p)
+                cl = gf.closed_loop()
+                jobs.append((gf.path, gf.name, cl.A, cl.S_T, cl.mirror, gf.yaw_rate_limit_deg_s, gf.rtol,
+                             (gf.doc.get("rmax") or {}).get("deg_s")))
         out, all_ok = [], True
-        for gf in loaded:
-            cl = gf.closed_loop()
-            lim = limit if limit is not None else gf.yaw_rate_limit_deg_s
+        for path, name, A, S, mirror, lim_file, rt, stored in jobs:
+            lim = limit if limit is not None else lim_file
             try:
-                r = RmaxSolver(rtol=rtol or gf.rtol).solve(cl.A, cl.S_T, cl.mirror)
-                rec = {"file": str(gf.path), "name": gf.name, "rmax_rad_s": r.rmax_rad_s,
+                r = RmaxSolver(rtol=rtol or rt).solve(A, S, mirror)
+                rec = {"file": str(path), "name": name, "rmax_rad_s": r.rmax_rad_s,
                        "rmax_deg_s": r.rmax_deg_s, "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
                        "limit_deg_s": lim, "ok": bool(r.rmax_deg_s >= lim), "certificate": r.check.as_dict(),
-                       "solver": r.solver, "solves": r.solves, "elapsed_s": r.elapsed_s}
-                stored = (gf.doc.get("rmax") or {}).get("deg_s")
+                       "converged": r.converged, "solver": r.solver, "solves": r.solves,
+                       "elapsed_s": r.elapsed_s}
                 if stored is not None:
                     rec["stored_rmax_deg_s"] = stored
+                if not r.converged:
+                    _progress(f"warning: {name}: the bracket was closed by numerical trouble "
+                              f"({r.upper_reason}); the certified value is still a valid lower bound")
             except InfeasibleError as exc:
-                rec = {"file": str(gf.path), "name": gf.name, "rmax_rad_s": 0.0, "rmax_deg_s": 0.0,
+                rec = {"file": str(path), "name": name, "rmax_rad_s": 0.0, "rmax_deg_s": 0.0,
                        "limit_deg_s": lim, "ok": False, "reason": exc.message}
             all_ok &= rec["ok"]
             out.append(rec)

@@ -6,7 +6,9 @@ What must not drift, with the tolerances printed in the output:
 * certified r_max: relative 3 x the bisection tolerance (the bound is certified
   but its last digits depend on the solver's path);
 * norms (H-inf, H2, energy-to-peak): relative 1e-6;
-* raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9.
+* raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9;
+* LMI designs: the certified objective value 1e-3; poles, norms and r_max 5e-2 (the optimal
+  K is not unique, see LMI_OBJECTIVE_RTOL).
 """
 
 from __future__ import annotations
@@ -44,10 +46,13 @@ def _rel(a: float, b: float, floor: float = 1e-300) -> float:
     return float(abs(a - b) / max(abs(a), abs(b), floor))
 
 
-#: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy), so for
-#: ``method: lmi`` the closed loop is compared loosely and the promises (bounds, r_max) tightly.
-LMI_POLE_RTOL = 1e-3
-LMI_NORM_RTOL = 1e-4
+#: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy, and a
+#: solver or formulation change picks another one), so for ``method: lmi`` what must not
+#: drift is the certified objective value (tight) while the closed loop it happens to pick
+#: (poles, single-channel norms, r_max) is compared loosely.
+LMI_OBJECTIVE_RTOL = 1e-3
+LMI_POLE_RTOL = 5e-2
+LMI_NORM_RTOL = 5e-2
 
 
 def compare_documents(golden: dict, current: dict) -> list[Comparison]:
@@ -68,7 +73,16 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
                               abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
     out.append(Comparison(name, "rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
-                          _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), RMAX_RTOL_FACTOR * rtol))
+                          _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]),
+                          LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol))
+    if lmi:
+        gv = (golden.get("lmi") or {}).get("objective_value")
+        cv = (current.get("lmi") or {}).get("objective_value")
+        if gv is not None or cv is not None:
+            ok = gv is not None and cv is not None
+            out.append(Comparison(name, "LMI certified objective", gv if gv is not None else float("nan"),
+                                  cv if cv is not None else float("nan"),
+                                  _rel(gv, cv) if ok else float("inf"), LMI_OBJECTIVE_RTOL))
     for label, gn in golden.get("norms", {}).items():
         cn = current.get("norms", {}).get(label)
         for q in ("hinf", "h2", "energy_to_peak"):
