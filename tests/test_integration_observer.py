@@ -58,3 +58,18 @@ def test_report_refuses_tampered_observer_certificate(tmp_path):
     res = runner.invoke(app, ["report", str(p), "-o", str(tmp_path / "rep")])
     assert res.exit_code == 2 and "certificate" in res.output
     assert not (tmp_path / "rep").exists()
+
+
+def test_rmax_check_observer_gain_file():
+    """Theorem 4.2 re-certified from the stored linear observer; the recomputed bound agrees
+    with the stored one to the bracket tolerance, and a limit above it fails."""
+    import json
+
+    res = runner.invoke(app, ["rmax", "check", str(GOLDEN / "cs2-imu.gains.yaml"), "--json"])
+    assert res.exit_code == 0, res.output
+    rec = json.loads(res.stdout)[0]
+    assert abs(rec["rmax_deg_s"] - rec["stored_rmax_deg_s"]) <= 3e-3 * rec["stored_rmax_deg_s"]
+    assert rec["certificate"]["ok"] is True
+    res = runner.invoke(app, ["rmax", "check", str(GOLDEN / "cs2-imu.gains.yaml"), "--limit",
+                              str(1.01 * rec["rmax_deg_s"] * (1 + 3e-3))])
+    assert res.exit_code == 1
