@@ -1,9 +1,28 @@
-"""Benchmark of the LMI synthesis (dpdesign.lmi): time against state dimension, cached
-(compiled once, bounds as cvxpy Parameters) against a baseline that rebuilds the cvxpy
-problem from scratch for every call; and the Cybership II H-inf + region + r_max design.
+"""Benchmark of the LMI synthesis (dpdesign.lmi): time against state dimension and the
+Cybership II H-inf + region + r_max design against its 0.5 s target.
 
-Prints numbers and ratios only (no timed assertions).  Usage:
-    /work/venv/bin/python benchmarks/bench_lmi.py [n ...]      (default 9 11 20 40 80)
+Columns (seconds per synthesis, certificate excluded, scaling included where a new
+synthesizer is built):
+
+* ``first``    a new LmiSynthesizer: scaling, conic data built once, one direct Clarabel solve;
+* ``cached``   the same synthesizer re-solved with a new H-inf bound (the bound is a parameter
+               of the conic data; only Clarabel runs);
+* ``rebuild``  the baseline: a new synthesizer with the cvxpy formulation (``direct=False``),
+               i.e. the cvxpy problem built and canonicalised from scratch for every call;
+* ratios ``rebuild/cached`` and ``rebuild/first``.
+
+The random plants are well posed: A = Q Lambda Q^T normal (Q random orthogonal) with its
+spectrum in a bounded region (real 2x2 blocks sigma +/- j omega, sigma in [-1, -0.1], two
+unstable modes at sigma = 0.1, omega in [0, 1]); B_u, B_w with unit columns; z = [C_1 x +
+D_1 u; u] with 3 unit rows C_1 and D_1 = 0.1 N(0, 1) (C_z^T D_zu != 0, D_zu of full column
+rank, a regular problem); the H-inf optimum stays between 1 and 3 for every n.  They have no
+mirror symmetry, so these columns show the interface gain alone.
+
+The interior-point cost of an SDP grows like n^6 (about n^2 / 2 variables, cones of order n
+whose Newton blocks are dense (n^2 / 2)^2 matrices); Clarabel is given ``--time-limit``
+seconds per solve, and a size that does not finish is reported as such with its iteration
+count, not hidden.  Prints numbers only (no timed assertions).  Usage:
+    /work/venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [n ...]   (default 9 11 20 40 80)
 """
 
 from __future__ import annotations
@@ -13,35 +32,66 @@ import time
 from pathlib import Path
 
 import numpy as np
+import scipy.linalg as sla
 
 from dpdesign.errors import DpdesignError
 from dpdesign.lmi import DesignGoals, LmiSynthesizer, LtiPlant, synthesize_lmi
 
 ROOT = Path(__file__).resolve().parents[1]
-CALLS = 3  # calls per plant: H-inf bound relaxed to 1.5, 1.2, 1.05 x the free optimum
+TARGET_S = 0.5
 
 
 def random_plant(n: int, seed: int = 0) -> LtiPlant:
-    """A random stabilisable plant (3 inputs, controllable with probability one), 3 disturbances,
-    performance output z = [C_1 x + D_1 u; u] with C_1 of full column rank (a regular
-    H-inf problem, C_z^T D_zu != 0)."""
+    """A well-posed random stabilisable plant (see the module docstring)."""
     rng = np.random.default_rng(seed + n)
-    A = rng.standard_normal((n, n)) / np.sqrt(n)
+    blocks, k = [], 0
+    while k < n:
+        s = 0.1 if k < 2 else -rng.uniform(0.1, 1.0)
+        if k + 1 < n:
+            w = rng.uniform(0.0, 1.0)
+            blocks.append(np.array([[s, w], [-w, s]]))
+            k += 2
+        else:
+            blocks.append(np.array([[s]]))
+            k += 1
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    A = Q @ sla.block_diag(*blocks) @ Q.T
     B = rng.standard_normal((n, 3))
+    B /= np.linalg.norm(B, axis=0)
     E = rng.standard_normal((n, 3))
-    C = np.vstack([np.eye(n) + 0.3 * rng.standard_normal((n, n)) / np.sqrt(n), np.zeros((3, n))])
-    D = np.vstack([0.1 * rng.standard_normal((n, 3)), np.eye(3)])
-    return LtiPlant(A, E, B, C, D, np.zeros((n + 3, 3)))
+    E /= np.linalg.norm(E, axis=0)
+    C1 = rng.standard_normal((3, n))
+    C1 /= np.linalg.norm(C1, axis=1)[:, None]
+    C = np.vstack([C1, np.zeros((3, n))])
+    D = np.vstack([0.1 * rng.standard_normal((3, 3)), np.eye(3)])
+    return LtiPlant(A, E, B, C, D, np.zeros((6, 3)))
 
 
-def bench(n: int) -> tuple[float, float, float]:
+def _calls(n: int) -> int:
+    return 3 if n <= 20 else 1
+
+
+def bench(n: int, time_limit: float) -> dict:
     p = random_plant(n)
+    st = {"time_limit": float(time_limit)}
     t0 = time.perf_counter()
-    free = LmiSynthesizer(p, DesignGoals("hinf"), independent=False).solve()
+    syn0 = LmiSynthesizer(p, DesignGoals("hinf"), independent=False, solvers=("CLARABEL",), clarabel_settings=st,
+                          cvxpy_fallback=False)
+    try:
+        free = syn0.solve()
+    except DpdesignError as exc:
+        a = syn0.attempts[0] if syn0.attempts else None
+        prob = syn0._problem(0, (), "hinf", "direct")[1]
+        return {"n": n, "error": f"{type(exc).__name__}: first attempt {a.status if a else '?'} after "
+                                  f"{a.elapsed_s if a else float('nan'):.1f} s, {prob.iterations} Clarabel iterations "
+                                  f"({(a.elapsed_s / max(prob.iterations, 1)) if a else float('nan'):.2f} s each)"}
     t_first = time.perf_counter() - t0
-    bounds = [f * free.hinf_bound for f in (1.5, 1.2, 1.05)][:CALLS]
-    # cached: one synthesizer, the bound Parameter changed between calls
-    syn = LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=bounds[0]), independent=False)
+    prob = syn0._problem(0, (), "hinf", "direct")[1]
+    iters = prob.iterations
+    cones = [d for _, d in prob.cone_dims]
+    bounds = [f * free.hinf_bound for f in (1.5, 1.2, 1.05)][:_calls(n)]
+    syn = LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=bounds[0]), independent=False, clarabel_settings=st)
+    syn.solve()  # builds the conic data (counted in 'first' above for the free problem)
     t0 = time.perf_counter()
     for b in bounds:
         syn.goals = DesignGoals("hinf", hinf_bound=b)
@@ -49,30 +99,58 @@ def bench(n: int) -> tuple[float, float, float]:
     t_cached = (time.perf_counter() - t0) / len(bounds)
     t0 = time.perf_counter()
     for b in bounds:
-        LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=b), independent=False).solve()
+        LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=b), independent=False, direct=False).solve()
     t_rebuild = (time.perf_counter() - t0) / len(bounds)
-    return t_first, t_cached, t_rebuild
+    return {"n": n, "first": t_first, "cached": t_cached, "rebuild": t_rebuild, "gamma": free.hinf_bound,
+            "iters": iters, "cones": cones, "calls": len(bounds)}
+
+
+def cybership(reps: int = 3) -> None:
+    spec = ROOT / "specs" / "controllers" / "cs2-lmi-hinf-rmax.yaml"
+    rows = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        res = synthesize_lmi(spec)
+        total = time.perf_counter() - t0
+        r = res.result
+        rows.append((r.synthesis_s, r.certificate_s, total, r))
+    syn = sorted(x[0] for x in rows)
+    cert = sorted(x[1] for x in rows)
+    tot = sorted(x[2] for x in rows)
+    r = rows[-1][3]
+    a = r.attempts[-1]
+    print(f"\nCybership II H-inf + half-plane + sector + disk + r_max 600 deg/s ({spec.name}), {reps} runs, "
+          f"median [min, max]:")
+    print(f"  synthesis (scaling, conic data, Clarabel, decode, float64 LMI re-check): {syn[len(syn) // 2]:.3f} s "
+          f"[{syn[0]:.3f}, {syn[-1]:.3f}]  target {TARGET_S} s, ratio {syn[len(syn) // 2] / TARGET_S:.2f}")
+    print(f"  independent certificate (poles, H-inf Hamiltonian, r_max bisection with the mirror reduction): "
+          f"{cert[len(cert) // 2]:.3f} s [{cert[0]:.3f}, {cert[-1]:.3f}]")
+    print(f"  synthesis + certificate {syn[len(syn) // 2] + cert[len(cert) // 2]:.3f} s; whole spec incl. norm table "
+          f"{tot[len(tot) // 2]:.3f} s")
+    print(f"  solver {r.solver} ({a.interface}), status {r.solver_status}, H-inf bound {r.hinf_bound:.8g}, "
+          f"certified r_max {r.certificate.rmax.rmax_deg_s:.1f} deg/s")
 
 
 def main(argv: list[str]) -> None:
+    time_limit = 300.0
+    if "--time-limit" in argv:
+        i = argv.index("--time-limit")
+        time_limit = float(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
     sizes = [int(a) for a in argv] or [9, 11, 20, 40, 80]
-    print("LMI synthesis time vs state dimension (s per call; H-inf minimised under a bound)")
-    print(f"{'n':>4} {'H-inf first':>12} {'cached':>10} {'rebuild':>10} {'rebuild/cached':>15}")
+    cybership()
+    print(f"\nLMI synthesis time vs state dimension (s per call; H-inf minimised under a bound; Clarabel time "
+          f"limit {time_limit:g} s)")
+    print(f"{'n':>4} {'first':>9} {'cached':>9} {'rebuild':>9} {'rebuild/cached':>15} {'rebuild/first':>14} "
+          f"{'gamma*':>8} {'iters':>6}  cones")
     for n in sizes:
-        try:
-            t1, tc, tr = bench(n)
-        except DpdesignError as exc:  # reported, not hidden: numerical trouble at this size
-            print(f"{n:>4} {type(exc).__name__}: {exc.message[:160]}", flush=True)
+        out = bench(n, time_limit)
+        if "error" in out:
+            print(f"{n:>4} did not finish: {out['error']}", flush=True)
             continue
-        print(f"{n:>4} {t1:>12.3f} {tc:>10.3f} {tr:>10.3f} {tr / tc:>15.2f}", flush=True)
-    spec = ROOT / "specs" / "controllers" / "lmi" / "cs2-lmi-hinf-rmax.yaml"
-    t0 = time.perf_counter()
-    res = synthesize_lmi(spec)
-    total = time.perf_counter() - t0
-    r = res.result
-    print(f"Cybership II H-inf + region + r_max ({spec.name}): synthesis (scale, solve, decode, float64 LMI "
-          f"re-check) {r.synthesis_s:.3f} s (target 0.5 s, ratio {r.synthesis_s / 0.5:.2f}); independent "
-          f"certificate {r.certificate_s:.3f} s; whole spec incl. norm table {total:.3f} s")
+        print(f"{n:>4} {out['first']:>9.3f} {out['cached']:>9.3f} {out['rebuild']:>9.3f} "
+              f"{out['rebuild'] / out['cached']:>15.2f} {out['rebuild'] / out['first']:>14.2f} {out['gamma']:>8.4f} "
+              f"{out['iters']:>6}  {out['cones']}", flush=True)
 
 
 if __name__ == "__main__":

@@ -50,8 +50,14 @@ class IndependentCertificate:
 
 
 def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bound: float | None,
-                        h2_bound: float | None, rmax_rtol: float = 1e-3) -> IndependentCertificate:
-    """Check every promise of ``goals`` (with the reported bounds) on the closed loop of ``K``."""
+                        h2_bound: float | None, rmax_rtol: float = 1e-3,
+                        mirror: np.ndarray | None = None) -> IndependentCertificate:
+    """Check every promise of ``goals`` (with the reported bounds) on the closed loop of ``K``.
+
+    ``mirror``: a +/-1 state signature J (:func:`dpdesign.lmi.conic.mirror_signature`); the
+    r_max bisection uses its symmetry reduction only if J A_cl J = A_cl and J S_T J = -S_T
+    hold exactly (:class:`dpdesign.rmax.RmaxSolver` checks that), and verifies its
+    certificate on both inequalities (5.28) regardless."""
     cl = p.closed_loop(K)
     A = cl["A"]
     poles = np.linalg.eigvals(A)
@@ -75,7 +81,7 @@ def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bou
             failures.append(f"H2 norm of the closed loop {nu_ach:.8g} exceeds the reported bound {h2_bound:.8g}")
     rm = None
     if goals.rmax_rad_s is not None:
-        rm = RmaxSolver(rtol=rmax_rtol).solve(A, p.S_T)
+        rm = RmaxSolver(rtol=rmax_rtol).solve(A, p.S_T, mirror=mirror)
         if not rm.rmax_rad_s >= goals.rmax_rad_s:
             failures.append(f"certified r_max of the closed loop {rm.rmax_rad_s:.6g} rad/s is below the "
                             f"prescribed {goals.rmax_rad_s:.6g} rad/s")

@@ -6,6 +6,9 @@ L(X, Y) = A X + X A^T + B_u Y + Y^T B_u^T:
 * H-inf, bounded-real lemma (5.31) in its linear-in-gamma form (``../shared/GUIDE.md`` 3)
   [[L, B_w, X C_z^T + Y^T D_zu^T], [B_w^T, -g I, D_zw^T], [C_z X + D_zu Y, D_zw, -g I]] < 0
   => ||T_zw||_inf < g (alone, the congruence X -> g X gives the thesis's -g^2 I / -I form);
+  When H2 is also present (mixed design) the gamma^2-normalised form
+  [[L, B_w, (C_z X + D_zu Y)^T], [B_w^T, -I, D_zw^T], [C_z X + D_zu Y, D_zw, -t I]] < 0,
+  t = g^2, is used instead (see :func:`hinf_form`);
 * H2 (5.33, with the sign misprint "X2 < 0" corrected): L + B_w B_w^T < 0,
   [[Z, C_2 X + D_2u Y], [(C_2 X + D_2u Y)^T, X]] > 0, trace Z < nu^2 => ||T_zw||_2 < nu;
 * pole region (5.37): alpha (x) X + beta (x) V + beta^T (x) V^T < 0, V = A X + B_u Y;
@@ -88,6 +91,25 @@ GROUP_TEXT = {
 }
 
 
+def hinf_form(uses_hinf: bool, uses_h2: bool) -> str:
+    """'square' for mixed H2 + H-inf designs, else 'linear'.
+
+    The two forms of the bounded-real LMI are related by X_lin = X_sq / g (congruence with
+    diag(g^-1/2 I, g^1/2 I, g^-1/2 I)); every other LMI except the H2 ones is homogeneous
+    in (X, Y), so for H-inf alone (with regions and r_max) both give the same optimum.  With
+    H2, whose LMIs L + B_w B_w^T < 0 and [[Z, C_2 X + D_2u Y], [., X]] > 0 are not
+    homogeneous, a common X in the linear form couples the H2 Gramian bound X with g times
+    the H-inf one, g being the H-inf level in the *internally scaled* outputs z / g_inf:
+    the feasible set would depend on the heuristic output scaling g_inf.  In the squared
+    form X^-1 is the storage function of both objectives (the standard mixed design of
+    Scherer, Gahinet and Chilali), and every internal scaling is an exact congruence of it:
+    outputs z -> z / s (C_z, D_zu, D_zw and t scaled by 1/s, 1/s, 1/s, 1/s^2: congruence
+    with diag(I, I, s I)), states x -> T x (X -> T X T, congruence with diag(T, I, I)),
+    inputs (Y -> S_u^-1 Y T); so the feasible set in the original units does not depend on
+    any of them."""
+    return "square" if (uses_hinf and uses_h2) else "linear"
+
+
 def _sym(F):
     return 0.5 * (F + F.T)
 
@@ -109,6 +131,19 @@ def brl_matrix(p: LtiPlant, X, Y, g, lib=np):
     return cp.bmat([[lyap(p, X, Y), p.B_w, CX.T],
                     [p.B_w.T, -g * np.eye(nw), p.D_zw.T],
                     [CX, p.D_zw, -g * np.eye(nz)]])
+
+
+def brl_sq_matrix(p: LtiPlant, X, Y, t, lib=np):
+    """The gamma^2-normalised bounded-real matrix, linear in t = g^2 (mixed designs)."""
+    nz, nw = p.C_z.shape[0], p.B_w.shape[1]
+    CX = p.C_z @ X + p.D_zu @ Y
+    if lib is np:
+        return np.block([[lyap(p, X, Y), p.B_w, CX.T],
+                         [p.B_w.T, -np.eye(nw), p.D_zw.T],
+                         [CX, p.D_zw, -t * np.eye(nz)]])
+    return cp.bmat([[lyap(p, X, Y), p.B_w, CX.T],
+                    [p.B_w.T, -np.eye(nw), p.D_zw.T],
+                    [CX, p.D_zw, -t * np.eye(nz)]])
 
 
 def h2_matrices(p: LtiPlant, X, Y, Z, lib=np):
@@ -139,9 +174,18 @@ def rmax_matrices(p: LtiPlant, X, Y, r):
 class LmiVariables:
     X: cp.Variable
     Y: cp.Variable
-    g: cp.Variable | None = None      # H-inf level (scaled)
+    g: cp.Variable | None = None      # H-inf level (scaled); t = g^2 in the 'square' form
     Z: cp.Variable | None = None      # H2 slack (scaled)
     params: dict = field(default_factory=dict)
+    hinf_form: str = "linear"
+
+
+def hinf_level(v) -> float | None:
+    """The (scaled) H-inf level g of a solved problem, whatever its form."""
+    if v.g is None or v.g.value is None:
+        return None
+    val = float(v.g.value)
+    return float(np.sqrt(max(val, 0.0))) if v.hinf_form == "square" else val
 
 
 def build_constraints(p: LtiPlant, goals: DesignGoals, groups: tuple[str, ...], eps: float = EPS_LMI):
@@ -160,13 +204,18 @@ def build_constraints(p: LtiPlant, goals: DesignGoals, groups: tuple[str, ...], 
     use_h2 = goals.objective == "h2" or "h2_bound" in groups
     if not use_hinf and not use_h2:  # pragma: no cover - objective always present
         raise ValueError("no norm objective")
+    v.hinf_form = hinf_form(use_hinf, use_h2)
     if use_hinf:
         v.g = cp.Variable(nonneg=True)
-        F = brl_matrix(p, X, Y, v.g, lib=cp)
+        if v.hinf_form == "square":
+            F = brl_sq_matrix(p, X, Y, v.g, lib=cp)
+        else:
+            F = brl_matrix(p, X, Y, v.g, lib=cp)
         cons.append(_sym(F) << -eps * np.eye(F.shape[0]))
         if "hinf_bound" in groups:
-            v.params["hinf_bound"] = cp.Parameter(nonneg=True)
-            cons.append(v.g <= v.params["hinf_bound"])
+            key = "hinf_bound_sq" if v.hinf_form == "square" else "hinf_bound"
+            v.params[key] = cp.Parameter(nonneg=True)
+            cons.append(v.g <= v.params[key])
     if use_h2:
         n2 = p.h2_C.shape[0]
         v.Z = cp.Variable((n2, n2), symmetric=True)
@@ -217,14 +266,17 @@ def _neg_check(name: str, F: np.ndarray) -> LmiCheck:
 LADDER = (0.0, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
 
 
-def certify_hinf_level(p: LtiPlant, X: np.ndarray, Y: np.ndarray, g: float) -> tuple[float, LmiCheck]:
-    """Smallest g (1 + delta), delta on a ladder, at which (5.31) holds in float64."""
+def certify_hinf_level(p: LtiPlant, X: np.ndarray, Y: np.ndarray, g: float,
+                       form: str = "linear") -> tuple[float, LmiCheck]:
+    """Smallest g (1 + delta), delta on a ladder, at which (5.31) holds in float64.  In the
+    'square' form ``g`` is t = gamma^2 and the certified gamma = sqrt(t (1 + delta)) is returned."""
     chk = None
     for d in LADDER:
         gc = g * (1 + d)
-        chk = _neg_check("hinf_brl", brl_matrix(p, X, Y, gc))
+        F = brl_sq_matrix(p, X, Y, gc) if form == "square" else brl_matrix(p, X, Y, gc)
+        chk = _neg_check("hinf_brl", F)
         if chk.ok:
-            return gc, chk
+            return (float(np.sqrt(gc)) if form == "square" else gc), chk
     return float("nan"), chk
 
 
@@ -245,7 +297,7 @@ def certify_h2_level(p: LtiPlant, X: np.ndarray, Y: np.ndarray, Z: np.ndarray) -
 
 
 def check_lmis(p: LtiPlant, goals: DesignGoals, groups: tuple[str, ...], X: np.ndarray, Y: np.ndarray,
-               g: float | None, Z: np.ndarray | None, r_design: float | None) -> dict:
+               g: float | None, Z: np.ndarray | None, r_design: float | None, form: str = "linear") -> dict:
     """Float64 re-check of every inequality at the decoded (scaled) solution.
 
     Returns ``{"checks": {name: LmiCheck}, "hinf_level": gamma_c, "h2_level_sq": trace Z_c}`` 
@@ -255,7 +307,7 @@ def check_lmis(p: LtiPlant, goals: DesignGoals, groups: tuple[str, ...], X: np.n
     checks["X_positive"] = _neg_check("X_positive", -X)
     out = {"checks": checks, "hinf_level": None, "h2_level_sq": None}
     if g is not None:
-        gc, c = certify_hinf_level(p, X, Y, g)
+        gc, c = certify_hinf_level(p, X, Y, g, form)
         checks["hinf_brl"] = c
         out["hinf_level"] = gc
     if Z is not None:

@@ -2,8 +2,10 @@
 thesis 5.3.2 (5.29)-(5.43) and Theorems 5.2-5.3.
 
 :class:`LmiSynthesizer` scales the plant (:mod:`dpdesign.lmi.conditioning`), builds one
-cvxpy problem per set of constraints (bounds and r_max are Parameters, so re-solving with
-new values reuses the compiled problem), solves it, decodes K = -Y X^-1 (5.32), re-checks
+problem per set of constraints -- the conic data handed to Clarabel directly, with the
+mirror-symmetry reduction when the plant has one (:mod:`dpdesign.lmi.conic`), and a cvxpy
+problem for the fall-backs (bounds and r_max are parameters in both, so re-solving with new
+values reuses the built problem) -- solves it, decodes K = -Y X^-1 (5.32), re-checks
 every inequality in float64 (:func:`dpdesign.lmi.objectives.check_lmis`) and then checks
 the closed loop independently (:mod:`dpdesign.lmi.certificate`).
 
@@ -27,9 +29,13 @@ from ..errors import InfeasibleError, NotCertifiedError, NumericalError
 from ..solvers import DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, solve, solver_version
 from .certificate import IndependentCertificate, certify_closed_loop
 from .conditioning import Scaling, choose_scaling, identity_scaling
+from .conic import DirectLmiProblem, DirectVariables, mirror_signature
 from .objectives import (EPS_LMI, GROUP_TEXT, RMAX_DESIGN_MARGIN, DesignGoals, LmiCheck, build_constraints,
-                         check_lmis)
+                         check_lmis, hinf_form, hinf_level)
 from .plant import LtiPlant
+
+#: relative margin by which requested norm bounds are tightened in the LMIs
+BOUND_MARGIN = 1e-6
 
 CONSERVATISM_NOTE = ("objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): "
                      "conservative (each bound could be lower with its own Lyapunov matrix) but certified")
@@ -46,10 +52,12 @@ class Attempt:
     elapsed_s: float
     error: str | None = None
     note: str = ""
+    interface: str = "cvxpy"
 
     def as_dict(self) -> dict:
-        return {"groups": list(self.groups), "solver": self.solver, "scaling": self.scaling,
-                "status": self.status, "elapsed_s": self.elapsed_s, "error": self.error, "note": self.note}
+        return {"groups": list(self.groups), "solver": self.solver, "interface": self.interface,
+                "scaling": self.scaling, "status": self.status, "elapsed_s": self.elapsed_s, "error": self.error,
+                "note": self.note}
 
 
 @dataclass
@@ -98,12 +106,17 @@ class LmiSynthesizer:
     ``solvers``: fall-back order (names of :mod:`dpdesign.solvers`); ``scale``: use the
     conditioning of :mod:`dpdesign.lmi.conditioning` (a second attempt without it is made
     on numerical trouble); ``independent``: run the closed-loop certificate after the solve;
-    ``rmax_rtol``: bracket width of that certificate's r_max bisection.
+    ``rmax_rtol``: bracket width of that certificate's r_max bisection; ``direct``: solve
+    with Clarabel called directly on conic data built once (:mod:`dpdesign.lmi.conic`), the
+    cvxpy formulation then being a fall-back; ``symmetry``: use the mirror-symmetry
+    reduction when the plant has one (exact, see :mod:`dpdesign.lmi.conic`).
     """
 
     def __init__(self, plant: LtiPlant, goals: DesignGoals, solvers: tuple[str, ...] = DEFAULT_SOLVERS,
                  scale: bool = True, independent: bool = True, rmax_rtol: float = 1e-3,
-                 eps: float = EPS_LMI):
+                 eps: float = EPS_LMI, direct: bool = True, symmetry: bool = True,
+                 clarabel_settings: dict | None = None, cvxpy_fallback: bool = True):
+        t_setup = time.perf_counter()
         if goals.rmax_rad_s is not None and plant.S_T is None:
             raise ValueError("a prescribed r_max needs the rotation structure S_T of the plant")
         if goals.uses_h2 and np.any(plant.D_zw != 0) and plant.C_2 is None:
@@ -119,24 +132,45 @@ class LmiSynthesizer:
         if scale:
             self.scalings.append(identity_scaling(plant))
         self._scaled = [s.scale_plant(plant) for s in self.scalings]
+        # the scalings are diagonal, so they keep the sparsity pattern and the signature
+        self.signature = mirror_signature(plant) if symmetry else None
+        self.direct = bool(direct) and "CLARABEL" in self.solvers
+        self.clarabel_settings = dict(clarabel_settings or {})
+        self.cvxpy_fallback = bool(cvxpy_fallback)
         self._problems: dict = {}
+        #: time spent scaling the plant (counted in the first result's synthesis_s)
+        self.setup_s = time.perf_counter() - t_setup
+        self._setup_counted = False
         self.attempts: list[Attempt] = []
 
     # -- problem cache ---------------------------------------------------------------
-    def _problem(self, k: int, groups: tuple[str, ...], objective: str):
-        key = (k, groups, objective)
+    def _problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy"):
+        key = (k, groups, objective, interface)
         if key not in self._problems:
             goals = replace(self.goals, objective=objective)
-            v, cons, obj = build_constraints(self._scaled[k], goals, groups, self.eps)
-            self._problems[key] = (v, cp.Problem(obj, cons))
+            if interface == "direct":
+                use_hinf = objective == "hinf" or "hinf_bound" in groups
+                use_h2 = objective == "h2" or "h2_bound" in groups
+                prob = DirectLmiProblem(self._scaled[k], goals, groups, self.eps, self.signature,
+                                        hinf_form(use_hinf, use_h2), settings=self.clarabel_settings)
+                self._problems[key] = (prob.variables, prob)
+            else:
+                v, cons, obj = build_constraints(self._scaled[k], goals, groups, self.eps)
+                self._problems[key] = (v, cp.Problem(obj, cons))
         return self._problems[key]
 
     def _set(self, v, k: int, values: dict):
+        """Parameter values in scaled units; norm bounds are imposed BOUND_MARGIN inside, so
+        that an active bound still certifies below the requested value after the float64
+        ladder of :func:`dpdesign.lmi.objectives.certify_hinf_level` / ``certify_h2_level``."""
         sc = self.scalings[k]
+        shrink = 1.0 - BOUND_MARGIN
         if "hinf_bound" in v.params:
-            v.params["hinf_bound"].value = values["hinf_bound"] / sc.g_inf
+            v.params["hinf_bound"].value = shrink * values["hinf_bound"] / sc.g_inf
+        if "hinf_bound_sq" in v.params:
+            v.params["hinf_bound_sq"].value = (shrink * values["hinf_bound"] / sc.g_inf) ** 2
         if "h2_bound_sq" in v.params:
-            v.params["h2_bound_sq"].value = (values["h2_bound"] / sc.g_2) ** 2
+            v.params["h2_bound_sq"].value = (shrink * values["h2_bound"] / sc.g_2) ** 2
         if "rmax" in v.params:
             v.params["rmax"].value = values["rmax"] * (1 + RMAX_DESIGN_MARGIN)
 
@@ -145,16 +179,19 @@ class LmiSynthesizer:
         return {"hinf_bound": g.hinf_bound, "h2_bound": g.h2_bound, "rmax": g.rmax_rad_s}
 
     def run(self, groups: tuple[str, ...], objective: str | None = None, values: dict | None = None,
-            k: int = 0, solver: str | None = None):
-        """Solve one subproblem; returns (status, variables, scaling index)."""
+            k: int = 0, solver: str | None = None, interface: str | None = None):
+        """Solve one subproblem; returns (status, variables).  ``interface`` 'direct' (Clarabel
+        on conic data built once, the default for Clarabel) or 'cvxpy'."""
         objective = objective or self.goals.objective
         solver = solver or self.solvers[0]
-        v, prob = self._problem(k, groups, objective)
+        if interface is None:
+            interface = "direct" if (solver == "CLARABEL" and self.direct) else "cvxpy"
+        v, prob = self._problem(k, groups, objective, interface)
         self._set(v, k, {**self._values(), **(values or {})})
         t0 = time.perf_counter()
         out = solve(prob, solver)
         self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status,
-                                     time.perf_counter() - t0, out.error))
+                                     time.perf_counter() - t0, out.error, interface=interface))
         return out.status, v
 
     # -- main entry ------------------------------------------------------------------
@@ -164,36 +201,59 @@ class LmiSynthesizer:
         fixed = self._fixed_mode_conflict()
         if fixed is not None:
             raise _infeasible(fixed)
-        plan = [(k, s) for s in self.solvers for k in range(len(self.scalings))]
-        plan.sort(key=lambda ks: (self.solvers.index(ks[1]), ks[0]))  # first solver, scaled first
+        # first solver, scaled first; Clarabel directly, then through cvxpy (a different
+        # formulation of the same LMIs, without the symmetry reduction), then the others
+        plan = []
+        for s in self.solvers:
+            ifaces = ["direct"] if (s == "CLARABEL" and self.direct) else []
+            if self.cvxpy_fallback or not ifaces:
+                ifaces.append("cvxpy")
+            plan.extend((k, s, i) for i in ifaces for k in range(len(self.scalings)))
         problems = []
-        for k, solver in plan:
-            status, v = self.run(groups, k=k, solver=solver)
+        proof_tried = False
+        for k, solver, iface in plan:
+            if (solver != "CLARABEL" and not proof_tried
+                    and any(a.status == "infeasible_inaccurate" for a in self.attempts)):
+                # Clarabel came close to an infeasibility proof: the relaxation proof (Clarabel,
+                # to optimality) is cheaper and more reliable than a first-order fall-back
+                proof_tried = True
+                proof = self._relaxation_proof()
+                if proof is not None:
+                    diag = self.diagnose()
+                    diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
+                    raise _infeasible(diag)
+            status, v = self.run(groups, k=k, solver=solver, interface=iface)
+            where = f"{solver}{' direct' if iface == 'direct' else ''} ({self.scalings[k].method})"
             if status in INFEASIBLE:
                 diag = self.diagnose(k, solver)
                 raise _infeasible(diag)
             if status not in SOLVED:
-                problems.append(f"{solver} ({self.scalings[k].method}): status {status}"
+                problems.append(f"{where}: status {status}"
                                 + (f", {self.attempts[-1].error}" if self.attempts[-1].error else ""))
+                if "MaxTime" in status:  # the caller's time budget, not numerical trouble: stop here
+                    problems.append("Clarabel time limit reached; no further attempts")
+                    break
                 continue
             res = self._decode_and_check(v, k, groups, solver, status)
             if isinstance(res, str):
-                problems.append(f"{solver} ({self.scalings[k].method}): {res}")
+                problems.append(f"{where}: {res}")
                 self.attempts[-1].note = res
                 continue
-            res.synthesis_s = time.perf_counter() - t0
+            res.synthesis_s = time.perf_counter() - t0 + (0.0 if self._setup_counted else self.setup_s)
+            self._setup_counted = True
             if self.independent:
                 t1 = time.perf_counter()
                 res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound,
-                                                      res.h2_bound, self.rmax_rtol)
+                                                      res.h2_bound, self.rmax_rtol,
+                                                      None if self.signature is None else self.signature.x)
                 res.certificate_s = time.perf_counter() - t1
                 if not res.certificate.ok:
-                    problems.append(f"{solver} ({self.scalings[k].method}): independent closed-loop check failed: "
+                    problems.append(f"{where}: independent closed-loop check failed: "
                                     + "; ".join(res.certificate.failures))
                     continue
             res.attempts = list(self.attempts)
             return res
-        proof = self._relaxation_proof()
+        proof = None if proof_tried else self._relaxation_proof()
         if proof is not None:
             diag = self.diagnose()
             diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
@@ -214,12 +274,16 @@ class LmiSynthesizer:
         g = None if v.g is None else float(v.g.value)
         Z = None if v.Z is None else np.array(v.Z.value)
         r_design = None if self.goals.rmax_rad_s is None else self.goals.rmax_rad_s * (1 + RMAX_DESIGN_MARGIN)
-        chk = check_lmis(ps, self.goals, groups, Xs, Ys, g, Z, r_design)
+        chk = check_lmis(ps, self.goals, groups, Xs, Ys, g, Z, r_design, getattr(v, "hinf_form", "linear"))
         bad = [name for name, c in chk["checks"].items() if not c.ok]
         if bad:
             return ("float64 re-check failed for " + ", ".join(
                 f"{n} (lambda_max {chk['checks'][n].lambda_max:.3g}, tol {chk['checks'][n].tol:.3g})" for n in bad))
         Ks = -np.linalg.solve(Xs, Ys.T).T
+        if self.signature is not None and isinstance(v, DirectVariables):
+            # X = J X J, Y = J_u Y J (exact zeros): K = J_u K J, so the closed loop keeps the mirror
+            # symmetry exactly (the solve above already gives exact zeros; this only makes it explicit)
+            Ks = np.where(np.outer(self.signature.u, self.signature.x) > 0, Ks, 0.0)
         K = sc.unscale_gain(Ks)
         hinf_b = None if chk["hinf_level"] is None else chk["hinf_level"] * sc.g_inf
         h2_b = None if chk["h2_level_sq"] is None else float(np.sqrt(chk["h2_level_sq"])) * sc.g_2
@@ -233,35 +297,60 @@ class LmiSynthesizer:
 
     def _relaxation_proof(self) -> str | None:
         """When the full problem is undecided: a norm bound below the optimum of a relaxation
-        (the same problem without any norm bound, that norm minimised, solved to optimality)
-        is infeasible; the relative slack 1e-6 is far above the solver's duality gap."""
+        (the same problem without that norm bound -- first keeping the other norm bound, then
+        without any -- that norm minimised, solved to optimality) is infeasible; the relative
+        slack 1e-6 is far above the solver's duality gap."""
         g = self.goals
-        rest = tuple(x for x in g.groups() if x not in ("hinf_bound", "h2_bound"))
         for grp, obj, bound in (("hinf_bound", "hinf", g.hinf_bound), ("h2_bound", "h2", g.h2_bound)):
             if bound is None:
                 continue
-            for k in range(len(self.scalings)):
-                status, v = self.run(rest, obj, None, k, self.solvers[0])
-                if status not in SOLVED:
-                    continue
-                sc = self.scalings[k]
-                val = float(v.g.value) * sc.g_inf if obj == "hinf" else \
-                    float(np.sqrt(max(np.trace(v.Z.value), 0.0))) * sc.g_2
-                if val > bound * (1 + 1e-6):
-                    with_ = (" with " + " and ".join(GROUP_TEXT[o] for o in rest)) if rest else ""
-                    return (f"infeasible: {GROUP_TEXT[grp]} {bound:.8g} is below the smallest achievable value "
-                            f"{val:.8g}{with_} (the combined problem was numerically undecided; this relaxation "
-                            f"was solved to optimality)")
-                break
+            for rest in dict.fromkeys([tuple(x for x in g.groups() if x != grp),
+                                       tuple(x for x in g.groups() if x not in ("hinf_bound", "h2_bound"))]):
+                proof = self._relaxation_value(grp, obj, bound, rest)
+                if proof is not None:
+                    return proof
+        return None
+
+    def _exact_bounds(self) -> dict:
+        """Bound values that :meth:`_set` maps onto the requested bounds exactly (no BOUND_MARGIN):
+        a relaxation must not be tightened."""
+        return {key: (None if val is None else val / (1.0 - BOUND_MARGIN))
+                for key, val in (("hinf_bound", self.goals.hinf_bound), ("h2_bound", self.goals.h2_bound))}
+
+    def _relaxation_value(self, grp: str, obj: str, bound: float, rest: tuple[str, ...]) -> str | None:
+        for k in range(len(self.scalings)):
+            status, v = self.run(rest, obj, self._exact_bounds(), k, self.solvers[0])
+            if status not in SOLVED:
+                continue
+            sc = self.scalings[k]
+            val = hinf_level(v) * sc.g_inf if obj == "hinf" else \
+                float(np.sqrt(max(np.trace(v.Z.value), 0.0))) * sc.g_2
+            if val > bound * (1 + 1e-6):
+                with_ = (" with " + " and ".join(GROUP_TEXT[o] for o in rest)) if rest else ""
+                return (f"infeasible: {GROUP_TEXT[grp]} {bound:.8g} is below the smallest achievable value "
+                        f"{val:.8g}{with_} (the combined problem was numerically undecided; this relaxation "
+                        f"was solved to optimality)")
+            break
         return None
 
     # -- diagnosis -------------------------------------------------------------------
+    def _ladder(self, k: int, solver: str) -> list[tuple[int, str, str | None]]:
+        """Attempts for a diagnosis subproblem: Clarabel directly (both scalings), then ``solver``."""
+        out: list[tuple[int, str, str | None]] = []
+        if self.direct:
+            out += [(k, "CLARABEL", "direct")] + [(j, "CLARABEL", "direct") for j in range(len(self.scalings)) if j != k]
+        if not (solver == "CLARABEL" and self.direct):
+            out.append((k, solver, "cvxpy"))
+        return out
+
     def _decided(self, groups, k, solver, objective=None, values=None) -> str:
-        status, _ = self.run(groups, objective, values, k, solver)
-        if status in SOLVED:
-            return "feasible"
-        if status in INFEASIBLE:
-            return "infeasible"
+        status = "not run"
+        for kk, sv, iface in self._ladder(k, solver):
+            status, _ = self.run(groups, objective, values, kk, sv, iface)
+            if status in SOLVED:
+                return "feasible"
+            if status in INFEASIBLE:
+                return "infeasible"
         return f"undecided ({status})"
 
     def diagnose(self, k: int = 0, solver: str | None = None) -> dict:
@@ -315,10 +404,13 @@ class LmiSynthesizer:
             others = tuple(x for x in conflict if x != grp)
             if grp in ("hinf_bound", "h2_bound"):
                 obj = "hinf" if grp == "hinf_bound" else "h2"
-                status, v = self.run(others, obj, None, k, solver)
+                for kk, sv, iface in self._ladder(k, solver):
+                    status, v = self.run(others, obj, self._exact_bounds(), kk, sv, iface)
+                    if status in SOLVED:
+                        break
                 if status in SOLVED:
-                    sc = self.scalings[k]
-                    val = float(v.g.value) * sc.g_inf if obj == "hinf" else float(np.sqrt(max(np.trace(v.Z.value), 0))) * sc.g_2
+                    sc = self.scalings[kk]
+                    val = hinf_level(v) * sc.g_inf if obj == "hinf" else float(np.sqrt(max(np.trace(v.Z.value), 0))) * sc.g_2
                     req = g.hinf_bound if obj == "hinf" else g.h2_bound
                     with_ = ("with " + " and ".join(GROUP_TEXT[o] for o in others)) if others else "without other constraints"
                     out.append(f"{GROUP_TEXT[grp]} {req:.6g} is below the smallest achievable {val:.6g} {with_}")
