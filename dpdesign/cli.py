@@ -18,7 +18,7 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="dpdesign: certified DP controller design (Lindegaard 2003).\n\n"
                        "Exit codes: 0 ok, 1 check failed (r_max below limit, regression drift), "
                        "2 bad input, 3 numerical trouble, 4 infeasible.")
-rmax_app = typer.Typer(no_args_is_help=True, help="Certified yaw-rate bounds (Corollary 5.1).")
+rmax_app = typer.Typer(no_args_is_help=True, help="Certified yaw-rate bounds (Corollary 5.1, Theorem 4.2).")
 app.add_typer(rmax_app, name="rmax")
 
 _state = {"traceback": False, "quiet": False}
@@ -61,7 +61,7 @@ def synth(
     out: Path = typer.Option(..., "-o", "--out", help="Folder for the gain files (<name>.gains.yaml)."),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON on stdout."),
 ):
-    """Synthesise controllers, certify r_max, compute norms and write one gain file per spec.
+    """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
 
     All specs are processed before anything is written; on any error no file is written.
     """
