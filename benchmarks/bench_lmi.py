@@ -19,14 +19,26 @@ rank, a regular problem); the H-inf optimum stays between 1 and 3 for every n.  
 mirror symmetry, so these columns show the interface gain alone.
 
 The interior-point cost of an SDP grows like n^6 (about n^2 / 2 variables, cones of order n
-whose Newton blocks are dense (n^2 / 2)^2 matrices); Clarabel is given ``--time-limit``
-seconds per solve, and a size that does not finish is reported as such with its iteration
-count, not hidden.  Prints numbers only (no timed assertions).  Usage:
-    /work/venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [n ...]   (default 9 11 20 40 80)
+whose Newton blocks are dense (n^2 / 2)^2 matrices).  From
+``dpdesign.lmi.synthesis.LARGE_PROBLEM_STATES`` (60) states the synthesizer takes its
+large-problem path automatically: SCS (first order) on the same direct conic data, LMI
+margin ``LARGE_PROBLEM_EPS``, the float64 re-check deciding what is certified (the certified
+gamma is then a little above the optimum).  The baseline of those rows uses the same solver
+and settings through cvxpy, so the comparison stays fair; the ``cached`` column of those rows
+re-uses the SCS workspace and warm-starts from the previous bound's solution.  ``solver``
+names the solver of each row.
+
+Every solve gets ``--time-limit`` seconds (Clarabel ``time_limit``, SCS ``time_limit_secs``)
+and every row ``--row-limit`` seconds (a child process, stopped at the limit; the row then
+prints "time limit"); a size that does not finish is reported as such, not hidden.  Prints
+numbers only (no timed assertions).  Usage:
+    /work/venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [--row-limit S] [n ...]
+    (default 9 11 20 40 80, time limit 300 s, row limit 900 s)
 """
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import sys
 import time
 from pathlib import Path
@@ -74,23 +86,25 @@ def _calls(n: int) -> int:
 def bench(n: int, time_limit: float) -> dict:
     p = random_plant(n)
     st = {"time_limit": float(time_limit)}
+    sst = {"time_limit_secs": float(time_limit)}
     t0 = time.perf_counter()
     syn0 = LmiSynthesizer(p, DesignGoals("hinf"), independent=False, solvers=("CLARABEL",), clarabel_settings=st,
-                          cvxpy_fallback=False)
+                          cvxpy_fallback=False, scs_settings=sst)
     try:
         free = syn0.solve()
     except DpdesignError as exc:
         a = syn0.attempts[0] if syn0.attempts else None
         prob = syn0._problem(0, (), "hinf", "direct")[1]
         return {"n": n, "error": f"{type(exc).__name__}: first attempt {a.status if a else '?'} after "
-                                  f"{a.elapsed_s if a else float('nan'):.1f} s, {prob.iterations} Clarabel iterations "
+                                  f"{a.elapsed_s if a else float('nan'):.1f} s, {prob.iterations} {syn0.solvers[0]} iterations "
                                   f"({(a.elapsed_s / max(prob.iterations, 1)) if a else float('nan'):.2f} s each)"}
     t_first = time.perf_counter() - t0
     prob = syn0._problem(0, (), "hinf", "direct")[1]
     iters = prob.iterations
     cones = [d for _, d in prob.cone_dims]
     bounds = [f * free.hinf_bound for f in (1.5, 1.2, 1.05)][:_calls(n)]
-    syn = LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=bounds[0]), independent=False, clarabel_settings=st)
+    syn = LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=bounds[0]), independent=False, clarabel_settings=st,
+                         scs_settings=sst)
     syn.solve()  # builds the conic data (counted in 'first' above for the free problem)
     t0 = time.perf_counter()
     for b in bounds:
@@ -99,10 +113,40 @@ def bench(n: int, time_limit: float) -> dict:
     t_cached = (time.perf_counter() - t0) / len(bounds)
     t0 = time.perf_counter()
     for b in bounds:
-        LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=b), independent=False, direct=False).solve()
+        LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=b), independent=False, direct=False, clarabel_settings=st,
+                       scs_settings=sst).solve()
     t_rebuild = (time.perf_counter() - t0) / len(bounds)
     return {"n": n, "first": t_first, "cached": t_cached, "rebuild": t_rebuild, "gamma": free.hinf_bound,
-            "iters": iters, "cones": cones, "calls": len(bounds)}
+            "iters": iters, "cones": cones, "calls": len(bounds), "solver": free.solver}
+
+
+def _bench_child(n: int, time_limit: float, q) -> None:
+    try:
+        q.put(bench(n, time_limit))
+    except Exception as exc:  # noqa: BLE001 - reported in the table
+        q.put({"n": n, "error": f"{type(exc).__name__}: {exc}"})
+
+
+def bench_row(n: int, time_limit: float, row_limit: float) -> dict:
+    """:func:`bench` in a child process, stopped after ``row_limit`` seconds."""
+    ctx = mp.get_context("spawn")  # not fork: a forked child of a process with BLAS threads can deadlock
+    q = ctx.Queue()
+    proc = ctx.Process(target=_bench_child, args=(n, time_limit, q))
+    t0 = time.perf_counter()
+    proc.start()
+    out = None
+    try:
+        out = q.get(timeout=row_limit)
+    except Exception:  # queue.Empty: the row did not finish
+        out = None
+    finally:
+        proc.join(timeout=5.0 if out is not None else 0.1)
+        if proc.is_alive():
+            proc.terminate()
+            proc.join()
+    if out is None:
+        return {"n": n, "time_limit": time.perf_counter() - t0}
+    return out
 
 
 def cybership(reps: int = 3) -> None:
@@ -132,25 +176,32 @@ def cybership(reps: int = 3) -> None:
 
 
 def main(argv: list[str]) -> None:
-    time_limit = 300.0
+    time_limit, row_limit = 300.0, 900.0
     if "--time-limit" in argv:
         i = argv.index("--time-limit")
         time_limit = float(argv[i + 1])
         argv = argv[:i] + argv[i + 2:]
+    if "--row-limit" in argv:
+        i = argv.index("--row-limit")
+        row_limit = float(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
     sizes = [int(a) for a in argv] or [9, 11, 20, 40, 80]
     cybership()
-    print(f"\nLMI synthesis time vs state dimension (s per call; H-inf minimised under a bound; Clarabel time "
-          f"limit {time_limit:g} s)")
+    print(f"\nLMI synthesis time vs state dimension (s per call; H-inf minimised under a bound; solver time "
+          f"limit {time_limit:g} s per solve, {row_limit:g} s per row)")
     print(f"{'n':>4} {'first':>9} {'cached':>9} {'rebuild':>9} {'rebuild/cached':>15} {'rebuild/first':>14} "
-          f"{'gamma*':>8} {'iters':>6}  cones")
+          f"{'gamma*':>8} {'iters':>6} {'solver':>8}  cones")
     for n in sizes:
-        out = bench(n, time_limit)
+        out = bench_row(n, time_limit, row_limit)
+        if "time_limit" in out:
+            print(f"{n:>4} time limit (row stopped after {out['time_limit']:.0f} s)", flush=True)
+            continue
         if "error" in out:
             print(f"{n:>4} did not finish: {out['error']}", flush=True)
             continue
         print(f"{n:>4} {out['first']:>9.3f} {out['cached']:>9.3f} {out['rebuild']:>9.3f} "
               f"{out['rebuild'] / out['cached']:>15.2f} {out['rebuild'] / out['first']:>14.2f} {out['gamma']:>8.4f} "
-              f"{out['iters']:>6}  {out['cones']}", flush=True)
+              f"{out['iters']:>6} {out['solver']:>8}  {out['cones']}", flush=True)
 
 
 if __name__ == "__main__":

@@ -37,9 +37,20 @@ import scipy.sparse as sp
 from ..direct_sdp import _STATUS, clarabel
 from .plant import LtiPlant
 
+try:  # pragma: no cover - import guard
+    import scs
+except ImportError:  # pragma: no cover
+    scs = None
+
 SQRT2 = float(np.sqrt(2.0))
 #: settings tried, in order, after an undecided Clarabel outcome
 RETRY_SETTINGS = ({"equilibrate_enable": False},)
+#: SCS settings of the large-problem path (:meth:`DirectLmiProblem.solve` with solver 'SCS');
+#: a first-order solution is only a candidate: the float64 re-check decides what is certified
+SCS_SETTINGS = {"eps_abs": 1e-6, "eps_rel": 1e-6, "max_iters": 200_000, "verbose": False}
+#: SCS ``status_val`` -> cvxpy-style status (2: solved to reduced accuracy, e.g. at max_iters or the time limit)
+_SCS_STATUS = {1: "optimal", 2: "optimal_inaccurate", -2: "infeasible", -7: "infeasible_inaccurate",
+               -1: "unbounded", -6: "unbounded_inaccurate"}
 _SETTING_KEYS = ("max_iter", "time_limit", "verbose", "tol_gap_abs", "tol_gap_rel", "tol_feas", "tol_infeas_abs",
                  "tol_infeas_rel", "tol_ktratio", "equilibrate_enable", "direct_solve_method", "max_threads")
 
@@ -255,7 +266,8 @@ class DirectLmiProblem:
     interface = "direct"
 
     def __init__(self, p: LtiPlant, goals, groups: tuple[str, ...], eps: float, sig: Signature | None,
-                 hinf_form: str = "linear", drop_x_cone: bool = True, settings: dict | None = None):
+                 hinf_form: str = "linear", drop_x_cone: bool = True, settings: dict | None = None,
+                 scs_settings: dict | None = None):
         if clarabel is None:  # pragma: no cover
             raise ImportError("clarabel is not installed")
         n, m = p.n, p.m
@@ -323,6 +335,7 @@ class DirectLmiProblem:
         # -- cones ------------------------------------------------------------------------
         self._A0, self._A1, self._b, self._cones = [], [], [], []
         self.cone_dims: list[tuple[str, int]] = []
+        self._psd_dims: list[int] = []
 
         def lmi(name, F: Aff, rowsig: np.ndarray, sense: int = -1, eps_: float = eps, F1: Aff | None = None):
             """sense -1: F + r F1 <= -eps I; sense +1: F >= 0.  Split by the row signature."""
@@ -347,6 +360,7 @@ class DirectLmiProblem:
                 self._b.append(b)
                 self._cones.append(clarabel.PSDTriangleConeT(int(idx.size)))
                 self.cone_dims.append((name, int(idx.size)))
+                self._psd_dims.append(int(idx.size))
 
         self.params: dict = {}
         self._bound_rows: dict[str, int] = {}
@@ -422,6 +436,19 @@ class DirectLmiProblem:
                 q[Zidx[i, i]] = 1.0
         self._q = q
         self._P = sp.csc_matrix((N, N))
+        # SCS (large-problem path): PSD cones as the lower triangle stacked by columns (the
+        # upper triangle by rows), same sqrt(2) scaling; a row permutation of the Clarabel data
+        perm = [np.arange(self._n_lin)]
+        off = self._n_lin
+        for d in self._psd_dims:
+            jj, ii = np.nonzero(np.tril(np.ones((d, d), dtype=bool)).T)  # (j, i), i >= j, by column j
+            perm.append(off + ii * (ii + 1) // 2 + jj)                   # Clarabel slot of (j, i), j <= i
+            off += d * (d + 1) // 2
+        self._scs_perm = np.concatenate(perm).astype(int)
+        self._scs_cone = {"l": self._n_lin, "s": list(self._psd_dims)}
+        self.scs_settings = {**SCS_SETTINGS, **(scs_settings or {})}
+        self._scs_solver = None   # (rmax value, scs.SCS): re-used while only b changes
+        self.hit_time_limit = False
         st = clarabel.DefaultSettings()
         st.verbose = False
         for key, val in (settings or {}).items():
@@ -451,6 +478,8 @@ class DirectLmiProblem:
         solver error) is retried once with the alternative settings of :data:`RETRY_SETTINGS`
         (Clarabel's equilibration can blur a near-infeasibility certificate); the last
         outcome stands, and inaccurate statuses are never promoted."""
+        if solver == "SCS":
+            return self._solve_scs()
         P, q, A, b, cones = self.data()
         self.iterations, self.solve_time, self.retried = 0, 0.0, False
         for attempt, extra in enumerate([{}] + list(RETRY_SETTINGS)):
@@ -469,7 +498,37 @@ class DirectLmiProblem:
             self.solve_time += float(getattr(sol, "solve_time", 0.0))
             if self.status in ("optimal", "infeasible") or "MaxTime" in self.status:
                 break
-        x = np.asarray(sol.x, dtype=float)
+        return self._decode(np.asarray(sol.x, dtype=float))
+
+    def _solve_scs(self):
+        """One SCS solve (first order) on the same conic data, rows permuted to SCS's order.
+        The SCS workspace (its factorisation of the data) is kept while only b changes (the
+        norm bounds), and then warm-started from the previous solution; a new r_max value
+        changes A and rebuilds it.  ``scs_settings`` (e.g. ``time_limit_secs``) apply."""
+        if scs is None:  # pragma: no cover
+            raise ImportError("scs is not installed")
+        _, q, A, b, _ = self.data()
+        rkey = None if "rmax" not in self.params else float(self.params["rmax"].value)
+        bs = b[self._scs_perm]
+        self.retried = False
+        if self._scs_solver is not None and self._scs_solver[0] == rkey:
+            solver = self._scs_solver[1]
+            solver.update(b=bs)
+            sol = solver.solve(warm_start=True)
+        else:
+            data = {"A": sp.csc_matrix(A[self._scs_perm]), "b": bs, "c": q}
+            solver = scs.SCS(data, self._scs_cone, **self.scs_settings)
+            self._scs_solver = (rkey, solver)
+            sol = solver.solve()
+        info = sol["info"]
+        self.status = _SCS_STATUS.get(int(info["status_val"]), f"solver_error ({info['status']})")
+        self.scs_status = str(info["status"])
+        self.hit_time_limit = "time" in self.scs_status.lower()
+        self.iterations = int(info.get("iter", 0))
+        self.solve_time = 1e-3 * float(info.get("solve_time", 0.0) + info.get("setup_time", 0.0))
+        return self._decode(np.asarray(sol["x"], dtype=float))
+
+    def _decode(self, x: np.ndarray):
         v = self.variables
         if x.size != self.N or not np.all(np.isfinite(x)):
             v.X.value = v.Y.value = None

@@ -20,22 +20,33 @@ from __future__ import annotations
 
 import itertools
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 
 import cvxpy as cp
 import numpy as np
 
 from ..errors import InfeasibleError, NotCertifiedError, NumericalError
-from ..solvers import DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, solve, solver_version
+from ..solvers import DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, SolveOutcome, solve, solver_version
 from .certificate import IndependentCertificate, certify_closed_loop
 from .conditioning import Scaling, choose_scaling, identity_scaling
-from .conic import DirectLmiProblem, DirectVariables, mirror_signature
+from .conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
 from .objectives import (EPS_LMI, GROUP_TEXT, RMAX_DESIGN_MARGIN, DesignGoals, LmiCheck, build_constraints,
                          check_lmis, hinf_form, hinf_level)
 from .plant import LtiPlant
 
 #: relative margin by which requested norm bounds are tightened in the LMIs
 BOUND_MARGIN = 1e-6
+#: large-problem path: plants with at least this many states are solved with
+#: ``large_problem_solver`` (SCS, first order) instead of Clarabel, whose interior-point
+#: iterations cost about n^6 (80 states: no iteration within 5 minutes)
+LARGE_PROBLEM_STATES = 60
+#: LMI margin (scaled coordinates, F <= -eps I) on the large-problem path: a first-order
+#: solution violates the LMIs by about its residual, so the margin must absorb that before
+#: the float64 re-check passes; it costs about this much (relative) in the certified bound
+LARGE_PROBLEM_EPS = 1e-3
+#: SCS tolerances on the large-problem path (over :data:`dpdesign.lmi.conic.SCS_SETTINGS`)
+LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
 
 CONSERVATISM_NOTE = ("objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): "
                      "conservative (each bound could be lower with its own Lyapunov matrix) but certified")
@@ -110,12 +121,26 @@ class LmiSynthesizer:
     with Clarabel called directly on conic data built once (:mod:`dpdesign.lmi.conic`), the
     cvxpy formulation then being a fall-back; ``symmetry``: use the mirror-symmetry
     reduction when the plant has one (exact, see :mod:`dpdesign.lmi.conic`).
+
+    Large-problem path: ``large_problem`` True forces it, False disables it, None (default)
+    chooses it for plants with at least ``large_problem_states`` (:data:`LARGE_PROBLEM_STATES`)
+    states.  Then ``large_problem_solver`` (SCS) replaces ``solvers``; it runs on the same
+    direct conic data (rows permuted to SCS's lower-triangular svec order; the workspace is
+    kept and warm-started when only a bound changes), the cvxpy formulation with the same
+    solver and settings being the fall-back; the LMI margin is :data:`LARGE_PROBLEM_EPS`
+    and ``scs_settings`` (e.g. ``{"time_limit_secs": 120}``) update :data:`LARGE_PROBLEM_SCS`.
+    A reduced-accuracy SCS outcome ("optimal_inaccurate", e.g. at the time limit) is only a
+    candidate: as always the float64 re-check decides, and the certified bound it reports
+    (the level backed off on the ladder of :func:`~dpdesign.lmi.objectives.certify_hinf_level`)
+    can be a little above the optimum, never below what the LMIs prove.
     """
 
     def __init__(self, plant: LtiPlant, goals: DesignGoals, solvers: tuple[str, ...] = DEFAULT_SOLVERS,
                  scale: bool = True, independent: bool = True, rmax_rtol: float = 1e-3,
                  eps: float = EPS_LMI, direct: bool = True, symmetry: bool = True,
-                 clarabel_settings: dict | None = None, cvxpy_fallback: bool = True):
+                 clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
+                 large_problem: bool | None = None, large_problem_solver: str = "SCS",
+                 large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None):
         t_setup = time.perf_counter()
         if goals.rmax_rad_s is not None and plant.S_T is None:
             raise ValueError("a prescribed r_max needs the rotation structure S_T of the plant")
@@ -124,6 +149,11 @@ class LmiSynthesizer:
                              "output C_2, D_2u")
         self.plant = plant
         self.goals = goals
+        self.large = (plant.n >= large_problem_states) if large_problem is None else bool(large_problem)
+        if self.large:
+            solvers = (large_problem_solver,)
+            eps = max(eps, LARGE_PROBLEM_EPS)
+        self.scs_settings = {**SCS_SETTINGS, **LARGE_PROBLEM_SCS, **(scs_settings or {})}
         self.solvers = tuple(solvers)
         self.independent = independent
         self.rmax_rtol = rmax_rtol
@@ -134,7 +164,7 @@ class LmiSynthesizer:
         self._scaled = [s.scale_plant(plant) for s in self.scalings]
         # the scalings are diagonal, so they keep the sparsity pattern and the signature
         self.signature = mirror_signature(plant) if symmetry else None
-        self.direct = bool(direct) and "CLARABEL" in self.solvers
+        self.direct = bool(direct) and ("CLARABEL" in self.solvers or self.large)
         self.clarabel_settings = dict(clarabel_settings or {})
         self.cvxpy_fallback = bool(cvxpy_fallback)
         self._problems: dict = {}
@@ -152,7 +182,8 @@ class LmiSynthesizer:
                 use_hinf = objective == "hinf" or "hinf_bound" in groups
                 use_h2 = objective == "h2" or "h2_bound" in groups
                 prob = DirectLmiProblem(self._scaled[k], goals, groups, self.eps, self.signature,
-                                        hinf_form(use_hinf, use_h2), settings=self.clarabel_settings)
+                                        hinf_form(use_hinf, use_h2), settings=self.clarabel_settings,
+                                        scs_settings=self.scs_settings)
                 self._problems[key] = (prob.variables, prob)
             else:
                 v, cons, obj = build_constraints(self._scaled[k], goals, groups, self.eps)
@@ -185,14 +216,35 @@ class LmiSynthesizer:
         objective = objective or self.goals.objective
         solver = solver or self.solvers[0]
         if interface is None:
-            interface = "direct" if (solver == "CLARABEL" and self.direct) else "cvxpy"
+            interface = "direct" if (self._direct_for(solver)) else "cvxpy"
         v, prob = self._problem(k, groups, objective, interface)
         self._set(v, k, {**self._values(), **(values or {})})
         t0 = time.perf_counter()
-        out = solve(prob, solver)
+        if self.large and solver == "SCS" and interface == "cvxpy":
+            out = self._solve_cvxpy_scs(prob)
+        else:
+            out = solve(prob, solver)
         self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status,
                                      time.perf_counter() - t0, out.error, interface=interface))
         return out.status, v
+
+    def _direct_for(self, solver: str) -> bool:
+        return self.direct and (solver == "CLARABEL" or (self.large and solver == "SCS"))
+
+    def _solve_cvxpy_scs(self, prob):
+        """The cvxpy formulation with SCS and the large-problem settings (as the direct path)."""
+        opts = dict(self.scs_settings)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                prob.solve(solver="SCS", **opts)
+        except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
+            return SolveOutcome("SCS", "solver_error", None, str(exc).splitlines()[0] if str(exc) else repr(exc))
+        return SolveOutcome("SCS", str(prob.status), prob.value)
+
+    def _candidate(self, status: str) -> bool:
+        """Statuses whose solution is decoded and re-checked in float64."""
+        return status in SOLVED or (self.large and status == "optimal_inaccurate")
 
     # -- main entry ------------------------------------------------------------------
     def solve(self) -> LmiResult:
@@ -205,7 +257,7 @@ class LmiSynthesizer:
         # formulation of the same LMIs, without the symmetry reduction), then the others
         plan = []
         for s in self.solvers:
-            ifaces = ["direct"] if (s == "CLARABEL" and self.direct) else []
+            ifaces = ["direct"] if self._direct_for(s) else []
             if self.cvxpy_fallback or not ifaces:
                 ifaces.append("cvxpy")
             plan.extend((k, s, i) for i in ifaces for k in range(len(self.scalings)))
@@ -227,7 +279,7 @@ class LmiSynthesizer:
             if status in INFEASIBLE:
                 diag = self.diagnose(k, solver)
                 raise _infeasible(diag)
-            if status not in SOLVED:
+            if not self._candidate(status):
                 problems.append(f"{where}: status {status}"
                                 + (f", {self.attempts[-1].error}" if self.attempts[-1].error else ""))
                 if "MaxTime" in status:  # the caller's time budget, not numerical trouble: stop here
@@ -238,6 +290,10 @@ class LmiSynthesizer:
             if isinstance(res, str):
                 problems.append(f"{where}: {res}")
                 self.attempts[-1].note = res
+                if self.large and iface == "direct" and getattr(self._problem(k, groups, self.goals.objective,
+                                                                              iface)[1], "hit_time_limit", False):
+                    problems.append("SCS time limit reached; no further attempts")
+                    break
                 continue
             res.synthesis_s = time.perf_counter() - t0 + (0.0 if self._setup_counted else self.setup_s)
             self._setup_counted = True
@@ -337,6 +393,11 @@ class LmiSynthesizer:
     def _ladder(self, k: int, solver: str) -> list[tuple[int, str, str | None]]:
         """Attempts for a diagnosis subproblem: Clarabel directly (both scalings), then ``solver``."""
         out: list[tuple[int, str, str | None]] = []
+        if self.large:
+            prim = self.solvers[0]
+            if self.direct:
+                out += [(k, prim, "direct")] + [(j, prim, "direct") for j in range(len(self.scalings)) if j != k]
+            return out + [(k, prim, "cvxpy")]
         if self.direct:
             out += [(k, "CLARABEL", "direct")] + [(j, "CLARABEL", "direct") for j in range(len(self.scalings)) if j != k]
         if not (solver == "CLARABEL" and self.direct):
