@@ -176,7 +176,7 @@ def closed_loop(M: np.ndarray, D: np.ndarray, Ki: np.ndarray, Kp: np.ndarray, Kd
         raise ValueError(f"Ka has shape {Ka.shape}; expected (3, {n_a}) for this acceleration filter")
     G = np.zeros((3, 3)) if G is None else G
     Minv = np.linalg.inv(M)
-    Z, I = np.zeros((3, 3)), np.eye(3)
+    I = np.eye(3)
     n = 9 + n_a
     A = np.zeros((n, n))
     A[0:3, 3:6] = I
@@ -195,7 +195,6 @@ def closed_loop(M: np.ndarray, D: np.ndarray, Ki: np.ndarray, Kp: np.ndarray, Kd
         A[9:, 9:] = filt.A_f - BM @ Ka
         E[9:, :] = BM
     K = np.hstack([Ki, Kp, Kd, Ka])
-    del Z
     a_f_dof = None
     if n_a and filt.kind == "lowpass" and n_a == filt.Pi.shape[0]:
         a_f_dof = tuple(int(np.argmax(row)) for row in filt.Pi)

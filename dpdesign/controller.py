@@ -38,7 +38,7 @@ import numpy as np
 from .closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter, ClosedLoop, closed_loop
 from .rmax import DEFAULT_RTOL
 from .tuning import pole_placement, virtual_mass
-from .validate import Node, load_yaml, resolve_relative
+from .validate import Node, design_name, expect_schema, load_yaml, referenced_file
 from .vessel import Vessel, load_vessel
 
 CONTROLLER_SCHEMA = "dpdesign.controller/1"
@@ -111,24 +111,32 @@ def _parse_filter(node: Node, n_ya: int) -> AccelerationFilter:
     return AccelerationFilter(A_f, B_f, np.zeros((n_ya, 3)), "state-space", None)
 
 
+def parse_analysis(root: Node) -> tuple[float, tuple[tuple[str, str], ...]]:
+    """The optional ``analysis`` mapping: r_max bracket tolerance and the norm channels."""
+    rtol, channels = DEFAULT_RTOL, DEFAULT_CHANNELS
+    if root.has("analysis"):
+        an = root["analysis"].mapping(["rmax_rtol", "channels"])
+        if an.has("rmax_rtol"):
+            rtol = an["rmax_rtol"].number(minimum=1e-6, maximum=0.1)
+        if an.has("channels"):
+            chs = []
+            for c in an["channels"].list(1):
+                c.mapping(["input", "output"], ["input", "output"])
+                chs.append((c["input"].string(sorted(INPUT_ALIASES)), c["output"].string(sorted(OUTPUT_ALIASES))))
+            channels = tuple(chs)
+    return rtol, channels
+
+
 def design_from_spec(path: str | Path) -> Design:
     """Load, validate and synthesise one controller spec."""
     loaded = load_yaml(path, kind="controller spec")
     root = Node(loaded.data, str(path))
     root.mapping(["schema", "name", "description", "vessel", "method", "tuning", "acceleration_feedback",
                   "analysis"], ["schema", "name", "vessel", "method", "tuning"])
-    schema = root["schema"].string()
-    if schema != CONTROLLER_SCHEMA:
-        raise root["schema"].fail(f"'{CONTROLLER_SCHEMA}'", f"'{schema}'")
-    name = root["name"].string()
-    if not name or any(c in name for c in "/\\ "):
-        raise root["name"].fail("a design name without spaces or slashes")
+    expect_schema(root, CONTROLLER_SCHEMA)
+    name = design_name(root)
     method = root["method"].string(METHODS)
-    vessel_path = resolve_relative(path, root["vessel"].string())
-    if not vessel_path.is_file():
-        raise root["vessel"].fail("the path of an existing vessel spec (relative to this file)",
-                                  f"'{root['vessel'].value}' (resolved to {vessel_path}, which does not exist)")
-    vessel = load_vessel(vessel_path)
+    vessel = load_vessel(referenced_file(root, "vessel", path, "vessel spec"))
     M, D = vessel.M, vessel.D
 
     t = root["tuning"].mapping(["Omega_rad_s", "Lambda", "Ki", "Ki_bar"], ["Omega_rad_s", "Lambda"])
@@ -181,18 +189,7 @@ def design_from_spec(path: str | Path) -> Design:
     tun = pole_placement(M, D, Omega, Lambda, M_a, Ki=Ki, Ki_bar=Ki_bar)
     cl = closed_loop(M, D, tun.Ki, tun.Kp, tun.Kd, Ka, filt, vessel.G)
 
-    rtol = DEFAULT_RTOL
-    channels = DEFAULT_CHANNELS
-    if root.has("analysis"):
-        an = root["analysis"].mapping(["rmax_rtol", "channels"])
-        if an.has("rmax_rtol"):
-            rtol = an["rmax_rtol"].number(minimum=1e-6, maximum=0.1)
-        if an.has("channels"):
-            chs = []
-            for c in an["channels"].list(1):
-                c.mapping(["input", "output"], ["input", "output"])
-                chs.append((c["input"].string(sorted(INPUT_ALIASES)), c["output"].string(sorted(OUTPUT_ALIASES))))
-            channels = tuple(chs)
+    rtol, channels = parse_analysis(root)
     return Design(
         name=name, method=method, vessel=vessel, Ki=tun.Ki, Kp=tun.Kp, Kd=tun.Kd, Ka=Ka, filter=filt,
         tuning=Tuning(Omega, Lambda, Ki, Ki_bar, gamma), closed_loop=cl, channels=channels,

@@ -84,8 +84,6 @@ class DirectMarginProblem:
     the +r inequality only: fewer variables and one PSD cone instead of two.
     """
 
-    solver_name = "CLARABEL-direct"
-
     def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray, mirror: np.ndarray | None = None):
         if clarabel is None:  # pragma: no cover
             raise ImportError("clarabel is not installed")
@@ -122,7 +120,6 @@ class DirectMarginProblem:
         self.settings.verbose = False
 
     def _A(self, r: float) -> sp.csc_matrix:
-        m = self.m
         top = np.concatenate([self._trace_row, [0.0]])[None, :]
         plus = np.hstack([self._C0 + r * self._C1, self._sI[:, None]])
         # A x + slack = b with slack in PSD means slack = -(L(P) + s I)

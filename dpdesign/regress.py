@@ -140,11 +140,7 @@ def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
 
 def _flat(x):
     """Gains stored as nested lists, possibly ragged-empty ([[], [], []]): as a float array."""
-    a = np.array(x if x is not None else [], dtype=object)
-    try:
-        return np.array(x if x is not None else [], dtype=float)
-    except ValueError:
-        return np.array([], dtype=float) if a.size == 0 else a
+    return np.array(x if x is not None else [], dtype=float)
 
 
 def compare_any(golden: dict, current: dict) -> list[Comparison]:

@@ -240,4 +240,4 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     return staged
 
 
-__all__ = ["render_markdown", "write_report", "table61_rows", "table62_rows", "np"]
+__all__ = ["render_markdown", "write_report", "table61_rows", "table62_rows"]

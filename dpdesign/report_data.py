@@ -149,7 +149,6 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
     Tables 6.1-6.2 and the Bode plots of Fig. 6.1-6.2 use the designs for the baseline's
     vessel; every design (any vessel) enters the method comparison with absolute numbers.
     """
-    all_files = list(gainfiles)
     if baseline is None:
         pid = [g for g in gainfiles if g.Ka.size == 0 and g.doc.get("method") == "pole-placement"]
         baseline = pid[0].name if pid else gainfiles[0].name
@@ -192,7 +191,6 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         vb = data.other_bode.setdefault(g.doc["vessel"].get("name"), {"w": np.logspace(-5, 1, 500)})
         vb[g.name] = {"x": bode(cl, "w_surge", "x", vb["w"]), "tau": bode(cl, "w_surge", "tau_surge", vb["w"])}
     data.summaries = [summarize(g, rmax_of[g.name]) for g in gainfiles + others]
-    del all_files
     if tf_sweep:
         base = next(g for g in gainfiles if g.name == baseline)
         bx, bt, bex, bet = _surge_norms(base.closed_loop())

@@ -275,6 +275,30 @@ def resolve_relative(base_file: str | Path, ref: str) -> Path:
     return (Path(base_file).parent / p).resolve()
 
 
+def expect_schema(root: Node, schema: str) -> None:
+    """Refuse a document whose ``schema`` key is not ``schema``."""
+    found = root["schema"].string()
+    if found != schema:
+        raise root["schema"].fail(f"'{schema}'", f"'{found}'")
+
+
+def design_name(root: Node, what: str = "design") -> str:
+    """The ``name`` key: a non-empty file stem without spaces or slashes."""
+    name = root["name"].string()
+    if not name or any(c in name for c in "/\\ "):
+        raise root["name"].fail(f"a {what} name without spaces or slashes")
+    return name
+
+
+def referenced_file(root: Node, key: str, base_file: str | Path, what: str) -> Path:
+    """Path given under ``key``, relative to ``base_file``'s folder, that must exist."""
+    p = resolve_relative(base_file, root[key].string())
+    if not p.is_file():
+        raise root[key].fail(f"the path of an existing {what} (relative to this file)",
+                             f"'{root[key].value}' (resolved to {p}, which does not exist)")
+    return p
+
+
 def display_path(p: str | Path | None) -> str | None:
     """A path for provenance records: relative to the working directory when below it,
     so that committed gain files do not carry one machine's absolute paths."""

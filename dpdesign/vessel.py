@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .validate import Loaded, Node, check_symmetric_pd, load_yaml
+from .validate import Loaded, Node, check_symmetric_pd, expect_schema, load_yaml
 
 VESSEL_SCHEMA = "dpdesign.vessel/1"
 
@@ -112,9 +112,7 @@ _TOP_KEYS = ["schema", "name", "description", "length_m", "M", "D", "G", "yaw_ra
 
 def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
     root.mapping(_TOP_KEYS, ["schema", "name", "M", "D", "yaw_rate_limit_deg_s"])
-    schema = root["schema"].string()
-    if schema != VESSEL_SCHEMA:
-        raise root["schema"].fail(f"'{VESSEL_SCHEMA}'", f"'{schema}'")
+    expect_schema(root, VESSEL_SCHEMA)
     M = root["M"].matrix(3, 3, "kg, kg, kg m^2", allow_diag=True)
     check_symmetric_pd(root["M"], M, "the inertia matrix M")
     D = root["D"].matrix(3, 3, "kg/s, kg m/s, kg m^2/s", allow_diag=True)

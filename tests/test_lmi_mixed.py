@@ -5,7 +5,6 @@ feasible and every certified bound holds on the closed loop (independent norms).
 
 from dataclasses import replace
 
-import numpy as np
 import pytest
 
 from dpdesign.lmi import DesignGoals, LmiSynthesizer

@@ -39,12 +39,12 @@ import numpy as np
 from .. import __version__
 from ..analysis import Analysis
 from ..closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter, closed_loop
-from ..controller import CONTROLLER_SCHEMA, DEFAULT_CHANNELS, Design, _parse_filter
+from ..controller import CONTROLLER_SCHEMA, Design, _parse_filter, parse_analysis
 from ..errors import NotCertifiedError, SpecError
 from ..gainfile import GAINS_SCHEMA, _mat, _pkg, gain_document, plain
 from ..norms import channel_norms
 from ..rmax import DEFAULT_RTOL, RmaxSolver
-from ..validate import Node, load_yaml, resolve_relative
+from ..validate import Node, design_name, expect_schema, load_yaml, referenced_file
 from ..vessel import load_vessel
 from .objectives import DesignGoals
 from .plant import DpPlant, LtiPlant, dp_plant
@@ -271,18 +271,10 @@ def _synth_lti(path: Path, loaded, root: Node) -> LmiSynthResult:
 def _synth_dp(path: Path, loaded, root: Node) -> LmiSynthResult:
     root.mapping(["schema", "name", "description", "vessel", "method", "acceleration_feedback", "disturbances",
                   "performance", "design", "analysis"], ["schema", "name", "vessel", "method", "performance", "design"])
-    schema = root["schema"].string()
-    if schema != CONTROLLER_SCHEMA:
-        raise root["schema"].fail(f"'{CONTROLLER_SCHEMA}'", f"'{schema}'")
+    expect_schema(root, CONTROLLER_SCHEMA)
     root["method"].string(["lmi"])
-    name = root["name"].string()
-    if not name or any(c in name for c in "/\\ "):
-        raise root["name"].fail("a design name without spaces or slashes")
-    vessel_path = resolve_relative(path, root["vessel"].string())
-    if not vessel_path.is_file():
-        raise root["vessel"].fail("the path of an existing vessel spec (relative to this file)",
-                                  f"'{root['vessel'].value}' (resolved to {vessel_path}, which does not exist)")
-    vessel = load_vessel(vessel_path)
+    name = design_name(root)
+    vessel = load_vessel(referenced_file(root, "vessel", path, "vessel spec"))
     filt = AccelerationFilter.none()
     if root.has("acceleration_feedback"):
         af = root["acceleration_feedback"].mapping(["measured", "filter"], ["measured", "filter"])
@@ -309,17 +301,7 @@ def _synth_dp(path: Path, loaded, root: Node) -> LmiSynthResult:
     if goals.uses_h2 and hinf_w is None and h2_w is None:  # pragma: no cover - guarded above
         raise perf.fail("an 'h2' output mapping")
     dp = dp_plant(vessel.M, vessel.D, filt, vessel.G, dist, hinf_w or h2_w, h2_w if hinf_w else None)
-    rtol, channels = DEFAULT_RTOL, DEFAULT_CHANNELS
-    if root.has("analysis"):
-        an = root["analysis"].mapping(["rmax_rtol", "channels"])
-        if an.has("rmax_rtol"):
-            rtol = an["rmax_rtol"].number(minimum=1e-6, maximum=0.1)
-        if an.has("channels"):
-            chs = []
-            for c in an["channels"].list(1):
-                c.mapping(["input", "output"], ["input", "output"])
-                chs.append((c["input"].string(sorted(INPUT_ALIASES)), c["output"].string(sorted(OUTPUT_ALIASES))))
-            channels = tuple(chs)
+    rtol, channels = parse_analysis(root)
     r = _synth(dp.plant, goals, rtol, path)
     gains = dp.split_gain(r.K)
     cl = closed_loop(vessel.M, vessel.D, gains["Ki"], gains["Kp"], gains["Kd"], gains["Ka"], filt, vessel.G)
@@ -355,8 +337,7 @@ def synthesize_lmi(spec_path: str | Path) -> LmiSynthResult:
     loaded = load_yaml(path, kind="LMI design spec")
     root = Node(loaded.data, str(path))
     if "kind" in loaded.data:
-        kind = root["kind"].string([LTI_KIND])
-        del kind
+        root["kind"].string([LTI_KIND])  # validates the value
         return _synth_lti(path, loaded, root)
     if "method" not in loaded.data:
         raise root.fail("either 'kind: lti-plant' or a controller spec with 'method: lmi'", "neither key",

@@ -45,7 +45,7 @@ from ..kinematics import S as S_SKEW
 from ..scaling import commuting_balance, similarity
 from ..solvers import DEFAULT_SOLVERS, solve, solver_version
 from .assumptions import AssumptionError, require_commuting, require_pi_commutes
-from .model import SensorConfig, projection
+from .model import SensorConfig
 from .tuning import NotchSpec, harmonised_free_gains, notch_channel
 from .wave import WaveModel
 

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..validate import Node, load_yaml, resolve_relative
+from ..validate import Node, design_name, expect_schema, load_yaml, referenced_file
 from ..vessel import Vessel, load_vessel
 from .assumptions import AssumptionError
 from .model import DOF, SensorConfig
@@ -128,17 +128,9 @@ def load_observer_spec(path: str | Path) -> ObserverSpec:
     root = Node(loaded.data, f)
     root.mapping(["schema", "name", "description", "vessel", "sea_state", "sensors", "bias", "wave_models",
                   "free_gains", "analysis", "consistent_observer"], ["schema", "name", "vessel", "wave_models"])
-    schema = root["schema"].string()
-    if schema != OBSERVER_SCHEMA:
-        raise root["schema"].fail(f"'{OBSERVER_SCHEMA}'", f"'{schema}'")
-    name = root["name"].string()
-    if not name or any(c in name for c in "/\\ "):
-        raise root["name"].fail("a design name without spaces or slashes")
-    vessel_path = resolve_relative(path, root["vessel"].string())
-    if not vessel_path.is_file():
-        raise root["vessel"].fail("the path of an existing vessel spec (relative to this file)",
-                                  f"'{root['vessel'].value}' (resolved to {vessel_path}, which does not exist)")
-    vessel = load_vessel(vessel_path)
+    expect_schema(root, OBSERVER_SCHEMA)
+    name = design_name(root)
+    vessel = load_vessel(referenced_file(root, "vessel", path, "vessel spec"))
     sea = None
     if root.has("sea_state"):
         ss = root["sea_state"].mapping(["spectrum", "peak_period_s", "significant_height_m", "gamma"],

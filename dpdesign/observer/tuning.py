@@ -60,10 +60,14 @@ the cost of the notch shape and the certified r_max.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .wave import WaveModel, section_polynomial
+
+if TYPE_CHECKING:  # pragma: no cover - annotation only
+    from .model import SimplifiedGains
 
 
 @dataclass(frozen=True)

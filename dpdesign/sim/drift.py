@@ -51,7 +51,6 @@ def drift_force(comp: WaveComponents, H: DriftCoefficient, t: np.ndarray, chunk:
         return out
     order = np.argsort(comp.omega)
     w = comp.omega[order]
-    A = comp.complex_amplitude[order]
     Hk = H(w)  # (N, 3)
     for k, Z in phasor_chunks(w, comp.phase[order], t, chunk):
         c = comp.amplitude[order][None, :] * Z          # c_k = A_k exp(j w_k t)

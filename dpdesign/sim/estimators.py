@@ -166,7 +166,6 @@ class LinearObserverEstimator:
         self.z = np.zeros(n)
         self._u = np.zeros(len(mats.inputs))
         self._y_eta = None
-        self._sel = {name: i for i, name in enumerate(mats.inputs)}
         self._tau_idx = [(taus.index(nm), i) for i, nm in enumerate(mats.inputs) if nm in taus]
         self._meas = [(nm, i) for i, nm in enumerate(mats.inputs) if nm not in taus]
         self._zb = self.z
@@ -209,7 +208,7 @@ class LinearObserverEstimator:
         psi = float(y[2])
         c, s = math.cos(psi), math.sin(psi)
         self._cs = (c, s)
-        u, sel = self._u, self._sel
+        u = self._u
         # rotated position measurement R^T(psi) y1 (the psi component is not rotated)
         vals = {"y_x": c * y[0] + s * y[1], "y_y": -s * y[0] + c * y[1], "y_psi": y[2], "y_r": y_r,
                 "y_udot": y_acc[0], "y_vdot": y_acc[1]}

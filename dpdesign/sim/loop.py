@@ -39,7 +39,7 @@ from .plant import PlantDynamics, current_body, plant_model
 from .reference import reference_trajectory
 from .scenario import Scenario
 from .sensors import Imu, PositionSensor
-from .waves import SeaState, WaveMotion, no_waves, wave_components, wave_motion
+from .waves import WaveMotion, no_waves, wave_components, wave_motion
 
 BLOCKS = ("environment", "sensors", "estimator", "controller", "allocation", "thrusters", "plant", "logging")
 

@@ -40,14 +40,14 @@ Keys (SI units; angles in degrees where the key says ``deg``):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..allocation.force import SECTOR_LAYOUTS
 from ..errors import SpecError
-from ..validate import Node, load_yaml, resolve_relative
+from ..validate import Node, design_name, expect_schema, load_yaml, resolve_relative
 from ..vessel import Vessel, load_vessel
 from .drift import Current, DriftCoefficient, Wind
 from .plant import PLANT_KINDS, parse_truth_model
@@ -120,12 +120,8 @@ def load_scenario(path: str | Path) -> Scenario:
     f = str(path)
     root = Node(loaded.data, f)
     root.mapping(_TOP, ["schema", "name", "vessel", "duration_s", "timing"])
-    schema = root["schema"].string()
-    if schema != SCENARIO_SCHEMA:
-        raise root["schema"].fail(f"'{SCENARIO_SCHEMA}'", f"'{schema}'")
-    name = root["name"].string()
-    if not name or any(c in name for c in "/\\ "):
-        raise root["name"].fail("a scenario name without spaces or slashes")
+    expect_schema(root, SCENARIO_SCHEMA)
+    name = design_name(root, "scenario")
     vessel = load_vessel(_path(root["vessel"], f))
 
     pl = root.get("plant")
@@ -137,8 +133,8 @@ def load_scenario(path: str | Path) -> Scenario:
         coriolis = pl["coriolis"].boolean() if pl.has("coriolis") else coriolis
     if kind == "truth":
         if vessel.truth_model is None:
-            raise SpecError(f, "plant.model", f"a vessel spec with a truth_model for plant model 'truth' "
-                            f"(or plant.model: design)", f"{vessel.source} without truth_model")
+            raise SpecError(f, "plant.model", "a vessel spec with a truth_model for plant model 'truth' "
+                            "(or plant.model: design)", f"{vessel.source} without truth_model")
         parse_truth_model(vessel)
 
     T = root["duration_s"].number(positive=True, units="s")
