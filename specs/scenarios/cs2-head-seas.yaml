@@ -34,13 +34,14 @@ sensors:
   # nu^ (dpdesign/sim/sensors.py): with 0.05 deg/s it alone gave a 38 mm/s surge-velocity error.
   imu: {acc_noise_std: 0.0012, acc_bias: [0.0, 0.0], gyro_noise_std_deg_s: 0.0075, compensator: dynamic, k_c: 0.05}
 estimator:
-  # Output feedback by certainty equivalence (5.71)-(5.72) with the simplified observer of 4.4;
-  # 'type: perfect' gives ideal wave filtering.  The observer is propagated with the thrust the
-  # thrusters produce (from shaft speeds and rudder angles): with the commanded thrust, the
-  # rate-limited thrusters' shortfall (0.55 N RMS with the high-gain AFB) acts on the observer
-  # as an unmodelled force.
+  # Output feedback by certainty equivalence (5.71)-(5.72) with the simplified observer of 4.4,
+  # tuned for this loop (specs/observers/cs2-imu-dp.yaml; with the open-loop tuning cs2-imu the
+  # AFB designs do not beat PID, see the report); 'type: perfect' gives ideal wave filtering.
+  # The observer is propagated with the thrust the thrusters produce (from shaft speeds and
+  # rudder angles): with the commanded thrust, the rate-limited thrusters' shortfall acts on
+  # the observer as an unmodelled force.
   type: observer
-  observer_spec: ../observers/cs2-imu.yaml
+  observer_spec: ../observers/cs2-imu-dp.yaml
   thrust_input: produced
 controller:
   acceleration_input: estimate   # the LF acceleration estimate (6.3.2)
