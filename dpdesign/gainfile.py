@@ -8,6 +8,11 @@ Ki, Kp, Kd, Ka of the control law
 the acceleration filter (A_f, B_f, Pi), the closed-loop poles, the certified
 r_max with its bracket and certificate P, the norms, and provenance.  It is
 written atomically; loading validates every field that is used again.
+
+A backstepping design (thesis 5.5, :mod:`dpdesign.backstepping`) adds an optional
+``backstepping`` mapping (Delta1, Delta2, C12, C2, Lambda, D_L of (5.89)-(5.91)); its
+``gains`` are the r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works
+on the r = 0 linearisation.  :attr:`GainFile.backstepping` is None for other designs.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import yaml
 from . import __version__
 from .analysis import Analysis
 from .atomic import write_text_atomic
+from .backstepping import BacksteppingLaw, law_from_gain_section
 from .closedloop import AccelerationFilter, ClosedLoop, closed_loop
 from .controller import Design
 from .errors import GainFileError
@@ -119,6 +125,8 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
             "clarabel": _pkg("clarabel"),
         },
     }
+    if design.extra.get("backstepping") is not None:
+        doc["backstepping"] = design.extra["backstepping"]
     return doc
 
 
@@ -181,6 +189,7 @@ class GainFile:
     filter: AccelerationFilter
     yaw_rate_limit_deg_s: float
     rtol: float
+    backstepping: BacksteppingLaw | None = None  # the law of thesis 5.5 when the file holds one
 
     def closed_loop(self) -> ClosedLoop:
         return closed_loop(self.M, self.D, self.Ki, self.Kp, self.Kd, self.Ka, self.filter, self.G)
@@ -221,4 +230,6 @@ def load_gain_file(path: str | Path) -> GainFile:
     rtol = 1e-3
     if root.has("rmax") and root["rmax"].has("rtol"):
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
-    return GainFile(Path(path), loaded.data, root["name"].string(), M, D, G, Ki, Kp, Kd, Ka, filt, limit, rtol)
+    bs = (law_from_gain_section(root["backstepping"], M, D, G, Ki, Kp, Kd, n_a)
+          if root.has("backstepping") else None)
+    return GainFile(Path(path), loaded.data, root["name"].string(), M, D, G, Ki, Kp, Kd, Ka, filt, limit, rtol, bs)

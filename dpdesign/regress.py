@@ -25,7 +25,7 @@ POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
 GAIN_RTOL = 1e-9
 RMAX_RTOL_FACTOR = 3.0
-DETERMINISTIC_METHODS = ("pole-placement",)
+DETERMINISTIC_METHODS = ("pole-placement", "backstepping")
 
 
 @dataclass

@@ -53,6 +53,27 @@ def synthesize(spec: str | Path) -> SynthResult:
     return SynthResult(Path(spec), design, analysis, gain_document(design, analysis))
 
 
+class BacksteppingSynth(SynthResult):
+    """A backstepping design (thesis 5.5): analysis of its r = 0 linearisation, noted as such."""
+
+    def summary(self) -> dict:
+        from .backstepping import RMAX_SCOPE
+
+        return {**super().summary(), "backstepping": self.document["backstepping"], "rmax_scope": RMAX_SCOPE}
+
+    def progress_line(self) -> str:
+        return super().progress_line() + " (r = 0 linearisation; the backstepping law is UGES for any r, Theorem 5.5)"
+
+
+def synthesize_backstepping(spec: str | Path) -> BacksteppingSynth:
+    """Load a ``method: backstepping`` spec, build the law and analyse its r = 0 linearisation."""
+    from .backstepping import backstepping_from_spec
+
+    design = backstepping_from_spec(spec).linearisation
+    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
+    return BacksteppingSynth(Path(spec), design, analysis, gain_document(design, analysis))
+
+
 @dataclass
 class ObserverSynth:
     """Adapter giving observer results the interface of :class:`SynthResult` for the CLI."""
@@ -85,7 +106,7 @@ class ObserverSynth:
 
 
 def spec_kind(spec: str | Path) -> str:
-    """'controller', 'lmi' or 'observer', from the spec's schema / kind / method keys."""
+    """'controller', 'backstepping', 'lmi' or 'observer', from the spec's schema / kind / method keys."""
     from .validate import load_yaml
 
     data = load_yaml(spec, kind="spec").data
@@ -94,11 +115,13 @@ def spec_kind(spec: str | Path) -> str:
         return "observer"
     if data.get("kind") == "lti-plant" or data.get("method") == "lmi":
         return "lmi"
+    if data.get("method") == "backstepping":
+        return "backstepping"
     return "controller"
 
 
 def synthesize_any(spec: str | Path):
-    """Dispatch a spec to the pole-placement design, the LMI synthesis or the observer design."""
+    """Dispatch a spec to the pole-placement, backstepping, LMI or observer design."""
     kind = spec_kind(spec)
     if kind == "observer":
         from .observer import synthesize_observer
@@ -108,4 +131,6 @@ def synthesize_any(spec: str | Path):
         from .lmi import synthesize_lmi
 
         return synthesize_lmi(spec)
+    if kind == "backstepping":
+        return synthesize_backstepping(spec)
     return synthesize(spec)

@@ -31,7 +31,7 @@ from ..allocation.force import AllocationSettings
 from ..errors import GainFileError
 from ..gainfile import GainFile
 from .actuation import AllocatedActuation, IdealActuation
-from .controller import DiscreteController
+from .controller import make_controller
 from .drift import drift_force
 from .estimators import (LinearObserverEstimator, PerfectEstimator, observer_matrices_from_file,
                          observer_matrices_from_spec)
@@ -133,7 +133,7 @@ def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float
     plant = PlantDynamics(plant_model(scn.vessel, scn.plant_kind, scn.nonlinear, scn.coriolis))
     est = estimator if estimator is not None else make_estimator(scn)
     act = actuation if actuation is not None else make_actuation(scn, alpha_max_deg)
-    ctrl = DiscreteController(gains, h * scn.control_every, scn.feedforward)
+    ctrl = make_controller(gains, h * scn.control_every, scn.feedforward)
     thr = tuple(act.names)
     cols = _columns(n + 1, thr)
     C = cols  # local alias
