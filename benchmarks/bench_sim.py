@@ -2,10 +2,12 @@
 (specs/scenarios/cs2-head-seas.yaml) with controller and thrust allocation in the loop, on one
 core; prints the real-time factor and the time per step of each block.
 
-    /work/venv/bin/python benchmarks/bench_sim.py [GAINFILE] [--observer]
+    python benchmarks/bench_sim.py [GAINFILE] [--perfect]
 
-By default the perfect estimator replaces the scenario's; ``--observer`` keeps the scenario's
-linear observer (specs/observers/cs2-imu.yaml, designed on the fly, fed the produced thrust).
+By default the run is the shipped scenario as it is: the linear observer
+specs/observers/cs2-imu-dp.yaml (designed on the fly, fed the produced thrust), the gain
+file's controller (default tests/golden/cs2-afb-high.gains.yaml) and the thrust allocation
+with rate-limited thrusters; ``--perfect`` replaces the observer by the perfect estimator.
 """
 
 from __future__ import annotations
@@ -25,12 +27,9 @@ from dpdesign.sim.scenario import load_scenario  # noqa: E402
 
 def main(argv: list[str]) -> None:
     args = [a for a in argv if not a.startswith("--")]
-    gain = Path(args[0]) if args else ROOT / "out/gains/cs2-afb-high.gains.yaml"
+    gain = Path(args[0]) if args else ROOT / "tests/golden/cs2-afb-high.gains.yaml"
     scn = load_scenario(ROOT / "specs/scenarios/cs2-head-seas.yaml")
-    if "--observer" in argv:
-        scn = replace(scn, estimator="observer", observer_spec=ROOT / "specs/observers/cs2-imu.yaml",
-                      observer_gains=None, thrust_input="produced")
-    else:
+    if "--perfect" in argv:
         scn = replace(scn, estimator="perfect")
     gf = load_gain_file(gain)
     t0 = time.perf_counter()

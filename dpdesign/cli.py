@@ -112,6 +112,7 @@ def rmax_check(
 
     Exit 0 when every r_max >= limit, 1 when not, 2 for bad input.
     """
+    from .backstepping import RMAX_SCOPE
     from .errors import InfeasibleError
     from .gainfile import load_gain_file
     from .rmax import RmaxSolver
@@ -125,6 +126,7 @@ def rmax_check(
         from .validate import Node, load_yaml
 
         jobs = []  # (path, name, A, S_T, mirror, limit from file, rtol, stored deg/s)
+        scope = {}  # path -> what the certified r_max covers (backstepping gain files)
         for p in gainfiles:
             data = load_yaml(p, error=GainFileError, kind="gain file").data
             if data.get("schema") == OBSERVER_GAINS_SCHEMA:
@@ -142,6 +144,8 @@ def rmax_check(
                 cl = gf.closed_loop()
                 jobs.append((gf.path, gf.name, cl.A, cl.S_T, cl.mirror, gf.yaw_rate_limit_deg_s, gf.rtol,
                              (gf.doc.get("rmax") or {}).get("deg_s")))
+                if gf.backstepping is not None:
+                    scope[str(gf.path)] = RMAX_SCOPE
         out, all_ok = [], True
         for path, name, A, S, mirror, lim_file, rt, stored in jobs:
             lim = limit if limit is not None else lim_file
@@ -160,6 +164,8 @@ def rmax_check(
             except InfeasibleError as exc:
                 rec = {"file": str(path), "name": name, "rmax_rad_s": 0.0, "rmax_deg_s": 0.0,
                        "limit_deg_s": lim, "ok": False, "reason": exc.message}
+            if str(path) in scope:
+                rec["scope"] = scope[str(path)]
             all_ok &= rec["ok"]
             out.append(rec)
         if json_:
@@ -171,6 +177,8 @@ def rmax_check(
                          if "bracket_deg_s" in rec else f"({rec.get('reason', '')})")
                 typer.echo(f"{verdict} {rec['name']}: r_max = {rec['rmax_deg_s']:.1f} deg/s "
                            f"{'>=' if rec['ok'] else '<'} limit {rec['limit_deg_s']:g} deg/s {extra}")
+                if "scope" in rec:
+                    typer.echo(f"     {rec['scope']}")
         raise typer.Exit(0 if all_ok else 1)
     except typer.Exit:
         raise
@@ -250,28 +258,43 @@ def report(
     baseline: Optional[str] = typer.Option(None, "--baseline", help="Design name the ratios are normalised to "
                                            "(default: the design without acceleration feedback)."),
     no_sweep: bool = typer.Option(False, "--no-sweep", help="Skip the T_f sensitivity sweep."),
+    simulation: List[Path] = typer.Option([], "--simulation", help="A 'dpdesign simulate -o DIR' output folder "
+                                          "to include (Table 6.3, Fig. 7.14-7.16 beside the thesis); repeatable."),
 ):
-    """Write the Markdown report reproducing thesis Tables 6.1 and 6.2 with Bode plots."""
+    """Write the Markdown report reproducing thesis Tables 6.1 and 6.2 with Bode plots.
+
+    Observer gain files add the Fig. 4.4 section and, with controller gain files of the same
+    vessel, the output-feedback norms (observer in the loop); --simulation folders add the
+    closed-loop simulation results.
+    """
     from .gainfile import load_gain_file
     from .observer.gainfile import OBSERVER_GAINS_SCHEMA, load_observer_gain_file
     from .report import write_report
     from .report_data import compute_report
     from .report_observer import observer_numbers
+    from .report_sim import in_loop_norms, load_simulation
+    from .sim.estimators import observer_matrices_from_document
+    import numpy as np
     from .validate import load_yaml
 
     try:
-        gfs, obs = [], []
+        gfs, obs, obs_mats = [], [], []
         for p in gainfiles:
             schema = load_yaml(p, error=GainFileError, kind="gain file").data.get("schema")
             if schema == OBSERVER_GAINS_SCHEMA:
                 _progress(f"report: {p}: observer (certificate re-verified)")
-                obs.append(observer_numbers(load_observer_gain_file(p)))
+                odoc = load_observer_gain_file(p)
+                obs.append(observer_numbers(odoc))
+                obs_mats.append((odoc["name"], observer_matrices_from_document(odoc, p),
+                                 np.array(odoc["vessel"]["M"], dtype=float)))
             else:
                 gfs.append(load_gain_file(p))
+        sims = [load_simulation(d) for d in simulation]
         if baseline is not None and baseline not in [g.name for g in gfs]:
             raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
         data = compute_report(gfs, baseline=baseline, tf_sweep=not no_sweep, progress=_progress) if gfs else None
-        files = write_report(data, out, obs)
+        in_loop = in_loop_norms(gfs, obs_mats, data.baseline if data is not None else None) if gfs and obs_mats else []
+        files = write_report(data, out, obs, in_loop, sims)
         for f in files:
             _progress(f"wrote {f}")
     except typer.Exit:

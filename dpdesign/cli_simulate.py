@@ -25,6 +25,7 @@ def register(app: typer.Typer) -> None:
         baseline: Optional[str] = typer.Option(None, "--baseline", help="Design the metrics are normalised to "
                                                "(default: the scenario's output.baseline, else the first design)."),
         no_plots: bool = typer.Option(False, "--no-plots", help="Skip the figures."),
+        no_csv: bool = typer.Option(False, "--no-csv", help="Skip the per-run time series (runs/*.csv)."),
     ):
         """Simulate the closed loop of each design in the scenario and write time series, the
         Table 6.3 indicators (normalised to a baseline), power/energy (Fig. 7.15) and plots.
@@ -73,7 +74,12 @@ def register(app: typer.Typer) -> None:
             table = table_63(metrics, base)
             pw = power_fractions(metrics, 0.0) if 0.0 in scn.alpha_max_deg else {}
             timings = {r.label: r.timings for r in results}
-            doc = metrics_document(scn.name, metrics, table, base, pw, timings)
+            info = {"description": scn.description, "scenario_file": str(scenario), "estimator": scn.estimator,
+                    "observer": (str(scn.observer_spec or scn.observer_gains) if scn.estimator != "perfect" else None),
+                    "plant": scn.plant_kind, "duration_s": scn.duration_s, "analysis_start_s": scn.analysis_start_s,
+                    "seeds": seeds, "designs": names, "alpha_max_deg": list(scn.alpha_max_deg),
+                    "figures": []}
+            doc = metrics_document(scn.name, metrics, table, base, pw, timings, info)
             extra = {}
             if not no_plots:
                 from .sim.plots import fig_performance, fig_thrusters, fig_time_series
@@ -98,7 +104,8 @@ def register(app: typer.Typer) -> None:
                     for d in names:
                         rs = [r for r in results if r.design == d and r.seed == 0]
                         extra[f"thrusters-{d}.png"] = fig_thrusters(rs)
-            files = write_outputs(out, scn.name, results, doc, table, scn.csv_every, extra)
+            info["figures"] = sorted(extra)
+            files = write_outputs(out, scn.name, results, doc, table, scn.csv_every, extra, csv=not no_csv)
             _progress(f"simulate: wrote {len(files)} file(s) to {out} in {time.perf_counter() - t0:.1f} s")
             if json_:
                 typer.echo(json.dumps({"scenario": scn.name, "baseline": base,

@@ -178,22 +178,31 @@ def render_markdown(data: ReportData) -> str:
     return "\n".join(L)
 
 
-def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None) -> list[Path]:
+def _sim_figure_name(sim, fname: str) -> str:
+    return f"sim_{sim.scenario}_{fname}"
+
+
+def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None,
+                 in_loop: list | None = None, simulations: list | None = None) -> list[Path]:
     """Write report.md, PNGs and CSVs atomically (all or nothing).
 
     ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
-    :class:`~dpdesign.report_observer.ObserverNumbers` for the observer section.
+    :class:`~dpdesign.report_observer.ObserverNumbers` for the observer section; ``in_loop``:
+    :class:`~dpdesign.report_sim.InLoopRow` (output-feedback norms); ``simulations``:
+    :class:`~dpdesign.report_sim.SimulationNumbers` (their figures are copied).
     """
     from .observer.plots import fig44_png, notch_sensitivity_png
     from .report_observer import render_observer_section
+    from .report_sim import render_in_loop_section, render_simulation_section
 
     out = Path(out_dir)
     observers = observers or []
+    simulations = simulations or []
     with AtomicDirWriter() as wr:
         md = render_markdown(data) if data is not None else "# dpdesign report\n"
+        head, marker, files_part = md.partition("## Data files\n")
         if observers:
-            md += "\n" + render_observer_section(observers)
-            md = md.replace("## Data files\n", "")  # keep the data-file list at the end
+            head += "\n" + render_observer_section(observers)
             rows = [{"observer": o.name, "channel": k, "notch_depth_linear": v}
                     for o in observers for k, v in o.notch_depths.items()]
             wr.stage_text(out / "observer_notch.csv", _csv(rows))
@@ -201,6 +210,21 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 wr.stage_bytes(out / f"observer_{o.name}_fig44.png",
                                fig44_png(o.fig44, wave_peak_hz=o.omega0_rad_s / (2 * np.pi)))
                 wr.stage_bytes(out / f"observer_{o.name}_notch.png", notch_sensitivity_png(o.sensitivity))
+        if in_loop:
+            head += "\n" + render_in_loop_section(in_loop)
+            wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
+        if simulations:
+            head += "\n" + render_simulation_section(simulations, _sim_figure_name)
+            for sim in simulations:
+                for f in sim.figures:
+                    wr.stage_bytes(out / _sim_figure_name(sim, f), (sim.folder / f).read_bytes())
+                if (sim.folder / "table_6_3.csv").is_file():
+                    wr.stage_text(out / f"sim_{sim.scenario}_table_6_3.csv", (sim.folder / "table_6_3.csv").read_text())
+        more = (["`observer_notch.csv`"] if observers else []) + (["`in_loop_norms.csv`"] if in_loop else []) + \
+            [f"`sim_{sim.scenario}_table_6_3.csv`" for sim in simulations]
+        if marker and more:
+            files_part = files_part.rstrip("\n") + " " + ", ".join(more) + ".\n"
+        md = head + ("\n" + marker + files_part if marker else "")
         wr.stage_text(out / "report.md", md)
         if data is None:
             staged = [t for _, t in wr._staged]

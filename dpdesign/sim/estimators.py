@@ -115,9 +115,14 @@ def observer_matrices_from_file(path) -> ObserverMatrices:
     """Read the ``state_space`` of an observer gain file (its r_max certificate is re-verified
     by :func:`dpdesign.observer.gainfile.load_observer_gain_file`)."""
     from ..observer.gainfile import load_observer_gain_file
+
+    return observer_matrices_from_document(load_observer_gain_file(path), path)
+
+
+def observer_matrices_from_document(doc: dict, path) -> ObserverMatrices:
+    """The ``state_space`` of an already loaded (and verified) observer gain-file document."""
     from ..validate import Node
 
-    doc = load_observer_gain_file(path)
     ss = Node(doc["state_space"], str(path), "state_space", GainFileError)
     A = ss["A"].matrix()
     n = A.shape[0]

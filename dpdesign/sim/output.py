@@ -16,6 +16,8 @@ from ..atomic import AtomicDirWriter
 from .loop import SimResult
 from .metrics import TABLE_SIGNALS, NormalisedRow, RunMetrics
 
+METRICS_SCHEMA = "dpdesign.sim-metrics/1"
+
 #: Table 6.3 of the thesis (normalised to PID): s_x, ||x||_RMS, s_tau1, ||tau1||_RMS, mean tau1
 THESIS_TABLE_63 = {"PID": (1.0, 1.0, 1.0, 1.0, 1.0), "low AFB": (0.86, 0.86, 0.96, 0.96, 1.04),
                    "high AFB": (0.83, 0.82, 0.99, 0.99, 1.02)}
@@ -31,8 +33,9 @@ def csv_text(res: SimResult, every: int = 1) -> str:
 
 
 def metrics_document(scenario: str, metrics: list[RunMetrics], table: list[NormalisedRow], baseline: str,
-                     power: dict, timings: dict) -> dict:
-    return {"scenario": scenario, "baseline": baseline,
+                     power: dict, timings: dict, info: dict | None = None) -> dict:
+    """``info``: scenario facts for readers of the file (description, estimator, durations, seeds)."""
+    return {"schema": METRICS_SCHEMA, "scenario": scenario, "baseline": baseline, "info": info or {},
             "runs": [asdict(m) for m in metrics],
             "table_6_3": [{"design": r.design, "n_seeds": r.n_seeds,
                            "ratios": {k: {"mean": v[0], "std": v[1]} for k, v in r.ratios.items()}} for r in table],
@@ -54,9 +57,9 @@ def table_csv(table: list[NormalisedRow]) -> str:
 
 
 def write_outputs(out: Path, scenario: str, results: list[SimResult], metrics_doc: dict, table: list[NormalisedRow],
-                  csv_every: int = 1, extra: dict[str, bytes] | None = None) -> list[Path]:
+                  csv_every: int = 1, extra: dict[str, bytes] | None = None, csv: bool = True) -> list[Path]:
     with AtomicDirWriter() as w:
-        for r in results:
+        for r in results if csv else ():
             w.stage_text(out / "runs" / f"{r.label}.csv", csv_text(r, csv_every))
         w.stage_text(out / "metrics.json", json.dumps(metrics_doc, indent=2, allow_nan=True))
         w.stage_text(out / "table_6_3.csv", table_csv(table))

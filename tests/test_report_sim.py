@@ -1,0 +1,100 @@
+"""Closed-loop sections of the report (dpdesign/report_sim.py) and the simulate -> report hand-over."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from dpdesign.cli import app
+from dpdesign.gainfile import load_gain_file
+from dpdesign.report_sim import in_loop_norms, load_simulation, render_simulation_section
+from dpdesign.sim.estimators import observer_matrices_from_spec
+from dpdesign.errors import InputError
+
+ROOT = Path(__file__).resolve().parents[1]
+SCN = ROOT / "specs" / "scenarios"
+GOLDEN = ROOT / "tests" / "golden"
+
+
+@pytest.fixture(scope="module")
+def sway_sim(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sim")
+    doc = yaml.safe_load((SCN / "cs2-sway-step.yaml").read_text())
+    doc["duration_s"] = 8.0
+    doc["allocation"]["alpha_max_deg"] = [0.0, 32.0]
+    doc["vessel"] = str(SCN.parent / "vessels" / "cybership2-truth.yaml")
+    scn = d / "short.yaml"
+    scn.write_text(yaml.safe_dump(doc))
+    out = d / "out"
+    res = CliRunner().invoke(app, ["-q", "simulate", str(scn), "--design", str(SCN / "gains" / "cs2-sway-step-pd.gains.yaml"),
+                                   "-o", str(out), "--no-csv", "--workers", "1"])
+    assert res.exit_code == 0, res.output
+    return out
+
+
+def test_simulate_writes_a_readable_metrics_document(sway_sim):
+    sim = load_simulation(sway_sim)
+    assert sim.scenario == "cs2-sway-step"
+    assert sim.info["alpha_max_deg"] == [0.0, 32.0]
+    assert sim.info["estimator"] == "perfect"
+    assert not (sway_sim / "runs").exists()          # --no-csv
+    assert sim.figures and all((sway_sim / f).is_file() for f in sim.figures)
+    # the power table relative to 0 deg: the 0 deg run is 100 % by construction
+    a0 = [k for k in sim.power if k.endswith("-a0-s0")][0]
+    assert all(v["peak_power"] == pytest.approx(1.0) for v in sim.power[a0].values())
+
+
+def test_report_includes_the_simulation_beside_the_thesis(sway_sim, tmp_path):
+    out = tmp_path / "rep"
+    res = CliRunner().invoke(app, ["-q", "report", str(GOLDEN / "cs2-pid.gains.yaml"), "--no-sweep",
+                                   "--simulation", str(sway_sim), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    md = (out / "report.md").read_text()
+    assert "## Closed-loop simulation" in md and "thesis at 32 deg: main propellers about 15 %" in md
+    sim = load_simulation(sway_sim)
+    label32 = [k for k in sim.power if k.endswith("-a32-s0")][0]
+    bow = sim.power[label32]["bow"]["peak_power"]
+    assert f"| {label32} |" in md and f"{100 * bow:.0f} %" in md
+    for f in sim.figures:
+        assert (out / f"sim_cs2-sway-step_{f}").read_bytes() == (sway_sim / f).read_bytes()
+    assert md.index("## Closed-loop simulation") < md.index("## Data files")
+
+
+def test_table_63_rows_sit_beside_the_thesis_values(tmp_path):
+    fake = {"schema": "dpdesign.sim-metrics/1", "scenario": "hs", "baseline": "cs2-pid",
+            "info": {"alpha_max_deg": [None], "seeds": 2},
+            "table_6_3": [{"design": "cs2-afb-high", "n_seeds": 2,
+                           "ratios": {"s_x": {"mean": 0.9061, "std": 0.0042}}}],
+            "runs": [], "power_relative_to_alpha0": {}}
+    (tmp_path / "metrics.json").write_text(json.dumps(fake))
+    md = render_simulation_section([load_simulation(tmp_path)], lambda s, f: f)
+    row = [line for line in md.splitlines() if line.startswith("| cs2-afb-high")][0]
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[1] == "0.906 ± 0.004" and cells[2] == "0.83"     # thesis Table 6.3, high AFB s_x
+    assert cells[9] == "—" and cells[10] == "1.02"      # mean tau1 not in this document; thesis 1.02
+
+
+def test_bad_simulation_folders_are_refused(tmp_path):
+    with pytest.raises(InputError, match="metrics.json"):
+        load_simulation(tmp_path)
+    (tmp_path / "metrics.json").write_text(json.dumps({"schema": "something/1"}))
+    with pytest.raises(InputError, match="dpdesign.sim-metrics/1"):
+        load_simulation(tmp_path)
+    res = CliRunner().invoke(app, ["report", str(GOLDEN / "cs2-pid.gains.yaml"), "--simulation", str(tmp_path),
+                                   "-o", str(tmp_path / "rep")])
+    assert res.exit_code == 2 and not (tmp_path / "rep").exists()
+
+
+def test_in_loop_rows_put_the_baseline_first_and_skip_backstepping():
+    gfs = [load_gain_file(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-afb-high", "cs2-backstepping", "cs2-pid")]
+    mats = observer_matrices_from_spec(ROOT / "specs" / "observers" / "cs2-imu-dp.yaml")
+    rows = in_loop_norms(gfs, [("cs2-imu-dp", mats, gfs[0].M)], baseline="cs2-pid")
+    assert [r.design for r in rows] == ["cs2-pid", "cs2-afb-high"]
+    # the state-feedback column is Table 6.2's w1 -> x H-inf of the same design
+    assert rows[0].state_hinf_x == pytest.approx(0.02692, rel=1e-3)
+    assert np.isfinite(rows[1].hinf_x) and rows[1].hinf_x < rows[0].hinf_x
