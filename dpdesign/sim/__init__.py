@@ -10,7 +10,8 @@ One concept per module:
 * :mod:`.drift` -- Newman's slowly-varying drift (2.79)-(2.82), current and wind (2.73)-(2.78).
 * :mod:`.sensors` -- position reference, IMU (3.2.2) and gravity compensation (3.3).
 * :mod:`.estimators` -- pluggable state estimators (perfect, linear observer gain file).
-* :mod:`.controller` -- the discretised gain-file control law (5.17), (5.44).
+* :mod:`.controller` -- the discretised gain-file control law (5.17), (5.44), or the backstepping
+  law (5.78), (5.89)-(5.91) when the gain file holds one (:func:`.controller.make_controller`).
 * :mod:`.reference` -- reference trajectory about a centre of rotation (5.8)-(5.10).
 * :mod:`.actuation` -- allocation adapters feeding the thrusters.
 * :mod:`.scenario` -- ``schema: dpdesign.scenario/1`` files.
