@@ -484,7 +484,8 @@ def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarra
     if not np.allclose(mats["D_L"], D, rtol=GAIN_CONSISTENCY_RTOL, atol=0.0):
         raise node["D_L"].fail("the vessel's damping vessel.D", f"{mats['D_L'].tolist()}")
     if np.any(G != 0):
-        raise node.fail("a design model without mooring stiffness (vessel.G = 0) for a backstepping law")
+        raise node.fail("a design model without mooring stiffness (vessel.G = 0) for a backstepping law",
+                        f"vessel.G = {[[float(f'{x:.6g}') for x in row] for row in G]}")
     if n_a:
         raise node.fail("no acceleration feedback (acceleration_filter.n_a = 0) for a backstepping law",
                         f"n_a = {n_a}")

@@ -9,10 +9,11 @@ the acceleration filter (A_f, B_f, Pi), the closed-loop poles, the certified
 r_max with its bracket and certificate P, the norms, and provenance.  It is
 written atomically; loading validates every field that is used again.
 
-A backstepping design (thesis 5.5, :mod:`dpdesign.backstepping`) adds an optional
-``backstepping`` mapping (Delta1, Delta2, C12, C2, Lambda, D_L of (5.89)-(5.91)); its
-``gains`` are the r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works
-on the r = 0 linearisation.  :attr:`GainFile.backstepping` is None for other designs.
+A backstepping design (thesis 5.5, :mod:`dpdesign.backstepping`) adds a
+``backstepping`` mapping (Delta1, Delta2, C12, C2, Lambda, D_L of (5.89)-(5.91)), required
+with ``method: backstepping`` and refused with any other method; its ``gains`` are the
+r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works on the r = 0
+linearisation.  :attr:`GainFile.backstepping` is None for other designs.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import yaml
 from . import __version__
 from .analysis import Analysis
 from .atomic import write_text_atomic
-from .backstepping import BacksteppingLaw, law_from_gain_section
+from .backstepping import METHOD as BACKSTEPPING_METHOD, BacksteppingLaw, law_from_gain_section
 from .closedloop import AccelerationFilter, ClosedLoop, closed_loop
 from .controller import Design
 from .errors import GainFileError
@@ -195,6 +196,23 @@ class GainFile:
         return closed_loop(self.M, self.D, self.Ki, self.Kp, self.Kd, self.Ka, self.filter, self.G)
 
 
+def _backstepping_section(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> BacksteppingLaw | None:
+    """The law of the ``backstepping`` section, present exactly when ``method: backstepping``
+    (the simulator runs that law whenever the section is there, so a stray one is refused)."""
+    method = root["method"].value if root.has("method") else None
+    has_section = root.has("backstepping")
+    if has_section and method != BACKSTEPPING_METHOD:
+        raise root["backstepping"].fail(f"a backstepping section only in a gain file with method: "
+                                        f"{BACKSTEPPING_METHOD}",
+                                        f"method: {method}" if method is not None else "no method key")
+    if method == BACKSTEPPING_METHOD and not has_section:
+        raise root.fail(f"a backstepping section (Delta1, Delta2, C12, C2, Lambda, D_L) in a gain file "
+                        f"with method: {BACKSTEPPING_METHOD}", "no backstepping key", key="backstepping")
+    if not has_section:
+        return None
+    return law_from_gain_section(root["backstepping"], M, D, G, Ki, Kp, Kd, n_a)
+
+
 def load_gain_file(path: str | Path) -> GainFile:
     """Load and validate a gain file (exit code 2 class errors on any mismatch)."""
     loaded = load_yaml(path, error=GainFileError, kind="gain file")
@@ -230,6 +248,5 @@ def load_gain_file(path: str | Path) -> GainFile:
     rtol = 1e-3
     if root.has("rmax") and root["rmax"].has("rtol"):
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
-    bs = (law_from_gain_section(root["backstepping"], M, D, G, Ki, Kp, Kd, n_a)
-          if root.has("backstepping") else None)
+    bs = _backstepping_section(root, M, D, G, Ki, Kp, Kd, n_a)
     return GainFile(Path(path), loaded.data, root["name"].string(), M, D, G, Ki, Kp, Kd, Ka, filt, limit, rtol, bs)

@@ -6,17 +6,30 @@ the true states.  In the loop the controller sees the observer's estimates inste
 
     tau = -Ki xi - Kp eta^ - Kd nu^ - Ka a_f,   xi' = eta^,   a_f' = A_f a_f + B_f Pi nu'^,
 
-with the observer z' = A_o z + B_o [y; tau], [eta^; nu^; nu'^] = C_o z + D_o [y; tau]
+with the observer z' = A_o z + B_o u, [eta^; nu^; nu'^] = C_o z + D_o u, u = [y; tau]
 (:class:`~dpdesign.sim.estimators.ObserverMatrices`; y are the measured positions, velocities
 and accelerations named by the observer's inputs) and the design-model plant
-eta' = nu, M nu' = -D nu + tau + w.  The states are [eta, nu, z, xi, a_f].  tau depends on
-the states only (nu'^ enters through the filter state), so the loop is well posed; nu'^ has a
-direct feed-through of tau (M^-1 tau in the observer's model), resolved here by solving the
-algebraic equations once.
+eta' = nu, M nu' = -D nu - G eta + tau + w.  The states are x = [eta, nu, z, xi, a_f].
 
-Separation (Theorem 5.4 for the linear case): the estimation error obeys the observer's own
-dynamics, so the loop's poles are those of the state-feedback closed loop together with the
-eigenvalues of A_o; the tests check this.  What separation does not say is how the error,
+Every signal is linear in [x; w; tau].  The measured eta and nu are states; the measured
+acceleration nu' = M^-1 (-D nu - G eta + tau + w) carries tau and w.  So wherever the
+observer's D_o has non-zero entries in the rows of eta^ or nu^, in the tau columns or in the
+columns of measured accelerations, the law reads tau = L_x x + L_w w + L_tau tau: an
+algebraic loop, solved once as tau = (I - L_tau)^-1 [L_x, L_w] [x; w], which is well posed
+only when I - L_tau is invertible (refused otherwise).  (Feed-through of the measured
+positions and velocities makes tau depend on the states directly, no loop.)  For the
+observers of thesis 4.4 (specs/observers), whose eta^ and nu^ rows of D_o are zero,
+L_tau = 0 and L_w = 0.  nu'^ does have a direct feed-through of tau (M^-1 tau in the
+observer's model), but nu'^ is not in the law: it enters only the filter's state equation
+a_f', so its tau term closes no loop and is removed, like the tau terms of z', nu' and
+xi' = eta^, by substituting the solution for tau.  That leaves x' = A x + B w and
+tau = K_tau x + D_tau w (D_tau = (I - L_tau)^-1 L_w).  The nu'^ outputs are needed only
+when the controller has an acceleration filter (n_a > 0).
+
+Separation (Theorem 5.4 for the linear case, an observer of the design model without
+feed-through into eta^, nu^): the estimation error obeys the observer's own dynamics, so
+the loop's poles are those of the state-feedback closed loop together with the eigenvalues
+of A_o; the tests check this.  What separation does not say is how the error,
 driven by a disturbance the observer does not model, reaches the position: that is the
 w -> x channel computed here (e.g. a slow bias loop turns the wave drift into a velocity
 error that the derivative gain feeds back, the failure of the open-loop cs2-imu tuning in
@@ -38,8 +51,11 @@ _INPUTS = {"y_x": ("eta", 0), "y_y": ("eta", 1), "y_psi": ("eta", 2),
            "y_u": ("nu", 0), "y_v": ("nu", 1), "y_r": ("nu", 2),
            "y_udot": ("nud", 0), "y_vdot": ("nud", 1), "y_rdot": ("nud", 2),
            "tau_surge": ("tau", 0), "tau_sway": ("tau", 1), "tau_yaw": ("tau", 2)}
-_ESTIMATES = (("eta", ("x_hat", "y_hat", "psi_hat")), ("nu", ("u_hat", "v_hat", "r_hat")),
-              ("nud", ("udot_hat", "vdot_hat", "rdot_hat")))
+#: estimate -> the observer outputs that hold it (nud only needed with acceleration feedback)
+_ESTIMATES = {"eta": ("x_hat", "y_hat", "psi_hat"), "nu": ("u_hat", "v_hat", "r_hat"),
+              "nud": ("udot_hat", "vdot_hat", "rdot_hat")}
+#: largest condition number of I - L_tau accepted for the algebraic loop (module docstring)
+_MAX_LOOP_CONDITION = 1e12
 
 
 @dataclass(frozen=True)
@@ -88,10 +104,14 @@ def output_feedback_loop(gains: GainFile, obs: ObserverMatrices) -> OutputFeedba
 
     The plant is the gain file's design model (M, D, and the mooring G as -G eta); the
     observer must have been designed for the same vessel for the separation result to hold.
+    Raises ValueError, naming the observer, for inputs that are not plant signals, missing
+    estimate outputs (the acceleration outputs only when the controller has n_a > 0) and a
+    singular algebraic loop.
     """
     unknown = [n for n in obs.inputs if n not in _INPUTS]
     if unknown:
-        raise ValueError(f"observer inputs {unknown} are not plant signals (known: {sorted(_INPUTS)})")
+        raise ValueError(f"observer '{obs.name}': inputs {unknown} are not plant signals "
+                         f"(known: {sorted(_INPUTS)})")
     M, Dm, G = gains.M, gains.D, gains.G
     Minv = np.linalg.inv(M)
     nz, f = obs.A.shape[0], gains.filter
@@ -112,16 +132,24 @@ def output_feedback_loop(gains: GainFile, obs: ObserverMatrices) -> OutputFeedba
     o = obs.C @ z + obs.D @ u_obs
     out_index = {n: i for i, n in enumerate(obs.outputs)}
     est = {}
-    for key, names in _ESTIMATES:
-        missing = [n for n in names if n not in out_index]
+    for key in ("eta", "nu", "nud") if na else ("eta", "nu"):
+        missing = [n for n in _ESTIMATES[key] if n not in out_index]
         if missing:
-            raise ValueError(f"observer '{obs.name}' has no outputs {missing}")
-        est[key] = o[[out_index[n] for n in names]]
+            why = f" (needed by the acceleration feedback of '{gains.name}', n_a = {na})" if key == "nud" else ""
+            raise ValueError(f"observer '{obs.name}' has no outputs {missing}{why}; "
+                             f"found outputs {list(obs.outputs)}")
+        est[key] = o[[out_index[n] for n in _ESTIMATES[key]]]
     law = -gains.Ki @ xi - gains.Kp @ est["eta"] - gains.Kd @ est["nu"]
     if na:
         law = law - gains.Ka @ af
-    # tau = law(x, w, tau): solve the algebraic part once
-    T = np.linalg.solve(np.eye(3) - law[:, itau:], law[:, :itau])   # tau = T [x; w]
+    # tau = L_x x + L_w w + L_tau tau (module docstring): solve the algebraic loop once
+    Q = np.eye(3) - law[:, itau:]
+    cond = np.linalg.cond(Q)
+    if not cond <= _MAX_LOOP_CONDITION:
+        raise ValueError(f"observer '{obs.name}' with '{gains.name}': the algebraic loop through the "
+                         f"observer's feed-through into eta^, nu^ is singular; expected I - L_tau "
+                         f"invertible, found condition number {cond:.3g}")
+    T = np.linalg.solve(Q, law[:, :itau])   # tau = T [x; w]
 
     def eliminate(s: np.ndarray) -> np.ndarray:
         return s[:, :itau] + s[:, itau:] @ T

@@ -342,3 +342,52 @@ def test_simulator_tracks_sway_step_like_pid(bs_gainfile, tmp_path):
     assert np.all(np.abs(y[late] - 0.30) < 5e-3)
     assert np.max(np.abs(y - pid.columns["y"])) < 2e-3
     assert np.max(np.abs(bs.columns["x"])) < 5e-3 and np.max(np.abs(bs.columns["psi"])) < np.deg2rad(1.0)
+
+
+# -- method and backstepping section must agree --------------------------------------------------
+
+BS_GAINS = ROOT / "tests" / "golden" / "cs2-backstepping.gains.yaml"
+
+
+def _rmax_check(tmp_path: Path, doc: dict):
+    p = tmp_path / "edited.gains.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    return runner.invoke(app, ["rmax", "check", str(p)])
+
+
+def test_backstepping_section_in_a_non_backstepping_gain_file_is_refused(tmp_path):
+    """The simulator runs the backstepping law whenever the section is there, so a section in a
+    pole-placement file (or in a backstepping file relabelled) must be refused at load."""
+    doc = yaml.safe_load(PID_GAINS.read_text())
+    doc["backstepping"] = yaml.safe_load(BS_GAINS.read_text())["backstepping"]
+    res = _rmax_check(tmp_path, doc)
+    assert res.exit_code == 2, res.output
+    assert "'backstepping'" in res.output and "only in a gain file with method: backstepping" in res.output
+    assert "found method: pole-placement" in res.output and "Traceback" not in res.output
+    bs = yaml.safe_load(BS_GAINS.read_text())
+    bs["method"] = "pole-placement"
+    res = _rmax_check(tmp_path, bs)
+    assert res.exit_code == 2 and "found method: pole-placement" in res.output
+    del bs["method"]
+    res = _rmax_check(tmp_path, bs)
+    assert res.exit_code == 2 and "'backstepping'" in res.output and "found no method key" in res.output
+
+
+def test_backstepping_gain_file_without_its_section_is_refused(tmp_path):
+    doc = yaml.safe_load(BS_GAINS.read_text())
+    del doc["backstepping"]
+    res = _rmax_check(tmp_path, doc)
+    assert res.exit_code == 2, res.output
+    assert "'backstepping'" in res.output and "with method: backstepping" in res.output
+    assert "found no backstepping key" in res.output and "Traceback" not in res.output
+    # the unedited files load
+    assert load_gain_file(BS_GAINS).backstepping is not None and load_gain_file(PID_GAINS).backstepping is None
+
+
+def test_backstepping_gain_file_with_mooring_is_refused_with_the_found_G(tmp_path):
+    doc = yaml.safe_load(BS_GAINS.read_text())
+    doc["vessel"]["G"] = [[0.5, 0.0, 0.0], [0.0, 0.25, 0.0], [0.0, 0.0, 0.0]]
+    p = tmp_path / "moored.gains.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    with pytest.raises(GainFileError, match=r"vessel.G = 0.*found vessel.G = \[\[0.5, 0.0, 0.0\], \[0.0, 0.25"):
+        load_gain_file(p)

@@ -127,3 +127,20 @@ def test_help_and_version():
     assert res.exit_code == 0 and "synth" in res.output and "Exit codes" in res.output
     res = runner.invoke(app, ["--version"])
     assert res.exit_code == 0 and "dpdesign" in res.output
+
+
+def test_rmax_check_prints_the_scope_of_a_backstepping_certificate():
+    """A backstepping file's r_max is that of its r = 0 linearisation; rmax check says so (text
+    and --json ``scope``), and says nothing of the kind for a commutating design."""
+    bs, pid = GOLDEN / "cs2-backstepping.gains.yaml", GOLDEN / "cs2-pid.gains.yaml"
+    res = runner.invoke(app, ["rmax", "check", str(bs)])
+    assert res.exit_code == 0, res.output
+    assert "UGES for any yaw rate" in res.output and "r = 0 linearisation" in res.output
+    res = runner.invoke(app, ["rmax", "check", str(bs), str(pid), "--json"])
+    assert res.exit_code == 0, res.output
+    recs = {r["name"]: r for r in json.loads(res.stdout)}
+    assert set(recs) == {"cs2-backstepping", "cs2-pid"}
+    assert "UGES for any yaw rate" in recs["cs2-backstepping"]["scope"]
+    assert "scope" not in recs["cs2-pid"]
+    res = runner.invoke(app, ["rmax", "check", str(pid)])
+    assert res.exit_code == 0 and "UGES" not in res.output

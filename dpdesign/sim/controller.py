@@ -3,7 +3,7 @@
     tau = -Ki R^T(psi^) xi - Kp R^T(psi^) eta_e - Kd nu_e - Ka a_f  [+ M nu_d' + D nu_d]
     xi' = eta_e,   a_f' = A_f a_f + B_f Pi y_a
 
-with eta_e = eta^ - eta_d (heading error wrapped to (-pi, pi]), nu_e = nu^ - nu_d, sampled
+with eta_e = eta^ - eta_d (heading error wrapped to [-pi, pi)), nu_e = nu^ - nu_d, sampled
 every control period T_c with zero-order hold on tau.  The integral is advanced by forward
 Euler, xi_{k+1} = xi_k + T_c eta_e,k (tau_k then depends only on xi_k, no algebraic loop),
 and the filter by its exact ZOH discretisation.  y_a is the acceleration the design
@@ -87,7 +87,7 @@ class BacksteppingController:
         tau = -Ki(r^) R^T(psi^) xi - Kp(r^) R^T(psi^) eta_e - Kd nu_e  [+ tau_rff (5.18)]
         xi' = -Lambda xi + eta_e
 
-    with eta_e = eta^ - eta_d (heading error wrapped to (-pi, pi]), psi_e = eta_e[2],
+    with eta_e = eta^ - eta_d (heading error wrapped to [-pi, pi)), psi_e = eta_e[2],
     nu_e = nu^ - R^T(psi_e) nu_d ((5.11), as in the proof of Theorem 5.5; = nu^ - nu_d at
     psi_e = 0) and the estimated yaw rate r^ = nu^[2] in Ki(r) = Ki(0) + r dKi/dr and
     Kp(r) = Kp(0) + r dKp/dr.  The leaky integrator is advanced by its exact ZOH
