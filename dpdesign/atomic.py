@@ -39,15 +39,31 @@ class AtomicDirWriter:
     """Collect several files and commit them together.
 
     Files are staged as temporary siblings; ``commit`` renames them all, and
-    ``abort`` (or an exception inside the ``with`` block) removes them.
+    ``abort`` (or an exception inside the ``with`` block) removes them and the folders
+    staging created.  Files passed to :meth:`remove_on_commit` (stale outputs of an earlier
+    run) are deleted after a successful commit unless they were just written.
     """
 
     def __init__(self) -> None:
         self._staged: list[tuple[str, Path]] = []
+        self._created: list[Path] = []
+        self._stale: list[Path] = []
+
+    def _make_dirs(self, folder: Path) -> None:
+        missing = []
+        p = folder
+        while not p.exists():
+            missing.append(p)
+            p = p.parent
+        folder.mkdir(parents=True, exist_ok=True)
+        self._created.extend(reversed(missing))
+
+    def remove_on_commit(self, paths) -> None:
+        self._stale.extend(Path(p) for p in paths)
 
     def stage_bytes(self, path: str | os.PathLike, data: bytes) -> None:
         target = Path(path)
-        target.parent.mkdir(parents=True, exist_ok=True)
+        self._make_dirs(target.parent)
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
@@ -62,6 +78,15 @@ class AtomicDirWriter:
             os.replace(tmp, target)
             done.append(target)
         self._staged.clear()
+        written = {p.resolve() for p in done}
+        for p in self._stale:
+            if p.resolve() not in written:
+                try:
+                    p.unlink()
+                except FileNotFoundError:
+                    pass
+        self._stale.clear()
+        self._created.clear()
         return done
 
     def abort(self) -> None:
@@ -71,6 +96,13 @@ class AtomicDirWriter:
             except FileNotFoundError:
                 pass
         self._staged.clear()
+        for d in reversed(self._created):
+            try:
+                d.rmdir()
+            except OSError:
+                pass
+        self._created.clear()
+        self._stale.clear()
 
     def __enter__(self) -> "AtomicDirWriter":
         return self

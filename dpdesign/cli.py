@@ -272,9 +272,7 @@ def report(
     from .report import write_report
     from .report_data import compute_report
     from .report_observer import observer_numbers
-    from .report_sim import in_loop_norms, load_simulation
-    from .sim.estimators import observer_matrices_from_document
-    import numpy as np
+    from .report_sim import check_unique_scenarios, in_loop_norms, load_simulation, loop_observer
     from .validate import load_yaml
 
     try:
@@ -285,11 +283,11 @@ def report(
                 _progress(f"report: {p}: observer (certificate re-verified)")
                 odoc = load_observer_gain_file(p)
                 obs.append(observer_numbers(odoc))
-                obs_mats.append((odoc["name"], observer_matrices_from_document(odoc, p),
-                                 np.array(odoc["vessel"]["M"], dtype=float)))
+                obs_mats.append(loop_observer(odoc, p))
             else:
                 gfs.append(load_gain_file(p))
         sims = [load_simulation(d) for d in simulation]
+        check_unique_scenarios(sims)
         if baseline is not None and baseline not in [g.name for g in gfs]:
             raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
         data = compute_report(gfs, baseline=baseline, tf_sweep=not no_sweep, progress=_progress) if gfs else None

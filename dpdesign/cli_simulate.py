@@ -74,15 +74,9 @@ def register(app: typer.Typer) -> None:
             table = table_63(metrics, base)
             pw = power_fractions(metrics, 0.0) if 0.0 in scn.alpha_max_deg else {}
             timings = {r.label: r.timings for r in results}
-            info = {"description": scn.description, "scenario_file": str(scenario), "estimator": scn.estimator,
-                    "observer": (str(scn.observer_spec or scn.observer_gains) if scn.estimator != "perfect" else None),
-                    "plant": scn.plant_kind, "duration_s": scn.duration_s, "analysis_start_s": scn.analysis_start_s,
-                    "seeds": seeds, "designs": names, "alpha_max_deg": list(scn.alpha_max_deg),
-                    "figures": []}
-            doc = metrics_document(scn.name, metrics, table, base, pw, timings, info)
             extra = {}
             if not no_plots:
-                from .sim.plots import fig_performance, fig_thrusters, fig_time_series
+                from .sim.plots import fig_performance, fig_thrust, fig_thrusters, fig_time_series
 
                 first = {}
                 for r in results:
@@ -90,8 +84,9 @@ def register(app: typer.Typer) -> None:
                 for (d, a), r in first.items():
                     if r.seed == 0:
                         t_end = r.t[-1]
-                        extra[f"timeseries-{r.label}.png"] = fig_time_series(
-                            r, (max(scn.analysis_start_s, t_end - 120.0), t_end))
+                        window = (max(scn.analysis_start_s, t_end - 120.0), t_end)
+                        extra[f"timeseries-{r.label}.png"] = fig_time_series(r, window)
+                        extra[f"thrust-{r.label}.png"] = fig_thrust(r, window)
                 rows = []
                 for d in names:
                     ms = [m for m in metrics if m.design == d]
@@ -104,7 +99,12 @@ def register(app: typer.Typer) -> None:
                     for d in names:
                         rs = [r for r in results if r.design == d and r.seed == 0]
                         extra[f"thrusters-{d}.png"] = fig_thrusters(rs)
-            info["figures"] = sorted(extra)
+            info = {"description": scn.description, "scenario_file": str(scenario), "estimator": scn.estimator,
+                    "observer": (str(scn.observer_spec or scn.observer_gains) if scn.estimator != "perfect" else None),
+                    "plant": scn.plant_kind, "duration_s": scn.duration_s, "analysis_start_s": scn.analysis_start_s,
+                    "seeds": seeds, "designs": names, "alpha_max_deg": list(scn.alpha_max_deg),
+                    "figures": sorted(extra)}
+            doc = metrics_document(scn.name, metrics, table, base, pw, timings, info)
             files = write_outputs(out, scn.name, results, doc, table, scn.csv_every, extra, csv=not no_csv)
             _progress(f"simulate: wrote {len(files)} file(s) to {out} in {time.perf_counter() - t0:.1f} s")
             if json_:

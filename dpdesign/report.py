@@ -173,8 +173,6 @@ def render_markdown(data: ReportData) -> str:
     L.append("## Bode plots (Fig. 6.1 and 6.2)\n")
     L.append("![w1 to x](bode_w1_x.png)\n")
     L.append("![w1 to tau1](bode_w1_tau1.png)\n")
-    L.append("## Data files\n")
-    L.append("`table61.csv`, `table62.csv`, `tf_sweep.csv`, `bode_w1_x.csv`, `bode_w1_tau1.csv`.\n")
     return "\n".join(L)
 
 
@@ -198,11 +196,23 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     out = Path(out_dir)
     observers = observers or []
     simulations = simulations or []
+    # render every text and read every copied file before anything is staged
+    md = render_markdown(data) if data is not None else "# dpdesign report\n"
+    head = md
+    if observers:
+        head += "\n" + render_observer_section(observers)
+    if in_loop:
+        head += "\n" + render_in_loop_section(in_loop)
+    copies: dict[str, bytes] = {}
+    if simulations:
+        head += "\n" + render_simulation_section(simulations, _sim_figure_name)
+        for sim in simulations:
+            for f in sim.figures:
+                copies[_sim_figure_name(sim, f)] = (sim.folder / f).read_bytes()
+            if (sim.folder / "table_6_3.csv").is_file():
+                copies[f"sim_{sim.scenario}_table_6_3.csv"] = (sim.folder / "table_6_3.csv").read_bytes()
     with AtomicDirWriter() as wr:
-        md = render_markdown(data) if data is not None else "# dpdesign report\n"
-        head, marker, files_part = md.partition("## Data files\n")
         if observers:
-            head += "\n" + render_observer_section(observers)
             rows = [{"observer": o.name, "channel": k, "notch_depth_linear": v}
                     for o in observers for k, v in o.notch_depths.items()]
             wr.stage_text(out / "observer_notch.csv", _csv(rows))
@@ -211,57 +221,52 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                                fig44_png(o.fig44, wave_peak_hz=o.omega0_rad_s / (2 * np.pi)))
                 wr.stage_bytes(out / f"observer_{o.name}_notch.png", notch_sensitivity_png(o.sensitivity))
         if in_loop:
-            head += "\n" + render_in_loop_section(in_loop)
             wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
-        if simulations:
-            head += "\n" + render_simulation_section(simulations, _sim_figure_name)
-            for sim in simulations:
-                for f in sim.figures:
-                    wr.stage_bytes(out / _sim_figure_name(sim, f), (sim.folder / f).read_bytes())
-                if (sim.folder / "table_6_3.csv").is_file():
-                    wr.stage_text(out / f"sim_{sim.scenario}_table_6_3.csv", (sim.folder / "table_6_3.csv").read_text())
-        more = (["`observer_notch.csv`"] if observers else []) + (["`in_loop_norms.csv`"] if in_loop else []) + \
-            [f"`sim_{sim.scenario}_table_6_3.csv`" for sim in simulations]
-        if marker and more:
-            files_part = files_part.rstrip("\n") + " " + ", ".join(more) + ".\n"
-        md = head + ("\n" + marker + files_part if marker else "")
-        wr.stage_text(out / "report.md", md)
-        if data is None:
-            staged = [t for _, t in wr._staged]
-            return staged
-        w = data.bode["w"]
-        names = [d.name for d in data.designs]
-        wr.stage_text(out / "table61.csv", _csv(table61_rows(data)))
-        wr.stage_text(out / "table62.csv", _csv(table62_rows(data)))
-        if data.tf_sweep:
-            wr.stage_text(out / "tf_sweep.csv", _csv(data.tf_sweep))
-            refs = {n: THESIS[n]["e2p_tau"] for n in {r["design"] for r in data.tf_sweep} if n in THESIS}
-            wr.stage_bytes(out / "tf_sweep.png", tf_sweep_png(data.tf_sweep, refs))
-        for key, fname, title in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x"),
-                                  ("tau", "bode_w1_tau1", "TF from surge disturbance w1 to surge thrust tau1")):
-            rows = []
-            for i, wi in enumerate(w):
-                row = {"w_rad_s": float(wi)}
-                for n in names:
-                    mag, ph = data.bode[n][key]
-                    row[f"{n}_mag_db"] = float(mag[i])
-                    row[f"{n}_phase_deg"] = float(ph[i])
-                rows.append(row)
-            wr.stage_text(out / f"{fname}.csv", _csv(rows))
-            wr.stage_bytes(out / f"{fname}.png", bode_png(w, {n: data.bode[n][key] for n in names}, title))
-        for vessel, vb in data.other_bode.items():
-            slug = "".join(c if c.isalnum() else "_" for c in vessel.lower()).strip("_")
-            names_v = [k for k in vb if k != "w"]
-            wr.stage_bytes(out / f"bode_{slug}.png",
-                           bode_png(vb["w"], {n: vb[n]["x"] for n in names_v}, f"{vessel}: w1 to x"))
-        if data.summaries:
-            wr.stage_text(out / "designs.csv", _csv([
-                {"design": s_.name, "vessel": s_.vessel, "method": s_.method, "rmax_deg_s": s_.rmax_deg_s,
-                 **{f"hinf_{k}": v for k, v in s_.hinf.items()}, **{f"h2_{k}": v for k, v in s_.h2.items()},
-                 "slowest_pole_re": s_.slowest_pole_re, "min_damping": s_.min_damping,
-                 "max_abs_pole": s_.max_abs_pole} for s_ in data.summaries]))
+        for name, blob in copies.items():
+            wr.stage_bytes(out / name, blob)
+        if data is not None:
+            _stage_controller_files(wr, out, data)
+        csvs = [t.name for _, t in wr._staged if t.suffix == ".csv"]
+        if csvs:
+            head = head.rstrip("\n") + "\n\n## Data files\n\n" + ", ".join(f"`{c}`" for c in csvs) + ".\n"
+        wr.stage_text(out / "report.md", head)
         staged = [t for _, t in wr._staged]
     return staged
+
+
+def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) -> None:
+    """Tables 6.1/6.2, the T_f sweep, Bode data and figures, the design summary."""
+    w = data.bode["w"]
+    names = [d.name for d in data.designs]
+    wr.stage_text(out / "table61.csv", _csv(table61_rows(data)))
+    wr.stage_text(out / "table62.csv", _csv(table62_rows(data)))
+    if data.tf_sweep:
+        wr.stage_text(out / "tf_sweep.csv", _csv(data.tf_sweep))
+        refs = {n: THESIS[n]["e2p_tau"] for n in {r["design"] for r in data.tf_sweep} if n in THESIS}
+        wr.stage_bytes(out / "tf_sweep.png", tf_sweep_png(data.tf_sweep, refs))
+    for key, fname, title in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x"),
+                              ("tau", "bode_w1_tau1", "TF from surge disturbance w1 to surge thrust tau1")):
+        rows = []
+        for i, wi in enumerate(w):
+            row = {"w_rad_s": float(wi)}
+            for n in names:
+                mag, ph = data.bode[n][key]
+                row[f"{n}_mag_db"] = float(mag[i])
+                row[f"{n}_phase_deg"] = float(ph[i])
+            rows.append(row)
+        wr.stage_text(out / f"{fname}.csv", _csv(rows))
+        wr.stage_bytes(out / f"{fname}.png", bode_png(w, {n: data.bode[n][key] for n in names}, title))
+    for vessel, vb in data.other_bode.items():
+        slug = "".join(c if c.isalnum() else "_" for c in vessel.lower()).strip("_")
+        names_v = [k for k in vb if k != "w"]
+        wr.stage_bytes(out / f"bode_{slug}.png",
+                       bode_png(vb["w"], {n: vb[n]["x"] for n in names_v}, f"{vessel}: w1 to x"))
+    if data.summaries:
+        wr.stage_text(out / "designs.csv", _csv([
+            {"design": s_.name, "vessel": s_.vessel, "method": s_.method, "rmax_deg_s": s_.rmax_deg_s,
+             **{f"hinf_{k}": v for k, v in s_.hinf.items()}, **{f"h2_{k}": v for k, v in s_.h2.items()},
+             "slowest_pole_re": s_.slowest_pole_re, "min_damping": s_.min_damping,
+             "max_abs_pole": s_.max_abs_pole} for s_ in data.summaries]))
 
 
 __all__ = ["render_markdown", "write_report", "table61_rows", "table62_rows"]

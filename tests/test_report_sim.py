@@ -12,8 +12,9 @@ from typer.testing import CliRunner
 
 from dpdesign.cli import app
 from dpdesign.gainfile import load_gain_file
-from dpdesign.report_sim import in_loop_norms, load_simulation, render_simulation_section
-from dpdesign.sim.estimators import observer_matrices_from_spec
+from dataclasses import replace
+
+from dpdesign.report_sim import in_loop_norms, load_simulation, loop_observer, render_simulation_section
 from dpdesign.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,7 +44,9 @@ def test_simulate_writes_a_readable_metrics_document(sway_sim):
     assert sim.info["alpha_max_deg"] == [0.0, 32.0]
     assert sim.info["estimator"] == "perfect"
     assert not (sway_sim / "runs").exists()          # --no-csv
-    assert sim.figures and all((sway_sim / f).is_file() for f in sim.figures)
+    raw = json.loads((sway_sim / "metrics.json").read_text())["info"]["figures"]
+    assert raw and sim.figures == raw            # every figure the document names was written
+    assert {p.name for p in sway_sim.glob("*.png")} == set(raw)
     # the power table relative to 0 deg: the 0 deg run is 100 % by construction
     a0 = [k for k in sim.power if k.endswith("-a0-s0")][0]
     assert all(v["peak_power"] == pytest.approx(1.0) for v in sim.power[a0].values())
@@ -79,6 +82,80 @@ def test_table_63_rows_sit_beside_the_thesis_values(tmp_path):
     assert cells[9] == "—" and cells[10] == "1.02"      # mean tau1 not in this document; thesis 1.02
 
 
+def _metrics(sway_sim, tmp_path, mutate):
+    doc = json.loads((sway_sim / "metrics.json").read_text())
+    mutate(doc)
+    d = tmp_path / "bad"
+    d.mkdir()
+    for f in doc["info"].get("figures", []) if isinstance(doc.get("info"), dict) else []:
+        if isinstance(f, str) and "/" not in f and (sway_sim / f).is_file():
+            (d / f).write_bytes((sway_sim / f).read_bytes())
+    (d / "metrics.json").write_text(json.dumps(doc))
+    return d
+
+
+@pytest.mark.parametrize("mutate, key", [
+    (lambda d: d.pop("scenario"), "scenario"),
+    (lambda d: d["runs"][0].pop("indicators"), "runs[0].indicators"),
+    (lambda d: d.__setitem__("info", "hello"), "info"),
+    (lambda d: d["table_6_3"][0].pop("ratios"), "table_6_3[0].ratios"),
+    (lambda d: d.__setitem__("scenario", "../escaped"), "scenario"),
+    (lambda d: d["info"]["figures"].append("/etc/hostname"), "info.figures"),
+    (lambda d: d["info"]["figures"].append("missing.png"), "info.figures"),
+])
+def test_malformed_metrics_are_refused_naming_the_key(sway_sim, tmp_path, mutate, key):
+    d = _metrics(sway_sim, tmp_path, mutate)
+    with pytest.raises(InputError) as exc:
+        load_simulation(d)
+    assert exc.value.key is not None and exc.value.key.startswith(key)
+    out = tmp_path / "rep"
+    res = CliRunner().invoke(app, ["report", str(GOLDEN / "cs2-pid.gains.yaml"), str(GOLDEN / "cs2-imu.gains.yaml"),
+                                   "--no-sweep", "--simulation", str(d), "-o", str(out)])
+    assert res.exit_code == 2, res.output
+    assert "Traceback" not in res.output and not out.exists()
+
+
+def test_two_folders_of_one_scenario_are_refused(sway_sim, tmp_path):
+    res = CliRunner().invoke(app, ["report", str(GOLDEN / "cs2-pid.gains.yaml"), "--no-sweep",
+                                   "--simulation", str(sway_sim), "--simulation", str(sway_sim),
+                                   "-o", str(tmp_path / "rep")])
+    assert res.exit_code == 2 and "distinct scenarios" in res.output and not (tmp_path / "rep").exists()
+
+
+def test_rerun_into_the_same_folder_leaves_no_stale_outputs(sway_sim, tmp_path):
+    d = tmp_path / "sim"
+    d.mkdir()
+    (d / "runs").mkdir()
+    (d / "runs" / "old-design-s9.csv").write_text("t\n0\n")
+    (d / "old-figure.png").write_bytes(b"png")
+    scn = tmp_path / "short.yaml"
+    doc = yaml.safe_load((SCN / "cs2-sway-step.yaml").read_text())
+    doc.update(duration_s=2.0, vessel=str(SCN.parent / "vessels" / "cybership2-truth.yaml"))
+    doc["allocation"]["alpha_max_deg"] = [0.0]
+    scn.write_text(yaml.safe_dump(doc))
+    res = CliRunner().invoke(app, ["-q", "simulate", str(scn), "--design", str(SCN / "gains" / "cs2-sway-step-pd.gains.yaml"),
+                                   "-o", str(d), "--no-plots", "--workers", "1"])
+    assert res.exit_code == 0, res.output
+    assert not (d / "old-figure.png").exists() and not (d / "runs" / "old-design-s9.csv").exists()
+    assert [p.name for p in (d / "runs").glob("*.csv")] == ["cs2-sway-step-pd-a0-s0.csv"]
+
+
+def test_in_loop_section_states_what_its_rows_show(tmp_path):
+    out = tmp_path / "rep"
+    res = CliRunner().invoke(app, ["-q", "report", str(GOLDEN / "cs2-pid.gains.yaml"), str(GOLDEN / "cs2-afb-high.gains.yaml"),
+                                   str(GOLDEN / "cs2-imu.gains.yaml"), str(GOLDEN / "cs2-imu-dp.gains.yaml"),
+                                   "--no-sweep", "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    md = (out / "report.md").read_text()
+    assert "## Output feedback" in md
+    facts = {line.split(":")[0][2:]: line for line in md.splitlines() if line.startswith("- cs2-imu")}
+    assert "the same for every design within 5 %" in facts["cs2-imu"]          # ~1.0 m/N for both designs
+    assert "keep their state-feedback order" in facts["cs2-imu-dp"]
+    rows = [line for line in md.splitlines() if line.startswith("| cs2-imu-dp | cs2-afb-high")]
+    assert rows and float(rows[0].split("|")[4]) < 1.0                       # ratio to PID in the loop
+    assert "`in_loop_norms.csv`" in md and "`tf_sweep.csv`" not in md        # --no-sweep writes none
+
+
 def test_bad_simulation_folders_are_refused(tmp_path):
     with pytest.raises(InputError, match="metrics.json"):
         load_simulation(tmp_path)
@@ -92,9 +169,26 @@ def test_bad_simulation_folders_are_refused(tmp_path):
 
 def test_in_loop_rows_put_the_baseline_first_and_skip_backstepping():
     gfs = [load_gain_file(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-afb-high", "cs2-backstepping", "cs2-pid")]
-    mats = observer_matrices_from_spec(ROOT / "specs" / "observers" / "cs2-imu-dp.yaml")
-    rows = in_loop_norms(gfs, [("cs2-imu-dp", mats, gfs[0].M)], baseline="cs2-pid")
+    from dpdesign.observer.gainfile import load_observer_gain_file
+
+    path = GOLDEN / "cs2-imu-dp.gains.yaml"
+    obs = loop_observer(load_observer_gain_file(path), path)
+    rows = in_loop_norms(gfs, [obs], baseline="cs2-pid")
     assert [r.design for r in rows] == ["cs2-pid", "cs2-afb-high"]
     # the state-feedback column is Table 6.2's w1 -> x H-inf of the same design
     assert rows[0].state_hinf_x == pytest.approx(0.02692, rel=1e-3)
     assert np.isfinite(rows[1].hinf_x) and rows[1].hinf_x < rows[0].hinf_x
+    # an observer of another design model (D changed) is not paired with these controllers
+    other = replace(obs, D=obs.D * 1.1)
+    assert in_loop_norms(gfs, [other], baseline="cs2-pid") == []
+
+
+def test_aborted_writer_removes_the_folders_it_created(tmp_path):
+    from dpdesign.atomic import AtomicDirWriter
+
+    target = tmp_path / "new" / "deeper"
+    with pytest.raises(RuntimeError):
+        with AtomicDirWriter() as w:
+            w.stage_text(target / "a.txt", "x")
+            raise RuntimeError("rendering failed")
+    assert not (tmp_path / "new").exists() and list(tmp_path.iterdir()) == []

@@ -59,6 +59,9 @@ def table_csv(table: list[NormalisedRow]) -> str:
 def write_outputs(out: Path, scenario: str, results: list[SimResult], metrics_doc: dict, table: list[NormalisedRow],
                   csv_every: int = 1, extra: dict[str, bytes] | None = None, csv: bool = True) -> list[Path]:
     with AtomicDirWriter() as w:
+        # outputs of an earlier run into the same folder that this run does not rewrite
+        # (time series of other designs/seeds, figures) would sit beside the new metrics.json
+        w.remove_on_commit(list(out.glob("runs/*.csv")) + list(out.glob("*.png")) + list(out.glob("table_6_3.csv")))
         for r in results if csv else ():
             w.stage_text(out / "runs" / f"{r.label}.csv", csv_text(r, csv_every))
         w.stage_text(out / "metrics.json", json.dumps(metrics_doc, indent=2, allow_nan=True))

@@ -2,6 +2,7 @@
 
 * :func:`fig_time_series` -- measured and LF-estimated North/East/heading with the surge
   acceleration, like Fig. 6.4-6.6;
+* :func:`fig_thrust` -- commanded and produced thrust per DOF, like Fig. 6.7;
 * :func:`fig_performance` -- standard-deviation ellipses of North/East and RMS thrust per
   design, like Fig. 6.8;
 * :func:`fig_thrusters` -- shaft speeds, rudder angles, normalised power and energy per
@@ -48,6 +49,23 @@ def fig_time_series(res: SimResult, t_window: tuple[float, float] | None = None)
     ax[0].legend(loc="upper right", fontsize=8)
     ax[3].legend(loc="upper right", fontsize=8)
     ax[0].set_title(f"{res.scenario}: {res.label} (cf. thesis Fig. 6.4-6.6)")
+    return _png(fig)
+
+
+def fig_thrust(res: SimResult, t_window: tuple[float, float] | None = None) -> bytes:
+    """Commanded tau_c and produced tau (after allocation and thrusters) per DOF, each panel with
+    its own scale (Fig. 6.7: "observe the different y-axis scalings")."""
+    t = res.t
+    sel = slice(None) if t_window is None else (t >= t_window[0]) & (t <= t_window[1])
+    c = res.columns
+    fig, ax = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for a, (dof, unit) in zip(ax, (("surge", "N"), ("sway", "N"), ("yaw", "N m"))):
+        a.plot(t[sel], c[f"tau_c_{dof}"][sel], lw=0.8, label="commanded tau_c")
+        a.plot(t[sel], c[f"tau_{dof}"][sel], lw=0.8, alpha=0.8, label="produced tau")
+        a.set_ylabel(f"{dof} [{unit}]")
+    ax[0].legend(loc="upper right", fontsize=8)
+    ax[2].set_xlabel("time [s]")
+    ax[0].set_title(f"{res.scenario}: {res.label} thrust (cf. thesis Fig. 6.7)")
     return _png(fig)
 
 

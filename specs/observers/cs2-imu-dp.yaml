@@ -3,11 +3,12 @@
 #
 # cs2-imu follows the open-loop recommendations of 4.4.3 (roll-off w_c >= w0, slow
 # critically damped bias loop).  In the loop with the section 6.2 controllers that tuning
-# fails Table 6.3 (reports/cybership2/report.md, "Closed-loop simulation"): its velocity
-# estimate follows a motion driven by an unmodelled force (the wave drift) only through the
-# bias loop (w_b ~ 0.02 rad/s), so at 0.06 rad/s u^/u = 0.02 - 0.8j and the loop's
-# w1 -> x gain peaks at 1.0 m/N instead of 0.027 m/N; and its acceleration estimate, rolled
-# off only at 1.1 w0, carries the JONSWAP tail (6-20 rad/s) into Ka a_f.  This tuning:
+# fails Table 6.3 (README, "Simulator"): its velocity estimate follows a motion driven by an
+# unmodelled force (the wave drift) only through the bias loop, so u^/u is 0.111 - 0.883j
+# at 0.06 rad/s and 0.15 at 0.1 rad/s (this tuning: 1.004 - 0.02j and 1.01), and the loop's
+# w1 -> x gain peaks at about 1 m/N instead of the state-feedback 0.027 m/N (report section
+# "Output feedback"); its acceleration estimate, rolled off only at 1.1 w0, also carries the
+# JONSWAP tail (6-20 rad/s) into Ka a_f.  This tuning:
 #   - trusts the accelerometer at low frequency (K_f = 0.7) and speeds the bias /
 #     velocity-from-position loop up to w_b = 0.5 rad/s, so nu^ follows drift-driven motion;
 #   - uses the acceleration estimate for feedback only below w_c = 0.5 rad/s, with a wider
@@ -15,7 +16,9 @@
 #   - rolls the position estimate off at 4 rad/s with a wider notch (delta zeta = 0.75).
 # Deliberately below the w_c >= w0 recommendation of 4.4.3; the price is the certified
 # yaw-rate bound (Theorem 4.2): 90 deg/s instead of 485 deg/s, still above the vessel's
-# 60 deg/s.  The tuning sweep behind these numbers is in the report.
+# 60 deg/s.  Chosen from a sweep of K_f, w_b, the notch widths and roll-offs (2 seeds per
+# point, 30-min head-seas runs) as the tuning meeting s_x < 1, ||tau1|| within 10 % of PID
+# and r_max >= 60 deg/s together; the sweep itself is not shipped.
 schema: dpdesign.observer/1
 name: cs2-imu-dp
 description: cs2-imu retuned for the closed loop (fast bias loop, K_f 0.7, LF-only acceleration estimate).

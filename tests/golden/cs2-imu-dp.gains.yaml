@@ -482,7 +482,7 @@ rmax:
 consistent_observer: null
 provenance:
   spec: specs/observers/cs2-imu-dp.yaml
-  spec_sha256: d4f8d086e62019f6214829459ea15a8252ef721c1791ab817b49e8f6e04fa22a
+  spec_sha256: eb1d025412d73d871b1d1c990f2d03c6be6956ca8ab609ca1a22d300cf5c0b72
   vessel_spec: specs/vessels/cybership2.yaml
   dpdesign_version: 0.1.0
   cvxpy: 1.9.3
