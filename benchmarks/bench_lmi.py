@@ -11,7 +11,7 @@ synthesizer is built):
                i.e. the cvxpy problem built and canonicalised from scratch for every call;
 * ratios ``rebuild/cached`` and ``rebuild/first``.
 
-The random plants are well posed: A = Q Lambda Q^T normal (Q random orthogonal) with its
+The random plants (dpdesign.lmi.plant.random_plant) are well posed: A = Q Lambda Q^T normal (Q random orthogonal) with its
 spectrum in a bounded region (real 2x2 blocks sigma +/- j omega, sigma in [-1, -0.1], two
 unstable modes at sigma = 0.1, omega in [0, 1]); B_u, B_w with unit columns; z = [C_1 x +
 D_1 u; u] with 3 unit rows C_1 and D_1 = 0.1 N(0, 1) (C_z^T D_zu != 0, D_zu of full column
@@ -43,40 +43,13 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-import scipy.linalg as sla
 
 from dpdesign.errors import DpdesignError
-from dpdesign.lmi import DesignGoals, LmiSynthesizer, LtiPlant, synthesize_lmi
+from dpdesign.lmi import DesignGoals, LmiSynthesizer, synthesize_lmi
+from dpdesign.lmi.plant import random_plant
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 0.5
-
-
-def random_plant(n: int, seed: int = 0) -> LtiPlant:
-    """A well-posed random stabilisable plant (see the module docstring)."""
-    rng = np.random.default_rng(seed + n)
-    blocks, k = [], 0
-    while k < n:
-        s = 0.1 if k < 2 else -rng.uniform(0.1, 1.0)
-        if k + 1 < n:
-            w = rng.uniform(0.0, 1.0)
-            blocks.append(np.array([[s, w], [-w, s]]))
-            k += 2
-        else:
-            blocks.append(np.array([[s]]))
-            k += 1
-    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
-    A = Q @ sla.block_diag(*blocks) @ Q.T
-    B = rng.standard_normal((n, 3))
-    B /= np.linalg.norm(B, axis=0)
-    E = rng.standard_normal((n, 3))
-    E /= np.linalg.norm(E, axis=0)
-    C1 = rng.standard_normal((3, n))
-    C1 /= np.linalg.norm(C1, axis=1)[:, None]
-    C = np.vstack([C1, np.zeros((3, n))])
-    D = np.vstack([0.1 * rng.standard_normal((3, 3)), np.eye(3)])
-    return LtiPlant(A, E, B, C, D, np.zeros((6, 3)))
 
 
 def _calls(n: int) -> int:

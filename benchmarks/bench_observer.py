@@ -5,8 +5,9 @@ Fast path: closed-form notch gains, the shared certified RmaxSolver (direct Clar
 problem built once, port-starboard symmetry reduction, balancing), and the structured P
 parametrised on its constraint subspace.  Naive baseline (same run, same spec): gains by
 generic pole placement (Ackermann with a numerically formed observability matrix), r_max
-by bisection rebuilding a full cvxpy problem (full symmetric P, no scaling, no symmetry)
-at every step to the same relative width, and the structured P imposed with explicit
+by dpdesign.rmax.naive_rmax(verify=True): bisection rebuilding a full cvxpy problem at every
+step (full symmetric P, no scaling, no symmetry, each step's P checked in float64) to the
+same relative width, and the structured P imposed with explicit
 equality constraints.  Prints times and ratios; never asserts on time.
 """
 
@@ -26,7 +27,7 @@ from dpdesign.kinematics import S as S_SKEW  # noqa: E402
 from dpdesign.observer.synth import consistent_from_spec, design_observer, observer_rmax  # noqa: E402
 from dpdesign.observer.consistent import structured_p_certificate  # noqa: E402
 from dpdesign.observer.spec import load_observer_spec  # noqa: E402
-from dpdesign.rmax import check_certificate  # noqa: E402
+from dpdesign.rmax import naive_rmax  # noqa: E402
 
 SPEC = ROOT / "specs" / "observers" / "cs2-imu.yaml"
 
@@ -64,34 +65,6 @@ def naive_gains(des):
     return out
 
 
-def naive_rmax(A, S, rtol):
-    n = A.shape[0]
-    lo, hi = 0.0, None
-    r = 1.0
-    best = None
-    while True:
-        P = cp.Variable((n, n), symmetric=True)
-        s = cp.Variable()
-        L0 = A.T @ P + P @ A
-        L1 = P @ S + S.T @ P
-        prob = cp.Problem(cp.Maximize(s), [L0 + r * L1 << -s * np.eye(n), L0 - r * L1 << -s * np.eye(n),
-                                           cp.trace(P) == n])
-        prob.solve(solver="CLARABEL")
-        ok = s.value is not None and s.value > 0 and check_certificate(A, S, P.value, r).ok
-        if ok:
-            lo, best = r, P.value
-        else:
-            hi = r
-        if hi is None:
-            r *= 4
-        elif lo == 0:
-            r /= 4
-        else:
-            if (hi - lo) <= rtol * lo:
-                return lo, best
-            r = 0.5 * (lo + hi)
-
-
 def naive_structured(obs, rates):
     A0, A1 = obs.error_dynamics()
     n, ne = obs.n, obs.n_earth
@@ -118,7 +91,7 @@ def main() -> None:
     naive_gains(des)
     ng = time.perf_counter() - t0
     t0 = time.perf_counter()
-    rn, _ = naive_rmax(des.system.A, des.system.S_z, spec.rmax_rtol)
+    rn, _ = naive_rmax(des.system.A, des.system.S_z, spec.rmax_rtol, verify=True)
     nr = time.perf_counter() - t0
     t0 = time.perf_counter()
     sn = naive_structured(consistent_from_spec(spec), st.yaw_rates_rad_s)

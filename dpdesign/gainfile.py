@@ -33,7 +33,7 @@ from .backstepping import METHOD as BACKSTEPPING_METHOD, BacksteppingLaw, law_fr
 from .closedloop import AccelerationFilter, ClosedLoop, closed_loop
 from .controller import Design
 from .errors import GainFileError
-from .validate import Node, check_symmetric_pd, display_path, load_yaml
+from .validate import Node, check_symmetric_pd, display_path, expect_schema, load_yaml
 
 GAINS_SCHEMA = "dpdesign.gains/1"
 
@@ -217,11 +217,7 @@ def load_gain_file(path: str | Path) -> GainFile:
     """Load and validate a gain file (exit code 2 class errors on any mismatch)."""
     loaded = load_yaml(path, error=GainFileError, kind="gain file")
     root = Node(loaded.data, str(path), error=GainFileError)
-    if "schema" not in loaded.data:
-        raise root.fail(f"a 'schema: {GAINS_SCHEMA}' key (is this a gain file?)", "no schema key", key="schema")
-    schema = root["schema"].string()
-    if schema != GAINS_SCHEMA:
-        raise root["schema"].fail(f"'{GAINS_SCHEMA}'", f"'{schema}'")
+    expect_schema(root, GAINS_SCHEMA, " (is this a gain file?)")
     for key in ("name", "vessel", "gains", "acceleration_filter"):
         root[key]
     v = root["vessel"]

@@ -44,7 +44,7 @@ import numpy as np
 
 from .closedloop import Channel
 from .gainfile import GainFile
-from .sim.estimators import ObserverMatrices
+from .sim.estimators import ESTIMATE_OUTPUTS, ObserverMatrices
 
 #: observer input name -> (signal, DOF index)
 _INPUTS = {"y_x": ("eta", 0), "y_y": ("eta", 1), "y_psi": ("eta", 2),
@@ -52,8 +52,7 @@ _INPUTS = {"y_x": ("eta", 0), "y_y": ("eta", 1), "y_psi": ("eta", 2),
            "y_udot": ("nud", 0), "y_vdot": ("nud", 1), "y_rdot": ("nud", 2),
            "tau_surge": ("tau", 0), "tau_sway": ("tau", 1), "tau_yaw": ("tau", 2)}
 #: estimate -> the observer outputs that hold it (nud only needed with acceleration feedback)
-_ESTIMATES = {"eta": ("x_hat", "y_hat", "psi_hat"), "nu": ("u_hat", "v_hat", "r_hat"),
-              "nud": ("udot_hat", "vdot_hat", "rdot_hat")}
+_ESTIMATES = {"eta": ESTIMATE_OUTPUTS[0:3], "nu": ESTIMATE_OUTPUTS[3:6], "nud": ESTIMATE_OUTPUTS[6:9]}
 #: largest condition number of I - L_tau accepted for the algebraic loop (module docstring)
 _MAX_LOOP_CONDITION = 1e12
 

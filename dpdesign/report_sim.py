@@ -49,14 +49,6 @@ class SimulationNumbers:
 _SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
 
 
-def _num(node: Node) -> float:
-    """A number, NaN allowed (a ratio to a zero baseline is written as NaN)."""
-    v = node.value
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise node.fail("a number")
-    return float(v)
-
-
 def _name(node: Node, what: str) -> str:
     v = node.string()
     if not _SAFE_NAME.match(v):
@@ -116,20 +108,21 @@ def load_simulation(folder: str | Path) -> SimulationNumbers:
         n_seeds = int(r["n_seeds"].number(nonnegative=True))
         ratios = {}
         for k, v in r["ratios"].items():
-            ratios[k] = {"mean": _num(v["mean"]), "std": _num(v["std"])}
+            ratios[k] = {"mean": v["mean"].number(allow_nan=True), "std": v["std"].number(allow_nan=True)}
         table.append({"design": design, "n_seeds": n_seeds, "ratios": ratios})
     runs = []
     for r in root["runs"].list():
         ind = r["indicators"]
         runs.append({"design": r["design"].string(),
-                     "indicators": {"x": {"std": _num(ind["x"]["std"])},
-                                    "tau_surge": {"rms": _num(ind["tau_surge"]["rms"])}}})
+                     "indicators": {"x": {"std": ind["x"]["std"].number(nonnegative=True)},
+                                    "tau_surge": {"rms": ind["tau_surge"]["rms"].number(nonnegative=True)}}})
     power = {}
     pn = root.get("power_relative_to_alpha0")
     if pn is not None:
         thrusters = None
         for label, v in pn.items():
-            entry = {t: {"peak_power": _num(q["peak_power"]), "energy": _num(q["energy"])} for t, q in v.items()}
+            entry = {t: {"peak_power": q["peak_power"].number(allow_nan=True),
+                         "energy": q["energy"].number(allow_nan=True)} for t, q in v.items()}
             if thrusters is None:
                 thrusters = list(entry)
             elif list(entry) != thrusters:
@@ -183,6 +176,10 @@ def in_loop_norms(controllers: list[GainFile], observers: list[LoopObserver],
     not the linear one away from r = 0).  Rows per observer, the ``baseline`` design first."""
     order = [baseline] + list(THESIS_ROW)
     ctrls = sorted(controllers, key=lambda g: order.index(g.name) if g.name in order else len(order))
+    def hinf(ch) -> float:
+        return hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value
+
+    state: dict[str, tuple[float, float]] = {}   # per design, shared by every observer
     rows = []
     for o in observers:
         for g in ctrls:
@@ -193,14 +190,14 @@ def in_loop_norms(controllers: list[GainFile], observers: list[LoopObserver],
             except ValueError as exc:
                 raise InputError(o.path, "state_space", "an observer whose inputs are plant signals and whose "
                                  "outputs hold the estimates the controller uses", str(exc)) from None
-            cl = g.closed_loop()
             if loop.max_real_pole >= 0.0:
                 rows.append(InLoopRow(o.name, g.name, float("inf"), float("inf"), float("nan"), float("nan")))
                 continue
-            vals = []
-            for ch in (loop.channel(0, "x"), loop.channel(0, "tau1"), cl.channel("w1", "x"), cl.channel("w1", "tau1")):
-                vals.append(hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value)
-            rows.append(InLoopRow(o.name, g.name, *vals))
+            if g.name not in state:
+                cl = g.closed_loop()
+                state[g.name] = (hinf(cl.channel("w1", "x")), hinf(cl.channel("w1", "tau1")))
+            rows.append(InLoopRow(o.name, g.name, hinf(loop.channel(0, "x")), hinf(loop.channel(0, "tau1")),
+                                  *state[g.name]))
     return rows
 
 

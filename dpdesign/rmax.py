@@ -455,11 +455,13 @@ def _scipy_version() -> str:
     return scipy.__version__
 
 
-def naive_rmax(A: np.ndarray, S: np.ndarray, rtol: float = 1e-3) -> tuple[float, int]:
+def naive_rmax(A: np.ndarray, S: np.ndarray, rtol: float = 1e-3, verify: bool = False) -> tuple[float, int]:
     """Naive reference: plain bisection in the raw coordinates, rebuilding the cvxpy problem
     for every r and trusting the solver's status (no balancing, no polishing, no float64
-    check).  Used by the benchmark as the baseline and by the report to show how much a
-    straightforward solve of (5.28) under-certifies; its value is *not* a certificate."""
+    check).  Used by the benchmarks as the baseline and by the report to show how much a
+    straightforward solve of (5.28) under-certifies; its value is *not* a certificate.
+    ``verify``: count a step as feasible only if :func:`check_certificate` accepts the
+    solver's P in float64 (the honest naive baseline of benchmarks/bench_observer.py)."""
     n = A.shape[0]
 
     def feasible(r: float) -> bool:
@@ -475,7 +477,8 @@ def naive_rmax(A: np.ndarray, S: np.ndarray, rtol: float = 1e-3) -> tuple[float,
                 prob.solve(solver="CLARABEL")
             except cp.error.SolverError:
                 return False
-        return prob.status == cp.OPTIMAL and s.value is not None and s.value > 0
+        ok = prob.status == cp.OPTIMAL and s.value is not None and s.value > 0
+        return ok and (not verify or check_certificate(A, S, P.value, r).ok)
 
     solves = 0
     lo, hi = 0.0, 1.0

@@ -170,7 +170,9 @@ class Node:
         return self.value
 
     def number(self, *, positive: bool = False, nonnegative: bool = False,
-               minimum: float | None = None, maximum: float | None = None, units: str = "") -> float:
+               minimum: float | None = None, maximum: float | None = None, units: str = "",
+               allow_nan: bool = False) -> float:
+        """A finite number (NaN too with ``allow_nan``: e.g. a ratio to a zero baseline)."""
         v = self.value
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             # YAML 1.1 reads "1e-3" as a string; accept strings that are plain numbers.
@@ -182,6 +184,8 @@ class Node:
             else:
                 raise self.fail(f"a number{(' in ' + units) if units else ''}")
         v = float(v)
+        if allow_nan and math.isnan(v):
+            return v
         u = f" {units}" if units else ""
         if not math.isfinite(v):
             raise self.fail(f"a finite number{u}", f"{v}")
@@ -275,8 +279,11 @@ def resolve_relative(base_file: str | Path, ref: str) -> Path:
     return (Path(base_file).parent / p).resolve()
 
 
-def expect_schema(root: Node, schema: str) -> None:
-    """Refuse a document whose ``schema`` key is not ``schema``."""
+def expect_schema(root: Node, schema: str, missing_hint: str | None = None) -> None:
+    """Refuse a document whose ``schema`` key is not ``schema``.  With ``missing_hint`` (e.g.
+    " (is this a gain file?)") a document without the key gets that hint in its message."""
+    if missing_hint is not None and not (isinstance(root.value, dict) and "schema" in root.value):
+        raise root.fail(f"a 'schema: {schema}' key{missing_hint}", "no schema key", key="schema")
     found = root["schema"].string()
     if found != schema:
         raise root["schema"].fail(f"'{schema}'", f"'{found}'")

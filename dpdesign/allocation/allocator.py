@@ -15,7 +15,7 @@ import numpy as np
 from ..vessel import Vessel
 from .actuators import ActuatorModel, actuator_model
 from .fast import SingleForce, SinglePoint, SingleSampleAllocator
-from .force import AllocationSettings, ForceAllocation, SectorAllocator, active_rudders
+from .force import AllocationSettings, ForceAllocation, SectorAllocator, active_rudders, demand_array
 from .limits import check_limits, bisect_scale
 from .mapping import SetPoints, forward_tau, inscribed_sector_deg, inverse_map
 
@@ -85,11 +85,7 @@ class ThrustAllocator:
 
     def allocate(self, tau_c: np.ndarray) -> AllocationResult:
         """Allocate a time series of demands (m x 3) [surge N, sway N, yaw N m]."""
-        tau_c = np.asarray(tau_c, dtype=float)
-        if tau_c.ndim != 2 or tau_c.shape[1] != 3:
-            raise ValueError(f"tau_c must have shape (m, 3) [surge N, sway N, yaw N m]; got {tau_c.shape}")
-        if not np.all(np.isfinite(tau_c)):
-            raise ValueError("tau_c must be finite (no NaN or inf)")
+        tau_c = demand_array(tau_c)
         m = tau_c.shape[0]
         s_xy, s_n = np.ones(m), np.ones(m)
         _, _, ok = self._map(tau_c)

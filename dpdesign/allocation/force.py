@@ -64,6 +64,16 @@ MODE_AXIS = 2            # moved to the x-axis (negative x-axis boundary a_2)
 MODE_NO_SOLUTION = 3     # no feasible point reachable in this configuration
 
 
+def demand_array(tau_c) -> np.ndarray:
+    """Demands as an (m, 3) float array [surge N, sway N, yaw N m]; ValueError unless finite."""
+    tau = np.asarray(tau_c, dtype=float)
+    if tau.ndim != 2 or tau.shape[1] != 3:
+        raise ValueError(f"tau_c must have shape (m, 3) [surge N, sway N, yaw N m]; got {tau.shape}")
+    if not np.all(np.isfinite(tau)):
+        raise ValueError("tau_c must be finite (no NaN or inf)")
+    return tau
+
+
 @dataclass(frozen=True)
 class AllocationSettings:
     """Settings of the force allocation (7.3.6), all in SI units except where named.
@@ -415,11 +425,7 @@ class SectorAllocator:
     # -- all configurations (7.4.2) ---------------------------------------------------
     def allocate(self, tau_c: np.ndarray) -> ForceAllocation:
         """Allocate demands ``tau_c`` (m x 3: surge N, sway N, yaw N m) to extended thrust."""
-        tau = np.asarray(tau_c, dtype=float)
-        if tau.ndim != 2 or tau.shape[1] != 3:
-            raise ValueError(f"tau_c must have shape (m, 3) [surge N, sway N, yaw N m]; got {tau.shape}")
-        if not np.all(np.isfinite(tau)):
-            raise ValueError("tau_c must be finite")
+        tau = demand_array(tau_c)
         m, n = tau.shape[0], self.model.n
         results = [self._solve_config(c, tau) for c in self.configs]
         costs = np.stack([np.where(r["mode"] == MODE_NO_SOLUTION, np.inf, np.einsum("ij,ij->i", r["u"], r["u"]))

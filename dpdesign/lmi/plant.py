@@ -11,6 +11,8 @@
   feedback u = -K x is tau = -Ki xi - Kp eta_e - Kd nu_e - Ka a_f ((5.17), (5.44),
   written in the rotated coordinates of (5.20)) and K = [Ki, Kp, Kd, Ka] (5.24).
   Assembling it with :func:`dpdesign.closedloop.closed_loop` gives A - B_u K exactly.
+* :func:`random_plant`: well-posed random stabilisable plants of any size, for the tests and
+  the dimension benchmark (benchmarks/bench_lmi.py).
 """
 
 from __future__ import annotations
@@ -175,3 +177,35 @@ def dp_plant(M: np.ndarray, D: np.ndarray, filt: AccelerationFilter | None = Non
                      output_names=znames, h2_output_names=z2names)
     return DpPlant(plant, M.copy(), D.copy(), G.copy(), filt,
                    {"disturbances": disturbances, "hinf_outputs": hinf_outputs, "h2_outputs": dict(h2_outputs or {})})
+
+
+def random_plant(n: int, seed: int = 0) -> LtiPlant:
+    """A well-posed random stabilisable plant of ``n`` states (reproducible from ``seed``):
+    A = Q Lambda Q^T normal (Q random orthogonal) with real 2x2 blocks sigma +/- j omega,
+    sigma in [-1, -0.1] except two unstable modes at sigma = 0.1, omega in [0, 1] (a 1x1 block
+    when n is odd); B_u, B_w with unit columns; z = [C_1 x + D_1 u; u] with 3 unit rows C_1 and
+    D_1 = 0.1 N(0, 1), so C_z^T D_zu != 0 and D_zu has full column rank (a regular problem)."""
+    import scipy.linalg as sla
+
+    rng = np.random.default_rng(seed + n)
+    blocks, k = [], 0
+    while k < n:
+        s = 0.1 if k < 2 else -rng.uniform(0.1, 1.0)
+        if k + 1 < n:
+            w = rng.uniform(0.0, 1.0)
+            blocks.append(np.array([[s, w], [-w, s]]))
+            k += 2
+        else:
+            blocks.append(np.array([[s]]))
+            k += 1
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    A = Q @ sla.block_diag(*blocks) @ Q.T
+    B = rng.standard_normal((n, 3))
+    B /= np.linalg.norm(B, axis=0)
+    E = rng.standard_normal((n, 3))
+    E /= np.linalg.norm(E, axis=0)
+    C1 = rng.standard_normal((3, n))
+    C1 /= np.linalg.norm(C1, axis=1)[:, None]
+    C = np.vstack([C1, np.zeros((3, n))])
+    D = np.vstack([0.1 * rng.standard_normal((3, 3)), np.eye(3)])
+    return LtiPlant(A, E, B, C, D, np.zeros((6, 3)))

@@ -21,7 +21,7 @@ from ..errors import GainFileError
 from ..gainfile import dump_gain_document, plain
 from ..rmax import RmaxResult, check_certificate
 from ..solvers import solver_version
-from ..validate import Node, display_path, load_yaml
+from ..validate import Node, display_path, expect_schema, load_yaml
 from .consistent import ConsistentObserver, StructuredPResult
 
 OBSERVER_GAINS_SCHEMA = "dpdesign.observer-gains/1"
@@ -98,11 +98,7 @@ def load_observer_gain_file(path: str | Path) -> dict:
     """Load an observer gain file and re-verify its r_max certificate in float64."""
     loaded = load_yaml(path, error=GainFileError, kind="observer gain file")
     root = Node(loaded.data, str(path), error=GainFileError)
-    if "schema" not in loaded.data:
-        raise root.fail(f"a 'schema: {OBSERVER_GAINS_SCHEMA}' key", "no schema key", key="schema")
-    schema = root["schema"].string()
-    if schema != OBSERVER_GAINS_SCHEMA:
-        raise root["schema"].fail(f"'{OBSERVER_GAINS_SCHEMA}'", f"'{schema}'")
+    expect_schema(root, OBSERVER_GAINS_SCHEMA, "")
     ss = root["state_space"]
     A = ss["A"].matrix()
     n = A.shape[0]

@@ -96,7 +96,8 @@ def foh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray,
 
 
 _POS_IN = {"y_x": 0, "y_y": 1, "y_psi": 2}
-_EST_OUT = ("x_hat", "y_hat", "psi_hat", "u_hat", "v_hat", "r_hat", "udot_hat", "vdot_hat", "rdot_hat")
+#: the observer outputs a controller uses: eta^, nu^, nu'^ (in this order)
+ESTIMATE_OUTPUTS = ("x_hat", "y_hat", "psi_hat", "u_hat", "v_hat", "r_hat", "udot_hat", "vdot_hat", "rdot_hat")
 
 
 @dataclass(frozen=True)
@@ -139,11 +140,11 @@ class LinearObserverEstimator:
 
     def __init__(self, mats: ObserverMatrices, h: float):
         self.name = mats.name
-        missing = [o for o in _EST_OUT if o not in mats.outputs]
+        missing = [o for o in ESTIMATE_OUTPUTS if o not in mats.outputs]
         if missing:
-            raise GainFileError(mats.name, "state_space.outputs", f"the estimates {list(_EST_OUT)}",
+            raise GainFileError(mats.name, "state_space.outputs", f"the estimates {list(ESTIMATE_OUTPUTS)}",
                                 f"missing {missing}")
-        self._out = [mats.outputs.index(o) for o in _EST_OUT]
+        self._out = [mats.outputs.index(o) for o in ESTIMATE_OUTPUTS]
         known = set(_POS_IN) | {"y_r", "y_udot", "y_vdot", "tau_surge", "tau_sway", "tau_yaw"}
         bad = [i for i in mats.inputs if i not in known]
         if bad:
