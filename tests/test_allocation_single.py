@@ -3,8 +3,10 @@ force allocation (7.3.6, 7.4.2), inverse mapping (D.45)-(D.49), limits strategy 
 dpdesign.allocation.limits and forward model (E.5)-(E.8), for attainable and saturating
 demands, both rudders, several settings; and its argument errors."""
 
+import zlib
 from dataclasses import FrozenInstanceError
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -40,30 +42,55 @@ def _demands(seed, m=420):
     return np.vstack([tau, special])
 
 
+def _rows(res, idx):
+    """The rows ``idx`` of an AllocationResult's per-sample arrays."""
+    keys = ("tau_produced", "tau_allocated", "scale_xy", "scale_yaw", "saturated", "rudder_limited", "rudder")
+    return SimpleNamespace(**{k: np.asarray(getattr(res, k))[idx] for k in keys})
+
+
 def _rel(a, b, floor=1e-300):
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     return np.max(np.abs(a - b), axis=1) / np.maximum(np.max(np.abs(b), axis=1), floor)
 
 
+def _at_selection_boundary(alloc, tau, one, ref, i) -> bool:
+    """True if sample ``i``'s two scales (single ``one``, vectorised ``ref``) are within 1e-8
+    of each other and, at both, the two cheapest configurations cost the same to 1e-8
+    relative: the limit bisection ended on the rudder-selection switch of 7.4.2, where the
+    choice changes with the last bits of the cost (tie rule at 1e-12 relative) and the two
+    paths, rounding differently, stop at different points of a ~1e-9-wide band."""
+    s = np.array([[one.scale_xy, one.scale_yaw], [ref.scale_xy[i], ref.scale_yaw[i]]])
+    if np.max(np.abs(s[0] - s[1])) > 1e-8:
+        return False
+    cost = np.sort(alloc.force.allocate(tau[i] * s[:, [0, 0, 1]]).cost_per_config, axis=1)
+    return cost.shape[1] > 1 and bool(np.all((cost[:, 1] - cost[:, 0]) <= 1e-8 * cost[:, 0]))
+
+
 @pytest.mark.parametrize("name,vessel,kw", CASES, ids=[c[0] for c in CASES])
 def test_single_equals_vectorised(name, vessel, kw):
     alloc = ThrustAllocator(vessel, AllocationSettings(**kw))
-    tau = _demands(hash(name) % 1000)
+    tau = _demands(zlib.crc32(name.encode()) % 1000)        # fixed per case (hash() is salted per run)
     ref = alloc.allocate(tau)
     one = [alloc.allocate_one(t) for t in tau]
     assert all(isinstance(r, SinglePoint) for r in one)
     assert ref.saturated.sum() > 100 and (~ref.saturated).sum() > 100
     W = np.array([x.omega_hz for x in one])
     D = np.array([x.delta_rad for x in one])
-    assert np.all(_rel(W, ref.omega_hz) <= RTOL)
-    assert np.all(_rel(D, ref.delta_rad, 1.0) <= RTOL)
-    assert np.all(_rel([x.tau_produced for x in one], ref.tau_produced, 1e-12) <= RTOL)
-    assert np.all(_rel([x.tau_allocated for x in one], ref.tau_allocated, 1e-12) <= RTOL)
-    np.testing.assert_allclose([x.scale_xy for x in one], ref.scale_xy, rtol=RTOL, atol=1e-15)
-    np.testing.assert_allclose([x.scale_yaw for x in one], ref.scale_yaw, rtol=RTOL, atol=1e-15)
-    assert [x.saturated for x in one] == ref.saturated.tolist()
-    assert [x.rudder_limited for x in one] == ref.rudder_limited.tolist()
-    assert [x.rudder for x in one] == ref.rudder.tolist()
+    # Where the saturated scale ends on a rudder-selection switch the two paths may differ by
+    # ~1e-10 (seen on 1-2 of 433 samples for ~4 % of random batches, symmetric layouts only);
+    # every other sample agrees to rounding.
+    differ = np.flatnonzero((_rel(W, ref.omega_hz) > RTOL) | (_rel(D, ref.delta_rad, 1.0) > RTOL))
+    assert len(differ) <= 3
+    assert all(_at_selection_boundary(alloc, tau, one[i], ref, i) for i in differ)
+    same = np.setdiff1d(np.arange(len(tau)), differ)
+    o, r = [one[i] for i in same], _rows(ref, same)
+    assert np.all(_rel([x.tau_produced for x in o], r.tau_produced, 1e-12) <= RTOL)
+    assert np.all(_rel([x.tau_allocated for x in o], r.tau_allocated, 1e-12) <= RTOL)
+    np.testing.assert_allclose([x.scale_xy for x in o], r.scale_xy, rtol=RTOL, atol=1e-15)
+    np.testing.assert_allclose([x.scale_yaw for x in o], r.scale_yaw, rtol=RTOL, atol=1e-15)
+    assert [x.saturated for x in o] == r.saturated.tolist()
+    assert [x.rudder_limited for x in o] == r.rudder_limited.tolist()
+    assert [x.rudder for x in o] == r.rudder.tolist()
     # limits of the spec, never NaN
     wmax = np.array([t.max_shaft_speed_hz for t in vessel.thrusters])
     dmax = np.deg2rad([(t.rudder or {}).get("max_rudder_angle_deg", 0.0) for t in vessel.thrusters])
@@ -100,6 +127,55 @@ def test_vectorised_rudder_choice_does_not_depend_on_batch():
     np.testing.assert_array_equal(rows, batch.device)
     tie = np.abs(batch.cost_per_config[:, 0] - batch.cost_per_config[:, 1]) <= 1e-12 * batch.cost
     assert tie.sum() > 30 and np.all(batch.device[tie] == 0)
+
+
+def test_rudder_switch_boundary_sample():
+    """A saturating demand whose limit bisection ends on the 7.4.2 rudder switch (found when
+    a salted test seed hit it): single and vectorised paths stop within 1e-8 of each other,
+    both inside the limits, at a cost tie of the two configurations."""
+    alloc = ThrustAllocator(CS2, AllocationSettings(layout="symmetric"))
+    tau = _demands(18)[410:411]
+    ref, one = alloc.allocate(tau), alloc.allocate_one(tau[0])
+    assert _at_selection_boundary(alloc, tau, one, ref, 0)
+    assert 0.79 < one.scale_xy < 0.80 and one.scale_yaw == ref.scale_yaw[0] == 1.0
+    wmax = np.array([t.max_shaft_speed_hz for t in CS2.thrusters])
+    assert np.all(np.abs(one.omega_hz) <= wmax) and np.all(np.abs(ref.omega_hz) <= wmax)
+
+
+def test_batch_does_not_change_a_sample():
+    """Each sample's set-points are those of the sample alone (fixed point (D.47)-(D.49)
+    stopped per sample): this batch once ended with a sample 1e-12 beyond a shaft-speed limit
+    after the bisection had found it feasible in another batch (ArithmeticError)."""
+    alloc = ThrustAllocator(STERN, AllocationSettings(layout="symmetric", alpha_max_deg=30.0))
+    tau = _demands(71)
+    res = alloc.allocate(tau)
+    for i in (297, 410):
+        alone = alloc.allocate(tau[i:i + 1])
+        np.testing.assert_allclose(alone.omega_hz[0], res.omega_hz[i], rtol=1e-13)
+        assert alone.scale_xy[0] == pytest.approx(res.scale_xy[i], rel=1e-13)
+
+
+def test_boundary_flip_is_stepped_back(monkeypatch):
+    """If the final evaluation finds a bisected sample just outside the limits, it is moved
+    2^-40 of its scale inward and evaluated again (no ArithmeticError)."""
+    alloc = ThrustAllocator(CS2)
+    tau = np.array([[8.0, 0.0, 0.0], [0.2, 0.05, 0.01], [0.0, 3.0, 0.0]])
+    clean = alloc.allocate(tau)
+    real, calls = alloc._map, []
+
+    def flaky(t):
+        fa, sp, ok = real(t)
+        calls.append(t.copy())
+        if np.array_equal(t, tau * np.column_stack([clean.scale_xy, clean.scale_xy, clean.scale_yaw])):
+            ok = ok.copy()
+            ok[2] = False                                   # pretend sample 2 rounded to 1 + 2e-12
+        return fa, sp, ok
+
+    monkeypatch.setattr(alloc, "_map", flaky)
+    res = alloc.allocate(tau)
+    assert res.scale_xy[2] == clean.scale_xy[2] * (1.0 - 2.0 ** -40)
+    np.testing.assert_array_equal(res.scale_xy[:2], clean.scale_xy[:2])
+    assert res.saturated[2]
 
 
 def test_input_types_and_result_is_frozen():

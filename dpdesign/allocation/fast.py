@@ -27,11 +27,16 @@ shaft-speed margin instead of the remaining halvings.  Within the search only th
 of ``omega - omega_max`` is needed for a rudder device with a lateral force; for a
 contracting fixed-point map h of (D.47)-(D.49) the fixed point is below c iff
 h(c) <= c, so one evaluation of h replaces the ~10 iterations (the full iteration is
-used when h(c) is within 1e-9 of c).  If the feasible set were not an interval inside
-that bracket, the search could stop at another boundary than the bisection: on the
-settings of the tests (a few thousand saturating demands, both layouts, rank 1 and 2)
-this never happened, while ~1 % of saturating demands do have a non-interval feasible
-set on [0, 1] (the coarse halvings resolve those).
+used when h(c) is within 1e-9 of c).  If the feasible set is not an interval inside
+that bracket, the search can stop at another boundary than the bisection.  ~1 % of
+saturating demands have a non-interval feasible set on [0, 1] (the coarse halvings
+resolve those); the one case seen inside the bracket is a rudder-selection switch of
+7.4.2 bounding the scale: within a band of ~1e-9 around it the choice between the two
+configurations (tie rule at 1e-12 relative) flips with the last bits of the costs, which
+the scalar and the vectorised code round differently, so the two stop at different points
+of the band (scales up to ~3e-10 apart, both within the limits): 13 samples in 360 random
+batches of 433 demands, about half saturating, for the symmetric layouts of both test
+vessels; none in 3000 batches for the inward layouts.
 """
 
 from __future__ import annotations

@@ -140,16 +140,24 @@ def inverse_device(t: Thruster, Fx: np.ndarray, Fy: np.ndarray, atol_N: float = 
         w = np.sqrt(np.hypot(fx, ay) / t.k_Tp)
         d = np.zeros_like(fx)
         lim = np.zeros(fx.shape, dtype=bool)
+        # Each sample stops at its own first step with |w_new - w| / (1 + w_new) <= 1e-15 and
+        # is frozen there, so its set-point does not depend on the other samples of the batch
+        # (a batch-wide stop made the limit check at the 1e-12 slack flip between the
+        # bisection's batch and the final one).
+        active = np.ones(fx.shape, dtype=bool)
         for its in range(1, _MAX_ITER + 1):
             kL, kD = 1 + r["k_Lw"] * w, 1 + r["k_Dw"] * w
-            d, ok = _delta_for_ratio(np.where(np.isfinite(tb), tb, 0.0), kL, kD, r)
-            lim = ~ok | (d > dmax) | ~np.isfinite(tb)
-            d = np.where(lim, dmax, d)
-            cd = 1.0 - kD * (r["k_Dd1"] * d + r["k_Dd2"] * d * d)  # (D.49): T = Fx / (1 - C_D kD)
+            d_new, ok = _delta_for_ratio(np.where(np.isfinite(tb), tb, 0.0), kL, kD, r)
+            lim_new = ~ok | (d_new > dmax) | ~np.isfinite(tb)
+            d_new = np.where(lim_new, dmax, d_new)
+            cd = 1.0 - kD * (r["k_Dd1"] * d_new + r["k_Dd2"] * d_new * d_new)  # (D.49): T = Fx / (1 - C_D kD)
             w_new = np.sqrt(np.maximum(fx, 0.0) / (t.k_Tp * np.maximum(cd, 1e-9)))
-            done = np.max(np.abs(w_new - w) / (1.0 + w_new)) <= 1e-15
-            w = w_new
-            if done:
+            conv = np.abs(w_new - w) / (1.0 + w_new) <= 1e-15
+            d = np.where(active, d_new, d)
+            lim = np.where(active, lim_new, lim)
+            w = np.where(active, w_new, w)
+            active &= ~conv
+            if not np.any(active):
                 break
         omega[use], delta[use] = w, sgn[use] * d
         limited[use] = lim
