@@ -9,7 +9,17 @@ What must not drift, with the tolerances printed in the output:
 * raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9;
 * LMI designs: the certified objective value 1e-3; poles, norms and r_max 5e-2 (the optimal
   K is not unique, see LMI_OBJECTIVE_RTOL).
+
+Where either file's r_max bracket ended on numerical resolution rather than on a decided
+upper end (``upper_reason`` "not certified (...)": a solver failure, or a positive margin
+float64 cannot confirm, neither of which bounds the true r_max), the certified value is a
+valid lower bound whose size depends on where the solver's accuracy gave out, which changes
+with the BLAS kernel of the CPU (cs2-position: 32182 deg/s with OpenBLAS's AVX512 kernel,
+26681 with its AVX2 kernels).  r_max is then compared one-sidedly: the current value may be
+higher (its certificate is re-verified in float64 at synthesis) and at most
+:data:`RESOLUTION_LIMITED_SHORTFALL` lower.
 """
+
 
 from __future__ import annotations
 
@@ -25,6 +35,8 @@ POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
 GAIN_RTOL = 1e-9
 RMAX_RTOL_FACTOR = 3.0
+#: relative shortfall of r_max allowed when a bracket ended on numerical resolution
+RESOLUTION_LIMITED_SHORTFALL = 0.5
 DETERMINISTIC_METHODS = ("pole-placement", "backstepping")
 
 
@@ -44,6 +56,22 @@ class Comparison:
 
 def _rel(a: float, b: float, floor: float = 1e-300) -> float:
     return float(abs(a - b) / max(abs(a), abs(b), floor))
+
+
+def resolution_limited(rmax_doc: dict) -> bool:
+    """True if the r_max bracket's upper end was set by solver accuracy, not decided.  (An
+    end "certificate verified only up to rc" is decided: the solver found r feasible and the
+    float64 re-check confirmed up to rc, so the bracket [rc, r] holds the solver's r_max.)"""
+    return str(rmax_doc.get("upper_reason", "")).startswith("not certified")
+
+
+def _rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comparison:
+    """Certified r_max: relative ``tol`` both ways, or one-sided (see the module docstring)."""
+    g, c = float(golden["deg_s"]), float(current["deg_s"])
+    if resolution_limited(golden) or resolution_limited(current):
+        return Comparison(name, "rmax_deg_s (bracket ended on solver resolution: one-sided)", g, c,
+                          max(0.0, (g - c) / g) if g > 0 else 0.0, RESOLUTION_LIMITED_SHORTFALL)
+    return Comparison(name, "rmax_deg_s", g, c, _rel(g, c), tol)
 
 
 #: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy, and a
@@ -72,9 +100,8 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
         out.append(Comparison(name, f"poles (worst: #{k})", abs(gp[k]) if gp else 0.0,
                               abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(Comparison(name, "rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
-                          _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]),
-                          LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol))
+    out.append(_rmax_comparison(name, golden["rmax"], current["rmax"],
+                                LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol))
     if lmi:
         gv = (golden.get("lmi") or {}).get("objective_value")
         cv = (current.get("lmi") or {}).get("objective_value")
@@ -129,8 +156,7 @@ def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
         out.append(_matrix_comparison(name, f"state_space {k}", golden["state_space"][k],
                                       current["state_space"][k], GAIN_RTOL))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(Comparison(name, "rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
-                          _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), RMAX_RTOL_FACTOR * rtol))
+    out.append(_rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol))
     gs = ((golden.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
     cs = ((current.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
     out.append(Comparison(name, f"structured_P status ({gs} -> {cs})", 1.0, 1.0 if gs == cs else 0.0,

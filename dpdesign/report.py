@@ -242,7 +242,7 @@ def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) ->
     wr.stage_text(out / "table62.csv", _csv(table62_rows(data)))
     if data.tf_sweep:
         wr.stage_text(out / "tf_sweep.csv", _csv(data.tf_sweep))
-        refs = {n: THESIS[n]["e2p_tau"] for n in {r["design"] for r in data.tf_sweep} if n in THESIS}
+        refs = {n: THESIS[n]["e2p_tau"] for n in sorted({r["design"] for r in data.tf_sweep}) if n in THESIS}
         wr.stage_bytes(out / "tf_sweep.png", tf_sweep_png(data.tf_sweep, refs))
     for key, fname, title in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x"),
                               ("tau", "bode_w1_tau1", "TF from surge disturbance w1 to surge thrust tau1")):

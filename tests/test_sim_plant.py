@@ -19,7 +19,6 @@ from dpdesign.vessel import load_vessel
 ROOT = Path(__file__).resolve().parents[1]
 TRUTH = ROOT / "specs/vessels/cybership2-truth.yaml"
 DESIGN = ROOT / "specs/vessels/cybership2.yaml"
-PID = ROOT / "specs/scenarios/gains/cs2-sway-step-pd.gains.yaml"
 
 
 def _integrate(p, s0, tau, T, h):
@@ -142,8 +141,7 @@ def test_zero_environment_and_zero_setpoint_keep_the_vessel_still(tmp_path):
     # closed loop (tau = 0 allocates to zero shaft speeds), so every signal stays exactly zero
     f = tmp_path / "still.yaml"
     f.write_text(STILL.format(vessel=TRUTH))
-    res = simulate(load_scenario(f), load_gain_file(ROOT / "out/gains/cs2-afb-high.gains.yaml")
-                   if (ROOT / "out/gains/cs2-afb-high.gains.yaml").is_file() else load_gain_file(PID), seed=3)
+    res = simulate(load_scenario(f), load_gain_file(ROOT / "tests/golden/cs2-afb-high.gains.yaml"), seed=3)
     for k in ("x", "y", "psi", "u", "v", "r", "tau_c_surge", "tau_c_sway", "tau_c_yaw", "tau_surge", "zeta"):
         assert np.max(np.abs(res.columns[k])) == 0.0, k
     assert all(np.max(np.abs(res.columns[f"omega_{n}"])) == 0.0 for n in res.thrusters)

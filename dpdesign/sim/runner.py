@@ -46,16 +46,29 @@ def run_all(tasks: list[RunTask], workers: int, done: Callable[[int, int, SimRes
             if done:
                 done(i + 1, len(tasks), out[i])
         return out  # type: ignore[return-value]
-    # one BLAS thread per worker: the runs are independent, oversubscription only slows them
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    # one BLAS thread per worker: the runs are independent, oversubscription only slows them.
+    # The variables are set while the workers are spawned (they inherit them) and restored
+    # afterwards, so this process's environment is left as it was.
+    saved = {var: os.environ.get(var) for var in _THREAD_VARS}
+    for var in _THREAD_VARS:
         os.environ.setdefault(var, "1")
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(min(workers, len(tasks))) as pool:
-        for n, (i, res) in enumerate(pool.imap_unordered(_indexed, list(enumerate(tasks))), start=1):
-            out[i] = res
-            if done:
-                done(n, len(tasks), res)
+    try:
+        ctx = mp.get_context("spawn")
+        with ctx.Pool(min(workers, len(tasks))) as pool:
+            for n, (i, res) in enumerate(pool.imap_unordered(_indexed, list(enumerate(tasks))), start=1):
+                out[i] = res
+                if done:
+                    done(n, len(tasks), res)
+    finally:
+        for var, val in saved.items():
+            if val is None:
+                os.environ.pop(var, None)
+            else:
+                os.environ[var] = val
     return out  # type: ignore[return-value]
+
+
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _indexed(item: tuple[int, RunTask]) -> tuple[int, SimResult]:

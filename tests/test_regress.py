@@ -1,0 +1,44 @@
+"""Regression comparisons of r_max (dpdesign.regress): two-sided within the bracket
+tolerance when both brackets ended on a decided upper end, one-sided when either ended on
+the solver's numerical resolution (cs2-position: 32181.5 deg/s with OpenBLAS's AVX512
+kernel, 26681 with its AVX2 kernels, OPENBLAS_CORETYPE=Zen/Haswell)."""
+
+import pytest
+
+from dpdesign.regress import RESOLUTION_LIMITED_SHORTFALL, _rmax_comparison, resolution_limited
+
+NUMERICAL = "not certified (numerical: solver failure or inaccurate result after rescaling and fall-back)"
+BELOW = "not certified (solver margin below the float64 verification resolution)"
+DECIDED = "not certifiable (solver optimal, margin <= 0)"
+PARTIAL = "certificate verified only up to 10.9086 rad/s (float64 re-check at r failed)"
+
+
+def _doc(deg, reason):
+    return {"deg_s": deg, "upper_reason": reason}
+
+
+def test_resolution_limited_reasons():
+    assert resolution_limited(_doc(1.0, NUMERICAL)) and resolution_limited(_doc(1.0, BELOW))
+    assert not resolution_limited(_doc(1.0, DECIDED)) and not resolution_limited(_doc(1.0, PARTIAL))
+    assert not resolution_limited({"deg_s": 1.0})
+
+
+@pytest.mark.parametrize("golden,current,ok", [
+    (_doc(32181.5, NUMERICAL), _doc(26681.0, BELOW), True),        # the AVX2 kernel's value
+    (_doc(32181.5, NUMERICAL), _doc(40000.0, NUMERICAL), True),    # higher: a valid certificate
+    (_doc(32181.5, NUMERICAL), _doc(15000.0, NUMERICAL), False),   # 53 % short
+    (_doc(625.0, DECIDED), _doc(26681.0 / 32181.5 * 625.0, BELOW), True),   # either bracket suffices
+    (_doc(625.0, DECIDED), _doc(0.45 * 625.0, BELOW), False),
+])
+def test_one_sided_when_a_bracket_ended_on_resolution(golden, current, ok):
+    c = _rmax_comparison("d", golden, current, 3e-3)
+    assert c.ok is ok
+    assert c.tol == RESOLUTION_LIMITED_SHORTFALL and "one-sided" in c.quantity
+    assert c.rel_diff == pytest.approx(max(0.0, 1 - current["deg_s"] / golden["deg_s"]))
+
+
+@pytest.mark.parametrize("current,ok", [(625.0 * (1 + 2.9e-3), True), (625.0 * (1 - 2.9e-3), True),
+                                        (625.0 * (1 + 3.1e-3), False), (625.0 * (1 - 3.1e-3), False)])
+def test_two_sided_when_both_brackets_decided(current, ok):
+    c = _rmax_comparison("d", _doc(625.0, DECIDED), _doc(current, PARTIAL), 3e-3)
+    assert c.quantity == "rmax_deg_s" and c.ok is ok
