@@ -7,8 +7,10 @@ What must not drift, with the tolerances printed in the output:
   but its last digits depend on the solver's path);
 * norms (H-inf, H2, energy-to-peak): relative 1e-6;
 * raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9;
-* LMI designs: the certified objective value 1e-3; poles, norms and r_max 5e-2 (the optimal
-  K is not unique, see LMI_OBJECTIVE_RTOL).
+* LMI designs: the certified objective value 1e-3 and the promises of the spec exactly
+  (certified, poles in the requested region, r_max >= requested, norms <= bounds); poles,
+  norms and r_max against the golden file 0.15 (the optimal K is not unique, see
+  LMI_OBJECTIVE_RTOL).
 
 Where either file's r_max bracket ended on numerical resolution rather than on a decided
 upper end (``upper_reason`` "not certified (...)": a solver failure, or a positive margin
@@ -29,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import GainFileError
+from .lmi.regions import RegionPiece
 from .validate import load_yaml
 
 POLE_RTOL = 1e-7
@@ -75,12 +78,16 @@ def _rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comp
 
 
 #: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy, and a
-#: solver or formulation change picks another one), so for ``method: lmi`` what must not
-#: drift is the certified objective value (tight) while the closed loop it happens to pick
-#: (poles, single-channel norms, r_max) is compared loosely.
+#: solver, formulation or BLAS-kernel change picks another one), so for ``method: lmi`` what
+#: must not drift is the certified objective value (tight) and the design's promises
+#: (:func:`lmi_promises`, exact), while the closed loop it happens to pick (poles,
+#: single-channel norms, r_max) is compared loosely: sv-lmi-hinf-rmax drifted by up to 4.7 %
+#: with OpenBLAS's Haswell kernel and 8.6 % with its Sandybridge kernel.
 LMI_OBJECTIVE_RTOL = 1e-3
-LMI_POLE_RTOL = 5e-2
-LMI_NORM_RTOL = 5e-2
+LMI_POLE_RTOL = 0.15
+LMI_NORM_RTOL = 0.15
+#: the independent H-inf computation may exceed the certified bound by its own accuracy
+PROMISE_NORM_RTOL = 1e-6
 
 
 def compare_documents(golden: dict, current: dict) -> list[Comparison]:
@@ -110,6 +117,7 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             out.append(Comparison(name, "LMI certified objective", gv if gv is not None else float("nan"),
                                   cv if cv is not None else float("nan"),
                                   _rel(gv, cv) if ok else float("inf"), LMI_OBJECTIVE_RTOL))
+        out.extend(lmi_promises(name, current))
     for label, gn in golden.get("norms", {}).items():
         cn = current.get("norms", {}).get(label)
         for q in ("hinf", "h2", "energy_to_peak"):
@@ -129,6 +137,41 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             scale = max(np.max(np.abs(a)), 1e-300)
             out.append(Comparison(name, f"gain {g}", float(np.max(np.abs(a))), float(np.max(np.abs(b))),
                                   float(np.max(np.abs(a - b)) / scale), GAIN_RTOL))
+    return out
+
+
+def lmi_promises(name: str, doc: dict) -> list[Comparison]:
+    """What an LMI design promises, checked on the re-synthesised document itself (these hold
+    whichever optimal K the solver picked): status certified with every float64 LMI check and
+    the independent closed-loop check passed; every closed-loop pole inside every requested
+    region piece (5.34)-(5.35), recomputed here from the poles; certified r_max at least the
+    requested one; achieved H-inf / H2 norms not above the certified bounds."""
+    sec = doc.get("lmi") or {}
+    cert = sec.get("certificate") or {}
+    checks = cert.get("lmi_float64_checks") or {}
+    indep = cert.get("independent") or {}
+    certified = (sec.get("status") == "certified" and bool(checks) and all(c.get("ok") for c in checks.values())
+                 and bool(indep.get("ok")))
+    out = [Comparison(name, "LMI promise: certified (float64 LMI checks, independent check)", 1.0,
+                      1.0 if certified else 0.0, 0.0 if certified else float("inf"), 0.0)]
+    poles = [complex(*p) for p in doc["closed_loop"]["poles"]]
+    for piece in (sec.get("requested") or {}).get("region") or []:
+        rp = RegionPiece(str(piece.get("type")), str(piece.get("label")), np.array(piece["alpha"], dtype=float),
+                         np.array(piece["beta"], dtype=float))
+        worst = max((rp.margin(z) for z in poles), default=-np.inf)
+        out.append(Comparison(name, f"LMI promise: poles in {rp.label} (lambda_max f_D <= 0)", 0.0, worst,
+                              max(0.0, worst), 0.0))
+    want = (sec.get("requested") or {}).get("rmax_rad_s")
+    if want is not None:
+        got = float(doc["rmax"]["rad_s"])
+        out.append(Comparison(name, "LMI promise: r_max >= requested [rad/s]", float(want), got,
+                              max(0.0, (float(want) - got) / float(want)), 0.0))
+    for q in ("hinf", "h2"):
+        bound, achieved = (sec.get("bounds") or {}).get(q), indep.get(f"{q}_achieved")
+        if bound is not None and achieved is not None:
+            out.append(Comparison(name, f"LMI promise: {q} achieved <= certified bound", float(bound),
+                                  float(achieved), max(0.0, (float(achieved) - float(bound)) / float(bound)),
+                                  PROMISE_NORM_RTOL))
     return out
 
 

@@ -1,11 +1,16 @@
-"""Regression comparisons of r_max (dpdesign.regress): two-sided within the bracket
+"""Regression comparisons (dpdesign.regress) of r_max: two-sided within the bracket
 tolerance when both brackets ended on a decided upper end, one-sided when either ended on
 the solver's numerical resolution (cs2-position: 32181.5 deg/s with OpenBLAS's AVX512
-kernel, 26681 with its AVX2 kernels, OPENBLAS_CORETYPE=Zen/Haswell)."""
+kernel, 26681 with its AVX2 kernels, OPENBLAS_CORETYPE=Zen/Haswell); and the promises of
+an LMI design (certified, poles in the region (5.34)-(5.35), r_max, norm bounds)."""
+
+import copy
+from pathlib import Path
 
 import pytest
+import yaml
 
-from dpdesign.regress import RESOLUTION_LIMITED_SHORTFALL, _rmax_comparison, resolution_limited
+from dpdesign.regress import RESOLUTION_LIMITED_SHORTFALL, _rmax_comparison, lmi_promises, resolution_limited
 
 NUMERICAL = "not certified (numerical: solver failure or inaccurate result after rescaling and fall-back)"
 BELOW = "not certified (solver margin below the float64 verification resolution)"
@@ -42,3 +47,36 @@ def test_one_sided_when_a_bracket_ended_on_resolution(golden, current, ok):
 def test_two_sided_when_both_brackets_decided(current, ok):
     c = _rmax_comparison("d", _doc(625.0, DECIDED), _doc(current, PARTIAL), 3e-3)
     assert c.quantity == "rmax_deg_s" and c.ok is ok
+
+
+# -- LMI designs: the promises of the spec, checked on the document itself -------------------
+
+SV = yaml.safe_load((Path(__file__).resolve().parents[1] / "tests/golden/sv-lmi-hinf-rmax.gains.yaml").read_text())
+
+
+def _failed(doc):
+    return {c.quantity for c in lmi_promises("sv", doc) if not c.ok}
+
+
+def test_lmi_promises_hold_on_the_golden_design():
+    comps = lmi_promises("sv", SV)
+    assert len(comps) == 1 + 3 + 1 + 1                  # certified, 3 region pieces, r_max, H-inf
+    assert all(c.ok for c in comps)
+
+
+def test_lmi_promises_catch_each_broken_promise():
+    d = copy.deepcopy(SV)
+    d["closed_loop"]["poles"][-1] = [-0.001, 0.0]       # slower than the decay rate 0.002 1/s
+    assert _failed(d) == {"LMI promise: poles in Re(s) < -0.002 (lambda_max f_D <= 0)"}
+    d = copy.deepcopy(SV)
+    d["closed_loop"]["poles"][0] = [-0.3, 0.9]          # damping 0.32 < 0.5
+    assert _failed(d) == {"LMI promise: poles in damping >= 0.5 (lambda_max f_D <= 0)"}
+    d = copy.deepcopy(SV)
+    d["rmax"]["rad_s"] = 0.5                            # requested 30 deg/s = 0.5236 rad/s
+    assert _failed(d) == {"LMI promise: r_max >= requested [rad/s]"}
+    d = copy.deepcopy(SV)
+    d["lmi"]["certificate"]["independent"]["hinf_achieved"] = 0.2361
+    assert _failed(d) == {"LMI promise: hinf achieved <= certified bound"}
+    d = copy.deepcopy(SV)
+    d["lmi"]["certificate"]["lmi_float64_checks"]["hinf_brl"]["ok"] = False
+    assert _failed(d) == {"LMI promise: certified (float64 LMI checks, independent check)"}
