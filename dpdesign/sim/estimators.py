@@ -164,11 +164,17 @@ class LinearObserverEstimator:
         self.G2 = np.zeros_like(mats.B)
         self.G2[:, meas] = G2
         self.C, self.D = mats.C[self._out], mats.D[self._out]
+        self._C6, self._C69, self._D69 = self.C[:6].copy(), self.C[6:9].copy(), self.D[6:9].copy()
         # Earth-fixed 3-blocks: S_z[k:k+3, k:k+3] == S^T
         n = mats.A.shape[0]
         self._blocks = [k for k in range(0, n - 1) if mats.S_z[k, k + 1] == 1.0 and mats.S_z[k + 1, k] == -1.0]
         self._ix = np.array(self._blocks, dtype=int)
         self._iy = self._ix + 1
+        steps = set(np.diff(self._blocks).tolist())
+        if len(self._blocks) > 1 and len(steps) == 1 and min(steps) >= 2:   # evenly spaced: slices
+            a, st = self._blocks[0], steps.pop()                              # (views, not copies)
+            self._ix = slice(a, self._blocks[-1] + 1, st)
+            self._iy = slice(a + 1, self._blocks[-1] + 2, st)
         self.z = np.zeros(n)
         self._u = np.zeros(len(mats.inputs))
         self._y_eta = None
@@ -216,19 +222,29 @@ class LinearObserverEstimator:
         self._cs = (c, s)
         u = self._u
         # rotated position measurement R^T(psi) y1 (the psi component is not rotated)
-        vals = {"y_x": c * y[0] + s * y[1], "y_y": -s * y[0] + c * y[1], "y_psi": y[2], "y_r": y_r,
-                "y_udot": y_acc[0], "y_vdot": y_acc[1]}
+        y0, y1 = float(y[0]), float(y[1])
         for name, i in self._meas:
-            u[i] = vals[name]
+            if name == "y_x":
+                u[i] = c * y0 + s * y1
+            elif name == "y_y":
+                u[i] = -s * y0 + c * y1
+            elif name == "y_psi":
+                u[i] = psi
+            elif name == "y_r":
+                u[i] = y_r
+            elif name == "y_udot":
+                u[i] = y_acc[0]
+            else:                                                   # y_vdot
+                u[i] = y_acc[1]
         zb = self._rotate(self.z, -psi)
         if self._fresh:               # z held x_0: xi_0 = x_0 - Gamma2 y_0
             zb = zb - self.G2 @ u
             self._fresh = False
         self._zb = zb
         self._xb = xb = zb + self.G2 @ u
-        e6 = self.C[:6] @ xb
+        e6 = (self._C6 @ xb).tolist()
         eta = np.array([c * e6[0] - s * e6[1], s * e6[0] + c * e6[1], e6[2]])
-        return eta, e6[3:6].copy()
+        return eta, np.array(e6[3:6])
 
     def bias(self) -> np.ndarray | None:
         """The Earth-fixed bias estimate b^ (N, N, N m) of the current state, if the observer outputs it."""
@@ -245,7 +261,7 @@ class LinearObserverEstimator:
         for j, i in self._tau_idx:
             u[i] = tau[j]
         zb = self._zb
-        nud = self.C[6:9] @ self._xb + self.D[6:9] @ u
+        nud = self._C69 @ self._xb + self._D69 @ u
         c, s = self._cs
         self.z = self._rotate_cs(self.Phi @ zb + self.Gamma @ u, c, s)
         return nud

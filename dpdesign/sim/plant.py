@@ -175,6 +175,8 @@ class PlantDynamics:
         self._hasG = bool(np.any(model.G != 0))
         self._nl = model.nl
         self._has_nl = any(c != 0.0 for c in model.nl)
+        self._coriolis = bool(model.coriolis)
+        self._crb = (model.mass_kg, model.x_g_m, *model.added) if model.coriolis else None
 
     def forces(self, s: tuple, tau: tuple, nu_c: tuple) -> tuple[float, float, float]:
         """Sum of the forces on the right of (2.68) except M nu': tau - C nu - D nu - G eta."""
@@ -191,10 +193,8 @@ class PlantDynamics:
             fx += (c[1] * aur + c[2] * ur * ur) * ur
             fy += (c[4] * avr + c[5] * ar) * vr + (c[7] * avr + c[8] * ar) * r
             fn += (c[10] * avr + c[11] * ar) * vr + (c[13] * avr + c[14] * ar) * r
-        m = self.model
-        if m.coriolis:
-            mass, xg = m.mass_kg, m.x_g_m
-            Xu, Yv, Yr = m.added
+        if self._coriolis:
+            mass, xg, Xu, Yv, Yr = self._crb
             fx -= -mass * (v + xg * r) * r + (Yv * vr + Yr * r) * r
             fy -= mass * u * r - Xu * ur * r
             fn -= mass * xg * u * r + (Xu - Yv) * ur * vr - Yr * ur * r
@@ -219,13 +219,15 @@ class PlantDynamics:
     def step(self, s: tuple, tau: tuple, nu_c: tuple, h: float) -> tuple:
         """One classical RK4 step of length ``h`` with ``tau`` and ``nu_c`` held (zero-order hold)."""
         f = self.derivative
+        h2 = 0.5 * h
+        s0, s1, s2_, s3_, s4_, s5 = s
         k1 = f(s, tau, nu_c)
-        s2 = tuple(a + 0.5 * h * b for a, b in zip(s, k1))
-        k2 = f(s2, tau, nu_c)
-        s3 = tuple(a + 0.5 * h * b for a, b in zip(s, k2))
-        k3 = f(s3, tau, nu_c)
-        s4 = tuple(a + h * b for a, b in zip(s, k3))
-        k4 = f(s4, tau, nu_c)
+        k2 = f((s0 + h2 * k1[0], s1 + h2 * k1[1], s2_ + h2 * k1[2], s3_ + h2 * k1[3], s4_ + h2 * k1[4],
+                s5 + h2 * k1[5]), tau, nu_c)
+        k3 = f((s0 + h2 * k2[0], s1 + h2 * k2[1], s2_ + h2 * k2[2], s3_ + h2 * k2[3], s4_ + h2 * k2[4],
+                s5 + h2 * k2[5]), tau, nu_c)
+        k4 = f((s0 + h * k3[0], s1 + h * k3[1], s2_ + h * k3[2], s3_ + h * k3[3], s4_ + h * k3[4],
+                s5 + h * k3[5]), tau, nu_c)
         h6 = h / 6.0
         return tuple(a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
 
