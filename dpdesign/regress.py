@@ -22,7 +22,6 @@ higher (its certificate is re-verified in float64 at synthesis) and at most
 :data:`RESOLUTION_LIMITED_SHORTFALL` lower.
 """
 
-
 from __future__ import annotations
 
 from dataclasses import dataclass
