@@ -27,10 +27,7 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
             os.fsync(fh.fileno())
         os.replace(tmp, target)
     except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        Path(tmp).unlink(missing_ok=True)
         raise
     return target
 
@@ -81,20 +78,14 @@ class AtomicDirWriter:
         written = {p.resolve() for p in done}
         for p in self._stale:
             if p.resolve() not in written:
-                try:
-                    p.unlink()
-                except FileNotFoundError:
-                    pass
+                p.unlink(missing_ok=True)
         self._stale.clear()
         self._created.clear()
         return done
 
     def abort(self) -> None:
         for tmp, _ in self._staged:
-            try:
-                os.unlink(tmp)
-            except FileNotFoundError:
-                pass
+            Path(tmp).unlink(missing_ok=True)
         self._staged.clear()
         for d in reversed(self._created):
             try:

@@ -95,7 +95,7 @@ import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import brentq
 
-from .closedloop import AccelerationFilter, closed_loop
+from .closedloop import AccelerationFilter, closed_loop, sorted_poles
 from .controller import CONTROLLER_SCHEMA, Design, design_from_spec, parse_analysis
 from .kinematics import S
 from .validate import Node, check_symmetric_pd, design_name, expect_schema, load_yaml, referenced_file
@@ -334,12 +334,6 @@ def _rel(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
 
 
-def _poles(A: np.ndarray) -> list[list[float]]:
-    ev = np.linalg.eigvals(A)
-    ev = ev[np.lexsort((ev.imag, ev.real))]
-    return [[float(z.real), float(z.imag)] for z in ev]
-
-
 @dataclass
 class BacksteppingDesign:
     """A backstepping design: the law, its r = 0 gains, diagnostics and the r = 0
@@ -390,7 +384,7 @@ def diagnostics(law: BacksteppingLaw, match: Match | None) -> dict:
     return {
         **law.conditions(),
         "lyapunov_rate_1_s": lyap.rate,
-        "poles_r0": _poles(closed_loop_matrix(law, 0.0)),
+        "poles_r0": [[float(z.real), float(z.imag)] for z in sorted_poles(closed_loop_matrix(law, 0.0))],
         "match": None if match is None else {"pid_spec": match.pid_spec_as_written, "pid_name": match.pid_name,
                                              "rel_mismatch": dict(match.rel_mismatch)},
     }

@@ -45,6 +45,12 @@ OUTPUT_ALIASES = {
 }
 
 
+def sorted_poles(A: np.ndarray) -> np.ndarray:
+    """Eigenvalues of ``A`` sorted by real, then imaginary part (the order of every pole list)."""
+    ev = np.linalg.eigvals(A)
+    return ev[np.lexsort((ev.imag, ev.real))]
+
+
 @dataclass(frozen=True)
 class AccelerationFilter:
     """Acceleration filter a_f' = A_f a_f + B_f y_a, y_a = Pi nu_dot (eq. (5.44), (5.52)-(5.53))."""
@@ -132,8 +138,7 @@ class ClosedLoop:
 
     @property
     def poles(self) -> np.ndarray:
-        ev = np.linalg.eigvals(self.A)
-        return ev[np.lexsort((ev.imag, ev.real))]
+        return sorted_poles(self.A)
 
     def channel(self, inputs: list[str] | str, outputs: list[str] | str) -> Channel:
         """State-space realisation of the channel from named disturbances to named outputs."""

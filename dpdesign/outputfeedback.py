@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .closedloop import Channel
+from .closedloop import Channel, sorted_poles
 from .gainfile import GainFile
 from .sim.estimators import ESTIMATE_OUTPUTS, ObserverMatrices
 
@@ -76,8 +76,7 @@ class OutputFeedbackLoop:
 
     @property
     def poles(self) -> np.ndarray:
-        ev = np.linalg.eigvals(self.A)
-        return ev[np.lexsort((ev.imag, ev.real))]
+        return sorted_poles(self.A)
 
     @property
     def max_real_pole(self) -> float:

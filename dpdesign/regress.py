@@ -30,7 +30,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import GainFileError
-from .lmi.regions import RegionPiece
+from .lmi.regions import RegionPiece, check_poles
+from .rmax import upper_end_undecided
 from .validate import load_yaml
 
 POLE_RTOL = 1e-7
@@ -61,10 +62,11 @@ def _rel(a: float, b: float, floor: float = 1e-300) -> float:
 
 
 def resolution_limited(rmax_doc: dict) -> bool:
-    """True if the r_max bracket's upper end was set by solver accuracy, not decided.  (An
-    end "certificate verified only up to rc" is decided: the solver found r feasible and the
-    float64 re-check confirmed up to rc, so the bracket [rc, r] holds the solver's r_max.)"""
-    return str(rmax_doc.get("upper_reason", "")).startswith("not certified")
+    """True if the r_max bracket's upper end was set by solver accuracy, not decided
+    (:func:`dpdesign.rmax.upper_end_undecided`).  An end "certificate verified only up to rc"
+    is decided: the solver found r feasible and the float64 re-check confirmed up to rc, so
+    the bracket [rc, r] holds the solver's r_max."""
+    return upper_end_undecided(str(rmax_doc.get("upper_reason", "")))
 
 
 def _rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comparison:
@@ -153,12 +155,12 @@ def lmi_promises(name: str, doc: dict) -> list[Comparison]:
                  and bool(indep.get("ok")))
     out = [Comparison(name, "LMI promise: certified (float64 LMI checks, independent check)", 1.0,
                       1.0 if certified else 0.0, 0.0 if certified else float("inf"), 0.0)]
-    poles = [complex(*p) for p in doc["closed_loop"]["poles"]]
-    for piece in (sec.get("requested") or {}).get("region") or []:
-        rp = RegionPiece(str(piece.get("type")), str(piece.get("label")), np.array(piece["alpha"], dtype=float),
-                         np.array(piece["beta"], dtype=float))
-        worst = max((rp.margin(z) for z in poles), default=-np.inf)
-        out.append(Comparison(name, f"LMI promise: poles in {rp.label} (lambda_max f_D <= 0)", 0.0, worst,
+    poles = np.array([complex(*p) for p in doc["closed_loop"]["poles"]])
+    pieces = tuple(RegionPiece(str(pc.get("type")), str(pc.get("label")), np.array(pc["alpha"], dtype=float),
+                               np.array(pc["beta"], dtype=float))
+                   for pc in (sec.get("requested") or {}).get("region") or [])
+    for label, worst in check_poles(poles, pieces).margins.items():
+        out.append(Comparison(name, f"LMI promise: poles in {label} (lambda_max f_D <= 0)", 0.0, worst,
                               max(0.0, worst), 0.0))
     want = (sec.get("requested") or {}).get("rmax_rad_s")
     if want is not None:

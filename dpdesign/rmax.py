@@ -176,6 +176,19 @@ class RmaxStep:
     note: str = ""
 
 
+#: every note of a step that could not be decided starts with this (the bracket's upper end
+#: then does not bound the true r_max; see :func:`upper_end_undecided`)
+UNDECIDED = "not certified ("
+
+
+def upper_end_undecided(reason: str) -> bool:
+    """True if a bracket's ``upper_reason`` is a step that was not decided: a solver failure
+    ("not certified (numerical ...)") or a positive margin float64 cannot confirm ("not
+    certified (solver margin below ...)").  Decided ends are "not certifiable (solver optimal,
+    margin <= 0)", "certificate verified only up to ...", the frozen-rate bound and the cap."""
+    return reason.startswith(UNDECIDED)
+
+
 @dataclass
 class RmaxResult:
     """Certified lower bound on r_max with the final bracket and its certificate."""

@@ -112,7 +112,8 @@ class ThrustAllocator:
                     lambda s: self._map(np.column_stack([0 * s, 0 * s, s * T2[:, 2]]))[2],
                     np.zeros(len(idx)), np.ones(len(idx)))
             s_xy[bad], s_n[bad] = sxy, sn
-        fa, sp, ok = self._map(tau_c * np.column_stack([s_xy, s_xy, s_n]))
+        tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
+        fa, sp, ok = self._map(tau_a)
         # A sample the bisection left exactly at its boundary (the 1e-12 slack of the limit
         # check, or a rudder-selection tie of 7.4.2) can flip when it is evaluated again in
         # another batch: the force step's sums round differently with the batch size (~1e-15).
@@ -127,10 +128,10 @@ class ThrustAllocator:
             s_xy[flip[on_xy]] *= 1.0 - step
             s_n[flip[~on_xy]] *= 1.0 - step
             step *= 16.0
-            fa, sp, ok = self._map(tau_c * np.column_stack([s_xy, s_xy, s_n]))
+            tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
+            fa, sp, ok = self._map(tau_a)
         if not np.all(ok):  # pragma: no cover - bisection invariant
             raise ArithmeticError("limit handling left samples outside the limits")
-        tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
         limited = np.any(sp.rudder_limited, axis=1)
         # the limit check allows a relative slack of 1e-12; clip so that no set-point is ever
         # outside the spec's limits (the produced force is computed from the clipped values)

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..closedloop import sorted_poles
 from ..norms import h2, hinf_hamiltonian
 from ..rmax import RmaxResult, RmaxSolver
 from .objectives import DesignGoals
@@ -60,8 +61,7 @@ def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bou
     certificate on both inequalities (5.28) regardless."""
     cl = p.closed_loop(K)
     A = cl["A"]
-    poles = np.linalg.eigvals(A)
-    poles = poles[np.lexsort((poles.imag, poles.real))]
+    poles = sorted_poles(A)
     failures: list[str] = []
     if np.max(poles.real) >= 0:
         failures.append(f"closed loop not Hurwitz (pole with real part {np.max(poles.real):.4g})")

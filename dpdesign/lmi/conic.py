@@ -256,6 +256,20 @@ class DirectVariables:
     hinf_form: str = "linear"
 
 
+def _symmetric_layout(J: np.ndarray, nv: int) -> tuple[np.ndarray, int]:
+    """Variable numbers, from ``nv`` on, of a symmetric matrix variable's upper triangle
+    (column by column), keeping only the entries the mirror signature ``J`` allows
+    (J_i J_j > 0); -1 elsewhere.  Returns the index matrix and the next free number."""
+    k = len(J)
+    idx = -np.ones((k, k), dtype=int)
+    for j in range(k):
+        for i in range(j + 1):
+            if J[i] * J[j] > 0:
+                idx[i, j] = idx[j, i] = nv
+                nv += 1
+    return idx, nv
+
+
 class DirectLmiProblem:
     """The synthesis LMIs of :func:`dpdesign.lmi.objectives.build_constraints` as one
     Clarabel problem, with the mirror-symmetry reduction when ``sig`` is given.
@@ -284,13 +298,7 @@ class DirectLmiProblem:
         if not use_hinf and not use_h2:  # pragma: no cover
             raise ValueError("no norm objective")
         # -- variable layout ---------------------------------------------------------------
-        nv = 0
-        Xidx = -np.ones((n, n), dtype=int)
-        for j in range(n):
-            for i in range(j + 1):
-                if Jx[i] * Jx[j] > 0:
-                    Xidx[i, j] = Xidx[j, i] = nv
-                    nv += 1
+        Xidx, nv = _symmetric_layout(Jx, 0)
         Yidx = -np.ones((m, n), dtype=int)
         for j in range(n):
             for k in range(m):
@@ -303,13 +311,7 @@ class DirectLmiProblem:
             nv += 1
         Zidx = None
         if use_h2:
-            n2 = p.h2_C.shape[0]
-            Zidx = -np.ones((n2, n2), dtype=int)
-            for j in range(n2):
-                for i in range(j + 1):
-                    if J2[i] * J2[j] > 0:
-                        Zidx[i, j] = Zidx[j, i] = nv
-                        nv += 1
+            Zidx, nv = _symmetric_layout(J2, nv)
         N = nv
         self.N = N
         self._Xidx, self._Yidx, self._gidx, self._Zidx = Xidx, Yidx, gidx, Zidx
@@ -379,7 +381,6 @@ class DirectLmiProblem:
                           [CX, const(p.D_zw), e_z]], N)
             lmi("hinf_brl", F, np.concatenate([Jx, Jw, Jz]))
         if use_h2:
-            n2 = p.h2_C.shape[0]
             Zv = var(Zidx)
             C2X = X.lmul(p.h2_C) + Y.lmul(p.h2_D)
             lmi("h2_lyapunov", L + const(p.B_w @ p.B_w.T), Jx)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field, replace
 import cvxpy as cp
 import numpy as np
 
+from ..closedloop import sorted_poles
 from ..errors import InfeasibleError, NotCertifiedError, NumericalError
 from ..solvers import DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, SolveOutcome, solve, solver_version
 from .certificate import IndependentCertificate, certify_closed_loop
@@ -104,8 +105,7 @@ class LmiResult:
 
     @property
     def poles(self) -> np.ndarray:
-        ev = np.linalg.eigvals(self.plant.A - self.plant.B_u @ self.K)
-        return ev[np.lexsort((ev.imag, ev.real))]
+        return sorted_poles(self.plant.A - self.plant.B_u @ self.K)
 
     def lmi_margins(self) -> dict:
         return {k: c.as_dict() for k, c in self.lmi_checks.items()}

@@ -95,7 +95,8 @@ def foh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray,
     return E[:n, :n], E[:n, n:n + m], E[:n, n + m:]
 
 
-_POS_IN = {"y_x": 0, "y_y": 1, "y_psi": 2}
+#: the measurements the simulator supplies to an observer (order of the values in ``estimate``)
+_MEAS = ("y_x", "y_y", "y_psi", "y_r", "y_udot", "y_vdot")
 #: the observer outputs a controller uses: eta^, nu^, nu'^ (in this order)
 ESTIMATE_OUTPUTS = ("x_hat", "y_hat", "psi_hat", "u_hat", "v_hat", "r_hat", "udot_hat", "vdot_hat", "rdot_hat")
 
@@ -145,7 +146,7 @@ class LinearObserverEstimator:
             raise GainFileError(mats.name, "state_space.outputs", f"the estimates {list(ESTIMATE_OUTPUTS)}",
                                 f"missing {missing}")
         self._out = [mats.outputs.index(o) for o in ESTIMATE_OUTPUTS]
-        known = set(_POS_IN) | {"y_r", "y_udot", "y_vdot", "tau_surge", "tau_sway", "tau_yaw"}
+        known = set(_MEAS) | {"tau_surge", "tau_sway", "tau_yaw"}
         bad = [i for i in mats.inputs if i not in known]
         if bad:
             raise GainFileError(mats.name, "state_space.inputs", f"inputs the simulator measures {sorted(known)}",
@@ -179,7 +180,7 @@ class LinearObserverEstimator:
         self._u = np.zeros(len(mats.inputs))
         self._y_eta = None
         self._tau_idx = [(taus.index(nm), i) for i, nm in enumerate(mats.inputs) if nm in taus]
-        self._meas = [(nm, i) for i, nm in enumerate(mats.inputs) if nm not in taus]
+        self._meas = [(_MEAS.index(nm), i) for i, nm in enumerate(mats.inputs) if nm not in taus]
         self._zb = self.z
         self._xb = self.z
         self._cs = (1.0, 0.0)
@@ -223,19 +224,9 @@ class LinearObserverEstimator:
         u = self._u
         # rotated position measurement R^T(psi) y1 (the psi component is not rotated)
         y0, y1 = float(y[0]), float(y[1])
-        for name, i in self._meas:
-            if name == "y_x":
-                u[i] = c * y0 + s * y1
-            elif name == "y_y":
-                u[i] = -s * y0 + c * y1
-            elif name == "y_psi":
-                u[i] = psi
-            elif name == "y_r":
-                u[i] = y_r
-            elif name == "y_udot":
-                u[i] = y_acc[0]
-            else:                                                   # y_vdot
-                u[i] = y_acc[1]
+        vals = (c * y0 + s * y1, -s * y0 + c * y1, psi, y_r, y_acc[0], y_acc[1])   # order of _MEAS
+        for j, i in self._meas:
+            u[i] = vals[j]
         zb = self._rotate(self.z, -psi)
         if self._fresh:               # z held x_0: xi_0 = x_0 - Gamma2 y_0
             zb = zb - self.G2 @ u

@@ -37,6 +37,10 @@ def run_one(task: RunTask) -> SimResult:
     return simulate(scn, load_gain_file(task.gain_file), task.seed, task.alpha_max_deg)
 
 
+#: BLAS/OpenMP thread variables set to 1 for the worker processes
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def run_all(tasks: list[RunTask], workers: int, done: Callable[[int, int, SimResult], None] | None = None) -> list[SimResult]:
     """Run ``tasks`` on ``workers`` processes (1: in this process); results in task order."""
     out: list[SimResult | None] = [None] * len(tasks)
@@ -67,8 +71,6 @@ def run_all(tasks: list[RunTask], workers: int, done: Callable[[int, int, SimRes
                 os.environ[var] = val
     return out  # type: ignore[return-value]
 
-
-_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _indexed(item: tuple[int, RunTask]) -> tuple[int, SimResult]:
