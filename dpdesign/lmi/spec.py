@@ -198,7 +198,6 @@ def lmi_section(r: LmiResult) -> dict:
         "solver": {"name": r.solver, "status": r.solver_status, "version": r.solver_version,
                    "attempts": [a.as_dict() for a in r.attempts]},
         "scaling": r.scaling.as_dict(),
-        "timing_s": {"synthesis": r.synthesis_s, "certificate": r.certificate_s},
         "note": r.note,
     })
 

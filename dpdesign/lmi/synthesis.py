@@ -68,7 +68,7 @@ class Attempt:
 
     def as_dict(self) -> dict:
         return {"groups": list(self.groups), "solver": self.solver, "interface": self.interface,
-                "scaling": self.scaling, "status": self.status, "elapsed_s": self.elapsed_s, "error": self.error,
+                "scaling": self.scaling, "status": self.status, "error": self.error,
                 "note": self.note}
 
 

@@ -250,8 +250,7 @@ class StructuredPResult:
                 "lambda_min_P": self.lambda_min_P, "lambda_max_lmi": list(self.lambda_max),
                 "equality_residual_P11_commutes_S": self.equality_residual_commute,
                 "equality_residual_S_P12": self.equality_residual_P12, "tol": self.tol,
-                "solver": self.solver, "solver_version": self.solver_version, "attempts": self.attempts,
-                "elapsed_s": self.elapsed_s}
+                "solver": self.solver, "solver_version": self.solver_version, "attempts": self.attempts}
 
 
 def check_structured(A0: np.ndarray, A1: np.ndarray, n_earth: int, P: np.ndarray, rates) -> dict:
