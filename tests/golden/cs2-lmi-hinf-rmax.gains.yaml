@@ -292,7 +292,6 @@ lmi:
       interface: direct
       scaling: balanced initial LQR closed loop + Gramian (3 passes)
       status: optimal
-      elapsed_s: 0.20090297400020063
       error: null
       note: ''
   scaling:
@@ -301,9 +300,6 @@ lmi:
     input_S_u_log2: [1, 1, 1]
     g_inf: 0.0625
     g_2: 0.125
-  timing_s:
-    synthesis: 0.4202851390000433
-    certificate: 0.28352051399997436
   note: 'objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): conservative (each bound could
     be lower with its own Lyapunov matrix) but certified'
   performance:

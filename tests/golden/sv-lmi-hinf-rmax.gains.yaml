@@ -292,7 +292,6 @@ lmi:
       interface: direct
       scaling: balanced initial LQR closed loop + Gramian (3 passes)
       status: optimal
-      elapsed_s: 0.6148724659997242
       error: null
       note: ''
   scaling:
@@ -301,9 +300,6 @@ lmi:
     input_S_u_log2: [18, 18, 24]
     g_inf: 0.0625
     g_2: 0.125
-  timing_s:
-    synthesis: 1.1198880709998775
-    certificate: 0.3067347179994613
   note: 'objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): conservative (each bound could
     be lower with its own Lyapunov matrix) but certified'
   performance:
