@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.rmax import RmaxSolver, naive_rmax
-from dpdesign.synth import synthesize
+from dpdesign.certify.rmax import RmaxSolver, naive_rmax
+from dpdesign.pipeline.synth import synthesize
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = [ROOT / "specs" / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb-low", "afb-high")]

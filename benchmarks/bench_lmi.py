@@ -44,9 +44,9 @@ import time
 from pathlib import Path
 
 
-from dpdesign.errors import DpdesignError
-from dpdesign.lmi import DesignGoals, LmiSynthesizer, synthesize_lmi
-from dpdesign.lmi.plant import random_plant
+from dpdesign.core.errors import DpdesignError
+from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, synthesize_lmi
+from dpdesign.control.lmi.plant import random_plant
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 0.5

@@ -20,7 +20,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dpdesign.gainfile import load_gain_file  # noqa: E402
+from dpdesign.files.gainfile import load_gain_file  # noqa: E402
 from dpdesign.sim.loop import simulate  # noqa: E402
 from dpdesign.sim.scenario import load_scenario  # noqa: E402
 

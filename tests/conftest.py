@@ -13,14 +13,14 @@ CS2_CONTROLLERS = [SPECS / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb
 
 @pytest.fixture(scope="session")
 def cs2_results():
-    from dpdesign.synth import synthesize
+    from dpdesign.pipeline.synth import synthesize
 
     return {p.stem: synthesize(p) for p in CS2_CONTROLLERS}
 
 
 @pytest.fixture(scope="session")
 def cs2_gainfiles(tmp_path_factory, cs2_results):
-    from dpdesign.gainfile import write_gain_file
+    from dpdesign.files.gainfile import write_gain_file
 
     d = tmp_path_factory.mktemp("gains")
     paths = {}

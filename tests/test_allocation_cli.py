@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from dpdesign.allocation.io import DemandFileError, read_demands
+from dpdesign.files.allocation_csv import DemandFileError, read_demands
 from dpdesign.cli import app
-from dpdesign.errors import InputError
+from dpdesign.core.errors import InputError
 
 VESSEL = str(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
 runner = CliRunner()

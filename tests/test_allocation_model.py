@@ -10,8 +10,8 @@ import pytest
 from dpdesign.allocation.actuators import actuator_model, sector_domain
 from dpdesign.allocation.force import AllocationSettings, SectorAllocator
 from dpdesign.allocation.mapping import inscribed_sector_deg
-from dpdesign.errors import SpecError
-from dpdesign.vessel import load_vessel
+from dpdesign.core.errors import SpecError
+from dpdesign.modelling.vessel import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 CS2 = load_vessel(ROOT / "specs" / "vessels" / "cybership2.yaml")

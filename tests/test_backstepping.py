@@ -13,16 +13,16 @@ import yaml
 from scipy.integrate import solve_ivp
 from typer.testing import CliRunner
 
-from dpdesign.backstepping import (BacksteppingLaw, backstepping_from_spec, closed_loop_matrix, lyapunov)
+from dpdesign.control.backstepping import (BacksteppingLaw, backstepping_from_spec, closed_loop_matrix, lyapunov)
 from dpdesign.cli import app
-from dpdesign.controller import design_from_spec
-from dpdesign.errors import GainFileError, SpecError
-from dpdesign.gainfile import load_gain_file, write_gain_file
-from dpdesign.kinematics import S
+from dpdesign.control.pole_placement import design_from_spec
+from dpdesign.core.errors import GainFileError, SpecError
+from dpdesign.files.gainfile import load_gain_file, write_gain_file
+from dpdesign.modelling.kinematics import S
 from dpdesign.sim.controller import BacksteppingController, DiscreteController, make_controller
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.scenario import load_scenario
-from dpdesign.synth import synthesize_any
+from dpdesign.pipeline.synth import synthesize_any
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "controllers" / "cs2-backstepping.yaml"

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from dpdesign.gainfile import load_gain_file
+from dpdesign.files.gainfile import load_gain_file
 
 
 def test_pid_surge_poles_are_roots_of_eq_5_58(cs2_results):
@@ -24,8 +24,8 @@ def test_afb_poles_converge_to_pid_poles_as_filter_gets_fast(cs2_results):
     """Step 1 of 5.4.2: for T_f -> 0, Ka a_f -> Ka Pi nu_dot is a pure mass change, so the AFB
     design with M_a = M + Ka Pi has the PID's poles (5.58).  The critically damped double roots
     (Lambda = I) split like sqrt(T_f), so the shift is large at T_f = 0.5 s (reported, 27 %)."""
-    from dpdesign.closedloop import AccelerationFilter, closed_loop
-    from dpdesign.tuning import pole_placement, virtual_mass
+    from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+    from dpdesign.control.tuning import pole_placement, virtual_mass
 
     d = cs2_results["cs2-afb-high"].design
     pid = cs2_results["cs2-pid"].design.closed_loop.poles

@@ -4,10 +4,10 @@ gets the same certified numbers as the model-scale one."""
 import numpy as np
 import pytest
 
-from dpdesign.closedloop import AccelerationFilter, closed_loop
-from dpdesign.norms import hinf_hamiltonian, hinf_lmi
-from dpdesign.rmax import RmaxSolver, check_certificate
-from dpdesign.tuning import pole_placement, virtual_mass
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+from dpdesign.certify.norms import hinf_hamiltonian, hinf_lmi
+from dpdesign.certify.rmax import RmaxSolver, check_certificate
+from dpdesign.control.tuning import pole_placement, virtual_mass
 
 # Fossen, Sagatun and Sorensen (1996) supply vessel; D is not symmetric
 M = np.array([[6.7644e6, 0, 0], [0, 1.13412e7, -3.40157e7], [0, -3.40157e7, 4.45238e9]])

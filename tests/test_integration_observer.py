@@ -8,7 +8,7 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
-from dpdesign.report_observer import StateSpaceView
+from dpdesign.report.observers import StateSpaceView
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS = ROOT / "specs" / "observers"

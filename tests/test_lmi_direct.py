@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dpdesign.closedloop import AccelerationFilter
-from dpdesign.lmi import DesignGoals, LmiSynthesizer, disk, dp_plant, half_plane, min_damping
-from dpdesign.lmi.conic import mirror_signature
-from dpdesign.vessel import load_vessel
+from dpdesign.control.closedloop import AccelerationFilter
+from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, disk, dp_plant, half_plane, min_damping
+from dpdesign.control.lmi.conic import mirror_signature
+from dpdesign.modelling.vessel import load_vessel
 
 from lmi_reference import generic_plants
 

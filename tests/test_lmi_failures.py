@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 import yaml
 
-import dpdesign.lmi.synthesis as synthesis
-from dpdesign.errors import InfeasibleError, NumericalError, SpecError
-from dpdesign.lmi import DesignGoals, LmiSynthesizer, LtiPlant, half_plane, synthesize_lmi
-from dpdesign.solvers import SolveOutcome
+import dpdesign.control.lmi.synthesis as synthesis
+from dpdesign.core.errors import InfeasibleError, NumericalError, SpecError
+from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, LtiPlant, half_plane, synthesize_lmi
+from dpdesign.core.solvers import SolveOutcome
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 

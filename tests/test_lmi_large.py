@@ -4,9 +4,9 @@ re-check and the independent closed-loop certificate decide what is certified.""
 
 import numpy as np
 
-from dpdesign.lmi import DesignGoals, LmiSynthesizer
-from dpdesign.lmi.plant import random_plant
-from dpdesign.lmi.synthesis import LARGE_PROBLEM_STATES
+from dpdesign.control.lmi import DesignGoals, LmiSynthesizer
+from dpdesign.control.lmi.plant import random_plant
+from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES
 
 
 def test_large_problem_path_certifies_30_states_when_forced():

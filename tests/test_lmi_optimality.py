@@ -4,9 +4,9 @@ achieved norms of the returned K, tightness (thesis (5.31), (5.33); refs in lmi_
 import numpy as np
 import pytest
 
-from dpdesign.errors import InfeasibleError
-from dpdesign.lmi import DesignGoals, LmiSynthesizer
-from dpdesign.norms import h2, hinf_hamiltonian
+from dpdesign.core.errors import InfeasibleError
+from dpdesign.control.lmi import DesignGoals, LmiSynthesizer
+from dpdesign.certify.norms import h2, hinf_hamiltonian
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 

@@ -5,9 +5,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.closedloop import AccelerationFilter, closed_loop
-from dpdesign.lmi import dp_plant
-from dpdesign.vessel import load_vessel
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+from dpdesign.control.lmi import dp_plant
+from dpdesign.modelling.vessel import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 

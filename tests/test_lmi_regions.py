@@ -4,11 +4,11 @@ region / r_max constraints on a generic plant checked independently."""
 import numpy as np
 import pytest
 
-from dpdesign.kinematics import S_T
-from dpdesign.lmi import DesignGoals, LmiSynthesizer, LtiPlant, disk, half_plane, horizontal_strip, min_damping
-from dpdesign.lmi import vertical_strip
-from dpdesign.lmi.regions import check_poles
-from dpdesign.rmax import RmaxSolver
+from dpdesign.modelling.kinematics import S_T
+from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, LtiPlant, disk, half_plane, horizontal_strip, min_damping
+from dpdesign.control.lmi import vertical_strip
+from dpdesign.control.lmi.regions import check_poles
+from dpdesign.certify.rmax import RmaxSolver
 
 POINTS = [complex(x, y) for x in (-5.0, -1.0, -0.3, 0.2) for y in (0.0, 0.5, 2.0, -3.0)]
 

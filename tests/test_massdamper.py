@@ -9,9 +9,9 @@ approach the corner frequencies omega_a, omega_e of (3.8) as T_f / T_m -> 0.
 import numpy as np
 import pytest
 
-from dpdesign.closedloop import AccelerationFilter, closed_loop
-from dpdesign.norms import freqresp
-from dpdesign.tuning import mass_damper_corners
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+from dpdesign.certify.norms import freqresp
+from dpdesign.control.tuning import mass_damper_corners
 
 M = np.diag([25.8, 33.8, 2.76])
 D = np.diag([2.0, 7.0, 0.5])

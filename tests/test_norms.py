@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from dpdesign.errors import InputError
-from dpdesign.norms import (channel_norms, energy_to_peak, freqresp, h2, hinf_hamiltonian, hinf_lmi,
+from dpdesign.core.errors import InputError
+from dpdesign.certify.norms import (channel_norms, energy_to_peak, freqresp, h2, hinf_hamiltonian, hinf_lmi,
                             hinf_sweep, prune_structural)
 
 

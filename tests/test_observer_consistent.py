@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from dpdesign.errors import InfeasibleError
-from dpdesign.kinematics import S
+from dpdesign.core.errors import InfeasibleError
+from dpdesign.modelling.kinematics import S
 from dpdesign.observer.assumptions import AssumptionError
 from dpdesign.observer.consistent import consistent_observer, structured_basis, structured_p_certificate
 from dpdesign.observer.model import SensorConfig

@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dpdesign.errors import SpecError
+from dpdesign.core.errors import SpecError
 from dpdesign.observer.assumptions import AssumptionError
 from dpdesign.observer.spec import load_observer_spec
 

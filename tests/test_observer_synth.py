@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 import yaml
 
-from dpdesign.errors import GainFileError
+from dpdesign.core.errors import GainFileError
 from dpdesign.observer import synthesize_observer
 from dpdesign.observer.consistent import check_structured
-from dpdesign.observer.gainfile import OBSERVER_GAINS_SCHEMA, load_observer_gain_file, write_observer_gain_file
+from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, load_observer_gain_file, write_observer_gain_file
 from dpdesign.observer.plotdata import fig44_data, notch_depth, notch_sensitivity
-from dpdesign.observer.plots import plot_fig44
+from dpdesign.report.observer_figures import plot_fig44
 from dpdesign.observer.tuning import h_d
-from dpdesign.rmax import check_certificate, frozen_rate_bound
+from dpdesign.certify.rmax import check_certificate, frozen_rate_bound
 
 SPECS = Path(__file__).resolve().parents[1] / "specs" / "observers"
 W0 = 2 * np.pi / 0.75

@@ -80,7 +80,7 @@ def test_acceleration_weight_one_gives_h_d_from_acceleration_to_filtered_innovat
     sysm, t = _system(4, SensorConfig((), (0, 1)), D)
     i = sysm.states.index("a_f_udot")
     j = sysm.inputs.index("y_udot")
-    from dpdesign.norms import freqresp
+    from dpdesign.certify.norms import freqresp
     # freeze the rest of the observer: the filter + acceleration wave model subsystem only
     idx = [k for k, s in enumerate(sysm.states) if s.startswith("a_w") and s.endswith("_udot")] + [i]
     A = sysm.A[np.ix_(idx, idx)]

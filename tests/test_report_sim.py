@@ -11,11 +11,11 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
-from dpdesign.gainfile import load_gain_file
+from dpdesign.files.gainfile import load_gain_file
 from dataclasses import replace
 
-from dpdesign.report_sim import in_loop_norms, load_simulation, loop_observer, render_simulation_section
-from dpdesign.errors import InputError
+from dpdesign.report.simulation import in_loop_norms, load_simulation, loop_observer, render_simulation_section
+from dpdesign.core.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
 SCN = ROOT / "specs" / "scenarios"
@@ -169,7 +169,7 @@ def test_bad_simulation_folders_are_refused(tmp_path):
 
 def test_in_loop_rows_put_the_baseline_first_and_skip_backstepping():
     gfs = [load_gain_file(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-afb-high", "cs2-backstepping", "cs2-pid")]
-    from dpdesign.observer.gainfile import load_observer_gain_file
+    from dpdesign.files.observer_gains import load_observer_gain_file
 
     path = GOLDEN / "cs2-imu-dp.gains.yaml"
     obs = loop_observer(load_observer_gain_file(path), path)
@@ -184,7 +184,7 @@ def test_in_loop_rows_put_the_baseline_first_and_skip_backstepping():
 
 
 def test_aborted_writer_removes_the_folders_it_created(tmp_path):
-    from dpdesign.atomic import AtomicDirWriter
+    from dpdesign.core.atomic import AtomicDirWriter
 
     target = tmp_path / "new" / "deeper"
     with pytest.raises(RuntimeError):

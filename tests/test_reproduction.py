@@ -2,8 +2,8 @@
 
 import pytest
 
-from dpdesign.gainfile import load_gain_file
-from dpdesign.report_data import THESIS, compute_report, ratios
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.report.controllers import THESIS, compute_report, ratios
 
 
 @pytest.fixture(scope="module")

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-import dpdesign.rmax as rmax_mod
-from dpdesign.errors import InfeasibleError
-from dpdesign.kinematics import S_T as make_S_T
-from dpdesign.rmax import RmaxSolver, _MarginProblem, polished_rate
-from dpdesign.scaling import commuting_balance, similarity
-from dpdesign.solvers import SolveOutcome
+import dpdesign.certify.rmax as rmax_mod
+from dpdesign.core.errors import InfeasibleError
+from dpdesign.modelling.kinematics import S_T as make_S_T
+from dpdesign.certify.rmax import RmaxSolver, _MarginProblem, polished_rate
+from dpdesign.certify.scaling import commuting_balance, similarity
+from dpdesign.core.solvers import SolveOutcome
 
 
 def independent_check(A, S, P, r):
@@ -155,7 +155,7 @@ def test_mirror_is_ignored_when_the_symmetry_does_not_hold(cs2_results):
 
 def test_direct_formulation_agrees_with_cvxpy(cs2_results):
     """The hand-built Clarabel conic data equal cvxpy's formulation: same optimal margin."""
-    from dpdesign.direct_sdp import DirectMarginProblem
+    from dpdesign.certify.margin_sdp import DirectMarginProblem
 
     cl = cs2_results["cs2-afb-low"].design.closed_loop
     d = commuting_balance(cl.A, cl.S_T)

@@ -22,14 +22,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dpdesign.gainfile import load_gain_file
+from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.estimators import LinearObserverEstimator, foh, observer_matrices_from_spec
 from dpdesign.sim.loop import simulate
-from dpdesign.sim.plant import PlantDynamics, plant_model
+from dpdesign.modelling.plant import PlantDynamics, plant_model
 from dpdesign.sim.scenario import load_scenario
 from dpdesign.sim.sensors import GRAVITY, Imu, ImuSpec, PositionSensorSpec
-from dpdesign.sim.waves import wave_components, wave_motion
-from dpdesign.vessel import load_vessel
+from dpdesign.modelling.waves import wave_components, wave_motion
+from dpdesign.modelling.vessel import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS_SPEC = ROOT / "specs" / "observers" / "cs2-imu.yaml"

@@ -8,13 +8,13 @@ from scipy.linalg import expm
 
 from dpdesign.allocation.actuators import actuator_model
 from dpdesign.allocation.mapping import forward_tau
-from dpdesign.errors import SpecError
-from dpdesign.gainfile import load_gain_file
+from dpdesign.core.errors import SpecError
+from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.loop import simulate
-from dpdesign.sim.plant import PlantDynamics, PlantModel, parse_truth_model, plant_model
+from dpdesign.modelling.plant import PlantDynamics, PlantModel, parse_truth_model, plant_model
 from dpdesign.sim.scenario import load_scenario
 from dpdesign.sim.thrusters import RateLimits, ThrusterBank
-from dpdesign.vessel import load_vessel
+from dpdesign.modelling.vessel import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 TRUTH = ROOT / "specs/vessels/cybership2-truth.yaml"

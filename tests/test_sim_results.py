@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dpdesign.gainfile import load_gain_file
+from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.metrics import energy_series, indicators, power_fractions, run_metrics, table_63
 from dpdesign.sim.scenario import load_scenario

@@ -7,8 +7,8 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
-from dpdesign.errors import GainFileError, SpecError
-from dpdesign.gainfile import load_gain_file
+from dpdesign.core.errors import GainFileError, SpecError
+from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.loop import check_gains_match
 from dpdesign.sim.scenario import load_scenario
 

@@ -8,9 +8,9 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
-from dpdesign.controller import design_from_spec
-from dpdesign.errors import SpecError
-from dpdesign.vessel import load_vessel
+from dpdesign.control.pole_placement import design_from_spec
+from dpdesign.core.errors import SpecError
+from dpdesign.modelling.vessel import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 VESSEL = ROOT / "specs" / "vessels" / "cybership2.yaml"

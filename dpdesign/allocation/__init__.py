@@ -7,10 +7,10 @@ tests and benchmarks only), :mod:`.allocator` (the pipeline), :mod:`.io` (CSV),
 :mod:`.sweep` (static power sweep).
 """
 
-from .actuators import ActuatorModel, SectorDomain, actuator_model, sector_domain
-from .allocator import AllocationResult, ThrustAllocator, allocate
-from .force import WEIGHTINGS, AllocationSettings, ForceAllocation, SectorAllocator
-from .mapping import SetPoints, forward_forces, forward_tau, inscribed_sector_deg, inverse_map
+from dpdesign.allocation.actuators import ActuatorModel, SectorDomain, actuator_model, sector_domain
+from dpdesign.allocation.allocator import AllocationResult, ThrustAllocator, allocate
+from dpdesign.allocation.force import WEIGHTINGS, AllocationSettings, ForceAllocation, SectorAllocator
+from dpdesign.allocation.mapping import SetPoints, forward_forces, forward_tau, inscribed_sector_deg, inverse_map
 
 __all__ = ["ActuatorModel", "SectorDomain", "actuator_model", "sector_domain", "AllocationResult",
            "ThrustAllocator", "allocate", "WEIGHTINGS", "AllocationSettings", "ForceAllocation",

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import SpecError
-from ..vessel import Thruster, Vessel
+from dpdesign.core.errors import SpecError
+from dpdesign.modelling.vessel import Thruster, Vessel
 
 #: Device kinds of 7.2.1: a rotatable device has two extended-thrust entries (x, y).
 ROTATABLE = "rotatable"

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .actuators import ROTATABLE, ActuatorModel, SectorDomain, sector_domain
-from .force import AllocationSettings, active_rudders
+from dpdesign.allocation.actuators import ROTATABLE, ActuatorModel, SectorDomain, sector_domain
+from dpdesign.allocation.force import AllocationSettings, active_rudders
 
 
 @dataclass(frozen=True)

@@ -46,11 +46,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .actuators import ROTATABLE
-from .force import (MODE_AXIS, MODE_EDGE, MODE_FEASIBLE, MODE_NO_SOLUTION, SELECT_RTOL, Configuration,
+from dpdesign.allocation.actuators import ROTATABLE
+from dpdesign.allocation.force import (MODE_AXIS, MODE_EDGE, MODE_FEASIBLE, MODE_NO_SOLUTION, SELECT_RTOL, Configuration,
                     SectorAllocator)
-from .limits import BISECTION_STEPS
-from .mapping import _MAX_ITER
+from dpdesign.allocation.limits import BISECTION_STEPS
+from dpdesign.allocation.mapping import _MAX_ITER
 
 #: Halvings of the limit bisection done literally before the bracketed search.
 COARSE_STEPS = 6

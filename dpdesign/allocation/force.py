@@ -46,7 +46,7 @@ from math import erf
 import numpy as np
 from scipy.linalg import null_space
 
-from .actuators import ROTATABLE, SECTOR_LAYOUTS, ActuatorModel, SectorDomain, sector_domain
+from dpdesign.allocation.actuators import ROTATABLE, SECTOR_LAYOUTS, ActuatorModel, SectorDomain, sector_domain
 
 _erf = np.vectorize(erf, otypes=[float])
 

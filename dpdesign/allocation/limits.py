@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .actuators import ActuatorModel
-from .mapping import SetPoints
+from dpdesign.allocation.actuators import ActuatorModel
+from dpdesign.allocation.mapping import SetPoints
 
 BISECTION_STEPS = 50
 

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..vessel import Thruster
-from .actuators import ROTATABLE, ActuatorModel
+from dpdesign.modelling.vessel import Thruster
+from dpdesign.allocation.actuators import ROTATABLE, ActuatorModel
 
 _MAX_ITER = 60
 

@@ -13,9 +13,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..vessel import Vessel
-from .allocator import ThrustAllocator
-from .force import AllocationSettings
+from dpdesign.modelling.vessel import Vessel
+from dpdesign.allocation.allocator import ThrustAllocator
+from dpdesign.allocation.force import AllocationSettings
 
 
 @dataclass(frozen=True)

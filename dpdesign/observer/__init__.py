@@ -6,6 +6,6 @@ observer and structured-P certificate), :mod:`.assumptions`, :mod:`.spec`,
 :mod:`.gainfile`, :mod:`.plotdata`, :mod:`.plots`, :mod:`.synth`.
 """
 
-from .synth import ObserverSynthResult, synthesize_observer
+from dpdesign.observer.synth import ObserverSynthResult, synthesize_observer
 
 __all__ = ["ObserverSynthResult", "synthesize_observer"]

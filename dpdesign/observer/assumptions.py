@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import SpecError
-from ..kinematics import S as S_SKEW
+from dpdesign.core.errors import SpecError
+from dpdesign.modelling.kinematics import S as S_SKEW
 
 ASSUMPTIONS = {
     "A2a": "the surge and sway damping d11 and d22 are positive",

@@ -40,14 +40,14 @@ from dataclasses import dataclass, field
 import cvxpy as cp
 import numpy as np
 
-from ..errors import InfeasibleError, NumericalError
-from ..kinematics import S as S_SKEW
-from ..scaling import commuting_balance, similarity
-from ..solvers import DEFAULT_SOLVERS, solve, solver_version
-from .assumptions import AssumptionError, require_commuting, require_pi_commutes
-from .model import SensorConfig
-from .tuning import NotchSpec, harmonised_free_gains, notch_channel
-from .wave import WaveModel
+from dpdesign.core.errors import InfeasibleError, NumericalError
+from dpdesign.modelling.kinematics import S as S_SKEW
+from dpdesign.certify.scaling import commuting_balance, similarity
+from dpdesign.core.solvers import DEFAULT_SOLVERS, solve, solver_version
+from dpdesign.observer.assumptions import AssumptionError, require_commuting, require_pi_commutes
+from dpdesign.observer.model import SensorConfig
+from dpdesign.observer.tuning import NotchSpec, harmonised_free_gains, notch_channel
+from dpdesign.observer.wave import WaveModel
 
 
 @dataclass(frozen=True)

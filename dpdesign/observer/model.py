@@ -25,9 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kinematics import S as S_SKEW
-from ..norms import freqresp
-from .wave import WaveModel
+from dpdesign.modelling.kinematics import S as S_SKEW
+from dpdesign.certify.norms import freqresp
+from dpdesign.observer.wave import WaveModel
 
 DOF = ("surge", "sway", "yaw")
 POS = ("x", "y", "psi")

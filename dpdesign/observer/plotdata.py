@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import ObserverSystem
+from dpdesign.observer.model import ObserverSystem
 
 
 @dataclass(frozen=True)

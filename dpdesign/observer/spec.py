@@ -31,12 +31,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..validate import Node, design_name, expect_schema, load_yaml, referenced_file
-from ..vessel import Vessel, load_vessel
-from .assumptions import AssumptionError
-from .model import DOF, SensorConfig
-from .tuning import NotchSpec
-from .wave import JonswapFit, WaveModel, fit_jonswap, make_wave_model
+from dpdesign.core.validate import Node, design_name, expect_schema, load_yaml, referenced_file
+from dpdesign.modelling.vessel import Vessel, load_vessel
+from dpdesign.observer.assumptions import AssumptionError
+from dpdesign.observer.model import DOF, SensorConfig
+from dpdesign.observer.tuning import NotchSpec
+from dpdesign.observer.wave import JonswapFit, WaveModel, fit_jonswap, make_wave_model
 
 OBSERVER_SCHEMA = "dpdesign.observer/1"
 _WAVE_KEYS = ["order", "omega0_rad_s", "zeta", "delta", "omega_c_rad_s"]

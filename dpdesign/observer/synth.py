@@ -8,12 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InfeasibleError
-from ..rmax import RmaxResult, RmaxSolver
-from .consistent import ConsistentObserver, StructuredPResult, consistent_observer, structured_p_certificate
-from .model import ObserverSystem, SimplifiedModel, observer_system
-from .spec import ObserverSpec, load_observer_spec
-from .tuning import SimplifiedTuning, tune_simplified
+from dpdesign.core.errors import InfeasibleError
+from dpdesign.certify.rmax import RmaxResult, RmaxSolver
+from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult, consistent_observer, structured_p_certificate
+from dpdesign.observer.model import ObserverSystem, SimplifiedModel, observer_system
+from dpdesign.observer.spec import ObserverSpec, load_observer_spec
+from dpdesign.observer.tuning import SimplifiedTuning, tune_simplified
 
 
 @dataclass
@@ -46,7 +46,7 @@ def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
     tun = tune_simplified(model, spec.position.notch, spec.velocity.notch if spec.velocity else None,
                           spec.acceleration.notch if spec.acceleration else None,
                           spec.acceleration.weight if spec.acceleration else None, spec.omega_b, free)
-    from .assumptions import require_commuting
+    from dpdesign.observer.assumptions import require_commuting
 
     require_commuting("A3b", {"K11": tun.gains.K11, "K21": tun.gains.K21, "K31": tun.gains.K31},
                       file=str(spec.path), key="wave_models.position")
@@ -75,7 +75,7 @@ def consistent_from_spec(spec: ObserverSpec) -> ConsistentObserver:
 
 def synthesize_observer(spec_path: str | Path) -> ObserverSynthResult:
     """Load an observer spec, tune, certify r_max and (if asked) check the 4.3 structured P."""
-    from .gainfile import observer_document
+    from dpdesign.files.observer_gains import observer_document
 
     spec = load_observer_spec(spec_path)
     design = design_observer(spec)

@@ -64,10 +64,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .wave import WaveModel, section_polynomial
+from dpdesign.observer.wave import WaveModel, section_polynomial
 
 if TYPE_CHECKING:  # pragma: no cover - annotation only
-    from .model import SimplifiedGains
+    from dpdesign.observer.model import SimplifiedGains
 
 
 @dataclass(frozen=True)
@@ -251,7 +251,7 @@ def tune_simplified(model, position: NotchSpec, velocity: NotchSpec | None = Non
     acceleration (default 1); ``omega_b`` the low-frequency bandwidth per DOF
     of the free-gain rule (default (d + t)/2); ``free=False`` sets K31 = K61 = 0.
     """
-    from .model import SimplifiedGains
+    from dpdesign.observer.model import SimplifiedGains
 
     sens = model.sensors
     Minv = np.linalg.inv(model.M)

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..allocation.allocator import ThrustAllocator
-from ..allocation.force import AllocationSettings
-from ..vessel import Vessel
-from .thrusters import RateLimits, ThrusterBank
+from dpdesign.allocation.allocator import ThrustAllocator
+from dpdesign.allocation.force import AllocationSettings
+from dpdesign.modelling.vessel import Vessel
+from dpdesign.sim.thrusters import RateLimits, ThrusterBank
 
 
 class IdealActuation:

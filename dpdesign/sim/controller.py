@@ -23,10 +23,10 @@ import math
 
 import numpy as np
 
-from ..errors import GainFileError
-from ..gainfile import GainFile
-from ..kinematics import S
-from .estimators import zoh
+from dpdesign.core.errors import GainFileError
+from dpdesign.files.gainfile import GainFile
+from dpdesign.modelling.kinematics import S
+from dpdesign.sim.estimators import zoh
 
 ACCELERATION_SOURCES = ("estimate", "imu")
 

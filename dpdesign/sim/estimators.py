@@ -39,7 +39,7 @@ from typing import Protocol
 import numpy as np
 from scipy.linalg import expm
 
-from ..errors import GainFileError
+from dpdesign.core.errors import GainFileError
 
 
 class Estimator(Protocol):
@@ -116,14 +116,14 @@ class ObserverMatrices:
 def observer_matrices_from_file(path) -> ObserverMatrices:
     """Read the ``state_space`` of an observer gain file (its r_max certificate is re-verified
     by :func:`dpdesign.observer.gainfile.load_observer_gain_file`)."""
-    from ..observer.gainfile import load_observer_gain_file
+    from dpdesign.files.observer_gains import load_observer_gain_file
 
     return observer_matrices_from_document(load_observer_gain_file(path), path)
 
 
 def observer_matrices_from_document(doc: dict, path) -> ObserverMatrices:
     """The ``state_space`` of an already loaded (and verified) observer gain-file document."""
-    from ..validate import Node
+    from dpdesign.core.validate import Node
 
     ss = Node(doc["state_space"], str(path), "state_space", GainFileError)
     A = ss["A"].matrix()
@@ -266,8 +266,8 @@ def observer_matrices_from_system(system, name: str = "observer") -> ObserverMat
 
 def observer_matrices_from_spec(path) -> ObserverMatrices:
     """Design the simplified observer of an observer spec (4.4) and wrap its state space."""
-    from ..observer.spec import load_observer_spec
-    from ..observer.synth import design_observer
+    from dpdesign.observer.spec import load_observer_spec
+    from dpdesign.observer.synth import design_observer
 
     spec = load_observer_spec(path)
     return observer_matrices_from_system(design_observer(spec).system, spec.name)

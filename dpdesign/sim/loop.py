@@ -27,19 +27,19 @@ from typing import Callable
 
 import numpy as np
 
-from ..allocation.force import AllocationSettings
-from ..errors import GainFileError
-from ..gainfile import GainFile
-from .actuation import AllocatedActuation, IdealActuation
-from .controller import make_controller
-from .drift import drift_force
-from .estimators import (LinearObserverEstimator, PerfectEstimator, observer_matrices_from_file,
+from dpdesign.allocation.force import AllocationSettings
+from dpdesign.core.errors import GainFileError
+from dpdesign.files.gainfile import GainFile
+from dpdesign.sim.actuation import AllocatedActuation, IdealActuation
+from dpdesign.sim.controller import make_controller
+from dpdesign.modelling.environment import drift_force
+from dpdesign.sim.estimators import (LinearObserverEstimator, PerfectEstimator, observer_matrices_from_file,
                          observer_matrices_from_spec)
-from .plant import PlantDynamics, current_body, plant_model
-from .reference import reference_trajectory
-from .scenario import Scenario
-from .sensors import Imu, PositionSensor
-from .waves import WaveMotion, no_waves, wave_components, wave_motion
+from dpdesign.modelling.plant import PlantDynamics, current_body, plant_model
+from dpdesign.control.reference import reference_trajectory
+from dpdesign.sim.scenario import Scenario
+from dpdesign.sim.sensors import Imu, PositionSensor
+from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components, wave_motion
 
 BLOCKS = ("environment", "sensors", "estimator", "controller", "allocation", "thrusters", "plant", "logging")
 

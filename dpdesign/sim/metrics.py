@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .loop import SimResult
+from dpdesign.sim.loop import SimResult
 
 TABLE_SIGNALS = ("x", "y", "psi", "x_lf", "y_lf", "psi_lf", "tau_surge", "tau_sway", "tau_yaw")
 

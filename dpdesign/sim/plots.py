@@ -19,8 +19,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .loop import SimResult  # noqa: E402
-from .metrics import energy_series, power  # noqa: E402
+from dpdesign.sim.loop import SimResult  # noqa: E402
+from dpdesign.sim.metrics import energy_series, power  # noqa: E402
 
 
 def _png(fig) -> bytes:

@@ -10,9 +10,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from ..gainfile import load_gain_file
-from .loop import SimResult, check_gains_match, simulate
-from .scenario import load_scenario
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.sim.loop import SimResult, check_gains_match, simulate
+from dpdesign.sim.scenario import load_scenario
 
 
 @dataclass(frozen=True)

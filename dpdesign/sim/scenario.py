@@ -45,16 +45,16 @@ from pathlib import Path
 
 import numpy as np
 
-from ..allocation.force import SECTOR_LAYOUTS
-from ..errors import SpecError
-from ..validate import Node, design_name, expect_schema, load_yaml, resolve_relative
-from ..vessel import Vessel, load_vessel
-from .drift import Current, DriftCoefficient, Wind
-from .plant import PLANT_KINDS, parse_truth_model
-from .reference import SetPoint
-from .sensors import COMPENSATORS, ImuSpec, PositionSensorSpec
-from .thrusters import RateLimits
-from .waves import SeaState, WaveResponse
+from dpdesign.allocation.force import SECTOR_LAYOUTS
+from dpdesign.core.errors import SpecError
+from dpdesign.core.validate import Node, design_name, expect_schema, load_yaml, resolve_relative
+from dpdesign.modelling.vessel import Vessel, load_vessel
+from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
+from dpdesign.modelling.plant import PLANT_KINDS, parse_truth_model
+from dpdesign.control.reference import SetPoint
+from dpdesign.sim.sensors import COMPENSATORS, ImuSpec, PositionSensorSpec
+from dpdesign.sim.thrusters import RateLimits
+from dpdesign.modelling.waves import SeaState, WaveResponse
 
 SCENARIO_SCHEMA = "dpdesign.scenario/1"
 ESTIMATORS = ("perfect", "observer")

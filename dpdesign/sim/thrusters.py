@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..vessel import Vessel
+from dpdesign.modelling.vessel import Vessel
 
 
 @dataclass(frozen=True)

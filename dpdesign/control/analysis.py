@@ -1,0 +1,29 @@
+"""Analysis of a commutating design: closed-loop poles, certified r_max
+(Corollary 5.1) and the induced norms of the requested channels (App. A)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dpdesign.control.closedloop import ClosedLoop
+from dpdesign.certify.norms import ChannelNorms, channel_norms
+from dpdesign.certify.rmax import RmaxResult, RmaxSolver
+
+
+@dataclass
+class Analysis:
+    poles: np.ndarray
+    rmax: RmaxResult
+    norms: dict[str, tuple[str, str, ChannelNorms]]
+
+
+def analyze(cl: ClosedLoop, channels, rtol: float, lmi_norms: bool = True) -> Analysis:
+    """Poles, r_max and norms of ``cl`` for the (input, output) ``channels``."""
+    rmax = RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T, cl.mirror)
+    norms = {}
+    for inp, out in channels:
+        ch = cl.channel(inp, out)
+        norms[f"{inp}->{out}"] = (inp, out, channel_norms(ch.label, ch.A, ch.B, ch.C, ch.D, lmi=lmi_norms))
+    return Analysis(cl.poles, rmax, norms)

@@ -1,0 +1,540 @@
+"""Multiobjective LMI state-feedback synthesis with certificates and diagnosis,
+thesis 5.3.2 (5.29)-(5.43) and Theorems 5.2-5.3.
+
+:class:`LmiSynthesizer` scales the plant (:mod:`dpdesign.lmi.conditioning`), builds one
+problem per set of constraints -- the conic data handed to Clarabel directly, with the
+mirror-symmetry reduction when the plant has one (:mod:`dpdesign.lmi.conic`), and a cvxpy
+problem for the fall-backs (bounds and r_max are parameters in both, so re-solving with new
+values reuses the built problem) -- solves it, decodes K = -Y X^-1 (5.32), re-checks
+every inequality in float64 (:func:`dpdesign.lmi.objectives.check_lmis`) and then checks
+the closed loop independently (:mod:`dpdesign.lmi.certificate`).
+
+Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.errors.InfeasibleError` (exit 4)
+when the solver proves the problem infeasible, with the minimal conflicting constraint
+sets found by re-solving subsets and what to relax; :class:`~dpdesign.errors.NumericalError`
+(exit 3) when no solver attempt gives a decided, certified answer (an inaccurate status is
+never taken as success or as infeasibility).
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+import warnings
+from dataclasses import dataclass, field, replace
+
+import cvxpy as cp
+import numpy as np
+
+from dpdesign.control.closedloop import sorted_poles
+from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
+from dpdesign.core.solvers import DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, SolveOutcome, solve, solver_version
+from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
+from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
+from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
+from dpdesign.control.lmi.objectives import (EPS_LMI, GROUP_TEXT, RMAX_DESIGN_MARGIN, DesignGoals, LmiCheck, build_constraints,
+                         check_lmis, hinf_form, hinf_level)
+from dpdesign.control.lmi.plant import LtiPlant
+
+#: relative margin by which requested norm bounds are tightened in the LMIs
+BOUND_MARGIN = 1e-6
+#: large-problem path: plants with at least this many states are solved with
+#: ``large_problem_solver`` (SCS, first order) instead of Clarabel, whose interior-point
+#: iterations cost about n^6 (80 states: no iteration within 5 minutes)
+LARGE_PROBLEM_STATES = 60
+#: LMI margin (scaled coordinates, F <= -eps I) on the large-problem path: a first-order
+#: solution violates the LMIs by about its residual, so the margin must absorb that before
+#: the float64 re-check passes; it costs about this much (relative) in the certified bound
+LARGE_PROBLEM_EPS = 1e-3
+#: SCS tolerances on the large-problem path (over :data:`dpdesign.lmi.conic.SCS_SETTINGS`)
+LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
+
+CONSERVATISM_NOTE = ("objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): "
+                     "conservative (each bound could be lower with its own Lyapunov matrix) but certified")
+
+
+@dataclass
+class Attempt:
+    """One solver call: which constraint sets, solver, scaling, status and time."""
+
+    groups: tuple[str, ...]
+    solver: str
+    scaling: str
+    status: str
+    elapsed_s: float
+    error: str | None = None
+    note: str = ""
+    interface: str = "cvxpy"
+
+    def as_dict(self) -> dict:
+        return {"groups": list(self.groups), "solver": self.solver, "interface": self.interface,
+                "scaling": self.scaling, "status": self.status, "error": self.error,
+                "note": self.note}
+
+
+@dataclass
+class LmiResult:
+    """A certified state-feedback design u = -K x with its bounds and diagnostics."""
+
+    plant: LtiPlant
+    goals: DesignGoals
+    K: np.ndarray
+    X: np.ndarray
+    Y: np.ndarray
+    hinf_bound: float | None        # certified ||T_zw||_inf bound (original units)
+    h2_bound: float | None          # certified ||T_z2w||_2 bound
+    rmax_design_rad_s: float | None  # the rate at which (5.41) was imposed
+    lmi_checks: dict[str, LmiCheck]
+    certificate: IndependentCertificate | None
+    solver: str
+    solver_status: str
+    solver_version: str
+    scaling: Scaling
+    attempts: list[Attempt] = field(default_factory=list)
+    synthesis_s: float = 0.0
+    certificate_s: float = 0.0
+    note: str = CONSERVATISM_NOTE
+
+    @property
+    def objective_value(self) -> float:
+        return self.hinf_bound if self.goals.objective == "hinf" else self.h2_bound
+
+    @property
+    def status(self) -> str:
+        return "certified" if self.certificate is not None and self.certificate.ok else "lmi-certified"
+
+    @property
+    def poles(self) -> np.ndarray:
+        return sorted_poles(self.plant.A - self.plant.B_u @ self.K)
+
+    def lmi_margins(self) -> dict:
+        return {k: c.as_dict() for k, c in self.lmi_checks.items()}
+
+
+class LmiSynthesizer:
+    """Synthesis for one plant and one set of goals (see module docstring).
+
+    ``solvers``: fall-back order (names of :mod:`dpdesign.solvers`); ``scale``: use the
+    conditioning of :mod:`dpdesign.lmi.conditioning` (a second attempt without it is made
+    on numerical trouble); ``independent``: run the closed-loop certificate after the solve;
+    ``rmax_rtol``: bracket width of that certificate's r_max bisection; ``direct``: solve
+    with Clarabel called directly on conic data built once (:mod:`dpdesign.lmi.conic`), the
+    cvxpy formulation then being a fall-back; ``symmetry``: use the mirror-symmetry
+    reduction when the plant has one (exact, see :mod:`dpdesign.lmi.conic`).
+
+    Large-problem path: ``large_problem`` True forces it, False disables it, None (default)
+    chooses it for plants with at least ``large_problem_states`` (:data:`LARGE_PROBLEM_STATES`)
+    states.  Then ``large_problem_solver`` (SCS) replaces ``solvers``; it runs on the same
+    direct conic data (rows permuted to SCS's lower-triangular svec order; the workspace is
+    kept and warm-started when only a bound changes), the cvxpy formulation with the same
+    solver and settings being the fall-back; the LMI margin is :data:`LARGE_PROBLEM_EPS`
+    and ``scs_settings`` (e.g. ``{"time_limit_secs": 120}``) update :data:`LARGE_PROBLEM_SCS`.
+    A reduced-accuracy SCS outcome ("optimal_inaccurate", e.g. at the time limit) is only a
+    candidate: as always the float64 re-check decides, and the certified bound it reports
+    (the level backed off on the ladder of :func:`~dpdesign.lmi.objectives.certify_hinf_level`)
+    can be a little above the optimum, never below what the LMIs prove.
+    """
+
+    def __init__(self, plant: LtiPlant, goals: DesignGoals, solvers: tuple[str, ...] = DEFAULT_SOLVERS,
+                 scale: bool = True, independent: bool = True, rmax_rtol: float = 1e-3,
+                 eps: float = EPS_LMI, direct: bool = True, symmetry: bool = True,
+                 clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
+                 large_problem: bool | None = None, large_problem_solver: str = "SCS",
+                 large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None):
+        t_setup = time.perf_counter()
+        if goals.rmax_rad_s is not None and plant.S_T is None:
+            raise ValueError("a prescribed r_max needs the rotation structure S_T of the plant")
+        if goals.uses_h2 and np.any(plant.D_zw != 0) and plant.C_2 is None:
+            raise ValueError("the H2 norm is infinite with a feed-through D_zw != 0; give a separate H2 "
+                             "output C_2, D_2u")
+        self.plant = plant
+        self.goals = goals
+        self.large = (plant.n >= large_problem_states) if large_problem is None else bool(large_problem)
+        if self.large:
+            solvers = (large_problem_solver,)
+            eps = max(eps, LARGE_PROBLEM_EPS)
+        self.scs_settings = {**SCS_SETTINGS, **LARGE_PROBLEM_SCS, **(scs_settings or {})}
+        self.solvers = tuple(solvers)
+        self.independent = independent
+        self.rmax_rtol = rmax_rtol
+        self.eps = eps
+        self.scalings = [choose_scaling(plant, scale)]
+        if scale:
+            self.scalings.append(identity_scaling(plant))
+        self._scaled = [s.scale_plant(plant) for s in self.scalings]
+        # the scalings are diagonal, so they keep the sparsity pattern and the signature
+        self.signature = mirror_signature(plant) if symmetry else None
+        self.direct = bool(direct) and ("CLARABEL" in self.solvers or self.large)
+        self.clarabel_settings = dict(clarabel_settings or {})
+        self.cvxpy_fallback = bool(cvxpy_fallback)
+        self._problems: dict = {}
+        #: time spent scaling the plant (counted in the first result's synthesis_s)
+        self.setup_s = time.perf_counter() - t_setup
+        self._setup_counted = False
+        self.attempts: list[Attempt] = []
+
+    # -- problem cache ---------------------------------------------------------------
+    def _problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy"):
+        key = (k, groups, objective, interface)
+        if key not in self._problems:
+            goals = replace(self.goals, objective=objective)
+            if interface == "direct":
+                use_hinf = objective == "hinf" or "hinf_bound" in groups
+                use_h2 = objective == "h2" or "h2_bound" in groups
+                prob = DirectLmiProblem(self._scaled[k], goals, groups, self.eps, self.signature,
+                                        hinf_form(use_hinf, use_h2), settings=self.clarabel_settings,
+                                        scs_settings=self.scs_settings)
+                self._problems[key] = (prob.variables, prob)
+            else:
+                v, cons, obj = build_constraints(self._scaled[k], goals, groups, self.eps)
+                self._problems[key] = (v, cp.Problem(obj, cons))
+        return self._problems[key]
+
+    def _set(self, v, k: int, values: dict):
+        """Parameter values in scaled units; norm bounds are imposed BOUND_MARGIN inside, so
+        that an active bound still certifies below the requested value after the float64
+        ladder of :func:`dpdesign.lmi.objectives.certify_hinf_level` / ``certify_h2_level``."""
+        sc = self.scalings[k]
+        shrink = 1.0 - BOUND_MARGIN
+        if "hinf_bound" in v.params:
+            v.params["hinf_bound"].value = shrink * values["hinf_bound"] / sc.g_inf
+        if "hinf_bound_sq" in v.params:
+            v.params["hinf_bound_sq"].value = (shrink * values["hinf_bound"] / sc.g_inf) ** 2
+        if "h2_bound_sq" in v.params:
+            v.params["h2_bound_sq"].value = (shrink * values["h2_bound"] / sc.g_2) ** 2
+        if "rmax" in v.params:
+            v.params["rmax"].value = values["rmax"] * (1 + RMAX_DESIGN_MARGIN)
+
+    def _values(self) -> dict:
+        g = self.goals
+        return {"hinf_bound": g.hinf_bound, "h2_bound": g.h2_bound, "rmax": g.rmax_rad_s}
+
+    def run(self, groups: tuple[str, ...], objective: str | None = None, values: dict | None = None,
+            k: int = 0, solver: str | None = None, interface: str | None = None):
+        """Solve one subproblem; returns (status, variables).  ``interface`` 'direct' (Clarabel
+        on conic data built once, the default for Clarabel) or 'cvxpy'."""
+        objective = objective or self.goals.objective
+        solver = solver or self.solvers[0]
+        if interface is None:
+            interface = "direct" if (self._direct_for(solver)) else "cvxpy"
+        v, prob = self._problem(k, groups, objective, interface)
+        self._set(v, k, {**self._values(), **(values or {})})
+        t0 = time.perf_counter()
+        if self.large and solver == "SCS" and interface == "cvxpy":
+            out = self._solve_cvxpy_scs(prob)
+        else:
+            out = solve(prob, solver)
+        self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status,
+                                     time.perf_counter() - t0, out.error, interface=interface))
+        return out.status, v
+
+    def _direct_for(self, solver: str) -> bool:
+        return self.direct and (solver == "CLARABEL" or (self.large and solver == "SCS"))
+
+    def _solve_cvxpy_scs(self, prob):
+        """The cvxpy formulation with SCS and the large-problem settings (as the direct path)."""
+        opts = dict(self.scs_settings)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                prob.solve(solver="SCS", **opts)
+        except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
+            return SolveOutcome("SCS", "solver_error", None, str(exc).splitlines()[0] if str(exc) else repr(exc))
+        return SolveOutcome("SCS", str(prob.status), prob.value)
+
+    def _candidate(self, status: str) -> bool:
+        """Statuses whose solution is decoded and re-checked in float64."""
+        return status in SOLVED or (self.large and status == "optimal_inaccurate")
+
+    # -- main entry ------------------------------------------------------------------
+    def solve(self) -> LmiResult:
+        t0 = time.perf_counter()
+        groups = self.goals.groups()
+        fixed = self._fixed_mode_conflict()
+        if fixed is not None:
+            raise _infeasible(fixed)
+        # first solver, scaled first; Clarabel directly, then through cvxpy (a different
+        # formulation of the same LMIs, without the symmetry reduction), then the others
+        plan = []
+        for s in self.solvers:
+            ifaces = ["direct"] if self._direct_for(s) else []
+            if self.cvxpy_fallback or not ifaces:
+                ifaces.append("cvxpy")
+            plan.extend((k, s, i) for i in ifaces for k in range(len(self.scalings)))
+        problems = []
+        proof_tried = False
+        for k, solver, iface in plan:
+            if (solver != "CLARABEL" and not proof_tried
+                    and any(a.status == "infeasible_inaccurate" for a in self.attempts)):
+                # Clarabel came close to an infeasibility proof: the relaxation proof (Clarabel,
+                # to optimality) is cheaper and more reliable than a first-order fall-back
+                proof_tried = True
+                proof = self._relaxation_proof()
+                if proof is not None:
+                    diag = self.diagnose()
+                    diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
+                    raise _infeasible(diag)
+            status, v = self.run(groups, k=k, solver=solver, interface=iface)
+            where = f"{solver}{' direct' if iface == 'direct' else ''} ({self.scalings[k].method})"
+            if status in INFEASIBLE:
+                diag = self.diagnose(k, solver)
+                raise _infeasible(diag)
+            if not self._candidate(status):
+                problems.append(f"{where}: status {status}"
+                                + (f", {self.attempts[-1].error}" if self.attempts[-1].error else ""))
+                if "MaxTime" in status:  # the caller's time budget, not numerical trouble: stop here
+                    problems.append("Clarabel time limit reached; no further attempts")
+                    break
+                continue
+            res = self._decode_and_check(v, k, groups, solver, status)
+            if isinstance(res, str):
+                problems.append(f"{where}: {res}")
+                self.attempts[-1].note = res
+                if self.large and iface == "direct" and getattr(self._problem(k, groups, self.goals.objective,
+                                                                              iface)[1], "hit_time_limit", False):
+                    problems.append("SCS time limit reached; no further attempts")
+                    break
+                continue
+            res.synthesis_s = time.perf_counter() - t0 + (0.0 if self._setup_counted else self.setup_s)
+            self._setup_counted = True
+            if self.independent:
+                t1 = time.perf_counter()
+                res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound,
+                                                      res.h2_bound, self.rmax_rtol,
+                                                      None if self.signature is None else self.signature.x)
+                res.certificate_s = time.perf_counter() - t1
+                if not res.certificate.ok:
+                    problems.append(f"{where}: independent closed-loop check failed: "
+                                    + "; ".join(res.certificate.failures))
+                    continue
+            res.attempts = list(self.attempts)
+            return res
+        proof = None if proof_tried else self._relaxation_proof()
+        if proof is not None:
+            diag = self.diagnose()
+            diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
+            raise _infeasible(diag)
+        inacc = any(a.status in INACCURATE for a in self.attempts)
+        cls = NumericalError if inacc or not any("check" in p for p in problems) else NotCertifiedError
+        raise cls("numerical trouble in the LMI synthesis (not a proof of infeasibility): no solver attempt "
+                  "returned a solution that re-verifies in float64; attempts: " + "; ".join(problems)
+                  + ". Try other weights (the problem may be badly scaled) or relax the margins.")
+
+    def _decode_and_check(self, v, k: int, groups, solver: str, status: str):
+        if v.X.value is None or v.Y.value is None:
+            return "solver returned no solution"
+        ps = self._scaled[k]
+        sc = self.scalings[k]
+        Xs = 0.5 * (v.X.value + v.X.value.T)
+        Ys = np.array(v.Y.value)
+        g = None if v.g is None else float(v.g.value)
+        Z = None if v.Z is None else np.array(v.Z.value)
+        r_design = None if self.goals.rmax_rad_s is None else self.goals.rmax_rad_s * (1 + RMAX_DESIGN_MARGIN)
+        chk = check_lmis(ps, self.goals, groups, Xs, Ys, g, Z, r_design, getattr(v, "hinf_form", "linear"))
+        bad = [name for name, c in chk["checks"].items() if not c.ok]
+        if bad:
+            return ("float64 re-check failed for " + ", ".join(
+                f"{n} (lambda_max {chk['checks'][n].lambda_max:.3g}, tol {chk['checks'][n].tol:.3g})" for n in bad))
+        Ks = -np.linalg.solve(Xs, Ys.T).T
+        if self.signature is not None and isinstance(v, DirectVariables):
+            # X = J X J, Y = J_u Y J (exact zeros): K = J_u K J, so the closed loop keeps the mirror
+            # symmetry exactly (the solve above already gives exact zeros; this only makes it explicit)
+            Ks = np.where(np.outer(self.signature.u, self.signature.x) > 0, Ks, 0.0)
+        K = sc.unscale_gain(Ks)
+        hinf_b = None if chk["hinf_level"] is None else chk["hinf_level"] * sc.g_inf
+        h2_b = None if chk["h2_level_sq"] is None else float(np.sqrt(chk["h2_level_sq"])) * sc.g_2
+        for name, bound, b in (("H-inf", self.goals.hinf_bound, hinf_b), ("H2", self.goals.h2_bound, h2_b)):
+            if bound is not None and b is not None and b > bound:
+                return f"certified {name} level {b:.8g} exceeds the requested bound {bound:.8g} after round-off"
+        X = sc.unscale_X(Xs)
+        Y = (sc.S_u[:, None] * Ys) / sc.T[None, :]
+        return LmiResult(self.plant, self.goals, K, X, Y, hinf_b, h2_b, r_design, chk["checks"], None, solver,
+                         status, solver_version(solver), sc)
+
+    def _relaxation_proof(self) -> str | None:
+        """When the full problem is undecided: a norm bound below the optimum of a relaxation
+        (the same problem without that norm bound -- first keeping the other norm bound, then
+        without any -- that norm minimised, solved to optimality) is infeasible; the relative
+        slack 1e-6 is far above the solver's duality gap."""
+        g = self.goals
+        for grp, obj, bound in (("hinf_bound", "hinf", g.hinf_bound), ("h2_bound", "h2", g.h2_bound)):
+            if bound is None:
+                continue
+            for rest in dict.fromkeys([tuple(x for x in g.groups() if x != grp),
+                                       tuple(x for x in g.groups() if x not in ("hinf_bound", "h2_bound"))]):
+                proof = self._relaxation_value(grp, obj, bound, rest)
+                if proof is not None:
+                    return proof
+        return None
+
+    def _exact_bounds(self) -> dict:
+        """Bound values that :meth:`_set` maps onto the requested bounds exactly (no BOUND_MARGIN):
+        a relaxation must not be tightened."""
+        return {key: (None if val is None else val / (1.0 - BOUND_MARGIN))
+                for key, val in (("hinf_bound", self.goals.hinf_bound), ("h2_bound", self.goals.h2_bound))}
+
+    def _relaxation_value(self, grp: str, obj: str, bound: float, rest: tuple[str, ...]) -> str | None:
+        for k in range(len(self.scalings)):
+            status, v = self.run(rest, obj, self._exact_bounds(), k, self.solvers[0])
+            if status not in SOLVED:
+                continue
+            sc = self.scalings[k]
+            val = hinf_level(v) * sc.g_inf if obj == "hinf" else \
+                float(np.sqrt(max(np.trace(v.Z.value), 0.0))) * sc.g_2
+            if val > bound * (1 + 1e-6):
+                with_ = (" with " + " and ".join(GROUP_TEXT[o] for o in rest)) if rest else ""
+                return (f"infeasible: {GROUP_TEXT[grp]} {bound:.8g} is below the smallest achievable value "
+                        f"{val:.8g}{with_} (the combined problem was numerically undecided; this relaxation "
+                        f"was solved to optimality)")
+            break
+        return None
+
+    # -- diagnosis -------------------------------------------------------------------
+    def _ladder(self, k: int, solver: str) -> list[tuple[int, str, str | None]]:
+        """Attempts for a diagnosis subproblem: Clarabel directly (both scalings), then ``solver``."""
+        out: list[tuple[int, str, str | None]] = []
+        if self.large:
+            prim = self.solvers[0]
+            if self.direct:
+                out += [(k, prim, "direct")] + [(j, prim, "direct") for j in range(len(self.scalings)) if j != k]
+            return out + [(k, prim, "cvxpy")]
+        if self.direct:
+            out += [(k, "CLARABEL", "direct")] + [(j, "CLARABEL", "direct") for j in range(len(self.scalings)) if j != k]
+        if not (solver == "CLARABEL" and self.direct):
+            out.append((k, solver, "cvxpy"))
+        return out
+
+    def _decided(self, groups, k, solver, objective=None, values=None) -> str:
+        status = "not run"
+        for kk, sv, iface in self._ladder(k, solver):
+            status, _ = self.run(groups, objective, values, kk, sv, iface)
+            if status in SOLVED:
+                return "feasible"
+            if status in INFEASIBLE:
+                return "infeasible"
+        return f"undecided ({status})"
+
+    def diagnose(self, k: int = 0, solver: str | None = None) -> dict:
+        """Minimal conflicting constraint sets (re-solving subsets) and what to relax."""
+        solver = solver or self.solvers[0]
+        groups = self.goals.groups()
+        verdict: dict[tuple[str, ...], str] = {}
+        base = self._decided((), k, solver)
+        verdict[()] = base
+        conflicts: list[tuple[str, ...]] = []
+        undecided: list[tuple[str, ...]] = []
+        if base == "infeasible":
+            conflicts.append(())
+        else:
+            for size in range(1, len(groups) + 1):
+                for sub in itertools.combinations(groups, size):
+                    if any(set(c) <= set(sub) for c in conflicts):
+                        continue
+                    if size == len(groups):
+                        verdict[sub] = "infeasible"  # the full problem, already solved
+                    else:
+                        verdict[sub] = self._decided(sub, k, solver)
+                    if verdict[sub] == "infeasible":
+                        conflicts.append(sub)
+                    elif verdict[sub].startswith("undecided"):
+                        undecided.append(sub)
+        advice = []
+        for c in conflicts:
+            advice.extend(self._advice(c, k, solver))
+        obj = self.goals.objective
+        if conflicts == [()]:
+            msg = (f"infeasible: the {obj} objective's LMIs alone have no solution, so the plant is not "
+                   "stabilisable by state feedback (check (A, B_u))")
+        else:
+            parts = [" + ".join(GROUP_TEXT[g] for g in c) + (" (alone, with the objective's LMIs)" if len(c) == 1
+                                                             else " together") for c in conflicts]
+            msg = "infeasible: " + "; ".join(parts) + " cannot be met"
+            if len(conflicts) == 1 and len(conflicts[0]) > 1:
+                msg += " (each subset can: the combination conflicts)"
+            if advice:
+                msg += ". Relax: " + "; ".join(advice)
+        if undecided:
+            msg += ". Numerically undecided subsets: " + ", ".join("+".join(u) for u in undecided)
+        return {"message": msg, "conflicts": [list(c) for c in conflicts],
+                "verdicts": {"+".join(s) or "objective only": v for s, v in verdict.items()}, "advice": advice}
+
+    def _advice(self, conflict: tuple[str, ...], k: int, solver: str) -> list[str]:
+        out = []
+        g = self.goals
+        for grp in conflict:
+            others = tuple(x for x in conflict if x != grp)
+            if grp in ("hinf_bound", "h2_bound"):
+                obj = "hinf" if grp == "hinf_bound" else "h2"
+                for kk, sv, iface in self._ladder(k, solver):
+                    status, v = self.run(others, obj, self._exact_bounds(), kk, sv, iface)
+                    if status in SOLVED:
+                        break
+                if status in SOLVED:
+                    sc = self.scalings[kk]
+                    val = hinf_level(v) * sc.g_inf if obj == "hinf" else float(np.sqrt(max(np.trace(v.Z.value), 0))) * sc.g_2
+                    req = g.hinf_bound if obj == "hinf" else g.h2_bound
+                    with_ = ("with " + " and ".join(GROUP_TEXT[o] for o in others)) if others else "without other constraints"
+                    out.append(f"{GROUP_TEXT[grp]} {req:.6g} is below the smallest achievable {val:.6g} {with_}")
+            elif grp == "rmax":
+                lo, hi = 0.0, g.rmax_rad_s
+                for _ in range(8):
+                    mid = 0.5 * (lo + hi)
+                    if self._decided(conflict, k, solver, values={"rmax": mid}) == "feasible":
+                        lo = mid
+                    else:
+                        hi = mid
+                out.append(f"{GROUP_TEXT[grp]} {g.rmax_rad_s:.6g} rad/s: about {lo:.4g} rad/s "
+                           f"({np.rad2deg(lo):.4g} deg/s) is achievable with the rest of this conflict")
+            elif grp == "region":
+                out.append("widen the pole region (smaller decay rate, larger disk, wider sector)"
+                           + self._uncontrollable_hint())
+        return out
+
+    def _uncontrollable_modes(self) -> list[complex]:
+        """Eigenvalues lambda of A with rank [A - lambda I, B_u] < n (PBH test in the scaled
+        coordinates, numerical rank at 1e-10): poles of A - B_u K for every K."""
+        p = self._scaled[0]
+        bad = []
+        ref = max(np.linalg.norm(np.hstack([p.A, p.B_u]), 2), 1e-300)
+        for lam in np.linalg.eigvals(p.A):
+            s = np.linalg.svd(np.hstack([p.A - lam * np.eye(p.n), p.B_u]), compute_uv=False)
+            if s[-1] <= 1e-10 * ref:
+                bad.append(complex(lam))
+        return bad
+
+    def _fixed_mode_conflict(self) -> dict | None:
+        """Closed-form infeasibility: an uncontrollable mode unstable or outside the region."""
+        modes = self._uncontrollable_modes()
+        unstable = [lam for lam in modes if lam.real >= 0]
+        if unstable:
+            msg = (f"infeasible: uncontrollable open-loop poles {', '.join(f'{z:.4g}' for z in unstable)} are not "
+                   "stable; no state feedback stabilises the plant")
+            return {"message": msg, "conflicts": [[]], "verdicts": {}, "advice": []}
+        hint = self._uncontrollable_hint()
+        if hint:
+            msg = (f"infeasible: the pole region cannot be met by any state feedback{hint}. Relax: widen the pole "
+                   "region to contain them")
+            return {"message": msg, "conflicts": [["region"]], "verdicts": {}, "advice": ["widen the pole region"]}
+        return None
+
+    def _uncontrollable_hint(self) -> str:
+        bad = self._uncontrollable_modes()
+        if not bad:
+            return ""
+        inside = []
+        for lam in bad:
+            out = [pc.label for pc in self.goals.region if pc.margin(complex(lam)) >= 0]
+            if out:
+                inside.append(f"{complex(lam):.4g} (outside {', '.join(out)})")
+        return ("; uncontrollable open-loop poles that no feedback moves: " + ", ".join(inside)) if inside else ""
+
+
+def _infeasible(diag: dict) -> InfeasibleError:
+    err = InfeasibleError(diag["message"])
+    err.diagnosis = diag
+    return err
+
+
+def synthesize_plant(plant: LtiPlant, goals: DesignGoals, **kw) -> LmiResult:
+    """Convenience wrapper: ``LmiSynthesizer(plant, goals, **kw).solve()``."""
+    return LmiSynthesizer(plant, goals, **kw).solve()

@@ -1,0 +1,116 @@
+"""Observer gain files, ``schema: dpdesign.observer-gains/1``.
+
+Self-contained like the controller gain files (:mod:`dpdesign.gainfile`): the
+gains of (4.79)-(4.80) and (4.109), the linear observer at psi = 0, r = 0 as a
+state-space system from [y1, y2, y3, tau] to [eta^, nu^, nu^', b^] with named
+inputs and outputs (its A is A_z of (4.90), with S_z of (4.91)), the certified
+observer r_max of Theorem 4.2 with its certificate P, the optional 4.3
+structured-P certificate, and provenance.  Written atomically; loading
+re-verifies the r_max certificate in float64.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dpdesign import __version__
+from dpdesign.core.atomic import write_text_atomic
+from dpdesign.core.errors import GainFileError
+from dpdesign.files.gainfile import dump_gain_document, plain
+from dpdesign.certify.rmax import RmaxResult, check_certificate
+from dpdesign.core.solvers import solver_version
+from dpdesign.core.validate import Node, display_path, expect_schema, load_yaml
+from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult
+
+OBSERVER_GAINS_SCHEMA = "dpdesign.observer-gains/1"
+OBSERVER_LAW = ("x^' = T^T A T x^ + B tau + K(psi) y~ + K_f a_f, a_f' = T_f^-1 (-a_f + y~3) "
+                "(thesis (4.76)-(4.80))")
+
+
+def _notch(designs) -> list[dict]:
+    return [{"omega0_rad_s": d.omega0_rad_s, "zeta": d.zeta, "delta": d.delta, "omega_c_rad_s": d.omega_c_rad_s,
+             "order": 2 * d.p, "lf_pole_rad_s": d.lf_pole, "k_lf": d.k_lf, "dc_gain": d.dc_gain} for d in designs]
+
+
+def observer_document(design, rmax: RmaxResult, cons: ConsistentObserver | None,
+                      struct: StructuredPResult | None) -> dict:
+    """The observer gain-file mapping (no I/O)."""
+    spec, sysm, tun = design.spec, design.system, design.tuning
+    v = spec.vessel
+    doc = {
+        "schema": OBSERVER_GAINS_SCHEMA,
+        "name": spec.name,
+        "kind": "simplified observer (thesis 4.4)",
+        "description": spec.description,
+        "observer_law": OBSERVER_LAW,
+        "vessel": {"name": v.name, "M": v.M, "D": v.D, "G": v.G, "yaw_rate_limit_deg_s": v.yaw_rate_limit_deg_s,
+                   "spec_sha256": v.sha256},
+        "sensors": {"velocity": [["surge", "sway", "yaw"][i] for i in spec.sensors.velocity],
+                    "acceleration": [["surge", "sway", "yaw"][i] for i in spec.sensors.acceleration]},
+        "bias_time_constant_inverse_1_s": spec.Tb_inv,
+        "sea_state": None if spec.sea_state is None else {
+            "spectrum": "jonswap", "peak_period_s": spec.sea_state.peak_period_s,
+            "significant_height_m": spec.sea_state.significant_height_m, "gamma": spec.sea_state.gamma,
+            "omega0_rad_s": spec.sea_state.omega0_rad_s, "fitted_zeta": spec.sea_state.zeta,
+            "hs_check_m": spec.sea_state.hs_check_m},
+        "tuning": {"position": _notch(tun.position), "velocity": _notch(tun.velocity),
+                   "acceleration": _notch(tun.acceleration), "acceleration_weight": tun.weights,
+                   "free_gains": [{"rule": "critical-lf", "omega_b_rad_s": f.omega_b_rad_s, "k_v": f.k_v,
+                                   "k_b": f.k_b} for f in tun.free]},
+        "gains": tun.gains.as_dict(),
+        "state_space": {"description": "linear observer at psi = 0, r = 0: z' = A z + B u, "
+                                       "estimates = C z + D u; A = A_z (4.90)",
+                        "states": sysm.states, "inputs": sysm.inputs, "outputs": sysm.outputs,
+                        "A": sysm.A, "B": sysm.B, "C": sysm.C, "D": sysm.D, "S_z": sysm.S_z},
+        "rmax": {"rad_s": rmax.rmax_rad_s, "deg_s": rmax.rmax_deg_s,
+                 "bracket_rad_s": [rmax.rmax_rad_s, rmax.upper_rad_s],
+                 "bracket_deg_s": [rmax.rmax_deg_s, rmax.upper_deg_s], "rtol": rmax.rtol,
+                 "upper_reason": rmax.upper_reason,
+                 "frozen_rate_upper_bound_rad_s": (None if not np.isfinite(rmax.frozen_bound_rad_s)
+                                                   else rmax.frozen_bound_rad_s),
+                 "solver": rmax.solver, "solver_version": rmax.solver_version, "solves": rmax.solves,
+                 "certificate": {"P": rmax.P, "check": rmax.check.as_dict()}},
+        "consistent_observer": None if cons is None else {
+            "kind": "observer with consistent wave model (thesis 4.3)",
+            "gains": cons.gains.as_dict(), "bias_time_constant_inverse_1_s": cons.Tb_inv,
+            "structured_P": None if struct is None else {**struct.as_dict(),
+                                                         "P": struct.P if struct.P is not None else None}},
+        "provenance": {"spec": display_path(spec.path), "spec_sha256": spec.sha256,
+                       "vessel_spec": display_path(v.source), "dpdesign_version": __version__,
+                       "cvxpy": solver_version("cvxpy"), "clarabel": solver_version("CLARABEL")},
+    }
+    return plain(doc)
+
+
+def dump_observer_document(doc: dict) -> str:
+    """YAML text of an observer gain document (header from its schema and observer law)."""
+    return dump_gain_document(doc)
+
+
+def write_observer_gain_file(path: str | Path, doc: dict) -> Path:
+    """Write atomically (temporary file + rename)."""
+    return write_text_atomic(path, dump_observer_document(doc))
+
+
+def load_observer_gain_file(path: str | Path) -> dict:
+    """Load an observer gain file and re-verify its r_max certificate in float64."""
+    loaded = load_yaml(path, error=GainFileError, kind="observer gain file")
+    root = Node(loaded.data, str(path), error=GainFileError)
+    expect_schema(root, OBSERVER_GAINS_SCHEMA, "")
+    ss = root["state_space"]
+    A = ss["A"].matrix()
+    n = A.shape[0]
+    if A.shape != (n, n):
+        raise ss["A"].fail("a square matrix", f"shape {A.shape}")
+    S_z = ss["S_z"].matrix(n, n)
+    P = root["rmax"]["certificate"]["P"].matrix(n, n)
+    r = root["rmax"]["rad_s"].number(nonnegative=True, units="rad/s")
+    chk = check_certificate(A, S_z, P, r)
+    if not chk.ok:
+        raise GainFileError(str(path), "rmax.certificate", "a certificate P that proves the stored r_max "
+                            "(Theorem 4.2, (4.92))", f"a failed float64 re-check {chk.as_dict()}")
+    out = dict(loaded.data)
+    out["_rmax_check"] = chk
+    return out

@@ -1,0 +1,114 @@
+"""Slowly-varying environmental forces: wave drift by Newman's approximation (thesis
+(2.79)-(2.82)), current (2.69)-(2.71) (applied in :mod:`.plant`) and wind (2.73)-(2.78).
+
+Newman (2.82): with complex amplitudes A_k = a_k exp(j phi_k) sorted by frequency,
+
+    f_SV(t) = Re sum_k sum_{l <= k} A_k conj(A_l) H_W(w_k) exp(j (w_k - w_l) t)
+
+whose mean is sum_k a_k^2 H_W(w_k) (the diagonal) and which contains only difference
+frequencies.  Writing c_k(t) = A_k exp(j w_k t) and C_k = sum_{l <= k} c_l gives
+f_SV = Re sum_k H_W(w_k) c_k conj(C_k), O(N) per instant instead of O(N^2).
+
+The drift coefficient H_W (N/m^2 per DOF, body axes, for the scenario's wave direction;
+N m/m^2 in yaw) is constant or a table over frequency (linear interpolation); Fig. 2.2 shows
+its shape for a supply vessel in surge (negative: the force pushes the vessel down-wave).
+Forces are computed for the nominal relative wave direction (station keeping at fixed
+heading).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dpdesign.modelling.waves import WaveComponents, phasor_chunks
+
+
+@dataclass(frozen=True)
+class DriftCoefficient:
+    """H_W(w) per DOF (surge N/m^2, sway N/m^2, yaw N m/m^2).
+
+    ``omega`` empty: constant ``values`` (3,); else ``values`` is (len(omega), 3), linearly
+    interpolated (held constant outside the table)."""
+
+    omega: np.ndarray
+    values: np.ndarray
+
+    def __call__(self, w: np.ndarray) -> np.ndarray:
+        w = np.asarray(w, dtype=float)
+        if self.omega.size == 0:
+            return np.broadcast_to(self.values, (w.size, 3)).copy()
+        return np.column_stack([np.interp(w, self.omega, self.values[:, i]) for i in range(3)])
+
+
+def drift_force(comp: WaveComponents, H: DriftCoefficient, t: np.ndarray, chunk: int = 2048) -> np.ndarray:
+    """Slowly-varying drift force (n x 3) on the grid ``t`` by Newman's approximation (2.82)."""
+    t = np.asarray(t, dtype=float)
+    out = np.zeros((t.size, 3))
+    if comp.omega.size == 0:
+        return out
+    order = np.argsort(comp.omega)
+    w = comp.omega[order]
+    Hk = H(w)  # (N, 3)
+    for k, Z in phasor_chunks(w, comp.phase[order], t, chunk):
+        c = comp.amplitude[order][None, :] * Z          # c_k = A_k exp(j w_k t)
+        C = np.cumsum(c, axis=1)
+        out[k:k + chunk] = (c.real * C.real + c.imag * C.imag) @ Hk   # Re(c conj(C))
+    return out
+
+
+def drift_force_direct(comp: WaveComponents, H: DriftCoefficient, t: float) -> np.ndarray:
+    """The double sum (2.82) evaluated term by term at one instant (reference for tests)."""
+    order = np.argsort(comp.omega)
+    w, A = comp.omega[order], comp.complex_amplitude[order]
+    Hk = H(w)
+    f = np.zeros(3)
+    for k in range(w.size):
+        for l in range(k + 1):
+            f += np.real(A[k] * np.conj(A[l]) * np.exp(1j * (w[k] - w[l]) * t)) * Hk[k]
+    return f
+
+
+def mean_drift_force(comp: WaveComponents, H: DriftCoefficient) -> np.ndarray:
+    """Mean of (2.82): sum_k a_k^2 H_W(w_k) (3,)."""
+    return (comp.amplitude ** 2) @ H(comp.omega)
+
+
+@dataclass(frozen=True)
+class Current:
+    """Constant current (2.69)-(2.70): speed V_c (m/s), Earth-fixed direction beta_c (rad) it runs to."""
+
+    speed_m_s: float = 0.0
+    direction_rad: float = 0.0
+
+
+@dataclass(frozen=True)
+class Wind:
+    """Constant wind (2.73)-(2.78): speed V_w (m/s) and Earth-fixed propagation direction psi_w
+    (rad); air density rho_a, projected areas A_T, A_L (m^2), length L (m); wind coefficients
+    C_u = c_x cos(gamma_r), C_v = c_y sin(gamma_r), C_r = c_n sin(2 gamma_r), with gamma_r the
+    direction the relative wind blows towards in body axes (so c_x, c_y > 0 push down-wind)."""
+
+    speed_m_s: float = 0.0
+    direction_rad: float = 0.0
+    rho_a: float = 1.226
+    A_T_m2: float = 0.0
+    A_L_m2: float = 0.0
+    length_m: float = 0.0
+    c_x: float = 0.0
+    c_y: float = 0.0
+    c_n: float = 0.0
+
+    def force(self, psi: float, u: float, v: float) -> tuple[float, float, float]:
+        """tau_wind (2.78) from the relative wind (2.74)-(2.77), body axes."""
+        if self.speed_m_s == 0.0:
+            return (0.0, 0.0, 0.0)
+        ur = self.speed_m_s * math.cos(self.direction_rad - psi) - u
+        vr = self.speed_m_s * math.sin(self.direction_rad - psi) - v
+        g = math.atan2(vr, ur)
+        q = 0.5 * self.rho_a * (ur * ur + vr * vr)
+        return (q * self.c_x * math.cos(g) * self.A_T_m2,
+                q * self.c_y * math.sin(g) * self.A_L_m2,
+                q * self.c_n * math.sin(2.0 * g) * self.A_L_m2 * self.length_m)

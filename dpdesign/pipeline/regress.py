@@ -1,0 +1,224 @@
+"""Regression of re-synthesised designs against committed golden gain files.
+
+What must not drift, with the tolerances printed in the output:
+
+* closed-loop poles (sorted), relative 1e-7 of max(1, |p|);
+* certified r_max: relative 3 x the bisection tolerance (the bound is certified
+  but its last digits depend on the solver's path);
+* norms (H-inf, H2, energy-to-peak): relative 1e-6;
+* raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9;
+* LMI designs: the certified objective value 1e-3 and the promises of the spec exactly
+  (certified, poles in the requested region, r_max >= requested, norms <= bounds); poles,
+  norms and r_max against the golden file 0.15 (the optimal K is not unique, see
+  LMI_OBJECTIVE_RTOL).
+
+Where either file's r_max bracket ended on numerical resolution rather than on a decided
+upper end (``upper_reason`` "not certified (...)": a solver failure, or a positive margin
+float64 cannot confirm, neither of which bounds the true r_max), the certified value is a
+valid lower bound whose size depends on where the solver's accuracy gave out, which changes
+with the BLAS kernel of the CPU (cs2-position: 32182 deg/s with OpenBLAS's AVX512 kernel,
+26681 with its AVX2 kernels).  r_max is then compared one-sidedly: the current value may be
+higher (its certificate is re-verified in float64 at synthesis) and at most
+:data:`RESOLUTION_LIMITED_SHORTFALL` lower.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from dpdesign.core.errors import GainFileError
+from dpdesign.control.lmi.regions import RegionPiece, check_poles
+from dpdesign.certify.rmax import upper_end_undecided
+from dpdesign.core.validate import load_yaml
+
+POLE_RTOL = 1e-7
+NORM_RTOL = 1e-6
+GAIN_RTOL = 1e-9
+RMAX_RTOL_FACTOR = 3.0
+#: relative shortfall of r_max allowed when a bracket ended on numerical resolution
+RESOLUTION_LIMITED_SHORTFALL = 0.5
+DETERMINISTIC_METHODS = ("pole-placement", "backstepping")
+
+
+@dataclass
+class Comparison:
+    design: str
+    quantity: str
+    golden: float
+    current: float
+    rel_diff: float
+    tol: float
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.rel_diff <= self.tol)
+
+
+def _rel(a: float, b: float, floor: float = 1e-300) -> float:
+    return float(abs(a - b) / max(abs(a), abs(b), floor))
+
+
+def resolution_limited(rmax_doc: dict) -> bool:
+    """True if the r_max bracket's upper end was set by solver accuracy, not decided
+    (:func:`dpdesign.rmax.upper_end_undecided`).  An end "certificate verified only up to rc"
+    is decided: the solver found r feasible and the float64 re-check confirmed up to rc, so
+    the bracket [rc, r] holds the solver's r_max."""
+    return upper_end_undecided(str(rmax_doc.get("upper_reason", "")))
+
+
+def _rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comparison:
+    """Certified r_max: relative ``tol`` both ways, or one-sided (see the module docstring)."""
+    g, c = float(golden["deg_s"]), float(current["deg_s"])
+    if resolution_limited(golden) or resolution_limited(current):
+        return Comparison(name, "rmax_deg_s (bracket ended on solver resolution: one-sided)", g, c,
+                          max(0.0, (g - c) / g) if g > 0 else 0.0, RESOLUTION_LIMITED_SHORTFALL)
+    return Comparison(name, "rmax_deg_s", g, c, _rel(g, c), tol)
+
+
+#: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy, and a
+#: solver, formulation or BLAS-kernel change picks another one), so for ``method: lmi`` what
+#: must not drift is the certified objective value (tight) and the design's promises
+#: (:func:`lmi_promises`, exact), while the closed loop it happens to pick (poles,
+#: single-channel norms, r_max) is compared loosely: sv-lmi-hinf-rmax drifted by up to 4.7 %
+#: with OpenBLAS's Haswell kernel and 8.6 % with its Sandybridge kernel.
+LMI_OBJECTIVE_RTOL = 1e-3
+LMI_POLE_RTOL = 0.15
+LMI_NORM_RTOL = 0.15
+#: the independent H-inf computation may exceed the certified bound by its own accuracy
+PROMISE_NORM_RTOL = 1e-6
+
+
+def compare_documents(golden: dict, current: dict) -> list[Comparison]:
+    """Compare a golden gain document with a freshly synthesised one."""
+    name = current.get("name", "?")
+    out: list[Comparison] = []
+    lmi = current.get("method") == "lmi"
+    pole_rtol = LMI_POLE_RTOL if lmi else POLE_RTOL
+    norm_rtol = LMI_NORM_RTOL if lmi else NORM_RTOL
+    gp = sorted((complex(*p) for p in golden["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
+    cp_ = sorted((complex(*p) for p in current["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
+    if len(gp) != len(cp_):
+        out.append(Comparison(name, "number of poles", len(gp), len(cp_), float("inf"), 0.0))
+    else:
+        worst = max((abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)), default=0.0)
+        k = int(np.argmax([abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)])) if gp else 0
+        out.append(Comparison(name, f"poles (worst: #{k})", abs(gp[k]) if gp else 0.0,
+                              abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
+    rtol = float(golden["rmax"].get("rtol", 1e-3))
+    out.append(_rmax_comparison(name, golden["rmax"], current["rmax"],
+                                LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol))
+    if lmi:
+        gv = (golden.get("lmi") or {}).get("objective_value")
+        cv = (current.get("lmi") or {}).get("objective_value")
+        if gv is not None or cv is not None:
+            ok = gv is not None and cv is not None
+            out.append(Comparison(name, "LMI certified objective", gv if gv is not None else float("nan"),
+                                  cv if cv is not None else float("nan"),
+                                  _rel(gv, cv) if ok else float("inf"), LMI_OBJECTIVE_RTOL))
+        out.extend(lmi_promises(name, current))
+    for label, gn in golden.get("norms", {}).items():
+        cn = current.get("norms", {}).get(label)
+        for q in ("hinf", "h2", "energy_to_peak"):
+            if cn is None:
+                out.append(Comparison(name, f"{label} {q}", gn[q], float("nan"), float("inf"), norm_rtol))
+            else:
+                out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), norm_rtol))
+    if current.get("method") in DETERMINISTIC_METHODS:
+        for g in ("Ki", "Kp", "Kd", "Ka"):
+            a = np.array(golden["gains"].get(g) or [], dtype=float)
+            b = np.array(current["gains"].get(g) or [], dtype=float)
+            if a.shape != b.shape:
+                out.append(Comparison(name, f"gain {g} shape", a.size, b.size, float("inf"), 0.0))
+                continue
+            if a.size == 0:
+                continue
+            scale = max(np.max(np.abs(a)), 1e-300)
+            out.append(Comparison(name, f"gain {g}", float(np.max(np.abs(a))), float(np.max(np.abs(b))),
+                                  float(np.max(np.abs(a - b)) / scale), GAIN_RTOL))
+    return out
+
+
+def lmi_promises(name: str, doc: dict) -> list[Comparison]:
+    """What an LMI design promises, checked on the re-synthesised document itself (these hold
+    whichever optimal K the solver picked): status certified with every float64 LMI check and
+    the independent closed-loop check passed; every closed-loop pole inside every requested
+    region piece (5.34)-(5.35), recomputed here from the poles; certified r_max at least the
+    requested one; achieved H-inf / H2 norms not above the certified bounds."""
+    sec = doc.get("lmi") or {}
+    cert = sec.get("certificate") or {}
+    checks = cert.get("lmi_float64_checks") or {}
+    indep = cert.get("independent") or {}
+    certified = (sec.get("status") == "certified" and bool(checks) and all(c.get("ok") for c in checks.values())
+                 and bool(indep.get("ok")))
+    out = [Comparison(name, "LMI promise: certified (float64 LMI checks, independent check)", 1.0,
+                      1.0 if certified else 0.0, 0.0 if certified else float("inf"), 0.0)]
+    poles = np.array([complex(*p) for p in doc["closed_loop"]["poles"]])
+    pieces = tuple(RegionPiece(str(pc.get("type")), str(pc.get("label")), np.array(pc["alpha"], dtype=float),
+                               np.array(pc["beta"], dtype=float))
+                   for pc in (sec.get("requested") or {}).get("region") or [])
+    for label, worst in check_poles(poles, pieces).margins.items():
+        out.append(Comparison(name, f"LMI promise: poles in {label} (lambda_max f_D <= 0)", 0.0, worst,
+                              max(0.0, worst), 0.0))
+    want = (sec.get("requested") or {}).get("rmax_rad_s")
+    if want is not None:
+        got = float(doc["rmax"]["rad_s"])
+        out.append(Comparison(name, "LMI promise: r_max >= requested [rad/s]", float(want), got,
+                              max(0.0, (float(want) - got) / float(want)), 0.0))
+    for q in ("hinf", "h2"):
+        bound, achieved = (sec.get("bounds") or {}).get(q), indep.get(f"{q}_achieved")
+        if bound is not None and achieved is not None:
+            out.append(Comparison(name, f"LMI promise: {q} achieved <= certified bound", float(bound),
+                                  float(achieved), max(0.0, (float(achieved) - float(bound)) / float(bound)),
+                                  PROMISE_NORM_RTOL))
+    return out
+
+
+def _matrix_comparison(name: str, label: str, a, b, tol: float) -> Comparison:
+    a = np.array(a if a is not None else [], dtype=float)
+    b = np.array(b if b is not None else [], dtype=float)
+    if a.shape != b.shape:
+        return Comparison(name, f"{label} shape", a.size, b.size, float("inf"), 0.0)
+    if a.size == 0:
+        return Comparison(name, label, 0.0, 0.0, 0.0, tol)
+    scale = max(np.max(np.abs(a)), 1e-300)
+    return Comparison(name, label, float(np.max(np.abs(a))), float(np.max(np.abs(b))),
+                      float(np.max(np.abs(a - b)) / scale), tol)
+
+
+def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
+    """Observer gain files: gains and the linear observer (deterministic tuning of 4.4.3), the
+    certified observer r_max (bracket tolerance), and the structured-P verdict of Theorem 4.1."""
+    name = current.get("name", "?")
+    out = []
+    for k in sorted(set(golden.get("gains", {})) | set(current.get("gains", {}))):
+        out.append(_matrix_comparison(name, f"gain {k}", _flat(golden["gains"].get(k)),
+                                      _flat(current["gains"].get(k)), GAIN_RTOL))
+    for k in ("A", "B", "C", "D"):
+        out.append(_matrix_comparison(name, f"state_space {k}", golden["state_space"][k],
+                                      current["state_space"][k], GAIN_RTOL))
+    rtol = float(golden["rmax"].get("rtol", 1e-3))
+    out.append(_rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol))
+    gs = ((golden.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
+    cs = ((current.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
+    out.append(Comparison(name, f"structured_P status ({gs} -> {cs})", 1.0, 1.0 if gs == cs else 0.0,
+                          0.0 if gs == cs else float("inf"), 0.0))
+    return out
+
+
+def _flat(x):
+    """Gains stored as nested lists, possibly ragged-empty ([[], [], []]): as a float array."""
+    return np.array(x if x is not None else [], dtype=float)
+
+
+def compare_any(golden: dict, current: dict) -> list[Comparison]:
+    """Dispatch on the gain file's schema."""
+    if current.get("schema") == "dpdesign.observer-gains/1":
+        return compare_observer_documents(golden, current)
+    return compare_documents(golden, current)
+
+
+def load_golden(path: Path) -> dict:
+    return load_yaml(path, error=GainFileError, kind="golden gain file").data

@@ -1,0 +1,217 @@
+"""Numbers of the reproduction report: thesis Tables 6.1 and 6.2, the T_f
+sensitivity, and the Bode data of Fig. 6.1-6.2.  Compute only; writing and
+plotting live in :mod:`dpdesign.report` and :mod:`dpdesign.plots`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+from dpdesign.files.gainfile import GainFile
+from dpdesign.certify.norms import energy_to_peak, freqresp, hinf_hamiltonian
+from dpdesign.certify.rmax import RmaxSolver, naive_rmax
+from dpdesign.control.tuning import pole_placement, virtual_mass
+
+#: Published values, thesis Table 6.1 (r_max, deg/s, model scale) and Table 6.2
+#: (normalised to PID: L2-induced and energy-to-peak gains from w1 to x and tau1).
+THESIS = {
+    "cs2-pid": {"label": "Standard PID", "rmax_deg_s": 670.0,
+                "hinf_x": 1.0, "hinf_tau": 1.0, "e2p_x": 1.0, "e2p_tau": 1.0},
+    "cs2-afb-low": {"label": "Low AFB", "rmax_deg_s": 780.0,
+                    "hinf_x": 0.56, "hinf_tau": 0.95, "e2p_x": 0.56, "e2p_tau": 1.30},
+    "cs2-afb-high": {"label": "High AFB", "rmax_deg_s": 590.0,
+                     "hinf_x": 0.34, "hinf_tau": 0.92, "e2p_x": 0.33, "e2p_tau": 1.65},
+}
+
+TF_SWEEP_S = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 4.0)
+
+
+@dataclass
+class DesignNumbers:
+    name: str
+    ka_text: str
+    rmax_deg_s: float
+    rmax_upper_deg_s: float
+    rmax_rel_width: float
+    rmax_check_ok: bool
+    limit_deg_s: float
+    hinf_x: float
+    hinf_tau: float
+    e2p_x: float
+    e2p_tau: float
+    T_f_s: float | None
+    naive_raw_rmax_deg_s: float | None = None
+
+
+@dataclass
+class DesignSummary:
+    """Absolute numbers of one design for the method comparison (pole placement vs LMI)."""
+
+    name: str
+    method: str
+    vessel: str
+    rmax_deg_s: float
+    limit_deg_s: float
+    hinf: dict[str, float]
+    h2: dict[str, float]
+    slowest_pole_re: float
+    min_damping: float
+    max_abs_pole: float
+    lmi_bound: float | None = None
+    lmi_objective: str | None = None
+
+
+#: channels of the comparison table: (input, output, label)
+SUMMARY_CHANNELS = (("w_surge", "x", "w1->x"), ("w_surge", "tau_surge", "w1->tau1"),
+                    ("w_sway", "y", "w2->y"), ("w_yaw", "psi", "w3->psi"))
+
+
+@dataclass
+class ReportData:
+    baseline: str
+    designs: list[DesignNumbers]
+    tf_sweep: list[dict] = field(default_factory=list)
+    bode: dict = field(default_factory=dict)  # name -> {"w": ..., "x": (mag_db, phase), "tau": ...}
+    rtol: float = 1e-3
+    summaries: list[DesignSummary] = field(default_factory=list)
+    other_bode: dict = field(default_factory=dict)  # vessel name -> bode dict like ``bode``
+
+
+def _ka_text(gf: GainFile) -> str:
+    if gf.Ka.size == 0:
+        return "0"
+    tun = gf.doc.get("tuning") or {}
+    gam = tun.get("gain_fraction")
+    if gam is not None:
+        dofs = [int(np.argmax(row)) for row in gf.filter.Pi]
+        parts = [f"{g:g} m{d + 1}{d + 1}" for g, d in zip(gam, dofs)]
+        return "diag(" + ", ".join(parts) + ")"
+    return "custom"
+
+
+def _surge_norms(gf_cl) -> tuple[float, float, float, float]:
+    chx = gf_cl.channel("w_surge", "x")
+    cht = gf_cl.channel("w_surge", "tau_surge")
+    return (hinf_hamiltonian(chx.A, chx.B, chx.C).value, hinf_hamiltonian(cht.A, cht.B, cht.C).value,
+            energy_to_peak(chx.A, chx.B, chx.C), energy_to_peak(cht.A, cht.B, cht.C))
+
+
+def redesign_with_tf(gf: GainFile, T_f: float):
+    """The same pole-placement design (5.4.2) with another low-pass constant T_f."""
+    tun = gf.doc.get("tuning")
+    if not tun or tun.get("gain_fraction") is None or gf.filter.kind != "lowpass":
+        return None
+    measured = [int(np.argmax(row)) for row in gf.filter.Pi]
+    filt = AccelerationFilter.lowpass(T_f, measured)
+    Ka = np.zeros((3, len(measured)))
+    for k, i in enumerate(measured):
+        Ka[i, k] = tun["gain_fraction"][k] * gf.M[i, i]
+    M_a = virtual_mass(gf.M, Ka, filt.dc_gain, filt.Pi)
+    Ki = None if tun.get("Ki") is None else np.array(tun["Ki"], dtype=float)
+    Ki_bar = None if tun.get("Ki_bar") is None else np.array(tun["Ki_bar"], dtype=float)
+    pp = pole_placement(gf.M, gf.D, np.diag(tun["Omega_rad_s"]), np.diag(tun["Lambda"]), M_a, Ki=Ki, Ki_bar=Ki_bar)
+    return closed_loop(gf.M, gf.D, pp.Ki, pp.Kp, pp.Kd, Ka, filt, gf.G)
+
+
+def bode(cl, inp: str, out: str, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    ch = cl.channel(inp, out)
+    h = np.array([freqresp(ch.A, ch.B, ch.C, ch.D, wi)[0, 0] for wi in w])
+    return 20 * np.log10(np.abs(h)), np.rad2deg(np.unwrap(np.angle(h)))
+
+
+def summarize(g: GainFile, rmax_deg_s: float) -> DesignSummary:
+    """Absolute norms (Hamiltonian H-inf, Gramian H2) and pole statistics of one design."""
+    from dpdesign.certify.norms import h2
+
+    cl = g.closed_loop()
+    hinf, h2s = {}, {}
+    for inp, out, label in SUMMARY_CHANNELS:
+        ch = cl.channel(inp, out)
+        hinf[label] = hinf_hamiltonian(ch.A, ch.B, ch.C).value
+        h2s[label] = h2(ch.A, ch.B, ch.C)
+    p = cl.poles
+    damping = np.where(np.abs(p) > 0, -p.real / np.abs(p), 1.0)
+    lmi = (g.doc.get("lmi") or {}) if isinstance(g.doc.get("lmi"), dict) else {}
+    bounds = lmi.get("bounds") or {}
+    objective = lmi.get("objective") or (lmi.get("goals") or {}).get("objective")
+    bound = bounds.get(objective) if objective else None
+    return DesignSummary(g.name, str(g.doc.get("method", "")), str(g.doc["vessel"].get("name", "")), rmax_deg_s,
+                         g.yaw_rate_limit_deg_s, hinf, h2s, float(np.max(p.real)), float(np.min(damping)),
+                         float(np.max(np.abs(p))), bound, objective)
+
+
+def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sweep: bool = True,
+                   progress=None) -> ReportData:
+    """Recompute every number of the report from the gain files (nothing is copied).
+
+    Tables 6.1-6.2 and the Bode plots of Fig. 6.1-6.2 use the designs for the baseline's
+    vessel; every design (any vessel) enters the method comparison with absolute numbers.
+    """
+    if baseline is None:
+        pid = [g for g in gainfiles if g.Ka.size == 0 and g.doc.get("method") == "pole-placement"]
+        baseline = pid[0].name if pid else gainfiles[0].name
+    if baseline not in [g.name for g in gainfiles]:
+        raise ValueError(f"baseline '{baseline}' is not among the gain files {[g.name for g in gainfiles]}")
+    base_vessel = next(g for g in gainfiles if g.name == baseline).doc["vessel"].get("name")
+    others = [g for g in gainfiles if g.doc["vessel"].get("name") != base_vessel]
+    gainfiles = [g for g in gainfiles if g.doc["vessel"].get("name") == base_vessel]
+    if baseline is None:
+        pid = [g for g in gainfiles if g.Ka.size == 0]
+        baseline = pid[0].name if pid else gainfiles[0].name
+    # rows: baseline first, then the thesis's order, then the rest as given
+    order = list(THESIS)
+    gainfiles = sorted(gainfiles, key=lambda g: (g.name != baseline,
+                                                 order.index(g.name) if g.name in order else len(order)))
+    names = [g.name for g in gainfiles]
+    if baseline not in names:
+        raise ValueError(f"baseline '{baseline}' is not among the gain files {names}")
+    rows = []
+    w = np.logspace(-4, 2, 500)
+    bode_data = {"w": w}
+    rtol = min(g.rtol for g in gainfiles)
+    for g in gainfiles:
+        if progress:
+            progress(f"report: {g.name}: r_max and norms")
+        cl = g.closed_loop()
+        r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
+        hx, ht, ex, et = _surge_norms(cl)
+        naive = float(np.rad2deg(naive_rmax(cl.A, cl.S_T, g.rtol)[0])) if tf_sweep else None
+        rows.append(DesignNumbers(g.name, _ka_text(g), r.rmax_deg_s, r.upper_deg_s, r.bracket_rel_width,
+                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s, naive))
+        bode_data[g.name] = {"x": bode(cl, "w_surge", "x", w), "tau": bode(cl, "w_surge", "tau_surge", w)}
+    data = ReportData(baseline, rows, bode=bode_data, rtol=rtol)
+    rmax_of = {d.name: d.rmax_deg_s for d in rows}
+    for g in others:
+        if progress:
+            progress(f"report: {g.name}: r_max and norms ({g.doc['vessel'].get('name')})")
+        cl = g.closed_loop()
+        rmax_of[g.name] = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
+        vb = data.other_bode.setdefault(g.doc["vessel"].get("name"), {"w": np.logspace(-5, 1, 500)})
+        vb[g.name] = {"x": bode(cl, "w_surge", "x", vb["w"]), "tau": bode(cl, "w_surge", "tau_surge", vb["w"])}
+    data.summaries = [summarize(g, rmax_of[g.name]) for g in gainfiles + others]
+    if tf_sweep:
+        base = next(g for g in gainfiles if g.name == baseline)
+        bx, bt, bex, bet = _surge_norms(base.closed_loop())
+        for g in gainfiles:
+            if g.Ka.size == 0:
+                continue
+            for T_f in TF_SWEEP_S:
+                cl = redesign_with_tf(g, T_f)
+                if cl is None:
+                    break
+                if progress:
+                    progress(f"report: {g.name}: T_f = {T_f:g} s")
+                hx, ht, ex, et = _surge_norms(cl)
+                r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
+                data.tf_sweep.append({"design": g.name, "T_f_s": T_f, "hinf_x": hx / bx, "hinf_tau": ht / bt,
+                                      "e2p_x": ex / bex, "e2p_tau": et / bet, "rmax_deg_s": r.rmax_deg_s})
+    return data
+
+
+def ratios(data: ReportData) -> dict[str, dict[str, float]]:
+    base = next(d for d in data.designs if d.name == data.baseline)
+    return {d.name: {"hinf_x": d.hinf_x / base.hinf_x, "hinf_tau": d.hinf_tau / base.hinf_tau,
+                     "e2p_x": d.e2p_x / base.e2p_x, "e2p_tau": d.e2p_tau / base.e2p_tau}
+            for d in data.designs}

@@ -1,0 +1,97 @@
+"""Observer section of the report (thesis 4.4, Fig. 4.4): compute from observer gain files.
+
+Everything is recomputed from the linear observer stored in the gain file (state space
+at psi = 0, r = 0 with named inputs and outputs); the r_max certificate is re-verified
+when the file is loaded.  Writing and plotting are in :mod:`dpdesign.report`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity, fig44_data, notch_depth, notch_sensitivity
+
+
+class StateSpaceView:
+    """Frequency responses of the stored linear observer (the interface plotdata needs)."""
+
+    def __init__(self, doc: dict):
+        ss = doc["state_space"]
+        self.A = np.array(ss["A"], dtype=float)
+        self.B = np.array(ss["B"], dtype=float)
+        self.C = np.array(ss["C"], dtype=float)
+        self.D = np.array(ss["D"], dtype=float)
+        self.inputs = list(ss["inputs"])
+        self.outputs = list(ss["outputs"])
+
+    def response(self, inp: str, out: str, w: np.ndarray) -> np.ndarray:
+        i, o = self.inputs.index(inp), self.outputs.index(out)
+        n = self.A.shape[0]
+        b, c = self.B[:, i], self.C[o, :]
+        return np.array([c @ np.linalg.solve(1j * wk * np.eye(n) - self.A, b) + self.D[o, i] for wk in w])
+
+
+@dataclass
+class ObserverNumbers:
+    name: str
+    description: str
+    n_states: int
+    omega0_rad_s: float
+    rmax_deg_s: float
+    rmax_upper_deg_s: float
+    structured: str | None
+    notch_depths: dict[str, float]
+    passband_gain_01hz: float
+    fig44: Fig44Data
+    sensitivity: NotchSensitivity
+
+
+def observer_numbers(doc: dict) -> ObserverNumbers:
+    """Notch depth at the wave peak, pass-band gain at 0.1 Hz, Fig. 4.4 curves, sensitivity."""
+    view = StateSpaceView(doc)
+    w0 = float(doc["sea_state"]["omega0_rad_s"])
+    depths = {}
+    for inp, out in (("y_x", "x_hat"), ("y_y", "y_hat"), ("y_psi", "psi_hat"), ("y_udot", "udot_hat"),
+                     ("y_vdot", "vdot_hat")):
+        if inp in view.inputs and out in view.outputs:
+            depths[f"{inp}->{out}"] = notch_depth(view, inp, out, w0)
+    pass_gain = float(abs(view.response("y_x", "x_hat", np.array([2 * np.pi * 0.1]))[0]))
+    sp = (doc.get("consistent_observer") or {}).get("structured_P") or {}
+    structured = sp.get("classification") if sp.get("status") == "certified" else sp.get("status")
+    return ObserverNumbers(
+        name=doc["name"], description=doc.get("description", ""), n_states=len(view.A),
+        omega0_rad_s=w0, rmax_deg_s=float(doc["rmax"]["deg_s"]),
+        rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), structured=structured,
+        notch_depths=depths, passband_gain_01hz=pass_gain,
+        fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0))
+
+
+def render_observer_section(obs: list[ObserverNumbers]) -> str:
+    L = ["## Wave-filtering observers (thesis 4.4, Fig. 4.4)\n",
+         "| observer | states | wave peak w0 [rad/s] | notch depth at w0 (x, y, psi) | gain at 0.1 Hz | "
+         "observer r_max certified [deg/s] | structured P (Thm 4.1) |",
+         "|---|---:|---:|---|---:|---:|---|"]
+    for o in obs:
+        d = ", ".join(f"{o.notch_depths[k]:.2e}" for k in ("y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat")
+                      if k in o.notch_depths)
+        L.append(f"| {o.name} | {o.n_states} | {o.omega0_rad_s:.3f} | {d} | {o.passband_gain_01hz:.4f} | "
+                 f"{o.rmax_deg_s:.1f} | {o.structured or '—'} |")
+    L.append("")
+    L.append("The observer passes measured motion below about 0.1 Hz (gain at 0.1 Hz above) and removes it "
+             "at the wave peak 1/T_s = 1.33 Hz (notch depth, linear gain). Observer r_max is Theorem 4.2 "
+             "certified like the controller's; the structured-P verdict is Theorem 4.1 for the observer with "
+             "consistent wave model (4.3).\n")
+    for o in obs:
+        L.append(f"### {o.name}\n")
+        if o.description:
+            L.append(o.description + "\n")
+        e = o.sensitivity.period_error
+        m = o.sensitivity.magnitude_db
+        pick = [k for k in range(len(e)) if round(100 * e[k]) in (-10, -5, -2, 0, 2, 5, 10)]
+        L.append("Sensitivity of the notch to a wrong wave period (gain x -> x_hat at the true peak): "
+                 + ", ".join(f"{100 * e[k]:+.0f} %: {m[k]:.1f} dB" for k in pick) + ".\n")
+        L.append(f"![Fig. 4.4 {o.name}](observer_{o.name}_fig44.png)\n")
+        L.append(f"![notch sensitivity {o.name}](observer_{o.name}_notch.png)\n")
+    return "\n".join(L)
