@@ -27,7 +27,7 @@ from dpdesign.allocation.allocator import ThrustAllocator
 from dpdesign.allocation.baseline import GlobalAllocator
 from dpdesign.allocation.force import AllocationSettings, SectorAllocator
 from dpdesign.allocation.mapping import inscribed_sector_deg
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -45,7 +45,9 @@ from pathlib import Path
 
 
 from dpdesign.core.errors import DpdesignError
-from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, synthesize_lmi
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.control.lmi.plant import random_plant
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,7 +129,7 @@ def cybership(reps: int = 3) -> None:
     rows = []
     for _ in range(reps):
         t0 = time.perf_counter()
-        res = synthesize_lmi(spec)
+        res = synthesize_file(spec)
         total = time.perf_counter() - t0
         r = res.result
         rows.append((r.synthesis_s, r.certificate_s, total, r))

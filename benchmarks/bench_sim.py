@@ -22,7 +22,8 @@ sys.path.insert(0, str(ROOT))
 
 from dpdesign.files.gainfile import load_gain_file  # noqa: E402
 from dpdesign.sim.loop import simulate  # noqa: E402
-from dpdesign.sim.scenario import load_scenario  # noqa: E402
+from dpdesign.sim.scenario import EstimatorSettings  # noqa: E402
+from dpdesign.files.scenario_spec import load_scenario  # noqa: E402
 
 
 def main(argv: list[str]) -> None:
@@ -30,15 +31,15 @@ def main(argv: list[str]) -> None:
     gain = Path(args[0]) if args else ROOT / "tests/golden/cs2-afb-high.gains.yaml"
     scn = load_scenario(ROOT / "specs/scenarios/cs2-head-seas.yaml")
     if "--perfect" in argv:
-        scn = replace(scn, estimator="perfect")
+        scn = replace(scn, estimator=EstimatorSettings())
     gf = load_gain_file(gain)
     t0 = time.perf_counter()
     res = simulate(scn, gf, seed=0)
     wall = time.perf_counter() - t0
     n = res.n_steps
-    nc = n // scn.control_every
+    nc = n // scn.timing.control_every
     print(f"scenario {scn.name}: {scn.duration_s:g} s simulated, step {scn.step_s:g} s ({n} steps), "
-          f"control every {scn.control_every} steps ({nc} control steps); design {gf.name}; "
+          f"control every {scn.timing.control_every} steps ({nc} control steps); design {gf.name}; "
           f"estimator {res.meta['estimator']}; allocation fast path: {res.meta['fast_allocation']}")
     print(f"wall time {wall:.2f} s, real-time factor {scn.duration_s / wall:.0f}x (target >= 300x)")
     print(f"{'block':<12} {'total s':>8} {'us/step':>9} {'us/call':>9}")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from dpdesign.allocation.force import AllocationSettings
 from dpdesign.allocation.sweep import sway_power_sweep
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 v = load_vessel(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
 for layout in ("inward", "symmetric"):

@@ -13,9 +13,9 @@ CS2_CONTROLLERS = [SPECS / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb
 
 @pytest.fixture(scope="session")
 def cs2_results():
-    from dpdesign.pipeline.synth import synthesize
+    from dpdesign.pipeline.synth import synthesize_file
 
-    return {p.stem: synthesize(p) for p in CS2_CONTROLLERS}
+    return {p.stem: synthesize_file(p) for p in CS2_CONTROLLERS}
 
 
 @pytest.fixture(scope="session")

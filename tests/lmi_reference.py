@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from dpdesign.control.lmi import LtiPlant, dp_plant
+from dpdesign.control.lmi.plant import LtiPlant, dp_plant
 
 
 def _game_ok(A, B, E, C, D, g) -> bool:

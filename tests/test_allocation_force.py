@@ -13,7 +13,7 @@ from dpdesign.allocation.baseline import GlobalAllocator
 from dpdesign.allocation.force import MODE_AXIS, MODE_EDGE, AllocationSettings, SectorAllocator
 
 ROOT = Path(__file__).resolve().parents[1]
-from dpdesign.modelling.vessel import load_vessel  # noqa: E402
+from dpdesign.files.vessel_spec import load_vessel  # noqa: E402
 
 CS2 = load_vessel(ROOT / "specs" / "vessels" / "cybership2.yaml")
 STERN = load_vessel(ROOT / "tests" / "data" / "vessel_stern_tunnel.yaml")

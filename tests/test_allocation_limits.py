@@ -9,7 +9,7 @@ import pytest
 from dpdesign.allocation.allocator import ThrustAllocator
 from dpdesign.allocation.force import AllocationSettings
 from dpdesign.allocation.limits import bisect_scale
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 CS2 = load_vessel(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
 WMAX = np.array([20.0, 20.0, 60.0])

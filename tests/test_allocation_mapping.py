@@ -7,7 +7,7 @@ import pytest
 
 from dpdesign.allocation.actuators import actuator_model
 from dpdesign.allocation.mapping import device_force, forward_forces, inverse_device, inverse_map
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 CS2 = load_vessel(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
 PORT = CS2.thrusters[0]

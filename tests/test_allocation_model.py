@@ -11,7 +11,7 @@ from dpdesign.allocation.actuators import actuator_model, sector_domain
 from dpdesign.allocation.force import AllocationSettings, SectorAllocator
 from dpdesign.allocation.mapping import inscribed_sector_deg
 from dpdesign.core.errors import SpecError
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 CS2 = load_vessel(ROOT / "specs" / "vessels" / "cybership2.yaml")

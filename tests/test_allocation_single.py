@@ -14,7 +14,7 @@ import pytest
 from dpdesign.allocation.allocator import ThrustAllocator
 from dpdesign.allocation.fast import SingleForce, SinglePoint
 from dpdesign.allocation.force import AllocationSettings
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 CS2 = load_vessel(ROOT / "specs" / "vessels" / "cybership2.yaml")

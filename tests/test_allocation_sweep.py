@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dpdesign.allocation.sweep import sway_power_sweep
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 CS2 = load_vessel(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
 

@@ -13,16 +13,17 @@ import yaml
 from scipy.integrate import solve_ivp
 from typer.testing import CliRunner
 
-from dpdesign.control.backstepping import (BacksteppingLaw, backstepping_from_spec, closed_loop_matrix, lyapunov)
+from dpdesign.control.backstepping import BacksteppingLaw, closed_loop_matrix, design_backstepping, lyapunov
 from dpdesign.cli import app
-from dpdesign.control.pole_placement import design_from_spec
+from dpdesign.control.pole_placement import design_pole_placement
+from dpdesign.files.specs import read_spec
 from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.files.gainfile import load_gain_file, write_gain_file
 from dpdesign.modelling.kinematics import S
 from dpdesign.sim.controller import BacksteppingController, DiscreteController, make_controller
 from dpdesign.sim.loop import simulate
-from dpdesign.sim.scenario import load_scenario
-from dpdesign.pipeline.synth import synthesize_any
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.pipeline.synth import synthesize_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "controllers" / "cs2-backstepping.yaml"
@@ -54,13 +55,13 @@ def _spec(tmp_path: Path, params: dict, vessel: Path | None = None, name: str = 
 
 @pytest.fixture(scope="module")
 def cs2_bs():
-    return backstepping_from_spec(SPEC)
+    return design_backstepping(read_spec(SPEC))
 
 
 @pytest.fixture(scope="module")
 def bs_gainfile(tmp_path_factory):
     d = tmp_path_factory.mktemp("bs")
-    return write_gain_file(d / "cs2-backstepping.gains.yaml", synthesize_any(SPEC).document)
+    return write_gain_file(d / "cs2-backstepping.gains.yaml", synthesize_file(SPEC).document)
 
 
 # -- (5.89)-(5.91) ---------------------------------------------------------------------------------
@@ -69,7 +70,7 @@ def test_r0_gains_equal_589_591_by_hand(tmp_path):
     """Closed form for diagonal data, A = Delta2^-1 Delta1 = 0.25 I:
     Ki_ii = (d + c2) a - m a l, Kp_ii = delta2 + (d + c2) c12 + m a, Kd_ii = c2 + m c12,
     dKi/dr = M A S^T, dKp/dr = M C12 S^T."""
-    d = backstepping_from_spec(_spec(tmp_path, HAND))
+    d = design_backstepping(read_spec(_spec(tmp_path, HAND)))
     assert np.allclose(d.Ki0, np.diag([2 * 0.25 - 2 * 0.25 * 0.1, 3 * 0.25 - 3 * 0.25 * 0.1, 1 * 0.25 - 0.25 * 0.2]),
                        rtol=0, atol=1e-14)
     assert np.allclose(d.Ki0, np.diag([0.45, 0.675, 0.2]), rtol=0, atol=1e-14)
@@ -91,7 +92,7 @@ def test_r0_gains_equal_589_591_by_hand(tmp_path):
 def test_matching_rule_reproduces_cs2_pid(cs2_bs):
     """cs2-pid (thesis (6.1)-(6.3)): Kp = M Omega^2, Kd = 2 M Omega - D_L, Ki = 0.02 I, with the
     Table E.1 model; the matched r = 0 gains equal it to 1e-12 (relative, max-abs)."""
-    pid = design_from_spec(PID_SPEC)
+    pid = design_pole_placement(read_spec(PID_SPEC))
     assert np.allclose(np.diag(pid.Kp), [25.8 * 1.44, 33.8 * 0.49, 2.76 * 0.64], rtol=1e-12)
     assert np.allclose(pid.Kd, [[59.92, 0, 0], [0, 40.32, -0.1], [0, -0.1, 3.916]], rtol=1e-12)
     for mine, theirs in ((cs2_bs.Ki0, pid.Ki), (cs2_bs.Kp0, pid.Kp), (cs2_bs.Kd, pid.Kd)):
@@ -117,7 +118,7 @@ def test_matching_rule_reproduces_cs2_pid(cs2_bs):
 def test_refuses_specs_violating_theorem_5_5(tmp_path, key, value, fragment):
     spec = _spec(tmp_path, {**HAND, key: value})
     with pytest.raises(SpecError) as ei:
-        backstepping_from_spec(spec)
+        design_backstepping(read_spec(spec))
     assert ei.value.key == f"parameters.{key}" and fragment in ei.value.message
     res = runner.invoke(app, ["synth", str(spec), "-o", str(tmp_path / "out")])
     assert res.exit_code == 2
@@ -131,7 +132,7 @@ def test_refuses_match_and_parameters_together(tmp_path):
     doc["match"] = {"pid_spec": str(PID_SPEC), "Lambda": [0.01, 0.01, 0.01]}
     spec.write_text(yaml.safe_dump(doc))
     with pytest.raises(SpecError, match="exactly one of the keys 'parameters' and 'match'"):
-        backstepping_from_spec(spec)
+        design_backstepping(read_spec(spec))
 
 
 # -- UGES, Appendix B.2 ----------------------------------------------------------------------------
@@ -146,7 +147,7 @@ def test_lyapunov_derivative_negative_for_any_yaw_rate(cs2_bs, tmp_path):
     random states and yaw rates; the other sign of either yaw-rate term of (5.89)-(5.90), or
     S^T C12 for C12 S^T, breaks the identity (the reading of the garbled equations)."""
     rng = np.random.default_rng(5)
-    hand = backstepping_from_spec(_spec(tmp_path, HAND)).law
+    hand = design_backstepping(read_spec(_spec(tmp_path, HAND))).law
     for law in (cs2_bs.law, hand, _fast_law(cs2_bs.M, cs2_bs.D_L)):
         ly = lyapunov(law)
         TQT = ly.T.T @ ly.Q @ ly.T

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
-from dpdesign.control.lmi import synthesize_lmi
+from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.certify.norms import hinf_hamiltonian, hinf_sweep
 from dpdesign.certify.rmax import RmaxSolver
 
@@ -21,7 +21,7 @@ SPECS = {"cs2": str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml"),
 
 @pytest.fixture(scope="module", params=sorted(SPECS))
 def design(request):
-    return request.param, synthesize_lmi(SPECS[request.param])
+    return request.param, synthesize_file(SPECS[request.param])
 
 
 def test_every_promise_holds(design):

@@ -9,7 +9,11 @@ import yaml
 
 import dpdesign.control.lmi.synthesis as synthesis
 from dpdesign.core.errors import InfeasibleError, NumericalError, SpecError
-from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, LtiPlant, half_plane, synthesize_lmi
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.control.lmi.regions import half_plane
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.core.solvers import SolveOutcome
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
@@ -96,7 +100,7 @@ def _write(tmp_path, doc):
 ])
 def test_ill_posed_lti_specs(tmp_path, patch, key, expected):
     with pytest.raises(SpecError) as ei:
-        synthesize_lmi(_write(tmp_path, {**LTI, **patch}))
+        synthesize_file(_write(tmp_path, {**LTI, **patch}))
     assert ei.value.exit_code == 2
     assert expected in ei.value.message
     if key is not None:
@@ -108,13 +112,13 @@ def test_ill_posed_dp_spec(tmp_path):
     doc["vessel"] = str(ROOT / "specs/vessels/cybership2.yaml")
     doc["performance"]["hinf"]["tau_surgee"] = 1.0
     with pytest.raises(SpecError) as ei:
-        synthesize_lmi(_write(tmp_path, doc))
+        synthesize_file(_write(tmp_path, doc))
     assert ei.value.key == "performance.hinf.tau_surgee" and "did you mean 'tau_surge'" in ei.value.message
 
 
 def test_lti_plant_spec_document(tmp_path):
     """Mass-spring-damper, H2 = LQR optimum (Riccati), document holds K and the closed loop."""
-    res = synthesize_lmi(_write(tmp_path, {**LTI, "design": {"objective": "h2"}}))
+    res = synthesize_file(_write(tmp_path, {**LTI, "design": {"objective": "h2"}}))
     A, B, C, D = (np.array(LTI[k]) for k in ("A", "B_u", "C_z", "D_zu"))
     ref = h2_riccati_optimum(A, B, np.array(LTI["B_w"]), C, D)
     s = res.summary()

@@ -4,7 +4,8 @@ re-check and the independent closed-loop certificate decide what is certified.""
 
 import numpy as np
 
-from dpdesign.control.lmi import DesignGoals, LmiSynthesizer
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
 from dpdesign.control.lmi.plant import random_plant
 from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES
 

@@ -7,7 +7,8 @@ from dataclasses import replace
 
 import pytest
 
-from dpdesign.control.lmi import DesignGoals, LmiSynthesizer
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
 from dpdesign.certify.norms import h2, hinf_hamiltonian
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum

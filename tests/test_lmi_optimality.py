@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from dpdesign.core.errors import InfeasibleError
-from dpdesign.control.lmi import DesignGoals, LmiSynthesizer
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
 from dpdesign.certify.norms import h2, hinf_hamiltonian
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum

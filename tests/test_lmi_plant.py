@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
-from dpdesign.control.lmi import dp_plant
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.control.lmi.plant import dp_plant
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 

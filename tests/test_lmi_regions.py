@@ -5,8 +5,11 @@ import numpy as np
 import pytest
 
 from dpdesign.modelling.kinematics import S_T
-from dpdesign.control.lmi import DesignGoals, LmiSynthesizer, LtiPlant, disk, half_plane, horizontal_strip, min_damping
-from dpdesign.control.lmi import vertical_strip
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.control.lmi.regions import disk, half_plane, horizontal_strip, min_damping
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.regions import vertical_strip
 from dpdesign.control.lmi.regions import check_poles
 from dpdesign.certify.rmax import RmaxSolver
 

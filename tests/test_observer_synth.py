@@ -8,11 +8,12 @@ import pytest
 import yaml
 
 from dpdesign.core.errors import GainFileError
-from dpdesign.observer import synthesize_observer
+from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.observer.consistent import check_structured
-from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, load_observer_gain_file, write_observer_gain_file
+from dpdesign.files.gainfile import write_gain_file
+from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, load_observer_gain_file
 from dpdesign.observer.plotdata import fig44_data, notch_depth, notch_sensitivity
-from dpdesign.report.observer_figures import plot_fig44
+from dpdesign.report.figures import fig44_png
 from dpdesign.observer.tuning import h_d
 from dpdesign.certify.rmax import check_certificate, frozen_rate_bound
 
@@ -22,14 +23,14 @@ W0 = 2 * np.pi / 0.75
 
 @pytest.fixture(scope="module", params=["cs2-position", "cs2-imu"])
 def synth(request):
-    return synthesize_observer(SPECS / f"{request.param}.yaml")
+    return synthesize_file(SPECS / f"{request.param}.yaml")
 
 
 def test_shipped_free_gains_keep_the_notch(synth):
-    sysm = synth.design.system
+    sysm = synth.inner.design.system
     w = np.logspace(np.log10(W0 / 5), np.log10(100 * W0), 121)
     for k, (inp, out) in enumerate((("y_x", "x_hat"), ("y_y", "y_hat"), ("y_psi", "psi_hat"))):
-        d = synth.design.tuning.position[k]
+        d = synth.inner.design.tuning.position[k]
         ref = h_d(w, d.omega0_rad_s, d.zeta, d.delta, d.omega_c_rad_s, d.p)
         rel = np.abs(sysm.response(inp, out, w) - ref) / np.abs(ref)
         assert rel.max() < 1e-2
@@ -40,24 +41,24 @@ def test_shipped_free_gains_keep_the_notch(synth):
 
 
 def test_observer_rmax_certificate_reverifies(synth):
-    r = synth.rmax
-    sysm = synth.design.system
+    r = synth.inner.rmax
+    sysm = synth.inner.design.system
     chk = check_certificate(sysm.A, sysm.S_z, r.P, r.rmax_rad_s)
     assert chk.ok
-    assert r.rmax_deg_s > synth.design.spec.vessel.yaw_rate_limit_deg_s
+    assert r.rmax_deg_s > synth.inner.design.spec.vessel.yaw_rate_limit_deg_s
     assert r.upper_rad_s >= r.rmax_rad_s
     # the frozen-rate bound is an independent upper bound on any certified r_max
     assert frozen_rate_bound(sysm.A, sysm.S_z, 1e-3, 1e9) >= r.rmax_rad_s
 
 
 def test_structured_p_certificate(synth):
-    st = synth.structured
+    st = synth.inner.structured
     assert st.status == "certified"
-    A0, A1 = synth.consistent.error_dynamics()
-    chk = check_structured(A0, A1, synth.consistent.n_earth, st.P, st.yaw_rates_rad_s)
+    A0, A1 = synth.inner.consistent.error_dynamics()
+    chk = check_structured(A0, A1, synth.inner.consistent.n_earth, st.P, st.yaw_rates_rad_s)
     assert chk["res_commute"] <= 1e-9 and chk["res_P12"] <= 1e-9
     assert chk["lambda_min_P"] > 0 and max(chk["lambda_max"]) < 0
-    if synth.design.spec.sensors.n_y3:
+    if synth.inner.design.spec.sensors.n_y3:
         assert st.classification.startswith("USGES") and len(st.yaw_rates_rad_s) == 2
         assert np.any(A1)
     else:
@@ -65,13 +66,13 @@ def test_structured_p_certificate(synth):
 
 
 def test_gain_file_round_trip_and_tamper(synth, tmp_path):
-    p = write_observer_gain_file(tmp_path / "obs.yaml", synth.document)
-    doc = load_observer_gain_file(p)
-    assert doc["schema"] == OBSERVER_GAINS_SCHEMA and doc["_rmax_check"].ok
-    ss = doc["state_space"]
+    p = write_gain_file(tmp_path / "obs.yaml", synth.document)
+    gf = load_observer_gain_file(p)
+    assert gf.doc["schema"] == OBSERVER_GAINS_SCHEMA and gf.rmax_check.ok
+    ss = gf.doc["state_space"]
     assert ss["inputs"][:3] == ["y_x", "y_y", "y_psi"] and ss["outputs"][-1] == "b_psi_hat"
     A = np.array(ss["A"])
-    assert np.allclose(A, synth.design.system.A)
+    assert np.allclose(A, synth.inner.design.system.A)
     raw = yaml.safe_load(p.read_text())
     raw["rmax"]["rad_s"] *= 10  # claim more than the certificate proves
     bad = tmp_path / "bad.yaml"
@@ -81,17 +82,16 @@ def test_gain_file_round_trip_and_tamper(synth, tmp_path):
 
 
 def test_fig44_and_sensitivity_data(synth, tmp_path):
-    sysm = synth.design.system
+    sysm = synth.inner.design.system
     fd = fig44_data(sysm, n=60)
     assert set(fd.panels) >= {"position", "heading", "velocity"}
-    assert ("acceleration" in fd.panels) == bool(synth.design.spec.sensors.n_y3)
+    assert ("acceleration" in fd.panels) == bool(synth.inner.design.spec.sensors.n_y3)
     # low frequencies pass (0 dB below 0.1 Hz in Fig. 4.4)
     north = fd.panels["position"][0]
     assert abs(north.magnitude_db[0]) < 0.5
     ns = notch_sensitivity(sysm, "y_x", "x_hat", 0.75, np.array([-0.05, 0.0, 0.05]))
-    d = synth.design.tuning.position[0]
+    d = synth.inner.design.tuning.position[0]
     ref = np.abs(h_d(2 * np.pi / (0.75 * (1 + ns.period_error)), d.omega0_rad_s, d.zeta, d.delta,
                      d.omega_c_rad_s, d.p))
     np.testing.assert_allclose(ns.magnitude, ref, rtol=1e-2)
-    png = plot_fig44(fd, tmp_path / "fig44.png", 1 / 0.75)
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert fig44_png(fd, 1 / 0.75)[:8] == b"\x89PNG\r\n\x1a\n"

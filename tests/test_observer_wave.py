@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from dpdesign.observer.wave import fit_jonswap, jonswap, make_wave_model, section_polynomial
+from dpdesign.modelling.spectra import fit_jonswap, jonswap
+from dpdesign.observer.wave import make_wave_model, section_polynomial
 
 
 @pytest.mark.parametrize("order", [2, 4])

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dpdesign.pipeline.regress import RESOLUTION_LIMITED_SHORTFALL, _rmax_comparison, lmi_promises, resolution_limited
+from dpdesign.pipeline.regress import RESOLUTION_LIMITED_SHORTFALL, rmax_comparison, lmi_promises, resolution_limited
 
 NUMERICAL = "not certified (numerical: solver failure or inaccurate result after rescaling and fall-back)"
 BELOW = "not certified (solver margin below the float64 verification resolution)"
@@ -36,7 +36,7 @@ def test_resolution_limited_reasons():
     (_doc(625.0, DECIDED), _doc(0.45 * 625.0, BELOW), False),
 ])
 def test_one_sided_when_a_bracket_ended_on_resolution(golden, current, ok):
-    c = _rmax_comparison("d", golden, current, 3e-3)
+    c = rmax_comparison("d", golden, current, 3e-3)
     assert c.ok is ok
     assert c.tol == RESOLUTION_LIMITED_SHORTFALL and "one-sided" in c.quantity
     assert c.rel_diff == pytest.approx(max(0.0, 1 - current["deg_s"] / golden["deg_s"]))
@@ -45,7 +45,7 @@ def test_one_sided_when_a_bracket_ended_on_resolution(golden, current, ok):
 @pytest.mark.parametrize("current,ok", [(625.0 * (1 + 2.9e-3), True), (625.0 * (1 - 2.9e-3), True),
                                         (625.0 * (1 + 3.1e-3), False), (625.0 * (1 - 3.1e-3), False)])
 def test_two_sided_when_both_brackets_decided(current, ok):
-    c = _rmax_comparison("d", _doc(625.0, DECIDED), _doc(current, PARTIAL), 3e-3)
+    c = rmax_comparison("d", _doc(625.0, DECIDED), _doc(current, PARTIAL), 3e-3)
     assert c.quantity == "rmax_deg_s" and c.ok is ok
 
 

@@ -14,7 +14,8 @@ from dpdesign.cli import app
 from dpdesign.files.gainfile import load_gain_file
 from dataclasses import replace
 
-from dpdesign.report.simulation import in_loop_norms, load_simulation, loop_observer, render_simulation_section
+from dpdesign.files.sim_results import load_simulation
+from dpdesign.report.simulation import in_loop_norms, render_simulation_section
 from dpdesign.core.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -172,7 +173,7 @@ def test_in_loop_rows_put_the_baseline_first_and_skip_backstepping():
     from dpdesign.files.observer_gains import load_observer_gain_file
 
     path = GOLDEN / "cs2-imu-dp.gains.yaml"
-    obs = loop_observer(load_observer_gain_file(path), path)
+    obs = load_observer_gain_file(path)
     rows = in_loop_norms(gfs, [obs], baseline="cs2-pid")
     assert [r.design for r in rows] == ["cs2-pid", "cs2-afb-high"]
     # the state-feedback column is Table 6.2's w1 -> x H-inf of the same design

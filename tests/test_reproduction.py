@@ -3,7 +3,8 @@
 import pytest
 
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.report.controllers import THESIS, compute_report, ratios
+from dpdesign.report.controllers import compute_report, ratios
+from dpdesign.report.thesis import THESIS
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ import pytest
 import dpdesign.certify.rmax as rmax_mod
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.modelling.kinematics import S_T as make_S_T
-from dpdesign.certify.rmax import RmaxSolver, _MarginProblem, polished_rate
+from dpdesign.certify.rmax import RmaxSolver, CvxpyMarginProblem, polished_rate
 from dpdesign.certify.scaling import commuting_balance, similarity
 from dpdesign.core.solvers import SolveOutcome
 
@@ -60,7 +60,7 @@ def test_tightness_above_bracket_is_not_certifiable(cs2_results):
     res = RmaxSolver().solve(cl.A, cl.S_T)
     d = commuting_balance(cl.A, cl.S_T)
     As = similarity(cl.A, d)
-    prob = _MarginProblem(As, cl.S_T)
+    prob = CvxpyMarginProblem(As, cl.S_T)
     r = res.upper_rad_s * 1.005
     out, Ps, s = prob.solve(r, "CLARABEL")
     assert out.status == "optimal"
@@ -116,7 +116,7 @@ def test_direct_solver_failure_falls_back(monkeypatch, cs2_results):
 def test_total_solver_failure_is_reported_not_hidden(monkeypatch, cs2_results):
     cl = cs2_results["cs2-pid"].design.closed_loop
     monkeypatch.setattr(rmax_mod.DirectMarginProblem, "solve", lambda self, r: ("solver_error", None, None))
-    monkeypatch.setattr(rmax_mod._MarginProblem, "solve",
+    monkeypatch.setattr(rmax_mod.CvxpyMarginProblem, "solve",
                         lambda self, r, solver: (SolveOutcome(solver, "solver_error", None, "boom"), None, None))
     res = RmaxSolver().solve(cl.A, cl.S_T)
     # only the Lyapunov certificate remains: still a verified lower bound, flagged as numerical trouble
@@ -162,7 +162,7 @@ def test_direct_formulation_agrees_with_cvxpy(cs2_results):
     As = similarity(cl.A, d)
     for r in (2.0, 9.0):
         st, P1, s1 = DirectMarginProblem(As, cl.S_T).solve(r)
-        out, P2, s2 = _MarginProblem(As, cl.S_T).solve(r, "CLARABEL")
+        out, P2, s2 = CvxpyMarginProblem(As, cl.S_T).solve(r, "CLARABEL")
         assert st == "optimal" and out.status == "optimal"
         assert s1 == pytest.approx(s2, rel=2e-4, abs=1e-8)  # solver tolerance 1e-8
         st3, P3, s3 = DirectMarginProblem(As, cl.S_T, cl.mirror).solve(r)

@@ -23,13 +23,16 @@ import numpy as np
 import pytest
 
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.sim.estimators import LinearObserverEstimator, foh, observer_matrices_from_spec
+from dpdesign.files.observer_spec import observer_matrices_from_spec
+from dpdesign.sim.estimators import LinearObserverEstimator, foh
 from dpdesign.sim.loop import simulate
+from dpdesign.sim.scenario import Sensors
 from dpdesign.modelling.plant import PlantDynamics, plant_model
-from dpdesign.sim.scenario import load_scenario
-from dpdesign.sim.sensors import GRAVITY, Imu, ImuSpec, PositionSensorSpec
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.modelling.constants import GRAVITY
+from dpdesign.sim.sensors import Imu, ImuSpec, PositionSensorSpec
 from dpdesign.modelling.waves import wave_components, wave_motion
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS_SPEC = ROOT / "specs" / "observers" / "cs2-imu.yaml"
@@ -103,9 +106,9 @@ def test_constant_disturbance_steady_state_is_exact_in_the_earth_frame(mats):
 
 
 def _waves(head, n, seed=3):
-    comp = wave_components(head.sea, np.random.default_rng([seed, 0x5EA]), head.n_components)
+    comp = wave_components(head.waves.sea, np.random.default_rng([seed, 0x5EA]), head.waves.n_components)
     t = np.arange(n) * H
-    return comp, wave_motion(comp, head.response, 0.0, t)
+    return comp, wave_motion(comp, head.waves.response, 0.0, t)
 
 
 def _predicted(mats, head, comp, n):
@@ -119,7 +122,7 @@ def _predicted(mats, head, comp, n):
     out = [mats.outputs.index(o) for o in ("x_hat", "u_hat", "udot_hat")]
     C, D = mats.C[out], mats.D[out]
     ix, ia = mats.inputs.index("y_x"), mats.inputs.index("y_udot")
-    g = head.response.gains(0.0)["surge"]
+    g = head.waves.response.gains(0.0)["surge"]
     t = np.arange(n) * H
     y = np.zeros((n, 3))
     I = np.eye(Phi.shape[0])
@@ -202,7 +205,7 @@ def test_dynamic_gravity_compensation_leaves_only_the_vru_correction(head):
     ax = np.array([imu.measure(k, wm.acc[k, 0], 0.0, wm.vel[k, 0], 0.0, 0.0, 0.0, wm.pos[k, 4])[0]
                    for k in range(n)])
     e = (ax - wm.acc[:, 0])[int(100 / H):]
-    g = head.response.gains(0.0)["surge"]
+    g = head.waves.response.gains(0.0)["surge"]
     kc = spec.k_c
     pred = math.sqrt(sum(0.5 * (abs(kc / (1j * w + kc)) * g * a * w * w) ** 2
                          for w, a in zip(comp.omega, comp.amplitude)))
@@ -214,7 +217,8 @@ def test_estimation_error_does_not_depend_on_the_controller(mats, head, cs2_gain
     """Separation (5.4.3): the observer fed the produced thrust has the same error with the PID and
     the high-gain AFB controller (noise-free sensors, truth plant, rate-limited thrusters), although
     the two demand very different thrust."""
-    scn = replace(head, duration_s=300.0, position=PositionSensorSpec(), imu=ImuSpec(), thrust_input="produced")
+    scn = replace(head, duration_s=300.0, sensors=Sensors(PositionSensorSpec(), ImuSpec()),
+                  estimator=replace(head.estimator, thrust_input="produced"))
     out = {}
     for name in ("cs2-pid", "cs2-afb-high"):
         r = simulate(scn, load_gain_file(cs2_gainfiles[name]), seed=1, estimator=LinearObserverEstimator(mats, H))

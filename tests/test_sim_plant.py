@@ -11,10 +11,10 @@ from dpdesign.allocation.mapping import forward_tau
 from dpdesign.core.errors import SpecError
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.loop import simulate
-from dpdesign.modelling.plant import PlantDynamics, PlantModel, parse_truth_model, plant_model
-from dpdesign.sim.scenario import load_scenario
+from dpdesign.modelling.plant import PlantDynamics, PlantModel, plant_model
+from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.sim.thrusters import RateLimits, ThrusterBank
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 TRUTH = ROOT / "specs/vessels/cybership2-truth.yaml"
@@ -58,7 +58,7 @@ def test_linear_surge_position_matches_matrix_exponential():
 
 
 def test_truth_model_inertia_and_damping_equal_guide_section_5():
-    tm = parse_truth_model(load_vessel(TRUTH))
+    tm = load_vessel(TRUTH).truth_model
     M_guide = np.array([[25.8, 0, 0], [0, 33.8, 1.0948], [0, 1.0948, 2.76]])
     assert np.allclose(tm.M, M_guide, atol=1e-12)
     # D(0) = -[[X_u, 0, 0], [0, Y_v, Y_r], [0, N_v, N_r]], not symmetric (GUIDE section 5)
@@ -113,7 +113,7 @@ def test_truth_model_bad_key_is_refused(tmp_path):
     f = tmp_path / "v.yaml"
     f.write_text(text)
     with pytest.raises(SpecError) as e:
-        parse_truth_model(load_vessel(f))
+        load_vessel(f)
     assert e.value.key == "truth_model.damping.Y_absrr" and "Y_absr_r" in e.value.found
 
 
@@ -121,7 +121,7 @@ def test_truth_model_asymmetric_added_mass_is_refused(tmp_path):
     f = tmp_path / "v.yaml"
     f.write_text(TRUTH.read_text().replace("N_vdot: 0.0", "N_vdot: -0.5"))
     with pytest.raises(SpecError) as e:
-        parse_truth_model(load_vessel(f))
+        load_vessel(f)
     assert e.value.key == "truth_model.added_mass.N_vdot"
 
 

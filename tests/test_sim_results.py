@@ -20,7 +20,7 @@ import pytest
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.metrics import energy_series, indicators, power_fractions, run_metrics, table_63
-from dpdesign.sim.scenario import load_scenario
+from dpdesign.files.scenario_spec import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
@@ -70,9 +70,9 @@ def test_table_63_in_kind_with_the_observer_in_the_loop(head_seas_short):
 
 def test_fig_714_peak_power_falls_with_the_rudder_sector():
     scn = load_scenario(SCN / "cs2-sway-step.yaml")
-    scn = replace(scn, duration_s=30.0, alpha_max_deg=(0.0, 32.0))
+    scn = replace(scn, duration_s=30.0, allocation=replace(scn.allocation, alpha_max_deg=(0.0, 32.0)))
     gains = load_gain_file(SCN / "gains" / "cs2-sway-step-pd.gains.yaml")
-    ms = [run_metrics(simulate(scn, gains, 0, a), 0.0) for a in scn.alpha_max_deg]
+    ms = [run_metrics(simulate(scn, gains, 0, a), 0.0) for a in scn.allocation.alpha_max_deg]
     pw = power_fractions(ms, 0.0)
     frac = pw[ms[1].label]
     mains = [k for k in frac if k != "bow"]

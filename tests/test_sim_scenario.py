@@ -10,7 +10,7 @@ from dpdesign.cli import app
 from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.loop import check_gains_match
-from dpdesign.sim.scenario import load_scenario
+from dpdesign.files.scenario_spec import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 SWAY = ROOT / "specs/scenarios/cs2-sway-step.yaml"
@@ -32,11 +32,11 @@ def _base():
 
 def test_shipped_scenarios_load_with_thesis_values():
     h = load_scenario(HEAD)
-    assert (h.sea.Hs_m, h.sea.Tp_s, h.sea.gamma, h.duration_s, h.duration_s - h.analysis_start_s) == \
+    assert (h.waves.sea.Hs_m, h.waves.sea.Tp_s, h.waves.sea.gamma, h.duration_s, h.duration_s - h.analysis_start_s) == \
         (0.02, 0.75, 3.3, 1800.0, 1200.0)   # thesis 6.3.1
     s = load_scenario(SWAY)
-    assert s.alpha_max_deg == (0.0, 10.0, 20.0, 32.0) and s.r_o_mN == 1.5   # (7.55)-(7.56)
-    assert s.setpoints[-1].eta[1] == 0.30
+    assert s.allocation.alpha_max_deg == (0.0, 10.0, 20.0, 32.0) and s.allocation.r_o_mN == 1.5   # (7.55)-(7.56)
+    assert s.reference.setpoints[-1].eta[1] == 0.30
     gf = load_gain_file(PD)   # (7.53)-(7.54)
     assert gf.Kp.diagonal().tolist() == [0.5, 0.8, 0.5] and gf.Kd.diagonal().tolist() == [8, 6, 1]
     assert not gf.Ki.any()

@@ -8,9 +8,10 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
-from dpdesign.control.pole_placement import design_from_spec
+from dpdesign.control.pole_placement import design_pole_placement
+from dpdesign.files.specs import read_spec
 from dpdesign.core.errors import SpecError
-from dpdesign.modelling.vessel import load_vessel
+from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 VESSEL = ROOT / "specs" / "vessels" / "cybership2.yaml"
@@ -161,7 +162,7 @@ def test_shipped_vessel_matches_table_e1():
 
 
 def test_pole_placement_gains_follow_eq_5_59_to_5_61():
-    d = design_from_spec(CTRL)
+    d = design_pole_placement(read_spec(CTRL))
     M, D = d.vessel.M, d.vessel.D
     Om, Lam = np.diag([1.2, 0.7, 0.8]), np.eye(3)
     Ma = M + np.diag([0.78 * M[0, 0], 0.0, 0.0])
@@ -174,6 +175,6 @@ def test_pole_placement_gains_follow_eq_5_59_to_5_61():
 def test_api_raises_spec_error_with_key_path(tmp_path):
     vp, cp = write_pair(tmp_path, ctrl_edit=lambda c: setkey(c, "tuning.Omega_rad_s", "fast"))
     with pytest.raises(SpecError) as ei:
-        design_from_spec(cp)
+        design_pole_placement(read_spec(cp))
     assert ei.value.key == "tuning.Omega_rad_s"
     assert ei.value.exit_code == 2

@@ -50,7 +50,7 @@ from dpdesign.allocation.actuators import ROTATABLE
 from dpdesign.allocation.force import (MODE_AXIS, MODE_EDGE, MODE_FEASIBLE, MODE_NO_SOLUTION, SELECT_RTOL, Configuration,
                     SectorAllocator)
 from dpdesign.allocation.limits import BISECTION_STEPS
-from dpdesign.allocation.mapping import _MAX_ITER
+from dpdesign.allocation.mapping import MAX_ITER
 
 #: Halvings of the limit bisection done literally before the bracketed search.
 COARSE_STEPS = 6
@@ -372,7 +372,7 @@ class SingleSampleAllocator:
             return 0.0, (-d.dmax if Fy < 0 else d.dmax), True             # omega = sqrt(Fx / ...) = 0
         h = self._h
         wp = gp = None
-        for _ in range(_MAX_ITER):
+        for _ in range(MAX_ITER):
             hw, de, lim = h(d, Fx, tbv, w)
             g = hw - w
             if abs(g) / (1.0 + hw) <= 1e-15:

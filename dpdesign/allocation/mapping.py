@@ -28,7 +28,8 @@ import numpy as np
 from dpdesign.modelling.vessel import Thruster
 from dpdesign.allocation.actuators import ROTATABLE, ActuatorModel
 
-_MAX_ITER = 60
+#: iterations of the fixed point of the rudder inverse map (D.45)-(D.49)
+MAX_ITER = 60
 
 
 @dataclass(frozen=True)
@@ -145,7 +146,7 @@ def inverse_device(t: Thruster, Fx: np.ndarray, Fy: np.ndarray, atol_N: float = 
         # (a batch-wide stop made the limit check at the 1e-12 slack flip between the
         # bisection's batch and the final one).
         active = np.ones(fx.shape, dtype=bool)
-        for its in range(1, _MAX_ITER + 1):
+        for its in range(1, MAX_ITER + 1):
             kL, kD = 1 + r["k_Lw"] * w, 1 + r["k_Dw"] * w
             d_new, ok = _delta_for_ratio(np.where(np.isfinite(tb), tb, 0.0), kL, kD, r)
             lim_new = ~ok | (d_new > dmax) | ~np.isfinite(tb)

@@ -21,19 +21,13 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from dpdesign.core.solvers import clarabel_status
+
 try:  # pragma: no cover - import guard
     import clarabel
 except ImportError:  # pragma: no cover
     clarabel = None
 
-_STATUS = {
-    "Solved": "optimal",
-    "AlmostSolved": "optimal_inaccurate",
-    "PrimalInfeasible": "infeasible",
-    "AlmostPrimalInfeasible": "infeasible_inaccurate",
-    "DualInfeasible": "unbounded",
-    "AlmostDualInfeasible": "unbounded_inaccurate",
-}
 
 
 def svec_indices(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -132,7 +126,7 @@ class DirectMarginProblem:
         """Return (status, P (n x n) or None, margin s or None)."""
         solver = clarabel.DefaultSolver(self._P, self._q, self._A(r), self._b, self._cones, self.settings)
         sol = solver.solve()
-        status = _STATUS.get(str(sol.status).split(".")[-1], f"solver_error ({sol.status})")
+        status = clarabel_status(sol.status)
         x = np.asarray(sol.x)
         if x.size != self.m + 1 or not np.all(np.isfinite(x)):
             return status, None, None

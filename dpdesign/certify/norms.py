@@ -16,7 +16,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 
@@ -179,6 +178,8 @@ def hinf_sweep(A, B, C, D=None, n: int = 4000, w_min: float | None = None,
 
 def _hinf_lmi_once(A, B, C, D, solvers, last):
     """One balanced attempt of :func:`hinf_lmi`; returns (result or None, last outcome)."""
+    import cvxpy as cp
+
     # normalise the channel gain so that the optimum is O(1) for the solver
     g0 = max(hinf_sweep(A, B, C, D, n=200)[0], 1e-300)
     Bs, Ds = B / g0, D / g0

@@ -33,10 +33,10 @@ import time
 import warnings as _warnings
 from dataclasses import dataclass, field
 
-import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 
+from dpdesign.certify.bracket import BracketEnd
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
 from dpdesign.certify.margin_sdp import DirectMarginProblem
@@ -172,21 +172,13 @@ class RmaxStep:
     r: float
     attempts: list[dict]
     certified: bool
-    r_certified: float | None = None
+    outcome: BracketEnd | None = None
     note: str = ""
 
-
-#: every note of a step that could not be decided starts with this (the bracket's upper end
-#: then does not bound the true r_max; see :func:`upper_end_undecided`)
-UNDECIDED = "not certified ("
-
-
-def upper_end_undecided(reason: str) -> bool:
-    """True if a bracket's ``upper_reason`` is a step that was not decided: a solver failure
-    ("not certified (numerical ...)") or a positive margin float64 cannot confirm ("not
-    certified (solver margin below ...)").  Decided ends are "not certifiable (solver optimal,
-    margin <= 0)", "certificate verified only up to ...", the frozen-rate bound and the cap."""
-    return reason.startswith(UNDECIDED)
+    def end(self, outcome: BracketEnd, r_verified: float | None = None) -> None:
+        """Record how the step ended (the prose of :meth:`BracketEnd.describe` as its note)."""
+        self.outcome = outcome
+        self.note = outcome.describe(r_verified)
 
 
 @dataclass
@@ -196,6 +188,7 @@ class RmaxResult:
     rmax_rad_s: float
     upper_rad_s: float
     upper_reason: str
+    upper_end: BracketEnd
     frozen_bound_rad_s: float
     rtol: float
     P: np.ndarray
@@ -223,22 +216,24 @@ class RmaxResult:
         """True when the final bracket is within the requested relative width and its upper
         end was not set by numerical trouble."""
         return (self.bracket_rel_width <= self.rtol * (1 + 1e-9)
-                and not self.upper_reason.startswith("not certified (numerical"))
+                and self.upper_end is not BracketEnd.NUMERICAL)
 
     @property
     def numerical_trouble(self) -> bool:
         """True when some step could not be decided for numerical reasons."""
-        return any(s.note.startswith("not certified (numerical") for s in self.steps)
+        return any(s.outcome is BracketEnd.NUMERICAL for s in self.steps)
 
     @property
     def solves(self) -> int:
         return sum(len(s.attempts) for s in self.steps)
 
 
-class _MarginProblem:
+class CvxpyMarginProblem:
     """max s s.t. A~^T P + P A~ +/- r (P S + S^T P) <= -s I, trace P = n (cvxpy, r a Parameter)."""
 
     def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray):
+        import cvxpy as cp
+
         n = A_scaled.shape[0]
         self.n = n
         self.P = cp.Variable((n, n), symmetric=True)
@@ -318,8 +313,8 @@ class RmaxSolver:
                 best_P, best_r = cand
         hard_hi = frozen_rate_bound(A, S_T, max(best_r, 1e-6 * scale_A), cap)
         hi = hard_hi if np.isfinite(hard_hi) else cap
-        hi_reason = "frozen-rate eigenvalue bound (A_c +/- r S_T not Hurwitz)" if np.isfinite(hard_hi) \
-            else "search cap (no frozen-rate instability found)"
+        hi_end = BracketEnd.FROZEN_RATE_BOUND if np.isfinite(hard_hi) else BracketEnd.SEARCH_CAP
+        hi_reason = hi_end.describe()
         lo = best_r
         problems: dict[tuple[int, str], object] = {}
 
@@ -328,7 +323,7 @@ class RmaxSolver:
             if key not in problems:
                 As_k = similarity(A, scalings[k])
                 problems[key] = (DirectMarginProblem(As_k, S_T, mirror) if backend == "direct"
-                                 else _MarginProblem(As_k, S_T))
+                                 else CvxpyMarginProblem(As_k, S_T))
             prob = problems[key]
             if backend == "direct":
                 status, Ps, s = prob.solve(r)
@@ -365,7 +360,6 @@ class RmaxSolver:
                     cand = self._certify(A, S_T, dk, Ps, rp, hi) if rp >= r * (1 - 1e-9) else None
                     if cand is not None:
                         P_orig, rc = cand
-                        step.r_certified = rc
                         if rc > best_r:
                             best_P, best_r, best_solver = P_orig, rc, att["solver"]
                         lo = max(lo, rc)
@@ -373,13 +367,13 @@ class RmaxSolver:
                             feasible_pts.append((r, s))
                         if rc >= r:
                             step.certified = True
+                            step.end(BracketEnd.CERTIFIED)
                         else:
-                            step.note = (f"certificate verified only up to {rc:.6g} rad/s "
-                                         "(float64 re-check at r failed)")
+                            step.end(BracketEnd.VERIFIED_BELOW, rc)
                         decided = True
                         break
                 if out.solved and s is not None and s <= 0:
-                    step.note = "not certifiable (solver optimal, margin <= 0)"
+                    step.end(BracketEnd.NOT_CERTIFIABLE)
                     decided = True
                     break
                 # a rescaled attempt first (cheap), using the best certificate's diagonal
@@ -392,8 +386,7 @@ class RmaxSolver:
                 if out.solved:
                     # optimal with a positive margin that float64 cannot confirm: the margin is
                     # below the verification resolution; more solvers will not change that
-                    step.note = ("not certified (solver margin below the float64 verification "
-                                 "resolution)")
+                    step.end(BracketEnd.BELOW_RESOLUTION)
                     decided = True
                     break
                 if not fell_back:
@@ -403,13 +396,12 @@ class RmaxSolver:
                     plan.extend((0, sv) for sv in self.solvers[1:])
             if not step.certified:
                 if not decided:
-                    step.note = ("not certified (numerical: solver failure or inaccurate result "
-                                 "after rescaling and fall-back)")
+                    step.end(BracketEnd.NUMERICAL)
                     numerical_in_a_row += 1
                 else:
                     numerical_in_a_row = 0
                 hi = min(hi, r)
-                hi_reason = step.note
+                hi_end, hi_reason = step.outcome, step.note
             else:
                 numerical_in_a_row = 0
         elapsed = time.perf_counter() - t0
@@ -421,7 +413,7 @@ class RmaxSolver:
         if not check.ok:  # pragma: no cover - _certify guarantees it
             raise NotCertifiedError("internal: stored certificate does not re-verify")
         return RmaxResult(
-            rmax_rad_s=best_r, upper_rad_s=hi, upper_reason=hi_reason,
+            rmax_rad_s=best_r, upper_rad_s=hi, upper_reason=hi_reason, upper_end=hi_end,
             frozen_bound_rad_s=hard_hi, rtol=self.rtol, P=best_P, check=check,
             scaling=d, solver=best_solver,
             solver_version=solver_version(best_solver) if best_solver != "lyapunov" else "scipy " + _scipy_version(),
@@ -475,6 +467,8 @@ def naive_rmax(A: np.ndarray, S: np.ndarray, rtol: float = 1e-3, verify: bool = 
     straightforward solve of (5.28) under-certifies; its value is *not* a certificate.
     ``verify``: count a step as feasible only if :func:`check_certificate` accepts the
     solver's P in float64 (the honest naive baseline of benchmarks/bench_observer.py)."""
+    import cvxpy as cp
+
     n = A.shape[0]
 
     def feasible(r: float) -> bool:
@@ -508,10 +502,3 @@ def naive_rmax(A: np.ndarray, S: np.ndarray, rtol: float = 1e-3, verify: bool = 
         else:
             hi = mid
     return lo, solves
-
-
-
-def certify_rmax(A: np.ndarray, S_T: np.ndarray, rtol: float = DEFAULT_RTOL,
-                 solvers: tuple[str, ...] = DEFAULT_SOLVERS) -> RmaxResult:
-    """Certified r_max of Corollary 5.1 for the closed loop A_c (see :class:`RmaxSolver`)."""
-    return RmaxSolver(rtol=rtol, solvers=solvers).solve(A, S_T)

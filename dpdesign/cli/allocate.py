@@ -7,64 +7,57 @@ from typing import List, Optional
 
 import typer
 
+from dpdesign.cli.common import progress, reports_errors
 
-def register(app: typer.Typer) -> None:
-    """Add the ``allocate`` command to the typer ``app``."""
 
-    @app.command("allocate")
-    def allocate_cmd(
-        vessel: Path = typer.Option(..., "--vessel", help="Vessel spec (dpdesign.vessel/1) with thrusters."),
-        input_: Path = typer.Option(..., "--input", help="Demand CSV: t, tau_surge, tau_sway, tau_yaw (s, N, N, N m)."),
-        output: Path = typer.Option(..., "--output", help="Set-point CSV to write (atomically)."),
-        alpha_max_deg: Optional[float] = typer.Option(
-            None, "--alpha-max-deg", help="Feasible sector half-width (Fig. 7.4); default: the sector inscribed "
-                                          "in each rudder's attainable region."),
-        layout: str = typer.Option("inward", "--layout", help="Sector layout: inward (7.4.2) or symmetric."),
-        r_o_mN: float = typer.Option(1.5, "--r-o-mN", help="Anti-chattering offset r_o along x, mN (7.56)."),
-        gamma_r: float = typer.Option(0.25, "--gamma-r", help="Continuity sector width gamma_r in (0, 1) (7.50)."),
-        weighting: str = typer.Option("sat", "--weighting", help="Weighting function f: sat, tanh or erf (Fig. 7.9)."),
-        rudder: Optional[List[str]] = typer.Option(None, "--rudder", help="Rudder that may be used (repeatable); "
-                                                                            "default: all."),
-    ):
-        """Allocate commanded forces to shaft speeds and rudder angles (7.3.6, 7.4.2, (D.45)-(D.49)).
+@reports_errors
+def allocate(
+    vessel: Path = typer.Option(..., "--vessel", help="Vessel spec (dpdesign.vessel/1) with thrusters."),
+    input_: Path = typer.Option(..., "--input", help="Demand CSV: t, tau_surge, tau_sway, tau_yaw (s, N, N, N m)."),
+    output: Path = typer.Option(..., "--output", help="Set-point CSV to write (atomically)."),
+    alpha_max_deg: Optional[float] = typer.Option(
+        None, "--alpha-max-deg", help="Feasible sector half-width (Fig. 7.4); default: the sector inscribed "
+                                      "in each rudder's attainable region."),
+    layout: str = typer.Option("inward", "--layout", help="Sector layout: inward (7.4.2) or symmetric."),
+    r_o_mN: float = typer.Option(1.5, "--r-o-mN", help="Anti-chattering offset r_o along x, mN (7.56)."),
+    gamma_r: float = typer.Option(0.25, "--gamma-r", help="Continuity sector width gamma_r in (0, 1) (7.50)."),
+    weighting: str = typer.Option("sat", "--weighting", help="Weighting function f: sat, tanh or erf (Fig. 7.9)."),
+    rudder: Optional[List[str]] = typer.Option(None, "--rudder", help="Rudder that may be used (repeatable); "
+                                                                        "default: all."),
+):
+    """Allocate commanded forces to shaft speeds and rudder angles (7.3.6, 7.4.2, (D.45)-(D.49)).
 
-        Demands the thrusters cannot produce are scaled (surge and sway first, the yaw
-        moment kept as long as possible) and flagged ``saturated``.
-        """
-        from dpdesign.allocation.allocator import ThrustAllocator
-        from dpdesign.allocation.force import WEIGHTINGS, AllocationSettings
-        from dpdesign.files.allocation_csv import read_demands, write_setpoints
-        from dpdesign.cli import _fail, _progress
-        from dpdesign.core.errors import InputError
-        from dpdesign.modelling.vessel import load_vessel
+    Demands the thrusters cannot produce are scaled (surge and sway first, the yaw
+    moment kept as long as possible) and flagged ``saturated``.
+    """
+    from dpdesign.allocation.allocator import ThrustAllocator
+    from dpdesign.allocation.force import WEIGHTINGS, AllocationSettings
+    from dpdesign.core.errors import InputError
+    from dpdesign.files.allocation_csv import read_demands, write_setpoints
+    from dpdesign.files.vessel_spec import load_vessel
 
-        try:
-            if layout not in ("inward", "symmetric"):
-                raise InputError("--layout", None, "inward or symmetric", f"'{layout}'")
-            if weighting not in WEIGHTINGS:
-                raise InputError("--weighting", None, f"one of {sorted(WEIGHTINGS)}", f"'{weighting}'")
-            if not (0 < gamma_r < 1):
-                raise InputError("--gamma-r", None, "a number in (0, 1)", f"{gamma_r}")
-            if not (r_o_mN >= 0):
-                raise InputError("--r-o-mN", None, "a non-negative offset in mN", f"{r_o_mN}")
-            if alpha_max_deg is not None and not (0 <= alpha_max_deg < 90):
-                raise InputError("--alpha-max-deg", None, "a half-width in [0, 90) deg", f"{alpha_max_deg}")
-            v = load_vessel(vessel)
-            rnames = {t.name for t in v.thrusters if t.type == "propeller-rudder"}
-            for r in rudder or []:
-                if r not in rnames:
-                    raise InputError("--rudder", None, f"one of the propeller-rudder pairs {sorted(rnames)}", f"'{r}'")
-            demands = read_demands(input_)
-            settings = AllocationSettings(alpha_max_deg=alpha_max_deg, layout=layout, r_o_N=(r_o_mN * 1e-3, 0.0),
-                                          gamma_r=gamma_r, weighting=weighting,
-                                          rudders=tuple(rudder) if rudder else None)
-            alloc = ThrustAllocator(v, settings)
-            res = alloc.allocate(demands.tau_c)
-            write_setpoints(output, demands.t, res, rnames)
-            _progress(f"allocate: {len(demands.t)} samples, {int(res.saturated.sum())} saturated; "
-                      f"sector half-width {', '.join(f'{alloc.model.thrusters[k].name} {a:.2f} deg' for k, a in alloc.alpha_max_deg.items())}; "
-                      f"wrote {output}")
-        except typer.Exit:
-            raise
-        except Exception as exc:  # noqa: BLE001 - mapped to exit codes
-            _fail(exc)
+    if layout not in ("inward", "symmetric"):
+        raise InputError("--layout", None, "inward or symmetric", f"'{layout}'")
+    if weighting not in WEIGHTINGS:
+        raise InputError("--weighting", None, f"one of {sorted(WEIGHTINGS)}", f"'{weighting}'")
+    if not (0 < gamma_r < 1):
+        raise InputError("--gamma-r", None, "a number in (0, 1)", f"{gamma_r}")
+    if not (r_o_mN >= 0):
+        raise InputError("--r-o-mN", None, "a non-negative offset in mN", f"{r_o_mN}")
+    if alpha_max_deg is not None and not (0 <= alpha_max_deg < 90):
+        raise InputError("--alpha-max-deg", None, "a half-width in [0, 90) deg", f"{alpha_max_deg}")
+    v = load_vessel(vessel)
+    rnames = {t.name for t in v.thrusters if t.type == "propeller-rudder"}
+    for r in rudder or []:
+        if r not in rnames:
+            raise InputError("--rudder", None, f"one of the propeller-rudder pairs {sorted(rnames)}", f"'{r}'")
+    demands = read_demands(input_)
+    settings = AllocationSettings(alpha_max_deg=alpha_max_deg, layout=layout, r_o_N=(r_o_mN * 1e-3, 0.0),
+                                  gamma_r=gamma_r, weighting=weighting,
+                                  rudders=tuple(rudder) if rudder else None)
+    alloc = ThrustAllocator(v, settings)
+    res = alloc.allocate(demands.tau_c)
+    write_setpoints(output, demands.t, res, rnames)
+    widths = ", ".join(f"{alloc.model.thrusters[k].name} {a:.2f} deg" for k, a in alloc.alpha_max_deg.items())
+    progress(f"allocate: {len(demands.t)} samples, {int(res.saturated.sum())} saturated; "
+             f"sector half-width {widths}; wrote {output}")

@@ -78,7 +78,8 @@ rounding; otherwise the off-diagonal remainder is the mismatch reported in the
 diagnostics.  The leak Lambda is the only structural difference at r = 0: the loop has
 xi' = -Lambda xi + eta_e instead of xi' = eta_e (poles in the diagnostics).
 
-The gain file of a backstepping design (docs/gain-file-format.md) holds the r = 0 gains
+The spec is parsed by :mod:`dpdesign.files.controller_spec`.  The gain file of a backstepping
+design (docs/gain-file-format.md, written by :mod:`dpdesign.files.gainfile`) holds the r = 0 gains
 Ki(0), Kp(0), Kd under ``gains`` (so every r_max, norm and report reader analyses the
 commutating law (5.17) with those gains frozen and the pure integrator) and the parameters
 under ``backstepping``; the backstepping law itself is UGES for any yaw rate (Theorem 5.5,
@@ -93,13 +94,12 @@ from typing import Mapping
 
 import numpy as np
 from scipy.linalg import eigh
-from scipy.optimize import brentq
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop, sorted_poles
-from dpdesign.control.pole_placement import CONTROLLER_SCHEMA, Design, design_from_spec, parse_analysis
+from dpdesign.control.design import AnalysisSettings, Design
+from dpdesign.core.validate import Node, check_symmetric_pd
 from dpdesign.modelling.kinematics import S
-from dpdesign.core.validate import Node, check_symmetric_pd, design_name, expect_schema, load_yaml, referenced_file
-from dpdesign.modelling.vessel import Vessel, load_vessel
+from dpdesign.modelling.vessel import Vessel
 
 METHOD = "backstepping"
 PARAMETERS = ("Delta1", "Delta2", "C12", "C2", "Lambda")
@@ -297,6 +297,8 @@ def match_pid(M: np.ndarray, D_L: np.ndarray, Ki_pid: np.ndarray, Kp_pid: np.nda
     if not lo < hi:
         raise node.fail("a PID whose surge and sway gains admit commuting Delta1, Delta2 (no alpha with "
                         "c_i > 0 and delta_i > 0)", f"alpha range ({lo:.4g}, {hi:.4g}) empty")
+    from scipy.optimize import brentq
+
     grid = np.geomspace(lo * (1 + 1e-12), hi, MATCH_GRID)
     g = gap(grid)
     idx = np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) <= 0)[0]
@@ -330,8 +332,23 @@ def match_pid(M: np.ndarray, D_L: np.ndarray, Ki_pid: np.ndarray, Kp_pid: np.nda
     return BacksteppingLaw(Delta2 @ A, Delta2, C12, Kd_pid - M @ C12, np.diag(lam), M.copy(), D_L.copy())
 
 
-def _rel(a: np.ndarray, b: np.ndarray) -> float:
+def relative_mismatch(a: np.ndarray, b: np.ndarray) -> float:
+    """max |a - b| / max |b|: how far a gain is from another."""
     return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
+
+
+@dataclass(frozen=True)
+class BacksteppingSpec:
+    """A validated ``method: backstepping`` spec: the law (parameters given or matched to a PID)."""
+
+    name: str
+    description: str
+    vessel: Vessel
+    law: BacksteppingLaw
+    match: Match | None
+    analysis: AnalysisSettings
+    path: Path | None = None
+    sha256: str = ""
 
 
 @dataclass
@@ -361,23 +378,6 @@ class BacksteppingDesign:
     Kd = property(lambda self: self.law.Kd)
 
 
-def _diag3(node: Node, units: str, equal12: str | None) -> np.ndarray:
-    v = node.vector(3, units)
-    if equal12 is not None and not np.isclose(v[0], v[1], rtol=COMMUTE_RTOL, atol=0.0):
-        raise node.fail(f"equal surge and sway entries ({equal12})", f"{v.tolist()}")
-    return np.diag(v)
-
-
-def _diag_or_matrix(node: Node, units: str) -> np.ndarray:
-    if isinstance(node.value, list) and node.value and not isinstance(node.value[0], list):
-        return np.diag(node.vector(3, units))
-    return node.matrix(3, 3, units, allow_diag=True)
-
-
-def _mat(a: np.ndarray) -> list:
-    return [[float(x) for x in row] for row in a]
-
-
 def diagnostics(law: BacksteppingLaw, match: Match | None) -> dict:
     """Conditions (5.83)-(5.85), the Lyapunov rate and the r = 0 poles (with the leak)."""
     lyap = lyapunov(law)
@@ -390,103 +390,16 @@ def diagnostics(law: BacksteppingLaw, match: Match | None) -> dict:
     }
 
 
-def backstepping_from_spec(path: str | Path) -> BacksteppingDesign:
-    """Load, validate and build one ``method: backstepping`` spec (SpecError, exit 2, on any problem)."""
-    loaded = load_yaml(path, kind="controller spec")
-    root = Node(loaded.data, str(path))
-    root.mapping(["schema", "name", "description", "vessel", "method", "parameters", "match", "analysis"],
-                 ["schema", "name", "vessel", "method"])
-    expect_schema(root, CONTROLLER_SCHEMA)
-    name = design_name(root)
-    root["method"].string([METHOD])
-    vessel = load_vessel(referenced_file(root, "vessel", path, "vessel spec"))
-    if np.any(vessel.G != 0):
-        raise root["vessel"].fail("a vessel without mooring stiffness G (Theorem 5.5 is for (5.14)-(5.15))",
-                                  f"G = {vessel.G.tolist()}")
-    M, D_L = vessel.M, vessel.D
-    if root.has("parameters") == root.has("match"):
-        raise root.fail("exactly one of the keys 'parameters' and 'match'",
-                        "both" if root.has("parameters") else "neither")
-    match = None
-    if root.has("parameters"):
-        pn = root["parameters"].mapping(PARAMETERS, PARAMETERS)
-        law = BacksteppingLaw(
-            Delta1=_diag3(pn["Delta1"], "N/(m s^2)", "(5.77): Delta1 commutes with R(psi)"),
-            Delta2=_diag3(pn["Delta2"], "N/m", "Theorem 5.5: Delta2 commutes with R(psi)"),
-            C12=_diag_or_matrix(pn["C12"], "1/s"),
-            C2=_diag_or_matrix(pn["C2"], "N s/m"),
-            Lambda=_diag3(pn["Lambda"], "1/s", "(B.53): Delta1 Lambda commutes with R(psi)"),
-            M=M.copy(), D_L=D_L.copy())
-        validate_law(law, {k: pn[k] for k in PARAMETERS})
-    else:
-        mn = root["match"].mapping(["pid_spec", "Lambda"], ["pid_spec", "Lambda"])
-        Lambda = _diag3(mn["Lambda"], "1/s", "(B.53): Delta1 Lambda commutes with R(psi)")
-        pid_path = referenced_file(mn, "pid_spec", path, "pole-placement controller spec")
-        pid_kind = load_yaml(pid_path, kind="controller spec").data.get("method")
-        if pid_kind != "pole-placement":
-            raise mn["pid_spec"].fail("a 'method: pole-placement' spec", f"method {pid_kind!r}")
-        pid = design_from_spec(pid_path)
-        if pid.Ka.size:
-            raise mn["pid_spec"].fail("a commutating PID without acceleration_feedback (the backstepping law "
-                                      "has no Ka)", f"Ka of shape {pid.Ka.shape}")
-        for key, mine, theirs in (("M", M, pid.vessel.M), ("D", D_L, pid.vessel.D)):
-            if not np.allclose(mine, theirs, rtol=1e-12, atol=0.0):
-                raise mn["pid_spec"].fail(f"a PID designed for the same vessel model ({key} of {vessel.source})",
-                                          f"{key} = {theirs.tolist()}")
-        law = match_pid(M, D_L, pid.Ki, pid.Kp, pid.Kd, Lambda, mn)
-        validate_law(law, {"Delta1": mn, "Delta2": mn, "C12": mn, "C2": mn, "Lambda": mn["Lambda"]})
-        match = Match(pid_path, mn["pid_spec"].string(), pid.name, pid.Ki, pid.Kp, pid.Kd,
-                      {"Ki": _rel(law.Ki(0.0), pid.Ki), "Kp": _rel(law.Kp(0.0), pid.Kp), "Kd": _rel(law.Kd, pid.Kd)})
-
-    rtol, channels = parse_analysis(root)
-    description = root["description"].string() if root.has("description") else ""
-    diag = diagnostics(law, match)
+def design_backstepping(spec: BacksteppingSpec) -> BacksteppingDesign:
+    """The law of ``spec`` with its diagnostics and its r = 0 linearisation (the commutating law
+    (5.17) with the gains Ki(0), Kp(0), Kd and a pure integrator), which is what r_max, the
+    norms and the gain file's ``gains`` describe."""
+    law, vessel = spec.law, spec.vessel
     filt = AccelerationFilter.none()
     Ki0, Kp0, Kd = law.Ki(0.0), law.Kp(0.0), law.Kd
-    lin = Design(name=name, method=METHOD, vessel=vessel, Ki=Ki0, Kp=Kp0, Kd=Kd, Ka=np.zeros((3, 0)),
-                 filter=filt, tuning=None, closed_loop=closed_loop(M, D_L, Ki0, Kp0, Kd, None, filt, vessel.G),
-                 channels=channels, rmax_rtol=rtol, description=description, spec_path=Path(path),
-                 spec_sha256=loaded.sha256, M_a=None)
-    design = BacksteppingDesign(name, vessel, law, diag, lin, match, description, Path(path), loaded.sha256)
-    lin.extra["backstepping"] = gain_section(design)
-    return design
-
-
-def gain_section(design: BacksteppingDesign) -> dict:
-    """The ``backstepping`` mapping of the gain file (plain Python, no I/O)."""
-    law, d = design.law, design.diagnostics
-    return {
-        "control_law": CONTROL_LAW,
-        "gain_law": GAIN_LAW,
-        "certification": RMAX_SCOPE,
-        "units": dict(UNITS),
-        "Delta1": _mat(law.Delta1), "Delta2": _mat(law.Delta2), "C12": _mat(law.C12), "C2": _mat(law.C2),
-        "Lambda": _mat(law.Lambda), "D_L": _mat(law.D_L),
-        "dKi_dr": _mat(law.dKi_dr), "dKp_dr": _mat(law.dKp_dr),
-        "conditions": {k: d[k] for k in ("lambda_min_5_83", "lambda_min_5_84", "lambda_min_5_85",
-                                         "lyapunov_rate_1_s")},
-        "poles_r0_with_leak": d["poles_r0"],
-        "match": d["match"],
-    }
-
-
-def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarray, Ki: np.ndarray,
-                          Kp: np.ndarray, Kd: np.ndarray, n_a: int) -> BacksteppingLaw:
-    """Read and validate a gain file's ``backstepping`` mapping against the rest of the file:
-    D_L = vessel.D, G = 0, no acceleration feedback, and gains = (Ki(0), Kp(0), Kd)."""
-    mats = {k: node[k].matrix(3, 3) for k in PARAMETERS + ("D_L",)}
-    if not np.allclose(mats["D_L"], D, rtol=GAIN_CONSISTENCY_RTOL, atol=0.0):
-        raise node["D_L"].fail("the vessel's damping vessel.D", f"{mats['D_L'].tolist()}")
-    if np.any(G != 0):
-        raise node.fail("a design model without mooring stiffness (vessel.G = 0) for a backstepping law",
-                        f"vessel.G = {[[float(f'{x:.6g}') for x in row] for row in G]}")
-    if n_a:
-        raise node.fail("no acceleration feedback (acceleration_filter.n_a = 0) for a backstepping law",
-                        f"n_a = {n_a}")
-    law = BacksteppingLaw(mats["Delta1"], mats["Delta2"], mats["C12"], mats["C2"], mats["Lambda"], M, mats["D_L"])
-    validate_law(law, {k: node[k] for k in PARAMETERS})
-    for key, mine, stored in (("Ki", law.Ki(0.0), Ki), ("Kp", law.Kp(0.0), Kp), ("Kd", law.Kd, Kd)):
-        if _rel(mine, stored) > GAIN_CONSISTENCY_RTOL:
-            raise node.fail(f"parameters whose r = 0 gain (5.89)-(5.91) equals gains.{key}",
-                            f"relative difference {_rel(mine, stored):.3g}")
-    return law
+    lin = Design(name=spec.name, method=METHOD, vessel=vessel, Ki=Ki0, Kp=Kp0, Kd=Kd, Ka=np.zeros((3, 0)),
+                 filter=filt, tuning=None, closed_loop=closed_loop(law.M, law.D_L, Ki0, Kp0, Kd, None, filt, vessel.G),
+                 channels=spec.analysis.channels, rmax_rtol=spec.analysis.rmax_rtol, description=spec.description,
+                 spec_path=spec.path, spec_sha256=spec.sha256, M_a=None)
+    return BacksteppingDesign(spec.name, vessel, law, diagnostics(law, spec.match), lin, spec.match,
+                              spec.description, spec.path, spec.sha256)

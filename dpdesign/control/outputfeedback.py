@@ -1,13 +1,13 @@
 """Linear output feedback: plant + wave-filtering observer + controller by certainty
 equivalence (thesis 5.4.3, (5.71)-(5.72)), at psi = 0 and without wave motion.
 
-The foundation's closed loop (:mod:`dpdesign.closedloop`, (5.21)/(5.50)) feeds the controller
+The foundation's closed loop (:mod:`dpdesign.control.closedloop`, (5.21)/(5.50)) feeds the controller
 the true states.  In the loop the controller sees the observer's estimates instead,
 
     tau = -Ki xi - Kp eta^ - Kd nu^ - Ka a_f,   xi' = eta^,   a_f' = A_f a_f + B_f Pi nu'^,
 
 with the observer z' = A_o z + B_o u, [eta^; nu^; nu'^] = C_o z + D_o u, u = [y; tau]
-(:class:`~dpdesign.sim.estimators.ObserverMatrices`; y are the measured positions, velocities
+(:class:`~dpdesign.observer.linear.ObserverMatrices`; y are the measured positions, velocities
 and accelerations named by the observer's inputs) and the design-model plant
 eta' = nu, M nu' = -D nu - G eta + tau + w.  The states are x = [eta, nu, z, xi, a_f].
 
@@ -43,8 +43,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.control.closedloop import Channel, sorted_poles
-from dpdesign.files.gainfile import GainFile
-from dpdesign.sim.estimators import ESTIMATE_OUTPUTS, ObserverMatrices
+from dpdesign.control.law import ControlLaw
+from dpdesign.observer.linear import ESTIMATE_OUTPUTS, ObserverMatrices
 
 #: observer input name -> (signal, DOF index)
 _INPUTS = {"y_x": ("eta", 0), "y_y": ("eta", 1), "y_psi": ("eta", 2),
@@ -97,7 +97,7 @@ class OutputFeedbackLoop:
         return Channel((f"w{inp + 1}",), (out,), self.A, self.B[:, inp:inp + 1], C, D)
 
 
-def output_feedback_loop(gains: GainFile, obs: ObserverMatrices) -> OutputFeedbackLoop:
+def output_feedback_loop(gains: ControlLaw, obs: ObserverMatrices) -> OutputFeedbackLoop:
     """Assemble the loop of the module docstring from a gain file and a linear observer.
 
     The plant is the gain file's design model (M, D, and the mooring G as -G eta); the

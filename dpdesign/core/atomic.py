@@ -55,6 +55,11 @@ class AtomicDirWriter:
         folder.mkdir(parents=True, exist_ok=True)
         self._created.extend(reversed(missing))
 
+    @property
+    def staged(self) -> list[Path]:
+        """The target paths staged so far, in staging order."""
+        return [t for _, t in self._staged]
+
     def remove_on_commit(self, paths) -> None:
         self._stale.extend(Path(p) for p in paths)
 

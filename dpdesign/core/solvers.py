@@ -1,21 +1,85 @@
-"""Solver layer: named status sets, fall-back order and provenance.
+"""Solver layer: solver outcomes as values, their named sets, fall-back order and provenance.
 
 House style (cvxpy ``settings.py``): an inaccurate status is not optimal, and no
-status is trusted on its own; callers re-check every certificate in float64.
+status is trusted on its own; callers re-check every certificate in float64.  cvxpy is
+imported only when a cvxpy problem is solved (the direct Clarabel paths never need it).
 """
 
 from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from enum import StrEnum
 from importlib import metadata
 
-import cvxpy as cp
 
-SOLVED = frozenset({cp.OPTIMAL})
-INACCURATE = frozenset({cp.OPTIMAL_INACCURATE, cp.INFEASIBLE_INACCURATE, cp.UNBOUNDED_INACCURATE})
-INFEASIBLE = frozenset({cp.INFEASIBLE})
-UNBOUNDED = frozenset({cp.UNBOUNDED})
+class SolverStatus(StrEnum):
+    """What a solver said (cvxpy's status names; Clarabel's and SCS's are mapped onto them).
+    A status is a string too, so records and messages carry its name."""
+
+    OPTIMAL = "optimal"
+    OPTIMAL_INACCURATE = "optimal_inaccurate"
+    INFEASIBLE = "infeasible"
+    INFEASIBLE_INACCURATE = "infeasible_inaccurate"
+    UNBOUNDED = "unbounded"
+    UNBOUNDED_INACCURATE = "unbounded_inaccurate"
+    INFEASIBLE_OR_UNBOUNDED = "infeasible_or_unbounded"
+    USER_LIMIT = "user_limit"
+    SOLVER_ERROR = "solver_error"
+
+    @classmethod
+    def of(cls, status: str) -> "SolverStatus":
+        """The status of a solver record: one of the names, or a ``solver_error (...)`` text
+        carrying a solver's own outcome (e.g. Clarabel's MaxTime) that maps onto none."""
+        try:
+            return cls(status)
+        except ValueError:
+            return cls.SOLVER_ERROR
+
+
+class Certification(StrEnum):
+    """What a design's certificate establishes, after the float64 re-checks.
+
+    CERTIFIED: every inequality re-checked in float64 at the decoded solution and (LMI
+    designs) the closed loop checked independently; LMI_CERTIFIED: the float64 LMI checks
+    passed but the independent closed-loop check was not run; INFEASIBLE: a solver proved
+    that no certificate of the requested form exists (the structured P of Theorem 4.1)."""
+
+    CERTIFIED = "certified"
+    LMI_CERTIFIED = "lmi-certified"
+    INFEASIBLE = "infeasible"
+
+
+SOLVED = frozenset({SolverStatus.OPTIMAL})
+INACCURATE = frozenset({SolverStatus.OPTIMAL_INACCURATE, SolverStatus.INFEASIBLE_INACCURATE,
+                        SolverStatus.UNBOUNDED_INACCURATE})
+INFEASIBLE = frozenset({SolverStatus.INFEASIBLE})
+UNBOUNDED = frozenset({SolverStatus.UNBOUNDED})
+
+_CLARABEL_STATUS = {
+    "Solved": SolverStatus.OPTIMAL,
+    "AlmostSolved": SolverStatus.OPTIMAL_INACCURATE,
+    "PrimalInfeasible": SolverStatus.INFEASIBLE,
+    "AlmostPrimalInfeasible": SolverStatus.INFEASIBLE_INACCURATE,
+    "DualInfeasible": SolverStatus.UNBOUNDED,
+    "AlmostDualInfeasible": SolverStatus.UNBOUNDED_INACCURATE,
+}
+#: SCS ``status_val`` (2: solved to reduced accuracy, e.g. at max_iters or the time limit)
+_SCS_STATUS = {1: SolverStatus.OPTIMAL, 2: SolverStatus.OPTIMAL_INACCURATE, -2: SolverStatus.INFEASIBLE,
+               -7: SolverStatus.INFEASIBLE_INACCURATE, -1: SolverStatus.UNBOUNDED,
+               -6: SolverStatus.UNBOUNDED_INACCURATE}
+
+
+def clarabel_status(status) -> str:
+    """A Clarabel ``SolverStatus`` as a :class:`SolverStatus`, or ``solver_error (<its name>)``
+    for the outcomes no status names (MaxIterations, MaxTime, NumericalError, ...)."""
+    return _CLARABEL_STATUS.get(str(status).split(".")[-1], f"solver_error ({status})")
+
+
+def scs_status(info: dict) -> str:
+    """SCS's ``info`` as a :class:`SolverStatus`, or ``solver_error (<its status>)``."""
+    return _SCS_STATUS.get(int(info["status_val"]), f"solver_error ({info['status']})")
+
 
 #: Default order: Clarabel (interior point, accurate) then SCS (first order, robust).
 DEFAULT_SOLVERS = ("CLARABEL", "SCS")
@@ -37,7 +101,8 @@ def solver_version(name: str) -> str:
 
 @dataclass
 class SolveOutcome:
-    """What one solver call returned, before any certificate check."""
+    """What one solver call returned, before any certificate check.  ``status`` is a
+    :class:`SolverStatus` or, for an outcome no status names, a ``solver_error (...)`` text."""
 
     solver: str
     status: str
@@ -45,29 +110,24 @@ class SolveOutcome:
     error: str | None = None
 
     @property
+    def outcome(self) -> SolverStatus:
+        return SolverStatus.of(self.status)
+
+    @property
     def solved(self) -> bool:
         return self.status in SOLVED
 
-    @property
-    def inaccurate(self) -> bool:
-        return self.status in INACCURATE
 
-    @property
-    def infeasible(self) -> bool:
-        return self.status in INFEASIBLE
+def solve(problem, solver: str = "CLARABEL") -> SolveOutcome:
+    """Solve the cvxpy ``problem`` with one solver, capturing solver errors as outcomes."""
+    import cvxpy as cp
 
-    @property
-    def failed(self) -> bool:
-        return self.error is not None or self.status not in (SOLVED | INACCURATE | INFEASIBLE | UNBOUNDED)
-
-
-def solve(problem: cp.Problem, solver: str = "CLARABEL") -> SolveOutcome:
-    """Solve ``problem`` with one solver, capturing solver errors as outcomes."""
     opts = _SOLVER_OPTIONS.get(solver, {})
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             problem.solve(solver=solver, **opts)
     except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
-        return SolveOutcome(solver, "solver_error", None, str(exc).splitlines()[0] if str(exc) else repr(exc))
-    return SolveOutcome(solver, str(problem.status), problem.value)
+        return SolveOutcome(solver, SolverStatus.SOLVER_ERROR, None,
+                            str(exc).splitlines()[0] if str(exc) else repr(exc))
+    return SolveOutcome(solver, SolverStatus.of(str(problem.status)), problem.value)

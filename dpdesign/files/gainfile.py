@@ -1,4 +1,5 @@
-"""Gain files, ``schema: dpdesign.gains/1`` (documented in docs/gain-file-format.md).
+"""Gain files, ``schema: dpdesign.gains/1`` (documented in docs/gain-file-format.md): the
+documents written for the designs, and the reader.
 
 A gain file is self-contained: it holds the design model (M, D, G), the gains
 Ki, Kp, Kd, Ka of the control law
@@ -9,31 +10,39 @@ the acceleration filter (A_f, B_f, Pi), the closed-loop poles, the certified
 r_max with its bracket and certificate P, the norms, and provenance.  It is
 written atomically; loading validates every field that is used again.
 
-A backstepping design (thesis 5.5, :mod:`dpdesign.backstepping`) adds a
+A backstepping design (thesis 5.5, :mod:`dpdesign.control.backstepping`) adds a
 ``backstepping`` mapping (Delta1, Delta2, C12, C2, Lambda, D_L of (5.89)-(5.91)), required
 with ``method: backstepping`` and refused with any other method; its ``gains`` are the
 r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works on the r = 0
-linearisation.  :attr:`GainFile.backstepping` is None for other designs.
+linearisation.  :attr:`GainFile.backstepping` is None for other designs.  An LMI design
+(5.3.2) adds an ``lmi`` mapping (:func:`lmi_section`); a ``kind: lti-plant`` design is a
+document of its own (:func:`lti_document`).
 """
 
 from __future__ import annotations
 
 import platform
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from dpdesign import __version__
 from dpdesign.control.analysis import Analysis
+from dpdesign.control.backstepping import (GAIN_CONSISTENCY_RTOL, GAIN_LAW, CONTROL_LAW as BACKSTEPPING_LAW,
+                                           METHOD as BACKSTEPPING_METHOD, PARAMETERS, RMAX_SCOPE,
+                                           UNITS as BACKSTEPPING_UNITS, BacksteppingDesign, BacksteppingLaw,
+                                           relative_mismatch, validate_law)
+from dpdesign.control.closedloop import AccelerationFilter
+from dpdesign.control.design import Design
+from dpdesign.control.law import ControlLaw
+from dpdesign.control.lmi.design import LTI_KIND, DpLmiDesign, LtiLmiDesign
+from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.core.atomic import write_text_atomic
-from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD, BacksteppingLaw, law_from_gain_section
-from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
-from dpdesign.control.pole_placement import Design
 from dpdesign.core.errors import GainFileError
-from dpdesign.core.validate import Node, check_symmetric_pd, display_path, expect_schema, load_yaml
+from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, display_path, expect_schema, load_yaml
+from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, ObserverGainFile, observer_gain_file
+from dpdesign.files.serialise import dump_gain_document, mat, package_version, plain
 
 GAINS_SCHEMA = "dpdesign.gains/1"
 
@@ -48,19 +57,9 @@ UNITS = {
 }
 
 
-def _mat(a: np.ndarray) -> list:
-    return [[float(x) for x in row] for row in np.atleast_2d(a)] if np.size(a) else []
-
-
-def _pkg(name: str) -> str:
-    try:
-        return metadata.version(name)
-    except metadata.PackageNotFoundError:  # pragma: no cover
-        return "unknown"
-
 
 def gain_document(design: Design, analysis: Analysis) -> dict:
-    """The gain-file mapping for a design and its analysis (no I/O)."""
+    """The gain-file mapping for a commutating design and its analysis (no I/O)."""
     r = analysis.rmax
     f = design.filter
     tun = design.tuning
@@ -73,23 +72,23 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
         "units": UNITS,
         "vessel": {
             "name": design.vessel.name,
-            "M": _mat(design.vessel.M), "D": _mat(design.vessel.D), "G": _mat(design.vessel.G),
+            "M": mat(design.vessel.M), "D": mat(design.vessel.D), "G": mat(design.vessel.G),
             "yaw_rate_limit_deg_s": design.vessel.yaw_rate_limit_deg_s,
             "spec_sha256": design.vessel.sha256,
         },
-        "gains": {"Ki": _mat(design.Ki), "Kp": _mat(design.Kp), "Kd": _mat(design.Kd),
-                  "Ka": _mat(design.Ka) if design.Ka.size else []},
+        "gains": {"Ki": mat(design.Ki), "Kp": mat(design.Kp), "Kd": mat(design.Kd),
+                  "Ka": mat(design.Ka) if design.Ka.size else []},
         "acceleration_filter": {
             "type": f.kind, "T_f_s": f.T_f_s, "n_a": f.n_a,
-            "A_f": _mat(f.A_f), "B_f": _mat(f.B_f), "Pi": _mat(f.Pi),
+            "A_f": mat(f.A_f), "B_f": mat(f.B_f), "Pi": mat(f.Pi),
         },
         "tuning": None if tun is None else {
             "Omega_rad_s": [float(x) for x in np.diag(tun.Omega)],
             "Lambda": [float(x) for x in np.diag(tun.Lambda)],
-            "Ki": None if tun.Ki is None else _mat(tun.Ki),
-            "Ki_bar": None if tun.Ki_bar is None else _mat(tun.Ki_bar),
+            "Ki": None if tun.Ki is None else mat(tun.Ki),
+            "Ki_bar": None if tun.Ki_bar is None else mat(tun.Ki_bar),
             "gain_fraction": None if tun.gain_fraction is None else [float(x) for x in tun.gain_fraction],
-            "M_a": None if design.M_a is None else _mat(design.M_a),
+            "M_a": None if design.M_a is None else mat(design.M_a),
         },
         "closed_loop": {
             "n_states": design.closed_loop.n,
@@ -104,11 +103,12 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
             "bracket_rel_width": r.bracket_rel_width,
             "rtol": r.rtol,
             "upper_reason": r.upper_reason,
+            "upper_end": r.upper_end,
             "frozen_rate_upper_bound_rad_s": (None if not np.isfinite(r.frozen_bound_rad_s)
                                               else r.frozen_bound_rad_s),
             "solver": r.solver, "solver_version": r.solver_version,
             "solves": r.solves,
-            "certificate": {"P": _mat(r.P), "check": r.check.as_dict()},
+            "certificate": {"P": mat(r.P), "check": r.check.as_dict()},
         },
         "norms": {
             label: {"input": inp, "output": out, **cn.as_dict()}
@@ -122,81 +122,134 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
             "dpdesign_version": __version__,
             "solver": r.solver, "solver_version": r.solver_version,
             "python": platform.python_version(),
-            "numpy": _pkg("numpy"), "scipy": _pkg("scipy"), "cvxpy": _pkg("cvxpy"),
-            "clarabel": _pkg("clarabel"),
+            "numpy": package_version("numpy"), "scipy": package_version("scipy"), "cvxpy": package_version("cvxpy"),
+            "clarabel": package_version("clarabel"),
         },
     }
-    if design.extra.get("backstepping") is not None:
-        doc["backstepping"] = design.extra["backstepping"]
     return doc
 
 
-class _Dumper(yaml.SafeDumper):
-    pass
+def backstepping_section(design: BacksteppingDesign) -> dict:
+    """The ``backstepping`` mapping of the gain file (plain Python, no I/O)."""
+    law, d = design.law, design.diagnostics
+    return {
+        "control_law": BACKSTEPPING_LAW,
+        "gain_law": GAIN_LAW,
+        "certification": RMAX_SCOPE,
+        "units": dict(BACKSTEPPING_UNITS),
+        "Delta1": mat(law.Delta1), "Delta2": mat(law.Delta2), "C12": mat(law.C12), "C2": mat(law.C2),
+        "Lambda": mat(law.Lambda), "D_L": mat(law.D_L),
+        "dKi_dr": mat(law.dKi_dr), "dKp_dr": mat(law.dKp_dr),
+        "conditions": {k: d[k] for k in ("lambda_min_5_83", "lambda_min_5_84", "lambda_min_5_85",
+                                         "lyapunov_rate_1_s")},
+        "poles_r0_with_leak": d["poles_r0"],
+        "match": d["match"],
+    }
 
 
-def _repr_list(dumper, data):
-    # matrices' rows on one line each: flow style for lists of scalars
-    flow = all(not isinstance(x, (list, dict)) for x in data)
-    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarray, Ki: np.ndarray,
+                          Kp: np.ndarray, Kd: np.ndarray, n_a: int) -> BacksteppingLaw:
+    """Read and validate a gain file's ``backstepping`` mapping against the rest of the file:
+    D_L = vessel.D, G = 0, no acceleration feedback, and gains = (Ki(0), Kp(0), Kd)."""
+    mats = {k: node[k].matrix(3, 3) for k in PARAMETERS + ("D_L",)}
+    if not np.allclose(mats["D_L"], D, rtol=GAIN_CONSISTENCY_RTOL, atol=0.0):
+        raise node["D_L"].fail("the vessel's damping vessel.D", f"{mats['D_L'].tolist()}")
+    if np.any(G != 0):
+        raise node.fail("a design model without mooring stiffness (vessel.G = 0) for a backstepping law",
+                        f"vessel.G = {[[float(f'{x:.6g}') for x in row] for row in G]}")
+    if n_a:
+        raise node.fail("no acceleration feedback (acceleration_filter.n_a = 0) for a backstepping law",
+                        f"n_a = {n_a}")
+    law = BacksteppingLaw(mats["Delta1"], mats["Delta2"], mats["C12"], mats["C2"], mats["Lambda"], M, mats["D_L"])
+    validate_law(law, {k: node[k] for k in PARAMETERS})
+    for key, mine, stored in (("Ki", law.Ki(0.0), Ki), ("Kp", law.Kp(0.0), Kp), ("Kd", law.Kd, Kd)):
+        if relative_mismatch(mine, stored) > GAIN_CONSISTENCY_RTOL:
+            raise node.fail(f"parameters whose r = 0 gain (5.89)-(5.91) equals gains.{key}",
+                            f"relative difference {relative_mismatch(mine, stored):.3g}")
+    return law
 
 
-_Dumper.add_representer(list, _repr_list)
+def backstepping_document(design: BacksteppingDesign, analysis: Analysis) -> dict:
+    """A backstepping design: the r = 0 linearisation's document with the law's section."""
+    doc = gain_document(design.linearisation, analysis)
+    doc["backstepping"] = backstepping_section(design)
+    return doc
 
 
-def plain(obj):
-    """Recursively convert numpy scalars and arrays to plain Python for YAML/JSON."""
-    if isinstance(obj, dict):
-        return {str(k): plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return plain(obj.tolist())
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.floating):
-        return float(obj)
-    return obj
+def lmi_section(r: LmiResult) -> dict:
+    """The ``lmi`` block of the gain document: goals, certified bounds, margins, solver."""
+    g = r.goals
+    cert = r.certificate
+    return plain({
+        "objective": g.objective, "objective_value": r.objective_value, "status": r.status,
+        "requested": {"hinf_bound": g.hinf_bound, "h2_bound": g.h2_bound, "rmax_rad_s": g.rmax_rad_s,
+                      "rmax_deg_s": None if g.rmax_rad_s is None else float(np.rad2deg(g.rmax_rad_s)),
+                      "region": [{"type": p.kind, "label": p.label, "alpha": mat(p.alpha), "beta": mat(p.beta)}
+                                 for p in g.region]},
+        "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound},
+        "rmax_design_rad_s": r.rmax_design_rad_s,
+        "certificate": {
+            "lmi_float64_checks": r.lmi_margins(),
+            "lmi_check_coordinates": "scaled (exact power-of-two congruence of the original LMIs)",
+            "independent": None if cert is None else cert.as_dict(),
+        },
+        "solver": {"name": r.solver, "status": r.solver_status, "version": r.solver_version,
+                   "attempts": [a.as_dict() for a in r.attempts]},
+        "scaling": r.scaling.as_dict(),
+        "note": r.note,
+    })
 
 
-def dump_gain_document(doc: dict) -> str:
-    """YAML text of a gain document, with a two-line comment header naming its schema and law."""
-    schema = doc.get("schema", GAINS_SCHEMA)
-    law = doc.get("control_law") or doc.get("observer_law") or ""
-    header = f"# dpdesign gain file ({schema}); format: docs/gain-file-format.md\n# {law}\n"
-    return header + yaml.dump(plain(doc), Dumper=_Dumper, sort_keys=False, width=120)
+def dp_lmi_document(d: DpLmiDesign) -> dict:
+    """A DP plant's LMI design: the commutating design's document with the ``lmi`` block."""
+    doc = gain_document(d.design, d.analysis)
+    doc["lmi"] = lmi_section(d.result)
+    doc["lmi"]["performance"] = plain(d.dp.weights)
+    doc["lmi"]["norm_table_notes"] = d.norm_notes
+    return plain(doc)
+
+
+def lti_document(d: LtiLmiDesign) -> dict:
+    """A ``kind: lti-plant`` design u = -K x: the plant, K, the closed loop and the ``lmi`` block."""
+    spec, r = d.spec, d.result
+    plant = spec.plant
+    cl = plant.closed_loop(r.K)
+    doc = {
+        "schema": GAINS_SCHEMA, "kind": LTI_KIND, "name": spec.name,
+        "description": spec.description,
+        "control_law": "u = -K x",
+        "K": mat(r.K),
+        "plant": {k: (None if v is None else mat(v)) for k, v in
+                  (("A", plant.A), ("B_w", plant.B_w), ("B_u", plant.B_u), ("C_z", plant.C_z), ("D_zu", plant.D_zu),
+                   ("D_zw", plant.D_zw), ("C_2", plant.C_2), ("D_2u", plant.D_2u), ("S_T", plant.S_T))},
+        "closed_loop": {"A": mat(cl["A"]), "B": mat(cl["B"]), "C": mat(cl["C"]), "D": mat(cl["D"]),
+                        "C_2": mat(cl["C2"]),
+                        "poles": [[float(p.real), float(p.imag)] for p in r.poles]},
+        "lmi": lmi_section(r),
+        "provenance": {"spec": str(spec.path), "spec_sha256": spec.sha256, "dpdesign_version": __version__,
+                       "solver": r.solver, "solver_version": r.solver_version, "python": platform.python_version(),
+                       "numpy": package_version("numpy"), "scipy": package_version("scipy"),
+                       "cvxpy": package_version("cvxpy"), "clarabel": package_version("clarabel")},
+    }
+    return plain(doc)
 
 
 def write_gain_file(path: str | Path, doc: dict) -> Path:
     return write_text_atomic(path, dump_gain_document(doc))
 
 
-@dataclass
-class GainFile:
-    """A validated gain file, enough to rebuild the closed loop."""
+@dataclass(kw_only=True)
+class GainFile(ControlLaw):
+    """A validated gain file: the control law with its design model (enough to rebuild the
+    closed loop), the vessel's yaw-rate limit, the r_max bracket tolerance and the document."""
 
     path: Path
     doc: dict
-    name: str
-    M: np.ndarray
-    D: np.ndarray
-    G: np.ndarray
-    Ki: np.ndarray
-    Kp: np.ndarray
-    Kd: np.ndarray
-    Ka: np.ndarray
-    filter: AccelerationFilter
     yaw_rate_limit_deg_s: float
     rtol: float
-    backstepping: BacksteppingLaw | None = None  # the law of thesis 5.5 when the file holds one
-
-    def closed_loop(self) -> ClosedLoop:
-        return closed_loop(self.M, self.D, self.Ki, self.Kp, self.Kd, self.Ka, self.filter, self.G)
 
 
-def _backstepping_section(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> BacksteppingLaw | None:
+def _read_backstepping(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> BacksteppingLaw | None:
     """The law of the ``backstepping`` section, present exactly when ``method: backstepping``
     (the simulator runs that law whenever the section is there, so a stray one is refused)."""
     method = root["method"].value if root.has("method") else None
@@ -214,8 +267,22 @@ def _backstepping_section(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> Backstep
 
 
 def load_gain_file(path: str | Path) -> GainFile:
-    """Load and validate a gain file (exit code 2 class errors on any mismatch)."""
+    """Load and validate a controller gain file (exit code 2 class errors on any mismatch)."""
+    return gain_file(load_yaml(path, error=GainFileError, kind="gain file"))
+
+
+def read_gain_file(path: str | Path, verify_observer: bool = True) -> GainFile | ObserverGainFile:
+    """A controller or an observer gain file, by its schema, read once; ``verify_observer``:
+    refuse an observer gain file whose stored certificate fails its float64 re-check."""
     loaded = load_yaml(path, error=GainFileError, kind="gain file")
+    if loaded.data.get("schema") == OBSERVER_GAINS_SCHEMA:
+        return observer_gain_file(loaded, verify_observer)
+    return gain_file(loaded)
+
+
+def gain_file(loaded: Loaded) -> GainFile:
+    """:func:`load_gain_file` of an already read document."""
+    path = loaded.path
     root = Node(loaded.data, str(path), error=GainFileError)
     expect_schema(root, GAINS_SCHEMA, " (is this a gain file?)")
     for key in ("name", "vessel", "gains", "acceleration_filter"):
@@ -244,5 +311,6 @@ def load_gain_file(path: str | Path) -> GainFile:
     rtol = 1e-3
     if root.has("rmax") and root["rmax"].has("rtol"):
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
-    bs = _backstepping_section(root, M, D, G, Ki, Kp, Kd, n_a)
-    return GainFile(Path(path), loaded.data, root["name"].string(), M, D, G, Ki, Kp, Kd, Ka, filt, limit, rtol, bs)
+    bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
+    return GainFile(path=Path(path), doc=loaded.data, name=root["name"].string(), M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
+                    Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs)

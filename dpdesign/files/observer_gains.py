@@ -11,18 +11,20 @@ re-verifies the r_max certificate in float64.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from dpdesign import __version__
-from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import GainFileError
-from dpdesign.files.gainfile import dump_gain_document, plain
-from dpdesign.certify.rmax import RmaxResult, check_certificate
+from dpdesign.certify.rmax import CertificateCheck, RmaxResult, check_certificate
 from dpdesign.core.solvers import solver_version
-from dpdesign.core.validate import Node, display_path, expect_schema, load_yaml
+from dpdesign.core.validate import Loaded, Node, display_path, expect_schema, load_yaml
+from dpdesign.files.serialise import plain
 from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult
+from dpdesign.observer.linear import ObserverMatrices
+from dpdesign.observer.synth import ObserverDesign
 
 OBSERVER_GAINS_SCHEMA = "dpdesign.observer-gains/1"
 OBSERVER_LAW = ("x^' = T^T A T x^ + B tau + K(psi) y~ + K_f a_f, a_f' = T_f^-1 (-a_f + y~3) "
@@ -34,7 +36,7 @@ def _notch(designs) -> list[dict]:
              "order": 2 * d.p, "lf_pole_rad_s": d.lf_pole, "k_lf": d.k_lf, "dc_gain": d.dc_gain} for d in designs]
 
 
-def observer_document(design, rmax: RmaxResult, cons: ConsistentObserver | None,
+def observer_document(design: ObserverDesign, rmax: RmaxResult, cons: ConsistentObserver | None,
                       struct: StructuredPResult | None) -> dict:
     """The observer gain-file mapping (no I/O)."""
     spec, sysm, tun = design.spec, design.system, design.tuning
@@ -67,7 +69,7 @@ def observer_document(design, rmax: RmaxResult, cons: ConsistentObserver | None,
         "rmax": {"rad_s": rmax.rmax_rad_s, "deg_s": rmax.rmax_deg_s,
                  "bracket_rad_s": [rmax.rmax_rad_s, rmax.upper_rad_s],
                  "bracket_deg_s": [rmax.rmax_deg_s, rmax.upper_deg_s], "rtol": rmax.rtol,
-                 "upper_reason": rmax.upper_reason,
+                 "upper_reason": rmax.upper_reason, "upper_end": rmax.upper_end,
                  "frozen_rate_upper_bound_rad_s": (None if not np.isfinite(rmax.frozen_bound_rad_s)
                                                    else rmax.frozen_bound_rad_s),
                  "solver": rmax.solver, "solver_version": rmax.solver_version, "solves": rmax.solves,
@@ -84,19 +86,33 @@ def observer_document(design, rmax: RmaxResult, cons: ConsistentObserver | None,
     return plain(doc)
 
 
-def dump_observer_document(doc: dict) -> str:
-    """YAML text of an observer gain document (header from its schema and observer law)."""
-    return dump_gain_document(doc)
+@dataclass(frozen=True)
+class ObserverGainFile:
+    """A validated observer gain file: its linear observer, the design model (M, D, G) it was
+    made for, the vessel's yaw-rate limit, the r_max bracket tolerance, and the float64
+    re-check of its stored r_max certificate."""
+
+    path: Path
+    doc: dict
+    name: str
+    state_space: ObserverMatrices
+    M: np.ndarray
+    D: np.ndarray
+    G: np.ndarray
+    yaw_rate_limit_deg_s: float
+    rtol: float
+    rmax_check: CertificateCheck
 
 
-def write_observer_gain_file(path: str | Path, doc: dict) -> Path:
-    """Write atomically (temporary file + rename)."""
-    return write_text_atomic(path, dump_observer_document(doc))
+def load_observer_gain_file(path: str | Path, verify: bool = True) -> ObserverGainFile:
+    """Load an observer gain file; with ``verify`` (default) refuse one whose stored r_max
+    certificate fails the float64 re-check (``rmax check`` recomputes r_max instead)."""
+    return observer_gain_file(load_yaml(path, error=GainFileError, kind="observer gain file"), verify)
 
 
-def load_observer_gain_file(path: str | Path) -> dict:
-    """Load an observer gain file and re-verify its r_max certificate in float64."""
-    loaded = load_yaml(path, error=GainFileError, kind="observer gain file")
+def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
+    """:func:`load_observer_gain_file` of an already read document."""
+    path = loaded.path
     root = Node(loaded.data, str(path), error=GainFileError)
     expect_schema(root, OBSERVER_GAINS_SCHEMA, "")
     ss = root["state_space"]
@@ -108,9 +124,17 @@ def load_observer_gain_file(path: str | Path) -> dict:
     P = root["rmax"]["certificate"]["P"].matrix(n, n)
     r = root["rmax"]["rad_s"].number(nonnegative=True, units="rad/s")
     chk = check_certificate(A, S_z, P, r)
-    if not chk.ok:
+    if verify and not chk.ok:
         raise GainFileError(str(path), "rmax.certificate", "a certificate P that proves the stored r_max "
                             "(Theorem 4.2, (4.92))", f"a failed float64 re-check {chk.as_dict()}")
-    out = dict(loaded.data)
-    out["_rmax_check"] = chk
-    return out
+    ins = [x.string() for x in ss["inputs"].list()]
+    outs = [x.string() for x in ss["outputs"].list()]
+    name = root["name"].string()
+    mats = ObserverMatrices(A, ss["B"].matrix(n, len(ins)), ss["C"].matrix(len(outs), n),
+                            ss["D"].matrix(len(outs), len(ins)), S_z, tuple(ins), tuple(outs), name)
+    v = root["vessel"]
+    M, D = v["M"].matrix(3, 3), v["D"].matrix(3, 3)
+    G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
+    limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
+    rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1) if root["rmax"].has("rtol") else 1e-3
+    return ObserverGainFile(Path(path), loaded.data, name, mats, M, D, G, limit, rtol, chk)

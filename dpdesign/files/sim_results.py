@@ -1,27 +1,27 @@
-"""Writing results (separate from computing and plotting): one CSV per run with named
-columns (``t`` first, then :func:`~.loop._columns`, including the wave elevation ``zeta``),
-``metrics.json``, ``table_6_3.csv`` and ``power.csv``, all staged and committed together
-through :class:`dpdesign.atomic.AtomicDirWriter` (no partial output)."""
+"""The files of ``dpdesign simulate -o DIR``: written (one CSV per run with named columns,
+``t`` first and the wave elevation ``zeta`` among them; ``metrics.json``; ``table_6_3.csv``;
+figures), all staged and committed together through
+:class:`dpdesign.core.atomic.AtomicDirWriter` (no partial output), and read back
+(:func:`load_simulation`, every key the report uses validated).
+"""
 
 from __future__ import annotations
 
 import io
 import json
-from dataclasses import asdict
+import re
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from dpdesign.core.atomic import AtomicDirWriter
+from dpdesign.core.errors import InputError
+from dpdesign.core.validate import Node
 from dpdesign.sim.loop import SimResult
-from dpdesign.sim.metrics import TABLE_SIGNALS, NormalisedRow, RunMetrics
+from dpdesign.sim.metrics import TABLE_SIGNALS, NormalisedRow
 
 METRICS_SCHEMA = "dpdesign.sim-metrics/1"
-
-#: Table 6.3 of the thesis (normalised to PID): s_x, ||x||_RMS, s_tau1, ||tau1||_RMS, mean tau1
-THESIS_TABLE_63 = {"PID": (1.0, 1.0, 1.0, 1.0, 1.0), "low AFB": (0.86, 0.86, 0.96, 0.96, 1.04),
-                   "high AFB": (0.83, 0.82, 0.99, 0.99, 1.02)}
-
 
 def csv_text(res: SimResult, every: int = 1) -> str:
     names = ["t"] + list(res.columns)
@@ -30,18 +30,6 @@ def csv_text(res: SimResult, every: int = 1) -> str:
     buf.write(",".join(names) + "\n")
     np.savetxt(buf, data, delimiter=",", fmt="%.9g")
     return buf.getvalue()
-
-
-def metrics_document(scenario: str, metrics: list[RunMetrics], table: list[NormalisedRow], baseline: str,
-                     power: dict, timings: dict, info: dict | None = None) -> dict:
-    """``info``: scenario facts for readers of the file (description, estimator, durations, seeds)."""
-    return {"schema": METRICS_SCHEMA, "scenario": scenario, "baseline": baseline, "info": info or {},
-            "runs": [asdict(m) for m in metrics],
-            "table_6_3": [{"design": r.design, "n_seeds": r.n_seeds,
-                           "ratios": {k: {"mean": v[0], "std": v[1]} for k, v in r.ratios.items()}} for r in table],
-            "thesis_table_6_3": {k: dict(zip(("s_x", "rms_x", "s_tau1", "rms_tau1", "mean_tau1"), v))
-                                 for k, v in THESIS_TABLE_63.items()},
-            "power_relative_to_alpha0": power, "timings_s": timings}
 
 
 def table_csv(table: list[NormalisedRow]) -> str:
@@ -56,7 +44,7 @@ def table_csv(table: list[NormalisedRow]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_outputs(out: Path, scenario: str, results: list[SimResult], metrics_doc: dict, table: list[NormalisedRow],
+def write_outputs(out: Path, results: list[SimResult], metrics_doc: dict, table: list[NormalisedRow],
                   csv_every: int = 1, extra: dict[str, bytes] | None = None, csv: bool = True) -> list[Path]:
     with AtomicDirWriter() as w:
         # outputs of an earlier run into the same folder that this run does not rewrite
@@ -68,5 +56,104 @@ def write_outputs(out: Path, scenario: str, results: list[SimResult], metrics_do
         w.stage_text(out / "table_6_3.csv", table_csv(table))
         for name, data in (extra or {}).items():
             w.stage_bytes(out / name, data)
-        staged = [p for _, p in w._staged]
+        staged = w.staged
     return staged
+
+
+@dataclass
+class SimulationNumbers:
+    """One ``dpdesign simulate`` output folder."""
+
+    folder: Path
+    scenario: str
+    baseline: str
+    info: dict
+    table: list[dict]
+    power: dict
+    runs: list[dict]
+    figures: list[str] = field(default_factory=list)
+
+
+_SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
+
+
+def _name(node: Node, what: str) -> str:
+    v = node.string()
+    if not _SAFE_NAME.match(v):
+        raise node.fail(f"a {what} (letters, digits, '.', '_', '+', '-'; no path)", repr(v))
+    return v
+
+
+def load_simulation(folder: str | Path) -> SimulationNumbers:
+    """Read and validate ``folder/metrics.json`` (InputError, exit 2, naming the file and key path).
+
+    Every key the report uses is checked here, so rendering cannot fail on a bad document;
+    figure names must be plain ``*.png`` names (the report copies them by name)."""
+    d = Path(folder)
+    p = d / "metrics.json"
+    if not p.is_file():
+        raise InputError(str(d), None, "a 'dpdesign simulate -o DIR' output folder with metrics.json",
+                         "no metrics.json")
+    try:
+        doc = json.loads(p.read_text())
+    except (OSError, ValueError) as exc:
+        raise InputError(str(p), None, "a JSON document", f"unreadable ({exc})") from None
+    root = Node(doc, str(p), error=InputError)
+    if not isinstance(doc, dict):
+        raise root.fail("a JSON object")
+    if doc.get("schema") != METRICS_SCHEMA:
+        raise root.fail(f"'{METRICS_SCHEMA}' (re-run dpdesign simulate)", repr(doc.get("schema")), key="schema")
+    scenario = _name(root["scenario"], "scenario name")
+    baseline = root["baseline"].string()
+    info_n = root["info"]
+    if not isinstance(info_n.value, dict):
+        raise info_n.fail("a mapping")
+    info = dict(info_n.value)
+    for key in ("description", "scenario_file", "estimator", "plant"):
+        if info_n.has(key):
+            info_n[key].string()
+    for key in ("duration_s", "analysis_start_s"):
+        if info_n.has(key):
+            info_n[key].number(nonnegative=True, units="s")
+    if info_n.has("seeds"):
+        info_n["seeds"].number(positive=True)
+    if info_n.has("observer"):
+        info_n["observer"].string()
+    alphas = [None if a.value is None else a.number(units="deg") for a in info_n["alpha_max_deg"].list(min_len=1)] \
+        if info_n.has("alpha_max_deg") else [None]
+    info["alpha_max_deg"] = alphas
+    figs = []
+    for f in (info_n["figures"].list() if info_n.has("figures") else []):
+        name = _name(f, "figure file name")
+        if not name.endswith(".png"):
+            raise f.fail("a .png file name", repr(name))
+        if not (d / name).is_file():
+            raise f.fail(f"a figure present in {d}", "no such file")
+        figs.append(name)
+    table = []
+    for r in root["table_6_3"].list():
+        design = r["design"].string()
+        n_seeds = int(r["n_seeds"].number(nonnegative=True))
+        ratios = {}
+        for k, v in r["ratios"].items():
+            ratios[k] = {"mean": v["mean"].number(allow_nan=True), "std": v["std"].number(allow_nan=True)}
+        table.append({"design": design, "n_seeds": n_seeds, "ratios": ratios})
+    runs = []
+    for r in root["runs"].list():
+        ind = r["indicators"]
+        runs.append({"design": r["design"].string(),
+                     "indicators": {"x": {"std": ind["x"]["std"].number(nonnegative=True)},
+                                    "tau_surge": {"rms": ind["tau_surge"]["rms"].number(nonnegative=True)}}})
+    power = {}
+    pn = root.get("power_relative_to_alpha0")
+    if pn is not None:
+        thrusters = None
+        for label, v in pn.items():
+            entry = {t: {"peak_power": q["peak_power"].number(allow_nan=True),
+                         "energy": q["energy"].number(allow_nan=True)} for t, q in v.items()}
+            if thrusters is None:
+                thrusters = list(entry)
+            elif list(entry) != thrusters:
+                raise v.fail(f"the thrusters {thrusters}", f"{list(entry)}")
+            power[label] = entry
+    return SimulationNumbers(d, scenario, baseline, info, table, power, runs, figs)

@@ -7,27 +7,11 @@ with the relative velocity nu_r = nu - nu_c of (2.69)-(2.71) and the damping spl
 (2.72): the linear part acts on nu, the nonlinear part on nu_r.  (For a current that is
 constant in the Earth frame, the small term M_A d(nu_c)/dt is neglected.)
 
-Two parameter sets come from one vessel spec (:func:`dpdesign.vessel.load_vessel`):
+Two parameter sets come from one vessel (:class:`dpdesign.modelling.vessel.Vessel`):
 
-* ``design``: the spec's ``M``, ``D``, ``G`` (Table E.1), no Coriolis, linear damping;
-* ``truth``: the spec's ``truth_model`` mapping, whose keys are defined and validated
-  here (``../shared/GUIDE.md`` section 5, the identified Cybership II):
-
-=====================  ==================================================================
-``truth_model`` key    meaning
-=====================  ==================================================================
-``source``             free text (optional)
-``rigid_body``         ``mass_kg`` m, ``I_z_kg_m2`` I_z, ``x_g_m`` x_g (centre of gravity
-                       ahead of the body origin)
-``added_mass``         ``X_udot``, ``Y_vdot``, ``Y_rdot``, ``N_vdot``, ``N_rdot`` (kg, kg m,
-                       kg m^2; hydrodynamic derivatives, normally negative); Y_rdot must
-                       equal N_vdot so that M is symmetric
-``damping``            ``X_u``, ``X_absu_u``, ``X_uuu``, ``Y_v``, ``Y_absv_v``,
-                       ``Y_absr_v``, ``Y_r``, ``Y_absv_r``, ``Y_absr_r``, ``N_v``,
-                       ``N_absv_v``, ``N_absr_v``, ``N_r``, ``N_absv_r``, ``N_absr_r``
-                       (SI; ``absu_u`` is X_{|u|u} etc.)
-``coriolis``           include C_RB and C_A (optional, default true)
-=====================  ==================================================================
+* ``design``: its ``M``, ``D``, ``G`` (Table E.1), no Coriolis, linear damping;
+* ``truth``: its identified nonlinear model (:class:`~dpdesign.modelling.vessel.TruthModel`,
+  the ``truth_model`` keys of a vessel spec, :mod:`dpdesign.files.vessel_spec`):
 
     M = [[m - X_udot, 0, 0], [0, m - Y_vdot, m x_g - Y_rdot], [0, m x_g - N_vdot, I_z - N_rdot]]
     d11 = -X_u - X_|u|u |u| - X_uuu u^2
@@ -49,72 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.core.errors import SpecError
-from dpdesign.core.validate import Node, check_symmetric_pd
-from dpdesign.modelling.vessel import Vessel
+from dpdesign.modelling.vessel import DAMPING_KEYS, Vessel
 
-RIGID_BODY_KEYS = ("mass_kg", "I_z_kg_m2", "x_g_m")
-ADDED_MASS_KEYS = ("X_udot", "Y_vdot", "Y_rdot", "N_vdot", "N_rdot")
-DAMPING_KEYS = ("X_u", "X_absu_u", "X_uuu", "Y_v", "Y_absv_v", "Y_absr_v", "Y_r", "Y_absv_r", "Y_absr_r",
-                "N_v", "N_absv_v", "N_absr_v", "N_r", "N_absv_r", "N_absr_r")
-TRUTH_KEYS = ("source", "rigid_body", "added_mass", "damping", "coriolis")
 PLANT_KINDS = ("truth", "design")
-
-
-@dataclass(frozen=True)
-class TruthModel:
-    """The identified nonlinear model of a vessel spec's ``truth_model`` mapping."""
-
-    mass_kg: float
-    I_z_kg_m2: float
-    x_g_m: float
-    added_mass: dict[str, float]
-    damping: dict[str, float]
-    coriolis: bool = True
-    source: str = ""
-
-    @property
-    def M(self) -> np.ndarray:
-        """M = M_RB + M_A (2.64)-(2.66), kg, kg, kg m^2."""
-        m, xg, a = self.mass_kg, self.x_g_m, self.added_mass
-        return np.array([[m - a["X_udot"], 0.0, 0.0],
-                         [0.0, m - a["Y_vdot"], m * xg - a["Y_rdot"]],
-                         [0.0, m * xg - a["N_vdot"], self.I_z_kg_m2 - a["N_rdot"]]])
-
-    @property
-    def D_L(self) -> np.ndarray:
-        """D(0): the linear damping of the identified model (not symmetric)."""
-        d = self.damping
-        return np.array([[-d["X_u"], 0.0, 0.0], [0.0, -d["Y_v"], -d["Y_r"]], [0.0, -d["N_v"], -d["N_r"]]])
-
-
-def parse_truth_model(vessel: Vessel) -> TruthModel:
-    """Validate ``vessel.truth_model`` (keys in the module docstring); SpecError on any mismatch."""
-    file = str(vessel.source) if vessel.source else "<vessel>"
-    if vessel.truth_model is None:
-        raise SpecError(file, "truth_model", "a truth_model mapping (the simulator's plant 'truth')",
-                        "no truth_model key")
-    root = Node(vessel.truth_model, file, "truth_model")
-    root.mapping(TRUTH_KEYS, ["rigid_body", "added_mass", "damping"])
-    rb = root["rigid_body"].mapping(RIGID_BODY_KEYS, RIGID_BODY_KEYS)
-    am = root["added_mass"].mapping(ADDED_MASS_KEYS, ADDED_MASS_KEYS)
-    dm = root["damping"].mapping(DAMPING_KEYS, DAMPING_KEYS)
-    added = {k: am[k].number(units="kg, kg m or kg m^2") for k in ADDED_MASS_KEYS}
-    if added["Y_rdot"] != added["N_vdot"]:
-        raise am["N_vdot"].fail(f"N_vdot equal to Y_rdot = {added['Y_rdot']:g} (symmetric M)",
-                                f"{added['N_vdot']:g}")
-    tm = TruthModel(
-        mass_kg=rb["mass_kg"].number(positive=True, units="kg"),
-        I_z_kg_m2=rb["I_z_kg_m2"].number(positive=True, units="kg m^2"),
-        x_g_m=rb["x_g_m"].number(units="m"),
-        added_mass=added,
-        damping={k: dm[k].number() for k in DAMPING_KEYS},
-        coriolis=root["coriolis"].boolean() if root.has("coriolis") else True,
-        source=root["source"].string() if root.has("source") else "",
-    )
-    check_symmetric_pd(root["added_mass"], tm.M, "the truth-model inertia M = M_RB + M_A")
-    # No passivity check of D(0): the identified model's D(0) is not symmetric and its symmetric
-    # part is indefinite (eigenvalue -2.25 for Cybership II); the quadratic terms dominate.
-    return tm
 
 
 @dataclass(frozen=True)
@@ -148,7 +69,10 @@ def plant_model(vessel: Vessel, kind: str = "truth", nonlinear: bool = True, cor
         raise ValueError(f"plant kind must be one of {PLANT_KINDS}; got {kind!r}")
     if kind == "design":
         return PlantModel("design", vessel.M.copy(), vessel.D.copy(), vessel.G.copy(), False, False)
-    tm = parse_truth_model(vessel)
+    tm = vessel.truth_model
+    if tm is None:
+        raise SpecError(str(vessel.source) if vessel.source else "<vessel>", "truth_model",
+                        "a truth_model mapping (the simulator's plant 'truth')", "no truth_model key")
     d = tm.damping
     # nonlinear parts only: the linear coefficients live in D_L
     nl = tuple(0.0 if k in ("X_u", "Y_v", "Y_r", "N_v", "N_r") else float(d[k]) for k in DAMPING_KEYS)

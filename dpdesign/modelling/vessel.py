@@ -1,29 +1,9 @@
-"""Vessel spec (``schema: dpdesign.vessel/1``): the 3-DOF low-speed model of
-thesis eq. (2.63)-(2.68) / (5.14)-(5.15), M nu_dot + D nu (+ G eta) = tau, and the
-thruster layout and models of Appendix E, eq. (E.5)-(E.11).
+"""The vessel of thesis eq. (2.63)-(2.68) / (5.14)-(5.15): the 3-DOF low-speed design model
+M nu_dot + D nu (+ G eta) = tau, the thrusters of Appendix E (E.5)-(E.11) and, optionally,
+an identified nonlinear model (the simulator's truth plant, :mod:`dpdesign.modelling.plant`).
 
-Keys and units (SI, angles in radians unless the key name says deg):
-
-=========================  ==========================================================
-``schema``                 ``dpdesign.vessel/1``
-``name``                   free text
-``description``            free text (optional)
-``length_m``               length over all, m (optional)
-``M``                      3x3 inertia matrix incl. added mass, [kg, kg, kg m^2];
-                           symmetric positive definite (Table E.1)
-``D``                      3x3 linear damping, [kg/s, kg m/s, kg m^2/s]; D + D^T >= 0
-``G``                      3x3 mooring stiffness (optional, default 0), [N/m, N/rad]
-``yaw_rate_limit_deg_s``   physical yaw-rate limit used by ``rmax check``, deg/s
-``thrusters``              list of thruster mappings (optional), see below
-``truth_model``            optional nonlinear identified model (used by the simulator)
-=========================  ==========================================================
-
-Thruster mapping keys: ``name``; ``type`` (``propeller-rudder`` or ``tunnel``);
-``position_m`` [x, y] in the body frame, m; ``k_Tp``, ``k_Tn`` thrust
-coefficients N s^2 (T = k_Tp w^2 for w >= 0, k_Tn |w| w for w < 0, w in rev/s,
-eq. (E.5)); ``max_shaft_speed_hz`` (rev/s); for ``propeller-rudder`` also
-``k_Lw`` s, ``k_Ld1`` 1/rad, ``k_Ld2`` 1/rad^2, ``k_Dw`` s, ``k_Dd1`` 1/rad,
-``k_Dd2`` 1/rad^2 (eq. (E.6)-(E.7)) and ``max_rudder_angle_deg``.
+The vessel spec that describes one (``schema: dpdesign.vessel/1``, keys and units) is read
+by :mod:`dpdesign.files.vessel_spec`.
 """
 
 from __future__ import annotations
@@ -32,14 +12,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-
-from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, expect_schema, load_yaml
-
-VESSEL_SCHEMA = "dpdesign.vessel/1"
-
-_THRUSTER_TYPES = ("propeller-rudder", "tunnel")
-_COMMON_KEYS = ["name", "type", "position_m", "k_Tp", "k_Tn", "max_shaft_speed_hz"]
-_RUDDER_KEYS = ["k_Lw", "k_Ld1", "k_Ld2", "k_Dw", "k_Dd1", "k_Dd2", "max_rudder_angle_deg"]
 
 
 @dataclass(frozen=True)
@@ -74,75 +46,42 @@ class Vessel:
     description: str = ""
     source: Path | None = None
     sha256: str = ""
-    truth_model: dict | None = field(default=None, compare=False)
+    truth_model: "TruthModel | None" = field(default=None, compare=False)
 
     @property
     def yaw_rate_limit_rad_s(self) -> float:
         return float(np.deg2rad(self.yaw_rate_limit_deg_s))
 
 
-def _parse_thruster(node: Node) -> Thruster:
-    node.mapping(_COMMON_KEYS + _RUDDER_KEYS, ["name", "type", "position_m", "k_Tp", "k_Tn"])
-    ttype = node["type"].string(_THRUSTER_TYPES)
-    if ttype == "tunnel":
-        extra = [k for k in _RUDDER_KEYS if k in node.value]
-        if extra:
-            raise node.fail("no rudder keys for a tunnel thruster", f"key '{extra[0]}'", key=f"{node.path}.{extra[0]}")
-    rudder = None
-    if ttype == "propeller-rudder":
-        node.mapping(_COMMON_KEYS + _RUDDER_KEYS, ["name", "type", "position_m", "k_Tp", "k_Tn"] + _RUDDER_KEYS[:6])
-        rudder = {k: node[k].number() for k in _RUDDER_KEYS[:6]}
-        rudder["max_rudder_angle_deg"] = (node["max_rudder_angle_deg"].number(positive=True, maximum=90, units="deg")
-                                          if node.has("max_rudder_angle_deg") else 35.0)
-    return Thruster(
-        name=node["name"].string(),
-        type=ttype,
-        position_m=node["position_m"].vector(2, "m"),
-        k_Tp=node["k_Tp"].number(positive=True, units="N s^2"),
-        k_Tn=node["k_Tn"].number(positive=True, units="N s^2"),
-        max_shaft_speed_hz=(node["max_shaft_speed_hz"].number(positive=True, units="rev/s")
-                            if node.has("max_shaft_speed_hz") else float("inf")),
-        rudder=rudder,
-    )
+RIGID_BODY_KEYS = ("mass_kg", "I_z_kg_m2", "x_g_m")
+ADDED_MASS_KEYS = ("X_udot", "Y_vdot", "Y_rdot", "N_vdot", "N_rdot")
+DAMPING_KEYS = ("X_u", "X_absu_u", "X_uuu", "Y_v", "Y_absv_v", "Y_absr_v", "Y_r", "Y_absv_r", "Y_absr_r",
+                "N_v", "N_absv_v", "N_absr_v", "N_r", "N_absv_r", "N_absr_r")
+TRUTH_KEYS = ("source", "rigid_body", "added_mass", "damping", "coriolis")
 
 
-_TOP_KEYS = ["schema", "name", "description", "length_m", "M", "D", "G", "yaw_rate_limit_deg_s",
-             "thrusters", "truth_model"]
+@dataclass(frozen=True)
+class TruthModel:
+    """The identified nonlinear model of a vessel spec's ``truth_model`` mapping."""
 
+    mass_kg: float
+    I_z_kg_m2: float
+    x_g_m: float
+    added_mass: dict[str, float]
+    damping: dict[str, float]
+    coriolis: bool = True
+    source: str = ""
 
-def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
-    root.mapping(_TOP_KEYS, ["schema", "name", "M", "D", "yaw_rate_limit_deg_s"])
-    expect_schema(root, VESSEL_SCHEMA)
-    M = root["M"].matrix(3, 3, "kg, kg, kg m^2", allow_diag=True)
-    check_symmetric_pd(root["M"], M, "the inertia matrix M")
-    D = root["D"].matrix(3, 3, "kg/s, kg m/s, kg m^2/s", allow_diag=True)
-    check_symmetric_pd(root["D"], 0.5 * (D + D.T), "the symmetric part of the damping D", definite=False)
-    G = root["G"].matrix(3, 3, "N/m, N/m, N m/rad", allow_diag=True) if root.has("G") else np.zeros((3, 3))
-    if root.has("G"):
-        check_symmetric_pd(root["G"], G, "the mooring stiffness G", definite=False)
-    thrusters = tuple(_parse_thruster(n) for n in root["thrusters"].list()) if root.has("thrusters") else ()
-    names = [t.name for t in thrusters]
-    if len(set(names)) != len(names):
-        raise root["thrusters"].fail("unique thruster names", f"names {names}")
-    truth = None
-    if root.has("truth_model"):
-        truth = root["truth_model"].value
-        if not isinstance(truth, dict):
-            raise root["truth_model"].fail("a mapping")
-    return Vessel(
-        name=root["name"].string(),
-        M=M, D=D, G=G,
-        yaw_rate_limit_deg_s=root["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s"),
-        thrusters=thrusters,
-        length_m=root["length_m"].number(positive=True, units="m") if root.has("length_m") else None,
-        description=root["description"].string() if root.has("description") else "",
-        source=loaded.path if loaded else None,
-        sha256=loaded.sha256 if loaded else "",
-        truth_model=truth,
-    )
+    @property
+    def M(self) -> np.ndarray:
+        """M = M_RB + M_A (2.64)-(2.66), kg, kg, kg m^2."""
+        m, xg, a = self.mass_kg, self.x_g_m, self.added_mass
+        return np.array([[m - a["X_udot"], 0.0, 0.0],
+                         [0.0, m - a["Y_vdot"], m * xg - a["Y_rdot"]],
+                         [0.0, m * xg - a["N_vdot"], self.I_z_kg_m2 - a["N_rdot"]]])
 
-
-def load_vessel(path: str | Path) -> Vessel:
-    """Load and validate a vessel spec file."""
-    loaded = load_yaml(path, kind="vessel spec")
-    return vessel_from_node(Node(loaded.data, str(path)), loaded)
+    @property
+    def D_L(self) -> np.ndarray:
+        """D(0): the linear damping of the identified model (not symmetric)."""
+        d = self.damping
+        return np.array([[-d["X_u"], 0.0, 0.0], [0.0, -d["Y_v"], -d["Y_r"]], [0.0, -d["N_v"], -d["N_r"]]])

@@ -5,7 +5,7 @@ Wave elevation at the vessel (2.80), with N components:
 
     zeta(t) = sum_k a_k cos(w_k t + phi_k),   a_k = sqrt(2 S(w_k) dw_k)
 
-S is the JONSWAP spectrum of :func:`dpdesign.observer.wave.jonswap`, scaled so that
+S is the JONSWAP spectrum of :func:`dpdesign.modelling.spectra.jonswap`, scaled so that
 4 sqrt(m0) = H_s.  Each w_k is drawn uniformly inside its frequency bin and each phase
 uniformly in [0, 2 pi) from the scenario seed, so the record does not repeat within the
 simulated time and is reproducible.  The variance of zeta is sum a_k^2 / 2 = m0 up to the
@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dpdesign.observer.wave import jonswap
+from dpdesign.modelling.spectra import jonswap
 
 WF_DOF = ("surge", "sway", "yaw", "roll", "pitch")
 

@@ -36,14 +36,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from enum import StrEnum
 
-import cvxpy as cp
 import numpy as np
 
 from dpdesign.core.errors import InfeasibleError, NumericalError
 from dpdesign.modelling.kinematics import S as S_SKEW
 from dpdesign.certify.scaling import commuting_balance, similarity
-from dpdesign.core.solvers import DEFAULT_SOLVERS, solve, solver_version
+from dpdesign.core.solvers import DEFAULT_SOLVERS, Certification, solve, solver_version
 from dpdesign.observer.assumptions import AssumptionError, require_commuting, require_pi_commutes
 from dpdesign.observer.model import SensorConfig
 from dpdesign.observer.tuning import NotchSpec, harmonised_free_gains, notch_channel
@@ -221,11 +221,18 @@ def structured_basis(n_earth: int, n_body: int) -> np.ndarray:
     return np.stack(mats, axis=-1)
 
 
+class Stability(StrEnum):
+    """What a structured-P certificate proves (Theorem 4.1, Remark 4.1)."""
+
+    UGES = "UGES"      # uniformly globally exponentially stable (no acceleration feedback)
+    USGES = "USGES"    # uniformly semi-globally exponentially stable for the yaw-rate range
+
+
 @dataclass
 class StructuredPResult:
-    """Outcome of the Theorem 4.1 LMI: status 'certified' or 'infeasible' (never a solver failure)."""
+    """Outcome of the Theorem 4.1 LMI: status certified or infeasible (never a solver failure)."""
 
-    status: str
+    status: Certification
     classification: str
     yaw_rates_rad_s: tuple[float, ...]
     P: np.ndarray | None
@@ -239,10 +246,11 @@ class StructuredPResult:
     solver_version: str
     attempts: list[dict] = field(default_factory=list)
     elapsed_s: float = 0.0
+    stability: Stability | None = None
 
     @property
     def ok(self) -> bool:
-        return self.status == "certified"
+        return self.status is Certification.CERTIFIED
 
     def as_dict(self) -> dict:
         return {"status": self.status, "classification": self.classification,
@@ -283,6 +291,8 @@ def structured_p_certificate(obs: ConsistentObserver, r_min: float, r_max: float
     if every solver fails; returns status 'infeasible' only when a solver reports an
     optimal non-positive margin.
     """
+    import cvxpy as cp
+
     t0 = time.perf_counter()
     if np.any(obs.Tb_inv[:2] <= 0):
         raise InfeasibleError(
@@ -333,11 +343,12 @@ def structured_p_certificate(obs: ConsistentObserver, r_min: float, r_max: float
             cls = ("UGES: globally exponentially stable (no acceleration feedback, Remark 4.1)" if global_ else
                    f"USGES: semi-globally exponentially stable for yaw rates in [{r_min:.4g}, {r_max:.4g}] rad/s "
                    "(acceleration feedback, Theorem 4.1)")
-            return StructuredPResult("certified", cls, rates, P, -max(chk["lambda_max"]), chk["lambda_min_P"],
+            return StructuredPResult(Certification.CERTIFIED, cls, rates, P, -max(chk["lambda_max"]), chk["lambda_min_P"],
                                      chk["lambda_max"], chk["res_commute"], chk["res_P12"], chk["tol"], sv,
-                                     solver_version(sv), attempts, time.perf_counter() - t0)
+                                     solver_version(sv), attempts, time.perf_counter() - t0,
+                                     Stability.UGES if global_ else Stability.USGES)
         if out.solved and float(s.value) <= 0:
-            return StructuredPResult("infeasible", "not certified: no structured P satisfies (4.57)-(4.58) "
+            return StructuredPResult(Certification.INFEASIBLE, "not certified: no structured P satisfies (4.57)-(4.58) "
                                      "(solver optimal, margin <= 0)", rates, None, 0.0, float("nan"), (),
                                      float("nan"), float("nan"), 0.0, sv, solver_version(sv), attempts,
                                      time.perf_counter() - t0)

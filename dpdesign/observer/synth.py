@@ -1,5 +1,6 @@
-"""Observer synthesis pipeline: spec -> gains (4.4.3) -> observer r_max (Thm 4.2)
--> optional 4.3 structured-P check (Thm 4.1) -> gain document (no file I/O)."""
+"""Observer design from a typed spec: gains (4.4.3) -> observer r_max (Thm 4.2) -> optional
+4.3 structured-P check (Thm 4.1).  No file I/O: the spec is parsed by
+:mod:`dpdesign.files.observer_spec`, the gain file written by :mod:`dpdesign.files.observer_gains`."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from dpdesign.core.errors import InfeasibleError
 from dpdesign.certify.rmax import RmaxResult, RmaxSolver
 from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult, consistent_observer, structured_p_certificate
 from dpdesign.observer.model import ObserverSystem, SimplifiedModel, observer_system
-from dpdesign.observer.spec import ObserverSpec, load_observer_spec
+from dpdesign.observer.spec import ObserverSpec
 from dpdesign.observer.tuning import SimplifiedTuning, tune_simplified
 
 
@@ -29,12 +30,14 @@ class ObserverDesign:
 @dataclass
 class ObserverSynthResult:
     name: str
-    spec: Path
     design: ObserverDesign
     rmax: RmaxResult
     consistent: ConsistentObserver | None
     structured: StructuredPResult | None
-    document: dict
+
+    @property
+    def spec(self) -> ObserverSpec:
+        return self.design.spec
 
 
 def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
@@ -73,16 +76,12 @@ def consistent_from_spec(spec: ObserverSpec) -> ConsistentObserver:
                                vel_wc, c.accel_weight, spec.omega_b, file=str(spec.path))
 
 
-def synthesize_observer(spec_path: str | Path) -> ObserverSynthResult:
-    """Load an observer spec, tune, certify r_max and (if asked) check the 4.3 structured P."""
-    from dpdesign.files.observer_gains import observer_document
-
-    spec = load_observer_spec(spec_path)
+def synthesize_observer(spec: ObserverSpec) -> ObserverSynthResult:
+    """Tune the observer of ``spec``, certify its r_max and (if asked) check the 4.3 structured P."""
     design = design_observer(spec)
     rmax = observer_rmax(design.system, spec.rmax_rtol)
     cons = struct = None
     if spec.consistent is not None:
         cons = consistent_from_spec(spec)
         struct = structured_p_certificate(cons, *spec.consistent.yaw_rate_range_rad_s)
-    doc = observer_document(design, rmax, cons, struct)
-    return ObserverSynthResult(spec.name, Path(spec_path), design, rmax, cons, struct, doc)
+    return ObserverSynthResult(spec.name, design, rmax, cons, struct)

@@ -31,7 +31,8 @@ import numpy as np
 
 from dpdesign.core.errors import GainFileError
 from dpdesign.control.lmi.regions import RegionPiece, check_poles
-from dpdesign.certify.rmax import upper_end_undecided
+from dpdesign.certify.bracket import bracket_end_of
+from dpdesign.core.solvers import Certification
 from dpdesign.core.validate import load_yaml
 
 POLE_RTOL = 1e-7
@@ -63,13 +64,14 @@ def _rel(a: float, b: float, floor: float = 1e-300) -> float:
 
 def resolution_limited(rmax_doc: dict) -> bool:
     """True if the r_max bracket's upper end was set by solver accuracy, not decided
-    (:func:`dpdesign.rmax.upper_end_undecided`).  An end "certificate verified only up to rc"
-    is decided: the solver found r feasible and the float64 re-check confirmed up to rc, so
-    the bracket [rc, r] holds the solver's r_max."""
-    return upper_end_undecided(str(rmax_doc.get("upper_reason", "")))
+    (:attr:`dpdesign.certify.bracket.BracketEnd.undecided`).  An end "certificate verified only
+    up to rc" is decided: the solver found r feasible and the float64 re-check confirmed up to
+    rc, so the bracket [rc, r] holds the solver's r_max."""
+    end = bracket_end_of(rmax_doc)
+    return end is not None and end.undecided
 
 
-def _rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comparison:
+def rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comparison:
     """Certified r_max: relative ``tol`` both ways, or one-sided (see the module docstring)."""
     g, c = float(golden["deg_s"]), float(current["deg_s"])
     if resolution_limited(golden) or resolution_limited(current):
@@ -108,7 +110,7 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
         out.append(Comparison(name, f"poles (worst: #{k})", abs(gp[k]) if gp else 0.0,
                               abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(_rmax_comparison(name, golden["rmax"], current["rmax"],
+    out.append(rmax_comparison(name, golden["rmax"], current["rmax"],
                                 LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol))
     if lmi:
         gv = (golden.get("lmi") or {}).get("objective_value")
@@ -151,7 +153,7 @@ def lmi_promises(name: str, doc: dict) -> list[Comparison]:
     cert = sec.get("certificate") or {}
     checks = cert.get("lmi_float64_checks") or {}
     indep = cert.get("independent") or {}
-    certified = (sec.get("status") == "certified" and bool(checks) and all(c.get("ok") for c in checks.values())
+    certified = (sec.get("status") == Certification.CERTIFIED and bool(checks) and all(c.get("ok") for c in checks.values())
                  and bool(indep.get("ok")))
     out = [Comparison(name, "LMI promise: certified (float64 LMI checks, independent check)", 1.0,
                       1.0 if certified else 0.0, 0.0 if certified else float("inf"), 0.0)]
@@ -200,7 +202,7 @@ def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
         out.append(_matrix_comparison(name, f"state_space {k}", golden["state_space"][k],
                                       current["state_space"][k], GAIN_RTOL))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(_rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol))
+    out.append(rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol))
     gs = ((golden.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
     cs = ((current.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
     out.append(Comparison(name, f"structured_P status ({gs} -> {cs})", 1.0, 1.0 if gs == cs else 0.0,

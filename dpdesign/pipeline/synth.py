@@ -1,4 +1,12 @@
-"""Synthesis pipeline: spec -> design -> analysis -> gain document (no I/O besides reading)."""
+"""Synthesis pipeline: typed spec -> design -> analysis -> gain document (no file I/O but the
+reading of the spec).
+
+:func:`synthesize` dispatches on the type of the parsed spec
+(:func:`dpdesign.files.specs.read_spec`): pole placement (5.4.2), backstepping (5.5), LMI
+designs of a DP plant or of any LTI plant (5.3.2) and wave-filtering observers (chapter 4).
+Every result has a ``name``, a gain ``document``, a one-line ``progress_line()`` and a
+``summary()`` for ``--json``.
+"""
 
 from __future__ import annotations
 
@@ -6,20 +14,35 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from dpdesign.control.analysis import Analysis, analyze
-from dpdesign.control.pole_placement import Design, design_from_spec
-from dpdesign.files.gainfile import gain_document
+from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping
+from dpdesign.control.design import Design
+from dpdesign.control.lmi.design import (LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi)
+from dpdesign.control.lmi.plant import DpPlant
+from dpdesign.control.lmi.synthesis import LmiResult
+from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
+from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
+from dpdesign.files.observer_gains import observer_document
+from dpdesign.files.reader import SpecReader
+from dpdesign.files.serialise import plain
+from dpdesign.files.specs import DesignSpec, read_spec
+from dpdesign.observer.spec import ObserverSpec
+from dpdesign.observer.synth import ObserverSynthResult, synthesize_observer
 
 
 @dataclass
 class SynthResult:
-    spec: Path
+    """A commutating design (pole placement) with its analysis and gain document."""
+
+    spec: Path | None
     design: Design
     analysis: Analysis
     document: dict
 
-    def summary(self) -> dict:
-        from dpdesign.files.gainfile import plain
+    @property
+    def name(self) -> str:
+        return self.design.name
 
+    def summary(self) -> dict:
         r = self.analysis.rmax
         return plain({
             "name": self.design.name,
@@ -35,102 +58,133 @@ class SynthResult:
             "norms": {k: cn.as_dict() for k, (_, _, cn) in self.analysis.norms.items()},
         })
 
-
-    @property
-    def name(self) -> str:
-        return self.design.name
-
     def progress_line(self) -> str:
         r = self.analysis.rmax
         return (f"r_max = {r.rmax_deg_s:.1f} deg/s certified (bracket to {r.upper_deg_s:.1f}), "
                 f"{len(self.analysis.norms)} norm channels")
 
 
-def synthesize(spec: str | Path) -> SynthResult:
-    """Load a controller spec, design the controller, certify r_max and compute norms."""
-    design = design_from_spec(spec)
-    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
-    return SynthResult(Path(spec), design, analysis, gain_document(design, analysis))
-
-
 class BacksteppingSynth(SynthResult):
     """A backstepping design (thesis 5.5): analysis of its r = 0 linearisation, noted as such."""
 
     def summary(self) -> dict:
-        from dpdesign.control.backstepping import RMAX_SCOPE
-
         return {**super().summary(), "backstepping": self.document["backstepping"], "rmax_scope": RMAX_SCOPE}
 
     def progress_line(self) -> str:
         return super().progress_line() + " (r = 0 linearisation; the backstepping law is UGES for any r, Theorem 5.5)"
 
 
-def synthesize_backstepping(spec: str | Path) -> BacksteppingSynth:
-    """Load a ``method: backstepping`` spec, build the law and analyse its r = 0 linearisation."""
-    from dpdesign.control.backstepping import backstepping_from_spec
+@dataclass
+class LmiSynthResult:
+    """An LMI design (5.3.2) with its gain document; ``kind`` is "dp" or "lti-plant"."""
 
-    design = backstepping_from_spec(spec).linearisation
-    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
-    return BacksteppingSynth(Path(spec), design, analysis, gain_document(design, analysis))
+    name: str
+    spec: Path | None
+    kind: str
+    result: LmiResult
+    document: dict
+    design: Design | None = None
+    analysis: Analysis | None = None
+    dp: DpPlant | None = None
+
+    def progress_line(self) -> str:
+        r = self.result
+        parts = [f"LMI {r.goals.objective} bound {r.objective_value:.6g}" if r.objective_value is not None
+                 else "LMI design", f"status {r.status}"]
+        rm = self.analysis.rmax if self.analysis is not None else (
+            r.certificate.rmax if r.certificate is not None else None)
+        if rm is not None:
+            parts.append(f"r_max = {rm.rmax_deg_s:.1f} deg/s certified")
+        return ", ".join(parts)
+
+    def summary(self) -> dict:
+        r = self.result
+        out = {
+            "name": self.name, "spec": str(self.spec), "method": "lmi", "kind": self.kind,
+            "status": r.status, "objective": r.goals.objective, "bound": r.objective_value,
+            "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound},
+            "K": [[float(x) for x in row] for row in r.K],
+            "states": list(r.plant.state_names) or None,
+            "poles": [[float(p.real), float(p.imag)] for p in r.poles],
+            "note": r.note,
+        }
+        if r.certificate is not None:
+            out["achieved"] = {"hinf": r.certificate.hinf_achieved, "h2": r.certificate.h2_achieved}
+            if r.certificate.rmax is not None:
+                out["rmax_rad_s"] = r.certificate.rmax.rmax_rad_s
+                out["rmax_deg_s"] = r.certificate.rmax.rmax_deg_s
+        if self.analysis is not None:
+            out["rmax_rad_s"] = self.analysis.rmax.rmax_rad_s
+            out["rmax_deg_s"] = self.analysis.rmax.rmax_deg_s
+        if self.dp is not None:
+            out["gains"] = {k: v.tolist() for k, v in self.dp.split_gain(r.K).items()}
+        return plain(out)
 
 
 @dataclass
 class ObserverSynth:
-    """Adapter giving observer results the interface of :class:`SynthResult` for the CLI."""
+    """An observer design (chapter 4) with its gain document."""
 
-    inner: object
+    inner: ObserverSynthResult
+    document: dict
 
     @property
     def name(self) -> str:
         return self.inner.name
 
-    @property
-    def document(self) -> dict:
-        return self.inner.document
-
     def progress_line(self) -> str:
         r = self.inner.rmax
         s = self.inner.structured
-        extra = f", structured P: {s.classification.split(':')[0]}" if s is not None else ""
+        extra = f", structured P: {s.stability or 'not certified'}" if s is not None else ""
         return f"observer r_max = {r.rmax_deg_s:.1f} deg/s certified (bracket to {r.upper_deg_s:.1f}){extra}"
 
     def summary(self) -> dict:
-        from dpdesign.files.gainfile import plain
-
-        d = self.inner.document
+        d = self.document
         r = self.inner.rmax
-        return plain({"name": self.name, "spec": str(self.inner.spec), "kind": "observer", "status": "certified",
+        return plain({"name": self.name, "spec": str(self.inner.spec.path), "kind": "observer", "status": "certified",
                       "gains": d.get("gains"), "rmax_rad_s": r.rmax_rad_s, "rmax_deg_s": r.rmax_deg_s,
                       "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
                       "structured_P": (d.get("consistent_observer") or {}).get("structured_P", {}).get("status")})
 
 
-def spec_kind(spec: str | Path) -> str:
-    """'controller', 'backstepping', 'lmi' or 'observer', from the spec's schema / kind / method keys."""
-    from dpdesign.core.validate import load_yaml
-
-    data = load_yaml(spec, kind="spec").data
-    schema = data.get("schema")
-    if schema == "dpdesign.observer/1":
-        return "observer"
-    if data.get("kind") == "lti-plant" or data.get("method") == "lmi":
-        return "lmi"
-    if data.get("method") == "backstepping":
-        return "backstepping"
-    return "controller"
+def _pole_placement(spec: PolePlacementSpec) -> SynthResult:
+    design = design_pole_placement(spec)
+    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
+    return SynthResult(spec.path, design, analysis, gain_document(design, analysis))
 
 
-def synthesize_any(spec: str | Path):
-    """Dispatch a spec to the pole-placement, backstepping, LMI or observer design."""
-    kind = spec_kind(spec)
-    if kind == "observer":
-        from dpdesign.observer import synthesize_observer
+def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
+    bs = design_backstepping(spec)
+    design = bs.linearisation
+    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
+    return BacksteppingSynth(spec.path, design, analysis, backstepping_document(bs, analysis))
 
-        return ObserverSynth(synthesize_observer(spec))
-    if kind == "lmi":
-        from dpdesign.control.lmi import synthesize_lmi
 
-        return synthesize_lmi(spec)
-    if kind == "backstepping":
-        return synthesize_backstepping(spec)
-    return synthesize(spec)
+def _dp_lmi(spec: DpLmiSpec) -> LmiSynthResult:
+    d = design_dp_lmi(spec)
+    return LmiSynthResult(spec.name, spec.path, "dp", d.result, dp_lmi_document(d), d.design, d.analysis, d.dp)
+
+
+def _lti_lmi(spec: LtiPlantSpec) -> LmiSynthResult:
+    d = design_lti_lmi(spec)
+    return LmiSynthResult(spec.name, spec.path, LTI_KIND, d.result, lti_document(d))
+
+
+def _observer(spec: ObserverSpec) -> ObserverSynth:
+    res = synthesize_observer(spec)
+    return ObserverSynth(res, observer_document(res.design, res.rmax, res.consistent, res.structured))
+
+
+#: the designer of each kind of spec
+DESIGNERS = {PolePlacementSpec: _pole_placement, BacksteppingSpec: _backstepping, DpLmiSpec: _dp_lmi,
+             LtiPlantSpec: _lti_lmi, ObserverSpec: _observer}
+
+
+def synthesize(spec: DesignSpec):
+    """Design, certify and document one parsed spec (see the module docstring)."""
+    return DESIGNERS[type(spec)](spec)
+
+
+def synthesize_file(path: str | Path, reader: SpecReader | None = None):
+    """:func:`synthesize` of the spec in the file at ``path``."""
+    return synthesize(read_spec(path, reader))

@@ -1,6 +1,6 @@
 """Numbers of the reproduction report: thesis Tables 6.1 and 6.2, the T_f
 sensitivity, and the Bode data of Fig. 6.1-6.2.  Compute only; writing and
-plotting live in :mod:`dpdesign.report` and :mod:`dpdesign.plots`."""
+plotting live in :mod:`dpdesign.report.document` and :mod:`dpdesign.report.figures`."""
 
 from __future__ import annotations
 
@@ -10,20 +10,10 @@ import numpy as np
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.files.gainfile import GainFile
+from dpdesign.report.thesis import THESIS
 from dpdesign.certify.norms import energy_to_peak, freqresp, hinf_hamiltonian
 from dpdesign.certify.rmax import RmaxSolver, naive_rmax
 from dpdesign.control.tuning import pole_placement, virtual_mass
-
-#: Published values, thesis Table 6.1 (r_max, deg/s, model scale) and Table 6.2
-#: (normalised to PID: L2-induced and energy-to-peak gains from w1 to x and tau1).
-THESIS = {
-    "cs2-pid": {"label": "Standard PID", "rmax_deg_s": 670.0,
-                "hinf_x": 1.0, "hinf_tau": 1.0, "e2p_x": 1.0, "e2p_tau": 1.0},
-    "cs2-afb-low": {"label": "Low AFB", "rmax_deg_s": 780.0,
-                    "hinf_x": 0.56, "hinf_tau": 0.95, "e2p_x": 0.56, "e2p_tau": 1.30},
-    "cs2-afb-high": {"label": "High AFB", "rmax_deg_s": 590.0,
-                     "hinf_x": 0.34, "hinf_tau": 0.92, "e2p_x": 0.33, "e2p_tau": 1.65},
-}
 
 TF_SWEEP_S = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 4.0)
 
@@ -157,16 +147,10 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
     base_vessel = next(g for g in gainfiles if g.name == baseline).doc["vessel"].get("name")
     others = [g for g in gainfiles if g.doc["vessel"].get("name") != base_vessel]
     gainfiles = [g for g in gainfiles if g.doc["vessel"].get("name") == base_vessel]
-    if baseline is None:
-        pid = [g for g in gainfiles if g.Ka.size == 0]
-        baseline = pid[0].name if pid else gainfiles[0].name
     # rows: baseline first, then the thesis's order, then the rest as given
     order = list(THESIS)
     gainfiles = sorted(gainfiles, key=lambda g: (g.name != baseline,
                                                  order.index(g.name) if g.name in order else len(order)))
-    names = [g.name for g in gainfiles]
-    if baseline not in names:
-        raise ValueError(f"baseline '{baseline}' is not among the gain files {names}")
     rows = []
     w = np.logspace(-4, 2, 500)
     bode_data = {"w": w}

@@ -10,8 +10,11 @@ import numpy as np
 
 from dpdesign import __version__
 from dpdesign.core.atomic import AtomicDirWriter
-from dpdesign.report.figures import bode_png, tf_sweep_png
-from dpdesign.report.controllers import THESIS, ReportData, ratios
+from dpdesign.report.figures import bode_png, fig44_png, notch_sensitivity_png, tf_sweep_png
+from dpdesign.report.controllers import ReportData, ratios
+from dpdesign.report.observers import render_observer_section
+from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
+from dpdesign.report.thesis import THESIS
 
 #: acceptance tolerance on the Table 6.2 ratios (H-inf, energy-to-peak w1 -> x)
 TABLE62_TOL = 0.02
@@ -185,14 +188,10 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     """Write report.md, PNGs and CSVs atomically (all or nothing).
 
     ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
-    :class:`~dpdesign.report_observer.ObserverNumbers` for the observer section; ``in_loop``:
-    :class:`~dpdesign.report_sim.InLoopRow` (output-feedback norms); ``simulations``:
-    :class:`~dpdesign.report_sim.SimulationNumbers` (their figures are copied).
+    :class:`~dpdesign.report.observers.ObserverNumbers` for the observer section; ``in_loop``:
+    :class:`~dpdesign.report.simulation.InLoopRow` (output-feedback norms); ``simulations``:
+    :class:`~dpdesign.files.sim_results.SimulationNumbers` (their figures are copied).
     """
-    from dpdesign.report.observer_figures import fig44_png, notch_sensitivity_png
-    from dpdesign.report.observers import render_observer_section
-    from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
-
     out = Path(out_dir)
     observers = observers or []
     simulations = simulations or []
@@ -226,11 +225,11 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
             wr.stage_bytes(out / name, blob)
         if data is not None:
             _stage_controller_files(wr, out, data)
-        csvs = [t.name for _, t in wr._staged if t.suffix == ".csv"]
+        csvs = [t.name for t in wr.staged if t.suffix == ".csv"]
         if csvs:
             head = head.rstrip("\n") + "\n\n## Data files\n\n" + ", ".join(f"`{c}`" for c in csvs) + ".\n"
         wr.stage_text(out / "report.md", head)
-        staged = [t for _, t in wr._staged]
+        staged = wr.staged
     return staged
 
 

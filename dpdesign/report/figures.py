@@ -1,29 +1,21 @@
-"""Plots of the report (matplotlib, Agg backend): Bode plots like thesis Fig. 6.1-6.2
-and the T_f sensitivity.  Each function takes computed data and returns PNG bytes."""
+"""Figures of the report, each a function of computed data returning PNG bytes: Bode plots
+like thesis Fig. 6.1-6.2, the T_f sensitivity, the observer's Fig. 4.4 and its notch
+sensitivity.  The data come from :mod:`dpdesign.report.controllers` and
+:mod:`dpdesign.observer.plotdata`."""
 
 from __future__ import annotations
 
-import io
+import numpy as np
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from dpdesign.core.plotting import png_bytes, pyplot
+from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity
 
 _STYLES = ["-", "--", "-.", ":"]
 
 
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return buf.getvalue()
-
-
 def bode_png(w: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], title: str) -> bytes:
     """Magnitude (dB) and phase (deg) against frequency (rad/s), one curve per design."""
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, (ax1, ax2) = pyplot().subplots(2, 1, figsize=(7, 6), sharex=True)
     for k, (name, (mag, ph)) in enumerate(curves.items()):
         ax1.semilogx(w, mag, _STYLES[k % 4], label=name)
         ax2.semilogx(w, ph, _STYLES[k % 4], label=name)
@@ -34,13 +26,13 @@ def bode_png(w: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], ti
     ax2.set_ylabel("Phase [deg]")
     ax2.set_xlabel("Frequency [rad/s]")
     ax2.grid(True, which="both", alpha=0.3)
-    return _png(fig)
+    return png_bytes(fig, bbox_tight=True)
 
 
 def tf_sweep_png(rows: list[dict], e2p_tau_refs: dict[str, float] | None = None) -> bytes:
     """Normalised norms and r_max against the acceleration-filter constant T_f; optional
     horizontal reference lines (the thesis's energy-to-peak w1 -> tau1 ratios)."""
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (ax1, ax2) = pyplot().subplots(1, 2, figsize=(10, 4))
     for name, val in (e2p_tau_refs or {}).items():
         ax1.axhline(val, color="0.5", lw=0.8, ls="--")
         ax1.annotate(f"thesis {name} e2p_tau {val:g}", (rows[0]["T_f_s"], val), fontsize=7, color="0.4",
@@ -59,4 +51,40 @@ def tf_sweep_png(rows: list[dict], e2p_tau_refs: dict[str, float] | None = None)
     ax2.set_ylabel("certified r_max [deg/s]")
     ax2.grid(True, which="both", alpha=0.3)
     ax2.legend(fontsize=8)
-    return _png(fig)
+    return png_bytes(fig, bbox_tight=True)
+
+
+def fig44_png(data: Fig44Data, wave_peak_hz: float | None = None) -> bytes:
+    """Fig. 4.4-style 2x2 magnitude plots as PNG bytes."""
+    plt = pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    titles = {"position": "measured position -> estimate", "heading": "heading / yaw rate -> estimate",
+              "acceleration": "acceleration -> estimate", "velocity": "position -> velocity estimate"}
+    for ax, key in zip(axes.flat, ("position", "heading", "acceleration", "velocity")):
+        for style, c in zip(("-", ":"), data.panels.get(key, ())):
+            ax.semilogx(data.freq_hz, c.magnitude_db, style, label=c.label)
+        if wave_peak_hz:
+            ax.axvline(wave_peak_hz, color="grey", lw=0.8)
+        ax.set_title(titles[key], fontsize=9)
+        ax.set_ylim(-160, 20)
+        ax.grid(True, which="both", lw=0.3)
+        if key in data.panels:
+            ax.legend(fontsize=8)
+        ax.set_ylabel("gain [dB]")
+    for ax in axes[1]:
+        ax.set_xlabel("frequency [Hz]")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def notch_sensitivity_png(data: NotchSensitivity) -> bytes:
+    """Gain at the true wave peak against the error of the design peak period, PNG bytes."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(100 * data.period_error, data.magnitude_db)
+    ax.set_xlabel("error of the design peak period [%]")
+    ax.set_ylabel("gain at the true wave peak [dB]")
+    ax.set_title(f"notch sensitivity, {data.channel[0]} -> {data.channel[1]}", fontsize=9)
+    ax.grid(True, lw=0.3)
+    fig.tight_layout()
+    return png_bytes(fig)

@@ -1,159 +1,31 @@
 """Closed-loop sections of the report: ``dpdesign simulate`` results beside thesis Table 6.3 and
-Fig. 7.14-7.16, and the linear output-feedback norms of :mod:`dpdesign.outputfeedback`.
+Fig. 7.14-7.16, and the linear output-feedback norms of :mod:`dpdesign.control.outputfeedback`.
 
-Compute only: the simulation numbers are read from the ``metrics.json`` that ``dpdesign
-simulate -o DIR`` wrote (schema ``dpdesign.sim-metrics/1``), the figures are copied from the
-same folder; the in-loop norms are recomputed from the gain files (Hamiltonian H-inf).
-Writing is :func:`dpdesign.report.write_report`.
+Compute only: the simulation numbers are those of the ``metrics.json`` that ``dpdesign
+simulate -o DIR`` wrote (read by :func:`dpdesign.files.sim_results.load_simulation`), the
+figures are copied from the same folder; the in-loop norms are recomputed from the gain
+files (Hamiltonian H-inf).  Writing is :func:`dpdesign.report.document.write_report`.
 """
 
 from __future__ import annotations
 
-import json
-import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.errors import GainFileError, InputError
-from dpdesign.core.validate import Node
-from dpdesign.files.gainfile import GainFile
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.control.outputfeedback import output_feedback_loop
-from dpdesign.sim.estimators import ObserverMatrices, observer_matrices_from_document
-from dpdesign.files.sim_results import METRICS_SCHEMA, THESIS_TABLE_63
-
-#: thesis row of Table 6.3 for the shipped designs
-THESIS_ROW = {"cs2-pid": "PID", "cs2-afb-low": "low AFB", "cs2-afb-high": "high AFB"}
-#: Fig. 7.14-7.16 (7.4.2): peak power at alpha_max = 32 deg relative to 0 deg
-THESIS_POWER_32 = {"main propellers": 0.15, "bow thruster": 0.5}
+from dpdesign.core.errors import InputError
+from dpdesign.files.gainfile import GainFile
+from dpdesign.files.observer_gains import ObserverGainFile
+from dpdesign.files.sim_results import SimulationNumbers
+from dpdesign.report.thesis import THESIS_POWER_32, THESIS_ROW, THESIS_TABLE_63
 _T63 = (("s_x", "s_x"), ("rms_x", "rms_x"), ("s_tau_surge", "s_tau1"), ("rms_tau_surge", "rms_tau1"),
         ("mean_tau_surge", "mean_tau1"))
 
 
-@dataclass
-class SimulationNumbers:
-    """One ``dpdesign simulate`` output folder."""
-
-    folder: Path
-    scenario: str
-    baseline: str
-    info: dict
-    table: list[dict]
-    power: dict
-    runs: list[dict]
-    figures: list[str] = field(default_factory=list)
-
-
-_SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
-
-
-def _name(node: Node, what: str) -> str:
-    v = node.string()
-    if not _SAFE_NAME.match(v):
-        raise node.fail(f"a {what} (letters, digits, '.', '_', '+', '-'; no path)", repr(v))
-    return v
-
-
-def load_simulation(folder: str | Path) -> SimulationNumbers:
-    """Read and validate ``folder/metrics.json`` (InputError, exit 2, naming the file and key path).
-
-    Every key the report uses is checked here, so rendering cannot fail on a bad document;
-    figure names must be plain ``*.png`` names (the report copies them by name)."""
-    d = Path(folder)
-    p = d / "metrics.json"
-    if not p.is_file():
-        raise InputError(str(d), None, "a 'dpdesign simulate -o DIR' output folder with metrics.json",
-                         "no metrics.json")
-    try:
-        doc = json.loads(p.read_text())
-    except (OSError, ValueError) as exc:
-        raise InputError(str(p), None, "a JSON document", f"unreadable ({exc})") from None
-    root = Node(doc, str(p), error=InputError)
-    if not isinstance(doc, dict):
-        raise root.fail("a JSON object")
-    if doc.get("schema") != METRICS_SCHEMA:
-        raise root.fail(f"'{METRICS_SCHEMA}' (re-run dpdesign simulate)", repr(doc.get("schema")), key="schema")
-    scenario = _name(root["scenario"], "scenario name")
-    baseline = root["baseline"].string()
-    info_n = root["info"]
-    if not isinstance(info_n.value, dict):
-        raise info_n.fail("a mapping")
-    info = dict(info_n.value)
-    for key in ("description", "scenario_file", "estimator", "plant"):
-        if info_n.has(key):
-            info_n[key].string()
-    for key in ("duration_s", "analysis_start_s"):
-        if info_n.has(key):
-            info_n[key].number(nonnegative=True, units="s")
-    if info_n.has("seeds"):
-        info_n["seeds"].number(positive=True)
-    if info_n.has("observer"):
-        info_n["observer"].string()
-    alphas = [None if a.value is None else a.number(units="deg") for a in info_n["alpha_max_deg"].list(min_len=1)] \
-        if info_n.has("alpha_max_deg") else [None]
-    info["alpha_max_deg"] = alphas
-    figs = []
-    for f in (info_n["figures"].list() if info_n.has("figures") else []):
-        name = _name(f, "figure file name")
-        if not name.endswith(".png"):
-            raise f.fail("a .png file name", repr(name))
-        if not (d / name).is_file():
-            raise f.fail(f"a figure present in {d}", "no such file")
-        figs.append(name)
-    table = []
-    for r in root["table_6_3"].list():
-        design = r["design"].string()
-        n_seeds = int(r["n_seeds"].number(nonnegative=True))
-        ratios = {}
-        for k, v in r["ratios"].items():
-            ratios[k] = {"mean": v["mean"].number(allow_nan=True), "std": v["std"].number(allow_nan=True)}
-        table.append({"design": design, "n_seeds": n_seeds, "ratios": ratios})
-    runs = []
-    for r in root["runs"].list():
-        ind = r["indicators"]
-        runs.append({"design": r["design"].string(),
-                     "indicators": {"x": {"std": ind["x"]["std"].number(nonnegative=True)},
-                                    "tau_surge": {"rms": ind["tau_surge"]["rms"].number(nonnegative=True)}}})
-    power = {}
-    pn = root.get("power_relative_to_alpha0")
-    if pn is not None:
-        thrusters = None
-        for label, v in pn.items():
-            entry = {t: {"peak_power": q["peak_power"].number(allow_nan=True),
-                         "energy": q["energy"].number(allow_nan=True)} for t, q in v.items()}
-            if thrusters is None:
-                thrusters = list(entry)
-            elif list(entry) != thrusters:
-                raise v.fail(f"the thrusters {thrusters}", f"{list(entry)}")
-            power[label] = entry
-    return SimulationNumbers(d, scenario, baseline, info, table, power, runs, figs)
-
-
-@dataclass(frozen=True)
-class LoopObserver:
-    """An observer gain file prepared for the output-feedback loop: its linear model and the
-    design model (M, D, G) it was made for."""
-
-    name: str
-    path: str
-    mats: ObserverMatrices
-    M: np.ndarray
-    D: np.ndarray
-    G: np.ndarray
-
-
-def loop_observer(doc: dict, path: str | Path) -> LoopObserver:
-    """From a loaded (certificate-verified) observer gain-file document; GainFileError (exit 2)
-    naming the key when its vessel model is missing or malformed."""
-    v = Node(doc, str(path), error=GainFileError)["vessel"]
-    M, D = v["M"].matrix(3, 3), v["D"].matrix(3, 3)
-    G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
-    return LoopObserver(str(doc.get("name", path)), str(path), observer_matrices_from_document(doc, path), M, D, G)
-
-
-def _same_model(g: GainFile, o: LoopObserver) -> bool:
+def _same_model(g: GainFile, o: ObserverGainFile) -> bool:
     return all(np.allclose(a, b, rtol=1e-9, atol=1e-12 * max(1.0, float(np.max(np.abs(a)))))
                for a, b in ((g.M, o.M), (g.D, o.D), (g.G, o.G)))
 
@@ -168,11 +40,11 @@ class InLoopRow:
     state_hinf_tau1: float
 
 
-def in_loop_norms(controllers: list[GainFile], observers: list[LoopObserver],
+def in_loop_norms(controllers: list[GainFile], observers: list[ObserverGainFile],
                   baseline: str | None = None) -> list[InLoopRow]:
     """w1 -> x and w1 -> tau1 H-inf norms with each observer in the loop, for the controllers
     designed on the observer's model (M, D, G equal: the separation of
-    :mod:`dpdesign.outputfeedback` needs it); backstepping designs are left out (their law is
+    :mod:`dpdesign.control.outputfeedback` needs it); backstepping designs are left out (their law is
     not the linear one away from r = 0).  Rows per observer, the ``baseline`` design first."""
     order = [baseline] + list(THESIS_ROW)
     ctrls = sorted(controllers, key=lambda g: order.index(g.name) if g.name in order else len(order))
@@ -186,9 +58,9 @@ def in_loop_norms(controllers: list[GainFile], observers: list[LoopObserver],
             if g.backstepping is not None or not _same_model(g, o):
                 continue
             try:
-                loop = output_feedback_loop(g, o.mats)
+                loop = output_feedback_loop(g, o.state_space)
             except ValueError as exc:
-                raise InputError(o.path, "state_space", "an observer whose inputs are plant signals and whose "
+                raise InputError(str(o.path), "state_space", "an observer whose inputs are plant signals and whose "
                                  "outputs hold the estimates the controller uses", str(exc)) from None
             if loop.max_real_pole >= 0.0:
                 rows.append(InLoopRow(o.name, g.name, float("inf"), float("inf"), float("nan"), float("nan")))

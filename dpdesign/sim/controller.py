@@ -24,17 +24,14 @@ import math
 import numpy as np
 
 from dpdesign.core.errors import GainFileError
-from dpdesign.files.gainfile import GainFile
+from dpdesign.control.law import ControlLaw
 from dpdesign.modelling.kinematics import S
 from dpdesign.sim.estimators import zoh
-
-ACCELERATION_SOURCES = ("estimate", "imu")
-
 
 class DiscreteController:
     """Controller state (xi, a_f) and one update per control step; inputs are not mutated."""
 
-    def __init__(self, gains: GainFile, T_c: float, feedforward: bool = False):
+    def __init__(self, gains: ControlLaw, T_c: float, feedforward: bool = False):
         self.gains = gains
         self.name = gains.name
         self.T_c = T_c
@@ -98,7 +95,7 @@ class BacksteppingController:
     has no acceleration feedback; ``advance`` ignores y_a.  Inputs are not mutated.
     """
 
-    def __init__(self, gains: GainFile, T_c: float, feedforward: bool = False):
+    def __init__(self, gains: ControlLaw, T_c: float, feedforward: bool = False):
         law = gains.backstepping
         if law is None:
             raise GainFileError(str(gains.path), "backstepping", "a gain file with a backstepping section",
@@ -147,7 +144,7 @@ class BacksteppingController:
         return tau
 
 
-def make_controller(gains: GainFile, T_c: float, feedforward: bool = False):
+def make_controller(gains: ControlLaw, T_c: float, feedforward: bool = False):
     """The controller of a gain file: :class:`BacksteppingController` when it holds a
     ``backstepping`` section, else :class:`DiscreteController`."""
     cls = BacksteppingController if gains.backstepping is not None else DiscreteController

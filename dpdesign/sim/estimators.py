@@ -40,6 +40,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from dpdesign.core.errors import GainFileError
+from dpdesign.observer.linear import ESTIMATE_OUTPUTS, ObserverMatrices
 
 
 class Estimator(Protocol):
@@ -97,43 +98,6 @@ def foh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray,
 
 #: the measurements the simulator supplies to an observer (order of the values in ``estimate``)
 _MEAS = ("y_x", "y_y", "y_psi", "y_r", "y_udot", "y_vdot")
-#: the observer outputs a controller uses: eta^, nu^, nu'^ (in this order)
-ESTIMATE_OUTPUTS = ("x_hat", "y_hat", "psi_hat", "u_hat", "v_hat", "r_hat", "udot_hat", "vdot_hat", "rdot_hat")
-
-
-@dataclass(frozen=True)
-class ObserverMatrices:
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    S_z: np.ndarray
-    inputs: tuple[str, ...]
-    outputs: tuple[str, ...]
-    name: str = "observer"
-
-
-def observer_matrices_from_file(path) -> ObserverMatrices:
-    """Read the ``state_space`` of an observer gain file (its r_max certificate is re-verified
-    by :func:`dpdesign.observer.gainfile.load_observer_gain_file`)."""
-    from dpdesign.files.observer_gains import load_observer_gain_file
-
-    return observer_matrices_from_document(load_observer_gain_file(path), path)
-
-
-def observer_matrices_from_document(doc: dict, path) -> ObserverMatrices:
-    """The ``state_space`` of an already loaded (and verified) observer gain-file document."""
-    from dpdesign.core.validate import Node
-
-    ss = Node(doc["state_space"], str(path), "state_space", GainFileError)
-    A = ss["A"].matrix()
-    n = A.shape[0]
-    ins = [x.string() for x in ss["inputs"].list()]
-    outs = [x.string() for x in ss["outputs"].list()]
-    B = ss["B"].matrix(n, len(ins))
-    C = ss["C"].matrix(len(outs), n)
-    D = ss["D"].matrix(len(outs), len(ins))
-    return ObserverMatrices(A, B, C, D, ss["S_z"].matrix(n, n), tuple(ins), tuple(outs), str(doc.get("name", path)))
 
 
 class LinearObserverEstimator:
@@ -256,18 +220,3 @@ class LinearObserverEstimator:
         c, s = self._cs
         self.z = self._rotate_cs(self.Phi @ zb + self.Gamma @ u, c, s)
         return nud
-
-
-def observer_matrices_from_system(system, name: str = "observer") -> ObserverMatrices:
-    """Wrap an :class:`~dpdesign.observer.model.ObserverSystem` (e.g. ``design_observer(spec).system``)."""
-    return ObserverMatrices(system.A, system.B, system.C, system.D, system.S_z, tuple(system.inputs),
-                            tuple(system.outputs), name)
-
-
-def observer_matrices_from_spec(path) -> ObserverMatrices:
-    """Design the simplified observer of an observer spec (4.4) and wrap its state space."""
-    from dpdesign.observer.spec import load_observer_spec
-    from dpdesign.observer.synth import design_observer
-
-    spec = load_observer_spec(path)
-    return observer_matrices_from_system(design_observer(spec).system, spec.name)

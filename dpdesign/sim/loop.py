@@ -29,12 +29,11 @@ import numpy as np
 
 from dpdesign.allocation.force import AllocationSettings
 from dpdesign.core.errors import GainFileError
-from dpdesign.files.gainfile import GainFile
+from dpdesign.control.law import ControlLaw
 from dpdesign.sim.actuation import AllocatedActuation, IdealActuation
 from dpdesign.sim.controller import make_controller
 from dpdesign.modelling.environment import drift_force
-from dpdesign.sim.estimators import (LinearObserverEstimator, PerfectEstimator, observer_matrices_from_file,
-                         observer_matrices_from_spec)
+from dpdesign.sim.estimators import LinearObserverEstimator, PerfectEstimator
 from dpdesign.modelling.plant import PlantDynamics, current_body, plant_model
 from dpdesign.control.reference import reference_trajectory
 from dpdesign.sim.scenario import Scenario
@@ -44,7 +43,7 @@ from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components, wave
 BLOCKS = ("environment", "sensors", "estimator", "controller", "allocation", "thrusters", "plant", "logging")
 
 
-def check_gains_match(scn: Scenario, gf: GainFile, rtol: float = 1e-6) -> None:
+def check_gains_match(scn: Scenario, gf: ControlLaw, rtol: float = 1e-6) -> None:
     """Refuse a gain file whose design model (M, D) is not the scenario vessel's (GainFileError)."""
     v = scn.vessel
     for key, mine, theirs in (("vessel.M", v.M, gf.M), ("vessel.D", v.D, gf.D)):
@@ -88,29 +87,29 @@ def _columns(n: int, thr: tuple[str, ...]) -> dict[str, np.ndarray]:
 def environment(scn: Scenario, seed: int, t: np.ndarray) -> tuple[WaveMotion, np.ndarray]:
     """WF motion with zeta and the drift force (n x 3) on the grid ``t`` for ``seed``."""
     rng = np.random.default_rng([seed, 0x5EA])
-    comp = wave_components(scn.sea, rng, scn.n_components) if scn.sea is not None else no_waves()
-    beta = scn.sea.direction_rad if scn.sea is not None else 0.0
-    wm = wave_motion(comp, scn.response, beta, t)
+    w = scn.waves
+    comp = wave_components(w.sea, rng, w.n_components) if w.sea is not None else no_waves()
+    beta = w.sea.direction_rad if w.sea is not None else 0.0
+    wm = wave_motion(comp, w.response, beta, t)
     fd = drift_force(comp, scn.drift, t) if scn.drift is not None else np.zeros((t.size, 3))
     return wm, fd
 
 
 def make_estimator(scn: Scenario):
-    if scn.estimator == "perfect":
+    if scn.estimator.kind == "perfect":
         return PerfectEstimator()
-    mats = (observer_matrices_from_spec(scn.observer_spec) if scn.observer_spec is not None
-            else observer_matrices_from_file(scn.observer_gains))
-    return LinearObserverEstimator(mats, scn.step_s)
+    return LinearObserverEstimator(scn.estimator.observer, scn.step_s)
 
 
 def make_actuation(scn: Scenario, alpha_max_deg: float | None):
-    if scn.allocation == "ideal":
+    a = scn.allocation
+    if a.kind == "ideal":
         return IdealActuation()
-    settings = AllocationSettings(alpha_max_deg=alpha_max_deg, layout=scn.layout, r_o_N=(scn.r_o_mN * 1e-3, 0.0))
-    return AllocatedActuation(scn.vessel, settings, scn.rate_limits)
+    settings = AllocationSettings(alpha_max_deg=alpha_max_deg, layout=a.layout, r_o_N=(a.r_o_mN * 1e-3, 0.0))
+    return AllocatedActuation(scn.vessel, settings, a.rate_limits)
 
 
-def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float | None = None,
+def simulate(scn: Scenario, gains: ControlLaw, seed: int = 0, alpha_max_deg: float | None = None,
              progress: Callable[[float], None] | None = None, estimator=None, actuation=None) -> SimResult:
     """Run one closed loop of scenario ``scn`` with the controller of ``gains``.
 
@@ -124,16 +123,16 @@ def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float
     t = np.arange(n + 1) * h
     c0 = clock()
     wm, fd = environment(scn, seed, t)
-    ref = reference_trajectory(scn.setpoints, scn.cor_m, t)
+    ref = reference_trajectory(scn.reference.setpoints, scn.reference.cor_m, t)
     rng = np.random.default_rng([seed, 0x5E45])
-    pos_sensor = PositionSensor(scn.position, h, n + 1, rng)
-    imu = Imu(scn.imu, h, n + 1, rng)
+    pos_sensor = PositionSensor(scn.sensors.position, h, n + 1, rng)
+    imu = Imu(scn.sensors.imu, h, n + 1, rng)
     timings["environment"] = clock() - c0
 
-    plant = PlantDynamics(plant_model(scn.vessel, scn.plant_kind, scn.nonlinear, scn.coriolis))
+    plant = PlantDynamics(plant_model(scn.vessel, scn.plant.kind, scn.plant.nonlinear, scn.plant.coriolis))
     est = estimator if estimator is not None else make_estimator(scn)
     act = actuation if actuation is not None else make_actuation(scn, alpha_max_deg)
-    ctrl = make_controller(gains, h * scn.control_every, scn.feedforward)
+    ctrl = make_controller(gains, h * scn.timing.control_every, scn.controller.feedforward)
     thr = tuple(act.names)
     cols = _columns(n + 1, thr)
     C = cols  # local alias
@@ -149,9 +148,9 @@ def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float
     tau_applied = (0.0, 0.0, 0.0)
     tau_c = np.zeros(3)
     cur, wind = scn.current, scn.wind
-    every = scn.control_every
-    acc_est = scn.acceleration_input == "estimate"
-    produced = scn.thrust_input == "produced"
+    every = scn.timing.control_every
+    acc_est = scn.controller.acceleration_input == "estimate"
+    produced = scn.estimator.thrust_input == "produced"
     report_every = max(1, n // 50)
     col_t = [C[k] for k in ("x", "y", "psi")]
     col_lf = [C[k] for k in ("x_lf", "y_lf", "psi_lf", "u", "v", "r")]
@@ -241,5 +240,5 @@ def simulate(scn: Scenario, gains: GainFile, seed: int = 0, alpha_max_deg: float
             raise FloatingPointError(f"the simulation diverged at t = {k * h:.2f} s (state {s})")
     meta = {"estimator": getattr(est, "name", type(est).__name__),
             "allocation": type(act).__name__, "fast_allocation": bool(getattr(act, "fast_path", False)),
-            "plant": scn.plant_kind, "control_period_s": h * every, "gain_file": str(gains.path)}
+            "plant": scn.plant.kind, "control_period_s": h * every, "gain_file": str(gains.path)}
     return SimResult(scn.name, gains.name, seed, alpha_max_deg, t, cols, thr, timings, n, h, meta)

@@ -11,31 +11,23 @@
 
 from __future__ import annotations
 
-import io
+import numpy as np
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from dpdesign.sim.loop import SimResult  # noqa: E402
-from dpdesign.sim.metrics import energy_series, power  # noqa: E402
+from dpdesign.core.plotting import png_bytes, pyplot
+from dpdesign.sim.loop import SimResult
+from dpdesign.sim.metrics import energy_series, power
 
 
 def _png(fig) -> bytes:
-    buf = io.BytesIO()
     fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    return buf.getvalue()
+    return png_bytes(fig)
 
 
 def fig_time_series(res: SimResult, t_window: tuple[float, float] | None = None) -> bytes:
     t = res.t
     sel = slice(None) if t_window is None else (t >= t_window[0]) & (t <= t_window[1])
     c = res.columns
-    fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    fig, ax = pyplot().subplots(4, 1, figsize=(8, 9), sharex=True)
     for a, (meas, est, lab) in zip(ax[:3], (("x", "x_hat", "North [m]"), ("y", "y_hat", "East [m]"),
                                            ("psi", "psi_hat", "heading [deg]"))):
         k = 180 / np.pi if meas == "psi" else 1.0
@@ -58,7 +50,7 @@ def fig_thrust(res: SimResult, t_window: tuple[float, float] | None = None) -> b
     t = res.t
     sel = slice(None) if t_window is None else (t >= t_window[0]) & (t <= t_window[1])
     c = res.columns
-    fig, ax = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    fig, ax = pyplot().subplots(3, 1, figsize=(8, 7), sharex=True)
     for a, (dof, unit) in zip(ax, (("surge", "N"), ("sway", "N"), ("yaw", "N m"))):
         a.plot(t[sel], c[f"tau_c_{dof}"][sel], lw=0.8, label="commanded tau_c")
         a.plot(t[sel], c[f"tau_{dof}"][sel], lw=0.8, alpha=0.8, label="produced tau")
@@ -71,7 +63,7 @@ def fig_thrust(res: SimResult, t_window: tuple[float, float] | None = None) -> b
 
 def fig_performance(rows: list[tuple[str, float, float, float, float]]) -> bytes:
     """rows: (design, s_x, s_y, rms_tau1, rms_tau2), absolute values (m, N)."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    fig, (a1, a2) = pyplot().subplots(1, 2, figsize=(10, 4.5))
     th = np.linspace(0, 2 * np.pi, 200)
     for d, sx, sy, t1, t2 in rows:
         a1.plot(sy * np.sin(th), sx * np.cos(th), label=d)
@@ -94,7 +86,7 @@ def fig_thrusters(results: list[SimResult], t_max: float | None = None) -> bytes
     if not results:
         raise ValueError("no runs to plot")
     thr = results[0].thrusters
-    fig, ax = plt.subplots(4, len(thr), figsize=(4 * len(thr), 10), sharex=True, squeeze=False)
+    fig, ax = pyplot().subplots(4, len(thr), figsize=(4 * len(thr), 10), sharex=True, squeeze=False)
     pmax = {n: max(float(np.max(power(r.columns[f"omega_{n}"]))) for r in results) or 1.0 for n in thr}
     emax = {n: max(float(energy_series(r.t, r.columns[f"omega_{n}"])[-1]) for r in results) or 1.0 for n in thr}
     styles = ["--", "-.", ":", "-"]

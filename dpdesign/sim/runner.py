@@ -1,40 +1,37 @@
 """The run matrix of ``dpdesign simulate``: designs x allocation variants x seeds, run in
 parallel worker processes (multiprocessing, one run per task; each run is seeded, so the
-result does not depend on the number of workers)."""
+result does not depend on the number of workers).  A task carries the parsed scenario and
+control law, so nothing is read from disk in a worker."""
 
 from __future__ import annotations
 
 import multiprocessing as mp
 import os
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable
 
-from dpdesign.files.gainfile import load_gain_file
+from dpdesign.control.law import ControlLaw
 from dpdesign.sim.loop import SimResult, check_gains_match, simulate
-from dpdesign.sim.scenario import load_scenario
+from dpdesign.sim.scenario import Scenario
 
 
 @dataclass(frozen=True)
 class RunTask:
-    scenario: str
-    gain_file: str
+    scenario: Scenario
+    law: ControlLaw
     seed: int
     alpha_max_deg: float | None
 
 
-def run_matrix(scenario_path: str | Path, gain_paths: list[str | Path], seeds: int) -> list[RunTask]:
-    """Validate everything first (scenario, gain files, their match), then list the runs."""
-    scn = load_scenario(scenario_path)
-    for p in gain_paths:
-        check_gains_match(scn, load_gain_file(p))
-    return [RunTask(str(scenario_path), str(p), s, a) for p in gain_paths for a in scn.alpha_max_deg
-            for s in range(seeds)]
+def run_matrix(scn: Scenario, laws: list[ControlLaw], seeds: int) -> list[RunTask]:
+    """Check that every law was designed for the scenario's vessel, then list the runs."""
+    for law in laws:
+        check_gains_match(scn, law)
+    return [RunTask(scn, law, s, a) for law in laws for a in scn.allocation.alpha_max_deg for s in range(seeds)]
 
 
 def run_one(task: RunTask) -> SimResult:
-    scn = load_scenario(task.scenario)
-    return simulate(scn, load_gain_file(task.gain_file), task.seed, task.alpha_max_deg)
+    return simulate(task.scenario, task.law, task.seed, task.alpha_max_deg)
 
 
 #: BLAS/OpenMP thread variables set to 1 for the worker processes

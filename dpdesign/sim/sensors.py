@@ -41,7 +41,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-GRAVITY = 9.81
+from dpdesign.modelling.constants import GRAVITY
+
 COMPENSATORS = ("none", "static", "dynamic")
 
 

@@ -34,7 +34,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from dpdesign.certify.margin_sdp import _STATUS, clarabel
+from dpdesign.certify.margin_sdp import clarabel
+from dpdesign.core.solvers import SolverStatus, clarabel_status, scs_status
 from dpdesign.control.lmi.plant import LtiPlant
 
 try:  # pragma: no cover - import guard
@@ -48,9 +49,6 @@ RETRY_SETTINGS = ({"equilibrate_enable": False},)
 #: SCS settings of the large-problem path (:meth:`DirectLmiProblem.solve` with solver 'SCS');
 #: a first-order solution is only a candidate: the float64 re-check decides what is certified
 SCS_SETTINGS = {"eps_abs": 1e-6, "eps_rel": 1e-6, "max_iters": 200_000, "verbose": False}
-#: SCS ``status_val`` -> cvxpy-style status (2: solved to reduced accuracy, e.g. at max_iters or the time limit)
-_SCS_STATUS = {1: "optimal", 2: "optimal_inaccurate", -2: "infeasible", -7: "infeasible_inaccurate",
-               -1: "unbounded", -6: "unbounded_inaccurate"}
 _SETTING_KEYS = ("max_iter", "time_limit", "verbose", "tol_gap_abs", "tol_gap_rel", "tol_feas", "tol_infeas_abs",
                  "tol_infeas_rel", "tol_ktratio", "equilibrate_enable", "direct_solve_method", "max_threads")
 
@@ -494,10 +492,10 @@ class DirectLmiProblem:
                     setattr(st, key, val)
                 self.retried = True
             sol = clarabel.DefaultSolver(P, q, A, b, cones, st).solve()
-            self.status = _STATUS.get(str(sol.status).split(".")[-1], f"solver_error ({sol.status})")
+            self.status = clarabel_status(sol.status)
             self.iterations += int(getattr(sol, "iterations", 0))
             self.solve_time += float(getattr(sol, "solve_time", 0.0))
-            if self.status in ("optimal", "infeasible") or "MaxTime" in self.status:
+            if self.status in (SolverStatus.OPTIMAL, SolverStatus.INFEASIBLE) or "MaxTime" in self.status:
                 break
         return self._decode(np.asarray(sol.x, dtype=float))
 
@@ -522,7 +520,7 @@ class DirectLmiProblem:
             self._scs_solver = (rkey, solver)
             sol = solver.solve()
         info = sol["info"]
-        self.status = _SCS_STATUS.get(int(info["status_val"]), f"solver_error ({info['status']})")
+        self.status = scs_status(info)
         self.scs_status = str(info["status"])
         self.hit_time_limit = "time" in self.scs_status.lower()
         self.iterations = int(info.get("iter", 0))

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import cvxpy as cp
 import numpy as np
 
 from dpdesign.control.lmi.plant import LtiPlant
@@ -128,9 +127,9 @@ def brl_matrix(p: LtiPlant, X, Y, g, lib=np):
         return np.block([[lyap(p, X, Y), p.B_w, CX.T],
                          [p.B_w.T, -g * np.eye(nw), p.D_zw.T],
                          [CX, p.D_zw, -g * np.eye(nz)]])
-    return cp.bmat([[lyap(p, X, Y), p.B_w, CX.T],
-                    [p.B_w.T, -g * np.eye(nw), p.D_zw.T],
-                    [CX, p.D_zw, -g * np.eye(nz)]])
+    return lib.bmat([[lyap(p, X, Y), p.B_w, CX.T],
+                     [p.B_w.T, -g * np.eye(nw), p.D_zw.T],
+                     [CX, p.D_zw, -g * np.eye(nz)]])
 
 
 def brl_sq_matrix(p: LtiPlant, X, Y, t, lib=np):
@@ -141,9 +140,9 @@ def brl_sq_matrix(p: LtiPlant, X, Y, t, lib=np):
         return np.block([[lyap(p, X, Y), p.B_w, CX.T],
                          [p.B_w.T, -np.eye(nw), p.D_zw.T],
                          [CX, p.D_zw, -t * np.eye(nz)]])
-    return cp.bmat([[lyap(p, X, Y), p.B_w, CX.T],
-                    [p.B_w.T, -np.eye(nw), p.D_zw.T],
-                    [CX, p.D_zw, -t * np.eye(nz)]])
+    return lib.bmat([[lyap(p, X, Y), p.B_w, CX.T],
+                     [p.B_w.T, -np.eye(nw), p.D_zw.T],
+                     [CX, p.D_zw, -t * np.eye(nz)]])
 
 
 def h2_matrices(p: LtiPlant, X, Y, Z, lib=np):
@@ -152,7 +151,7 @@ def h2_matrices(p: LtiPlant, X, Y, Z, lib=np):
     L = lyap(p, X, Y) + p.B_w @ p.B_w.T
     if lib is np:
         return L, np.block([[Z, CX], [CX.T, X]])
-    return L, cp.bmat([[Z, CX], [CX.T, X]])
+    return L, lib.bmat([[Z, CX], [CX.T, X]])
 
 
 def region_matrix(piece: RegionPiece, p: LtiPlant, X, Y, lib=np):
@@ -160,7 +159,7 @@ def region_matrix(piece: RegionPiece, p: LtiPlant, X, Y, lib=np):
     V = p.A @ X + p.B_u @ Y
     if lib is np:
         return piece.lmi(X, V)
-    return cp.kron(piece.alpha, X) + cp.kron(piece.beta, V) + cp.kron(piece.beta.T, V.T)
+    return lib.kron(piece.alpha, X) + lib.kron(piece.beta, V) + lib.kron(piece.beta.T, V.T)
 
 
 def rmax_matrices(p: LtiPlant, X, Y, r):
@@ -192,6 +191,8 @@ def build_constraints(p: LtiPlant, goals: DesignGoals, groups: tuple[str, ...], 
     """cvxpy variables, constraints and objective of the design restricted to ``groups``
     (the objective's own LMIs are always present; ``goals.objective`` is minimised).  Bounds and r_max are Parameters so
     that the compiled problem is reused when only their values change."""
+    import cvxpy as cp
+
     n, m = p.n, p.m
     X = cp.Variable((n, n), symmetric=True)
     Y = cp.Variable((m, n))

@@ -23,12 +23,12 @@ import time
 import warnings
 from dataclasses import dataclass, field, replace
 
-import cvxpy as cp
 import numpy as np
 
 from dpdesign.control.closedloop import sorted_poles
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
-from dpdesign.core.solvers import DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, SolveOutcome, solve, solver_version
+from dpdesign.core.solvers import (DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, Certification, SolveOutcome,
+                                   SolverStatus, solve, solver_version)
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
 from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
@@ -66,6 +66,10 @@ class Attempt:
     note: str = ""
     interface: str = "cvxpy"
 
+    @property
+    def outcome(self) -> SolverStatus:
+        return SolverStatus.of(self.status)
+
     def as_dict(self) -> dict:
         return {"groups": list(self.groups), "solver": self.solver, "interface": self.interface,
                 "scaling": self.scaling, "status": self.status, "error": self.error,
@@ -100,8 +104,9 @@ class LmiResult:
         return self.hinf_bound if self.goals.objective == "hinf" else self.h2_bound
 
     @property
-    def status(self) -> str:
-        return "certified" if self.certificate is not None and self.certificate.ok else "lmi-certified"
+    def status(self) -> Certification:
+        return (Certification.CERTIFIED if self.certificate is not None and self.certificate.ok
+                else Certification.LMI_CERTIFIED)
 
     @property
     def poles(self) -> np.ndarray:
@@ -186,6 +191,8 @@ class LmiSynthesizer:
                                         scs_settings=self.scs_settings)
                 self._problems[key] = (prob.variables, prob)
             else:
+                import cvxpy as cp
+
                 v, cons, obj = build_constraints(self._scaled[k], goals, groups, self.eps)
                 self._problems[key] = (v, cp.Problem(obj, cons))
         return self._problems[key]
@@ -233,18 +240,21 @@ class LmiSynthesizer:
 
     def _solve_cvxpy_scs(self, prob):
         """The cvxpy formulation with SCS and the large-problem settings (as the direct path)."""
+        import cvxpy as cp
+
         opts = dict(self.scs_settings)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 prob.solve(solver="SCS", **opts)
         except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
-            return SolveOutcome("SCS", "solver_error", None, str(exc).splitlines()[0] if str(exc) else repr(exc))
-        return SolveOutcome("SCS", str(prob.status), prob.value)
+            return SolveOutcome("SCS", SolverStatus.SOLVER_ERROR, None,
+                                str(exc).splitlines()[0] if str(exc) else repr(exc))
+        return SolveOutcome("SCS", SolverStatus.of(str(prob.status)), prob.value)
 
     def _candidate(self, status: str) -> bool:
         """Statuses whose solution is decoded and re-checked in float64."""
-        return status in SOLVED or (self.large and status == "optimal_inaccurate")
+        return status in SOLVED or (self.large and status == SolverStatus.OPTIMAL_INACCURATE)
 
     # -- main entry ------------------------------------------------------------------
     def solve(self) -> LmiResult:
@@ -265,7 +275,7 @@ class LmiSynthesizer:
         proof_tried = False
         for k, solver, iface in plan:
             if (solver != "CLARABEL" and not proof_tried
-                    and any(a.status == "infeasible_inaccurate" for a in self.attempts)):
+                    and any(a.status == SolverStatus.INFEASIBLE_INACCURATE for a in self.attempts)):
                 # Clarabel came close to an infeasibility proof: the relaxation proof (Clarabel,
                 # to optimality) is cheaper and more reliable than a first-order fall-back
                 proof_tried = True

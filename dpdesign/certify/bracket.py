@@ -1,0 +1,78 @@
+"""How a step of the r_max bisection ended, and so how the final bracket [certified, upper]
+of Corollary 5.1 / Theorem 4.2 ends: outcomes as values, each with the prose that the gain
+files and messages carry.
+
+Decided ends bound the r_max that the LMI can certify: the solver proved no certificate
+exists at the rate (:attr:`BracketEnd.NOT_CERTIFIABLE`), the solver's certificate held in
+float64 only up to a lower rate (:attr:`BracketEnd.VERIFIED_BELOW`), the frozen-rate
+eigenvalue bound (A +/- r S_T not Hurwitz, rigorous) or the search cap.  Undecided ends do
+not: a solver failure after rescaling and fall-back (:attr:`BracketEnd.NUMERICAL`) or a
+positive margin below what float64 can confirm (:attr:`BracketEnd.BELOW_RESOLUTION`); the
+certified value is then still a valid lower bound, but where the bracket closed depends on
+the solver's accuracy.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+
+class BracketEnd(StrEnum):
+    """Outcome of one bisection step; every one but CERTIFIED can end the bracket from above."""
+
+    CERTIFIED = "certified"
+    VERIFIED_BELOW = "verified-below"
+    NOT_CERTIFIABLE = "not-certifiable"
+    BELOW_RESOLUTION = "below-resolution"
+    NUMERICAL = "numerical"
+    FROZEN_RATE_BOUND = "frozen-rate-bound"
+    SEARCH_CAP = "search-cap"
+
+    @property
+    def undecided(self) -> bool:
+        """True when the end does not bound the certifiable r_max (module docstring)."""
+        return self in (BracketEnd.BELOW_RESOLUTION, BracketEnd.NUMERICAL)
+
+    def describe(self, r_verified_rad_s: float | None = None) -> str:
+        """The prose of this outcome (as stored in gain files as ``upper_reason``)."""
+        if self is BracketEnd.VERIFIED_BELOW:
+            return (f"certificate verified only up to {r_verified_rad_s:.6g} rad/s "
+                    "(float64 re-check at r failed)")
+        return _PROSE[self]
+
+    @classmethod
+    def from_reason(cls, reason: str) -> "BracketEnd":
+        """The outcome of a stored ``upper_reason`` (gain files written before ``upper_end``
+        was stored next to it); ValueError for prose no version of dpdesign wrote."""
+        for end, text in _PROSE.items():
+            if reason == text:
+                return end
+        if reason.startswith(_VERIFIED_BELOW_PREFIX):
+            return cls.VERIFIED_BELOW
+        raise ValueError(f"unknown r_max bracket end {reason!r}")
+
+
+_VERIFIED_BELOW_PREFIX = "certificate verified only up to "
+_PROSE = {
+    BracketEnd.CERTIFIED: "certified",
+    BracketEnd.NOT_CERTIFIABLE: "not certifiable (solver optimal, margin <= 0)",
+    BracketEnd.BELOW_RESOLUTION: "not certified (solver margin below the float64 verification resolution)",
+    BracketEnd.NUMERICAL: ("not certified (numerical: solver failure or inaccurate result after rescaling and "
+                           "fall-back)"),
+    BracketEnd.FROZEN_RATE_BOUND: "frozen-rate eigenvalue bound (A_c +/- r S_T not Hurwitz)",
+    BracketEnd.SEARCH_CAP: "search cap (no frozen-rate instability found)",
+}
+
+
+def bracket_end_of(rmax_section: dict) -> BracketEnd | None:
+    """The bracket end of a gain file's ``rmax`` mapping: its ``upper_end`` key, or for files
+    without one the outcome of its ``upper_reason`` prose; None when it states neither (or
+    states something no version of dpdesign wrote)."""
+    try:
+        if rmax_section.get("upper_end") is not None:
+            return BracketEnd(str(rmax_section["upper_end"]))
+        if rmax_section.get("upper_reason") is not None:
+            return BracketEnd.from_reason(str(rmax_section["upper_reason"]))
+    except ValueError:
+        pass
+    return None

@@ -1,0 +1,86 @@
+"""``dpdesign rmax check``: recompute and certify the yaw-rate bound of gain files
+(controller: Corollary 5.1; observer: Theorem 4.2)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from dpdesign.cli.common import progress, reports_errors
+
+rmax_app = typer.Typer(no_args_is_help=True, help="Certified yaw-rate bounds (Corollary 5.1, Theorem 4.2).")
+
+
+@rmax_app.command("check")
+@reports_errors
+def rmax_check(
+    gainfiles: List[Path] = typer.Argument(..., help="Gain files (dpdesign.gains/1)."),
+    limit: Optional[float] = typer.Option(None, "--limit", help="Yaw-rate limit in deg/s "
+                                          "(default: the vessel's physical limit stored in each file)."),
+    json_: bool = typer.Option(False, "--json", help="Print one JSON object per file (a list)."),
+    rtol: Optional[float] = typer.Option(None, "--rtol", help="Relative bracket width (default: the file's)."),
+):
+    """Recompute and certify r_max of each gain file (controller: Corollary 5.1; observer:
+    Theorem 4.2) and compare it with the limit.
+
+    Exit 0 when every r_max >= limit, 1 when not, 2 for bad input.
+    """
+    from dpdesign.certify.rmax import RmaxSolver
+    from dpdesign.control.backstepping import RMAX_SCOPE
+    from dpdesign.core.errors import InfeasibleError, InputError
+    from dpdesign.files.gainfile import GainFile, read_gain_file
+
+    if limit is not None and not limit > 0:
+        raise InputError("--limit", None, "a positive yaw-rate limit in deg/s", f"{limit}")
+    if rtol is not None and not (1e-6 <= rtol <= 0.1):
+        raise InputError("--rtol", None, "a relative tolerance in [1e-6, 0.1]", f"{rtol}")
+    jobs = []  # (path, name, A, S_T, mirror, limit from file, rtol, stored deg/s)
+    scope = {}  # path -> what the certified r_max covers (backstepping gain files)
+    for p in gainfiles:
+        gf = read_gain_file(p, verify_observer=False)   # r_max is recomputed: a stored one is not trusted
+        stored = (gf.doc.get("rmax") or {}).get("deg_s")
+        if isinstance(gf, GainFile):
+            cl = gf.closed_loop()
+            jobs.append((gf.path, gf.name, cl.A, cl.S_T, cl.mirror, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
+            if gf.backstepping is not None:
+                scope[str(gf.path)] = RMAX_SCOPE
+        else:
+            ss = gf.state_space
+            jobs.append((p, gf.name, ss.A, ss.S_z, None, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
+    out, all_ok = [], True
+    for path, name, A, S, mirror, lim_file, rt, stored in jobs:
+        lim = limit if limit is not None else lim_file
+        try:
+            r = RmaxSolver(rtol=rtol or rt).solve(A, S, mirror)
+            rec = {"file": str(path), "name": name, "rmax_rad_s": r.rmax_rad_s,
+                   "rmax_deg_s": r.rmax_deg_s, "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
+                   "limit_deg_s": lim, "ok": bool(r.rmax_deg_s >= lim), "certificate": r.check.as_dict(),
+                   "converged": r.converged, "solver": r.solver, "solves": r.solves,
+                   "elapsed_s": r.elapsed_s}
+            if stored is not None:
+                rec["stored_rmax_deg_s"] = stored
+            if not r.converged:
+                progress(f"warning: {name}: the bracket was closed by numerical trouble "
+                         f"({r.upper_reason}); the certified value is still a valid lower bound")
+        except InfeasibleError as exc:
+            rec = {"file": str(path), "name": name, "rmax_rad_s": 0.0, "rmax_deg_s": 0.0,
+                   "limit_deg_s": lim, "ok": False, "reason": exc.message}
+        if str(path) in scope:
+            rec["scope"] = scope[str(path)]
+        all_ok &= rec["ok"]
+        out.append(rec)
+    if json_:
+        typer.echo(json.dumps(out, indent=2))
+    else:
+        for rec in out:
+            verdict = "OK  " if rec["ok"] else "FAIL"
+            extra = (f"(certified; first value not certified {rec['bracket_deg_s'][1]:.1f})"
+                     if "bracket_deg_s" in rec else f"({rec.get('reason', '')})")
+            typer.echo(f"{verdict} {rec['name']}: r_max = {rec['rmax_deg_s']:.1f} deg/s "
+                       f"{'>=' if rec['ok'] else '<'} limit {rec['limit_deg_s']:g} deg/s {extra}")
+            if "scope" in rec:
+                typer.echo(f"     {rec['scope']}")
+    raise typer.Exit(0 if all_ok else 1)

@@ -1,0 +1,54 @@
+"""``dpdesign synth``: gain files from design specs (:mod:`dpdesign.pipeline.synth`)."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import List
+
+import typer
+
+from dpdesign.cli.common import progress, reports_errors
+
+
+@reports_errors
+def synth(
+    specs: List[Path] = typer.Argument(..., help="Controller design spec files (YAML)."),
+    out: Path = typer.Option(..., "-o", "--out", help="Folder for the gain files (<name>.gains.yaml)."),
+    json_: bool = typer.Option(False, "--json", help="Print the designs as JSON on stdout."),
+):
+    """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
+
+    All specs are processed before anything is written; on any error no file is written.
+    """
+    from dpdesign.core.atomic import AtomicDirWriter
+    from dpdesign.core.errors import InputError
+    from dpdesign.files.reader import SpecReader
+    from dpdesign.files.serialise import dump_gain_document
+    from dpdesign.pipeline.synth import synthesize_file
+
+    results = []
+    reader = SpecReader()
+    for spec in specs:
+        t0 = time.perf_counter()
+        progress(f"synth: {spec} ...")
+        res = synthesize_file(spec, reader)
+        progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
+        results.append(res)
+    names = [r.name for r in results]
+    dup = {n for n in names if names.count(n) > 1}
+    if dup:
+        raise InputError(None, None, "distinct design names across the specs", f"duplicates {sorted(dup)}")
+    with AtomicDirWriter() as w:
+        for res in results:
+            w.stage_text(out / f"{res.name}.gains.yaml", dump_gain_document(res.document))
+    for res in results:
+        progress(f"wrote {out / (res.name + '.gains.yaml')}")
+    if json_:
+        payload = []
+        for res in results:
+            s = res.summary()
+            s["file"] = str(out / f"{res.name}.gains.yaml")
+            payload.append(s)
+        typer.echo(json.dumps(payload, indent=2))

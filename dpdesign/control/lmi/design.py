@@ -1,0 +1,117 @@
+"""LMI designs from typed specs (thesis 5.3.2): the DP plant of (5.20)-(5.23), (5.44) with
+acceleration feedback as decision variable (:class:`DpLmiSpec`), and any LTI plant (5.29)
+(:class:`LtiPlantSpec`).  Synthesis and its certificates are :mod:`.synthesis`; the spec
+files are read by :mod:`dpdesign.files.lmi_spec`, the gain files written by
+:mod:`dpdesign.files.gainfile`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from dpdesign.certify.norms import channel_norms
+from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
+from dpdesign.control.analysis import Analysis
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+from dpdesign.control.design import AnalysisSettings, Design
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
+from dpdesign.core.errors import NotCertifiedError, SpecError
+from dpdesign.modelling.vessel import Vessel
+
+METHOD = "lmi"
+#: the ``kind`` of a spec (and gain file) for any LTI plant (5.29)
+LTI_KIND = "lti-plant"
+
+
+@dataclass(frozen=True)
+class LtiPlantSpec:
+    """A validated ``kind: lti-plant`` spec: the plant (5.29) and the design goals."""
+
+    name: str
+    description: str
+    plant: LtiPlant
+    goals: DesignGoals
+    path: Path | None = None
+    sha256: str = ""
+
+
+@dataclass(frozen=True)
+class DpLmiSpec:
+    """A validated ``method: lmi`` controller spec: vessel, filter, disturbance sizes, the
+    performance-output weights (H-inf and optionally a separate H2 output) and the goals."""
+
+    name: str
+    description: str
+    vessel: Vessel
+    filter: AccelerationFilter
+    disturbances: dict[str, float]
+    hinf_weights: dict[str, float] | None
+    h2_weights: dict[str, float] | None
+    goals: DesignGoals
+    analysis: AnalysisSettings
+    path: Path | None = None
+    sha256: str = ""
+
+
+@dataclass
+class LtiLmiDesign:
+    spec: LtiPlantSpec
+    result: object  # LmiResult
+
+
+@dataclass
+class DpLmiDesign:
+    """The LMI design of a DP plant, with the same analysis as every commutating design."""
+
+    spec: DpLmiSpec
+    result: object  # LmiResult
+    dp: DpPlant
+    design: Design
+    analysis: Analysis
+    norm_notes: list[str] = field(default_factory=list)
+
+
+def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None):
+    """:class:`~.synthesis.LmiSynthesizer` for the plant and goals (a goal the plant cannot pose
+    is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError."""
+    from dpdesign.control.lmi.synthesis import LmiSynthesizer
+
+    try:
+        syn = LmiSynthesizer(plant, goals, rmax_rtol=rtol)
+    except ValueError as exc:
+        raise SpecError(str(path), "design", "a well-posed design", str(exc)) from None
+    return syn.solve()
+
+
+def design_lti_lmi(spec: LtiPlantSpec) -> LtiLmiDesign:
+    return LtiLmiDesign(spec, synthesize_goals(spec.plant, spec.goals, DEFAULT_RTOL, spec.path))
+
+
+def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
+    """Synthesise the DP plant's state feedback, split it into Ki, Kp, Kd, Ka and analyse the
+    closed loop (5.50) like a pole-placement design (the certificate's r_max when it has one)."""
+    vessel, filt, an = spec.vessel, spec.filter, spec.analysis
+    hinf_w, h2_w = spec.hinf_weights, spec.h2_weights
+    dp = dp_plant(vessel.M, vessel.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w, h2_w if hinf_w else None)
+    r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path)
+    gains = dp.split_gain(r.K)
+    cl = closed_loop(vessel.M, vessel.D, gains["Ki"], gains["Kp"], gains["Kd"], gains["Ka"], filt, vessel.G)
+    rm = r.certificate.rmax if (r.certificate is not None and r.certificate.rmax is not None) else \
+        RmaxSolver(rtol=an.rmax_rtol).solve(cl.A, cl.S_T)
+    norms, norm_notes = {}, []
+    for inp, out in an.channels:
+        ch = cl.channel(inp, out)
+        try:
+            cn = channel_norms(ch.label, ch.A, ch.B, ch.C, ch.D)
+        except NotCertifiedError as exc:  # the KYP cross-check failed; the Hamiltonian value stands
+            cn = channel_norms(ch.label, ch.A, ch.B, ch.C, ch.D, lmi=False)
+            norm_notes.append(f"{ch.label}: bounded-real LMI cross-check not certified ({exc.message}); "
+                              "H-inf from the Hamiltonian iteration only")
+        norms[f"{inp}->{out}"] = (inp, out, cn)
+    design = Design(name=spec.name, method=METHOD, vessel=vessel, Ki=gains["Ki"], Kp=gains["Kp"], Kd=gains["Kd"],
+                    Ka=gains["Ka"], filter=filt, tuning=None, closed_loop=cl, channels=an.channels,
+                    rmax_rtol=an.rmax_rtol, description=spec.description, spec_path=spec.path,
+                    spec_sha256=spec.sha256, M_a=None)
+    return DpLmiDesign(spec, r, dp, design, Analysis(cl.poles, rm, norms), norm_notes)

@@ -1,0 +1,229 @@
+"""Controller spec files, ``schema: dpdesign.controller/1``, parsed and validated into the
+typed specs of the designers: :class:`~dpdesign.control.pole_placement.PolePlacementSpec`
+(``method: pole-placement``, thesis 5.4.2) and
+:class:`~dpdesign.control.backstepping.BacksteppingSpec` (``method: backstepping``, 5.5).
+``method: lmi`` specs are read by :mod:`dpdesign.files.lmi_spec`.
+
+Keys and units of a ``pole-placement`` spec:
+
+==================================  ===============================================================
+``schema``                          ``dpdesign.controller/1``
+``name``                            design name (gain file name stem)
+``description``                     free text (optional)
+``vessel``                          path of the vessel spec, relative to this file
+``method``                          ``pole-placement`` (5.4.2); ``backstepping`` (5.5, keys in
+                                    :mod:`dpdesign.control.backstepping`); ``lmi`` (5.3.2, keys in
+                                    :mod:`dpdesign.files.lmi_spec`)
+``tuning.Omega_rad_s``              diagonal of Omega (5.62), natural frequencies, rad/s
+``tuning.Lambda``                   diagonal of Lambda (5.63), relative damping, -
+``tuning.Ki``                       absolute integral gain (6.3): list of 3 (diagonal) or 3x3,
+                                    [N/(m s), N/(m s), N m/(rad s)]
+``tuning.Ki_bar``                   alternative: normalised integral gain M_a^-1 Ki (5.61), 1/s^3
+``acceleration_feedback``           optional; absent means plain commutating PID (5.21)
+``  .measured``                     accelerations measured, subset of [surge, sway, yaw] (Pi)
+``  .gain_fraction``                gamma per measured DOF: Ka column j = gamma_j m_jj e_j
+                                    (Table 6.1), -
+``  .Ka``                           alternative: 3 x n_a matrix, [kg, kg, kg m] per (m/s^2)
+``  .filter.type``                  ``lowpass`` (5.52) or ``state-space``
+``  .filter.T_f_s``                 low-pass time constant T_f, s (5.54: T_f << min m_ii/d_ii)
+``  .filter.A_f``, ``.B_f``          state-space filter matrices (n_a x n_a, n_a x n_ya), 1/s
+``analysis.rmax_rtol``              relative width of the final r_max bracket (default 1e-3)
+``analysis.channels``               list of {input, output} for the norm table (default: per
+                                    DOF w -> position and w -> tau)
+==================================  ===============================================================
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dpdesign.control.backstepping import (COMMUTE_RTOL, METHOD as BACKSTEPPING_METHOD, PARAMETERS, BacksteppingLaw,
+                                           BacksteppingSpec, Match, match_pid, relative_mismatch, validate_law)
+from dpdesign.control.closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter
+from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, Tuning
+from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD, PolePlacementSpec, design_pole_placement
+from dpdesign.certify.rmax import DEFAULT_RTOL
+from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, referenced_file
+from dpdesign.files.reader import SpecReader
+
+CONTROLLER_SCHEMA = "dpdesign.controller/1"
+METHODS = (POLE_PLACEMENT_METHOD,)
+
+
+def diag_or_matrix(node: Node, units: str) -> np.ndarray:
+    """A 3 x 3 matrix given as its diagonal (3 numbers), as rows, or as ``{diag: [...]}``."""
+    if isinstance(node.value, list) and node.value and not isinstance(node.value[0], list):
+        return np.diag(node.vector(3, units))
+    return node.matrix(3, 3, units, allow_diag=True)
+
+
+def parse_filter(node: Node, n_ya: int) -> AccelerationFilter:
+    """``acceleration_feedback.filter``: the low-pass (5.52) or a state-space filter (5.44)."""
+    node.mapping(["type", "T_f_s", "A_f", "B_f"], ["type"])
+    kind = node["type"].string(["lowpass", "state-space"])
+    if kind == "lowpass":
+        node.mapping(["type", "T_f_s"], ["type", "T_f_s"])
+        T_f = node["T_f_s"].number(positive=True, units="s")
+        return AccelerationFilter(-np.eye(n_ya) / T_f, np.eye(n_ya) / T_f, np.zeros((n_ya, 3)), "lowpass", T_f)
+    node.mapping(["type", "A_f", "B_f"], ["type", "A_f", "B_f"])
+    A_f = node["A_f"].matrix(units="1/s")
+    n_a = A_f.shape[0]
+    if A_f.shape[1] != n_a:
+        raise node["A_f"].fail("a square matrix", f"shape {A_f.shape}")
+    B_f = node["B_f"].matrix(n_a, n_ya, "1/s")
+    if np.max(np.linalg.eigvals(A_f).real) >= 0:
+        raise node["A_f"].fail("a stable (Hurwitz) filter matrix",
+                               f"eigenvalue with real part {np.max(np.linalg.eigvals(A_f).real):.4g}")
+    return AccelerationFilter(A_f, B_f, np.zeros((n_ya, 3)), "state-space", None)
+
+
+def parse_measured_filter(af: Node) -> tuple[list[int], AccelerationFilter]:
+    """``acceleration_feedback.measured`` and ``.filter``: the measured DOFs and the filter with
+    its projection Pi of the measured accelerations."""
+    measured = [DOF.index(n.string(DOF)) for n in af["measured"].list(1, 3)]
+    if len(set(measured)) != len(measured):
+        raise af["measured"].fail("distinct degrees of freedom")
+    f0 = parse_filter(af["filter"], len(measured))
+    Pi = np.zeros((len(measured), 3))
+    for k, i in enumerate(measured):
+        Pi[k, i] = 1.0
+    return measured, AccelerationFilter(f0.A_f, f0.B_f, Pi, f0.kind, f0.T_f_s)
+
+
+def parse_analysis(root: Node) -> AnalysisSettings:
+    """The optional ``analysis`` mapping: r_max bracket tolerance and the norm channels."""
+    rtol, channels = DEFAULT_RTOL, DEFAULT_CHANNELS
+    if root.has("analysis"):
+        an = root["analysis"].mapping(["rmax_rtol", "channels"])
+        if an.has("rmax_rtol"):
+            rtol = an["rmax_rtol"].number(minimum=1e-6, maximum=0.1)
+        if an.has("channels"):
+            chs = []
+            for c in an["channels"].list(1):
+                c.mapping(["input", "output"], ["input", "output"])
+                chs.append((c["input"].string(sorted(INPUT_ALIASES)), c["output"].string(sorted(OUTPUT_ALIASES))))
+            channels = tuple(chs)
+    return AnalysisSettings(rtol, channels)
+
+
+def _description(root: Node) -> str:
+    return root["description"].string() if root.has("description") else ""
+
+
+def parse_pole_placement(loaded: Loaded, reader: SpecReader) -> PolePlacementSpec:
+    """A ``method: pole-placement`` spec (keys in the module docstring)."""
+    path = loaded.path
+    root = Node(loaded.data, str(path))
+    root.mapping(["schema", "name", "description", "vessel", "method", "tuning", "acceleration_feedback",
+                  "analysis"], ["schema", "name", "vessel", "method", "tuning"])
+    expect_schema(root, CONTROLLER_SCHEMA)
+    name = design_name(root)
+    root["method"].string(METHODS)
+    vessel = reader.vessel(referenced_file(root, "vessel", path, "vessel spec"))
+    M = vessel.M
+
+    t = root["tuning"].mapping(["Omega_rad_s", "Lambda", "Ki", "Ki_bar"], ["Omega_rad_s", "Lambda"])
+    Omega = np.diag(t["Omega_rad_s"].vector(3, "rad/s"))
+    if np.any(np.diag(Omega) <= 0):
+        raise t["Omega_rad_s"].fail("positive natural frequencies", f"{np.diag(Omega).tolist()}")
+    Lambda = np.diag(t["Lambda"].vector(3))
+    if np.any(np.diag(Lambda) <= 0):
+        raise t["Lambda"].fail("positive relative damping", f"{np.diag(Lambda).tolist()}")
+    if t.has("Ki") == t.has("Ki_bar"):
+        raise t.fail("exactly one of the keys 'Ki' and 'Ki_bar'",
+                     "both" if t.has("Ki") else "neither")
+    Ki = diag_or_matrix(t["Ki"], "N/(m s)") if t.has("Ki") else None
+    Ki_bar = diag_or_matrix(t["Ki_bar"], "1/s^3") if t.has("Ki_bar") else None
+
+    gamma = None
+    if root.has("acceleration_feedback"):
+        af = root["acceleration_feedback"].mapping(["measured", "gain_fraction", "Ka", "filter"],
+                                                   ["measured", "filter"])
+        measured, filt = parse_measured_filter(af)
+        n_ya = len(measured)
+        if af.has("gain_fraction") == af.has("Ka"):
+            raise af.fail("exactly one of the keys 'gain_fraction' and 'Ka'", "both" if af.has("Ka") else "neither")
+        if af.has("gain_fraction"):
+            if filt.n_a != n_ya:
+                raise af["gain_fraction"].fail("'Ka' instead of 'gain_fraction' for a filter with n_a != n_ya")
+            gamma = af["gain_fraction"].vector(n_ya)
+            Ka = np.zeros((3, n_ya))
+            for k, i in enumerate(measured):
+                Ka[i, k] = gamma[k] * M[i, i]
+        else:
+            Ka = af["Ka"].matrix(3, filt.n_a, "kg per m/s^2")
+    else:
+        filt = AccelerationFilter.none()
+        Ka = np.zeros((3, 0))
+
+    spec = PolePlacementSpec(name=name, description=_description(root), vessel=vessel,
+                             tuning=Tuning(Omega, Lambda, Ki, Ki_bar, gamma), Ka=Ka, filter=filt,
+                             analysis=parse_analysis(root), path=Path(path), sha256=loaded.sha256)
+    ev = np.linalg.eigvals(spec.M_a).real
+    if np.min(ev) <= 0:
+        raise root["acceleration_feedback"].fail("acceleration gains that keep the virtual mass "
+                                                 "M_a = M + Ka H_f(0) Pi positive", f"eigenvalues {ev.tolist()}")
+    return spec
+
+
+def _diag3(node: Node, units: str, equal12: str | None) -> np.ndarray:
+    v = node.vector(3, units)
+    if equal12 is not None and not np.isclose(v[0], v[1], rtol=COMMUTE_RTOL, atol=0.0):
+        raise node.fail(f"equal surge and sway entries ({equal12})", f"{v.tolist()}")
+    return np.diag(v)
+
+
+def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
+    """A ``method: backstepping`` spec (keys in :mod:`dpdesign.control.backstepping`); the
+    ``match`` rule reads the PID spec it names and matches its gains at r = 0."""
+    path = loaded.path
+    root = Node(loaded.data, str(path))
+    root.mapping(["schema", "name", "description", "vessel", "method", "parameters", "match", "analysis"],
+                 ["schema", "name", "vessel", "method"])
+    expect_schema(root, CONTROLLER_SCHEMA)
+    name = design_name(root)
+    root["method"].string([BACKSTEPPING_METHOD])
+    vessel = reader.vessel(referenced_file(root, "vessel", path, "vessel spec"))
+    if np.any(vessel.G != 0):
+        raise root["vessel"].fail("a vessel without mooring stiffness G (Theorem 5.5 is for (5.14)-(5.15))",
+                                  f"G = {vessel.G.tolist()}")
+    M, D_L = vessel.M, vessel.D
+    if root.has("parameters") == root.has("match"):
+        raise root.fail("exactly one of the keys 'parameters' and 'match'",
+                        "both" if root.has("parameters") else "neither")
+    match = None
+    if root.has("parameters"):
+        pn = root["parameters"].mapping(PARAMETERS, PARAMETERS)
+        law = BacksteppingLaw(
+            Delta1=_diag3(pn["Delta1"], "N/(m s^2)", "(5.77): Delta1 commutes with R(psi)"),
+            Delta2=_diag3(pn["Delta2"], "N/m", "Theorem 5.5: Delta2 commutes with R(psi)"),
+            C12=diag_or_matrix(pn["C12"], "1/s"),
+            C2=diag_or_matrix(pn["C2"], "N s/m"),
+            Lambda=_diag3(pn["Lambda"], "1/s", "(B.53): Delta1 Lambda commutes with R(psi)"),
+            M=M.copy(), D_L=D_L.copy())
+        validate_law(law, {k: pn[k] for k in PARAMETERS})
+    else:
+        mn = root["match"].mapping(["pid_spec", "Lambda"], ["pid_spec", "Lambda"])
+        Lambda = _diag3(mn["Lambda"], "1/s", "(B.53): Delta1 Lambda commutes with R(psi)")
+        pid_path = referenced_file(mn, "pid_spec", path, "pole-placement controller spec")
+        pid_kind = reader.load(pid_path, kind="controller spec").data.get("method")
+        if pid_kind != POLE_PLACEMENT_METHOD:
+            raise mn["pid_spec"].fail("a 'method: pole-placement' spec", f"method {pid_kind!r}")
+        pid = design_pole_placement(reader.parsed(pid_path, lambda ld: parse_pole_placement(ld, reader),
+                                                  kind="controller spec"))
+        if pid.Ka.size:
+            raise mn["pid_spec"].fail("a commutating PID without acceleration_feedback (the backstepping law "
+                                      "has no Ka)", f"Ka of shape {pid.Ka.shape}")
+        for key, mine, theirs in (("M", M, pid.vessel.M), ("D", D_L, pid.vessel.D)):
+            if not np.allclose(mine, theirs, rtol=1e-12, atol=0.0):
+                raise mn["pid_spec"].fail(f"a PID designed for the same vessel model ({key} of {vessel.source})",
+                                          f"{key} = {theirs.tolist()}")
+        law = match_pid(M, D_L, pid.Ki, pid.Kp, pid.Kd, Lambda, mn)
+        validate_law(law, {"Delta1": mn, "Delta2": mn, "C12": mn, "C2": mn, "Lambda": mn["Lambda"]})
+        match = Match(pid_path, mn["pid_spec"].string(), pid.name, pid.Ki, pid.Kp, pid.Kd,
+                      {"Ki": relative_mismatch(law.Ki(0.0), pid.Ki), "Kp": relative_mismatch(law.Kp(0.0), pid.Kp),
+                       "Kd": relative_mismatch(law.Kd, pid.Kd)})
+    return BacksteppingSpec(name=name, description=_description(root), vessel=vessel, law=law, match=match,
+                            analysis=parse_analysis(root), path=Path(path), sha256=loaded.sha256)

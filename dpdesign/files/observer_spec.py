@@ -1,0 +1,187 @@
+"""Observer spec files, ``schema: dpdesign.observer/1`` (thesis chapter 4).
+
+==========================================  ================================================================
+``schema``                                  ``dpdesign.observer/1``
+``name``                                    design name (gain file stem), no spaces or slashes
+``description``                             free text (optional)
+``vessel``                                  vessel spec path, relative to this file
+``sea_state``                               optional ``{spectrum: jonswap, peak_period_s, significant_height_m,
+                                            gamma}``; gives the default w0 = 2 pi / T_p and zeta (fit)
+``sensors.velocity``                        measured body velocities, subset of [surge, sway, yaw] (Upsilon2)
+``sensors.acceleration``                    measured accelerations, subset of [surge, sway, yaw] (Upsilon3)
+``bias.time_constant_s``                    T_b per DOF (list of 3 or one number), s; null = infinite
+                                            (pure integrator, allowed for the 4.4 observer)
+``wave_models.<kind>``                      kind = position (required), velocity, acceleration (required
+                                            when measured): ``order`` 2 or 4; ``omega0_rad_s``, ``zeta``
+                                            (default: sea state); ``delta`` (notch width, >= 1) and
+                                            ``omega_c_rad_s`` (roll-off) of (4.101); one number or one
+                                            per channel.  acceleration also ``weight`` (K_f, 0..1)
+``free_gains``                              optional ``{rule: critical-lf, omega_b_rad_s}`` (tuning module)
+``analysis.rmax_rtol``                      relative width of the observer r_max bracket (default 1e-3)
+``consistent_observer``                     optional 4.3 check: ``bias_time_constant_s`` (finite, default the
+                                            spec's), ``acceleration_weight`` (K43), ``yaw_rate_range_deg_s``
+                                            [min, max] (default +/- the vessel's limit)
+==========================================  ================================================================
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, load_yaml, referenced_file
+from dpdesign.files.reader import SpecReader
+from dpdesign.modelling.spectra import JonswapFit, fit_jonswap
+from dpdesign.observer.assumptions import AssumptionError
+from dpdesign.observer.linear import ObserverMatrices, observer_matrices_from_system
+from dpdesign.observer.model import DOF, SensorConfig
+from dpdesign.observer.spec import ConsistentSpec, ObserverSpec, WaveChannelSpec
+from dpdesign.observer.synth import design_observer
+from dpdesign.observer.tuning import NotchSpec
+from dpdesign.observer.wave import make_wave_model
+
+OBSERVER_SCHEMA = "dpdesign.observer/1"
+_WAVE_KEYS = ["order", "omega0_rad_s", "zeta", "delta", "omega_c_rad_s"]
+
+
+def _per_channel(node: Node, n: int, units: str, **kw) -> np.ndarray:
+    if isinstance(node.value, list):
+        v = node.vector(n, units)
+        for i, x in enumerate(v):
+            Node(float(x), node.file, f"{node.path}[{i}]", node.error).number(units=units, **kw)
+        return v
+    return np.full(n, node.number(units=units, **kw))
+
+
+def _dofs(node: Node) -> tuple[int, ...]:
+    items = node.list(0, 3)
+    idx = [DOF.index(n.string(DOF)) for n in items]
+    if len(set(idx)) != len(idx):
+        raise node.fail("distinct degrees of freedom", f"{node.value}")
+    return tuple(sorted(idx))
+
+
+def _tb_inv(node: Node | None) -> np.ndarray:
+    if node is None or node.value is None:
+        return np.zeros(3)
+    return 1.0 / _per_channel(node, 3, "s", positive=True)
+
+
+def _wave(node: Node, n: int, sea: JonswapFit | None, accel: bool) -> WaveChannelSpec:
+    node.mapping(_WAVE_KEYS + (["weight"] if accel else []), ["order", "delta", "omega_c_rad_s"])
+    order = int(node["order"].number())
+    if order not in (2, 4) or node["order"].value != order:
+        raise node["order"].fail("2 or 4 (a cascade of one or two second-order sections, (4.98)-(4.104))")
+    for key in ("omega0_rad_s", "zeta"):
+        if not node.has(key) and sea is None:
+            raise node.fail(f"'{key}' (or a sea_state to derive it from)", "neither", key=f"{node.path}.{key}")
+    w0 = _per_channel(node["omega0_rad_s"], n, "rad/s", positive=True) if node.has("omega0_rad_s") \
+        else np.full(n, sea.omega0_rad_s)
+    zeta = _per_channel(node["zeta"], n, "", nonnegative=True) if node.has("zeta") else np.full(n, sea.zeta)
+    delta = _per_channel(node["delta"], n, "", minimum=1.0)
+    if np.any(delta * zeta <= 0):
+        raise node["delta"].fail("delta * zeta > 0 (a damped notch denominator, a stable observer)",
+                                 f"delta {delta.tolist()}, zeta {zeta.tolist()}")
+    wc = _per_channel(node["omega_c_rad_s"], n, "rad/s", positive=True)
+    weight = None
+    if accel:
+        weight = _per_channel(node["weight"], n, "", minimum=0.0, maximum=1.0) if node.has("weight") else np.ones(n)
+    return WaveChannelSpec(make_wave_model(w0, zeta, order, n), NotchSpec(delta, wc), weight)
+
+
+def load_observer_spec(path: str | Path) -> ObserverSpec:
+    """Load and validate the observer spec at ``path``."""
+    return parse_observer_spec(load_yaml(path, kind="observer spec"), SpecReader())
+
+
+def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
+    """An observer spec (keys in the module docstring); structural assumptions A2b / A3b are
+    checked here."""
+    path = loaded.path
+    f = str(path)
+    root = Node(loaded.data, f)
+    root.mapping(["schema", "name", "description", "vessel", "sea_state", "sensors", "bias", "wave_models",
+                  "free_gains", "analysis", "consistent_observer"], ["schema", "name", "vessel", "wave_models"])
+    expect_schema(root, OBSERVER_SCHEMA)
+    name = design_name(root)
+    vessel = reader.vessel(referenced_file(root, "vessel", path, "vessel spec"))
+    sea = None
+    if root.has("sea_state"):
+        ss = root["sea_state"].mapping(["spectrum", "peak_period_s", "significant_height_m", "gamma"],
+                                       ["spectrum", "peak_period_s", "significant_height_m"])
+        ss["spectrum"].string(["jonswap"])
+        sea = fit_jonswap(ss["peak_period_s"].number(positive=True, units="s"),
+                          ss["significant_height_m"].number(positive=True, units="m"),
+                          ss["gamma"].number(minimum=1.0) if ss.has("gamma") else 3.3)
+    vel, acc = (), ()
+    if root.has("sensors"):
+        sn = root["sensors"].mapping(["velocity", "acceleration"])
+        vel = _dofs(sn["velocity"]) if sn.has("velocity") else ()
+        acc = _dofs(sn["acceleration"]) if sn.has("acceleration") else ()
+    sensors = SensorConfig(vel, acc)
+    Tb_inv = np.zeros(3)
+    if root.has("bias"):
+        bn = root["bias"].mapping(["time_constant_s"])
+        Tb_inv = _tb_inv(bn.get("time_constant_s"))
+    wm = root["wave_models"].mapping(["position", "velocity", "acceleration"], ["position"])
+    position = _wave(wm["position"], 3, sea, False)
+    wp = position.wave
+    if wp.omega0_rad_s[0] != wp.omega0_rad_s[1] or wp.zeta[0] != wp.zeta[1] or Tb_inv[0] != Tb_inv[1]:
+        raise AssumptionError("A2b", "North and East differ in w0, zeta or T_b "
+                              f"(w0 {wp.omega0_rad_s[:2].tolist()}, zeta {wp.zeta[:2].tolist()}, "
+                              f"1/T_b {Tb_inv[:2].tolist()})", f, "wave_models.position")
+    nt = position.notch
+    if nt.delta[0] != nt.delta[1] or nt.omega_c_rad_s[0] != nt.omega_c_rad_s[1]:
+        raise AssumptionError("A3b", "North and East notch parameters differ, so K11 and K21 would not "
+                              f"commute with R (delta {nt.delta[:2].tolist()}, w_c {nt.omega_c_rad_s[:2].tolist()})",
+                              f, "wave_models.position")
+    velocity = acceleration = None
+    for kind, n in (("velocity", sensors.n_y2), ("acceleration", sensors.n_y3)):
+        if n and not wm.has(kind):
+            raise wm.fail(f"a '{kind}' wave model (the spec measures {kind})", "it missing", key=f"wave_models.{kind}")
+        if not n and wm.has(kind):
+            raise wm[kind].fail(f"no '{kind}' wave model (no {kind} is measured under 'sensors')")
+    if sensors.n_y2:
+        velocity = _wave(wm["velocity"], sensors.n_y2, sea, False)
+    if sensors.n_y3:
+        acceleration = _wave(wm["acceleration"], sensors.n_y3, sea, True)
+    omega_b = None
+    if root.has("free_gains"):
+        fgn = root["free_gains"].mapping(["rule", "omega_b_rad_s"], ["rule"])
+        fgn["rule"].string(["critical-lf"])
+        if fgn.has("omega_b_rad_s"):
+            omega_b = _per_channel(fgn["omega_b_rad_s"], 3, "rad/s", positive=True)
+    elif np.any(np.diag(np.linalg.inv(vessel.M) @ vessel.D) + Tb_inv <= 0):
+        raise root.fail("free_gains.omega_b_rad_s (the default w_b = (d + 1/T_b)/2 is zero for a DOF without "
+                        "damping and with an infinite bias time constant)", "no free_gains", key="free_gains")
+    rtol = 1e-3
+    if root.has("analysis"):
+        an = root["analysis"].mapping(["rmax_rtol"])
+        if an.has("rmax_rtol"):
+            rtol = an["rmax_rtol"].number(minimum=1e-6, maximum=0.1)
+    consistent = None
+    if root.has("consistent_observer"):
+        co = root["consistent_observer"].mapping(["bias_time_constant_s", "acceleration_weight",
+                                                  "yaw_rate_range_deg_s"])
+        tbi = _tb_inv(co.get("bias_time_constant_s")) if co.has("bias_time_constant_s") else Tb_inv
+        aw = None
+        if co.has("acceleration_weight"):
+            aw = _per_channel(co["acceleration_weight"], sensors.n_y3, "", minimum=0.0, maximum=1.0)
+        lim = vessel.yaw_rate_limit_rad_s
+        rng = (-lim, lim)
+        if co.has("yaw_rate_range_deg_s"):
+            rr = co["yaw_rate_range_deg_s"].vector(2, "deg/s")
+            if rr[0] > rr[1]:
+                raise co["yaw_rate_range_deg_s"].fail("[min, max] with min <= max", f"{rr.tolist()}")
+            rng = (float(np.deg2rad(rr[0])), float(np.deg2rad(rr[1])))
+        consistent = ConsistentSpec(tbi, aw, rng)
+    return ObserverSpec(Path(path), loaded.sha256, name,
+                        root["description"].string() if root.has("description") else "", vessel, sea, sensors,
+                        Tb_inv, position, velocity, acceleration, omega_b, rtol, consistent)
+
+
+def observer_matrices_from_spec(path) -> ObserverMatrices:
+    """Design the simplified observer of an observer spec (4.4) and wrap its state space."""
+    spec = load_observer_spec(path)
+    return observer_matrices_from_system(design_observer(spec).system, spec.name)

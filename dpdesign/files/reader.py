@@ -1,0 +1,43 @@
+"""Each spec file read and validated once: :class:`SpecReader` caches, by resolved path, the
+YAML documents it has read and what was parsed from them, so a vessel spec shared by
+several designs, or a PID spec that a backstepping spec matches (``match.pid_spec``), is
+read from disk once however many specs name it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable, TypeVar
+
+from dpdesign.core.validate import Loaded, Node, load_yaml
+from dpdesign.modelling.vessel import Vessel
+
+T = TypeVar("T")
+
+
+class SpecReader:
+    """The files one command reads (module docstring)."""
+
+    def __init__(self) -> None:
+        self._loaded: dict[Path, Loaded] = {}
+        self._parsed: dict[Path, object] = {}
+
+    def load(self, path: str | Path, kind: str = "spec") -> Loaded:
+        """The parsed YAML mapping of ``path`` (``kind`` names the file in error messages)."""
+        key = Path(path).resolve()
+        if key not in self._loaded:
+            self._loaded[key] = load_yaml(path, kind=kind)
+        return self._loaded[key]
+
+    def parsed(self, path: str | Path, parse: Callable[[Loaded], T], kind: str = "spec") -> T:
+        """``parse`` of the document at ``path``, parsed once."""
+        key = Path(path).resolve()
+        if key not in self._parsed:
+            self._parsed[key] = parse(self.load(path, kind))
+        return self._parsed[key]  # type: ignore[return-value]
+
+    def vessel(self, path: str | Path) -> Vessel:
+        """The vessel spec at ``path``."""
+        from dpdesign.files.vessel_spec import vessel_from_node
+
+        return self.parsed(path, lambda loaded: vessel_from_node(Node(loaded.data, str(path)), loaded),
+                           kind="vessel spec")

@@ -1,0 +1,305 @@
+"""Scenario files, ``schema: dpdesign.scenario/1``, parsed and validated into a
+:class:`dpdesign.sim.scenario.Scenario` (every error names file, key, expected and found),
+one small parser per section.
+
+Keys (SI units; angles in degrees where the key says ``deg``):
+
+======================  ================================================================
+``schema``, ``name``    ``dpdesign.scenario/1``; a name without spaces
+``description``         free text (optional)
+``vessel``              vessel spec path, relative to this file (design model, thrusters,
+                        ``truth_model``); gain files must hold the same M and D
+``plant``               ``model`` (``truth``/``design``), ``nonlinear``, ``coriolis``
+``duration_s``          simulated time
+``analysis_start_s``    start of the analysed window (default 0; Table 6.3: last 20 min)
+``timing``              ``step_s`` base step (plant RK4, IMU, estimator), ``control_rate_hz``
+                        (controller and allocation; step_s * rate must divide into 1)
+``waves``               optional: ``Hs_m``, ``Tp_s``, ``gamma``, ``direction_deg`` (coming
+                        from, relative to the bow, 0 = head seas), ``components``,
+                        ``response`` {``surge_m_per_m``, ``sway_m_per_m``, ``yaw_rad_per_m``,
+                        ``roll_rad_per_m``, ``pitch_rad_per_m``} (:mod:`.waves`)
+``drift``               optional: ``coefficient_N_per_m2`` [surge, sway, yaw] (constant) or
+                        ``omega_rad_s`` list with ``coefficient_N_per_m2`` rows (:mod:`.drift`)
+``current``             optional: ``speed_m_s``, ``direction_deg`` (Earth-fixed, towards)
+``wind``                optional: keys of :class:`~.drift.Wind` (direction in ``direction_deg``)
+``sensors``             ``position`` {``rate_hz``, ``noise_std`` [m, m, deg], ``delay_s``};
+                        ``imu`` {``acc_noise_std``, ``acc_bias`` [x, y], ``gyro_noise_std_deg_s``,
+                        ``compensator`` (none/static/dynamic), ``T_lp_s``, ``k_c``, ``delay_s``}
+``estimator``           ``type`` ``perfect`` or ``observer`` with ``observer_spec`` or
+                        ``observer_gains`` (path); ``thrust_input`` (``commanded``, default:
+                        the controller's tau_c; ``produced``: the thrust the thrusters
+                        deliver, computed from the shaft speeds and rudder angles)
+``controller``          ``acceleration_input`` (``estimate``/``imu``), ``feedforward``
+``reference``           ``centre_of_rotation_m`` [x, y]; ``setpoints``: list of {``time_s``,
+                        ``eta`` [x m, y m, psi deg], ``ramp_s``}
+``allocation``          ``type`` (``thrusters``/``ideal``), ``alpha_max_deg`` (number, list of
+                        numbers: one variant each, or null: inscribed sector), ``r_o_mN``,
+                        ``layout``, ``rate_limits`` {``shaft_hz_per_s``, ``rudder_deg_s``}
+``output``              ``baseline`` (design name for normalisation), ``csv_every`` (steps)
+======================  ================================================================
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dpdesign.allocation.force import SECTOR_LAYOUTS
+from dpdesign.control.reference import SetPoint
+from dpdesign.core.errors import SpecError
+from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, load_yaml, resolve_relative
+from dpdesign.files.observer_gains import load_observer_gain_file
+from dpdesign.files.observer_spec import observer_matrices_from_spec
+from dpdesign.files.reader import SpecReader
+from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
+from dpdesign.modelling.plant import PLANT_KINDS
+from dpdesign.modelling.vessel import Vessel
+from dpdesign.modelling.waves import SeaState, WaveResponse
+from dpdesign.sim.scenario import (ACCELERATION_INPUTS, ALLOCATION_TYPES, ESTIMATORS, THRUST_INPUTS,
+                                   AllocationConfig, ControlSettings, EstimatorSettings, OutputSettings,
+                                   PlantSettings, Reference, Scenario, Sensors, Timing, Waves)
+from dpdesign.sim.sensors import COMPENSATORS, ImuSpec, PositionSensorSpec
+from dpdesign.sim.thrusters import RateLimits
+
+SCENARIO_SCHEMA = "dpdesign.scenario/1"
+_TOP = ["schema", "name", "description", "vessel", "plant", "duration_s", "analysis_start_s", "timing", "waves",
+        "drift", "current", "wind", "sensors", "estimator", "controller", "reference", "allocation", "output"]
+
+
+def _path(node: Node, base: str) -> Path:
+    p = resolve_relative(base, node.string())
+    if not p.is_file():
+        raise node.fail("the path of an existing file (relative to the scenario)", f"'{node.value}' (resolved to {p})")
+    return p
+
+
+def _plant(pl: Node | None, vessel: Vessel, f: str) -> PlantSettings:
+    kind, nonlinear, coriolis = "truth", True, True
+    if pl is not None:
+        pl.mapping(["model", "nonlinear", "coriolis"])
+        kind = pl["model"].string(PLANT_KINDS) if pl.has("model") else kind
+        nonlinear = pl["nonlinear"].boolean() if pl.has("nonlinear") else nonlinear
+        coriolis = pl["coriolis"].boolean() if pl.has("coriolis") else coriolis
+    if kind == "truth" and vessel.truth_model is None:
+        raise SpecError(f, "plant.model", "a vessel spec with a truth_model for plant model 'truth' "
+                        "(or plant.model: design)", f"{vessel.source} without truth_model")
+    return PlantSettings(kind=kind, nonlinear=nonlinear, coriolis=coriolis)
+
+
+def _timing(tm: Node) -> Timing:
+    tm.mapping(["step_s", "control_rate_hz"], ["step_s"])
+    h = tm["step_s"].number(positive=True, maximum=0.5, units="s")
+    rate = tm["control_rate_hz"].number(positive=True, units="Hz") if tm.has("control_rate_hz") else 1.0 / h
+    ratio = 1.0 / (rate * h)
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise tm["control_rate_hz"].fail(f"a rate whose period is a whole number of steps of {h:g} s",
+                                         f"{rate:g} Hz (period = {ratio:g} steps)")
+    return Timing(step_s=h, control_every=int(round(ratio)))
+
+
+def _waves(w: Node | None) -> Waves:
+    if w is None:
+        return Waves()
+    w.mapping(["Hs_m", "Tp_s", "gamma", "direction_deg", "components", "response"], ["Hs_m", "Tp_s"])
+    sea = SeaState(w["Hs_m"].number(positive=True, units="m"), w["Tp_s"].number(positive=True, units="s"),
+                   w["gamma"].number(minimum=1.0) if w.has("gamma") else 3.3,
+                   np.deg2rad(w["direction_deg"].number(units="deg")) if w.has("direction_deg") else 0.0)
+    ncomp = int(w["components"].number(minimum=2, maximum=5000)) if w.has("components") else 200
+    resp = WaveResponse()
+    if w.has("response"):
+        keys = ["surge_m_per_m", "sway_m_per_m", "yaw_rad_per_m", "roll_rad_per_m", "pitch_rad_per_m"]
+        r = w["response"].mapping(keys)
+        vals = {k: r[k].number() if r.has(k) else 0.0 for k in keys}
+        resp = WaveResponse(*[vals[k] for k in keys])
+    return Waves(sea=sea, n_components=ncomp, response=resp)
+
+
+def _drift(d: Node | None, waves: Waves) -> DriftCoefficient | None:
+    if d is None:
+        return None
+    d.mapping(["coefficient_N_per_m2", "omega_rad_s"], ["coefficient_N_per_m2"])
+    if waves.sea is None:
+        raise d.fail("no drift without waves (Newman's approximation needs the wave components)")
+    if d.has("omega_rad_s"):
+        om = d["omega_rad_s"].vector()
+        if om.size < 2 or np.any(np.diff(om) <= 0):
+            raise d["omega_rad_s"].fail("at least 2 increasing frequencies", f"{om.tolist()}")
+        return DriftCoefficient(om, d["coefficient_N_per_m2"].matrix(om.size, 3, "N/m^2"))
+    return DriftCoefficient(np.zeros(0), d["coefficient_N_per_m2"].vector(3, "N/m^2"))
+
+
+def _current(c: Node | None) -> Current:
+    if c is None:
+        return Current()
+    c.mapping(["speed_m_s", "direction_deg"], ["speed_m_s"])
+    return Current(c["speed_m_s"].number(nonnegative=True, units="m/s"),
+                   np.deg2rad(c["direction_deg"].number()) if c.has("direction_deg") else 0.0)
+
+
+def _wind(wn: Node | None) -> Wind:
+    if wn is None:
+        return Wind()
+    keys = ["speed_m_s", "direction_deg", "rho_a", "A_T_m2", "A_L_m2", "length_m", "c_x", "c_y", "c_n"]
+    wn.mapping(keys, ["speed_m_s"])
+    kw = {k: wn[k].number() for k in keys if wn.has(k) and k != "direction_deg"}
+    if wn.has("direction_deg"):
+        kw["direction_rad"] = float(np.deg2rad(wn["direction_deg"].number()))
+    return Wind(**kw)
+
+
+def _position(p: Node, h: float) -> PositionSensorSpec:
+    p.mapping(["rate_hz", "noise_std", "delay_s"])
+    ns = p["noise_std"].vector(3, "m, m, deg") if p.has("noise_std") else np.zeros(3)
+    if np.any(ns < 0):
+        raise p["noise_std"].fail("non-negative standard deviations", f"{ns.tolist()}")
+    return PositionSensorSpec(p["rate_hz"].number(positive=True, maximum=1.0 / h, units="Hz")
+                              if p.has("rate_hz") else 10.0,
+                              (float(ns[0]), float(ns[1]), float(np.deg2rad(ns[2]))),
+                              p["delay_s"].number(nonnegative=True, units="s") if p.has("delay_s") else 0.0)
+
+
+def _imu(i: Node) -> ImuSpec:
+    keys = ["acc_noise_std", "acc_bias", "gyro_noise_std_deg_s", "compensator", "T_lp_s", "k_c", "delay_s"]
+    i.mapping(keys)
+    bias = i["acc_bias"].vector(2, "m/s^2") if i.has("acc_bias") else np.zeros(2)
+    return ImuSpec(i["acc_noise_std"].number(nonnegative=True) if i.has("acc_noise_std") else 0.0,
+                   (float(bias[0]), float(bias[1])),
+                   float(np.deg2rad(i["gyro_noise_std_deg_s"].number(nonnegative=True)))
+                   if i.has("gyro_noise_std_deg_s") else 0.0,
+                   i["compensator"].string(COMPENSATORS) if i.has("compensator") else "dynamic",
+                   i["T_lp_s"].number(positive=True) if i.has("T_lp_s") else 20.0,
+                   i["k_c"].number(positive=True) if i.has("k_c") else 0.05,
+                   i["delay_s"].number(nonnegative=True) if i.has("delay_s") else 0.0)
+
+
+def _sensors(s: Node | None, h: float) -> Sensors:
+    if s is None:
+        return Sensors()
+    s.mapping(["position", "imu"])
+    return Sensors(position=_position(s["position"], h) if s.has("position") else PositionSensorSpec(),
+                   imu=_imu(s["imu"]) if s.has("imu") else ImuSpec())
+
+
+def _estimator(e: Node | None, f: str) -> EstimatorSettings:
+    """The observer (designed from its spec, or read from its verified gain file) is built here,
+    once, for every run of the scenario."""
+    if e is None:
+        return EstimatorSettings()
+    e.mapping(["type", "observer_spec", "observer_gains", "thrust_input"], ["type"])
+    est = e["type"].string(ESTIMATORS)
+    thrust_in = "commanded"
+    if e.has("thrust_input"):
+        if est != "observer":
+            raise e["thrust_input"].fail("no thrust_input for estimator type 'perfect' (it reads no force)",
+                                         f"thrust_input with type '{est}'")
+        thrust_in = e["thrust_input"].string(THRUST_INPUTS)
+    if est != "observer":
+        return EstimatorSettings(kind=est, thrust_input=thrust_in)
+    if e.has("observer_spec") == e.has("observer_gains"):
+        raise e.fail("exactly one of observer_spec or observer_gains for estimator type 'observer'")
+    if e.has("observer_spec"):
+        ospec = _path(e["observer_spec"], f)
+        return EstimatorSettings(kind=est, observer=observer_matrices_from_spec(ospec), observer_spec=ospec,
+                                 thrust_input=thrust_in)
+    ogains = _path(e["observer_gains"], f)
+    return EstimatorSettings(kind=est, observer=load_observer_gain_file(ogains).state_space, observer_gains=ogains,
+                             thrust_input=thrust_in)
+
+
+def _controller(c: Node | None) -> ControlSettings:
+    if c is None:
+        return ControlSettings()
+    c.mapping(["acceleration_input", "feedforward"])
+    return ControlSettings(
+        acceleration_input=c["acceleration_input"].string(ACCELERATION_INPUTS) if c.has("acceleration_input")
+        else "estimate",
+        feedforward=c["feedforward"].boolean() if c.has("feedforward") else False)
+
+
+def _reference(r: Node | None) -> Reference:
+    if r is None:
+        return Reference()
+    r.mapping(["centre_of_rotation_m", "setpoints"])
+    cor, sps = (0.0, 0.0), ()
+    if r.has("centre_of_rotation_m"):
+        v = r["centre_of_rotation_m"].vector(2, "m")
+        cor = (float(v[0]), float(v[1]))
+    if r.has("setpoints"):
+        out = []
+        for n in r["setpoints"].list():
+            n.mapping(["time_s", "eta", "ramp_s"], ["time_s", "eta"])
+            e3 = n["eta"].vector(3, "m, m, deg")
+            out.append(SetPoint(n["time_s"].number(nonnegative=True, units="s"),
+                                (float(e3[0]), float(e3[1]), float(np.deg2rad(e3[2]))),
+                                n["ramp_s"].number(nonnegative=True, units="s") if n.has("ramp_s") else 0.0))
+        sps = tuple(out)
+    return Reference(cor_m=cor, setpoints=sps)
+
+
+def _allocation(a: Node | None, vessel: Vessel, f: str) -> AllocationConfig:
+    cfg = AllocationConfig()
+    if a is not None:
+        a.mapping(["type", "alpha_max_deg", "r_o_mN", "layout", "rate_limits"])
+        alphas = cfg.alpha_max_deg
+        if a.has("alpha_max_deg"):
+            node = a["alpha_max_deg"]
+            vals = node.vector() if isinstance(node.value, list) else np.array([node.number()])
+            if vals.size == 0 or np.any(vals < 0) or np.any(vals >= 90):
+                raise node.fail("sector half-widths in [0, 90) deg", f"{vals.tolist()}")
+            alphas = tuple(float(x) for x in vals)
+        limits = cfg.rate_limits
+        if a.has("rate_limits"):
+            rl = a["rate_limits"].mapping(["shaft_hz_per_s", "rudder_deg_s"])
+            limits = RateLimits(rl["shaft_hz_per_s"].number(positive=True) if rl.has("shaft_hz_per_s") else np.inf,
+                                float(np.deg2rad(rl["rudder_deg_s"].number(positive=True)))
+                                if rl.has("rudder_deg_s") else np.inf)
+        cfg = AllocationConfig(
+            kind=a["type"].string(ALLOCATION_TYPES) if a.has("type") else cfg.kind,
+            alpha_max_deg=alphas,
+            r_o_mN=a["r_o_mN"].number(nonnegative=True, units="mN") if a.has("r_o_mN") else cfg.r_o_mN,
+            layout=a["layout"].string(SECTOR_LAYOUTS) if a.has("layout") else cfg.layout,
+            rate_limits=limits)
+    if cfg.kind == "thrusters" and not vessel.thrusters:
+        raise a.fail("allocation type 'ideal' for a vessel without thrusters", "type thrusters") \
+            if a is not None else SpecError(f, "allocation.type", "'ideal' (the vessel has no thrusters)",
+                                            "the default 'thrusters'")
+    return cfg
+
+
+def _output(o: Node | None) -> OutputSettings:
+    if o is None:
+        return OutputSettings()
+    o.mapping(["baseline", "csv_every"])
+    return OutputSettings(baseline=o["baseline"].string() if o.has("baseline") else None,
+                          csv_every=int(o["csv_every"].number(minimum=1)) if o.has("csv_every") else 1)
+
+
+def load_scenario(path: str | Path, reader: SpecReader | None = None) -> Scenario:
+    """Load and validate a scenario file (SpecError, exit code 2, on any problem)."""
+    return parse_scenario(load_yaml(path, kind="scenario"), reader or SpecReader())
+
+
+def parse_scenario(loaded: Loaded, reader: SpecReader) -> Scenario:
+    """A scenario document (keys in the module docstring), section by section."""
+    f = str(loaded.path)
+    root = Node(loaded.data, f)
+    root.mapping(_TOP, ["schema", "name", "vessel", "duration_s", "timing"])
+    expect_schema(root, SCENARIO_SCHEMA)
+    name = design_name(root, "scenario")
+    vessel = reader.vessel(_path(root["vessel"], f))
+    plant = _plant(root.get("plant"), vessel, f)
+    T = root["duration_s"].number(positive=True, units="s")
+    t0 = root["analysis_start_s"].number(nonnegative=True, units="s") if root.has("analysis_start_s") else 0.0
+    if t0 >= T:
+        raise root["analysis_start_s"].fail(f"a start before the end of the run ({T:g} s)", f"{t0:g}")
+    timing = _timing(root["timing"])
+    waves = _waves(root.get("waves"))
+    return Scenario(
+        name=name, path=Path(loaded.path), vessel=vessel, duration_s=T, analysis_start_s=t0, timing=timing,
+        plant=plant, waves=waves, drift=_drift(root.get("drift"), waves), current=_current(root.get("current")),
+        wind=_wind(root.get("wind")), sensors=_sensors(root.get("sensors"), timing.step_s),
+        estimator=_estimator(root.get("estimator"), f), controller=_controller(root.get("controller")),
+        reference=_reference(root.get("reference")), allocation=_allocation(root.get("allocation"), vessel, f),
+        output=_output(root.get("output")),
+        description=root["description"].string() if root.has("description") else "", sha256=loaded.sha256)

@@ -1,0 +1,44 @@
+"""The design spec in a file, of the kind its parsed document says; each file is read once
+(:class:`~dpdesign.files.reader.SpecReader`).
+
+Kinds: ``schema: dpdesign.observer/1`` -> an :class:`~dpdesign.observer.spec.ObserverSpec`;
+``kind: lti-plant`` or ``method: lmi`` -> an :class:`~dpdesign.control.lmi.design.LtiPlantSpec`
+or a :class:`~dpdesign.control.lmi.design.DpLmiSpec`; ``method: backstepping`` -> a
+:class:`~dpdesign.control.backstepping.BacksteppingSpec`; any other controller spec -> a
+:class:`~dpdesign.control.pole_placement.PolePlacementSpec` (its parser names what is wrong).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Union
+
+from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD, BacksteppingSpec
+from dpdesign.control.lmi.design import LTI_KIND, METHOD as LMI_METHOD, DpLmiSpec, LtiPlantSpec
+from dpdesign.control.pole_placement import PolePlacementSpec
+from dpdesign.core.validate import Loaded
+from dpdesign.files.controller_spec import parse_backstepping, parse_pole_placement
+from dpdesign.files.lmi_spec import parse_dp_lmi_spec, parse_lti_plant_spec
+from dpdesign.files.observer_spec import OBSERVER_SCHEMA, parse_observer_spec
+from dpdesign.files.reader import SpecReader
+from dpdesign.observer.spec import ObserverSpec
+
+#: a design spec of any kind
+DesignSpec = Union[PolePlacementSpec, BacksteppingSpec, DpLmiSpec, LtiPlantSpec, ObserverSpec]
+
+
+def read_spec(path: str | Path, reader: SpecReader | None = None) -> DesignSpec:
+    """The typed design spec of the file at ``path`` (through ``reader``'s cache if given)."""
+    reader = reader or SpecReader()
+
+    def parse(loaded: Loaded) -> DesignSpec:
+        data = loaded.data
+        if data.get("schema") == OBSERVER_SCHEMA:
+            return parse_observer_spec(loaded, reader)
+        if data.get("kind") == LTI_KIND or data.get("method") == LMI_METHOD:
+            return parse_lti_plant_spec(loaded) if "kind" in data else parse_dp_lmi_spec(loaded, reader)
+        if data.get("method") == BACKSTEPPING_METHOD:
+            return parse_backstepping(loaded, reader)
+        return parse_pole_placement(loaded, reader)
+
+    return reader.parsed(path, parse)

@@ -1,0 +1,124 @@
+"""Simulation pipeline of ``dpdesign simulate``: the runs of a scenario for several designs and
+seeds (:mod:`dpdesign.sim.runner`), their metrics (Table 6.3, Fig. 7.15), the figures, and the
+``metrics.json`` document (schema ``dpdesign.sim-metrics/1``).  Parsing and writing are the
+caller's (:mod:`dpdesign.files.scenario_spec`, :mod:`dpdesign.files.sim_results`)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Callable
+
+from dpdesign.control.law import ControlLaw
+from dpdesign.core.errors import InputError, NumericalError
+from dpdesign.files.sim_results import METRICS_SCHEMA
+from dpdesign.report.thesis import TABLE_63_COLUMNS, THESIS_TABLE_63
+from dpdesign.sim.loop import SimResult
+from dpdesign.sim.metrics import NormalisedRow, RunMetrics, power_fractions, run_metrics, table_63
+from dpdesign.sim.runner import run_all, run_matrix
+from dpdesign.sim.scenario import Scenario
+
+
+@dataclass
+class Simulation:
+    """The runs of one ``dpdesign simulate`` call and what is computed from them."""
+
+    scenario: Scenario
+    names: list[str]
+    baseline: str
+    results: list[SimResult]
+    metrics: list[RunMetrics]
+    table: list[NormalisedRow]
+    power: dict
+    figures: dict[str, bytes] = field(default_factory=dict)
+    document: dict = field(default_factory=dict)
+
+
+def choose_baseline(names: list[str], requested: str | None, scenario_default: str | None) -> str:
+    """The design the metrics are normalised to: ``requested`` (must be one of ``names``), else
+    the scenario's ``output.baseline`` when it is one of them, else the first design."""
+    base = requested or scenario_default or names[0]
+    if base not in names:
+        if requested is not None:
+            raise InputError("--baseline", None, f"one of the design names {names}", f"'{requested}'")
+        base = names[0]
+    return base
+
+
+def metrics_document(scenario: str, metrics: list[RunMetrics], table: list[NormalisedRow], baseline: str,
+                     power: dict, timings: dict, info: dict) -> dict:
+    """``metrics.json``; ``info``: scenario facts for its readers (description, estimator,
+    durations, seeds, designs, figures)."""
+    return {"schema": METRICS_SCHEMA, "scenario": scenario, "baseline": baseline, "info": info,
+            "runs": [asdict(m) for m in metrics],
+            "table_6_3": [{"design": r.design, "n_seeds": r.n_seeds,
+                           "ratios": {k: {"mean": v[0], "std": v[1]} for k, v in r.ratios.items()}} for r in table],
+            "thesis_table_6_3": {k: dict(zip(TABLE_63_COLUMNS, v)) for k, v in THESIS_TABLE_63.items()},
+            "power_relative_to_alpha0": power, "timings_s": timings}
+
+
+def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult],
+                       metrics: list[RunMetrics]) -> dict[str, bytes]:
+    """Fig. 6.4-6.8-style time series, thrust and performance figures, and per design the
+    thrusters of Fig. 7.11-7.16 (file name -> PNG)."""
+    from dpdesign.sim.plots import fig_performance, fig_thrust, fig_thrusters, fig_time_series
+
+    extra = {}
+    first = {}
+    for r in results:
+        first.setdefault((r.design, r.alpha_max_deg), r)
+    for r in first.values():
+        if r.seed == 0:
+            t_end = r.t[-1]
+            window = (max(scn.analysis_start_s, t_end - 120.0), t_end)
+            extra[f"timeseries-{r.label}.png"] = fig_time_series(r, window)
+            extra[f"thrust-{r.label}.png"] = fig_thrust(r, window)
+    rows = []
+    for d in names:
+        ms = [m for m in metrics if m.design == d]
+        rows.append((d, float(sum(m.indicators["x"].std for m in ms) / len(ms)),
+                     float(sum(m.indicators["y"].std for m in ms) / len(ms)),
+                     float(sum(m.indicators["tau_surge"].rms for m in ms) / len(ms)),
+                     float(sum(m.indicators["tau_sway"].rms for m in ms) / len(ms))))
+    extra["performance.png"] = fig_performance(rows)
+    if results[0].thrusters:
+        for d in names:
+            rs = [r for r in results if r.design == d and r.seed == 0]
+            extra[f"thrusters-{d}.png"] = fig_thrusters(rs)
+    return extra
+
+
+def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers: int, baseline: str | None,
+                     plots: bool, scenario_file: str, progress: Callable[[str], None]) -> Simulation:
+    """Run every design x allocation variant x seed of ``scn`` on ``workers`` processes,
+    compute the metrics normalised to the baseline, the figures (``plots``) and the document."""
+    tasks = run_matrix(scn, laws, seeds)
+    names = [law.name for law in laws]
+    if len(set(names)) != len(names):
+        raise InputError("--design", None, "gain files with distinct design names", f"{names}")
+    base = choose_baseline(names, baseline, scn.output.baseline)
+    alphas = scn.allocation.alpha_max_deg
+    progress(f"simulate: {scn.name}: {len(tasks)} run(s) of {scn.duration_s:g} s "
+             f"({len(names)} design(s) x {len(alphas)} variant(s) x {seeds} seed(s)) "
+             f"on {min(workers, len(tasks))} process(es)")
+    t0 = time.perf_counter()
+
+    def done(i, n, res):
+        progress(f"simulate: [{i}/{n}] {res.label} done, {time.perf_counter() - t0:.1f} s elapsed, "
+                 f"{sum(res.timings.values()):.1f} s in the run")
+
+    try:
+        results = run_all(tasks, workers, done)
+    except FloatingPointError as exc:
+        raise NumericalError(str(exc)) from None
+    metrics = [run_metrics(r, scn.analysis_start_s) for r in results]
+    table = table_63(metrics, base)
+    pw = power_fractions(metrics, 0.0) if 0.0 in alphas else {}
+    figures = simulation_figures(scn, names, results, metrics) if plots else {}
+    est = scn.estimator
+    info = {"description": scn.description, "scenario_file": scenario_file, "estimator": est.kind,
+            "observer": str(est.source) if est.kind != "perfect" else None,
+            "plant": scn.plant.kind, "duration_s": scn.duration_s, "analysis_start_s": scn.analysis_start_s,
+            "seeds": seeds, "designs": names, "alpha_max_deg": list(alphas), "figures": sorted(figures)}
+    doc = metrics_document(scn.name, metrics, table, base, pw, {r.label: r.timings for r in results}, info)
+    return Simulation(scn, names, base, results, metrics, table, pw, figures, doc)

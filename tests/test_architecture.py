@@ -1,0 +1,99 @@
+"""The layout of docs/architecture.md: the layer contract itself is checked by import-linter
+in .ci/run (``lint-imports``, contract in pyproject.toml); here the properties it does not
+cover: no import cycle between modules, no private name imported from another module, and
+one read per spec file on the way through ``synth``."""
+
+from __future__ import annotations
+
+import ast
+import sys
+from pathlib import Path
+
+import grimp
+from typer.testing import CliRunner
+
+from dpdesign.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+SPECS = sorted((ROOT / "specs" / "controllers").glob("*.yaml")) + sorted((ROOT / "specs" / "observers").glob("*.yaml"))
+
+
+def _strongly_connected(adj: dict[str, set[str]]) -> list[list[str]]:
+    """Components with more than one module (Tarjan), i.e. the import cycles."""
+    index, low, stack, on, out, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in adj[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, 10_000))
+    try:
+        for m in sorted(adj):
+            if m not in index:
+                visit(m)
+    finally:
+        sys.setrecursionlimit(old)
+    return out
+
+
+def test_no_import_cycles():
+    g = grimp.build_graph("dpdesign")
+    adj = {m: set(g.find_modules_directly_imported_by(m)) for m in g.modules}
+    assert _strongly_connected(adj) == []
+    # the detector finds a planted cycle (so the empty list above means something)
+    assert _strongly_connected({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_no_private_name_crosses_a_module_boundary():
+    bad = []
+    for folder in ("dpdesign", "tests", "benchmarks"):
+        for p in sorted((ROOT / folder).rglob("*.py")):
+            for node in ast.walk(ast.parse(p.read_text())):
+                if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("dpdesign")):
+                    bad += [f"{p.relative_to(ROOT)}:{node.lineno} {a.name}" for a in node.names
+                            if a.name.startswith("_") and a.name != "__version__"]
+    assert bad == []
+
+
+def test_synth_opens_every_spec_file_once(tmp_path, monkeypatch):
+    """All shipped specs in one ``synth``: each file (specs, the vessels several of them share,
+    the PID spec the backstepping spec matches) is opened once (a counting audit hook)."""
+    opened: list[Path] = []
+    active = [True]
+
+    def hook(event, args):
+        if active[0] and event == "open" and isinstance(args[0], (str, bytes, Path)):
+            p = Path(args[0] if not isinstance(args[0], bytes) else args[0].decode())
+            if p.suffix == ".yaml" and ROOT / "specs" in p.resolve().parents:
+                opened.append(p.resolve())
+
+    sys.addaudithook(hook)   # audit hooks cannot be removed: this one goes quiet after the test
+    try:
+        res = CliRunner().invoke(app, ["-q", "synth", *map(str, SPECS), "-o", str(tmp_path)])
+    finally:
+        active[0] = False
+    assert res.exit_code == 0, res.output
+    counts = {p: opened.count(p) for p in set(opened)}
+    assert {p for p in counts if p.parent.name == "vessels"} == {(ROOT / "specs/vessels/cybership2.yaml").resolve(),
+                                                                (ROOT / "specs/vessels/supply-vessel.yaml").resolve()}
+    assert set(SPECS) <= set(counts)
+    assert max(counts.values()) == 1, {str(p.relative_to(ROOT)): n for p, n in counts.items() if n > 1}
