@@ -43,12 +43,11 @@ import sys
 import time
 from pathlib import Path
 
-
-from dpdesign.core.errors import DpdesignError
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
-from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.control.lmi.plant import random_plant
+from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.core.errors import DpdesignError
+from dpdesign.pipeline.synth import synthesize_file
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 0.5

@@ -21,9 +21,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from dpdesign.files.gainfile import load_gain_file  # noqa: E402
+from dpdesign.files.scenario_spec import load_scenario  # noqa: E402
 from dpdesign.sim.loop import simulate  # noqa: E402
 from dpdesign.sim.scenario import EstimatorSettings  # noqa: E402
-from dpdesign.files.scenario_spec import load_scenario  # noqa: E402
 
 
 def main(argv: list[str]) -> None:

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from dpdesign.files.allocation_csv import DemandFileError, read_demands
 from dpdesign.cli import app
 from dpdesign.core.errors import InputError
+from dpdesign.files.allocation_csv import DemandFileError, read_demands
 
 VESSEL = str(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
 runner = CliRunner()

@@ -15,11 +15,6 @@ CS2 = load_vessel(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "c
 WMAX = np.array([20.0, 20.0, 60.0])
 
 
-def _over(alloc, tau):
-    r = alloc.allocate(tau)
-    return r
-
-
 def test_surge_sway_scaled_yaw_kept_and_tight():
     alloc = ThrustAllocator(CS2)
     tau = np.array([[5.0, 1.0, 0.1], [-4.0, 0.5, -0.2], [0.2, 0.05, 0.01]])

@@ -13,17 +13,17 @@ import yaml
 from scipy.integrate import solve_ivp
 from typer.testing import CliRunner
 
-from dpdesign.control.backstepping import BacksteppingLaw, closed_loop_matrix, design_backstepping, lyapunov
 from dpdesign.cli import app
+from dpdesign.control.backstepping import BacksteppingLaw, closed_loop_matrix, design_backstepping, lyapunov
 from dpdesign.control.pole_placement import design_pole_placement
-from dpdesign.files.specs import read_spec
 from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.files.gainfile import load_gain_file, write_gain_file
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.files.specs import read_spec
 from dpdesign.modelling.kinematics import S
+from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.sim.controller import BacksteppingController, DiscreteController, make_controller
 from dpdesign.sim.loop import simulate
-from dpdesign.files.scenario_spec import load_scenario
-from dpdesign.pipeline.synth import synthesize_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "controllers" / "cs2-backstepping.yaml"

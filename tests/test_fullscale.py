@@ -4,9 +4,9 @@ gets the same certified numbers as the model-scale one."""
 import numpy as np
 import pytest
 
-from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.certify.norms import hinf_hamiltonian, hinf_lmi
 from dpdesign.certify.rmax import RmaxSolver, check_certificate
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.tuning import pole_placement, virtual_mass
 
 # Fossen, Sagatun and Sorensen (1996) supply vessel; D is not symmetric

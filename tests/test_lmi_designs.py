@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import yaml
 
-from dpdesign.control.closedloop import AccelerationFilter, closed_loop
-from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.certify.norms import hinf_hamiltonian, hinf_sweep
 from dpdesign.certify.rmax import RmaxSolver
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
+from dpdesign.pipeline.synth import synthesize_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = {"cs2": str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml"),

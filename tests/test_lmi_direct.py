@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from dpdesign.control.closedloop import AccelerationFilter
+from dpdesign.control.lmi.conic import mirror_signature
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import dp_plant
 from dpdesign.control.lmi.regions import disk, half_plane, min_damping
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
-from dpdesign.control.lmi.conic import mirror_signature
 from dpdesign.files.vessel_spec import load_vessel
 
 from lmi_reference import generic_plants

@@ -8,13 +8,13 @@ import pytest
 import yaml
 
 import dpdesign.control.lmi.synthesis as synthesis
-from dpdesign.core.errors import InfeasibleError, NumericalError, SpecError
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import half_plane
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.core.errors import InfeasibleError, NumericalError, SpecError
 from dpdesign.core.solvers import SolveOutcome
+from dpdesign.pipeline.synth import synthesize_file
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 

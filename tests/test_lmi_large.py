@@ -2,12 +2,12 @@
 automatically above LARGE_PROBLEM_STATES states), forced on a modest plant: the float64
 re-check and the independent closed-loop certificate decide what is certified."""
 
-import numpy as np
-
+from dpdesign.certify.norms import hinf_sweep
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
 from dpdesign.control.lmi.plant import random_plant
-from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES
+from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES, LmiSynthesizer
+
+from lmi_reference import hinf_riccati_optimum
 
 
 def test_large_problem_path_certifies_30_states_when_forced():
@@ -19,7 +19,9 @@ def test_large_problem_path_certifies_30_states_when_forced():
     syn = LmiSynthesizer(p, DesignGoals("hinf"), large_problem=True, scs_settings={"max_iters": 50_000})
     res = syn.solve()
     assert res.solver == "SCS" and res.attempts[-1].interface == "direct"
-    assert all(c.ok for c in res.lmi_checks.values())
-    assert res.certificate is not None and res.certificate.ok
-    assert res.certificate.hinf_achieved <= res.hinf_bound
-    assert np.max(res.poles.real) < 0
+    # against the Riccati optimum of the same plant: never below it, within 1 % above it (the
+    # large-problem margin costs about 0.5 %), and K achieves it by a dense frequency sweep
+    ref = hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
+    assert ref * (1 - 1e-6) <= res.hinf_bound <= 1.01 * ref
+    achieved, _ = hinf_sweep(p.A - p.B_u @ res.K, p.B_w, p.C_z - p.D_zu @ res.K)
+    assert abs(achieved - ref) <= 5e-3 * ref

@@ -4,10 +4,10 @@ achieved norms of the returned K, tightness (thesis (5.31), (5.33); refs in lmi_
 import numpy as np
 import pytest
 
-from dpdesign.core.errors import InfeasibleError
+from dpdesign.certify.norms import h2, hinf_hamiltonian
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
-from dpdesign.certify.norms import h2, hinf_hamiltonian
+from dpdesign.core.errors import InfeasibleError
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 
@@ -56,4 +56,5 @@ def test_tightness(name, obj):
     assert ei.value.exit_code == 4
     assert ("H-inf bound" if obj == "hinf" else "H2 bound") in ei.value.message
     r = LmiSynthesizer(p, DesignGoals(obj, **{f"{obj}_bound": 1.001 * ref})).solve()
-    assert r.objective_value <= 1.001 * ref
+    assert abs(r.objective_value - ref) <= 1e-3 * ref        # the minimised norm reaches the optimum
+    assert abs(_achieved(p, r.K, obj) - ref) <= 1e-3 * ref

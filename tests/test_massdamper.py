@@ -9,8 +9,8 @@ approach the corner frequencies omega_a, omega_e of (3.8) as T_f / T_m -> 0.
 import numpy as np
 import pytest
 
-from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.certify.norms import freqresp
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.tuning import mass_damper_corners
 
 M = np.diag([25.8, 33.8, 2.76])

@@ -4,9 +4,17 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from dpdesign.certify.norms import (
+    channel_norms,
+    energy_to_peak,
+    freqresp,
+    h2,
+    hinf_hamiltonian,
+    hinf_lmi,
+    hinf_sweep,
+    prune_structural,
+)
 from dpdesign.core.errors import InputError
-from dpdesign.certify.norms import (channel_norms, energy_to_peak, freqresp, h2, hinf_hamiltonian, hinf_lmi,
-                            hinf_sweep, prune_structural)
 
 
 def first_order(a):
@@ -97,8 +105,22 @@ def test_unstable_system_is_refused():
         hinf_hamiltonian(np.array([[0.0]]), np.array([[1.0]]), np.array([[1.0]]))
 
 
-def test_channel_norms_reports_agreement(cs2_results):
-    ch = cs2_results["cs2-pid"].design.closed_loop.channel("w_surge", "x")
-    cn = channel_norms("x", ch.A, ch.B, ch.C)
-    assert cn.hinf_rel_diff < 1e-4
-    assert cn.energy_to_peak == pytest.approx(cn.h2, rel=1e-12)  # single output
+def test_channel_norms_record_matches_independent_methods(cs2_results):
+    """The norms of one channel against methods that share no code with them: H-inf against a
+    dense frequency sweep, H2 and energy-to-peak against the controllability Gramian solved by
+    scipy in the raw coordinates (no balancing, no structural pruning); with two outputs the
+    energy-to-peak gain sqrt(lambda_max(C W C^T)) is below the H2 norm sqrt(trace(C W C^T))."""
+    from scipy.linalg import solve_continuous_lyapunov
+
+    cl = cs2_results["cs2-pid"].design.closed_loop
+    for outs in ("x", ["x", "y"]):
+        ch = cl.channel("w_surge", outs)
+        cn = channel_norms("x", ch.A, ch.B, ch.C)
+        assert cn.hinf == pytest.approx(hinf_sweep(ch.A, ch.B, ch.C)[0], rel=1e-7)
+        assert cn.hinf_lmi == pytest.approx(cn.hinf, rel=1e-4)
+        Y = ch.C @ solve_continuous_lyapunov(ch.A, -ch.B @ ch.B.T) @ ch.C.T
+        assert cn.h2 == pytest.approx(np.sqrt(np.trace(Y)), rel=1e-8)
+        assert cn.energy_to_peak == pytest.approx(np.sqrt(np.linalg.eigvalsh(Y)[-1]), rel=1e-8)
+    ch = cl.channel("w_surge", ["x", "tau_surge"])
+    cn = channel_norms("x,tau", ch.A, ch.B, ch.C)
+    assert cn.energy_to_peak < cn.h2 * (1 - 1e-6)

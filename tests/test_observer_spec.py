@@ -6,8 +6,8 @@ import pytest
 import yaml
 
 from dpdesign.core.errors import SpecError
-from dpdesign.observer.assumptions import AssumptionError
 from dpdesign.files.observer_spec import load_observer_spec
+from dpdesign.observer.assumptions import AssumptionError
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
 BASE = yaml.safe_load((SPECS / "observers" / "cs2-imu.yaml").read_text())

@@ -7,15 +7,15 @@ import numpy as np
 import pytest
 import yaml
 
+from dpdesign.certify.rmax import check_certificate, frozen_rate_bound
 from dpdesign.core.errors import GainFileError
-from dpdesign.pipeline.synth import synthesize_file
-from dpdesign.observer.consistent import check_structured
 from dpdesign.files.gainfile import write_gain_file
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, load_observer_gain_file
+from dpdesign.observer.consistent import check_structured
 from dpdesign.observer.plotdata import fig44_data, notch_depth, notch_sensitivity
-from dpdesign.report.figures import fig44_png
 from dpdesign.observer.tuning import h_d
-from dpdesign.certify.rmax import check_certificate, frozen_rate_bound
+from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.report.figures import fig44_png
 
 SPECS = Path(__file__).resolve().parents[1] / "specs" / "observers"
 W0 = 2 * np.pi / 0.75

@@ -88,7 +88,7 @@ def test_acceleration_weight_one_gives_h_d_from_acceleration_to_filtered_innovat
     C = np.zeros((1, len(idx)))
     C[0, -1] = 1.0
     h = np.array([freqresp(A, B, C, np.zeros((1, 1)), w)[0, 0] for w in W])
-    ref = h_d(W, W0, 5e-4 if False else ZETA, DELTA, WC, 2)
+    ref = h_d(W, W0, ZETA, DELTA, WC, 2)
     assert np.max(np.abs(h - ref) / np.abs(ref)) < 1e-6
 
 

@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dpdesign.files.gainfile import load_gain_file
 from dpdesign.certify.norms import freqresp, hinf_hamiltonian, hinf_sweep
 from dpdesign.control.outputfeedback import output_feedback_loop
+from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
 
 ROOT = Path(__file__).resolve().parents[1]

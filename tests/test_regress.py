@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dpdesign.pipeline.regress import RESOLUTION_LIMITED_SHORTFALL, rmax_comparison, lmi_promises, resolution_limited
+from dpdesign.pipeline.regress import RESOLUTION_LIMITED_SHORTFALL, lmi_promises, resolution_limited, rmax_comparison
 
 NUMERICAL = "not certified (numerical: solver failure or inaccurate result after rescaling and fall-back)"
 BELOW = "not certified (solver margin below the float64 verification resolution)"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -11,12 +12,10 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
+from dpdesign.core.errors import InputError
 from dpdesign.files.gainfile import load_gain_file
-from dataclasses import replace
-
 from dpdesign.files.sim_results import load_simulation
 from dpdesign.report.simulation import in_loop_norms, render_simulation_section
-from dpdesign.core.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
 SCN = ROOT / "specs" / "scenarios"
@@ -48,9 +47,12 @@ def test_simulate_writes_a_readable_metrics_document(sway_sim):
     raw = json.loads((sway_sim / "metrics.json").read_text())["info"]["figures"]
     assert raw and sim.figures == raw            # every figure the document names was written
     assert {p.name for p in sway_sim.glob("*.png")} == set(raw)
-    # the power table relative to 0 deg: the 0 deg run is 100 % by construction
-    a0 = [k for k in sim.power if k.endswith("-a0-s0")][0]
-    assert all(v["peak_power"] == pytest.approx(1.0) for v in sim.power[a0].values())
+    # the power table relative to 0 deg agrees with the runs' own peak powers in the document
+    runs = {r["label"]: r for r in json.loads((sway_sim / "metrics.json").read_text())["runs"]}
+    a0 = next(k for k in runs if k.endswith("-a0-s0"))
+    a32 = next(k for k in runs if k.endswith("-a32-s0"))
+    for n, v in sim.power[a32].items():
+        assert v["peak_power"] == pytest.approx(runs[a32]["peak_power"][n] / runs[a0]["peak_power"][n], rel=1e-12)
 
 
 def test_report_includes_the_simulation_beside_the_thesis(sway_sim, tmp_path):

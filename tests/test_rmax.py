@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 import dpdesign.certify.rmax as rmax_mod
-from dpdesign.core.errors import InfeasibleError
-from dpdesign.modelling.kinematics import S_T as make_S_T
-from dpdesign.certify.rmax import RmaxSolver, CvxpyMarginProblem, polished_rate
+from dpdesign.certify.rmax import CvxpyMarginProblem, RmaxSolver, polished_rate
 from dpdesign.certify.scaling import commuting_balance, similarity
+from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.solvers import SolveOutcome
+from dpdesign.modelling.kinematics import S_T as make_S_T
 
 
 def independent_check(A, S, P, r):
@@ -96,21 +96,43 @@ def test_not_hurwitz_is_infeasible():
 
 
 def test_direct_solver_failure_falls_back(monkeypatch, cs2_results):
-    """A failing primary solver is retried (rescaled, cvxpy-Clarabel, SCS), never read as infeasible."""
+    """A primary solver that always fails is retried (rescaled, cvxpy-Clarabel, SCS), never read
+    as infeasible: the result is a real certificate, never above the reference r_max.  How close
+    the fall-backs get depends on their accuracy, which depends on the BLAS kernel (here 15.874
+    vs 15.871 rad/s with OpenBLAS's AVX512 kernel, 15.11 with its AVX2 kernel, where the bracket
+    ends on numerical trouble): at least 0.9 of the reference on every kernel seen."""
     cl = cs2_results["cs2-pid"].design.closed_loop
     ref = cs2_results["cs2-pid"].analysis.rmax.rmax_rad_s
     monkeypatch.setattr(rmax_mod.DirectMarginProblem, "solve", lambda self, r: ("solver_error", None, None))
     res = RmaxSolver().solve(cl.A, cl.S_T)
     assert any(a["status"] == "solver_error" for s in res.steps for a in s.attempts)
+    assert any(a["interface"] == "cvxpy" and a["status"] == "optimal" for s in res.steps for a in s.attempts)
     assert res.solver in ("CLARABEL", "SCS")
     lam_p, lp, lm = independent_check(cl.A, cl.S_T, res.P, res.rmax_rad_s)   # a real certificate
     assert lam_p > 0 and lp < 0 and lm < 0
-    assert res.rmax_rad_s <= ref * (1 + 3e-3)
-    if res.converged:        # the fall-backs reached the bracket tolerance: the same r_max
-        assert res.rmax_rad_s == pytest.approx(ref, rel=3e-3)
-    else:                    # the fall-backs' accuracy ended the bracket (seen with another BLAS
-        assert res.upper_reason.startswith("not certified")   # kernel: 15.11 vs 15.87 rad/s)
-        assert res.rmax_rad_s >= 0.9 * ref
+    assert 0.9 * ref <= res.rmax_rad_s <= ref * (1 + 3e-3)
+
+
+def test_one_failed_solve_is_retried_rescaled(monkeypatch, cs2_results):
+    """The first direct solve fails, the rest succeed: the step is retried in the rescaled
+    coordinates (same solver, deterministic), and the bisection ends where the unperturbed one
+    does (the reference's bracket, 1e-3 relative)."""
+    cl = cs2_results["cs2-pid"].design.closed_loop
+    ref = cs2_results["cs2-pid"].analysis.rmax
+    original, calls = rmax_mod.DirectMarginProblem.solve, []
+
+    def fail_once(self, r):
+        calls.append(r)
+        return ("solver_error", None, None) if len(calls) == 1 else original(self, r)
+
+    monkeypatch.setattr(rmax_mod.DirectMarginProblem, "solve", fail_once)
+    res = RmaxSolver().solve(cl.A, cl.S_T)
+    first = res.steps[0].attempts
+    assert [a["status"] for a in first[:2]] == ["solver_error", "optimal"] and first[1]["scaling"] == 1
+    assert res.converged and not res.numerical_trouble
+    assert res.rmax_rad_s == pytest.approx(ref.rmax_rad_s, rel=ref.rtol)
+    lam_p, lp, lm = independent_check(cl.A, cl.S_T, res.P, res.rmax_rad_s)
+    assert lam_p > 0 and lp < 0 and lm < 0
 
 
 def test_total_solver_failure_is_reported_not_hidden(monkeypatch, cs2_results):

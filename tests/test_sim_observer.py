@@ -24,15 +24,15 @@ import pytest
 
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.files.vessel_spec import load_vessel
+from dpdesign.modelling.constants import GRAVITY
+from dpdesign.modelling.plant import PlantDynamics, plant_model
+from dpdesign.modelling.waves import wave_components, wave_motion
 from dpdesign.sim.estimators import LinearObserverEstimator, foh
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.scenario import Sensors
-from dpdesign.modelling.plant import PlantDynamics, plant_model
-from dpdesign.files.scenario_spec import load_scenario
-from dpdesign.modelling.constants import GRAVITY
 from dpdesign.sim.sensors import Imu, ImuSpec, PositionSensorSpec
-from dpdesign.modelling.waves import wave_components, wave_motion
-from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS_SPEC = ROOT / "specs" / "observers" / "cs2-imu.yaml"

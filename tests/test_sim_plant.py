@@ -10,11 +10,11 @@ from dpdesign.allocation.actuators import actuator_model
 from dpdesign.allocation.mapping import forward_tau
 from dpdesign.core.errors import SpecError
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.sim.loop import simulate
-from dpdesign.modelling.plant import PlantDynamics, PlantModel, plant_model
 from dpdesign.files.scenario_spec import load_scenario
-from dpdesign.sim.thrusters import RateLimits, ThrusterBank
 from dpdesign.files.vessel_spec import load_vessel
+from dpdesign.modelling.plant import PlantDynamics, PlantModel, plant_model
+from dpdesign.sim.loop import simulate
+from dpdesign.sim.thrusters import RateLimits, ThrusterBank
 
 ROOT = Path(__file__).resolve().parents[1]
 TRUTH = ROOT / "specs/vessels/cybership2-truth.yaml"

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.metrics import energy_series, indicators, power_fractions, run_metrics, table_63
-from dpdesign.files.scenario_spec import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
@@ -49,10 +49,19 @@ def head_seas_short():
     return [run_metrics(r, scn.analysis_start_s) for r in res]
 
 
-def test_baseline_row_is_one(head_seas_short):
+def test_rows_are_normalised_by_the_baseline_of_the_same_seed(head_seas_short):
+    """Each ratio is the design's indicator over the baseline's (one seed: no averaging)."""
+    pid, low, high = head_seas_short
     rows = {r.design: r for r in table_63(head_seas_short, "cs2-pid")}
-    for k, (m, _) in rows["cs2-pid"].ratios.items():
-        assert m == pytest.approx(1.0, abs=1e-15), k
+    for m in (low, high):
+        r = rows[m.design].ratios
+        assert r["s_x"][0] == pytest.approx(m.indicators["x"].std / pid.indicators["x"].std, rel=1e-12)
+        assert r["rms_tau_surge"][0] == pytest.approx(m.indicators["tau_surge"].rms / pid.indicators["tau_surge"].rms,
+                                                      rel=1e-12)
+        assert r["s_x"][1] == 0.0 and rows[m.design].n_seeds == 1
+    # normalised to another design the same numbers invert
+    inv = {r.design: r.ratios for r in table_63(head_seas_short, "cs2-afb-high")}
+    assert inv["cs2-pid"]["s_x"][0] == pytest.approx(1.0 / rows["cs2-afb-high"].ratios["s_x"][0], rel=1e-12)
 
 
 def test_table_63_in_kind_with_the_observer_in_the_loop(head_seas_short):
@@ -80,4 +89,6 @@ def test_fig_714_peak_power_falls_with_the_rudder_sector():
     for k in mains:                       # thesis: about 15 %
         assert frac[k]["peak_power"] < 0.3
     assert frac["bow"]["peak_power"] < 0.7   # thesis: about half
-    assert pw[ms[0].label]["bow"]["peak_power"] == pytest.approx(1.0)
+    for k in frac:                        # the fraction is the 32 deg run's peak over the 0 deg run's
+        assert ms[0].peak_power[k] > 0
+        assert frac[k]["peak_power"] == pytest.approx(ms[1].peak_power[k] / ms[0].peak_power[k], rel=1e-12)

@@ -9,8 +9,8 @@ from typer.testing import CliRunner
 from dpdesign.cli import app
 from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.sim.loop import check_gains_match
 from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.sim.loop import check_gains_match
 
 ROOT = Path(__file__).resolve().parents[1]
 SWAY = ROOT / "specs/scenarios/cs2-sway-step.yaml"

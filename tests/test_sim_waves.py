@@ -3,9 +3,9 @@
 import numpy as np
 from scipy import integrate, signal
 
-from dpdesign.modelling.kinematics import R
-from dpdesign.modelling.environment import DriftCoefficient, drift_force, drift_force_direct, mean_drift_force
 from dpdesign.control.reference import SetPoint, reference_trajectory
+from dpdesign.modelling.environment import DriftCoefficient, drift_force, drift_force_direct, mean_drift_force
+from dpdesign.modelling.kinematics import R
 from dpdesign.modelling.waves import SeaState, elevation, jonswap_scaled, wave_components
 
 SEA = SeaState(Hs_m=0.02, Tp_s=0.75, gamma=3.3)   # thesis 6.3.1

@@ -9,8 +9,8 @@ from typer.testing import CliRunner
 
 from dpdesign.cli import app
 from dpdesign.control.pole_placement import design_pole_placement
-from dpdesign.files.specs import read_spec
 from dpdesign.core.errors import SpecError
+from dpdesign.files.specs import read_spec
 from dpdesign.files.vessel_spec import load_vessel
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,7 +78,7 @@ BAD_VESSELS = [
     ("thruster key typo", lambda v: setkey(v["thrusters"][0], "k_Tpp", 1.0),
      ["thrusters[0].k_Tpp", "did you mean"]),
     ("string for number", lambda v: setkey(v, "yaw_rate_limit_deg_s", "fast"),
-     ["yaw_rate_limit_deg_s", "a positive number" if False else "number"]),
+     ["yaw_rate_limit_deg_s", "expected a number in deg/s", "string 'fast'"]),
     ("negative limit", lambda v: setkey(v, "yaw_rate_limit_deg_s", -1.0),
      ["yaw_rate_limit_deg_s", "positive"]),
     ("wrong schema", lambda v: setkey(v, "schema", "dpdesign.vessel/9"),
@@ -124,7 +124,7 @@ def test_bad_controller_specs(tmp_path, label, edit, fragments):
     ("   \n# only a comment\n", "empty"),
     ("schema: [unclosed\n", "syntax error at line"),
     ("- just\n- a list\n", "a YAML mapping"),
-    ("\x00\x01binary", "syntax error" if False else "YAML"),
+    ("\x00\x01binary", "expected valid YAML; found a syntax error"),
 ])
 def test_non_yaml_and_empty_files(tmp_path, text, fragment):
     vp, cp = write_pair(tmp_path, ctrl_text=text)

@@ -12,12 +12,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dpdesign.modelling.vessel import Vessel
 from dpdesign.allocation.actuators import ActuatorModel, actuator_model
 from dpdesign.allocation.fast import SingleForce, SinglePoint, SingleSampleAllocator
 from dpdesign.allocation.force import AllocationSettings, ForceAllocation, SectorAllocator, active_rudders, demand_array
-from dpdesign.allocation.limits import check_limits, bisect_scale
+from dpdesign.allocation.limits import bisect_scale, check_limits
 from dpdesign.allocation.mapping import SetPoints, forward_tau, inscribed_sector_deg, inverse_map
+from dpdesign.modelling.vessel import Vessel
 
 
 @dataclass(frozen=True)

@@ -47,8 +47,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.allocation.actuators import ROTATABLE
-from dpdesign.allocation.force import (MODE_AXIS, MODE_EDGE, MODE_FEASIBLE, MODE_NO_SOLUTION, SELECT_RTOL, Configuration,
-                    SectorAllocator)
+from dpdesign.allocation.force import (
+    MODE_AXIS,
+    MODE_EDGE,
+    MODE_FEASIBLE,
+    MODE_NO_SOLUTION,
+    SELECT_RTOL,
+    Configuration,
+    SectorAllocator,
+)
 from dpdesign.allocation.limits import BISECTION_STEPS
 from dpdesign.allocation.mapping import MAX_ITER
 

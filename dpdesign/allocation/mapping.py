@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dpdesign.modelling.vessel import Thruster
 from dpdesign.allocation.actuators import ROTATABLE, ActuatorModel
+from dpdesign.modelling.vessel import Thruster
 
 #: iterations of the fixed point of the rudder inverse map (D.45)-(D.49)
 MAX_ITER = 60

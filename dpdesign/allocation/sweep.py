@@ -13,9 +13,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from dpdesign.modelling.vessel import Vessel
 from dpdesign.allocation.allocator import ThrustAllocator
 from dpdesign.allocation.force import AllocationSettings
+from dpdesign.modelling.vessel import Vessel
 
 
 @dataclass(frozen=True)
@@ -26,7 +26,7 @@ class SweepRow:
     delta_deg: tuple[float, ...]
     power_main: float          # sum |omega|^3 of the propeller-rudder pairs, (rev/s)^3
     power_tunnel: float        # sum |omega|^3 of the tunnel thrusters
-    power_main_rel: float      # relative to alpha_max = 0 at the same demand
+    power_main_rel: float      # relative to the sweep's first sector width (0 by default), same demand
     power_tunnel_rel: float
     saturated: bool
     rudder_limited: bool
@@ -54,7 +54,8 @@ class SweepResult:
 def sway_power_sweep(vessel: Vessel, alphas_deg=(0.0, 10.0, 20.0, 32.0), sway_N=(0.05, 0.1, 0.15),
                      settings: AllocationSettings | None = None) -> SweepResult:
     """Allocate pure sway demands [0, Y, 0] for each sector half-width and report the
-    |omega|^3 power of the main propellers and tunnel thrusters (see module doc)."""
+    |omega|^3 power of the main propellers and tunnel thrusters (see module doc); the relative
+    powers are to the first half-width of ``alphas_deg`` (alpha_max = 0 by default)."""
     base = settings or AllocationSettings()
     tau = np.column_stack([np.zeros(len(sway_N)), np.asarray(sway_N, dtype=float), np.zeros(len(sway_N))])
     rows = []

@@ -37,9 +37,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from dpdesign.certify.bracket import BracketEnd
-from dpdesign.core.errors import InfeasibleError, NotCertifiedError
-from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
 from dpdesign.certify.margin_sdp import DirectMarginProblem
+from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
+from dpdesign.core.errors import InfeasibleError, NotCertifiedError
 from dpdesign.core.solvers import DEFAULT_SOLVERS, SolveOutcome, solve, solver_version
 
 #: default relative width of the final bracket (hi - lo) / lo

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dpdesign.control.closedloop import ClosedLoop
 from dpdesign.certify.norms import ChannelNorms, channel_norms
 from dpdesign.certify.rmax import RmaxResult, RmaxSolver
+from dpdesign.control.closedloop import ClosedLoop
 
 
 @dataclass

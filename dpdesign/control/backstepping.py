@@ -97,6 +97,7 @@ from scipy.linalg import eigh
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop, sorted_poles
 from dpdesign.control.design import AnalysisSettings, Design
+from dpdesign.core.spec import TypedSpec
 from dpdesign.core.validate import Node, check_symmetric_pd
 from dpdesign.modelling.kinematics import S
 from dpdesign.modelling.vessel import Vessel
@@ -337,18 +338,14 @@ def relative_mismatch(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
 
 
-@dataclass(frozen=True)
-class BacksteppingSpec:
+@dataclass(frozen=True, kw_only=True)
+class BacksteppingSpec(TypedSpec):
     """A validated ``method: backstepping`` spec: the law (parameters given or matched to a PID)."""
 
-    name: str
-    description: str
     vessel: Vessel
     law: BacksteppingLaw
     match: Match | None
     analysis: AnalysisSettings
-    path: Path | None = None
-    sha256: str = ""
 
 
 @dataclass

@@ -10,32 +10,28 @@ without and (5.50) with acceleration feedback.  The spec file's keys are read by
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design, Tuning
 from dpdesign.control.tuning import pole_placement, virtual_mass
+from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.vessel import Vessel
 
 METHOD = "pole-placement"
 
 
-@dataclass(frozen=True)
-class PolePlacementSpec:
+@dataclass(frozen=True, kw_only=True)
+class PolePlacementSpec(TypedSpec):
     """A validated ``method: pole-placement`` controller spec: the tuning of 5.4.2, the
     acceleration gain Ka (3 x n_a, from gain fractions gamma_j m_jj or given) and filter."""
 
-    name: str
-    description: str
     vessel: Vessel
     tuning: Tuning
     Ka: np.ndarray
     filter: AccelerationFilter
     analysis: AnalysisSettings
-    path: Path | None = None
-    sha256: str = ""
 
     @property
     def M_a(self) -> np.ndarray:

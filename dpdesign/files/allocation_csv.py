@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+from dpdesign.allocation.allocator import AllocationResult
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import InputError
-from dpdesign.allocation.allocator import AllocationResult
 
 DEMAND_COLUMNS = ("t", "tau_surge", "tau_sway", "tau_yaw")
 

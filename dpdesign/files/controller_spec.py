@@ -39,12 +39,22 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.control.backstepping import (COMMUTE_RTOL, METHOD as BACKSTEPPING_METHOD, PARAMETERS, BacksteppingLaw,
-                                           BacksteppingSpec, Match, match_pid, relative_mismatch, validate_law)
+from dpdesign.certify.rmax import DEFAULT_RTOL
+from dpdesign.control.backstepping import (
+    COMMUTE_RTOL,
+    PARAMETERS,
+    BacksteppingLaw,
+    BacksteppingSpec,
+    Match,
+    match_pid,
+    relative_mismatch,
+    validate_law,
+)
+from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter
 from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, Tuning
-from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD, PolePlacementSpec, design_pole_placement
-from dpdesign.certify.rmax import DEFAULT_RTOL
+from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD
+from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, referenced_file
 from dpdesign.files.reader import SpecReader
 

@@ -29,10 +29,19 @@ import numpy as np
 
 from dpdesign import __version__
 from dpdesign.control.analysis import Analysis
-from dpdesign.control.backstepping import (GAIN_CONSISTENCY_RTOL, GAIN_LAW, CONTROL_LAW as BACKSTEPPING_LAW,
-                                           METHOD as BACKSTEPPING_METHOD, PARAMETERS, RMAX_SCOPE,
-                                           UNITS as BACKSTEPPING_UNITS, BacksteppingDesign, BacksteppingLaw,
-                                           relative_mismatch, validate_law)
+from dpdesign.control.backstepping import CONTROL_LAW as BACKSTEPPING_LAW
+from dpdesign.control.backstepping import (
+    GAIN_CONSISTENCY_RTOL,
+    GAIN_LAW,
+    PARAMETERS,
+    RMAX_SCOPE,
+    BacksteppingDesign,
+    BacksteppingLaw,
+    relative_mismatch,
+    validate_law,
+)
+from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
+from dpdesign.control.backstepping import UNITS as BACKSTEPPING_UNITS
 from dpdesign.control.closedloop import AccelerationFilter
 from dpdesign.control.design import Design
 from dpdesign.control.law import ControlLaw

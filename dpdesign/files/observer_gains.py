@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign import __version__
-from dpdesign.core.errors import GainFileError
 from dpdesign.certify.rmax import CertificateCheck, RmaxResult, check_certificate
+from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import solver_version
 from dpdesign.core.validate import Loaded, Node, display_path, expect_schema, load_yaml
 from dpdesign.files.serialise import plain

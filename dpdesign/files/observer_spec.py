@@ -176,9 +176,10 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
                 raise co["yaw_rate_range_deg_s"].fail("[min, max] with min <= max", f"{rr.tolist()}")
             rng = (float(np.deg2rad(rr[0])), float(np.deg2rad(rr[1])))
         consistent = ConsistentSpec(tbi, aw, rng)
-    return ObserverSpec(Path(path), loaded.sha256, name,
-                        root["description"].string() if root.has("description") else "", vessel, sea, sensors,
-                        Tb_inv, position, velocity, acceleration, omega_b, rtol, consistent)
+    return ObserverSpec(name=name, description=root["description"].string() if root.has("description") else "",
+                        path=Path(path), sha256=loaded.sha256, vessel=vessel, sea_state=sea, sensors=sensors,
+                        Tb_inv=Tb_inv, position=position, velocity=velocity, acceleration=acceleration,
+                        omega_b=omega_b, rmax_rtol=rtol, consistent=consistent)
 
 
 def observer_matrices_from_spec(path) -> ObserverMatrices:

@@ -56,9 +56,22 @@ from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
 from dpdesign.modelling.plant import PLANT_KINDS
 from dpdesign.modelling.vessel import Vessel
 from dpdesign.modelling.waves import SeaState, WaveResponse
-from dpdesign.sim.scenario import (ACCELERATION_INPUTS, ALLOCATION_TYPES, ESTIMATORS, THRUST_INPUTS,
-                                   AllocationConfig, ControlSettings, EstimatorSettings, OutputSettings,
-                                   PlantSettings, Reference, Scenario, Sensors, Timing, Waves)
+from dpdesign.sim.scenario import (
+    ACCELERATION_INPUTS,
+    ALLOCATION_TYPES,
+    ESTIMATORS,
+    THRUST_INPUTS,
+    AllocationConfig,
+    ControlSettings,
+    EstimatorSettings,
+    OutputSettings,
+    PlantSettings,
+    Reference,
+    Scenario,
+    Sensors,
+    Timing,
+    Waves,
+)
 from dpdesign.sim.sensors import COMPENSATORS, ImuSpec, PositionSensorSpec
 from dpdesign.sim.thrusters import RateLimits
 

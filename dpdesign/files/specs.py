@@ -13,8 +13,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Union
 
-from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD, BacksteppingSpec
-from dpdesign.control.lmi.design import LTI_KIND, METHOD as LMI_METHOD, DpLmiSpec, LtiPlantSpec
+from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
+from dpdesign.control.backstepping import BacksteppingSpec
+from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec
+from dpdesign.control.lmi.design import METHOD as LMI_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec
 from dpdesign.core.validate import Loaded
 from dpdesign.files.controller_spec import parse_backstepping, parse_pole_placement

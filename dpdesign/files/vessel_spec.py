@@ -52,8 +52,15 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, expect_schema, load_yaml
-from dpdesign.modelling.vessel import (ADDED_MASS_KEYS, DAMPING_KEYS, RIGID_BODY_KEYS, TRUTH_KEYS, Thruster,
-                                       TruthModel, Vessel)
+from dpdesign.modelling.vessel import (
+    ADDED_MASS_KEYS,
+    DAMPING_KEYS,
+    RIGID_BODY_KEYS,
+    TRUTH_KEYS,
+    Thruster,
+    TruthModel,
+    Vessel,
+)
 
 VESSEL_SCHEMA = "dpdesign.vessel/1"
 

@@ -40,10 +40,10 @@ from enum import StrEnum
 
 import numpy as np
 
-from dpdesign.core.errors import InfeasibleError, NumericalError
-from dpdesign.modelling.kinematics import S as S_SKEW
 from dpdesign.certify.scaling import commuting_balance, similarity
+from dpdesign.core.errors import InfeasibleError, NumericalError
 from dpdesign.core.solvers import DEFAULT_SOLVERS, Certification, solve, solver_version
+from dpdesign.modelling.kinematics import S as S_SKEW
 from dpdesign.observer.assumptions import AssumptionError, require_commuting, require_pi_commutes
 from dpdesign.observer.model import SensorConfig
 from dpdesign.observer.tuning import NotchSpec, harmonised_free_gains, notch_channel

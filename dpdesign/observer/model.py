@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dpdesign.modelling.kinematics import S as S_SKEW
 from dpdesign.certify.norms import freqresp
+from dpdesign.modelling.kinematics import S as S_SKEW
 from dpdesign.observer.wave import WaveModel
 
 DOF = ("surge", "sway", "yaw")

@@ -7,16 +7,15 @@ validation are in :mod:`dpdesign.files.observer_spec`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
+from dpdesign.core.spec import TypedSpec
+from dpdesign.modelling.spectra import JonswapFit
 from dpdesign.modelling.vessel import Vessel
 from dpdesign.observer.model import SensorConfig
 from dpdesign.observer.tuning import NotchSpec
-from dpdesign.modelling.spectra import JonswapFit
 from dpdesign.observer.wave import WaveModel
-
 
 
 @dataclass(frozen=True)
@@ -33,14 +32,10 @@ class ConsistentSpec:
     yaw_rate_range_rad_s: tuple[float, float]
 
 
-@dataclass(frozen=True)
-class ObserverSpec:
+@dataclass(frozen=True, kw_only=True)
+class ObserverSpec(TypedSpec):
     """A validated observer spec."""
 
-    path: Path
-    sha256: str
-    name: str
-    description: str
     vessel: Vessel
     sea_state: JonswapFit | None
     sensors: SensorConfig

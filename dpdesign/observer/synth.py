@@ -5,13 +5,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.errors import InfeasibleError
 from dpdesign.certify.rmax import RmaxResult, RmaxSolver
-from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult, consistent_observer, structured_p_certificate
+from dpdesign.core.errors import InfeasibleError
+from dpdesign.observer.consistent import (
+    ConsistentObserver,
+    StructuredPResult,
+    consistent_observer,
+    structured_p_certificate,
+)
 from dpdesign.observer.model import ObserverSystem, SimplifiedModel, observer_system
 from dpdesign.observer.spec import ObserverSpec
 from dpdesign.observer.tuning import SimplifiedTuning, tune_simplified

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+
 @dataclass(frozen=True)
 class WaveModel:
     """Wave model of ``n`` channels and order ``m`` (A, C of (4.98)/(4.103)-(4.104)).

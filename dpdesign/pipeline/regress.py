@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.errors import GainFileError
-from dpdesign.control.lmi.regions import RegionPiece, check_poles
 from dpdesign.certify.bracket import bracket_end_of
+from dpdesign.control.lmi.regions import RegionPiece, check_poles
+from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import Certification
 from dpdesign.core.validate import load_yaml
 

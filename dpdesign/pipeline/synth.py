@@ -16,7 +16,7 @@ from pathlib import Path
 from dpdesign.control.analysis import Analysis, analyze
 from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping
 from dpdesign.control.design import Design
-from dpdesign.control.lmi.design import (LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi)
+from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
 from dpdesign.control.lmi.plant import DpPlant
 from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement

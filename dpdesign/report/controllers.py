@@ -8,12 +8,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dpdesign.control.closedloop import AccelerationFilter, closed_loop
-from dpdesign.files.gainfile import GainFile
-from dpdesign.report.thesis import THESIS
 from dpdesign.certify.norms import energy_to_peak, freqresp, hinf_hamiltonian
 from dpdesign.certify.rmax import RmaxSolver, naive_rmax
+from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.tuning import pole_placement, virtual_mass
+from dpdesign.files.gainfile import GainFile
+from dpdesign.report.thesis import THESIS
 
 TF_SWEEP_S = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 4.0)
 

@@ -10,8 +10,8 @@ import numpy as np
 
 from dpdesign import __version__
 from dpdesign.core.atomic import AtomicDirWriter
-from dpdesign.report.figures import bode_png, fig44_png, notch_sensitivity_png, tf_sweep_png
 from dpdesign.report.controllers import ReportData, ratios
+from dpdesign.report.figures import bode_png, fig44_png, notch_sensitivity_png, tf_sweep_png
 from dpdesign.report.observers import render_observer_section
 from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
 from dpdesign.report.thesis import THESIS

@@ -21,6 +21,7 @@ from dpdesign.files.gainfile import GainFile
 from dpdesign.files.observer_gains import ObserverGainFile
 from dpdesign.files.sim_results import SimulationNumbers
 from dpdesign.report.thesis import THESIS_POWER_32, THESIS_ROW, THESIS_TABLE_63
+
 _T63 = (("s_x", "s_x"), ("rms_x", "rms_x"), ("s_tau_surge", "s_tau1"), ("rms_tau_surge", "rms_tau1"),
         ("mean_tau_surge", "mean_tau1"))
 

@@ -23,10 +23,11 @@ import math
 
 import numpy as np
 
-from dpdesign.core.errors import GainFileError
 from dpdesign.control.law import ControlLaw
+from dpdesign.core.errors import GainFileError
 from dpdesign.modelling.kinematics import S
 from dpdesign.sim.estimators import zoh
+
 
 class DiscreteController:
     """Controller state (xi, a_f) and one update per control step; inputs are not mutated."""

@@ -33,7 +33,6 @@ Ka M^-1 around the controller's filter.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np

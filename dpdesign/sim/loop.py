@@ -28,17 +28,17 @@ from typing import Callable
 import numpy as np
 
 from dpdesign.allocation.force import AllocationSettings
-from dpdesign.core.errors import GainFileError
 from dpdesign.control.law import ControlLaw
+from dpdesign.control.reference import reference_trajectory
+from dpdesign.core.errors import GainFileError
+from dpdesign.modelling.environment import drift_force
+from dpdesign.modelling.plant import PlantDynamics, current_body, plant_model
+from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components, wave_motion
 from dpdesign.sim.actuation import AllocatedActuation, IdealActuation
 from dpdesign.sim.controller import make_controller
-from dpdesign.modelling.environment import drift_force
 from dpdesign.sim.estimators import LinearObserverEstimator, PerfectEstimator
-from dpdesign.modelling.plant import PlantDynamics, current_body, plant_model
-from dpdesign.control.reference import reference_trajectory
 from dpdesign.sim.scenario import Scenario
 from dpdesign.sim.sensors import Imu, PositionSensor
-from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components, wave_motion
 
 BLOCKS = ("environment", "sensors", "estimator", "controller", "allocation", "thrusters", "plant", "logging")
 

@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dpdesign.control.closedloop import sorted_poles
 from dpdesign.certify.norms import h2, hinf_hamiltonian
 from dpdesign.certify.rmax import RmaxResult, RmaxSolver
+from dpdesign.control.closedloop import sorted_poles
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import PoleCheck, check_poles

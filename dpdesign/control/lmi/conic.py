@@ -35,8 +35,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from dpdesign.certify.margin_sdp import clarabel
-from dpdesign.core.solvers import SolverStatus, clarabel_status, scs_status
 from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.core.solvers import SolverStatus, clarabel_status, scs_status
 
 try:  # pragma: no cover - import guard
     import scs

@@ -18,6 +18,7 @@ from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
 from dpdesign.core.errors import NotCertifiedError, SpecError
+from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.vessel import Vessel
 
 METHOD = "lmi"
@@ -25,25 +26,19 @@ METHOD = "lmi"
 LTI_KIND = "lti-plant"
 
 
-@dataclass(frozen=True)
-class LtiPlantSpec:
+@dataclass(frozen=True, kw_only=True)
+class LtiPlantSpec(TypedSpec):
     """A validated ``kind: lti-plant`` spec: the plant (5.29) and the design goals."""
 
-    name: str
-    description: str
     plant: LtiPlant
     goals: DesignGoals
-    path: Path | None = None
-    sha256: str = ""
 
 
-@dataclass(frozen=True)
-class DpLmiSpec:
+@dataclass(frozen=True, kw_only=True)
+class DpLmiSpec(TypedSpec):
     """A validated ``method: lmi`` controller spec: vessel, filter, disturbance sizes, the
     performance-output weights (H-inf and optionally a separate H2 output) and the goals."""
 
-    name: str
-    description: str
     vessel: Vessel
     filter: AccelerationFilter
     disturbances: dict[str, float]
@@ -51,8 +46,6 @@ class DpLmiSpec:
     h2_weights: dict[str, float] | None
     goals: DesignGoals
     analysis: AnalysisSettings
-    path: Path | None = None
-    sha256: str = ""
 
 
 @dataclass

@@ -25,11 +25,15 @@ of :mod:`dpdesign.lmi.conditioning`; every inequality is re-checked in float64 b
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import RegionPiece
+
+if TYPE_CHECKING:  # pragma: no cover - annotations only; cvxpy is imported where a problem is built
+    import cvxpy as cp
 
 #: margin of the strict LMIs in scaled coordinates (F <= -EPS_LMI I)
 EPS_LMI = 1e-7

@@ -26,15 +26,33 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from dpdesign.control.closedloop import sorted_poles
-from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
-from dpdesign.core.solvers import (DEFAULT_SOLVERS, INACCURATE, INFEASIBLE, SOLVED, Certification, SolveOutcome,
-                                   SolverStatus, solve, solver_version)
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
 from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
-from dpdesign.control.lmi.objectives import (EPS_LMI, GROUP_TEXT, RMAX_DESIGN_MARGIN, DesignGoals, LmiCheck, build_constraints,
-                         check_lmis, hinf_form, hinf_level)
+from dpdesign.control.lmi.objectives import (
+    EPS_LMI,
+    GROUP_TEXT,
+    RMAX_DESIGN_MARGIN,
+    DesignGoals,
+    LmiCheck,
+    build_constraints,
+    check_lmis,
+    hinf_form,
+    hinf_level,
+)
 from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
+from dpdesign.core.solvers import (
+    DEFAULT_SOLVERS,
+    INACCURATE,
+    INFEASIBLE,
+    SOLVED,
+    Certification,
+    SolveOutcome,
+    SolverStatus,
+    solve,
+    solver_version,
+)
 
 #: relative margin by which requested norm bounds are tightened in the LMIs
 BOUND_MARGIN = 1e-6
