@@ -36,7 +36,7 @@ def test_afb_poles_converge_to_pid_poles_as_filter_gets_fast(cs2_results):
         # constant Ki_bar = M_a^-1 Ki (5.61), equal to the PID's M^-1 Ki; the thesis's experiment kept
         # Ki = 0.02 I instead, which moves only the slow integral poles ("K_bar_i was not constant")
         Ki_bar = np.linalg.solve(d.vessel.M, d.tuning.Ki)
-        pp = pole_placement(d.vessel.M, d.vessel.D, d.tuning.Omega, d.tuning.Lambda, Ma, Ki_bar=Ki_bar)
+        pp = pole_placement(d.vessel.D, d.tuning.Omega, d.tuning.Lambda, Ma, Ki_bar=Ki_bar)
         afb = closed_loop(d.vessel.M, d.vessel.D, pp.Ki, pp.Kp, pp.Kd, d.Ka, f).poles
         shifts.append(max(np.min(np.abs(afb - p)) / abs(p) for p in pid))
         # the two extra poles are fast filter poles near -(1 + gamma) / T_f and -1 / T_f

@@ -19,7 +19,7 @@ def fullscale():
     f = AccelerationFilter.lowpass(2.0, [0, 1])
     Ka = np.array([[M[0, 0], 0.0], [0.0, M[1, 1]], [0.0, 0.0]])
     Ma = virtual_mass(M, Ka, f.dc_gain, f.Pi)
-    pp = pole_placement(M, D, np.diag([0.08, 0.08, 0.1]), 0.9 * np.eye(3), Ma, Ki_bar=1e-5 * np.eye(3))
+    pp = pole_placement(D, np.diag([0.08, 0.08, 0.1]), 0.9 * np.eye(3), Ma, Ki_bar=1e-5 * np.eye(3))
     return closed_loop(M, D, pp.Ki, pp.Kp, pp.Kd, Ka, f)
 
 

@@ -61,7 +61,6 @@ class ThrustAllocator:
         self.alpha_max_deg = {k: (self.settings.alpha_max_deg if self.settings.alpha_max_deg is not None
                                   else inscribed_sector_deg(self.model.thrusters[k]))
                               for k in self.model.sector_devices}
-        self.inscribed_deg = {k: inscribed_sector_deg(self.model.thrusters[k]) for k in self.model.sector_devices}
         self.rudders = active_rudders(self.model, self.settings)
         self.force = SectorAllocator(self.model, self.settings,
                                      {k: np.deg2rad(a) for k, a in self.alpha_max_deg.items()})

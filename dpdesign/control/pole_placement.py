@@ -44,7 +44,7 @@ def design_pole_placement(spec: PolePlacementSpec) -> Design:
     """Gains (5.59)-(5.61) and the closed loop of ``spec``."""
     v, t = spec.vessel, spec.tuning
     M_a = spec.M_a
-    tun = pole_placement(v.M, v.D, t.Omega, t.Lambda, M_a, Ki=t.Ki, Ki_bar=t.Ki_bar)
+    tun = pole_placement(v.D, t.Omega, t.Lambda, M_a, Ki=t.Ki, Ki_bar=t.Ki_bar)
     cl = closed_loop(v.M, v.D, tun.Ki, tun.Kp, tun.Kd, spec.Ka, spec.filter, v.G)
     return Design(name=spec.name, method=METHOD, vessel=v, Ki=tun.Ki, Kp=tun.Kp, Kd=tun.Kd, Ka=spec.Ka,
                   filter=spec.filter, tuning=t, closed_loop=cl, channels=spec.analysis.channels,

@@ -38,10 +38,9 @@ def virtual_mass(M: np.ndarray, Ka: np.ndarray, dc_gain: np.ndarray, Pi: np.ndar
     return M + Ka @ dc_gain @ Pi
 
 
-def pole_placement(M: np.ndarray, D: np.ndarray, Omega: np.ndarray, Lambda: np.ndarray,
-                   M_a: np.ndarray, Ki: np.ndarray | None = None,
-                   Ki_bar: np.ndarray | None = None) -> PoleTuning:
-    """Kp, Kd (and Ki) from eq. (5.59)-(5.61).
+def pole_placement(D: np.ndarray, Omega: np.ndarray, Lambda: np.ndarray, M_a: np.ndarray,
+                   Ki: np.ndarray | None = None, Ki_bar: np.ndarray | None = None) -> PoleTuning:
+    """Kp, Kd (and Ki) from eq. (5.59)-(5.61) for the damping D and the virtual mass M_a.
 
     Exactly one of ``Ki`` (absolute, N/(m s)) and ``Ki_bar`` (normalised by M_a,
     1/s^3) must be given.  ``Omega`` and ``Lambda`` are 3x3 (diagonal in the

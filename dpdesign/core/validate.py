@@ -14,7 +14,7 @@ import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable
 
 import numpy as np
 import yaml
@@ -319,11 +319,3 @@ def display_path(p: str | Path | None) -> str | None:
     except ValueError:  # pragma: no cover - another drive
         return ap
     return ap if rel.startswith("..") else rel
-
-
-def sha256_of(obj: Mapping[str, Any] | str | bytes) -> str:
-    if isinstance(obj, bytes):
-        return hashlib.sha256(obj).hexdigest()
-    if isinstance(obj, str):
-        return hashlib.sha256(obj.encode()).hexdigest()
-    return hashlib.sha256(yaml.safe_dump(obj, sort_keys=True).encode()).hexdigest()

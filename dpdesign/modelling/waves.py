@@ -63,11 +63,6 @@ class WaveComponents:
     m0_target: float
 
     @property
-    def variance(self) -> float:
-        """Variance of zeta represented by the components, sum a_k^2 / 2 (m^2)."""
-        return float(0.5 * np.sum(self.amplitude ** 2))
-
-    @property
     def complex_amplitude(self) -> np.ndarray:
         """A_k = a_k exp(j phi_k) of (2.80)-(2.82)."""
         return self.amplitude * np.exp(1j * self.phase)

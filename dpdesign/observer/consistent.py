@@ -134,12 +134,8 @@ class ConsistentObserver:
         K = self.K()
         return A - K @ C0, -K @ (C1 - C0)
 
-    def S_blk(self) -> np.ndarray:
-        """blkdiag(S, ..., S) on the Earth-fixed states (H^T dH/dt = r S_blk)."""
-        return np.kron(np.eye(self.n_earth // 3), S_SKEW)
 
-
-def check_assumptions(M, D, Tb_inv, wave: WaveModel, sensors: SensorConfig, gains: ConsistentGains | None = None,
+def check_assumptions(D, Tb_inv, wave: WaveModel, sensors: SensorConfig, gains: ConsistentGains | None = None,
                       file: str | None = None) -> None:
     """A2a, A3a, A4a, A5 of 4.3; raises :class:`AssumptionError` naming the first that fails."""
     if not (D[0, 0] > 0 and D[1, 1] > 0):
@@ -162,7 +158,7 @@ def consistent_observer(M, D, G, Tb_inv, sensors: SensorConfig, wave: WaveModel,
                         omega_b: np.ndarray | None = None, file: str | None = None) -> ConsistentObserver:
     """Build the 4.3 observer with the gain rule of the module docstring, checking A2a-A5."""
     Tb_inv = np.asarray(Tb_inv, dtype=float)
-    check_assumptions(M, D, Tb_inv, wave, sensors, None, file)
+    check_assumptions(D, Tb_inv, wave, sensors, None, file)
     Minv = np.linalg.inv(M)
     MinvD = Minv @ D
     pos = [notch_channel(wave, i, position.delta[i], position.omega_c_rad_s[i]) for i in range(3)]
@@ -182,7 +178,7 @@ def consistent_observer(M, D, G, Tb_inv, sensors: SensorConfig, wave: WaveModel,
     for k, i in enumerate(sensors.acceleration):
         K43[i, i] = 1.0 if accel_weight is None else float(accel_weight[k])
     gains = ConsistentGains(K11, Z, K21, np.zeros((3, 3)), K31, np.zeros((3, 3)), K41, K42, K43)
-    check_assumptions(M, D, Tb_inv, wave, sensors, gains, file)
+    check_assumptions(D, Tb_inv, wave, sensors, gains, file)
     return ConsistentObserver(np.array(M, float), np.array(D, float), np.array(G, float), Tb_inv.copy(),
                               sensors, wave, gains)
 

@@ -87,11 +87,6 @@ class SimplifiedGains:
     Ka: np.ndarray   # 3 x n_y3, nu from a_f (K_f of (4.80))
     Tf_inv: np.ndarray  # n_y3 x n_y3, T_f^-1 (4.109)
 
-    def with_free_gains_zero(self) -> "SimplifiedGains":
-        """The same design with the bias and velocity-from-position gains K31 = K61 = 0."""
-        return SimplifiedGains(self.K11, self.K21, np.zeros_like(self.K31), self.K42, self.K53,
-                               np.zeros_like(self.K61), self.K62, self.Ka, self.Tf_inv)
-
     def as_dict(self) -> dict:
         return {k: np.asarray(getattr(self, k)).tolist() for k in
                 ("K11", "K21", "K31", "K42", "K53", "K61", "K62", "Ka", "Tf_inv")}

@@ -101,7 +101,7 @@ def redesign_with_tf(gf: GainFile, T_f: float):
     M_a = virtual_mass(gf.M, Ka, filt.dc_gain, filt.Pi)
     Ki = None if tun.get("Ki") is None else np.array(tun["Ki"], dtype=float)
     Ki_bar = None if tun.get("Ki_bar") is None else np.array(tun["Ki_bar"], dtype=float)
-    pp = pole_placement(gf.M, gf.D, np.diag(tun["Omega_rad_s"]), np.diag(tun["Lambda"]), M_a, Ki=Ki, Ki_bar=Ki_bar)
+    pp = pole_placement(gf.D, np.diag(tun["Omega_rad_s"]), np.diag(tun["Lambda"]), M_a, Ki=Ki, Ki_bar=Ki_bar)
     return closed_loop(gf.M, gf.D, pp.Ki, pp.Kp, pp.Kd, Ka, filt, gf.G)
 
 

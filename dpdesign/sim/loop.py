@@ -36,7 +36,7 @@ from dpdesign.modelling.plant import PlantDynamics, current_body, plant_model
 from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components, wave_motion
 from dpdesign.sim.actuation import AllocatedActuation, IdealActuation
 from dpdesign.sim.controller import make_controller
-from dpdesign.sim.estimators import LinearObserverEstimator, PerfectEstimator
+from dpdesign.sim.estimators import Estimator, LinearObserverEstimator, PerfectEstimator
 from dpdesign.sim.scenario import Scenario
 from dpdesign.sim.sensors import Imu, PositionSensor
 
@@ -95,7 +95,7 @@ def environment(scn: Scenario, seed: int, t: np.ndarray) -> tuple[WaveMotion, np
     return wm, fd
 
 
-def make_estimator(scn: Scenario):
+def make_estimator(scn: Scenario) -> Estimator:
     if scn.estimator.kind == "perfect":
         return PerfectEstimator()
     return LinearObserverEstimator(scn.estimator.observer, scn.step_s)

@@ -64,10 +64,6 @@ class Signature:
     z: np.ndarray
     z2: np.ndarray
 
-    @property
-    def n_plus(self) -> int:
-        return int(np.sum(self.x > 0))
-
 
 def _parity_find(parent, parity, i):
     root, par = i, 0
@@ -162,11 +158,6 @@ class Aff:
         P = np.asarray(P, dtype=float)
         r, c = self.shape
         return Aff(sp.kron(sp.identity(c, format="csr"), sp.csr_matrix(P), format="csr") @ self.M, P @ self.c)
-
-    def rmul(self, Q: np.ndarray) -> "Aff":
-        Q = np.asarray(Q, dtype=float)
-        r, c = self.shape
-        return Aff(sp.kron(sp.csr_matrix(Q.T), sp.identity(r, format="csr"), format="csr") @ self.M, self.c @ Q)
 
     @property
     def T(self) -> "Aff":
@@ -458,7 +449,6 @@ class DirectLmiProblem:
         self.status: str | None = None
         self.value: float | None = None
         self.iterations = 0
-        self.solve_time = 0.0
 
     # -- solve ---------------------------------------------------------------------------
     def data(self):
@@ -480,7 +470,7 @@ class DirectLmiProblem:
         if solver == "SCS":
             return self._solve_scs()
         P, q, A, b, cones = self.data()
-        self.iterations, self.solve_time, self.retried = 0, 0.0, False
+        self.iterations = 0
         for attempt, extra in enumerate([{}] + list(RETRY_SETTINGS)):
             st = self.settings
             if extra:
@@ -490,11 +480,9 @@ class DirectLmiProblem:
                         setattr(st, key, getattr(self.settings, key))
                 for key, val in extra.items():
                     setattr(st, key, val)
-                self.retried = True
             sol = clarabel.DefaultSolver(P, q, A, b, cones, st).solve()
             self.status = clarabel_status(sol.status)
             self.iterations += int(getattr(sol, "iterations", 0))
-            self.solve_time += float(getattr(sol, "solve_time", 0.0))
             if self.status in (SolverStatus.OPTIMAL, SolverStatus.INFEASIBLE) or "MaxTime" in self.status:
                 break
         return self._decode(np.asarray(sol.x, dtype=float))
@@ -509,7 +497,6 @@ class DirectLmiProblem:
         _, q, A, b, _ = self.data()
         rkey = None if "rmax" not in self.params else float(self.params["rmax"].value)
         bs = b[self._scs_perm]
-        self.retried = False
         if self._scs_solver is not None and self._scs_solver[0] == rkey:
             solver = self._scs_solver[1]
             solver.update(b=bs)
@@ -524,7 +511,6 @@ class DirectLmiProblem:
         self.scs_status = str(info["status"])
         self.hit_time_limit = "time" in self.scs_status.lower()
         self.iterations = int(info.get("iter", 0))
-        self.solve_time = 1e-3 * float(info.get("solve_time", 0.0) + info.get("setup_time", 0.0))
         return self._decode(np.asarray(sol["x"], dtype=float))
 
     def _decode(self, x: np.ndarray):

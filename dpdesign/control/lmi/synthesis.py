@@ -561,8 +561,3 @@ def _infeasible(diag: dict) -> InfeasibleError:
     err = InfeasibleError(diag["message"])
     err.diagnosis = diag
     return err
-
-
-def synthesize_plant(plant: LtiPlant, goals: DesignGoals, **kw) -> LmiResult:
-    """Convenience wrapper: ``LmiSynthesizer(plant, goals, **kw).solve()``."""
-    return LmiSynthesizer(plant, goals, **kw).solve()
