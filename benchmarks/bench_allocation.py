@@ -3,7 +3,7 @@
 single-sample fast path (dpdesign.allocation.fast: ``allocate_force_one``, ``allocate_one``)
 with its largest deviation from the vectorised pipeline.
 
-Usage: /work/venv/bin/python benchmarks/bench_allocation.py [--samples 100000] [--baseline-samples 2000]
+Usage: .venv/bin/python benchmarks/bench_allocation.py [--samples 100000] [--baseline-samples 2000]
 The baseline is timed on a subset and reported per sample (it is linear in the samples).
 """
 

@@ -1,4 +1,4 @@
-"""Benchmark of the LMI synthesis (dpdesign.lmi): time against state dimension and the
+"""Benchmark of the LMI synthesis (dpdesign.control.lmi): time against state dimension and the
 Cybership II H-inf + region + r_max design against its 0.5 s target.
 
 Columns (seconds per synthesis, certificate excluded, scaling included where a new
@@ -11,7 +11,7 @@ synthesizer is built):
                i.e. the cvxpy problem built and canonicalised from scratch for every call;
 * ratios ``rebuild/cached`` and ``rebuild/first``.
 
-The random plants (dpdesign.lmi.plant.random_plant) are well posed: A = Q Lambda Q^T normal (Q random orthogonal) with its
+The random plants (dpdesign.control.lmi.plant.random_plant) are well posed: A = Q Lambda Q^T normal (Q random orthogonal) with its
 spectrum in a bounded region (real 2x2 blocks sigma +/- j omega, sigma in [-1, -0.1], two
 unstable modes at sigma = 0.1, omega in [0, 1]); B_u, B_w with unit columns; z = [C_1 x +
 D_1 u; u] with 3 unit rows C_1 and D_1 = 0.1 N(0, 1) (C_z^T D_zu != 0, D_zu of full column
@@ -20,7 +20,7 @@ mirror symmetry, so these columns show the interface gain alone.
 
 The interior-point cost of an SDP grows like n^6 (about n^2 / 2 variables, cones of order n
 whose Newton blocks are dense (n^2 / 2)^2 matrices).  From
-``dpdesign.lmi.synthesis.LARGE_PROBLEM_STATES`` (60) states the synthesizer takes its
+``dpdesign.control.lmi.synthesis.LARGE_PROBLEM_STATES`` (60) states the synthesizer takes its
 large-problem path automatically: SCS (first order) on the same direct conic data, LMI
 margin ``LARGE_PROBLEM_EPS``, the float64 re-check deciding what is certified (the certified
 gamma is then a little above the optimum).  The baseline of those rows uses the same solver
@@ -32,7 +32,7 @@ Every solve gets ``--time-limit`` seconds (Clarabel ``time_limit``, SCS ``time_l
 and every row ``--row-limit`` seconds (a child process, stopped at the limit; the row then
 prints "time limit"); a size that does not finish is reported as such, not hidden.  Prints
 numbers only (no timed assertions).  Usage:
-    /work/venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [--row-limit S] [n ...]
+    .venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [--row-limit S] [n ...]
     (default 9 11 20 40 80, time limit 300 s, row limit 900 s)
 """
 

@@ -5,7 +5,7 @@ Fast path: closed-form notch gains, the shared certified RmaxSolver (direct Clar
 problem built once, port-starboard symmetry reduction, balancing), and the structured P
 parametrised on its constraint subspace.  Naive baseline (same run, same spec): gains by
 generic pole placement (Ackermann with a numerically formed observability matrix), r_max
-by dpdesign.rmax.naive_rmax(verify=True): bisection rebuilding a full cvxpy problem at every
+by dpdesign.certify.rmax.naive_rmax(verify=True): bisection rebuilding a full cvxpy problem at every
 step (full symmetric P, no scaling, no symmetry, each step's P checked in float64) to the
 same relative width, and the structured P imposed with explicit
 equality constraints.  Prints times and ratios; never asserts on time.

@@ -2,7 +2,7 @@
 Cybership II, with the spec's rudder limit and with a 45 deg rudder limit (the thesis's
 32 deg sector is wider than the one inscribed at 35 deg).
 
-Usage: /work/venv/bin/python benchmarks/sweep_allocation_power.py
+Usage: .venv/bin/python benchmarks/sweep_allocation_power.py
 """
 
 from dataclasses import replace

@@ -1,4 +1,4 @@
-"""Conditioning: a full-scale vessel (masses ~1e7 kg, yaw inertia ~4e9 kg m^2, GUIDE section 5)
+"""Conditioning: a full-scale vessel (masses ~1e7 kg, yaw inertia ~4e9 kg m^2, Fossen, Sagatun and Sorensen 1996)
 gets the same certified numbers as the model-scale one."""
 
 import numpy as np

@@ -1,6 +1,6 @@
 """Shipped LMI designs (Cybership II and the full-scale supply vessel): every promise of the
 spec re-checked by an independent computation on the closed loop rebuilt from the gains in
-the gain document with dpdesign.closedloop (thesis (5.21)/(5.50), Cor. 5.1, App. A)."""
+the gain document with dpdesign.control.closedloop (thesis (5.21)/(5.50), Cor. 5.1, App. A)."""
 
 from pathlib import Path
 

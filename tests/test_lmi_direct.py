@@ -1,4 +1,4 @@
-"""Direct Clarabel formulation (dpdesign.lmi.conic) against the cvxpy one, and the exact
+"""Direct Clarabel formulation (dpdesign.control.lmi.conic) against the cvxpy one, and the exact
 mirror-symmetry reduction (X = J X J, Y = J_u Y J) on Cybership II."""
 
 from pathlib import Path

@@ -1,5 +1,5 @@
 """Failure modes of the LMI synthesis: infeasible region, conflicting objectives, solver
-error, ill-posed specs; each with its message and exit code (dpdesign/errors.py)."""
+error, ill-posed specs; each with its message and exit code (dpdesign/core/errors.py)."""
 
 from pathlib import Path
 

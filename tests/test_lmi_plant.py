@@ -1,5 +1,5 @@
 """The DP plant of (5.20)-(5.23), (5.44) closed by u = -K x equals the closed loop of
-dpdesign.closedloop (5.21)/(5.50) with K = [Ki, Kp, Kd, Ka]."""
+dpdesign.control.closedloop (5.21)/(5.50) with K = [Ki, Kp, Kd, Ka]."""
 
 from pathlib import Path
 

@@ -7,7 +7,7 @@ from dpdesign.observer.model import SensorConfig, SimplifiedModel, observer_syst
 from dpdesign.observer.tuning import NotchSpec, acceleration_channel, h_d, notch_channel, tune_simplified
 from dpdesign.observer.wave import make_wave_model, section_polynomial
 
-M = np.diag([25.8, 33.8, 2.76])            # Cybership II, Table E.1 (GUIDE section 3)
+M = np.diag([25.8, 33.8, 2.76])            # Cybership II, Table E.1
 D = np.array([[2.0, 0, 0], [0, 7.0, 0.1], [0, 0.1, 0.5]])
 W0 = 2 * np.pi / 0.75
 ZETA, DELTA, WC = 0.1, 5.0, 1.1 * W0

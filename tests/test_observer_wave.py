@@ -1,4 +1,4 @@
-"""Wave models (4.98)-(4.104) and the JONSWAP sea state (GUIDE section 5)."""
+"""Wave models (4.98)-(4.104) and the JONSWAP sea state."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Linear output feedback (dpdesign/outputfeedback.py): plant + observer + controller, (5.71)-(5.72).
+"""Linear output feedback (dpdesign/control/outputfeedback.py): plant + observer + controller, (5.71)-(5.72).
 
 Known answers: the separation principle (Theorem 5.4, linear case: the loop's poles are the
 state-feedback poles of (5.50) and the observer's eigenvalues), the Hamiltonian H-inf norm

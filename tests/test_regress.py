@@ -1,4 +1,4 @@
-"""Regression comparisons (dpdesign.regress) of r_max: two-sided within the bracket
+"""Regression comparisons (dpdesign.pipeline.regress) of r_max: two-sided within the bracket
 tolerance when both brackets ended on a decided upper end, one-sided when either ended on
 the solver's numerical resolution (cs2-position: 32181.5 deg/s with OpenBLAS's AVX512
 kernel, 26681 with its AVX2 kernels, OPENBLAS_CORETYPE=Zen/Haswell); and the promises of

@@ -1,4 +1,4 @@
-"""Closed-loop sections of the report (dpdesign/report_sim.py) and the simulate -> report hand-over."""
+"""Closed-loop sections of the report (dpdesign/report/simulation.py) and the simulate -> report hand-over."""
 
 from __future__ import annotations
 

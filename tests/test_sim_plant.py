@@ -1,4 +1,4 @@
-"""Plant, thrusters and the closed loop at rest (dpdesign.sim.plant / thrusters / loop)."""
+"""Plant, thrusters and the closed loop at rest (dpdesign.modelling.plant / thrusters / loop)."""
 
 from pathlib import Path
 
@@ -61,7 +61,7 @@ def test_truth_model_inertia_and_damping_equal_guide_section_5():
     tm = load_vessel(TRUTH).truth_model
     M_guide = np.array([[25.8, 0, 0], [0, 33.8, 1.0948], [0, 1.0948, 2.76]])
     assert np.allclose(tm.M, M_guide, atol=1e-12)
-    # D(0) = -[[X_u, 0, 0], [0, Y_v, Y_r], [0, N_v, N_r]], not symmetric (GUIDE section 5)
+    # D(0) = -[[X_u, 0, 0], [0, Y_v, Y_r], [0, N_v, N_r]], not symmetric (the identified model, Skjetne et al. 2004)
     assert np.allclose(tm.D_L, [[0.72253, 0, 0], [0, 0.88965, 7.25], [0, -0.0313, 1.9]])
 
 

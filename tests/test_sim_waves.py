@@ -1,4 +1,4 @@
-"""Waves, drift and the reference trajectory (dpdesign.sim.waves / drift / reference)."""
+"""Waves, drift and the reference trajectory (dpdesign.modelling.waves / drift / reference)."""
 
 import numpy as np
 from scipy import integrate, signal

@@ -3,7 +3,8 @@
 Modules: :mod:`.actuators` (model (7.1)-(7.13), domains Fig. 7.4), :mod:`.force`
 (7.3.6 and 7.4.2), :mod:`.mapping` ((E.5)-(E.8) and the inverse (D.45)-(D.49)),
 :mod:`.limits` (shaft-speed and rudder limits), :mod:`.baseline` (global optimum,
-tests and benchmarks only), :mod:`.allocator` (the pipeline), :mod:`.io` (CSV),
+tests and benchmarks only), :mod:`.allocator` (the pipeline; its CSV files are read and written by
+:mod:`dpdesign.files.allocation_csv`),
 :mod:`.sweep` (static power sweep).
 """
 

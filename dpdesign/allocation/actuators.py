@@ -89,7 +89,7 @@ class ActuatorModel:
 def actuator_model(vessel: Vessel) -> ActuatorModel:
     """Build the actuator model of (7.1)-(7.13) from a vessel spec.
 
-    Raises :class:`~dpdesign.errors.SpecError` when the vessel has no thrusters, a
+    Raises :class:`~dpdesign.core.errors.SpecError` when the vessel has no thrusters, a
     thruster without a finite ``max_shaft_speed_hz`` (``F_kmax`` of (7.2) needs it),
     or thrusters that cannot produce all three generalised forces (rank B < 3).
     """

@@ -1,6 +1,6 @@
 """Direct Clarabel formulation of the r_max margin problem (no cvxpy overhead).
 
-The bisection of :mod:`dpdesign.rmax` solves the same semidefinite program a
+The bisection of :mod:`dpdesign.certify.rmax` solves the same semidefinite program a
 dozen times with only r changing.  Through cvxpy every call costs a
 re-canonicalisation of several milliseconds; here the conic data are built once
 as ``A(r) = A_0 + r A_1`` and handed to Clarabel directly.
@@ -70,7 +70,7 @@ def _basis(n: int) -> list[np.ndarray]:
 
 
 class DirectMarginProblem:
-    """The margin SDP of :mod:`dpdesign.rmax`, built once, solved for many r.
+    """The margin SDP of :mod:`dpdesign.certify.rmax`, built once, solved for many r.
 
     With a ``mirror`` signature J = diag(+/-1) such that J A J = A and J S_T J = -S_T
     (port-starboard symmetry: y, psi, v, r change sign), P -> J P J maps solutions of

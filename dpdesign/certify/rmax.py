@@ -14,7 +14,7 @@ bisection on r of the well-posed *margin* problem
 
 (homogeneous in P, so normalised; always feasible; s* > 0 iff r is
 certifiable), posed in balanced coordinates that commute with S_T (see
-:mod:`dpdesign.scaling`).  Every feasible P is *polished*: the largest r it
+:mod:`dpdesign.certify.scaling`).  Every feasible P is *polished*: the largest r it
 proves is 1 / max |eig(L_1, -L_0)| (L_0 = A^T P + P A, L_1 = P S_T + S_T^T P).
 
 Nothing is trusted without a float64 re-check in the original coordinates:

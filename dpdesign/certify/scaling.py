@@ -1,7 +1,7 @@
 """Diagonal state scalings that commute with a rotation structure S_T.
 
-The slow integral action makes Lyapunov margins tiny in raw coordinates
-(``../shared/GUIDE.md`` section 3).  A similarity z~ = T z with T diagonal
+The slow integral action makes Lyapunov margins tiny in raw coordinates (Ki = 0.02 beside
+Kp ~ 30 for Cybership II: the states' time scales differ by orders of magnitude).  A similarity z~ = T z with T diagonal
 commutes with S_T (e.g. blkdiag(S^T, S^T, 0) of eq. (5.25), or the observer's
 S_z of (4.92)) exactly when T has equal entries on every pair of states that
 S_T couples.  Then A + r S_T -> T (A + r S_T) T^-1 keeps r_max unchanged while

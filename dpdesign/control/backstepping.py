@@ -351,7 +351,7 @@ class BacksteppingSpec(TypedSpec):
 @dataclass
 class BacksteppingDesign:
     """A backstepping design: the law, its r = 0 gains, diagnostics and the r = 0
-    linearisation (a :class:`~dpdesign.controller.Design` for analysis and the gain file)."""
+    linearisation (a :class:`~dpdesign.control.design.Design` for analysis and the gain file)."""
 
     name: str
     vessel: Vessel

@@ -10,8 +10,8 @@ separated as z' = (A_c + r S_T) z, eq. (5.25).  With B_M = B_f Pi M^-1:
            [-B_M Ki,  -B_M Kp,  -B_M (D + Kd),   A_f - B_M Ka]]
 
 The disturbance w (body frame, N, N, N m) enters nu_e through M^-1 and a_f
-through B_M (``../shared/GUIDE.md`` section 3: the thesis prints I for the first
-block of E in (5.51); M^-1 is consistent with (5.45)).  A mooring stiffness G
+through B_M (the thesis prints I for the first block of E in (5.51); M^-1 is what
+(5.45) gives, since the disturbance is a force in M nu' = ... + w).  A mooring stiffness G
 adds -M^-1 G to the eta_e column (eq. (2.68)).  The control is tau = -K x_e with
 K = [Ki, Kp, Kd, Ka] (5.24).
 """

@@ -3,7 +3,7 @@ expected and found (house style: python-control's ``_ssmatrix``).
 
 A :class:`Node` wraps a parsed YAML value together with the file it came from
 and its key path (``controller.acceleration_feedback.filter.T_f``).  Every
-accessor raises :class:`~dpdesign.errors.SpecError` (or the error class given)
+accessor raises :class:`~dpdesign.core.errors.SpecError` (or the error class given)
 on a mismatch; nothing is guessed (a 1-D list is never taken for a matrix).
 """
 

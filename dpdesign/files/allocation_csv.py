@@ -111,5 +111,5 @@ def format_setpoints(t: np.ndarray, result: AllocationResult, rudder_names: set[
 
 
 def write_setpoints(path: str | Path, t: np.ndarray, result: AllocationResult, rudder_names: set[str]) -> Path:
-    """Write the set-point CSV atomically (:func:`dpdesign.atomic.write_text_atomic`)."""
+    """Write the set-point CSV atomically (:func:`dpdesign.core.atomic.write_text_atomic`)."""
     return write_text_atomic(path, format_setpoints(t, result, rudder_names))

@@ -1,6 +1,6 @@
 """Observer gain files, ``schema: dpdesign.observer-gains/1``.
 
-Self-contained like the controller gain files (:mod:`dpdesign.gainfile`): the
+Self-contained like the controller gain files (:mod:`dpdesign.files.gainfile`): the
 gains of (4.79)-(4.80) and (4.109), the linear observer at psi = 0, r = 0 as a
 state-space system from [y1, y2, y3, tau] to [eta^, nu^, nu^', b^] with named
 inputs and outputs (its A is A_z of (4.90), with S_z of (4.91)), the certified

@@ -17,9 +17,9 @@ Keys (SI units; angles in degrees where the key says ``deg``):
 ``waves``               optional: ``Hs_m``, ``Tp_s``, ``gamma``, ``direction_deg`` (coming
                         from, relative to the bow, 0 = head seas), ``components``,
                         ``response`` {``surge_m_per_m``, ``sway_m_per_m``, ``yaw_rad_per_m``,
-                        ``roll_rad_per_m``, ``pitch_rad_per_m``} (:mod:`.waves`)
+                        ``roll_rad_per_m``, ``pitch_rad_per_m``} (:mod:`dpdesign.modelling.waves`)
 ``drift``               optional: ``coefficient_N_per_m2`` [surge, sway, yaw] (constant) or
-                        ``omega_rad_s`` list with ``coefficient_N_per_m2`` rows (:mod:`.drift`)
+                        ``omega_rad_s`` list with ``coefficient_N_per_m2`` rows (:mod:`dpdesign.modelling.environment`)
 ``current``             optional: ``speed_m_s``, ``direction_deg`` (Earth-fixed, towards)
 ``wind``                optional: keys of :class:`~.drift.Wind` (direction in ``direction_deg``)
 ``sensors``             ``position`` {``rate_hz``, ``noise_std`` [m, m, deg], ``delay_s``};

@@ -1,5 +1,5 @@
 """Slowly-varying environmental forces: wave drift by Newman's approximation (thesis
-(2.79)-(2.82)), current (2.69)-(2.71) (applied in :mod:`.plant`) and wind (2.73)-(2.78).
+(2.79)-(2.82)), current (2.69)-(2.71) (applied in :mod:`dpdesign.modelling.plant`) and wind (2.73)-(2.78).
 
 Newman (2.82): with complex amplitudes A_k = a_k exp(j phi_k) sorted by frequency,
 

@@ -209,7 +209,7 @@ class SimplifiedModel:
         """Port-starboard signature J (+1: x, u, surge; -1: y, psi, v, r) of the states z.
 
         J A_z J = A_z holds when the vessel and the gains have no surge-sway/yaw coupling,
-        and always J S_z J = -S_z; :class:`~dpdesign.rmax.RmaxSolver` checks both exactly
+        and always J S_z J = -S_z; :class:`~dpdesign.certify.rmax.RmaxSolver` checks both exactly
         before it uses the symmetry."""
         sign = np.array([1.0, -1.0, -1.0])
         n2, n3 = self.sensors.n_y2, self.sensors.n_y3

@@ -14,7 +14,7 @@ off by default).
 
 :class:`BacksteppingController` runs the backstepping law of thesis 5.5 (5.76)-(5.78) with
 the yaw-rate dependent gains (5.89)-(5.91) of a gain file's ``backstepping`` section (see
-:mod:`dpdesign.backstepping`), and :func:`make_controller` picks the class from the file.
+:mod:`dpdesign.control.backstepping`), and :func:`make_controller` picks the class from the file.
 """
 
 from __future__ import annotations

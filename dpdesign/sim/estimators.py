@@ -21,7 +21,7 @@ Ka M^-1 around the controller's filter.
 
 * :class:`PerfectEstimator`: the true low-frequency eta, nu, nu' (ideal wave filtering).
 * :class:`LinearObserverEstimator`: the linear observer of an observer gain file
-  (``dpdesign.observer-gains/1``, :mod:`dpdesign.observer.gainfile`) or an
+  (``dpdesign.observer-gains/1``, :mod:`dpdesign.files.observer_gains`) or an
   :class:`~dpdesign.observer.model.ObserverSystem`, i.e. z' = A z + B u at psi = 0 with
   u = [y1, y2, y3, tau].  The Earth-fixed 3-blocks (those with S^T blocks in S_z, (4.91))
   are rotated into the measured-heading frame, propagated by the exact zero-order-hold

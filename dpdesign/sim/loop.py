@@ -5,7 +5,7 @@ Time stepping (base step h = ``timing.step_s``, default 0.05 s for Cybership II)
 * The wave-frequency motion, the elevation zeta and Newman's drift force are computed on the
   whole time grid before the loop (vectorised, from the seed); they do not depend on the
   vessel's response (station keeping at fixed heading).
-* The low-frequency plant (:mod:`.plant`) is integrated by classical RK4 with the thruster
+* The low-frequency plant (:mod:`dpdesign.modelling.plant`) is integrated by classical RK4 with the thruster
   force, the drift force and the current held over each step.  RK4 is chosen because the
   plant is smooth and non-stiff: its open-loop eigenvalues are below 0.5 1/s in magnitude
   (d/m of Table E.1 and of the identified model at DP speeds), so at h = 0.05 s |lambda h|

@@ -8,7 +8,7 @@ IMU at the body origin (p_bI = 0), error-free specific force (3.15)-(3.18):
 
 so in the horizontal plane (heave velocity neglected) f_x = u' - r v + g sin(theta),
 f_y = v' + r u - g sin(phi) cos(theta), f_z = -g cos(phi) cos(theta); roll phi and pitch
-theta are the wave-induced ones of :mod:`.waves`.  Measurement = f + bias + white noise.
+theta are the wave-induced ones of :mod:`dpdesign.modelling.waves`.  Measurement = f + bias + white noise.
 
 Compensators in front of the estimator (3.19), a^ = y_acc + g^b(phi^, theta^):
 

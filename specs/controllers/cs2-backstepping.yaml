@@ -1,7 +1,7 @@
 # State-feedback backstepping tracking controller of thesis 5.5.2 (Theorem 5.5), low-speed
 # gains (5.89)-(5.91) with C11 = I, matched at r = 0 to the commutating PID cs2-pid
 # (Table 6.1, row "Standard PID"): Ki(0), Kp(0), Kd equal that design's gains (rule in
-# dpdesign/backstepping.py).  The yaw-rate terms of (5.89)-(5.90) make it UGES for any yaw
+# dpdesign/control/backstepping.py).  The yaw-rate terms of (5.89)-(5.90) make it UGES for any yaw
 # rate; the r_max in its gain file is that of the r = 0 linearisation.
 schema: dpdesign.controller/1
 name: cs2-backstepping

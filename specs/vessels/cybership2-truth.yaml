@@ -1,5 +1,5 @@
 # Cybership II, model scale (1:70): design model of thesis Appendix E plus the identified
-# nonlinear model used as the simulator's 'truth' plant (dpdesign/sim/plant.py, keys there).
+# nonlinear model used as the simulator's 'truth' plant (dpdesign/modelling/plant.py, keys there).
 schema: dpdesign.vessel/1
 name: Cybership II (truth)
 description: >-
@@ -56,8 +56,9 @@ thrusters:
     k_Tp: 1.84e-4
     k_Tn: 1.88e-4
     max_shaft_speed_hz: 60.0     # range of the bollard-pull tests, Fig. D.5 (rev/s)
-# Identified nonlinear model (Skjetne, Smogeli, Fossen 2004; ../shared/GUIDE.md section 5),
-# keys and equations: dpdesign/sim/plant.py.  Its M equals the GUIDE's
+# Identified nonlinear model (Skjetne, Smogeli, Fossen 2004, "A nonlinear ship manoeuvering
+# model: identification and adaptive control with experiments for a model ship", MIC 25(1)),
+# keys: dpdesign/files/vessel_spec.py, equations: dpdesign/modelling/plant.py.  Its M is
 # [[25.8, 0, 0], [0, 33.8, 1.0948], [0, 1.0948, 2.76]]: m - X_udot = 25.8, m - Y_vdot = 33.8,
 # m x_g = 23.8 * 0.046 = 1.0948 (Y_rdot = N_vdot = 0), I_z - N_rdot = 2.76.
 truth_model:

@@ -1,4 +1,5 @@
-# Full-scale DP supply vessel (Fossen, Sagatun and Sorensen 1996; ../shared/GUIDE.md section 5).
+# Full-scale DP supply vessel (Fossen, Sagatun and Sorensen 1996, "Identification of dynamically
+# positioned ships", Modeling, Identification and Control 17(2)).
 schema: dpdesign.vessel/1
 name: Supply vessel (full scale)
 description: >-

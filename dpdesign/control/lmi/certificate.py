@@ -2,10 +2,10 @@
 loop A_cl = A - B_u K alone, in the original coordinates:
 
 * the closed-loop poles lie in every region piece (5.34)-(5.35) (lambda_max f_D(p) < 0);
-* the H-inf norm by the Hamiltonian level-set iteration (:func:`dpdesign.norms.hinf_hamiltonian`,
-  App. A) and the H2 norm from the controllability Gramian (:func:`dpdesign.norms.h2`) are at
+* the H-inf norm by the Hamiltonian level-set iteration (:func:`dpdesign.certify.norms.hinf_hamiltonian`,
+  App. A) and the H2 norm from the controllability Gramian (:func:`dpdesign.certify.norms.h2`) are at
   most the bounds the synthesis reports;
-* the certified r_max of Corollary 5.1 (:class:`dpdesign.rmax.RmaxSolver`, its own
+* the certified r_max of Corollary 5.1 (:class:`dpdesign.certify.rmax.RmaxSolver`, its own
   bisection, scaling and float64 re-check) is at least the prescribed value.
 """
 
@@ -55,9 +55,9 @@ def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bou
                         mirror: np.ndarray | None = None) -> IndependentCertificate:
     """Check every promise of ``goals`` (with the reported bounds) on the closed loop of ``K``.
 
-    ``mirror``: a +/-1 state signature J (:func:`dpdesign.lmi.conic.mirror_signature`); the
+    ``mirror``: a +/-1 state signature J (:func:`dpdesign.control.lmi.conic.mirror_signature`); the
     r_max bisection uses its symmetry reduction only if J A_cl J = A_cl and J S_T J = -S_T
-    hold exactly (:class:`dpdesign.rmax.RmaxSolver` checks that), and verifies its
+    hold exactly (:class:`dpdesign.certify.rmax.RmaxSolver` checks that), and verifies its
     certificate on both inequalities (5.28) regardless."""
     cl = p.closed_loop(K)
     A = cl["A"]

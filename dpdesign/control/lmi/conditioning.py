@@ -1,5 +1,6 @@
 """Conditioning of the synthesis LMIs: exact power-of-two scalings of state, input and
-performance outputs (``../shared/GUIDE.md`` section 3; supply vessel of section 5).
+performance outputs, for plants whose matrices span many orders of magnitude (a full-scale
+vessel: M ~ 1e7 kg, yaw inertia ~ 4e9 kg m^2, so B_u ~ M^-1 ~ 1e-7 beside gains ~ 1e9).
 
 With x~ = T x (T diagonal), u = S_u u~ and z~ = z / g (scalar g per norm),
 
@@ -9,7 +10,7 @@ With x~ = T x (T diagonal), u = S_u u~ and z~ = z / g (scalar g per norm),
 and a solution of the scaled LMIs maps back as K = S_u K~ T, X = T^-1 X~ T^-1,
 Y = S_u Y~ T^-1, ||T_zw||_inf = g_inf ||T~||_inf, ||T_zw||_2 = g_2 ||T~||_2.  Poles are
 unchanged.  T commutes with S_T (equal entries on every pair of states S_T couples,
-:func:`dpdesign.scaling.merge_groups`), so T (A + r S_T) T^-1 = A~ + r S_T and the
+:func:`dpdesign.certify.scaling.merge_groups`), so T (A + r S_T) T^-1 = A~ + r S_T and the
 prescribed-r_max LMI (5.41) keeps its form.  Every factor is a power of two, so the
 congruence between scaled and original LMIs is exact in floating point.
 

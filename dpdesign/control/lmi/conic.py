@@ -1,12 +1,12 @@
 """Direct Clarabel formulation of the synthesis LMIs (no cvxpy in the loop), with the
 mirror-symmetry reduction.
 
-The LMIs of :mod:`dpdesign.lmi.objectives` are affine in the decision vector
+The LMIs of :mod:`dpdesign.control.lmi.objectives` are affine in the decision vector
 x = [X entries, Y entries, g (or t = g^2), Z entries]:  F(x) = F_0 + sum_k x_k F_k.  Each
 one is built once as a sparse map x -> vec F (column-major) by :class:`Aff`, and each
 cone F <= -eps I becomes ``A x + s = b``, s in the PSD triangle cone, with
 A = svec(F_k) columns and b = svec(-F_0 - eps I) (Clarabel: upper triangle stacked by
-columns, off-diagonal entries scaled by sqrt(2), as in :mod:`dpdesign.direct_sdp`).  The
+columns, off-diagonal entries scaled by sqrt(2), as in :mod:`dpdesign.certify.margin_sdp`).  The
 norm bounds sit in b and the prescribed r_max in A = A_0 + r A_1, so re-solving with new
 values re-uses all of it; one Clarabel call costs only its own factorisations.
 
@@ -235,7 +235,7 @@ class _Val:
 
 @dataclass
 class DirectVariables:
-    """Same attributes as :class:`dpdesign.lmi.objectives.LmiVariables` (values only)."""
+    """Same attributes as :class:`dpdesign.control.lmi.objectives.LmiVariables` (values only)."""
 
     X: _Val
     Y: _Val
@@ -260,10 +260,10 @@ def _symmetric_layout(J: np.ndarray, nv: int) -> tuple[np.ndarray, int]:
 
 
 class DirectLmiProblem:
-    """The synthesis LMIs of :func:`dpdesign.lmi.objectives.build_constraints` as one
+    """The synthesis LMIs of :func:`dpdesign.control.lmi.objectives.build_constraints` as one
     Clarabel problem, with the mirror-symmetry reduction when ``sig`` is given.
 
-    Duck-typed like a cvxpy Problem for :func:`dpdesign.solvers.solve`:
+    Duck-typed like a cvxpy Problem for :func:`dpdesign.core.solvers.solve`:
     ``solve(solver=...)``, ``status``, ``value``; the solution is in ``variables``."""
 
     interface = "direct"

@@ -3,7 +3,7 @@
 (5.32), so that A_cl X = A X + B_u Y for u = -K x.  With
 L(X, Y) = A X + X A^T + B_u Y + Y^T B_u^T:
 
-* H-inf, bounded-real lemma (5.31) in its linear-in-gamma form (``../shared/GUIDE.md`` 3)
+* H-inf, bounded-real lemma (5.31) in its linear-in-gamma form
   [[L, B_w, X C_z^T + Y^T D_zu^T], [B_w^T, -g I, D_zw^T], [C_z X + D_zu Y, D_zw, -g I]] < 0
   => ||T_zw||_inf < g (alone, the congruence X -> g X gives the thesis's -g^2 I / -I form);
   When H2 is also present (mixed design) the gamma^2-normalised form
@@ -18,7 +18,7 @@ Objectives share the one X: the combination is conservative (each norm is bounde
 its own Lyapunov function in the exact analysis) but every bound is certified.
 
 Strict inequalities are imposed with a margin, F <= -eps I, in the scaled coordinates
-of :mod:`dpdesign.lmi.conditioning`; every inequality is re-checked in float64 by
+of :mod:`dpdesign.control.lmi.conditioning`; every inequality is re-checked in float64 by
 :func:`check_lmis` at the decoded solution with a round-off tolerance.
 """
 

@@ -10,7 +10,7 @@
   (5.44), a_f' = A_f a_f + B_f Pi nu_e'.  The control input is tau, so the state
   feedback u = -K x is tau = -Ki xi - Kp eta_e - Kd nu_e - Ka a_f ((5.17), (5.44),
   written in the rotated coordinates of (5.20)) and K = [Ki, Kp, Kd, Ka] (5.24).
-  Assembling it with :func:`dpdesign.closedloop.closed_loop` gives A - B_u K exactly.
+  Assembling it with :func:`dpdesign.control.closedloop.closed_loop` gives A - B_u K exactly.
 * :func:`random_plant`: well-posed random stabilisable plants of any size, for the tests and
   the dimension benchmark (benchmarks/bench_lmi.py).
 """

@@ -1,17 +1,17 @@
 """Multiobjective LMI state-feedback synthesis with certificates and diagnosis,
 thesis 5.3.2 (5.29)-(5.43) and Theorems 5.2-5.3.
 
-:class:`LmiSynthesizer` scales the plant (:mod:`dpdesign.lmi.conditioning`), builds one
+:class:`LmiSynthesizer` scales the plant (:mod:`dpdesign.control.lmi.conditioning`), builds one
 problem per set of constraints -- the conic data handed to Clarabel directly, with the
-mirror-symmetry reduction when the plant has one (:mod:`dpdesign.lmi.conic`), and a cvxpy
+mirror-symmetry reduction when the plant has one (:mod:`dpdesign.control.lmi.conic`), and a cvxpy
 problem for the fall-backs (bounds and r_max are parameters in both, so re-solving with new
 values reuses the built problem) -- solves it, decodes K = -Y X^-1 (5.32), re-checks
-every inequality in float64 (:func:`dpdesign.lmi.objectives.check_lmis`) and then checks
-the closed loop independently (:mod:`dpdesign.lmi.certificate`).
+every inequality in float64 (:func:`dpdesign.control.lmi.objectives.check_lmis`) and then checks
+the closed loop independently (:mod:`dpdesign.control.lmi.certificate`).
 
-Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.errors.InfeasibleError` (exit 4)
+Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.core.errors.InfeasibleError` (exit 4)
 when the solver proves the problem infeasible, with the minimal conflicting constraint
-sets found by re-solving subsets and what to relax; :class:`~dpdesign.errors.NumericalError`
+sets found by re-solving subsets and what to relax; :class:`~dpdesign.core.errors.NumericalError`
 (exit 3) when no solver attempt gives a decided, certified answer (an inaccurate status is
 never taken as success or as infeasibility).
 """
@@ -64,7 +64,7 @@ LARGE_PROBLEM_STATES = 60
 #: solution violates the LMIs by about its residual, so the margin must absorb that before
 #: the float64 re-check passes; it costs about this much (relative) in the certified bound
 LARGE_PROBLEM_EPS = 1e-3
-#: SCS tolerances on the large-problem path (over :data:`dpdesign.lmi.conic.SCS_SETTINGS`)
+#: SCS tolerances on the large-problem path (over :data:`dpdesign.control.lmi.conic.SCS_SETTINGS`)
 LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
 
 CONSERVATISM_NOTE = ("objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): "
@@ -137,13 +137,13 @@ class LmiResult:
 class LmiSynthesizer:
     """Synthesis for one plant and one set of goals (see module docstring).
 
-    ``solvers``: fall-back order (names of :mod:`dpdesign.solvers`); ``scale``: use the
-    conditioning of :mod:`dpdesign.lmi.conditioning` (a second attempt without it is made
+    ``solvers``: fall-back order (names of :mod:`dpdesign.core.solvers`); ``scale``: use the
+    conditioning of :mod:`dpdesign.control.lmi.conditioning` (a second attempt without it is made
     on numerical trouble); ``independent``: run the closed-loop certificate after the solve;
     ``rmax_rtol``: bracket width of that certificate's r_max bisection; ``direct``: solve
-    with Clarabel called directly on conic data built once (:mod:`dpdesign.lmi.conic`), the
+    with Clarabel called directly on conic data built once (:mod:`dpdesign.control.lmi.conic`), the
     cvxpy formulation then being a fall-back; ``symmetry``: use the mirror-symmetry
-    reduction when the plant has one (exact, see :mod:`dpdesign.lmi.conic`).
+    reduction when the plant has one (exact, see :mod:`dpdesign.control.lmi.conic`).
 
     Large-problem path: ``large_problem`` True forces it, False disables it, None (default)
     chooses it for plants with at least ``large_problem_states`` (:data:`LARGE_PROBLEM_STATES`)
@@ -154,7 +154,7 @@ class LmiSynthesizer:
     and ``scs_settings`` (e.g. ``{"time_limit_secs": 120}``) update :data:`LARGE_PROBLEM_SCS`.
     A reduced-accuracy SCS outcome ("optimal_inaccurate", e.g. at the time limit) is only a
     candidate: as always the float64 re-check decides, and the certified bound it reports
-    (the level backed off on the ladder of :func:`~dpdesign.lmi.objectives.certify_hinf_level`)
+    (the level backed off on the ladder of :func:`~dpdesign.control.lmi.objectives.certify_hinf_level`)
     can be a little above the optimum, never below what the LMIs prove.
     """
 
@@ -218,7 +218,7 @@ class LmiSynthesizer:
     def _set(self, v, k: int, values: dict):
         """Parameter values in scaled units; norm bounds are imposed BOUND_MARGIN inside, so
         that an active bound still certifies below the requested value after the float64
-        ladder of :func:`dpdesign.lmi.objectives.certify_hinf_level` / ``certify_h2_level``."""
+        ladder of :func:`dpdesign.control.lmi.objectives.certify_hinf_level` / ``certify_h2_level``."""
         sc = self.scalings[k]
         shrink = 1.0 - BOUND_MARGIN
         if "hinf_bound" in v.params:
