@@ -119,7 +119,7 @@ def render_in_loop_section(rows: list[InLoopRow]) -> str:
         return ""
     L = ["## Output feedback: the observer in the loop (5.4.3, (5.71)-(5.72))\n",
          "Linear loop of the design model, the observer and the controller by certainty equivalence "
-         "(`dpdesign/outputfeedback.py`; its poles are the controller's and the observer's, checked in the "
+         "(`dpdesign/control/outputfeedback.py`; its poles are the controller's and the observer's, checked in the "
          "tests). H-inf norms from the surge disturbance w1; the ratio is to the first design of each observer; "
          "the state-feedback columns are the absolute norms of the closed loop (5.50), whose ratios are Table 6.2.\n",
          "| observer | design | w1->x in loop [m/N] | ratio | state feedback | in loop / state | "
