@@ -76,6 +76,12 @@ def clarabel_status(status) -> str:
     return _CLARABEL_STATUS.get(str(status).split(".")[-1], f"solver_error ({status})")
 
 
+def time_limit_reached(status: str) -> bool:
+    """True for Clarabel's MaxTime outcome (``solver_error (... MaxTime)``): the caller's time
+    budget ran out, which is neither numerical trouble nor a reason to try another solver."""
+    return SolverStatus.of(status) is SolverStatus.SOLVER_ERROR and "MaxTime" in status
+
+
 def scs_status(info: dict) -> str:
     """SCS's ``info`` as a :class:`SolverStatus`, or ``solver_error (<its status>)``."""
     return _SCS_STATUS.get(int(info["status_val"]), f"solver_error ({info['status']})")

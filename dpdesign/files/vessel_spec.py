@@ -1,6 +1,7 @@
 """Vessel spec files, ``schema: dpdesign.vessel/1``, parsed and validated into a
-:class:`dpdesign.modelling.vessel.Vessel`: the 3-DOF low-speed model of thesis eq. (2.63)-(2.68) / (5.14)-(5.15), M nu_dot + D nu (+ G eta) = tau, and the
-thruster layout and models of Appendix E, eq. (E.5)-(E.11).
+:class:`dpdesign.modelling.vessel.Vessel`: the 3-DOF low-speed model of thesis eq.
+(2.63)-(2.68) / (5.14)-(5.15), M nu_dot + D nu (+ G eta) = tau, and the thruster layout and
+models of Appendix E, eq. (E.5)-(E.11).
 
 Keys and units (SI, angles in radians unless the key name says deg):
 

@@ -339,9 +339,9 @@ def structured_p_certificate(obs: ConsistentObserver, r_min: float, r_max: float
             cls = ("UGES: globally exponentially stable (no acceleration feedback, Remark 4.1)" if global_ else
                    f"USGES: semi-globally exponentially stable for yaw rates in [{r_min:.4g}, {r_max:.4g}] rad/s "
                    "(acceleration feedback, Theorem 4.1)")
-            return StructuredPResult(Certification.CERTIFIED, cls, rates, P, -max(chk["lambda_max"]), chk["lambda_min_P"],
-                                     chk["lambda_max"], chk["res_commute"], chk["res_P12"], chk["tol"], sv,
-                                     solver_version(sv), attempts, time.perf_counter() - t0,
+            return StructuredPResult(Certification.CERTIFIED, cls, rates, P, -max(chk["lambda_max"]),
+                                     chk["lambda_min_P"], chk["lambda_max"], chk["res_commute"], chk["res_P12"],
+                                     chk["tol"], sv, solver_version(sv), attempts, time.perf_counter() - t0,
                                      Stability.UGES if global_ else Stability.USGES)
         if out.solved and float(s.value) <= 0:
             return StructuredPResult(Certification.INFEASIBLE, "not certified: no structured P satisfies (4.57)-(4.58) "

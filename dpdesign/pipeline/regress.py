@@ -153,8 +153,8 @@ def lmi_promises(name: str, doc: dict) -> list[Comparison]:
     cert = sec.get("certificate") or {}
     checks = cert.get("lmi_float64_checks") or {}
     indep = cert.get("independent") or {}
-    certified = (sec.get("status") == Certification.CERTIFIED and bool(checks) and all(c.get("ok") for c in checks.values())
-                 and bool(indep.get("ok")))
+    certified = (sec.get("status") == Certification.CERTIFIED and bool(checks)
+                 and all(c.get("ok") for c in checks.values()) and bool(indep.get("ok")))
     out = [Comparison(name, "LMI promise: certified (float64 LMI checks, independent check)", 1.0,
                       1.0 if certified else 0.0, 0.0 if certified else float("inf"), 0.0)]
     poles = np.array([complex(*p) for p in doc["closed_loop"]["poles"]])

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dpdesign.core.solvers import Certification
 from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity, fig44_data, notch_depth, notch_sensitivity
 
 
@@ -59,7 +60,7 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
             depths[f"{inp}->{out}"] = notch_depth(view, inp, out, w0)
     pass_gain = float(abs(view.response("y_x", "x_hat", np.array([2 * np.pi * 0.1]))[0]))
     sp = (doc.get("consistent_observer") or {}).get("structured_P") or {}
-    structured = sp.get("classification") if sp.get("status") == "certified" else sp.get("status")
+    structured = sp.get("classification") if sp.get("status") == Certification.CERTIFIED else sp.get("status")
     return ObserverNumbers(
         name=doc["name"], description=doc.get("description", ""), n_states=len(view.A),
         omega0_rad_s=w0, rmax_deg_s=float(doc["rmax"]["deg_s"]),

@@ -36,7 +36,7 @@ import scipy.sparse as sp
 
 from dpdesign.certify.margin_sdp import clarabel
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.core.solvers import SolverStatus, clarabel_status, scs_status
+from dpdesign.core.solvers import SolverStatus, clarabel_status, scs_status, time_limit_reached
 
 try:  # pragma: no cover - import guard
     import scs
@@ -483,7 +483,7 @@ class DirectLmiProblem:
             sol = clarabel.DefaultSolver(P, q, A, b, cones, st).solve()
             self.status = clarabel_status(sol.status)
             self.iterations += int(getattr(sol, "iterations", 0))
-            if self.status in (SolverStatus.OPTIMAL, SolverStatus.INFEASIBLE) or "MaxTime" in self.status:
+            if self.status in (SolverStatus.OPTIMAL, SolverStatus.INFEASIBLE) or time_limit_reached(self.status):
                 break
         return self._decode(np.asarray(sol.x, dtype=float))
 

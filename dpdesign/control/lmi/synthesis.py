@@ -22,6 +22,7 @@ import itertools
 import time
 import warnings
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 
 import numpy as np
 
@@ -52,6 +53,7 @@ from dpdesign.core.solvers import (
     SolverStatus,
     solve,
     solver_version,
+    time_limit_reached,
 )
 
 #: relative margin by which requested norm bounds are tightened in the LMIs
@@ -69,6 +71,18 @@ LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
 
 CONSERVATISM_NOTE = ("objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): "
                      "conservative (each bound could be lower with its own Lyapunov matrix) but certified")
+
+
+class Verdict(StrEnum):
+    """Whether a subproblem of the diagnosis is feasible (a solver decided) or not decided."""
+
+    FEASIBLE = "feasible"
+    INFEASIBLE = "infeasible"
+    UNDECIDED = "undecided"
+
+    def describe(self, status: str = "") -> str:
+        """The prose of the diagnosis: an undecided verdict names the last solver status."""
+        return f"undecided ({status})" if self is Verdict.UNDECIDED else self.value
 
 
 @dataclass
@@ -310,7 +324,7 @@ class LmiSynthesizer:
             if not self._candidate(status):
                 problems.append(f"{where}: status {status}"
                                 + (f", {self.attempts[-1].error}" if self.attempts[-1].error else ""))
-                if "MaxTime" in status:  # the caller's time budget, not numerical trouble: stop here
+                if time_limit_reached(status):  # the caller's time budget, not numerical trouble: stop here
                     problems.append("Clarabel time limit reached; no further attempts")
                     break
                 continue
@@ -432,26 +446,28 @@ class LmiSynthesizer:
             out.append((k, solver, "cvxpy"))
         return out
 
-    def _decided(self, groups, k, solver, objective=None, values=None) -> str:
+    def _decided(self, groups, k, solver, values=None) -> tuple[Verdict, str]:
+        """Whether the subproblem of ``groups`` is feasible, by the ladder of attempts, with the
+        last solver status (what left it undecided)."""
         status = "not run"
         for kk, sv, iface in self._ladder(k, solver):
-            status, _ = self.run(groups, objective, values, kk, sv, iface)
+            status, _ = self.run(groups, None, values, kk, sv, iface)
             if status in SOLVED:
-                return "feasible"
+                return Verdict.FEASIBLE, status
             if status in INFEASIBLE:
-                return "infeasible"
-        return f"undecided ({status})"
+                return Verdict.INFEASIBLE, status
+        return Verdict.UNDECIDED, status
 
     def diagnose(self, k: int = 0, solver: str | None = None) -> dict:
         """Minimal conflicting constraint sets (re-solving subsets) and what to relax."""
         solver = solver or self.solvers[0]
         groups = self.goals.groups()
-        verdict: dict[tuple[str, ...], str] = {}
-        base = self._decided((), k, solver)
-        verdict[()] = base
+        verdict: dict[tuple[str, ...], str] = {}   # the prose of each subset's verdict
+        base, status = self._decided((), k, solver)
+        verdict[()] = base.describe(status)
         conflicts: list[tuple[str, ...]] = []
         undecided: list[tuple[str, ...]] = []
-        if base == "infeasible":
+        if base is Verdict.INFEASIBLE:
             conflicts.append(())
         else:
             for size in range(1, len(groups) + 1):
@@ -459,12 +475,13 @@ class LmiSynthesizer:
                     if any(set(c) <= set(sub) for c in conflicts):
                         continue
                     if size == len(groups):
-                        verdict[sub] = "infeasible"  # the full problem, already solved
+                        v, status = Verdict.INFEASIBLE, ""   # the full problem, already solved
                     else:
-                        verdict[sub] = self._decided(sub, k, solver)
-                    if verdict[sub] == "infeasible":
+                        v, status = self._decided(sub, k, solver)
+                    verdict[sub] = v.describe(status)
+                    if v is Verdict.INFEASIBLE:
                         conflicts.append(sub)
-                    elif verdict[sub].startswith("undecided"):
+                    elif v is Verdict.UNDECIDED:
                         undecided.append(sub)
         advice = []
         for c in conflicts:
@@ -507,7 +524,7 @@ class LmiSynthesizer:
                 lo, hi = 0.0, g.rmax_rad_s
                 for _ in range(8):
                     mid = 0.5 * (lo + hi)
-                    if self._decided(conflict, k, solver, values={"rmax": mid}) == "feasible":
+                    if self._decided(conflict, k, solver, values={"rmax": mid})[0] is Verdict.FEASIBLE:
                         lo = mid
                     else:
                         hi = mid
