@@ -68,12 +68,12 @@ def bench(n: int, time_limit: float) -> dict:
         free = syn0.solve()
     except DpdesignError as exc:
         a = syn0.attempts[0] if syn0.attempts else None
-        prob = syn0._problem(0, (), "hinf", "direct")[1]
+        prob = syn0.problem(0, (), "hinf", "direct")[1]
         return {"n": n, "error": f"{type(exc).__name__}: first attempt {a.status if a else '?'} after "
                                   f"{a.elapsed_s if a else float('nan'):.1f} s, {prob.iterations} {syn0.solvers[0]} iterations "
                                   f"({(a.elapsed_s / max(prob.iterations, 1)) if a else float('nan'):.2f} s each)"}
     t_first = time.perf_counter() - t0
-    prob = syn0._problem(0, (), "hinf", "direct")[1]
+    prob = syn0.problem(0, (), "hinf", "direct")[1]
     iters = prob.iterations
     cones = [d for _, d in prob.cone_dims]
     bounds = [f * free.hinf_bound for f in (1.5, 1.2, 1.05)][:_calls(n)]

@@ -27,7 +27,7 @@ def test_surge_sway_scaled_yaw_kept_and_tight():
     # tightness: a demand 1e-6 larger than the returned scale is beyond the shaft limits
     for i in range(2):
         s = r.scale_xy[i] * (1 + 1e-6)
-        w = alloc._map(np.array([[s * tau[i, 0], s * tau[i, 1], tau[i, 2]]]))[1].omega_hz
+        w = alloc.map_demands(np.array([[s * tau[i, 0], s * tau[i, 1], tau[i, 2]]]))[1].omega_hz
         assert np.any(np.abs(w) > WMAX * (1 + 1e-12))
     # the device at its limit is at max_shaft_speed_hz (to the bisection bracket)
     assert np.max(np.abs(r.omega_hz[0]) / WMAX) == pytest.approx(1.0, abs=1e-9)

@@ -161,7 +161,7 @@ def test_boundary_flip_is_stepped_back(monkeypatch):
     alloc = ThrustAllocator(CS2)
     tau = np.array([[8.0, 0.0, 0.0], [0.2, 0.05, 0.01], [0.0, 3.0, 0.0]])
     clean = alloc.allocate(tau)
-    real, calls = alloc._map, []
+    real, calls = alloc.map_demands, []
 
     def flaky(t):
         fa, sp, ok = real(t)
@@ -171,7 +171,7 @@ def test_boundary_flip_is_stepped_back(monkeypatch):
             ok[2] = False                                   # pretend sample 2 rounded to 1 + 2e-12
         return fa, sp, ok
 
-    monkeypatch.setattr(alloc, "_map", flaky)
+    monkeypatch.setattr(alloc, "map_demands", flaky)
     res = alloc.allocate(tau)
     assert res.scale_xy[2] == clean.scale_xy[2] * (1.0 - 2.0 ** -40)
     np.testing.assert_array_equal(res.scale_xy[:2], clean.scale_xy[:2])

@@ -64,6 +64,7 @@ def test_no_import_cycles():
 
 
 def test_no_private_name_crosses_a_module_boundary():
+    """No ``from dpdesign.x import _y``, and no ``obj._y`` on anything but ``self`` / ``cls``."""
     bad = []
     for folder in ("dpdesign", "tests", "benchmarks"):
         for p in sorted((ROOT / folder).rglob("*.py")):
@@ -71,6 +72,9 @@ def test_no_private_name_crosses_a_module_boundary():
                 if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("dpdesign")):
                     bad += [f"{p.relative_to(ROOT)}:{node.lineno} {a.name}" for a in node.names
                             if a.name.startswith("_") and a.name != "__version__"]
+                if (isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__")
+                        and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"))):
+                    bad.append(f"{p.relative_to(ROOT)}:{node.lineno} {ast.unparse(node)}")
     assert bad == []
 
 

@@ -56,7 +56,7 @@ def test_mixed_optimum_does_not_depend_on_internal_scaling(name):
         if variant == "outputs":
             sc = replace(syn.scalings[0], g_inf=16.0 * syn.scalings[0].g_inf, g_2=syn.scalings[0].g_2 / 8.0)
             syn.scalings[0] = sc
-            syn._scaled[0] = sc.scale_plant(p)
+            syn.scaled[0] = sc.scale_plant(p)
         r = syn.solve()
         assert r.h2_bound <= 1.5 * g2
         vals.append(r.hinf_bound)
@@ -66,7 +66,7 @@ def test_mixed_optimum_does_not_depend_on_internal_scaling(name):
 def test_mixed_uses_the_squared_form_and_pure_designs_the_linear_one():
     p = PLANTS["random4"]
     syn = LmiSynthesizer(p, DesignGoals("hinf", h2_bound=10.0), independent=False)
-    v, _ = syn._problem(0, ("h2_bound",), "hinf", "direct")
+    v, _ = syn.problem(0, ("h2_bound",), "hinf", "direct")
     assert v.hinf_form == "square"
-    v, _ = syn._problem(0, (), "hinf", "direct")
+    v, _ = syn.problem(0, (), "hinf", "direct")
     assert v.hinf_form == "linear"

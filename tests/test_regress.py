@@ -51,7 +51,8 @@ def test_two_sided_when_both_brackets_decided(current, ok):
 
 # -- LMI designs: the promises of the spec, checked on the document itself -------------------
 
-SV = yaml.safe_load((Path(__file__).resolve().parents[1] / "tests/golden/sv-lmi-hinf-rmax.gains.yaml").read_text())
+GOLDEN = Path(__file__).resolve().parent / "golden"
+SV = yaml.safe_load((GOLDEN / "sv-lmi-hinf-rmax.gains.yaml").read_text())
 
 
 def _failed(doc):
@@ -80,3 +81,20 @@ def test_lmi_promises_catch_each_broken_promise():
     d = copy.deepcopy(SV)
     d["lmi"]["certificate"]["lmi_float64_checks"]["hinf_brl"]["ok"] = False
     assert _failed(d) == {"LMI promise: certified (float64 LMI checks, independent check)"}
+
+
+def test_a_golden_file_with_an_unknown_bracket_end_is_refused(tmp_path):
+    """load_golden names the key of a bracket end no version of dpdesign wrote (exit 2 class)."""
+    from dpdesign.core.errors import GainFileError
+    from dpdesign.pipeline.regress import load_golden
+
+    for key, value in (("upper_end", "maybe"), ("upper_reason", "it felt right")):
+        doc = yaml.safe_load((GOLDEN / "cs2-pid.gains.yaml").read_text())
+        doc["rmax"].pop("upper_end", None)
+        doc["rmax"][key] = value
+        f = tmp_path / f"{key}.gains.yaml"
+        f.write_text(yaml.safe_dump(doc))
+        with pytest.raises(GainFileError, match=f"rmax.{key}") as e:
+            load_golden(f)
+        assert e.value.exit_code == 2 and repr(value) in e.value.message
+    assert load_golden(GOLDEN / "cs2-pid.gains.yaml")["rmax"]["upper_reason"].startswith("not certifiable")

@@ -141,6 +141,22 @@ def test_no_partial_output_when_one_of_several_specs_is_bad(tmp_path):
     assert not out.exists() or not any(out.iterdir())
 
 
+def test_a_file_read_in_two_roles_is_refused_in_each(tmp_path):
+    """One command reads each file once, but a vessel spec given as a design spec is refused by
+    the controller reader (exit 2 naming its first foreign key), and a controller spec named as
+    a vessel by the vessel reader (naming the vessel's keys), whichever role read it first."""
+    vp, cp = write_pair(tmp_path)
+    res = runner.invoke(app, ["synth", str(cp), str(vp), "-o", str(tmp_path / "o")])
+    assert res.exit_code == 2 and "unknown key" in res.output and str(vp) in res.output
+    other = tmp_path / "controllers" / "other.yaml"
+    c = yaml.safe_load(cp.read_text())
+    c.update(name="other", vessel="design.yaml")
+    other.write_text(yaml.safe_dump(c))
+    res = runner.invoke(app, ["synth", str(cp), str(other), "-o", str(tmp_path / "o")])
+    assert res.exit_code == 2 and "internal error" not in res.output
+    assert "yaw_rate_limit_deg_s" in res.output and "unknown key 'acceleration_feedback'" in res.output
+
+
 def test_traceback_flag_shows_it(tmp_path):
     vp, cp = write_pair(tmp_path, vessel_edit=lambda v: delkey(v, "M"))
     res = runner.invoke(app, ["--traceback", "synth", str(cp), "-o", str(tmp_path / "o")])

@@ -77,7 +77,8 @@ class ThrustAllocator:
         row of ``self.force.allocate``."""
         return self.single.force(tau_c)
 
-    def _map(self, tau: np.ndarray) -> tuple[ForceAllocation, SetPoints, np.ndarray]:
+    def map_demands(self, tau: np.ndarray) -> tuple[ForceAllocation, SetPoints, np.ndarray]:
+        """Force allocation, inverse map and limit check of the demands ``tau`` (no scaling)."""
         fa = self.force.allocate(tau)
         sp = inverse_map(self.model, fa.F_N)
         return fa, sp, check_limits(self.model, sp, fa.ok).ok
@@ -87,13 +88,13 @@ class ThrustAllocator:
         tau_c = demand_array(tau_c)
         m = tau_c.shape[0]
         s_xy, s_n = np.ones(m), np.ones(m)
-        _, _, ok = self._map(tau_c)
+        _, _, ok = self.map_demands(tau_c)
         bad = np.flatnonzero(~ok)
         if bad.size:
             T = tau_c[bad]
 
             def feas_xy(s):
-                return self._map(np.column_stack([s * T[:, 0], s * T[:, 1], T[:, 2]]))[2]
+                return self.map_demands(np.column_stack([s * T[:, 0], s * T[:, 1], T[:, 2]]))[2]
 
             yaw_ok = feas_xy(np.zeros(len(bad)))
             sxy = np.zeros(len(bad))
@@ -101,18 +102,18 @@ class ThrustAllocator:
                 idx = np.flatnonzero(yaw_ok)
                 T1 = T[idx]
                 sxy[idx] = bisect_scale(
-                    lambda s: self._map(np.column_stack([s * T1[:, 0], s * T1[:, 1], T1[:, 2]]))[2],
+                    lambda s: self.map_demands(np.column_stack([s * T1[:, 0], s * T1[:, 1], T1[:, 2]]))[2],
                     np.zeros(len(idx)), np.ones(len(idx)))
             sn = np.ones(len(bad))
             if np.any(~yaw_ok):
                 idx = np.flatnonzero(~yaw_ok)
                 T2 = T[idx]
                 sn[idx] = bisect_scale(
-                    lambda s: self._map(np.column_stack([0 * s, 0 * s, s * T2[:, 2]]))[2],
+                    lambda s: self.map_demands(np.column_stack([0 * s, 0 * s, s * T2[:, 2]]))[2],
                     np.zeros(len(idx)), np.ones(len(idx)))
             s_xy[bad], s_n[bad] = sxy, sn
         tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
-        fa, sp, ok = self._map(tau_a)
+        fa, sp, ok = self.map_demands(tau_a)
         # A sample the bisection left exactly at its boundary (the 1e-12 slack of the limit
         # check, or a rudder-selection tie of 7.4.2) can flip when it is evaluated again in
         # another batch: the force step's sums round differently with the batch size (~1e-15).
@@ -128,7 +129,7 @@ class ThrustAllocator:
             s_n[flip[~on_xy]] *= 1.0 - step
             step *= 16.0
             tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
-            fa, sp, ok = self._map(tau_a)
+            fa, sp, ok = self.map_demands(tau_a)
         if not np.all(ok):  # pragma: no cover - bisection invariant
             raise ArithmeticError("limit handling left samples outside the limits")
         limited = np.any(sp.rudder_limited, axis=1)

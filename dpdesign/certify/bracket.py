@@ -66,13 +66,10 @@ _PROSE = {
 
 def bracket_end_of(rmax_section: dict) -> BracketEnd | None:
     """The bracket end of a gain file's ``rmax`` mapping: its ``upper_end`` key, or for files
-    without one the outcome of its ``upper_reason`` prose; None when it states neither (or
-    states something no version of dpdesign wrote)."""
-    try:
-        if rmax_section.get("upper_end") is not None:
-            return BracketEnd(str(rmax_section["upper_end"]))
-        if rmax_section.get("upper_reason") is not None:
-            return BracketEnd.from_reason(str(rmax_section["upper_reason"]))
-    except ValueError:
-        pass
+    without one the outcome of its ``upper_reason`` prose; None when it states neither.
+    ValueError for a value no version of dpdesign wrote."""
+    if rmax_section.get("upper_end") is not None:
+        return BracketEnd(str(rmax_section["upper_end"]))
+    if rmax_section.get("upper_reason") is not None:
+        return BracketEnd.from_reason(str(rmax_section["upper_reason"]))
     return None

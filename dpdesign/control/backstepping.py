@@ -36,29 +36,8 @@ Commutation.  Delta2 must commute with R(psi) (Theorem 5.5) and, with C11 = I, (
 the same of Delta1; symmetric matrices commuting with R are diag(a, a, b).  (B.53) asks
 Delta1 Lambda to commute with R too, so Lambda (diagonal, (5.76)) has Lambda_11 = Lambda_22.
 
-Spec keys (``schema: dpdesign.controller/1``, ``method: backstepping``; units SI, rows
-surge, sway, yaw):
-
-==============================  ===================================================================
-``schema``, ``name``            ``dpdesign.controller/1``; design name (gain file stem)
-``description``                 free text (optional)
-``vessel``                      vessel spec path relative to this file (M, D_L; G must be zero)
-``method``                      ``backstepping``
-``parameters``                  the design parameters directly (exactly one of ``parameters``
-                                and ``match``):
-``  .Delta1``                   diagonal of Delta1 (3 numbers, first two equal), N/(m s^2)
-``  .Delta2``                   diagonal of Delta2 (3 numbers, first two equal), N/m
-``  .C12``                      diagonal (3 numbers) or 3x3 matrix, 1/s
-``  .C2``                       diagonal (3 numbers) or 3x3 matrix, N s/m
-``  .Lambda``                   diagonal of Lambda (3 numbers, first two equal), integrator leak 1/s
-``match``                       derive the parameters from a commutating PID (rule below):
-``  .pid_spec``                 path of a ``pole-placement`` spec without acceleration feedback
-                                on the same vessel, relative to this file
-``  .Lambda``                   diagonal of Lambda as above (the leak is not in the PID; not the
-                                PID spec's ``tuning.Lambda``, the relative damping of (5.63))
-``analysis``                    as for pole placement (``rmax_rtol``, ``channels``), applied to
-                                the r = 0 linearisation
-==============================  ===================================================================
+The spec keys (``method: backstepping``) are documented with their reader,
+:mod:`dpdesign.files.controller_spec`.
 
 Matching rule (``match``).  Kd is matched exactly by C2 = Kd_pid - M C12.  With C12 =
 diag(c), A = Delta2^-1 Delta1 = diag(alpha), Delta2 = diag(delta) and m_i = M_ii,
@@ -90,7 +69,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
 import numpy as np
 from scipy.linalg import eigh
@@ -98,7 +76,7 @@ from scipy.linalg import eigh
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop, sorted_poles
 from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.core.spec import TypedSpec
-from dpdesign.core.validate import Node, check_symmetric_pd
+from dpdesign.core.validate import symmetric_pd_violation
 from dpdesign.modelling.kinematics import S
 from dpdesign.modelling.vessel import Vessel
 
@@ -222,24 +200,34 @@ def _commutes_with_S(X: np.ndarray) -> bool:
     return float(np.max(np.abs(X @ S - S @ X))) <= COMMUTE_RTOL * scale
 
 
-def validate_law(law: BacksteppingLaw, blame: Mapping[str, Node]) -> dict[str, float]:
-    """Refuse parameters that break Theorem 5.5; errors name the key in ``blame``.
+class LawError(ValueError):
+    """Parameters that break Theorem 5.5, or a PID the matching rule cannot reproduce:
+    ``parameter`` (None: the match as a whole), what was expected, what was found.  The
+    readers of specs and gain files turn it into an error naming the key."""
+
+    def __init__(self, parameter: str | None, expected: str, found: str):
+        super().__init__(f"{parameter or 'match'}: expected {expected}; found {found}")
+        self.parameter, self.expected, self.found = parameter, expected, found
+
+
+def validate_law(law: BacksteppingLaw) -> dict[str, float]:
+    """Refuse parameters that break Theorem 5.5 (:class:`LawError` naming the parameter).
 
     Checks, in order: Delta1, Delta2 symmetric positive definite and commuting with R(psi)
     ((5.77) with C11 = I; Theorem 5.5), Delta1 Lambda commuting with R (B.53), then (5.83)
     (blamed on Lambda), (5.84) (on C12) and (5.85) (on C2).  Returns :meth:`~BacksteppingLaw.conditions`.
     """
-    check_symmetric_pd(blame["Delta1"], law.Delta1, "Delta1")
-    if not _commutes_with_S(law.Delta1):
-        raise blame["Delta1"].fail("Delta1 commuting with R(psi) ((5.77) with C11 = I): diag(a, a, b)",
-                                   f"{np.round(law.Delta1, 12).tolist()}")
-    check_symmetric_pd(blame["Delta2"], law.Delta2, "Delta2")
-    if not _commutes_with_S(law.Delta2):
-        raise blame["Delta2"].fail("Delta2 commuting with R(psi) (Theorem 5.5): diag(a, a, b)",
-                                   f"{np.round(law.Delta2, 12).tolist()}")
+    for name in ("Delta1", "Delta2"):
+        violation = symmetric_pd_violation(getattr(law, name), name)
+        if violation is not None:
+            raise LawError(name, *violation)
+        if not _commutes_with_S(getattr(law, name)):
+            rule = "(5.77) with C11 = I" if name == "Delta1" else "Theorem 5.5"
+            raise LawError(name, f"{name} commuting with R(psi) ({rule}): diag(a, a, b)",
+                           f"{np.round(getattr(law, name), 12).tolist()}")
     if not _commutes_with_S(law.Delta1 @ law.Lambda):
-        raise blame["Lambda"].fail("Delta1 Lambda commuting with R(psi) (B.53): Lambda_11 = Lambda_22",
-                                   f"{np.round(np.diag(law.Lambda), 12).tolist()}")
+        raise LawError("Lambda", "Delta1 Lambda commuting with R(psi) (B.53): Lambda_11 = Lambda_22",
+                       f"{np.round(np.diag(law.Lambda), 12).tolist()}")
     cond = law.conditions()
     checks = (("lambda_min_5_83", "Lambda", "Delta1 Lambda + Lambda^T Delta1 > 0 (5.83)", law.Delta1 @ law.Lambda),
               ("lambda_min_5_84", "C12", "Delta2 C12 + C12^T Delta2 > 0 (5.84)", law.Delta2 @ law.C12),
@@ -247,7 +235,7 @@ def validate_law(law: BacksteppingLaw, blame: Mapping[str, Node]) -> dict[str, f
     for key, who, what, X in checks:
         scale = max(float(np.max(np.abs(X))), 1e-300)
         if not cond[key] > 1e-12 * scale:
-            raise blame[who].fail(what, f"smallest eigenvalue {cond[key]:.6g}")
+            raise LawError(who, what, f"smallest eigenvalue {cond[key]:.6g}")
     return cond
 
 
@@ -265,10 +253,10 @@ class Match:
 
 
 def match_pid(M: np.ndarray, D_L: np.ndarray, Ki_pid: np.ndarray, Kp_pid: np.ndarray, Kd_pid: np.ndarray,
-              Lambda: np.ndarray, node: Node) -> BacksteppingLaw:
+              Lambda: np.ndarray) -> BacksteppingLaw:
     """Parameters reproducing a commutating PID at r = 0 (module docstring, "Matching rule").
 
-    ``node`` (the spec's ``match`` mapping) is blamed when no valid parameters exist.
+    :class:`LawError` (no parameter: the match as a whole) when no valid parameters exist.
     Inputs are not modified.
     """
     m = np.diag(M).copy()
@@ -277,12 +265,12 @@ def match_pid(M: np.ndarray, D_L: np.ndarray, Ki_pid: np.ndarray, Kp_pid: np.nda
     k = np.diag(Ki_pid).copy()
     lam = np.diag(Lambda).copy()
     if np.any(k <= 0):
-        raise node.fail("a PID with positive integral gains on the diagonal (Delta1 = Delta2 Ki-derived "
-                        "must be positive definite)", f"diag(Ki) = {k.tolist()}")
+        raise LawError(None, "a PID with positive integral gains on the diagonal (Delta1 = Delta2 Ki-derived "
+                       "must be positive definite)", f"diag(Ki) = {k.tolist()}")
     w = n / m
     if np.any(w[:2] <= lam[:2]):
-        raise node.fail("a leak Lambda below the PID's damping rates (D_L + Kd)_ii / M_ii",
-                        f"Lambda {lam.tolist()}, rates {w.tolist()}")
+        raise LawError(None, "a leak Lambda below the PID's damping rates (D_L + Kd)_ii / M_ii",
+                       f"Lambda {lam.tolist()}, rates {w.tolist()}")
 
     def c_of(alpha, i):
         return w[i] - lam[i] - k[i] / (m[i] * alpha)
@@ -296,8 +284,8 @@ def match_pid(M: np.ndarray, D_L: np.ndarray, Ki_pid: np.ndarray, Kp_pid: np.nda
     lo = max(k[i] / (m[i] * (w[i] - lam[i])) for i in (0, 1))  # c_i > 0 above
     hi = min(p[i] / m[i] for i in (0, 1))                       # delta_i < 0 above
     if not lo < hi:
-        raise node.fail("a PID whose surge and sway gains admit commuting Delta1, Delta2 (no alpha with "
-                        "c_i > 0 and delta_i > 0)", f"alpha range ({lo:.4g}, {hi:.4g}) empty")
+        raise LawError(None, "a PID whose surge and sway gains admit commuting Delta1, Delta2 (no alpha with "
+                       "c_i > 0 and delta_i > 0)", f"alpha range ({lo:.4g}, {hi:.4g}) empty")
     from scipy.optimize import brentq
 
     grid = np.geomspace(lo * (1 + 1e-12), hi, MATCH_GRID)
@@ -314,19 +302,19 @@ def match_pid(M: np.ndarray, D_L: np.ndarray, Ki_pid: np.ndarray, Kp_pid: np.nda
             if best is None or rho > best[0]:
                 best = (rho, a, c, d)
     if best is None:
-        raise node.fail("a PID whose surge and sway gains admit commuting Delta1, Delta2 with C12 > 0 "
-                        "(give 'parameters' instead)", f"no valid root among {len(roots)} candidate(s)")
+        raise LawError(None, "a PID whose surge and sway gains admit commuting Delta1, Delta2 with C12 > 0 "
+                       "(give 'parameters' instead)", f"no valid root among {len(roots)} candidate(s)")
     rho, a, c, d = best
     c3 = rho
     g3 = n[2] - m[2] * (c3 + lam[2])
     if not g3 > 0:
-        raise node.fail("a yaw damping rate (D_L + Kd)_33 / M_33 above C12_33 + Lambda_33",
-                        f"C12_33 = {c3:.4g}, Lambda_33 = {lam[2]:.4g}, rate {w[2]:.4g}")
+        raise LawError(None, "a yaw damping rate (D_L + Kd)_33 / M_33 above C12_33 + Lambda_33",
+                       f"C12_33 = {c3:.4g}, Lambda_33 = {lam[2]:.4g}, rate {w[2]:.4g}")
     a3 = k[2] / g3
     d3 = delta_of(a3, 2, c3)
     if not d3 > 0:
-        raise node.fail("a PID whose yaw gains admit Delta2_33 > 0 with C12_33 = min surge/sway rate "
-                        "(give 'parameters' instead)", f"Delta2_33 = {d3:.6g}")
+        raise LawError(None, "a PID whose yaw gains admit Delta2_33 > 0 with C12_33 = min surge/sway rate "
+                       "(give 'parameters' instead)", f"Delta2_33 = {d3:.6g}")
     Delta2 = np.diag([d, d, d3])
     A = np.diag([a, a, a3])
     C12 = np.diag([c[0], c[1], c3])

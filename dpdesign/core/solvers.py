@@ -98,11 +98,17 @@ _SOLVER_OPTIONS = {
 _PACKAGES = {"CLARABEL": "clarabel", "SCS": "scs"}
 
 
-def solver_version(name: str) -> str:
+def package_version(name: str) -> str:
+    """The installed version of a distribution, for provenance records."""
     try:
-        return metadata.version(_PACKAGES.get(name, name.lower()))
+        return metadata.version(name)
     except metadata.PackageNotFoundError:  # pragma: no cover - depends on install
         return "unknown"
+
+
+def solver_version(name: str) -> str:
+    """The installed version of a solver (``CLARABEL``, ``SCS``) or package."""
+    return package_version(_PACKAGES.get(name, name.lower()))
 
 
 @dataclass
@@ -114,10 +120,6 @@ class SolveOutcome:
     status: str
     value: float | None
     error: str | None = None
-
-    @property
-    def outcome(self) -> SolverStatus:
-        return SolverStatus.of(self.status)
 
     @property
     def solved(self) -> bool:

@@ -255,20 +255,29 @@ class Node:
                          for i, r in enumerate(v)])
 
 
-def check_symmetric_pd(node: Node, A: np.ndarray, what: str, rtol: float = 1e-9,
-                       definite: bool = True) -> None:
-    """Refuse a matrix that is not symmetric (to ``rtol``) or not positive (semi)definite."""
+def symmetric_pd_violation(A: np.ndarray, what: str, rtol: float = 1e-9,
+                           definite: bool = True) -> tuple[str, str] | None:
+    """(expected, found) when ``A`` is not symmetric (to ``rtol``) or not positive (semi)definite,
+    else None."""
     scale = max(np.max(np.abs(A)), 1e-300)
     asym = np.max(np.abs(A - A.T)) / scale
     if asym > rtol:
         i, j = np.unravel_index(np.argmax(np.abs(A - A.T)), A.shape)
-        raise node.fail(f"{what} to be symmetric",
-                        f"entry [{i}][{j}] = {A[i, j]:g} but [{j}][{i}] = {A[j, i]:g}")
+        return f"{what} to be symmetric", f"entry [{i}][{j}] = {A[i, j]:g} but [{j}][{i}] = {A[j, i]:g}"
     eig = np.linalg.eigvalsh(0.5 * (A + A.T))
     if definite and eig[0] <= 1e-12 * scale:
-        raise node.fail(f"{what} to be positive definite", f"smallest eigenvalue {eig[0]:.6g}")
+        return f"{what} to be positive definite", f"smallest eigenvalue {eig[0]:.6g}"
     if not definite and eig[0] < -1e-12 * scale:
-        raise node.fail(f"{what} to be positive semidefinite", f"smallest eigenvalue {eig[0]:.6g}")
+        return f"{what} to be positive semidefinite", f"smallest eigenvalue {eig[0]:.6g}"
+    return None
+
+
+def check_symmetric_pd(node: Node, A: np.ndarray, what: str, rtol: float = 1e-9,
+                       definite: bool = True) -> None:
+    """Refuse (naming ``node``) a matrix that is not symmetric or not positive (semi)definite."""
+    violation = symmetric_pd_violation(A, what, rtol, definite)
+    if violation is not None:
+        raise node.fail(*violation)
 
 
 def resolve_relative(base_file: str | Path, ref: str) -> Path:
@@ -295,6 +304,11 @@ def design_name(root: Node, what: str = "design") -> str:
     if not name or any(c in name for c in "/\\ "):
         raise root["name"].fail(f"a {what} name without spaces or slashes")
     return name
+
+
+def description_of(root: Node) -> str:
+    """The optional free-text ``description`` key ("" when absent)."""
+    return root["description"].string() if root.has("description") else ""
 
 
 def referenced_file(root: Node, key: str, base_file: str | Path, what: str) -> Path:

@@ -11,9 +11,8 @@ Keys and units of a ``pole-placement`` spec:
 ``name``                            design name (gain file name stem)
 ``description``                     free text (optional)
 ``vessel``                          path of the vessel spec, relative to this file
-``method``                          ``pole-placement`` (5.4.2); ``backstepping`` (5.5, keys in
-                                    :mod:`dpdesign.control.backstepping`); ``lmi`` (5.3.2, keys in
-                                    :mod:`dpdesign.files.lmi_spec`)
+``method``                          ``pole-placement`` (5.4.2); ``backstepping`` (5.5, keys
+                                    below); ``lmi`` (5.3.2, keys in :mod:`dpdesign.files.lmi_spec`)
 ``tuning.Omega_rad_s``              diagonal of Omega (5.62), natural frequencies, rad/s
 ``tuning.Lambda``                   diagonal of Lambda (5.63), relative damping, -
 ``tuning.Ki``                       absolute integral gain (6.3): list of 3 (diagonal) or 3x3,
@@ -31,11 +30,38 @@ Keys and units of a ``pole-placement`` spec:
 ``analysis.channels``               list of {input, output} for the norm table (default: per
                                     DOF w -> position and w -> tau)
 ==================================  ===============================================================
+
+Keys of a ``backstepping`` spec (``schema: dpdesign.controller/1``, ``method: backstepping``; thesis
+5.5, the law and the matching rule in :mod:`dpdesign.control.backstepping`; units SI, rows
+surge, sway, yaw):
+
+==============================  ===================================================================
+``schema``, ``name``            ``dpdesign.controller/1``; design name (gain file stem)
+``description``                 free text (optional)
+``vessel``                      vessel spec path relative to this file (M, D_L; G must be zero)
+``method``                      ``backstepping``
+``parameters``                  the design parameters directly (exactly one of ``parameters``
+                                and ``match``):
+``  .Delta1``                   diagonal of Delta1 (3 numbers, first two equal), N/(m s^2)
+``  .Delta2``                   diagonal of Delta2 (3 numbers, first two equal), N/m
+``  .C12``                      diagonal (3 numbers) or 3x3 matrix, 1/s
+``  .C2``                       diagonal (3 numbers) or 3x3 matrix, N s/m
+``  .Lambda``                   diagonal of Lambda (3 numbers, first two equal), integrator leak 1/s
+``match``                       derive the parameters from a commutating PID (the matching rule
+                                of :mod:`dpdesign.control.backstepping`):
+``  .pid_spec``                 path of a ``pole-placement`` spec without acceleration feedback
+                                on the same vessel, relative to this file
+``  .Lambda``                   diagonal of Lambda as above (the leak is not in the PID; not the
+                                PID spec's ``tuning.Lambda``, the relative damping of (5.63))
+``analysis``                    as for pole placement (``rmax_rtol``, ``channels``), applied to
+                                the r = 0 linearisation
+==============================  ===================================================================
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Callable, Mapping
 
 import numpy as np
 
@@ -45,6 +71,7 @@ from dpdesign.control.backstepping import (
     PARAMETERS,
     BacksteppingLaw,
     BacksteppingSpec,
+    LawError,
     Match,
     match_pid,
     relative_mismatch,
@@ -55,7 +82,7 @@ from dpdesign.control.closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, Acce
 from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, Tuning
 from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
-from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, referenced_file
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
 from dpdesign.files.reader import SpecReader
 
 CONTROLLER_SCHEMA = "dpdesign.controller/1"
@@ -118,10 +145,6 @@ def parse_analysis(root: Node) -> AnalysisSettings:
     return AnalysisSettings(rtol, channels)
 
 
-def _description(root: Node) -> str:
-    return root["description"].string() if root.has("description") else ""
-
-
 def parse_pole_placement(loaded: Loaded, reader: SpecReader) -> PolePlacementSpec:
     """A ``method: pole-placement`` spec (keys in the module docstring)."""
     path = loaded.path
@@ -168,7 +191,7 @@ def parse_pole_placement(loaded: Loaded, reader: SpecReader) -> PolePlacementSpe
         filt = AccelerationFilter.none()
         Ka = np.zeros((3, 0))
 
-    spec = PolePlacementSpec(name=name, description=_description(root), vessel=vessel,
+    spec = PolePlacementSpec(name=name, description=description_of(root), vessel=vessel,
                              tuning=Tuning(Omega, Lambda, Ki, Ki_bar, gamma), Ka=Ka, filter=filt,
                              analysis=parse_analysis(root), path=Path(path), sha256=loaded.sha256)
     ev = np.linalg.eigvals(spec.M_a).real
@@ -176,6 +199,18 @@ def parse_pole_placement(loaded: Loaded, reader: SpecReader) -> PolePlacementSpe
         raise root["acceleration_feedback"].fail("acceleration gains that keep the virtual mass "
                                                  "M_a = M + Ka H_f(0) Pi positive", f"eigenvalues {ev.tolist()}")
     return spec
+
+
+def checked_law(build: Callable[[], BacksteppingLaw], blame: Mapping[str | None, Node]) -> BacksteppingLaw:
+    """The law ``build()`` gives, validated against Theorem 5.5; a
+    :class:`~dpdesign.control.backstepping.LawError` is reported at the key ``blame`` gives for
+    its parameter."""
+    try:
+        law = build()
+        validate_law(law)
+        return law
+    except LawError as exc:
+        raise blame[exc.parameter].fail(exc.expected, exc.found) from None
 
 
 def _diag3(node: Node, units: str, equal12: str | None) -> np.ndarray:
@@ -206,14 +241,14 @@ def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
     match = None
     if root.has("parameters"):
         pn = root["parameters"].mapping(PARAMETERS, PARAMETERS)
-        law = BacksteppingLaw(
+        given = BacksteppingLaw(
             Delta1=_diag3(pn["Delta1"], "N/(m s^2)", "(5.77): Delta1 commutes with R(psi)"),
             Delta2=_diag3(pn["Delta2"], "N/m", "Theorem 5.5: Delta2 commutes with R(psi)"),
             C12=diag_or_matrix(pn["C12"], "1/s"),
             C2=diag_or_matrix(pn["C2"], "N s/m"),
             Lambda=_diag3(pn["Lambda"], "1/s", "(B.53): Delta1 Lambda commutes with R(psi)"),
             M=M.copy(), D_L=D_L.copy())
-        validate_law(law, {k: pn[k] for k in PARAMETERS})
+        law = checked_law(lambda: given, {k: pn[k] for k in PARAMETERS})
     else:
         mn = root["match"].mapping(["pid_spec", "Lambda"], ["pid_spec", "Lambda"])
         Lambda = _diag3(mn["Lambda"], "1/s", "(B.53): Delta1 Lambda commutes with R(psi)")
@@ -222,7 +257,7 @@ def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
         if pid_kind != POLE_PLACEMENT_METHOD:
             raise mn["pid_spec"].fail("a 'method: pole-placement' spec", f"method {pid_kind!r}")
         pid = design_pole_placement(reader.parsed(pid_path, lambda ld: parse_pole_placement(ld, reader),
-                                                  kind="controller spec"))
+                                                  role="design", kind="controller spec"))
         if pid.Ka.size:
             raise mn["pid_spec"].fail("a commutating PID without acceleration_feedback (the backstepping law "
                                       "has no Ka)", f"Ka of shape {pid.Ka.shape}")
@@ -230,10 +265,10 @@ def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
             if not np.allclose(mine, theirs, rtol=1e-12, atol=0.0):
                 raise mn["pid_spec"].fail(f"a PID designed for the same vessel model ({key} of {vessel.source})",
                                           f"{key} = {theirs.tolist()}")
-        law = match_pid(M, D_L, pid.Ki, pid.Kp, pid.Kd, Lambda, mn)
-        validate_law(law, {"Delta1": mn, "Delta2": mn, "C12": mn, "C2": mn, "Lambda": mn["Lambda"]})
+        law = checked_law(lambda: match_pid(M, D_L, pid.Ki, pid.Kp, pid.Kd, Lambda),
+                          {None: mn, "Delta1": mn, "Delta2": mn, "C12": mn, "C2": mn, "Lambda": mn["Lambda"]})
         match = Match(pid_path, mn["pid_spec"].string(), pid.name, pid.Ki, pid.Kp, pid.Kd,
                       {"Ki": relative_mismatch(law.Ki(0.0), pid.Ki), "Kp": relative_mismatch(law.Kp(0.0), pid.Kp),
                        "Kd": relative_mismatch(law.Kd, pid.Kd)})
-    return BacksteppingSpec(name=name, description=_description(root), vessel=vessel, law=law, match=match,
+    return BacksteppingSpec(name=name, description=description_of(root), vessel=vessel, law=law, match=match,
                             analysis=parse_analysis(root), path=Path(path), sha256=loaded.sha256)

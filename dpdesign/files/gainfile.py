@@ -21,13 +21,13 @@ document of its own (:func:`lti_document`).
 
 from __future__ import annotations
 
-import platform
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from dpdesign import __version__
+from dpdesign.certify.rmax import DEFAULT_RTOL
 from dpdesign.control.analysis import Analysis
 from dpdesign.control.backstepping import CONTROL_LAW as BACKSTEPPING_LAW
 from dpdesign.control.backstepping import (
@@ -38,7 +38,6 @@ from dpdesign.control.backstepping import (
     BacksteppingDesign,
     BacksteppingLaw,
     relative_mismatch,
-    validate_law,
 )
 from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.backstepping import UNITS as BACKSTEPPING_UNITS
@@ -50,8 +49,9 @@ from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, display_path, expect_schema, load_yaml
+from dpdesign.files.controller_spec import checked_law
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, ObserverGainFile, observer_gain_file
-from dpdesign.files.serialise import dump_gain_document, mat, package_version, plain
+from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
 
 GAINS_SCHEMA = "dpdesign.gains/1"
 
@@ -130,9 +130,7 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
             "vessel_sha256": design.vessel.sha256,
             "dpdesign_version": __version__,
             "solver": r.solver, "solver_version": r.solver_version,
-            "python": platform.python_version(),
-            "numpy": package_version("numpy"), "scipy": package_version("scipy"), "cvxpy": package_version("cvxpy"),
-            "clarabel": package_version("clarabel"),
+            **software_versions(),
         },
     }
     return doc
@@ -169,8 +167,8 @@ def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarra
     if n_a:
         raise node.fail("no acceleration feedback (acceleration_filter.n_a = 0) for a backstepping law",
                         f"n_a = {n_a}")
-    law = BacksteppingLaw(mats["Delta1"], mats["Delta2"], mats["C12"], mats["C2"], mats["Lambda"], M, mats["D_L"])
-    validate_law(law, {k: node[k] for k in PARAMETERS})
+    law = checked_law(lambda: BacksteppingLaw(mats["Delta1"], mats["Delta2"], mats["C12"], mats["C2"], mats["Lambda"],
+                                              M, mats["D_L"]), {k: node[k] for k in PARAMETERS})
     for key, mine, stored in (("Ki", law.Ki(0.0), Ki), ("Kp", law.Kp(0.0), Kp), ("Kd", law.Kd, Kd)):
         if relative_mismatch(mine, stored) > GAIN_CONSISTENCY_RTOL:
             raise node.fail(f"parameters whose r = 0 gain (5.89)-(5.91) equals gains.{key}",
@@ -220,9 +218,8 @@ def dp_lmi_document(d: DpLmiDesign) -> dict:
 
 def lti_document(d: LtiLmiDesign) -> dict:
     """A ``kind: lti-plant`` design u = -K x: the plant, K, the closed loop and the ``lmi`` block."""
-    spec, r = d.spec, d.result
+    spec, r, cl = d.spec, d.result, d.closed_loop
     plant = spec.plant
-    cl = plant.closed_loop(r.K)
     doc = {
         "schema": GAINS_SCHEMA, "kind": LTI_KIND, "name": spec.name,
         "description": spec.description,
@@ -236,9 +233,7 @@ def lti_document(d: LtiLmiDesign) -> dict:
                         "poles": [[float(p.real), float(p.imag)] for p in r.poles]},
         "lmi": lmi_section(r),
         "provenance": {"spec": str(spec.path), "spec_sha256": spec.sha256, "dpdesign_version": __version__,
-                       "solver": r.solver, "solver_version": r.solver_version, "python": platform.python_version(),
-                       "numpy": package_version("numpy"), "scipy": package_version("scipy"),
-                       "cvxpy": package_version("cvxpy"), "clarabel": package_version("clarabel")},
+                       "solver": r.solver, "solver_version": r.solver_version, **software_versions()},
     }
     return plain(doc)
 
@@ -317,7 +312,7 @@ def gain_file(loaded: Loaded) -> GainFile:
         if g.has("Ka") and g["Ka"].value not in ([], None):
             raise g["Ka"].fail("an empty Ka for a design without acceleration feedback (n_a = 0)")
         filt, Ka = AccelerationFilter.none(), np.zeros((3, 0))
-    rtol = 1e-3
+    rtol = DEFAULT_RTOL
     if root.has("rmax") and root["rmax"].has("rtol"):
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)

@@ -38,7 +38,7 @@ from dpdesign.control.lmi.design import LTI_KIND, METHOD, DpLmiSpec, LtiPlantSpe
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import disk, half_plane, horizontal_strip, min_damping, sector, vertical_strip
-from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, referenced_file
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
 from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_analysis, parse_measured_filter
 from dpdesign.files.reader import SpecReader
 
@@ -135,7 +135,8 @@ def load_lti_plant(root: Node) -> LtiPlant:
     D_zu = root["D_zu"].matrix(nz, m)
     D_zw = root["D_zw"].matrix(nz, p) if root.has("D_zw") else np.zeros((nz, p))
     if root.has("C_2") != root.has("D_2u"):
-        raise root.fail("both or neither of the keys 'C_2' and 'D_2u'", "only " + ("C_2" if root.has("C_2") else "D_2u"))
+        raise root.fail("both or neither of the keys 'C_2' and 'D_2u'",
+                        "only " + ("C_2" if root.has("C_2") else "D_2u"))
     C_2 = root["C_2"].matrix(cols=n) if root.has("C_2") else None
     D_2u = root["D_2u"].matrix(C_2.shape[0], m) if C_2 is not None else None
     S = root["S_T"].matrix(n, n) if root.has("S_T") else None
@@ -156,7 +157,7 @@ def parse_lti_plant_spec(loaded: Loaded) -> LtiPlantSpec:
         raise design.fail("a separate H2 output (C_2, D_2u): the H2 norm with the feed-through D_zw != 0 is "
                           "infinite", "an H2 objective or bound with D_zw != 0 and no C_2")
     return LtiPlantSpec(name=root["name"].string(),
-                        description=root["description"].string() if root.has("description") else "",
+                        description=description_of(root),
                         plant=plant, goals=goals, path=loaded.path, sha256=loaded.sha256)
 
 
@@ -186,6 +187,6 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     goals = parse_design(root["design"], True)
     if goals.uses_hinf and hinf_w is None:
         raise perf.fail("a 'hinf' output mapping for an H-inf objective or bound", "none", key="performance.hinf")
-    return DpLmiSpec(name=name, description=root["description"].string() if root.has("description") else "",
+    return DpLmiSpec(name=name, description=description_of(root),
                      vessel=vessel, filter=filt, disturbances=dist, hinf_weights=hinf_w, h2_weights=h2_w,
                      goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign import __version__
-from dpdesign.certify.rmax import CertificateCheck, RmaxResult, check_certificate
+from dpdesign.certify.rmax import DEFAULT_RTOL, CertificateCheck, RmaxResult, check_certificate
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import solver_version
 from dpdesign.core.validate import Loaded, Node, display_path, expect_schema, load_yaml
@@ -136,5 +136,5 @@ def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
     M, D = v["M"].matrix(3, 3), v["D"].matrix(3, 3)
     G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
     limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
-    rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1) if root["rmax"].has("rtol") else 1e-3
+    rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1) if root["rmax"].has("rtol") else DEFAULT_RTOL
     return ObserverGainFile(Path(path), loaded.data, name, mats, M, D, G, limit, rtol, chk)

@@ -30,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, load_yaml, referenced_file
+from dpdesign.certify.rmax import DEFAULT_RTOL
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, referenced_file
 from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.spectra import JonswapFit, fit_jonswap
 from dpdesign.observer.assumptions import AssumptionError
@@ -155,7 +156,7 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
     elif np.any(np.diag(np.linalg.inv(vessel.M) @ vessel.D) + Tb_inv <= 0):
         raise root.fail("free_gains.omega_b_rad_s (the default w_b = (d + 1/T_b)/2 is zero for a DOF without "
                         "damping and with an infinite bias time constant)", "no free_gains", key="free_gains")
-    rtol = 1e-3
+    rtol = DEFAULT_RTOL
     if root.has("analysis"):
         an = root["analysis"].mapping(["rmax_rtol"])
         if an.has("rmax_rtol"):
@@ -176,13 +177,15 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
                 raise co["yaw_rate_range_deg_s"].fail("[min, max] with min <= max", f"{rr.tolist()}")
             rng = (float(np.deg2rad(rr[0])), float(np.deg2rad(rr[1])))
         consistent = ConsistentSpec(tbi, aw, rng)
-    return ObserverSpec(name=name, description=root["description"].string() if root.has("description") else "",
+    return ObserverSpec(name=name, description=description_of(root),
                         path=Path(path), sha256=loaded.sha256, vessel=vessel, sea_state=sea, sensors=sensors,
                         Tb_inv=Tb_inv, position=position, velocity=velocity, acceleration=acceleration,
                         omega_b=omega_b, rmax_rtol=rtol, consistent=consistent)
 
 
-def observer_matrices_from_spec(path) -> ObserverMatrices:
+def observer_matrices_from_spec(path, reader: SpecReader | None = None) -> ObserverMatrices:
     """Design the simplified observer of an observer spec (4.4) and wrap its state space."""
-    spec = load_observer_spec(path)
+    reader = reader or SpecReader()
+    spec = reader.parsed(path, lambda loaded: parse_observer_spec(loaded, reader), role="design",
+                         kind="observer spec")
     return observer_matrices_from_system(design_observer(spec).system, spec.name)

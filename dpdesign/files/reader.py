@@ -19,7 +19,7 @@ class SpecReader:
 
     def __init__(self) -> None:
         self._loaded: dict[Path, Loaded] = {}
-        self._parsed: dict[Path, object] = {}
+        self._parsed: dict[tuple[Path, str], object] = {}
 
     def load(self, path: str | Path, kind: str = "spec") -> Loaded:
         """The parsed YAML mapping of ``path`` (``kind`` names the file in error messages)."""
@@ -28,9 +28,11 @@ class SpecReader:
             self._loaded[key] = load_yaml(path, kind=kind)
         return self._loaded[key]
 
-    def parsed(self, path: str | Path, parse: Callable[[Loaded], T], kind: str = "spec") -> T:
-        """``parse`` of the document at ``path``, parsed once."""
-        key = Path(path).resolve()
+    def parsed(self, path: str | Path, parse: Callable[[Loaded], T], role: str, kind: str = "spec") -> T:
+        """``parse`` of the document at ``path``, parsed once for its ``role`` ("vessel" or
+        "design": a file named as a vessel is parsed as one even when a design spec of the same
+        command is that file, and the other way round, so each is refused by its own parser)."""
+        key = (Path(path).resolve(), role)
         if key not in self._parsed:
             self._parsed[key] = parse(self.load(path, kind))
         return self._parsed[key]  # type: ignore[return-value]
@@ -40,4 +42,4 @@ class SpecReader:
         from dpdesign.files.vessel_spec import vessel_from_node
 
         return self.parsed(path, lambda loaded: vessel_from_node(Node(loaded.data, str(path)), loaded),
-                           kind="vessel spec")
+                           role="vessel", kind="vessel spec")

@@ -21,7 +21,8 @@ Keys (SI units; angles in degrees where the key says ``deg``):
 ``drift``               optional: ``coefficient_N_per_m2`` [surge, sway, yaw] (constant) or
                         ``omega_rad_s`` list with ``coefficient_N_per_m2`` rows (:mod:`dpdesign.modelling.environment`)
 ``current``             optional: ``speed_m_s``, ``direction_deg`` (Earth-fixed, towards)
-``wind``                optional: keys of :class:`~.drift.Wind` (direction in ``direction_deg``)
+``wind``                optional: keys of :class:`~dpdesign.modelling.environment.Wind` (direction
+                        in ``direction_deg``)
 ``sensors``             ``position`` {``rate_hz``, ``noise_std`` [m, m, deg], ``delay_s``};
                         ``imu`` {``acc_noise_std``, ``acc_bias`` [x, y], ``gyro_noise_std_deg_s``,
                         ``compensator`` (none/static/dynamic), ``T_lp_s``, ``k_c``, ``delay_s``}
@@ -48,7 +49,7 @@ import numpy as np
 from dpdesign.allocation.force import SECTOR_LAYOUTS
 from dpdesign.control.reference import SetPoint
 from dpdesign.core.errors import SpecError
-from dpdesign.core.validate import Loaded, Node, design_name, expect_schema, load_yaml, resolve_relative
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, resolve_relative
 from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.reader import SpecReader
@@ -194,7 +195,7 @@ def _sensors(s: Node | None, h: float) -> Sensors:
                    imu=_imu(s["imu"]) if s.has("imu") else ImuSpec())
 
 
-def _estimator(e: Node | None, f: str) -> EstimatorSettings:
+def _estimator(e: Node | None, f: str, reader: SpecReader) -> EstimatorSettings:
     """The observer (designed from its spec, or read from its verified gain file) is built here,
     once, for every run of the scenario."""
     if e is None:
@@ -213,7 +214,7 @@ def _estimator(e: Node | None, f: str) -> EstimatorSettings:
         raise e.fail("exactly one of observer_spec or observer_gains for estimator type 'observer'")
     if e.has("observer_spec"):
         ospec = _path(e["observer_spec"], f)
-        return EstimatorSettings(kind=est, observer=observer_matrices_from_spec(ospec), observer_spec=ospec,
+        return EstimatorSettings(kind=est, observer=observer_matrices_from_spec(ospec, reader), observer_spec=ospec,
                                  thrust_input=thrust_in)
     ogains = _path(e["observer_gains"], f)
     return EstimatorSettings(kind=est, observer=load_observer_gain_file(ogains).state_space, observer_gains=ogains,
@@ -312,7 +313,7 @@ def parse_scenario(loaded: Loaded, reader: SpecReader) -> Scenario:
         name=name, path=Path(loaded.path), vessel=vessel, duration_s=T, analysis_start_s=t0, timing=timing,
         plant=plant, waves=waves, drift=_drift(root.get("drift"), waves), current=_current(root.get("current")),
         wind=_wind(root.get("wind")), sensors=_sensors(root.get("sensors"), timing.step_s),
-        estimator=_estimator(root.get("estimator"), f), controller=_controller(root.get("controller")),
+        estimator=_estimator(root.get("estimator"), f, reader), controller=_controller(root.get("controller")),
         reference=_reference(root.get("reference")), allocation=_allocation(root.get("allocation"), vessel, f),
         output=_output(root.get("output")),
-        description=root["description"].string() if root.has("description") else "", sha256=loaded.sha256)
+        description=description_of(root), sha256=loaded.sha256)

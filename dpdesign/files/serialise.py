@@ -4,11 +4,13 @@ provenance.  No file I/O (writing is :mod:`dpdesign.core.atomic`)."""
 
 from __future__ import annotations
 
+import platform
 from enum import Enum
-from importlib import metadata
 
 import numpy as np
 import yaml
+
+from dpdesign.core.solvers import package_version
 
 
 def mat(a: np.ndarray) -> list:
@@ -16,12 +18,11 @@ def mat(a: np.ndarray) -> list:
     return [[float(x) for x in row] for row in np.atleast_2d(a)] if np.size(a) else []
 
 
-def package_version(name: str) -> str:
-    """The installed version of a distribution, for provenance records."""
-    try:
-        return metadata.version(name)
-    except metadata.PackageNotFoundError:  # pragma: no cover
-        return "unknown"
+def software_versions() -> dict[str, str]:
+    """Python and the numerical packages a design depends on, for a gain file's provenance."""
+    return {"python": platform.python_version(), "numpy": package_version("numpy"),
+            "scipy": package_version("scipy"), "cvxpy": package_version("cvxpy"),
+            "clarabel": package_version("clarabel")}
 
 
 def plain(obj):

@@ -43,4 +43,4 @@ def read_spec(path: str | Path, reader: SpecReader | None = None) -> DesignSpec:
             return parse_backstepping(loaded, reader)
         return parse_pole_placement(loaded, reader)
 
-    return reader.parsed(path, parse)
+    return reader.parsed(path, parse, role="design")

@@ -52,7 +52,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, expect_schema, load_yaml
+from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml
 from dpdesign.modelling.vessel import (
     ADDED_MASS_KEYS,
     DAMPING_KEYS,
@@ -124,7 +124,7 @@ def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
         yaw_rate_limit_deg_s=root["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s"),
         thrusters=thrusters,
         length_m=root["length_m"].number(positive=True, units="m") if root.has("length_m") else None,
-        description=root["description"].string() if root.has("description") else "",
+        description=description_of(root),
         source=loaded.path if loaded else None,
         sha256=loaded.sha256 if loaded else "",
         truth_model=truth,

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.certify.bracket import bracket_end_of
+from dpdesign.certify.bracket import BracketEnd, bracket_end_of
 from dpdesign.control.lmi.regions import RegionPiece, check_poles
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import Certification
@@ -223,4 +223,15 @@ def compare_any(golden: dict, current: dict) -> list[Comparison]:
 
 
 def load_golden(path: Path) -> dict:
-    return load_yaml(path, error=GainFileError, kind="golden gain file").data
+    """A golden gain file's document; its r_max bracket end must be one dpdesign writes."""
+    doc = load_yaml(path, error=GainFileError, kind="golden gain file").data
+    rmax = doc.get("rmax")
+    if isinstance(rmax, dict):
+        try:
+            bracket_end_of(rmax)
+        except ValueError:
+            key = "rmax.upper_end" if rmax.get("upper_end") is not None else "rmax.upper_reason"
+            found = rmax.get("upper_end") if rmax.get("upper_end") is not None else rmax.get("upper_reason")
+            raise GainFileError(str(path), key, f"one of {[e.value for e in BracketEnd]} (or its prose)",
+                                repr(found)) from None
+    return doc

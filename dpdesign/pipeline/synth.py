@@ -20,6 +20,7 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, desig
 from dpdesign.control.lmi.plant import DpPlant
 from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
+from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
 from dpdesign.files.observer_gains import observer_document
 from dpdesign.files.reader import SpecReader
@@ -48,7 +49,7 @@ class SynthResult:
             "name": self.design.name,
             "spec": str(self.spec),
             "method": self.design.method,
-            "status": "certified",
+            "status": Certification.CERTIFIED,
             "K": [[float(x) for x in row] for row in self.design.closed_loop.K],
             "states": self.design.closed_loop.state_names,
             "rmax_rad_s": r.rmax_rad_s,
@@ -141,7 +142,8 @@ class ObserverSynth:
     def summary(self) -> dict:
         d = self.document
         r = self.inner.rmax
-        return plain({"name": self.name, "spec": str(self.inner.spec.path), "kind": "observer", "status": "certified",
+        return plain({"name": self.name, "spec": str(self.inner.spec.path), "kind": "observer",
+                      "status": Certification.CERTIFIED,
                       "gains": d.get("gains"), "rmax_rad_s": r.rmax_rad_s, "rmax_deg_s": r.rmax_deg_s,
                       "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
                       "structured_P": (d.get("consistent_observer") or {}).get("structured_P", {}).get("status")})

@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from dpdesign.certify.norms import channel_norms
 from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
 from dpdesign.control.analysis import Analysis
@@ -17,6 +19,7 @@ from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
+from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesizer
 from dpdesign.core.errors import NotCertifiedError, SpecError
 from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.vessel import Vessel
@@ -50,8 +53,11 @@ class DpLmiSpec(TypedSpec):
 
 @dataclass
 class LtiLmiDesign:
+    """The LMI design u = -K x of an LTI plant with its closed loop (5.30): A, B, C, D, C2."""
+
     spec: LtiPlantSpec
-    result: object  # LmiResult
+    result: LmiResult
+    closed_loop: dict[str, np.ndarray]
 
 
 @dataclass
@@ -59,18 +65,16 @@ class DpLmiDesign:
     """The LMI design of a DP plant, with the same analysis as every commutating design."""
 
     spec: DpLmiSpec
-    result: object  # LmiResult
+    result: LmiResult
     dp: DpPlant
     design: Design
     analysis: Analysis
     norm_notes: list[str] = field(default_factory=list)
 
 
-def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None):
+def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None) -> LmiResult:
     """:class:`~.synthesis.LmiSynthesizer` for the plant and goals (a goal the plant cannot pose
     is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError."""
-    from dpdesign.control.lmi.synthesis import LmiSynthesizer
-
     try:
         syn = LmiSynthesizer(plant, goals, rmax_rtol=rtol)
     except ValueError as exc:
@@ -79,7 +83,8 @@ def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Pat
 
 
 def design_lti_lmi(spec: LtiPlantSpec) -> LtiLmiDesign:
-    return LtiLmiDesign(spec, synthesize_goals(spec.plant, spec.goals, DEFAULT_RTOL, spec.path))
+    r = synthesize_goals(spec.plant, spec.goals, DEFAULT_RTOL, spec.path)
+    return LtiLmiDesign(spec, r, spec.plant.closed_loop(r.K))
 
 
 def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:

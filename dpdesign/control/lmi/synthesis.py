@@ -98,10 +98,6 @@ class Attempt:
     note: str = ""
     interface: str = "cvxpy"
 
-    @property
-    def outcome(self) -> SolverStatus:
-        return SolverStatus.of(self.status)
-
     def as_dict(self) -> dict:
         return {"groups": list(self.groups), "solver": self.solver, "interface": self.interface,
                 "scaling": self.scaling, "status": self.status, "error": self.error,
@@ -198,7 +194,8 @@ class LmiSynthesizer:
         self.scalings = [choose_scaling(plant, scale)]
         if scale:
             self.scalings.append(identity_scaling(plant))
-        self._scaled = [s.scale_plant(plant) for s in self.scalings]
+        #: the plant in each of the coordinates of ``scalings``
+        self.scaled = [s.scale_plant(plant) for s in self.scalings]
         # the scalings are diagonal, so they keep the sparsity pattern and the signature
         self.signature = mirror_signature(plant) if symmetry else None
         self.direct = bool(direct) and ("CLARABEL" in self.solvers or self.large)
@@ -211,21 +208,23 @@ class LmiSynthesizer:
         self.attempts: list[Attempt] = []
 
     # -- problem cache ---------------------------------------------------------------
-    def _problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy"):
+    def problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy"):
+        """(variables, problem) of the constraint ``groups`` and ``objective`` in the coordinates of
+        scaling ``k``, ``interface`` "direct" or "cvxpy"; built once, then re-used."""
         key = (k, groups, objective, interface)
         if key not in self._problems:
             goals = replace(self.goals, objective=objective)
             if interface == "direct":
                 use_hinf = objective == "hinf" or "hinf_bound" in groups
                 use_h2 = objective == "h2" or "h2_bound" in groups
-                prob = DirectLmiProblem(self._scaled[k], goals, groups, self.eps, self.signature,
+                prob = DirectLmiProblem(self.scaled[k], goals, groups, self.eps, self.signature,
                                         hinf_form(use_hinf, use_h2), settings=self.clarabel_settings,
                                         scs_settings=self.scs_settings)
                 self._problems[key] = (prob.variables, prob)
             else:
                 import cvxpy as cp
 
-                v, cons, obj = build_constraints(self._scaled[k], goals, groups, self.eps)
+                v, cons, obj = build_constraints(self.scaled[k], goals, groups, self.eps)
                 self._problems[key] = (v, cp.Problem(obj, cons))
         return self._problems[key]
 
@@ -256,7 +255,7 @@ class LmiSynthesizer:
         solver = solver or self.solvers[0]
         if interface is None:
             interface = "direct" if (self._direct_for(solver)) else "cvxpy"
-        v, prob = self._problem(k, groups, objective, interface)
+        v, prob = self.problem(k, groups, objective, interface)
         self._set(v, k, {**self._values(), **(values or {})})
         t0 = time.perf_counter()
         if self.large and solver == "SCS" and interface == "cvxpy":
@@ -332,7 +331,7 @@ class LmiSynthesizer:
             if isinstance(res, str):
                 problems.append(f"{where}: {res}")
                 self.attempts[-1].note = res
-                if self.large and iface == "direct" and getattr(self._problem(k, groups, self.goals.objective,
+                if self.large and iface == "direct" and getattr(self.problem(k, groups, self.goals.objective,
                                                                               iface)[1], "hit_time_limit", False):
                     problems.append("SCS time limit reached; no further attempts")
                     break
@@ -365,7 +364,7 @@ class LmiSynthesizer:
     def _decode_and_check(self, v, k: int, groups, solver: str, status: str):
         if v.X.value is None or v.Y.value is None:
             return "solver returned no solution"
-        ps = self._scaled[k]
+        ps = self.scaled[k]
         sc = self.scalings[k]
         Xs = 0.5 * (v.X.value + v.X.value.T)
         Ys = np.array(v.Y.value)
@@ -538,7 +537,7 @@ class LmiSynthesizer:
     def _uncontrollable_modes(self) -> list[complex]:
         """Eigenvalues lambda of A with rank [A - lambda I, B_u] < n (PBH test in the scaled
         coordinates, numerical rank at 1e-10): poles of A - B_u K for every K."""
-        p = self._scaled[0]
+        p = self.scaled[0]
         bad = []
         ref = max(np.linalg.norm(np.hstack([p.A, p.B_u]), 2), 1e-300)
         for lam in np.linalg.eigvals(p.A):
