@@ -102,3 +102,25 @@ def test_cli_refuses_bad_inputs_with_exit_2(tmp_path):
     r = runner.invoke(app, ["simulate", str(SWAY), "--design", str(PD), "--seeds", "0", "-o", str(tmp_path / "o")])
     assert r.exit_code == 2
     assert not (tmp_path / "o").exists()   # nothing written on refusal
+
+
+def test_an_invalid_observer_spec_is_refused_before_any_worker_starts(tmp_path):
+    """The scenario's observer is designed when the scenario is read, so an observer spec that
+    fails validation ends ``simulate --workers 2`` with exit 2 naming its key, and nothing is
+    written (before the layered restructure the error was raised inside a worker process and
+    the parent waited for ever)."""
+    obs = yaml.safe_load((ROOT / "specs/observers/cs2-imu-dp.yaml").read_text())
+    obs["wave_models"]["position"]["order"] = 3
+    obs["vessel"] = str(ROOT / "specs/vessels/cybership2.yaml")
+    (tmp_path / "bad_obs.yaml").write_text(yaml.safe_dump(obs))
+    scn = yaml.safe_load(HEAD.read_text())
+    scn.update(vessel=str(ROOT / "specs/vessels/cybership2-truth.yaml"), duration_s=20.0, analysis_start_s=0.0)
+    scn["estimator"]["observer_spec"] = "bad_obs.yaml"
+    (tmp_path / "scn.yaml").write_text(yaml.safe_dump(scn))
+    golden = ROOT / "tests/golden"
+    res = CliRunner().invoke(app, ["simulate", str(tmp_path / "scn.yaml"),
+                                   "--design", str(golden / "cs2-pid.gains.yaml"),
+                                   "--design", str(golden / "cs2-afb-low.gains.yaml"),
+                                   "--workers", "2", "-o", str(tmp_path / "out")])
+    assert res.exit_code == 2 and "wave_models.position.order" in res.output
+    assert not (tmp_path / "out").exists()
