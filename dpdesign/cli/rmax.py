@@ -31,7 +31,7 @@ def rmax_check(
     from dpdesign.certify.rmax import RmaxSolver
     from dpdesign.control.backstepping import RMAX_SCOPE
     from dpdesign.core.errors import InfeasibleError, InputError
-    from dpdesign.files.gainfile import GainFile, read_gain_file
+    from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
 
     if limit is not None and not limit > 0:
         raise InputError("--limit", None, "a positive yaw-rate limit in deg/s", f"{limit}")
@@ -40,9 +40,17 @@ def rmax_check(
     jobs = []  # (path, name, A, S_T, mirror, limit from file, rtol, stored deg/s)
     scope = {}  # path -> what the certified r_max covers (backstepping gain files)
     for p in gainfiles:
-        gf = read_gain_file(p, verify_observer=False)   # r_max is recomputed: a stored one is not trusted
+        gf = read_gain_file(p, verify_observer=False, allow_lti=True)   # r_max is recomputed, not trusted
         stored = (gf.doc.get("rmax") or {}).get("deg_s")
-        if isinstance(gf, GainFile):
+        if isinstance(gf, LtiGainFile):
+            if gf.S_T is None:
+                raise InputError(str(p), "plant.S_T", "a plant with a rotation structure S_T for an r_max "
+                                 "(Corollary 5.1)", "no S_T")
+            if limit is None:
+                raise InputError("--limit", None, "a yaw-rate limit in deg/s for a 'kind: lti-plant' gain file "
+                                 "(it carries no vessel limit)", "none")
+            jobs.append((gf.path, gf.name, gf.A, gf.S_T, None, limit, gf.rtol, stored))
+        elif isinstance(gf, GainFile):
             cl = gf.closed_loop()
             jobs.append((gf.path, gf.name, cl.A, cl.S_T, cl.mirror, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
             if gf.backstepping is not None:

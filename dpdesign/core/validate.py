@@ -12,6 +12,7 @@ from __future__ import annotations
 import difflib
 import hashlib
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
@@ -19,7 +20,9 @@ from typing import Any, Iterable
 import numpy as np
 import yaml
 
+from dpdesign.core.documents import DocumentLimitError, safe_yaml
 from dpdesign.core.errors import InputError, SpecError
+from dpdesign.core.limits import MAX_FILE_BYTES, MAX_NAME_LENGTH
 
 
 def _describe(value: Any) -> str:
@@ -59,17 +62,34 @@ class Loaded:
     text: str
 
 
-def load_yaml(path: str | Path, error: type[InputError] = SpecError, kind: str = "spec") -> Loaded:
-    """Read and parse a YAML mapping; non-YAML, empty and non-mapping files are refused."""
+def read_input_bytes(path: str | Path, error: type[InputError], kind: str) -> bytes:
+    """The bytes of an input file (at most :data:`~dpdesign.core.limits.MAX_FILE_BYTES`); every
+    OS error is refused naming the file (``kind`` says what it should have been)."""
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        if p.exists() and not (p.is_file() or p.is_dir()):   # a FIFO or a device would block or never end
+            raise error(str(p), None, f"a {kind} file", "a special file (not a regular file)")
+        with p.open("rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
         raise error(str(p), None, f"an existing {kind} file", "no such file") from None
     except IsADirectoryError:
         raise error(str(p), None, f"a {kind} file", "a directory") from None
     except OSError as exc:
-        raise error(str(p), None, f"a readable {kind} file", str(exc)) from None
+        raise error(str(p), None, f"a readable {kind} file", exc.strerror or str(exc)) from None
+    except ValueError as exc:   # e.g. a path with a NUL byte
+        raise error(str(p).replace("\0", "\\0"), None, f"a readable {kind} file", str(exc)) from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise error(str(p), None, f"a {kind} file of at most {MAX_FILE_BYTES // 2**20} MiB", "a larger file")
+    return raw
+
+
+def load_yaml(path: str | Path, error: type[InputError] = SpecError, kind: str = "spec") -> Loaded:
+    """Read and parse a YAML mapping; non-YAML, empty and non-mapping files are refused, and so
+    are duplicate keys, recursive aliases and documents beyond the limits of
+    :mod:`dpdesign.core.limits` (size, nesting depth, values with aliases expanded)."""
+    p = Path(path)
+    raw = read_input_bytes(p, error, kind)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
@@ -77,12 +97,14 @@ def load_yaml(path: str | Path, error: type[InputError] = SpecError, kind: str =
     if not text.strip():
         raise error(str(p), None, f"a YAML mapping ({kind})", "an empty file")
     try:
-        data = yaml.safe_load(text)
+        data = safe_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise error(str(p), None, "valid YAML", f"a syntax error{where}: {problem}") from None
+    except DocumentLimitError as exc:
+        raise error(str(p), None, exc.expected, exc.found) from None
     if data is None:
         raise error(str(p), None, f"a YAML mapping ({kind})", "an empty document")
     if not isinstance(data, dict):
@@ -199,6 +221,18 @@ class Node:
             raise self.fail(f"a number <= {maximum}{u}", f"{v}")
         return v
 
+    def integer(self, *, minimum: int | None = None, maximum: int | None = None) -> int:
+        """A whole number (an integral float such as 2.0 is accepted, 2.7 is not)."""
+        v = self.value
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or (isinstance(v, float) and not v.is_integer()):
+            raise self.fail("a whole number")
+        v = int(v)
+        if minimum is not None and v < minimum:
+            raise self.fail(f"a whole number >= {minimum}", f"{v}")
+        if maximum is not None and v > maximum:
+            raise self.fail(f"a whole number <= {maximum}", f"{v}")
+        return v
+
     def boolean(self) -> bool:
         if not isinstance(self.value, bool):
             raise self.fail("true or false")
@@ -298,12 +332,25 @@ def expect_schema(root: Node, schema: str, missing_hint: str | None = None) -> N
         raise root["schema"].fail(f"'{schema}'", f"'{found}'")
 
 
+#: a name that becomes (part of) a file name: letters, digits, '.', '_', '+', '-', starting
+#: with a letter or digit (so no path, no hidden file, no control character)
+SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+-]*")
+
+
+def safe_name(node: Node, what: str) -> str:
+    """A string usable as a file name on every system (:data:`SAFE_NAME`, at most
+    :data:`~dpdesign.core.limits.MAX_NAME_LENGTH` characters)."""
+    v = node.string()
+    if not (SAFE_NAME.fullmatch(v) and len(v) <= MAX_NAME_LENGTH):
+        shown = repr(v[:60]) + ("..." if len(v) > 60 else "")
+        raise node.fail(f"a {what} (letters, digits, '.', '_', '+', '-', starting with a letter or digit, at most "
+                        f"{MAX_NAME_LENGTH} characters; it becomes a file name)", shown)
+    return v
+
+
 def design_name(root: Node, what: str = "design") -> str:
-    """The ``name`` key: a non-empty file stem without spaces or slashes."""
-    name = root["name"].string()
-    if not name or any(c in name for c in "/\\ "):
-        raise root["name"].fail(f"a {what} name without spaces or slashes")
-    return name
+    """The ``name`` key: a safe file stem (:func:`safe_name`)."""
+    return safe_name(root["name"], f"{what} name")
 
 
 def description_of(root: Node) -> str:

@@ -48,7 +48,8 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiDesign, LtiLmiDesign
 from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import GainFileError
-from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, display_path, expect_schema, load_yaml
+from dpdesign.core.limits import MAX_STATES
+from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, design_name, display_path, expect_schema, load_yaml
 from dpdesign.files.controller_spec import checked_law
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, ObserverGainFile, observer_gain_file
 from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
@@ -275,12 +276,43 @@ def load_gain_file(path: str | Path) -> GainFile:
     return gain_file(load_yaml(path, error=GainFileError, kind="gain file"))
 
 
-def read_gain_file(path: str | Path, verify_observer: bool = True) -> GainFile | ObserverGainFile:
+@dataclass(frozen=True)
+class LtiGainFile:
+    """A ``kind: lti-plant`` gain file: u = -K x of a general plant (5.29), read for its closed
+    loop A - B_u K and the plant's rotation structure S_T (None when the plant has none)."""
+
+    path: Path
+    doc: dict
+    name: str
+    A: np.ndarray
+    S_T: np.ndarray | None
+    rtol: float
+
+
+def lti_gain_file(loaded: Loaded) -> LtiGainFile:
+    root = Node(loaded.data, str(loaded.path), error=GainFileError)
+    expect_schema(root, GAINS_SCHEMA, " (is this a gain file?)")
+    root["kind"].string([LTI_KIND])
+    name = design_name(root)
+    A = root["closed_loop"]["A"].matrix()
+    n = A.shape[0]
+    if A.shape != (n, n) or n > MAX_STATES:
+        raise root["closed_loop"]["A"].fail(f"a square matrix of at most {MAX_STATES} states", f"shape {A.shape}")
+    plant = root["plant"]
+    S = plant["S_T"].matrix(n, n) if plant.has("S_T") else None
+    return LtiGainFile(Path(loaded.path), loaded.data, name, A, S, DEFAULT_RTOL)
+
+
+def read_gain_file(path: str | Path, verify_observer: bool = True,
+                   allow_lti: bool = False) -> GainFile | ObserverGainFile | LtiGainFile:
     """A controller or an observer gain file, by its schema, read once; ``verify_observer``:
-    refuse an observer gain file whose stored certificate fails its float64 re-check."""
+    refuse an observer gain file whose stored certificate fails its float64 re-check;
+    ``allow_lti``: read a ``kind: lti-plant`` file (else refused naming its ``kind``)."""
     loaded = load_yaml(path, error=GainFileError, kind="gain file")
     if loaded.data.get("schema") == OBSERVER_GAINS_SCHEMA:
         return observer_gain_file(loaded, verify_observer)
+    if allow_lti and loaded.data.get("kind") == LTI_KIND:
+        return lti_gain_file(loaded)
     return gain_file(loaded)
 
 
@@ -289,18 +321,24 @@ def gain_file(loaded: Loaded) -> GainFile:
     path = loaded.path
     root = Node(loaded.data, str(path), error=GainFileError)
     expect_schema(root, GAINS_SCHEMA, " (is this a gain file?)")
+    if loaded.data.get("kind") == LTI_KIND:
+        raise root["kind"].fail("the gain file of a DP design (vessel model, Ki, Kp, Kd, Ka); a 'kind: lti-plant' "
+                                "file holds u = -K x of a general plant, which only 'rmax check' reads",
+                                f"kind: {LTI_KIND}")
     for key in ("name", "vessel", "gains", "acceleration_filter"):
         root[key]
+    name = design_name(root)
     v = root["vessel"]
     M = v["M"].matrix(3, 3)
     check_symmetric_pd(v["M"], M, "the inertia matrix M")
     D = v["D"].matrix(3, 3)
+    check_symmetric_pd(v["D"], 0.5 * (D + D.T), "the symmetric part of the damping D", definite=False)
     G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
     limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
     g = root["gains"]
     Ki, Kp, Kd = g["Ki"].matrix(3, 3), g["Kp"].matrix(3, 3), g["Kd"].matrix(3, 3)
     af = root["acceleration_filter"]
-    n_a = int(af["n_a"].number(nonnegative=True))
+    n_a = af["n_a"].integer(minimum=0, maximum=MAX_STATES)
     if n_a:
         A_f = af["A_f"].matrix(n_a, n_a)
         Pi = af["Pi"].matrix(cols=3)
@@ -316,5 +354,5 @@ def gain_file(loaded: Loaded) -> GainFile:
     if root.has("rmax") and root["rmax"].has("rtol"):
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
-    return GainFile(path=Path(path), doc=loaded.data, name=root["name"].string(), M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
+    return GainFile(path=Path(path), doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
                     Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs)

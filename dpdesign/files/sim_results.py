@@ -9,15 +9,15 @@ from __future__ import annotations
 
 import io
 import json
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from dpdesign.core.atomic import AtomicDirWriter
+from dpdesign.core.documents import DocumentLimitError, safe_json
 from dpdesign.core.errors import InputError
-from dpdesign.core.validate import Node
+from dpdesign.core.validate import Node, read_input_bytes, safe_name
 from dpdesign.sim.loop import SimResult
 from dpdesign.sim.metrics import TABLE_SIGNALS, NormalisedRow
 
@@ -74,16 +74,6 @@ class SimulationNumbers:
     figures: list[str] = field(default_factory=list)
 
 
-_SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
-
-
-def _name(node: Node, what: str) -> str:
-    v = node.string()
-    if not _SAFE_NAME.match(v):
-        raise node.fail(f"a {what} (letters, digits, '.', '_', '+', '-'; no path)", repr(v))
-    return v
-
-
 def load_simulation(folder: str | Path) -> SimulationNumbers:
     """Read and validate ``folder/metrics.json`` (InputError, exit 2, naming the file and key path).
 
@@ -94,16 +84,19 @@ def load_simulation(folder: str | Path) -> SimulationNumbers:
     if not p.is_file():
         raise InputError(str(d), None, "a 'dpdesign simulate -o DIR' output folder with metrics.json",
                          "no metrics.json")
+    raw = read_input_bytes(p, InputError, "metrics.json")
     try:
-        doc = json.loads(p.read_text())
-    except (OSError, ValueError) as exc:
+        doc = safe_json(raw.decode("utf-8"))
+    except DocumentLimitError as exc:
+        raise InputError(str(p), None, exc.expected, exc.found) from None
+    except ValueError as exc:
         raise InputError(str(p), None, "a JSON document", f"unreadable ({exc})") from None
     root = Node(doc, str(p), error=InputError)
     if not isinstance(doc, dict):
         raise root.fail("a JSON object")
     if doc.get("schema") != METRICS_SCHEMA:
         raise root.fail(f"'{METRICS_SCHEMA}' (re-run dpdesign simulate)", repr(doc.get("schema")), key="schema")
-    scenario = _name(root["scenario"], "scenario name")
+    scenario = safe_name(root["scenario"], "scenario name")
     baseline = root["baseline"].string()
     info_n = root["info"]
     if not isinstance(info_n.value, dict):
@@ -124,7 +117,7 @@ def load_simulation(folder: str | Path) -> SimulationNumbers:
     info["alpha_max_deg"] = alphas
     figs = []
     for f in (info_n["figures"].list() if info_n.has("figures") else []):
-        name = _name(f, "figure file name")
+        name = safe_name(f, "figure file name")
         if not name.endswith(".png"):
             raise f.fail("a .png file name", repr(name))
         if not (d / name).is_file():
