@@ -63,8 +63,26 @@ def test_no_import_cycles():
     assert _strongly_connected({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
 
 
+def _private_names_defined_in_dpdesign() -> set[str]:
+    """Every ``_name`` dpdesign defines: module-level functions, classes and variables, methods,
+    and attributes it assigns as ``self._name``."""
+    names = set()
+    for p in (ROOT / "dpdesign").rglob("*.py"):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                names.add(node.name)
+            elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+                names.add(node.id)
+            elif isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store):
+                names.add(node.attr)
+    return {n for n in names if n.startswith("_") and not n.startswith("__")}
+
+
 def test_no_private_name_crosses_a_module_boundary():
-    """No ``from dpdesign.x import _y``, and no ``obj._y`` on anything but ``self`` / ``cls``."""
+    """No ``from dpdesign.x import _y``, and no ``obj._y`` of a private name dpdesign defines on
+    anything but ``self`` / ``cls``."""
+    private = _private_names_defined_in_dpdesign()
+    assert {"_describe", "_staged"} <= private        # the collector sees module functions and attributes
     bad = []
     for folder in ("dpdesign", "tests", "benchmarks"):
         for p in sorted((ROOT / folder).rglob("*.py")):
@@ -72,7 +90,7 @@ def test_no_private_name_crosses_a_module_boundary():
                 if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("dpdesign")):
                     bad += [f"{p.relative_to(ROOT)}:{node.lineno} {a.name}" for a in node.names
                             if a.name.startswith("_") and a.name != "__version__"]
-                if (isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__")
+                if (isinstance(node, ast.Attribute) and node.attr in private
                         and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"))):
                     bad.append(f"{p.relative_to(ROOT)}:{node.lineno} {ast.unparse(node)}")
     assert bad == []

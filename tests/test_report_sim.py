@@ -125,22 +125,26 @@ def test_two_folders_of_one_scenario_are_refused(sway_sim, tmp_path):
     assert res.exit_code == 2 and "distinct scenarios" in res.output and not (tmp_path / "rep").exists()
 
 
-def test_rerun_into_the_same_folder_leaves_no_stale_outputs(sway_sim, tmp_path):
+def test_rerun_into_the_same_folder_removes_its_own_stale_outputs_and_nothing_else(sway_sim, tmp_path):
+    """A rerun removes what the previous run of simulate wrote there and this one does not
+    (its manifest), and never a file it did not write (a user's PNG and CSV stay)."""
     d = tmp_path / "sim"
-    d.mkdir()
-    (d / "runs").mkdir()
-    (d / "runs" / "old-design-s9.csv").write_text("t\n0\n")
-    (d / "old-figure.png").write_bytes(b"png")
+    (d / "runs").mkdir(parents=True)
+    (d / "runs" / "mine.csv").write_text("t\n0\n")
+    (d / "my-figure.png").write_bytes(b"png")
     scn = tmp_path / "short.yaml"
     doc = yaml.safe_load((SCN / "cs2-sway-step.yaml").read_text())
     doc.update(duration_s=2.0, vessel=str(SCN.parent / "vessels" / "cybership2-truth.yaml"))
-    doc["allocation"]["alpha_max_deg"] = [0.0]
-    scn.write_text(yaml.safe_dump(doc))
-    res = CliRunner().invoke(app, ["-q", "simulate", str(scn), "--design", str(SCN / "gains" / "cs2-sway-step-pd.gains.yaml"),
-                                   "-o", str(d), "--no-plots", "--workers", "1"])
-    assert res.exit_code == 0, res.output
-    assert not (d / "old-figure.png").exists() and not (d / "runs" / "old-design-s9.csv").exists()
-    assert [p.name for p in (d / "runs").glob("*.csv")] == ["cs2-sway-step-pd-a0-s0.csv"]
+    gains = str(SCN / "gains" / "cs2-sway-step-pd.gains.yaml")
+    for alphas in ([0.0, 10.0], [0.0]):
+        doc["allocation"]["alpha_max_deg"] = alphas
+        scn.write_text(yaml.safe_dump(doc))
+        res = CliRunner().invoke(app, ["-q", "simulate", str(scn), "--design", gains, "-o", str(d), "--workers", "1"])
+        assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in (d / "runs").glob("*.csv")) == ["cs2-sway-step-pd-a0-s0.csv", "mine.csv"]
+    assert (d / "my-figure.png").read_bytes() == b"png"
+    assert not list(d.glob("*a10*.png")) and list(d.glob("*a0*.png"))
+    assert not [p for p in d.rglob("*") if p.name.startswith(".dpdesign-tmp-")]
 
 
 def test_in_loop_section_states_what_its_rows_show(tmp_path):

@@ -42,7 +42,7 @@ def regress(
         progress(f"regress: synthesising {s}")
         results.append(synthesize_file(s, reader))
     if update:
-        with AtomicDirWriter() as w:
+        with AtomicDirWriter(golden) as w:
             for res in results:
                 w.stage_text(golden / f"{res.name}.gains.yaml", dump_gain_document(res.document))
         typer.echo(f"updated {len(results)} golden file(s) in {golden}")

@@ -25,6 +25,8 @@ def simulate(
                                            "(default: the scenario's output.baseline, else the first design)."),
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the figures."),
     no_csv: bool = typer.Option(False, "--no-csv", help="Skip the per-run time series (runs/*.csv)."),
+    run_timeout: Optional[float] = typer.Option(None, "--run-timeout", help="Stop (exit 3, nothing written) when "
+                                                "one run takes longer than this many seconds of wall time."),
 ):
     """Simulate the closed loop of each design in the scenario and write time series, the
     Table 6.3 indicators (normalised to a baseline), power/energy (Fig. 7.15) and plots.
@@ -41,11 +43,13 @@ def simulate(
         raise InputError("--seeds", None, "a positive number of seeds", f"{seeds}")
     if workers is not None and workers < 1:
         raise InputError("--workers", None, "a positive number of worker processes", f"{workers}")
+    if run_timeout is not None and not run_timeout > 0:
+        raise InputError("--run-timeout", None, "a positive number of seconds", f"{run_timeout}")
     scn = load_scenario(scenario)
     laws = [load_gain_file(p) for p in design]
     t0 = time.perf_counter()
     sim = simulate_designs(scn, laws, seeds, workers or os.cpu_count() or 1, baseline, not no_plots,
-                           str(scenario), progress)
+                           str(scenario), progress, run_timeout)
     files = write_outputs(out, sim.results, sim.document, sim.table, scn.output.csv_every, sim.figures,
                           csv=not no_csv)
     progress(f"simulate: wrote {len(files)} file(s) to {out} in {time.perf_counter() - t0:.1f} s")

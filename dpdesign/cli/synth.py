@@ -40,7 +40,7 @@ def synth(
     dup = {n for n in names if names.count(n) > 1}
     if dup:
         raise InputError(None, None, "distinct design names across the specs", f"duplicates {sorted(dup)}")
-    with AtomicDirWriter() as w:
+    with AtomicDirWriter(out) as w:
         for res in results:
             w.stage_text(out / f"{res.name}.gains.yaml", dump_gain_document(res.document))
     for res in results:

@@ -1,96 +1,227 @@
-"""Atomic file output: write to a temporary file in the target folder, then rename.
+"""The output layer: every file dpdesign writes goes through :class:`AtomicDirWriter`.
 
-A failure at any point leaves no partial file behind (brief: "no half-written
-output file").
+* **All or nothing.** Files are staged as temporary siblings of their targets and committed
+  together: the files they replace are first moved aside, then the new ones renamed into
+  place; if any step fails, what was renamed is taken back and what was moved aside is
+  restored, so the folder is as it was.  An error while staging (or an exception inside the
+  ``with`` block) removes the staged files and the folders staging created.
+* **Recognisable leftovers.** Temporary files are named ``.dpdesign-tmp-<pid>-...``; a
+  process killed before it could clean up (SIGKILL) leaves them behind, and the next writer
+  into that folder removes those of processes that no longer run.
+* **Only its own files.** A writer with a ``root`` writes nothing outside it; with an
+  ``owner`` (a command: ``report``, ``simulate``) it records what it wrote in a manifest
+  ``.dpdesign-<owner>.manifest.json`` in ``root``, and a later run of that command into the
+  same folder removes the files the previous run listed and this one did not rewrite: its
+  own stale outputs, never a file it did not write.
+* **Permissions from the umask**, as for any file a program creates (0644 under the usual
+  umask 022), also when an existing file is replaced.
+* **Clear errors.** Every OS error (the output path is a file, under a file, read-only, too
+  long, a dangling link) is an :class:`OutputError` (exit 2) naming the path.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from pathlib import Path
 
+from dpdesign.core.errors import InputError
 
-def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (same-directory temp file + os.replace)."""
-    return write_bytes_atomic(path, text.encode("utf-8"))
+#: prefix of every temporary file; the pid of the writing process follows
+TMP_PREFIX = ".dpdesign-tmp-"
+MANIFEST_SCHEMA = "dpdesign.manifest/1"
 
 
-def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+class OutputError(InputError):
+    """An output location that cannot be written (exit 2)."""
+
+
+def _umask_mode() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def _os_error(path: Path, exc: OSError, what: str = "a writable output location") -> OutputError:
+    if isinstance(exc, (FileExistsError, NotADirectoryError)):
+        blocker = next((p for p in [path, *path.parents] if p.exists() and not p.is_dir()), None)
+        if blocker is not None:
+            return OutputError(str(path), None, f"{what} (a folder, or a path where one can be made)",
+                               f"{blocker} is a file")
+        if path.is_symlink() or any(p.is_symlink() and not p.exists() for p in path.parents):
+            return OutputError(str(path), None, what, "a dangling symbolic link")
+    return OutputError(str(path), None, what, exc.strerror or str(exc))
+
+
+def _alive(pid: int) -> bool:
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:   # pragma: no cover - another user's process
+        return True
+    return True
+
+
+def remove_leftovers(folder: Path) -> list[Path]:
+    """Remove the temporary files of dpdesign processes that no longer run from ``folder``."""
+    removed = []
+    try:
+        entries = list(folder.iterdir()) if folder.is_dir() else []
+    except OSError:
+        return removed
+    for p in entries:
+        if not p.name.startswith(TMP_PREFIX):
+            continue
+        pid_text = p.name[len(TMP_PREFIX):].split("-", 1)[0]
+        if pid_text.isdigit() and int(pid_text) != os.getpid() and not _alive(int(pid_text)):
+            try:
+                p.unlink()
+                removed.append(p)
+            except OSError:
+                pass
+    return removed
 
 
 class AtomicDirWriter:
-    """Collect several files and commit them together.
+    """Stage several files and commit them together (module docstring).
 
-    Files are staged as temporary siblings; ``commit`` renames them all, and
-    ``abort`` (or an exception inside the ``with`` block) removes them and the folders
-    staging created.  Files passed to :meth:`remove_on_commit` (stale outputs of an earlier
-    run) are deleted after a successful commit unless they were just written.
+    ``root``: the folder the writer may write in (and below); ``owner``: the command, for the
+    manifest of what it wrote (needs ``root``).
     """
 
-    def __init__(self) -> None:
-        self._staged: list[tuple[str, Path]] = []
+    def __init__(self, root: str | os.PathLike | None = None, owner: str | None = None) -> None:
+        if owner is not None and root is None:
+            raise ValueError("an owner needs the root folder its manifest lives in")
+        self.root = None if root is None else Path(root)
+        self.owner = owner
+        self._staged: list[tuple[Path, Path]] = []
         self._created: list[Path] = []
-        self._stale: list[Path] = []
+        self._cleaned: set[Path] = set()
+        self._mode = _umask_mode()
 
-    def _make_dirs(self, folder: Path) -> None:
-        missing = []
-        p = folder
-        while not p.exists():
-            missing.append(p)
-            p = p.parent
-        folder.mkdir(parents=True, exist_ok=True)
-        self._created.extend(reversed(missing))
-
+    # -- staging ------------------------------------------------------------------
     @property
     def staged(self) -> list[Path]:
         """The target paths staged so far, in staging order."""
         return [t for _, t in self._staged]
 
-    def remove_on_commit(self, paths) -> None:
-        self._stale.extend(Path(p) for p in paths)
+    def _inside(self, target: Path) -> Path:
+        if self.root is None:
+            return target
+        root = Path(os.path.abspath(self.root))
+        full = Path(os.path.abspath(target))
+        if full != root and root not in full.parents:
+            raise OutputError(str(target), None, f"a file inside the output folder {self.root}", "a path outside it")
+        return target
+
+    def _make_dirs(self, folder: Path) -> None:
+        missing = []
+        p = folder
+        while not p.exists() and not p.is_symlink():
+            missing.append(p)
+            p = p.parent
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise _os_error(folder, exc) from None
+        self._created.extend(reversed(missing))
 
     def stage_bytes(self, path: str | os.PathLike, data: bytes) -> None:
-        target = Path(path)
+        target = self._inside(Path(path))
         self._make_dirs(target.parent)
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        self._staged.append((tmp, target))
+        if target.parent not in self._cleaned:
+            remove_leftovers(target.parent)
+            self._cleaned.add(target.parent)
+        if target.is_dir():
+            raise OutputError(str(target), None, "a file path", "a folder")
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".part", dir=target.parent)
+        except OSError as exc:
+            raise _os_error(target.parent, exc) from None
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+            os.chmod(tmp, self._mode)
+        except OSError as exc:
+            Path(tmp).unlink(missing_ok=True)
+            raise _os_error(target, exc) from None
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        self._staged.append((Path(tmp), target))
 
     def stage_text(self, path: str | os.PathLike, text: str) -> None:
         self.stage_bytes(path, text.encode("utf-8"))
 
+    # -- manifest -----------------------------------------------------------------
+    @property
+    def manifest_path(self) -> Path | None:
+        return None if self.owner is None else self.root / f".dpdesign-{self.owner}.manifest.json"
+
+    def _previous_files(self) -> list[Path]:
+        """The files the previous run of this owner recorded (nothing if unreadable)."""
+        m = self.manifest_path
+        try:
+            doc = json.loads(m.read_text()) if m is not None and m.is_file() else None
+        except (OSError, ValueError):
+            return []
+        if not (isinstance(doc, dict) and doc.get("schema") == MANIFEST_SCHEMA and isinstance(doc.get("files"), list)):
+            return []
+        out = []
+        for rel in doc["files"]:
+            if isinstance(rel, str) and rel and not Path(rel).is_absolute() and ".." not in Path(rel).parts:
+                out.append(self.root / rel)
+        return out
+
+    # -- commit / abort -----------------------------------------------------------
     def commit(self) -> list[Path]:
-        done = []
-        for tmp, target in self._staged:
-            os.replace(tmp, target)
-            done.append(target)
-        self._staged.clear()
-        written = {p.resolve() for p in done}
-        for p in self._stale:
-            if p.resolve() not in written:
+        """Rename every staged file into place, all or nothing (module docstring)."""
+        moved: list[tuple[Path, Path]] = []    # (target, backup)
+        placed: list[Path] = []
+        current = self.root or Path(".")
+        try:
+            stale = self._previous_files() if self.owner is not None else []
+            if self.owner is not None:
+                rel = sorted(str(t.relative_to(self.root)) for t in self.staged if not _same(t, self.manifest_path))
+                self.stage_text(self.manifest_path, json.dumps({"schema": MANIFEST_SCHEMA, "owner": self.owner,
+                                                                "files": rel}, indent=1) + "\n")
+            for tmp, target in self._staged:
+                current = target
+                if target.is_dir():
+                    raise OutputError(str(target), None, "a file path", "a folder")
+                if target.exists() or target.is_symlink():
+                    fd, backup = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".old",
+                                                  dir=target.parent)
+                    os.close(fd)
+                    os.replace(target, backup)
+                    moved.append((target, Path(backup)))
+                os.replace(tmp, target)
+                placed.append(target)
+        except BaseException as exc:
+            for target in placed:
+                target.unlink(missing_ok=True)
+            for target, backup in reversed(moved):
+                os.replace(backup, target)
+            self.abort()
+            if isinstance(exc, OSError):
+                raise _os_error(current, exc) from None
+            raise
+        for _, backup in moved:
+            backup.unlink(missing_ok=True)
+        written = {Path(os.path.abspath(t)) for t in placed}
+        for p in stale:
+            if Path(os.path.abspath(p)) not in written and (p.is_file() or p.is_symlink()):
                 p.unlink(missing_ok=True)
-        self._stale.clear()
+        self._staged.clear()
         self._created.clear()
-        return done
+        return placed
 
     def abort(self) -> None:
+        """Remove the staged files and the folders staging created."""
         for tmp, _ in self._staged:
-            Path(tmp).unlink(missing_ok=True)
+            tmp.unlink(missing_ok=True)
         self._staged.clear()
         for d in reversed(self._created):
             try:
@@ -98,7 +229,6 @@ class AtomicDirWriter:
             except OSError:
                 pass
         self._created.clear()
-        self._stale.clear()
 
     def __enter__(self) -> "AtomicDirWriter":
         return self
@@ -108,3 +238,18 @@ class AtomicDirWriter:
             self.commit()
         else:
             self.abort()
+
+
+def _same(a: Path, b: Path | None) -> bool:
+    return b is not None and os.path.abspath(a) == os.path.abspath(b)
+
+
+def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
+    """Write one file atomically (temporary sibling + rename; permissions from the umask)."""
+    return write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> Path:
+    with AtomicDirWriter() as w:
+        w.stage_bytes(path, data)
+    return Path(path)

@@ -25,6 +25,19 @@ class DpdesignError(Exception):
     def __str__(self) -> str:  # pragma: no cover - trivial
         return self.message
 
+    def __reduce__(self):
+        """Picklable whatever the subclass's constructor takes, so that an error raised in a
+        worker process reaches the parent intact (with every attribute, e.g. ``key``)."""
+        return restore_error, (type(self), dict(self.__dict__))
+
+
+def restore_error(cls: type, state: dict) -> "DpdesignError":
+    """The error of :meth:`DpdesignError.__reduce__`, rebuilt from its attributes."""
+    err = cls.__new__(cls)
+    Exception.__init__(err, state.get("message", ""))
+    err.__dict__.update(state)
+    return err
+
 
 class InputError(DpdesignError):
     """Bad input: a spec or gain file that cannot be used as given."""

@@ -49,6 +49,7 @@ import numpy as np
 from dpdesign.allocation.force import SECTOR_LAYOUTS
 from dpdesign.control.reference import SetPoint
 from dpdesign.core.errors import SpecError
+from dpdesign.core.limits import MAX_SIM_STEPS
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, resolve_relative
 from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
@@ -56,7 +57,7 @@ from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
 from dpdesign.modelling.plant import PLANT_KINDS
 from dpdesign.modelling.vessel import Vessel
-from dpdesign.modelling.waves import SeaState, WaveResponse
+from dpdesign.modelling.waves import WAVE_BAND, SeaState, WaveResponse
 from dpdesign.sim.scenario import (
     ACCELERATION_INPUTS,
     ALLOCATION_TYPES,
@@ -119,7 +120,7 @@ def _waves(w: Node | None) -> Waves:
     sea = SeaState(w["Hs_m"].number(positive=True, units="m"), w["Tp_s"].number(positive=True, units="s"),
                    w["gamma"].number(minimum=1.0) if w.has("gamma") else 3.3,
                    np.deg2rad(w["direction_deg"].number(units="deg")) if w.has("direction_deg") else 0.0)
-    ncomp = int(w["components"].number(minimum=2, maximum=5000)) if w.has("components") else 200
+    ncomp = w["components"].integer(minimum=2, maximum=5000) if w.has("components") else 200
     resp = WaveResponse()
     if w.has("response"):
         keys = ["surge_m_per_m", "sway_m_per_m", "yaw_rad_per_m", "roll_rad_per_m", "pitch_rad_per_m"]
@@ -156,13 +157,16 @@ def _wind(wn: Node | None) -> Wind:
         return Wind()
     keys = ["speed_m_s", "direction_deg", "rho_a", "A_T_m2", "A_L_m2", "length_m", "c_x", "c_y", "c_n"]
     wn.mapping(keys, ["speed_m_s"])
-    kw = {k: wn[k].number() for k in keys if wn.has(k) and k != "direction_deg"}
+    ranges = {"speed_m_s": dict(nonnegative=True, units="m/s"), "rho_a": dict(positive=True, units="kg/m^3"),
+              "A_T_m2": dict(nonnegative=True, units="m^2"), "A_L_m2": dict(nonnegative=True, units="m^2"),
+              "length_m": dict(nonnegative=True, units="m")}
+    kw = {k: wn[k].number(**ranges.get(k, {})) for k in keys if wn.has(k) and k != "direction_deg"}
     if wn.has("direction_deg"):
         kw["direction_rad"] = float(np.deg2rad(wn["direction_deg"].number()))
     return Wind(**kw)
 
 
-def _position(p: Node, h: float) -> PositionSensorSpec:
+def _position(p: Node, h: float, T: float) -> PositionSensorSpec:
     p.mapping(["rate_hz", "noise_std", "delay_s"])
     ns = p["noise_std"].vector(3, "m, m, deg") if p.has("noise_std") else np.zeros(3)
     if np.any(ns < 0):
@@ -170,10 +174,10 @@ def _position(p: Node, h: float) -> PositionSensorSpec:
     return PositionSensorSpec(p["rate_hz"].number(positive=True, maximum=1.0 / h, units="Hz")
                               if p.has("rate_hz") else 10.0,
                               (float(ns[0]), float(ns[1]), float(np.deg2rad(ns[2]))),
-                              p["delay_s"].number(nonnegative=True, units="s") if p.has("delay_s") else 0.0)
+                              p["delay_s"].number(nonnegative=True, maximum=T, units="s") if p.has("delay_s") else 0.0)
 
 
-def _imu(i: Node) -> ImuSpec:
+def _imu(i: Node, T: float) -> ImuSpec:
     keys = ["acc_noise_std", "acc_bias", "gyro_noise_std_deg_s", "compensator", "T_lp_s", "k_c", "delay_s"]
     i.mapping(keys)
     bias = i["acc_bias"].vector(2, "m/s^2") if i.has("acc_bias") else np.zeros(2)
@@ -184,15 +188,15 @@ def _imu(i: Node) -> ImuSpec:
                    i["compensator"].string(COMPENSATORS) if i.has("compensator") else "dynamic",
                    i["T_lp_s"].number(positive=True) if i.has("T_lp_s") else 20.0,
                    i["k_c"].number(positive=True) if i.has("k_c") else 0.05,
-                   i["delay_s"].number(nonnegative=True) if i.has("delay_s") else 0.0)
+                   i["delay_s"].number(nonnegative=True, maximum=T, units="s") if i.has("delay_s") else 0.0)
 
 
-def _sensors(s: Node | None, h: float) -> Sensors:
+def _sensors(s: Node | None, h: float, T: float) -> Sensors:
     if s is None:
         return Sensors()
     s.mapping(["position", "imu"])
-    return Sensors(position=_position(s["position"], h) if s.has("position") else PositionSensorSpec(),
-                   imu=_imu(s["imu"]) if s.has("imu") else ImuSpec())
+    return Sensors(position=_position(s["position"], h, T) if s.has("position") else PositionSensorSpec(),
+                   imu=_imu(s["imu"], T) if s.has("imu") else ImuSpec())
 
 
 def _estimator(e: Node | None, f: str, reader: SpecReader) -> EstimatorSettings:
@@ -286,7 +290,7 @@ def _output(o: Node | None) -> OutputSettings:
         return OutputSettings()
     o.mapping(["baseline", "csv_every"])
     return OutputSettings(baseline=o["baseline"].string() if o.has("baseline") else None,
-                          csv_every=int(o["csv_every"].number(minimum=1)) if o.has("csv_every") else 1)
+                          csv_every=o["csv_every"].integer(minimum=1) if o.has("csv_every") else 1)
 
 
 def load_scenario(path: str | Path, reader: SpecReader | None = None) -> Scenario:
@@ -308,11 +312,24 @@ def parse_scenario(loaded: Loaded, reader: SpecReader) -> Scenario:
     if t0 >= T:
         raise root["analysis_start_s"].fail(f"a start before the end of the run ({T:g} s)", f"{t0:g}")
     timing = _timing(root["timing"])
+    h = timing.step_s
+    if not round(T / h) >= 2:
+        raise root["duration_s"].fail(f"a run of at least two steps of {h:g} s", f"{T:g} s")
+    if round(T / h) > MAX_SIM_STEPS:
+        raise root["duration_s"].fail(f"at most {MAX_SIM_STEPS} steps of {h:g} s ({MAX_SIM_STEPS * h:g} s)",
+                                      f"{T:g} s ({T / h:.3g} steps)")
+    if T - t0 < 2 * h:
+        raise root["analysis_start_s"].fail(f"a start at least two steps ({2 * h:g} s) before the end ({T:g} s)",
+                                            f"{t0:g}")
     waves = _waves(root.get("waves"))
+    if waves.sea is not None and h > waves.sea.Tp_s / (2 * WAVE_BAND[1]):
+        raise root["timing"]["step_s"].fail(
+            f"a step of at most T_p / {2 * WAVE_BAND[1]:g} = {waves.sea.Tp_s / (2 * WAVE_BAND[1]):.4g} s, so that the "
+            f"highest wave component ({WAVE_BAND[1]:g} w_p) is sampled above its Nyquist rate", f"{h:g} s")
     return Scenario(
         name=name, path=Path(loaded.path), vessel=vessel, duration_s=T, analysis_start_s=t0, timing=timing,
         plant=plant, waves=waves, drift=_drift(root.get("drift"), waves), current=_current(root.get("current")),
-        wind=_wind(root.get("wind")), sensors=_sensors(root.get("sensors"), timing.step_s),
+        wind=_wind(root.get("wind")), sensors=_sensors(root.get("sensors"), timing.step_s, T),
         estimator=_estimator(root.get("estimator"), f, reader), controller=_controller(root.get("controller")),
         reference=_reference(root.get("reference")), allocation=_allocation(root.get("allocation"), vessel, f),
         output=_output(root.get("output")),

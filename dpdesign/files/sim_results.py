@@ -46,10 +46,9 @@ def table_csv(table: list[NormalisedRow]) -> str:
 
 def write_outputs(out: Path, results: list[SimResult], metrics_doc: dict, table: list[NormalisedRow],
                   csv_every: int = 1, extra: dict[str, bytes] | None = None, csv: bool = True) -> list[Path]:
-    with AtomicDirWriter() as w:
-        # outputs of an earlier run into the same folder that this run does not rewrite
-        # (time series of other designs/seeds, figures) would sit beside the new metrics.json
-        w.remove_on_commit(list(out.glob("runs/*.csv")) + list(out.glob("*.png")) + list(out.glob("table_6_3.csv")))
+    # owner "simulate": the outputs of an earlier run into the same folder that this run does not
+    # rewrite (time series of other designs or seeds, figures) are removed, and nothing else
+    with AtomicDirWriter(out, owner="simulate") as w:
         for r in results if csv else ():
             w.stage_text(out / "runs" / f"{r.label}.csv", csv_text(r, csv_every))
         w.stage_text(out / "metrics.json", json.dumps(metrics_doc, indent=2, allow_nan=True))
@@ -126,7 +125,7 @@ def load_simulation(folder: str | Path) -> SimulationNumbers:
     table = []
     for r in root["table_6_3"].list():
         design = r["design"].string()
-        n_seeds = int(r["n_seeds"].number(nonnegative=True))
+        n_seeds = r["n_seeds"].integer(minimum=0)
         ratios = {}
         for k, v in r["ratios"].items():
             ratios[k] = {"mean": v["mean"].number(allow_nan=True), "std": v["std"].number(allow_nan=True)}

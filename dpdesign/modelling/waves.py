@@ -77,8 +77,12 @@ def jonswap_scaled(w: np.ndarray, sea: SeaState) -> np.ndarray:
     return jonswap(np.asarray(w, dtype=float), sea.Tp_s, sea.gamma, alpha)
 
 
+#: the band of the wave components, in multiples of the peak frequency w_p
+WAVE_BAND = (0.5, 3.5)
+
+
 def wave_components(sea: SeaState, rng: np.random.Generator, n: int = 200,
-                    band: tuple[float, float] = (0.5, 3.5)) -> WaveComponents:
+                    band: tuple[float, float] = WAVE_BAND) -> WaveComponents:
     """Discretise the spectrum into ``n`` equal bins over ``band`` x w_p (random frequency in
     each bin, random phase).  The band keeps 99.5 % or more of m0 for gamma in [1, 7]."""
     if n < 2:

@@ -89,10 +89,11 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
 
 
 def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers: int, baseline: str | None,
-                     plots: bool, scenario_file: str, progress: Callable[[str], None]) -> Simulation:
+                     plots: bool, scenario_file: str, progress: Callable[[str], None],
+                     run_timeout_s: float | None = None) -> Simulation:
     """Run every design x allocation variant x seed of ``scn`` on ``workers`` processes,
     compute the metrics normalised to the baseline, the figures (``plots``) and the document."""
-    tasks = run_matrix(scn, laws, seeds)
+    tasks = run_matrix(scn, laws, seeds, run_timeout_s)
     names = [law.name for law in laws]
     if len(set(names)) != len(names):
         raise InputError("--design", None, "gain files with distinct design names", f"{names}")

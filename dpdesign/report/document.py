@@ -210,7 +210,7 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 copies[_sim_figure_name(sim, f)] = (sim.folder / f).read_bytes()
             if (sim.folder / "table_6_3.csv").is_file():
                 copies[f"sim_{sim.scenario}_table_6_3.csv"] = (sim.folder / "table_6_3.csv").read_bytes()
-    with AtomicDirWriter() as wr:
+    with AtomicDirWriter(out, owner="report") as wr:
         if observers:
             rows = [{"observer": o.name, "channel": k, "notch_depth_linear": v}
                     for o in observers for k, v in o.notch_depths.items()]
