@@ -109,8 +109,11 @@ def test_report_writes_everything(tmp_path, cs2_gainfiles):
     res = runner.invoke(app, ["-q", "report", *files, "-o", str(tmp_path), "--no-sweep"])
     assert res.exit_code == 0, res.output
     names = sorted(p.name for p in tmp_path.iterdir())
-    assert names == sorted(["report.md", "table61.csv", "table62.csv", "bode_w1_x.csv", "bode_w1_x.png",
-                            "bode_w1_tau1.csv", "bode_w1_tau1.png", "designs.csv"])
+    written = ["report.md", "table61.csv", "table62.csv", "bode_w1_x.csv", "bode_w1_x.png",
+               "bode_w1_tau1.csv", "bode_w1_tau1.png", "designs.csv"]
+    assert names == sorted(written + [".dpdesign-report.manifest.json"])
+    manifest = json.loads((tmp_path / ".dpdesign-report.manifest.json").read_text())
+    assert manifest == {"schema": "dpdesign.manifest/1", "owner": "report", "files": sorted(written)}
     md = (tmp_path / "report.md").read_text()
     assert "Table 6.1" in md and "Table 6.2" in md and "670" in md
     assert (tmp_path / "bode_w1_x.png").read_bytes()[:4] == b"\x89PNG"

@@ -43,13 +43,21 @@ def _umask_mode() -> int:
     return 0o666 & ~mask
 
 
+def _probe(test, p: Path) -> bool:
+    try:
+        return bool(test(p))
+    except OSError:
+        return False
+
+
 def _os_error(path: Path, exc: OSError, what: str = "a writable output location") -> OutputError:
     if isinstance(exc, (FileExistsError, NotADirectoryError)):
-        blocker = next((p for p in [path, *path.parents] if p.exists() and not p.is_dir()), None)
+        chain = [path, *path.parents]
+        blocker = next((p for p in chain if _probe(Path.exists, p) and not _probe(Path.is_dir, p)), None)
         if blocker is not None:
             return OutputError(str(path), None, f"{what} (a folder, or a path where one can be made)",
                                f"{blocker} is a file")
-        if path.is_symlink() or any(p.is_symlink() and not p.exists() for p in path.parents):
+        if any(_probe(Path.is_symlink, p) and not _probe(Path.exists, p) for p in chain):
             return OutputError(str(path), None, what, "a dangling symbolic link")
     return OutputError(str(path), None, what, exc.strerror or str(exc))
 
@@ -122,20 +130,20 @@ class AtomicDirWriter:
         while not p.exists() and not p.is_symlink():
             missing.append(p)
             p = p.parent
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise _os_error(folder, exc) from None
+        folder.mkdir(parents=True, exist_ok=True)
         self._created.extend(reversed(missing))
 
     def stage_bytes(self, path: str | os.PathLike, data: bytes) -> None:
         target = self._inside(Path(path))
-        self._make_dirs(target.parent)
-        if target.parent not in self._cleaned:
-            remove_leftovers(target.parent)
-            self._cleaned.add(target.parent)
-        if target.is_dir():
-            raise OutputError(str(target), None, "a file path", "a folder")
+        try:
+            self._make_dirs(target.parent)
+            if target.parent not in self._cleaned:
+                remove_leftovers(target.parent)
+                self._cleaned.add(target.parent)
+            if target.is_dir():
+                raise OutputError(str(target), None, "a file path", "a folder")
+        except OSError as exc:
+            raise _os_error(target, exc) from None
         try:
             fd, tmp = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".part", dir=target.parent)
         except OSError as exc:

@@ -25,6 +25,10 @@ class DocumentLimitError(ValueError):
         self.expected, self.found = expected, found
 
 
+class DuplicateKeyError(yaml.constructor.ConstructorError):
+    """A key given twice in one mapping."""
+
+
 class _Loader(_BASE_LOADER):
     """Safe loading that refuses a key given twice in one mapping (YAML keeps the last one
     silently: a second ``Omega_rad_s`` would win unnoticed)."""
@@ -41,9 +45,8 @@ class _Loader(_BASE_LOADER):
                 except TypeError:   # an unhashable key: the base constructor refuses it
                     break
                 if duplicate:
-                    raise yaml.constructor.ConstructorError(
-                        "while constructing a mapping", node.start_mark, f"found duplicate key {key!r}",
-                        key_node.start_mark)
+                    raise DuplicateKeyError("while constructing a mapping", node.start_mark,
+                                            f"duplicate key {key!r}", key_node.start_mark)
                 seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
@@ -97,6 +100,8 @@ def safe_yaml(text: str) -> Any:
             return None
         check_graph(node)
         return loader.construct_document(node)
+    except RecursionError:   # the pure-Python parser, on nesting far beyond MAX_DEPTH
+        raise DocumentLimitError(f"a document nested at most {MAX_DEPTH} levels deep", "far deeper") from None
     finally:
         loader.dispose()
 

@@ -20,7 +20,7 @@ from typing import Any, Iterable
 import numpy as np
 import yaml
 
-from dpdesign.core.documents import DocumentLimitError, safe_yaml
+from dpdesign.core.documents import DocumentLimitError, DuplicateKeyError, safe_yaml
 from dpdesign.core.errors import InputError, SpecError
 from dpdesign.core.limits import MAX_FILE_BYTES, MAX_NAME_LENGTH
 
@@ -98,6 +98,10 @@ def load_yaml(path: str | Path, error: type[InputError] = SpecError, kind: str =
         raise error(str(p), None, f"a YAML mapping ({kind})", "an empty file")
     try:
         data = safe_yaml(text)
+    except DuplicateKeyError as exc:
+        mark = exc.problem_mark
+        raise error(str(p), None, "every key once in a mapping (YAML would keep the last one silently)",
+                    f"{exc.problem} at line {mark.line + 1}, column {mark.column + 1}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

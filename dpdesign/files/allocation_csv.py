@@ -21,6 +21,8 @@ import numpy as np
 from dpdesign.allocation.allocator import AllocationResult
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import InputError
+from dpdesign.core.limits import MAX_CSV_ROWS
+from dpdesign.core.validate import read_input_bytes
 
 DEMAND_COLUMNS = ("t", "tau_surge", "tau_sway", "tau_yaw")
 
@@ -42,11 +44,17 @@ def read_demands(path: str | Path) -> Demands:
     """Read and validate a demand file; raises :class:`DemandFileError` naming the file,
     the row (line number) and column, what was expected and what was found."""
     name = str(path)
+    raw = read_input_bytes(path, DemandFileError, "demand CSV")
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DemandFileError(name, None, "a readable UTF-8 CSV file", f"{type(exc).__name__}: {exc}") from None
-    rows = [r for r in csv.reader(io.StringIO(text))]
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise DemandFileError(name, None, "a UTF-8 CSV file", "binary data") from None
+    try:
+        rows = [r for r in csv.reader(io.StringIO(text))]
+    except csv.Error as exc:
+        raise DemandFileError(name, None, "a CSV file with fields under the csv module's limit", str(exc)) from None
+    if len(rows) > MAX_CSV_ROWS + 1:
+        raise DemandFileError(name, None, f"at most {MAX_CSV_ROWS} demand rows", f"{len(rows) - 1} rows")
     lines = [(i + 1, r) for i, r in enumerate(rows) if r and any(c.strip() for c in r)]
     if not lines:
         raise DemandFileError(name, None, f"a header row {', '.join(DEMAND_COLUMNS)} and data rows", "an empty file")

@@ -156,7 +156,7 @@ def parse_lti_plant_spec(loaded: Loaded) -> LtiPlantSpec:
     if goals.uses_h2 and plant.C_2 is None and np.any(plant.D_zw != 0):
         raise design.fail("a separate H2 output (C_2, D_2u): the H2 norm with the feed-through D_zw != 0 is "
                           "infinite", "an H2 objective or bound with D_zw != 0 and no C_2")
-    return LtiPlantSpec(name=root["name"].string(),
+    return LtiPlantSpec(name=design_name(root),
                         description=description_of(root),
                         plant=plant, goals=goals, path=loaded.path, sha256=loaded.sha256)
 

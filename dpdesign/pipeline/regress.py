@@ -33,7 +33,8 @@ from dpdesign.certify.bracket import BracketEnd, bracket_end_of
 from dpdesign.control.lmi.regions import RegionPiece, check_poles
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import Certification
-from dpdesign.core.validate import load_yaml
+from dpdesign.core.validate import Node, load_yaml
+from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
 
 POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
@@ -217,21 +218,36 @@ def _flat(x):
 
 def compare_any(golden: dict, current: dict) -> list[Comparison]:
     """Dispatch on the gain file's schema."""
-    if current.get("schema") == "dpdesign.observer-gains/1":
+    if current.get("schema") == OBSERVER_SCHEMA:
         return compare_observer_documents(golden, current)
     return compare_documents(golden, current)
 
 
 def load_golden(path: Path) -> dict:
-    """A golden gain file's document; its r_max bracket end must be one dpdesign writes."""
-    doc = load_yaml(path, error=GainFileError, kind="golden gain file").data
-    rmax = doc.get("rmax")
-    if isinstance(rmax, dict):
-        try:
-            bracket_end_of(rmax)
-        except ValueError:
-            key = "rmax.upper_end" if rmax.get("upper_end") is not None else "rmax.upper_reason"
-            found = rmax.get("upper_end") if rmax.get("upper_end") is not None else rmax.get("upper_reason")
-            raise GainFileError(str(path), key, f"one of {[e.value for e in BracketEnd]} (or its prose)",
-                                repr(found)) from None
-    return doc
+    """A golden gain file's document, with every value the comparisons read validated (exit 2
+    naming the key): the poles, r_max (its bracket end one dpdesign writes), the norms and the
+    gains, or for an observer the gains and the state space."""
+    loaded = load_yaml(path, error=GainFileError, kind="golden gain file")
+    root = Node(loaded.data, str(path), error=GainFileError)
+    r = root["rmax"]
+    r["deg_s"].number(nonnegative=True)
+    if r.has("rtol"):
+        r["rtol"].number(minimum=1e-6, maximum=0.1)
+    try:
+        bracket_end_of(r.value)
+    except ValueError:
+        key = "upper_end" if r.has("upper_end") else "upper_reason"
+        raise r[key].fail(f"one of {[e.value for e in BracketEnd]} (or its prose)", repr(r[key].value)) from None
+    for _, node in root["gains"].items():
+        if node.value not in (None, []):
+            node.matrix()
+    if loaded.data.get("schema") == OBSERVER_SCHEMA:
+        for k in ("A", "B", "C", "D"):
+            root["state_space"][k].matrix()
+        return loaded.data
+    for p in root["closed_loop"]["poles"].list():
+        p.vector(2)
+    for label, n in (root["norms"].items() if root.has("norms") else []):
+        for q in ("hinf", "h2", "energy_to_peak"):
+            n[q].number(nonnegative=True)
+    return loaded.data
