@@ -14,6 +14,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from dpdesign.control.lmi.plant import LtiPlant, dp_plant
+from dpdesign.modelling.kinematics import S_T
 
 
 def _game_ok(A, B, E, C, D, g) -> bool:
@@ -111,3 +112,19 @@ def generic_plants() -> dict[str, LtiPlant]:
     out["supply-vessel-dp"] = LtiPlant(A=p.A, B_w=E, B_u=p.B_u, C_z=Cz, D_zu=p.D_zu,
                                        D_zw=np.zeros((Cz.shape[0], 3)))
     return out
+
+
+def rotation_plant() -> LtiPlant:
+    """Double integrator pairs in x, y, psi with integral states (DP structure, unit mass)."""
+    n = 9
+    A = np.zeros((n, n))
+    A[0:3, 3:6] = np.eye(3)
+    A[3:6, 6:9] = np.eye(3)
+    A[6:9, 6:9] = -0.1 * np.eye(3)
+    B = np.zeros((n, 3))
+    B[6:9, :] = np.eye(3)
+    E = np.zeros((n, 3))
+    E[3:6, :] = 0.3 * np.eye(3)
+    C = np.vstack([np.diag(np.r_[0.1 * np.ones(3), np.ones(3), 0.3 * np.ones(3)]), np.zeros((3, n))])
+    D = np.vstack([np.zeros((9, 3)), 0.5 * np.eye(3)])
+    return LtiPlant(A, E, B, C, D, np.zeros((12, 3)), S_T=S_T(n, 2))

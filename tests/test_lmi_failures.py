@@ -1,6 +1,7 @@
 """Failure modes of the LMI synthesis: infeasible region, conflicting objectives, solver
 error, ill-posed specs; each with its message and exit code (dpdesign/core/errors.py)."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -10,13 +11,13 @@ import yaml
 import dpdesign.control.lmi.synthesis as synthesis
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.control.lmi.regions import half_plane
+from dpdesign.control.lmi.regions import disk, half_plane, min_damping
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
 from dpdesign.core.errors import InfeasibleError, NumericalError, SpecError
 from dpdesign.core.solvers import SolveOutcome
 from dpdesign.pipeline.synth import synthesize_file
 
-from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
+from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum, rotation_plant
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -126,3 +127,20 @@ def test_lti_plant_spec_document(tmp_path):
     K = np.array(res.document["K"])
     assert np.allclose(np.array(res.document["closed_loop"]["A"]), A - B @ K)
     assert res.document["kind"] == "lti-plant"
+
+
+def test_an_undecided_prescribed_rmax_reports_the_largest_certified_rate():
+    """A prescribed r_max beyond what the pole region allows over one common X is numerically
+    undecided (exit 3, no proof of infeasibility); the error states the largest prescribed
+    r_max found whose LMIs re-verify in float64, and that rate does give a certified design."""
+    p = rotation_plant()
+    region = (half_plane(0.05), min_damping(0.7), disk(5.0))
+    with pytest.raises(NumericalError) as e:
+        LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=25.0)).solve()
+    m = re.search(r"largest prescribed r_max found .* is ([0-9.]+) rad/s \(([0-9.]+) deg/s\), against the 25 rad/s",
+                  e.value.message)
+    assert m and e.value.exit_code == 3, e.value.message
+    found = float(m.group(1))
+    assert 2.5 <= found < 25.0 and float(m.group(2)) == pytest.approx(np.rad2deg(found), rel=1e-5)
+    r = LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=found)).solve()
+    assert r.certificate.ok and r.certificate.rmax.rmax_rad_s >= found

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import check_poles, disk, half_plane, horizontal_strip, min_damping, vertical_strip
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
-from dpdesign.modelling.kinematics import S_T
+
+from lmi_reference import rotation_plant
 
 POINTS = [complex(x, y) for x in (-5.0, -1.0, -0.3, 0.2) for y in (0.0, 0.5, 2.0, -3.0)]
 
@@ -25,24 +25,8 @@ def test_region_membership_closed_form(piece, inside):
         assert (piece.margin(z) < 0) == inside(z), (piece.label, z)
 
 
-def _rot_plant():
-    """Double integrator pairs in x, y, psi with integral states (DP structure, unit mass)."""
-    n = 9
-    A = np.zeros((n, n))
-    A[0:3, 3:6] = np.eye(3)
-    A[3:6, 6:9] = np.eye(3)
-    A[6:9, 6:9] = -0.1 * np.eye(3)
-    B = np.zeros((n, 3))
-    B[6:9, :] = np.eye(3)
-    E = np.zeros((n, 3))
-    E[3:6, :] = 0.3 * np.eye(3)
-    C = np.vstack([np.diag(np.r_[0.1 * np.ones(3), np.ones(3), 0.3 * np.ones(3)]), np.zeros((3, n))])
-    D = np.vstack([np.zeros((9, 3)), 0.5 * np.eye(3)])
-    return LtiPlant(A, E, B, C, D, np.zeros((12, 3)), S_T=S_T(n, 2))
-
-
 def test_region_promises_hold_independently():
-    p = _rot_plant()
+    p = rotation_plant()
     region = (half_plane(0.05), min_damping(0.7), disk(5.0))
     r = LmiSynthesizer(p, DesignGoals("hinf", region=region)).solve()
     poles = np.linalg.eigvals(p.A - p.B_u @ r.K)

@@ -355,13 +355,72 @@ class LmiSynthesizer:
             diag = self.diagnose()
             diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
             raise _infeasible(diag)
+        reach = self._rmax_reach() if self.goals.rmax_rad_s is not None and not self.large else None
+        advice = "Try other weights (the problem may be badly scaled) or relax the margins."
+        if reach is not None:
+            verdict, r_found = reach
+            want = self.goals.rmax_rad_s
+            if verdict is Verdict.INFEASIBLE:
+                diag = {"message": f"infeasible: {GROUP_TEXT['rmax']} {want:.6g} rad/s "
+                                   f"({np.rad2deg(want):.6g} deg/s) cannot be met with the other constraints: a solver "
+                                   f"proved the design infeasible already at {r_found:.6g} rad/s "
+                                   f"({np.rad2deg(r_found):.6g} deg/s), and a larger r_max is harder (5.41)",
+                        "conflicts": [["rmax"]], "verdicts": {}, "advice": ["lower the prescribed r_max"]}
+                raise _infeasible(diag)
+            advice = (f"The largest prescribed r_max found with the other constraints (its LMIs re-verified in "
+                      f"float64) is "
+                      f"{r_found:.6g} rad/s ({np.rad2deg(r_found):.6g} deg/s), against the {want:.6g} rad/s "
+                      f"({np.rad2deg(want):.6g} deg/s) requested: lower the request, or widen the pole region."
+                      if r_found > 0 else
+                      "Even a small prescribed r_max was not decided feasible with the other constraints: "
+                      "relax the pole region or the bounds.")
         inacc = any(a.status in INACCURATE for a in self.attempts)
         cls = NumericalError if inacc or not any("check" in p for p in problems) else NotCertifiedError
         raise cls("numerical trouble in the LMI synthesis (not a proof of infeasibility): no solver attempt "
                   "returned a solution that re-verifies in float64; attempts: " + "; ".join(problems)
-                  + ". Try other weights (the problem may be badly scaled) or relax the margins.")
+                  + ". " + advice)
 
-    def _decode_and_check(self, v, k: int, groups, solver: str, status: str):
+    def _certified_at(self, groups, k: int, solver: str, values: dict) -> Verdict:
+        """FEASIBLE when some attempt of the ladder returns a solution whose every LMI re-verifies
+        in float64, INFEASIBLE when a solver proves infeasibility, else UNDECIDED."""
+        for kk, sv, iface in self._ladder(k, solver):
+            status, v = self.run(groups, None, values, kk, sv, iface)
+            if status in INFEASIBLE:
+                return Verdict.INFEASIBLE
+            if status in SOLVED and not isinstance(self._decode_and_check(v, kk, groups, sv, status,
+                                                                          values.get("rmax")), str):
+                return Verdict.FEASIBLE
+        return Verdict.UNDECIDED
+
+    def _rmax_reach(self, steps: int = 12) -> tuple[Verdict, float] | None:
+        """For an undecided design with a prescribed r_max: (INFEASIBLE, r) if a solver proves the
+        design infeasible at some r <= the request (so at the request: feasibility only gets harder
+        as r grows, the LMIs (5.41) at +/-r imply them at every smaller rate), else (FEASIBLE, the
+        largest r found whose design re-verifies in float64, 0.0 if none); None when the design
+        without the r_max constraint is not decided feasible either.  A geometric search below the
+        request: decades down from it, then bisection in log r to 10 %."""
+        groups = self.goals.groups()
+        k, solver = 0, self.solvers[0]
+        if self._decided(tuple(g for g in groups if g != "rmax"), k, solver)[0] is not Verdict.FEASIBLE:
+            return None
+        lo, hi = 0.0, self.goals.rmax_rad_s
+        for _ in range(steps):
+            r = hi / 10.0 if lo == 0.0 else float(np.sqrt(lo * hi))
+            verdict = self._certified_at(groups, k, solver, {"rmax": r})
+            if verdict is Verdict.INFEASIBLE:
+                return Verdict.INFEASIBLE, r
+            if verdict is Verdict.FEASIBLE:
+                lo = r
+            else:
+                hi = r
+            if lo > 0.0 and hi / lo < 1.1:
+                break
+        return Verdict.FEASIBLE, lo
+
+    def _decode_and_check(self, v, k: int, groups, solver: str, status: str, rmax_rad_s: float | None = None):
+        """The LmiResult of a solved problem after the float64 re-check of every LMI (at the
+        prescribed r_max, or at ``rmax_rad_s`` when the problem was solved for that rate), or
+        the reason it fails as a string."""
         if v.X.value is None or v.Y.value is None:
             return "solver returned no solution"
         ps = self.scaled[k]
@@ -370,7 +429,8 @@ class LmiSynthesizer:
         Ys = np.array(v.Y.value)
         g = None if v.g is None else float(v.g.value)
         Z = None if v.Z is None else np.array(v.Z.value)
-        r_design = None if self.goals.rmax_rad_s is None else self.goals.rmax_rad_s * (1 + RMAX_DESIGN_MARGIN)
+        r = rmax_rad_s if rmax_rad_s is not None else self.goals.rmax_rad_s
+        r_design = None if r is None else r * (1 + RMAX_DESIGN_MARGIN)
         chk = check_lmis(ps, self.goals, groups, Xs, Ys, g, Z, r_design, getattr(v, "hinf_form", "linear"))
         bad = [name for name, c in chk["checks"].items() if not c.ok]
         if bad:
