@@ -5,10 +5,20 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs"
 CS2_CONTROLLERS = [SPECS / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb-low", "afb-high")]
+
+# Hypothesis profiles of tests/test_properties.py: "ci" by default, "long" for
+# benchmarks/fuzz_long.py (``--hypothesis-profile=NAME`` chooses).  No deadline: a case's
+# time is that of a whole command, and the suite's speed is watched as a whole.
+_PROFILE = dict(deadline=None, print_blob=True,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+settings.register_profile("ci", max_examples=30, **_PROFILE)
+settings.register_profile("long", max_examples=2000, **_PROFILE)
+settings.load_profile("ci")
 
 
 @pytest.fixture(scope="session")

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import List, Optional
 
@@ -41,7 +42,7 @@ def rmax_check(
     scope = {}  # path -> what the certified r_max covers (backstepping gain files)
     for p in gainfiles:
         gf = read_gain_file(p, verify_observer=False, allow_lti=True)   # r_max is recomputed, not trusted
-        stored = (gf.doc.get("rmax") or {}).get("deg_s")
+        stored = _stored_rmax_deg_s(gf.doc)
         if isinstance(gf, LtiGainFile):
             if gf.S_T is None:
                 raise InputError(str(p), "plant.S_T", "a plant with a rotation structure S_T for an r_max "
@@ -92,3 +93,13 @@ def rmax_check(
             if "scope" in rec:
                 typer.echo(f"     {rec['scope']}")
     raise typer.Exit(0 if all_ok else 1)
+
+
+def _stored_rmax_deg_s(doc: dict) -> float | None:
+    """The r_max a gain file states (shown beside the recomputed one, never used): its
+    ``rmax.deg_s`` when that is a finite number, else None (the section is not trusted)."""
+    section = doc.get("rmax")
+    value = section.get("deg_s") if isinstance(section, dict) else None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return None
+    return float(value)

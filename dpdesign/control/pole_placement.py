@@ -16,6 +16,7 @@ import numpy as np
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design, Tuning
 from dpdesign.control.tuning import pole_placement, virtual_mass
+from dpdesign.core.errors import SpecError
 from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.vessel import Vessel
 
@@ -44,7 +45,13 @@ def design_pole_placement(spec: PolePlacementSpec) -> Design:
     """Gains (5.59)-(5.61) and the closed loop of ``spec``."""
     v, t = spec.vessel, spec.tuning
     M_a = spec.M_a
-    tun = pole_placement(v.D, t.Omega, t.Lambda, M_a, Ki=t.Ki, Ki_bar=t.Ki_bar)
+    with np.errstate(over="ignore", invalid="ignore"):
+        tun = pole_placement(v.D, t.Omega, t.Lambda, M_a, Ki=t.Ki, Ki_bar=t.Ki_bar)
+    overflow = [k for k, g in (("Ki", tun.Ki), ("Kp", tun.Kp), ("Kd", tun.Kd)) if not np.all(np.isfinite(g))]
+    if overflow:
+        raise SpecError(str(spec.path), "tuning", "a tuning whose gains (5.59)-(5.61) are finite numbers",
+                        f"{', '.join(overflow)} overflowing float64 (Omega_rad_s {np.diag(t.Omega).tolist()}, "
+                        f"Lambda {np.diag(t.Lambda).tolist()})")
     cl = closed_loop(v.M, v.D, tun.Ki, tun.Kp, tun.Kd, spec.Ka, spec.filter, v.G)
     return Design(name=spec.name, method=METHOD, vessel=v, Ki=tun.Ki, Kp=tun.Kp, Kd=tun.Kd, Ka=spec.Ka,
                   filter=spec.filter, tuning=t, closed_loop=cl, channels=spec.analysis.channels,

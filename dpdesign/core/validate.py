@@ -362,13 +362,30 @@ def description_of(root: Node) -> str:
     return root["description"].string() if root.has("description") else ""
 
 
+def referenced_path(node: Node, base_file: str | Path, what: str, relative_to: str = "this file") -> Path:
+    """The path written at ``node``, relative to ``base_file``'s folder, of a file that must
+    exist; an empty path, one with control characters (NUL) or one the OS cannot resolve is
+    refused by name, like a missing file."""
+    ref = node.string()
+    expected = f"the path of an existing {what} (relative to {relative_to})"
+    bad = next((c for c in ref if ord(c) < 32 or ord(c) == 127), None)
+    if not ref.strip() or bad is not None or len(ref) > 4096:
+        why = ("an empty path" if not ref.strip() else f"a path with the control character {bad!r}"
+               if bad is not None else f"a path of {len(ref)} characters")
+        raise node.fail(expected, f"{ref[:80]!r} ({why})")
+    try:
+        p = resolve_relative(base_file, ref)
+        exists = p.is_file()
+    except (OSError, ValueError) as exc:
+        raise node.fail(expected, f"'{ref}' ({exc})") from None
+    if not exists:
+        raise node.fail(expected, f"'{ref}' (resolved to {p}, which does not exist)")
+    return p
+
+
 def referenced_file(root: Node, key: str, base_file: str | Path, what: str) -> Path:
     """Path given under ``key``, relative to ``base_file``'s folder, that must exist."""
-    p = resolve_relative(base_file, root[key].string())
-    if not p.is_file():
-        raise root[key].fail(f"the path of an existing {what} (relative to this file)",
-                             f"'{root[key].value}' (resolved to {p}, which does not exist)")
-    return p
+    return referenced_path(root[key], base_file, what)
 
 
 def display_path(p: str | Path | None) -> str | None:

@@ -50,7 +50,7 @@ from dpdesign.allocation.force import SECTOR_LAYOUTS
 from dpdesign.control.reference import SetPoint
 from dpdesign.core.errors import SpecError
 from dpdesign.core.limits import MAX_SIM_STEPS
-from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, resolve_relative
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, referenced_path
 from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.reader import SpecReader
@@ -83,10 +83,7 @@ _TOP = ["schema", "name", "description", "vessel", "plant", "duration_s", "analy
 
 
 def _path(node: Node, base: str) -> Path:
-    p = resolve_relative(base, node.string())
-    if not p.is_file():
-        raise node.fail("the path of an existing file (relative to the scenario)", f"'{node.value}' (resolved to {p})")
-    return p
+    return referenced_path(node, base, "file", relative_to="the scenario")
 
 
 def _plant(pl: Node | None, vessel: Vessel, f: str) -> PlantSettings:

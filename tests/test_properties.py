@@ -1,0 +1,240 @@
+"""Property-based tests of the hostile-input contract (docs/reliability.md), with Hypothesis.
+
+Malformed controller specs, vessel specs, gain files, scenarios and demand CSVs are generated
+from the shipped Cybership II files by random edits (a value replaced by a hostile one, a key
+deleted or added, a number scaled, the text cut short or given junk) and handed to the command
+that reads them.  Whatever the input, the command must
+
+* end with one of its promised exit codes (0, 1 for a failed check, 2 for bad input, 4 for a
+  proven infeasibility; 3 only for a simulation that diverges), with no traceback;
+* write nothing outside its ``-o`` folder (or ``--output`` file), remove no file it did not
+  write, and leave no temporary file;
+* write nothing at all when it refuses.
+
+Profiles (registered in conftest.py): ``ci``, the default, 30 cases per property, and ``long``,
+2,000 per property (10,000 in all), run by ``python benchmarks/fuzz_long.py`` or selected with
+``pytest --hypothesis-profile=long``.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import event, given
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from dpdesign.cli import app
+from dpdesign.core.atomic import TMP_PREFIX
+
+ROOT = Path(__file__).resolve().parents[1]
+SPECS = ROOT / "specs"
+VESSEL = SPECS / "vessels" / "cybership2.yaml"
+TRUTH = SPECS / "vessels" / "cybership2-truth.yaml"
+PID = SPECS / "controllers" / "cs2-pid.yaml"
+SWAY = SPECS / "scenarios" / "cs2-sway-step.yaml"
+PD = SPECS / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
+
+
+runner = CliRunner()
+
+HOSTILE = [None, "", " ", "\x00", "a\x07b", "../../escape", "/", "/dev/zero", "x" * 300, "nan", "1e3",
+           -1, 0, 1, 2.7, -1e-9, 1e-300, 1e300, 1e12, math.nan, math.inf, -math.inf, True, False,
+           [], [1], [1.0, 2.0, 3.0, 4.0], [[1e9, 0, 0], [0, 1e9, 0], [0, 0, 1e9]], [[1, 2], [3, 4]],
+           {}, {"k": 1}, [[[[[[1]]]]]], {"a": {"b": {"c": [None]}}}]
+FACTORS = [-1.0, 0.0, 1e-8, 1e-3, 0.5, 2.0, 1e3, 1e8]
+JUNK = ["\t", ": :", "&a [*a, *a]", "!!python/object/apply:os.system ['true']", "\x00", "{", "- -",
+        "*undefined", "key: value\nkey: value", "? complex\n: key", "%TAG ! x", "\ufeff", "]]]"]
+
+
+# -- edits --------------------------------------------------------------------------------------
+def paths_of(doc, skip=("certificate", "poles", "P")) -> list[tuple]:
+    """Every key path of a parsed document (the certificate and pole lists collapsed)."""
+    out: list[tuple] = []
+
+    def walk(node, path):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                out.append(path + (k,))
+                if k not in skip:
+                    walk(v, path + (k,))
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                out.append(path + (i,))
+                walk(v, path + (i,))
+    walk(doc, ())
+    return out
+
+
+def _parent(doc, path):
+    node = doc
+    for k in path[:-1]:
+        node = node[k]
+    return node
+
+
+def apply_edit(doc, edit) -> None:
+    op, path, arg = edit
+    parent = _parent(doc, path)
+    key = path[-1]
+    if op == "set":
+        parent[key] = arg
+    elif op == "delete":
+        del parent[key]
+    elif op == "add" and isinstance(parent[key], dict):
+        parent[key]["unexpected_" + str(arg)[:8]] = 1.0
+    elif op == "scale":
+        v = parent[key]
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            parent[key] = v * arg
+        elif isinstance(v, list) and v and all(isinstance(x, (int, float)) for x in v):
+            parent[key] = [x * arg for x in v]
+
+
+@st.composite
+def edited_text(draw, base: dict) -> str:
+    """YAML text of ``base`` after one to three random edits and perhaps a text-level change."""
+    import copy
+
+    doc = copy.deepcopy(base)
+    for _ in range(draw(st.integers(1, 3))):
+        paths = paths_of(doc)
+        if not paths:
+            break
+        path = draw(st.sampled_from(paths))
+        op = draw(st.sampled_from(["set", "set", "delete", "add", "scale", "scale"]))
+        arg = draw(st.sampled_from(FACTORS)) if op == "scale" else draw(st.sampled_from(HOSTILE))
+        apply_edit(doc, (op, path, arg))
+    text = yaml.safe_dump(doc, allow_unicode=True, sort_keys=False)
+    cut = draw(st.sampled_from(["none", "none", "none", "truncate", "junk", "duplicate"]))
+    if cut == "truncate":
+        text = text[:draw(st.integers(0, max(len(text) - 1, 0)))]
+    elif cut == "junk":
+        at = draw(st.integers(0, len(text)))
+        text = text[:at] + draw(st.sampled_from(JUNK)) + text[at:]
+    elif cut == "duplicate":
+        lines = text.splitlines(keepends=True)
+        i = draw(st.integers(0, len(lines) - 1))
+        text = "".join(lines[:i + 1] + lines[i:])
+    return text
+
+
+# -- the contract -------------------------------------------------------------------------------
+def _files(root: Path) -> dict[Path, bytes]:
+    return {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
+
+
+def check_contract(args: list, root: Path, out: Path, allowed: frozenset, diverge_ok: bool = False) -> int:
+    """Run ``dpdesign -q ARGS`` and assert the contract; ``out`` is the -o folder or output file."""
+    user = (out / "user-notes.png") if out.suffix == "" else out.with_name("user-notes.csv")
+    user.parent.mkdir(parents=True, exist_ok=True)
+    user.write_bytes(b"not written by dpdesign")
+    before = _files(root)
+    res = runner.invoke(app, ["-q", *map(str, args)])
+    text = res.output
+    assert res.exception is None or isinstance(res.exception, SystemExit), (res.exception, text)
+    assert "Traceback" not in text and "internal error" not in text, text
+    code = res.exit_code
+    event(f"exit {code}")
+    if code == 3:
+        event("exit 3: " + text.strip().splitlines()[0][:90])
+    assert code in allowed or code == 3, (code, text)
+    after = _files(root)
+    inside = out if out.suffix == "" else None
+    for p, content in before.items():
+        assert after.get(p) == content, f"{p} changed or removed ({text})"
+    for p in set(after) - set(before):
+        assert p.name.startswith(TMP_PREFIX) is False, f"temporary file left: {p}"
+        assert code == 0, f"{p} written although the command refused ({code}: {text})"
+        assert (inside is not None and inside in p.parents) or p == out, f"{p} written outside -o"
+    assert not [p for p in root.rglob(TMP_PREFIX + "*")], "temporary file left"
+    return code
+
+
+def workspace() -> tuple[tempfile.TemporaryDirectory, Path]:
+    tmp = tempfile.TemporaryDirectory(prefix="dpdesign-prop-")
+    return tmp, Path(tmp.name)
+
+
+def _load(path: Path) -> dict:
+    return yaml.safe_load(path.read_text())
+
+
+PID_BASE = {**_load(PID), "vessel": str(VESSEL)}
+VESSEL_BASE = _load(VESSEL)
+SCENARIO_BASE = {**_load(SWAY), "vessel": str(TRUTH), "duration_s": 1.0, "output": {}}
+SCENARIO_BASE["allocation"] = {**SCENARIO_BASE["allocation"], "alpha_max_deg": [10.0]}
+
+
+@pytest.fixture(scope="module")
+def pid_gain_doc(cs2_gainfiles) -> dict:
+    return _load(cs2_gainfiles["cs2-pid"])
+
+
+# -- properties ---------------------------------------------------------------------------------
+@given(text=edited_text(PID_BASE))
+def test_malformed_controller_specs(text):
+    tmp, root = workspace()
+    with tmp:
+        spec = root / "spec.yaml"
+        spec.write_text(text)
+        out = root / "a" / "b" / "out"
+        check_contract(["synth", spec, "-o", out], root, out, frozenset({0, 2, 4}))
+
+
+@given(text=edited_text(VESSEL_BASE))
+def test_malformed_vessel_specs(text):
+    tmp, root = workspace()
+    with tmp:
+        (root / "vessel.yaml").write_text(text)
+        spec = root / "spec.yaml"
+        spec.write_text(yaml.safe_dump({**PID_BASE, "vessel": "vessel.yaml"}))
+        out = root / "a" / "b" / "out"
+        check_contract(["synth", spec, "-o", out], root, out, frozenset({0, 2, 4}))
+
+
+@given(data=st.data())
+def test_tampered_gain_files(pid_gain_doc, data):
+    text = data.draw(edited_text(pid_gain_doc))
+    tmp, root = workspace()
+    with tmp:
+        gains = root / "g.gains.yaml"
+        gains.write_text(text)
+        out = root / "a" / "b" / "out"
+        check_contract(["rmax", "check", gains, "--json"], root, out, frozenset({0, 1, 2}))
+
+
+@given(text=edited_text(SCENARIO_BASE))
+def test_malformed_scenarios(text):
+    tmp, root = workspace()
+    with tmp:
+        scen = root / "scenario.yaml"
+        scen.write_text(text)
+        out = root / "a" / "b" / "out"
+        check_contract(["simulate", scen, "--design", PD, "-o", out, "--no-plots", "--workers", "1",
+                        "--run-timeout", "60"], root, out, frozenset({0, 2}), diverge_ok=True)
+
+
+FIELD = st.one_of(st.sampled_from(["0", "1.5", "-3", "1e3", "nan", "inf", "-inf", "", "abc", "1e400",
+                                   "0x10", "1_0", " 2 ", "\x00", "x" * 200, "1,5", '"1"']),
+                  st.floats(allow_nan=True, allow_infinity=True).map(repr))
+HEADERS = ["t,tau_surge,tau_sway,tau_yaw", "t,tau_surge,tau_sway", "t,tau_surge,tau_sway,tau_yaw,extra",
+           "tau_surge,t,tau_sway,tau_yaw", "", "# comment", "t;tau_surge;tau_sway;tau_yaw"]
+
+
+@given(header=st.sampled_from(HEADERS),
+       rows=st.lists(st.lists(FIELD, min_size=0, max_size=6), min_size=0, max_size=12),
+       ending=st.sampled_from(["\n", "\r\n", ""]))
+def test_malformed_demand_csvs(header, rows, ending):
+    text = ending.join([header, *(",".join(r) for r in rows)]) + ending
+    tmp, root = workspace()
+    with tmp:
+        csv = root / "demand.csv"
+        csv.write_text(text)
+        out = root / "a" / "b" / "setpoints.csv"
+        check_contract(["allocate", "--vessel", TRUTH, "--input", csv, "--output", out], root, out,
+                       frozenset({0, 2}))
