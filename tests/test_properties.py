@@ -18,6 +18,7 @@ Profiles (registered in conftest.py): ``ci``, the default, 30 cases per property
 
 from __future__ import annotations
 
+import copy
 import math
 import tempfile
 from pathlib import Path
@@ -82,7 +83,7 @@ def apply_edit(doc, edit) -> None:
     parent = _parent(doc, path)
     key = path[-1]
     if op == "set":
-        parent[key] = arg
+        parent[key] = copy.deepcopy(arg)   # the HOSTILE values are shared: never edit them
     elif op == "delete":
         del parent[key]
     elif op == "add" and isinstance(parent[key], dict):
@@ -98,8 +99,6 @@ def apply_edit(doc, edit) -> None:
 @st.composite
 def edited_text(draw, base: dict) -> str:
     """YAML text of ``base`` after one to three random edits and perhaps a text-level change."""
-    import copy
-
     doc = copy.deepcopy(base)
     for _ in range(draw(st.integers(1, 3))):
         paths = paths_of(doc)
@@ -219,17 +218,23 @@ def test_malformed_scenarios(text):
                         "--run-timeout", "60"], root, out, frozenset({0, 2}), diverge_ok=True)
 
 
-FIELD = st.one_of(st.sampled_from(["0", "1.5", "-3", "1e3", "nan", "inf", "-inf", "", "abc", "1e400",
-                                   "0x10", "1_0", " 2 ", "\x00", "x" * 200, "1,5", '"1"']),
+NUMBER = st.floats(-1e6, 1e6, allow_nan=False).map(repr)
+FIELD = st.one_of(NUMBER, st.sampled_from(["0", "1.5", "-3", "1e3", "nan", "inf", "-inf", "", "abc", "1e400",
+                                           "0x10", "1_0", " 2 ", "\x00", "x" * 200, "1,5", '"1"']),
                   st.floats(allow_nan=True, allow_infinity=True).map(repr))
-HEADERS = ["t,tau_surge,tau_sway,tau_yaw", "t,tau_surge,tau_sway", "t,tau_surge,tau_sway,tau_yaw,extra",
-           "tau_surge,t,tau_sway,tau_yaw", "", "# comment", "t;tau_surge;tau_sway;tau_yaw"]
+ROW = st.one_of(st.lists(NUMBER, min_size=4, max_size=4), st.lists(FIELD, min_size=4, max_size=4),
+                st.lists(FIELD, min_size=0, max_size=6))
+HEADERS = ["t,tau_surge,tau_sway,tau_yaw"] * 4 + [
+    "t,tau_surge,tau_sway", "t,tau_surge,tau_sway,tau_yaw,extra", "tau_surge,t,tau_sway,tau_yaw", "", "# comment",
+    "t;tau_surge;tau_sway;tau_yaw"]
 
 
 @given(header=st.sampled_from(HEADERS),
-       rows=st.lists(st.lists(FIELD, min_size=0, max_size=6), min_size=0, max_size=12),
-       ending=st.sampled_from(["\n", "\r\n", ""]))
-def test_malformed_demand_csvs(header, rows, ending):
+       rows=st.lists(ROW, min_size=0, max_size=12),
+       ending=st.sampled_from(["\n", "\r\n", ""]), timed=st.booleans())
+def test_malformed_demand_csvs(header, rows, ending, timed):
+    if timed:   # an increasing time column, as in a real demand file
+        rows = [[f"{0.1 * i:g}", *r[1:]] if r else r for i, r in enumerate(rows)]
     text = ending.join([header, *(",".join(r) for r in rows)]) + ending
     tmp, root = workspace()
     with tmp:

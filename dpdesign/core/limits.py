@@ -16,3 +16,6 @@ MAX_STATES = 400
 MAX_SIM_STEPS = 2_000_000
 #: rows of a demand CSV for ``dpdesign allocate``
 MAX_CSV_ROWS = 5_000_000
+#: seconds of any time in a scenario (set-point times, ramps); about 30 years, far beyond any
+#: run (MAX_SIM_STEPS steps of at most 0.5 s), and small enough that its powers stay finite
+MAX_TIME_S = 1e9

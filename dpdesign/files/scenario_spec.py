@@ -49,7 +49,7 @@ import numpy as np
 from dpdesign.allocation.force import SECTOR_LAYOUTS
 from dpdesign.control.reference import SetPoint
 from dpdesign.core.errors import SpecError
-from dpdesign.core.limits import MAX_SIM_STEPS
+from dpdesign.core.limits import MAX_SIM_STEPS, MAX_TIME_S
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, referenced_path
 from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
@@ -245,9 +245,10 @@ def _reference(r: Node | None) -> Reference:
         for n in r["setpoints"].list():
             n.mapping(["time_s", "eta", "ramp_s"], ["time_s", "eta"])
             e3 = n["eta"].vector(3, "m, m, deg")
-            out.append(SetPoint(n["time_s"].number(nonnegative=True, units="s"),
+            out.append(SetPoint(n["time_s"].number(nonnegative=True, maximum=MAX_TIME_S, units="s"),
                                 (float(e3[0]), float(e3[1]), float(np.deg2rad(e3[2]))),
-                                n["ramp_s"].number(nonnegative=True, units="s") if n.has("ramp_s") else 0.0))
+                                n["ramp_s"].number(nonnegative=True, maximum=MAX_TIME_S, units="s")
+                                if n.has("ramp_s") else 0.0))
         sps = tuple(out)
     return Reference(cor_m=cor, setpoints=sps)
 
