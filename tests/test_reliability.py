@@ -85,6 +85,20 @@ def test_a_path_as_name_in_an_lti_plant_spec_or_a_gain_file_writes_nothing_outsi
     assert not list(tmp_path.rglob("escaped*")) and not (tmp_path / "a").exists()
 
 
+def test_a_plant_beyond_the_state_limit_is_refused_before_it_is_built(tmp_path):
+    """A 1000-state kind: lti-plant spec (10^6 values, under the document's value limit) is
+    refused by its state count (docs/reliability.md: 400), in well under the time one LMI
+    iteration of that size would take."""
+    n = 1000
+    row = "[" + ", ".join(["0.0"] * n) + "]"
+    text = ("kind: lti-plant\nname: big\nA:\n" + "".join(f"  - {row}\n" for _ in range(n))
+            + "B_w: [[1.0]]\nB_u: [[1.0]]\nC_z: [[1.0]]\nD_zu: [[1.0]]\ndesign: {objective: hinf}\n")
+    (tmp_path / "big.yaml").write_text(text)
+    code, msg = run("synth", tmp_path / "big.yaml", "-o", tmp_path / "o")
+    assert code == 2 and "at 'A'" in msg and "at most 400 states" in msg and "1000 rows" in msg, msg
+    assert not (tmp_path / "o").exists()
+
+
 def test_counts_must_be_whole_numbers(tmp_path):
     doc = yaml.safe_load((GOLDEN / "cs2-afb-low.gains.yaml").read_text())
     doc["acceleration_filter"]["n_a"] = 2.7

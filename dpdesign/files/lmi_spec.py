@@ -38,6 +38,7 @@ from dpdesign.control.lmi.design import LTI_KIND, METHOD, DpLmiSpec, LtiPlantSpe
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import disk, half_plane, horizontal_strip, min_damping, sector, vertical_strip
+from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
 from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_analysis, parse_measured_filter
 from dpdesign.files.reader import SpecReader
@@ -124,6 +125,9 @@ def _weights(node: Node, names: list[str], what: str) -> dict[str, float]:
 def load_lti_plant(root: Node) -> LtiPlant:
     root.mapping(["kind", "name", "description", "A", "B_w", "B_u", "C_z", "D_zu", "D_zw", "C_2", "D_2u", "S_T",
                   "design"], ["kind", "name", "A", "B_w", "B_u", "C_z", "D_zu", "design"])
+    rows = root["A"].value
+    if isinstance(rows, list) and len(rows) > MAX_STATES:   # refused before the matrices are built
+        raise root["A"].fail(f"a plant of at most {MAX_STATES} states (docs/reliability.md)", f"{len(rows)} rows")
     A = root["A"].matrix()
     n = A.shape[0]
     if A.shape[1] != n:
