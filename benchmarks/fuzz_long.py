@@ -36,7 +36,7 @@ def main() -> int:
     out = proc.stdout + proc.stderr
     totals = {"passing": 0, "failing": 0, "invalid": 0}
     for line in out.splitlines():
-        if line.startswith("tests/test_properties.py::") or "%, exit" in line:
+        if (line.startswith("tests/test_properties.py::") and line.endswith(":")) or "%, exit" in line:
             print(line)
         m = re.search(r"(\d+) passing, (\d+) failing, and (\d+) invalid", line)
         if m:
