@@ -6,7 +6,8 @@ deleted or added, a number scaled, the text cut short or given junk) and handed 
 that reads them.  Whatever the input, the command must
 
 * end with one of its promised exit codes (0, 1 for a failed check, 2 for bad input, 4 for a
-  proven infeasibility; 3 only for a simulation that diverges), with no traceback;
+  proven infeasibility; 3 for a stated numerical refusal or a diverged simulation, never for
+  allocate), with no traceback and no internal error;
 * write nothing outside its ``-o`` folder (or ``--output`` file), remove no file it did not
   write, and leave no temporary file;
 * write nothing at all when it refuses.
@@ -27,19 +28,11 @@ import pytest
 import yaml
 from hypothesis import event, given
 from hypothesis import strategies as st
+from shipped import PD, PID, SWAY, TRUTH, VESSEL
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
 from dpdesign.core.atomic import TMP_PREFIX
-
-ROOT = Path(__file__).resolve().parents[1]
-SPECS = ROOT / "specs"
-VESSEL = SPECS / "vessels" / "cybership2.yaml"
-TRUTH = SPECS / "vessels" / "cybership2-truth.yaml"
-PID = SPECS / "controllers" / "cs2-pid.yaml"
-SWAY = SPECS / "scenarios" / "cs2-sway-step.yaml"
-PD = SPECS / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
-
 
 runner = CliRunner()
 
@@ -127,7 +120,7 @@ def _files(root: Path) -> dict[Path, bytes]:
     return {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
 
 
-def check_contract(args: list, root: Path, out: Path, allowed: frozenset, diverge_ok: bool = False) -> int:
+def check_contract(args: list, root: Path, out: Path, allowed: frozenset) -> int:
     """Run ``dpdesign -q ARGS`` and assert the contract; ``out`` is the -o folder or output file."""
     user = (out / "user-notes.png") if out.suffix == "" else out.with_name("user-notes.csv")
     user.parent.mkdir(parents=True, exist_ok=True)
@@ -141,7 +134,7 @@ def check_contract(args: list, root: Path, out: Path, allowed: frozenset, diverg
     event(f"exit {code}")
     if code == 3:
         event("exit 3: " + text.strip().splitlines()[0][:90])
-    assert code in allowed or code == 3, (code, text)
+    assert code in allowed, (code, text)
     after = _files(root)
     inside = out if out.suffix == "" else None
     for p, content in before.items():
@@ -154,9 +147,17 @@ def check_contract(args: list, root: Path, out: Path, allowed: frozenset, diverg
     return code
 
 
-def workspace() -> tuple[tempfile.TemporaryDirectory, Path]:
-    tmp = tempfile.TemporaryDirectory(prefix="dpdesign-prop-")
-    return tmp, Path(tmp.name)
+def run_case(files: dict[str, str], command, allowed: frozenset) -> int:
+    """Write ``files`` (name -> text) into a fresh folder ``root`` and check the contract for
+    ``command(root)``, which returns the arguments; the output location is ``root/a/b/out``
+    (``root/a/b/setpoints.csv`` for an ``--output`` file), two levels down so that a name
+    like ``../../x`` would land inside ``root`` and be seen."""
+    with tempfile.TemporaryDirectory(prefix="dpdesign-prop-") as tmp:
+        root = Path(tmp)
+        for name, text in files.items():
+            (root / name).write_text(text)
+        args, out = command(root)
+        return check_contract(args, root, out, allowed)
 
 
 def _load(path: Path) -> dict:
@@ -175,47 +176,39 @@ def pid_gain_doc(cs2_gainfiles) -> dict:
 
 
 # -- properties ---------------------------------------------------------------------------------
+# Exit 3 is in every set as the stated numerical refusal of docs/reliability.md (check_contract
+# refuses a traceback or an internal error whatever the code).
+def _synth(root: Path):
+    out = root / "a" / "b" / "out"
+    return ["synth", root / "spec.yaml", "-o", out], out
+
+
 @given(text=edited_text(PID_BASE))
 def test_malformed_controller_specs(text):
-    tmp, root = workspace()
-    with tmp:
-        spec = root / "spec.yaml"
-        spec.write_text(text)
-        out = root / "a" / "b" / "out"
-        check_contract(["synth", spec, "-o", out], root, out, frozenset({0, 2, 4}))
+    run_case({"spec.yaml": text}, _synth, frozenset({0, 2, 3, 4}))
 
 
 @given(text=edited_text(VESSEL_BASE))
 def test_malformed_vessel_specs(text):
-    tmp, root = workspace()
-    with tmp:
-        (root / "vessel.yaml").write_text(text)
-        spec = root / "spec.yaml"
-        spec.write_text(yaml.safe_dump({**PID_BASE, "vessel": "vessel.yaml"}))
-        out = root / "a" / "b" / "out"
-        check_contract(["synth", spec, "-o", out], root, out, frozenset({0, 2, 4}))
+    spec = yaml.safe_dump({**PID_BASE, "vessel": "vessel.yaml"})
+    run_case({"vessel.yaml": text, "spec.yaml": spec}, _synth, frozenset({0, 2, 3, 4}))
 
 
 @given(data=st.data())
 def test_tampered_gain_files(pid_gain_doc, data):
     text = data.draw(edited_text(pid_gain_doc))
-    tmp, root = workspace()
-    with tmp:
-        gains = root / "g.gains.yaml"
-        gains.write_text(text)
-        out = root / "a" / "b" / "out"
-        check_contract(["rmax", "check", gains, "--json"], root, out, frozenset({0, 1, 2}))
+    run_case({"g.gains.yaml": text},
+             lambda root: (["rmax", "check", root / "g.gains.yaml", "--json"], root / "a" / "b" / "out"),
+             frozenset({0, 1, 2, 3}))
 
 
 @given(text=edited_text(SCENARIO_BASE))
 def test_malformed_scenarios(text):
-    tmp, root = workspace()
-    with tmp:
-        scen = root / "scenario.yaml"
-        scen.write_text(text)
+    def command(root: Path):
         out = root / "a" / "b" / "out"
-        check_contract(["simulate", scen, "--design", PD, "-o", out, "--no-plots", "--workers", "1",
-                        "--run-timeout", "60"], root, out, frozenset({0, 2}), diverge_ok=True)
+        return ["simulate", root / "scenario.yaml", "--design", PD, "-o", out, "--no-plots", "--workers", "1",
+                "--run-timeout", "60"], out
+    run_case({"scenario.yaml": text}, command, frozenset({0, 2, 3}))
 
 
 NUMBER = st.floats(-1e6, 1e6, allow_nan=False).map(repr)
@@ -236,10 +229,7 @@ def test_malformed_demand_csvs(header, rows, ending, timed):
     if timed:   # an increasing time column, as in a real demand file
         rows = [[f"{0.1 * i:g}", *r[1:]] if r else r for i, r in enumerate(rows)]
     text = ending.join([header, *(",".join(r) for r in rows)]) + ending
-    tmp, root = workspace()
-    with tmp:
-        csv = root / "demand.csv"
-        csv.write_text(text)
-        out = root / "a" / "b" / "setpoints.csv"
-        check_contract(["allocate", "--vessel", TRUTH, "--input", csv, "--output", out], root, out,
-                       frozenset({0, 2}))
+    run_case({"demand.csv": text},
+             lambda root: (["allocate", "--vessel", TRUTH, "--input", root / "demand.csv", "--output",
+                            root / "a" / "b" / "setpoints.csv"], root / "a" / "b" / "setpoints.csv"),
+             frozenset({0, 2}))

@@ -15,19 +15,13 @@ from pathlib import Path
 
 import pytest
 import yaml
+from shipped import GOLDEN, PD, PID, ROOT, SPECS, SWAY, VESSEL
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
 from dpdesign.core import atomic
 from dpdesign.core.atomic import TMP_PREFIX, AtomicDirWriter, write_text_atomic
 
-ROOT = Path(__file__).resolve().parents[1]
-SPECS = ROOT / "specs"
-GOLDEN = ROOT / "tests" / "golden"
-VESSEL = SPECS / "vessels" / "cybership2.yaml"
-PID = SPECS / "controllers" / "cs2-pid.yaml"
-SWAY = SPECS / "scenarios" / "cs2-sway-step.yaml"
-PD = SPECS / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
 runner = CliRunner()
 
 

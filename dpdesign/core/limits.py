@@ -19,3 +19,5 @@ MAX_CSV_ROWS = 5_000_000
 #: seconds of any time in a scenario (set-point times, ramps); about 30 years, far beyond any
 #: run (MAX_SIM_STEPS steps of at most 0.5 s), and small enough that its powers stay finite
 MAX_TIME_S = 1e9
+#: characters of a path written in a spec (PATH_MAX of Linux)
+MAX_PATH_LENGTH = 4096

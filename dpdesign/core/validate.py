@@ -22,7 +22,7 @@ import yaml
 
 from dpdesign.core.documents import DocumentLimitError, DuplicateKeyError, safe_yaml
 from dpdesign.core.errors import InputError, SpecError
-from dpdesign.core.limits import MAX_FILE_BYTES, MAX_NAME_LENGTH
+from dpdesign.core.limits import MAX_FILE_BYTES, MAX_NAME_LENGTH, MAX_PATH_LENGTH
 
 
 def _describe(value: Any) -> str:
@@ -368,11 +368,13 @@ def referenced_path(node: Node, base_file: str | Path, what: str, relative_to: s
     refused by name, like a missing file."""
     ref = node.string()
     expected = f"the path of an existing {what} (relative to {relative_to})"
-    bad = next((c for c in ref if ord(c) < 32 or ord(c) == 127), None)
-    if not ref.strip() or bad is not None or len(ref) > 4096:
-        why = ("an empty path" if not ref.strip() else f"a path with the control character {bad!r}"
-               if bad is not None else f"a path of {len(ref)} characters")
-        raise node.fail(expected, f"{ref[:80]!r} ({why})")
+    control = [c for c in ref if ord(c) < 32 or ord(c) == 127]
+    if not ref.strip():
+        raise node.fail(expected, "an empty path")
+    if control:
+        raise node.fail(expected, f"{ref[:80]!r} (a path with the control character {control[0]!r})")
+    if len(ref) > MAX_PATH_LENGTH:
+        raise node.fail(expected, f"a path of {len(ref)} characters (at most {MAX_PATH_LENGTH})")
     try:
         p = resolve_relative(base_file, ref)
         exists = p.is_file()
