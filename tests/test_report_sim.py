@@ -71,9 +71,31 @@ def test_report_includes_the_simulation_beside_the_thesis(sway_sim, tmp_path):
     assert md.index("## Closed-loop simulation") < md.index("## Data files")
 
 
+def _fake_63(tmp_path, info: dict):
+    fake = {"schema": "dpdesign.sim-metrics/1", "scenario": "hs", "baseline": "cs2-pid",
+            "info": {"alpha_max_deg": [None], "seeds": 2, **info},
+            "table_6_3": [{"design": "cs2-afb-high", "n_seeds": 2,
+                           "ratios": {"s_x": {"mean": 0.9061, "std": 0.0042}}}],
+            "runs": [], "power_relative_to_alpha0": {}}
+    (tmp_path / "metrics.json").write_text(json.dumps(fake))
+    return render_simulation_section([load_simulation(tmp_path)], lambda s, f: f)
+
+
+def test_no_thesis_numbers_unless_the_scenario_and_the_design_reproduce_the_thesis(tmp_path):
+    """A scenario without ``reproduces`` (any sea state), or a design not recognised as the thesis's,
+    gets no thesis column: Table 6.3's numbers belong to the thesis's experiment only."""
+    for info in ({}, {"reproduces": "thesis-table-6.3", "thesis_designs": {}},
+                 {"thesis_designs": {"cs2-afb-high": "high-afb"}}):
+        md = _fake_63(tmp_path, info)
+        assert "thesis" not in md.lower() and "0.83" not in md, info
+        row = [line for line in md.splitlines() if line.startswith("| cs2-afb-high")][0]
+        assert [c.strip() for c in row.strip("|").split("|")][1:3] == ["0.906 ± 0.004", "—"]
+
+
 def test_table_63_rows_sit_beside_the_thesis_values(tmp_path):
     fake = {"schema": "dpdesign.sim-metrics/1", "scenario": "hs", "baseline": "cs2-pid",
-            "info": {"alpha_max_deg": [None], "seeds": 2},
+            "info": {"alpha_max_deg": [None], "seeds": 2, "reproduces": "thesis-table-6.3",
+                     "thesis_designs": {"cs2-afb-high": "high-afb"}},
             "table_6_3": [{"design": "cs2-afb-high", "n_seeds": 2,
                            "ratios": {"s_x": {"mean": 0.9061, "std": 0.0042}}}],
             "runs": [], "power_relative_to_alpha0": {}}

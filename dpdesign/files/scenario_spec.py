@@ -7,6 +7,9 @@ Keys (SI units; angles in degrees where the key says ``deg``):
 ======================  ================================================================
 ``schema``, ``name``    ``dpdesign.scenario/1``; a name without spaces
 ``description``         free text (optional)
+``reproduces``          optional: ``thesis-table-6.3`` (head seas, 6.3) or ``thesis-fig-7.14``
+                        (rudder sectors, 7.4.2): the report puts the thesis's numbers beside
+                        the results of the thesis designs; absent, no thesis number is shown
 ``vessel``              vessel spec path, relative to this file (design model, thrusters,
                         ``truth_model``); gain files must hold the same M and D
 ``plant``               ``model`` (``truth``/``design``), ``nonlinear``, ``coriolis``
@@ -78,7 +81,10 @@ from dpdesign.sim.sensors import COMPENSATORS, ImuSpec, PositionSensorSpec
 from dpdesign.sim.thrusters import RateLimits
 
 SCENARIO_SCHEMA = "dpdesign.scenario/1"
-_TOP = ["schema", "name", "description", "vessel", "plant", "duration_s", "analysis_start_s", "timing", "waves",
+#: thesis results a scenario may declare that it reproduces (its report then shows them beside ours)
+REPRODUCES = ("thesis-table-6.3", "thesis-fig-7.14")
+
+_TOP = ["schema", "name", "description", "reproduces", "vessel", "plant", "duration_s", "analysis_start_s", "timing", "waves",
         "drift", "current", "wind", "sensors", "estimator", "controller", "reference", "allocation", "output"]
 
 
@@ -331,4 +337,5 @@ def parse_scenario(loaded: Loaded, reader: SpecReader) -> Scenario:
         estimator=_estimator(root.get("estimator"), f, reader), controller=_controller(root.get("controller")),
         reference=_reference(root.get("reference")), allocation=_allocation(root.get("allocation"), vessel, f),
         output=_output(root.get("output")),
-        description=description_of(root), sha256=loaded.sha256)
+        description=description_of(root), sha256=loaded.sha256,
+        reproduces=root["reproduces"].string(REPRODUCES) if root.has("reproduces") else None)

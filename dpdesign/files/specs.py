@@ -10,6 +10,7 @@ or a :class:`~dpdesign.control.lmi.design.DpLmiSpec`; ``method: backstepping`` -
 
 from __future__ import annotations
 
+import enum
 from pathlib import Path
 from typing import Union
 
@@ -19,10 +20,14 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec
 from dpdesign.control.lmi.design import METHOD as LMI_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec
 from dpdesign.core.validate import Loaded
-from dpdesign.files.controller_spec import parse_backstepping, parse_pole_placement
+from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_backstepping, parse_pole_placement
+from dpdesign.files.gainfile import GAINS_SCHEMA
 from dpdesign.files.lmi_spec import parse_dp_lmi_spec, parse_lti_plant_spec
+from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA
 from dpdesign.files.observer_spec import OBSERVER_SCHEMA, parse_observer_spec
 from dpdesign.files.reader import SpecReader
+from dpdesign.files.scenario_spec import SCENARIO_SCHEMA
+from dpdesign.files.vessel_spec import VESSEL_SCHEMA
 from dpdesign.observer.spec import ObserverSpec
 
 #: a design spec of any kind
@@ -44,3 +49,34 @@ def read_spec(path: str | Path, reader: SpecReader | None = None) -> DesignSpec:
         return parse_pole_placement(loaded, reader)
 
     return reader.parsed(path, parse, role="design")
+
+
+class FileKind(str, enum.Enum):
+    """What a YAML document in a project folder is, by its ``schema`` (or ``kind``) key."""
+
+    DESIGN = "design spec"             # controller (any method), observer, kind: lti-plant
+    VESSEL = "vessel spec"
+    SCENARIO = "scenario spec"
+    GAINS = "gain file"                # controller or observer gain file (an output)
+    PROJECT = "project file"
+    OTHER = "other document"           # another schema, or none
+
+
+#: schemas of the documents that are not design specs
+_OTHER_KINDS = {VESSEL_SCHEMA: FileKind.VESSEL, SCENARIO_SCHEMA: FileKind.SCENARIO,
+                GAINS_SCHEMA: FileKind.GAINS, OBSERVER_GAINS_SCHEMA: FileKind.GAINS,
+                "dpdesign.project/1": FileKind.PROJECT}
+
+
+def file_kind(data: object) -> FileKind:
+    """The :class:`FileKind` of a parsed YAML document (a design spec is a
+    ``schema: dpdesign.controller/1`` or ``dpdesign.observer/1`` document, or one with
+    ``kind: lti-plant``); the design parsers then validate everything else."""
+    if not isinstance(data, dict):
+        return FileKind.OTHER
+    schema = data.get("schema")
+    if schema in (CONTROLLER_SCHEMA, OBSERVER_SCHEMA) or (schema is None and data.get("kind") == LTI_KIND):
+        return FileKind.DESIGN
+    if isinstance(schema, str) and schema in _OTHER_KINDS:
+        return _OTHER_KINDS[schema]
+    return FileKind.OTHER

@@ -31,7 +31,7 @@ import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd, bracket_end_of
 from dpdesign.control.lmi.regions import RegionPiece, check_poles
-from dpdesign.core.errors import GainFileError
+from dpdesign.core.errors import GainFileError, InputError
 from dpdesign.core.solvers import Certification
 from dpdesign.core.validate import Node, load_yaml
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
@@ -251,3 +251,51 @@ def load_golden(path: Path) -> dict:
         for q in ("hinf", "h2", "energy_to_peak"):
             n[q].number(nonnegative=True)
     return loaded.data
+
+
+def collect_design_specs(specdirs: list[Path], reader) -> tuple[list[Path], list[tuple[Path, "FileKind"]]]:
+    """The design specs under ``specdirs`` (``*.yaml``, recursively, sorted) and the other
+    YAML documents found there with their kind (vessel and scenario specs, gain files written
+    next to the specs, ...), which regress skips and lists.  A folder that does not exist or
+    holds no design spec is refused (exit 2)."""
+    from dpdesign.files.specs import FileKind, file_kind
+
+    specs: list[Path] = []
+    skipped: list[tuple[Path, FileKind]] = []
+    for specdir in specdirs:
+        if not specdir.is_dir():
+            raise InputError(str(specdir), None, "a folder of specs", "not a folder")
+        found = sorted(specdir.rglob("*.yaml"))
+        mine = []
+        for f in found:
+            kind = file_kind(reader.load(f).data)
+            (mine.append(f) if kind is FileKind.DESIGN else skipped.append((f, kind)))
+        if not mine:
+            raise InputError(str(specdir), None, "at least one design spec (*.yaml with schema "
+                             "dpdesign.controller/1 or dpdesign.observer/1, or kind: lti-plant)",
+                             f"none among {len(found)} YAML file(s)")
+        specs.extend(mine)
+    return specs, skipped
+
+
+def significant_digits(a: float, b: float) -> int:
+    """Digits that show where ``a`` and ``b`` differ (at least 6, at most 17)."""
+    if a == b or not (np.isfinite(a) and np.isfinite(b)):
+        return 6
+    scale = max(abs(a), abs(b))
+    return int(min(17, max(6, np.ceil(-np.log10(abs(a - b) / scale)) + 2)))
+
+
+def drift_table(comps: list[Comparison]) -> str:
+    """The comparisons as a fixed-width table; golden and current values with the digits that
+    reveal their difference, the relative difference and the tolerance."""
+    rows = []
+    for c in comps:
+        n = significant_digits(c.golden, c.current)
+        rows.append((c.design, c.quantity, f"{c.golden:.{n}g}", f"{c.current:.{n}g}", f"{c.rel_diff:.2e}",
+                     f"{c.tol:.0e}", "ok" if c.ok else "DRIFT"))
+    head = ("design", "quantity", "golden", "current", "rel diff", "tol", "status")
+    widths = [max([len(h)] + [len(r[i]) for r in rows]) for i, h in enumerate(head)]
+    align = ["<", "<", ">", ">", ">", ">", "<"]
+    fmt = "  ".join(f"{{:{a}{w}}}" for a, w in zip(align, widths))
+    return "\n".join(fmt.format(*r).rstrip() for r in [head] + rows)

@@ -12,6 +12,7 @@ from typing import Callable
 from dpdesign.control.law import ControlLaw
 from dpdesign.core.errors import InputError, NumericalError
 from dpdesign.files.sim_results import METRICS_SCHEMA
+from dpdesign.report.reproduction import thesis_design
 from dpdesign.report.thesis import TABLE_63_COLUMNS, THESIS_TABLE_63
 from dpdesign.sim.loop import SimResult
 from dpdesign.sim.metrics import NormalisedRow, RunMetrics, power_fractions, run_metrics, table_63
@@ -53,7 +54,8 @@ def metrics_document(scenario: str, metrics: list[RunMetrics], table: list[Norma
             "runs": [asdict(m) for m in metrics],
             "table_6_3": [{"design": r.design, "n_seeds": r.n_seeds,
                            "ratios": {k: {"mean": v[0], "std": v[1]} for k, v in r.ratios.items()}} for r in table],
-            "thesis_table_6_3": {k: dict(zip(TABLE_63_COLUMNS, v)) for k, v in THESIS_TABLE_63.items()},
+            **({"thesis_table_6_3": {k: dict(zip(TABLE_63_COLUMNS, v)) for k, v in THESIS_TABLE_63.items()}}
+               if info.get("reproduces") == "thesis-table-6.3" else {}),
             "power_relative_to_alpha0": power, "timings_s": timings}
 
 
@@ -120,6 +122,8 @@ def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers:
     info = {"description": scn.description, "scenario_file": scenario_file, "estimator": est.kind,
             "observer": str(est.source) if est.kind != "perfect" else None,
             "plant": scn.plant.kind, "duration_s": scn.duration_s, "analysis_start_s": scn.analysis_start_s,
-            "seeds": seeds, "designs": names, "alpha_max_deg": list(alphas), "figures": sorted(figures)}
+            "seeds": seeds, "designs": names, "alpha_max_deg": list(alphas), "figures": sorted(figures),
+            "reproduces": scn.reproduces,
+            "thesis_designs": {law.name: thesis_design(law) for law in laws if thesis_design(law)}}
     doc = metrics_document(scn.name, metrics, table, base, pw, {r.label: r.timings for r in results}, info)
     return Simulation(scn, names, base, results, metrics, table, pw, figures, doc)

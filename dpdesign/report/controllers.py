@@ -1,6 +1,8 @@
-"""Numbers of the reproduction report: thesis Tables 6.1 and 6.2, the T_f
-sensitivity, and the Bode data of Fig. 6.1-6.2.  Compute only; writing and
-plotting live in :mod:`dpdesign.report.document` and :mod:`dpdesign.report.figures`."""
+"""Numbers of the design report for any vessel: certified r_max (Corollary 5.1), induced
+gains normalised to a baseline, the T_f sensitivity on a grid scaled to the vessel's own time
+constants, and the Bode data; for the designs that reproduce the thesis
+(:mod:`dpdesign.report.reproduction`) the published Tables 6.1-6.2 beside them.  Compute only;
+writing and plotting live in :mod:`dpdesign.report.document` and :mod:`dpdesign.report.figures`."""
 
 from __future__ import annotations
 
@@ -13,9 +15,18 @@ from dpdesign.certify.rmax import RmaxSolver, naive_rmax
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.tuning import pole_placement, virtual_mass
 from dpdesign.files.gainfile import GainFile
+from dpdesign.report.reproduction import thesis_design
 from dpdesign.report.thesis import THESIS
 
-TF_SWEEP_S = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 4.0)
+#: the T_f sweep as fractions of the vessel's shortest surge/sway time constant
+#: min(m11/d11, m22/d22), the scale against which (5.54) asks T_f to be small
+TF_SWEEP_FRACTIONS = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0)
+
+
+def surge_sway_time_constant(M: np.ndarray, D: np.ndarray) -> float:
+    """min(m11/d11, m22/d22) in s, the bound of (5.54) (inf for an undamped vessel)."""
+    tc = [M[i, i] / D[i, i] for i in (0, 1) if D[i, i] > 0]
+    return float(min(tc)) if tc else float("inf")
 
 
 @dataclass
@@ -33,6 +44,8 @@ class DesignNumbers:
     e2p_tau: float
     T_f_s: float | None
     naive_raw_rmax_deg_s: float | None = None
+    #: the thesis design this one is (a key of THESIS), None for any other design
+    thesis: str | None = None
 
 
 @dataclass
@@ -67,6 +80,14 @@ class ReportData:
     rtol: float = 1e-3
     summaries: list[DesignSummary] = field(default_factory=list)
     other_bode: dict = field(default_factory=dict)  # vessel name -> bode dict like ``bode``
+    #: the baseline vessel's name and min(m11/d11, m22/d22), s (the scale of (5.54))
+    vessel: str = ""
+    time_constant_s: float = float("nan")
+
+    @property
+    def reproduces_thesis(self) -> bool:
+        """True when at least one design is a thesis design (the report compares only those)."""
+        return any(d.thesis is not None for d in self.designs)
 
 
 def _ka_text(gf: GainFile) -> str:
@@ -103,6 +124,17 @@ def redesign_with_tf(gf: GainFile, T_f: float):
     Ki_bar = None if tun.get("Ki_bar") is None else np.array(tun["Ki_bar"], dtype=float)
     pp = pole_placement(gf.D, np.diag(tun["Omega_rad_s"]), np.diag(tun["Lambda"]), M_a, Ki=Ki, Ki_bar=Ki_bar)
     return closed_loop(gf.M, gf.D, pp.Ki, pp.Kp, pp.Kd, Ka, filt, gf.G)
+
+
+def bode_grid(gainfiles: list[GainFile], n: int = 500) -> np.ndarray:
+    """Frequencies for the Bode plots of these designs: from a decade below the slowest
+    closed-loop pole to the fastest, in whole decades (Cybership II's thesis designs: 1e-4 to
+    1e3 rad/s)."""
+    mags = np.concatenate([np.abs(g.closed_loop().poles) for g in gainfiles])
+    mags = mags[mags > 0]
+    lo = np.floor(np.log10(mags.min())) - 1 if mags.size else -4.0
+    hi = np.ceil(np.log10(mags.max())) if mags.size else 2.0
+    return np.logspace(lo, hi, n)
 
 
 def bode(cl, inp: str, out: str, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -149,10 +181,11 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
     gainfiles = [g for g in gainfiles if g.doc["vessel"].get("name") == base_vessel]
     # rows: baseline first, then the thesis's order, then the rest as given
     order = list(THESIS)
-    gainfiles = sorted(gainfiles, key=lambda g: (g.name != baseline,
-                                                 order.index(g.name) if g.name in order else len(order)))
+    thesis_of = {g.name: thesis_design(g) for g in gainfiles}
+    gainfiles = sorted(gainfiles, key=lambda g: (g.name != baseline, order.index(thesis_of[g.name])
+                                                 if thesis_of[g.name] in order else len(order)))
     rows = []
-    w = np.logspace(-4, 2, 500)
+    w = bode_grid(gainfiles)
     bode_data = {"w": w}
     rtol = min(g.rtol for g in gainfiles)
     for g in gainfiles:
@@ -161,18 +194,25 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         cl = g.closed_loop()
         r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
         hx, ht, ex, et = _surge_norms(cl)
-        naive = float(np.rad2deg(naive_rmax(cl.A, cl.S_T, g.rtol)[0])) if tf_sweep else None
+        # the unscaled solve explains the differences from the thesis: only where there is one
+        naive = (float(np.rad2deg(naive_rmax(cl.A, cl.S_T, g.rtol)[0]))
+                 if tf_sweep and thesis_of[g.name] is not None else None)
         rows.append(DesignNumbers(g.name, _ka_text(g), r.rmax_deg_s, r.upper_deg_s, r.bracket_rel_width,
-                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s, naive))
+                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s, naive,
+                                  thesis_of[g.name]))
         bode_data[g.name] = {"x": bode(cl, "w_surge", "x", w), "tau": bode(cl, "w_surge", "tau_surge", w)}
-    data = ReportData(baseline, rows, bode=bode_data, rtol=rtol)
+    base_g = next(g for g in gainfiles if g.name == baseline)
+    data = ReportData(baseline, rows, bode=bode_data, rtol=rtol, vessel=str(base_vessel or ""),
+                      time_constant_s=surge_sway_time_constant(base_g.M, base_g.D))
     rmax_of = {d.name: d.rmax_deg_s for d in rows}
     for g in others:
         if progress:
             progress(f"report: {g.name}: r_max and norms ({g.doc['vessel'].get('name')})")
         cl = g.closed_loop()
         rmax_of[g.name] = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
-        vb = data.other_bode.setdefault(g.doc["vessel"].get("name"), {"w": np.logspace(-5, 1, 500)})
+        vname = g.doc["vessel"].get("name")
+        vb = data.other_bode.setdefault(vname, {"w": bode_grid([h for h in others
+                                                               if h.doc["vessel"].get("name") == vname])})
         vb[g.name] = {"x": bode(cl, "w_surge", "x", vb["w"]), "tau": bode(cl, "w_surge", "tau_surge", vb["w"])}
     data.summaries = [summarize(g, rmax_of[g.name]) for g in gainfiles + others]
     if tf_sweep:
@@ -181,7 +221,7 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         for g in gainfiles:
             if g.Ka.size == 0:
                 continue
-            for T_f in TF_SWEEP_S:
+            for T_f in tf_grid(data.time_constant_s):
                 cl = redesign_with_tf(g, T_f)
                 if cl is None:
                     break
@@ -192,6 +232,14 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
                 data.tf_sweep.append({"design": g.name, "T_f_s": T_f, "hinf_x": hx / bx, "hinf_tau": ht / bt,
                                       "e2p_x": ex / bex, "e2p_tau": et / bet, "rmax_deg_s": r.rmax_deg_s})
     return data
+
+
+def tf_grid(time_constant_s: float) -> list[float]:
+    """T_f values of the sensitivity sweep: :data:`TF_SWEEP_FRACTIONS` of the vessel's
+    min(m11/d11, m22/d22), rounded to 3 significant digits (4.83 s gives 0.0483-4.83 s)."""
+    if not np.isfinite(time_constant_s):
+        return []
+    return [float(f"{f * time_constant_s:.3g}") for f in TF_SWEEP_FRACTIONS]
 
 
 def ratios(data: ReportData) -> dict[str, dict[str, float]]:

@@ -47,6 +47,16 @@ class ObserverNumbers:
     passband_gain_01hz: float
     fig44: Fig44Data
     sensitivity: NotchSensitivity
+    #: largest gain y_x -> x_hat below w0/2 and its frequency (Hz): above 1, the observer
+    #: amplifies measured motion and sensor noise there
+    lf_peak_gain: float = 1.0
+    lf_peak_hz: float = 0.0
+    #: relative damping of the observer pole nearest the peak frequency
+    lf_peak_damping: float = 1.0
+
+
+#: gain above which the report says that an observer amplifies measurements (5 %)
+AMPLIFIES = 1.05
 
 
 def observer_numbers(doc: dict) -> ObserverNumbers:
@@ -59,6 +69,12 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
         if inp in view.inputs and out in view.outputs:
             depths[f"{inp}->{out}"] = notch_depth(view, inp, out, w0)
     pass_gain = float(abs(view.response("y_x", "x_hat", np.array([2 * np.pi * 0.1]))[0]))
+    w_lf = np.logspace(-4, np.log10(w0 / 2), 400)
+    g_lf = np.abs(view.response("y_x", "x_hat", w_lf))
+    k = int(np.argmax(g_lf))
+    poles = np.linalg.eigvals(view.A)
+    near = poles[np.argmin(np.abs(np.abs(poles) - w_lf[k]))]
+    zeta = float(-near.real / abs(near)) if abs(near) > 0 else 1.0
     sp = (doc.get("consistent_observer") or {}).get("structured_P") or {}
     structured = sp.get("classification") if sp.get("status") == Certification.CERTIFIED else sp.get("status")
     return ObserverNumbers(
@@ -66,7 +82,8 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
         omega0_rad_s=w0, rmax_deg_s=float(doc["rmax"]["deg_s"]),
         rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), structured=structured,
         notch_depths=depths, passband_gain_01hz=pass_gain,
-        fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0))
+        fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
+        lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta)
 
 
 def render_observer_section(obs: list[ObserverNumbers]) -> str:
@@ -80,10 +97,19 @@ def render_observer_section(obs: list[ObserverNumbers]) -> str:
         L.append(f"| {o.name} | {o.n_states} | {o.omega0_rad_s:.3f} | {d} | {o.passband_gain_01hz:.4f} | "
                  f"{o.rmax_deg_s:.1f} | {o.structured or '—'} |")
     L.append("")
-    L.append("The observer passes measured motion below about 0.1 Hz (gain at 0.1 Hz above) and removes it "
-             "at the wave peak 1/T_s = 1.33 Hz (notch depth, linear gain). Observer r_max is Theorem 4.2 "
+    peaks = ", ".join(f"{o.omega0_rad_s / (2 * np.pi):.3g} Hz" for o in obs)
+    L.append("The observer passes measured low-frequency motion (gain at 0.1 Hz above) and removes it "
+             f"at the wave peak w0 ({peaks}; notch depth, linear gain). Observer r_max is Theorem 4.2 "
              "certified like the controller's; the structured-P verdict is Theorem 4.1 for the observer with "
              "consistent wave model (4.3).\n")
+    for o in obs:
+        if o.lf_peak_gain > AMPLIFIES:
+            L.append(f"**{o.name} amplifies measurements below the wave band**: its gain from measured to "
+                     f"estimated North position peaks at {o.lf_peak_gain:.2f} at {o.lf_peak_hz:.3g} Hz, so sensor "
+                     f"noise there is amplified, not filtered. The peak is the resonance of its low-frequency "
+                     f"loop (observer pole of relative damping {o.lf_peak_damping:.2f} near that frequency), "
+                     "the price of the high low-frequency gains that keep its estimate close to the motion in "
+                     "the loop; a lower K_f or w_b trades it against in-loop performance.\n")
     for o in obs:
         L.append(f"### {o.name}\n")
         if o.description:

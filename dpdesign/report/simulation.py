@@ -20,7 +20,8 @@ from dpdesign.core.errors import InputError
 from dpdesign.files.gainfile import GainFile
 from dpdesign.files.observer_gains import ObserverGainFile
 from dpdesign.files.sim_results import SimulationNumbers
-from dpdesign.report.thesis import THESIS_POWER_32, THESIS_ROW, THESIS_TABLE_63
+from dpdesign.report.reproduction import thesis_design
+from dpdesign.report.thesis import THESIS, THESIS_POWER_32, THESIS_ROW, THESIS_TABLE_63
 
 _T63 = (("s_x", "s_x"), ("rms_x", "rms_x"), ("s_tau_surge", "s_tau1"), ("rms_tau_surge", "rms_tau1"),
         ("mean_tau_surge", "mean_tau1"))
@@ -47,8 +48,13 @@ def in_loop_norms(controllers: list[GainFile], observers: list[ObserverGainFile]
     designed on the observer's model (M, D, G equal: the separation of
     :mod:`dpdesign.control.outputfeedback` needs it); backstepping designs are left out (their law is
     not the linear one away from r = 0).  Rows per observer, the ``baseline`` design first."""
-    order = [baseline] + list(THESIS_ROW)
-    ctrls = sorted(controllers, key=lambda g: order.index(g.name) if g.name in order else len(order))
+    order = list(THESIS_ROW)
+
+    def rank(g: GainFile) -> tuple:
+        key = thesis_design(g)
+        return (g.name != baseline, order.index(key) if key in order else len(order))
+
+    ctrls = sorted(controllers, key=rank)
     def hinf(ch) -> float:
         return hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value
 
@@ -139,8 +145,17 @@ def render_in_loop_section(rows: list[InLoopRow]) -> str:
     L.append("An observer whose velocity estimate follows motion driven by an unmodelled force (the wave drift) "
              "only through a slow bias loop turns that force into a velocity error which the derivative gain "
              "feeds back; the controller cannot see the difference, so the in-loop peak does not depend on the "
-             "acceleration gain.  Compare the open-loop tunings of 4.4.3 (cs2-position, cs2-imu) with cs2-imu-dp, "
-             "tuned for the loop (`specs/observers/cs2-imu-dp.yaml`); the simulated Table 6.3 is below.\n")
+             "acceleration gain.")
+    best = {}
+    for obs, rs in groups.items():
+        ok = [r.hinf_x for r in rs if np.isfinite(r.hinf_x)]
+        if ok:
+            best[obs] = min(ok)
+    if len(best) > 1:
+        lo = min(best, key=best.get)
+        L.append(f" Lowest in-loop w1->x peak: with {lo} ({best[lo]:.4g} m/N, against "
+                 f"{max(best.values()):.4g} m/N for the highest).")
+    L.append("\n")
     return "\n".join(L)
 
 
@@ -148,7 +163,7 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
     """``figure_name(sim, file) -> str``: the name the copied figure has in the report folder."""
     if not sims:
         return ""
-    L = ["## Closed-loop simulation (`dpdesign simulate`, thesis 6.3 and 7.4.2)\n"]
+    L = ["## Closed-loop simulation (`dpdesign simulate`)\n"]
     for s in sims:
         i = s.info
         L.append(f"### {s.scenario}\n")
@@ -163,14 +178,26 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
                                                      "deviation over the seeds.\n" if len(i.get("alpha_max_deg") or [None]) == 1
                                                      else "; one run per rudder sector width.\n"))
         variants = i.get("alpha_max_deg") or [None]
+        # thesis columns only for a scenario that reproduces Table 6.3, and only in the rows of the
+        # designs recognised as the thesis's (metrics.json records both)
+        rows_63 = ({d: THESIS_ROW[k] for d, k in (i.get("thesis_designs") or {}).items() if k in THESIS_ROW}
+                   if i.get("reproduces") == "thesis-table-6.3" else {})
         if len(variants) == 1:
-            L.append("| design | s_x | thesis | ‖x‖_RMS | thesis | s_τ1 | thesis | ‖τ1‖_RMS | thesis | mean τ1 | thesis |")
-            L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+            if rows_63:
+                L.append("Thesis Table 6.3 beside ours for " + ", ".join(
+                    f"`{d}` ({THESIS[k]['label']})" for d, k in i["thesis_designs"].items() if d in rows_63) + ".\n")
+                L.append("| design | s_x | thesis | ‖x‖_RMS | thesis | s_τ1 | thesis | ‖τ1‖_RMS | thesis | mean τ1 | thesis |")
+                L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+            else:
+                L.append("| design | s_x | ‖x‖_RMS | s_τ1 | ‖τ1‖_RMS | mean τ1 |")
+                L.append("|---|---:|---:|---:|---:|---:|")
             for r in s.table:
-                th = THESIS_TABLE_63.get(THESIS_ROW.get(r["design"], ""), None)
+                th = THESIS_TABLE_63.get(rows_63.get(r["design"], ""))
                 cells = []
                 for k, (key, _) in enumerate(_T63):
-                    cells += [_pm(r, key), f"{th[k]:.2f}" if th else "—"]
+                    cells.append(_pm(r, key))
+                    if rows_63:
+                        cells.append(f"{th[k]:.2f}" if th else "—")
                 L.append(f"| {r['design']} | " + " | ".join(cells) + " |")
             L.append("")
             absn = {}
@@ -181,10 +208,12 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
                 f"{d}: s_x = {1e3 * np.mean([a for a, _ in v]):.2f} mm, ‖τ1‖_RMS = {np.mean([b for _, b in v]):.3f} N"
                 for d, v in absn.items()) + ".\n")
         if s.power:
-            L.append("Peak power |ω|³ and energy relative to the alpha_max = 0 deg run of the same design "
-                     "(Fig. 7.14-7.15; thesis at 32 deg: main propellers about "
-                     f"{100 * THESIS_POWER_32['main propellers']:.0f} %, bow thruster about "
-                     f"{100 * THESIS_POWER_32['bow thruster']:.0f} %):\n")
+            thesis_note = (" (Fig. 7.14-7.15; thesis at 32 deg: main propellers about "
+                           f"{100 * THESIS_POWER_32['main propellers']:.0f} %, bow thruster about "
+                           f"{100 * THESIS_POWER_32['bow thruster']:.0f} %)"
+                           if i.get("reproduces") == "thesis-fig-7.14" else "")
+            L.append("Peak power |ω|³ and energy relative to the alpha_max = 0 deg run of the same design"
+                     f"{thesis_note}:\n")
             thr = list(next(iter(s.power.values())))
             L.append("| run | " + " | ".join(f"{t} peak | {t} energy" for t in thr) + " |")
             L.append("|---|" + "---:|" * (2 * len(thr)))

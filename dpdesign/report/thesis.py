@@ -1,17 +1,30 @@
 """Every number the thesis publishes that dpdesign compares with (K.-P. W. Lindegaard,
-*Acceleration Feedback in Dynamic Positioning*, NTNU 2003), keyed by the shipped design
-that reproduces it.  Nothing else in dpdesign holds a published value."""
+*Acceleration Feedback in Dynamic Positioning*, NTNU 2003), keyed by the thesis design
+(row of Tables 6.1-6.3) it belongs to, and the published design parameters by which
+:mod:`dpdesign.report.reproduction` recognises a gain file as one of those designs.  Nothing
+else in dpdesign holds a published value."""
 
 from __future__ import annotations
 
+#: Cybership II design model, Table E.1: M = M_RB + M_A [kg, kg, kg m^2] and D_L
+THESIS_MODEL_M = ((25.8, 0.0, 0.0), (0.0, 33.8, 0.0), (0.0, 0.0, 2.76))
+THESIS_MODEL_D = ((2.0, 0.0, 0.0), (0.0, 7.0, 0.1), (0.0, 0.1, 0.5))
+
+#: the tuning of 6.2 shared by the three designs: Omega (rad/s), Lambda, Ki = 0.02 I (6.3)
+THESIS_OMEGA = (1.2, 0.7, 0.8)
+THESIS_LAMBDA = (1.0, 1.0, 1.0)
+THESIS_KI = (0.02, 0.02, 0.02)
+#: surge and sway acceleration gains gamma_j (Ka = diag(gamma_j m_jj), Table 6.1) per design
+THESIS_GAIN_FRACTION = {"pid": (0.0, 0.0), "low-afb": (0.78, 0.0), "high-afb": (2.0, 0.0)}
+
 #: Table 6.1 (r_max, deg/s, model scale) and Table 6.2 (normalised to PID: L2-induced and
-#: energy-to-peak gains from w1 to x and tau1), per shipped Cybership II design
+#: energy-to-peak gains from w1 to x and tau1), per thesis design
 THESIS = {
-    "cs2-pid": {"label": "Standard PID", "rmax_deg_s": 670.0,
+    "pid": {"label": "Standard PID", "rmax_deg_s": 670.0,
                 "hinf_x": 1.0, "hinf_tau": 1.0, "e2p_x": 1.0, "e2p_tau": 1.0},
-    "cs2-afb-low": {"label": "Low AFB", "rmax_deg_s": 780.0,
+    "low-afb": {"label": "Low AFB", "rmax_deg_s": 780.0,
                     "hinf_x": 0.56, "hinf_tau": 0.95, "e2p_x": 0.56, "e2p_tau": 1.30},
-    "cs2-afb-high": {"label": "High AFB", "rmax_deg_s": 590.0,
+    "high-afb": {"label": "High AFB", "rmax_deg_s": 590.0,
                      "hinf_x": 0.34, "hinf_tau": 0.92, "e2p_x": 0.33, "e2p_tau": 1.65},
 }
 
@@ -21,8 +34,8 @@ THESIS_TABLE_63 = {"PID": (1.0, 1.0, 1.0, 1.0, 1.0), "low AFB": (0.86, 0.86, 0.9
 #: the order of the Table 6.3 columns
 TABLE_63_COLUMNS = ("s_x", "rms_x", "s_tau1", "rms_tau1", "mean_tau1")
 
-#: the thesis row of Table 6.3 for the shipped designs
-THESIS_ROW = {"cs2-pid": "PID", "cs2-afb-low": "low AFB", "cs2-afb-high": "high AFB"}
+#: the row of Table 6.3 of each thesis design
+THESIS_ROW = {"pid": "PID", "low-afb": "low AFB", "high-afb": "high AFB"}
 
 #: Fig. 7.14-7.16 (7.4.2): peak power at alpha_max = 32 deg relative to 0 deg
 THESIS_POWER_32 = {"main propellers": 0.15, "bow thruster": 0.5}

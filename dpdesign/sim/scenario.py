@@ -128,6 +128,8 @@ class Scenario:
     allocation: AllocationConfig = field(default_factory=AllocationConfig)
     output: OutputSettings = field(default_factory=OutputSettings)
     description: str = ""
+    #: the thesis result the scenario reproduces (``thesis-table-6.3``, ``thesis-fig-7.14``) or None
+    reproduces: str | None = None
     sha256: str = ""
 
     @property

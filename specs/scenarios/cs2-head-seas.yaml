@@ -4,6 +4,7 @@
 schema: dpdesign.scenario/1
 name: cs2-head-seas
 description: Station keeping in head seas, slowly-varying drift by Newman's approximation (Table 6.3).
+reproduces: thesis-table-6.3   # the report shows Table 6.3 beside the thesis designs
 vessel: ../vessels/cybership2-truth.yaml
 plant: {model: truth, nonlinear: true, coriolis: true}
 duration_s: 1800.0

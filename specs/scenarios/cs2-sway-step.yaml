@@ -5,6 +5,7 @@
 schema: dpdesign.scenario/1
 name: cs2-sway-step
 description: 0.30 m sway step with rudder sector widths 0/10/20/32 deg (Fig. 7.10-7.16).
+reproduces: thesis-fig-7.14    # the report shows the thesis's power fractions of Fig. 7.14-7.15
 vessel: ../vessels/cybership2-truth.yaml
 plant: {model: truth, nonlinear: true, coriolis: true}
 duration_s: 70.0
