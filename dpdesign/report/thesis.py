@@ -6,14 +6,14 @@ else in dpdesign holds a published value."""
 
 from __future__ import annotations
 
-#: Cybership II design model, Table E.1: M = M_RB + M_A [kg, kg, kg m^2] and D_L
-THESIS_MODEL_M = ((25.8, 0.0, 0.0), (0.0, 33.8, 0.0), (0.0, 0.0, 2.76))
-THESIS_MODEL_D = ((2.0, 0.0, 0.0), (0.0, 7.0, 0.1), (0.0, 0.1, 0.5))
+from dpdesign.modelling.froude import REF_D, REF_KI, REF_LAMBDA, REF_M, REF_OMEGA_RAD_S
 
-#: the tuning of 6.2 shared by the three designs: Omega (rad/s), Lambda, Ki = 0.02 I (6.3)
-THESIS_OMEGA = (1.2, 0.7, 0.8)
-THESIS_LAMBDA = (1.0, 1.0, 1.0)
-THESIS_KI = (0.02, 0.02, 0.02)
+#: Cybership II design model, Table E.1, and the tuning of 6.2 shared by the three designs
+#: (Omega rad/s, Lambda, Ki = 0.02 I (6.3)): held by :mod:`dpdesign.modelling.froude`, whose
+#: scaling reference they are
+THESIS_MODEL_M, THESIS_MODEL_D = REF_M, REF_D
+THESIS_OMEGA, THESIS_LAMBDA = REF_OMEGA_RAD_S, REF_LAMBDA
+THESIS_KI = REF_KI
 #: surge and sway acceleration gains gamma_j (Ka = diag(gamma_j m_jj), Table 6.1) per design
 THESIS_GAIN_FRACTION = {"pid": (0.0, 0.0), "low-afb": (0.78, 0.0), "high-afb": (2.0, 0.0)}
 

@@ -1,0 +1,104 @@
+"""``dpdesign new KIND NAME``: write a commented template that validates as written
+(:mod:`dpdesign.files.templates`)."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from dpdesign.cli.common import reports_errors
+
+
+@reports_errors
+def new(
+    kind: str = typer.Argument(..., metavar="KIND", help="vessel, controller, observer, scenario or project."),
+    name: str = typer.Argument(..., help="Name of the vessel, design or scenario (the file is NAME.yaml; "
+                                         "a project file is always dpdesign.yaml)."),
+    out_dir: Path = typer.Option(Path("."), "--output-dir", "-o", help="Folder to write into (created if needed)."),
+    vessel: Optional[Path] = typer.Option(None, "--vessel", help="Vessel spec the controller, observer or scenario "
+                                          "is for (its numbers scale the template; the template refers to it by "
+                                          "a path relative to the new file)."),
+    length_m: float = typer.Option(80.0, "--length-m", help="vessel: length between perpendiculars, m."),
+    mass_kg: Optional[float] = typer.Option(None, "--mass-kg", help="vessel: rigid-body mass, kg (default: a "
+                                            "supply-vessel form of that length)."),
+    afb: Optional[float] = typer.Option(None, "--afb", metavar="GAMMA", help="controller: add surge acceleration "
+                                        "feedback Ka = GAMMA m11 (the thesis: 0.78 low, 2.0 high)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
+    json_: bool = typer.Option(False, "--json", help="Print the written file as JSON."),
+):
+    """Write a commented template spec that validates as written, with numbers of the right size
+    for the vessel (Froude scaling of the thesis's choices). Replace them with your own."""
+    from dpdesign.core.atomic import write_text_atomic
+    from dpdesign.core.documents import safe_yaml
+    from dpdesign.core.errors import InputError
+    from dpdesign.core.validate import Loaded, Node, safe_name
+    from dpdesign.files import templates as tpl
+    from dpdesign.files.reader import SpecReader
+
+    kinds = [k.value for k in tpl.TemplateKind]
+    if kind not in kinds:
+        raise InputError("KIND", None, f"one of {kinds}", repr(kind))
+    tk = tpl.TemplateKind(kind)
+    safe_name(Node(name, "NAME"), f"{kind} name")
+    target = out_dir / ("dpdesign.yaml" if tk is tpl.TemplateKind.PROJECT else f"{name}.yaml")
+    if target.exists() and not force:
+        raise InputError(str(target), None, "a file that does not exist yet (or --force to overwrite it)",
+                         "an existing file")
+    reader = SpecReader()
+    needs_vessel = tk in (tpl.TemplateKind.CONTROLLER, tpl.TemplateKind.OBSERVER, tpl.TemplateKind.SCENARIO)
+    if needs_vessel and vessel is None:
+        raise InputError("--vessel", None, f"the vessel spec the {kind} is for (a {kind} needs its vessel)",
+                         "no --vessel option")
+    if tk is tpl.TemplateKind.VESSEL:
+        if not (length_m > 0 and length_m < 1e4):
+            raise InputError("--length-m", None, "a length between 0 and 10000 m", f"{length_m:g}")
+        if mass_kg is not None and not (mass_kg > 0 and mass_kg < 1e10):
+            raise InputError("--mass-kg", None, "a mass between 0 and 1e10 kg", f"{mass_kg:g}")
+        text = tpl.vessel_template(name, length_m, mass_kg)
+    elif tk is tpl.TemplateKind.PROJECT:
+        text = tpl.project_template(name)
+    else:
+        v = reader.vessel(vessel)
+        ref = Path(os.path.relpath(vessel.resolve(), out_dir.resolve())).as_posix()
+        if tk is tpl.TemplateKind.CONTROLLER:
+            if afb is not None and not (0.0 <= afb <= 10.0):
+                raise InputError("--afb", None, "a gain fraction between 0 and 10", f"{afb:g}")
+            text = tpl.controller_template(name, ref, v, afb)
+        elif tk is tpl.TemplateKind.OBSERVER:
+            text = tpl.observer_template(name, ref, v)
+        else:
+            text = tpl.scenario_template(name, ref, v)
+    # the template must validate as written: parse it as the spec it will be, at its final path
+    loaded = Loaded(target.resolve(), safe_yaml(text), "", text)
+    _validate(tk, loaded, reader)
+    write_text_atomic(target, text)
+    if json_:
+        typer.echo(json.dumps({"kind": kind, "name": name, "file": str(target)}))
+    else:
+        typer.echo(f"wrote {target} ({kind} template; edit it, then see docs/guide.md)")
+
+
+def _validate(tk, loaded, reader) -> None:
+    from dpdesign.core.validate import Node
+    from dpdesign.files.controller_spec import parse_pole_placement
+    from dpdesign.files.observer_spec import parse_observer_spec
+    from dpdesign.files.scenario_spec import parse_scenario
+    from dpdesign.files.templates import TemplateKind
+    from dpdesign.files.vessel_spec import vessel_from_node
+
+    if tk is TemplateKind.VESSEL:
+        vessel_from_node(Node(loaded.data, str(loaded.path)), loaded)
+    elif tk is TemplateKind.CONTROLLER:
+        parse_pole_placement(loaded, reader)
+    elif tk is TemplateKind.OBSERVER:
+        parse_observer_spec(loaded, reader)
+    elif tk is TemplateKind.SCENARIO:
+        parse_scenario(loaded, reader)
+    else:
+        from dpdesign.files.project import parse_project
+
+        parse_project(loaded)

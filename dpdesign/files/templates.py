@@ -1,0 +1,232 @@
+"""Commented templates for ``dpdesign new KIND NAME``: a vessel, a controller, an observer, a
+scenario and a project file that validate as written, with numbers of the right size for the
+engineer's vessel (Froude scaling of the thesis's choices, :mod:`dpdesign.modelling.froude`)
+and comments that say what each key means and what to replace.  Text only: the command
+validates each template with the same parser as any spec before writing it.
+"""
+
+from __future__ import annotations
+
+import enum
+
+import numpy as np
+
+from dpdesign.modelling.froude import (REF_HS_M, REF_LAMBDA, REF_LENGTH_M, REF_OMEGA_RAD_S, REF_TP_S,
+                                       REF_YAW_RATE_LIMIT_DEG_S, Froude, round_sig)
+from dpdesign.modelling.vessel import Vessel
+
+
+class TemplateKind(str, enum.Enum):
+    VESSEL = "vessel"
+    CONTROLLER = "controller"
+    OBSERVER = "observer"
+    SCENARIO = "scenario"
+    PROJECT = "project"
+
+
+def _row(v) -> str:
+    return "[" + ", ".join(f"{round_sig(float(x), 4):g}" for x in v) + "]"
+
+
+def _mat(A: np.ndarray, indent: str = "  ") -> str:
+    return "\n".join(f"{indent}- {_row(r)}" for r in A)
+
+
+def vessel_template(name: str, length_m: float, mass_kg: float | None) -> str:
+    """A vessel spec of ``length_m`` and rigid-body ``mass_kg`` (default: a supply-vessel form)."""
+    fr = Froude.of(length_m, mass_kg)
+    M, D = fr.inertia(), fr.damping()
+    limit = round_sig(float(fr.rate(REF_YAW_RATE_LIMIT_DEG_S)), 2)
+    mass = round_sig(fr.mu * 23.8, 3)
+    return f"""\
+# Vessel spec written by `dpdesign new vessel` (schema dpdesign.vessel/1; every key in
+# docs/spec-reference.md).  The numbers are of the right size, not your vessel's: they are
+# the thesis's model supply vessel (Cybership II, Table E.1) Froude-scaled to L = {length_m:g} m and
+# a rigid-body mass of {mass:g} kg.  Replace M and D by your vessel's low-speed model (from
+# hydrodynamic software or identification) and set the yaw-rate limit before trusting a design.
+schema: dpdesign.vessel/1
+name: {name}
+description: Template vessel, L = {length_m:g} m (Froude-scaled supply-vessel form; replace with real data).
+length_m: {length_m:g}
+# Inertia M = M_RB + M_A (rigid body plus zero-frequency added mass), symmetric positive
+# definite; rows and columns surge, sway, yaw.  [kg, kg, kg m^2]
+M:
+{_mat(M)}
+# Linear damping D_L (its symmetric part positive semidefinite).  [kg/s, kg m/s, kg m^2/s]
+# The surge and sway time constants m11/d11 = {M[0, 0] / D[0, 0]:.3g} s and m22/d22 = {M[1, 1] / D[1, 1]:.3g} s set the
+# scale of the acceleration filter (thesis (5.54): T_f small against the smaller one).
+D:
+{_mat(D)}
+# The largest yaw rate the vessel can physically reach, deg/s: `dpdesign rmax check` proves
+# stability up to a certified r_max and compares it with this.  Froude scaling of the thesis's
+# 60 deg/s gives {limit:g} deg/s; a DP vessel's real maximum (turning in transit) is usually lower.
+yaw_rate_limit_deg_s: {limit:g}
+# Thrusters and rudders (for `dpdesign allocate` and simulations with `allocation: thrusters`)
+# and a truth model (`plant: {{model: truth}}`) are optional: see docs/spec-reference.md.
+"""
+
+
+def _scaling_of(vessel: Vessel) -> Froude:
+    return Froude.from_inertia(vessel.M, vessel.length_m)
+
+
+def controller_template(name: str, vessel_ref: str, vessel: Vessel, gamma: float | None) -> str:
+    """A ``method: pole-placement`` PID (5.4.2), with surge acceleration feedback ``gamma`` m11
+    when given, tuned by Froude scaling of the thesis's 6.2 choices to ``vessel``."""
+    fr = _scaling_of(vessel)
+    omega = [round_sig(float(w), 3) for w in fr.rate(REF_OMEGA_RAD_S)]
+    ki_bar = [round_sig(float(k), 3) for k in fr.ki_bar()]
+    M, D = vessel.M, vessel.D
+    tcs = [M[i, i] / D[i, i] for i in (0, 1) if D[i, i] > 0]
+    tc = min(tcs) if tcs else float("nan")
+    T_f = round_sig(0.1 * tc, 2) if np.isfinite(tc) else round_sig(fr.time(0.5), 2)
+    periods = ", ".join(f"{2 * np.pi / w:.3g}" for w in omega)
+    afb = ""
+    if gamma is not None:
+        afb = f"""\
+# Acceleration feedback (5.4): tau gets -Ka a_f with a_f the filtered measured acceleration.
+# The gain is a fraction gamma of the mass of each measured DOF (Table 6.1: 0.78 "low", 2.0
+# "high" in surge); it adds gamma m11 of virtual mass (5.46), so the same Omega gives a lower
+# H-inf peak from surge disturbances, at the cost of more high-frequency thrust.
+acceleration_feedback:
+  measured: [surge, sway]
+  gain_fraction: [{gamma:g}, 0.0]
+  filter:
+    type: lowpass
+    # (5.54): T_f << min(m11/d11, m22/d22) = {tc:.3g} s; one tenth of it.
+    T_f_s: {T_f:g}
+"""
+    return f"""\
+# Controller spec written by `dpdesign new controller` (schema dpdesign.controller/1; keys in
+# docs/spec-reference.md, tuning advice in docs/tuning-guide.md).  A commutating PID by pole
+# placement (thesis 5.4.2): Kp = M_a Omega^2, Kd = 2 M_a Lambda Omega - D, Ki = M_a Ki_bar.
+schema: dpdesign.controller/1
+name: {name}
+description: PID{" with acceleration feedback" if gamma is not None else ""} by pole placement (template).
+vessel: {vessel_ref}
+method: pole-placement
+tuning:
+  # Natural frequencies of the position loops, rad/s (periods {periods} s): the thesis's
+  # (1.2, 0.7, 0.8) rad/s Froude-scaled to this vessel (lambda = {fr.lam:.3g}: rates / sqrt(lambda)).
+  # Higher is stiffer and needs more thrust; keep them well below the wave band.
+  Omega_rad_s: {_row(omega)}
+  # Relative damping of each loop (1 = critically damped, as in the thesis).
+  Lambda: {_row(REF_LAMBDA)}
+  # Integral action normalised by the virtual mass, Ki = M_a Ki_bar (5.61), 1/s^3: the thesis's
+  # Ki = 0.02 I on Cybership II, Froude-scaled (lambda^-1.5).  Slow: it removes the mean drift.
+  Ki_bar: {_row(ki_bar)}
+{afb}analysis:
+  rmax_rtol: 1.0e-3     # relative width of the certified r_max bracket (Corollary 5.1)
+"""
+
+
+def observer_template(name: str, vessel_ref: str, vessel: Vessel) -> str:
+    """The simplified wave-filtering observer of 4.4 (positions and heading measured) for a
+    design sea state Froude-scaled from the thesis's experiments."""
+    fr = _scaling_of(vessel)
+    tp = round_sig(fr.time(REF_TP_S), 2)
+    hs = round_sig(fr.length(REF_HS_M), 2)
+    w0 = 2 * np.pi / tp
+    limit = vessel.yaw_rate_limit_deg_s
+    tb = round_sig(fr.time(100.0), 2)
+    return f"""\
+# Observer spec written by `dpdesign new observer` (schema dpdesign.observer/1; keys in
+# docs/spec-reference.md).  The wave-filtering observer of thesis 4.4: low-frequency position
+# and velocity estimates with the first-order wave motion notched out around w0 = 2 pi / T_p.
+schema: dpdesign.observer/1
+name: {name}
+description: Wave-filtering observer, positions and heading measured (template).
+vessel: {vessel_ref}
+sea_state:
+  # The design sea state: the notch sits at its peak frequency.  Froude scaling of the thesis's
+  # experiment (T_p = 0.75 s, H_s = 2 cm at 1:70) gives the values below; use your site's.
+  spectrum: jonswap
+  peak_period_s: {tp:g}          # w0 = {w0:.3g} rad/s
+  significant_height_m: {hs:g}
+  gamma: 3.3
+sensors:
+  velocity: []                  # no velocity measurement
+  acceleration: []              # add [surge, sway] for IMU-aided estimates
+bias:
+  time_constant_s: null         # infinite: integral action on the slowly-varying forces
+wave_models:
+  position:
+    order: 4                    # two second-order sections per DOF (4.103)
+    zeta: 5.0e-4                # nearly undamped wave model: a deep notch
+    delta: 1000.0               # delta * zeta = 0.5 sets the notch width (4.101)
+    omega_c_rad_s: {round_sig(1.1 * w0, 3):g}       # roll-off 1.1 w0 (w_c >= w0, 4.4.3)
+free_gains:
+  rule: critical-lf             # low-frequency gains from the vessel's own damping
+analysis:
+  rmax_rtol: 1.0e-3
+consistent_observer:            # the observer of 4.3 from the same tuning, checked by Theorem 4.1
+  bias_time_constant_s: {tb:g}    # Theorem 4.1 needs a finite bias time constant
+  yaw_rate_range_deg_s: [{-limit:g}, {limit:g}]
+"""
+
+
+def scenario_template(name: str, vessel_ref: str, vessel: Vessel) -> str:
+    """A set-point step in calm water on the design model with ideal wave filtering and ideal
+    allocation: the smallest scenario that shows a design's response."""
+    fr = _scaling_of(vessel)
+    step_s = min(0.5, round_sig(fr.time(0.05), 1))
+    T = round_sig(fr.time(120.0), 2)
+    t_step = round_sig(0.1 * T, 2)
+    ramp = round_sig(fr.time(2.0), 2)
+    dy = round_sig(0.05 * fr.length(REF_LENGTH_M), 2)   # 5 % of the length
+    return f"""\
+# Scenario written by `dpdesign new scenario` (schema dpdesign.scenario/1; keys in
+# docs/spec-reference.md).  A {dy:g} m sway step at t = {t_step:g} s in calm water: run it with
+#   dpdesign simulate {name}.yaml --design GAINFILE... -o OUTDIR
+schema: dpdesign.scenario/1
+name: {name}
+description: Sway set-point step in calm water on the design model (template).
+vessel: {vessel_ref}
+plant: {{model: design, nonlinear: true, coriolis: false}}   # the vessel spec's M and D
+duration_s: {T:g}
+analysis_start_s: 0.0
+timing:
+  step_s: {step_s:g}            # integration step (RK4), s; at most 0.5 s
+reference:
+  centre_of_rotation_m: [0.0, 0.0]
+  setpoints:
+    - {{time_s: 0.0, eta: [0.0, 0.0, 0.0]}}
+    # eta = [North m, East m, heading deg], reached along a smooth ramp of ramp_s seconds
+    - {{time_s: {t_step:g}, eta: [0.0, {dy:g}, 0.0], ramp_s: {ramp:g}}}
+estimator:
+  type: perfect                 # ideal wave filtering; `type: observer` with observer_spec: PATH
+allocation:
+  type: ideal                   # the commanded thrust is produced; `thrusters` needs them in the vessel
+# waves, drift, current, wind and sensors are optional sections: see docs/spec-reference.md.
+"""
+
+
+def project_template(name: str) -> str:
+    """A ``dpdesign.yaml`` project file for ``dpdesign build`` (keys in docs/project.md)."""
+    return f"""\
+# Project file written by `dpdesign new project` (schema dpdesign.project/1, docs/project.md).
+# `dpdesign build` brings every output below up to date (skipping what is current);
+# `dpdesign build --check` is the CI gate: regression against the golden files plus every
+# certificate against the vessel's yaw-rate limit.
+schema: dpdesign.project/1
+name: {name}
+# Design specs (controllers, observers), paths or glob patterns relative to this file.
+designs:
+  - specs/controllers/*.yaml
+  - specs/observers/*.yaml
+gains: out/gains                # where synth writes <name>.gains.yaml
+golden: tests/golden            # golden gain files for `build --check` (create with --update-golden)
+simulations: []
+#  - scenario: specs/scenarios/step.yaml
+#    designs: [my-pid]          # design names from `designs`, or gain-file paths
+#    seeds: 1
+#    output: out/sim/step
+reports: []
+#  - output: reports/main
+#    designs: all               # or a list of design names / gain-file paths
+#    simulations: [step]        # scenario names of the simulations above
+"""
+
+
+__all__ = ["TemplateKind", "vessel_template", "controller_template", "observer_template", "scenario_template",
+           "project_template"]
