@@ -13,9 +13,11 @@ import difflib
 import hashlib
 import math
 import re
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 import numpy as np
 import yaml
@@ -116,6 +118,40 @@ def load_yaml(path: str | Path, error: type[InputError] = SpecError, kind: str =
     return Loaded(p, data, hashlib.sha256(raw).hexdigest(), text)
 
 
+@dataclass(frozen=True)
+class MappingKeys:
+    """The keys one :meth:`Node.mapping` call accepted: the file, the node's key path with list
+    indices written ``[]`` (``thrusters[].k_Tp``; "" for the top level), the allowed and the
+    required keys."""
+
+    file: str
+    path: str
+    allowed: tuple[str, ...]
+    required: tuple[str, ...]
+
+
+_KEY_RECORD: ContextVar[list[MappingKeys] | None] = ContextVar("dpdesign_key_record", default=None)
+_INDEX = re.compile(r"\[\d+\]")
+
+
+def normalised_key_path(path: str) -> str:
+    """``path`` with every list index written ``[]`` (``region[2].type`` -> ``region[].type``)."""
+    return _INDEX.sub("[]", path)
+
+
+@contextmanager
+def recording_keys() -> Iterator[list[MappingKeys]]:
+    """While active, every :meth:`Node.mapping` call appends a :class:`MappingKeys` to the list
+    this yields (in this context only: threads and other contexts are not recorded).  Used to
+    check docs/spec-reference.md against the validators; inactive, the cost is one lookup."""
+    records: list[MappingKeys] = []
+    token = _KEY_RECORD.set(records)
+    try:
+        yield records
+    finally:
+        _KEY_RECORD.reset(token)
+
+
 class Node:
     """A YAML value with its provenance (file, key path)."""
 
@@ -137,10 +173,15 @@ class Node:
 
     # -- mappings --------------------------------------------------------
     def mapping(self, allowed: Iterable[str], required: Iterable[str] = ()) -> "Node":
-        """Check that this node is a mapping with only ``allowed`` keys and all ``required`` ones."""
+        """Check that this node is a mapping with only ``allowed`` keys and all ``required`` ones
+        (recorded under :func:`recording_keys`)."""
+        allowed = list(allowed)
+        required = list(required)
+        record = _KEY_RECORD.get()
+        if record is not None:
+            record.append(MappingKeys(self.file, normalised_key_path(self.path), tuple(allowed), tuple(required)))
         if not isinstance(self.value, dict):
             raise self.fail("a mapping")
-        allowed = list(allowed)
         for key in self.value:
             if not isinstance(key, str):
                 raise self.fail("string keys", f"key {key!r}")
