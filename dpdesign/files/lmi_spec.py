@@ -63,7 +63,7 @@ def _region_piece(node: Node):
                             f"center {c:g}, radius {q:g}")
         return disk(q, c)
     if kind == "sector":
-        node.mapping(["type", "min_damping", "half_angle_deg"])
+        node.mapping(["type", "min_damping", "half_angle_deg"], ["type"])
         if node.has("min_damping") == node.has("half_angle_deg"):
             raise node.fail("exactly one of the keys 'min_damping' and 'half_angle_deg'",
                             "both" if node.has("min_damping") else "neither")
