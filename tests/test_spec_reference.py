@@ -219,7 +219,7 @@ def test_a_documented_key_the_validator_refuses_fails(doc_keys, got_keys):
 
 
 def test_a_wrong_required_mark_fails(doc_keys, got_keys):
-    doc = dict(doc_keys["vessel"], **{"yaw_rate_limit_deg_s": "no"})
+    doc = dict(doc_keys["vessel"], yaw_rate_limit_deg_s="no")
     msg = key_mismatch("vessel", got_keys["vessel"], doc)
     assert "`yaw_rate_limit_deg_s` is always required" in msg
 

@@ -34,7 +34,7 @@ def spec_kind(data: Any) -> str:
     """The kind of a parsed spec document, decided as :func:`~dpdesign.files.specs.read_spec`
     decides it (vessel and scenario specs by their schema)."""
     if not isinstance(data, dict):
-        raise ValueError("not a YAML mapping")
+        raise TypeError("not a YAML mapping")
     schema = data.get("schema")
     if schema == VESSEL_SCHEMA:
         return "vessel"
