@@ -200,13 +200,14 @@ def test_static_mapping_keys_are_documented(doc_keys):
 # -- the check fails for an undocumented key ---------------------------------------------------
 
 def test_an_undocumented_key_fails(monkeypatch, doc_keys):
-    """A key added to a validator's module constant (here the vessel's top-level keys) without
+    """A key added to a validator's module constant (here the truth model's top-level keys,
+    :data:`dpdesign.modelling.vessel.TRUTH_KEYS` as the vessel parser sees it) without
     documentation is reported by (a), naming the key and the file to update, and by (b)."""
-    monkeypatch.setattr(vessel_spec, "_TOP_KEYS", vessel_spec._TOP_KEYS + ["hull_colour"])
-    got = accepted([ROOT / "specs" / "vessels" / "cybership2.yaml"])["vessel"]
-    assert "hull_colour" in got
-    msg = key_mismatch("vessel", got, {k: v for k, v in doc_keys["vessel"].items() if k in got})
-    assert "not documented: ['hull_colour']" in msg and "docs/spec-reference.md" in msg
+    monkeypatch.setattr(vessel_spec, "TRUTH_KEYS", (*vessel_spec.TRUTH_KEYS, "hull_colour"))
+    got = accepted([ROOT / "specs" / "vessels" / "cybership2-truth.yaml"])["truth-model"]
+    assert "truth_model.hull_colour" in got
+    msg = key_mismatch("truth-model", got, {k: v for k, v in doc_keys["truth-model"].items() if k in got})
+    assert "not documented: ['truth_model.hull_colour']" in msg and "docs/spec-reference.md" in msg
     bad = undocumented_names(static_mapping_keys([ROOT / "dpdesign" / "files" / "vessel_spec.py"]), doc_keys)
     assert any(names == ["hull_colour"] for names in bad.values()), bad
 
