@@ -29,6 +29,11 @@ ETA = ("x", "y", "psi")
 NU = ("u", "v", "r")
 XI = ("xi_x", "xi_y", "xi_psi")
 
+#: The disturbance inputs w of the closed loop, in the order of the columns of E.
+INPUTS = ("w_surge", "w_sway", "w_yaw")
+#: The control outputs tau = -K x_e, in the order of the rows of K.
+TAU = ("tau_surge", "tau_sway", "tau_yaw")
+
 #: Input names accepted for disturbance channels (w per degree of freedom).
 INPUT_ALIASES = {
     "w_surge": 0, "w1": 0, "w_sway": 1, "w2": 1, "w_yaw": 2, "w3": 2,
@@ -139,6 +144,15 @@ class ClosedLoop:
     @property
     def poles(self) -> np.ndarray:
         return sorted_poles(self.A)
+
+    def full_channel(self) -> Channel:
+        """Every disturbance to every state and to the control: z = [x_e; tau] = [I; -K] x_e, w = INPUTS.
+
+        Each channel of :meth:`channel` is a sub-block of it (the same rows and columns), so the
+        norms of a gain file are those of its sub-systems."""
+        outs = tuple(self.state_names) + TAU
+        C = np.vstack([np.eye(self.n), -self.K])
+        return Channel(INPUTS, outs, self.A, self.E, C, np.zeros((len(outs), len(INPUTS))))
 
     def channel(self, inputs: list[str] | str, outputs: list[str] | str) -> Channel:
         """State-space realisation of the channel from named disturbances to named outputs."""
