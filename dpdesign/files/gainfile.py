@@ -252,6 +252,7 @@ class GainFile(ControlLaw):
     doc: dict
     yaw_rate_limit_deg_s: float
     rtol: float
+    sha256: str = ""   # of the file's bytes
 
 
 def _read_backstepping(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> BacksteppingLaw | None:
@@ -355,4 +356,5 @@ def gain_file(loaded: Loaded) -> GainFile:
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
     return GainFile(path=Path(path), doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
-                    Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs)
+                    Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs,
+                    sha256=loaded.sha256)

@@ -102,6 +102,8 @@ class ObserverGainFile:
     yaw_rate_limit_deg_s: float
     rtol: float
     rmax_check: CertificateCheck
+    states: tuple[str, ...] = ()  # the names of the observer's states z (``state_space.states``)
+    sha256: str = ""              # of the file's bytes
 
 
 def load_observer_gain_file(path: str | Path, verify: bool = True) -> ObserverGainFile:
@@ -129,6 +131,7 @@ def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
                             "(Theorem 4.2, (4.92))", f"a failed float64 re-check {chk.as_dict()}")
     ins = [x.string() for x in ss["inputs"].list()]
     outs = [x.string() for x in ss["outputs"].list()]
+    states = tuple(x.string() for x in ss["states"].list(n, n)) if ss.has("states") else ()
     name = root["name"].string()
     mats = ObserverMatrices(A, ss["B"].matrix(n, len(ins)), ss["C"].matrix(len(outs), n),
                             ss["D"].matrix(len(outs), len(ins)), S_z, tuple(ins), tuple(outs), name)
@@ -137,4 +140,4 @@ def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
     G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
     limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
     rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1) if root["rmax"].has("rtol") else DEFAULT_RTOL
-    return ObserverGainFile(Path(path), loaded.data, name, mats, M, D, G, limit, rtol, chk)
+    return ObserverGainFile(Path(path), loaded.data, name, mats, M, D, G, limit, rtol, chk, states, loaded.sha256)
