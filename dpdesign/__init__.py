@@ -2,6 +2,28 @@
 
 Built from K.-P. W. Lindegaard, *Acceleration Feedback in Dynamic Positioning*,
 PhD thesis, NTNU, 2003.  Equation numbers in docstrings refer to that thesis.
+
+The library functions of :mod:`dpdesign.api` (``load_gains``, ``load_spec``, ``synthesise``,
+``closed_loop_ss``, ``observer_ss``, ``export``, ...) are attributes of the package, loaded on
+first use (PEP 562), so that ``import dpdesign`` (and the command line) loads no numerics.
 """
 
 __version__ = "0.1.0"
+
+#: the names :mod:`dpdesign.api` offers as attributes of the package
+API = ("load_gains", "load_spec", "synthesise", "closed_loop_ss", "observer_ss", "closed_loop_system",
+       "observer_system", "export")
+
+
+def __getattr__(name: str):
+    if name in API:
+        import importlib
+
+        # imported by name at first use: every module imports ``dpdesign`` (for __version__),
+        # the API imports the pipelines, which only the top layer may do (pyproject.toml)
+        return getattr(importlib.import_module("dpdesign.api"), name)
+    raise AttributeError(f"module 'dpdesign' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *API])
