@@ -9,7 +9,7 @@ import sys
 import typer
 
 from dpdesign import __version__
-from dpdesign.cli import allocate, regress, report, rmax, simulate, synth
+from dpdesign.cli import allocate, export, regress, report, rmax, simulate, synth
 from dpdesign.cli.common import set_options
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -39,6 +39,7 @@ app.command("regress")(regress.regress)
 app.command("report")(report.report)
 app.command("allocate")(allocate.allocate)
 app.command("simulate")(simulate.simulate)
+app.command("export")(export.export)
 
 
 def main() -> None:  # console script entry point
