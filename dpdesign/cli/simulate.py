@@ -34,10 +34,7 @@ def simulate(
     Exit 0, 2 for a bad scenario, gain file or option (nothing written), 3 if a run diverges.
     """
     from dpdesign.core.errors import InputError
-    from dpdesign.files.gainfile import load_gain_file
-    from dpdesign.files.scenario_spec import load_scenario
-    from dpdesign.files.sim_results import write_outputs
-    from dpdesign.pipeline.simulate import simulate_designs
+    from dpdesign.pipeline.simulate import simulate_to_folder
 
     if seeds < 1:
         raise InputError("--seeds", None, "a positive number of seeds", f"{seeds}")
@@ -45,13 +42,10 @@ def simulate(
         raise InputError("--workers", None, "a positive number of worker processes", f"{workers}")
     if run_timeout is not None and not run_timeout > 0:
         raise InputError("--run-timeout", None, "a positive number of seconds", f"{run_timeout}")
-    scn = load_scenario(scenario)
-    laws = [load_gain_file(p) for p in design]
     t0 = time.perf_counter()
-    sim = simulate_designs(scn, laws, seeds, workers or os.cpu_count() or 1, baseline, not no_plots,
-                           str(scenario), progress, run_timeout)
-    files = write_outputs(out, sim.results, sim.document, sim.table, scn.output.csv_every, sim.figures,
-                          csv=not no_csv)
+    sim, files = simulate_to_folder(scenario, design, seeds, out, workers or os.cpu_count() or 1, baseline,
+                                    not no_plots, not no_csv, progress, run_timeout)
+    scn = sim.scenario
     progress(f"simulate: wrote {len(files)} file(s) to {out} in {time.perf_counter() - t0:.1f} s")
     if json_:
         typer.echo(json.dumps({"scenario": scn.name, "baseline": sim.baseline,

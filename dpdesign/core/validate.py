@@ -68,6 +68,7 @@ def read_input_bytes(path: str | Path, error: type[InputError], kind: str) -> by
     """The bytes of an input file (at most :data:`~dpdesign.core.limits.MAX_FILE_BYTES`); every
     OS error is refused naming the file (``kind`` says what it should have been)."""
     p = Path(path)
+    kind = kind.removesuffix(" file")   # "gain file" -> "an existing gain file", not "gain file file"
     try:
         if p.exists() and not (p.is_file() or p.is_dir()):   # a FIFO or a device would block or never end
             raise error(str(p), None, f"a {kind} file", "a special file (not a regular file)")

@@ -28,6 +28,11 @@ class SpecReader:
             self._loaded[key] = load_yaml(path, kind=kind)
         return self._loaded[key]
 
+    def sources(self) -> dict[Path, str]:
+        """Every file read so far (resolved path -> SHA-256 of its bytes): the inputs of what was
+        parsed, for ``dpdesign build``'s up-to-date check."""
+        return {p: ld.sha256 for p, ld in self._loaded.items()}
+
     def parsed(self, path: str | Path, parse: Callable[[Loaded], T], role: str, kind: str = "spec") -> T:
         """``parse`` of the document at ``path``, parsed once for its ``role`` ("vessel" or
         "design": a file named as a vessel is parsed as one even when a design spec of the same

@@ -333,7 +333,12 @@ def structured_p_certificate(obs: ConsistentObserver, r_min: float, r_max: float
             continue
         Ps = (Phi @ v.value).reshape(n, n)
         P = d[:, None] * Ps * d[None, :]
-        chk = check_structured(A0, A1, ne, P, rates)
+        # re-verified in the balanced coordinates: T = diag(d) has power-of-two entries equal on the
+        # states S couples, so T A T^-1 is exact in float64 and P = T Ps T is a congruence, which
+        # preserves definiteness (Sylvester) and the structure (T commutes with S); in the raw
+        # coordinates of a full-scale vessel (bias states in N beside positions in m) P's condition
+        # number near 1e16 would hide a margin the balanced problem shows clearly
+        chk = check_structured(similarity(A0, d), similarity(A1, d), ne, 0.5 * (Ps + Ps.T), rates)
         eq_ok = chk["res_commute"] <= 1e-9 and chk["res_P12"] <= 1e-9
         if (chk["lambda_min_P"] > chk["tol_P"] and max(chk["lambda_max"]) < -chk["tol"] and eq_ok):
             cls = ("UGES: globally exponentially stable (no acceleration feedback, Remark 4.1)" if global_ else
@@ -348,5 +353,10 @@ def structured_p_certificate(obs: ConsistentObserver, r_min: float, r_max: float
                                      "(solver optimal, margin <= 0)", rates, None, 0.0, float("nan"), (),
                                      float("nan"), float("nan"), 0.0, sv, solver_version(sv), attempts,
                                      time.perf_counter() - t0)
+    tried = "; ".join(f"{a['solver']}: {getattr(a['status'], 'value', a['status'])}"
+                      + (f", margin {a['margin']:.3g}" if a.get("margin") is not None else "") for a in attempts)
     raise NumericalError("the structured-P LMI of Theorem 4.1 could not be decided: every solver failed or "
-                         f"returned a P that does not re-verify in float64 (attempts: {attempts})")
+                         f"returned a P that does not re-verify in float64 ({tried}). The check is optional: "
+                         "a shorter consistent_observer.yaw_rate_range_deg_s or a smaller "
+                         "consistent_observer.bias_time_constant_s usually helps; without the "
+                         "consistent_observer section the observer is designed and its r_max certified as before")

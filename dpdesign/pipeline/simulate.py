@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Callable
 
 from dpdesign.control.law import ControlLaw
@@ -127,3 +128,19 @@ def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers:
             "thesis_designs": {law.name: thesis_design(law) for law in laws if thesis_design(law)}}
     doc = metrics_document(scn.name, metrics, table, base, pw, {r.label: r.timings for r in results}, info)
     return Simulation(scn, names, base, results, metrics, table, pw, figures, doc)
+
+
+def simulate_to_folder(scenario: Path, designs: list[Path], seeds: int, out: Path, workers: int,
+                       baseline: str | None, plots: bool, csv: bool, progress: Callable[[str], None],
+                       run_timeout_s: float | None = None, reader=None) -> tuple[Simulation, list[Path]]:
+    """Read the scenario and the gain files, run :func:`simulate_designs` and write its outputs
+    to ``out`` (all or nothing); shared by ``dpdesign simulate`` and ``dpdesign build``."""
+    from dpdesign.files.gainfile import load_gain_file
+    from dpdesign.files.scenario_spec import load_scenario
+    from dpdesign.files.sim_results import write_outputs
+
+    scn = load_scenario(scenario, reader)
+    laws = [load_gain_file(p) for p in designs]
+    sim = simulate_designs(scn, laws, seeds, workers, baseline, plots, str(scenario), progress, run_timeout_s)
+    files = write_outputs(out, sim.results, sim.document, sim.table, scn.output.csv_every, sim.figures, csv=csv)
+    return sim, files

@@ -221,7 +221,8 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         for g in gainfiles:
             if g.Ka.size == 0:
                 continue
-            for T_f in tf_grid(data.time_constant_s):
+            own = [g.filter.T_f_s] if g.filter.T_f_s is not None else []
+            for T_f in sorted(set(tf_grid(data.time_constant_s)) | set(own)):   # the design's own T_f too
                 cl = redesign_with_tf(g, T_f)
                 if cl is None:
                     break

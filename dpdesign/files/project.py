@@ -1,0 +1,174 @@
+"""Project files, ``dpdesign.yaml`` (``schema: dpdesign.project/1``): the designs, simulations and
+reports of a repository, for ``dpdesign build`` (:mod:`dpdesign.pipeline.build`).
+
+Keys (paths relative to the project file; docs/project.md has a worked example):
+
+======================  ================================================================
+``schema``, ``name``    ``dpdesign.project/1``; the project's name
+``description``         free text (optional)
+``designs``             list of design spec paths or glob patterns (``specs/controllers/*.yaml``);
+                        documents that are not design specs (vessels, scenarios, gain files) are
+                        skipped, a pattern that matches no design spec is refused
+``gains``               folder of the gain files ``synth`` writes (default ``out/gains``)
+``golden``              folder of the golden gain files that ``build --check`` compares with
+                        (optional; ``build --update-golden`` writes them)
+``simulations``         list of {``scenario`` path, ``designs`` (names of designs above, or gain-file
+                        paths), ``seeds`` (default 1), ``output`` folder, ``csv`` (default false),
+                        ``plots`` (default true), ``baseline`` (a design name, optional)}
+``reports``             list of {``output`` folder, ``designs`` (``all`` or a list of names or
+                        gain-file paths), ``simulations`` (scenario names of the simulations above),
+                        ``baseline``, ``sweep`` (T_f sweep, default true)}
+``state``               where ``build`` records the content hashes of what it built (default
+                        ``.dpdesign/build-state.json``)
+======================  ================================================================
+"""
+
+from __future__ import annotations
+
+import glob
+from dataclasses import dataclass
+from pathlib import Path
+
+from dpdesign.core.errors import SpecError
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, safe_name
+
+PROJECT_SCHEMA = "dpdesign.project/1"
+PROJECT_FILE = "dpdesign.yaml"
+ALL = "all"
+
+
+@dataclass(frozen=True)
+class DesignRef:
+    """A design in a simulation or report: a design of the project by ``name``, or a gain file."""
+
+    name: str | None = None
+    gain_file: Path | None = None
+
+
+@dataclass(frozen=True)
+class SimulationStep:
+    scenario: Path
+    designs: tuple[DesignRef, ...]
+    seeds: int
+    output: Path
+    csv: bool = False
+    plots: bool = True
+    baseline: str | None = None
+
+
+@dataclass(frozen=True)
+class ReportStep:
+    output: Path
+    designs: tuple[DesignRef, ...] | None      # None: every design of the project
+    simulations: tuple[str, ...] = ()
+    baseline: str | None = None
+    sweep: bool = True
+
+
+@dataclass(frozen=True)
+class Project:
+    name: str
+    root: Path
+    path: Path
+    description: str
+    design_patterns: tuple[str, ...]
+    gains: Path
+    golden: Path | None
+    simulations: tuple[SimulationStep, ...]
+    reports: tuple[ReportStep, ...]
+    state: Path
+
+    def design_files(self) -> list[Path]:
+        """Every file the ``designs`` patterns match, in order, each once."""
+        out: list[Path] = []
+        for pat in self.design_patterns:
+            for f in sorted(glob.glob(str(self.root / pat), recursive=True)):
+                p = Path(f)
+                if p.is_file() and p not in out:
+                    out.append(p)
+        return out
+
+
+def _folder(node: Node, root: Path) -> Path:
+    s = node.string()
+    if not s.strip() or any(ord(c) < 32 for c in s):
+        raise node.fail("a folder path relative to the project file")
+    return (root / s).resolve() if not Path(s).is_absolute() else Path(s)
+
+
+def _design_refs(node: Node, root: Path) -> tuple[DesignRef, ...]:
+    refs = []
+    for item in node.list(min_len=1):
+        s = item.string()
+        if s.endswith(".yaml") or "/" in s:
+            p = (root / s).resolve()
+            if not p.is_file():
+                raise item.fail("a design name of the project or the path of an existing gain file",
+                                f"'{s}' (resolved to {p}, which does not exist)")
+            refs.append(DesignRef(gain_file=p))
+        else:
+            refs.append(DesignRef(name=safe_name(item, "design name")))
+    return tuple(refs)
+
+
+def parse_project(loaded: Loaded) -> Project:
+    """A project document (keys in the module docstring)."""
+    root_node = Node(loaded.data, str(loaded.path))
+    root_node.mapping(["schema", "name", "description", "designs", "gains", "golden", "simulations", "reports",
+                       "state"], ["schema", "name", "designs"])
+    expect_schema(root_node, PROJECT_SCHEMA)
+    name = design_name(root_node, "project")
+    root = Path(loaded.path).resolve().parent
+    patterns = tuple(n.string() for n in root_node["designs"].list(min_len=1))
+    gains = _folder(root_node["gains"], root) if root_node.has("gains") else (root / "out" / "gains").resolve()
+    golden = _folder(root_node["golden"], root) if root_node.has("golden") else None
+    sims = []
+    for n in (root_node["simulations"].list() if root_node.has("simulations") else []):
+        n.mapping(["scenario", "designs", "seeds", "output", "csv", "plots", "baseline"],
+                  ["scenario", "designs", "output"])
+        scen = (root / n["scenario"].string()).resolve()
+        if not scen.is_file():
+            raise n["scenario"].fail("the path of an existing scenario spec (relative to the project file)",
+                                     f"'{n['scenario'].value}' (resolved to {scen}, which does not exist)")
+        sims.append(SimulationStep(
+            scenario=scen, designs=_design_refs(n["designs"], root),
+            seeds=n["seeds"].integer(minimum=1, maximum=1000) if n.has("seeds") else 1,
+            output=_folder(n["output"], root), csv=n["csv"].boolean() if n.has("csv") else False,
+            plots=n["plots"].boolean() if n.has("plots") else True,
+            baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None))
+    reports = []
+    for n in (root_node["reports"].list() if root_node.has("reports") else []):
+        n.mapping(["output", "designs", "simulations", "baseline", "sweep"], ["output"])
+        designs = None
+        if n.has("designs") and n["designs"].value != ALL:
+            designs = _design_refs(n["designs"], root)
+        reports.append(ReportStep(
+            output=_folder(n["output"], root), designs=designs,
+            simulations=tuple(safe_name(s, "scenario name") for s in n["simulations"].list())
+            if n.has("simulations") else (),
+            baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None,
+            sweep=n["sweep"].boolean() if n.has("sweep") else True))
+    outputs = [s.output for s in sims] + [r.output for r in reports]
+    if len(set(outputs)) != len(outputs):
+        raise root_node.fail("a distinct output folder per simulation and report", f"{[str(o) for o in outputs]}",
+                             key="simulations")
+    state = (root / root_node["state"].string()).resolve() if root_node.has("state") else \
+        (root / ".dpdesign" / "build-state.json").resolve()
+    return Project(name=name, root=root, path=Path(loaded.path).resolve(), description=description_of(root_node),
+                   design_patterns=patterns, gains=gains, golden=golden, simulations=tuple(sims),
+                   reports=tuple(reports), state=state)
+
+
+def load_project(path: str | Path) -> Project:
+    """The project file at ``path`` (a folder means its ``dpdesign.yaml``)."""
+    p = Path(path)
+    if p.is_dir():
+        p = p / PROJECT_FILE
+    if not p.is_file():
+        raise SpecError(str(p), None, f"a project file ({PROJECT_FILE}; `dpdesign new project NAME` writes one)",
+                        "no such file")
+    return parse_project(load_yaml(p, kind="project file"))
+
+
+__all__ = ["Project", "SimulationStep", "ReportStep", "DesignRef", "parse_project", "load_project",
+           "PROJECT_SCHEMA", "PROJECT_FILE"]

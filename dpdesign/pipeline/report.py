@@ -1,0 +1,40 @@
+"""The report from gain files and simulation folders: read, compute, write
+(:mod:`dpdesign.report`), shared by ``dpdesign report`` and ``dpdesign build``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+from dpdesign.core.errors import InputError
+from dpdesign.files.gainfile import GainFile, read_gain_file
+from dpdesign.files.sim_results import load_simulation
+from dpdesign.report.controllers import compute_report
+from dpdesign.report.document import write_report
+from dpdesign.report.observers import observer_numbers
+from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
+
+
+def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, sweep: bool,
+                     simulations: list[Path], progress: Callable[[str], None]) -> list[Path]:
+    """Read every gain file (observer certificates re-verified) and simulation folder, compute the
+    report's numbers and write it to ``out`` (all or nothing); the files written."""
+    gfs, obs, obs_files = [], [], []
+    for p in gainfiles:
+        gf = read_gain_file(p)
+        if isinstance(gf, GainFile):
+            gfs.append(gf)
+        else:
+            progress(f"report: {p}: observer (certificate re-verified)")
+            obs.append(observer_numbers(gf.doc))
+            obs_files.append(gf)
+    sims = [load_simulation(d) for d in simulations]
+    check_unique_scenarios(sims)
+    if baseline is not None and baseline not in [g.name for g in gfs]:
+        raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
+    data = compute_report(gfs, baseline=baseline, tf_sweep=sweep, progress=progress) if gfs else None
+    in_loop = in_loop_norms(gfs, obs_files, data.baseline if data is not None else None) if gfs and obs_files else []
+    return write_report(data, out, obs, in_loop, sims)
+
+
+__all__ = ["report_to_folder"]
