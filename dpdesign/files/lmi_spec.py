@@ -37,7 +37,16 @@ from dpdesign.control.closedloop import INPUT_ALIASES, OUTPUT_ALIASES, Accelerat
 from dpdesign.control.lmi.design import LTI_KIND, METHOD, DpLmiSpec, LtiPlantSpec
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.control.lmi.regions import disk, half_plane, horizontal_strip, min_damping, sector, vertical_strip
+from dpdesign.control.lmi.regions import (
+    disk,
+    half_plane,
+    horizontal_strip,
+    min_damping,
+    region_intersection,
+    sector,
+    vertical_strip,
+)
+from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
 from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_analysis, parse_measured_filter
@@ -88,6 +97,21 @@ def _region_piece(node: Node):
     return horizontal_strip(node["max_frequency_rad_s"].number(positive=True, units="rad/s"))
 
 
+def refuse_empty_region(design: Node, region) -> None:
+    """An empty pole region (pieces with no common point in Re s < 0, decided by the geometry of
+    :func:`dpdesign.control.lmi.regions.region_intersection`) is refused before any solve: exit 4,
+    naming the pieces."""
+    geo = region_intersection(region)
+    if geo.empty:
+        err = InfeasibleError(f"{design.file}: at '{design.path}.region': infeasible before any solve: "
+                              f"{geo.message(region)}, so no controller can place the poles there. "
+                              "Relax: make the pieces overlap (a smaller decay rate, a larger or further-left "
+                              "disk), or drop one of them")
+        err.file, err.key = design.file, f"{design.path}.region"
+        err.diagnosis = {"message": err.message, "conflicts": [["region"]], "verdicts": {}, "advice": []}
+        raise err
+
+
 def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
     """The ``design:`` section as :class:`DesignGoals`."""
     node.mapping(_DESIGN_KEYS, ["objective"])
@@ -95,6 +119,7 @@ def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
     hb = node["hinf_bound"].number(positive=True) if node.has("hinf_bound") else None
     hb2 = node["h2_bound"].number(positive=True) if node.has("h2_bound") else None
     region = tuple(_region_piece(n) for n in node["region"].list(1)) if node.has("region") else ()
+    refuse_empty_region(node, region)
     if node.has("rmax_rad_s") and node.has("rmax_deg_s"):
         raise node.fail("at most one of the keys 'rmax_rad_s' and 'rmax_deg_s'", "both")
     rmax = None

@@ -119,3 +119,97 @@ def check_poles(poles: np.ndarray, pieces: tuple[RegionPiece, ...]) -> PoleCheck
     for pc in pieces:
         margins[pc.label] = max(pc.margin(complex(p)) for p in poles) if len(poles) else -np.inf
     return PoleCheck(np.asarray(poles), margins)
+
+
+# -- geometry: is an intersection of pieces empty? ------------------------------------------
+#: the open left half-plane Re s < 0 where every closed-loop pole must lie (the Lyapunov,
+#: bounded-real and H2 LMIs imply stability), intersected with every region implicitly
+STABILITY = "the open left half-plane Re s < 0 (stability)"
+
+
+def real_section(piece: RegionPiece) -> tuple[float, float]:
+    """The piece's intersection with the real axis, an open interval (lo, hi) (possibly
+    infinite at either end), from the parameters in its alpha of (5.35).  A piece of a kind
+    not listed here (rebuilt from a file) is taken as the whole axis: that never calls a
+    region empty that is not."""
+    a = piece.alpha
+    if piece.kind == "half-plane":
+        return -np.inf, -0.5 * float(a[0, 0])
+    if piece.kind == "disk":
+        q, c = -float(a[0, 0]), float(a[0, 1])
+        return -c - q, -c + q
+    if piece.kind == "sector":
+        return -np.inf, 0.0
+    if piece.kind == "vertical-strip":
+        return -0.5 * float(-a[1, 1]), -0.5 * float(a[0, 0])
+    return -np.inf, np.inf
+
+
+def describe_piece(piece: RegionPiece) -> str:
+    """The piece in an engineer's words, with its parameters (rad/s)."""
+    a = piece.alpha
+    if piece.kind == "half-plane":
+        return f"half-plane Re s < {-0.5 * float(a[0, 0]):g}"
+    if piece.kind == "disk":
+        q, c = -float(a[0, 0]), float(a[0, 1])
+        return f"disk radius {q:g} rad/s centred at {-c if c else 0.0:g}"
+    if piece.kind == "sector":
+        th = float(np.arctan2(piece.beta[0, 0], piece.beta[0, 1]))
+        return f"sector damping >= {np.cos(th):.4g} (half-angle {np.rad2deg(th):.4g} deg)"
+    if piece.kind == "vertical-strip":
+        return f"vertical strip {-0.5 * float(-a[1, 1]):g} < Re s < {-0.5 * float(a[0, 0]):g}"
+    if piece.kind == "horizontal-strip":
+        return f"horizontal strip |Im s| < {-0.5 * float(a[0, 0]):g}"
+    return f"{piece.kind} {piece.label}"
+
+
+@dataclass(frozen=True)
+class RegionIntersection:
+    """Whether the intersection of region pieces with the open left half-plane is empty.
+
+    Exact for the pieces of this module: each is convex and symmetric about the real axis,
+    so with z it holds conj(z) and their mean Re z; the intersection is empty iff its real
+    section is, and that is the intersection of the pieces' real intervals.  By Helly's
+    theorem in one dimension, intervals without a common point have two without one:
+    ``left`` (index of the piece whose section starts furthest right, at ``lo``) and
+    ``right`` (the piece whose section ends furthest left, at ``hi``); ``None`` stands for
+    :data:`STABILITY`.  ``left == right`` is a piece empty on its own in Re s < 0."""
+
+    empty: bool
+    lo: float
+    hi: float
+    left: int | None
+    right: int | None
+
+    def message(self, pieces: tuple[RegionPiece, ...]) -> str:
+        """Why the region is empty, naming the pieces (1-based, as listed in the spec)."""
+        if not self.empty:
+            return "the pole region is not empty"
+
+        def name(i, first):
+            if i is None:
+                return STABILITY
+            return f"{'region piece' if first else 'piece'} {i + 1} ({describe_piece(pieces[i])})"
+
+        if self.left == self.right or self.right is None or self.left is None:
+            i = self.left if self.left is not None else self.right
+            where = f"it lies in Re s > {self.lo:g}" if self.left is not None else f"it lies in Re s < {self.hi:g}"
+            return (f"region piece {i + 1} ({describe_piece(pieces[i])}) has no point in {STABILITY}: {where}, "
+                    "and every closed-loop pole must lie there")
+        a, b = sorted((self.left, self.right))
+        side = {self.left: f"Re s > {self.lo:g}", self.right: f"Re s < {self.hi:g}"}
+        return (f"{name(a, True)} and {name(b, False)} have no point in common: piece {a + 1} lies in {side[a]}, "
+                f"piece {b + 1} in {side[b]}")
+
+
+def region_intersection(pieces: tuple[RegionPiece, ...]) -> RegionIntersection:
+    """The geometry of :class:`RegionIntersection` for ``pieces`` and Re s < 0."""
+    lo, left = -np.inf, None
+    hi, right = 0.0, None
+    for i, pc in enumerate(pieces):
+        l, h = real_section(pc)
+        if l > lo:
+            lo, left = l, i
+        if h < hi:
+            hi, right = h, i
+    return RegionIntersection(bool(lo >= hi), float(lo), float(hi), left, right)

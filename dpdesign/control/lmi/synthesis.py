@@ -42,6 +42,7 @@ from dpdesign.control.lmi.objectives import (
     hinf_level,
 )
 from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.control.lmi.regions import region_intersection
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
 from dpdesign.core.solvers import (
     DEFAULT_SOLVERS,
@@ -291,6 +292,10 @@ class LmiSynthesizer:
     def solve(self) -> LmiResult:
         t0 = time.perf_counter()
         groups = self.goals.groups()
+        geo = region_intersection(self.goals.region)
+        if geo.empty:  # closed form: no point for the poles (the spec parser refuses this first)
+            raise _infeasible({"message": f"infeasible: {geo.message(self.goals.region)}",
+                               "conflicts": [["region"]], "verdicts": {}, "advice": ["make the pieces overlap"]})
         fixed = self._fixed_mode_conflict()
         if fixed is not None:
             raise _infeasible(fixed)
