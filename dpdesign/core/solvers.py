@@ -126,6 +126,24 @@ class SolveOutcome:
         return self.status in SOLVED
 
 
+#: sentences of solver-library advice that a dpdesign user cannot act on (cvxpy's SolverError and
+#: inaccuracy texts: "Try another solver, or solve with verbose=True ..."); dpdesign's messages
+#: say what to change in the spec instead
+_LIBRARY_ADVICE = ("another solver", "verbose", "solver settings", "solver_opts")
+
+
+def failure_text(exc: BaseException, solver: str) -> str:
+    """What a solver exception says, in dpdesign's words: the first line without the library's
+    advice (cvxpy's ``Solver 'X' failed. Try another solver, ...`` becomes ``X stopped without a
+    solution``)."""
+    text = str(exc).splitlines()[0] if str(exc) else repr(exc)
+    kept = [part.strip() for part in text.split(". ")
+            if part.strip() and not any(a in part.lower() for a in _LIBRARY_ADVICE)]
+    kept = [f"{solver} stopped without a solution" if part.startswith(f"Solver '{solver}' failed") else part
+            for part in kept]
+    return ". ".join(kept).rstrip(".") or f"{solver} stopped without a solution"
+
+
 def solve(problem, solver: str = "CLARABEL") -> SolveOutcome:
     """Solve the cvxpy ``problem`` with one solver, capturing solver errors as outcomes."""
     import cvxpy as cp
@@ -136,6 +154,5 @@ def solve(problem, solver: str = "CLARABEL") -> SolveOutcome:
             warnings.simplefilter("ignore")
             problem.solve(solver=solver, **opts)
     except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
-        return SolveOutcome(solver, SolverStatus.SOLVER_ERROR, None,
-                            str(exc).splitlines()[0] if str(exc) else repr(exc))
+        return SolveOutcome(solver, SolverStatus.SOLVER_ERROR, None, failure_text(exc, solver))
     return SolveOutcome(solver, SolverStatus.of(str(problem.status)), problem.value)

@@ -72,11 +72,21 @@ class DpLmiDesign:
     norm_notes: list[str] = field(default_factory=list)
 
 
-def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None) -> LmiResult:
+#: advice on the scaling of a DP spec after numerical trouble (the spec's own keys)
+DP_SCALING_ADVICE = ("rescale the disturbances and weights: give 'disturbances' as the size of a typical disturbance "
+                     "(N, N m; e.g. 1e5 N and 1e7 N m for a 5000 t vessel) and the 'performance' weights (1/unit) so "
+                     "that such a disturbance moves each weighted output by about one (forces weighted about "
+                     "1/disturbance size)")
+
+
+def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None,
+                     scaling_advice: str | None = None) -> LmiResult:
     """:class:`~.synthesis.LmiSynthesizer` for the plant and goals (a goal the plant cannot pose
-    is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError."""
+    is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError.
+    ``scaling_advice``: how to rescale this kind of spec, the first advice after numerical trouble."""
     try:
-        syn = LmiSynthesizer(plant, goals, rmax_rtol=rtol)
+        syn = LmiSynthesizer(plant, goals, rmax_rtol=rtol,
+                             **({} if scaling_advice is None else {"scaling_advice": scaling_advice}))
     except ValueError as exc:
         raise SpecError(str(path), "design", "a well-posed design", str(exc)) from None
     return syn.solve()
@@ -93,7 +103,7 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
     vessel, filt, an = spec.vessel, spec.filter, spec.analysis
     hinf_w, h2_w = spec.hinf_weights, spec.h2_weights
     dp = dp_plant(vessel.M, vessel.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w, h2_w if hinf_w else None)
-    r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path)
+    r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
     gains = dp.split_gain(r.K)
     cl = closed_loop(vessel.M, vessel.D, gains["Ki"], gains["Kp"], gains["Kd"], gains["Ka"], filt, vessel.G)
     rm = r.certificate.rmax if (r.certificate is not None and r.certificate.rmax is not None) else \

@@ -42,7 +42,7 @@ from dpdesign.control.lmi.objectives import (
     hinf_level,
 )
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.control.lmi.regions import region_intersection
+from dpdesign.control.lmi.regions import describe_piece, real_section, region_intersection
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
 from dpdesign.core.solvers import (
     DEFAULT_SOLVERS,
@@ -52,6 +52,7 @@ from dpdesign.core.solvers import (
     Certification,
     SolveOutcome,
     SolverStatus,
+    failure_text,
     solve,
     solver_version,
     time_limit_reached,
@@ -69,6 +70,11 @@ LARGE_PROBLEM_STATES = 60
 LARGE_PROBLEM_EPS = 1e-3
 #: SCS tolerances on the large-problem path (over :data:`dpdesign.control.lmi.conic.SCS_SETTINGS`)
 LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
+
+#: advice on the scaling of a plant given as matrices (``kind: lti-plant``)
+LTI_SCALING_ADVICE = ("rescale the plant: choose the units of states, inputs and disturbances in A, B_w, B_u, C_z "
+                      "and D_zu so that their entries lie within a few decades of each other and a unit "
+                      "disturbance moves each weighted output by about one")
 
 CONSERVATISM_NOTE = ("objectives combined over one common Lyapunov matrix X (5.31), (5.33), (5.37), (5.41): "
                      "conservative (each bound could be lower with its own Lyapunov matrix) but certified")
@@ -174,8 +180,11 @@ class LmiSynthesizer:
                  eps: float = EPS_LMI, direct: bool = True, symmetry: bool = True,
                  clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
                  large_problem: bool | None = None, large_problem_solver: str = "SCS",
-                 large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None):
+                 large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None,
+                 scaling_advice: str = LTI_SCALING_ADVICE):
         t_setup = time.perf_counter()
+        #: the first advice after numerical trouble: how to rescale this kind of plant's spec
+        self.scaling_advice = scaling_advice
         if goals.rmax_rad_s is not None and plant.S_T is None:
             raise ValueError("a prescribed r_max needs the rotation structure S_T of the plant")
         if goals.uses_h2 and np.any(plant.D_zw != 0) and plant.C_2 is None:
@@ -280,8 +289,7 @@ class LmiSynthesizer:
                 warnings.simplefilter("ignore")
                 prob.solve(solver="SCS", **opts)
         except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
-            return SolveOutcome("SCS", SolverStatus.SOLVER_ERROR, None,
-                                str(exc).splitlines()[0] if str(exc) else repr(exc))
+            return SolveOutcome("SCS", SolverStatus.SOLVER_ERROR, None, failure_text(exc, "SCS"))
         return SolveOutcome("SCS", SolverStatus.of(str(prob.status)), prob.value)
 
     def _candidate(self, status: str) -> bool:
@@ -317,9 +325,7 @@ class LmiSynthesizer:
                 proof_tried = True
                 proof = self._relaxation_proof()
                 if proof is not None:
-                    diag = self.diagnose()
-                    diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
-                    raise _infeasible(diag)
+                    raise _infeasible(self.diagnose(proof=proof))
             status, v = self.run(groups, k=k, solver=solver, interface=iface)
             where = f"{solver}{' direct' if iface == 'direct' else ''} ({self.scalings[k].method})"
             if status in INFEASIBLE:
@@ -357,11 +363,9 @@ class LmiSynthesizer:
             return res
         proof = None if proof_tried else self._relaxation_proof()
         if proof is not None:
-            diag = self.diagnose()
-            diag["message"] = proof + (". " + diag["message"] if diag["conflicts"] else "")
-            raise _infeasible(diag)
+            raise _infeasible(self.diagnose(proof=proof))
         reach = self._rmax_reach() if self.goals.rmax_rad_s is not None and not self.large else None
-        advice = "Try other weights (the problem may be badly scaled) or relax the margins."
+        lead = ""
         if reach is not None:
             verdict, r_found = reach
             want = self.goals.rmax_rad_s
@@ -372,18 +376,63 @@ class LmiSynthesizer:
                                    f"({np.rad2deg(r_found):.6g} deg/s), and a larger r_max is harder (5.41)",
                         "conflicts": [["rmax"]], "verdicts": {}, "advice": ["lower the prescribed r_max"]}
                 raise _infeasible(diag)
-            advice = (f"The largest prescribed r_max found with the other constraints (its LMIs re-verified in "
-                      f"float64) is "
-                      f"{r_found:.6g} rad/s ({np.rad2deg(r_found):.6g} deg/s), against the {want:.6g} rad/s "
-                      f"({np.rad2deg(want):.6g} deg/s) requested: lower the request, or widen the pole region."
-                      if r_found > 0 else
-                      "Even a small prescribed r_max was not decided feasible with the other constraints: "
-                      "relax the pole region or the bounds.")
+            lead = (f" The largest prescribed r_max found with the other constraints (its LMIs re-verified in "
+                    f"float64) is "
+                    f"{r_found:.6g} rad/s ({np.rad2deg(r_found):.6g} deg/s), against the {want:.6g} rad/s "
+                    f"({np.rad2deg(want):.6g} deg/s) requested: lower the request, or widen the pole region."
+                    if r_found > 0 else
+                    " No smaller prescribed r_max was certified with the other constraints either (the search "
+                    "went down to a small fraction of the request).")
+        advice = self.numerical_advice()
         inacc = any(a.status in INACCURATE for a in self.attempts)
         cls = NumericalError if inacc or not any("check" in p for p in problems) else NotCertifiedError
-        raise cls("numerical trouble in the LMI synthesis (not a proof of infeasibility): no solver attempt "
-                  "returned a solution that re-verifies in float64; attempts: " + "; ".join(problems)
-                  + ". " + advice)
+        err = cls("numerical trouble in the LMI synthesis (not a proof of infeasibility): no solver attempt "
+                  "returned a solution that re-verifies in float64." + lead + " What to change in the spec: "
+                  + "; ".join(f"({i + 1}) {a}" for i, a in enumerate(advice))
+                  + ". Solver attempts: " + "; ".join(problems) + ".")
+        err.advice = advice
+        raise err
+
+    def numerical_advice(self) -> list[str]:
+        """What to change in the spec after numerical trouble, from what the goals contain: the
+        scaling (:attr:`scaling_advice`), each bound, the prescribed r_max, a second norm, the pole
+        region (bounded or not, its spread, each piece)."""
+        g = self.goals
+        out = [self.scaling_advice]
+        for key, name, val in (("hinf_bound", "H-inf", g.hinf_bound), ("h2_bound", "H2", g.h2_bound)):
+            if val is not None:
+                out.append(f"loosen the {name} bound design.{key} = {val:g} (a bound near the optimum is the hardest "
+                           "to solve), or drop it: an impossible bound is then reported with the best achievable "
+                           "value")
+        if (g.objective == "hinf" and g.h2_bound is not None) or (g.objective == "h2" and g.hinf_bound is not None):
+            other = "h2_bound" if g.objective == "hinf" else "hinf_bound"
+            out.append(f"drop the second norm design.{other} (both norms over one common Lyapunov matrix is "
+                       "numerically the hardest combination)")
+        if g.rmax_rad_s is not None:
+            out.append(f"lower the prescribed r_max (design.rmax_deg_s / rmax_rad_s, now "
+                       f"{np.rad2deg(g.rmax_rad_s):.4g} deg/s) or drop it: the certified r_max of the design is "
+                       "computed afterwards in any case")
+        region = g.region
+        bounded = [i for i, pc in enumerate(region) if np.isfinite(real_section(pc)[0])]
+        if not region:
+            out.append("add a bounded pole region, e.g. design.region: [{type: disk, radius_rad_s: R}] with R a few "
+                       "times the intended closed-loop bandwidth: without one the solver can push poles and gains "
+                       "without bound")
+        elif not bounded:
+            out.append("add a disk {type: disk, radius_rad_s: R} to design.region (R a few times the intended "
+                       "bandwidth): the pieces given leave the region unbounded, so poles and gains can grow "
+                       "without bound")
+        if region:
+            slow = max([-real_section(pc)[1] for pc in region] + [0.0])
+            fast = min(-real_section(pc)[0] for pc in region)
+            if slow > 0 and np.isfinite(fast) and fast / slow > 1e3:
+                out.append(f"narrow the pole region: it spans decay rates from {slow:g} to {fast:g} rad/s "
+                           f"(a ratio of {fast / slow:.2g}); a smaller disk or a smaller decay rate within about "
+                           "three decades of each other is easier to solve")
+            if len(region) > 1:
+                out.append("drop one piece of design.region at a time to find the one that makes it hard: "
+                           + ", ".join(f"piece {i + 1} ({describe_piece(pc)})" for i, pc in enumerate(region)))
+        return out
 
     def _certified_at(self, groups, k: int, solver: str, values: dict) -> Verdict:
         """FEASIBLE when some attempt of the ladder returns a solution whose every LMI re-verifies
@@ -422,7 +471,8 @@ class LmiSynthesizer:
                 break
         return Verdict.FEASIBLE, lo
 
-    def _decode_and_check(self, v, k: int, groups, solver: str, status: str, rmax_rad_s: float | None = None):
+    def _decode_and_check(self, v, k: int, groups, solver: str, status: str, rmax_rad_s: float | None = None,
+                          skip_bound: str | None = None):
         """The LmiResult of a solved problem after the float64 re-check of every LMI (at the
         prescribed r_max, or at ``rmax_rad_s`` when the problem was solved for that rate), or
         the reason it fails as a string."""
@@ -449,8 +499,9 @@ class LmiSynthesizer:
         K = sc.unscale_gain(Ks)
         hinf_b = None if chk["hinf_level"] is None else chk["hinf_level"] * sc.g_inf
         h2_b = None if chk["h2_level_sq"] is None else float(np.sqrt(chk["h2_level_sq"])) * sc.g_2
-        for name, bound, b in (("H-inf", self.goals.hinf_bound, hinf_b), ("H2", self.goals.h2_bound, h2_b)):
-            if bound is not None and b is not None and b > bound:
+        for name, grp, bound, b in (("H-inf", "hinf_bound", self.goals.hinf_bound, hinf_b),
+                                    ("H2", "h2_bound", self.goals.h2_bound, h2_b)):
+            if grp != skip_bound and bound is not None and b is not None and b > bound:
                 return f"certified {name} level {b:.8g} exceeds the requested bound {bound:.8g} after round-off"
         X = sc.unscale_X(Xs)
         Y = (sc.S_u[:, None] * Ys) / sc.T[None, :]
@@ -522,8 +573,10 @@ class LmiSynthesizer:
                 return Verdict.INFEASIBLE, status
         return Verdict.UNDECIDED, status
 
-    def diagnose(self, k: int = 0, solver: str | None = None) -> dict:
-        """Minimal conflicting constraint sets (re-solving subsets) and what to relax."""
+    def diagnose(self, k: int = 0, solver: str | None = None, proof: str | None = None) -> dict:
+        """Minimal conflicting constraint sets (re-solving subsets) and what to relax, led by the best
+        achievable value of every norm bound in a conflict (:meth:`best_achievable`); ``proof``: how
+        the infeasibility was proven when the combined problem was undecided."""
         solver = solver or self.solvers[0]
         groups = self.goals.groups()
         verdict: dict[tuple[str, ...], str] = {}   # the prose of each subset's verdict
@@ -564,6 +617,13 @@ class LmiSynthesizer:
                 msg += ". Relax: " + "; ".join(advice)
         if undecided:
             msg += ". Numerically undecided subsets: " + ", ".join("+".join(u) for u in undecided)
+        lead = self.best_achievable([c for c in conflicts if c], k, solver)
+        why = proof.removeprefix("infeasible: ") if proof else ""
+        if lead:
+            msg = ("infeasible: " + "; ".join(lead) + "." + (f" Proof: {why}." if why else "")
+                   + " Diagnosis: " + msg.removeprefix("infeasible: "))
+        elif why:
+            msg = f"infeasible: {why}" + (". " + msg if conflicts else "")
         return {"message": msg, "conflicts": [list(c) for c in conflicts],
                 "verdicts": {"+".join(s) or "objective only": v for s, v in verdict.items()}, "advice": advice}
 
@@ -573,30 +633,90 @@ class LmiSynthesizer:
         for grp in conflict:
             others = tuple(x for x in conflict if x != grp)
             if grp in ("hinf_bound", "h2_bound"):
-                obj = "hinf" if grp == "hinf_bound" else "h2"
-                for kk, sv, iface in self._ladder(k, solver):
-                    status, v = self.run(others, obj, self._exact_bounds(), kk, sv, iface)
-                    if status in SOLVED:
-                        break
-                if status in SOLVED:
-                    sc = self.scalings[kk]
-                    val = hinf_level(v) * sc.g_inf if obj == "hinf" else float(np.sqrt(max(np.trace(v.Z.value), 0))) * sc.g_2
-                    req = g.hinf_bound if obj == "hinf" else g.h2_bound
+                best = self._best_level(grp, others, k, solver)
+                if best is not None:
+                    val, certified = best
+                    req = g.hinf_bound if grp == "hinf_bound" else g.h2_bound
                     with_ = ("with " + " and ".join(GROUP_TEXT[o] for o in others)) if others else "without other constraints"
-                    out.append(f"{GROUP_TEXT[grp]} {req:.6g} is below the smallest achievable {val:.6g} {with_}")
+                    out.append(f"{GROUP_TEXT[grp]} {req:.6g} is below the smallest achievable {val:.6g} {with_}"
+                               + (" (certified)" if certified else " (a solver's optimum, not re-verified in float64)"))
             elif grp == "rmax":
-                lo, hi = 0.0, g.rmax_rad_s
-                for _ in range(8):
-                    mid = 0.5 * (lo + hi)
-                    if self._decided(conflict, k, solver, values={"rmax": mid})[0] is Verdict.FEASIBLE:
-                        lo = mid
-                    else:
-                        hi = mid
-                out.append(f"{GROUP_TEXT[grp]} {g.rmax_rad_s:.6g} rad/s: about {lo:.4g} rad/s "
-                           f"({np.rad2deg(lo):.4g} deg/s) is achievable with the rest of this conflict")
+                lo, tried = self._largest_certified_rmax(conflict, k, solver)
+                want = g.rmax_rad_s
+                head = f"{GROUP_TEXT[grp]} {want:.6g} rad/s ({np.rad2deg(want):.6g} deg/s)"
+                with_ = ("with " + " and ".join(GROUP_TEXT[o] for o in others)) if others else "alone"
+                if lo > 0:
+                    out.append(f"{head}: the largest certified {with_} is {lo:.4g} rad/s ({np.rad2deg(lo):.4g} deg/s; "
+                               "a design at that rate re-verified in float64)")
+                else:
+                    out.append(f"{head}: no prescribed r_max was certified {with_} (tried down to {tried:.3g} rad/s, "
+                               f"{np.rad2deg(tried):.3g} deg/s), so no achievable r_max is known: relax "
+                               + (" and ".join(GROUP_TEXT[o] for o in others) if others else "the request")
+                               + " first")
             elif grp == "region":
                 out.append("widen the pole region (smaller decay rate, larger disk, wider sector)"
                            + self._uncontrollable_hint())
+        return out
+
+    def _best_level(self, grp: str, rest: tuple[str, ...], k: int, solver: str) -> tuple[float, bool] | None:
+        """The bound ``grp`` ("hinf_bound" or "h2_bound") dropped and its norm minimised subject to the
+        constraint sets ``rest``: (value, True) when the minimiser re-verifies in float64 (the value is
+        the certified level), (the solver's optimum, False) when it does not, None when no solver
+        solved it."""
+        obj = "hinf" if grp == "hinf_bound" else "h2"
+        found = None
+        for kk, sv, iface in self._ladder(k, solver):
+            status, v = self.run(rest, obj, None, kk, sv, iface)
+            if status not in SOLVED:
+                continue
+            sc = self.scalings[kk]
+            res = self._decode_and_check(v, kk, rest, sv, status, skip_bound=grp)
+            if not isinstance(res, str):
+                val = res.hinf_bound if obj == "hinf" else res.h2_bound
+                if val is not None:
+                    return float(val), True
+            if found is None:
+                found = (hinf_level(v) * sc.g_inf if obj == "hinf" else
+                         float(np.sqrt(max(np.trace(v.Z.value), 0.0))) * sc.g_2, False)
+        return found
+
+    def _largest_certified_rmax(self, groups: tuple[str, ...], k: int, solver: str,
+                                steps: int = 10) -> tuple[float, float]:
+        """(the largest prescribed r_max below the request at which the constraint sets ``groups``
+        give a design whose LMIs re-verify in float64, 0.0 if none; the smallest rate tried): decades
+        down from the request, then bisection in log r to 10 %."""
+        lo, hi = 0.0, self.goals.rmax_rad_s
+        for _ in range(steps):
+            r = hi / 10.0 if lo == 0.0 else float(np.sqrt(lo * hi))
+            if self._certified_at(groups, k, solver, {"rmax": r}) is Verdict.FEASIBLE:
+                lo = r
+            else:
+                hi = r
+            if lo > 0.0 and hi / lo < 1.1:
+                break
+        return lo, hi
+
+    def best_achievable(self, conflicts: list[tuple[str, ...]], k: int = 0, solver: str | None = None) -> list[str]:
+        """For every norm bound in the ``conflicts``: that bound dropped, its norm minimised subject to
+        every other constraint of the design, and the outcome in an engineer's words."""
+        solver = solver or self.solvers[0]
+        g = self.goals
+        out = []
+        for grp, name, req in (("hinf_bound", "H-inf", g.hinf_bound), ("h2_bound", "H2", g.h2_bound)):
+            if req is None or not any(grp in c for c in conflicts):
+                continue
+            rest = tuple(x for x in g.groups() if x != grp)
+            others = (" (" + ", ".join(GROUP_TEXT[o] for o in rest) + ")") if rest else ""
+            best = self._best_level(grp, rest, k, solver)
+            head = f"the {name} bound {req:.6g} is not achievable with the other constraints{others}"
+            if best is None:
+                out.append(f"{head}; its best achievable value is not known: no solver solved the problem "
+                           f"that minimises the {name} norm subject to the other constraints")
+            elif best[1]:
+                out.append(f"{head}; the best achievable is {best[0]:.6g} (certified)")
+            else:
+                out.append(f"{head}; a solver's minimum is {best[0]:.6g} (not re-verified in float64, so not "
+                           "certified)")
         return out
 
     def _uncontrollable_modes(self) -> list[complex]:
