@@ -35,6 +35,8 @@ def synth(
         progress(f"synth: {spec} ...")
         res = synthesize_file(spec, reader)
         progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
+        for w in res.warnings:   # printed with -q too: a broken thesis condition is not progress
+            typer.echo(f"warning: {w}", err=True)
         results.append(res)
     names = [r.name for r in results]
     dup = {n for n in names if names.count(n) > 1}
@@ -50,5 +52,6 @@ def synth(
         for res in results:
             s = res.summary()
             s["file"] = str(out / f"{res.name}.gains.yaml")
+            s["warnings"] = [w.as_dict() for w in res.warnings]
             payload.append(s)
         typer.echo(json.dumps(payload, indent=2))

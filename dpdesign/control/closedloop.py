@@ -84,6 +84,39 @@ class AccelerationFilter:
         return AccelerationFilter(np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 3)), "none", None)
 
 
+#: (5.54) asks T_f << min(m11/d11, m22/d22); a filter time constant up to this fraction of the
+#: vessel's shortest surge/sway time constant counts as small (the shipped designs use about 1/10)
+FILTER_TF_FRACTION = 0.2
+
+
+@dataclass(frozen=True)
+class FilterCondition:
+    """Condition (5.54) on the acceleration filter: its slowest time constant ``T_f_s`` (T_f of the
+    low-pass (5.52); 1 / the slowest decay rate of a state-space A_f) against the vessel's
+    ``vessel_s`` = min(m11/d11, m22/d22); ``ok`` when T_f <= :data:`FILTER_TF_FRACTION` * vessel_s."""
+
+    T_f_s: float
+    vessel_s: float
+    limit_s: float
+
+    @property
+    def ok(self) -> bool:
+        return self.T_f_s <= self.limit_s
+
+
+def filter_condition(M: np.ndarray, D: np.ndarray, filt: "AccelerationFilter") -> FilterCondition | None:
+    """(5.54) for ``filt`` on the vessel (M, D); None without a filter or without surge/sway
+    damping (no time constant to compare with)."""
+    if filt.n_a == 0:
+        return None
+    d = np.diag(D)[:2]
+    if np.any(d <= 0):
+        return None
+    tau = float(min(M[0, 0] / d[0], M[1, 1] / d[1]))
+    T_f = filt.T_f_s if filt.T_f_s is not None else float(1.0 / np.min(-np.linalg.eigvals(filt.A_f).real))
+    return FilterCondition(float(T_f), tau, FILTER_TF_FRACTION * tau)
+
+
 @dataclass(frozen=True)
 class Channel:
     """A single-input single-output (or MIMO) closed-loop channel w -> z as (A, B, C, D)."""

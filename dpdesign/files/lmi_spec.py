@@ -49,7 +49,7 @@ from dpdesign.control.lmi.regions import (
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
-from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_analysis, parse_measured_filter
+from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, parse_analysis, parse_measured_filter
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
@@ -201,9 +201,11 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     name = design_name(root)
     vessel = reader.vessel(referenced_file(root, "vessel", path, "vessel spec"))
     filt = AccelerationFilter.none()
+    warns = ()
     if root.has("acceleration_feedback"):
         af = root["acceleration_feedback"].mapping(["measured", "filter"], ["measured", "filter"])
         _, filt = parse_measured_filter(af)
+        warns = filter_warnings(af, vessel.M, vessel.D, filt)
     af_names = [f"a_f{i + 1}" for i in range(filt.n_a)]
     out_names = sorted(OUTPUT_ALIASES) + af_names
     dist = (_weights(root["disturbances"], sorted(INPUT_ALIASES), "disturbance")
@@ -218,4 +220,4 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
         raise perf.fail("a 'hinf' output mapping for an H-inf objective or bound", "none", key="performance.hinf")
     return DpLmiSpec(name=name, description=description_of(root),
                      vessel=vessel, filter=filt, disturbances=dist, hinf_weights=hinf_w, h2_weights=h2_w,
-                     goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256)
+                     goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256, warnings=warns)

@@ -30,13 +30,22 @@ ASSUMPTIONS = {
 }
 
 
+#: the thesis equation that states each assumption
+EQUATIONS = {"A2a": "(4.3)", "A3a": "(4.3)", "A4a": "(4.3)", "A5": "(4.3)", "A2b": "(4.4)", "A3b": "(4.4)"}
+
+
 class AssumptionError(SpecError):
-    """A structural assumption of thesis chapter 4 does not hold (exit code 2)."""
+    """A structural assumption of thesis chapter 4 does not hold (exit code 2): an error, not a
+    warning, because the observer's certificate (Theorems 4.1-4.2) rests on it, so a design
+    without it would be meaningless.  ``assumption`` and ``equation`` name it."""
 
     def __init__(self, assumption: str, found: str, file: str | None = None, key: str | None = None):
         self.assumption = assumption
-        super().__init__(file, key, f"assumption {assumption} to hold ({ASSUMPTIONS[assumption]})",
-                         f"assumption {assumption} violated: {found}")
+        self.equation = EQUATIONS[assumption]
+        super().__init__(file, key, f"assumption {assumption} of {self.equation} to hold "
+                                    f"({ASSUMPTIONS[assumption]})",
+                         f"assumption {assumption} of {self.equation} violated: {found}; the observer's "
+                         "certificate rests on it, so no design is made")
 
 
 def commutator_residual(X: np.ndarray) -> float:

@@ -4,13 +4,15 @@ reading of the spec).
 :func:`synthesize` dispatches on the type of the parsed spec
 (:func:`dpdesign.files.specs.read_spec`): pole placement (5.4.2), backstepping (5.5), LMI
 designs of a DP plant or of any LTI plant (5.3.2) and wave-filtering observers (chapter 4).
-Every result has a ``name``, a gain ``document``, a one-line ``progress_line()`` and a
-``summary()`` for ``--json``.
+Every result has a ``name``, a gain ``document``, a one-line ``progress_line()``, a
+``summary()`` for ``--json`` and the ``warnings`` of its spec (thesis conditions broken,
+:class:`dpdesign.core.diagnostics.ThesisWarning`; not stored in the gain file, whose format has no
+place for them).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from dpdesign.control.analysis import Analysis, analyze
@@ -20,6 +22,7 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, desig
 from dpdesign.control.lmi.plant import DpPlant
 from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
+from dpdesign.core.diagnostics import ThesisWarning
 from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
 from dpdesign.files.observer_gains import observer_document
@@ -38,6 +41,8 @@ class SynthResult:
     design: Design
     analysis: Analysis
     document: dict
+    #: the thesis conditions the spec's parameters break (printed by the CLI, listed by --json)
+    warnings: tuple[ThesisWarning, ...] = field(default=(), kw_only=True)
 
     @property
     def name(self) -> str:
@@ -87,6 +92,7 @@ class LmiSynthResult:
     design: Design | None = None
     analysis: Analysis | None = None
     dp: DpPlant | None = None
+    warnings: tuple[ThesisWarning, ...] = field(default=(), kw_only=True)
 
     def progress_line(self) -> str:
         r = self.result
@@ -128,6 +134,7 @@ class ObserverSynth:
 
     inner: ObserverSynthResult
     document: dict
+    warnings: tuple[ThesisWarning, ...] = field(default=(), kw_only=True)
 
     @property
     def name(self) -> str:
@@ -152,29 +159,32 @@ class ObserverSynth:
 def _pole_placement(spec: PolePlacementSpec) -> SynthResult:
     design = design_pole_placement(spec)
     analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
-    return SynthResult(spec.path, design, analysis, gain_document(design, analysis))
+    return SynthResult(spec.path, design, analysis, gain_document(design, analysis), warnings=spec.warnings)
 
 
 def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
     bs = design_backstepping(spec)
     design = bs.linearisation
     analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
-    return BacksteppingSynth(spec.path, design, analysis, backstepping_document(bs, analysis))
+    return BacksteppingSynth(spec.path, design, analysis, backstepping_document(bs, analysis),
+                             warnings=spec.warnings)
 
 
 def _dp_lmi(spec: DpLmiSpec) -> LmiSynthResult:
     d = design_dp_lmi(spec)
-    return LmiSynthResult(spec.name, spec.path, "dp", d.result, dp_lmi_document(d), d.design, d.analysis, d.dp)
+    return LmiSynthResult(spec.name, spec.path, "dp", d.result, dp_lmi_document(d), d.design, d.analysis, d.dp,
+                          warnings=spec.warnings)
 
 
 def _lti_lmi(spec: LtiPlantSpec) -> LmiSynthResult:
     d = design_lti_lmi(spec)
-    return LmiSynthResult(spec.name, spec.path, LTI_KIND, d.result, lti_document(d))
+    return LmiSynthResult(spec.name, spec.path, LTI_KIND, d.result, lti_document(d), warnings=spec.warnings)
 
 
 def _observer(spec: ObserverSpec) -> ObserverSynth:
     res = synthesize_observer(spec)
-    return ObserverSynth(res, observer_document(res.design, res.rmax, res.consistent, res.structured))
+    return ObserverSynth(res, observer_document(res.design, res.rmax, res.consistent, res.structured),
+                         warnings=spec.warnings)
 
 
 #: the designer of each kind of spec
