@@ -133,8 +133,8 @@ def test_impossible_hinf_bound_reports_the_best_achievable(tmp_path):
 def test_rmax_advice_never_states_an_uncertified_rate(monkeypatch):
     """The r_max of a conflict with nothing certified below it is said plainly, not 'about 0'."""
     syn = LmiSynthesizer(rotation_plant(), DesignGoals("hinf", region=(half_plane(0.05),), rmax_rad_s=25.0))
-    monkeypatch.setattr(syn, "_certified_at", lambda *a, **k: Verdict.UNDECIDED)
-    (text,) = syn._advice(("region", "rmax"), 0, "CLARABEL")[1:]
+    monkeypatch.setattr(syn, "certified_at", lambda *a, **k: Verdict.UNDECIDED)
+    text = syn.rmax_advice(("region", "rmax"))
     assert "no prescribed r_max was certified with the pole region" in text and "no achievable r_max is known" in text
     _no_forbidden(text)
 
@@ -143,7 +143,7 @@ def test_rmax_advice_states_a_certified_rate():
     p = rotation_plant()
     region = (half_plane(0.05), min_damping(0.7), disk(5.0))
     syn = LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=25.0))
-    text = [a for a in syn._advice(("region", "rmax"), 0, "CLARABEL") if "r_max" in a][0]
+    text = syn.rmax_advice(("region", "rmax"))
     m = re.search(r"the largest certified with the pole region is ([0-9.e+-]+) rad/s", text)
     assert m, text
     found = float(m.group(1))

@@ -26,17 +26,19 @@ def synth(
     from dpdesign.core.errors import InputError
     from dpdesign.files.reader import SpecReader
     from dpdesign.files.serialise import dump_gain_document
-    from dpdesign.pipeline.synth import synthesize_file
+    from dpdesign.files.specs import read_spec
+    from dpdesign.pipeline.synth import synthesize
 
     results = []
     reader = SpecReader()
     for spec in specs:
         t0 = time.perf_counter()
         progress(f"synth: {spec} ...")
-        res = synthesize_file(spec, reader)
-        progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
-        for w in res.warnings:   # printed with -q too: a broken thesis condition is not progress
+        parsed = read_spec(spec, reader)
+        for w in parsed.warnings:   # before the design (it may explain its failure), and with -q too
             typer.echo(f"warning: {w}", err=True)
+        res = synthesize(parsed)
+        progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
         results.append(res)
     names = [r.name for r in results]
     dup = {n for n in names if names.count(n) > 1}

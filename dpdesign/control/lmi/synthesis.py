@@ -434,7 +434,7 @@ class LmiSynthesizer:
                            + ", ".join(f"piece {i + 1} ({describe_piece(pc)})" for i, pc in enumerate(region)))
         return out
 
-    def _certified_at(self, groups, k: int, solver: str, values: dict) -> Verdict:
+    def certified_at(self, groups, k: int, solver: str, values: dict) -> Verdict:
         """FEASIBLE when some attempt of the ladder returns a solution whose every LMI re-verifies
         in float64, INFEASIBLE when a solver proves infeasibility, else UNDECIDED."""
         for kk, sv, iface in self._ladder(k, solver):
@@ -460,7 +460,7 @@ class LmiSynthesizer:
         lo, hi = 0.0, self.goals.rmax_rad_s
         for _ in range(steps):
             r = hi / 10.0 if lo == 0.0 else float(np.sqrt(lo * hi))
-            verdict = self._certified_at(groups, k, solver, {"rmax": r})
+            verdict = self.certified_at(groups, k, solver, {"rmax": r})
             if verdict is Verdict.INFEASIBLE:
                 return Verdict.INFEASIBLE, r
             if verdict is Verdict.FEASIBLE:
@@ -641,18 +641,7 @@ class LmiSynthesizer:
                     out.append(f"{GROUP_TEXT[grp]} {req:.6g} is below the smallest achievable {val:.6g} {with_}"
                                + (" (certified)" if certified else " (a solver's optimum, not re-verified in float64)"))
             elif grp == "rmax":
-                lo, tried = self._largest_certified_rmax(conflict, k, solver)
-                want = g.rmax_rad_s
-                head = f"{GROUP_TEXT[grp]} {want:.6g} rad/s ({np.rad2deg(want):.6g} deg/s)"
-                with_ = ("with " + " and ".join(GROUP_TEXT[o] for o in others)) if others else "alone"
-                if lo > 0:
-                    out.append(f"{head}: the largest certified {with_} is {lo:.4g} rad/s ({np.rad2deg(lo):.4g} deg/s; "
-                               "a design at that rate re-verified in float64)")
-                else:
-                    out.append(f"{head}: no prescribed r_max was certified {with_} (tried down to {tried:.3g} rad/s, "
-                               f"{np.rad2deg(tried):.3g} deg/s), so no achievable r_max is known: relax "
-                               + (" and ".join(GROUP_TEXT[o] for o in others) if others else "the request")
-                               + " first")
+                out.append(self.rmax_advice(conflict, k, solver))
             elif grp == "region":
                 out.append("widen the pole region (smaller decay rate, larger disk, wider sector)"
                            + self._uncontrollable_hint())
@@ -680,6 +669,22 @@ class LmiSynthesizer:
                          float(np.sqrt(max(np.trace(v.Z.value), 0.0))) * sc.g_2, False)
         return found
 
+    def rmax_advice(self, conflict: tuple[str, ...], k: int = 0, solver: str | None = None) -> str:
+        """The prescribed r_max of an infeasible ``conflict``: the largest rate certified with the rest
+        of the conflict (:meth:`_largest_certified_rmax`), or that none was; never an uncertified rate."""
+        solver = solver or self.solvers[0]
+        others = tuple(x for x in conflict if x != "rmax")
+        lo, tried = self._largest_certified_rmax(conflict, k, solver)
+        want = self.goals.rmax_rad_s
+        head = f"{GROUP_TEXT['rmax']} {want:.6g} rad/s ({np.rad2deg(want):.6g} deg/s)"
+        with_ = ("with " + " and ".join(GROUP_TEXT[o] for o in others)) if others else "alone"
+        if lo > 0:
+            return (f"{head}: the largest certified {with_} is {lo:.4g} rad/s ({np.rad2deg(lo):.4g} deg/s; "
+                    "a design at that rate re-verified in float64)")
+        return (f"{head}: no prescribed r_max was certified {with_} (tried down to {tried:.3g} rad/s, "
+                f"{np.rad2deg(tried):.3g} deg/s), so no achievable r_max is known: relax "
+                + (" and ".join(GROUP_TEXT[o] for o in others) if others else "the request") + " first")
+
     def _largest_certified_rmax(self, groups: tuple[str, ...], k: int, solver: str,
                                 steps: int = 10) -> tuple[float, float]:
         """(the largest prescribed r_max below the request at which the constraint sets ``groups``
@@ -688,7 +693,7 @@ class LmiSynthesizer:
         lo, hi = 0.0, self.goals.rmax_rad_s
         for _ in range(steps):
             r = hi / 10.0 if lo == 0.0 else float(np.sqrt(lo * hi))
-            if self._certified_at(groups, k, solver, {"rmax": r}) is Verdict.FEASIBLE:
+            if self.certified_at(groups, k, solver, {"rmax": r}) is Verdict.FEASIBLE:
                 lo = r
             else:
                 hi = r
