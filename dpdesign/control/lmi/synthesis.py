@@ -540,8 +540,8 @@ class LmiSynthesizer:
                 float(np.sqrt(max(np.trace(v.Z.value), 0.0))) * sc.g_2
             if val > bound * (1 + 1e-6):
                 with_ = (" with " + " and ".join(GROUP_TEXT[o] for o in rest)) if rest else ""
-                return (f"infeasible: {GROUP_TEXT[grp]} {bound:.8g} is below the smallest achievable value "
-                        f"{val:.8g}{with_} (the combined problem was numerically undecided; this relaxation "
+                return (f"infeasible: {GROUP_TEXT[grp]} {bound:.8g} is below the optimum {val:.8g} of that norm"
+                        f"{with_} (the combined problem was numerically undecided; this relaxation "
                         f"was solved to optimality)")
             break
         return None
