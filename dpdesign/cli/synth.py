@@ -26,14 +26,18 @@ def synth(
     from dpdesign.core.errors import InputError
     from dpdesign.files.reader import SpecReader
     from dpdesign.files.serialise import dump_gain_document
-    from dpdesign.pipeline.synth import synthesize_file
+    from dpdesign.files.specs import read_spec
+    from dpdesign.pipeline.synth import synthesize
 
     results = []
     reader = SpecReader()
     for spec in specs:
         t0 = time.perf_counter()
         progress(f"synth: {spec} ...")
-        res = synthesize_file(spec, reader)
+        parsed = read_spec(spec, reader)
+        for w in parsed.warnings:   # before the design (it may explain its failure), and with -q too
+            typer.echo(f"warning: {w}", err=True)
+        res = synthesize(parsed)
         progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
         results.append(res)
     names = [r.name for r in results]
@@ -50,5 +54,6 @@ def synth(
         for res in results:
             s = res.summary()
             s["file"] = str(out / f"{res.name}.gains.yaml")
+            s["warnings"] = [w.as_dict() for w in res.warnings]
             payload.append(s)
         typer.echo(json.dumps(payload, indent=2))

@@ -37,10 +37,19 @@ from dpdesign.control.closedloop import INPUT_ALIASES, OUTPUT_ALIASES, Accelerat
 from dpdesign.control.lmi.design import LTI_KIND, METHOD, DpLmiSpec, LtiPlantSpec
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.control.lmi.regions import disk, half_plane, horizontal_strip, min_damping, sector, vertical_strip
+from dpdesign.control.lmi.regions import (
+    disk,
+    half_plane,
+    horizontal_strip,
+    min_damping,
+    region_intersection,
+    sector,
+    vertical_strip,
+)
+from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
-from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_analysis, parse_measured_filter
+from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, parse_analysis, parse_measured_filter
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
@@ -88,6 +97,21 @@ def _region_piece(node: Node):
     return horizontal_strip(node["max_frequency_rad_s"].number(positive=True, units="rad/s"))
 
 
+def refuse_empty_region(design: Node, region) -> None:
+    """An empty pole region (pieces with no common point in Re s < 0, decided by the geometry of
+    :func:`dpdesign.control.lmi.regions.region_intersection`) is refused before any solve: exit 4,
+    naming the pieces."""
+    geo = region_intersection(region)
+    if geo.empty:
+        err = InfeasibleError(f"{design.file}: at '{design.path}.region': infeasible before any solve: "
+                              f"{geo.message(region)}, so no controller can place the poles there. "
+                              "Relax: make the pieces overlap (a smaller decay rate, a larger or further-left "
+                              "disk), or drop one of them")
+        err.file, err.key = design.file, f"{design.path}.region"
+        err.diagnosis = {"message": err.message, "conflicts": [["region"]], "verdicts": {}, "advice": []}
+        raise err
+
+
 def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
     """The ``design:`` section as :class:`DesignGoals`."""
     node.mapping(_DESIGN_KEYS, ["objective"])
@@ -95,6 +119,7 @@ def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
     hb = node["hinf_bound"].number(positive=True) if node.has("hinf_bound") else None
     hb2 = node["h2_bound"].number(positive=True) if node.has("h2_bound") else None
     region = tuple(_region_piece(n) for n in node["region"].list(1)) if node.has("region") else ()
+    refuse_empty_region(node, region)
     if node.has("rmax_rad_s") and node.has("rmax_deg_s"):
         raise node.fail("at most one of the keys 'rmax_rad_s' and 'rmax_deg_s'", "both")
     rmax = None
@@ -176,9 +201,11 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     name = design_name(root)
     vessel = reader.vessel(referenced_file(root, "vessel", path, "vessel spec"))
     filt = AccelerationFilter.none()
+    warns = ()
     if root.has("acceleration_feedback"):
         af = root["acceleration_feedback"].mapping(["measured", "filter"], ["measured", "filter"])
         _, filt = parse_measured_filter(af)
+        warns = filter_warnings(af, vessel.M, vessel.D, filt)
     af_names = [f"a_f{i + 1}" for i in range(filt.n_a)]
     out_names = sorted(OUTPUT_ALIASES) + af_names
     dist = (_weights(root["disturbances"], sorted(INPUT_ALIASES), "disturbance")
@@ -193,4 +220,4 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
         raise perf.fail("a 'hinf' output mapping for an H-inf objective or bound", "none", key="performance.hinf")
     return DpLmiSpec(name=name, description=description_of(root),
                      vessel=vessel, filter=filt, disturbances=dist, hinf_weights=hinf_w, h2_weights=h2_w,
-                     goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256)
+                     goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256, warnings=warns)
