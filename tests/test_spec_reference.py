@@ -32,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "docs" / "spec-reference.md"
 CORPUS = ROOT / "tests" / "data" / "spec-coverage"
 SHIPPED = sorted(p for p in (ROOT / "specs").rglob("*.yaml") if not p.name.endswith(".gains.yaml"))
-SPECS = sorted(CORPUS.glob("*.yaml")) + SHIPPED
+SPECS = sorted(CORPUS.glob("*.yaml")) + SHIPPED + [ROOT / "dpdesign.yaml"]
 HINT = "update docs/spec-reference.md (or the validator)"
 
 _MARKER = re.compile(r"<!--\s*spec-kind:\s*([^>]*?)\s*-->")

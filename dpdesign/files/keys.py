@@ -19,13 +19,15 @@ from dpdesign.control.lmi.design import LTI_KIND
 from dpdesign.control.lmi.design import METHOD as LMI_METHOD
 from dpdesign.core.validate import MappingKeys, recording_keys
 from dpdesign.files.observer_spec import OBSERVER_SCHEMA
+from dpdesign.files.project import PROJECT_SCHEMA, parse_project
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.scenario_spec import SCENARIO_SCHEMA, parse_scenario
 from dpdesign.files.specs import read_spec
 from dpdesign.files.vessel_spec import VESSEL_SCHEMA
 
 #: the spec kinds of docs/spec-reference.md
-KINDS = ("vessel", "truth-model", "pole-placement", "backstepping", "lmi", "lti-plant", "observer", "scenario")
+KINDS = ("vessel", "truth-model", "pole-placement", "backstepping", "lmi", "lti-plant", "observer", "scenario",
+         "project")
 TRUTH_PREFIX = "truth_model."
 _NUMBERED = ((re.compile(r"a_f\d+"), "a_f<k>"),)
 
@@ -40,6 +42,8 @@ def spec_kind(data: Any) -> str:
         return "vessel"
     if schema == SCENARIO_SCHEMA:
         return "scenario"
+    if schema == PROJECT_SCHEMA:
+        return "project"
     if schema == OBSERVER_SCHEMA:
         return "observer"
     if data.get("kind") == LTI_KIND or data.get("method") == LMI_METHOD:
@@ -82,6 +86,8 @@ def accepted_keys(path: str | Path) -> tuple[str, dict[str, dict[str, tuple[bool
             reader.vessel(path)
         elif kind == "scenario":
             parse_scenario(reader.load(path, kind="scenario"), reader)
+        elif kind == "project":
+            parse_project(reader.load(path, kind="project file"))
         else:
             read_spec(path, reader)
     paths = key_paths(records, path)

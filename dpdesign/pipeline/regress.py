@@ -6,7 +6,8 @@ What must not drift, with the tolerances printed in the output:
 * certified r_max: relative 3 x the bisection tolerance (the bound is certified
   but its last digits depend on the solver's path);
 * norms (H-inf, H2, energy-to-peak): relative 1e-6;
-* raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9;
+* raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9 relative, entry by
+  entry (the worst entry is shown);
 * LMI designs: the certified objective value 1e-3 and the promises of the spec exactly
   (certified, poles in the requested region, r_max >= requested, norms <= bounds); poles,
   norms and r_max against the golden file 0.15 (the optimal K is not unique, see
@@ -138,9 +139,14 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
                 continue
             if a.size == 0:
                 continue
-            scale = max(np.max(np.abs(a)), 1e-300)
-            out.append(Comparison(name, f"gain {g}", float(np.max(np.abs(a))), float(np.max(np.abs(b))),
-                                  float(np.max(np.abs(a - b)) / scale), GAIN_RTOL))
+            # entry by entry, relative to each entry (a full-scale vessel's surge gains are 1e-4 of
+            # its yaw gains: relative to the largest entry their drift would go unseen); entries
+            # below 1e-9 of the largest count against that floor
+            floor = 1e-9 * max(float(np.max(np.abs(a))), 1e-300)
+            rel = np.abs(a - b) / np.maximum(np.abs(a), floor)
+            i = np.unravel_index(int(np.argmax(rel)), rel.shape)
+            out.append(Comparison(name, f"gain {g}{list(map(int, i))}", float(a[i]), float(b[i]), float(rel[i]),
+                                  GAIN_RTOL))
     return out
 
 

@@ -44,7 +44,8 @@ class ObserverNumbers:
     rmax_upper_deg_s: float
     structured: str | None
     notch_depths: dict[str, float]
-    passband_gain_01hz: float
+    #: gain y_x -> x_hat at w0 / 10, a decade below the wave peak (the pass band of any vessel)
+    passband_gain: float
     fig44: Fig44Data
     sensitivity: NotchSensitivity
     #: largest gain y_x -> x_hat below w0/2 and its frequency (Hz): above 1, the observer
@@ -60,7 +61,7 @@ AMPLIFIES = 1.05
 
 
 def observer_numbers(doc: dict) -> ObserverNumbers:
-    """Notch depth at the wave peak, pass-band gain at 0.1 Hz, Fig. 4.4 curves, sensitivity."""
+    """Notch depth at the wave peak, pass-band gain a decade below it, Fig. 4.4 curves, sensitivity."""
     view = StateSpaceView(doc)
     w0 = float(doc["sea_state"]["omega0_rad_s"])
     depths = {}
@@ -68,7 +69,7 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
                      ("y_vdot", "vdot_hat")):
         if inp in view.inputs and out in view.outputs:
             depths[f"{inp}->{out}"] = notch_depth(view, inp, out, w0)
-    pass_gain = float(abs(view.response("y_x", "x_hat", np.array([2 * np.pi * 0.1]))[0]))
+    pass_gain = float(abs(view.response("y_x", "x_hat", np.array([w0 / 10]))[0]))
     w_lf = np.logspace(-4, np.log10(w0 / 2), 400)
     g_lf = np.abs(view.response("y_x", "x_hat", w_lf))
     k = int(np.argmax(g_lf))
@@ -81,24 +82,24 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
         name=doc["name"], description=doc.get("description", ""), n_states=len(view.A),
         omega0_rad_s=w0, rmax_deg_s=float(doc["rmax"]["deg_s"]),
         rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), structured=structured,
-        notch_depths=depths, passband_gain_01hz=pass_gain,
+        notch_depths=depths, passband_gain=pass_gain,
         fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
         lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta)
 
 
 def render_observer_section(obs: list[ObserverNumbers]) -> str:
     L = ["## Wave-filtering observers (thesis 4.4, Fig. 4.4)\n",
-         "| observer | states | wave peak w0 [rad/s] | notch depth at w0 (x, y, psi) | gain at 0.1 Hz | "
+         "| observer | states | wave peak w0 [rad/s] | notch depth at w0 (x, y, psi) | gain at w0/10 | "
          "observer r_max certified [deg/s] | structured P (Thm 4.1) |",
          "|---|---:|---:|---|---:|---:|---|"]
     for o in obs:
         d = ", ".join(f"{o.notch_depths[k]:.2e}" for k in ("y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat")
                       if k in o.notch_depths)
-        L.append(f"| {o.name} | {o.n_states} | {o.omega0_rad_s:.3f} | {d} | {o.passband_gain_01hz:.4f} | "
+        L.append(f"| {o.name} | {o.n_states} | {o.omega0_rad_s:.3f} | {d} | {o.passband_gain:.4f} | "
                  f"{o.rmax_deg_s:.1f} | {o.structured or '—'} |")
     L.append("")
     peaks = ", ".join(f"{o.omega0_rad_s / (2 * np.pi):.3g} Hz" for o in obs)
-    L.append("The observer passes measured low-frequency motion (gain at 0.1 Hz above) and removes it "
+    L.append("The observer passes measured low-frequency motion (gain a decade below the wave peak above) and removes it "
              f"at the wave peak w0 ({peaks}; notch depth, linear gain). Observer r_max is Theorem 4.2 "
              "certified like the controller's; the structured-P verdict is Theorem 4.1 for the observer with "
              "consistent wave model (4.3).\n")

@@ -127,7 +127,7 @@ def render_in_loop_section(rows: list[InLoopRow]) -> str:
          "Linear loop of the design model, the observer and the controller by certainty equivalence "
          "(`dpdesign/control/outputfeedback.py`; its poles are the controller's and the observer's, checked in the "
          "tests). H-inf norms from the surge disturbance w1; the ratio is to the first design of each observer; "
-         "the state-feedback columns are the absolute norms of the closed loop (5.50), whose ratios are Table 6.2.\n",
+         "the state-feedback columns are the absolute norms of the closed loop (5.50), whose ratios are in the induced-gain table above.\n",
          "| observer | design | w1->x in loop [m/N] | ratio | state feedback | in loop / state | "
          "w1->tau1 in loop | state feedback |",
          "|---|---|---:|---:|---:|---:|---:|---:|"]
