@@ -12,7 +12,7 @@ from dpdesign import __version__
 from dpdesign.cli import allocate, build, export, new, regress, report, rmax, simulate, synth
 from dpdesign.cli.common import set_options
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="dpdesign: certified DP controller design (Lindegaard 2003).\n\n"
                        "Exit codes: 0 ok, 1 check failed (r_max below limit, regression drift), "
                        "2 bad input, 3 numerical trouble, 4 infeasible.")
@@ -44,9 +44,23 @@ app.command("new")(new.new)
 app.command("build")(build.build)
 
 
+#: the global options (of the callback above), accepted anywhere on the command line
+GLOBAL_FLAGS = ("--traceback", "--quiet", "-q")
+
+
+def hoist_global_options(args: list[str]) -> list[str]:
+    """``args`` with the global flags moved in front of the subcommand, so that
+    ``dpdesign synth SPEC -o DIR -q`` works like ``dpdesign -q synth SPEC -o DIR``; nothing after
+    a ``--`` is touched."""
+    end = args.index("--") if "--" in args else len(args)
+    flags = [a for a in args[:end] if a in GLOBAL_FLAGS]
+    rest = [a for a in args[:end] if a not in GLOBAL_FLAGS]
+    return flags + rest + args[end:]
+
+
 def main() -> None:  # console script entry point
     try:
-        app()
+        app(args=hoist_global_options(sys.argv[1:]))
     except KeyboardInterrupt:  # pragma: no cover
         typer.echo("interrupted", err=True)
         sys.exit(130)

@@ -16,14 +16,14 @@ from dpdesign.cli.common import reports_errors
 @reports_errors
 def new(
     kind: str = typer.Argument(..., metavar="KIND", help="vessel, controller, observer, scenario or project."),
-    name: str = typer.Argument(..., help="Name of the vessel, design or scenario (the file is NAME.yaml; "
+    name: str = typer.Argument(..., metavar="NAME", help="Name of the vessel, design or scenario (the file is NAME.yaml; "
                                          "a project file is always dpdesign.yaml)."),
-    out_dir: Path = typer.Option(Path("."), "--output-dir", "-o", help="Folder to write into (created if needed)."),
-    vessel: Optional[Path] = typer.Option(None, "--vessel", help="Vessel spec the controller, observer or scenario "
+    out_dir: Path = typer.Option(Path("."), "--output-dir", "-o", metavar="DIR", help="Folder to write into (created if needed)."),
+    vessel: Optional[Path] = typer.Option(None, "--vessel", metavar="VESSEL", help="Vessel spec the controller, observer or scenario "
                                           "is for (its numbers scale the template; the template refers to it by "
                                           "a path relative to the new file)."),
-    length_m: float = typer.Option(80.0, "--length-m", help="vessel: length between perpendiculars, m."),
-    mass_kg: Optional[float] = typer.Option(None, "--mass-kg", help="vessel: rigid-body mass, kg (default: a "
+    length_m: float = typer.Option(80.0, "--length-m", metavar="M", help="vessel: length between perpendiculars, m."),
+    mass_kg: Optional[float] = typer.Option(None, "--mass-kg", metavar="KG", help="vessel: rigid-body mass, kg (default: a "
                                             "supply-vessel form of that length)."),
     afb: Optional[float] = typer.Option(None, "--afb", metavar="GAMMA", help="controller: add surge acceleration "
                                         "feedback Ka = GAMMA m11 (the thesis: 0.78 low, 2.0 high)."),

@@ -15,10 +15,10 @@ from dpdesign.cli.common import progress, reports_errors
 
 @reports_errors
 def regress(
-    specdirs: List[Path] = typer.Argument(..., help="Folders of controller and observer specs (*.yaml, searched "
+    specdirs: List[Path] = typer.Argument(..., metavar="SPECDIR", help="Folders of controller and observer specs (*.yaml, searched "
                                          "recursively; vessel and scenario specs, gain files and other "
                                          "documents in them are skipped and listed)."),
-    golden: Path = typer.Option(..., "--golden", help="Folder of golden gain files (<name>.gains.yaml)."),
+    golden: Path = typer.Option(..., "--golden", metavar="DIR", help="Folder of golden gain files (<name>.gains.yaml)."),
     update: bool = typer.Option(False, "--update", help="Rewrite the golden files from the current synthesis."),
     json_: bool = typer.Option(False, "--json", help="Print the comparisons as JSON."),
 ):

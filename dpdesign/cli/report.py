@@ -13,12 +13,12 @@ from dpdesign.cli.common import progress, reports_errors
 
 @reports_errors
 def report(
-    gainfiles: List[Path] = typer.Argument(..., help="Gain files to put in the report."),
-    out: Path = typer.Option(..., "-o", "--out", help="Output folder (report.md, PNG, CSV)."),
-    baseline: Optional[str] = typer.Option(None, "--baseline", help="Design name the ratios are normalised to "
+    gainfiles: List[Path] = typer.Argument(..., metavar="GAINFILE", help="Gain files to put in the report."),
+    out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output folder (report.md, PNG, CSV)."),
+    baseline: Optional[str] = typer.Option(None, "--baseline", metavar="NAME", help="Design name the ratios are normalised to "
                                            "(default: the design without acceleration feedback)."),
     no_sweep: bool = typer.Option(False, "--no-sweep", help="Skip the T_f sensitivity sweep."),
-    simulation: List[Path] = typer.Option([], "--simulation", help="A 'dpdesign simulate -o DIR' output folder "
+    simulation: List[Path] = typer.Option([], "--simulation", metavar="SIMDIR", help="A 'dpdesign simulate -o DIR' output folder "
                                           "to include (indicators, power; the thesis's Table 6.3 or Fig. 7.14-7.16 where the scenario "
                                           "reproduces it); repeatable."),
 ):

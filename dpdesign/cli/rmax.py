@@ -18,11 +18,11 @@ rmax_app = typer.Typer(no_args_is_help=True, help="Certified yaw-rate bounds (Co
 @rmax_app.command("check")
 @reports_errors
 def rmax_check(
-    gainfiles: List[Path] = typer.Argument(..., help="Gain files (dpdesign.gains/1)."),
-    limit: Optional[float] = typer.Option(None, "--limit", help="Yaw-rate limit in deg/s "
+    gainfiles: List[Path] = typer.Argument(..., metavar="GAINFILE", help="Gain files (dpdesign.gains/1)."),
+    limit: Optional[float] = typer.Option(None, "--limit", metavar="DEG_PER_S", help="Yaw-rate limit in deg/s "
                                           "(default: the vessel's physical limit stored in each file)."),
     json_: bool = typer.Option(False, "--json", help="Print one JSON object per file (a list)."),
-    rtol: Optional[float] = typer.Option(None, "--rtol", help="Relative bracket width (default: the file's)."),
+    rtol: Optional[float] = typer.Option(None, "--rtol", metavar="RTOL", help="Relative bracket width (default: the file's)."),
 ):
     """Recompute and certify r_max of each gain file (controller: Corollary 5.1; observer:
     Theorem 4.2) and compare it with the limit.

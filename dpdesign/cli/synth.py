@@ -14,8 +14,8 @@ from dpdesign.cli.common import progress, reports_errors
 
 @reports_errors
 def synth(
-    specs: List[Path] = typer.Argument(..., help="Controller design spec files (YAML)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Folder for the gain files (<name>.gains.yaml)."),
+    specs: List[Path] = typer.Argument(..., metavar="SPEC", help="Controller design spec files (YAML)."),
+    out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Folder for the gain files (<name>.gains.yaml)."),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON on stdout."),
 ):
     """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
