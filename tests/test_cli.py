@@ -95,7 +95,7 @@ def test_regress_fails_on_perturbed_golden(tmp_path):
     assert res.exit_code == 1
     out = json.loads(res.stdout)
     drifted = {(c["design"], c["quantity"]) for c in out["comparisons"] if not c["ok"]}
-    assert ("cs2-afb-high", "gain Kp") in drifted and ("cs2-afb-high", "rmax_deg_s") in drifted
+    assert ("cs2-afb-high", "gain Kp[0][0]") in drifted and ("cs2-afb-high", "rmax_deg_s") in drifted
     assert all(d == "cs2-afb-high" for d, _ in drifted)
 
 

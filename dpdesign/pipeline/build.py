@@ -29,7 +29,7 @@ from dpdesign import __version__
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import InputError, SpecError
 from dpdesign.core.validate import display_path
-from dpdesign.files.project import DesignRef, Project
+from dpdesign.files.project import Project
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.serialise import dump_gain_document
 from dpdesign.files.specs import FileKind, file_kind, read_spec

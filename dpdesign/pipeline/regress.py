@@ -36,6 +36,7 @@ from dpdesign.core.errors import GainFileError, InputError
 from dpdesign.core.solvers import Certification
 from dpdesign.core.validate import Node, load_yaml
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
+from dpdesign.files.specs import FileKind, file_kind
 
 POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
@@ -145,7 +146,7 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             floor = 1e-9 * max(float(np.max(np.abs(a))), 1e-300)
             rel = np.abs(a - b) / np.maximum(np.abs(a), floor)
             i = np.unravel_index(int(np.argmax(rel)), rel.shape)
-            out.append(Comparison(name, f"gain {g}{list(map(int, i))}", float(a[i]), float(b[i]), float(rel[i]),
+            out.append(Comparison(name, f"gain {g}" + "".join(f"[{int(k)}]" for k in i), float(a[i]), float(b[i]), float(rel[i]),
                                   GAIN_RTOL))
     return out
 
@@ -259,13 +260,11 @@ def load_golden(path: Path) -> dict:
     return loaded.data
 
 
-def collect_design_specs(specdirs: list[Path], reader) -> tuple[list[Path], list[tuple[Path, "FileKind"]]]:
+def collect_design_specs(specdirs: list[Path], reader) -> tuple[list[Path], list[tuple[Path, FileKind]]]:
     """The design specs under ``specdirs`` (``*.yaml``, recursively, sorted) and the other
     YAML documents found there with their kind (vessel and scenario specs, gain files written
     next to the specs, ...), which regress skips and lists.  A folder that does not exist or
     holds no design spec is refused (exit 2)."""
-    from dpdesign.files.specs import FileKind, file_kind
-
     specs: list[Path] = []
     skipped: list[tuple[Path, FileKind]] = []
     for specdir in specdirs:

@@ -60,6 +60,27 @@ def metrics_document(scenario: str, metrics: list[RunMetrics], table: list[Norma
             "power_relative_to_alpha0": power, "timings_s": timings}
 
 
+def set_point_events(scn: Scenario) -> list[float]:
+    """Times at which the set-point moves away from the first one (a step or ramp of the scenario)."""
+    out, prev = [], (0.0, 0.0, 0.0)      # the trajectory starts at eta = 0 (control.reference)
+    for sp in sorted(scn.reference.setpoints, key=lambda s: s.time_s):
+        if tuple(sp.eta) != prev:
+            out.append(sp.time_s)
+        prev = tuple(sp.eta)
+    return out
+
+
+def time_window(scn: Scenario, t_end: float) -> tuple[float, float]:
+    """The time-series window: from just before the first set-point change to the end when the
+    scenario has one (the event must be on screen), else the last 120 s of the analysed window
+    (station keeping, as thesis Fig. 6.4-6.6)."""
+    events = set_point_events(scn)
+    if events:
+        t0 = min(events)
+        return (max(0.0, t0 - 0.1 * (t_end - t0)), t_end)
+    return (max(scn.analysis_start_s, t_end - 120.0), t_end)
+
+
 def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult],
                        metrics: list[RunMetrics]) -> dict[str, bytes]:
     """Fig. 6.4-6.8-style time series, thrust and performance figures, and per design the
@@ -68,14 +89,15 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
 
     extra = {}
     first = {}
+    thesis = scn.reproduces is not None
     for r in results:
         first.setdefault((r.design, r.alpha_max_deg), r)
+    events = set_point_events(scn)
     for r in first.values():
         if r.seed == 0:
-            t_end = r.t[-1]
-            window = (max(scn.analysis_start_s, t_end - 120.0), t_end)
-            extra[f"timeseries-{r.label}.png"] = fig_time_series(r, window)
-            extra[f"thrust-{r.label}.png"] = fig_thrust(r, window)
+            window = time_window(scn, float(r.t[-1]))
+            extra[f"timeseries-{r.label}.png"] = fig_time_series(r, window, "Fig. 6.4-6.6" if thesis else None)
+            extra[f"thrust-{r.label}.png"] = fig_thrust(r, window, "Fig. 6.7" if thesis else None)
     rows = []
     for d in names:
         ms = [m for m in metrics if m.design == d]
@@ -83,11 +105,11 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
                      float(sum(m.indicators["y"].std for m in ms) / len(ms)),
                      float(sum(m.indicators["tau_surge"].rms for m in ms) / len(ms)),
                      float(sum(m.indicators["tau_sway"].rms for m in ms) / len(ms))))
-    extra["performance.png"] = fig_performance(rows)
+    extra["performance.png"] = fig_performance(rows, ellipses=not events, cite="Fig. 6.8" if thesis else None)
     if results[0].thrusters:
         for d in names:
             rs = [r for r in results if r.design == d and r.seed == 0]
-            extra[f"thrusters-{d}.png"] = fig_thrusters(rs)
+            extra[f"thrusters-{d}.png"] = fig_thrusters(rs, cite="Fig. 7.11-7.16" if thesis else None)
     return extra
 
 

@@ -322,10 +322,12 @@ def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) ->
         wr.stage_text(out / ("table62.csv" if thesis else "induced_gains.csv"), _csv(table62_rows(data)))
     if data.tf_sweep:
         wr.stage_text(out / "tf_sweep.csv", _csv(data.tf_sweep))
-        refs = {d.name: THESIS[d.thesis]["e2p_tau"] for d in data.designs if d.thesis}
-        wr.stage_bytes(out / "tf_sweep.png", tf_sweep_png(data.tf_sweep, refs))
-    for key, fname, title in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x"),
-                              ("tau", "bode_w1_tau1", "TF from surge disturbance w1 to surge thrust tau1")):
+        swept = {r["design"] for r in data.tf_sweep}
+        refs = {d.name: THESIS[d.thesis]["e2p_tau"] for d in data.designs if d.thesis and d.name in swept}
+        wr.stage_bytes(out / "tf_sweep.png", tf_sweep_png(data.tf_sweep, refs, data.baseline))
+    for key, fname, title, unit in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x", "dB re 1 m/N"),
+                                    ("tau", "bode_w1_tau1", "TF from surge disturbance w1 to surge thrust tau1",
+                                     "dB re 1 N/N")):
         rows = []
         for i, wi in enumerate(w):
             row = {"w_rad_s": float(wi)}
@@ -335,7 +337,7 @@ def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) ->
                 row[f"{n}_phase_deg"] = float(ph[i])
             rows.append(row)
         wr.stage_text(out / f"{fname}.csv", _csv(rows))
-        wr.stage_bytes(out / f"{fname}.png", bode_png(w, {n: data.bode[n][key] for n in names}, title))
+        wr.stage_bytes(out / f"{fname}.png", bode_png(w, {n: data.bode[n][key] for n in names}, title, unit))
     for vessel, vb in data.other_bode.items():
         slug = "".join(c if c.isalnum() else "_" for c in vessel.lower()).strip("_")
         names_v = [k for k in vb if k != "w"]

@@ -10,47 +10,63 @@ import numpy as np
 from dpdesign.core.plotting import png_bytes, pyplot
 from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity
 
-_STYLES = ["-", "--", "-.", ":"]
+#: line styles and markers that tell eight designs apart without colour
+_STYLES = [("-", None), ("--", None), ("-.", None), (":", None), ("-", "o"), ("--", "s"), ("-.", "^"), (":", "v")]
 
 
-def bode_png(w: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], title: str) -> bytes:
-    """Magnitude (dB) and phase (deg) against frequency (rad/s), one curve per design."""
-    fig, (ax1, ax2) = pyplot().subplots(2, 1, figsize=(7, 6), sharex=True)
+def _style(k: int, n_points: int) -> dict:
+    ls, marker = _STYLES[k % len(_STYLES)]
+    return {"linestyle": ls, "marker": marker, "markevery": max(1, n_points // 12), "markersize": 4}
+
+
+def _legend_right(ax) -> None:
+    """A legend beside the axes (outside the plotting area: it covers no data)."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+
+
+def bode_png(w: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], title: str,
+             gain_unit: str = "dB re 1 m/N") -> bytes:
+    """Magnitude (dB re the channel's unit, e.g. 1 m/N for force to position) and phase (deg)
+    against frequency (rad/s), one curve per design, told apart by line style and marker."""
+    fig, (ax1, ax2) = pyplot().subplots(2, 1, figsize=(8, 6), sharex=True)
     for k, (name, (mag, ph)) in enumerate(curves.items()):
-        ax1.semilogx(w, mag, _STYLES[k % 4], label=name)
-        ax2.semilogx(w, ph, _STYLES[k % 4], label=name)
-    ax1.set_ylabel("Gain [dB]")
+        ax1.semilogx(w, mag, label=name, **_style(k, len(w)))
+        ax2.semilogx(w, ph, label=name, **_style(k, len(w)))
+    ax1.set_ylabel(f"gain [{gain_unit}]")
     ax1.set_title(title)
     ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend()
-    ax2.set_ylabel("Phase [deg]")
-    ax2.set_xlabel("Frequency [rad/s]")
+    _legend_right(ax1)
+    ax2.set_ylabel("phase [deg]")
+    ax2.set_xlabel("frequency [rad/s]")
     ax2.grid(True, which="both", alpha=0.3)
     return png_bytes(fig, bbox_tight=True)
 
 
-def tf_sweep_png(rows: list[dict], e2p_tau_refs: dict[str, float] | None = None) -> bytes:
+def tf_sweep_png(rows: list[dict], e2p_tau_refs: dict[str, float] | None = None, baseline: str = "baseline") -> bytes:
     """Normalised norms and r_max against the acceleration-filter constant T_f; optional
     horizontal reference lines (the thesis's energy-to-peak w1 -> tau1 ratios)."""
-    fig, (ax1, ax2) = pyplot().subplots(1, 2, figsize=(10, 4))
+    fig, (ax1, ax2) = pyplot().subplots(1, 2, figsize=(13, 4), gridspec_kw={"wspace": 0.9})
     for name, val in (e2p_tau_refs or {}).items():
         ax1.axhline(val, color="0.5", lw=0.8, ls="--")
         ax1.annotate(f"thesis {name} e2p_tau {val:g}", (rows[0]["T_f_s"], val), fontsize=7, color="0.4",
                      xytext=(0, 2), textcoords="offset points")
-    for name in sorted({r["design"] for r in rows}):
+    for j, name in enumerate(sorted({r["design"] for r in rows})):
         rr = [r for r in rows if r["design"] == name]
         T = [r["T_f_s"] for r in rr]
+        # line style and marker per quantity, filled or open markers per design
         for key, st in (("e2p_tau", "-o"), ("hinf_x", "--s"), ("e2p_x", ":^"), ("hinf_tau", "-.v")):
-            ax1.semilogx(T, [r[key] for r in rr], st, label=f"{name} {key}")
-        ax2.semilogx(T, [r["rmax_deg_s"] for r in rr], "-o", label=name)
+            ax1.semilogx(T, [r[key] for r in rr], st, label=f"{name} {key}",
+                         markerfacecolor=None if j % 2 == 0 else "none")
+        ax2.semilogx(T, [r["rmax_deg_s"] for r in rr], label=name,
+                     **_style(sorted({r["design"] for r in rows}).index(name), len(T)))
     ax1.set_xlabel("T_f [s]")
-    ax1.set_ylabel("ratio to PID")
+    ax1.set_ylabel(f"ratio to {baseline}")
     ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(fontsize=7)
+    _legend_right(ax1)
     ax2.set_xlabel("T_f [s]")
     ax2.set_ylabel("certified r_max [deg/s]")
     ax2.grid(True, which="both", alpha=0.3)
-    ax2.legend(fontsize=8)
+    _legend_right(ax2)
     return png_bytes(fig, bbox_tight=True)
 
 
@@ -69,7 +85,7 @@ def fig44_png(data: Fig44Data, wave_peak_hz: float | None = None) -> bytes:
         ax.set_ylim(-160, 20)
         ax.grid(True, which="both", lw=0.3)
         if key in data.panels:
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, loc="best")
         ax.set_ylabel("gain [dB]")
     for ax in axes[1]:
         ax.set_xlabel("frequency [Hz]")

@@ -3,8 +3,8 @@
 * :func:`fig_time_series` -- measured and LF-estimated North/East/heading with the surge
   acceleration, like Fig. 6.4-6.6;
 * :func:`fig_thrust` -- commanded and produced thrust per DOF, like Fig. 6.7;
-* :func:`fig_performance` -- standard-deviation ellipses of North/East and RMS thrust per
-  design, like Fig. 6.8;
+* :func:`fig_performance` -- standard-deviation ellipses of North/East (station keeping only)
+  and RMS thrust per design, like Fig. 6.8;
 * :func:`fig_thrusters` -- shaft speeds, rudder angles, normalised power and energy per
   allocation variant, like Fig. 7.11-7.16.
 """
@@ -20,31 +20,43 @@ from dpdesign.sim.metrics import energy_series, power
 
 def _png(fig) -> bytes:
     fig.tight_layout()
-    return png_bytes(fig)
+    return png_bytes(fig, bbox_tight=True)
 
 
-def fig_time_series(res: SimResult, t_window: tuple[float, float] | None = None) -> bytes:
+def _legend_above(ax, ncol: int = 3) -> None:
+    """A legend above the axes, outside the plotting area, so it covers no data."""
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=ncol, fontsize=8, frameon=False)
+
+
+def _cite(text: str | None) -> str:
+    return f" (cf. thesis {text})" if text else ""
+
+
+def fig_time_series(res: SimResult, t_window: tuple[float, float] | None = None, cite: str | None = None) -> bytes:
+    """Measured and low-frequency estimated North, East and heading with their set-points, and the
+    surge acceleration; ``cite``: the thesis figure this one reproduces (e.g. "Fig. 6.4-6.6")."""
     t = res.t
     sel = slice(None) if t_window is None else (t >= t_window[0]) & (t <= t_window[1])
     c = res.columns
-    fig, ax = pyplot().subplots(4, 1, figsize=(8, 9), sharex=True)
-    for a, (meas, est, lab) in zip(ax[:3], (("x", "x_hat", "North [m]"), ("y", "y_hat", "East [m]"),
-                                           ("psi", "psi_hat", "heading [deg]"))):
+    fig, ax = pyplot().subplots(4, 1, figsize=(8, 9.5), sharex=True)
+    for a, (meas, est, ref, lab) in zip(ax[:3], (("x", "x_hat", "x_d", "North [m]"), ("y", "y_hat", "y_d", "East [m]"),
+                                                 ("psi", "psi_hat", "psi_d", "heading [deg]"))):
         k = 180 / np.pi if meas == "psi" else 1.0
-        a.plot(t[sel], k * c[meas][sel], lw=0.6, label="measured (LF + WF)")
-        a.plot(t[sel], k * c[est][sel], lw=1.2, label="LF estimate")
+        a.plot(t[sel], k * c[meas][sel], "-", lw=0.6, label="measured (LF + WF)")
+        a.plot(t[sel], k * c[est][sel], "--", lw=1.2, label="LF estimate")
+        a.plot(t[sel], k * c[ref][sel], ":", color="k", lw=1.0, label="set-point")
         a.set_ylabel(lab)
-    ax[3].plot(t[sel], c["acc_x_meas"][sel], lw=0.6, label="compensated IMU")
-    ax[3].plot(t[sel], c["udot_hat"][sel], lw=1.2, label="LF estimate")
+    ax[3].plot(t[sel], c["acc_x_meas"][sel], "-", lw=0.6, label="compensated IMU")
+    ax[3].plot(t[sel], c["udot_hat"][sel], "--", lw=1.2, label="LF estimate")
     ax[3].set_ylabel("surge acc. [m/s^2]")
     ax[3].set_xlabel("time [s]")
-    ax[0].legend(loc="upper right", fontsize=8)
-    ax[3].legend(loc="upper right", fontsize=8)
-    ax[0].set_title(f"{res.scenario}: {res.label} (cf. thesis Fig. 6.4-6.6)")
+    _legend_above(ax[0])
+    _legend_above(ax[3], ncol=2)
+    fig.suptitle(f"{res.scenario}: {res.label}{_cite(cite)}")
     return _png(fig)
 
 
-def fig_thrust(res: SimResult, t_window: tuple[float, float] | None = None) -> bytes:
+def fig_thrust(res: SimResult, t_window: tuple[float, float] | None = None, cite: str | None = None) -> bytes:
     """Commanded tau_c and produced tau (after allocation and thrusters) per DOF, each panel with
     its own scale (Fig. 6.7: "observe the different y-axis scalings")."""
     t = res.t
@@ -52,36 +64,45 @@ def fig_thrust(res: SimResult, t_window: tuple[float, float] | None = None) -> b
     c = res.columns
     fig, ax = pyplot().subplots(3, 1, figsize=(8, 7), sharex=True)
     for a, (dof, unit) in zip(ax, (("surge", "N"), ("sway", "N"), ("yaw", "N m"))):
-        a.plot(t[sel], c[f"tau_c_{dof}"][sel], lw=0.8, label="commanded tau_c")
-        a.plot(t[sel], c[f"tau_{dof}"][sel], lw=0.8, alpha=0.8, label="produced tau")
+        a.plot(t[sel], c[f"tau_c_{dof}"][sel], "-", lw=0.8, label="commanded tau_c")
+        a.plot(t[sel], c[f"tau_{dof}"][sel], "--", lw=0.8, alpha=0.8, label="produced tau")
         a.set_ylabel(f"{dof} [{unit}]")
-    ax[0].legend(loc="upper right", fontsize=8)
+    _legend_above(ax[0], ncol=2)
     ax[2].set_xlabel("time [s]")
-    ax[0].set_title(f"{res.scenario}: {res.label} thrust (cf. thesis Fig. 6.7)")
+    fig.suptitle(f"{res.scenario}: {res.label} thrust{_cite(cite)}")
     return _png(fig)
 
 
-def fig_performance(rows: list[tuple[str, float, float, float, float]]) -> bytes:
-    """rows: (design, s_x, s_y, rms_tau1, rms_tau2), absolute values (m, N)."""
-    fig, (a1, a2) = pyplot().subplots(1, 2, figsize=(10, 4.5))
-    th = np.linspace(0, 2 * np.pi, 200)
-    for d, sx, sy, t1, t2 in rows:
-        a1.plot(sy * np.sin(th), sx * np.cos(th), label=d)
-    a1.set_xlabel("East s_y [m]")
-    a1.set_ylabel("North s_x [m]")
-    a1.set_aspect("equal", adjustable="datalim")
-    a1.legend(fontsize=8)
-    a1.set_title("position standard deviation (cf. Fig. 6.8)")
+_STYLES = ["-", "--", "-.", ":"]
+
+
+def fig_performance(rows: list[tuple[str, float, float, float, float]], ellipses: bool = True,
+                    cite: str | None = None) -> bytes:
+    """rows: (design, s_x, s_y, rms_tau1, rms_tau2), absolute values (m, N).  ``ellipses``: the
+    standard-deviation ellipses of North/East (Fig. 6.8), meaningful for station keeping about a
+    fixed set-point only (not for a step response, whose spread is the step itself)."""
+    fig, axes = pyplot().subplots(1, 2 if ellipses else 1, figsize=(10 if ellipses else 5.5, 4.5), squeeze=False)
+    a2 = axes[0, -1]
+    if ellipses:
+        a1 = axes[0, 0]
+        th = np.linspace(0, 2 * np.pi, 200)
+        for k, (d, sx, sy, t1, t2) in enumerate(rows):
+            a1.plot(sy * np.sin(th), sx * np.cos(th), _STYLES[k % 4], label=d)
+        a1.set_xlabel("East s_y [m]")
+        a1.set_ylabel("North s_x [m]")
+        a1.set_aspect("equal", adjustable="datalim")
+        _legend_above(a1, ncol=2)
+        a1.set_title(f"position standard deviation{_cite(cite)}", fontsize=9, pad=28)
     x = np.arange(len(rows))
     a2.bar(x - 0.2, [r[3] for r in rows], 0.4, label="||tau1||_RMS")
-    a2.bar(x + 0.2, [r[4] for r in rows], 0.4, label="||tau2||_RMS")
+    a2.bar(x + 0.2, [r[4] for r in rows], 0.4, label="||tau2||_RMS", hatch="//")
     a2.set_xticks(x, [r[0] for r in rows], rotation=20)
-    a2.set_ylabel("[N]")
-    a2.legend(fontsize=8)
+    a2.set_ylabel("RMS thrust [N]")
+    _legend_above(a2, ncol=2)
     return _png(fig)
 
 
-def fig_thrusters(results: list[SimResult], t_max: float | None = None) -> bytes:
+def fig_thrusters(results: list[SimResult], t_max: float | None = None, cite: str | None = None) -> bytes:
     """Shaft speeds, rudder angles, normalised power |w|^3 and energy per variant."""
     if not results:
         raise ValueError("no runs to plot")
@@ -107,6 +128,6 @@ def fig_thrusters(results: list[SimResult], t_max: float | None = None) -> bytes
         ax[2, j].set_ylabel("normalised power")
         ax[3, j].set_ylabel("normalised energy")
         ax[3, j].set_xlabel("time [s]")
-    ax[0, 0].legend(fontsize=7)
-    fig.suptitle(f"{results[0].scenario} (cf. thesis Fig. 7.11-7.16)")
+    _legend_above(ax[0, 0], ncol=2)
+    fig.suptitle(f"{results[0].scenario}{_cite(cite)}")
     return _png(fig)
