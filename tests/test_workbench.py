@@ -87,6 +87,9 @@ def test_rmax_check_of_the_new_designs(project):
     assert {r["name"] for r in recs} == {"my-pid", "my-afb", "my-obs"}
     for r in recs:
         assert r["ok"] and r["certificate"]["ok"] and r["rmax_deg_s"] >= 10 * r["limit_deg_s"]
+        # the recomputation is synth's computation (for the observer too: its port-starboard symmetry is
+        # taken from the state names), so it certifies the value the gain file states
+        assert r["rmax_deg_s"] == pytest.approx(r["stored_rmax_deg_s"], rel=1e-6), r["name"]
 
 
 def test_report_of_the_new_vessel_states_nothing_about_the_thesis(project):

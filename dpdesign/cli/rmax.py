@@ -33,6 +33,7 @@ def rmax_check(
     from dpdesign.control.backstepping import RMAX_SCOPE
     from dpdesign.core.errors import InfeasibleError, InputError
     from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
+    from dpdesign.observer.model import mirror_from_state_names
 
     if limit is not None and not limit > 0:
         raise InputError("--limit", None, "a positive yaw-rate limit in deg/s", f"{limit}")
@@ -58,7 +59,9 @@ def rmax_check(
                 scope[str(gf.path)] = RMAX_SCOPE
         else:
             ss = gf.state_space
-            jobs.append((p, gf.name, ss.A, ss.S_z, None, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
+            # the port-starboard symmetry synth used (from the state names; checked exactly before use)
+            mirror = mirror_from_state_names(gf.states) if len(gf.states) == ss.A.shape[0] else None
+            jobs.append((p, gf.name, ss.A, ss.S_z, mirror, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
     out, all_ok = [], True
     for path, name, A, S, mirror, lim_file, rt, stored in jobs:
         lim = limit if limit is not None else lim_file

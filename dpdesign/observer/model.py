@@ -222,6 +222,24 @@ class SimplifiedModel:
         return np.concatenate(sig)
 
 
+def mirror_from_state_names(names) -> np.ndarray | None:
+    """The port-starboard signature of :meth:`ObserverModel.mirror` from the names of the states
+    (those :meth:`ObserverModel.state_names` gives: the DOF is the last part, ``x``/``u``/``udot``
+    +1, ``y``/``psi``/``v``/``r`` and their derivatives -1); None for a name it does not know.
+    :class:`~dpdesign.certify.rmax.RmaxSolver` uses it only after checking J A J = A exactly."""
+    plus, minus = {"x", "u", "udot"}, {"y", "psi", "v", "r", "vdot", "rdot"}
+    out = []
+    for n in names:
+        dof = str(n).rsplit("_", 1)[-1]
+        if dof in plus:
+            out.append(1.0)
+        elif dof in minus:
+            out.append(-1.0)
+        else:
+            return None
+    return np.array(out) if out else None
+
+
 @dataclass
 class ObserverSystem:
     """The linear observer at psi = 0, r = 0: z' = A z + B u, estimates = C z + D u.
