@@ -166,3 +166,23 @@ def test_regress_skips_what_is_not_a_design_and_gates_drift(project):
     golden_s, current_s = re.split(r"\s{2,}", line.strip())[2:4]
     assert golden_s != current_s and float(golden_s) == pytest.approx(kp * (1 + 3e-8), rel=1e-9)
     assert f"dpdesign regress {specs} --golden {golden} --update" in res.output
+
+
+def test_froude_scaled_thesis_design_keeps_the_thesis_ratios(project):
+    """Bis/Froude similarity: the normalised ratios of Table 6.2 do not depend on the vessel's size.
+    The templates (the thesis's tuning scaled to 90 m, rounded to 3 digits) give the H-inf and
+    energy-to-peak ratios of the Cybership II designs (golden files) to 1e-3, and the thesis's
+    published 0.56 within its 0.02."""
+    from shipped import GOLDEN
+
+    from dpdesign.report.thesis import THESIS
+
+    def ratios(afb, pid):
+        a, p = (yaml.safe_load(f.read_text())["norms"] for f in (afb, pid))
+        return {k: a[ch][k] / p[ch][k] for ch in ("w_surge->x",) for k in ("hinf", "energy_to_peak")}
+
+    ours = ratios(project / "out" / "gains" / "my-afb.gains.yaml", project / "out" / "gains" / "my-pid.gains.yaml")
+    cs2 = ratios(GOLDEN / "cs2-afb-low.gains.yaml", GOLDEN / "cs2-pid.gains.yaml")
+    for k in ours:
+        assert ours[k] == pytest.approx(cs2[k], abs=1e-3), k
+    assert abs(ours["hinf"] - THESIS["low-afb"]["hinf_x"]) <= 0.02
