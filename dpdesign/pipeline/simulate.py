@@ -89,15 +89,18 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
 
     extra = {}
     first = {}
-    thesis = scn.reproduces is not None
+    # the thesis figures each figure reproduces, for a scenario that reproduces a thesis result
+    cites = {"thesis-table-6.3": {"ts": "Fig. 6.4-6.6", "thrust": "Fig. 6.7", "perf": "Fig. 6.8", "thr": None},
+             "thesis-fig-7.14": {"ts": "Fig. 7.10", "thrust": None, "perf": None, "thr": "Fig. 7.11-7.16"}}
+    cite = cites.get(scn.reproduces or "", {"ts": None, "thrust": None, "perf": None, "thr": None})
     for r in results:
         first.setdefault((r.design, r.alpha_max_deg), r)
     events = set_point_events(scn)
     for r in first.values():
         if r.seed == 0:
             window = time_window(scn, float(r.t[-1]))
-            extra[f"timeseries-{r.label}.png"] = fig_time_series(r, window, "Fig. 6.4-6.6" if thesis else None)
-            extra[f"thrust-{r.label}.png"] = fig_thrust(r, window, "Fig. 6.7" if thesis else None)
+            extra[f"timeseries-{r.label}.png"] = fig_time_series(r, window, cite["ts"])
+            extra[f"thrust-{r.label}.png"] = fig_thrust(r, window, cite["thrust"])
     rows = []
     for d in names:
         ms = [m for m in metrics if m.design == d]
@@ -105,11 +108,11 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
                      float(sum(m.indicators["y"].std for m in ms) / len(ms)),
                      float(sum(m.indicators["tau_surge"].rms for m in ms) / len(ms)),
                      float(sum(m.indicators["tau_sway"].rms for m in ms) / len(ms))))
-    extra["performance.png"] = fig_performance(rows, ellipses=not events, cite="Fig. 6.8" if thesis else None)
+    extra["performance.png"] = fig_performance(rows, ellipses=not events, cite=cite["perf"])
     if results[0].thrusters:
         for d in names:
             rs = [r for r in results if r.design == d and r.seed == 0]
-            extra[f"thrusters-{d}.png"] = fig_thrusters(rs, cite="Fig. 7.11-7.16" if thesis else None)
+            extra[f"thrusters-{d}.png"] = fig_thrusters(rs, cite=cite["thr"])
     return extra
 
 
