@@ -123,6 +123,21 @@ def project_designs(project: Project, reader: SpecReader) -> tuple[list[Path], l
     return specs, skipped
 
 
+def _rel(project: Project, p: Path) -> str:
+    """``p`` relative to the project's folder, with forward slashes (step names, options)."""
+    return Path(os.path.relpath(p, project.root)).as_posix()
+
+
+def _skip_current(state: BuildState, force: bool, result: BuildResult, step: str, opts: dict, outputs: list[Path],
+                  label: str, progress: Callable[[str], None]) -> bool:
+    """Record and announce a current step (True), or say it must run (False)."""
+    if force or not state.current(step, opts):
+        return False
+    result.steps.append(StepResult(step, Outcome.CURRENT, outputs))
+    progress(f"build: {label}: up to date")
+    return True
+
+
 def _gain_path(project: Project, name: str) -> Path:
     return project.gains / f"{name}.gains.yaml"
 
@@ -163,9 +178,7 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
         by_spec[f] = str(name)
     for f in specs:
         name, out, step = by_spec[f], _gain_path(project, by_spec[f]), f"synth:{by_spec[f]}"
-        if not force and state.current(step, {}):
-            result.steps.append(StepResult(step, Outcome.CURRENT, [out]))
-            progress(f"build: {name}: up to date")
+        if _skip_current(state, force, result, step, {}, [out], name, progress):
             continue
         t0 = time.perf_counter()
         progress(f"build: {name}: synthesising {f}")
@@ -179,20 +192,19 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
     for i, sim in enumerate(project.simulations):
         gains = _resolve(project, sim.designs, names, f"simulations[{i}].designs")
         opts = {"seeds": sim.seeds, "csv": sim.csv, "plots": sim.plots, "baseline": sim.baseline,
-                "designs": [str(Path(os.path.relpath(g, project.root)).as_posix()) for g in gains]}
+                "designs": [_rel(project, g) for g in gains]}
         scn_name = SpecReader().load(sim.scenario, kind="scenario").data.get("name")
         scenario_names[str(scn_name)] = sim.output
-        step = f"simulate:{Path(os.path.relpath(sim.output, project.root)).as_posix()}"
-        if not force and state.current(step, opts):
-            result.steps.append(StepResult(step, Outcome.CURRENT, [sim.output]))
-            progress(f"build: simulation {scn_name}: up to date")
+        step = f"simulate:{_rel(project, sim.output)}"
+        if _skip_current(state, force, result, step, opts, [sim.output], f"simulation {scn_name}", progress):
             continue
         t0 = time.perf_counter()
         reader = SpecReader()
         # the scenario as the user would name it (relative to the working folder): metrics.json and
         # the report quote it
-        s, files = simulate_to_folder(Path(display_path(sim.scenario)), gains, sim.seeds, sim.output, workers or os.cpu_count() or 1,
-                                      sim.baseline, sim.plots, sim.csv, progress, reader=reader)
+        s, files = simulate_to_folder(Path(display_path(sim.scenario)), gains, sim.seeds, sim.output,
+                                      workers or os.cpu_count() or 1, sim.baseline, sim.plots, sim.csv, progress,
+                                      reader=reader)
         inputs = {**reader.sources(), sim.scenario.resolve(): sha256_file(sim.scenario)}
         est = s.scenario.estimator
         if est.source is not None:
@@ -210,13 +222,10 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
                 raise SpecError(str(project.path), f"reports[{i}].simulations",
                                 f"names of the project's simulated scenarios {sorted(scenario_names)}", f"'{sname}'")
             sim_dirs.append(scenario_names[sname])
-        opts = {"baseline": rep.baseline, "sweep": rep.sweep,
-                "designs": [Path(os.path.relpath(g, project.root)).as_posix() for g in gains],
+        opts = {"baseline": rep.baseline, "sweep": rep.sweep, "designs": [_rel(project, g) for g in gains],
                 "simulations": list(rep.simulations)}
-        step = f"report:{Path(os.path.relpath(rep.output, project.root)).as_posix()}"
-        if not force and state.current(step, opts):
-            result.steps.append(StepResult(step, Outcome.CURRENT, [rep.output]))
-            progress(f"build: report {rep.output}: up to date")
+        step = f"report:{_rel(project, rep.output)}"
+        if _skip_current(state, force, result, step, opts, [rep.output], f"report {rep.output}", progress):
             continue
         t0 = time.perf_counter()
         inputs = {g.resolve(): sha256_file(g) for g in gains}
