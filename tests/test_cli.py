@@ -43,10 +43,14 @@ def test_rmax_check_ok_and_fail_and_json(cs2_gainfiles):
     for rec in recs:
         assert {"rmax_rad_s", "rmax_deg_s", "limit_deg_s", "ok"} <= set(rec)
         assert rec["limit_deg_s"] == 800
-        assert rec["ok"] == (rec["rmax_deg_s"] >= 800)
+        # ok: the nominal bound and the robust one over the vessel's loading set (Cybership II ships
+        # with +-25 % mass / yaw inertia, +-50 % damping, where no design certifies 800 deg/s)
+        assert rec["robust"]["ok"] == (rec["robust"]["rmax_deg_s"] >= 800) is False
+        assert rec["ok"] == (rec["rmax_deg_s"] >= 800 and rec["robust"]["ok"])
         # the recomputed value agrees with the one stored at synthesis (bracket tolerance)
         assert rec["rmax_deg_s"] == pytest.approx(rec["stored_rmax_deg_s"], rel=3e-3)
-    assert [r["ok"] for r in recs].count(True) == 1  # only the PID
+    assert [r["ok"] for r in recs].count(True) == 0
+    assert [r["rmax_deg_s"] >= 800 for r in recs].count(True) == 1  # nominally only the PID
 
 
 @pytest.mark.parametrize("content,fragment", [

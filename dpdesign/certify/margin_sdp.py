@@ -78,10 +78,13 @@ class DirectMarginProblem:
     the +r inequality only: fewer variables and one PSD cone instead of two.
     """
 
-    def __init__(self, A_scaled: np.ndarray, S_T: np.ndarray, mirror: np.ndarray | None = None):
+    def __init__(self, A_scaled, S_T: np.ndarray, mirror: np.ndarray | None = None):
+        """``A_scaled``: one matrix, or a sequence of them (the vertices of a loading set, one P
+        for all: the robust r_max of :mod:`dpdesign.certify.robust`)."""
         if clarabel is None:  # pragma: no cover
             raise ImportError("clarabel is not installed")
-        n = A_scaled.shape[0]
+        As = [A_scaled] if isinstance(A_scaled, np.ndarray) else list(A_scaled)
+        n = As[0].shape[0]
         self.n = n
         full = _basis(n)
         ii, jj = svec_indices(n)
@@ -95,19 +98,23 @@ class DirectMarginProblem:
         self.m = m
         self.mirrored = mirror is not None
         msv = n * (n + 1) // 2
-        C0 = np.empty((msv, m))
+        self._C0 = []
         C1 = np.empty((msv, m))
         for k, E in enumerate(basis):
-            C0[:, k] = svec(A_scaled.T @ E + E @ A_scaled)
             C1[:, k] = svec(E @ S_T + S_T.T @ E)
-        self._C0, self._C1 = C0, C1
+        for A in As:
+            C0 = np.empty((msv, m))
+            for k, E in enumerate(basis):
+                C0[:, k] = svec(A.T @ E + E @ A)
+            self._C0.append(C0)
+        self._C1 = C1
         self._sI = svec(np.eye(n))
         self._trace_row = (ii == jj).astype(float)[self._keep]
         q = np.zeros(m + 1)
         q[-1] = -1.0
         self._q = q
         self._P = sp.csc_matrix((m + 1, m + 1))
-        n_cones = 1 if self.mirrored else 2
+        n_cones = len(As) * (1 if self.mirrored else 2)
         self._b = np.concatenate([[float(n)], np.zeros(n_cones * msv)])
         self._cones = [clarabel.ZeroConeT(1)] + [clarabel.PSDTriangleConeT(n)] * n_cones
         self.settings = clarabel.DefaultSettings()
@@ -115,12 +122,13 @@ class DirectMarginProblem:
 
     def _A(self, r: float) -> sp.csc_matrix:
         top = np.concatenate([self._trace_row, [0.0]])[None, :]
-        plus = np.hstack([self._C0 + r * self._C1, self._sI[:, None]])
+        rows = [top]
         # A x + slack = b with slack in PSD means slack = -(L(P) + s I)
-        if self.mirrored:
-            return sp.csc_matrix(np.vstack([top, plus]))
-        minus = np.hstack([self._C0 - r * self._C1, self._sI[:, None]])
-        return sp.csc_matrix(np.vstack([top, plus, minus]))
+        for C0 in self._C0:
+            rows.append(np.hstack([C0 + r * self._C1, self._sI[:, None]]))
+            if not self.mirrored:
+                rows.append(np.hstack([C0 - r * self._C1, self._sI[:, None]]))
+        return sp.csc_matrix(np.vstack(rows))
 
     def solve(self, r: float):
         """Return (status, P (n x n) or None, margin s or None)."""

@@ -32,6 +32,7 @@ def rmax_check(
     from dpdesign.certify.rmax import RmaxSolver
     from dpdesign.control.backstepping import RMAX_SCOPE
     from dpdesign.core.errors import InfeasibleError, InputError
+    from dpdesign.control.robust import robust_rmax_of
     from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
     from dpdesign.observer.model import mirror_from_state_names
 
@@ -41,6 +42,7 @@ def rmax_check(
         raise InputError("--rtol", None, "a relative tolerance in [1e-6, 0.1]", f"{rtol}")
     jobs = []  # (path, name, A, S_T, mirror, limit from file, rtol, stored deg/s)
     scope = {}  # path -> what the certified r_max covers (backstepping gain files)
+    laws = {}   # path -> controller gain file (for the robust r_max over its loading set)
     for p in gainfiles:
         gf = read_gain_file(p, verify_observer=False, allow_lti=True)   # r_max is recomputed, not trusted
         stored = _stored_rmax_deg_s(gf.doc)
@@ -53,6 +55,7 @@ def rmax_check(
                                  "(it carries no vessel limit)", "none")
             jobs.append((gf.path, gf.name, gf.A, gf.S_T, None, limit, gf.rtol, stored))
         elif isinstance(gf, GainFile):
+            laws[str(gf.path)] = gf
             cl = gf.closed_loop()
             jobs.append((gf.path, gf.name, cl.A, cl.S_T, cl.mirror, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
             if gf.backstepping is not None:
@@ -82,6 +85,17 @@ def rmax_check(
                    "limit_deg_s": lim, "ok": False, "reason": exc.message}
         if str(path) in scope:
             rec["scope"] = scope[str(path)]
+        law = laws.get(str(path))
+        if law is not None and law.loading is not None:
+            try:
+                rr = robust_rmax_of(law, law.loading, rtol or rt)
+                rec["robust"] = {"rmax_rad_s": rr.rmax_rad_s, "rmax_deg_s": rr.rmax_deg_s,
+                                 "bracket_deg_s": [rr.rmax_deg_s, rr.upper_deg_s], "upper_end": rr.upper_end,
+                                 "vertices": len(rr.vertices), "limiting_vertex": rr.limiting_vertex,
+                                 "certificate_ok": rr.ok, "ok": bool(rr.ok and rr.rmax_deg_s >= lim)}
+            except InfeasibleError as exc:
+                rec["robust"] = {"rmax_deg_s": 0.0, "ok": False, "reason": exc.message}
+            rec["ok"] = bool(rec["ok"] and rec["robust"]["ok"])
         all_ok &= rec["ok"]
         out.append(rec)
     if json_:
@@ -95,6 +109,14 @@ def rmax_check(
                        f"{'>=' if rec['ok'] else '<'} limit {rec['limit_deg_s']:g} deg/s {extra}")
             if "scope" in rec:
                 typer.echo(f"     {rec['scope']}")
+            rb = rec.get("robust")
+            if rb is not None:
+                if "reason" in rb:
+                    typer.echo(f"     robust over the loading set: FAIL ({rb['reason']})")
+                else:
+                    typer.echo(f"     robust over {rb['vertices']} loading vertices (one P, Corollary 5.1 at each): "
+                               f"r_max = {rb['rmax_deg_s']:.1f} deg/s {'>=' if rb['ok'] else '<'} limit "
+                               f"{rec['limit_deg_s']:g} deg/s (limiting vertex: {rb['limiting_vertex']})")
     raise typer.Exit(0 if all_ok else 1)
 
 

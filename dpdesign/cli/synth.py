@@ -39,6 +39,12 @@ def synth(
             typer.echo(f"warning: {w}", err=True)
         res = synthesize(parsed)
         progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
+        rb = res.document.get("robust")
+        if rb:
+            w = rb["worst_case_norms"].get("w_surge->x")
+            progress(f"synth: {res.name}: robust r_max = {rb['rmax']['deg_s']:.1f} deg/s over "
+                     f"{len(rb['vertices'])} loading vertices (limiting: {rb['rmax']['limiting_vertex']})"
+                     + (f", worst-case H-inf w_surge->x {w['hinf']:.4g} at {w['hinf_at']}" if w else ""))
         results.append(res)
     names = [r.name for r in results]
     dup = {n for n in names if names.count(n) > 1}

@@ -52,7 +52,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml
+from dpdesign.core.validate import (Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml,
+                                    safe_name)
+from dpdesign.modelling.loading import LoadingKind, LoadingRanges, LoadingSet, LoadingVertex
 from dpdesign.modelling.vessel import (
     ADDED_MASS_KEYS,
     DAMPING_KEYS,
@@ -96,7 +98,42 @@ def _parse_thruster(node: Node) -> Thruster:
 
 
 _TOP_KEYS = ["schema", "name", "description", "length_m", "M", "D", "G", "yaw_rate_limit_deg_s",
-             "thrusters", "truth_model"]
+             "thrusters", "truth_model", "loading"]
+#: at most this many loading conditions (each is a vertex of every robust certificate)
+MAX_CONDITIONS = 16
+
+
+def parse_loading(node: Node, M0: np.ndarray, D0: np.ndarray) -> LoadingSet:
+    """The ``loading`` section: named ``conditions`` (M, D) or relative ``ranges`` about the
+    nominal model (:mod:`dpdesign.modelling.loading` says what is certified for each)."""
+    node.mapping(["conditions", "ranges"])
+    if node.has("conditions") == node.has("ranges"):
+        raise node.fail("exactly one of the keys 'conditions' and 'ranges'",
+                        "both" if node.has("conditions") else "neither")
+    if node.has("ranges"):
+        rn = node["ranges"].mapping(["mass", "yaw_inertia", "damping"])
+        vals = {k: rn[k].number(nonnegative=True, maximum=0.9) if rn.has(k) else 0.0
+                for k in ("mass", "yaw_inertia", "damping")}
+        ranges = LoadingRanges(**vals)
+        if not ranges.factors():
+            raise rn.fail("at least one positive relative range (mass, yaw_inertia, damping)")
+        if np.any(M0 - np.diag(np.diag(M0))):
+            raise node["ranges"].fail("a vessel with a diagonal M (with cross terms such as m23 the vertices of the "
+                                      "ranges do not enclose the set: give the loading as 'conditions')",
+                                      f"M with off-diagonal entries {M0[1, 2]:g} (m23)")
+        return LoadingSet.from_ranges(M0, D0, ranges)
+    verts = []
+    for c in node["conditions"].list(1, MAX_CONDITIONS):
+        c.mapping(["name", "M", "D"], ["name", "M", "D"])
+        name = safe_name(c["name"], "loading condition name")
+        M = c["M"].matrix(3, 3, "kg, kg, kg m^2", allow_diag=True)
+        check_symmetric_pd(c["M"], M, "the inertia matrix M")
+        D = c["D"].matrix(3, 3, "kg/s, kg m/s, kg m^2/s", allow_diag=True)
+        check_symmetric_pd(c["D"], 0.5 * (D + D.T), "the symmetric part of the damping D", definite=False)
+        if name in [v.name for v in verts]:
+            raise c["name"].fail("a name not used by another condition", f"'{name}'")
+        verts.append(LoadingVertex(name, M, D))
+    return LoadingSet(LoadingKind.CONDITIONS, tuple(verts))
 
 
 def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
@@ -113,6 +150,7 @@ def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
     names = [t.name for t in thrusters]
     if len(set(names)) != len(names):
         raise root["thrusters"].fail("unique thruster names", f"names {names}")
+    loading = parse_loading(root["loading"], M, D) if root.has("loading") else None
     truth = None
     if root.has("truth_model"):
         if not isinstance(root["truth_model"].value, dict):
@@ -128,6 +166,7 @@ def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
         source=loaded.path if loaded else None,
         sha256=loaded.sha256 if loaded else "",
         truth_model=truth,
+        loading=loading,
     )
 
 

@@ -10,8 +10,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from dpdesign.modelling.loading import LoadingSet
 
 
 @dataclass(frozen=True)
@@ -47,6 +51,8 @@ class Vessel:
     source: Path | None = None
     sha256: str = ""
     truth_model: "TruthModel | None" = field(default=None, compare=False)
+    #: the loading conditions the vessel is operated in (:mod:`dpdesign.modelling.loading`), or None
+    loading: "LoadingSet | None" = field(default=None, compare=False)
 
     @property
     def yaw_rate_limit_rad_s(self) -> float:

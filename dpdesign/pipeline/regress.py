@@ -131,6 +131,8 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
                 out.append(Comparison(name, f"{label} {q}", gn[q], float("nan"), float("inf"), norm_rtol))
             else:
                 out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), norm_rtol))
+    out.extend(robust_comparisons(name, golden.get("robust"), current.get("robust"),
+                                  LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol, norm_rtol))
     if current.get("method") in DETERMINISTIC_METHODS:
         for g in ("Ki", "Kp", "Kd", "Ka"):
             a = np.array(golden["gains"].get(g) or [], dtype=float)
@@ -148,6 +150,33 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             i = np.unravel_index(int(np.argmax(rel)), rel.shape)
             out.append(Comparison(name, f"gain {g}" + "".join(f"[{int(k)}]" for k in i), float(a[i]), float(b[i]), float(rel[i]),
                                   GAIN_RTOL))
+    return out
+
+
+def robust_comparisons(name: str, golden: dict | None, current: dict | None, rmax_tol: float,
+                       norm_tol: float) -> list[Comparison]:
+    """The robust numbers over the loading set, gated as the nominal ones: the robust r_max, the
+    worst-case H-inf and H2 of every channel, the number of vertices and the grid check.  A section
+    in one file and not in the other is a drift (the loading set was added or removed)."""
+    if golden is None and current is None:
+        return []
+    if golden is None or current is None:
+        return [Comparison(name, "robust section (loading set) " + ("added" if golden is None else "removed"),
+                           float(golden is not None), float(current is not None), float("inf"), 0.0)]
+    gv, cv = len(golden.get("vertices") or []), len(current.get("vertices") or [])
+    out = [Comparison(name, "robust vertices", gv, cv, 0.0 if gv == cv else float("inf"), 0.0),
+           Comparison(name, "robust rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
+                      _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), rmax_tol)]
+    for label, gw in (golden.get("worst_case_norms") or {}).items():
+        cw = (current.get("worst_case_norms") or {}).get(label)
+        for q in ("hinf", "h2"):
+            if cw is None:
+                out.append(Comparison(name, f"robust {label} worst {q}", gw[q], float("nan"), float("inf"), norm_tol))
+            else:
+                out.append(Comparison(name, f"robust {label} worst {q}", gw[q], cw[q], _rel(gw[q], cw[q]), norm_tol))
+    ok = bool((current.get("grid_check") or {}).get("ok"))
+    out.append(Comparison(name, "robust grid check (frozen parameters)", 1.0, 1.0 if ok else 0.0,
+                          0.0 if ok else float("inf"), 0.0))
     return out
 
 

@@ -12,6 +12,7 @@ from dpdesign.files.sim_results import load_simulation
 from dpdesign.report.controllers import compute_report
 from dpdesign.report.document import write_report
 from dpdesign.report.observers import observer_numbers
+from dpdesign.report.robustness import compute_robustness
 from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
 
 
@@ -34,7 +35,8 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
         raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
     data = compute_report(gfs, baseline=baseline, tf_sweep=sweep, progress=progress) if gfs else None
     in_loop = in_loop_norms(gfs, obs_files, data.baseline if data is not None else None) if gfs and obs_files else []
-    return write_report(data, out, obs, in_loop, sims)
+    robust = compute_robustness(gfs, progress)
+    return write_report(data, out, obs, in_loop, sims, robust)
 
 
 __all__ = ["report_to_folder"]

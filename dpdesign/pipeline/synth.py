@@ -22,11 +22,13 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, desig
 from dpdesign.control.lmi.plant import DpPlant
 from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
+from dpdesign.control.robust import robust_analysis
 from dpdesign.core.diagnostics import ThesisWarning
 from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
 from dpdesign.files.observer_gains import observer_document
 from dpdesign.files.reader import SpecReader
+from dpdesign.files.robust_section import robust_document
 from dpdesign.files.serialise import plain
 from dpdesign.files.specs import DesignSpec, read_spec
 from dpdesign.observer.spec import ObserverSpec
@@ -193,8 +195,25 @@ DESIGNERS = {PolePlacementSpec: _pole_placement, BacksteppingSpec: _backstepping
 
 
 def synthesize(spec: DesignSpec):
-    """Design, certify and document one parsed spec (see the module docstring)."""
-    return DESIGNERS[type(spec)](spec)
+    """Design, certify and document one parsed spec (see the module docstring); a controller for
+    a vessel with loading conditions is also certified over them (the gain file's ``robust``
+    section, :func:`robust_section`)."""
+    res = DESIGNERS[type(spec)](spec)
+    design = getattr(res, "design", None)
+    vessel = getattr(spec, "vessel", None)
+    if isinstance(design, Design) and vessel is not None and vessel.loading is not None \
+            and not isinstance(spec, ObserverSpec):
+        res.document["robust"] = robust_section(design)
+    return res
+
+
+def robust_section(design: Design) -> dict:
+    """The robust r_max, worst-case norms and grid check of ``design`` over its vessel's loading
+    set (:mod:`dpdesign.control.robust`), as the gain file's ``robust`` mapping."""
+    cl = design.closed_loop
+    ra = robust_analysis(design.vessel.loading, cl, design.Ki, design.Kp, design.Kd, design.Ka, design.filter,
+                         design.vessel.G, design.channels, design.rmax_rtol)
+    return plain(robust_document(ra))
 
 
 def synthesize_file(path: str | Path, reader: SpecReader | None = None):

@@ -12,8 +12,9 @@ import numpy as np
 from dpdesign import __version__
 from dpdesign.core.atomic import AtomicDirWriter
 from dpdesign.report.controllers import TF_SWEEP_FRACTIONS, ReportData, ratios
-from dpdesign.report.figures import bode_png, fig44_png, notch_sensitivity_png, tf_sweep_png
+from dpdesign.report.figures import bode_png, fig44_png, loading_png, notch_sensitivity_png, tf_sweep_png
 from dpdesign.report.observers import render_observer_section
+from dpdesign.report.robustness import RobustReport, render_robust_section
 from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
 from dpdesign.report.thesis import THESIS
 
@@ -260,8 +261,13 @@ def _sim_figure_name(sim, fname: str) -> str:
     return f"sim_{sim.scenario}_{fname}"
 
 
+def _slug(vessel: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in vessel.lower()).strip("_")
+
+
 def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None,
-                 in_loop: list | None = None, simulations: list | None = None) -> list[Path]:
+                 in_loop: list | None = None, simulations: list | None = None,
+                 robust: RobustReport | None = None) -> list[Path]:
     """Write report.md, PNGs and CSVs atomically (all or nothing).
 
     ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
@@ -276,6 +282,8 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     head = _title(data, observers, simulations)
     if data is not None:
         head += "\n" + render_markdown(data)
+    if robust is not None and robust.rows:
+        head += "\n" + render_robust_section(robust, lambda v: f"loading_{_slug(v)}.png")
     if observers:
         head += "\n" + render_observer_section(observers)
     if in_loop:
@@ -299,6 +307,10 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 wr.stage_bytes(out / f"observer_{o.name}_notch.png", notch_sensitivity_png(o.sensitivity))
         if in_loop:
             wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
+        if robust is not None and robust.rows:
+            wr.stage_text(out / "loading.csv", _csv([dict(r.__dict__) for r in robust.rows]))
+            for vessel, path in robust.paths.items():
+                wr.stage_bytes(out / f"loading_{_slug(vessel)}.png", loading_png(path, vessel))
         for name, blob in copies.items():
             wr.stage_bytes(out / name, blob)
         if data is not None:

@@ -104,3 +104,24 @@ def notch_sensitivity_png(data: NotchSensitivity) -> bytes:
     ax.grid(True, lw=0.3)
     fig.tight_layout()
     return png_bytes(fig)
+
+
+def loading_png(path: dict, vessel: str) -> bytes:
+    """Frozen r_max and H-inf w1 -> x of each design along a path through the loading set
+    (:func:`dpdesign.report.robustness.compute_robustness`)."""
+    fig, (ax1, ax2) = pyplot().subplots(1, 2, figsize=(12, 4), gridspec_kw={"wspace": 0.35})
+    designs = [k for k in path if k != "label"]
+    for k, name in enumerate(designs):
+        t = [p[0] for p in path[name]]
+        ax1.plot(t, [p[1] for p in path[name]], label=name, **_style(k, len(t)))
+        ax2.plot(t, [p[2] for p in path[name]], label=name, **_style(k, len(t)))
+    ax1.set_xlabel(path["label"], fontsize=8)
+    ax1.set_ylabel("frozen r_max [deg/s]")
+    ax1.set_title(f"{vessel}: r_max across the loading range", fontsize=9)
+    ax1.grid(True, alpha=0.3)
+    ax2.set_xlabel(path["label"], fontsize=8)
+    ax2.set_ylabel("H-inf w1 -> x [m/N]")
+    ax2.set_title(f"{vessel}: H-inf peak from surge force to North position", fontsize=9)
+    ax2.grid(True, alpha=0.3)
+    _legend_right(ax2)
+    return png_bytes(fig, bbox_tight=True)

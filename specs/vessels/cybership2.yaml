@@ -20,6 +20,12 @@ D:
 # Physical yaw-rate limit used by `dpdesign rmax check`.  Thesis 6.2: the certified bounds
 # (590-780 deg/s) "exceed the physical limit by a factor of 10", i.e. about 60 deg/s.
 yaw_rate_limit_deg_s: 60.0
+# Loading conditions (thesis-independent; dpdesign/modelling/loading.py): the designs are also
+# certified for every vessel with the surge and sway masses m11, m22 and the yaw inertia m33 within
+# +-25 % and all of D within +-50 % of the model above (the 8 corners of that box are the vertices
+# of one common Lyapunov matrix; the gain files' 'robust' section).
+loading:
+  ranges: {mass: 0.25, yaw_inertia: 0.25, damping: 0.5}
 thrusters:
   # Main propellers with Becker rudders, eq. (E.5)-(E.8), Tables E.2-E.3, positions (E.9)-(E.10).
   - name: port

@@ -24,3 +24,28 @@ D:
 # transit (about 7 m/s on a turning radius of two ship lengths) reaches about 2.7 deg/s,
 # and DP operations stay far below that.  3 deg/s covers every physical manoeuvre.
 yaw_rate_limit_deg_s: 3.0
+# Loading conditions, illustrative (the source identifies one condition only): ballast with
+# M and D at 85 % and 80 % of the identified model, fully loaded at 115 % and 120 %.  The designs
+# are certified over every vessel whose (M^-1, M^-1 D) lies between the two (the gain files'
+# 'robust' section; dpdesign/modelling/loading.py).  M has the cross term m23, so the loading is
+# given as conditions, not as ranges.
+loading:
+  conditions:
+    - name: ballast
+      M:
+        - [5.74974e+06, 0, 0]
+        - [0, 9.64002e+06, -2.89133e+07]
+        - [0, -2.89133e+07, 3.78452e+09]
+      D:
+        - [61625.6, 0, 0]
+        - [0, 203639, -1.6265e+06]
+        - [0, -537794, 3.07849e+08]
+    - name: loaded
+      M:
+        - [7.77906e+06, 0, 0]
+        - [0, 1.30424e+07, -3.91181e+07]
+        - [0, -3.91181e+07, 5.12024e+09]
+      D:
+        - [92438.4, 0, 0]
+        - [0, 305459, -2.43974e+06]
+        - [0, -806690, 4.61773e+08]

@@ -31,7 +31,7 @@ vessel:
   - [0.0, 0.0, 0.0]
   - [0.0, 0.0, 0.0]
   yaw_rate_limit_deg_s: 60.0
-  spec_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  spec_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
 gains:
   Ki:
   - [0.019999999999999997, 0.0, 0.0]
@@ -75,6 +75,7 @@ rmax:
   bracket_rel_width: 0.0008999999999998668
   rtol: 0.001
   upper_reason: not certifiable (solver optimal, margin <= 0)
+  upper_end: not-certifiable
   frozen_rate_upper_bound_rad_s: 54.0464684559514
   solver: CLARABEL
   solver_version: 0.11.1
@@ -161,9 +162,9 @@ norms:
     energy_to_peak: 0.9113698056330662
 provenance:
   spec: specs/controllers/cs2-backstepping.yaml
-  spec_sha256: e3ad43362004373e84231f573a3ce7ef78ae413783b4f3d559edbf81b6b9e8a8
+  spec_sha256: 35c6bf82da4ffa4f1977fdf2b94584c9540e4cab8762e436de8f7eac44fbb14c
   vessel_spec: specs/vessels/cybership2.yaml
-  vessel_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  vessel_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
   dpdesign_version: 0.1.0
   solver: CLARABEL
   solver_version: 0.11.1
@@ -242,3 +243,223 @@ backstepping:
       Ki: 3.469446951953614e-16
       Kp: 9.56264448428214e-17
       Kd: 0.0
+robust:
+  loading:
+    kind: ranges
+    ranges:
+      mass: 0.25
+      yaw_inertia: 0.25
+      damping: 0.5
+  vertices:
+  - name: mass-25% yaw_inertia-25% damping-50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass-25% yaw_inertia-25% damping+50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  - name: mass-25% yaw_inertia+25% damping-50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass-25% yaw_inertia+25% damping+50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  - name: mass+25% yaw_inertia-25% damping-50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass+25% yaw_inertia-25% damping+50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  - name: mass+25% yaw_inertia+25% damping-50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass+25% yaw_inertia+25% damping+50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  rmax:
+    rad_s: 6.674807723226334
+    deg_s: 382.4383116021951
+    bracket_deg_s: [382.4383116021951, 382.8011454914238]
+    upper_end: not-certifiable
+    rtol: 0.001
+    limiting_vertex: mass+25% yaw_inertia+25% damping-50%
+    solver: CLARABEL
+    solves: 13
+    certificate:
+      P:
+      - [7.410052784920944e-05, 0.0, 0.0, 0.0015860461983516227, 0.0, 0.0, 8.523835508804715e-05, 0.0, 0.0]
+      - [0.0, 7.41066950321201e-05, -1.869642309715866e-10, 0.0, 0.0015866262471746152, 2.2543816956618897e-09, 0.0, 0.00010703500362001807,
+        -8.869583962102216e-08]
+      - [0.0, -1.869642309715866e-10, 0.0003967765566195695, 0.0, -2.8636780454658455e-07, 0.0012222951259972437, 0.0, 1.3054823815524285e-06,
+        0.0007461605221192159]
+      - [0.0015860461983516227, 0.0, 0.0, 1.876562623818215, 0.0, 0.0, 0.09966973022905413, 0.0, 0.0]
+      - [0.0, 0.0015866262471746152, -2.8636780454658455e-07, 0.0, 1.8646449228251147, -1.386100714102316e-07, 0.0, 0.14313419980845607,
+        -0.0001490064916268043]
+      - [0.0, 2.2543816956618897e-09, 0.0012222951259972437, 0.0, -1.386100714102316e-07, 0.03715341616910429, 0.0, 0.0001523647876669846,
+        0.013771431191757444]
+      - [8.523835508804715e-05, 0.0, 0.0, 0.09966973022905413, 0.0, 0.0, 1.646575741336952, 0.0, 0.0]
+      - [0.0, 0.00010703500362001807, 1.3054823815524285e-06, 0.0, 0.14313419980845607, 0.0001523647876669846, 0.0, 3.3315864453508754,
+        0.0003106616486259721]
+      - [0.0, -8.869583962102216e-08, 0.0007461605221192159, 0.0, -0.0001490064916268043, 0.013771431191757444, 0.0, 0.0003106616486259721,
+        0.0663189546456044]
+      checks:
+      - vertex: mass-25% yaw_inertia-25% damping-50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -0.00010455158793790402
+        lambda_max_minus: -0.00010455158793790402
+        tol_P: 1.570428328624026e-14
+        tol_L: 3.3209030273325526e-11
+        ok: true
+      - vertex: mass-25% yaw_inertia-25% damping+50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -0.007797895318065127
+        lambda_max_minus: -0.007797895318065127
+        tol_P: 1.570428328624026e-14
+        tol_L: 3.3209151957266657e-11
+        ok: true
+      - vertex: mass-25% yaw_inertia+25% damping-50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -0.0001043688950581313
+        lambda_max_minus: -0.0001043688950581313
+        tol_P: 1.570428328624026e-14
+        tol_L: 3.3209029803367126e-11
+        ok: true
+      - vertex: mass-25% yaw_inertia+25% damping+50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -0.0077966937646922274
+        lambda_max_minus: -0.0077966937646922274
+        tol_P: 1.570428328624026e-14
+        tol_L: 3.3209151318150914e-11
+        ok: true
+      - vertex: mass+25% yaw_inertia-25% damping-50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -1.8121656662227402e-06
+        lambda_max_minus: -1.8121656662227402e-06
+        tol_P: 1.570428328624026e-14
+        tol_L: 1.3275396984062151e-10
+        ok: true
+      - vertex: mass+25% yaw_inertia-25% damping+50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -0.03364041177119962
+        lambda_max_minus: -0.03364041177119962
+        tol_P: 1.570428328624026e-14
+        tol_L: 1.327545240130483e-10
+        ok: true
+      - vertex: mass+25% yaw_inertia+25% damping-50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -1.5206657828912594e-06
+        lambda_max_minus: -1.5206657828912594e-06
+        tol_P: 1.570428328624026e-14
+        tol_L: 1.3275396977161348e-10
+        ok: true
+      - vertex: mass+25% yaw_inertia+25% damping+50%
+        r_rad_s: 6.674807723226334
+        lambda_min_P: 0.46023924022345925
+        lambda_max_plus: -0.03364040488676816
+        lambda_max_minus: -0.03364040488676816
+        tol_P: 1.570428328624026e-14
+        tol_L: 1.3275452402006632e-10
+        ok: true
+  worst_case_norms:
+    w_surge->x:
+      hinf: 0.026926070386012402
+      hinf_at: mass+25% yaw_inertia-25% damping-50%
+      h2: 0.014865374258607447
+      h2_at: mass+25% yaw_inertia-25% damping-50%
+      nominal_hinf: 0.026923526094821685
+      nominal_h2: 0.014744401269268601
+    w_surge->tau_surge:
+      hinf: 1.1789748000517233
+      hinf_at: mass+25% yaw_inertia+25% damping-50%
+      h2: 1.3519916756429546
+      h2_at: mass-25% yaw_inertia+25% damping-50%
+      nominal_hinf: 1.1303767557303568
+      nominal_h2: 1.1932309647443122
+    w_sway->y:
+      hinf: 0.06047169441340586
+      hinf_at: mass+25% yaw_inertia-25% damping-50%
+      h2: 0.026263147760709413
+      h2_at: mass+25% yaw_inertia+25% damping-50%
+      nominal_hinf: 0.06044024507999282
+      nominal_h2: 0.02526932419868663
+    w_sway->tau_sway:
+      hinf: 1.1551115221341186
+      hinf_at: mass+25% yaw_inertia-25% damping-50%
+      h2: 0.9596077670213049
+      h2_at: mass-25% yaw_inertia+25% damping-50%
+      nominal_hinf: 1.0527817461266387
+      nominal_h2: 0.826669100565428
+    w_yaw->psi:
+      hinf: 0.5730339840899091
+      hinf_at: mass-25% yaw_inertia+25% damping-50%
+      h2: 0.2618955395456676
+      h2_at: mass x1, yaw_inertia x1.25, damping x0.5
+      nominal_hinf: 0.5708469994094011
+      nominal_h2: 0.25407858128857685
+    w_yaw->tau_yaw:
+      hinf: 1.167207429947661
+      hinf_at: mass-25% yaw_inertia+25% damping-50%
+      h2: 1.0499234856113997
+      h2_at: mass+25% yaw_inertia-25% damping-50%
+      nominal_hinf: 1.0776157473790684
+      nominal_h2: 0.9113698056330662
+  grid_check:
+    points: 27
+    unstable: []
+    not_proved: []
+    max_real_part_at_rmax: -0.0007113478261107087
+    ok: true

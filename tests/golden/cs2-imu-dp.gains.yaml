@@ -20,7 +20,7 @@ vessel:
   - [0.0, 0.0, 0.0]
   - [0.0, 0.0, 0.0]
   yaw_rate_limit_deg_s: 60.0
-  spec_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  spec_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
 sensors:
   velocity: []
   acceleration: [surge, sway]
@@ -349,6 +349,7 @@ rmax:
   bracket_deg_s: [89.98712541768279, 90.06811383055869]
   rtol: 0.001
   upper_reason: not certifiable (solver optimal, margin <= 0)
+  upper_end: not-certifiable
   frozen_rate_upper_bound_rad_s: 2.563528544522849
   solver: CLARABEL
   solver_version: 0.11.1

@@ -20,7 +20,7 @@ vessel:
   - [0.0, 0.0, 0.0]
   - [0.0, 0.0, 0.0]
   yaw_rate_limit_deg_s: 60.0
-  spec_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  spec_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
 sensors:
   velocity: []
   acceleration: [surge, sway]
@@ -349,6 +349,7 @@ rmax:
   bracket_deg_s: [484.56896637278766, 484.8202466113725]
   rtol: 0.001
   upper_reason: not certifiable (solver optimal, margin <= 0)
+  upper_end: not-certifiable
   frozen_rate_upper_bound_rad_s: 9.31583623201754
   solver: CLARABEL
   solver_version: 0.11.1
@@ -546,12 +547,12 @@ consistent_observer:
     classification: 'USGES: semi-globally exponentially stable for yaw rates in [-1.047, 1.047] rad/s (acceleration feedback,
       Theorem 4.1)'
     yaw_rates_rad_s: [-1.0471975511965976, 1.0471975511965976]
-    epsilon: 1.3297814804546979e-05
-    lambda_min_P: 2.9224704200080534e-06
-    lambda_max_lmi: [-1.3297814804727897e-05, -1.3297814804546979e-05]
+    epsilon: 0.013611705368095306
+    lambda_min_P: 0.00036173766662797466
+    lambda_max_lmi: [-0.01361170537005672, -0.013611705368095306]
     equality_residual_P11_commutes_S: 0.0
     equality_residual_S_P12: 0.0
-    tol: 4.430408130052408e-08
+    tol: 1.437565646487244e-10
     solver: CLARABEL
     solver_version: 0.11.1
     attempts:

@@ -31,7 +31,7 @@ vessel:
   - [0.0, 0.0, 0.0]
   - [0.0, 0.0, 0.0]
   yaw_rate_limit_deg_s: 60.0
-  spec_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  spec_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
 gains:
   Ki:
   - [0.02, 0.0, 0.0]
@@ -87,6 +87,7 @@ rmax:
   bracket_rel_width: 0.0008999999999998906
   rtol: 0.001
   upper_reason: not certifiable (solver optimal, margin <= 0)
+  upper_end: not-certifiable
   frozen_rate_upper_bound_rad_s: 54.04646845595124
   solver: CLARABEL
   solver_version: 0.11.1
@@ -175,7 +176,7 @@ provenance:
   spec: specs/controllers/cs2-pid.yaml
   spec_sha256: e9346d1ab4dff97f282362bf43276a2cf85cb9f89e1d4dee0ce9be34471d0ca9
   vessel_spec: specs/vessels/cybership2.yaml
-  vessel_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  vessel_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
   dpdesign_version: 0.1.0
   solver: CLARABEL
   solver_version: 0.11.1
@@ -184,3 +185,223 @@ provenance:
   scipy: 1.17.1
   cvxpy: 1.9.3
   clarabel: 0.11.1
+robust:
+  loading:
+    kind: ranges
+    ranges:
+      mass: 0.25
+      yaw_inertia: 0.25
+      damping: 0.5
+  vertices:
+  - name: mass-25% yaw_inertia-25% damping-50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass-25% yaw_inertia-25% damping+50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  - name: mass-25% yaw_inertia+25% damping-50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass-25% yaw_inertia+25% damping+50%
+    M:
+    - [19.35, 0.0, 0.0]
+    - [0.0, 25.349999999999998, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  - name: mass+25% yaw_inertia-25% damping-50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass+25% yaw_inertia-25% damping+50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 2.07]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  - name: mass+25% yaw_inertia+25% damping-50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [1.0, 0.0, 0.0]
+    - [0.0, 3.5, 0.05]
+    - [0.0, 0.05, 0.25]
+  - name: mass+25% yaw_inertia+25% damping+50%
+    M:
+    - [32.25, 0.0, 0.0]
+    - [0.0, 42.25, 0.0]
+    - [0.0, 0.0, 3.4499999999999997]
+    D:
+    - [3.0, 0.0, 0.0]
+    - [0.0, 10.5, 0.15000000000000002]
+    - [0.0, 0.15000000000000002, 0.75]
+  rmax:
+    rad_s: 6.67476749795033
+    deg_s: 382.4360068636503
+    bracket_deg_s: [382.4360068636503, 382.79754015743345]
+    upper_end: not-certifiable
+    rtol: 0.001
+    limiting_vertex: mass+25% yaw_inertia+25% damping-50%
+    solver: CLARABEL
+    solves: 13
+    certificate:
+      P:
+      - [4.599195498053053e-05, 0.0, 0.0, 0.0009843176478148748, 0.0, 0.0, 5.29021043024719e-05, 0.0, 0.0]
+      - [0.0, 4.599578460813359e-05, -6.700546345293139e-09, 0.0, 0.0009846769143737732, -3.503717514042812e-07, 0.0, 6.643666808423892e-05,
+        -4.972605934219928e-07]
+      - [0.0, -6.700546345293139e-09, 0.007891107758936571, 0.0, -7.897664713707677e-06, 0.031058912347427407, 0.0, -9.453911831070042e-06,
+        0.017161795087522993]
+      - [0.0009843176478148748, 0.0, 0.0, 1.1646063527530879, 0.0, 0.0, 0.061847270401554175, 0.0, 0.0]
+      - [0.0, 0.0009846769143737732, -7.897664713707677e-06, 0.0, 1.1572120594316877, -0.0004161827827382671, 0.0, 0.08881289715887346,
+        -0.0005935685107677398]
+      - [0.0, -3.503717514042812e-07, 0.031058912347427407, 0.0, -0.0004161827827382671, 1.7509745287300083, 0.0, -0.0005487600643911707,
+        0.8670150097487798]
+      - [5.29021043024719e-05, 0.0, 0.0, 0.061847270401554175, 0.0, 0.0, 1.0218905210305753, 0.0, 0.0]
+      - [0.0, 6.643666808423892e-05, -9.453911831070042e-06, 0.0, 0.08881289715887346, -0.0005487600643911707, 0.0, 2.067723644848466,
+        -0.0011085996566555715]
+      - [0.0, -4.972605934219928e-07, 0.017161795087522993, 0.0, -0.0005935685107677398, 0.8670150097487798, 0.0, -0.0011085996566555715,
+        1.2383665512954416]
+      checks:
+      - vertex: mass-25% yaw_inertia-25% damping-50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -0.00012655387350931597
+        lambda_max_minus: -0.00012655387350931597
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.241703136648194e-11
+        ok: true
+      - vertex: mass-25% yaw_inertia-25% damping+50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -0.009606619666435192
+        lambda_max_minus: -0.009606619666435192
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.241189589960907e-11
+        ok: true
+      - vertex: mass-25% yaw_inertia+25% damping-50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -0.0001231660606028968
+        lambda_max_minus: -0.0001231660606028968
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.241703023162523e-11
+        ok: true
+      - vertex: mass-25% yaw_inertia+25% damping+50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -0.009598828827501852
+        lambda_max_minus: -0.009598828827501852
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.24118959125855e-11
+        ok: true
+      - vertex: mass+25% yaw_inertia-25% damping-50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -2.1065899894794938e-05
+        lambda_max_minus: -2.1065899894794938e-05
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.239629191540141e-11
+        ok: true
+      - vertex: mass+25% yaw_inertia-25% damping+50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -0.02087568566791673
+        lambda_max_minus: -0.02087568566791673
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.239740047309063e-11
+        ok: true
+      - vertex: mass+25% yaw_inertia+25% damping-50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -9.39673149672393e-07
+        lambda_max_minus: -9.39673149672393e-07
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.239587390927454e-11
+        ok: true
+      - vertex: mass+25% yaw_inertia+25% damping+50%
+        r_rad_s: 6.67476749795033
+        lambda_min_P: 0.4534342281515134
+        lambda_max_plus: -0.020828232009054027
+        lambda_max_minus: -0.020828232009054027
+        tol_P: 1.9501786439179262e-14
+        tol_L: 8.239621651596144e-11
+        ok: true
+  worst_case_norms:
+    w_surge->x:
+      hinf: 0.026926070386012402
+      hinf_at: mass+25% yaw_inertia-25% damping-50%
+      h2: 0.014865374258607442
+      h2_at: mass+25% yaw_inertia-25% damping-50%
+      nominal_hinf: 0.026923526094821685
+      nominal_h2: 0.014744401269268593
+    w_surge->tau_surge:
+      hinf: 1.178974800051723
+      hinf_at: mass+25% yaw_inertia+25% damping-50%
+      h2: 1.3519916756429553
+      h2_at: mass-25% yaw_inertia-25% damping-50%
+      nominal_hinf: 1.1303767557303568
+      nominal_h2: 1.1932309647443122
+    w_sway->y:
+      hinf: 0.060471694413405865
+      hinf_at: mass+25% yaw_inertia-25% damping-50%
+      h2: 0.026263147760709413
+      h2_at: mass+25% yaw_inertia+25% damping-50%
+      nominal_hinf: 0.06044024507999284
+      nominal_h2: 0.025269324198686625
+    w_sway->tau_sway:
+      hinf: 1.1551115221341184
+      hinf_at: mass+25% yaw_inertia-25% damping-50%
+      h2: 0.9596077670213051
+      h2_at: mass-25% yaw_inertia+25% damping-50%
+      nominal_hinf: 1.0527817461266384
+      nominal_h2: 0.8266691005654278
+    w_yaw->psi:
+      hinf: 0.573033984089909
+      hinf_at: mass-25% yaw_inertia+25% damping-50%
+      h2: 0.26189553954566747
+      h2_at: mass x1, yaw_inertia x1.25, damping x0.5
+      nominal_hinf: 0.5708469994094011
+      nominal_h2: 0.254078581288577
+    w_yaw->tau_yaw:
+      hinf: 1.167207429947661
+      hinf_at: mass-25% yaw_inertia+25% damping-50%
+      h2: 1.0499234856113997
+      h2_at: mass+25% yaw_inertia-25% damping-50%
+      nominal_hinf: 1.0776157473790684
+      nominal_h2: 0.9113698056330664
+  grid_check:
+    points: 27
+    unstable: []
+    not_proved: []
+    max_real_part_at_rmax: -0.0007113478483096181
+    ok: true

@@ -20,7 +20,7 @@ vessel:
   - [0.0, 0.0, 0.0]
   - [0.0, 0.0, 0.0]
   yaw_rate_limit_deg_s: 60.0
-  spec_sha256: b537dff0486ee0cfe32483a4a87a1de9d1d326bbd4fe8b46e85ec72e44ab826f
+  spec_sha256: 5568ad24b748d844b1ee3c55078ff6f848688b2047fc4cc0f0117a9baeaf0a0e
 sensors:
   velocity: []
   acceleration: []
@@ -238,6 +238,7 @@ rmax:
   bracket_deg_s: [32181.52277668824, 32181.844595134196]
   rtol: 0.001
   upper_reason: 'not certified (numerical: solver failure or inaccurate result after rescaling and fall-back)'
+  upper_end: numerical
   frozen_rate_upper_bound_rad_s: 28122.32553975925
   solver: CLARABEL
   solver_version: 0.11.1
@@ -370,12 +371,12 @@ consistent_observer:
     status: certified
     classification: 'UGES: globally exponentially stable (no acceleration feedback, Remark 4.1)'
     yaw_rates_rad_s: [0.0]
-    epsilon: 2.6173500492079582e-05
-    lambda_min_P: 5.751616480687555e-06
-    lambda_max_lmi: [-2.6173500492079582e-05]
+    epsilon: 0.026801658507674735
+    lambda_min_P: 0.0007116460691353999
+    lambda_max_lmi: [-0.026801658507674735]
     equality_residual_P11_commutes_S: 0.0
     equality_residual_S_P12: 0.0
-    tol: 8.27436687264572e-08
+    tol: 3.424799935252367e-10
     solver: CLARABEL
     solver_version: 0.11.1
     attempts:

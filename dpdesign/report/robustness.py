@@ -1,0 +1,109 @@
+"""The report's loading-conditions section: per design with a loading set (the gain file's
+``robust`` section), the nominal and the robust r_max (one P at every vertex, recomputed here from
+the vertices and the gains), the worst-case H-inf w1 -> x with the point that attains it, and the
+frozen r_max and H-inf w1 -> x along a path from the lightest to the heaviest loading
+(:func:`dpdesign.modelling.loading.loading_path`).  Compute only; the figure is
+:func:`dpdesign.report.figures.loading_png`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from dpdesign.certify.norms import hinf_hamiltonian
+from dpdesign.certify.rmax import RmaxSolver
+from dpdesign.control.robust import loop_at, robust_rmax_of
+from dpdesign.files.gainfile import GainFile
+from dpdesign.modelling.loading import LoadingKind, loading_path
+
+#: bracket tolerance of the frozen r_max along the path (a plot, not a certificate table)
+PATH_RTOL = 1e-2
+
+
+@dataclass
+class RobustRow:
+    design: str
+    vessel: str
+    vertices: int
+    kind: str
+    nominal_rmax_deg_s: float
+    robust_rmax_deg_s: float
+    limiting_vertex: str
+    limit_deg_s: float
+    worst_hinf_x: float
+    worst_hinf_x_at: str
+    nominal_hinf_x: float
+    grid_ok: bool | None
+
+
+@dataclass
+class RobustReport:
+    rows: list[RobustRow] = field(default_factory=list)
+    #: per vessel: {"label": x-axis label, design: [(t, frozen r_max deg/s, H-inf w1->x)]}
+    paths: dict[str, dict] = field(default_factory=dict)
+
+
+def _hinf_x(cl) -> float:
+    ch = cl.channel("w_surge", "x")
+    return hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value
+
+
+def compute_robustness(gainfiles: list[GainFile], progress=None) -> RobustReport:
+    """The section's numbers for the gain files that carry a loading set (others are left out)."""
+    rep = RobustReport()
+    for g in gainfiles:
+        if g.loading is None:
+            continue
+        if progress:
+            progress(f"report: {g.name}: robust r_max over {len(g.loading.vertices)} loading vertices")
+        cl = g.closed_loop()
+        nominal = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
+        rr = robust_rmax_of(g, g.loading, g.rtol)
+        pts = [(v.name, loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)) for v in g.loading.vertices]
+        worst = max((_hinf_x(c), n) for n, c in pts)
+        grid = (g.doc.get("robust") or {}).get("grid_check") or {}
+        vessel = str(g.doc["vessel"].get("name", ""))
+        rep.rows.append(RobustRow(g.name, vessel, len(g.loading.vertices), g.loading.kind.value, nominal.rmax_deg_s,
+                                  rr.rmax_deg_s, rr.limiting_vertex, g.yaw_rate_limit_deg_s, worst[0], worst[1],
+                                  _hinf_x(cl), grid.get("ok")))
+        path = rep.paths.setdefault(vessel, {"label": ("loading t: every factor 1 + t a (light -1, heavy +1)"
+                                                       if g.loading.kind is LoadingKind.RANGES else
+                                                       "loading: " + " -> ".join(v.name for v in g.loading.vertices))})
+        series = []
+        for t, v in loading_path(g.loading):
+            c = loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)
+            r = RmaxSolver(rtol=PATH_RTOL).solve(c.A, c.S_T, c.mirror).rmax_deg_s
+            series.append((t, r, _hinf_x(c)))
+        path[g.name] = series
+    return rep
+
+
+def render_robust_section(rep: RobustReport, figure_name) -> str:
+    """``figure_name(vessel) -> str``: the file name of the vessel's figure in the report folder."""
+    if not rep.rows:
+        return ""
+    L = ["## Certified over the loading conditions\n",
+         "One Lyapunov matrix P satisfies Corollary 5.1 at every vertex of the loading set (quadratic "
+         "stability), which proves every vessel in the convex hull of the vertices in (M^-1, M^-1 D) "
+         "(`dpdesign/modelling/loading.py`); recomputed here from the gain files' vertices and gains. "
+         "The worst-case H-inf is the largest over the vertices (a lower bound of the worst case over the "
+         "set; the gain files add a grid of interior points).\n",
+         "| design | vessel | vertices | r_max nominal [deg/s] | r_max robust [deg/s] | robust / limit | "
+         "limiting vertex | H-inf w1→x nominal | worst over vertices | at | grid check |",
+         "|---|---|---:|---:|---:|---:|---|---:|---:|---|---|"]
+    for r in rep.rows:
+        grid = "—" if r.grid_ok is None else ("ok" if r.grid_ok else "FAILED")
+        L.append(f"| {r.design} | {r.vessel} | {r.vertices} ({r.kind}) | {r.nominal_rmax_deg_s:.1f} | "
+                 f"{r.robust_rmax_deg_s:.1f} | {r.robust_rmax_deg_s / r.limit_deg_s:.1f} | {r.limiting_vertex} | "
+                 f"{r.nominal_hinf_x:.4g} | {r.worst_hinf_x:.4g} | {r.worst_hinf_x_at} | {grid} |")
+    L.append("")
+    low = [r.design for r in rep.rows if r.robust_rmax_deg_s < r.limit_deg_s]
+    L.append(("Below the physical yaw-rate limit over the loading set: " + ", ".join(low) + ".") if low else
+             f"Every design stays certified over its loading set at {min(r.robust_rmax_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
+             "times the physical yaw-rate limit or more.")
+    L.append("")
+    for vessel in rep.paths:
+        L.append(f"![loading range {vessel}]({figure_name(vessel)})\n")
+    return "\n".join(L)
+
+
+__all__ = ["RobustRow", "RobustReport", "compute_robustness", "render_robust_section"]
