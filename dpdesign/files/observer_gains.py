@@ -61,6 +61,8 @@ def observer_document(design: ObserverDesign, rmax: RmaxResult, cons: Consistent
                    "acceleration": _notch(tun.acceleration), "acceleration_weight": tun.weights,
                    "free_gains": [{"rule": "critical-lf", "omega_b_rad_s": f.omega_b_rad_s, "k_v": f.k_v,
                                    "k_b": f.k_b} for f in tun.free]},
+        "method": design.method,
+        "free_gain_synthesis": None if design.lmi is None else design.lmi.as_dict(),
         "gains": tun.gains.as_dict(),
         "state_space": {"description": "linear observer at psi = 0, r = 0: z' = A z + B u, "
                                        "estimates = C z + D u; A = A_z (4.90)",
@@ -106,6 +108,25 @@ class ObserverGainFile:
     sha256: str = ""              # of the file's bytes
 
 
+def _verify_gain_step(node: Node, A: np.ndarray, S_z: np.ndarray, n: int, path: str) -> None:
+    """Re-check the stored LMI gain-step certificate (P, the decoded gains in A) in float64:
+    (4.92) at +/- the stored r (objective rmax) or for A + alpha I at the stored r (decay)."""
+    if not node.has("gain_step_certificate") or node["gain_step_certificate"].value is None:
+        return
+    cert = node["gain_step_certificate"]
+    P = cert["P"].matrix(n, n)
+    chk = cert["check"]
+    r = chk["r_rad_s"].number(nonnegative=True, units="rad/s")
+    if node["objective"].string() == "decay":
+        chk2 = check_certificate(A + chk["value"].number() * np.eye(n), S_z, P, r)
+    else:
+        chk2 = check_certificate(A, S_z, P, r)
+    if not chk2.ok:
+        raise GainFileError(path, "free_gain_synthesis.gain_step_certificate", "a P that proves the stored "
+                            "gain step at the stored gains (Theorem 4.2, (4.92))",
+                            f"a failed float64 re-check {chk2.as_dict()}")
+
+
 def load_observer_gain_file(path: str | Path, verify: bool = True) -> ObserverGainFile:
     """Load an observer gain file; with ``verify`` (default) refuse one whose stored r_max
     certificate fails the float64 re-check (``rmax check`` recomputes r_max instead)."""
@@ -129,6 +150,8 @@ def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
     if verify and not chk.ok:
         raise GainFileError(str(path), "rmax.certificate", "a certificate P that proves the stored r_max "
                             "(Theorem 4.2, (4.92))", f"a failed float64 re-check {chk.as_dict()}")
+    if verify and root.has("free_gain_synthesis") and root["free_gain_synthesis"].value:
+        _verify_gain_step(root["free_gain_synthesis"], A, S_z, n, str(path))
     ins = [x.string() for x in ss["inputs"].list()]
     outs = [x.string() for x in ss["outputs"].list()]
     states = tuple(x.string() for x in ss["states"].list(n, n)) if ss.has("states") else ()

@@ -16,7 +16,10 @@
                                             (default: sea state); ``delta`` (notch width, >= 1) and
                                             ``omega_c_rad_s`` (roll-off) of (4.101); one number or one
                                             per channel.  acceleration also ``weight`` (K_f, 0..1)
-``free_gains``                              optional ``{rule: critical-lf, omega_b_rad_s}`` (tuning module)
+``free_gains``                              optional ``{rule: critical-lf, omega_b_rad_s}`` (tuning module) or
+                                            ``{rule: lmi, omega_b_rad_s, objective: rmax | decay, iterations,
+                                            gain_bound, yaw_rate_deg_s}`` (:mod:`dpdesign.observer.lmi_gains`;
+                                            omega_b_rad_s gives the critical-lf starting point)
 ``analysis.rmax_rtol``                      relative width of the observer r_max bracket (default 1e-3)
 ``consistent_observer``                     optional 4.3 check: ``bias_time_constant_s`` (finite, default the
                                             spec's), ``acceleration_weight`` (K43), ``yaw_rate_range_deg_s``
@@ -36,6 +39,7 @@ from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.spectra import JonswapFit, fit_jonswap
 from dpdesign.observer.assumptions import AssumptionError
 from dpdesign.observer.linear import ObserverMatrices, observer_matrices_from_system
+from dpdesign.observer.lmi_gains import LmiGainSpec, LmiObjective
 from dpdesign.observer.model import DOF, SensorConfig
 from dpdesign.observer.spec import ConsistentSpec, ObserverSpec, WaveChannelSpec
 from dpdesign.observer.synth import design_observer
@@ -44,6 +48,7 @@ from dpdesign.observer.wave import make_wave_model
 
 OBSERVER_SCHEMA = "dpdesign.observer/1"
 _WAVE_KEYS = ["order", "omega0_rad_s", "zeta", "delta", "omega_c_rad_s"]
+_FREE_GAIN_KEYS = ["rule", "omega_b_rad_s", "objective", "iterations", "gain_bound", "yaw_rate_deg_s"]
 
 
 def _per_channel(node: Node, n: int, units: str, **kw) -> np.ndarray:
@@ -53,6 +58,13 @@ def _per_channel(node: Node, n: int, units: str, **kw) -> np.ndarray:
             Node(float(x), node.file, f"{node.path}[{i}]", node.error).number(units=units, **kw)
         return v
     return np.full(n, node.number(units=units, **kw))
+
+
+def _integer(node: Node, lo: int, hi: int) -> int:
+    v = node.number(minimum=lo, maximum=hi)
+    if v != int(v) or isinstance(node.value, bool):
+        raise node.fail(f"an integer in [{lo}, {hi}]")
+    return int(v)
 
 
 def _dofs(node: Node) -> tuple[int, ...]:
@@ -148,11 +160,23 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
     if sensors.n_y3:
         acceleration = _wave(wm["acceleration"], sensors.n_y3, sea, True)
     omega_b = None
+    lmi = None
     if root.has("free_gains"):
-        fgn = root["free_gains"].mapping(["rule", "omega_b_rad_s"], ["rule"])
-        fgn["rule"].string(["critical-lf"])
+        fgn = root["free_gains"].mapping(_FREE_GAIN_KEYS, ["rule"])
+        rule = fgn["rule"].string(["critical-lf", "lmi"])
         if fgn.has("omega_b_rad_s"):
             omega_b = _per_channel(fgn["omega_b_rad_s"], 3, "rad/s", positive=True)
+        lmi_only = [k for k in _FREE_GAIN_KEYS[2:] if fgn.has(k)]
+        if rule == "critical-lf" and lmi_only:
+            raise fgn[lmi_only[0]].fail("no LMI setting with rule critical-lf (it belongs to rule lmi)")
+        if rule == "lmi":
+            lmi = LmiGainSpec(
+                objective=LmiObjective(fgn["objective"].string([o.value for o in LmiObjective]))
+                if fgn.has("objective") else LmiObjective.RMAX,
+                iterations=_integer(fgn["iterations"], 1, 20) if fgn.has("iterations") else 4,
+                gain_bound=fgn["gain_bound"].number(minimum=1.0, maximum=1e3) if fgn.has("gain_bound") else 10.0,
+                yaw_rate_rad_s=float(np.deg2rad(fgn["yaw_rate_deg_s"].number(positive=True, units="deg/s")))
+                if fgn.has("yaw_rate_deg_s") else None)
     elif np.any(np.diag(np.linalg.inv(vessel.M) @ vessel.D) + Tb_inv <= 0):
         raise root.fail("free_gains.omega_b_rad_s (the default w_b = (d + 1/T_b)/2 is zero for a DOF without "
                         "damping and with an infinite bias time constant)", "no free_gains", key="free_gains")
@@ -180,7 +204,7 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
     return ObserverSpec(name=name, description=description_of(root),
                         path=Path(path), sha256=loaded.sha256, vessel=vessel, sea_state=sea, sensors=sensors,
                         Tb_inv=Tb_inv, position=position, velocity=velocity, acceleration=acceleration,
-                        omega_b=omega_b, rmax_rtol=rtol, consistent=consistent)
+                        omega_b=omega_b, rmax_rtol=rtol, consistent=consistent, lmi=lmi)
 
 
 def observer_matrices_from_spec(path, reader: SpecReader | None = None) -> ObserverMatrices:

@@ -13,6 +13,7 @@ import numpy as np
 from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.spectra import JonswapFit
 from dpdesign.modelling.vessel import Vessel
+from dpdesign.observer.lmi_gains import LmiGainSpec
 from dpdesign.observer.model import SensorConfig
 from dpdesign.observer.tuning import NotchSpec
 from dpdesign.observer.wave import WaveModel
@@ -46,3 +47,6 @@ class ObserverSpec(TypedSpec):
     omega_b: np.ndarray | None
     rmax_rtol: float
     consistent: ConsistentSpec | None
+    #: ``free_gains: {rule: lmi}``: the free gains K31, K61 by the LMI of :mod:`dpdesign.observer.lmi_gains`
+    #: (None: the critical-lf rule of :mod:`dpdesign.observer.tuning`)
+    lmi: LmiGainSpec | None = None

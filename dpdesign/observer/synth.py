@@ -1,10 +1,11 @@
-"""Observer design from a typed spec: gains (4.4.3) -> observer r_max (Thm 4.2) -> optional
-4.3 structured-P check (Thm 4.1).  No file I/O: the spec is parsed by
+"""Observer design from a typed spec: gains (4.4.3; the free gains by the critical-lf rule or by
+the LMI of :mod:`dpdesign.observer.lmi_gains`) -> observer r_max (Thm 4.2) -> optional 4.3
+structured-P check (Thm 4.1, with the same free gains).  No file I/O: the spec is parsed by
 :mod:`dpdesign.files.observer_spec`, the gain file written by :mod:`dpdesign.files.observer_gains`."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -12,10 +13,12 @@ from dpdesign.certify.rmax import RmaxResult, RmaxSolver
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.observer.consistent import (
     ConsistentObserver,
+    check_assumptions,
     StructuredPResult,
     consistent_observer,
     structured_p_certificate,
 )
+from dpdesign.observer.lmi_gains import LmiGainResult, synthesise_free_gains
 from dpdesign.observer.model import ObserverSystem, SimplifiedModel, observer_system
 from dpdesign.observer.spec import ObserverSpec
 from dpdesign.observer.tuning import SimplifiedTuning, tune_simplified
@@ -29,6 +32,14 @@ class ObserverDesign:
     model: SimplifiedModel
     tuning: SimplifiedTuning
     system: ObserverSystem
+    #: the LMI synthesis of the free gains (``free_gains: {rule: lmi}``); ``tuning.gains`` then
+    #: holds the synthesised K31, K61 and ``tuning.free`` the critical-lf starting point
+    lmi: LmiGainResult | None = None
+
+    @property
+    def method(self) -> str:
+        return ("pole placement 4.4.3, free gains by the critical-lf rule" if self.lmi is None else
+                f"pole placement 4.4.3, free gains by LMI synthesis (Theorem 4.2, objective {self.lmi.objective.value})")
 
 
 @dataclass
@@ -57,7 +68,12 @@ def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
 
     require_commuting("A3b", {"K11": tun.gains.K11, "K21": tun.gains.K21, "K31": tun.gains.K31},
                       file=str(spec.path), key="wave_models.position")
-    return ObserverDesign(spec, model, tun, observer_system(model, tun.gains))
+    if spec.lmi is None or not free:
+        return ObserverDesign(spec, model, tun, observer_system(model, tun.gains))
+    lmi = synthesise_free_gains(model, tun.gains, spec.lmi, spec.vessel.yaw_rate_limit_rad_s, spec.rmax_rtol)
+    tun = replace(tun, gains=lmi.gains)
+    require_commuting("A3b", {"K31": tun.gains.K31}, file=str(spec.path), key="free_gains")
+    return ObserverDesign(spec, model, tun, lmi.system, lmi)
 
 
 def observer_rmax(system: ObserverSystem, rtol: float = 1e-3) -> RmaxResult:
@@ -71,21 +87,27 @@ def observer_rmax(system: ObserverSystem, rtol: float = 1e-3) -> RmaxResult:
     return RmaxSolver(rtol=rtol).solve(system.A, system.S_z, system.mirror)
 
 
-def consistent_from_spec(spec: ObserverSpec) -> ConsistentObserver:
-    """The 4.3 observer built from the same spec (its assumption checks raise on violation)."""
+def consistent_from_spec(spec: ObserverSpec, design: ObserverDesign | None = None) -> ConsistentObserver:
+    """The 4.3 observer built from the same spec (its assumption checks raise on violation); with an
+    LMI design its K31 and K41 are the synthesised K31, K61 (the Theorem 4.1 check then covers them)."""
     c = spec.consistent
     v = spec.vessel
     vel_wc = spec.velocity.notch.omega_c_rad_s if spec.velocity else None
-    return consistent_observer(v.M, v.D, v.G, c.Tb_inv, spec.sensors, spec.position.wave, spec.position.notch,
+    cons = consistent_observer(v.M, v.D, v.G, c.Tb_inv, spec.sensors, spec.position.wave, spec.position.notch,
                                vel_wc, c.accel_weight, spec.omega_b, file=str(spec.path))
+    if design is None or design.lmi is None:
+        return cons
+    g = replace(cons.gains, K31=design.tuning.gains.K31.copy(), K41=design.tuning.gains.K61.copy())
+    check_assumptions(v.D, c.Tb_inv, spec.position.wave, spec.sensors, g, str(spec.path))
+    return replace(cons, gains=g)
 
 
 def synthesize_observer(spec: ObserverSpec) -> ObserverSynthResult:
     """Tune the observer of ``spec``, certify its r_max and (if asked) check the 4.3 structured P."""
     design = design_observer(spec)
-    rmax = observer_rmax(design.system, spec.rmax_rtol)
+    rmax = design.lmi.rmax if design.lmi is not None else observer_rmax(design.system, spec.rmax_rtol)
     cons = struct = None
     if spec.consistent is not None:
-        cons = consistent_from_spec(spec)
+        cons = consistent_from_spec(spec, design)
         struct = structured_p_certificate(cons, *spec.consistent.yaw_rate_range_rad_s)
     return ObserverSynthResult(spec.name, design, rmax, cons, struct)
