@@ -92,6 +92,10 @@ class LmiStep:
     status: str
     check: dict
     attempts: list[dict] = field(default_factory=list)
+    #: False for the last step when it did not improve (or did not re-verify): its gains were not kept
+    accepted: bool = True
+    #: the value the gain step's point proves at its gains (re-checked in float64; nan if not)
+    proposed: float = float("nan")
 
 
 @dataclass
@@ -124,6 +128,7 @@ class LmiGainResult:
                     "P": self.P_gain_step, "check": self.gain_step_check},
                 "steps": [{"value_before": s.value_before, "value_after": s.value_after, "k_b": list(s.k_b),
                            "k_v": list(s.k_v), "solver": s.solver, "status": s.status, "check": s.check,
+                           "accepted": s.accepted, "proposed": None if not np.isfinite(s.proposed) else s.proposed,
                            "attempts": s.attempts} for s in self.steps],
                 "elapsed_s": self.elapsed_s}
 
@@ -287,9 +292,10 @@ def synthesise_free_gains(model: SimplifiedModel, gains: SimplifiedGains, settin
             note = ("the gain step's point does not re-verify in float64 at the decoded gains; the last certified "
                     "gains are kept" if chk is None else
                     "the gain step improved the certified value by less than 1e-4 (relative)")
-            steps.append(LmiStep(value, vv if chk else value, (float(fn[0]), float(fn[1])),
+            steps.append(LmiStep(value, value, (float(fn[0]), float(fn[1])),
                                  tuple(float(x) for x in fn[2:]), sv, status,
-                                 {} if chk is None else chk.as_dict(), attempts))
+                                 {} if chk is None else chk.as_dict(), attempts, False,
+                                 vv if chk is not None else float("nan")))
             break
         gn = _with_free(gains, fn)
         sn = observer_system(model, gn)
@@ -299,7 +305,7 @@ def synthesise_free_gains(model: SimplifiedModel, gains: SimplifiedGains, settin
         else:
             new_value, Pn = vv, _margin_P(sn.A + vv * np.eye(sn.A.shape[0]), S, r_dec, solvers)
         steps.append(LmiStep(value, new_value, (float(fn[0]), float(fn[1])), tuple(float(x) for x in fn[2:]),
-                             sv, status, chk.as_dict(), attempts))
+                             sv, status, chk.as_dict(), attempts, True, vv))
         P_cert, cert_chk = P, {**chk.as_dict(), "value": vv, "objective": setting.objective.value}
         f, best_sys, best_rm, value, P = fn, sn, rmn, new_value, Pn
     return LmiGainResult(outcome, setting.objective, start, value, _with_free(gains, f), best_sys, best_rm,

@@ -54,6 +54,10 @@ class ObserverNumbers:
     lf_peak_hz: float = 0.0
     #: relative damping of the observer pole nearest the peak frequency
     lf_peak_damping: float = 1.0
+    #: how the gains were made (the gain file's ``method``; older files: pole placement)
+    method: str = "pole placement 4.4.3, free gains by the critical-lf rule"
+    #: the LMI synthesis of the free gains (``free_gain_synthesis`` of the gain file) or None
+    free_gain_synthesis: dict | None = None
 
 
 #: gain above which the report says that an observer amplifies measurements (5 %)
@@ -84,7 +88,35 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
         rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), structured=structured,
         notch_depths=depths, passband_gain=pass_gain,
         fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
-        lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta)
+        lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta,
+        method=doc.get("method") or ObserverNumbers.method, free_gain_synthesis=doc.get("free_gain_synthesis"))
+
+
+def _lmi_lines(o: ObserverNumbers) -> list[str]:
+    """The LMI synthesis of an observer's free gains: objective explored per gain step and the
+    float64 re-check of the stored gain-step certificate."""
+    fs = o.free_gain_synthesis
+    if not fs:
+        return []
+    obj, unit = fs["objective"], fs["units"]
+    scale = (180 / np.pi, "deg/s") if unit == "rad/s" else (1.0, unit)
+    kept = [s for s in fs["steps"] if s.get("accepted", True)]
+    path = " -> ".join(f"{scale[0] * v:.4g}" for v in [fs["pole_placement_value"]] + [s["value_after"] for s in kept])
+    tried = [s for s in fs["steps"] if not s.get("accepted", True) and s.get("proposed") is not None]
+    L = [f"Free gains by LMI synthesis (Theorem 4.2, objective {obj}): {path} {scale[1]} over "
+         f"{len(kept)} accepted gain step(s), outcome {fs['outcome']}"
+         + "".join(f" (a last gain step proved {scale[0] * s['proposed']:.4g} {scale[1]} at its gains: not kept)"
+                   for s in tried)
+         + (f" ({fs['note']})" if fs.get("note") else "") + f"; K31 = diag({fs['k_b'][0]:.4g}, "
+         f"{fs['k_b'][0]:.4g}, {fs['k_b'][1]:.4g}), K61 = diag({', '.join(f'{k:.4g}' for k in fs['k_v'])})."]
+    cert = fs.get("gain_step_certificate")
+    if cert:
+        c = cert["check"]
+        L.append(f"Gain-step certificate (P fixed, decoded gains) re-checked in float64 at r = "
+                 f"{np.rad2deg(c['r_rad_s']):.4g} deg/s: lambda_min(P) = {c['lambda_min_P']:.3g}, lambda_max of the "
+                 f"inequalities at +r / -r = {c['lambda_max_plus']:.3g} / {c['lambda_max_minus']:.3g} "
+                 f"(tolerance {c['tol_L']:.2g}).")
+    return [" ".join(L) + "\n"]
 
 
 def render_observer_section(obs: list[ObserverNumbers]) -> str:
@@ -115,6 +147,8 @@ def render_observer_section(obs: list[ObserverNumbers]) -> str:
         L.append(f"### {o.name}\n")
         if o.description:
             L.append(o.description + "\n")
+        L.append(f"Method: {o.method}.\n")
+        L.extend(_lmi_lines(o))
         e = o.sensitivity.period_error
         m = o.sensitivity.magnitude_db
         pick = [k for k in range(len(e)) if round(100 * e[k]) in (-10, -5, -2, 0, 2, 5, 10)]
