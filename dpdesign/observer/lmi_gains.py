@@ -51,7 +51,7 @@ import numpy as np
 
 from dpdesign.certify.rmax import RmaxResult, RmaxSolver, check_certificate
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
-from dpdesign.core.solvers import DEFAULT_SOLVERS, solve, solver_version
+from dpdesign.core.solvers import DEFAULT_SOLVERS, solve
 from dpdesign.observer.model import ObserverSystem, SimplifiedGains, SimplifiedModel, observer_system
 
 
@@ -313,4 +313,4 @@ def synthesise_free_gains(model: SimplifiedModel, gains: SimplifiedGains, settin
 
 
 __all__ = ["LmiGainResult", "LmiGainSpec", "LmiObjective", "LmiOutcome", "LmiStep", "free_gain_directions",
-           "synthesise_free_gains", "solver_version"]
+           "synthesise_free_gains"]
