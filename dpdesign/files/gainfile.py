@@ -195,6 +195,8 @@ def lmi_section(r: LmiResult) -> dict:
                       "region": [{"type": p.kind, "label": p.label, "alpha": mat(p.alpha), "beta": mat(p.beta)}
                                  for p in g.region]},
         "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound},
+        "gain_norm": r.gain_norm,
+        "gain_bound": None if r.gain_bound is None else r.gain_bound.as_dict(),
         "rmax_design_rad_s": r.rmax_design_rad_s,
         "certificate": {
             "lmi_float64_checks": r.lmi_margins(),

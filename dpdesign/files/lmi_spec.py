@@ -15,6 +15,9 @@
   ``{type: vertical-strip, min_decay_rate_rad_s: h1, max_decay_rate_rad_s: h2}``
   ``{type: horizontal-strip, max_frequency_rad_s: w}``  |Im s| < w
 ``rmax_rad_s`` or ``rmax_deg_s``       prescribed yaw-rate bound of Theorem 5.3, (5.41)
+``max_gain``                           optional bound ||K||_2 <= max_gain (original units) for a
+                                       design whose infimum is approached by high gain
+                                       (:mod:`dpdesign.control.lmi.gainbound`)
 =====================================  =========================================================
 
 ``method: lmi`` controller spec (``schema: dpdesign.controller/1``): ``name``, ``description``,
@@ -53,7 +56,7 @@ from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, p
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
-_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s"]
+_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain"]
 
 
 def _region_piece(node: Node):
@@ -131,7 +134,8 @@ def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
         key = "rmax_rad_s" if node.has("rmax_rad_s") else "rmax_deg_s"
         raise node[key].fail("a plant with a rotation structure 'S_T' for a prescribed r_max (5.41)",
                              "no S_T in the plant")
-    return DesignGoals(objective, hb, hb2, region, rmax)
+    max_gain = node["max_gain"].number(positive=True, units="||K||_2, original units") if node.has("max_gain") else None
+    return DesignGoals(objective, hb, hb2, region, rmax, max_gain)
 
 
 def _weights(node: Node, names: list[str], what: str) -> dict[str, float]:

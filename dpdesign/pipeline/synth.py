@@ -102,6 +102,9 @@ class LmiSynthResult:
             r.certificate.rmax if r.certificate is not None else None)
         if rm is not None:
             parts.append(f"r_max = {rm.rmax_deg_s:.1f} deg/s certified")
+        parts.append(f"||K||_2 = {r.gain_norm:.4g}")
+        if r.gain_bound is not None:
+            parts.append(r.gain_bound.message)
         return ", ".join(parts)
 
     def summary(self) -> dict:

@@ -270,7 +270,7 @@ class DirectLmiProblem:
 
     def __init__(self, p: LtiPlant, goals, groups: tuple[str, ...], eps: float, sig: Signature | None,
                  hinf_form: str = "linear", drop_x_cone: bool = True, settings: dict | None = None,
-                 scs_settings: dict | None = None):
+                 scs_settings: dict | None = None, feasibility: bool = False):
         if clarabel is None:  # pragma: no cover
             raise ImportError("clarabel is not installed")
         n, m = p.n, p.m
@@ -424,7 +424,10 @@ class DirectLmiProblem:
         else:
             for i in range(Zidx.shape[0]):
                 q[Zidx[i, i]] = 1.0
-        self._q = q
+        #: ``feasibility``: no objective (the norm level fixed by its bound): an interior-point solver
+        #: then returns a central point of the feasible set, not a boundary point where X may be
+        #: singular (:mod:`dpdesign.control.lmi.gainbound`)
+        self._q = np.zeros(N) if feasibility else q
         self._P = sp.csc_matrix((N, N))
         # SCS (large-problem path): PSD cones as the lower triangle stacked by columns (the
         # upper triangle by rows), same sqrt(2) scaling; a row permutation of the Clarabel data

@@ -58,10 +58,18 @@ class DesignGoals:
     h2_bound: float | None = None
     region: tuple[RegionPiece, ...] = ()
     rmax_rad_s: float | None = None
+    #: accept only designs with ||K||_2 <= max_gain (original units; :mod:`.gainbound`); None:
+    #: automatic, and only when the unbounded problem's infimum is approached by high gain
+    max_gain: float | None = None
 
     def __post_init__(self):
         if self.objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {sorted(OBJECTIVES)}; got {self.objective!r}")
+
+    @property
+    def single_objective(self) -> bool:
+        """A pure H-inf or H2 objective: no bound, region, r_max or gain bound."""
+        return not self.groups() and self.max_gain is None
 
     @property
     def uses_hinf(self) -> bool:

@@ -30,6 +30,15 @@ from dpdesign.control.closedloop import sorted_poles
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
 from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
+from dpdesign.control.lmi.gainbound import (
+    LEVEL_RTOL,
+    MAX_LEVEL_SOLVES,
+    GainBound,
+    GainBoundOrigin,
+    LevelEnd,
+    automatic_bound,
+    high_gain,
+)
 from dpdesign.control.lmi.objectives import (
     EPS_LMI,
     GROUP_TEXT,
@@ -133,6 +142,12 @@ class LmiResult:
     synthesis_s: float = 0.0
     certificate_s: float = 0.0
     note: str = CONSERVATISM_NOTE
+    #: the gain bound imposed (spec or automatic, :mod:`.gainbound`), None when the problem was solved unbounded
+    gain_bound: GainBound | None = None
+    @property
+    def gain_norm(self) -> float:
+        """||K||_2 in original units, the size of the gain (float64 SVD)."""
+        return float(np.linalg.norm(self.K, 2)) if self.K.size else 0.0
 
     @property
     def objective_value(self) -> float:
@@ -206,6 +221,9 @@ class LmiSynthesizer:
             self.scalings.append(identity_scaling(plant))
         #: the plant in each of the coordinates of ``scalings``
         self.scaled = [s.scale_plant(plant) for s in self.scalings]
+        sc0 = self.scalings[0]
+        #: ||K_LQR||_2 of the performance weights (original units): the scale of an automatic gain bound
+        self.lqr_gain_norm = (None if sc0.K0 is None else float(np.linalg.norm(sc0.unscale_gain(sc0.K0), 2)))
         # the scalings are diagonal, so they keep the sparsity pattern and the signature
         self.signature = mirror_signature(plant) if symmetry else None
         self.direct = bool(direct) and ("CLARABEL" in self.solvers or self.large)
@@ -218,10 +236,12 @@ class LmiSynthesizer:
         self.attempts: list[Attempt] = []
 
     # -- problem cache ---------------------------------------------------------------
-    def problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy"):
+    def problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy",
+                feasibility: bool = False):
         """(variables, problem) of the constraint ``groups`` and ``objective`` in the coordinates of
-        scaling ``k``, ``interface`` "direct" or "cvxpy"; built once, then re-used."""
-        key = (k, groups, objective, interface)
+        scaling ``k``, ``interface`` "direct" or "cvxpy"; built once, then re-used.  ``feasibility``
+        (direct only): the objective's level fixed by its bound, no objective (:mod:`.gainbound`)."""
+        key = (k, groups, objective, interface, feasibility)
         if key not in self._problems:
             goals = replace(self.goals, objective=objective)
             if interface == "direct":
@@ -229,7 +249,7 @@ class LmiSynthesizer:
                 use_h2 = objective == "h2" or "h2_bound" in groups
                 prob = DirectLmiProblem(self.scaled[k], goals, groups, self.eps, self.signature,
                                         hinf_form(use_hinf, use_h2), settings=self.clarabel_settings,
-                                        scs_settings=self.scs_settings)
+                                        scs_settings=self.scs_settings, feasibility=feasibility)
                 self._problems[key] = (prob.variables, prob)
             else:
                 import cvxpy as cp
@@ -258,14 +278,14 @@ class LmiSynthesizer:
         return {"hinf_bound": g.hinf_bound, "h2_bound": g.h2_bound, "rmax": g.rmax_rad_s}
 
     def run(self, groups: tuple[str, ...], objective: str | None = None, values: dict | None = None,
-            k: int = 0, solver: str | None = None, interface: str | None = None):
+            k: int = 0, solver: str | None = None, interface: str | None = None, feasibility: bool = False):
         """Solve one subproblem; returns (status, variables).  ``interface`` 'direct' (Clarabel
         on conic data built once, the default for Clarabel) or 'cvxpy'."""
         objective = objective or self.goals.objective
         solver = solver or self.solvers[0]
         if interface is None:
             interface = "direct" if (self._direct_for(solver)) else "cvxpy"
-        v, prob = self.problem(k, groups, objective, interface)
+        v, prob = self.problem(k, groups, objective, interface, feasibility)
         self._set(v, k, {**self._values(), **(values or {})})
         t0 = time.perf_counter()
         if self.large and solver == "SCS" and interface == "cvxpy":
@@ -298,6 +318,88 @@ class LmiSynthesizer:
 
     # -- main entry ------------------------------------------------------------------
     def solve(self) -> LmiResult:
+        """The certified design: the LMIs minimising the objective; for a multiobjective design whose
+        infimum is approached by high gain (the solver's X numerically singular), the well-posed
+        fixed-level search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound)."""
+        return self._solve_bounded()
+
+    def _solve_bounded(self) -> LmiResult:
+        base = self.goals
+        if base.single_objective:
+            return self._solve_lmi()
+        first = None
+        try:
+            res = self._solve_lmi(watch_high_gain=True)
+            if base.max_gain is not None:
+                res.gain_bound = GainBound(float(base.max_gain), GainBoundOrigin.SPEC, self.lqr_gain_norm)
+            return res
+        except _HighGain as hg:
+            first = hg.level
+        except (NumericalError, NotCertifiedError):
+            if base.max_gain is None:   # minimised without a bound: today's outcome stands
+                raise
+        kmax, origin = base.max_gain, GainBoundOrigin.SPEC
+        if kmax is None:
+            kmax, origin = automatic_bound(self.lqr_gain_norm), GainBoundOrigin.AUTOMATIC
+        res = None if kmax is None else self._level_search(float(kmax), origin, first)
+        return res if res is not None else self._solve_lmi()   # today's path, with its own diagnosis
+
+    def _level_search(self, kmax: float, origin: GainBoundOrigin, first: float | None) -> LmiResult | None:
+        """Bisection on the objective's level with fixed-level feasibility problems (central
+        solutions, :mod:`.gainbound`), accepting a level when its solution re-verifies in float64,
+        passes the independent closed-loop check and has ||K||_2 <= ``kmax``.  None if no level did."""
+        t0 = time.perf_counter()
+        obj = self.goals.objective
+        key = "hinf_bound" if obj == "hinf" else "h2_bound"
+        groups = tuple(dict.fromkeys(self.goals.groups() + (key,)))
+        user = getattr(self.goals, key)
+        solver = self.solvers[0]
+        sc = self.scalings[0]
+        base = self.goals
+        self.goals = replace(base, max_gain=kmax)
+        lo, hi, best, n_solves, end = 0.0, None, None, 0, LevelEnd.BRACKET
+        gain_limited = False
+        level = (first if first and np.isfinite(first) else (sc.g_inf if obj == "hinf" else sc.g_2)) * 1.5
+        if user is not None:
+            level = min(level, user)
+        try:
+            while n_solves < MAX_LEVEL_SOLVES:
+                n_solves += 1
+                status, v = self.run(groups, obj, {key: level}, 0, solver, "direct", feasibility=True)
+                ok = False
+                if self._candidate(status):
+                    res = self._decode_and_check(v, 0, groups, solver, status)
+                    if isinstance(res, str):
+                        gain_limited = gain_limited or "max_gain" in res
+                    else:
+                        res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound,
+                                                              res.h2_bound, self.rmax_rtol,
+                                                              None if self.signature is None else self.signature.x)
+                        ok = res.certificate.ok
+                        if ok:
+                            best, hi = res, min(level, res.objective_value)
+                if not ok:
+                    lo = level
+                    if hi is None and user is not None:
+                        break
+                if hi is not None and hi - lo <= LEVEL_RTOL * hi:
+                    break
+                level = 0.5 * (lo + hi) if hi is not None else level * 2.0
+        finally:
+            self.goals = base
+        if best is None:
+            return None
+        if gain_limited:
+            end = LevelEnd.GAIN_LIMITED
+        best.goals = base
+        best.attempts = list(self.attempts)
+        best.synthesis_s = time.perf_counter() - t0
+        best.gain_bound = GainBound(kmax, origin, self.lqr_gain_norm, end, lo, first, n_solves)
+        return best
+
+    def _solve_lmi(self, watch_high_gain: bool = False) -> LmiResult:
+        """The LMI attempts of the plan; ``watch_high_gain``: stop (:class:`_HighGain`) as soon as a
+        solver's X is numerically singular (the infimum approached by high gain)."""
         t0 = time.perf_counter()
         groups = self.goals.groups()
         geo = region_intersection(self.goals.region)
@@ -328,6 +430,9 @@ class LmiSynthesizer:
                     raise _infeasible(self.diagnose(proof=proof))
             status, v = self.run(groups, k=k, solver=solver, interface=iface)
             where = f"{solver}{' direct' if iface == 'direct' else ''} ({self.scalings[k].method})"
+            if watch_high_gain and status not in INFEASIBLE and high_gain(v.X.value) and iface == "direct":
+                raise _HighGain(None if hinf_level(v) is None or self.goals.objective != "hinf"
+                                else hinf_level(v) * self.scalings[k].g_inf)
             if status in INFEASIBLE:
                 diag = self.diagnose(k, solver)
                 raise _infeasible(diag)
@@ -497,6 +602,10 @@ class LmiSynthesizer:
             # symmetry exactly (the solve above already gives exact zeros; this only makes it explicit)
             Ks = np.where(np.outer(self.signature.u, self.signature.x) > 0, Ks, 0.0)
         K = sc.unscale_gain(Ks)
+        if self.goals.max_gain is not None:
+            kn = float(np.linalg.norm(K, 2))
+            if not kn <= self.goals.max_gain:
+                return f"||K||_2 = {kn:.6g} exceeds the gain bound design.max_gain = {self.goals.max_gain:.6g}"
         hinf_b = None if chk["hinf_level"] is None else chk["hinf_level"] * sc.g_inf
         h2_b = None if chk["h2_level_sq"] is None else float(np.sqrt(chk["h2_level_sq"])) * sc.g_2
         for name, grp, bound, b in (("H-inf", "hinf_bound", self.goals.hinf_bound, hinf_b),
@@ -761,6 +870,15 @@ class LmiSynthesizer:
             if out:
                 inside.append(f"{complex(lam):.4g} (outside {', '.join(out)})")
         return ("; uncontrollable open-loop poles that no feedback moves: " + ", ".join(inside)) if inside else ""
+
+
+class _HighGain(Exception):
+    """Internal: the unbounded problem's infimum is approached by high gain (:func:`.gainbound.high_gain`);
+    ``level``: the solver's (inaccurate, uncertified) minimum level, original units."""
+
+    def __init__(self, level: float | None):
+        super().__init__("high gain")
+        self.level = level
 
 
 def _infeasible(diag: dict) -> InfeasibleError:

@@ -23,3 +23,4 @@ design:
     - {type: vertical-strip, min_decay_rate_rad_s: 0.0, max_decay_rate_rad_s: 20.0}
     - {type: horizontal-strip, max_frequency_rad_s: 15.0}
   rmax_rad_s: 0.5
+  max_gain: 1.0e6
