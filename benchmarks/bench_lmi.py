@@ -34,6 +34,7 @@ prints "time limit"); a size that does not finish is reported as such, not hidde
 numbers only (no timed assertions).  Usage:
     .venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [--row-limit S] [n ...]
     (default 9 11 20 40 80, time limit 300 s, row limit 900 s)
+    .venv/bin/python benchmarks/bench_lmi.py --regions   (issue 14 item 1: today vs well-posed)
 """
 
 from __future__ import annotations
@@ -149,6 +150,52 @@ def cybership(reps: int = 3) -> None:
           f"certified r_max {r.certificate.rmax.rmax_deg_s:.1f} deg/s")
 
 
+def _unstable_plant(n: int, seed: int):
+    """The plants of tests/test_lmi_gainbound.py (random unstable, cross terms, D_zu full rank)."""
+    import numpy as np
+
+    from dpdesign.control.lmi.plant import LtiPlant
+
+    rng = np.random.default_rng(seed)
+    m, p = max(1, n // 3), max(1, n // 4)
+    A = rng.standard_normal((n, n)) / np.sqrt(n) + 0.3 * np.eye(n)
+    B = rng.standard_normal((n, m))
+    E = rng.standard_normal((n, p))
+    C = np.vstack([rng.standard_normal((2, n)), np.zeros((m, n))])
+    D = np.vstack([0.3 * rng.standard_normal((2, m)), np.eye(m)])
+    return LtiPlant(A, E, B, C, D, np.zeros((C.shape[0], p)))
+
+
+def region_rows(cases) -> None:
+    """H-inf with sector 0.5 + half-plane 0.5 (issue 14, item 1): today's path (``well_posed=False``,
+    the level minimised) against the well-posed one, same run; outcome, time, bound, ||K||_2."""
+    import numpy as np
+
+    from dpdesign.control.lmi.regions import half_plane, min_damping
+
+    goals = DesignGoals("hinf", region=(min_damping(0.5), half_plane(0.5)))
+    print("\nH-inf + sector 0.5 + half-plane 0.5 on random unstable plants: today (level minimised) vs well-posed "
+          "(fixed-level bisection under ||K||_2 <= max_gain), same run")
+    print(f"{'n':>4} {'seed':>4} {'today':>22} {'t today':>8} {'new':>10} {'t new':>7} {'ratio':>6} "
+          f"{'bound':>10} {'achieved':>10} {'||K||_2':>10} {'max_gain':>10}  end")
+    for n, seed in cases:
+        p = _unstable_plant(n, seed)
+        t0 = time.perf_counter()
+        try:
+            old = LmiSynthesizer(p, goals, well_posed=False).solve()
+            today = f"certified {old.hinf_bound:.4g}"
+        except DpdesignError as exc:
+            today = f"exit {exc.exit_code} ({type(exc).__name__})"
+        t_old = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        r = LmiSynthesizer(p, goals).solve()
+        t_new = time.perf_counter() - t0
+        gb = r.gain_bound
+        print(f"{n:>4} {seed:>4} {today:>22} {t_old:>8.2f} {'certified':>10} {t_new:>7.2f} {t_old / t_new:>6.2f} "
+              f"{r.hinf_bound:>10.5g} {r.certificate.hinf_achieved:>10.5g} {np.linalg.norm(r.K, 2):>10.4g} "
+              f"{(gb.value if gb else float('nan')):>10.4g}  {gb.end if gb else 'unbounded'}", flush=True)
+
+
 def main(argv: list[str]) -> None:
     time_limit, row_limit = 300.0, 900.0
     if "--time-limit" in argv:
@@ -159,6 +206,10 @@ def main(argv: list[str]) -> None:
         i = argv.index("--row-limit")
         row_limit = float(argv[i + 1])
         argv = argv[:i] + argv[i + 2:]
+    if "--regions" in argv:
+        argv.remove("--regions")
+        region_rows([(6, 0), (6, 1), (8, 0), (8, 1), (10, 0), (10, 1), (16, 0), (16, 1)])
+        return
     sizes = [int(a) for a in argv] or [9, 11, 20, 40, 80]
     cybership()
     print(f"\nLMI synthesis time vs state dimension (s per call; H-inf minimised under a bound; solver time "

@@ -196,8 +196,11 @@ class LmiSynthesizer:
                  clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
                  large_problem: bool | None = None, large_problem_solver: str = "SCS",
                  large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None,
-                 scaling_advice: str = LTI_SCALING_ADVICE):
+                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True):
         t_setup = time.perf_counter()
+        #: detect an infimum approached by high gain and solve the bounded version (:mod:`.gainbound`);
+        #: False: the objective minimised as given (the baseline of benchmarks/bench_lmi.py)
+        self.well_posed = bool(well_posed)
         #: the first advice after numerical trouble: how to rescale this kind of plant's spec
         self.scaling_advice = scaling_advice
         if goals.rmax_rad_s is not None and plant.S_T is None:
@@ -325,7 +328,7 @@ class LmiSynthesizer:
 
     def _solve_bounded(self) -> LmiResult:
         base = self.goals
-        if base.single_objective:
+        if base.single_objective or not self.well_posed:
             return self._solve_lmi()
         first = None
         try:
