@@ -23,6 +23,6 @@ simulations:
 reports:
   - output: reports/cybership2
     # the designs in reading order (simplest first); `designs: all` takes every design above
-    designs: [cs2-pid, cs2-afb-low, cs2-afb-high, cs2-backstepping, cs2-lmi-hinf-rmax, sv-lmi-hinf-rmax,
+    designs: [cs2-pid, cs2-afb-low, cs2-afb-high, cs2-backstepping, cs2-lmi-hinf-rmax, cs2-lmi-robust, sv-lmi-hinf-rmax,
               cs2-position, cs2-imu, cs2-imu-dp]
     simulations: [cs2-head-seas, cs2-sway-step]

@@ -167,3 +167,35 @@ def test_supply_vessel_between_ballast_and_loaded():
     assert rb["rmax"]["deg_s"] >= 10 * doc["vessel"]["yaw_rate_limit_deg_s"]
     assert rb["grid_check"]["ok"] and all(c["ok"] for c in rb["rmax"]["certificate"]["checks"])
     assert ROOT.is_dir()
+
+
+def test_robust_lmi_design_holds_over_the_set(tmp_path):
+    """design.robust: true (specs/controllers/cs2-lmi-robust.yaml): one K with a common X at the
+    nominal model and the 8 vertices.  The certified level bounds the Hamiltonian H-inf norm of the
+    weighted channel at every vertex AND at random loadings inside the box (quadratic performance),
+    every vertex's closed loop is certified independently, and one P proves r_max >= 600 deg/s (ten
+    times the physical limit) over the whole set."""
+    from dpdesign.certify.norms import hinf_hamiltonian
+    from dpdesign.control.lmi.plant import dp_plant
+    from dpdesign.files.specs import read_spec
+
+    res = run(app, ["-q", "synth", str(SPECS / "controllers" / "cs2-lmi-robust.yaml"), "-o", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    doc = yaml.safe_load((tmp_path / "cs2-lmi-robust.gains.yaml").read_text())
+    rs = doc["lmi"]["robust_synthesis"]
+    assert rs["ok"] and len(rs["vertices"]) == 9 and rs["vertices"][0] == "nominal"
+    assert all(c["ok"] for c in rs["vertex_certificates"])
+    assert rs["robust_rmax_deg_s"] >= 600.0 and doc["robust"]["rmax"]["deg_s"] >= 600.0
+    bound = rs["hinf_bound"]
+    assert rs["worst_hinf_achieved"] <= bound
+    spec = read_spec(SPECS / "controllers" / "cs2-lmi-robust.yaml")
+    g = load_gain_file(tmp_path / "cs2-lmi-robust.gains.yaml")
+    import numpy as _np
+
+    K = _np.hstack([g.Ki, g.Kp, g.Kd, g.Ka])
+    ls = spec.vessel.loading
+    rng = np.random.default_rng(11)
+    for _ in range(4):
+        M, D = scaled_model(ls.M0, ls.D0, rng.uniform(0.75, 1.25), rng.uniform(0.75, 1.25), rng.uniform(0.5, 1.5))
+        cl = dp_plant(M, D, spec.filter, spec.vessel.G, spec.disturbances, spec.hinf_weights, None).plant.closed_loop(K)
+        assert hinf_hamiltonian(cl["A"], cl["B"], cl["C"], cl["D"]).value <= bound

@@ -56,7 +56,7 @@ from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, p
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
-_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain"]
+_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust"]
 
 
 def _region_piece(node: Node):
@@ -186,6 +186,9 @@ def parse_lti_plant_spec(loaded: Loaded) -> LtiPlantSpec:
     plant = load_lti_plant(root)
     design = root["design"]
     goals = parse_design(design, plant.S_T is not None)
+    if design.has("robust") and design["robust"].boolean():
+        raise design["robust"].fail("robust: false for a kind: lti-plant spec (a robust design is over a vessel's "
+                                    "loading set: method: lmi with a vessel spec that has a loading section)")
     if goals.uses_h2 and plant.C_2 is None and np.any(plant.D_zw != 0):
         raise design.fail("a separate H2 output (C_2, D_2u): the H2 norm with the feed-through D_zw != 0 is "
                           "infinite", "an H2 objective or bound with D_zw != 0 and no C_2")
@@ -222,6 +225,14 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     goals = parse_design(root["design"], True)
     if goals.uses_hinf and hinf_w is None:
         raise perf.fail("a 'hinf' output mapping for an H-inf objective or bound", "none", key="performance.hinf")
+    robust = root["design"]["robust"].boolean() if root["design"].has("robust") else False
+    if robust and vessel.loading is None:
+        raise root["design"]["robust"].fail("a vessel spec with a loading section (conditions or ranges) for "
+                                            "robust: true", f"{vessel.source} without loading")
+    if robust and goals.objective != "hinf":
+        raise root["design"]["objective"].fail("objective: hinf for a robust design over the loading set",
+                                               f"objective: {goals.objective}")
     return DpLmiSpec(name=name, description=description_of(root),
                      vessel=vessel, filter=filt, disturbances=dist, hinf_weights=hinf_w, h2_weights=h2_w,
-                     goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256, warnings=warns)
+                     goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256, warnings=warns,
+                     robust=robust)

@@ -177,7 +177,10 @@ def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
 
 def _dp_lmi(spec: DpLmiSpec) -> LmiSynthResult:
     d = design_dp_lmi(spec)
-    return LmiSynthResult(spec.name, spec.path, "dp", d.result, dp_lmi_document(d), d.design, d.analysis, d.dp,
+    doc = dp_lmi_document(d)
+    if d.robust is not None:
+        doc["lmi"]["robust_synthesis"] = plain(d.robust.as_dict())
+    return LmiSynthResult(spec.name, spec.path, "dp", d.result, doc, d.design, d.analysis, d.dp,
                           warnings=spec.warnings)
 
 

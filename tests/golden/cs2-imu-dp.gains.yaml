@@ -91,6 +91,8 @@ tuning:
     omega_b_rad_s: 0.5
     k_v: 2.706521739130435
     k_b: 2.1950000000000003
+method: pole placement 4.4.3, free gains by the critical-lf rule
+free_gain_synthesis: null
 gains:
   K11:
   - [25.115986067899204, 0.0, 0.0]

@@ -91,6 +91,8 @@ tuning:
     omega_b_rad_s: 0.09057971014492755
     k_v: 0.008204683889939002
     k_b: 0.20833333333333337
+method: pole placement 4.4.3, free gains by the critical-lf rule
+free_gain_synthesis: null
 gains:
   K11:
   - [16.738405658326418, 0.0, 0.0]

@@ -227,6 +227,8 @@ lmi:
   bounds:
     hinf: 0.055933565307481864
     h2: null
+  gain_norm: 345.7196490544989
+  gain_bound: null
   rmax_design_rad_s: 10.498155450745893
   certificate:
     lmi_float64_checks:

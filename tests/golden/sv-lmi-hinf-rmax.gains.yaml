@@ -227,6 +227,8 @@ lmi:
   bounds:
     hinf: 0.23605272382581416
     h2: null
+  gain_norm: 7446038192.543262
+  gain_bound: null
   rmax_design_rad_s: 0.5249077725372945
   certificate:
     lmi_float64_checks:

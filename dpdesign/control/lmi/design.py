@@ -19,6 +19,7 @@ from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
+from dpdesign.control.lmi.robust_synthesis import RobustLmiResult, robust_lmi_synthesis
 from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesizer
 from dpdesign.core.errors import NotCertifiedError, SpecError
 from dpdesign.core.spec import TypedSpec
@@ -49,6 +50,8 @@ class DpLmiSpec(TypedSpec):
     h2_weights: dict[str, float] | None
     goals: DesignGoals
     analysis: AnalysisSettings
+    #: design one K for every vertex of the vessel's loading set (:mod:`.robust_synthesis`)
+    robust: bool = False
 
 
 @dataclass
@@ -70,6 +73,8 @@ class DpLmiDesign:
     design: Design
     analysis: Analysis
     norm_notes: list[str] = field(default_factory=list)
+    #: the robust synthesis over the loading set (``design.robust: true``), or None
+    robust: "RobustLmiResult | None" = None
 
 
 #: advice on the scaling of a DP spec after numerical trouble (the spec's own keys)
@@ -103,7 +108,16 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
     vessel, filt, an = spec.vessel, spec.filter, spec.analysis
     hinf_w, h2_w = spec.hinf_weights, spec.h2_weights
     dp = dp_plant(vessel.M, vessel.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w, h2_w if hinf_w else None)
-    r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
+    rob = None
+    if spec.robust:
+        # one K for the nominal plant and every vertex of the loading set (same filter and weights)
+        verts = vessel.loading.vertices
+        plants = [dp_plant(v.M, v.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w, h2_w if hinf_w else None).plant
+                  for v in verts]
+        rob = robust_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals, an.rmax_rtol)
+        r = rob.result
+    else:
+        r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
     gains = dp.split_gain(r.K)
     cl = closed_loop(vessel.M, vessel.D, gains["Ki"], gains["Kp"], gains["Kd"], gains["Ka"], filt, vessel.G)
     rm = r.certificate.rmax if (r.certificate is not None and r.certificate.rmax is not None) else \
@@ -122,4 +136,4 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
                     Ka=gains["Ka"], filter=filt, tuning=None, closed_loop=cl, channels=an.channels,
                     rmax_rtol=an.rmax_rtol, description=spec.description, spec_path=spec.path,
                     spec_sha256=spec.sha256, M_a=None)
-    return DpLmiDesign(spec, r, dp, design, Analysis(cl.poles, rm, norms), norm_notes)
+    return DpLmiDesign(spec, r, dp, design, Analysis(cl.poles, rm, norms), norm_notes, rob)
