@@ -57,11 +57,14 @@ def test_conflicting_objectives_reported_as_a_combination():
 
 def test_solver_error_is_numerical_not_infeasible(monkeypatch):
     monkeypatch.setattr(synthesis, "solve", lambda prob, solver: SolveOutcome(solver, "solver_error", None, "boom"))
+    # the LMI path (a pure objective is answered by its Riccati optimum first, which needs no conic solver)
     with pytest.raises(NumericalError) as ei:
-        LmiSynthesizer(generic_plants()["random4"], DesignGoals("h2")).solve()
+        LmiSynthesizer(generic_plants()["random4"], DesignGoals("h2"), riccati=False).solve()
     assert ei.value.exit_code == 3
     assert "numerical trouble" in ei.value.message and "not a proof of infeasibility" in ei.value.message
     assert not isinstance(ei.value, InfeasibleError)
+    res = LmiSynthesizer(generic_plants()["random4"], DesignGoals("h2")).solve()
+    assert res.solver == "riccati" and res.certificate.ok
 
 
 def test_inaccurate_status_is_never_success(monkeypatch):
@@ -73,7 +76,7 @@ def test_inaccurate_status_is_never_success(monkeypatch):
 
     monkeypatch.setattr(synthesis, "solve", inaccurate)
     with pytest.raises(NumericalError) as ei:
-        LmiSynthesizer(generic_plants()["random4"], DesignGoals("hinf")).solve()
+        LmiSynthesizer(generic_plants()["random4"], DesignGoals("hinf"), riccati=False).solve()
     assert "optimal_inaccurate" in ei.value.message
 
 

@@ -58,3 +58,29 @@ def test_tightness(name, obj):
     r = LmiSynthesizer(p, DesignGoals(obj, **{f"{obj}_bound": 1.001 * ref})).solve()
     assert abs(r.objective_value - ref) <= 1e-3 * ref        # the minimised norm reaches the optimum
     assert abs(_achieved(p, r.K, obj) - ref) <= 1e-3 * ref
+
+
+def test_pure_objectives_are_the_riccati_optimum_certified():
+    """A pure H-inf or H2 objective is answered by the Riccati design (dpdesign/control/lmi/riccati.py)
+    and equals the independent Riccati optimum of tests/lmi_reference.py to 1e-4 (H-inf, at the
+    default suboptimality 1e-5) and 1e-7 (H2), with every LMI re-checked in float64 and the closed
+    loop certified independently; a multiobjective design reports it as its lower bound."""
+    from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
+
+    from dpdesign.control.lmi.objectives import DesignGoals
+    from dpdesign.control.lmi.regions import half_plane
+    from dpdesign.control.lmi.synthesis import LmiSynthesizer
+
+    for name, p in generic_plants().items():
+        r2 = LmiSynthesizer(p, DesignGoals("h2")).solve()
+        assert r2.solver == "riccati" and r2.certificate.ok, name
+        assert r2.h2_bound == pytest.approx(h2_riccati_optimum(p.A, p.B_u, p.B_w, p.h2_C, p.h2_D), rel=1e-7), name
+        ri = LmiSynthesizer(p, DesignGoals("hinf")).solve()
+        opt = hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
+        assert ri.certificate.ok and opt <= ri.hinf_bound <= opt * (1 + 1e-4), name
+        assert ri.certificate.hinf_achieved <= ri.hinf_bound
+    p = generic_plants()["unstable6"]
+    multi = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.5),))).solve()
+    assert multi.single_objective_optimum == pytest.approx(hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu),
+                                                           rel=1e-6)
+    assert multi.hinf_bound >= multi.single_objective_optimum

@@ -199,6 +199,7 @@ def lmi_section(r: LmiResult) -> dict:
         "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound},
         "gain_norm": r.gain_norm,
         "gain_bound": None if r.gain_bound is None else r.gain_bound.as_dict(),
+        "single_objective_optimum": r.single_objective_optimum,
         "rmax_design_rad_s": r.rmax_design_rad_s,
         "certificate": {
             "lmi_float64_checks": r.lmi_margins(),

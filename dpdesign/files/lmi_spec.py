@@ -56,7 +56,7 @@ from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, p
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
-_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust"]
+_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust", "suboptimality"]
 
 
 def _region_piece(node: Node):
@@ -135,7 +135,8 @@ def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
         raise node[key].fail("a plant with a rotation structure 'S_T' for a prescribed r_max (5.41)",
                              "no S_T in the plant")
     max_gain = node["max_gain"].number(positive=True, units="||K||_2, original units") if node.has("max_gain") else None
-    return DesignGoals(objective, hb, hb2, region, rmax, max_gain)
+    subopt = node["suboptimality"].number(minimum=1e-9, maximum=0.5) if node.has("suboptimality") else None
+    return DesignGoals(objective, hb, hb2, region, rmax, max_gain, subopt)
 
 
 def _weights(node: Node, names: list[str], what: str) -> dict[str, float]:

@@ -213,7 +213,6 @@ def _gain_step(A0: np.ndarray, Gs: list[np.ndarray], S: np.ndarray, P: np.ndarra
         c = n / np.trace(Ps)
         Ps = c * Ps
         g = cp.Variable(len(Gs))          # f = f_hi * g, g in [f_lo / f_hi, 1]: variables of order one
-        f = cp.multiply(f_hi, g)
         v = cp.Variable()
 
         def lyap(M):

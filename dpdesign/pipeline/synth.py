@@ -105,6 +105,11 @@ class LmiSynthResult:
         if rm is not None:
             parts.append(f"r_max = {rm.rmax_deg_s:.1f} deg/s certified")
         parts.append(f"||K||_2 = {r.gain_norm:.4g}")
+        opt, val = r.single_objective_optimum, r.objective_value
+        if r.solver == "riccati":
+            parts.append("Riccati optimum (certified)")
+        elif opt is not None and val is not None and opt > 0:
+            parts.append(f"within {100 * (val / opt - 1):.3g} % of the single-objective optimum {opt:.6g}")
         if r.gain_bound is not None:
             parts.append(r.gain_bound.message)
         return ", ".join(parts)

@@ -61,6 +61,9 @@ class DesignGoals:
     #: accept only designs with ||K||_2 <= max_gain (original units; :mod:`.gainbound`); None:
     #: automatic, and only when the unbounded problem's infimum is approached by high gain
     max_gain: float | None = None
+    #: accepted relative suboptimality of a pure H-inf objective's Riccati design (:mod:`.riccati`;
+    #: None: its default); near the optimum the gain grows without bound
+    suboptimality: float | None = None
 
     def __post_init__(self):
         if self.objective not in OBJECTIVES:

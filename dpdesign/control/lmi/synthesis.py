@@ -50,6 +50,7 @@ from dpdesign.control.lmi.objectives import (
     hinf_form,
     hinf_level,
 )
+from dpdesign.control.lmi import riccati
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import describe_piece, real_section, region_intersection
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
@@ -144,6 +145,9 @@ class LmiResult:
     note: str = CONSERVATISM_NOTE
     #: the gain bound imposed (spec or automatic, :mod:`.gainbound`), None when the problem was solved unbounded
     gain_bound: GainBound | None = None
+    #: the optimum of the objective alone (Riccati, :mod:`.riccati`): the answer of a pure objective,
+    #: a lower bound of a multiobjective level; None where the Riccati route does not apply
+    single_objective_optimum: float | None = None
     @property
     def gain_norm(self) -> float:
         """||K||_2 in original units, the size of the gain (float64 SVD)."""
@@ -196,11 +200,14 @@ class LmiSynthesizer:
                  clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
                  large_problem: bool | None = None, large_problem_solver: str = "SCS",
                  large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None,
-                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True):
+                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True, riccati: bool = True):
         t_setup = time.perf_counter()
         #: detect an infimum approached by high gain and solve the bounded version (:mod:`.gainbound`);
         #: False: the objective minimised as given (the baseline of benchmarks/bench_lmi.py)
         self.well_posed = bool(well_posed)
+        #: the Riccati optimum for a pure objective, and as the lower bound of a multiobjective one
+        #: (False: the LMIs only, the baseline of benchmarks/bench_lmi.py)
+        self.riccati = bool(riccati)
         #: the first advice after numerical trouble: how to rescale this kind of plant's spec
         self.scaling_advice = scaling_advice
         if goals.rmax_rad_s is not None and plant.S_T is None:
@@ -321,10 +328,90 @@ class LmiSynthesizer:
 
     # -- main entry ------------------------------------------------------------------
     def solve(self) -> LmiResult:
-        """The certified design: the LMIs minimising the objective; for a multiobjective design whose
-        infimum is approached by high gain (the solver's X numerically singular), the well-posed
-        fixed-level search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound)."""
-        return self._solve_bounded()
+        """The certified design: for a pure H-inf or H2 objective the Riccati optimum first
+        (:mod:`.riccati`, certified with the same float64 re-checks; the LMIs if it does not apply);
+        otherwise the LMIs minimising the objective, and for a multiobjective design whose infimum is
+        approached by high gain (the solver's X numerically singular), the well-posed fixed-level
+        search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound).  A
+        multiobjective result carries the single-objective optimum as the lower bound of its level."""
+        if self.goals.single_objective and self.riccati:
+            res = self._solve_riccati()
+            if res is not None:
+                return res
+        res = self._solve_bounded()
+        if not self.goals.single_objective and self.riccati:
+            res.single_objective_optimum = self.single_objective_optimum()
+        return res
+
+    def _riccati_design(self, reg: float = riccati.REG):
+        ps = self.scaled[0]
+        if self.goals.objective == "hinf":
+            return riccati.hinf_riccati(ps, self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY, reg=reg)
+        return riccati.h2_riccati(ps)
+
+    def single_objective_optimum(self) -> float | None:
+        """The optimum of the objective alone (no bound, region or r_max), from the Riccati
+        equations (original units), or None where they do not apply: a lower bound of any level
+        the multiobjective design can certify."""
+        try:
+            d = self._riccati_design()
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        if d is None:
+            return None
+        sc = self.scalings[0]
+        return float(d.optimum * (sc.g_inf if self.goals.objective == "hinf" else sc.g_2))
+
+    def _solve_riccati(self) -> LmiResult | None:
+        """The Riccati design as an LmiResult after the float64 re-check of its LMIs and the
+        independent closed-loop certificate, or None (the LMI path then runs)."""
+        t0 = time.perf_counter()
+        ps, sc, hinf = self.scaled[0], self.scalings[0], self.goals.objective == "hinf"
+        d = chk = None
+        sub = self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY
+        for reg in (riccati.REGS if hinf else (0.0,)):
+            try:
+                d = self._riccati_design(reg)
+            except (np.linalg.LinAlgError, ValueError):
+                d = None
+            if d is None:
+                return None
+            if not hinf:
+                chk = check_lmis(ps, self.goals, (), d.X, d.Y, None, d.Z, None)
+                cands = [chk]
+            else:
+                # (5.31) itself at X = g P^-1, Y = -K X; where P is too ill-conditioned for that, the
+                # bounded-real inequality in P (the analysis Riccati solution with a margin at a level
+                # a little above, else the design's P)
+                cands = [check_lmis(ps, self.goals, (), d.X, d.Y, d.level, None, None)]
+                g_a = d.level * (1.0 + sub)
+                Pa = riccati.analysis_P(ps, d.K, g_a)
+                for P_, g_ in ((Pa, g_a), (d.P, d.level)):
+                    if P_ is not None:
+                        level, checks = riccati.hinf_certificate(ps, d.K, P_, g_)
+                        cands.append({"checks": checks, "hinf_level": level, "h2_level_sq": None})
+            chk = next((c for c in cands if all(x.ok for x in c["checks"].values())
+                        and not (hinf and not np.isfinite(c["hinf_level"]))), None)
+            if chk is not None:
+                break
+        else:
+            return None
+        hinf_b = None if chk["hinf_level"] is None else chk["hinf_level"] * sc.g_inf
+        h2_b = None if chk["h2_level_sq"] is None else float(np.sqrt(chk["h2_level_sq"])) * sc.g_2
+        K = sc.unscale_gain(d.K)
+        res = LmiResult(self.plant, self.goals, K, sc.unscale_X(d.X), (sc.S_u[:, None] * d.Y) / sc.T[None, :], hinf_b,
+                        h2_b, None, chk["checks"], None, "riccati", SolverStatus.OPTIMAL,
+                        "scipy " + riccati.sla_version(), sc)
+        res.single_objective_optimum = float(d.optimum * (sc.g_inf if hinf else sc.g_2))
+        res.synthesis_s = time.perf_counter() - t0
+        if self.independent:
+            t1 = time.perf_counter()
+            res.certificate = certify_closed_loop(self.plant, self.goals, K, hinf_b, h2_b, self.rmax_rtol,
+                                                  None if self.signature is None else self.signature.x)
+            res.certificate_s = time.perf_counter() - t1
+            if not res.certificate.ok:
+                return None
+        return res
 
     def _solve_bounded(self) -> LmiResult:
         base = self.goals

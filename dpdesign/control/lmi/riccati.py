@@ -1,0 +1,220 @@
+"""The closed-form optimum of a pure H-inf or H2 state-feedback objective (no bound, region or
+r_max): the Riccati solutions, certified like every LMI result.
+
+* **H2**: the LQR Riccati equation with the cross term N = C_z^T D_zu,
+  A^T P + P A - (P B_u + N) R^-1 (B_u^T P + N^T) + C_z^T C_z = 0, R = D_zu^T D_zu > 0,
+  K = R^-1 (B_u^T P + N^T); ||T_zw||_2^2 = trace(B_w^T P B_w).
+* **H-inf** (D_zw = 0): the game Riccati equation with B = [B_u, B_w], R_g = diag(R, -g^2 I),
+  S = [N, 0]: a stabilising solution P >= 0 exists exactly when g exceeds the optimum
+  (full-information state feedback); bisection on g (the "gamma-iteration") to a relative
+  width far below ``suboptimality``, then K at g* (1 + suboptimality): near the optimum the gain
+  grows without bound, so the accepted suboptimality is the user's choice (as with hinfsyn).
+
+The design is returned as LMI variables so that the synthesis re-checks it in float64 with the
+same inequalities as an LMI result (:func:`.objectives.check_lmis`): for H-inf, X = g P^-1 and
+Y = -K X satisfy the bounded-real matrix (5.31) at level g (its Schur complement is the Riccati
+inequality of P); for H2, X is the closed-loop Gramian with a small margin, Z its output
+covariance (5.33).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from dpdesign.control.lmi.plant import LtiPlant
+
+#: relative width of the final gamma bracket (far below any suboptimality a user asks for)
+GAMMA_RTOL = 1e-8
+#: accepted suboptimality of the H-inf level when the spec gives none
+DEFAULT_SUBOPTIMALITY = 1e-5
+
+
+@dataclass(frozen=True)
+class RiccatiDesign:
+    """K with its LMI variables (scaled coordinates of the plant given) and the levels."""
+
+    K: np.ndarray
+    X: np.ndarray
+    Y: np.ndarray
+    level: float            # the level at which X, Y are posed (H-inf: g; H2: nu)
+    optimum: float          # the optimum (H-inf: the bracket's lower end; H2: the ARE's nu)
+    Z: np.ndarray | None = None
+    P: np.ndarray | None = None     # H-inf: the game Riccati solution (the certificate's Lyapunov matrix)
+
+
+def _stable(A: np.ndarray) -> bool:
+    return bool(np.max(np.linalg.eigvals(A).real) < 0)
+
+
+def _weights(p: LtiPlant, C: np.ndarray, D: np.ndarray):
+    R = D.T @ D
+    if np.min(np.linalg.eigvalsh(0.5 * (R + R.T))) <= 1e-12 * max(1.0, float(np.max(np.abs(R)))):
+        return None       # singular control weighting: no Riccati solution (the LMI path handles it)
+    return R, C.T @ D, C.T @ C
+
+
+def h2_riccati(p: LtiPlant) -> RiccatiDesign | None:
+    """The H2-optimal state feedback of ``p`` (its H2 output), or None when the Riccati route
+    does not apply (singular D^T D, no stabilising solution)."""
+    C, D = p.h2_C, p.h2_D
+    w = _weights(p, C, D)
+    if w is None:
+        return None
+    R, N, Q = w
+    try:
+        P = sla.solve_continuous_are(p.A, p.B_u, Q, R, s=N)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    K = np.linalg.solve(R, p.B_u.T @ P + N.T)
+    Acl = p.A - p.B_u @ K
+    if not _stable(Acl):
+        return None
+    nu = float(np.sqrt(max(np.trace(p.B_w.T @ P @ p.B_w), 0.0)))
+    # LMI variables of (5.33) with a margin: A_cl X + X A_cl^T + B_w B_w^T = -eps I
+    eps = 1e-9 * max(1.0, float(np.max(np.abs(p.B_w @ p.B_w.T))))
+    X = sla.solve_continuous_lyapunov(Acl, -(p.B_w @ p.B_w.T + eps * np.eye(p.n)))
+    X = 0.5 * (X + X.T)
+    Y = -K @ X
+    CX = C @ X + D @ Y
+    Z = CX @ np.linalg.solve(X, CX.T)
+    Z = 0.5 * (Z + Z.T) + eps * np.eye(Z.shape[0])
+    return RiccatiDesign(K, X, Y, float(np.sqrt(np.trace(Z))), nu, Z)
+
+
+#: relative regularisation of C_z^T C_z in the game Riccati equation: P > 0 and a strict
+#: bounded-real inequality (margin REG ||Q|| on every direction) for the float64 re-check
+REG = 1e-9
+
+
+#: the regularisations tried in turn until the float64 re-check passes (a larger one gives a strict
+#: margin where states are weakly weighted, at a level a little above the optimum)
+REGS = (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
+
+
+def _game(p: LtiPlant, R, N, Q, g: float, reg: float = 0.0):
+    """The stabilising solution of the game Riccati equation at level g (with C_z^T C_z + reg ||.|| I)
+    and its K, or None."""
+    nw = p.B_w.shape[1]
+    if reg:
+        Q = Q + reg * max(float(np.max(np.abs(Q))), 1e-300) * np.eye(p.n)
+    B = np.hstack([p.B_u, p.B_w])
+    Rg = sla.block_diag(R, -g * g * np.eye(nw))
+    S = np.hstack([N, np.zeros((p.n, nw))])
+    try:
+        P = sla.solve_continuous_are(p.A, B, Q, Rg, s=S)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    P = 0.5 * (P + P.T)
+    if not np.all(np.isfinite(P)) or np.min(np.linalg.eigvalsh(P)) <= 0:
+        return None
+    K = np.linalg.solve(R, p.B_u.T @ P + N.T)
+    if not _stable(p.A - p.B_u @ K):
+        return None
+    return P, K
+
+
+def hinf_riccati(p: LtiPlant, suboptimality: float = DEFAULT_SUBOPTIMALITY,
+                 start: float | None = None, reg: float = REG) -> RiccatiDesign | None:
+    """The H-inf state feedback at (1 + ``suboptimality``) times the optimum, or None when the
+    Riccati route does not apply (D_zw != 0, singular D^T D, no feasible level found).  ``start``:
+    a level known to be feasible (e.g. an H2 design's H-inf norm), else found by doubling."""
+    if np.any(p.D_zw != 0):
+        return None
+    w = _weights(p, p.C_z, p.D_zu)
+    if w is None:
+        return None
+    R, N, Q = w
+    hi = start if start is not None else 1.0
+    for _ in range(80):
+        if _game(p, R, N, Q, hi) is not None:
+            break
+        hi *= 2.0
+    else:
+        return None
+    lo = 0.0
+    for _ in range(200):
+        if hi - lo <= GAMMA_RTOL * hi:
+            break
+        mid = 0.5 * (lo + hi) if lo > 0 else hi / 2.0
+        if _game(p, R, N, Q, mid) is not None:
+            hi = mid
+        else:
+            lo = mid
+    # the bracket is that of the plant itself (lo infeasible: a lower bound of every level); the design
+    # is posed with the regularised weights, at the first level above the bracket where it exists
+    g = hi * (1.0 + suboptimality)
+    sol = None
+    for _ in range(20):
+        sol = _game(p, R, N, Q, g, reg)
+        if sol is not None:
+            break
+        g *= 1.0 + max(suboptimality, reg)
+    if sol is None:
+        return None
+    P, K = sol
+    X = g * np.linalg.inv(P)
+    X = 0.5 * (X + X.T)
+    return RiccatiDesign(K, X, -K @ X, g, max(lo, hi / (1.0 + GAMMA_RTOL)), P=P)
+
+
+def analysis_P(p: LtiPlant, K: np.ndarray, g: float) -> np.ndarray | None:
+    """A Lyapunov matrix with a strict margin for the closed loop u = -K x at level g: the
+    stabilising solution of the bounded-real Riccati equation
+    A_cl^T P + P A_cl + C_cl^T C_cl + eps I + P B_w B_w^T P / g^2 = 0 for the largest eps (of a
+    descending ladder) for which it exists (g above the closed loop's norm: some eps > 0 works)."""
+    Acl = p.A - p.B_u @ K
+    Ccl = p.C_z - p.D_zu @ K
+    Q = Ccl.T @ Ccl
+    q = max(float(np.max(np.abs(Q))), 1e-300)
+    nw = p.B_w.shape[1]
+    for eps in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+        try:
+            P = sla.solve_continuous_are(Acl, p.B_w, Q + eps * q * np.eye(p.n), -g * g * np.eye(nw))
+        except (np.linalg.LinAlgError, ValueError):
+            continue
+        P = 0.5 * (P + P.T)
+        if np.all(np.isfinite(P)) and np.min(np.linalg.eigvalsh(P)) > 0 and \
+                _stable(Acl + p.B_w @ p.B_w.T @ P / (g * g)):
+            return P
+    return None
+
+
+def hinf_certificate(p: LtiPlant, K: np.ndarray, P: np.ndarray, g: float) -> tuple[float, dict]:
+    """The float64 re-check of the bounded-real inequality in the Lyapunov matrix P of the closed
+    loop u = -K x (the form equivalent to (5.31) with X = g P^-1, but without inverting a P whose
+    condition number can be 1e15 when some states are not weighted):
+    P > 0 and [[A_cl^T P + P A_cl + C_cl^T C_cl, P B_w], [B_w^T P, -g'^2 I]] < 0, at the smallest
+    g' = g (1 + delta) of the ladder where it holds.  Returns (g', checks)."""
+    from dpdesign.control.lmi.objectives import LADDER, _neg_check
+
+    Acl = p.A - p.B_u @ K
+    Ccl = p.C_z - p.D_zu @ K
+    L = Acl.T @ P + P @ Acl + Ccl.T @ Ccl
+    PB = P @ p.B_w
+    # checked after the congruence by T = diag(2^k) that gives P a unit diagonal: exact in float64,
+    # it preserves definiteness (Sylvester), and it brings the weakly weighted directions (where P is
+    # of the order of the regularisation) up to the scale of the rest
+    t = 2.0 ** np.round(-0.5 * np.log2(np.maximum(np.diag(P), 1e-300)))
+    P_t, L_t, PB_t = t[:, None] * P * t[None, :], t[:, None] * L * t[None, :], t[:, None] * PB
+    pos = _neg_check("P_positive", -P_t)
+    chk = None
+    for d in LADDER:
+        gc = g * (1.0 + d)
+        F = np.block([[L_t, PB_t], [PB_t.T, -gc * gc * np.eye(p.B_w.shape[1])]])
+        chk = _neg_check("hinf_brl_riccati", F)
+        if chk.ok:
+            return gc, {"P_positive": pos, "hinf_brl_riccati": chk}
+    return float("nan"), {"P_positive": pos, "hinf_brl_riccati": chk}
+
+
+def sla_version() -> str:
+    import scipy
+
+    return scipy.__version__
+
+
+__all__ = ["RiccatiDesign", "h2_riccati", "hinf_riccati", "hinf_certificate", "DEFAULT_SUBOPTIMALITY",
+           "sla_version"]
