@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dpdesign.modelling.waves import WaveComponents, phasor_chunks
+from dpdesign.modelling.waves import WF_DOF, WF_PHASE, WaveComponents, WaveResponse, phasor_chunks
 
 
 @dataclass(frozen=True)
@@ -74,6 +74,82 @@ def drift_force_direct(comp: WaveComponents, H: DriftCoefficient, t: float) -> n
 def mean_drift_force(comp: WaveComponents, H: DriftCoefficient) -> np.ndarray:
     """Mean of (2.82): sum_k a_k^2 H_W(w_k) (3,)."""
     return (comp.amplitude ** 2) @ H(comp.omega)
+
+
+class SeaBatch:
+    """Elevation, WF motion (:func:`dpdesign.modelling.waves.wave_motion`) and Newman's drift
+    force ((2.82), :func:`drift_force`) of B wave-component sets at once, window by window (the
+    simulator's environment; a single run is the case B = 1, so that a run and the same run in a
+    batch see the same numbers).
+
+    The components must have increasing frequencies (as :func:`~dpdesign.modelling.waves.wave_components`
+    draws them, one per bin), the order the drift sum needs.  Sets with fewer components (or
+    calm water) are padded with components of zero amplitude, which add exactly zero.  As in
+    :func:`~dpdesign.modelling.waves.phasor_chunks`, the phasors of a chunk of :attr:`SUB` steps (for :attr:`GROUP` sets at a time)
+    are E(tau) exp(j (w t_0 + phi)) with E(tau) = exp(j w tau) computed once; the motion is the
+    two matrix products of :func:`~dpdesign.modelling.waves.wave_motion` (its 16 columns:
+    zeta, then position, velocity, acceleration of the 5 WF DOFs).
+    """
+
+    SUB = 32
+    GROUP = 8
+
+    def __init__(self, comps: list[WaveComponents], responses: list[WaveResponse], betas: list[float],
+                 drifts: list["DriftCoefficient | None"], h: float):
+        B = len(comps)
+        N = max(1, max(c.omega.size for c in comps))
+        self.W, self.PH, self.A = np.zeros((B, N)), np.zeros((B, N)), np.zeros((B, N))
+        # the cos and sin coefficients interleaved as the real and imaginary parts of a complex
+        # array viewed as floats: [Re Z_0, Im Z_0, Re Z_1, ...] @ K = Re Z @ Kc + Im Z @ Ks
+        K = np.zeros((B, 2 * N, 16))
+        H = np.zeros((B, 2 * N, 3))
+        for b, (comp, resp, beta, drift) in enumerate(zip(comps, responses, betas, drifts)):
+            nb = comp.omega.size
+            if nb == 0:
+                continue
+            if np.any(np.diff(comp.omega) < 0):
+                raise ValueError("wave components must have increasing frequencies")
+            w, a = comp.omega, comp.amplitude
+            self.W[b, :nb], self.PH[b, :nb], self.A[b, :nb] = w, comp.phase, a
+            K[b, 0:2 * nb:2, 0] = a
+            g = resp.gains(beta)
+            for i, name in enumerate(WF_DOF):
+                for d in range(3):
+                    shift = WF_PHASE[name] + 0.5 * np.pi * d
+                    amp = g[name] * a * w ** d
+                    K[b, 0:2 * nb:2, 1 + 5 * d + i] = amp * np.cos(shift)
+                    K[b, 1:2 * nb:2, 1 + 5 * d + i] = -amp * np.sin(shift)
+            if drift is not None:
+                Hk = drift(w)
+                H[b, 0:2 * nb:2], H[b, 1:2 * nb:2] = Hk, Hk
+        # only the columns some member needs (a response of zero gives a column of zeros)
+        self.cols = np.flatnonzero(np.any(K != 0, axis=(0, 1)))
+        self.K = np.ascontiguousarray(K[:, :, self.cols])
+        self.has_drift = bool(np.any(H != 0))
+        self.H = H
+        self.E = np.exp(1j * (np.arange(self.SUB) * h)[None, :, None] * self.W[:, None, :])
+
+    def window(self, t: np.ndarray):
+        """zeta (m, B), pos, vel, acc (m, 5, B) and the drift force (m, 3, B) on the uniform grid
+        ``t`` (step h)."""
+        m = t.size
+        B = self.W.shape[0]
+        part = np.empty((B, m, self.cols.size))
+        fd = np.zeros((B, m, 3))
+        for g0 in range(0, B, self.GROUP):                 # a few members at a time: arrays in cache
+            g = slice(g0, g0 + self.GROUP)
+            E, W, PH, A, K, H = self.E[g], self.W[g], self.PH[g], self.A[g], self.K[g], self.H[g]
+            for k in range(0, m, self.SUB):
+                L = min(self.SUB, m - k)
+                Z = E[:, :L] * np.exp(1j * (W * t[k] + PH))[:, None, :]
+                part[g, k:k + L] = np.matmul(Z.view(np.float64), K)          # (G, L, 2N) @ (G, 2N, c)
+                if self.has_drift:
+                    c = A[:, None, :] * Z                                     # c_k = A_k exp(j w_k t)
+                    C = np.cumsum(c, axis=2)
+                    fd[g, k:k + L] = np.matmul(c.view(np.float64) * C.view(np.float64), H)   # Re(c conj(C))
+        mot = np.zeros((m, 16, B))
+        mot[:, self.cols] = part.transpose(1, 2, 0)
+        return (mot[:, 0], mot[:, 1:6], mot[:, 6:11], mot[:, 11:16], np.ascontiguousarray(fd.transpose(1, 2, 0)))
 
 
 @dataclass(frozen=True)

@@ -157,7 +157,7 @@ class WaveResponse:
                 "roll": self.roll * s, "pitch": self.pitch * c}
 
 
-_EPS = {"surge": -0.5 * np.pi, "sway": -0.5 * np.pi, "yaw": -0.5 * np.pi, "roll": 0.5 * np.pi,
+WF_PHASE = {"surge": -0.5 * np.pi, "sway": -0.5 * np.pi, "yaw": -0.5 * np.pi, "roll": 0.5 * np.pi,
         "pitch": 0.5 * np.pi}
 
 
@@ -194,7 +194,7 @@ def wave_motion(comp: WaveComponents, response: WaveResponse, beta: float, t: np
     Kc[:, 0] = a
     for i, name in enumerate(WF_DOF):
         for d in range(3):
-            shift = _EPS[name] + 0.5 * np.pi * d
+            shift = WF_PHASE[name] + 0.5 * np.pi * d
             amp = g[name] * a * w ** d
             # cos(theta + shift) = cos(theta) cos(shift) - sin(theta) sin(shift)
             Kc[:, 1 + 5 * d + i] = amp * np.cos(shift)

@@ -31,9 +31,9 @@ from dpdesign.allocation.force import AllocationSettings
 from dpdesign.control.law import ControlLaw
 from dpdesign.control.reference import reference_trajectory
 from dpdesign.core.errors import GainFileError
-from dpdesign.modelling.environment import drift_force
+from dpdesign.modelling.environment import SeaBatch
 from dpdesign.modelling.plant import PlantDynamics, current_body, plant_model
-from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components, wave_motion
+from dpdesign.modelling.waves import WaveMotion, no_waves, wave_components
 from dpdesign.sim.actuation import AllocatedActuation, IdealActuation
 from dpdesign.sim.controller import make_controller
 from dpdesign.sim.estimators import Estimator, LinearObserverEstimator, PerfectEstimator
@@ -84,15 +84,33 @@ def _columns(n: int, thr: tuple[str, ...]) -> dict[str, np.ndarray]:
     return {k: np.zeros(n) for k in names}
 
 
-def environment(scn: Scenario, seed: int, t: np.ndarray) -> tuple[WaveMotion, np.ndarray]:
-    """WF motion with zeta and the drift force (n x 3) on the grid ``t`` for ``seed``."""
+def sea_inputs(scn: Scenario, seed: int):
+    """The wave components of ``seed`` (drawn from ``default_rng([seed, 0x5EA])``), the response,
+    the wave direction and the drift coefficient of ``scn``."""
     rng = np.random.default_rng([seed, 0x5EA])
     w = scn.waves
     comp = wave_components(w.sea, rng, w.n_components) if w.sea is not None else no_waves()
     beta = w.sea.direction_rad if w.sea is not None else 0.0
-    wm = wave_motion(comp, w.response, beta, t)
-    fd = drift_force(comp, scn.drift, t) if scn.drift is not None else np.zeros((t.size, 3))
-    return wm, fd
+    return comp, w.response, beta, scn.drift
+
+
+#: steps per window of the environment (:class:`~dpdesign.modelling.environment.SeaBatch`)
+ENV_WINDOW = 4096
+
+
+def environment(scn: Scenario, seed: int, t: np.ndarray) -> tuple[WaveMotion, np.ndarray]:
+    """WF motion with zeta and the drift force (n x 3) on the grid ``t`` for ``seed`` (the B = 1
+    case of :class:`~dpdesign.modelling.environment.SeaBatch`, which the batched simulator uses)."""
+    comp, resp, beta, drift = sea_inputs(scn, seed)
+    sea = SeaBatch([comp], [resp], [beta], [drift], scn.step_s)
+    n = t.size
+    zeta, fd = np.zeros(n), np.zeros((n, 3))
+    pos, vel, acc = np.zeros((n, 5)), np.zeros((n, 5)), np.zeros((n, 5))
+    for k in range(0, n, ENV_WINDOW):
+        z, p, v, a, f = sea.window(t[k:k + ENV_WINDOW])
+        sl = slice(k, k + ENV_WINDOW)
+        zeta[sl], pos[sl], vel[sl], acc[sl], fd[sl] = z[:, 0], p[..., 0], v[..., 0], a[..., 0], f[..., 0]
+    return WaveMotion(t, zeta, pos, vel, acc), fd
 
 
 def make_estimator(scn: Scenario) -> Estimator:

@@ -24,6 +24,19 @@ class RateLimits:
     rudder_rad_s: float = float("inf")
 
 
+def thruster_parameters(vessel: Vessel) -> list[tuple]:
+    """Per thruster: (has rudder, x m, y m, k_Tp, k_Tn, k_Lw, k_Ld1, k_Ld2, k_Dw, k_Dd1, k_Dd2,
+    max shaft speed rev/s, max rudder angle rad), the constants of (E.5)-(E.8)."""
+    out = []
+    for t in vessel.thrusters:
+        r = t.rudder or {}
+        out.append((t.type == "propeller-rudder", float(t.position_m[0]), float(t.position_m[1]),
+                    t.k_Tp, t.k_Tn, r.get("k_Lw", 0.0), r.get("k_Ld1", 0.0), r.get("k_Ld2", 0.0),
+                    r.get("k_Dw", 0.0), r.get("k_Dd1", 0.0), r.get("k_Dd2", 0.0),
+                    t.max_shaft_speed_hz, np.deg2rad(r.get("max_rudder_angle_deg", 0.0))))
+    return out
+
+
 class ThrusterBank:
     """Actuator states (omega_i rev/s, delta_i rad) with rate-limited tracking."""
 
@@ -32,13 +45,7 @@ class ThrusterBank:
             raise ValueError(f"vessel {vessel.name!r} has no thrusters")
         self.names = tuple(t.name for t in vessel.thrusters)
         self.p = len(vessel.thrusters)
-        self._par = []
-        for t in vessel.thrusters:
-            r = t.rudder or {}
-            self._par.append((t.type == "propeller-rudder", float(t.position_m[0]), float(t.position_m[1]),
-                              t.k_Tp, t.k_Tn, r.get("k_Lw", 0.0), r.get("k_Ld1", 0.0), r.get("k_Ld2", 0.0),
-                              r.get("k_Dw", 0.0), r.get("k_Dd1", 0.0), r.get("k_Dd2", 0.0),
-                              t.max_shaft_speed_hz, np.deg2rad(r.get("max_rudder_angle_deg", 0.0))))
+        self._par = thruster_parameters(vessel)
         self.limits = limits
         self.omega = [0.0] * self.p
         self.delta = [0.0] * self.p
