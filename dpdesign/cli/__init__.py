@@ -9,7 +9,7 @@ import sys
 import typer
 
 from dpdesign import __version__
-from dpdesign.cli import allocate, build, export, new, regress, report, rmax, simulate, synth
+from dpdesign.cli import allocate, build, campaign, export, new, regress, report, rmax, simulate, synth
 from dpdesign.cli.common import set_options
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
@@ -39,6 +39,7 @@ app.command("regress")(regress.regress)
 app.command("report")(report.report)
 app.command("allocate")(allocate.allocate)
 app.command("simulate")(simulate.simulate)
+app.command("campaign")(campaign.campaign)
 app.command("export")(export.export)
 app.command("new")(new.new)
 app.command("build")(build.build)

@@ -88,7 +88,10 @@ class SeaBatch:
     :func:`~dpdesign.modelling.waves.phasor_chunks`, the phasors of a chunk of :attr:`SUB` steps (for :attr:`GROUP` sets at a time)
     are E(tau) exp(j (w t_0 + phi)) with E(tau) = exp(j w tau) computed once; the motion is the
     two matrix products of :func:`~dpdesign.modelling.waves.wave_motion` (its 16 columns:
-    zeta, then position, velocity, acceleration of the 5 WF DOFs).
+    zeta, then position, velocity, acceleration of the 5 WF DOFs).  With a constant drift
+    coefficient H, (2.82) is H (|S|^2 + sum_k a_k^2) / 2 with S = sum_k A_k exp(j w_k t) (the
+    double sum over l <= k is half the full one plus half its diagonal), one more column of
+    the same product; a table H_W(w) takes the partial sums of :func:`drift_force`.
     """
 
     SUB = 32
@@ -101,8 +104,10 @@ class SeaBatch:
         self.W, self.PH, self.A = np.zeros((B, N)), np.zeros((B, N)), np.zeros((B, N))
         # the cos and sin coefficients interleaved as the real and imaginary parts of a complex
         # array viewed as floats: [Re Z_0, Im Z_0, Re Z_1, ...] @ K = Re Z @ Kc + Im Z @ Ks
-        K = np.zeros((B, 2 * N, 16))
+        K = np.zeros((B, 2 * N, 17))            # column 16: Im sum_k A_k exp(j w_k t), for the drift
         H = np.zeros((B, 2 * N, 3))
+        self.H0 = np.zeros((B, 3))              # constant drift coefficients
+        self.m0 = np.zeros(B)                   # sum_k a_k^2
         for b, (comp, resp, beta, drift) in enumerate(zip(comps, responses, betas, drifts)):
             nb = comp.omega.size
             if nb == 0:
@@ -112,6 +117,8 @@ class SeaBatch:
             w, a = comp.omega, comp.amplitude
             self.W[b, :nb], self.PH[b, :nb], self.A[b, :nb] = w, comp.phase, a
             K[b, 0:2 * nb:2, 0] = a
+            K[b, 1:2 * nb:2, 16] = a
+            self.m0[b] = float(np.sum(a * a))
             g = resp.gains(beta)
             for i, name in enumerate(WF_DOF):
                 for d in range(3):
@@ -122,10 +129,16 @@ class SeaBatch:
             if drift is not None:
                 Hk = drift(w)
                 H[b, 0:2 * nb:2], H[b, 1:2 * nb:2] = Hk, Hk
+                if drift.omega.size == 0:
+                    self.H0[b] = drift.values
+        # a drift table over frequency needs the partial sums C_k; constant coefficients only S
+        self.table = any(d is not None and d.omega.size > 0 for d in drifts)
+        self.has_drift = bool(np.any(H != 0))
+        if not self.has_drift or self.table:
+            K[:, :, 16] = 0.0
         # only the columns some member needs (a response of zero gives a column of zeros)
         self.cols = np.flatnonzero(np.any(K != 0, axis=(0, 1)))
         self.K = np.ascontiguousarray(K[:, :, self.cols])
-        self.has_drift = bool(np.any(H != 0))
         self.H = H
         self.E = np.exp(1j * (np.arange(self.SUB) * h)[None, :, None] * self.W[:, None, :])
 
@@ -143,13 +156,20 @@ class SeaBatch:
                 L = min(self.SUB, m - k)
                 Z = E[:, :L] * np.exp(1j * (W * t[k] + PH))[:, None, :]
                 part[g, k:k + L] = np.matmul(Z.view(np.float64), K)          # (G, L, 2N) @ (G, 2N, c)
-                if self.has_drift:
+                if self.table:
                     c = A[:, None, :] * Z                                     # c_k = A_k exp(j w_k t)
                     C = np.cumsum(c, axis=2)
                     fd[g, k:k + L] = np.matmul(c.view(np.float64) * C.view(np.float64), H)   # Re(c conj(C))
-        mot = np.zeros((m, 16, B))
+        mot = np.zeros((m, 17, B))
         mot[:, self.cols] = part.transpose(1, 2, 0)
-        return (mot[:, 0], mot[:, 1:6], mot[:, 6:11], mot[:, 11:16], np.ascontiguousarray(fd.transpose(1, 2, 0)))
+        fd = np.ascontiguousarray(fd.transpose(1, 2, 0))
+        if self.has_drift and not self.table:
+            # H constant: Re sum_k sum_{l<=k} c_k conj(c_l) = (|S|^2 + sum_k a_k^2) / 2 with
+            # S = sum_k c_k = zeta + j (column 16), so (2.82) costs no partial sums
+            re, im = mot[:, 0], mot[:, 16]
+            q = 0.5 * (re * re + im * im + self.m0[None, :])
+            fd = q[:, None, :] * self.H0.T[None, :, :]
+        return (mot[:, 0], mot[:, 1:6], mot[:, 6:11], mot[:, 11:16], fd)
 
 
 @dataclass(frozen=True)

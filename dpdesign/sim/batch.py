@@ -19,14 +19,15 @@ checks 1e-12 relative on the trajectories and 1e-9 on the metrics.
 Allocation: the vectorised force allocation and inverse map of the whole batch
 (:meth:`ThrustAllocator.map_demands`); the demands outside the thrusters' limits (rare in the
 sea states a design can hold) go one by one through the scalar fast path
-(:meth:`ThrustAllocator.allocate_one`), which the single run uses for every demand.
+(:meth:`ThrustAllocator.allocate_one`), which the single run uses for every demand (and the
+batch for every demand when it has at most :data:`SCALAR_ALLOCATION_MAX` members).
 
 Metrics are accumulated per window over the analysed part (mean and M2 combined by Chan's
 pairwise update, so that nothing of length n is kept unless the series are asked for): the
 Table 6.3 indicators and the power/energy of 7.4.2 (:mod:`dpdesign.sim.metrics`), and the
 capability quantities of a campaign: the largest horizontal distance of the total position from
 the set-point (the position footprint), the largest heading error, and the thrust utilisation
-|omega_i| / omega_max,i (the shaft speed relative to its limit).
+(omega_i / omega_max,i)^2 (the thrust relative to the thruster's largest, T ~ omega^2 of (E.5)).
 
 A member whose state stops being finite is a result, not an error: its status is
 :attr:`RunStatus.DIVERGED` with the time of divergence; it is restarted at rest so that it does
@@ -61,6 +62,8 @@ from dpdesign.sim.thrusters import thruster_parameters
 
 #: steps per window of the environment, the noise streams and the metric accumulators
 WINDOW = 4096
+#: batches up to this size allocate every demand by the scalar fast path
+SCALAR_ALLOCATION_MAX = 12
 #: a thruster counts as saturated when |omega| >= SATURATED * omega_max
 SATURATED = 0.999
 
@@ -70,6 +73,8 @@ class RunStatus(str, Enum):
 
     OK = "ok"
     DIVERGED = "diverged"
+    #: the simulation raised (a campaign records it and goes on)
+    FAILED = "failed"
 
 
 @dataclass(frozen=True)
@@ -86,8 +91,8 @@ class CapabilityMetrics:
 
     max_offset_m: float          # max over t of |(x, y)_total - (x_d, y_d)|
     max_heading_err_deg: float   # max over t of |psi_total - psi_d| (wrapped)
-    util_peak: float             # max over t and i of |omega_i| / omega_max,i
-    util_mean: float             # mean over t of max_i |omega_i| / omega_max,i
+    util_peak: float             # max over t and i of the thrust utilisation (omega_i / omega_max,i)^2
+    util_mean: float             # mean over t of max_i (omega_i / omega_max,i)^2
     saturated_fraction: float    # fraction of t with max_i |omega_i| >= SATURATED omega_max,i
 
 
@@ -418,6 +423,14 @@ class BatchThrusters:
 
     def command(self, tau_c) -> None:
         T = np.ascontiguousarray(tau_c.T)
+        if T.shape[0] <= SCALAR_ALLOCATION_MAX:         # cheaper than the vectorised call's overhead
+            omega, delta = np.empty((T.shape[0], self.p)), np.empty((T.shape[0], self.p))
+            for b in range(T.shape[0]):
+                r = self.allocator.allocate_one(T[b])
+                omega[b], delta[b] = r.omega_hz, r.delta_rad
+            self.omega_sp, self.delta_sp = omega.T, delta.T
+            self.n_scalar += T.shape[0]
+            return
         _, sp, ok = self.allocator.map_demands(T)
         omega = np.clip(sp.omega_hz, -self.wmax[None, :], self.wmax[None, :])
         delta = sp.delta_rad
@@ -721,10 +734,11 @@ def simulate_batch(members: list[BatchMember], law: ControlLaw, alpha_max_deg: f
                     energy += 0.5 * (pw[0] + last_pw[1]) * (tk[0] - last_pw[0])
                 energy += np.sum(0.5 * (pw[1:] + pw[:-1]) * np.diff(tk)[:, None, None], axis=0)
                 last_pw = (tk[-1], pw[-1])
-                ut = np.max(np.abs(om) / wmax[None, :, None], axis=1)
+                ws = np.max(np.abs(om) / wmax[None, :, None], axis=1)   # most loaded thruster
+                ut = ws * ws                                             # thrust ratio (E.5): T ~ omega^2
                 util_peak = np.maximum(util_peak, np.max(ut, axis=0))
                 util_sum += np.sum(ut, axis=0)
-                sat_n += np.sum(ut >= SATURATED, axis=0)
+                sat_n += np.sum(ws >= SATURATED, axis=0)
     cnt = acc.n
     std = np.sqrt(acc.m2 / (cnt - 1)) if cnt > 1 else np.zeros_like(acc.m2)
     rms = np.sqrt(acc.sq / cnt)

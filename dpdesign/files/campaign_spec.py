@@ -1,0 +1,133 @@
+"""Campaign files, ``schema: dpdesign.campaign/1``, parsed and validated into a
+:class:`dpdesign.sim.campaign.Campaign` (every error names file, key, expected and found; keys in
+docs/spec-reference.md, the ``campaign`` table).
+
+The base scenario is read once (its observer designed or its gain file verified, as for
+``dpdesign simulate``); every design is a controller gain file, checked against the scenario's
+vessel.  The axes replace the base scenario's wave direction, H_s, T_p, current and wind; the
+seeds are a count (0..N-1) or a list.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, referenced_path
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.reader import SpecReader
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.modelling.waves import WAVE_BAND
+from dpdesign.sim.batch import batch_supported
+from dpdesign.sim.campaign import Axes, Campaign, Criteria, Design
+from dpdesign.sim.loop import check_gains_match
+
+CAMPAIGN_SCHEMA = "dpdesign.campaign/1"
+_TOP = ["schema", "name", "description", "scenario", "designs", "duration_s", "analysis_start_s", "batch_size",
+        "axes", "criteria", "output"]
+_AXES = ["direction_deg", "Hs_m", "Tp_s", "current_speed_m_s", "current_direction_deg", "wind_speed_m_s",
+         "wind_direction_deg", "seeds"]
+_CRITERIA = ["footprint_radius_m", "thrust_utilisation", "heading_deg", "saturated_fraction"]
+#: at most this many runs in one campaign
+MAX_RUNS = 1_000_000
+
+
+def _values(node: Node, **checks) -> tuple[float, ...]:
+    items = node.list(min_len=1, max_len=10_000)
+    vals = tuple(i.number(**checks) for i in items)
+    if len(set(vals)) != len(vals):
+        raise node.fail("distinct values", f"{list(vals)}")
+    return vals
+
+
+def _seeds(node: Node) -> tuple[int, ...]:
+    if isinstance(node.value, list):
+        seeds = tuple(i.integer(minimum=0) for i in node.list(min_len=1, max_len=100_000))
+        if len(set(seeds)) != len(seeds):
+            raise node.fail("distinct seeds", f"{list(seeds)}")
+        return seeds
+    return tuple(range(node.integer(minimum=1, maximum=100_000)))
+
+
+def _axes(a: Node) -> Axes:
+    a.mapping(_AXES, ["direction_deg", "Hs_m"])
+
+    def opt(key, **checks):
+        return _values(a[key], **checks) if a.has(key) else None
+
+    return Axes(direction_deg=_values(a["direction_deg"], minimum=-360.0, maximum=360.0, units="deg"),
+                Hs_m=_values(a["Hs_m"], positive=True, units="m"),
+                seeds=_seeds(a["seeds"]) if a.has("seeds") else (0,),
+                Tp_s=opt("Tp_s", positive=True, units="s"),
+                current_speed_m_s=opt("current_speed_m_s", nonnegative=True, units="m/s"),
+                current_direction_deg=opt("current_direction_deg", units="deg"),
+                wind_speed_m_s=opt("wind_speed_m_s", nonnegative=True, units="m/s"),
+                wind_direction_deg=opt("wind_direction_deg", units="deg"))
+
+
+def _criteria(c: Node) -> Criteria:
+    c.mapping(_CRITERIA, ["footprint_radius_m", "thrust_utilisation"])
+    return Criteria(footprint_radius_m=c["footprint_radius_m"].number(positive=True, units="m"),
+                    thrust_utilisation=c["thrust_utilisation"].number(positive=True, maximum=1.0),
+                    heading_deg=c["heading_deg"].number(positive=True, units="deg") if c.has("heading_deg") else None,
+                    saturated_fraction=(c["saturated_fraction"].number(nonnegative=True, maximum=1.0)
+                                        if c.has("saturated_fraction") else None))
+
+
+def load_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaign:
+    """Load and validate a campaign file (SpecError, exit code 2, on any problem)."""
+    return parse_campaign(load_yaml(path, kind="campaign"), reader or SpecReader())
+
+
+def parse_campaign(loaded: Loaded, reader: SpecReader) -> Campaign:
+    f = str(loaded.path)
+    root = Node(loaded.data, f)
+    root.mapping(_TOP, ["schema", "name", "scenario", "designs", "axes", "criteria"])
+    expect_schema(root, CAMPAIGN_SCHEMA)
+    name = design_name(root, "campaign")
+    scn = load_scenario(referenced_path(root["scenario"], f, "scenario file"), reader)
+    if scn.waves.sea is None:
+        raise root["scenario"].fail("a scenario with a waves section (the campaign sweeps its sea state)",
+                                    f"{scn.path} (calm water)")
+    T = root["duration_s"].number(positive=True, units="s") if root.has("duration_s") else scn.duration_s
+    t0 = root["analysis_start_s"].number(nonnegative=True, units="s") if root.has("analysis_start_s") else \
+        min(scn.analysis_start_s, T / 3)
+    if not T - t0 >= 2 * scn.step_s:
+        raise root["analysis_start_s"].fail(f"a start at least two steps before the end of the run ({T:g} s)",
+                                            f"{t0:g}")
+    scn = replace(scn, duration_s=T, analysis_start_s=t0)
+    designs = []
+    for node in root["designs"].list(min_len=1, max_len=100):
+        gpath = referenced_path(node, f, "gain file")
+        law = load_gain_file(gpath)
+        check_gains_match(scn, law)
+        if not batch_supported(scn, law):
+            raise node.fail("a gain file the batched simulator runs (PID / acceleration feedback)",
+                            f"{gpath} (a backstepping law)")
+        if law.name in [d.law.name for d in designs]:
+            raise node.fail("gain files of distinct design names", f"a second '{law.name}'")
+        designs.append(Design(law, law.sha256))
+    axes = _axes(root["axes"])
+    if axes.Tp_s is not None:
+        for tp in axes.Tp_s:
+            if scn.step_s > tp / (2 * WAVE_BAND[1]):
+                raise root["axes"]["Tp_s"].fail(f"periods of at least {2 * WAVE_BAND[1] * scn.step_s:g} s (the "
+                                                "scenario's step must sample the highest wave component)", f"{tp:g}")
+    if axes.wind_speed_m_s is not None and any(axes.wind_speed_m_s) and not (scn.wind.A_T_m2 or scn.wind.A_L_m2):
+        raise root["axes"]["wind_speed_m_s"].fail("a scenario whose wind section gives the areas and coefficients",
+                                                  f"{scn.path} without them")
+    n = len(designs)
+    for v in (axes.direction_deg, axes.Hs_m, axes.seeds, axes.Tp_s, axes.current_speed_m_s,
+              axes.current_direction_deg, axes.wind_speed_m_s, axes.wind_direction_deg):
+        n *= len(v) if v is not None else 1
+    if n > MAX_RUNS:
+        raise root["axes"].fail(f"at most {MAX_RUNS} runs", f"{n}")
+    batch = root["batch_size"].integer(minimum=1, maximum=4096) if root.has("batch_size") else 64
+    timeseries = False
+    if root.has("output"):
+        o = root["output"].mapping(["timeseries"])
+        timeseries = o["timeseries"].boolean() if o.has("timeseries") else False
+    return Campaign(name=name, path=Path(loaded.path), sha256=loaded.sha256, scenario=scn, designs=tuple(designs),
+                    axes=axes, criteria=_criteria(root["criteria"]), batch_size=batch, timeseries=timeseries,
+                    description=description_of(root))
+
