@@ -575,6 +575,11 @@ def simulate_batch(members: list[BatchMember], law: ControlLaw, alpha_max_deg: f
     ``keep_series``: also return, per member, the series x, y, psi, x_lf, y_lf, psi_lf,
     tau_surge, tau_sway, tau_yaw and omega_<thruster> on the whole grid.
     """
+    with np.errstate(over="ignore", invalid="ignore"):     # a diverging member is detected and recorded
+        return _simulate_batch(members, law, alpha_max_deg, keep_series, progress)
+
+
+def _simulate_batch(members, law, alpha_max_deg, keep_series, progress) -> BatchResult:
     scn = _check_batch(members)
     check_gains_match(scn, law)
     if not batch_supported(scn, law):
@@ -639,6 +644,20 @@ def simulate_batch(members: list[BatchMember], law: ControlLaw, alpha_max_deg: f
     ya = np.zeros((3, B))
     nu_c = (zero, zero, zero)
     tw = (0.0, 0.0, 0.0)
+    def diverge(bad: np.ndarray, k: int, wp) -> None:
+        """Record the members ``bad`` as diverged at t_k and restart them at rest (all blocks)."""
+        new = alive & bad
+        div_at[new] = k * h
+        alive[new] = False
+        dead = np.flatnonzero(bad)
+        for a, a0 in zip(S, S0):
+            a[dead] = a0[dead]
+        tau_applied[:, dead] = 0.0
+        est.reset(dead)
+        ctrl.reset(dead)
+        act.reset(dead)
+        sens.reset(dead, wp[3], wp[4])
+
     for k0 in range(0, n + 1, WINDOW):
         k1 = min(n + 1, k0 + WINDOW)
         m = k1 - k0
@@ -676,6 +695,10 @@ def simulate_batch(members: list[BatchMember], law: ControlLaw, alpha_max_deg: f
                 tau_c = ctrl.output(eta_h, nu_h, eta_d[k], nu_d[k], nud_d[k])
                 if not alive.all():
                     tau_c[:, ~alive] = 0.0
+                fin = np.isfinite(tau_c[0] + tau_c[1] + tau_c[2])
+                if not fin.all():                  # non-finite before the state is: diverged now
+                    diverge(~fin, k, wp)
+                    tau_c[:, ~fin] = 0.0
                 act.command(tau_c)
             r = rec[j]
             if p:
@@ -701,19 +724,7 @@ def simulate_batch(members: list[BatchMember], law: ControlLaw, alpha_max_deg: f
                 progress(k / n)
             fin = np.isfinite(S[0] + S[1] + S[2] + S[3] + S[4] + S[5])
             if not fin.all():
-                new = alive & ~fin
-                if new.any():
-                    idx = np.flatnonzero(new)
-                    div_at[idx] = k * h
-                    alive &= ~new
-                    dead = np.flatnonzero(~fin)
-                    for a, a0 in zip(S, S0):
-                        a[dead] = a0[dead]
-                    tau_applied[:, dead] = 0.0
-                    est.reset(dead)
-                    ctrl.reset(dead)
-                    act.reset(dead)
-                    sens.reset(dead, wp[3], wp[4])
+                diverge(~fin, k, wp)
         if keep_series:
             series.append(rec.copy())
         # the analysed part of this window
