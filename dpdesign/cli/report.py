@@ -13,7 +13,7 @@ from dpdesign.cli.common import progress, reports_errors
 
 @reports_errors
 def report(
-    gainfiles: List[Path] = typer.Argument(..., metavar="GAINFILE", help="Gain files to put in the report."),
+    gainfiles: List[Path] = typer.Argument(None, metavar="GAINFILE", help="Gain files to put in the report."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output folder (report.md, PNG, CSV)."),
     baseline: Optional[str] = typer.Option(None, "--baseline", metavar="NAME", help="Design name the ratios are normalised to "
                                            "(default: the design without acceleration feedback)."),
@@ -21,16 +21,22 @@ def report(
     simulation: List[Path] = typer.Option([], "--simulation", metavar="SIMDIR", help="A 'dpdesign simulate -o DIR' output folder "
                                           "to include (indicators, power; the thesis's Table 6.3 or Fig. 7.14-7.16 where the scenario "
                                           "reproduces it); repeatable."),
+    campaign: List[Path] = typer.Option([], "--campaign", metavar="DIR", help="A 'dpdesign campaign -o DIR' output folder "
+                                        "to include (capability table and polar plot); repeatable."),
 ):
     """Write the Markdown design report: certified r_max, induced gains, T_f sensitivity, Bode plots;
     thesis Tables 6.1-6.3 beside the designs that reproduce the thesis.
 
     Observer gain files add the Fig. 4.4 section and, with controller gain files of the same
     vessel, the output-feedback norms (observer in the loop); --simulation folders add the
-    closed-loop simulation results.
+    closed-loop simulation results; --campaign folders the capability summary of a campaign.
     """
+    from dpdesign.core.errors import InputError
     from dpdesign.pipeline.report import report_to_folder
 
-    files = report_to_folder(gainfiles, out, baseline, not no_sweep, simulation, progress)
+    gainfiles = list(gainfiles or [])
+    if not gainfiles and not campaign:
+        raise InputError("GAINFILE", None, "at least one gain file (or a --campaign folder)", "none")
+    files = report_to_folder(gainfiles, out, baseline, not no_sweep, simulation, progress, campaign)
     for f in files:
         progress(f"wrote {f}")

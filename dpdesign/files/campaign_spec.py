@@ -24,7 +24,7 @@ from dpdesign.sim.loop import check_gains_match
 
 CAMPAIGN_SCHEMA = "dpdesign.campaign/1"
 _TOP = ["schema", "name", "description", "scenario", "designs", "duration_s", "analysis_start_s", "batch_size",
-        "axes", "criteria", "output"]
+        "axes", "criteria", "drift_by_direction", "output"]
 _AXES = ["direction_deg", "Hs_m", "Tp_s", "current_speed_m_s", "current_direction_deg", "wind_speed_m_s",
          "wind_direction_deg", "seeds"]
 _CRITERIA = ["footprint_radius_m", "thrust_utilisation", "heading_deg", "saturated_fraction"]
@@ -122,6 +122,12 @@ def parse_campaign(loaded: Loaded, reader: SpecReader) -> Campaign:
         n *= len(v) if v is not None else 1
     if n > MAX_RUNS:
         raise root["axes"].fail(f"at most {MAX_RUNS} runs", f"{n}")
+    drift = None
+    if root.has("drift_by_direction"):
+        dd = root["drift_by_direction"].mapping(["surge_N_per_m2", "sway_N_per_m2", "yaw_N_per_m"],
+                                                ["surge_N_per_m2", "sway_N_per_m2"])
+        drift = (dd["surge_N_per_m2"].number(units="N/m^2"), dd["sway_N_per_m2"].number(units="N/m^2"),
+                 dd["yaw_N_per_m"].number(units="N m/m^2") if dd.has("yaw_N_per_m") else 0.0)
     batch = root["batch_size"].integer(minimum=1, maximum=4096) if root.has("batch_size") else 64
     timeseries = False
     if root.has("output"):
@@ -129,5 +135,5 @@ def parse_campaign(loaded: Loaded, reader: SpecReader) -> Campaign:
         timeseries = o["timeseries"].boolean() if o.has("timeseries") else False
     return Campaign(name=name, path=Path(loaded.path), sha256=loaded.sha256, scenario=scn, designs=tuple(designs),
                     axes=axes, criteria=_criteria(root["criteria"]), batch_size=batch, timeseries=timeseries,
-                    description=description_of(root))
+                    description=description_of(root), drift_by_direction=drift)
 

@@ -18,6 +18,7 @@ from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.lmi.design import LTI_KIND
 from dpdesign.control.lmi.design import METHOD as LMI_METHOD
 from dpdesign.core.validate import MappingKeys, recording_keys
+from dpdesign.files.campaign_spec import CAMPAIGN_SCHEMA, parse_campaign
 from dpdesign.files.observer_spec import OBSERVER_SCHEMA
 from dpdesign.files.project import PROJECT_SCHEMA, parse_project
 from dpdesign.files.reader import SpecReader
@@ -27,7 +28,7 @@ from dpdesign.files.vessel_spec import VESSEL_SCHEMA
 
 #: the spec kinds of docs/spec-reference.md
 KINDS = ("vessel", "truth-model", "pole-placement", "backstepping", "lmi", "lti-plant", "observer", "scenario",
-         "project")
+         "project", "campaign")
 TRUTH_PREFIX = "truth_model."
 _NUMBERED = ((re.compile(r"a_f\d+"), "a_f<k>"),)
 
@@ -44,6 +45,8 @@ def spec_kind(data: Any) -> str:
         return "scenario"
     if schema == PROJECT_SCHEMA:
         return "project"
+    if schema == CAMPAIGN_SCHEMA:
+        return "campaign"
     if schema == OBSERVER_SCHEMA:
         return "observer"
     if data.get("kind") == LTI_KIND or data.get("method") == LMI_METHOD:
@@ -88,6 +91,8 @@ def accepted_keys(path: str | Path) -> tuple[str, dict[str, dict[str, tuple[bool
             parse_scenario(reader.load(path, kind="scenario"), reader)
         elif kind == "project":
             parse_project(reader.load(path, kind="project file"))
+        elif kind == "campaign":
+            parse_campaign(reader.load(path, kind="campaign"), reader)
         else:
             read_spec(path, reader)
     paths = key_paths(records, path)

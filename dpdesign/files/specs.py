@@ -20,6 +20,7 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec
 from dpdesign.control.lmi.design import METHOD as LMI_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec
 from dpdesign.core.validate import Loaded
+from dpdesign.files.campaign_spec import CAMPAIGN_SCHEMA
 from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_backstepping, parse_pole_placement
 from dpdesign.files.gainfile import GAINS_SCHEMA
 from dpdesign.files.lmi_spec import parse_dp_lmi_spec, parse_lti_plant_spec
@@ -59,13 +60,14 @@ class FileKind(str, enum.Enum):
     SCENARIO = "scenario spec"
     GAINS = "gain file"                # controller or observer gain file (an output)
     PROJECT = "project file"
+    CAMPAIGN = "campaign file"
     OTHER = "other document"           # another schema, or none
 
 
 #: schemas of the documents that are not design specs
 _OTHER_KINDS = {VESSEL_SCHEMA: FileKind.VESSEL, SCENARIO_SCHEMA: FileKind.SCENARIO,
                 GAINS_SCHEMA: FileKind.GAINS, OBSERVER_GAINS_SCHEMA: FileKind.GAINS,
-                "dpdesign.project/1": FileKind.PROJECT}
+                "dpdesign.project/1": FileKind.PROJECT, CAMPAIGN_SCHEMA: FileKind.CAMPAIGN}
 
 
 def file_kind(data: object) -> FileKind:

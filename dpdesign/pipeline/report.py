@@ -8,7 +8,9 @@ from typing import Callable
 
 from dpdesign.core.errors import InputError
 from dpdesign.files.gainfile import GainFile, read_gain_file
+from dpdesign.files.campaign_results import load_campaign_results
 from dpdesign.files.sim_results import load_simulation
+from dpdesign.report.capability import capability, criteria_from_meta
 from dpdesign.report.controllers import compute_report
 from dpdesign.report.document import write_report
 from dpdesign.report.observers import observer_numbers
@@ -16,9 +18,10 @@ from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
 
 
 def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, sweep: bool,
-                     simulations: list[Path], progress: Callable[[str], None]) -> list[Path]:
-    """Read every gain file (observer certificates re-verified) and simulation folder, compute the
-    report's numbers and write it to ``out`` (all or nothing); the files written."""
+                     simulations: list[Path], progress: Callable[[str], None],
+                     campaigns: list[Path] | None = None) -> list[Path]:
+    """Read every gain file (observer certificates re-verified), simulation folder and campaign
+    folder, compute the report's numbers and write it to ``out`` (all or nothing); the files written."""
     gfs, obs, obs_files = [], [], []
     for p in gainfiles:
         gf = read_gain_file(p)
@@ -29,12 +32,19 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
             obs.append(observer_numbers(gf.doc))
             obs_files.append(gf)
     sims = [load_simulation(d) for d in simulations]
+    camps = []
+    for d in campaigns or []:
+        res = load_campaign_results(d)
+        camps.append((res.name, res.meta.get("description", ""),
+                      capability(list(res.rows), criteria_from_meta(res.meta))))
+    if len({c[0] for c in camps}) != len(camps):
+        raise InputError("--campaign", None, "campaign folders of distinct campaign names", f"{[c[0] for c in camps]}")
     check_unique_scenarios(sims)
     if baseline is not None and baseline not in [g.name for g in gfs]:
         raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
     data = compute_report(gfs, baseline=baseline, tf_sweep=sweep, progress=progress) if gfs else None
     in_loop = in_loop_norms(gfs, obs_files, data.baseline if data is not None else None) if gfs and obs_files else []
-    return write_report(data, out, obs, in_loop, sims)
+    return write_report(data, out, obs, in_loop, sims, camps)
 
 
 __all__ = ["report_to_folder"]

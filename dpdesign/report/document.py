@@ -11,6 +11,7 @@ import numpy as np
 
 from dpdesign import __version__
 from dpdesign.core.atomic import AtomicDirWriter
+from dpdesign.report.capability import capability_csv, capability_png, render_capability_section
 from dpdesign.report.controllers import TF_SWEEP_FRACTIONS, ReportData, ratios
 from dpdesign.report.figures import bode_png, fig44_png, notch_sensitivity_png, tf_sweep_png
 from dpdesign.report.observers import render_observer_section
@@ -261,13 +262,16 @@ def _sim_figure_name(sim, fname: str) -> str:
 
 
 def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None,
-                 in_loop: list | None = None, simulations: list | None = None) -> list[Path]:
+                 in_loop: list | None = None, simulations: list | None = None,
+                 campaigns: list | None = None) -> list[Path]:
     """Write report.md, PNGs and CSVs atomically (all or nothing).
 
     ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
     :class:`~dpdesign.report.observers.ObserverNumbers` for the observer section; ``in_loop``:
     :class:`~dpdesign.report.simulation.InLoopRow` (output-feedback norms); ``simulations``:
-    :class:`~dpdesign.files.sim_results.SimulationNumbers` (their figures are copied).
+    :class:`~dpdesign.files.sim_results.SimulationNumbers` (their figures are copied);
+    ``campaigns``: (name, description, :class:`~dpdesign.report.capability.Capability`) of each
+    campaign folder (section, ``capability_<name>.png`` and ``.csv``).
     """
     out = Path(out_dir)
     observers = observers or []
@@ -288,6 +292,11 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 copies[_sim_figure_name(sim, f)] = (sim.folder / f).read_bytes()
             if (sim.folder / "table_6_3.csv").is_file():
                 copies[f"sim_{sim.scenario}_table_6_3.csv"] = (sim.folder / "table_6_3.csv").read_bytes()
+    campaigns = campaigns or []
+    for name, description, cap in campaigns:
+        head += "\n" + render_capability_section(cap, name, f"capability_{name}.png", description=description)
+        copies[f"capability_{name}.png"] = capability_png(cap, name)
+        copies[f"capability_{name}.csv"] = capability_csv(cap).encode()
     with AtomicDirWriter(out, owner="report") as wr:
         if observers:
             rows = [{"observer": o.name, "channel": k, "notch_depth_linear": v}

@@ -26,7 +26,7 @@ import numpy as np
 from dpdesign import __version__
 from dpdesign.control.law import ControlLaw
 from dpdesign.core.errors import DpdesignError
-from dpdesign.modelling.environment import Current
+from dpdesign.modelling.environment import Current, DriftCoefficient
 from dpdesign.sim.batch import BatchMember, RunStatus, simulate_batch
 from dpdesign.sim.metrics import TABLE_SIGNALS
 from dpdesign.sim.scenario import Scenario
@@ -95,6 +95,9 @@ class Campaign:
     batch_size: int = 64
     timeseries: bool = False
     description: str = ""
+    #: (H_x, H_y, H_n): the drift coefficient of a run with waves from beta is
+    #: [H_x cos(beta), H_y sin(beta), H_n sin(2 beta)] (None: the base scenario's drift)
+    drift_by_direction: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -145,7 +148,8 @@ def base_fingerprint(c: Campaign) -> dict:
     obs = s.estimator.observer
     return {"scenario_sha256": s.sha256, "vessel_sha256": s.vessel.sha256,
             "observer": _array_digest(obs.A, obs.B, obs.C, obs.D) if obs is not None else None,
-            "duration_s": s.duration_s, "analysis_start_s": s.analysis_start_s, "dpdesign": __version__}
+            "duration_s": s.duration_s, "analysis_start_s": s.analysis_start_s, "dpdesign": __version__,
+            "drift_by_direction": c.drift_by_direction}
 
 
 def _axis(values, base) -> tuple:
@@ -174,11 +178,21 @@ def run_points(c: Campaign) -> list[RunPoint]:
 
 
 def member(c: Campaign, p: RunPoint) -> BatchMember:
-    """The scenario of one run: the base with the run's sea state, current and wind."""
+    """The scenario of one run: the base with the run's sea state, current and wind, and, with
+    ``drift_by_direction``, Newman's drift coefficient (2.82) for the run's wave direction beta,
+    [H_x cos(beta), H_y sin(beta), H_n sin(2 beta)] (the direction dependence of the wave
+    response gains of :class:`~dpdesign.modelling.waves.WaveResponse` and of the wind
+    coefficients (2.78): the mean drift pushes along the waves' travel, most in surge in head
+    seas and in sway in beam seas, with a yaw moment in oblique seas)."""
     s = c.scenario
     v = p.as_dict()
-    sea = replace(s.waves.sea, Hs_m=v["Hs_m"], Tp_s=v["Tp_s"], direction_rad=float(np.deg2rad(v["direction_deg"])))
-    scn = replace(s, waves=replace(s.waves, sea=sea),
+    beta = float(np.deg2rad(v["direction_deg"]))
+    sea = replace(s.waves.sea, Hs_m=v["Hs_m"], Tp_s=v["Tp_s"], direction_rad=beta)
+    drift = s.drift
+    if c.drift_by_direction is not None:
+        hx, hy, hn = c.drift_by_direction
+        drift = DriftCoefficient(np.zeros(0), np.array([hx * np.cos(beta), hy * np.sin(beta), hn * np.sin(2 * beta)]))
+    scn = replace(s, waves=replace(s.waves, sea=sea), drift=drift,
                   current=Current(v["current_speed_m_s"], float(np.deg2rad(v["current_direction_deg"]))),
                   wind=replace(s.wind, speed_m_s=v["wind_speed_m_s"],
                                direction_rad=float(np.deg2rad(v["wind_direction_deg"]))))
