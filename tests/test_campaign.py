@@ -34,7 +34,7 @@ COVERAGE = ROOT / "tests" / "data" / "spec-coverage" / "campaign-all-keys.yaml"
 
 
 def _campaign_file(tmp_path: Path, hs=(0.01, 0.02), directions=(0, 90, 180), seeds=2, batch=2,
-                   designs=("cs2-pid", "cs2-afb-high"), footprint=0.05) -> Path:
+                   designs=("cs2-pid", "cs2-afb-high"), footprint=0.05, lost=None) -> Path:
     scn = ROOT / "specs" / "scenarios" / "cs2-head-seas.yaml"
     d = ", ".join(str(ROOT / "tests" / "golden" / f"{x}.gains.yaml") for x in designs)
     p = tmp_path / "campaign.yaml"
@@ -49,7 +49,7 @@ axes:
   direction_deg: {list(directions)}
   Hs_m: {list(hs)}
   seeds: {seeds}
-criteria: {{footprint_radius_m: {footprint}, thrust_utilisation: 0.6}}
+criteria: {{footprint_radius_m: {footprint}, thrust_utilisation: 0.6{f", lost_offset_m: {lost}" if lost else ""}}}
 """)
     return p
 
@@ -141,7 +141,8 @@ def test_killed_worker_rerun_and_no_rework(tmp_path):
 
 def test_a_sea_beyond_the_thrusters_is_recorded_and_shown(tmp_path):
     """H_s = 0.3 m on the 1.255 m model ship: every run saturates and leaves the footprint; the
-    capability stops below it, at the H_s that held."""
+    capability stops below it, at the H_s that held; with lost_offset_m the run is stopped and
+    recorded as lost, with the time."""
     c = load_campaign(_campaign_file(tmp_path, hs=(0.01, 0.3), directions=(0,), seeds=1, designs=("cs2-pid",),
                                      footprint=0.1))
     c = replace(c, scenario=replace(c.scenario, duration_s=20.0, analysis_start_s=5.0))
@@ -156,6 +157,14 @@ def test_a_sea_beyond_the_thrusters_is_recorded_and_shown(tmp_path):
     diverged = dict(big, status="diverged", diverged_at_s=3.0)
     assert capability([r for r in rows if r["Hs_m"] == 0.01] + [diverged], c.criteria).rows[0].median_m == 0.01
     assert simulate_batch([member(c, run_points(c)[0])], c.designs[0].law).runs[0].status.value == "ok"
+    c2 = load_campaign(_campaign_file(tmp_path, hs=(0.01, 0.3), directions=(0,), seeds=1, designs=("cs2-pid",),
+                                      footprint=0.1, lost=1.0))
+    c2 = replace(c2, scenario=replace(c2.scenario, duration_s=20.0, analysis_start_s=5.0))
+    rows2 = [r for t in make_tasks(c2, run_points(c2)) for r in run_task(t).rows]
+    lost = next(r for r in rows2 if r["Hs_m"] == 0.3)
+    assert lost["status"] == "lost" and 0.0 < lost["lost_at_s"] < 20.0 and np.isnan(lost["max_offset_m"])
+    cap2 = capability(rows2, c2.criteria)
+    assert cap2.rows[0].median_m == 0.01 and cap2.rows[0].n_lost == 1
 
 
 def test_cli_errors_exit_2_without_traceback(tmp_path):

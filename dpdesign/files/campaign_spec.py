@@ -27,7 +27,7 @@ _TOP = ["schema", "name", "description", "scenario", "designs", "duration_s", "a
         "axes", "criteria", "drift_by_direction", "output"]
 _AXES = ["direction_deg", "Hs_m", "Tp_s", "current_speed_m_s", "current_direction_deg", "wind_speed_m_s",
          "wind_direction_deg", "seeds"]
-_CRITERIA = ["footprint_radius_m", "thrust_utilisation", "heading_deg", "saturated_fraction"]
+_CRITERIA = ["footprint_radius_m", "thrust_utilisation", "heading_deg", "saturated_fraction", "lost_offset_m"]
 #: at most this many runs in one campaign
 MAX_RUNS = 1_000_000
 
@@ -71,7 +71,18 @@ def _criteria(c: Node) -> Criteria:
                     thrust_utilisation=c["thrust_utilisation"].number(positive=True, maximum=1.0),
                     heading_deg=c["heading_deg"].number(positive=True, units="deg") if c.has("heading_deg") else None,
                     saturated_fraction=(c["saturated_fraction"].number(nonnegative=True, maximum=1.0)
-                                        if c.has("saturated_fraction") else None))
+                                        if c.has("saturated_fraction") else None),
+                    lost_offset_m=_lost(c))
+
+
+def _lost(c: Node) -> float | None:
+    if not c.has("lost_offset_m"):
+        return None
+    v = c["lost_offset_m"].number(positive=True, units="m")
+    fp = c["footprint_radius_m"].number(positive=True, units="m")
+    if v <= fp:
+        raise c["lost_offset_m"].fail(f"a distance beyond footprint_radius_m ({fp:g} m)", f"{v:g}")
+    return v
 
 
 def load_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaign:

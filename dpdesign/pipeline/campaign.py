@@ -167,7 +167,8 @@ def results_meta(c: Campaign) -> dict:
             "description": c.description, "scenario": c.scenario.name, "duration_s": c.scenario.duration_s,
             "analysis_start_s": c.scenario.analysis_start_s, "designs": [d.law.name for d in c.designs],
             "criteria": {"footprint_radius_m": cr.footprint_radius_m, "thrust_utilisation": cr.thrust_utilisation,
-                         "heading_deg": cr.heading_deg, "saturated_fraction": cr.saturated_fraction}}
+                         "heading_deg": cr.heading_deg, "saturated_fraction": cr.saturated_fraction,
+                         "lost_offset_m": cr.lost_offset_m}}
 
 
 def write_summary(c: Campaign, out: Path, rows, cap: Capability) -> list[Path]:

@@ -44,6 +44,7 @@ class CapabilityRow:
     n_runs: int
     n_diverged: int
     n_failed: int
+    n_lost: int = 0
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,8 @@ def criteria_from_meta(meta: dict) -> Criteria:
     c = meta["criteria"]
     return Criteria(float(c["footprint_radius_m"]), float(c["thrust_utilisation"]),
                     None if c.get("heading_deg") is None else float(c["heading_deg"]),
-                    None if c.get("saturated_fraction") is None else float(c["saturated_fraction"]))
+                    None if c.get("saturated_fraction") is None else float(c["saturated_fraction"]),
+                    None if c.get("lost_offset_m") is None else float(c["lost_offset_m"]))
 
 
 def capability(rows: list[dict], criteria: Criteria) -> Capability:
@@ -73,10 +75,11 @@ def capability(rows: list[dict], criteria: Criteria) -> Capability:
     for r in rows:
         cell = (r["design"], float(r["direction_deg"]), int(r["seed"]), float(r["Hs_m"]))
         held[cell] = held.get(cell, True) and criteria.holds(r)
-        c = count.setdefault((r["design"], float(r["direction_deg"])), [0, 0, 0])
+        c = count.setdefault((r["design"], float(r["direction_deg"])), [0, 0, 0, 0])
         c[0] += 1
         c[1] += r["status"] == "diverged"
         c[2] += r["status"] == "failed"
+        c[3] += r["status"] == "lost"
     seeds = []
     for (d, direc, seed) in dict.fromkeys((k[0], k[1], k[2]) for k in held):
         limit, top = 0.0, False
@@ -88,11 +91,11 @@ def capability(rows: list[dict], criteria: Criteria) -> Capability:
             top = hs == hs_all[-1]
         seeds.append(SeedCapability(d, direc, seed, limit, top))
     out = []
-    for (d, direc), (n, ndiv, nfail) in count.items():
+    for (d, direc), (n, ndiv, nfail, nlost) in count.items():
         v = np.array([s.hs_limit_m for s in seeds if s.design == d and s.direction_deg == direc])
         top = all(s.at_top for s in seeds if s.design == d and s.direction_deg == direc)
         out.append(CapabilityRow(d, direc, float(np.median(v)), float(v.min()), float(v.max()), int(v.size), top,
-                                 n, ndiv, nfail))
+                                 n, ndiv, nfail, nlost))
     order = list(dict.fromkeys(k[0] for k in count))
     out.sort(key=lambda r: (order.index(r.design), r.direction_deg % 360.0))
     return Capability(criteria, hs_all, tuple(seeds), tuple(out))
@@ -100,10 +103,10 @@ def capability(rows: list[dict], criteria: Criteria) -> Capability:
 
 def capability_csv(cap: Capability) -> str:
     lines = ["design,direction_deg,hs_limit_median_m,hs_limit_min_m,hs_limit_max_m,n_seeds,held_at_highest_swept,"
-             "runs,diverged,failed"]
+             "runs,lost,diverged,failed"]
     for r in cap.rows:
         lines.append(f"{r.design},{r.direction_deg:g},{r.median_m:g},{r.min_m:g},{r.max_m:g},{r.n_seeds},"
-                     f"{str(r.at_top).lower()},{r.n_runs},{r.n_diverged},{r.n_failed}")
+                     f"{str(r.at_top).lower()},{r.n_runs},{r.n_lost},{r.n_diverged},{r.n_failed}")
     return "\n".join(lines) + "\n"
 
 
@@ -124,6 +127,8 @@ def render_capability_section(cap: Capability, name: str, figure: str | None, le
         crit.append(f"heading error <= {c.heading_deg:g} deg")
     if c.saturated_fraction is not None:
         crit.append(f"thrusters saturated <= {100 * c.saturated_fraction:g} % of the time")
+    lost = (f" A run is stopped and recorded as lost when its low-frequency position leaves "
+            f"{c.lost_offset_m:g} m of the set-point." if c.lost_offset_m is not None else "")
     h = "#" * level
     lines = [f"{h} Capability: {name}", ""]
     if description:
@@ -131,7 +136,7 @@ def render_capability_section(cap: Capability, name: str, figure: str | None, le
     lines += [f"Largest significant wave height H_s (m) of the sweep {list(cap.hs_swept)} at which the design "
               f"holds the vessel, per wave direction (coming from, relative to the bow, 0 = head seas): "
               f"{'; '.join(crit)}; a diverged run does not hold. Median over the seeds, [min-max] when they "
-              "differ; '>=' where the highest H_s swept was held; 0 where not even the lowest was.", ""]
+              f"differ; '>=' where the highest H_s swept was held; 0 where not even the lowest was.{lost}", ""]
     if figure:
         lines += [f"![capability {name}]({figure})", ""]
     designs = cap.designs
@@ -143,8 +148,9 @@ def render_capability_section(cap: Capability, name: str, figure: str | None, le
         lines.append(f"| {d:g} | " + " | ".join(_cell(by[(x, d)]) if (x, d) in by else "-" for x in designs) + " |")
     ndiv = sum(r.n_diverged for r in cap.rows)
     nfail = sum(r.n_failed for r in cap.rows)
+    nlost = sum(r.n_lost for r in cap.rows)
     nruns = sum(r.n_runs for r in cap.rows)
-    lines += ["", f"{nruns} runs, {ndiv} diverged, {nfail} failed.", ""]
+    lines += ["", f"{nruns} runs: {nlost} lost position, {ndiv} diverged, {nfail} failed.", ""]
     return "\n".join(lines)
 
 

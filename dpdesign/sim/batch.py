@@ -73,6 +73,8 @@ class RunStatus(str, Enum):
 
     OK = "ok"
     DIVERGED = "diverged"
+    #: the low-frequency position left ``lost_offset_m`` of the set-point (the run was stopped)
+    LOST = "lost"
     #: the simulation raised (a campaign records it and goes on)
     FAILED = "failed"
 
@@ -98,7 +100,7 @@ class CapabilityMetrics:
 
 @dataclass(frozen=True)
 class BatchRun:
-    """One member's outcome: status, time of divergence (s, or None), metrics (None when diverged),
+    """One member's outcome: status, time of divergence or loss (s, or None), metrics (None unless OK),
     and the recorded series when asked for."""
 
     seed: int
@@ -569,17 +571,21 @@ def batch_supported(scn: Scenario, law: ControlLaw) -> bool:
 
 
 def simulate_batch(members: list[BatchMember], law: ControlLaw, alpha_max_deg: float | None = None,
-                   keep_series: bool = False, progress: Callable[[float], None] | None = None) -> BatchResult:
+                   keep_series: bool = False, progress: Callable[[float], None] | None = None,
+                   lost_offset_m: float | None = None) -> BatchResult:
     """Run the members together with the controller of ``law`` (module docstring).
 
     ``keep_series``: also return, per member, the series x, y, psi, x_lf, y_lf, psi_lf,
     tau_surge, tau_sway, tau_yaw and omega_<thruster> on the whole grid.
+    ``lost_offset_m``: a member whose low-frequency position is farther than this from the
+    set-point (checked every second) is stopped: its status is :attr:`RunStatus.LOST` with the
+    time, its thrust demand is zero from then on (the allocation costs nothing), no metrics.
     """
     with np.errstate(over="ignore", invalid="ignore"):     # a diverging member is detected and recorded
-        return _simulate_batch(members, law, alpha_max_deg, keep_series, progress)
+        return _simulate_batch(members, law, alpha_max_deg, keep_series, progress, lost_offset_m)
 
 
-def _simulate_batch(members, law, alpha_max_deg, keep_series, progress) -> BatchResult:
+def _simulate_batch(members, law, alpha_max_deg, keep_series, progress, lost_offset_m) -> BatchResult:
     scn = _check_batch(members)
     check_gains_match(scn, law)
     if not batch_supported(scn, law):
@@ -626,6 +632,8 @@ def _simulate_batch(members, law, alpha_max_deg, keep_series, progress) -> Batch
     produced = scn.estimator.thrust_input == "produced"
     alive = np.ones(B, dtype=bool)
     div_at = np.full(B, np.nan)
+    lost = np.zeros(B, dtype=bool)
+    lost_check = max(1, int(round(1.0 / h)))
     # recorded: 0-2 eta_total, 3-5 eta_lf, 6-8 tau, 9.. omega
     nsig = 9 + p
     i0 = int(np.searchsorted(t, scn.analysis_start_s - 1e-9))
@@ -725,6 +733,13 @@ def _simulate_batch(members, law, alpha_max_deg, keep_series, progress) -> Batch
             fin = np.isfinite(S[0] + S[1] + S[2] + S[3] + S[4] + S[5])
             if not fin.all():
                 diverge(~fin, k, wp)
+            if lost_offset_m is not None and k % lost_check == 0:
+                far = np.hypot(S[0] - eta_d[k + 1, 0], S[1] - eta_d[k + 1, 1]) > lost_offset_m
+                far &= alive
+                if far.any():
+                    div_at[far] = (k + 1) * h
+                    alive[far] = False
+                    lost[far] = True
         if keep_series:
             series.append(rec.copy())
         # the analysed part of this window
@@ -761,7 +776,8 @@ def _simulate_batch(members, law, alpha_max_deg, keep_series, progress) -> Batch
         cols = {nm: full[:, i, b].copy() for i, nm in enumerate(col_names)} if keep_series else None
         a_lbl = "" if alpha_max_deg is None else f"-a{alpha_max_deg:g}"
         if not alive[b]:
-            runs.append(BatchRun(mem.seed, RunStatus.DIVERGED, float(div_at[b]), None, None, cols))
+            status = RunStatus.LOST if lost[b] else RunStatus.DIVERGED
+            runs.append(BatchRun(mem.seed, status, float(div_at[b]), None, None, cols))
             continue
         ind = {nm: Indicators(float(acc.mean[i, b]), float(std[i, b]), float(rms[i, b])) for i, nm in enumerate(names)}
         rm = RunMetrics(f"{law.name}{a_lbl}-s{mem.seed}", law.name, mem.seed, alpha_max_deg,

@@ -40,7 +40,7 @@ CAPABILITY_COLUMNS = ("max_offset_m", "max_heading_err_deg", "util_peak", "util_
 
 @dataclass(frozen=True)
 class Criteria:
-    """When a design holds the vessel in a run: the run ended (not diverged), the total position
+    """When a design holds the vessel in a run: the run ended (not diverged or lost), the total position
     stayed within ``footprint_radius_m`` of the set-point, the heading within ``heading_deg``
     (None: not checked), the mean thrust utilisation of the most loaded thruster stayed at most
     ``thrust_utilisation`` and the thrusters were saturated at most ``saturated_fraction`` of the
@@ -50,6 +50,8 @@ class Criteria:
     thrust_utilisation: float
     heading_deg: float | None = None
     saturated_fraction: float | None = None
+    #: a run whose low-frequency position leaves this distance is stopped and recorded as lost
+    lost_offset_m: float | None = None
 
     def holds(self, row: dict) -> bool:
         if row["status"] != RunStatus.OK.value:
@@ -121,6 +123,7 @@ class CampaignTask:
     points: tuple[RunPoint, ...]
     members: tuple[BatchMember, ...]
     timeseries: bool = False
+    lost_offset_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -149,7 +152,7 @@ def base_fingerprint(c: Campaign) -> dict:
     return {"scenario_sha256": s.sha256, "vessel_sha256": s.vessel.sha256,
             "observer": _array_digest(obs.A, obs.B, obs.C, obs.D) if obs is not None else None,
             "duration_s": s.duration_s, "analysis_start_s": s.analysis_start_s, "dpdesign": __version__,
-            "drift_by_direction": c.drift_by_direction}
+            "drift_by_direction": c.drift_by_direction, "lost_offset_m": c.criteria.lost_offset_m}
 
 
 def _axis(values, base) -> tuple:
@@ -208,13 +211,14 @@ def make_tasks(c: Campaign, points: list[RunPoint]) -> list[CampaignTask]:
         for i in range(0, len(mine), c.batch_size):
             chunk = tuple(mine[i:i + c.batch_size])
             key = f"{name}-" + _hash([p.key for p in chunk])[:16]
-            tasks.append(CampaignTask(key, laws[name], chunk, tuple(member(c, p) for p in chunk), c.timeseries))
+            tasks.append(CampaignTask(key, laws[name], chunk, tuple(member(c, p) for p in chunk), c.timeseries,
+                                      c.criteria.lost_offset_m))
     return tasks
 
 
 def _row(task: CampaignTask, p: RunPoint, status: RunStatus, wall: float, run=None, error: str = "") -> dict:
     row = {"run_key": p.key, "task_key": task.key, "design": p.design, **p.as_dict(), "status": status.value,
-           "diverged_at_s": float("nan"), "error": error, "wall_s": wall}
+           "diverged_at_s": float("nan"), "lost_at_s": float("nan"), "error": error, "wall_s": wall}
     for k in CAPABILITY_COLUMNS:
         row[k] = float("nan")
     for sig in TABLE_SIGNALS:
@@ -222,7 +226,7 @@ def _row(task: CampaignTask, p: RunPoint, status: RunStatus, wall: float, run=No
             row[f"{q}_{sig}"] = float("nan")
     if run is not None:
         if run.diverged_at_s is not None:
-            row["diverged_at_s"] = run.diverged_at_s
+            row["lost_at_s" if status is RunStatus.LOST else "diverged_at_s"] = run.diverged_at_s
         if run.capability is not None:
             for k in CAPABILITY_COLUMNS:
                 row[k] = getattr(run.capability, k)
@@ -243,7 +247,8 @@ def run_task(task: CampaignTask) -> TaskResult:
     :attr:`RunStatus.FAILED` row naming it, so that the campaign goes on."""
     t0 = time.perf_counter()
     try:
-        res = simulate_batch(list(task.members), task.law, keep_series=task.timeseries)
+        res = simulate_batch(list(task.members), task.law, keep_series=task.timeseries,
+                             lost_offset_m=task.lost_offset_m)
     except (DpdesignError, ArithmeticError, ValueError) as exc:
         wall = time.perf_counter() - t0
         msg = f"{type(exc).__name__}: {exc}"

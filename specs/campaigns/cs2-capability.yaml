@@ -29,3 +29,4 @@ criteria:
   heading_deg: 5.0
   thrust_utilisation: 0.5       # mean over time of the most loaded thruster's (omega / omega_max)^2
   saturated_fraction: 0.02      # thrusters at their limit at most 2 % of the analysed time
+  lost_offset_m: 1.0            # a run that drifts 1 m (8 L) from the set-point is stopped: position lost

@@ -18,5 +18,5 @@ axes:
   wind_direction_deg: [180.0]
   seeds: [3, 7]
 drift_by_direction: {surge_N_per_m2: -1400.0, sway_N_per_m2: -2500.0, yaw_N_per_m: 150.0}
-criteria: {footprint_radius_m: 0.1, thrust_utilisation: 0.5, heading_deg: 5.0, saturated_fraction: 0.02}
+criteria: {footprint_radius_m: 0.1, thrust_utilisation: 0.5, heading_deg: 5.0, saturated_fraction: 0.02, lost_offset_m: 1.0}
 output: {timeseries: true}
