@@ -85,7 +85,8 @@ class SeaBatch:
     The components must have increasing frequencies (as :func:`~dpdesign.modelling.waves.wave_components`
     draws them, one per bin), the order the drift sum needs.  Sets with fewer components (or
     calm water) are padded with components of zero amplitude, which add exactly zero.  As in
-    :func:`~dpdesign.modelling.waves.phasor_chunks`, the phasors of a chunk of :attr:`SUB` steps (for :attr:`GROUP` sets at a time)
+    :func:`~dpdesign.modelling.waves.phasor_chunks`, the phasors of a chunk of :attr:`SUB` steps
+    (for :attr:`GROUP` sets at a time)
     are E(tau) exp(j (w t_0 + phi)) with E(tau) = exp(j w tau) computed once; the motion is the
     two matrix products of :func:`~dpdesign.modelling.waves.wave_motion` (its 16 columns:
     zeta, then position, velocity, acceleration of the 5 WF DOFs).  With a constant drift

@@ -7,8 +7,8 @@ from pathlib import Path
 from typing import Callable
 
 from dpdesign.core.errors import InputError
-from dpdesign.files.gainfile import GainFile, read_gain_file
 from dpdesign.files.campaign_results import load_campaign_results
+from dpdesign.files.gainfile import GainFile, read_gain_file
 from dpdesign.files.sim_results import load_simulation
 from dpdesign.report.capability import capability, criteria_from_meta
 from dpdesign.report.controllers import compute_report

@@ -48,16 +48,14 @@ from dpdesign.control.law import ControlLaw
 from dpdesign.control.reference import reference_trajectory
 from dpdesign.core.errors import SpecError
 from dpdesign.modelling.constants import GRAVITY
-from dpdesign.modelling.plant import plant_model
-
 from dpdesign.modelling.environment import SeaBatch
+from dpdesign.modelling.plant import plant_model
 from dpdesign.sim.actuation import AllocatedActuation
 from dpdesign.sim.controller import DiscreteController
 from dpdesign.sim.estimators import LinearObserverEstimator
 from dpdesign.sim.loop import check_gains_match, make_actuation, sea_inputs
 from dpdesign.sim.metrics import TABLE_SIGNALS, Indicators, RunMetrics
 from dpdesign.sim.scenario import Scenario
-from dpdesign.sim.sensors import Imu, PositionSensor
 from dpdesign.sim.thrusters import thruster_parameters
 
 #: steps per window of the environment, the noise streams and the metric accumulators
