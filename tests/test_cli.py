@@ -114,7 +114,9 @@ def test_report_writes_everything(tmp_path, cs2_gainfiles):
     assert res.exit_code == 0, res.output
     names = sorted(p.name for p in tmp_path.iterdir())
     written = ["report.md", "table61.csv", "table62.csv", "bode_w1_x.csv", "bode_w1_x.png",
-               "bode_w1_tau1.csv", "bode_w1_tau1.png", "designs.csv"]
+               "bode_w1_tau1.csv", "bode_w1_tau1.png", "designs.csv",
+               # the shipped Cybership II spec has a loading set: its section's table and figure
+               "loading.csv", "loading_cybership_ii.png"]
     assert names == sorted(written + [".dpdesign-report.manifest.json"])
     manifest = json.loads((tmp_path / ".dpdesign-report.manifest.json").read_text())
     assert manifest == {"schema": "dpdesign.manifest/1", "owner": "report", "files": sorted(written)}

@@ -16,7 +16,9 @@ def test_large_problem_path_certifies_30_states_when_forced():
     assert not LmiSynthesizer(p, DesignGoals("hinf")).large          # automatic: Clarabel below the threshold
     # an iteration cap, not a wall-clock limit, so a loaded machine gets the same answer
     # (SCS reaches "optimal" in < 10^4 iterations here, ~3 s); speed is benchmarks/bench_lmi.py's job
-    syn = LmiSynthesizer(p, DesignGoals("hinf"), large_problem=True, scs_settings={"max_iters": 50_000})
+    # (the LMI path: a pure objective is otherwise answered by its Riccati optimum first)
+    syn = LmiSynthesizer(p, DesignGoals("hinf"), large_problem=True, scs_settings={"max_iters": 50_000},
+                         riccati=False)
     res = syn.solve()
     assert res.solver == "SCS" and res.attempts[-1].interface == "direct"
     # against the Riccati optimum of the same plant: never below it, within 1 % above it (the

@@ -281,6 +281,10 @@ def _neg_check(name: str, F: np.ndarray) -> LmiCheck:
 
 LADDER = (0.0, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
 
+#: the float64 re-check of one inequality and the symmetric part, for the other synthesis modules
+neg_check = _neg_check
+sym = _sym
+
 
 def certify_hinf_level(p: LtiPlant, X: np.ndarray, Y: np.ndarray, g: float,
                        form: str = "linear") -> tuple[float, LmiCheck]:

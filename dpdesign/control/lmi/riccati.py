@@ -188,7 +188,7 @@ def hinf_certificate(p: LtiPlant, K: np.ndarray, P: np.ndarray, g: float) -> tup
     condition number can be 1e15 when some states are not weighted):
     P > 0 and [[A_cl^T P + P A_cl + C_cl^T C_cl, P B_w], [B_w^T P, -g'^2 I]] < 0, at the smallest
     g' = g (1 + delta) of the ladder where it holds.  Returns (g', checks)."""
-    from dpdesign.control.lmi.objectives import LADDER, _neg_check
+    from dpdesign.control.lmi.objectives import LADDER, neg_check
 
     Acl = p.A - p.B_u @ K
     Ccl = p.C_z - p.D_zu @ K
@@ -199,12 +199,12 @@ def hinf_certificate(p: LtiPlant, K: np.ndarray, P: np.ndarray, g: float) -> tup
     # of the order of the regularisation) up to the scale of the rest
     t = 2.0 ** np.round(-0.5 * np.log2(np.maximum(np.diag(P), 1e-300)))
     P_t, L_t, PB_t = t[:, None] * P * t[None, :], t[:, None] * L * t[None, :], t[:, None] * PB
-    pos = _neg_check("P_positive", -P_t)
+    pos = neg_check("P_positive", -P_t)
     chk = None
     for d in LADDER:
         gc = g * (1.0 + d)
         F = np.block([[L_t, PB_t], [PB_t.T, -gc * gc * np.eye(p.B_w.shape[1])]])
-        chk = _neg_check("hinf_brl_riccati", F)
+        chk = neg_check("hinf_brl_riccati", F)
         if chk.ok:
             return gc, {"P_positive": pos, "hinf_brl_riccati": chk}
     return float("nan"), {"P_positive": pos, "hinf_brl_riccati": chk}

@@ -28,8 +28,8 @@ import numpy as np
 from dpdesign.certify.robust import RobustRmaxResult, robust_rmax
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import choose_scaling
-from dpdesign.control.lmi.objectives import (EPS_LMI, RMAX_DESIGN_MARGIN, DesignGoals, _sym, brl_matrix, check_lmis,
-                                             region_matrix, rmax_matrices)
+from dpdesign.control.lmi.objectives import (EPS_LMI, RMAX_DESIGN_MARGIN, DesignGoals, brl_matrix, check_lmis,
+                                             region_matrix, rmax_matrices, sym)
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.synthesis import Attempt, LmiResult
 from dpdesign.core.errors import NumericalError, SpecError
@@ -99,13 +99,13 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
     cons = [X >> eps * np.eye(n)]
     for ps in scaled:
         F = brl_matrix(ps, X, Y, g, lib=cp)
-        cons.append(_sym(F) << -eps * np.eye(F.shape[0]))
+        cons.append(sym(F) << -eps * np.eye(F.shape[0]))
         for piece in goals.region:
             R = region_matrix(piece, ps, X, Y, lib=cp)
-            cons.append(_sym(R) << -eps * np.eye(R.shape[0]))
+            cons.append(sym(R) << -eps * np.eye(R.shape[0]))
         if r_design is not None:
             Lp, Lm = rmax_matrices(ps, X, Y, r_design)
-            cons += [_sym(Lp) << -eps * np.eye(n), _sym(Lm) << -eps * np.eye(n)]
+            cons += [sym(Lp) << -eps * np.eye(n), sym(Lm) << -eps * np.eye(n)]
     if goals.hinf_bound is not None:
         cons.append(g <= goals.hinf_bound / sc.g_inf)
     prob = cp.Problem(cp.Minimize(g), cons)
