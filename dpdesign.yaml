@@ -26,3 +26,6 @@ reports:
     designs: [cs2-pid, cs2-afb-low, cs2-afb-high, cs2-backstepping, cs2-lmi-hinf-rmax, cs2-lmi-robust, sv-lmi-hinf-rmax,
               cs2-position, cs2-imu, cs2-imu-dp]
     simulations: [cs2-head-seas, cs2-sway-step]
+    # the capability summary of the shipped campaign (dpdesign campaign specs/campaigns/cs2-capability.yaml
+    # -o reports/cs2-capability: 648 runs, about 3 minutes on 2 workers; not re-run by build)
+    campaigns: [reports/cs2-capability]

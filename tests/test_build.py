@@ -132,3 +132,5 @@ def test_this_repository_builds_from_its_project_file():
     assert [s.scenario for s in proj.simulations] == [ROOT / "specs" / "scenarios" / "cs2-head-seas.yaml", SWAY]
     assert proj.simulations[1].designs[0].gain_file == PD
     assert proj.reports[0].output == ROOT / "reports" / "cybership2" and proj.golden == ROOT / "tests" / "golden"
+    # the committed capability campaign's summary goes into the report (the campaign is not re-run)
+    assert proj.reports[0].campaigns == (ROOT / "reports" / "cs2-capability",)

@@ -63,6 +63,8 @@ class ReportStep:
     simulations: tuple[str, ...] = ()
     baseline: str | None = None
     sweep: bool = True
+    #: ``dpdesign campaign -o DIR`` folders whose capability summary the report includes
+    campaigns: tuple[Path, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,14 @@ def _folder(node: Node, root: Path) -> Path:
     if not s.strip() or any(ord(c) < 32 for c in s):
         raise node.fail("a folder path relative to the project file")
     return (root / s).resolve() if not Path(s).is_absolute() else Path(s)
+
+
+def _existing_folder(node: Node, root: Path) -> Path:
+    p = _folder(node, root)
+    if not (p / "results.parquet").is_file():
+        raise node.fail("a 'dpdesign campaign -o DIR' output folder (with results.parquet), relative to the "
+                        "project file", f"'{node.value}' (resolved to {p})")
+    return p
 
 
 def _design_refs(node: Node, root: Path) -> tuple[DesignRef, ...]:
@@ -138,7 +148,7 @@ def parse_project(loaded: Loaded) -> Project:
             baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None))
     reports = []
     for n in (root_node["reports"].list() if root_node.has("reports") else []):
-        n.mapping(["output", "designs", "simulations", "baseline", "sweep"], ["output"])
+        n.mapping(["output", "designs", "simulations", "baseline", "sweep", "campaigns"], ["output"])
         designs = None
         if n.has("designs") and n["designs"].value != ALL:
             designs = _design_refs(n["designs"], root)
@@ -147,7 +157,8 @@ def parse_project(loaded: Loaded) -> Project:
             simulations=tuple(safe_name(s, "scenario name") for s in n["simulations"].list())
             if n.has("simulations") else (),
             baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None,
-            sweep=n["sweep"].boolean() if n.has("sweep") else True))
+            sweep=n["sweep"].boolean() if n.has("sweep") else True,
+            campaigns=tuple(_existing_folder(c, root) for c in n["campaigns"].list()) if n.has("campaigns") else ()))
     outputs = [s.output for s in sims] + [r.output for r in reports]
     if len(set(outputs)) != len(outputs):
         raise root_node.fail("a distinct output folder per simulation and report", f"{[str(o) for o in outputs]}",

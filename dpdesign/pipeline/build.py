@@ -223,7 +223,7 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
                                 f"names of the project's simulated scenarios {sorted(scenario_names)}", f"'{sname}'")
             sim_dirs.append(scenario_names[sname])
         opts = {"baseline": rep.baseline, "sweep": rep.sweep, "designs": [_rel(project, g) for g in gains],
-                "simulations": list(rep.simulations)}
+                "simulations": list(rep.simulations), "campaigns": [_rel(project, c) for c in rep.campaigns]}
         step = f"report:{_rel(project, rep.output)}"
         if _skip_current(state, force, result, step, opts, [rep.output], f"report {rep.output}", progress):
             continue
@@ -232,7 +232,9 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
         for d in sim_dirs:
             inputs.update({f.resolve(): sha256_file(f) for f in sorted(d.rglob("*")) if f.is_file()
                            and not f.name.startswith(".")})
-        files = report_to_folder(gains, rep.output, rep.baseline, rep.sweep, sim_dirs, progress)
+        for c in rep.campaigns:
+            inputs[(c / "results.parquet").resolve()] = sha256_file(c / "results.parquet")
+        files = report_to_folder(gains, rep.output, rep.baseline, rep.sweep, sim_dirs, progress, list(rep.campaigns))
         state.record(step, opts, inputs, files)
         result.steps.append(StepResult(step, Outcome.BUILT, files, time.perf_counter() - t0))
         progress(f"build: report: wrote {len(files)} file(s) to {rep.output}")

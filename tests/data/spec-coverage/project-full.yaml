@@ -21,3 +21,4 @@ reports:
     simulations: [cs2-sway-step]
     baseline: cs2-pid
     sweep: false
+    campaigns: [../../../reports/cs2-capability]
