@@ -45,7 +45,7 @@ import time
 from pathlib import Path
 
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.plant import random_plant
+from dpdesign.control.lmi.plant import random_plant, random_unstable_plant
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
 from dpdesign.core.errors import DpdesignError
 from dpdesign.pipeline.synth import synthesize_file
@@ -150,22 +150,6 @@ def cybership(reps: int = 3) -> None:
           f"certified r_max {r.certificate.rmax.rmax_deg_s:.1f} deg/s")
 
 
-def _unstable_plant(n: int, seed: int):
-    """The plants of tests/test_lmi_gainbound.py (random unstable, cross terms, D_zu full rank)."""
-    import numpy as np
-
-    from dpdesign.control.lmi.plant import LtiPlant
-
-    rng = np.random.default_rng(seed)
-    m, p = max(1, n // 3), max(1, n // 4)
-    A = rng.standard_normal((n, n)) / np.sqrt(n) + 0.3 * np.eye(n)
-    B = rng.standard_normal((n, m))
-    E = rng.standard_normal((n, p))
-    C = np.vstack([rng.standard_normal((2, n)), np.zeros((m, n))])
-    D = np.vstack([0.3 * rng.standard_normal((2, m)), np.eye(m)])
-    return LtiPlant(A, E, B, C, D, np.zeros((C.shape[0], p)))
-
-
 def region_rows(cases) -> None:
     """H-inf with sector 0.5 + half-plane 0.5 (issue 14, item 1): today's path (``well_posed=False``,
     the level minimised) against the well-posed one, same run; outcome, time, bound, ||K||_2."""
@@ -179,7 +163,7 @@ def region_rows(cases) -> None:
     print(f"{'n':>4} {'seed':>4} {'today':>22} {'t today':>8} {'new':>10} {'t new':>7} {'ratio':>6} "
           f"{'bound':>10} {'achieved':>10} {'||K||_2':>10} {'max_gain':>10}  end")
     for n, seed in cases:
-        p = _unstable_plant(n, seed)
+        p = random_unstable_plant(n, seed)
         t0 = time.perf_counter()
         try:
             old = LmiSynthesizer(p, goals, well_posed=False).solve()

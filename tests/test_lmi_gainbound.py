@@ -10,7 +10,7 @@ import pytest
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.control.lmi.gainbound import GainBoundOrigin, LevelEnd
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.control.lmi.plant import LtiPlant, random_unstable_plant
 from dpdesign.control.lmi.regions import check_poles, half_plane, min_damping
 from dpdesign.control.lmi.synthesis import LmiSynthesizer
 
@@ -19,17 +19,7 @@ from lmi_reference import hinf_riccati_optimum
 REGION = (min_damping(0.5), half_plane(0.5))
 
 
-def unstable_plant(n: int, seed: int) -> LtiPlant:
-    """Random unstable plant: A = N(0, 1/n) + 0.3 I, n/3 inputs, n/4 disturbances, z = [C_1 x + D_1 u; u]
-    with D_1 = 0.3 N(0, 1) (cross term C_z^T D_zu != 0, D_zu of full column rank)."""
-    rng = np.random.default_rng(seed)
-    m, p = max(1, n // 3), max(1, n // 4)
-    A = rng.standard_normal((n, n)) / np.sqrt(n) + 0.3 * np.eye(n)
-    B = rng.standard_normal((n, m))
-    E = rng.standard_normal((n, p))
-    C = np.vstack([rng.standard_normal((2, n)), np.zeros((m, n))])
-    D = np.vstack([0.3 * rng.standard_normal((2, m)), np.eye(m)])
-    return LtiPlant(A, E, B, C, D, np.zeros((C.shape[0], p)))
+unstable_plant = random_unstable_plant
 
 
 def _check(p: LtiPlant, r, max_gain: float):

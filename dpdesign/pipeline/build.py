@@ -164,13 +164,14 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
 
     state = BuildState(project.state, project.root)
     result = BuildResult()
-    specs, result.skipped = project_designs(project, SpecReader())
+    listing = SpecReader()     # reads each matched file once: the kind here, the name below
+    specs, result.skipped = project_designs(project, listing)
     for f, kind in result.skipped:
         progress(f"build: skipping {f} ({kind.value}, not a design spec)")
     names: list[str] = []
     by_spec: dict[Path, str] = {}
     for f in specs:   # names first (cheap: the name key), so that duplicates are refused before any work
-        data = SpecReader().load(f).data
+        data = listing.load(f).data
         name = data.get("name") if isinstance(data, dict) else None
         if isinstance(name, str) and name in names:
             raise SpecError(str(f), "name", "a design name not used by another spec of the project", f"'{name}'")

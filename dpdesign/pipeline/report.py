@@ -45,7 +45,7 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
         raise InputError("--baseline", None, f"one of the design names {[g.name for g in gfs]}", f"'{baseline}'")
     data = compute_report(gfs, baseline=baseline, tf_sweep=sweep, progress=progress) if gfs else None
     in_loop = in_loop_norms(gfs, obs_files, data.baseline if data is not None else None) if gfs and obs_files else []
-    robust = compute_robustness(gfs, progress)
+    robust = compute_robustness(gfs, progress, {s.name: s.rmax_deg_s for s in data.summaries} if data else None)
     return write_report(data, out, obs, in_loop, sims, robust, camps)
 
 

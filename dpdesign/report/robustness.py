@@ -47,8 +47,11 @@ def _hinf_x(cl) -> float:
     return hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value
 
 
-def compute_robustness(gainfiles: list[GainFile], progress=None) -> RobustReport:
-    """The section's numbers for the gain files that carry a loading set (others are left out)."""
+def compute_robustness(gainfiles: list[GainFile], progress=None,
+                       nominal_rmax_deg_s: dict[str, float] | None = None) -> RobustReport:
+    """The section's numbers for the gain files that carry a loading set (others are left out);
+    ``nominal_rmax_deg_s``: the nominal bounds the controller section already certified, by design
+    name (recomputed here only for a design missing from it)."""
     rep = RobustReport()
     for g in gainfiles:
         if g.loading is None:
@@ -56,13 +59,14 @@ def compute_robustness(gainfiles: list[GainFile], progress=None) -> RobustReport
         if progress:
             progress(f"report: {g.name}: robust r_max over {len(g.loading.vertices)} loading vertices")
         cl = g.closed_loop()
-        nominal = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
+        known = (nominal_rmax_deg_s or {}).get(g.name)
+        nominal_deg_s = known if known is not None else RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
         rr = robust_rmax_of(g, g.loading, g.rtol)
         pts = [(v.name, loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)) for v in g.loading.vertices]
         worst = max((_hinf_x(c), n) for n, c in pts)
         grid = (g.doc.get("robust") or {}).get("grid_check") or {}
         vessel = str(g.doc["vessel"].get("name", ""))
-        rep.rows.append(RobustRow(g.name, vessel, len(g.loading.vertices), g.loading.kind.value, nominal.rmax_deg_s,
+        rep.rows.append(RobustRow(g.name, vessel, len(g.loading.vertices), g.loading.kind.value, nominal_deg_s,
                                   rr.rmax_deg_s, rr.limiting_vertex, g.yaw_rate_limit_deg_s, worst[0], worst[1],
                                   _hinf_x(cl), grid.get("ok")))
         path = rep.paths.setdefault(vessel, {"label": ("loading t: every factor 1 + t a (light -1, heavy +1)"

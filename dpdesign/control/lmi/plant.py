@@ -179,6 +179,20 @@ def dp_plant(M: np.ndarray, D: np.ndarray, filt: AccelerationFilter | None = Non
                    {"disturbances": disturbances, "hinf_outputs": hinf_outputs, "h2_outputs": dict(h2_outputs or {})})
 
 
+def random_unstable_plant(n: int, seed: int = 0) -> LtiPlant:
+    """Random unstable plant (reproducible from ``seed``): A = N(0, 1/n) + 0.3 I, n/3 inputs, n/4
+    disturbances, z = [C_1 x + D_1 u; u] with D_1 = 0.3 N(0, 1) (cross term C_z^T D_zu != 0, D_zu of
+    full column rank): the plants of the high-gain tests and benchmark (:mod:`.gainbound`)."""
+    rng = np.random.default_rng(seed)
+    m, p = max(1, n // 3), max(1, n // 4)
+    A = rng.standard_normal((n, n)) / np.sqrt(n) + 0.3 * np.eye(n)
+    B = rng.standard_normal((n, m))
+    E = rng.standard_normal((n, p))
+    C = np.vstack([rng.standard_normal((2, n)), np.zeros((m, n))])
+    D = np.vstack([0.3 * rng.standard_normal((2, m)), np.eye(m)])
+    return LtiPlant(A, E, B, C, D, np.zeros((C.shape[0], p)))
+
+
 def random_plant(n: int, seed: int = 0) -> LtiPlant:
     """A well-posed random stabilisable plant of ``n`` states (reproducible from ``seed``):
     A = Q Lambda Q^T normal (Q random orthogonal) with real 2x2 blocks sigma +/- j omega,
