@@ -17,8 +17,8 @@
                                             ``omega_c_rad_s`` (roll-off) of (4.101); one number or one
                                             per channel.  acceleration also ``weight`` (K_f, 0..1)
 ``free_gains``                              optional ``{rule: critical-lf, omega_b_rad_s}`` (tuning module) or
-                                            ``{rule: lmi, omega_b_rad_s, objective: rmax | decay, iterations,
-                                            gain_bound, yaw_rate_deg_s}`` (:mod:`dpdesign.observer.lmi_gains`;
+                                            ``{rule: lmi, omega_b_rad_s, objective: rmax | decay | noise, iterations,
+                                            gain_bound, yaw_rate_deg_s, min_decay_rate_1_s}`` (lmi_gains, lmi_noise;
                                             omega_b_rad_s gives the critical-lf starting point)
 ``analysis.rmax_rtol``                      relative width of the observer r_max bracket (default 1e-3)
 ``consistent_observer``                     optional 4.3 check: ``bias_time_constant_s`` (finite, default the
@@ -48,7 +48,8 @@ from dpdesign.observer.wave import make_wave_model
 
 OBSERVER_SCHEMA = "dpdesign.observer/1"
 _WAVE_KEYS = ["order", "omega0_rad_s", "zeta", "delta", "omega_c_rad_s"]
-_FREE_GAIN_KEYS = ["rule", "omega_b_rad_s", "objective", "iterations", "gain_bound", "yaw_rate_deg_s"]
+_FREE_GAIN_KEYS = ["rule", "omega_b_rad_s", "objective", "iterations", "gain_bound", "yaw_rate_deg_s",
+                   "min_decay_rate_1_s"]
 
 
 def _per_channel(node: Node, n: int, units: str, **kw) -> np.ndarray:
@@ -176,7 +177,12 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec:
                 iterations=_integer(fgn["iterations"], 1, 20) if fgn.has("iterations") else 4,
                 gain_bound=fgn["gain_bound"].number(minimum=1.0, maximum=1e3) if fgn.has("gain_bound") else 10.0,
                 yaw_rate_rad_s=float(np.deg2rad(fgn["yaw_rate_deg_s"].number(positive=True, units="deg/s")))
-                if fgn.has("yaw_rate_deg_s") else None)
+                if fgn.has("yaw_rate_deg_s") else None,
+                min_decay_rate_1_s=fgn["min_decay_rate_1_s"].number(positive=True, units="1/s")
+                if fgn.has("min_decay_rate_1_s") else None)
+            if lmi.min_decay_rate_1_s is not None and lmi.objective is not LmiObjective.NOISE:
+                raise fgn["min_decay_rate_1_s"].fail("no min_decay_rate_1_s with this objective (it belongs to "
+                                                     "objective noise)")
     elif np.any(np.diag(np.linalg.inv(vessel.M) @ vessel.D) + Tb_inv <= 0):
         raise root.fail("free_gains.omega_b_rad_s (the default w_b = (d + 1/T_b)/2 is zero for a DOF without "
                         "damping and with an infinite bias time constant)", "no free_gains", key="free_gains")

@@ -60,6 +60,7 @@ class LmiObjective(StrEnum):
 
     RMAX = "rmax"      # the certified observer r_max of Theorem 4.2
     DECAY = "decay"    # the decay rate alpha certified at the yaw-rate limit (A_z + alpha I, (4.92))
+    NOISE = "noise"    # the largest measurement-to-estimate gain of the position channels (lmi_noise)
 
 
 class LmiOutcome(StrEnum):
@@ -77,7 +78,9 @@ class LmiGainSpec:
     objective: LmiObjective = LmiObjective.RMAX
     iterations: int = 4
     gain_bound: float = 10.0
-    yaw_rate_rad_s: float | None = None   # decay objective: r of the inequalities (default: the vessel's limit)
+    yaw_rate_rad_s: float | None = None   # decay / noise objective: r of the inequalities (default: the vessel's limit)
+    #: noise objective: the decay rate kept at the yaw-rate limit (default: half the pole placement's)
+    min_decay_rate_1_s: float | None = None
 
 
 @dataclass
@@ -114,10 +117,12 @@ class LmiGainResult:
     steps: list[LmiStep]
     elapsed_s: float
     note: str = ""
+    #: objective-specific numbers (noise: the decay rate kept, the channel gains, the decay certificate)
+    extra: dict = field(default_factory=dict)
 
     @property
     def units(self) -> str:
-        return "rad/s" if self.objective is LmiObjective.RMAX else "1/s"
+        return {LmiObjective.RMAX: "rad/s", LmiObjective.DECAY: "1/s", LmiObjective.NOISE: "m/m"}[self.objective]
 
     def as_dict(self) -> dict:
         return {"rule": "lmi", "objective": self.objective.value, "outcome": self.outcome.value,
@@ -130,7 +135,7 @@ class LmiGainResult:
                            "k_v": list(s.k_v), "solver": s.solver, "status": s.status, "check": s.check,
                            "accepted": s.accepted, "proposed": None if not np.isfinite(s.proposed) else s.proposed,
                            "attempts": s.attempts} for s in self.steps],
-                "elapsed_s": self.elapsed_s}
+                "elapsed_s": self.elapsed_s, **({"details": self.extra} if self.extra else {})}
 
 
 def free_gain_directions(model: SimplifiedModel) -> tuple[np.ndarray, list[np.ndarray]]:
@@ -155,11 +160,11 @@ def free_gain_directions(model: SimplifiedModel) -> tuple[np.ndarray, list[np.nd
     return C1, Gs
 
 
-def _with_free(gains: SimplifiedGains, f: np.ndarray) -> SimplifiedGains:
+def with_free(gains: SimplifiedGains, f: np.ndarray) -> SimplifiedGains:
     return replace(gains, K31=np.diag([f[0], f[0], f[1]]), K61=np.diag(f[2:5]))
 
 
-def _free_vector(gains: SimplifiedGains) -> np.ndarray:
+def free_vector(gains: SimplifiedGains) -> np.ndarray:
     return np.array([gains.K31[0, 0], gains.K31[2, 2], *np.diag(gains.K61)], dtype=float)
 
 
@@ -168,7 +173,7 @@ def decay_check(A: np.ndarray, S: np.ndarray, P: np.ndarray, r: float, alpha: fl
     return check_certificate(A + alpha * np.eye(A.shape[0]), S, P, r)
 
 
-def _margin_P(A: np.ndarray, S: np.ndarray, r: float, solvers=DEFAULT_SOLVERS) -> np.ndarray | None:
+def margin_P(A: np.ndarray, S: np.ndarray, r: float, solvers=DEFAULT_SOLVERS) -> np.ndarray | None:
     """A P certifying (4.92) for A at r (margin SDP in balanced coordinates), float64-checked."""
     from dpdesign.certify.rmax import CvxpyMarginProblem
 
@@ -191,7 +196,7 @@ INTERIOR = 0.98
 
 
 def _interior_P(A: np.ndarray, S: np.ndarray, rm: RmaxResult, solvers) -> np.ndarray:
-    P = _margin_P(A, S, INTERIOR * rm.rmax_rad_s, solvers)
+    P = margin_P(A, S, INTERIOR * rm.rmax_rad_s, solvers)
     return rm.P if P is None else P
 
 
@@ -246,12 +251,12 @@ def synthesise_free_gains(model: SimplifiedModel, gains: SimplifiedGains, settin
     """Free gains K31, K61 of ``gains`` by the alternation of the module docstring, starting from
     the pole-placement values in ``gains`` (the wave-frequency gains are kept)."""
     t0 = time.perf_counter()
-    f0 = np.clip(_free_vector(gains), 0.0, None)
+    f0 = np.clip(free_vector(gains), 0.0, None)
     scale = np.where(f0 > 0, f0, np.max(f0) if np.any(f0 > 0) else 1.0)
     f_lo, f_hi = np.zeros_like(f0), setting.gain_bound * scale
-    A0 = observer_system(model, _with_free(gains, np.zeros(5))).A
+    A0 = observer_system(model, with_free(gains, np.zeros(5))).A
     _, Gs = free_gain_directions(model)
-    sysm = observer_system(model, _with_free(gains, f0))
+    sysm = observer_system(model, with_free(gains, f0))
     S = sysm.S_z
     rsolver = RmaxSolver(rtol=rtol, solvers=solvers)
     rm = rsolver.solve(sysm.A, S, sysm.mirror)
@@ -259,7 +264,7 @@ def synthesise_free_gains(model: SimplifiedModel, gains: SimplifiedGains, settin
     if setting.objective is LmiObjective.RMAX:
         P, value = _interior_P(sysm.A, S, rm, solvers), rm.rmax_rad_s
     else:
-        P = _margin_P(sysm.A, S, r_dec, solvers)
+        P = margin_P(sysm.A, S, r_dec, solvers)
         value = 0.0
     start = value
     f, best_sys, best_rm = f0, sysm, rm
@@ -296,20 +301,20 @@ def synthesise_free_gains(model: SimplifiedModel, gains: SimplifiedGains, settin
                                  {} if chk is None else chk.as_dict(), attempts, False,
                                  vv if chk is not None else float("nan")))
             break
-        gn = _with_free(gains, fn)
+        gn = with_free(gains, fn)
         sn = observer_system(model, gn)
         rmn = rsolver.solve(sn.A, S, sn.mirror)
         if setting.objective is LmiObjective.RMAX:
             new_value, Pn = max(rmn.rmax_rad_s, vv), _interior_P(sn.A, S, rmn, solvers)
         else:
-            new_value, Pn = vv, _margin_P(sn.A + vv * np.eye(sn.A.shape[0]), S, r_dec, solvers)
+            new_value, Pn = vv, margin_P(sn.A + vv * np.eye(sn.A.shape[0]), S, r_dec, solvers)
         steps.append(LmiStep(value, new_value, (float(fn[0]), float(fn[1])), tuple(float(x) for x in fn[2:]),
                              sv, status, chk.as_dict(), attempts, True, vv))
         P_cert, cert_chk = P, {**chk.as_dict(), "value": vv, "objective": setting.objective.value}
         f, best_sys, best_rm, value, P = fn, sn, rmn, new_value, Pn
-    return LmiGainResult(outcome, setting.objective, start, value, _with_free(gains, f), best_sys, best_rm,
+    return LmiGainResult(outcome, setting.objective, start, value, with_free(gains, f), best_sys, best_rm,
                          P_cert, cert_chk, steps, time.perf_counter() - t0, note)
 
 
-__all__ = ["LmiGainResult", "LmiGainSpec", "LmiObjective", "LmiOutcome", "LmiStep", "free_gain_directions",
-           "synthesise_free_gains"]
+__all__ = ["LmiGainResult", "LmiGainSpec", "LmiObjective", "LmiOutcome", "LmiStep", "decay_check",
+           "free_gain_directions", "free_vector", "margin_P", "synthesise_free_gains", "with_free"]

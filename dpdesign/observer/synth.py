@@ -18,7 +18,8 @@ from dpdesign.observer.consistent import (
     consistent_observer,
     structured_p_certificate,
 )
-from dpdesign.observer.lmi_gains import LmiGainResult, synthesise_free_gains
+from dpdesign.observer.lmi_gains import LmiGainResult, LmiObjective, synthesise_free_gains
+from dpdesign.observer.lmi_noise import synthesise_noise_gains
 from dpdesign.observer.model import ObserverSystem, SimplifiedModel, observer_system
 from dpdesign.observer.spec import ObserverSpec
 from dpdesign.observer.tuning import SimplifiedTuning, tune_simplified
@@ -70,7 +71,8 @@ def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
                       file=str(spec.path), key="wave_models.position")
     if spec.lmi is None or not free:
         return ObserverDesign(spec, model, tun, observer_system(model, tun.gains))
-    lmi = synthesise_free_gains(model, tun.gains, spec.lmi, spec.vessel.yaw_rate_limit_rad_s, spec.rmax_rtol)
+    synth = synthesise_noise_gains if spec.lmi.objective is LmiObjective.NOISE else synthesise_free_gains
+    lmi = synth(model, tun.gains, spec.lmi, spec.vessel.yaw_rate_limit_rad_s, spec.rmax_rtol)
     tun = replace(tun, gains=lmi.gains)
     require_commuting("A3b", {"K31": tun.gains.K31}, file=str(spec.path), key="free_gains")
     return ObserverDesign(spec, model, tun, lmi.system, lmi)
