@@ -64,7 +64,6 @@ from dpdesign.observer.lmi_gains import (
     decay_check,
     free_gain_directions,
     free_vector,
-    margin_P,
     with_free,
 )
 from dpdesign.observer.model import ObserverSystem, SimplifiedGains, SimplifiedModel, observer_system
@@ -151,7 +150,7 @@ class _Channels:
         # channel lives on the states of signature +1 and the y, psi channels on those of -1; each
         # channel's bounded-real inequality is posed on its own states (the others are uncontrollable
         # from its input), which is exact and about a third / two thirds of the size
-        J = zero.mirror
+        J = self.J = zero.mirror
         sym = all(np.array_equal(J[:, None] * M * J[None, :], M) for M in [self.A0, *self.Gs])
         self.states = []
         for i, sign in enumerate((1.0, -1.0, -1.0)):
@@ -211,18 +210,30 @@ def _brl_P(A: np.ndarray, b: np.ndarray, c: np.ndarray, g: float, d: np.ndarray,
     return None
 
 
-def _decay_P(A: np.ndarray, S: np.ndarray, r: float, solvers) -> tuple[bool, np.ndarray | None]:
+def _decay_P(A: np.ndarray, S: np.ndarray, r: float, solvers, mirror: np.ndarray | None = None
+             ) -> tuple[bool, np.ndarray | None]:
     """(decided, P): P certifies (4.92) for A at r (float64-checked); decided is False when no solver
-    gave an accurate answer either way (then the bisection treats the point as not certified)."""
+    gave an accurate answer either way.  The margin SDP of :mod:`dpdesign.certify.rmax` (direct
+    Clarabel data, the port-starboard symmetry when J A J = A), then the cvxpy form with each solver."""
+    from dpdesign.certify.margin_sdp import DirectMarginProblem
     from dpdesign.certify.rmax import CvxpyMarginProblem, check_certificate
 
     d = commuting_balance(A, S)
-    prob = CvxpyMarginProblem(similarity(A, d), S)
-    for sv in solvers:
-        out, Ps, s = prob.solve(r, sv)
+    As = similarity(A, d)
+    use_mirror = mirror is not None and np.array_equal(mirror[:, None] * A * mirror[None, :], A)
+    tries = [("direct", DirectMarginProblem(As, S, mirror if use_mirror else None))]
+    tries += [(sv, None) for sv in solvers]
+    cvx = None
+    for sv, prob in tries:
+        if prob is not None:
+            status, Ps, s = prob.solve(r)
+        else:
+            cvx = cvx or CvxpyMarginProblem(As, S)
+            out, Ps, s = cvx.solve(r, sv)
+            status = out.status
         if s is None:
             continue
-        if s <= 0 and out.status == SolverStatus.OPTIMAL:
+        if s <= 0 and status == SolverStatus.OPTIMAL:
             return True, None            # the margin problem's optimum is not positive: no certificate
         if Ps is not None and s > 0:
             P = d[:, None] * Ps * d[None, :]
@@ -232,16 +243,16 @@ def _decay_P(A: np.ndarray, S: np.ndarray, r: float, solvers) -> tuple[bool, np.
 
 
 def certified_decay(A: np.ndarray, S: np.ndarray, r: float, solvers=DEFAULT_SOLVERS,
-                    rtol: float = DECAY_RTOL) -> tuple[float, np.ndarray | None]:
+                    rtol: float = DECAY_RTOL, mirror: np.ndarray | None = None) -> tuple[float, np.ndarray | None]:
     """The largest alpha (to ``rtol``) with (4.92) certified for A + alpha I at +/- r, and its P
     (0 and None when even alpha = 0 has no certificate)."""
-    _, P0 = _decay_P(A, S, r, solvers)
+    _, P0 = _decay_P(A, S, r, solvers, mirror)
     if P0 is None:
         return 0.0, None
     lo, hi, P_lo = 0.0, float(-np.max(np.linalg.eigvals(A).real)), P0
     while hi - lo > rtol * max(hi, 1e-300):
         mid = 0.5 * (lo + hi)
-        _, P = _decay_P(A + mid * np.eye(A.shape[0]), S, r, solvers)
+        _, P = _decay_P(A + mid * np.eye(A.shape[0]), S, r, solvers, mirror)
         if P is None:
             hi = mid
         else:
@@ -339,7 +350,7 @@ def synthesise_noise_gains(model: SimplifiedModel, gains: SimplifiedGains, setti
     r = setting.yaw_rate_rad_s if setting.yaw_rate_rad_s is not None else yaw_rate_limit_rad_s
     A_start = ch.A(f0)
     if setting.min_decay_rate_1_s is None:
-        alpha_pp, _ = certified_decay(A_start, S, r, solvers)
+        alpha_pp, _ = certified_decay(A_start, S, r, solvers, mirror=ch.J)
         if alpha_pp <= 0:
             raise InfeasibleError(
                 f"the pole-placement observer certifies no decay rate at the yaw-rate limit {np.rad2deg(r):.4g} "
@@ -348,7 +359,7 @@ def synthesise_noise_gains(model: SimplifiedModel, gains: SimplifiedGains, setti
         alpha = 0.5 * alpha_pp
     else:
         alpha = setting.min_decay_rate_1_s
-    P_dec = margin_P(A_start + alpha * np.eye(A_start.shape[0]), S, r, solvers)
+    _, P_dec = _decay_P(A_start + alpha * np.eye(A_start.shape[0]), S, r, solvers, ch.J)
     if P_dec is None:
         raise InfeasibleError(
             f"the pole-placement observer does not certify the decay rate {alpha:.4g} 1/s at the yaw-rate limit "
@@ -399,7 +410,7 @@ def synthesise_noise_gains(model: SimplifiedModel, gains: SimplifiedGains, setti
     # three bounded-real P_i, each on its channel's states
     return LmiGainResult(outcome, LmiObjective.NOISE, start, value, with_free(gains, f), system, rm,
                          None if P_cert is None else P_dec, cert_chk, steps, time.perf_counter() - t0, note,
-                         extra={"min_decay_rate_1_s": alpha, "yaw_rate_rad_s": r,
+                         extra={"min_decay_rate_1_s": alpha, "yaw_rate_rad_s": r, "certificate_level_factor": INTERIOR,
                                 "channels": [f"{i}->{o}" for i, o in CHANNELS], "channel_gains": list(norms),
                                 "pole_placement_channel_gains": start_norms,
                                 "bounded_real_P": None if P_cert is None else list(P_cert),
@@ -413,7 +424,7 @@ def _certify(ch: _Channels, f: np.ndarray, S: np.ndarray, alpha: float, r: float
     A = ch.A(f)
     if np.max(np.linalg.eigvals(A).real) >= -alpha:
         return "decay"
-    decided, P_d = _decay_P(A + alpha * np.eye(A.shape[0]), S, r, solvers)
+    decided, P_d = _decay_P(A + alpha * np.eye(A.shape[0]), S, r, solvers, ch.J)
     if P_d is None:
         return "decay" if decided else None
     norms, Ps = _certificates(ch, f, solvers)

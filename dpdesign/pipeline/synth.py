@@ -12,6 +12,7 @@ place for them).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -154,6 +155,12 @@ class ObserverSynth:
         r = self.inner.rmax
         s = self.inner.structured
         extra = f", structured P: {s.stability or 'not certified'}" if s is not None else ""
+        lmi = self.inner.design.lmi
+        if lmi is not None:
+            scale, unit = (math.degrees(1.0), "deg/s") if lmi.units == "rad/s" else (1.0, lmi.units)
+            extra += (f", free gains by LMI ({lmi.objective.value}): {scale * lmi.start_value:.4g} -> "
+                      f"{scale * lmi.value:.4g} {unit} in {sum(st.accepted for st in lmi.steps)} step(s), "
+                      f"{lmi.outcome.value}")
         return f"observer r_max = {r.rmax_deg_s:.1f} deg/s certified (bracket to {r.upper_deg_s:.1f}){extra}"
 
     def summary(self) -> dict:
@@ -163,7 +170,10 @@ class ObserverSynth:
                       "status": Certification.CERTIFIED,
                       "gains": d.get("gains"), "rmax_rad_s": r.rmax_rad_s, "rmax_deg_s": r.rmax_deg_s,
                       "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
-                      "structured_P": (d.get("consistent_observer") or {}).get("structured_P", {}).get("status")})
+                      "structured_P": (d.get("consistent_observer") or {}).get("structured_P", {}).get("status"),
+                      "free_gain_synthesis": None if self.inner.design.lmi is None else {
+                          k: v for k, v in self.inner.design.lmi.as_dict().items()
+                          if k in ("objective", "outcome", "units", "pole_placement_value", "value", "k_b", "k_v")}})
 
 
 def _pole_placement(spec: PolePlacementSpec) -> SynthResult:

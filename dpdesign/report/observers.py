@@ -109,10 +109,19 @@ def _lmi_lines(o: ObserverNumbers) -> list[str]:
                    for s in tried)
          + (f" ({fs['note']})" if fs.get("note") else "") + f"; K31 = diag({fs['k_b'][0]:.4g}, "
          f"{fs['k_b'][0]:.4g}, {fs['k_b'][1]:.4g}), K61 = diag({', '.join(f'{k:.4g}' for k in fs['k_v'])})."]
+    det = fs.get("details") or {}
+    if obj == "noise" and det.get("channel_gains"):
+        L.append("Largest gain from measurement to low-frequency estimate (" + ", ".join(det["channels"]) + "): "
+                 + ", ".join(f"{g:.4g}" for g in det["pole_placement_channel_gains"]) + " with the critical-lf gains, "
+                 + ", ".join(f"{g:.4g}" for g in det["channel_gains"]) + " with these (bounded-real lemma per "
+                 f"channel, certified at {det['certificate_level_factor']:g} times each), keeping the decay rate {det['min_decay_rate_1_s']:.4g} 1/s "
+                 f"certified at {np.rad2deg(det['yaw_rate_rad_s']):.4g} deg/s (Theorem 4.2).")
     cert = fs.get("gain_step_certificate")
     if cert:
         c = cert["check"]
-        L.append(f"Gain-step certificate (P fixed, decoded gains) re-checked in float64 at r = "
+        what = ("Decay certificate of the kept gains (4.92) for A_z + alpha I" if obj == "noise" else
+                "Gain-step certificate (P fixed, decoded gains)")
+        L.append(f"{what} re-checked in float64 at r = "
                  f"{np.rad2deg(c['r_rad_s']):.4g} deg/s: lambda_min(P) = {c['lambda_min_P']:.3g}, lambda_max of the "
                  f"inequalities at +r / -r = {c['lambda_max_plus']:.3g} / {c['lambda_max_minus']:.3g} "
                  f"(tolerance {c['tol_L']:.2g}).")
