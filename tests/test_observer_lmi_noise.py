@@ -89,3 +89,19 @@ def test_min_decay_rate_belongs_to_the_noise_objective(tmp_path):
     with pytest.raises(SpecError) as e:
         load_observer_spec(p)
     assert "free_gains.min_decay_rate_1_s" in str(e.value) and "noise" in str(e.value)
+
+
+def test_agreement_with_h_d_above_w0_over_5_no_worse_than_the_start(noise):
+    """h_d of (4.101) above w0/5: the pole-placement start (w_b = 0.5 rad/s) departs from it by up to 63 %
+    in its low-frequency loop; the noise design may not depart further."""
+    from dpdesign.observer.tuning import h_d
+
+    start = synthesize_file(DP).inner.design.system
+    sysm = noise.inner.design.system
+    for k, (inp, est) in enumerate(CHANNELS):
+        d = noise.inner.design.tuning.position[k]
+        w = np.logspace(np.log10(d.omega0_rad_s / 5), np.log10(100 * d.omega0_rad_s), 121)
+        ref = h_d(w, d.omega0_rad_s, d.zeta, d.delta, d.omega_c_rad_s, d.p)
+        dev = (np.abs(sysm.response(inp, est, w) - ref) / np.abs(ref)).max()
+        dev0 = (np.abs(start.response(inp, est, w) - ref) / np.abs(ref)).max()
+        assert dev <= dev0 and dev0 > 0.4
