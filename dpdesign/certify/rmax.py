@@ -89,7 +89,7 @@ def _pow2_jacobi(X: np.ndarray) -> np.ndarray:
     return 2.0 ** np.round(-0.5 * np.log2(dg))
 
 
-def _max_eig_scaled(X: np.ndarray, E: np.ndarray) -> tuple[float, float]:
+def max_eig_scaled(X: np.ndarray, E: np.ndarray) -> tuple[float, float]:
     """lambda_max of X and a rounding bound, both after an exact power-of-two congruence.
 
     By Sylvester's law of inertia diag(t) X diag(t) has the same inertia as X; with t
@@ -116,9 +116,9 @@ def check_certificate(A: np.ndarray, S_T: np.ndarray, P: np.ndarray, r: float) -
     L0, L1 = lyapunov_terms(A, S_T, P)
     aA, aP, aS = np.abs(A), np.abs(P), np.abs(S_T)
     E = aA.T @ aP + aP @ aA + abs(r) * (aP @ aS + aS.T @ aP)
-    lam_plus, tol_plus = _max_eig_scaled(L0 + r * L1, E)
-    lam_minus, tol_minus = _max_eig_scaled(L0 - r * L1, E)
-    lam_negP, tol_P = _max_eig_scaled(-P, np.zeros_like(P))
+    lam_plus, tol_plus = max_eig_scaled(L0 + r * L1, E)
+    lam_minus, tol_minus = max_eig_scaled(L0 - r * L1, E)
+    lam_negP, tol_P = max_eig_scaled(-P, np.zeros_like(P))
     return CertificateCheck(
         r=float(r),
         lambda_min_P=-lam_negP,

@@ -51,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.certify.norms import hinf_hamiltonian
-from dpdesign.certify.rmax import RmaxSolver, _max_eig_scaled
+from dpdesign.certify.rmax import RmaxSolver, max_eig_scaled
 from dpdesign.certify.scaling import commuting_balance, similarity
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.solvers import DEFAULT_SOLVERS, SolverStatus, solve
@@ -123,8 +123,8 @@ def brl_check(A: np.ndarray, b: np.ndarray, c: np.ndarray, P: np.ndarray, g: flo
     congruences, same inertia; the tolerance bounds the rounding of forming the matrices)."""
     P = 0.5 * (P + P.T)
     X, E = _brl_matrix(A, b, c, P, g)
-    lam, tol = _max_eig_scaled(X, E)
-    lam_negP, tol_P = _max_eig_scaled(-P, np.zeros_like(P))
+    lam, tol = max_eig_scaled(X, E)
+    lam_negP, tol_P = max_eig_scaled(-P, np.zeros_like(P))
     return BrlCheck(channel, float(g), -lam_negP, lam, tol_P, tol)
 
 
