@@ -18,6 +18,7 @@ import numpy as np
 
 from dpdesign import __version__
 from dpdesign.certify.rmax import DEFAULT_RTOL, CertificateCheck, RmaxResult, check_certificate
+from dpdesign.control.observer_loop import LoopDesignResult
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import solver_version
 from dpdesign.core.validate import Loaded, Node, display_path, expect_schema, load_yaml
@@ -86,6 +87,19 @@ def observer_document(design: ObserverDesign, rmax: RmaxResult, cons: Consistent
                        "cvxpy": solver_version("cvxpy"), "clarabel": solver_version("CLARABEL")},
     }
     return plain(doc)
+
+
+def loop_observer_document(res: LoopDesignResult) -> dict:
+    """The gain-file mapping of an observer chosen for the loop (:mod:`dpdesign.control.observer_loop`):
+    the observer's document at the chosen point with the method's record under ``loop_design``
+    (targets, box, every explored point, the trade-off sweep) and ``method`` naming it."""
+    doc = observer_document(res.design, res.rmax, None, None)
+    doc["method"] = ("pole placement 4.4.3 with the free tuning parameters chosen for the loop: "
+                     "grid + compass search, cost max in-loop ||w1 -> x||_inf over "
+                     + ", ".join(g.name for g in res.spec.laws) + " (dpdesign.control.observer_loop)")
+    doc["description"] = res.spec.description
+    doc["loop_design"] = plain(res.as_dict())
+    return doc
 
 
 @dataclass(frozen=True)

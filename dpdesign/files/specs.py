@@ -18,6 +18,7 @@ from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.backstepping import BacksteppingSpec
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec
 from dpdesign.control.lmi.design import METHOD as LMI_METHOD
+from dpdesign.control.observer_loop import LoopObserverSpec
 from dpdesign.control.pole_placement import PolePlacementSpec
 from dpdesign.core.validate import Loaded
 from dpdesign.files.campaign_spec import CAMPAIGN_SCHEMA
@@ -32,7 +33,7 @@ from dpdesign.files.vessel_spec import VESSEL_SCHEMA
 from dpdesign.observer.spec import ObserverSpec
 
 #: a design spec of any kind
-DesignSpec = Union[PolePlacementSpec, BacksteppingSpec, DpLmiSpec, LtiPlantSpec, ObserverSpec]
+DesignSpec = Union[PolePlacementSpec, BacksteppingSpec, DpLmiSpec, LtiPlantSpec, ObserverSpec, LoopObserverSpec]
 
 
 def read_spec(path: str | Path, reader: SpecReader | None = None) -> DesignSpec:

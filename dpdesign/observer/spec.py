@@ -50,3 +50,5 @@ class ObserverSpec(TypedSpec):
     #: ``free_gains: {rule: lmi}``: the free gains K31, K61 by the LMI of :mod:`dpdesign.observer.lmi_gains`
     #: (None: the critical-lf rule of :mod:`dpdesign.observer.tuning`)
     lmi: LmiGainSpec | None = None
+    #: damping of the low-frequency pole pair of the free-gain rule (``free_gains.zeta_b``; 1: critical)
+    zeta_b: float = 1.0

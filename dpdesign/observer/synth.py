@@ -63,7 +63,8 @@ def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
                             spec.acceleration.wave if spec.acceleration else None)
     tun = tune_simplified(model, spec.position.notch, spec.velocity.notch if spec.velocity else None,
                           spec.acceleration.notch if spec.acceleration else None,
-                          spec.acceleration.weight if spec.acceleration else None, spec.omega_b, free)
+                          spec.acceleration.weight if spec.acceleration else None, spec.omega_b, free,
+                          spec.zeta_b)
     from dpdesign.observer.assumptions import require_commuting
 
     require_commuting("A3b", {"K11": tun.gains.K11, "K21": tun.gains.K21, "K31": tun.gains.K31},

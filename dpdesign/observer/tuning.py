@@ -46,7 +46,11 @@ low-frequency loop of (eta_i, nu_i, b_i) driven by the position innovation
     (s + w_c)(s + d)(s + t) + k_v (s + t) + k_b / m ;
 
 place it at (s + c)(s + w_b)^2 with c = w_c + d + t - 2 w_b (the s^2
-coefficient is fixed by w_c).  The default w_b = (d + t) / 2 moves the two
+coefficient is fixed by w_c).  Optionally (``zeta_b``, default 1) the pair is
+s^2 + 2 zeta_b w_b s + w_b^2 instead: c = w_c + d + t - 2 zeta_b w_b,
+k_v = 2 zeta_b c w_b + w_b^2 - (w_c d + w_c t + d t), k_b = m (c w_b^2 - w_c d t - k_v t)
+(the same coefficient match; zeta_b > 1 splits the pair and lowers the
+low-frequency overshoot of the measurement -> estimate gain).  The default w_b = (d + t) / 2 moves the two
 slow open-loop poles -d and -t to a critically damped pair with the same sum;
 then k_v = (d - t)^2 / 4 and k_b = m (w_c - t)(d - t)^2 / 4, small gains that
 barely change the notch response above the wave frequency (within 1e-2 for
@@ -178,36 +182,41 @@ class FreeGainDesign:
     d: float
     t: float
     m: float
+    zeta_b: float = 1.0
 
 
-def free_gains(omega_c: float, d: float, t: float, m: float, omega_b: float | None = None) -> FreeGainDesign:
-    """k_v (K61_ii, 1/s^2) and k_b (K31_ii, N/(m s)) placing (s + c)(s + w_b)^2 (module docstring)."""
+def free_gains(omega_c: float, d: float, t: float, m: float, omega_b: float | None = None,
+               zeta_b: float = 1.0) -> FreeGainDesign:
+    """k_v (K61_ii, 1/s^2) and k_b (K31_ii, N/(m s)) placing (s + c)(s^2 + 2 zeta_b w_b s + w_b^2)
+    (module docstring; zeta_b = 1 is the critically damped pair (s + w_b)^2)."""
     if omega_b is None:
         omega_b = 0.5 * (d + t)
     if not (omega_b > 0 and np.isfinite(omega_b)):
         raise ValueError(f"the low-frequency bandwidth w_b must be positive; got {omega_b} "
                          "(the default (d + t)/2 is zero for a DOF without damping and with T_b infinite: "
                          "give omega_b_rad_s)")
-    c = omega_c + d + t - 2.0 * omega_b
+    if not (zeta_b > 0 and np.isfinite(zeta_b)):
+        raise ValueError(f"the low-frequency loop damping zeta_b must be positive; got {zeta_b}")
+    c = omega_c + d + t - 2.0 * zeta_b * omega_b
     if c <= 0:
         raise ValueError(f"w_b = {omega_b} is too large for w_c = {omega_c}: the third pole c = {c:.4g} "
-                         "would not be stable (need 2 w_b < w_c + d + 1/T_b)")
-    k_v = 2.0 * c * omega_b + omega_b ** 2 - (omega_c * d + omega_c * t + d * t)
+                         "would not be stable (need 2 zeta_b w_b < w_c + d + 1/T_b)")
+    k_v = 2.0 * zeta_b * c * omega_b + omega_b ** 2 - (omega_c * d + omega_c * t + d * t)
     k_b = m * (c * omega_b ** 2 - omega_c * d * t - k_v * t)
-    return FreeGainDesign(float(omega_b), float(c), float(k_v), float(k_b), float(d), float(t), float(m))
+    return FreeGainDesign(float(omega_b), float(c), float(k_v), float(k_b), float(d), float(t), float(m), float(zeta_b))
 
 
 def harmonised_free_gains(omega_c: np.ndarray, d: np.ndarray, t: np.ndarray, m: np.ndarray,
-                          omega_b: np.ndarray | None = None) -> tuple[FreeGainDesign, ...]:
+                          omega_b: np.ndarray | None = None, zeta_b: float = 1.0) -> tuple[FreeGainDesign, ...]:
     """Per-DOF :func:`free_gains` with the North and East bias gains k_b set to their mean.
 
     Returns three designs (x, y, psi); their k_b give diag(K31), which then commutes
     with R(psi) as A3b / A5 require, and their k_v give diag(K61) (K41 for 4.3).
     """
     fg = [free_gains(float(omega_c[i]), float(d[i]), float(t[i]), float(m[i]),
-                     None if omega_b is None else float(omega_b[i])) for i in range(3)]
+                     None if omega_b is None else float(omega_b[i]), zeta_b) for i in range(3)]
     kb = 0.5 * (fg[0].k_b + fg[1].k_b)
-    return tuple(FreeGainDesign(f.omega_b_rad_s, f.c, f.k_v, kb if i < 2 else f.k_b, f.d, f.t, f.m)
+    return tuple(FreeGainDesign(f.omega_b_rad_s, f.c, f.k_v, kb if i < 2 else f.k_b, f.d, f.t, f.m, f.zeta_b)
                  for i, f in enumerate(fg))
 
 
@@ -243,13 +252,15 @@ def _place(wave: WaveModel, designs, n: int) -> np.ndarray:
 
 def tune_simplified(model, position: NotchSpec, velocity: NotchSpec | None = None,
                     acceleration: NotchSpec | None = None, accel_weight: np.ndarray | None = None,
-                    omega_b: np.ndarray | None = None, free: bool = True) -> SimplifiedTuning:
+                    omega_b: np.ndarray | None = None, free: bool = True,
+                    zeta_b: float = 1.0) -> SimplifiedTuning:
     """Gains of the simplified observer by the tuning of 4.4.3 (module docstring).
 
     ``model`` is a :class:`~dpdesign.observer.model.SimplifiedModel`;
     ``accel_weight`` the diagonal of K_f (K_a), one weight per measured
     acceleration (default 1); ``omega_b`` the low-frequency bandwidth per DOF
-    of the free-gain rule (default (d + t)/2); ``free=False`` sets K31 = K61 = 0.
+    of the free-gain rule (default (d + t)/2) and ``zeta_b`` the damping of its pole pair
+    (default 1, critically damped); ``free=False`` sets K31 = K61 = 0.
     """
     from dpdesign.observer.model import SimplifiedGains
 
@@ -263,7 +274,7 @@ def tune_simplified(model, position: NotchSpec, velocity: NotchSpec | None = Non
     fg: tuple[FreeGainDesign, ...] = ()
     if free:
         fg = harmonised_free_gains(np.array([p.omega_c_rad_s for p in pos]), np.diag(MinvD),
-                                   np.asarray(model.Tb_inv, dtype=float), 1.0 / np.diag(Minv), omega_b)
+                                   np.asarray(model.Tb_inv, dtype=float), 1.0 / np.diag(Minv), omega_b, zeta_b)
         K61 = np.diag([f.k_v for f in fg])
         K31 = np.diag([f.k_b for f in fg])
     n2, n3 = sens.n_y2, sens.n_y3

@@ -21,12 +21,14 @@ from dpdesign.control.design import Design
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
 from dpdesign.control.lmi.plant import DpPlant
 from dpdesign.control.lmi.synthesis import LmiResult
+from dpdesign.control.observer_loop import LoopObserverSpec, LoopOutcome, design_loop_observer
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.control.robust import robust_analysis
 from dpdesign.core.diagnostics import ThesisWarning
+from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
-from dpdesign.files.observer_gains import observer_document
+from dpdesign.files.observer_gains import loop_observer_document, observer_document
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.robust_section import robust_document
 from dpdesign.files.serialise import plain
@@ -194,6 +196,17 @@ def _lti_lmi(spec: LtiPlantSpec) -> LmiSynthResult:
     return LmiSynthResult(spec.name, spec.path, LTI_KIND, d.result, lti_document(d), warnings=spec.warnings)
 
 
+def _loop_observer(spec: LoopObserverSpec) -> ObserverSynth:
+    res = design_loop_observer(spec)
+    if res.outcome is not LoopOutcome.CERTIFIED:
+        feasible = sum(p.feasible for p in res.points)
+        raise InfeasibleError(f"{spec.path}: loop_design found no observer meeting its targets ({res.outcome.value}: "
+                              f"{len(res.points)} points explored, {feasible} feasible before the r_max "
+                              f"certification); widen loop_design.box or relax the targets")
+    inner = ObserverSynthResult(spec.name, res.design, res.rmax, None, None)
+    return ObserverSynth(inner, loop_observer_document(res), warnings=spec.warnings)
+
+
 def _observer(spec: ObserverSpec) -> ObserverSynth:
     res = synthesize_observer(spec)
     return ObserverSynth(res, observer_document(res.design, res.rmax, res.consistent, res.structured),
@@ -202,7 +215,8 @@ def _observer(spec: ObserverSpec) -> ObserverSynth:
 
 #: the designer of each kind of spec
 DESIGNERS = {PolePlacementSpec: _pole_placement, BacksteppingSpec: _backstepping, DpLmiSpec: _dp_lmi,
-             LtiPlantSpec: _lti_lmi, ObserverSpec: _observer}
+             LtiPlantSpec: _lti_lmi, ObserverSpec: _observer,
+             LoopObserverSpec: _loop_observer}
 
 
 def synthesize(spec: DesignSpec):
@@ -213,7 +227,7 @@ def synthesize(spec: DesignSpec):
     design = getattr(res, "design", None)
     vessel = getattr(spec, "vessel", None)
     if isinstance(design, Design) and vessel is not None and vessel.loading is not None \
-            and not isinstance(spec, ObserverSpec):
+            and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
         res.document["robust"] = robust_section(design)
     return res
 

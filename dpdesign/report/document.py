@@ -13,7 +13,14 @@ from dpdesign import __version__
 from dpdesign.core.atomic import AtomicDirWriter
 from dpdesign.report.capability import capability_csv, capability_png, render_capability_section
 from dpdesign.report.controllers import TF_SWEEP_FRACTIONS, ReportData, ratios
-from dpdesign.report.figures import bode_png, fig44_png, loading_png, notch_sensitivity_png, tf_sweep_png
+from dpdesign.report.figures import (
+    bode_png,
+    fig44_png,
+    loading_png,
+    loop_tradeoff_png,
+    notch_sensitivity_png,
+    tf_sweep_png,
+)
 from dpdesign.report.observers import render_observer_section
 from dpdesign.report.robustness import RobustReport, render_robust_section
 from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
@@ -288,7 +295,7 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     if robust is not None and robust.rows:
         head += "\n" + render_robust_section(robust, lambda v: f"loading_{_slug(v)}.png")
     if observers:
-        head += "\n" + render_observer_section(observers)
+        head += "\n" + render_observer_section(observers, in_loop)
     if in_loop:
         head += "\n" + render_in_loop_section(in_loop)
     copies: dict[str, bytes] = {}
@@ -313,6 +320,12 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 wr.stage_bytes(out / f"observer_{o.name}_fig44.png",
                                fig44_png(o.fig44, wave_peak_hz=o.omega0_rad_s / (2 * np.pi)))
                 wr.stage_bytes(out / f"observer_{o.name}_notch.png", notch_sensitivity_png(o.sensitivity))
+                if o.loop is not None and o.loop.sweep:
+                    wr.stage_bytes(out / f"observer_{o.name}_tradeoff.png", loop_tradeoff_png(o.loop, o.name))
+            loop_rows = [{"observer": o.name, "position_delta_zeta": dz, "rmax_deg_s": r, "hinf_w1_x_max": h,
+                          "status": st} for o in observers if o.loop is not None for dz, r, h, st in o.loop.sweep]
+            if loop_rows:
+                wr.stage_text(out / "observer_loop_tradeoff.csv", _csv(loop_rows))
         if in_loop:
             wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
         if robust is not None and robust.rows:

@@ -106,6 +106,49 @@ def notch_sensitivity_png(data: NotchSensitivity) -> bytes:
     return png_bytes(fig)
 
 
+def loop_tradeoff_png(lp, name: str) -> bytes:
+    """The trade-off a loop-designed observer's method explored (:class:`~dpdesign.report.observers.LoopTradeoff`):
+    position notch width delta zeta against the certified r_max and the in-loop w1 -> x peak (the
+    sweep), and every explored point's low-frequency gain against its cost."""
+    plt = pyplot()
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4), gridspec_kw={"wspace": 0.35})
+    dz = np.array([p[0] for p in lp.sweep])
+    r = np.array([p[1] for p in lp.sweep])
+    h = np.array([p[2] for p in lp.sweep])
+    ok = np.array([p[3] == "feasible" for p in lp.sweep])
+    a1.plot(dz, r, "o-", color="C0")
+    a1.axhline(lp.targets["yaw_rate_deg_s"], color="k", lw=0.8, ls="--", label="yaw-rate target")
+    a1.set_xscale("log")
+    a1.set_xlabel("position notch width delta zeta")
+    a1.set_ylabel("certified observer r_max [deg/s]")
+    a1.legend(fontsize=7)
+    a2.plot(dz, h, "-", color="C1")
+    a2.plot(dz[ok], h[ok], "o", color="C1", label="feasible")
+    a2.plot(dz[~ok], h[~ok], "x", color="C3", label="breaks a target")
+    a2.axvline(lp.chosen_delta_zeta, color="k", lw=0.8, ls=":", label="chosen")
+    a2.set_xscale("log")
+    a2.set_xlabel("position notch width delta zeta")
+    a2.set_ylabel("max in-loop H-inf w1 -> x [m/N]")
+    a2.legend(fontsize=7)
+    lf = np.array([p[0] for p in lp.explored])
+    cost = np.array([p[1] for p in lp.explored])
+    fe = np.array([p[2] for p in lp.explored], dtype=bool)
+    fin = np.isfinite(cost) & np.isfinite(lf)
+    a3.plot(lf[fin & ~fe], cost[fin & ~fe], "x", color="C3", ms=4, label="explored, infeasible")
+    a3.plot(lf[fin & fe], cost[fin & fe], "o", color="C2", ms=4, label="explored, feasible")
+    if lp.chosen:
+        a3.plot([lp.chosen["lf_gain"]], [lp.chosen["cost"]], "*", color="k", ms=12, label="chosen")
+    a3.axvline(lp.targets["lf_gain_max"], color="k", lw=0.8, ls="--")
+    a3.set_yscale("log")
+    a3.set_xlabel("max gain measurement -> estimate below the band (x, y, psi)")
+    a3.set_ylabel("max in-loop H-inf w1 -> x [m/N]")
+    a3.legend(fontsize=7)
+    for ax in (a1, a2, a3):
+        ax.grid(True, lw=0.3)
+    fig.suptitle(f"{name}: loop design trade-off", fontsize=10)
+    return png_bytes(fig)
+
+
 def loading_png(path: dict, vessel: str) -> bytes:
     """Frozen r_max and H-inf w1 -> x of each design along a path through the loading set
     (:func:`dpdesign.report.robustness.compute_robustness`)."""

@@ -58,10 +58,53 @@ class ObserverNumbers:
     method: str = "pole placement 4.4.3, free gains by the critical-lf rule"
     #: the LMI synthesis of the free gains (``free_gain_synthesis`` of the gain file) or None
     free_gain_synthesis: dict | None = None
+    #: the method's record of a ``loop_design`` observer (:func:`loop_tradeoff`) or None
+    loop: LoopTradeoff | None = None
+    #: the float64 re-check of the stored r_max certificate (``rmax.certificate.check``)
+    certificate_check: dict | None = None
 
 
 #: gain above which the report says that an observer amplifies measurements (5 %)
 AMPLIFIES = 1.05
+
+
+@dataclass(frozen=True)
+class LoopTradeoff:
+    """What a ``loop_design`` observer's method explored (the gain file's ``loop_design``, read,
+    not re-run): the trade-off sweep of the position notch width and every explored point."""
+
+    outcome: str
+    controllers: tuple[str, ...]
+    targets: dict
+    chosen: dict
+    tau1_peaks: dict
+    #: the sweep: (delta zeta, certified r_max deg/s or nan, max in-loop w1 -> x peak m/N, status)
+    sweep: tuple[tuple[float, float, float, str], ...]
+    #: every explored point: (LF gain, max in-loop w1 -> x peak, feasible)
+    explored: tuple[tuple[float, float, bool], ...]
+    statuses: dict[str, int]
+    chosen_delta_zeta: float
+
+
+def loop_tradeoff(doc: dict) -> LoopTradeoff | None:
+    """The :class:`LoopTradeoff` of an observer gain file, None without ``loop_design``."""
+    ld = doc.get("loop_design")
+    if not ld:
+        return None
+    pos = (doc.get("tuning") or {}).get("position") or [{}]
+    dz0 = float(pos[0].get("delta", np.nan)) * float(pos[0].get("zeta", np.nan))
+    sweep = tuple((float(p["params"].get("position_delta_zeta", dz0)),
+                   float("nan") if p.get("rmax_deg_s") is None else float(p["rmax_deg_s"]),
+                   float("nan") if p.get("cost") is None else float(p["cost"]), p["status"]) for p in ld["tradeoff"])
+    explored = tuple((float("nan") if p.get("lf_gain") is None else float(p["lf_gain"]),
+                      float("nan") if p.get("cost") is None else float(p["cost"]), p["status"] == "feasible")
+                     for p in ld["explored"])
+    statuses: dict[str, int] = {}
+    for p in ld["explored"]:
+        statuses[p["status"]] = statuses.get(p["status"], 0) + 1
+    return LoopTradeoff(ld["outcome"], tuple(ld.get("controller_names") or ()), dict(ld["targets"]),
+                        dict(ld["chosen"] or {}), dict(ld.get("tau1_peaks") or {}), sweep, explored, statuses,
+                        float(ld["chosen"]["params"].get("position_delta_zeta", dz0)) if ld.get("chosen") else dz0)
 
 
 def observer_numbers(doc: dict) -> ObserverNumbers:
@@ -89,7 +132,56 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
         notch_depths=depths, passband_gain=pass_gain,
         fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
         lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta,
-        method=doc.get("method") or ObserverNumbers.method, free_gain_synthesis=doc.get("free_gain_synthesis"))
+        method=doc.get("method") or ObserverNumbers.method, free_gain_synthesis=doc.get("free_gain_synthesis"),
+        loop=loop_tradeoff(doc), certificate_check=((doc["rmax"].get("certificate") or {}).get("check")))
+
+
+def _loop_lines(o: ObserverNumbers) -> list[str]:
+    """Targets, outcome, chosen parameters and what the search explored (from the gain file)."""
+    lp = o.loop
+    if lp is None:
+        return []
+    t, c = lp.targets, lp.chosen
+    counts = ", ".join(f"{n} {k}" for k, n in sorted(lp.statuses.items()))
+    params = ", ".join(f"{k} = {v:.4g}" for k, v in c.get("params", {}).items())
+    cons = [(f"gain from each position/heading measurement to its estimate <= {t['lf_gain_max']:g} below "
+             f"{t['lf_band_fraction']:g} w0 (chosen: {c.get('lf_gain', float('nan')):.4f})"),
+            f"notch depth at w0 <= {t['notch_depth_max']:g} (chosen: {c.get('notch_depth', float('nan')):.2e})",
+            f"certified r_max >= {t['yaw_rate_deg_s']:.4g} deg/s"]
+    if t.get("acceleration_leak_max") is not None:
+        cons.append(f"acceleration estimate <= {t['acceleration_leak_max']:g} of the measured acceleration over "
+                    f"[{t['wave_band'][0]:g}, {t['wave_band'][1]:g}] w0 (chosen: {c.get('acceleration_leak'):.4f})")
+    if t.get("acceleration_error_gain_max") is not None:
+        cons.append(f"in-loop acceleration-error -> position gain <= {t['acceleration_error_gain_max']:g} m/(m/s^2) "
+                    f"(chosen: {c.get('acceleration_error_gain'):.4g})")
+    L = [f"Loop design (outcome {lp.outcome}): minimise the largest in-loop H-inf w1 -> x over "
+         f"{', '.join(lp.controllers)} subject to " + "; ".join(cons) + f". {len(lp.explored)} points explored "
+         f"({counts}). Chosen: {params}; in-loop w1 -> x "
+         + ", ".join(f"{k} {v:.4g}" for k, v in c.get("peaks", {}).items()) + " m/N; w1 -> tau1 "
+         + ", ".join(f"{k} {v:.4g}" for k, v in lp.tau1_peaks.items()) + ".\n"]
+    if lp.sweep:
+        L.append("Trade-off explored (position notch width, the other parameters as chosen): "
+                 + "; ".join(f"delta zeta {dz:.3g}: r_max {r:.1f} deg/s, w1 -> x {h:.4g} m/N"
+                             + ("" if st == "feasible" else f" ({st})") for dz, r, h, st in lp.sweep) + ".\n")
+    return L
+
+
+def _certificate_line(o: ObserverNumbers) -> list[str]:
+    c = o.certificate_check
+    if not c:
+        return []
+    return [(f"Certificate (Theorem 4.2, (4.92)): r_max = {o.rmax_deg_s:.1f} deg/s (bracket to "
+             f"{o.rmax_upper_deg_s:.1f}); P re-checked in float64 at r = {np.rad2deg(c['r_rad_s']):.4g} deg/s: "
+             f"lambda_min(P) = {c['lambda_min_P']:.3g}, lambda_max of the inequalities at +r / -r = "
+             f"{c['lambda_max_plus']:.3g} / {c['lambda_max_minus']:.3g}.\n")]
+
+
+def _in_loop_lines(o: ObserverNumbers, in_loop: list) -> list[str]:
+    rows = [r for r in in_loop if r.observer == o.name]
+    if not rows:
+        return []
+    return ["In the loop (plant + this observer + controller, 5.71-5.72): H-inf w1 -> x / w1 -> tau1 "
+            + ", ".join(f"{r.design} {r.hinf_x:.4g} m/N / {r.hinf_tau1:.4g}" for r in rows) + ".\n"]
 
 
 def _lmi_lines(o: ObserverNumbers) -> list[str]:
@@ -119,7 +211,7 @@ def _lmi_lines(o: ObserverNumbers) -> list[str]:
     return [" ".join(L) + "\n"]
 
 
-def render_observer_section(obs: list[ObserverNumbers]) -> str:
+def render_observer_section(obs: list[ObserverNumbers], in_loop: list | None = None) -> str:
     L = ["## Wave-filtering observers (thesis 4.4, Fig. 4.4)\n",
          "| observer | states | wave peak w0 [rad/s] | notch depth at w0 (x, y, psi) | gain at w0/10 | "
          "observer r_max certified [deg/s] | structured P (Thm 4.1) |",
@@ -148,7 +240,10 @@ def render_observer_section(obs: list[ObserverNumbers]) -> str:
         if o.description:
             L.append(o.description + "\n")
         L.append(f"Method: {o.method}.\n")
+        L.extend(_certificate_line(o))
+        L.extend(_in_loop_lines(o, in_loop or []))
         L.extend(_lmi_lines(o))
+        L.extend(_loop_lines(o))
         e = o.sensitivity.period_error
         m = o.sensitivity.magnitude_db
         pick = [k for k in range(len(e)) if round(100 * e[k]) in (-10, -5, -2, 0, 2, 5, 10)]
@@ -156,4 +251,6 @@ def render_observer_section(obs: list[ObserverNumbers]) -> str:
                  + ", ".join(f"{100 * e[k]:+.0f} %: {m[k]:.1f} dB" for k in pick) + ".\n")
         L.append(f"![Fig. 4.4 {o.name}](observer_{o.name}_fig44.png)\n")
         L.append(f"![notch sensitivity {o.name}](observer_{o.name}_notch.png)\n")
+        if o.loop is not None and o.loop.sweep:
+            L.append(f"![loop design trade-off {o.name}](observer_{o.name}_tradeoff.png)\n")
     return "\n".join(L)

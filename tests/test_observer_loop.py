@@ -1,0 +1,209 @@
+"""The observer designed for the loop (dpdesign/control/observer_loop.py, ``loop_design``).
+
+Independent sources: the coefficient match of the free-gain rule with damping (the closed
+form of dpdesign/observer/tuning.py), a dense frequency sweep of the observer's and the loop's
+state space against the norms and bounds the method computed, the float64 re-check of the
+Theorem 4.2 certificate.  The full search of the shipped spec takes about a minute (``dpdesign
+synth``); here a reduced search (two parameters, a 2-point grid, a few compass moves) runs the
+whole method, and the shipped gain file is checked as a fixed point of its spec: its gains are
+the design at its stored chosen parameters, and they meet every target.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from dpdesign.certify.norms import hinf_sweep
+from dpdesign.certify.rmax import check_certificate
+from dpdesign.control.observer_loop import (
+    LoopObserverSpec,
+    LoopOutcome,
+    PointStatus,
+    acceleration_error_gain,
+    design_loop_observer,
+    evaluate,
+    measurement_error_column,
+    observer_spec_at,
+)
+from dpdesign.control.outputfeedback import output_feedback_loop
+from dpdesign.core.errors import SpecError
+from dpdesign.files.observer_gains import load_observer_gain_file
+from dpdesign.files.observer_spec import load_observer_spec, observer_matrices_from_spec
+from dpdesign.observer.linear import observer_matrices_from_system
+from dpdesign.observer.synth import design_observer
+from dpdesign.observer.tuning import free_gains
+
+ROOT = Path(__file__).resolve().parents[1]
+SPECS = ROOT / "specs"
+LOOP_SPEC = SPECS / "observers" / "cs2-imu-loop.yaml"
+LOOP_GAINS = SPECS / "scenarios" / "gains" / "cs2-imu-loop.gains.yaml"
+
+
+def _write(tmp_path: Path, doc: dict, name: str = "loop.yaml") -> Path:
+    doc = yaml.safe_load(yaml.safe_dump(doc))
+    doc["vessel"] = str(SPECS / "vessels" / "cybership2.yaml")
+    doc["loop_design"]["controllers"] = [str(SPECS / "controllers" / Path(c).name)
+                                         for c in doc["loop_design"]["controllers"]]
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+def _base() -> dict:
+    return yaml.safe_load(LOOP_SPEC.read_text())
+
+
+# ---------------------------------------------------------------------------- free-gain rule
+@pytest.mark.parametrize("zeta_b", [0.7, 1.0, 2.0])
+def test_free_gains_with_damping_place_the_polynomial(zeta_b):
+    """(s + w_c)(s + d)(s + t) + k_v (s + t) + k_b / m == (s + c)(s^2 + 2 zeta_b w_b s + w_b^2)."""
+    wc, d, t, m, wb = 4.0, 0.3, 0.05, 25.0, 0.4
+    f = free_gains(wc, d, t, m, wb, zeta_b)
+    lhs = np.polyadd(np.polymul(np.polymul([1, wc], [1, d]), [1, t]), np.polyadd(f.k_v * np.array([1, t]), [f.k_b / m]))
+    rhs = np.polymul([1, f.c], [1, 2 * zeta_b * wb, wb ** 2])
+    assert np.allclose(lhs, rhs, rtol=1e-12, atol=1e-12)
+    assert f.zeta_b == zeta_b
+
+
+def test_damping_one_is_the_critical_rule():
+    a, b = free_gains(4.0, 0.3, 0.0, 25.0, 0.4), free_gains(4.0, 0.3, 0.0, 25.0, 0.4, 1.0)
+    assert (a.k_v, a.k_b, a.c) == (b.k_v, b.k_b, b.c)
+
+
+# ---------------------------------------------------------------------------- a reduced search
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    doc = _base()
+    ld = doc["loop_design"]
+    ld["controllers"] = ld["controllers"][:2]
+    ld["lf_gain_max"] = 1.3
+    ld.pop("acceleration_error_gain_max", None)
+    # two searched parameters; the others fixed in the spec
+    ld["box"] = {"omega_b_rad_s": [0.1, 0.4], "acceleration_weight": [0.5, 0.8]}
+    doc["wave_models"]["position"]["omega_c_rad_s"] = 4.0
+    doc["wave_models"]["acceleration"].update({"omega_c_rad_s": 0.5, "delta": 2000.0})
+    doc["free_gains"] = {"rule": "critical-lf", "zeta_b": 1.0}
+    ld["search"] = {"grid_points": 2, "local_iterations": 3, "step_min": 0.125, "tradeoff_points": 2,
+                    "tradeoff_rtol": 0.05}
+    path = _write(tmp_path_factory.mktemp("loop"), doc)
+    spec = load_observer_spec(path)
+    return spec, design_loop_observer(spec)
+
+
+def test_reduced_search_is_deterministic_and_certified(small):
+    spec, res = small
+    assert isinstance(spec, LoopObserverSpec)
+    assert res.outcome is LoopOutcome.CERTIFIED
+    again = design_loop_observer(spec, tradeoff=False)
+    assert [p.params for p in again.points] == [p.params for p in res.points]
+    assert [p.cost for p in again.points] == [p.cost for p in res.points]
+    # the chosen point is the cheapest feasible point explored
+    feasible = [p for p in res.points if p.feasible]
+    assert res.chosen.cost == min(p.cost for p in feasible)
+    # the certificate re-checked in float64 (Theorem 4.2, (4.92)) at the certified rate
+    chk = check_certificate(res.design.system.A, res.design.system.S_z, res.rmax.P, res.rmax.rmax_rad_s)
+    assert chk.ok and res.rmax.rmax_rad_s >= spec.vessel.yaw_rate_limit_rad_s
+    assert len(res.tradeoff) == 2 and all(p.stage == "tradeoff" for p in res.tradeoff)
+
+
+def test_reduced_search_constraints_by_a_dense_sweep(small):
+    """(C2), (C3) and the cost recomputed from the chosen design by frequency sweeps."""
+    spec, res = small
+    sysm = res.design.system
+    w0 = float(spec.observer.position.wave.omega0_rad_s[0])
+    w = np.logspace(np.log10(w0) - 5, np.log10(w0 / 5), 3000)
+    for i, o in (("y_x", "x_hat"), ("y_y", "y_hat"), ("y_psi", "psi_hat")):
+        assert np.max(np.abs(sysm.response(i, o, w))) <= spec.targets.lf_gain_max + 1e-6
+        assert abs(sysm.response(i, o, np.array([w0]))[0]) <= spec.targets.notch_depth_max
+    obs = observer_matrices_from_system(sysm, spec.name)
+    for g in spec.laws:
+        ch = output_feedback_loop(g, obs).channel(0, "x")
+        swept = hinf_sweep(ch.A, ch.B, ch.C, ch.D, n=4000).value
+        assert swept == pytest.approx(res.chosen.peaks[g.name], rel=2e-3)
+        assert swept <= res.chosen.peaks[g.name] * (1 + 1e-9)
+
+
+def test_acceleration_error_column_matches_a_perturbed_measurement():
+    """(C6): the loop driven by an acceleration-measurement error equals the loop whose observer
+    reads the measurement y_udot + e (its B column applied to e), checked at one frequency
+    against the observer's own response times the plant-side loop (separation)."""
+    spec = load_observer_spec(SPECS / "observers" / "cs2-imu-dp.yaml")
+    obs = observer_matrices_from_system(design_observer(spec).system, "dp")
+    loop_spec = load_observer_spec(LOOP_SPEC)
+    g = loop_spec.laws[0]
+    loop = output_feedback_loop(g, obs)
+    b = measurement_error_column(loop, obs, "y_udot")
+    # the error only drives the observer states z
+    nz = obs.A.shape[0]
+    assert np.all(b[:6] == 0) and np.all(b[6 + nz:] == 0)
+    C = np.zeros((1, loop.n))
+    C[0, 0] = 1.0
+    gain = acceleration_error_gain(loop, obs)
+    swept = max(hinf_sweep(loop.A, b[:, None], C, np.zeros((1, 1)), n=4000).value,
+                hinf_sweep(loop.A, measurement_error_column(loop, obs, "y_vdot")[:, None],
+                           np.eye(1, loop.n, 1), np.zeros((1, 1)), n=4000).value)
+    assert gain == pytest.approx(swept, rel=2e-3)
+
+
+# ---------------------------------------------------------------------------- the shipped design
+def test_shipped_gain_file_is_a_fixed_point_of_its_spec():
+    """The gain file the head-seas scenario uses is the design of cs2-imu-loop.yaml at the
+    chosen point it stores (same spec bytes), and meets every target of the spec."""
+    spec = load_observer_spec(LOOP_SPEC)
+    gf = load_observer_gain_file(LOOP_GAINS)            # re-verifies the r_max certificate in float64
+    doc = gf.doc
+    assert doc["provenance"]["spec_sha256"] == spec.sha256
+    ld = doc["loop_design"]
+    assert ld["outcome"] == LoopOutcome.CERTIFIED.value
+    chosen = ld["chosen"]
+    design = design_observer(observer_spec_at(spec.observer, chosen["params"]))
+    assert np.allclose(design.system.A, gf.state_space.A, rtol=1e-12, atol=1e-12)
+    point, _ = evaluate(spec, chosen["params"])
+    assert point.cost == pytest.approx(chosen["cost"], rel=1e-9)
+    for k in ("lf_gain", "notch_depth", "acceleration_leak", "acceleration_error_gain"):
+        if chosen.get(k) is not None:
+            assert getattr(point, k) == pytest.approx(chosen[k], rel=1e-9)
+    assert point.status is PointStatus.FEASIBLE
+    assert doc["rmax"]["rad_s"] >= spec.vessel.yaw_rate_limit_rad_s
+    feasible = [p["cost"] for p in ld["explored"] if p["status"] == PointStatus.FEASIBLE.value]
+    assert chosen["cost"] == min(feasible)
+    assert ld["tradeoff"], "the trade-off sweep is stored for the report"
+
+
+# ---------------------------------------------------------------------------- bad input
+def test_searched_parameter_also_given_is_refused(tmp_path):
+    doc = _base()
+    doc["wave_models"]["acceleration"]["weight"] = 0.7
+    with pytest.raises(SpecError, match=r"wave_models\.acceleration\.weight.*loop_design\.box chooses it") as exc:
+        load_observer_spec(_write(tmp_path, doc))
+    assert "loop.yaml" in str(exc.value)
+
+
+def test_bad_box_is_refused(tmp_path):
+    doc = _base()
+    doc["loop_design"]["box"]["omega_b_rad_s"] = [0.3, 0.1]
+    with pytest.raises(SpecError, match=r"loop_design\.box\.omega_b_rad_s.*min < max"):
+        load_observer_spec(_write(tmp_path, doc))
+
+
+def test_backstepping_controller_is_refused(tmp_path):
+    doc = _base()
+    doc["loop_design"]["controllers"] = ["cs2-backstepping.yaml"]
+    with pytest.raises(SpecError, match=r"loop_design\.controllers\[0\].*backstepping"):
+        load_observer_spec(_write(tmp_path, doc))
+
+
+def test_scenario_cannot_design_a_loop_spec_itself():
+    with pytest.raises(SpecError, match=r"loop_design.*observer_gains"):
+        observer_matrices_from_spec(LOOP_SPEC)
+
+
+def test_placeholders_are_replaced_by_the_box_centre():
+    spec = load_observer_spec(LOOP_SPEC)
+    box = spec.targets.box
+    lo, hi = box[next(k for k in box if k.value == "omega_b_rad_s")]
+    assert spec.observer.omega_b[0] == pytest.approx(np.sqrt(lo * hi))
