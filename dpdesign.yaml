@@ -7,7 +7,12 @@ name: dpdesign-shipped
 description: Cybership II (thesis designs, backstepping, LMI), the full-scale supply vessel's LMI design and the wave-filtering observers.
 designs:
   - specs/controllers/*.yaml
-  - specs/observers/*.yaml
+  # the hand-tuned observers; the observers with loop_design (cs2-imu-loop, cs2-imu-loop-afb,
+  # sv-imu-loop) run a search of about a minute in `dpdesign synth`: their gain files are committed
+  # in specs/scenarios/gains (tests/test_observer_loop.py checks each is the design of its spec)
+  - specs/observers/cs2-position.yaml
+  - specs/observers/cs2-imu.yaml
+  - specs/observers/cs2-imu-dp.yaml
 gains: out/gains
 golden: tests/golden
 simulations:
@@ -24,7 +29,8 @@ reports:
   - output: reports/cybership2
     # the designs in reading order (simplest first); `designs: all` takes every design above
     designs: [cs2-pid, cs2-afb-low, cs2-afb-high, cs2-backstepping, cs2-lmi-hinf-rmax, cs2-lmi-robust, sv-lmi-hinf-rmax,
-              cs2-position, cs2-imu, cs2-imu-dp]
+              cs2-position, cs2-imu, cs2-imu-dp, specs/scenarios/gains/cs2-imu-loop.gains.yaml,
+              specs/scenarios/gains/cs2-imu-loop-afb.gains.yaml, specs/scenarios/gains/sv-imu-loop.gains.yaml]
     simulations: [cs2-head-seas, cs2-sway-step]
     # the capability summary of the shipped campaign (dpdesign campaign specs/campaigns/cs2-capability.yaml
     # -o reports/cs2-capability: 648 runs, about 3 minutes on 2 workers; not re-run by build)

@@ -127,8 +127,12 @@ def test_this_repository_builds_from_its_project_file():
 
     proj = load_project(ROOT)
     specs, skipped = project_designs(proj, SpecReader())
+    # every shipped design but the loop_design observers, whose gain files are committed
+    # (tests/test_observer_loop.py checks them against their specs)
+    loop = {p.stem for p in (ROOT / "specs" / "observers").glob("*.yaml") if "loop_design:" in p.read_text()}
+    assert loop == {"cs2-imu-loop", "cs2-imu-loop-afb", "sv-imu-loop"}
     assert {s.stem for s in specs} == {p.stem for p in (ROOT / "specs" / "controllers").glob("*.yaml")} | \
-        {p.stem for p in (ROOT / "specs" / "observers").glob("*.yaml")}
+        {p.stem for p in (ROOT / "specs" / "observers").glob("*.yaml")} - loop
     assert [s.scenario for s in proj.simulations] == [ROOT / "specs" / "scenarios" / "cs2-head-seas.yaml", SWAY]
     assert proj.simulations[1].designs[0].gain_file == PD
     assert proj.reports[0].output == ROOT / "reports" / "cybership2" and proj.golden == ROOT / "tests" / "golden"

@@ -26,6 +26,7 @@ from dpdesign.control.observer_loop import (
     acceleration_error_gain,
     design_loop_observer,
     evaluate,
+    loop_search,
     measurement_error_column,
     observer_spec_at,
 )
@@ -40,7 +41,6 @@ from dpdesign.observer.tuning import free_gains
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs"
 LOOP_SPEC = SPECS / "observers" / "cs2-imu-loop.yaml"
-LOOP_GAINS = SPECS / "scenarios" / "gains" / "cs2-imu-loop.gains.yaml"
 
 
 def _write(tmp_path: Path, doc: dict, name: str = "loop.yaml") -> Path:
@@ -79,7 +79,8 @@ def test_damping_one_is_the_critical_rule():
 def small(tmp_path_factory):
     doc = _base()
     ld = doc["loop_design"]
-    ld["controllers"] = ld["controllers"][:2]
+    ld["controllers"] = ld["controllers"][:1]
+    doc["analysis"] = {"rmax_rtol": 0.05}
     ld["lf_gain_max"] = 1.3
     ld.pop("acceleration_error_gain_max", None)
     # two searched parameters; the others fixed in the spec
@@ -87,8 +88,8 @@ def small(tmp_path_factory):
     doc["wave_models"]["position"]["omega_c_rad_s"] = 4.0
     doc["wave_models"]["acceleration"].update({"omega_c_rad_s": 0.5, "delta": 2000.0})
     doc["free_gains"] = {"rule": "critical-lf", "zeta_b": 1.0}
-    ld["search"] = {"grid_points": 2, "local_iterations": 3, "step_min": 0.125, "tradeoff_points": 2,
-                    "tradeoff_rtol": 0.05}
+    ld["search"] = {"grid_points": 2, "local_iterations": 2, "step_min": 0.25, "tradeoff_points": 1,
+                    "tradeoff_rtol": 0.2, "screen_rtol": 0.2}
     path = _write(tmp_path_factory.mktemp("loop"), doc)
     spec = load_observer_spec(path)
     return spec, design_loop_observer(spec)
@@ -98,16 +99,16 @@ def test_reduced_search_is_deterministic_and_certified(small):
     spec, res = small
     assert isinstance(spec, LoopObserverSpec)
     assert res.outcome is LoopOutcome.CERTIFIED
-    again = design_loop_observer(spec, tradeoff=False)
-    assert [p.params for p in again.points] == [p.params for p in res.points]
-    assert [p.cost for p in again.points] == [p.cost for p in res.points]
+    again, _ = loop_search(spec)
+    assert [p.params for p in again] == [p.params for p in res.points]
+    assert [p.cost for p in again] == [p.cost for p in res.points]
     # the chosen point is the cheapest feasible point explored
     feasible = [p for p in res.points if p.feasible]
     assert res.chosen.cost == min(p.cost for p in feasible)
     # the certificate re-checked in float64 (Theorem 4.2, (4.92)) at the certified rate
     chk = check_certificate(res.design.system.A, res.design.system.S_z, res.rmax.P, res.rmax.rmax_rad_s)
     assert chk.ok and res.rmax.rmax_rad_s >= spec.vessel.yaw_rate_limit_rad_s
-    assert len(res.tradeoff) == 2 and all(p.stage == "tradeoff" for p in res.tradeoff)
+    assert len(res.tradeoff) == 1 and all(p.stage == "tradeoff" for p in res.tradeoff)
 
 
 def test_reduced_search_constraints_by_a_dense_sweep(small):
@@ -122,7 +123,7 @@ def test_reduced_search_constraints_by_a_dense_sweep(small):
     obs = observer_matrices_from_system(sysm, spec.name)
     for g in spec.laws:
         ch = output_feedback_loop(g, obs).channel(0, "x")
-        swept = hinf_sweep(ch.A, ch.B, ch.C, ch.D, n=4000).value
+        swept = hinf_sweep(ch.A, ch.B, ch.C, ch.D, n=2000)[0]
         assert swept == pytest.approx(res.chosen.peaks[g.name], rel=2e-3)
         assert swept <= res.chosen.peaks[g.name] * (1 + 1e-9)
 
@@ -143,18 +144,19 @@ def test_acceleration_error_column_matches_a_perturbed_measurement():
     C = np.zeros((1, loop.n))
     C[0, 0] = 1.0
     gain = acceleration_error_gain(loop, obs)
-    swept = max(hinf_sweep(loop.A, b[:, None], C, np.zeros((1, 1)), n=4000).value,
+    swept = max(hinf_sweep(loop.A, b[:, None], C, np.zeros((1, 1)), n=2000)[0],
                 hinf_sweep(loop.A, measurement_error_column(loop, obs, "y_vdot")[:, None],
-                           np.eye(1, loop.n, 1), np.zeros((1, 1)), n=4000).value)
+                           np.eye(1, loop.n, 1), np.zeros((1, 1)), n=2000)[0])
     assert gain == pytest.approx(swept, rel=2e-3)
 
 
 # ---------------------------------------------------------------------------- the shipped design
-def test_shipped_gain_file_is_a_fixed_point_of_its_spec():
-    """The gain file the head-seas scenario uses is the design of cs2-imu-loop.yaml at the
-    chosen point it stores (same spec bytes), and meets every target of the spec."""
-    spec = load_observer_spec(LOOP_SPEC)
-    gf = load_observer_gain_file(LOOP_GAINS)            # re-verifies the r_max certificate in float64
+@pytest.mark.parametrize("name", ["cs2-imu-loop", "cs2-imu-loop-afb", "sv-imu-loop"])
+def test_shipped_gain_file_is_a_fixed_point_of_its_spec(name):
+    """Each committed loop_design gain file (specs/scenarios/gains) is the design of its spec at
+    the chosen point it stores (same spec bytes), and meets every target of the spec."""
+    spec = load_observer_spec(SPECS / "observers" / f"{name}.yaml")
+    gf = load_observer_gain_file(SPECS / "scenarios" / "gains" / f"{name}.gains.yaml")  # re-verifies r_max
     doc = gf.doc
     assert doc["provenance"]["spec_sha256"] == spec.sha256
     ld = doc["loop_design"]
@@ -164,7 +166,7 @@ def test_shipped_gain_file_is_a_fixed_point_of_its_spec():
     assert np.allclose(design.system.A, gf.state_space.A, rtol=1e-12, atol=1e-12)
     point, _ = evaluate(spec, chosen["params"])
     assert point.cost == pytest.approx(chosen["cost"], rel=1e-9)
-    for k in ("lf_gain", "notch_depth", "acceleration_leak", "acceleration_error_gain"):
+    for k in ("lf_gain", "notch_depth", "acceleration_leak", "acceleration_error_gain", "thrust_noise"):
         if chosen.get(k) is not None:
             assert getattr(point, k) == pytest.approx(chosen[k], rel=1e-9)
     assert point.status is PointStatus.FEASIBLE

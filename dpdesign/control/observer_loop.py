@@ -27,7 +27,12 @@ named in the spec's search box by
                     acceleration measurement (the attitude random walk of the VRU leaking into
                     the g-compensated accelerations, a bias) to the position.
 
-(C5) and (C6) are what the cost cannot see: w1 -> x has no wave-frequency input, yet an acceleration
+               (C7) optionally ||n_i -> tau_i||_2 <= n_max in the loop, i = surge, sway, for each
+                    controller: the H2 norm from white noise on the North / East position
+                    measurement to the thrust of that DOF (the thrust noise a fast position
+                    roll-off or low-frequency loop makes from sensor noise).
+
+(C5)-(C7) are what the cost cannot see: w1 -> x has no wave-frequency input, yet an acceleration
 estimate rolled off too late feeds the measured wave acceleration (the JONSWAP tail) into
 Ka a_f and the thrust; and a low-frequency loop slowed down to meet (C2) (small w_b) lets the
 velocity estimate integrate accelerometer errors that the position corrects only slowly, so the
@@ -66,7 +71,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from dpdesign.certify.norms import hinf_hamiltonian
+from dpdesign.certify.norms import h2, hinf_hamiltonian
 from dpdesign.certify.rmax import RmaxResult
 from dpdesign.control.law import ControlLaw
 from dpdesign.control.outputfeedback import output_feedback_loop
@@ -109,6 +114,7 @@ class PointStatus(str, enum.Enum):
     NOTCH = "notch depth"                   # (C3)
     ACCELERATION_LEAK = "wave-band acceleration gain"   # (C5)
     ACCELERATION_ERROR = "acceleration-error gain"       # (C6)
+    THRUST_NOISE = "position-noise thrust"               # (C7)
     RMAX_SCREEN = "frozen-rate screen"      # (C4) screened: A_z +/- r S_z not Hurwitz
     RMAX = "r_max below target"             # (C4): the coarse certified r_max is below the target
 
@@ -132,6 +138,7 @@ class LoopTargets:
     acceleration_leak_max: float | None = None   # (C5); None: not constrained
     wave_band: tuple[float, float] = (0.5, 3.0)  # (C5) band, multiples of w0
     acceleration_error_gain_max: float | None = None   # (C6), m per m/s^2; None: not constrained
+    thrust_noise_max: float | None = None               # (C7), N per unit-intensity m noise; None: not constrained
     yaw_rate_rad_s: float | None = None      # None: the vessel's yaw-rate limit
     grid_points: int = 3
     local_iterations: int = 40
@@ -168,6 +175,7 @@ class LoopPoint:
     notch_depth: float = float("nan")             # max over x, y, psi at w0
     acceleration_leak: float = float("nan")       # max over the measured accelerations in the wave band
     acceleration_error_gain: float = float("nan")  # (C6): max over controllers and accelerations, m/(m/s^2)
+    thrust_noise: float = float("nan")            # (C7): max over controllers, surge and sway
     stage: str = "grid"
     rmax_deg_s: float | None = None               # certified (trade-off sweep and certification only)
     violation: float = float("inf")               # 0 when feasible (module docstring, step 2)
@@ -184,6 +192,7 @@ class LoopPoint:
                 "acceleration_leak": None if not np.isfinite(self.acceleration_leak) else self.acceleration_leak,
                 "acceleration_error_gain": None if not np.isfinite(self.acceleration_error_gain)
                 else self.acceleration_error_gain,
+                "thrust_noise": None if not np.isfinite(self.thrust_noise) else self.thrust_noise,
                 "rmax_deg_s": self.rmax_deg_s,
                 "violation": self.violation if np.isfinite(self.violation) else None}
 
@@ -216,6 +225,7 @@ class LoopDesignResult:
             "targets": {"lf_gain_max": t.lf_gain_max, "lf_band_fraction": t.lf_band_fraction,
                         "notch_depth_max": t.notch_depth_max, "acceleration_leak_max": t.acceleration_leak_max,
                         "wave_band": list(t.wave_band), "acceleration_error_gain_max": t.acceleration_error_gain_max,
+                        "thrust_noise_max": t.thrust_noise_max,
                         "yaw_rate_rad_s": target_rate(self.spec),
                         "yaw_rate_deg_s": float(np.rad2deg(target_rate(self.spec)))},
             "search": {"box": {k.value: list(v) for k, v in t.box.items()}, "grid_points": t.grid_points,
@@ -322,6 +332,15 @@ def acceleration_error_gain(loop, obs) -> float:
     return out
 
 
+def thrust_noise(loop, obs) -> float:
+    """(C7): the largest H2 norm from white noise on y_x (y_y) to tau1 (tau2) in the loop."""
+    out = 0.0
+    for inp, i in (("y_x", 0), ("y_y", 1)):
+        b = measurement_error_column(loop, obs, inp)
+        out = max(out, float(h2(loop.A, b[:, None], loop.K_tau[i:i + 1], np.zeros((1, 1)))))
+    return out
+
+
 def evaluate(spec: LoopObserverSpec, params: dict[str, float], stage: str = "grid") -> tuple[LoopPoint, ObserverDesign | None]:
     """Design the observer at ``params`` and check (C1)-(C3) and the (C4) screen; the cost is
     computed for every point whose loops are stable (so infeasible points still show on the
@@ -337,7 +356,7 @@ def evaluate(spec: LoopObserverSpec, params: dict[str, float], stage: str = "gri
         return LoopPoint(params, PointStatus.UNSTABLE, float("inf"), stage=stage), design
     obs = observer_matrices_from_system(design.system, spec.name)
     peaks = {}
-    err = 0.0
+    err = noise = 0.0
     for g in spec.laws:
         loop = output_feedback_loop(g, obs)
         if loop.max_real_pole >= 0:
@@ -345,6 +364,8 @@ def evaluate(spec: LoopObserverSpec, params: dict[str, float], stage: str = "gri
         peaks[g.name] = _hinf(loop.channel(0, "x"))
         if t.acceleration_error_gain_max is not None:
             err = max(err, acceleration_error_gain(loop, obs))
+        if t.thrust_noise_max is not None:
+            noise = max(noise, thrust_noise(loop, obs))
     cost = max(peaks.values())
     w0 = float(spec.observer.position.wave.omega0_rad_s[0])
     w_lf = np.logspace(np.log10(w0) - 5.0, np.log10(t.lf_band_fraction * w0), 240)
@@ -358,6 +379,8 @@ def evaluate(spec: LoopObserverSpec, params: dict[str, float], stage: str = "gri
         checks.append((PointStatus.ACCELERATION_LEAK, leak, t.acceleration_leak_max))
     if t.acceleration_error_gain_max is not None:
         checks.append((PointStatus.ACCELERATION_ERROR, err, t.acceleration_error_gain_max))
+    if t.thrust_noise_max is not None:
+        checks.append((PointStatus.THRUST_NOISE, noise, t.thrust_noise_max))
     broken = [c for c in checks if c[1] > c[2]]
     violation = float(sum(v / b - 1.0 for _, v, b in broken))
     status = broken[0][0] if broken else PointStatus.FEASIBLE
@@ -368,6 +391,7 @@ def evaluate(spec: LoopObserverSpec, params: dict[str, float], stage: str = "gri
         status = PointStatus.RMAX_SCREEN if not broken else status
     return LoopPoint(params, status, cost, peaks, lf, depth, stage=stage, acceleration_leak=leak,
                      acceleration_error_gain=err if t.acceleration_error_gain_max is not None else float("nan"),
+                     thrust_noise=noise if t.thrust_noise_max is not None else float("nan"),
                      violation=violation), design
 
 

@@ -14,6 +14,8 @@ controllers of the loop, the targets and the search box.
 ``loop_design.wave_band``                   [lo, hi] multiples of w0 (default [0.5, 3.0])
 ``loop_design.acceleration_error_gain_max`` optional bound on the in-loop ||e_a -> eta_i||_inf (an error of
                                             a measured acceleration to the position), m/(m/s^2)
+``loop_design.thrust_noise_max``            optional bound on the in-loop H2 norm from white noise on the North
+                                            (East) position measurement to tau1 (tau2)
 ``loop_design.yaw_rate_deg_s``              r_max target (default the vessel's yaw-rate limit)
 ``loop_design.box.<parameter>``             [min, max] of a searched parameter: ``acceleration_weight``,
                                             ``omega_b_rad_s``, ``zeta_b``, ``position_omega_c_rad_s``,
@@ -44,7 +46,7 @@ from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.vessel import Vessel
 
 LOOP_KEYS = ["controllers", "lf_gain_max", "lf_band_fraction", "notch_depth_max", "acceleration_leak_max",
-             "wave_band", "acceleration_error_gain_max", "yaw_rate_deg_s", "box", "search"]
+             "wave_band", "acceleration_error_gain_max", "thrust_noise_max", "yaw_rate_deg_s", "box", "search"]
 SEARCH_KEYS = ["grid_points", "local_iterations", "step_min", "tradeoff_points", "tradeoff_rtol", "screen_rtol"]
 #: where a searched parameter would otherwise be given (key path under the observer spec)
 GIVEN_AT = {LoopParameter.ACCELERATION_WEIGHT: ("wave_models.acceleration", "weight"),
@@ -152,6 +154,8 @@ def parse_loop_design(node: Node, reader: SpecReader, vessel: Vessel, has_accele
             raise node["acceleration_error_gain_max"].fail("no acceleration_error_gain_max (no acceleration is measured)")
         kw["acceleration_error_gain_max"] = node["acceleration_error_gain_max"].number(positive=True,
                                                                                     units="m/(m/s^2)")
+    if node.has("thrust_noise_max"):
+        kw["thrust_noise_max"] = node["thrust_noise_max"].number(positive=True)
     if node.has("wave_band"):
         b = node["wave_band"].vector(2)
         if not 0 < b[0] < b[1]:
