@@ -25,13 +25,18 @@ simulations:
   - scenario: specs/scenarios/cs2-sway-step.yaml
     designs: [specs/scenarios/gains/cs2-sway-step-pd.gains.yaml]
     output: out/sim/cs2-sway-step
+  # the full-scale supply vessel with its LMI design and the loop-designed observer sv-imu-loop
+  - scenario: specs/scenarios/sv-head-seas.yaml
+    designs: [sv-lmi-hinf-rmax]
+    seeds: 2
+    output: out/sim/sv-head-seas
 reports:
   - output: reports/cybership2
     # the designs in reading order (simplest first); `designs: all` takes every design above
     designs: [cs2-pid, cs2-afb-low, cs2-afb-high, cs2-backstepping, cs2-lmi-hinf-rmax, cs2-lmi-robust, sv-lmi-hinf-rmax,
               cs2-position, cs2-imu, cs2-imu-dp, specs/scenarios/gains/cs2-imu-loop.gains.yaml,
               specs/scenarios/gains/cs2-imu-loop-afb.gains.yaml, specs/scenarios/gains/sv-imu-loop.gains.yaml]
-    simulations: [cs2-head-seas, cs2-sway-step]
+    simulations: [cs2-head-seas, cs2-sway-step, sv-head-seas]
     # the capability summary of the shipped campaign (dpdesign campaign specs/campaigns/cs2-capability.yaml
     # -o reports/cs2-capability: 648 runs, about 3 minutes on 2 workers; not re-run by build)
     campaigns: [reports/cs2-capability]

@@ -15,7 +15,10 @@ from typer.testing import CliRunner
 from dpdesign.cli import app
 
 ROOT = Path(__file__).resolve().parents[1]
-SPECS = sorted((ROOT / "specs" / "controllers").glob("*.yaml")) + sorted((ROOT / "specs" / "observers").glob("*.yaml"))
+ALL_SPECS = sorted((ROOT / "specs" / "controllers").glob("*.yaml")) + sorted((ROOT / "specs" / "observers").glob("*.yaml"))
+#: the observers with loop_design run a search of about a minute in synth: parsed, not synthesised, here
+LOOP_SPECS = [p for p in ALL_SPECS if "loop_design:" in p.read_text()]
+SPECS = [p for p in ALL_SPECS if p not in LOOP_SPECS]
 
 
 def _strongly_connected(adj: dict[str, set[str]]) -> list[list[str]]:
@@ -94,6 +97,36 @@ def test_no_private_name_crosses_a_module_boundary():
                         and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"))):
                     bad.append(f"{p.relative_to(ROOT)}:{node.lineno} {ast.unparse(node)}")
     assert bad == []
+
+
+def _count_opens(run) -> dict[Path, int]:
+    opened: list[Path] = []
+    active = [True]
+
+    def hook(event, args):
+        if active[0] and event == "open" and isinstance(args[0], (str, bytes, Path)):
+            p = Path(args[0] if not isinstance(args[0], bytes) else args[0].decode())
+            if p.suffix == ".yaml" and ROOT / "specs" in p.resolve().parents:
+                opened.append(p.resolve())
+
+    sys.addaudithook(hook)
+    try:
+        run()
+    finally:
+        active[0] = False
+    return {p: opened.count(p) for p in set(opened)}
+
+
+def test_reading_every_spec_with_loop_designs_opens_each_file_once():
+    """The loop_design specs read the controller specs of their loop through the same reader:
+    reading every shipped spec (what synth does first) opens each file once."""
+    from dpdesign.files.reader import SpecReader
+    from dpdesign.files.specs import read_spec
+
+    reader = SpecReader()
+    counts = _count_opens(lambda: [read_spec(p, reader) for p in ALL_SPECS])
+    assert LOOP_SPECS and set(ALL_SPECS) <= set(counts)
+    assert max(counts.values()) == 1, {str(p.relative_to(ROOT)): n for p, n in counts.items() if n > 1}
 
 
 def test_synth_opens_every_spec_file_once(tmp_path, monkeypatch):

@@ -133,7 +133,8 @@ def test_this_repository_builds_from_its_project_file():
     assert loop == {"cs2-imu-loop", "cs2-imu-loop-afb", "sv-imu-loop"}
     assert {s.stem for s in specs} == {p.stem for p in (ROOT / "specs" / "controllers").glob("*.yaml")} | \
         {p.stem for p in (ROOT / "specs" / "observers").glob("*.yaml")} - loop
-    assert [s.scenario for s in proj.simulations] == [ROOT / "specs" / "scenarios" / "cs2-head-seas.yaml", SWAY]
+    assert [s.scenario for s in proj.simulations] == [ROOT / "specs" / "scenarios" / "cs2-head-seas.yaml", SWAY,
+                                                      ROOT / "specs" / "scenarios" / "sv-head-seas.yaml"]
     assert proj.simulations[1].designs[0].gain_file == PD
     assert proj.reports[0].output == ROOT / "reports" / "cybership2" and proj.golden == ROOT / "tests" / "golden"
     # the committed capability campaign's summary goes into the report (the campaign is not re-run)
