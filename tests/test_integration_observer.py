@@ -16,8 +16,22 @@ GOLDEN = ROOT / "tests" / "golden"
 runner = CliRunner()
 
 
+def _hand_tuned(tmp_path: Path) -> Path:
+    """A folder with the shipped observer specs that have no loop_design (the loop_design ones run
+    a search of about a minute and are checked against their committed gain files by
+    tests/test_observer_loop.py), beside a link to the vessels their paths name."""
+    (tmp_path / "vessels").symlink_to(ROOT / "specs" / "vessels")
+    folder = tmp_path / "observers"
+    folder.mkdir()
+    for p in OBS.glob("*.yaml"):
+        if "loop_design:" not in p.read_text():
+            shutil.copy(p, folder / p.name)
+    return folder
+
+
 def test_regress_observers_pass_and_perturbed_fail(tmp_path):
-    res = runner.invoke(app, ["-q", "regress", str(OBS), "--golden", str(GOLDEN)])
+    obs = _hand_tuned(tmp_path)
+    res = runner.invoke(app, ["-q", "regress", str(obs), "--golden", str(GOLDEN)])
     assert res.exit_code == 0, res.output
     gold = tmp_path / "golden"
     shutil.copytree(GOLDEN, gold)
@@ -25,7 +39,7 @@ def test_regress_observers_pass_and_perturbed_fail(tmp_path):
     doc = yaml.safe_load(p.read_text())
     doc["gains"]["K21"][0][0] *= 1 + 1e-6
     p.write_text(yaml.safe_dump(doc))
-    res = runner.invoke(app, ["-q", "regress", str(OBS), "--golden", str(gold)])
+    res = runner.invoke(app, ["-q", "regress", str(obs), "--golden", str(gold)])
     assert res.exit_code == 1 and "gain K21" in res.output and "DRIFT" in res.output
 
 

@@ -211,6 +211,18 @@ def test_a_malformed_golden_file_is_refused_by_name(tmp_path):
     assert code == 2 and "cs2-pid.gains.yaml" in out and "closed_loop" in out
 
 
+def _hand_tuned_observers(tmp_path: Path) -> Path:
+    """The shipped observer specs without loop_design (those run a search of about a minute),
+    in a folder beside a link to the vessels their paths name."""
+    (tmp_path / "vessels").symlink_to(SPECS / "vessels")
+    folder = tmp_path / "observers"
+    folder.mkdir()
+    for p in (SPECS / "observers").glob("*.yaml"):
+        if "loop_design:" not in p.read_text():
+            (folder / p.name).write_text(p.read_text())
+    return folder
+
+
 @pytest.mark.parametrize("where", ["a file", "under a file", "too long", "a dangling link", "unwritable"])
 @pytest.mark.parametrize("command", ["synth", "report", "allocate", "simulate", "regress"])
 def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, where, command):
@@ -233,7 +245,7 @@ def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, w
             "simulate": ["simulate", _scenario(tmp_path, duration_s=0.5, analysis_start_s=0.0,
                                                allocation={"alpha_max_deg": [0.0]}), "--design", PD, "--no-plots",
                          "--workers", "1", "-o", out],
-            "regress": ["regress", SPECS / "observers", "--golden", out, "--update"]}[command]
+            "regress": ["regress", _hand_tuned_observers(tmp_path), "--golden", out, "--update"]}[command]
     code, msg = run(*args)
     assert code == 2, msg
     assert (tmp_path / "file").read_text() == "keep" and not leftovers(tmp_path)

@@ -115,6 +115,7 @@ def test_an_invalid_observer_spec_is_refused_before_any_worker_starts(tmp_path):
     (tmp_path / "bad_obs.yaml").write_text(yaml.safe_dump(obs))
     scn = yaml.safe_load(HEAD.read_text())
     scn.update(vessel=str(ROOT / "specs/vessels/cybership2-truth.yaml"), duration_s=20.0, analysis_start_s=0.0)
+    scn["estimator"].pop("observer_gains", None)   # the shipped head-seas scenario names a gain file
     scn["estimator"]["observer_spec"] = "bad_obs.yaml"
     (tmp_path / "scn.yaml").write_text(yaml.safe_dump(scn))
     golden = ROOT / "tests/golden"
