@@ -16,6 +16,7 @@ import pytest
 
 from dpdesign.core.errors import SpecError
 from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.modelling.environment import Wind, drift_force, drift_force_direct
 from dpdesign.modelling.waves import wave_motion
@@ -97,7 +98,11 @@ def test_head_seas_table_63_unchanged(head_seas):
     """Table 6.3 ratios and indicators of a 120 s head-seas run (3 thesis designs, 2 seeds) equal
     those loop.simulate gave before the batched simulator, by the single run and by the batch."""
     before = json.loads(BEFORE.read_text())
-    scn = replace(head_seas, duration_s=120.0, analysis_start_s=40.0)
+    # the record was made with the hand-tuned observer cs2-imu-dp (the shipped scenario now names
+    # the loop-designed cs2-imu-loop-afb)
+    dp = ROOT / "specs/observers/cs2-imu-dp.yaml"
+    est = replace(head_seas.estimator, observer=observer_matrices_from_spec(dp), observer_spec=dp, observer_gains=None)
+    scn = replace(head_seas, duration_s=120.0, analysis_start_s=40.0, estimator=est)
     single, batched = [], []
     for d in ("cs2-pid", "cs2-afb-low", "cs2-afb-high"):
         law = load_gain_file(GOLDEN / f"{d}.gains.yaml")
