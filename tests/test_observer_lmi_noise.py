@@ -105,3 +105,23 @@ def test_agreement_with_h_d_above_w0_over_5_no_worse_than_the_start(noise):
         dev = (np.abs(sysm.response(inp, est, w) - ref) / np.abs(ref)).max()
         dev0 = (np.abs(start.response(inp, est, w) - ref) / np.abs(ref)).max()
         assert dev <= dev0 and dev0 > 0.4
+
+
+def test_gain_file_certificates_are_rechecked_on_load(noise, tmp_path):
+    """The gain file's decay P and the three bounded-real P are re-verified when the file is read;
+    a bounded-real P scaled down by 10 (it then proves nothing at the stored level) is refused."""
+    from dpdesign.core.errors import GainFileError
+    from dpdesign.files.gainfile import write_gain_file
+    from dpdesign.files.observer_gains import load_observer_gain_file
+
+    p = write_gain_file(tmp_path / "obs.yaml", noise.document)
+    gf = load_observer_gain_file(p)
+    det = gf.doc["free_gain_synthesis"]["details"]
+    assert det["channels"] == ["y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat"]
+    doc = yaml.safe_load(p.read_text())
+    P0 = np.array(doc["free_gain_synthesis"]["details"]["bounded_real_P"][0])
+    doc["free_gain_synthesis"]["details"]["bounded_real_P"][0] = (0.1 * P0).tolist()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(doc, sort_keys=False))
+    with pytest.raises(GainFileError, match=r"bounded_real_P\[0\]"):
+        load_observer_gain_file(bad)

@@ -122,23 +122,53 @@ class ObserverGainFile:
     sha256: str = ""              # of the file's bytes
 
 
-def _verify_gain_step(node: Node, A: np.ndarray, S_z: np.ndarray, n: int, path: str) -> None:
+def _verify_gain_step(node: Node, ss: Node, A: np.ndarray, S_z: np.ndarray, n: int, path: str) -> None:
     """Re-check the stored LMI gain-step certificate (P, the decoded gains in A) in float64:
-    (4.92) at +/- the stored r (objective rmax) or for A + alpha I at the stored r (decay)."""
+    (4.92) at +/- the stored r (objective rmax) or for A + alpha I at the stored r (decay; noise,
+    whose bounded-real P of each position channel are re-checked too, on the channel's states)."""
     if not node.has("gain_step_certificate") or node["gain_step_certificate"].value is None:
         return
     cert = node["gain_step_certificate"]
     P = cert["P"].matrix(n, n)
     chk = cert["check"]
     r = chk["r_rad_s"].number(nonnegative=True, units="rad/s")
-    if node["objective"].string() == "decay":
+    objective = node["objective"].string()
+    if objective == "decay":
         chk2 = check_certificate(A + chk["value"].number() * np.eye(n), S_z, P, r)
+    elif objective == "noise":
+        chk2 = check_certificate(A + chk["decay_1_s"].number(positive=True) * np.eye(n), S_z, P, r)
     else:
         chk2 = check_certificate(A, S_z, P, r)
     if not chk2.ok:
         raise GainFileError(path, "free_gain_synthesis.gain_step_certificate", "a P that proves the stored "
                             "gain step at the stored gains (Theorem 4.2, (4.92))",
                             f"a failed float64 re-check {chk2.as_dict()}")
+    if objective == "noise":
+        _verify_bounded_real(node["details"], ss, A, n, path)
+
+
+def _verify_bounded_real(det: Node, ss: Node, A: np.ndarray, n: int, path: str) -> None:
+    """The noise objective's bounded-real certificates: channel i (y_x -> x_hat, ...) at the stored
+    level (its gain times the certificate factor) with its P on its stored states."""
+    from dpdesign.observer.lmi_noise import brl_check
+
+    ins = [x.string() for x in ss["inputs"].list()]
+    outs = [x.string() for x in ss["outputs"].list()]
+    B, C = ss["B"].matrix(n, len(ins)), ss["C"].matrix(len(outs), n)
+    factor = det["certificate_level_factor"].number(minimum=1.0)
+    Ps, states, gains = det["bounded_real_P"].list(), det["channel_states"].list(), det["channel_gains"].list()
+    for k, ch in enumerate(det["channels"].list(len(Ps), len(Ps))):
+        inp, out = ch.string().split("->")
+        idx = np.array([int(s.number()) for s in states[k].list()], dtype=int)
+        if idx.size == 0 or idx.min() < 0 or idx.max() >= n or inp not in ins or out not in outs:
+            raise ch.fail("a channel of the state space with its states", f"{ch.value} on {idx.tolist()}")
+        m = idx.size
+        c = brl_check(A[np.ix_(idx, idx)], B[idx, ins.index(inp)], C[outs.index(out), idx], Ps[k].matrix(m, m),
+                      factor * gains[k].number(positive=True), ch.string())
+        if not c.ok:
+            raise GainFileError(path, f"free_gain_synthesis.details.bounded_real_P[{k}]", "a P that proves the "
+                                f"stored gain of {ch.string()} (bounded-real lemma)", f"a failed float64 re-check "
+                                f"{c.as_dict()}")
 
 
 def load_observer_gain_file(path: str | Path, verify: bool = True) -> ObserverGainFile:
@@ -165,7 +195,7 @@ def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
         raise GainFileError(str(path), "rmax.certificate", "a certificate P that proves the stored r_max "
                             "(Theorem 4.2, (4.92))", f"a failed float64 re-check {chk.as_dict()}")
     if verify and root.has("free_gain_synthesis") and root["free_gain_synthesis"].value:
-        _verify_gain_step(root["free_gain_synthesis"], A, S_z, n, str(path))
+        _verify_gain_step(root["free_gain_synthesis"], ss, A, S_z, n, str(path))
     ins = [x.string() for x in ss["inputs"].list()]
     outs = [x.string() for x in ss["outputs"].list()]
     states = tuple(x.string() for x in ss["states"].list(n, n)) if ss.has("states") else ()
