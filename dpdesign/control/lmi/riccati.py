@@ -6,9 +6,16 @@ r_max): the Riccati solutions, certified like every LMI result.
   K = R^-1 (B_u^T P + N^T); ||T_zw||_2^2 = trace(B_w^T P B_w).
 * **H-inf** (D_zw = 0): the game Riccati equation with B = [B_u, B_w], R_g = diag(R, -g^2 I),
   S = [N, 0]: a stabilising solution P >= 0 exists exactly when g exceeds the optimum
-  (full-information state feedback); bisection on g (the "gamma-iteration") to a relative
-  width far below ``suboptimality``, then K at g* (1 + suboptimality): near the optimum the gain
-  grows without bound, so the accepted suboptimality is the user's choice (as with hinfsyn).
+  (full-information state feedback); bisection on g (the "gamma-iteration", :func:`gamma_bracket`,
+  each step one ordered real Schur form of the 2n x 2n Hamiltonian) to a relative width far below
+  ``suboptimality``, then K at g* (1 + suboptimality): near the optimum the gain grows without bound,
+  so the accepted suboptimality is the user's choice (as with hinfsyn).  The optimal P is singular
+  when stable modes are not seen by z (P >= 0 is accepted to round-off, :data:`PSD_RTOL`); the design
+  is then posed with regularised weights (:data:`REGS`), and at 40-80 states the float64 re-check
+  needs the larger ones: the certified level is then up to ~2e-4 above the optimum (the issue's
+  1e-4 is not reached there yet; the closed loop's own bounded-real Riccati solution near its
+  achieved norm does not pass the re-check: P's condition number ~1e12 beside a high-gain closed
+  loop, ||A_cl|| ~ 1e4).
 
 The design is returned as LMI variables so that the synthesis re-checks it in float64 with the
 same inequalities as an LMI result (:func:`.objectives.check_lmis`): for H-inf, X = g P^-1 and
@@ -91,7 +98,9 @@ REG = 1e-9
 
 #: the regularisations tried in turn until the float64 re-check passes (a larger one gives a strict
 #: margin where states are weakly weighted, at a level a little above the optimum)
-REGS = (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
+REGS = (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 2e-5, 5e-5, 1e-4)
+#: round-off allowed below zero in the eigenvalues of an unregularised game Riccati solution (relative)
+PSD_RTOL = 1e-9
 
 
 def _game(p: LtiPlant, R, N, Q, g: float, reg: float = 0.0):
@@ -108,28 +117,74 @@ def _game(p: LtiPlant, R, N, Q, g: float, reg: float = 0.0):
     except (np.linalg.LinAlgError, ValueError):
         return None
     P = 0.5 * (P + P.T)
-    if not np.all(np.isfinite(P)) or np.min(np.linalg.eigvalsh(P)) <= 0:
+    if not np.all(np.isfinite(P)):
+        return None
+    ev = np.linalg.eigvalsh(P)
+    # P >= 0: a singular P (states unobservable from z, stable) is the optimum's own, so the
+    # unregularised test allows round-off; the regularised design needs P > 0 for X = g P^-1
+    if (ev[0] <= 0) if reg else (ev[0] < -PSD_RTOL * max(ev[-1], 1e-300)):
         return None
     K = np.linalg.solve(R, p.B_u.T @ P + N.T)
-    if not _stable(p.A - p.B_u @ K):
+    if not _stable(p.A - p.B_u @ K) or not _stable(p.A - p.B_u @ K + p.B_w @ p.B_w.T @ P / (g * g)):
         return None
     return P, K
 
 
-def hinf_riccati(p: LtiPlant, suboptimality: float = DEFAULT_SUBOPTIMALITY,
-                 start: float | None = None, reg: float = REG) -> RiccatiDesign | None:
-    """The H-inf state feedback at (1 + ``suboptimality``) times the optimum, or None when the
-    Riccati route does not apply (D_zw != 0, singular D^T D, no feasible level found).  ``start``:
-    a level known to be feasible (e.g. an H2 design's H-inf norm), else found by doubling."""
+def _game_feasible(Ar: np.ndarray, Gu: np.ndarray, Bw: np.ndarray, Qr: np.ndarray, A: np.ndarray,
+                   Bu: np.ndarray, Rinv_BuT: np.ndarray, Rinv_NT: np.ndarray, g: float) -> bool:
+    """Whether level g is feasible for the game Riccati equation, in its standard form
+    A_r^T P + P A_r - P (B_u R^-1 B_u^T - B_w B_w^T / g^2) P + Q_r = 0 (A_r = A - B_u R^-1 N^T,
+    Q_r = Q - N R^-1 N^T >= 0): the stable invariant subspace [U_1; U_2] of its Hamiltonian (ordered
+    real Schur form, 2n x 2n: cheaper than the (2n + m)-pencil QZ of scipy's solver) has n vectors,
+    U_1 invertible, P = U_2 U_1^-1 symmetric and >= 0 (to round-off), and A - B_u K Hurwitz."""
+    n = Ar.shape[0]
+    G = Gu - Bw @ Bw.T / (g * g)
+    H = np.block([[Ar, -G], [-Qr, -Ar.T]])
+    try:
+        _, U, sdim = sla.schur(H, output="real", sort="lhp")
+    except (np.linalg.LinAlgError, ValueError):
+        return False
+    if sdim != n:
+        return False
+    U1, U2 = U[:n, :n], U[n:, :n]
+    if np.linalg.cond(U1) > 1e12:
+        return False
+    P = np.linalg.solve(U1.T, U2.T).T
+    asym = np.linalg.norm(P - P.T, 1)
+    P = 0.5 * (P + P.T)
+    if not np.all(np.isfinite(P)) or asym > 1e-6 * max(np.linalg.norm(P, 1), 1e-300):
+        return False
+    ev = np.linalg.eigvalsh(P)
+    if ev[0] < -PSD_RTOL * max(ev[-1], 1e-300):
+        return False
+    K = Rinv_BuT @ P + Rinv_NT
+    return _stable(A - Bu @ K)
+
+
+def gamma_bracket(p: LtiPlant, start: float | None = None) -> tuple[float, float] | None:
+    """The gamma-iteration: (lo, hi) with lo infeasible (0 when none was found) and hi feasible for
+    the game Riccati equation of ``p``, hi - lo <= GAMMA_RTOL hi; None when the Riccati route does not
+    apply (D_zw != 0, singular D^T D, no feasible level).  ``start``: a level known to be feasible
+    (e.g. an H2 design's H-inf norm), else found by doubling from 1 (the scaled plant's optimum is of
+    order one, :mod:`.conditioning`)."""
     if np.any(p.D_zw != 0):
         return None
     w = _weights(p, p.C_z, p.D_zu)
     if w is None:
         return None
     R, N, Q = w
+    Rinv_BuT, Rinv_NT = np.linalg.solve(R, p.B_u.T), np.linalg.solve(R, N.T)
+    Ar, Qr = p.A - p.B_u @ Rinv_NT, Q - N @ Rinv_NT
+    Qr = 0.5 * (Qr + Qr.T)
+    Gu = p.B_u @ Rinv_BuT
+    Gu = 0.5 * (Gu + Gu.T)
+
+    def feasible(g: float) -> bool:
+        return _game_feasible(Ar, Gu, p.B_w, Qr, p.A, p.B_u, Rinv_BuT, Rinv_NT, g)
+
     hi = start if start is not None else 1.0
     for _ in range(80):
-        if _game(p, R, N, Q, hi) is not None:
+        if feasible(hi):
             break
         hi *= 2.0
     else:
@@ -139,10 +194,32 @@ def hinf_riccati(p: LtiPlant, suboptimality: float = DEFAULT_SUBOPTIMALITY,
         if hi - lo <= GAMMA_RTOL * hi:
             break
         mid = 0.5 * (lo + hi) if lo > 0 else hi / 2.0
-        if _game(p, R, N, Q, mid) is not None:
+        if feasible(mid):
             hi = mid
         else:
             lo = mid
+    # the design is posed with scipy's solver at hi (1 + suboptimality); if that solver disagrees at hi
+    # itself, the bracket's upper end is not trusted: move it up until both agree
+    for _ in range(40):
+        if _game(p, R, N, Q, hi) is not None:
+            break
+        hi *= 1.0 + 1e-6
+    return lo, hi
+
+
+def hinf_riccati(p: LtiPlant, suboptimality: float = DEFAULT_SUBOPTIMALITY,
+                 start: float | None = None, reg: float = REG,
+                 bracket: tuple[float, float] | None = None) -> RiccatiDesign | None:
+    """The H-inf state feedback at (1 + ``suboptimality``) times the optimum, or None when the
+    Riccati route does not apply (D_zw != 0, singular D^T D, no feasible level found).  ``bracket``:
+    the result of :func:`gamma_bracket` (computed here when not given; one bracket serves every
+    regularisation ``reg``)."""
+    if bracket is None:
+        bracket = gamma_bracket(p, start)
+    if bracket is None:
+        return None
+    lo, hi = bracket
+    R, N, Q = _weights(p, p.C_z, p.D_zu)
     # the bracket is that of the plant itself (lo infeasible: a lower bound of every level); the design
     # is posed with the regularised weights, at the first level above the bracket where it exists
     g = hi * (1.0 + suboptimality)
@@ -168,11 +245,10 @@ def analysis_P(p: LtiPlant, K: np.ndarray, g: float) -> np.ndarray | None:
     Acl = p.A - p.B_u @ K
     Ccl = p.C_z - p.D_zu @ K
     Q = Ccl.T @ Ccl
-    q = max(float(np.max(np.abs(Q))), 1e-300)
     nw = p.B_w.shape[1]
     for eps in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
         try:
-            P = sla.solve_continuous_are(Acl, p.B_w, Q + eps * q * np.eye(p.n), -g * g * np.eye(nw))
+            P = sla.solve_continuous_are(Acl, p.B_w, Q + eps * g * g * np.eye(p.n), -g * g * np.eye(nw))
         except (np.linalg.LinAlgError, ValueError):
             continue
         P = 0.5 * (P + P.T)
@@ -216,5 +292,5 @@ def sla_version() -> str:
     return scipy.__version__
 
 
-__all__ = ["RiccatiDesign", "h2_riccati", "hinf_riccati", "hinf_certificate", "DEFAULT_SUBOPTIMALITY",
+__all__ = ["RiccatiDesign", "h2_riccati", "gamma_bracket", "hinf_riccati", "hinf_certificate", "DEFAULT_SUBOPTIMALITY",
            "sla_version"]

@@ -346,7 +346,10 @@ class LmiSynthesizer:
     def _riccati_design(self, reg: float = riccati.REG):
         ps = self.scaled[0]
         if self.goals.objective == "hinf":
-            return riccati.hinf_riccati(ps, self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY, reg=reg)
+            if not hasattr(self, "_gamma_bracket"):   # one gamma-iteration for every regularisation
+                self._gamma_bracket = riccati.gamma_bracket(ps)
+            return riccati.hinf_riccati(ps, self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY, reg=reg,
+                                        bracket=self._gamma_bracket)
         return riccati.h2_riccati(ps)
 
     def single_objective_optimum(self) -> float | None:
@@ -375,7 +378,9 @@ class LmiSynthesizer:
             except (np.linalg.LinAlgError, ValueError):
                 d = None
             if d is None:
-                return None
+                if not hinf:
+                    return None
+                continue
             if not hinf:
                 chk = check_lmis(ps, self.goals, (), d.X, d.Y, None, d.Z, None)
                 cands = [chk]
@@ -390,9 +395,10 @@ class LmiSynthesizer:
                     if P_ is not None:
                         level, checks = riccati.hinf_certificate(ps, d.K, P_, g_)
                         cands.append({"checks": checks, "hinf_level": level, "h2_level_sq": None})
-            chk = next((c for c in cands if all(x.ok for x in c["checks"].values())
-                        and not (hinf and not np.isfinite(c["hinf_level"]))), None)
-            if chk is not None:
+            passed = [c for c in cands if all(x.ok for x in c["checks"].values())
+                      and not (hinf and not np.isfinite(c["hinf_level"]))]
+            if passed:   # the lowest certified level of this design
+                chk = min(passed, key=lambda c: c["hinf_level"] if hinf else 0.0)
                 break
         else:
             return None
