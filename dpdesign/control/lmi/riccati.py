@@ -292,5 +292,12 @@ def sla_version() -> str:
     return scipy.__version__
 
 
-__all__ = ["RiccatiDesign", "h2_riccati", "gamma_bracket", "hinf_riccati", "hinf_certificate", "DEFAULT_SUBOPTIMALITY",
-           "sla_version"]
+__all__ = [
+    "DEFAULT_SUBOPTIMALITY",
+    "RiccatiDesign",
+    "gamma_bracket",
+    "h2_riccati",
+    "hinf_certificate",
+    "hinf_riccati",
+    "sla_version",
+]

@@ -27,6 +27,7 @@ from enum import StrEnum
 import numpy as np
 
 from dpdesign.control.closedloop import sorted_poles
+from dpdesign.control.lmi import riccati
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
 from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
@@ -50,7 +51,6 @@ from dpdesign.control.lmi.objectives import (
     hinf_form,
     hinf_level,
 )
-from dpdesign.control.lmi import riccati
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import describe_piece, real_section, region_intersection
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
