@@ -15,7 +15,7 @@ from dpdesign.cli.common import set_options
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="dpdesign: certified DP controller design (Lindegaard 2003).\n\n"
                        "Exit codes: 0 ok, 1 check failed (r_max below limit, regression drift), "
-                       "2 bad input, 3 numerical trouble, 4 infeasible.")
+                       "2 bad input, 3 numerical trouble, 4 infeasible, 5 time limit of a synthesis reached.")
 
 
 def _version(value: bool):

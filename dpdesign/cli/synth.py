@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
-from typing import List
+from typing import List, Optional
 
 import typer
 
@@ -17,35 +18,61 @@ def synth(
     specs: List[Path] = typer.Argument(..., metavar="SPEC", help="Controller design spec files (YAML)."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Folder for the gain files (<name>.gains.yaml)."),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON on stdout."),
+    time_limit: Optional[float] = typer.Option(
+        None, "--time-limit", metavar="SECONDS", min=0.0,
+        help="Time budget of each LMI synthesis (overrides the spec's design.time_limit_s); when it runs out the "
+             "command ends with exit 5 and the best certified bound found (no file written). Each solver call and "
+             "bisection step prints a progress line on stderr (not with -q)."),
 ):
     """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
 
     All specs are processed before anything is written; on any error no file is written.
+    Exit codes: 0, 2 bad spec, 3 numerical trouble, 4 infeasible, 5 time limit reached.
     """
-    from dpdesign.core.atomic import AtomicDirWriter
-    from dpdesign.core.errors import InputError
+    from dpdesign.core import progress as progress_sink
     from dpdesign.files.reader import SpecReader
-    from dpdesign.files.serialise import dump_gain_document
-    from dpdesign.files.specs import read_spec
-    from dpdesign.pipeline.synth import synthesize
 
     results = []
     reader = SpecReader()
-    for spec in specs:
-        t0 = time.perf_counter()
-        progress(f"synth: {spec} ...")
-        parsed = read_spec(spec, reader)
-        for w in parsed.warnings:   # before the design (it may explain its failure), and with -q too
-            typer.echo(f"warning: {w}", err=True)
-        res = synthesize(parsed)
-        progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
-        rb = res.document.get("robust")
-        if rb:
-            w = rb["worst_case_norms"].get("w_surge->x")
-            progress(f"synth: {res.name}: robust r_max = {rb['rmax']['deg_s']:.1f} deg/s over "
-                     f"{len(rb['vertices'])} loading vertices (limiting: {rb['rmax']['limiting_vertex']})"
-                     + (f", worst-case H-inf w_surge->x {w['hinf']:.4g} at {w['hinf_at']}" if w else ""))
-        results.append(res)
+    progress_sink.set_sink(progress)   # the LMI synthesis' solver calls and bisection steps (not with -q)
+    try:
+        for spec in specs:
+            results.append(_one(spec, reader, time_limit))
+    finally:
+        progress_sink.set_sink(None)
+    _write(results, out, json_)
+
+
+def _one(spec: Path, reader, time_limit: float | None):
+    """Parse and synthesise one spec (the CLI's time limit replacing the spec's own)."""
+    from dpdesign.files.specs import read_spec
+    from dpdesign.pipeline.synth import synthesize
+
+    t0 = time.perf_counter()
+    progress(f"synth: {spec} ...")
+    parsed = read_spec(spec, reader)
+    for w in parsed.warnings:   # before the design (it may explain its failure), and with -q too
+        typer.echo(f"warning: {w}", err=True)
+    goals = getattr(parsed, "goals", None)
+    if time_limit is not None and goals is not None:
+        parsed = replace(parsed, goals=replace(goals, time_limit_s=float(time_limit)))
+    res = synthesize(parsed)
+    progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
+    rb = res.document.get("robust")
+    if rb:
+        w = rb["worst_case_norms"].get("w_surge->x")
+        progress(f"synth: {res.name}: robust r_max = {rb['rmax']['deg_s']:.1f} deg/s over "
+                 f"{len(rb['vertices'])} loading vertices (limiting: {rb['rmax']['limiting_vertex']})"
+                 + (f", worst-case H-inf w_surge->x {w['hinf']:.4g} at {w['hinf_at']}" if w else ""))
+    return res
+
+
+def _write(results: list, out: Path, json_: bool) -> None:
+    """Write every gain file (all or nothing) and the JSON summary."""
+    from dpdesign.core.atomic import AtomicDirWriter
+    from dpdesign.core.errors import InputError
+    from dpdesign.files.serialise import dump_gain_document
+
     names = [r.name for r in results]
     dup = {n for n in names if names.count(n) > 1}
     if dup:

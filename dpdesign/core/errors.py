@@ -8,6 +8,8 @@ Exit codes (stable, documented in README):
 * 3: numerical trouble (solver error or inaccurate result that could not be
   resolved by rescaling, retrying or falling back to another solver)
 * 4: the design problem is infeasible (certified or numerically reported)
+* 5: the user's time budget ran out before the synthesis finished (``--time-limit``,
+  ``design.time_limit_s``): neither a success nor an infeasibility
 """
 
 from __future__ import annotations
@@ -80,3 +82,15 @@ class InfeasibleError(DpdesignError):
 
 class NotCertifiedError(NumericalError):
     """A solver claimed success but the float64 re-check of the certificate failed."""
+
+
+class TimeLimitError(DpdesignError):
+    """The user's time budget ran out before the synthesis finished: not numerical trouble and
+    not an infeasibility.  ``best``: the best certified design found by then (or None); its
+    certified bound is then in the message, but it is not the answer of the design problem."""
+
+    exit_code = 5
+
+    def __init__(self, message: str, best=None):
+        super().__init__(message)
+        self.best = best

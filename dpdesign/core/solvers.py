@@ -144,11 +144,18 @@ def failure_text(exc: BaseException, solver: str) -> str:
     return ". ".join(kept).rstrip(".") or f"{solver} stopped without a solution"
 
 
-def solve(problem, solver: str = "CLARABEL") -> SolveOutcome:
-    """Solve the cvxpy ``problem`` with one solver, capturing solver errors as outcomes."""
+#: the time-limit option of each solver (seconds), as cvxpy passes it on
+TIME_LIMIT_OPTION = {"CLARABEL": "time_limit", "SCS": "time_limit_secs"}
+
+
+def solve(problem, solver: str = "CLARABEL", time_limit: float | None = None) -> SolveOutcome:
+    """Solve the cvxpy ``problem`` with one solver, capturing solver errors as outcomes;
+    ``time_limit`` (seconds): the solver's own time limit (:data:`TIME_LIMIT_OPTION`)."""
     import cvxpy as cp
 
-    opts = _SOLVER_OPTIONS.get(solver, {})
+    opts = dict(_SOLVER_OPTIONS.get(solver, {}))
+    if time_limit is not None and solver in TIME_LIMIT_OPTION:
+        opts[TIME_LIMIT_OPTION[solver]] = float(time_limit)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

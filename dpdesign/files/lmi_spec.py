@@ -56,7 +56,8 @@ from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, p
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
-_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust", "suboptimality"]
+_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust", "suboptimality",
+                "time_limit_s"]
 
 
 def _region_piece(node: Node):
@@ -136,7 +137,8 @@ def parse_design(node: Node, has_rotation: bool) -> DesignGoals:
                              "no S_T in the plant")
     max_gain = node["max_gain"].number(positive=True, units="||K||_2, original units") if node.has("max_gain") else None
     subopt = node["suboptimality"].number(minimum=1e-9, maximum=0.5) if node.has("suboptimality") else None
-    return DesignGoals(objective, hb, hb2, region, rmax, max_gain, subopt)
+    tlim = node["time_limit_s"].number(positive=True, units="s") if node.has("time_limit_s") else None
+    return DesignGoals(objective, hb, hb2, region, rmax, max_gain, subopt, tlim)
 
 
 def _weights(node: Node, names: list[str], what: str) -> dict[str, float]:

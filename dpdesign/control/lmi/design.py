@@ -20,8 +20,8 @@ from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
 from dpdesign.control.lmi.robust_synthesis import RobustLmiResult, robust_lmi_synthesis
-from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesizer
-from dpdesign.core.errors import NotCertifiedError, SpecError
+from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesizer, SynthesisOutcome
+from dpdesign.core.errors import NotCertifiedError, SpecError, TimeLimitError
 from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.vessel import Vessel
 
@@ -87,14 +87,25 @@ DP_SCALING_ADVICE = ("rescale the disturbances and weights: give 'disturbances' 
 def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None,
                      scaling_advice: str | None = None) -> LmiResult:
     """:class:`~.synthesis.LmiSynthesizer` for the plant and goals (a goal the plant cannot pose
-    is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError.
-    ``scaling_advice``: how to rescale this kind of spec, the first advice after numerical trouble."""
+    is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError, and
+    TimeLimitError (exit 5) when the goals' time budget ran out, also when a certified point was found
+    by then (its bound is in the message and the error's ``best``; a design whose search did not finish
+    is not a spec's answer).  ``scaling_advice``: how to rescale this kind of spec, the first advice
+    after numerical trouble."""
     try:
         syn = LmiSynthesizer(plant, goals, rmax_rtol=rtol,
                              **({} if scaling_advice is None else {"scaling_advice": scaling_advice}))
     except ValueError as exc:
         raise SpecError(str(path), "design", "a well-posed design", str(exc)) from None
-    return syn.solve()
+    res = syn.solve()
+    if res.outcome is SynthesisOutcome.TIME_LIMIT:
+        name = "H-inf" if goals.objective == "hinf" else "H2"
+        raise TimeLimitError(f"{path}: time limit of {goals.time_limit_s:g} s reached after {res.synthesis_s:.1f} s "
+                             f"and {len(res.attempts)} solver calls: the search did not finish. The best design "
+                             f"certified by then has the {name} bound {res.objective_value:.8g} "
+                             f"(||K||_2 = {res.gain_norm:.4g}); a lower one may exist. No gain file written: give "
+                             "more time (--time-limit / design.time_limit_s)", best=res)
+    return res
 
 
 def design_lti_lmi(spec: LtiPlantSpec) -> LtiLmiDesign:

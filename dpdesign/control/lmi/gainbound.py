@@ -40,6 +40,8 @@ class LevelEnd(StrEnum):
     BRACKET = "bracket"
     GAIN_LIMITED = "gain-limited"
     BUDGET = "budget"
+    #: the user's time budget ran out (:class:`~dpdesign.control.lmi.synthesis.SynthesisOutcome`)
+    TIME_LIMIT = "time-limit"
 
 
 class GainBoundOrigin(StrEnum):

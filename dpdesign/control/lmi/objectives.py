@@ -64,6 +64,9 @@ class DesignGoals:
     #: accepted relative suboptimality of a pure H-inf objective's Riccati design (:mod:`.riccati`;
     #: None: its default); near the optimum the gain grows without bound
     suboptimality: float | None = None
+    #: the user's time budget of the synthesis in seconds (a run setting carried with the goals: the
+    #: spec's ``design.time_limit_s`` or ``dpdesign synth --time-limit``); None: no budget
+    time_limit_s: float | None = None
 
     def __post_init__(self):
         if self.objective not in OBJECTIVES:

@@ -53,7 +53,8 @@ from dpdesign.control.lmi.objectives import (
 )
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import describe_piece, real_section, region_intersection
-from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
+from dpdesign.core import progress
+from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError, TimeLimitError
 from dpdesign.core.solvers import (
     DEFAULT_SOLVERS,
     INACCURATE,
@@ -102,6 +103,21 @@ class Verdict(StrEnum):
         return f"undecided ({status})" if self is Verdict.UNDECIDED else self.value
 
 
+class SynthesisOutcome(StrEnum):
+    """How the synthesis ended for a returned (certified) result: COMPLETE, the search finished (the
+    result is the best level the method finds); TIME_LIMIT, the user's time budget ran out and the
+    result is the best certified point found by then (its bound holds, but a lower one may exist).
+    Without any certified point the budget's end is a :class:`~dpdesign.core.errors.TimeLimitError`."""
+
+    COMPLETE = "complete"
+    TIME_LIMIT = "time_limit"
+
+
+class BudgetExhausted(Exception):
+    """The user's time budget ran out (raised by :meth:`LmiSynthesizer.time_left` before a solver call and
+    after one that did not give a candidate; :meth:`LmiSynthesizer.solve` turns it into its outcome)."""
+
+
 @dataclass
 class Attempt:
     """One solver call: which constraint sets, solver, scaling, status and time."""
@@ -148,6 +164,9 @@ class LmiResult:
     #: the optimum of the objective alone (Riccati, :mod:`.riccati`): the answer of a pure objective,
     #: a lower bound of a multiobjective level; None where the Riccati route does not apply
     single_objective_optimum: float | None = None
+    #: how the synthesis ended (:class:`SynthesisOutcome`)
+    outcome: SynthesisOutcome = SynthesisOutcome.COMPLETE
+
     @property
     def gain_norm(self) -> float:
         """||K||_2 in original units, the size of the gain (float64 SVD)."""
@@ -200,8 +219,17 @@ class LmiSynthesizer:
                  clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
                  large_problem: bool | None = None, large_problem_solver: str = "SCS",
                  large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None,
-                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True, riccati: bool = True):
+                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True, riccati: bool = True,
+                 time_limit_s: float | None = None):
         t_setup = time.perf_counter()
+        #: the user's time budget of :meth:`solve` (seconds; None: the goals' ``time_limit_s``, else none):
+        #: each solver call gets the time left as its own limit, and the budget is checked before and
+        #: after every call (bisection steps, attempts, diagnosis)
+        self.time_limit_s = goals.time_limit_s if time_limit_s is None else float(time_limit_s)
+        self._deadline: float | None = None
+        self._t_solve = t_setup
+        #: the best certified point of the running :meth:`solve` (what a time limit returns)
+        self._best: LmiResult | None = None
         #: detect an infimum approached by high gain and solve the bounded version (:mod:`.gainbound`);
         #: False: the objective minimised as given (the baseline of benchmarks/bench_lmi.py)
         self.well_posed = bool(well_posed)
@@ -295,25 +323,48 @@ class LmiSynthesizer:
         solver = solver or self.solvers[0]
         if interface is None:
             interface = "direct" if (self._direct_for(solver)) else "cvxpy"
+        left = self.time_left()
         v, prob = self.problem(k, groups, objective, interface, feasibility)
         self._set(v, k, {**self._values(), **(values or {})})
+        if left is not None and interface == "direct":    # the solver's own limit: the time left
+            prob.settings.time_limit = left
+            prob.scs_settings["time_limit_secs"] = left
         t0 = time.perf_counter()
         if self.large and solver == "SCS" and interface == "cvxpy":
-            out = self._solve_cvxpy_scs(prob)
+            out = self._solve_cvxpy_scs(prob, left)
         else:
-            out = solve(prob, solver)
-        self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status,
-                                     time.perf_counter() - t0, out.error, interface=interface))
+            out = solve(prob, solver, left)
+        dt = time.perf_counter() - t0
+        self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status, dt, out.error,
+                                     interface=interface))
+        what = "+".join(groups) if groups else "objective only"
+        progress.report(f"lmi: solve {len(self.attempts)}: {solver}{' direct' if interface == 'direct' else ''} "
+                        f"({self.scalings[k].method.split(' ')[0]}) {objective}"
+                        f"{' feasibility' if feasibility else ''} [{what}]: {out.status} in {dt:.2f} s, "
+                        f"{time.perf_counter() - self._t_solve:.1f} s so far")
+        if self._deadline is not None and time.perf_counter() >= self._deadline and not self._candidate(out.status):
+            raise BudgetExhausted()
         return out.status, v
+
+    def time_left(self) -> float | None:
+        """Seconds left of the user's budget (None: no budget); :class:`BudgetExhausted` when none is left."""
+        if self._deadline is None:
+            return None
+        left = self._deadline - time.perf_counter()
+        if left <= 0:
+            raise BudgetExhausted()
+        return left
 
     def _direct_for(self, solver: str) -> bool:
         return self.direct and (solver == "CLARABEL" or (self.large and solver == "SCS"))
 
-    def _solve_cvxpy_scs(self, prob):
+    def _solve_cvxpy_scs(self, prob, time_limit: float | None = None):
         """The cvxpy formulation with SCS and the large-problem settings (as the direct path)."""
         import cvxpy as cp
 
         opts = dict(self.scs_settings)
+        if time_limit is not None:
+            opts["time_limit_secs"] = float(time_limit)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
@@ -333,15 +384,47 @@ class LmiSynthesizer:
         otherwise the LMIs minimising the objective, and for a multiobjective design whose infimum is
         approached by high gain (the solver's X numerically singular), the well-posed fixed-level
         search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound).  A
-        multiobjective result carries the single-objective optimum as the lower bound of its level."""
-        if self.goals.single_objective and self.riccati:
-            res = self._solve_riccati()
-            if res is not None:
-                return res
-        res = self._solve_bounded()
+        multiobjective result carries the single-objective optimum as the lower bound of its level.
+
+        With a time budget (``time_limit_s``): when it runs out, the best certified point found by then
+        is returned with ``outcome`` :attr:`SynthesisOutcome.TIME_LIMIT`, or, without one,
+        :class:`~dpdesign.core.errors.TimeLimitError` (exit 5) is raised."""
+        self._t_solve = time.perf_counter()
+        self._deadline = None if self.time_limit_s is None else self._t_solve + self.time_limit_s
+        self._best: LmiResult | None = None
+        try:
+            if self.goals.single_objective and self.riccati:
+                res = self._solve_riccati()
+                if res is not None:
+                    return res
+            res = self._solve_bounded()
+        except BudgetExhausted:
+            return self._time_up()
         if not self.goals.single_objective and self.riccati:
             res.single_objective_optimum = self.single_objective_optimum()
         return res
+
+    def _time_up(self) -> LmiResult:
+        """The end of the user's time budget: the best certified point so far, marked TIME_LIMIT, or
+        :class:`~dpdesign.core.errors.TimeLimitError`."""
+        spent = time.perf_counter() - self._t_solve
+        head = (f"time limit of {self.time_limit_s:g} s reached after {spent:.1f} s and {len(self.attempts)} solver "
+                f"calls ({self.plant.n} states)")
+        best = self._best
+        if best is not None:
+            best.outcome = SynthesisOutcome.TIME_LIMIT
+            if best.gain_bound is not None:
+                best.gain_bound = replace(best.gain_bound, end=LevelEnd.TIME_LIMIT)
+            best.attempts = list(self.attempts)
+            best.synthesis_s = spent
+            progress.report(f"lmi: {head}; best certified {self.goals.objective} level {best.objective_value:.8g} "
+                            "(not shown optimal)")
+            return best
+        err = TimeLimitError(f"{head} before any design was certified (not a proof of infeasibility, not "
+                             "numerical trouble). Give more time (--time-limit / design.time_limit_s), or a smaller "
+                             "problem: fewer states, a looser bound, no prescribed r_max")
+        err.attempts = [a.as_dict() for a in self.attempts]
+        raise err
 
     def _riccati_design(self, reg: float = riccati.REG):
         ps = self.scaled[0]
@@ -474,10 +557,17 @@ class LmiSynthesizer:
                         ok = res.certificate.ok
                         if ok:
                             best, hi = res, min(level, res.objective_value)
+                            best.gain_bound = GainBound(kmax, origin, self.lqr_gain_norm, LevelEnd.BRACKET, lo,
+                                                        first, n_solves)
+                            best.goals = base
+                            self._best = best
                 if not ok:
                     lo = level
                     if hi is None and user is not None:
                         break
+                progress.report(f"lmi: level search step {n_solves}: {obj} level {level:.8g} "
+                                f"{'certified' if ok else 'not certified'}; bracket [{lo:.8g}, "
+                                f"{'-' if hi is None else f'{hi:.8g}'}], {time.perf_counter() - self._t_solve:.1f} s")
                 if hi is not None and hi - lo <= LEVEL_RTOL * hi:
                     break
                 level = 0.5 * (lo + hi) if hi is not None else level * 2.0
