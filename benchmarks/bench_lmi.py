@@ -35,6 +35,13 @@ numbers only (no timed assertions).  Usage:
     .venv/bin/python benchmarks/bench_lmi.py [--time-limit S] [--row-limit S] [n ...]
     (default 9 11 20 40 80, time limit 300 s, row limit 900 s)
     .venv/bin/python benchmarks/bench_lmi.py --regions   (issue 14 item 1: today vs well-posed)
+    .venv/bin/python benchmarks/bench_lmi.py --riccati [n ...]   (issue 14 item 2: pure H-inf, Riccati
+        route vs the LMI path, certified level against the gamma-iteration optimum; default 10 40 80)
+    .venv/bin/python benchmarks/bench_lmi.py --scale [--budget S] [n ...]   (issue 14 item 3: H-inf +
+        half-plane 0.05 + disk 5 at 40 and 80 states under a time budget (default 600 s), each path in
+        a child process: today's automatic path and the alternatives, the relative gap of each
+        certified level to the best certified level of the run, with the Riccati lower bound)
+Run with OMP_NUM_THREADS=1 for the one-core numbers.
 """
 
 from __future__ import annotations
@@ -180,6 +187,82 @@ def region_rows(cases) -> None:
               f"{(gb.value if gb else float('nan')):>10.4g}  {gb.end if gb else 'unbounded'}", flush=True)
 
 
+def riccati_rows(sizes) -> None:
+    """Pure H-inf (issue 14 item 2): the Riccati route (gamma-iteration, regularised design, float64
+    re-check) against the reference bisection of tests/lmi_reference.py (scipy's Riccati solver), same
+    run; the LMI path's figures from the issue (n=80: 111 s, 0.43 % above) are not re-run here."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    from lmi_reference import hinf_riccati_optimum
+
+    print("\nPure H-inf on random_plant(n): Riccati route vs the reference optimum, same run")
+    print(f"{'n':>4} {'t ref':>7} {'t riccati':>9} {'certified':>12} {'achieved':>12} {'optimum':>12} "
+          f"{'cert/opt-1':>10} {'ach/opt-1':>10} {'||K||_2':>10} solver")
+    for n in sizes:
+        p = random_plant(n)
+        t0 = time.perf_counter()
+        ref = hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
+        t_ref = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        r = LmiSynthesizer(p, DesignGoals("hinf")).solve()
+        t_r = time.perf_counter() - t0
+        ach = r.certificate.hinf_achieved
+        print(f"{n:>4} {t_ref:>7.2f} {t_r:>9.2f} {r.hinf_bound:>12.8g} {ach:>12.8g} {ref:>12.8g} "
+              f"{r.hinf_bound / ref - 1:>10.2e} {ach / ref - 1:>10.2e} {r.gain_norm:>10.4g} {r.solver}", flush=True)
+
+
+#: the paths of --scale: (label, LmiSynthesizer keyword arguments)
+SCALE_PATHS = (("today (automatic)", {}), ("SCS large path", {"large_problem": True}))
+
+
+def _scale_child(n: int, budget: float, kw: dict, q) -> None:
+    from dpdesign.control.lmi.regions import disk, half_plane
+
+    goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)), time_limit_s=budget)
+    t0 = time.perf_counter()
+    try:
+        r = LmiSynthesizer(random_plant(n), goals, **kw).solve()
+        q.put({"t": time.perf_counter() - t0, "outcome": str(r.outcome), "bound": r.hinf_bound,
+               "achieved": r.certificate.hinf_achieved if r.certificate else float("nan"), "gain": r.gain_norm,
+               "solver": r.solver, "calls": len(r.attempts), "lower": r.single_objective_optimum})
+    except DpdesignError as exc:
+        q.put({"t": time.perf_counter() - t0, "outcome": f"exit {exc.exit_code} ({type(exc).__name__})",
+               "bound": float("nan"), "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
+               "lower": float("nan")})
+
+
+def scale_rows(sizes, budget: float) -> None:
+    """H-inf + half-plane + disk at 40-80 states (issue 14 item 3): each path in a child process under the
+    synthesis' own time budget (the row is stopped at budget + 120 s), same run."""
+    print(f"\nH-inf + half-plane 0.05 + disk 5 on random_plant(n), time budget {budget:g} s per synthesis; gap: "
+          "certified level / best certified level of the row - 1; lower: the Riccati optimum of H-inf alone")
+    print(f"{'n':>4} {'path':<20} {'outcome':<22} {'time s':>8} {'certified':>12} {'achieved':>12} {'gap':>9} "
+          f"{'lower':>10} {'||K||_2':>9} {'calls':>5} solver")
+    ctx = mp.get_context("spawn")
+    for n in sizes:
+        rows = []
+        for label, kw in SCALE_PATHS:
+            q = ctx.Queue()
+            proc = ctx.Process(target=_scale_child, args=(n, budget, kw, q))
+            proc.start()
+            try:
+                out = q.get(timeout=budget + 120.0)
+            except Exception:  # queue.Empty: the child overran its own budget
+                out = {"t": budget + 120.0, "outcome": "row stopped", "bound": float("nan"),
+                       "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
+                       "lower": float("nan")}
+            finally:
+                proc.join(timeout=5.0)
+                if proc.is_alive():
+                    proc.terminate()
+                    proc.join()
+            rows.append((label, out))
+        best = min((o["bound"] for _, o in rows if o["bound"] == o["bound"]), default=float("nan"))
+        for label, o in rows:
+            print(f"{n:>4} {label:<20} {o['outcome']:<22} {o['t']:>8.1f} {o['bound']:>12.8g} {o['achieved']:>12.8g} "
+                  f"{o['bound'] / best - 1:>9.2e} {o['lower']:>10.6g} {o['gain']:>9.4g} {o['calls']:>5} {o['solver']}",
+                  flush=True)
+
+
 def main(argv: list[str]) -> None:
     time_limit, row_limit = 300.0, 900.0
     if "--time-limit" in argv:
@@ -190,6 +273,19 @@ def main(argv: list[str]) -> None:
         i = argv.index("--row-limit")
         row_limit = float(argv[i + 1])
         argv = argv[:i] + argv[i + 2:]
+    if "--riccati" in argv:
+        argv.remove("--riccati")
+        riccati_rows([int(a) for a in argv] or [10, 40, 80])
+        return
+    if "--scale" in argv:
+        argv.remove("--scale")
+        budget = 600.0
+        if "--budget" in argv:
+            i = argv.index("--budget")
+            budget = float(argv[i + 1])
+            argv = argv[:i] + argv[i + 2:]
+        scale_rows([int(a) for a in argv] or [40, 80], budget)
+        return
     if "--regions" in argv:
         argv.remove("--regions")
         region_rows([(6, 0), (6, 1), (8, 0), (8, 1), (10, 0), (10, 1), (16, 0), (16, 1)])
