@@ -47,6 +47,7 @@ Run with OMP_NUM_THREADS=1 for the one-core numbers.
 from __future__ import annotations
 
 import multiprocessing as mp
+import queue
 import sys
 import time
 from pathlib import Path
@@ -246,7 +247,7 @@ def scale_rows(sizes, budget: float) -> None:
             proc.start()
             try:
                 out = q.get(timeout=budget + 120.0)
-            except Exception:  # queue.Empty: the child overran its own budget
+            except queue.Empty:  # the child overran its own budget
                 out = {"t": budget + 120.0, "outcome": "row stopped", "bound": float("nan"),
                        "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
                        "lower": float("nan")}
