@@ -54,7 +54,7 @@ from pathlib import Path
 
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_plant, random_unstable_plant
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES, LmiSynthesizer
 from dpdesign.core.errors import DpdesignError
 from dpdesign.pipeline.synth import synthesize_file
 
@@ -242,6 +242,8 @@ def scale_rows(sizes, budget: float) -> None:
     for n in sizes:
         rows = []
         for label, kw in SCALE_PATHS:
+            if kw.get("large_problem") and n >= LARGE_PROBLEM_STATES:
+                continue   # the automatic path is the large-problem path already
             q = ctx.Queue()
             proc = ctx.Process(target=_scale_child, args=(n, budget, kw, q))
             proc.start()
