@@ -27,3 +27,23 @@ def test_large_problem_path_certifies_30_states_when_forced():
     assert ref * (1 - 1e-6) <= res.hinf_bound <= 1.01 * ref
     achieved, _ = hinf_sweep(p.A - p.B_u @ res.K, p.B_w, p.C_z - p.D_zu @ res.K)
     assert abs(achieved - ref) <= 5e-3 * ref
+
+
+def test_large_path_certifies_the_closed_loop_just_above_its_norm():
+    """Issue 14 item 3: the first-order path's LMI level carries its margin (LARGE_PROBLEM_EPS, ~0.2 %
+    here); the closed loop's own bounded-real certificate (re-checked in float64) reports a level just
+    above its achieved norm (Hamiltonian iteration) instead, within 1e-3 of the interior-point
+    optimum of the same LMIs (Clarabel), never below what the closed loop achieves."""
+    from dpdesign.control.lmi.regions import disk, half_plane
+
+    p = random_plant(10)
+    goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)))
+    ipm = LmiSynthesizer(p, goals).solve()
+    assert ipm.solver == "CLARABEL" and ipm.hinf_bound_lmi is None        # interior point: as before
+    res = LmiSynthesizer(p, goals, large_problem=True, scs_settings={"max_iters": 50_000}).solve()
+    assert res.solver == "SCS" and res.certificate.ok
+    assert res.hinf_bound_lmi is not None and res.hinf_bound < res.hinf_bound_lmi
+    assert res.lmi_checks["hinf_closed_loop_brl"].ok and res.lmi_checks["hinf_closed_loop_P_positive"].ok
+    assert res.certificate.hinf_achieved <= res.hinf_bound <= res.certificate.hinf_achieved * (1 + 2e-4)
+    assert res.hinf_bound <= ipm.hinf_bound * (1 + 1e-3)
+    assert res.hinf_bound_lmi > ipm.hinf_bound * (1 + 1e-3)                # what the LMI level alone gave

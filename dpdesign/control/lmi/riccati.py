@@ -258,6 +258,34 @@ def analysis_P(p: LtiPlant, K: np.ndarray, g: float) -> np.ndarray | None:
     return None
 
 
+#: the margins eps g^2 I of :func:`closed_loop_hinf_certificate`, largest first (a larger margin is a
+#: stricter inequality, hence more robust to round-off, but exists only further above the norm)
+CERTIFICATE_EPS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+
+
+def closed_loop_hinf_certificate(p: LtiPlant, K: np.ndarray, g: float) -> tuple[float, dict] | None:
+    """The float64-certified H-inf level of the closed loop u = -K x at (about) g, or None: for each
+    margin eps of :data:`CERTIFICATE_EPS` the stabilising solution P of
+    A_cl^T P + P A_cl + C_cl^T C_cl + eps g^2 I + P B_w B_w^T P / g^2 = 0 (when it exists, P > 0),
+    re-checked by :func:`hinf_certificate`; the first that passes gives (level, checks)."""
+    Acl = p.A - p.B_u @ K
+    Ccl = p.C_z - p.D_zu @ K
+    Q = Ccl.T @ Ccl
+    nw = p.B_w.shape[1]
+    for eps in CERTIFICATE_EPS:
+        try:
+            P = sla.solve_continuous_are(Acl, p.B_w, Q + eps * g * g * np.eye(p.n), -g * g * np.eye(nw))
+        except (np.linalg.LinAlgError, ValueError):
+            continue
+        P = 0.5 * (P + P.T)
+        if not np.all(np.isfinite(P)) or np.min(np.linalg.eigvalsh(P)) <= 0:
+            continue
+        level, checks = hinf_certificate(p, K, P, g)
+        if np.isfinite(level) and all(c.ok for c in checks.values()):
+            return level, checks
+    return None
+
+
 def hinf_certificate(p: LtiPlant, K: np.ndarray, P: np.ndarray, g: float) -> tuple[float, dict]:
     """The float64 re-check of the bounded-real inequality in the Lyapunov matrix P of the closed
     loop u = -K x (the form equivalent to (5.31) with X = g P^-1, but without inverting a P whose
@@ -295,6 +323,7 @@ def sla_version() -> str:
 __all__ = [
     "DEFAULT_SUBOPTIMALITY",
     "RiccatiDesign",
+    "closed_loop_hinf_certificate",
     "gamma_bracket",
     "h2_riccati",
     "hinf_certificate",

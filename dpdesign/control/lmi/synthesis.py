@@ -82,6 +82,10 @@ LARGE_PROBLEM_EPS = 1e-3
 #: SCS tolerances on the large-problem path (over :data:`dpdesign.control.lmi.conic.SCS_SETTINGS`)
 LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
 
+#: levels relative to the achieved norm at which the closed loop's own bounded-real certificate is tried
+#: (:meth:`LmiSynthesizer.tighten_hinf`)
+TIGHTEN_DELTAS = (1e-6, 1e-5, 1e-4)
+
 #: advice on the scaling of a plant given as matrices (``kind: lti-plant``)
 LTI_SCALING_ADVICE = ("rescale the plant: choose the units of states, inputs and disturbances in A, B_w, B_u, C_z "
                       "and D_zu so that their entries lie within a few decades of each other and a unit "
@@ -166,6 +170,9 @@ class LmiResult:
     single_objective_optimum: float | None = None
     #: how the synthesis ended (:class:`SynthesisOutcome`)
     outcome: SynthesisOutcome = SynthesisOutcome.COMPLETE
+    #: the H-inf level the common-X LMIs certify, when the closed loop's own bounded-real certificate
+    #: (:meth:`LmiSynthesizer.tighten_hinf`) certified the lower ``hinf_bound``; else None
+    hinf_bound_lmi: float | None = None
 
     @property
     def gain_norm(self) -> float:
@@ -502,6 +509,43 @@ class LmiSynthesizer:
                 return None
         return res
 
+    def tighten_hinf(self, res: LmiResult) -> None:
+        """The closed loop's own H-inf certificate (an H-inf objective, D_zw = 0): the common Lyapunov
+        matrix of the multiobjective LMIs certifies a level above the closed loop's norm (the LMI margin,
+        the first-order solver's residual, the conservatism of one X for every objective); once K is
+        fixed, the bounded-real inequality (5.31) in the Lyapunov matrix P of the closed loop alone (its
+        Riccati solution with a margin, re-checked in float64:
+        :func:`.riccati.closed_loop_hinf_certificate`, in the result's scaled coordinates) certifies a level just
+        above the achieved norm of the independent certificate.  The lower level replaces ``hinf_bound``
+        (the LMI level is kept in ``hinf_bound_lmi``); region and r_max keep their LMI certificates.
+        Only on the large-problem path, whose LMI margin :data:`LARGE_PROBLEM_EPS` costs ~1 % in the LMI
+        level (an interior-point level is within ~1e-4 of its closed loop's norm already, and the shipped
+        designs' certified values stay as their golden files record them)."""
+        cert = res.certificate
+        if (not self.large or self.goals.objective != "hinf" or res.hinf_bound is None or cert is None or not cert.ok
+                or cert.hinf_achieved is None or np.any(self.plant.D_zw != 0)):
+            return
+        sc = res.scaling
+        k = next((i for i, s in enumerate(self.scalings) if s is sc), None)
+        if k is None:
+            return
+        ps = self.scaled[k]
+        Ks = (res.K / sc.S_u[:, None]) / sc.T[None, :]      # exact: powers of two
+        for delta in TIGHTEN_DELTAS:
+            g = cert.hinf_achieved * (1.0 + delta) / sc.g_inf
+            if g * sc.g_inf >= res.hinf_bound:
+                return
+            found = riccati.closed_loop_hinf_certificate(ps, Ks, g)
+            if found is None:
+                continue
+            level, checks = found
+            if level * sc.g_inf < res.hinf_bound:
+                res.hinf_bound_lmi = res.hinf_bound
+                res.hinf_bound = float(level * sc.g_inf)
+                res.lmi_checks = {**res.lmi_checks, "hinf_closed_loop_P_positive": checks["P_positive"],
+                                  "hinf_closed_loop_brl": checks["hinf_brl_riccati"]}
+                return
+
     def _solve_bounded(self) -> LmiResult:
         base = self.goals
         if base.single_objective or not self.well_posed:
@@ -556,6 +600,7 @@ class LmiSynthesizer:
                                                               None if self.signature is None else self.signature.x)
                         ok = res.certificate.ok
                         if ok:
+                            self.tighten_hinf(res)
                             best, hi = res, min(level, res.objective_value)
                             best.gain_bound = GainBound(kmax, origin, self.lqr_gain_norm, LevelEnd.BRACKET, lo,
                                                         first, n_solves)
@@ -650,6 +695,7 @@ class LmiSynthesizer:
                     problems.append(f"{where}: independent closed-loop check failed: "
                                     + "; ".join(res.certificate.failures))
                     continue
+                self.tighten_hinf(res)
             res.attempts = list(self.attempts)
             return res
         proof = None if proof_tried else self._relaxation_proof()
