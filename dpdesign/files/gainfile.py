@@ -196,7 +196,8 @@ def lmi_section(r: LmiResult) -> dict:
                       "rmax_deg_s": None if g.rmax_rad_s is None else float(np.rad2deg(g.rmax_rad_s)),
                       "region": [{"type": p.kind, "label": p.label, "alpha": mat(p.alpha), "beta": mat(p.beta)}
                                  for p in g.region]},
-        "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound},
+        "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound,
+                   **({} if r.hinf_bound_lmi is None else {"hinf_lmi": r.hinf_bound_lmi})},
         "gain_norm": r.gain_norm,
         "gain_bound": None if r.gain_bound is None else r.gain_bound.as_dict(),
         "single_objective_optimum": r.single_objective_optimum,
