@@ -340,7 +340,7 @@ class LmiSynthesizer:
         if self.large and solver == "SCS" and interface == "cvxpy":
             out = self._solve_cvxpy_scs(prob, left)
         else:
-            out = solve(prob, solver, left)
+            out = solve(prob, solver) if left is None else solve(prob, solver, left)
         dt = time.perf_counter() - t0
         self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status, dt, out.error,
                                      interface=interface))
