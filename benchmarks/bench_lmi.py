@@ -223,21 +223,24 @@ def _scale_child(n: int, budget: float, kw: dict, q) -> None:
     try:
         r = LmiSynthesizer(random_plant(n), goals, **kw).solve()
         q.put({"t": time.perf_counter() - t0, "outcome": str(r.outcome), "bound": r.hinf_bound,
+               "lmi": r.hinf_bound if r.hinf_bound_lmi is None else r.hinf_bound_lmi,
                "achieved": r.certificate.hinf_achieved if r.certificate else float("nan"), "gain": r.gain_norm,
                "solver": r.solver, "calls": len(r.attempts), "lower": r.single_objective_optimum})
     except DpdesignError as exc:
         q.put({"t": time.perf_counter() - t0, "outcome": f"exit {exc.exit_code} ({type(exc).__name__})",
-               "bound": float("nan"), "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
+               "bound": float("nan"), "lmi": float("nan"), "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
                "lower": float("nan")})
 
 
 def scale_rows(sizes, budget: float) -> None:
     """H-inf + half-plane + disk at 40-80 states (issue 14 item 3): each path in a child process under the
     synthesis' own time budget (the row is stopped at budget + 120 s), same run."""
-    print(f"\nH-inf + half-plane 0.05 + disk 5 on random_plant(n), time budget {budget:g} s per synthesis; gap: "
-          "certified level / best certified level of the row - 1; lower: the Riccati optimum of H-inf alone")
-    print(f"{'n':>4} {'path':<20} {'outcome':<22} {'time s':>8} {'certified':>12} {'achieved':>12} {'gap':>9} "
-          f"{'lower':>10} {'||K||_2':>9} {'calls':>5} solver")
+    print(f"\nH-inf + half-plane 0.05 + disk 5 on random_plant(n), time budget {budget:g} s per synthesis; "
+          "certified: the reported bound (SCS: the closed loop's own certificate), LMI level: the common-X "
+          "LMIs' certified level (today's bound, same solve); gap: level / best certified level of the row - 1; "
+          "lower: the Riccati optimum of H-inf alone")
+    print(f"{'n':>4} {'path':<20} {'outcome':<10} {'time s':>8} {'certified':>11} {'gap':>9} {'LMI level':>11} "
+          f"{'gap':>9} {'achieved':>11} {'lower':>9} {'||K||_2':>8} {'calls':>5} solver")
     ctx = mp.get_context("spawn")
     for n in sizes:
         rows = []
@@ -250,7 +253,7 @@ def scale_rows(sizes, budget: float) -> None:
             try:
                 out = q.get(timeout=budget + 120.0)
             except queue.Empty:  # the child overran its own budget
-                out = {"t": budget + 120.0, "outcome": "row stopped", "bound": float("nan"),
+                out = {"t": budget + 120.0, "outcome": "row stopped", "bound": float("nan"), "lmi": float("nan"),
                        "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
                        "lower": float("nan")}
             finally:
@@ -261,9 +264,9 @@ def scale_rows(sizes, budget: float) -> None:
             rows.append((label, out))
         best = min((o["bound"] for _, o in rows if o["bound"] == o["bound"]), default=float("nan"))
         for label, o in rows:
-            print(f"{n:>4} {label:<20} {o['outcome']:<22} {o['t']:>8.1f} {o['bound']:>12.8g} {o['achieved']:>12.8g} "
-                  f"{o['bound'] / best - 1:>9.2e} {o['lower']:>10.6g} {o['gain']:>9.4g} {o['calls']:>5} {o['solver']}",
-                  flush=True)
+            print(f"{n:>4} {label:<20} {o['outcome']:<10} {o['t']:>8.1f} {o['bound']:>11.8g} {o['bound'] / best - 1:>9.2e} "
+                  f"{o['lmi']:>11.8g} {o['lmi'] / best - 1:>9.2e} {o['achieved']:>11.8g} {o['lower']:>9.6g} "
+                  f"{o['gain']:>8.4g} {o['calls']:>5} {o['solver']}", flush=True)
 
 
 def main(argv: list[str]) -> None:
