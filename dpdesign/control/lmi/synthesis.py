@@ -13,7 +13,11 @@ Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.core.errors.Infeasib
 when the solver proves the problem infeasible, with the minimal conflicting constraint
 sets found by re-solving subsets and what to relax; :class:`~dpdesign.core.errors.NumericalError`
 (exit 3) when no solver attempt gives a decided, certified answer (an inaccurate status is
-never taken as success or as infeasibility).
+never taken as success or as infeasibility); with a time budget (``time_limit_s``, the spec's
+``design.time_limit_s``), the best certified point found when it runs out
+(:attr:`SynthesisOutcome.TIME_LIMIT`) or :class:`~dpdesign.core.errors.TimeLimitError` (exit 5)
+without one.  Every solver call and level-search step reports a progress line
+(:mod:`dpdesign.core.progress`).
 """
 
 from __future__ import annotations
