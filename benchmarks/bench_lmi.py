@@ -212,7 +212,8 @@ def riccati_rows(sizes) -> None:
 
 
 #: the paths of --scale: (label, LmiSynthesizer keyword arguments)
-SCALE_PATHS = (("today (automatic)", {}), ("SCS large path", {"large_problem": True}))
+SCALE_PATHS = (("today (automatic)", {}), ("SCS large path", {"large_problem": True}),
+               ("SCS eps 5e-6", {"large_problem": True, "scs_settings": {"eps_abs": 5e-6, "eps_rel": 5e-6}}))
 
 
 def _scale_child(n: int, budget: float, kw: dict, q) -> None:
@@ -245,7 +246,7 @@ def scale_rows(sizes, budget: float) -> None:
     for n in sizes:
         rows = []
         for label, kw in SCALE_PATHS:
-            if kw.get("large_problem") and n >= LARGE_PROBLEM_STATES:
+            if kw.get("large_problem") and "scs_settings" not in kw and n >= LARGE_PROBLEM_STATES:
                 continue   # the automatic path is the large-problem path already
             q = ctx.Queue()
             proc = ctx.Process(target=_scale_child, args=(n, budget, kw, q))

@@ -47,3 +47,26 @@ def test_large_path_certifies_the_closed_loop_just_above_its_norm():
     assert res.certificate.hinf_achieved <= res.hinf_bound <= res.certificate.hinf_achieved * (1 + 2e-4)
     assert res.hinf_bound <= ipm.hinf_bound * (1 + 1e-3)
     assert res.hinf_bound_lmi > ipm.hinf_bound * (1 + 1e-3)                # what the LMI level alone gave
+
+
+def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loop():
+    """Issue 14 item 3: a first-order solution whose common X fails the float64 re-check of a region
+    piece (here the half-plane, by ~2e-3 in scaled units, at the first scaling) is not re-solved: K is
+    fixed and every promise gets its own certificate on the closed loop -- a Lyapunov matrix per region
+    piece and the bounded-real Riccati one -- each re-checked in float64; the poles (numpy eigenvalues)
+    and the Hamiltonian norm confirm them independently."""
+    import numpy as np
+
+    from dpdesign.control.lmi.regions import disk, half_plane
+
+    p = random_plant(24)
+    res = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True).solve()
+    assert res.solver == "SCS" and len(res.attempts) == 1 and res.certificate.ok
+    assert "certified on the closed loop instead" in res.attempts[0].note
+    own = {k: c for k, c in res.lmi_checks.items() if "(own X)" in k}
+    assert len(own) == 4 and all(c.ok for c in own.values())
+    assert res.lmi_checks["hinf_closed_loop_brl"].ok and res.hinf_bound_lmi is None
+    poles = np.linalg.eigvals(p.A - p.B_u @ res.K)
+    assert np.max(poles.real) < -0.05 and np.max(np.abs(poles)) < 5.0
+    assert res.certificate.hinf_achieved <= res.hinf_bound <= res.certificate.hinf_achieved * (1 + 2e-4)
+    assert res.single_objective_optimum <= res.hinf_bound

@@ -513,6 +513,76 @@ class LmiSynthesizer:
                 return None
         return res
 
+    def closed_loop_result(self, v, k: int, solver: str, status: str) -> LmiResult | None:
+        """A first-order solution whose common X fails its float64 re-check, certified on its closed loop
+        instead (large-problem path; H-inf objective, D_zw = 0, no H2 or r_max goal, region pieces
+        half-planes and disks): K = -Y X^-1 is fixed, so each promise may have its own Lyapunov matrix --
+        per region piece (5.37) the solution of a Lyapunov equation (half-plane Re s < -a:
+        (A_cl + a I) X_p + X_p (A_cl + a I)^T = -I; disk |s + c| < q: M X_p M^T - X_p = -I, M = (A_cl + c I) / q),
+        and for H-inf the closed loop's bounded-real certificate (:func:`.riccati.closed_loop_hinf_certificate`)
+        just above its achieved norm -- each re-checked in float64 (eigenvalues of the LMI at X_p).  The
+        caller's independent closed-loop certificate (poles, Hamiltonian norm) follows as for every result.
+        None when any of it does not apply or does not pass."""
+        import scipy.linalg as sla
+
+        from dpdesign.certify.norms import hinf_hamiltonian
+        from dpdesign.control.lmi.objectives import neg_check
+
+        g = self.goals
+        if (g.objective != "hinf" or g.uses_h2 or g.rmax_rad_s is not None or np.any(self.plant.D_zw != 0)
+                or any(pc.kind not in ("half-plane", "disk") for pc in g.region)
+                or v.X.value is None or v.Y.value is None):
+            return None
+        ps, sc = self.scaled[k], self.scalings[k]
+        Xs = 0.5 * (v.X.value + v.X.value.T)
+        try:
+            Ks = -np.linalg.solve(Xs, np.asarray(v.Y.value).T).T
+        except np.linalg.LinAlgError:
+            return None
+        if not np.all(np.isfinite(Ks)):
+            return None
+        Acl = ps.A - ps.B_u @ Ks
+        if np.max(np.linalg.eigvals(Acl).real) >= 0:
+            return None
+        K = sc.unscale_gain(Ks)
+        if g.max_gain is not None and not float(np.linalg.norm(K, 2)) <= g.max_gain:
+            return None
+        checks: dict[str, LmiCheck] = {}
+        eye = np.eye(ps.n)
+        try:
+            for pc in g.region:
+                if pc.kind == "half-plane":
+                    Xp = sla.solve_continuous_lyapunov(Acl + 0.5 * pc.alpha[0, 0] * eye, -eye)
+                else:
+                    q, c = -pc.alpha[0, 0], pc.alpha[0, 1]
+                    Xp = sla.solve_discrete_lyapunov((Acl + c * eye) / q, eye)
+                Xp = 0.5 * (Xp + Xp.T)
+                checks[f"region: {pc.label} (own X) X_positive"] = neg_check("X_p positive", -Xp)
+                checks[f"region: {pc.label} (own X)"] = neg_check(f"region {pc.label}", pc.lmi(Xp, Acl @ Xp))
+            g_ach = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
+        except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
+            return None
+        if not all(c.ok for c in checks.values()):
+            return None
+        found = None
+        for delta in TIGHTEN_DELTAS:
+            found = riccati.closed_loop_hinf_certificate(ps, Ks, g_ach * (1.0 + delta))
+            if found is not None:
+                break
+        if found is None:
+            return None
+        level, hchk = found
+        hinf_b = float(level * sc.g_inf)
+        if g.hinf_bound is not None and hinf_b > g.hinf_bound:
+            return None
+        checks["hinf_closed_loop_P_positive"] = hchk["P_positive"]
+        checks["hinf_closed_loop_brl"] = hchk["hinf_brl_riccati"]
+        res = LmiResult(self.plant, g, K, sc.unscale_X(Xs), (sc.S_u[:, None] * np.asarray(v.Y.value)) / sc.T[None, :],
+                        hinf_b, None, None, checks, None, solver, status, solver_version(solver), sc)
+        res.note = (CONSERVATISM_NOTE + "; the solver's common X failed its float64 re-check, so every promise is "
+                    "certified on the closed loop of K with its own Lyapunov matrix (region pieces, bounded-real)")
+        return res
+
     def tighten_hinf(self, res: LmiResult) -> None:
         """The closed loop's own H-inf certificate (an H-inf objective, D_zw = 0): the common Lyapunov
         matrix of the multiobjective LMIs certifies a level above the closed loop's norm (the LMI margin,
@@ -526,6 +596,8 @@ class LmiSynthesizer:
         level (an interior-point level is within ~1e-4 of its closed loop's norm already, and the shipped
         designs' certified values stay as their golden files record them)."""
         cert = res.certificate
+        if "hinf_closed_loop_brl" in res.lmi_checks:   # certified on the closed loop already
+            return
         if (not self.large or self.goals.objective != "hinf" or res.hinf_bound is None or cert is None or not cert.ok
                 or cert.hinf_achieved is None or np.any(self.plant.D_zw != 0)):
             return
@@ -679,6 +751,11 @@ class LmiSynthesizer:
                     break
                 continue
             res = self._decode_and_check(v, k, groups, solver, status)
+            if isinstance(res, str) and self.large:
+                rep = self.closed_loop_result(v, k, solver, status)
+                if rep is not None:
+                    self.attempts[-1].note = f"{res}; certified on the closed loop instead"
+                    res = rep
             if isinstance(res, str):
                 problems.append(f"{where}: {res}")
                 self.attempts[-1].note = res
