@@ -27,3 +27,46 @@ def test_large_problem_path_certifies_30_states_when_forced():
     assert ref * (1 - 1e-6) <= res.hinf_bound <= 1.01 * ref
     achieved, _ = hinf_sweep(p.A - p.B_u @ res.K, p.B_w, p.C_z - p.D_zu @ res.K)
     assert abs(achieved - ref) <= 5e-3 * ref
+
+
+def test_large_path_certifies_the_closed_loop_just_above_its_norm():
+    """Issue 14 item 3: the first-order path's LMI level carries its margin (LARGE_PROBLEM_EPS, ~0.2 %
+    here); the closed loop's own bounded-real certificate (re-checked in float64) reports a level just
+    above its achieved norm (Hamiltonian iteration) instead, within 1e-3 of the interior-point
+    optimum of the same LMIs (Clarabel), never below what the closed loop achieves."""
+    from dpdesign.control.lmi.regions import disk, half_plane
+
+    p = random_plant(10)
+    goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)))
+    ipm = LmiSynthesizer(p, goals).solve()
+    assert ipm.solver == "CLARABEL" and ipm.hinf_bound_lmi is None        # interior point: as before
+    res = LmiSynthesizer(p, goals, large_problem=True, scs_settings={"max_iters": 50_000}).solve()
+    assert res.solver == "SCS" and res.certificate.ok
+    assert res.hinf_bound_lmi is not None and res.hinf_bound < res.hinf_bound_lmi
+    assert res.lmi_checks["hinf_closed_loop_brl"].ok and res.lmi_checks["hinf_closed_loop_P_positive"].ok
+    assert res.certificate.hinf_achieved <= res.hinf_bound <= res.certificate.hinf_achieved * (1 + 2e-4)
+    assert res.hinf_bound <= ipm.hinf_bound * (1 + 1e-3)
+    assert res.hinf_bound_lmi > ipm.hinf_bound * (1 + 1e-3)                # what the LMI level alone gave
+
+
+def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loop():
+    """Issue 14 item 3: a first-order solution whose common X fails the float64 re-check of a region
+    piece (here the half-plane, by ~2e-3 in scaled units, at the first scaling) is not re-solved: K is
+    fixed and every promise gets its own certificate on the closed loop -- a Lyapunov matrix per region
+    piece and the bounded-real Riccati one -- each re-checked in float64; the poles (numpy eigenvalues)
+    and the Hamiltonian norm confirm them independently."""
+    import numpy as np
+
+    from dpdesign.control.lmi.regions import disk, half_plane
+
+    p = random_plant(24)
+    res = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True).solve()
+    assert res.solver == "SCS" and len(res.attempts) == 1 and res.certificate.ok
+    assert "certified on the closed loop instead" in res.attempts[0].note
+    own = {k: c for k, c in res.lmi_checks.items() if "(own X)" in k}
+    assert len(own) == 4 and all(c.ok for c in own.values())
+    assert res.lmi_checks["hinf_closed_loop_brl"].ok and res.hinf_bound_lmi is None
+    poles = np.linalg.eigvals(p.A - p.B_u @ res.K)
+    assert np.max(poles.real) < -0.05 and np.max(np.abs(poles)) < 5.0
+    assert res.certificate.hinf_achieved <= res.hinf_bound <= res.certificate.hinf_achieved * (1 + 2e-4)
+    assert res.single_objective_optimum <= res.hinf_bound

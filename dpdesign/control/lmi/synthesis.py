@@ -13,7 +13,11 @@ Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.core.errors.Infeasib
 when the solver proves the problem infeasible, with the minimal conflicting constraint
 sets found by re-solving subsets and what to relax; :class:`~dpdesign.core.errors.NumericalError`
 (exit 3) when no solver attempt gives a decided, certified answer (an inaccurate status is
-never taken as success or as infeasibility).
+never taken as success or as infeasibility); with a time budget (``time_limit_s``, the spec's
+``design.time_limit_s``), the best certified point found when it runs out
+(:attr:`SynthesisOutcome.TIME_LIMIT`) or :class:`~dpdesign.core.errors.TimeLimitError` (exit 5)
+without one.  Every solver call and level-search step reports a progress line
+(:mod:`dpdesign.core.progress`).
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from enum import StrEnum
 import numpy as np
 
 from dpdesign.control.closedloop import sorted_poles
+from dpdesign.control.lmi import riccati
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
 from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
@@ -50,10 +55,10 @@ from dpdesign.control.lmi.objectives import (
     hinf_form,
     hinf_level,
 )
-from dpdesign.control.lmi import riccati
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import describe_piece, real_section, region_intersection
-from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError
+from dpdesign.core import progress
+from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError, TimeLimitError
 from dpdesign.core.solvers import (
     DEFAULT_SOLVERS,
     INACCURATE,
@@ -81,6 +86,10 @@ LARGE_PROBLEM_EPS = 1e-3
 #: SCS tolerances on the large-problem path (over :data:`dpdesign.control.lmi.conic.SCS_SETTINGS`)
 LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
 
+#: levels relative to the achieved norm at which the closed loop's own bounded-real certificate is tried
+#: (:meth:`LmiSynthesizer.tighten_hinf`)
+TIGHTEN_DELTAS = (1e-6, 1e-5, 1e-4)
+
 #: advice on the scaling of a plant given as matrices (``kind: lti-plant``)
 LTI_SCALING_ADVICE = ("rescale the plant: choose the units of states, inputs and disturbances in A, B_w, B_u, C_z "
                       "and D_zu so that their entries lie within a few decades of each other and a unit "
@@ -100,6 +109,21 @@ class Verdict(StrEnum):
     def describe(self, status: str = "") -> str:
         """The prose of the diagnosis: an undecided verdict names the last solver status."""
         return f"undecided ({status})" if self is Verdict.UNDECIDED else self.value
+
+
+class SynthesisOutcome(StrEnum):
+    """How the synthesis ended for a returned (certified) result: COMPLETE, the search finished (the
+    result is the best level the method finds); TIME_LIMIT, the user's time budget ran out and the
+    result is the best certified point found by then (its bound holds, but a lower one may exist).
+    Without any certified point the budget's end is a :class:`~dpdesign.core.errors.TimeLimitError`."""
+
+    COMPLETE = "complete"
+    TIME_LIMIT = "time_limit"
+
+
+class BudgetExhausted(Exception):
+    """The user's time budget ran out (raised by :meth:`LmiSynthesizer.time_left` before a solver call and
+    after one that did not give a candidate; :meth:`LmiSynthesizer.solve` turns it into its outcome)."""
 
 
 @dataclass
@@ -148,6 +172,12 @@ class LmiResult:
     #: the optimum of the objective alone (Riccati, :mod:`.riccati`): the answer of a pure objective,
     #: a lower bound of a multiobjective level; None where the Riccati route does not apply
     single_objective_optimum: float | None = None
+    #: how the synthesis ended (:class:`SynthesisOutcome`)
+    outcome: SynthesisOutcome = SynthesisOutcome.COMPLETE
+    #: the H-inf level the common-X LMIs certify, when the closed loop's own bounded-real certificate
+    #: (:meth:`LmiSynthesizer.tighten_hinf`) certified the lower ``hinf_bound``; else None
+    hinf_bound_lmi: float | None = None
+
     @property
     def gain_norm(self) -> float:
         """||K||_2 in original units, the size of the gain (float64 SVD)."""
@@ -200,8 +230,17 @@ class LmiSynthesizer:
                  clarabel_settings: dict | None = None, cvxpy_fallback: bool = True,
                  large_problem: bool | None = None, large_problem_solver: str = "SCS",
                  large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None,
-                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True, riccati: bool = True):
+                 scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True, riccati: bool = True,
+                 time_limit_s: float | None = None):
         t_setup = time.perf_counter()
+        #: the user's time budget of :meth:`solve` (seconds; None: the goals' ``time_limit_s``, else none):
+        #: each solver call gets the time left as its own limit, and the budget is checked before and
+        #: after every call (bisection steps, attempts, diagnosis)
+        self.time_limit_s = goals.time_limit_s if time_limit_s is None else float(time_limit_s)
+        self._deadline: float | None = None
+        self._t_solve = t_setup
+        #: the best certified point of the running :meth:`solve` (what a time limit returns)
+        self._best: LmiResult | None = None
         #: detect an infimum approached by high gain and solve the bounded version (:mod:`.gainbound`);
         #: False: the objective minimised as given (the baseline of benchmarks/bench_lmi.py)
         self.well_posed = bool(well_posed)
@@ -295,25 +334,48 @@ class LmiSynthesizer:
         solver = solver or self.solvers[0]
         if interface is None:
             interface = "direct" if (self._direct_for(solver)) else "cvxpy"
+        left = self.time_left()
         v, prob = self.problem(k, groups, objective, interface, feasibility)
         self._set(v, k, {**self._values(), **(values or {})})
+        if left is not None and interface == "direct":    # the solver's own limit: the time left
+            prob.settings.time_limit = left
+            prob.scs_settings["time_limit_secs"] = left
         t0 = time.perf_counter()
         if self.large and solver == "SCS" and interface == "cvxpy":
-            out = self._solve_cvxpy_scs(prob)
+            out = self._solve_cvxpy_scs(prob, left)
         else:
-            out = solve(prob, solver)
-        self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status,
-                                     time.perf_counter() - t0, out.error, interface=interface))
+            out = solve(prob, solver) if left is None else solve(prob, solver, left)
+        dt = time.perf_counter() - t0
+        self.attempts.append(Attempt(groups, solver, self.scalings[k].method, out.status, dt, out.error,
+                                     interface=interface))
+        what = "+".join(groups) if groups else "objective only"
+        progress.report(f"lmi: solve {len(self.attempts)}: {solver}{' direct' if interface == 'direct' else ''} "
+                        f"({self.scalings[k].method.split(' ')[0]}) {objective}"
+                        f"{' feasibility' if feasibility else ''} [{what}]: {out.status} in {dt:.2f} s, "
+                        f"{time.perf_counter() - self._t_solve:.1f} s so far")
+        if self._deadline is not None and time.perf_counter() >= self._deadline and not self._candidate(out.status):
+            raise BudgetExhausted()
         return out.status, v
+
+    def time_left(self) -> float | None:
+        """Seconds left of the user's budget (None: no budget); :class:`BudgetExhausted` when none is left."""
+        if self._deadline is None:
+            return None
+        left = self._deadline - time.perf_counter()
+        if left <= 0:
+            raise BudgetExhausted()
+        return left
 
     def _direct_for(self, solver: str) -> bool:
         return self.direct and (solver == "CLARABEL" or (self.large and solver == "SCS"))
 
-    def _solve_cvxpy_scs(self, prob):
+    def _solve_cvxpy_scs(self, prob, time_limit: float | None = None):
         """The cvxpy formulation with SCS and the large-problem settings (as the direct path)."""
         import cvxpy as cp
 
         opts = dict(self.scs_settings)
+        if time_limit is not None:
+            opts["time_limit_secs"] = float(time_limit)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
@@ -333,20 +395,55 @@ class LmiSynthesizer:
         otherwise the LMIs minimising the objective, and for a multiobjective design whose infimum is
         approached by high gain (the solver's X numerically singular), the well-posed fixed-level
         search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound).  A
-        multiobjective result carries the single-objective optimum as the lower bound of its level."""
-        if self.goals.single_objective and self.riccati:
-            res = self._solve_riccati()
-            if res is not None:
-                return res
-        res = self._solve_bounded()
+        multiobjective result carries the single-objective optimum as the lower bound of its level.
+
+        With a time budget (``time_limit_s``): when it runs out, the best certified point found by then
+        is returned with ``outcome`` :attr:`SynthesisOutcome.TIME_LIMIT`, or, without one,
+        :class:`~dpdesign.core.errors.TimeLimitError` (exit 5) is raised."""
+        self._t_solve = time.perf_counter()
+        self._deadline = None if self.time_limit_s is None else self._t_solve + self.time_limit_s
+        self._best: LmiResult | None = None
+        try:
+            if self.goals.single_objective and self.riccati:
+                res = self._solve_riccati()
+                if res is not None:
+                    return res
+            res = self._solve_bounded()
+        except BudgetExhausted:
+            return self._time_up()
         if not self.goals.single_objective and self.riccati:
             res.single_objective_optimum = self.single_objective_optimum()
         return res
 
+    def _time_up(self) -> LmiResult:
+        """The end of the user's time budget: the best certified point so far, marked TIME_LIMIT, or
+        :class:`~dpdesign.core.errors.TimeLimitError`."""
+        spent = time.perf_counter() - self._t_solve
+        head = (f"time limit of {self.time_limit_s:g} s reached after {spent:.1f} s and {len(self.attempts)} solver "
+                f"calls ({self.plant.n} states)")
+        best = self._best
+        if best is not None:
+            best.outcome = SynthesisOutcome.TIME_LIMIT
+            if best.gain_bound is not None:
+                best.gain_bound = replace(best.gain_bound, end=LevelEnd.TIME_LIMIT)
+            best.attempts = list(self.attempts)
+            best.synthesis_s = spent
+            progress.report(f"lmi: {head}; best certified {self.goals.objective} level {best.objective_value:.8g} "
+                            "(not shown optimal)")
+            return best
+        err = TimeLimitError(f"{head} before any design was certified (not a proof of infeasibility, not "
+                             "numerical trouble). Give more time (--time-limit / design.time_limit_s), or a smaller "
+                             "problem: fewer states, a looser bound, no prescribed r_max")
+        err.attempts = [a.as_dict() for a in self.attempts]
+        raise err
+
     def _riccati_design(self, reg: float = riccati.REG):
         ps = self.scaled[0]
         if self.goals.objective == "hinf":
-            return riccati.hinf_riccati(ps, self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY, reg=reg)
+            if not hasattr(self, "_gamma_bracket"):   # one gamma-iteration for every regularisation
+                self._gamma_bracket = riccati.gamma_bracket(ps)
+            return riccati.hinf_riccati(ps, self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY, reg=reg,
+                                        bracket=self._gamma_bracket)
         return riccati.h2_riccati(ps)
 
     def single_objective_optimum(self) -> float | None:
@@ -375,7 +472,9 @@ class LmiSynthesizer:
             except (np.linalg.LinAlgError, ValueError):
                 d = None
             if d is None:
-                return None
+                if not hinf:
+                    return None
+                continue
             if not hinf:
                 chk = check_lmis(ps, self.goals, (), d.X, d.Y, None, d.Z, None)
                 cands = [chk]
@@ -390,9 +489,10 @@ class LmiSynthesizer:
                     if P_ is not None:
                         level, checks = riccati.hinf_certificate(ps, d.K, P_, g_)
                         cands.append({"checks": checks, "hinf_level": level, "h2_level_sq": None})
-            chk = next((c for c in cands if all(x.ok for x in c["checks"].values())
-                        and not (hinf and not np.isfinite(c["hinf_level"]))), None)
-            if chk is not None:
+            passed = [c for c in cands if all(x.ok for x in c["checks"].values())
+                      and not (hinf and not np.isfinite(c["hinf_level"]))]
+            if passed:   # the lowest certified level of this design
+                chk = min(passed, key=lambda c: c["hinf_level"] if hinf else 0.0)
                 break
         else:
             return None
@@ -412,6 +512,115 @@ class LmiSynthesizer:
             if not res.certificate.ok:
                 return None
         return res
+
+    def closed_loop_result(self, v, k: int, solver: str, status: str) -> LmiResult | None:
+        """A first-order solution whose common X fails its float64 re-check, certified on its closed loop
+        instead (large-problem path; H-inf objective, D_zw = 0, no H2 or r_max goal, region pieces
+        half-planes and disks): K = -Y X^-1 is fixed, so each promise may have its own Lyapunov matrix --
+        per region piece (5.37) the solution of a Lyapunov equation (half-plane Re s < -a:
+        (A_cl + a I) X_p + X_p (A_cl + a I)^T = -I; disk |s + c| < q: M X_p M^T - X_p = -I, M = (A_cl + c I) / q),
+        and for H-inf the closed loop's bounded-real certificate (:func:`.riccati.closed_loop_hinf_certificate`)
+        just above its achieved norm -- each re-checked in float64 (eigenvalues of the LMI at X_p).  The
+        caller's independent closed-loop certificate (poles, Hamiltonian norm) follows as for every result.
+        None when any of it does not apply or does not pass."""
+        import scipy.linalg as sla
+
+        from dpdesign.certify.norms import hinf_hamiltonian
+        from dpdesign.control.lmi.objectives import neg_check
+
+        g = self.goals
+        if (g.objective != "hinf" or g.uses_h2 or g.rmax_rad_s is not None or np.any(self.plant.D_zw != 0)
+                or any(pc.kind not in ("half-plane", "disk") for pc in g.region)
+                or v.X.value is None or v.Y.value is None):
+            return None
+        ps, sc = self.scaled[k], self.scalings[k]
+        Xs = 0.5 * (v.X.value + v.X.value.T)
+        try:
+            Ks = -np.linalg.solve(Xs, np.asarray(v.Y.value).T).T
+        except np.linalg.LinAlgError:
+            return None
+        if not np.all(np.isfinite(Ks)):
+            return None
+        Acl = ps.A - ps.B_u @ Ks
+        if np.max(np.linalg.eigvals(Acl).real) >= 0:
+            return None
+        K = sc.unscale_gain(Ks)
+        if g.max_gain is not None and not float(np.linalg.norm(K, 2)) <= g.max_gain:
+            return None
+        checks: dict[str, LmiCheck] = {}
+        eye = np.eye(ps.n)
+        try:
+            for pc in g.region:
+                if pc.kind == "half-plane":
+                    Xp = sla.solve_continuous_lyapunov(Acl + 0.5 * pc.alpha[0, 0] * eye, -eye)
+                else:
+                    q, c = -pc.alpha[0, 0], pc.alpha[0, 1]
+                    Xp = sla.solve_discrete_lyapunov((Acl + c * eye) / q, eye)
+                Xp = 0.5 * (Xp + Xp.T)
+                checks[f"region: {pc.label} (own X) X_positive"] = neg_check("X_p positive", -Xp)
+                checks[f"region: {pc.label} (own X)"] = neg_check(f"region {pc.label}", pc.lmi(Xp, Acl @ Xp))
+            g_ach = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
+        except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
+            return None
+        if not all(c.ok for c in checks.values()):
+            return None
+        found = None
+        for delta in TIGHTEN_DELTAS:
+            found = riccati.closed_loop_hinf_certificate(ps, Ks, g_ach * (1.0 + delta))
+            if found is not None:
+                break
+        if found is None:
+            return None
+        level, hchk = found
+        hinf_b = float(level * sc.g_inf)
+        if g.hinf_bound is not None and hinf_b > g.hinf_bound:
+            return None
+        checks["hinf_closed_loop_P_positive"] = hchk["P_positive"]
+        checks["hinf_closed_loop_brl"] = hchk["hinf_brl_riccati"]
+        res = LmiResult(self.plant, g, K, sc.unscale_X(Xs), (sc.S_u[:, None] * np.asarray(v.Y.value)) / sc.T[None, :],
+                        hinf_b, None, None, checks, None, solver, status, solver_version(solver), sc)
+        res.note = (CONSERVATISM_NOTE + "; the solver's common X failed its float64 re-check, so every promise is "
+                    "certified on the closed loop of K with its own Lyapunov matrix (region pieces, bounded-real)")
+        return res
+
+    def tighten_hinf(self, res: LmiResult) -> None:
+        """The closed loop's own H-inf certificate (an H-inf objective, D_zw = 0): the common Lyapunov
+        matrix of the multiobjective LMIs certifies a level above the closed loop's norm (the LMI margin,
+        the first-order solver's residual, the conservatism of one X for every objective); once K is
+        fixed, the bounded-real inequality (5.31) in the Lyapunov matrix P of the closed loop alone (its
+        Riccati solution with a margin, re-checked in float64:
+        :func:`.riccati.closed_loop_hinf_certificate`, in the result's scaled coordinates) certifies a level just
+        above the achieved norm of the independent certificate.  The lower level replaces ``hinf_bound``
+        (the LMI level is kept in ``hinf_bound_lmi``); region and r_max keep their LMI certificates.
+        Only on the large-problem path, whose LMI margin :data:`LARGE_PROBLEM_EPS` costs ~1 % in the LMI
+        level (an interior-point level is within ~1e-4 of its closed loop's norm already, and the shipped
+        designs' certified values stay as their golden files record them)."""
+        cert = res.certificate
+        if "hinf_closed_loop_brl" in res.lmi_checks:   # certified on the closed loop already
+            return
+        if (not self.large or self.goals.objective != "hinf" or res.hinf_bound is None or cert is None or not cert.ok
+                or cert.hinf_achieved is None or np.any(self.plant.D_zw != 0)):
+            return
+        sc = res.scaling
+        k = next((i for i, s in enumerate(self.scalings) if s is sc), None)
+        if k is None:
+            return
+        ps = self.scaled[k]
+        Ks = (res.K / sc.S_u[:, None]) / sc.T[None, :]      # exact: powers of two
+        for delta in TIGHTEN_DELTAS:
+            g = cert.hinf_achieved * (1.0 + delta) / sc.g_inf
+            if g * sc.g_inf >= res.hinf_bound:
+                return
+            found = riccati.closed_loop_hinf_certificate(ps, Ks, g)
+            if found is None:
+                continue
+            level, checks = found
+            if level * sc.g_inf < res.hinf_bound:
+                res.hinf_bound_lmi = res.hinf_bound
+                res.hinf_bound = float(level * sc.g_inf)
+                res.lmi_checks = {**res.lmi_checks, "hinf_closed_loop_P_positive": checks["P_positive"],
+                                  "hinf_closed_loop_brl": checks["hinf_brl_riccati"]}
+                return
 
     def _solve_bounded(self) -> LmiResult:
         base = self.goals
@@ -467,11 +676,19 @@ class LmiSynthesizer:
                                                               None if self.signature is None else self.signature.x)
                         ok = res.certificate.ok
                         if ok:
+                            self.tighten_hinf(res)
                             best, hi = res, min(level, res.objective_value)
+                            best.gain_bound = GainBound(kmax, origin, self.lqr_gain_norm, LevelEnd.BRACKET, lo,
+                                                        first, n_solves)
+                            best.goals = base
+                            self._best = best
                 if not ok:
                     lo = level
                     if hi is None and user is not None:
                         break
+                progress.report(f"lmi: level search step {n_solves}: {obj} level {level:.8g} "
+                                f"{'certified' if ok else 'not certified'}; bracket [{lo:.8g}, "
+                                f"{'-' if hi is None else f'{hi:.8g}'}], {time.perf_counter() - self._t_solve:.1f} s")
                 if hi is not None and hi - lo <= LEVEL_RTOL * hi:
                     break
                 level = 0.5 * (lo + hi) if hi is not None else level * 2.0
@@ -534,6 +751,11 @@ class LmiSynthesizer:
                     break
                 continue
             res = self._decode_and_check(v, k, groups, solver, status)
+            if isinstance(res, str) and self.large:
+                rep = self.closed_loop_result(v, k, solver, status)
+                if rep is not None:
+                    self.attempts[-1].note = f"{res}; certified on the closed loop instead"
+                    res = rep
             if isinstance(res, str):
                 problems.append(f"{where}: {res}")
                 self.attempts[-1].note = res
@@ -554,6 +776,7 @@ class LmiSynthesizer:
                     problems.append(f"{where}: independent closed-loop check failed: "
                                     + "; ".join(res.certificate.failures))
                     continue
+                self.tighten_hinf(res)
             res.attempts = list(self.attempts)
             return res
         proof = None if proof_tried else self._relaxation_proof()
