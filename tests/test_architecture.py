@@ -100,6 +100,8 @@ def test_no_private_name_crosses_a_module_boundary():
 
 
 def _count_opens(run) -> dict[Path, int]:
+    """How often ``run()`` opens each YAML file under specs/ (an audit hook; audit hooks cannot be
+    removed, so this one goes quiet once ``run`` returns)."""
     opened: list[Path] = []
     active = [True]
 
@@ -132,22 +134,14 @@ def test_reading_every_spec_with_loop_designs_opens_each_file_once():
 def test_synth_opens_every_spec_file_once(tmp_path, monkeypatch):
     """All shipped specs in one ``synth``: each file (specs, the vessels several of them share,
     the PID spec the backstepping spec matches) is opened once (a counting audit hook)."""
-    opened: list[Path] = []
-    active = [True]
+    out = {}
 
-    def hook(event, args):
-        if active[0] and event == "open" and isinstance(args[0], (str, bytes, Path)):
-            p = Path(args[0] if not isinstance(args[0], bytes) else args[0].decode())
-            if p.suffix == ".yaml" and ROOT / "specs" in p.resolve().parents:
-                opened.append(p.resolve())
+    def run():
+        out["res"] = CliRunner().invoke(app, ["-q", "synth", *map(str, SPECS), "-o", str(tmp_path)])
 
-    sys.addaudithook(hook)   # audit hooks cannot be removed: this one goes quiet after the test
-    try:
-        res = CliRunner().invoke(app, ["-q", "synth", *map(str, SPECS), "-o", str(tmp_path)])
-    finally:
-        active[0] = False
+    counts = _count_opens(run)
+    res = out["res"]
     assert res.exit_code == 0, res.output
-    counts = {p: opened.count(p) for p in set(opened)}
     assert {p for p in counts if p.parent.name == "vessels"} == {(ROOT / "specs/vessels/cybership2.yaml").resolve(),
                                                                 (ROOT / "specs/vessels/supply-vessel.yaml").resolve()}
     assert set(SPECS) <= set(counts)
