@@ -14,9 +14,10 @@ from dpdesign.control.lmi.synthesis import LmiSynthesizer
 
 from lmi_reference import hinf_riccati_optimum
 
-#: what the certificate reaches today above the optimum at these sizes (the issue's target is 1e-4;
-#: see docs of riccati.REGS: the float64 re-check needs a regularised design at n >= 40)
-CERTIFIED_RTOL = 2.5e-4
+#: how far above the optimum the certified level may be: the issue's 1e-4 at n = 40 (8e-5 with the
+#: finer back-off ladder of objectives.LADDER); at n = 80 what the certificate reaches today (2.1e-4:
+#: the float64 re-check needs the design regularised by 1e-4 there, see riccati.REGS)
+CERTIFIED_RTOL = {40: 1e-4, 80: 2.5e-4}
 
 
 @pytest.mark.parametrize("n", [40, 80])
@@ -37,7 +38,7 @@ def test_pure_hinf_is_the_certified_riccati_design(n):
     assert res.solver == "riccati" and res.certificate.ok
     assert all(c.ok for c in res.lmi_checks.values())
     # never below the optimum (a certified level is an upper bound of the achieved norm, which is at
-    # least the optimum), and within CERTIFIED_RTOL above it
-    assert ref * (1 - 1e-7) <= res.certificate.hinf_achieved <= res.hinf_bound <= ref * (1 + CERTIFIED_RTOL)
+    # least the optimum), and within CERTIFIED_RTOL[n] above it
+    assert ref * (1 - 1e-7) <= res.certificate.hinf_achieved <= res.hinf_bound <= ref * (1 + CERTIFIED_RTOL[n])
     assert res.single_objective_optimum == pytest.approx(ref, rel=1e-6)
     assert res.gain_norm == pytest.approx(float(np.linalg.norm(res.K, 2)))

@@ -282,7 +282,10 @@ def _neg_check(name: str, F: np.ndarray) -> LmiCheck:
     return LmiCheck(name, float(np.linalg.eigvalsh(F)[-1]), float(tol))
 
 
-LADDER = (0.0, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
+#: the relative back-offs of a level tried in turn by the float64 re-check, smallest first (finer
+#: between 1e-6 and 1e-4, where the stiff near-optimal Riccati designs of 40-80 states first pass:
+#: random_plant(40) pure H-inf certified 8e-5 above the optimum instead of 1.1e-4)
+LADDER = (0.0, 1e-9, 1e-8, 1e-7, 1e-6, 2e-6, 5e-6, 1e-5, 2e-5, 3e-5, 5e-5, 7e-5, 1e-4)
 
 #: the float64 re-check of one inequality and the symmetric part, for the other synthesis modules
 neg_check = _neg_check

@@ -12,10 +12,10 @@ r_max): the Riccati solutions, certified like every LMI result.
   so the accepted suboptimality is the user's choice (as with hinfsyn).  The optimal P is singular
   when stable modes are not seen by z (P >= 0 is accepted to round-off, :data:`PSD_RTOL`); the design
   is then posed with regularised weights (:data:`REGS`), and at 40-80 states the float64 re-check
-  needs the larger ones: the certified level is then up to ~2e-4 above the optimum (the issue's
-  1e-4 is not reached there yet; the closed loop's own bounded-real Riccati solution near its
-  achieved norm does not pass the re-check: P's condition number ~1e12 beside a high-gain closed
-  loop, ||A_cl|| ~ 1e4).
+  needs the larger ones: the certified level is then 8e-5 (random_plant(40)) to 2.1e-4
+  (random_plant(80)) above the optimum (1e-4 is not reached at 80 states yet; the closed loop's own
+  bounded-real Riccati solution near its achieved norm does not pass the re-check: P's condition
+  number ~1e12 beside a high-gain closed loop, ||A_cl|| ~ 1e4).
 
 The design is returned as LMI variables so that the synthesis re-checks it in float64 with the
 same inequalities as an LMI result (:func:`.objectives.check_lmis`): for H-inf, X = g P^-1 and
