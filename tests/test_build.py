@@ -6,10 +6,10 @@ from __future__ import annotations
 import json
 
 import yaml
+from shipped import ROOT, SWAY
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
-from shipped import ROOT, SWAY
 
 run = CliRunner().invoke
 PD = ROOT / "specs" / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
@@ -122,8 +122,8 @@ def test_this_repository_builds_from_its_project_file():
     """The README's main job is `dpdesign build` on ./dpdesign.yaml: the shipped designs, the two
     thesis scenarios and the committed report."""
     from dpdesign.files.project import load_project
-    from dpdesign.pipeline.build import project_designs
     from dpdesign.files.reader import SpecReader
+    from dpdesign.pipeline.build import project_designs
 
     proj = load_project(ROOT)
     specs, skipped = project_designs(proj, SpecReader())

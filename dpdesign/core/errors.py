@@ -33,7 +33,7 @@ class DpdesignError(Exception):
         return restore_error, (type(self), dict(self.__dict__))
 
 
-def restore_error(cls: type, state: dict) -> "DpdesignError":
+def restore_error(cls: type, state: dict) -> DpdesignError:
     """The error of :meth:`DpdesignError.__reduce__`, rebuilt from its attributes."""
     err = cls.__new__(cls)
     Exception.__init__(err, state.get("message", ""))

@@ -28,7 +28,7 @@ class SolverStatus(StrEnum):
     SOLVER_ERROR = "solver_error"
 
     @classmethod
-    def of(cls, status: str) -> "SolverStatus":
+    def of(cls, status: str) -> SolverStatus:
         """The status of a solver record: one of the names, or a ``solver_error (...)`` text
         carrying a solver's own outcome (e.g. Clarabel's MaxTime) that maps onto none."""
         try:

@@ -13,8 +13,8 @@ from dpdesign.certify.rmax import RmaxResult, RmaxSolver
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.observer.consistent import (
     ConsistentObserver,
-    check_assumptions,
     StructuredPResult,
+    check_assumptions,
     consistent_observer,
     structured_p_certificate,
 )

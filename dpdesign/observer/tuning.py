@@ -233,7 +233,7 @@ class NotchSpec:
 class SimplifiedTuning:
     """The result of :func:`tune_simplified`: gains plus every channel's design record."""
 
-    gains: "SimplifiedGains"
+    gains: SimplifiedGains
     position: tuple[ChannelDesign, ...]
     velocity: tuple[ChannelDesign, ...]
     acceleration: tuple[ChannelDesign, ...]

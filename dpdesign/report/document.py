@@ -384,4 +384,4 @@ def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) ->
              "max_abs_pole": s_.max_abs_pole} for s_ in data.summaries]))
 
 
-__all__ = ["render_markdown", "write_report", "table61_rows", "table62_rows"]
+__all__ = ["render_markdown", "table61_rows", "table62_rows", "write_report"]

@@ -74,7 +74,7 @@ class DpLmiDesign:
     analysis: Analysis
     norm_notes: list[str] = field(default_factory=list)
     #: the robust synthesis over the loading set (``design.robust: true``), or None
-    robust: "RobustLmiResult | None" = None
+    robust: RobustLmiResult | None = None
 
 
 #: advice on the scaling of a DP spec after numerical trouble (the spec's own keys)
