@@ -29,6 +29,8 @@ symmetry and the independent r_max certificate can use it too.
 
 from __future__ import annotations
 
+import time
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -474,15 +476,22 @@ class DirectLmiProblem:
             return self._solve_scs()
         P, q, A, b, cones = self.data()
         self.iterations = 0
+        t0 = time.perf_counter()
+        limit = float(getattr(self.settings, "time_limit", float("inf")))
         for attempt, extra in enumerate([{}] + list(RETRY_SETTINGS)):
             st = self.settings
             if extra:
+                left = limit - (time.perf_counter() - t0)
+                if left <= 0:      # a time limit (the caller's budget) is not extended by the retry
+                    break
                 st = clarabel.DefaultSettings()
                 for key in dir(self.settings):
                     if not key.startswith("_") and key in _SETTING_KEYS:
                         setattr(st, key, getattr(self.settings, key))
                 for key, val in extra.items():
                     setattr(st, key, val)
+                if np.isfinite(limit):
+                    st.time_limit = left
             sol = clarabel.DefaultSolver(P, q, A, b, cones, st).solve()
             self.status = clarabel_status(sol.status)
             self.iterations += int(getattr(sol, "iterations", 0))
