@@ -78,6 +78,7 @@ from dpdesign.control.outputfeedback import output_feedback_loop
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.spec import TypedSpec
 from dpdesign.observer.linear import observer_matrices_from_system
+from dpdesign.observer.model import POSITION_CHANNELS
 from dpdesign.observer.spec import ObserverSpec
 from dpdesign.observer.synth import ObserverDesign, design_observer, observer_rmax
 from dpdesign.observer.tuning import NotchSpec
@@ -280,8 +281,6 @@ def observer_spec_at(spec: ObserverSpec, params: dict[str, float]) -> ObserverSp
 #: how many feasible points (best first) step 3 certifies before it gives up
 MAX_CERTIFY = 10
 
-_POSITION_CHANNELS = (("y_x", "x_hat"), ("y_y", "y_hat"), ("y_psi", "psi_hat"))
-
 
 def _hinf(ch) -> float:
     return float(hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value)
@@ -290,7 +289,7 @@ def _hinf(ch) -> float:
 def position_gains(design: ObserverDesign, w: np.ndarray) -> np.ndarray:
     """|y_i -> i^(j w)| for i = x, y, psi (rows) at the frequencies ``w``: a sweep of the
     observer's state space (:meth:`~dpdesign.observer.model.ObserverSystem.response`)."""
-    return np.array([np.abs(design.system.response(i, o, w)) for i, o in _POSITION_CHANNELS])
+    return np.array([np.abs(design.system.response(i, o, w)) for i, o in POSITION_CHANNELS])
 
 
 def acceleration_gains(design: ObserverDesign, w: np.ndarray) -> np.ndarray:

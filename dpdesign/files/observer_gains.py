@@ -122,13 +122,15 @@ class ObserverGainFile:
     sha256: str = ""              # of the file's bytes
 
 
-def _verify_gain_step(node: Node, ss: Node, A: np.ndarray, S_z: np.ndarray, n: int, path: str) -> None:
+def _verify_gain_step(node: Node, mats: ObserverMatrices, path: str) -> None:
     """Re-check the stored LMI gain-step certificate (P, the decoded gains in A) in float64:
     (4.92) at +/- the stored r (objective rmax) or for A + alpha I at the stored r (decay; noise,
     whose bounded-real P of each position channel are re-checked too, on the channel's states)."""
     if not node.has("gain_step_certificate") or node["gain_step_certificate"].value is None:
         return
     cert = node["gain_step_certificate"]
+    A, S_z = mats.A, mats.S_z
+    n = A.shape[0]
     P = cert["P"].matrix(n, n)
     chk = cert["check"]
     r = chk["r_rad_s"].number(nonnegative=True, units="rad/s")
@@ -144,17 +146,16 @@ def _verify_gain_step(node: Node, ss: Node, A: np.ndarray, S_z: np.ndarray, n: i
                             "gain step at the stored gains (Theorem 4.2, (4.92))",
                             f"a failed float64 re-check {chk2.as_dict()}")
     if objective == "noise":
-        _verify_bounded_real(node["details"], ss, A, n, path)
+        _verify_bounded_real(node["details"], mats, path)
 
 
-def _verify_bounded_real(det: Node, ss: Node, A: np.ndarray, n: int, path: str) -> None:
+def _verify_bounded_real(det: Node, mats: ObserverMatrices, path: str) -> None:
     """The noise objective's bounded-real certificates: channel i (y_x -> x_hat, ...) at the stored
     level (its gain times the certificate factor) with its P on its stored states."""
     from dpdesign.observer.lmi_noise import brl_check
 
-    ins = [x.string() for x in ss["inputs"].list()]
-    outs = [x.string() for x in ss["outputs"].list()]
-    B, C = ss["B"].matrix(n, len(ins)), ss["C"].matrix(len(outs), n)
+    A, B, C, ins, outs = mats.A, mats.B, mats.C, list(mats.inputs), list(mats.outputs)
+    n = A.shape[0]
     factor = det["certificate_level_factor"].number(minimum=1.0)
     Ps, states, gains = det["bounded_real_P"].list(), det["channel_states"].list(), det["channel_gains"].list()
     for k, ch in enumerate(det["channels"].list(len(Ps), len(Ps))):
@@ -194,14 +195,14 @@ def observer_gain_file(loaded: Loaded, verify: bool = True) -> ObserverGainFile:
     if verify and not chk.ok:
         raise GainFileError(str(path), "rmax.certificate", "a certificate P that proves the stored r_max "
                             "(Theorem 4.2, (4.92))", f"a failed float64 re-check {chk.as_dict()}")
-    if verify and root.has("free_gain_synthesis") and root["free_gain_synthesis"].value:
-        _verify_gain_step(root["free_gain_synthesis"], ss, A, S_z, n, str(path))
     ins = [x.string() for x in ss["inputs"].list()]
     outs = [x.string() for x in ss["outputs"].list()]
     states = tuple(x.string() for x in ss["states"].list(n, n)) if ss.has("states") else ()
     name = root["name"].string()
     mats = ObserverMatrices(A, ss["B"].matrix(n, len(ins)), ss["C"].matrix(len(outs), n),
                             ss["D"].matrix(len(outs), len(ins)), S_z, tuple(ins), tuple(outs), name)
+    if verify and root.has("free_gain_synthesis") and root["free_gain_synthesis"].value:
+        _verify_gain_step(root["free_gain_synthesis"], mats, str(path))
     v = root["vessel"]
     M, D = v["M"].matrix(3, 3), v["D"].matrix(3, 3)
     G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))

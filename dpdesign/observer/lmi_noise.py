@@ -66,10 +66,10 @@ from dpdesign.observer.lmi_gains import (
     free_vector,
     with_free,
 )
-from dpdesign.observer.model import ObserverSystem, SimplifiedGains, SimplifiedModel, observer_system
+from dpdesign.observer.model import POSITION_CHANNELS, ObserverSystem, SimplifiedGains, SimplifiedModel, observer_system
 
 #: the position channels (measurement, estimate)
-CHANNELS = (("y_x", "x_hat"), ("y_y", "y_hat"), ("y_psi", "psi_hat"))
+CHANNELS = POSITION_CHANNELS
 #: the bounded-real certificate of the certificate step is posed at this factor times the norm
 INTERIOR = 1.001
 #: relative accuracy of the default decay rate's bisection

@@ -32,6 +32,8 @@ from dpdesign.observer.wave import WaveModel
 DOF = ("surge", "sway", "yaw")
 POS = ("x", "y", "psi")
 VEL = ("u", "v", "r")
+#: the position channels of the observer, (measurement input, low-frequency estimate output): x, y, psi
+POSITION_CHANNELS = tuple((f"y_{c}", f"{c}_hat") for c in POS)
 
 
 def projection(measured: tuple[int, ...]) -> np.ndarray:
