@@ -39,8 +39,9 @@ numbers only (no timed assertions).  Usage:
         route vs the LMI path, certified level against the gamma-iteration optimum; default 10 40 80)
     .venv/bin/python benchmarks/bench_lmi.py --scale [--budget S] [n ...]   (issue 14 item 3: H-inf +
         half-plane 0.05 + disk 5 at 40 and 80 states under a time budget (default 600 s), each path in
-        a child process: today's automatic path and the alternatives, the relative gap of each
-        certified level to the best certified level of the run, with the Riccati lower bound)
+        a child process: the automatic path (from 40 states the central Riccati family) and the common-X
+        LMIs alone (Clarabel below 60 states, SCS), the relative gap of each certified level to the best
+        certified level of the run, with the Riccati lower bound)
 Run with OMP_NUM_THREADS=1 for the one-core numbers.
 """
 
@@ -212,8 +213,14 @@ def riccati_rows(sizes) -> None:
 
 
 #: the paths of --scale: (label, LmiSynthesizer keyword arguments)
-SCALE_PATHS = (("today (automatic)", {}), ("SCS large path", {"large_problem": True}),
-               ("SCS eps 5e-6", {"large_problem": True, "scs_settings": {"eps_abs": 5e-6, "eps_rel": 5e-6}}))
+#: "automatic" is the synthesis as shipped (from 40 states the central Riccati family, dpdesign/control/lmi/
+#: central.py, the LMIs only without a certified member); the others are the common-X LMIs alone
+#: (central=False): interior point (Clarabel, below 60 states only: at 80 its dense KKT blocks alone need
+#: ~1.3 GB and the solve runs far beyond the budget), and the first-order large-problem path (SCS)
+SCALE_PATHS = (("automatic", {}), ("LMI Clarabel", {"central": False, "large_problem": False}),
+               ("LMI SCS", {"central": False, "large_problem": True}),
+               ("LMI SCS eps 5e-6", {"central": False, "large_problem": True,
+                                     "scs_settings": {"eps_abs": 5e-6, "eps_rel": 5e-6}}))
 
 
 def _scale_child(n: int, budget: float, kw: dict, q) -> None:
@@ -246,8 +253,8 @@ def scale_rows(sizes, budget: float) -> None:
     for n in sizes:
         rows = []
         for label, kw in SCALE_PATHS:
-            if kw.get("large_problem") and "scs_settings" not in kw and n >= LARGE_PROBLEM_STATES:
-                continue   # the automatic path is the large-problem path already
+            if kw.get("large_problem") is False and n >= LARGE_PROBLEM_STATES:
+                continue   # interior point at 80 states: see SCALE_PATHS
             q = ctx.Queue()
             proc = ctx.Process(target=_scale_child, args=(n, budget, kw, q))
             proc.start()

@@ -73,7 +73,7 @@ def test_reduced_gain_keeps_the_symmetry_exactly(cs2_results):
 def test_direct_matches_cvxpy_without_symmetry(obj):
     p = generic_plants()["unstable6"]
     goals = DesignGoals(obj, region=(half_plane(0.1), disk(50.0)))
-    a = LmiSynthesizer(p, goals, independent=False).solve()
-    b = LmiSynthesizer(p, goals, independent=False, direct=False).solve()
+    a = LmiSynthesizer(p, goals, independent=False, central=False).solve()
+    b = LmiSynthesizer(p, goals, independent=False, direct=False, central=False).solve()
     assert a.attempts[0].interface == "direct" and b.attempts[0].interface == "cvxpy"
     assert abs(a.objective_value / b.objective_value - 1) < 1e-3   # the acceptance tolerance of the optimality tests

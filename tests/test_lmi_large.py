@@ -38,9 +38,10 @@ def test_large_path_certifies_the_closed_loop_just_above_its_norm():
 
     p = random_plant(10)
     goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)))
-    ipm = LmiSynthesizer(p, goals).solve()
+    # the LMIs themselves (central=False: not the central Riccati family of test_lmi_central.py)
+    ipm = LmiSynthesizer(p, goals, central=False).solve()
     assert ipm.solver == "CLARABEL" and ipm.hinf_bound_lmi is None        # interior point: as before
-    res = LmiSynthesizer(p, goals, large_problem=True, scs_settings={"max_iters": 50_000}).solve()
+    res = LmiSynthesizer(p, goals, large_problem=True, scs_settings={"max_iters": 50_000}, central=False).solve()
     assert res.solver == "SCS" and res.certificate.ok
     assert res.hinf_bound_lmi is not None and res.hinf_bound < res.hinf_bound_lmi
     assert res.lmi_checks["hinf_closed_loop_brl"].ok and res.lmi_checks["hinf_closed_loop_P_positive"].ok
@@ -49,18 +50,32 @@ def test_large_path_certifies_the_closed_loop_just_above_its_norm():
     assert res.hinf_bound_lmi > ipm.hinf_bound * (1 + 1e-3)                # what the LMI level alone gave
 
 
-def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loop():
+def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loop(monkeypatch):
     """Issue 14 item 3: a first-order solution whose common X fails the float64 re-check of a region
-    piece (here the half-plane, by ~2e-3 in scaled units, at the first scaling) is not re-solved: K is
-    fixed and every promise gets its own certificate on the closed loop -- a Lyapunov matrix per region
-    piece and the bounded-real Riccati one -- each re-checked in float64; the poles (numpy eigenvalues)
-    and the Hamiltonian norm confirm them independently."""
+    piece is not re-solved: K is fixed and every promise gets its own certificate on the closed loop -- a
+    Lyapunov matrix per region piece and the bounded-real Riccati one -- each re-checked in float64; the
+    poles (numpy eigenvalues) and the Hamiltonian norm confirm them independently.  Whether SCS's common X
+    passes its re-check depends on the machine (on one it failed the half-plane by ~2e-3 in scaled
+    units, on another it passed), so the failure is imposed: the re-check of the common X reports its
+    region pieces as failed."""
     import numpy as np
 
+    from dpdesign.control.lmi import synthesis
+    from dpdesign.control.lmi.objectives import LmiCheck
     from dpdesign.control.lmi.regions import disk, half_plane
 
+    real = synthesis.check_lmis
+
+    def region_fails(*args, **kwargs):
+        out = real(*args, **kwargs)
+        out["checks"] = {n: (LmiCheck(c.name, abs(c.lambda_max) + 1e-3, c.tol) if n.startswith("region") else c)
+                         for n, c in out["checks"].items()}
+        return out
+
+    monkeypatch.setattr(synthesis, "check_lmis", region_fails)
     p = random_plant(24)
-    res = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True).solve()
+    res = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True,
+                         central=False).solve()
     assert res.solver == "SCS" and len(res.attempts) == 1 and res.certificate.ok
     assert "certified on the closed loop instead" in res.attempts[0].note
     own = {k: c for k, c in res.lmi_checks.items() if "(own X)" in k}

@@ -111,8 +111,11 @@ class LmiSynthResult:
         opt, val = r.single_objective_optimum, r.objective_value
         if r.solver == "riccati":
             parts.append("Riccati optimum (certified)")
-        elif opt is not None and val is not None and opt > 0:
-            parts.append(f"within {100 * (val / opt - 1):.3g} % of the single-objective optimum {opt:.6g}")
+        else:
+            if r.solver == "riccati-central":
+                parts.append("central Riccati controller in the region (certified on its closed loop)")
+            if opt is not None and val is not None and opt > 0:
+                parts.append(f"within {100 * (val / opt - 1):.3g} % of the single-objective optimum {opt:.6g}")
         if r.gain_bound is not None:
             parts.append(r.gain_bound.message)
         return ", ".join(parts)

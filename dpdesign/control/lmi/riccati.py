@@ -130,9 +130,9 @@ def _game(p: LtiPlant, R, N, Q, g: float, reg: float = 0.0):
     return P, K
 
 
-def _game_feasible(Ar: np.ndarray, Gu: np.ndarray, Bw: np.ndarray, Qr: np.ndarray, A: np.ndarray,
-                   Bu: np.ndarray, Rinv_BuT: np.ndarray, Rinv_NT: np.ndarray, g: float) -> bool:
-    """Whether level g is feasible for the game Riccati equation, in its standard form
+def _game_solution(Ar: np.ndarray, Gu: np.ndarray, Bw: np.ndarray, Qr: np.ndarray, A: np.ndarray,
+                   Bu: np.ndarray, Rinv_BuT: np.ndarray, Rinv_NT: np.ndarray, g: float):
+    """(P, K) when level g is feasible for the game Riccati equation, else None; in its standard form
     A_r^T P + P A_r - P (B_u R^-1 B_u^T - B_w B_w^T / g^2) P + Q_r = 0 (A_r = A - B_u R^-1 N^T,
     Q_r = Q - N R^-1 N^T >= 0): the stable invariant subspace [U_1; U_2] of its Hamiltonian (ordered
     real Schur form, 2n x 2n: cheaper than the (2n + m)-pencil QZ of scipy's solver) has n vectors,
@@ -143,22 +143,46 @@ def _game_feasible(Ar: np.ndarray, Gu: np.ndarray, Bw: np.ndarray, Qr: np.ndarra
     try:
         _, U, sdim = sla.schur(H, output="real", sort="lhp")
     except (np.linalg.LinAlgError, ValueError):
-        return False
+        return None
     if sdim != n:
-        return False
+        return None
     U1, U2 = U[:n, :n], U[n:, :n]
     if np.linalg.cond(U1) > 1e12:
-        return False
+        return None
     P = np.linalg.solve(U1.T, U2.T).T
     asym = np.linalg.norm(P - P.T, 1)
     P = 0.5 * (P + P.T)
     if not np.all(np.isfinite(P)) or asym > 1e-6 * max(np.linalg.norm(P, 1), 1e-300):
-        return False
+        return None
     ev = np.linalg.eigvalsh(P)
     if ev[0] < -PSD_RTOL * max(ev[-1], 1e-300):
-        return False
+        return None
     K = Rinv_BuT @ P + Rinv_NT
-    return _stable(A - Bu @ K)
+    return (P, K) if _stable(A - Bu @ K) else None
+
+
+class GameSolver:
+    """The game Riccati equation of one plant at any level g (the data of :func:`_game_solution` formed
+    once): ``solve(g)`` gives (P, K) of the central controller K = R^-1 (B_u^T P + N^T), or None when g
+    is not feasible; ``ok`` is False when the Riccati route does not apply (D_zw != 0, singular
+    D_zu^T D_zu)."""
+
+    def __init__(self, p: LtiPlant):
+        self.p = p
+        w = None if np.any(p.D_zw != 0) else _weights(p, p.C_z, p.D_zu)
+        self.ok = w is not None
+        if not self.ok:
+            return
+        R, N, Q = w
+        self.Rinv_BuT, self.Rinv_NT = np.linalg.solve(R, p.B_u.T), np.linalg.solve(R, N.T)
+        self.Ar, Qr = p.A - p.B_u @ self.Rinv_NT, Q - N @ self.Rinv_NT
+        self.Qr = 0.5 * (Qr + Qr.T)
+        Gu = p.B_u @ self.Rinv_BuT
+        self.Gu = 0.5 * (Gu + Gu.T)
+
+    def solve(self, g: float):
+        return _game_solution(self.Ar, self.Gu, self.p.B_w, self.Qr, self.p.A, self.p.B_u, self.Rinv_BuT,
+                              self.Rinv_NT, g)
 
 
 def gamma_bracket(p: LtiPlant, start: float | None = None) -> tuple[float, float] | None:
@@ -167,20 +191,13 @@ def gamma_bracket(p: LtiPlant, start: float | None = None) -> tuple[float, float
     apply (D_zw != 0, singular D^T D, no feasible level).  ``start``: a level known to be feasible
     (e.g. an H2 design's H-inf norm), else found by doubling from 1 (the scaled plant's optimum is of
     order one, :mod:`.conditioning`)."""
-    if np.any(p.D_zw != 0):
+    game = GameSolver(p)
+    if not game.ok:
         return None
-    w = _weights(p, p.C_z, p.D_zu)
-    if w is None:
-        return None
-    R, N, Q = w
-    Rinv_BuT, Rinv_NT = np.linalg.solve(R, p.B_u.T), np.linalg.solve(R, N.T)
-    Ar, Qr = p.A - p.B_u @ Rinv_NT, Q - N @ Rinv_NT
-    Qr = 0.5 * (Qr + Qr.T)
-    Gu = p.B_u @ Rinv_BuT
-    Gu = 0.5 * (Gu + Gu.T)
+    R, N, Q = _weights(p, p.C_z, p.D_zu)
 
     def feasible(g: float) -> bool:
-        return _game_feasible(Ar, Gu, p.B_w, Qr, p.A, p.B_u, Rinv_BuT, Rinv_NT, g)
+        return game.solve(g) is not None
 
     hi = start if start is not None else 1.0
     for _ in range(80):
@@ -263,11 +280,12 @@ def analysis_P(p: LtiPlant, K: np.ndarray, g: float) -> np.ndarray | None:
 CERTIFICATE_EPS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
 
 
-def closed_loop_hinf_certificate(p: LtiPlant, K: np.ndarray, g: float) -> tuple[float, dict] | None:
-    """The float64-certified H-inf level of the closed loop u = -K x at (about) g, or None: for each
+def closed_loop_hinf_certificate(p: LtiPlant, K: np.ndarray, g: float) -> tuple[float, dict, np.ndarray] | None:
+    """The float64-certified H-inf level of the closed loop u = -K x at (about) g with its checks and its
+    Lyapunov matrix P, or None: for each
     margin eps of :data:`CERTIFICATE_EPS` the stabilising solution P of
     A_cl^T P + P A_cl + C_cl^T C_cl + eps g^2 I + P B_w B_w^T P / g^2 = 0 (when it exists, P > 0),
-    re-checked by :func:`hinf_certificate`; the first that passes gives (level, checks)."""
+    re-checked by :func:`hinf_certificate`; the first that passes gives (level, checks, P)."""
     Acl = p.A - p.B_u @ K
     Ccl = p.C_z - p.D_zu @ K
     Q = Ccl.T @ Ccl
@@ -282,7 +300,7 @@ def closed_loop_hinf_certificate(p: LtiPlant, K: np.ndarray, g: float) -> tuple[
             continue
         level, checks = hinf_certificate(p, K, P, g)
         if np.isfinite(level) and all(c.ok for c in checks.values()):
-            return level, checks
+            return level, checks, P
     return None
 
 

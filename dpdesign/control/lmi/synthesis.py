@@ -7,7 +7,10 @@ mirror-symmetry reduction when the plant has one (:mod:`dpdesign.control.lmi.con
 problem for the fall-backs (bounds and r_max are parameters in both, so re-solving with new
 values reuses the built problem) -- solves it, decodes K = -Y X^-1 (5.32), re-checks
 every inequality in float64 (:func:`dpdesign.control.lmi.objectives.check_lmis`) and then checks
-the closed loop independently (:mod:`dpdesign.control.lmi.certificate`).
+the closed loop independently (:mod:`dpdesign.control.lmi.certificate`).  Before the LMIs: the Riccati
+optimum of a pure H-inf or H2 objective (:mod:`.riccati`), and for H-inf with a region of half-planes
+and disks the lowest central Riccati controller in the region (:mod:`.central`; from 40 states it is
+the design when certified, below both run and the lower certified level is kept).
 
 Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.core.errors.InfeasibleError` (exit 4)
 when the solver proves the problem infeasible, with the minimal conflicting constraint
@@ -31,7 +34,7 @@ from enum import StrEnum
 import numpy as np
 
 from dpdesign.control.closedloop import sorted_poles
-from dpdesign.control.lmi import riccati
+from dpdesign.control.lmi import central, riccati
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling, identity_scaling
 from dpdesign.control.lmi.conic import SCS_SETTINGS, DirectLmiProblem, DirectVariables, mirror_signature
@@ -231,7 +234,7 @@ class LmiSynthesizer:
                  large_problem: bool | None = None, large_problem_solver: str = "SCS",
                  large_problem_states: int = LARGE_PROBLEM_STATES, scs_settings: dict | None = None,
                  scaling_advice: str = LTI_SCALING_ADVICE, well_posed: bool = True, riccati: bool = True,
-                 time_limit_s: float | None = None):
+                 time_limit_s: float | None = None, central: bool = True):
         t_setup = time.perf_counter()
         #: the user's time budget of :meth:`solve` (seconds; None: the goals' ``time_limit_s``, else none):
         #: each solver call gets the time left as its own limit, and the budget is checked before and
@@ -247,6 +250,9 @@ class LmiSynthesizer:
         #: the Riccati optimum for a pure objective, and as the lower bound of a multiobjective one
         #: (False: the LMIs only, the baseline of benchmarks/bench_lmi.py)
         self.riccati = bool(riccati)
+        #: try the central Riccati family for H-inf + pole region at scale (:mod:`.central`); False: the LMIs
+        #: only (the baseline rows of benchmarks/bench_lmi.py --scale)
+        self.use_central = bool(central)
         #: the first advice after numerical trouble: how to rescale this kind of plant's spec
         self.scaling_advice = scaling_advice
         if goals.rmax_rad_s is not None and plant.S_T is None:
@@ -392,7 +398,8 @@ class LmiSynthesizer:
     def solve(self) -> LmiResult:
         """The certified design: for a pure H-inf or H2 objective the Riccati optimum first
         (:mod:`.riccati`, certified with the same float64 re-checks; the LMIs if it does not apply);
-        otherwise the LMIs minimising the objective, and for a multiobjective design whose infimum is
+        for H-inf with a region of half-planes and disks the central Riccati family
+        (:meth:`_best_of_central_and_lmi`); otherwise the LMIs minimising the objective, and for a multiobjective design whose infimum is
         approached by high gain (the solver's X numerically singular), the well-posed fixed-level
         search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound).  A
         multiobjective result carries the single-objective optimum as the lower bound of its level.
@@ -408,7 +415,7 @@ class LmiSynthesizer:
                 res = self._solve_riccati()
                 if res is not None:
                     return res
-            res = self._solve_bounded()
+            res = self._best_of_central_and_lmi()
         except BudgetExhausted:
             return self._time_up()
         if not self.goals.single_objective and self.riccati:
@@ -436,6 +443,96 @@ class LmiSynthesizer:
                              "problem: fewer states, a looser bound, no prescribed r_max")
         err.attempts = [a.as_dict() for a in self.attempts]
         raise err
+
+    @property
+    def central_applies(self) -> bool:
+        """Whether the central Riccati family is tried (:mod:`.central`): a Riccati-enabled synthesis whose
+        goals it applies to."""
+        g = self.goals
+        return (self.riccati and self.use_central
+                and central.applies(self.plant, g.objective, g.region, g.uses_h2, g.hinf_bound, g.rmax_rad_s))
+
+    def _best_of_central_and_lmi(self) -> LmiResult:
+        """The central Riccati family where it applies (:mod:`.central`), then the LMIs: from
+        :data:`.central.CENTRAL_STATES` states a certified central member is the design (the LMIs run only
+        without one); below, both run and the lower certified H-inf level is the design (a central member
+        also stands when the LMIs end in numerical trouble, or prove their common-X problem infeasible)."""
+        cres = self._solve_central() if self.central_applies else None
+        if cres is not None and self.plant.n >= central.CENTRAL_STATES:
+            return cres
+        try:
+            res = self._solve_bounded()
+        except (NumericalError, NotCertifiedError, InfeasibleError):
+            if cres is None:
+                raise
+            cres.attempts = list(self.attempts)
+            return cres
+        if cres is not None and res.hinf_bound is not None and cres.hinf_bound < res.hinf_bound:
+            cres.attempts = list(self.attempts)
+            cres.note += f"; the common-X LMIs certified {res.hinf_bound:.8g}"
+            return cres
+        if cres is not None:
+            res.note += f"; the central Riccati family certified {cres.hinf_bound:.8g} (not lower)"
+        return res
+
+    def _solve_central(self) -> LmiResult | None:
+        """The lowest member of the central H-inf family with its poles in the region (:func:`.central.search`),
+        certified on its closed loop (:meth:`certify_closed_loop_gain`) and by the independent certificate;
+        None (the LMIs then run) when the family has no member in the region or it does not certify."""
+        t0 = time.perf_counter()
+        ps, sc = self.scaled[0], self.scalings[0]
+        if not hasattr(self, "_gamma_bracket"):
+            self._gamma_bracket = riccati.gamma_bracket(ps)
+        if self._gamma_bracket is None:
+            return None
+        kmax = self.goals.max_gain
+        accept = None if kmax is None else (lambda Ks: float(np.linalg.norm(sc.unscale_gain(Ks), 2)) <= kmax)
+        d = central.search(ps, self.goals.region, self._gamma_bracket, accept, self.time_left)
+        elapsed = time.perf_counter() - t0
+        where = f"central H-inf family ({sc.method})"
+        if d is None:
+            self.attempts.append(Attempt(self.goals.groups(), "riccati-central", sc.method, central.CentralOutcome.NO_MEMBER,
+                                         elapsed, note=f"{where}: no level up to {central.MAX_EXCESS:g} times above the "
+                                         "optimum puts the poles in the region; the LMIs follow", interface="riccati"))
+            progress.report(f"lmi: {where}: no member in the region ({elapsed:.2f} s); the LMIs follow")
+            return None
+        Ks = d.K
+        if self.signature is not None:
+            # a mirror-symmetric plant's central gain is symmetric to round-off; the exact zeros keep the
+            # closed loop's symmetry exact (what the r_max certificate's mirror reduction needs)
+            Ks = np.where(np.outer(self.signature.u, self.signature.x) > 0, Ks, 0.0)
+        res = self.certify_closed_loop_gain(Ks, 0, "riccati-central", SolverStatus.OPTIMAL)
+        note = (f"{where}: level g* (1 + {d.excess:.3g}) with g* = {d.optimum * sc.g_inf:.8g}, {d.steps} Riccati "
+                f"equations, region {'active' if d.region_active else 'inactive'}")
+        if res is not None and self.independent:
+            t1 = time.perf_counter()
+            res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound, None, self.rmax_rtol,
+                                                  None if self.signature is None else self.signature.x)
+            res.certificate_s = time.perf_counter() - t1
+            if not res.certificate.ok:
+                note += "; independent closed-loop check failed: " + "; ".join(res.certificate.failures)
+                res = None
+        if res is not None:
+            note += f"; certified H-inf level {res.hinf_bound:.8g}"
+        self.attempts.append(Attempt(self.goals.groups(), "riccati-central", sc.method,
+                                     central.CentralOutcome.CERTIFIED if res is not None
+                                     else central.CentralOutcome.NOT_CERTIFIED,
+                                     time.perf_counter() - t0, note=note, interface="riccati"))
+        if res is None:
+            progress.report(f"lmi: {where}: member not certified; the LMIs follow")
+            return None
+        res.solver_version = "scipy " + riccati.sla_version()
+        if kmax is not None:
+            res.gain_bound = GainBound(float(kmax), GainBoundOrigin.SPEC, self.lqr_gain_norm)
+        res.note = (f"H-inf with the pole region by the central Riccati family (not the common-X LMIs): {note}; "
+                    "each promise certified on the closed loop with its own Lyapunov matrix (region pieces, "
+                    "bounded-real)")
+        res.synthesis_s = time.perf_counter() - t0 + (0.0 if self._setup_counted else self.setup_s)
+        self._setup_counted = True
+        res.attempts = list(self.attempts)
+        self._best = res
+        progress.report(f"lmi: {where}: certified H-inf level {res.hinf_bound:.8g} in {res.synthesis_s:.2f} s")
+        return res
 
     def _riccati_design(self, reg: float = riccati.REG):
         ps = self.scaled[0]
@@ -515,30 +612,38 @@ class LmiSynthesizer:
 
     def closed_loop_result(self, v, k: int, solver: str, status: str) -> LmiResult | None:
         """A first-order solution whose common X fails its float64 re-check, certified on its closed loop
-        instead (large-problem path; H-inf objective, D_zw = 0, no H2 or r_max goal, region pieces
-        half-planes and disks): K = -Y X^-1 is fixed, so each promise may have its own Lyapunov matrix --
-        per region piece (5.37) the solution of a Lyapunov equation (half-plane Re s < -a:
-        (A_cl + a I) X_p + X_p (A_cl + a I)^T = -I; disk |s + c| < q: M X_p M^T - X_p = -I, M = (A_cl + c I) / q),
-        and for H-inf the closed loop's bounded-real certificate (:func:`.riccati.closed_loop_hinf_certificate`)
-        just above its achieved norm -- each re-checked in float64 (eigenvalues of the LMI at X_p).  The
-        caller's independent closed-loop certificate (poles, Hamiltonian norm) follows as for every result.
-        None when any of it does not apply or does not pass."""
-        import scipy.linalg as sla
-
-        from dpdesign.certify.norms import hinf_hamiltonian
-        from dpdesign.control.lmi.objectives import neg_check
-
-        g = self.goals
-        if (g.objective != "hinf" or g.uses_h2 or g.rmax_rad_s is not None or np.any(self.plant.D_zw != 0)
-                or any(pc.kind not in ("half-plane", "disk") for pc in g.region)
-                or v.X.value is None or v.Y.value is None):
+        instead (large-problem path): K = -Y X^-1 is fixed and :meth:`certify_closed_loop_gain` certifies
+        each promise with its own Lyapunov matrix.  None when it does not apply or does not pass."""
+        if v.X.value is None or v.Y.value is None:
             return None
-        ps, sc = self.scaled[k], self.scalings[k]
         Xs = 0.5 * (v.X.value + v.X.value.T)
         try:
             Ks = -np.linalg.solve(Xs, np.asarray(v.Y.value).T).T
         except np.linalg.LinAlgError:
             return None
+        res = self.certify_closed_loop_gain(Ks, k, solver, status, Xs, np.asarray(v.Y.value))
+        if res is not None:
+            res.note = (CONSERVATISM_NOTE + "; the solver's common X failed its float64 re-check, so every promise "
+                        "is certified on the closed loop of K with its own Lyapunov matrix (region pieces, "
+                        "bounded-real)")
+        return res
+
+    def certify_closed_loop_gain(self, Ks: np.ndarray, k: int, solver: str, status: str,
+                                 Xs: np.ndarray | None = None, Ys: np.ndarray | None = None) -> LmiResult | None:
+        """The goals certified for the fixed gain ``Ks`` (scaled coordinates ``k``; H-inf objective, D_zw = 0,
+        no H2 or r_max goal, region pieces half-planes and disks), each promise with its own Lyapunov
+        matrix: per region piece (5.37) that of :func:`.central.region_certificate`, for H-inf the closed
+        loop's bounded-real certificate (:func:`.riccati.closed_loop_hinf_certificate`) just above its
+        achieved norm, each re-checked in float64.  ``Xs``, ``Ys``: the solver's variables kept in the result
+        (else X = g P^-1 of the bounded-real P).  The caller's independent closed-loop certificate (poles,
+        Hamiltonian norm) follows as for every result.  None when any of it does not apply or does not pass."""
+        from dpdesign.certify.norms import hinf_hamiltonian
+
+        g = self.goals
+        if (g.objective != "hinf" or g.uses_h2 or g.rmax_rad_s is not None or np.any(self.plant.D_zw != 0)
+                or any(pc.kind not in central.KINDS for pc in g.region)):
+            return None
+        ps, sc = self.scaled[k], self.scalings[k]
         if not np.all(np.isfinite(Ks)):
             return None
         Acl = ps.A - ps.B_u @ Ks
@@ -547,22 +652,12 @@ class LmiSynthesizer:
         K = sc.unscale_gain(Ks)
         if g.max_gain is not None and not float(np.linalg.norm(K, 2)) <= g.max_gain:
             return None
-        checks: dict[str, LmiCheck] = {}
-        eye = np.eye(ps.n)
+        checks = central.region_certificate(Acl, g.region)
+        if checks is None or not all(c.ok for c in checks.values()):
+            return None
         try:
-            for pc in g.region:
-                if pc.kind == "half-plane":
-                    Xp = sla.solve_continuous_lyapunov(Acl + 0.5 * pc.alpha[0, 0] * eye, -eye)
-                else:
-                    q, c = -pc.alpha[0, 0], pc.alpha[0, 1]
-                    Xp = sla.solve_discrete_lyapunov((Acl + c * eye) / q, eye)
-                Xp = 0.5 * (Xp + Xp.T)
-                checks[f"region: {pc.label} (own X) X_positive"] = neg_check("X_p positive", -Xp)
-                checks[f"region: {pc.label} (own X)"] = neg_check(f"region {pc.label}", pc.lmi(Xp, Acl @ Xp))
             g_ach = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
         except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
-            return None
-        if not all(c.ok for c in checks.values()):
             return None
         found = None
         for delta in TIGHTEN_DELTAS:
@@ -571,17 +666,18 @@ class LmiSynthesizer:
                 break
         if found is None:
             return None
-        level, hchk = found
+        level, hchk, P = found
         hinf_b = float(level * sc.g_inf)
         if g.hinf_bound is not None and hinf_b > g.hinf_bound:
             return None
         checks["hinf_closed_loop_P_positive"] = hchk["P_positive"]
         checks["hinf_closed_loop_brl"] = hchk["hinf_brl_riccati"]
-        res = LmiResult(self.plant, g, K, sc.unscale_X(Xs), (sc.S_u[:, None] * np.asarray(v.Y.value)) / sc.T[None, :],
-                        hinf_b, None, None, checks, None, solver, status, solver_version(solver), sc)
-        res.note = (CONSERVATISM_NOTE + "; the solver's common X failed its float64 re-check, so every promise is "
-                    "certified on the closed loop of K with its own Lyapunov matrix (region pieces, bounded-real)")
-        return res
+        if Xs is None or Ys is None:
+            Xs = level * np.linalg.inv(P)
+            Xs = 0.5 * (Xs + Xs.T)
+            Ys = -Ks @ Xs
+        return LmiResult(self.plant, g, K, sc.unscale_X(Xs), (sc.S_u[:, None] * np.asarray(Ys)) / sc.T[None, :],
+                         hinf_b, None, None, checks, None, solver, status, solver_version(solver), sc)
 
     def tighten_hinf(self, res: LmiResult) -> None:
         """The closed loop's own H-inf certificate (an H-inf objective, D_zw = 0): the common Lyapunov
@@ -614,7 +710,7 @@ class LmiSynthesizer:
             found = riccati.closed_loop_hinf_certificate(ps, Ks, g)
             if found is None:
                 continue
-            level, checks = found
+            level, checks, _ = found
             if level * sc.g_inf < res.hinf_bound:
                 res.hinf_bound_lmi = res.hinf_bound
                 res.hinf_bound = float(level * sc.g_inf)
