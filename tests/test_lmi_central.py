@@ -7,6 +7,7 @@ scipy gamma-iteration (tests/lmi_reference.py) for the optimum below it, and the
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 
 from dpdesign.certify.norms import hinf_sweep
 from dpdesign.control.lmi import central, riccati
@@ -59,10 +60,14 @@ def test_the_search_returns_the_lowest_member_in_the_region():
     assert _in_region(p, d.K)
     swept, _ = hinf_sweep(p.A - p.B_u @ d.K, p.B_w, p.C_z - p.D_zu @ d.K)
     assert swept < d.level
-    # scipy's own Riccati solver (QZ of the extended pencil), not the search's Hamiltonian Schur form
-    R, N, Q = riccati._weights(p, p.C_z, p.D_zu)
-    below = riccati._game(p, R, N, Q, d.optimum * (1.0 + d.excess / (1.0 + 2 * central.EXCESS_RTOL)))
-    assert below is not None and not _in_region(p, below[1])
+    # the central gain there from scipy's own Riccati solver (QZ of the extended pencil), not the
+    # search's Hamiltonian Schur form
+    g = d.optimum * (1.0 + d.excess / (1.0 + 2 * central.EXCESS_RTOL))
+    R, N, nw = p.D_zu.T @ p.D_zu, p.C_z.T @ p.D_zu, p.B_w.shape[1]
+    P = sla.solve_continuous_are(p.A, np.hstack([p.B_u, p.B_w]), p.C_z.T @ p.C_z,
+                                 sla.block_diag(R, -g * g * np.eye(nw)), s=np.hstack([N, np.zeros((p.n, nw))]))
+    below = np.linalg.solve(R, p.B_u.T @ P + N.T)
+    assert np.max(np.linalg.eigvals(p.A - p.B_u @ below).real) < 0 and not _in_region(p, below)
 
 
 def test_below_40_states_the_lower_of_the_central_member_and_the_lmis_is_the_design():

@@ -3,7 +3,7 @@ game Riccati equation: a one-parameter family searched for its lowest member in 
 
 For a plant with D_zw = 0 and a regular D_zu, every level g above the H-inf optimum g* has the central
 (full-information) controller K(g) = R^-1 (B_u^T P_g + N^T) of the game Riccati equation of
-:mod:`.riccati` (thesis 5.3.1: the Riccati form of the bounded-real lemma (5.31)), with
+:mod:`.riccati` (the Riccati form of the bounded-real lemma (5.31)), with
 ||T_zw||_inf < g.  As g falls to g* the gain grows without bound and some closed-loop poles run off to
 infinity; as g grows, K(g) tends to the LQR gain of the same weights.  A pole region made of
 half-planes Re s < -a and disks |s + c| < q (5.34)-(5.40) therefore typically excludes the levels just
@@ -17,8 +17,9 @@ whole search at 40-80 states) and, once K is fixed, each promise is certified wi
 matrix (:meth:`~dpdesign.control.lmi.synthesis.LmiSynthesizer.certify_closed_loop_gain`): per region
 piece the solution of a Lyapunov equation, for H-inf the closed loop's bounded-real Riccati solution
 just above its achieved norm, all re-checked in float64.  On random_plant(40) / (80) with a
-half-plane 0.05 and a disk 5 it certifies 2.16247 / 1.58487 where the common-X LMIs certify
-2.16412 (Clarabel) / 1.58862 (SCS, best settings); benchmarks/bench_lmi.py --scale measures both.
+half-plane 0.05 and a disk 5 it certifies 2.1625819 / 1.5849219 (achieved 2.1624716 / 1.5848410)
+where the common-X LMIs certify 2.1641202 (Clarabel) / 1.5899375 (SCS at eps 5e-6);
+benchmarks/bench_lmi.py --scale measures both.
 
 It is not an optimum: the family is one curve in the gain space.  The synthesis uses it where the LMIs
 are expensive (:data:`CENTRAL_STATES` states and more) and falls back to them when no member is
@@ -52,8 +53,8 @@ MAX_EXCESS = 1e3
 SETTLED_RTOL = 1e-2
 #: bisection to this ratio of the excess bracket (about 1e-3 relative in g - g*, 1e-5 relative in g)
 EXCESS_RTOL = 1e-3
-#: eigenvalues must lie this far inside every piece (relative to the piece's scale), so that the
-#: float64 Lyapunov certificate of the chosen member is not at its limit
+#: the eigenvalue screen before a member's float64 region certificate: every eigenvalue this far
+#: inside every piece (relative to the piece's scale)
 REGION_MARGIN = 1e-6
 
 
