@@ -165,10 +165,26 @@ def test_shipped_gain_file_is_a_fixed_point_of_its_spec(name):
     design = design_observer(observer_spec_at(spec.observer, chosen["params"]))
     assert np.allclose(design.system.A, gf.state_space.A, rtol=1e-12, atol=1e-12)
     point, _ = evaluate(spec, chosen["params"])
-    assert point.cost == pytest.approx(chosen["cost"], rel=1e-9)
-    for k in ("lf_gain", "notch_depth", "acceleration_leak", "acceleration_error_gain", "thrust_noise"):
+    # an LMI controller in the loop is re-synthesised here, and its closed loop is not unique at the
+    # optimum: it moves with the OpenBLAS kernel (README, Development), and so do the in-loop norms
+    # (sv-imu-loop's cost, with sv-lmi-hinf-rmax: 1.58487e-5 on an AVX512 machine, 1.57634e-5 with AVX2,
+    # the Hamiltonian norm agreeing with a 20000-point sweep on each); the observer-only quantities and
+    # the targets (point.status) do not depend on it
+    lmi_in_loop = any(yaml.safe_load((SPECS / "observers" / c).read_text()).get("method") == "lmi"
+                      for c in spec.controller_specs)
+    rel = 2e-2 if lmi_in_loop else 1e-9
+    assert point.cost == pytest.approx(chosen["cost"], rel=rel)
+    for k in ("acceleration_error_gain", "thrust_noise"):
+        if chosen.get(k) is not None:
+            assert getattr(point, k) == pytest.approx(chosen[k], rel=rel)
+    for k in ("lf_gain", "acceleration_leak"):
         if chosen.get(k) is not None:
             assert getattr(point, k) == pytest.approx(chosen[k], rel=1e-9)
+    # the notch depth |y -> y^(j w0)| ~ 1e-5 is a cancellation at the notch: it moves by 0.5 % between
+    # OpenBLAS kernels (sv-imu-loop: 1.5849e-5 on an AVX512 machine, 1.5763e-5 with AVX2), far inside
+    # its target, which is what the design promises
+    assert point.notch_depth == pytest.approx(chosen["notch_depth"], rel=2e-2)
+    assert point.notch_depth <= spec.targets.notch_depth_max
     assert point.status is PointStatus.FEASIBLE
     assert doc["rmax"]["rad_s"] >= spec.vessel.yaw_rate_limit_rad_s
     feasible = [p["cost"] for p in ld["explored"] if p["status"] == PointStatus.FEASIBLE.value]
