@@ -134,3 +134,14 @@ def test_the_gain_file_records_the_central_attempt(tmp_path):
     assert r.certificate.ok and out.document["lmi"]["solver"]["name"] == r.solver
     other = "the central Riccati family certified" if r.solver == "CLARABEL" else "the common-X LMIs certified"
     assert other in r.note
+
+
+def test_the_search_respects_the_time_budget():
+    """design.time_limit_s: the central search checks the budget before each Riccati equation, so a budget
+    spent before any member is certified ends in TimeLimitError (exit 5), never in a design or a claim of
+    numerical trouble."""
+    from dpdesign.core.errors import TimeLimitError
+
+    with pytest.raises(TimeLimitError) as exc:
+        LmiSynthesizer(random_plant(40), DesignGoals("hinf", region=REGION, time_limit_s=1e-9)).solve()
+    assert exc.value.exit_code == 5
