@@ -33,8 +33,10 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 import numpy as np
+import scipy.linalg as sla
 
 from dpdesign.control.lmi import riccati
+from dpdesign.control.lmi.objectives import DesignGoals, neg_check
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import RegionPiece
 
@@ -82,12 +84,12 @@ class CentralDesign:
         return self.level / self.optimum - 1.0
 
 
-def applies(p: LtiPlant, objective: str, region: tuple[RegionPiece, ...], uses_h2: bool, hinf_bound,
-            rmax) -> bool:
+def applies(p: LtiPlant, goals: DesignGoals) -> bool:
     """Whether the central family is a candidate: an H-inf objective with a pole region of half-planes
     and disks only, D_zw = 0, no H2 goal, no H-inf bound and no prescribed r_max."""
-    return (objective == "hinf" and bool(region) and all(pc.kind in KINDS for pc in region) and not uses_h2
-            and hinf_bound is None and rmax is None and not np.any(p.D_zw != 0))
+    return (goals.objective == "hinf" and bool(goals.region) and all(pc.kind in KINDS for pc in goals.region)
+            and not goals.uses_h2 and goals.hinf_bound is None and goals.rmax_rad_s is None
+            and not np.any(p.D_zw != 0))
 
 
 def _scale(pc: RegionPiece) -> float:
@@ -109,10 +111,6 @@ def region_certificate(Acl: np.ndarray, region: tuple[RegionPiece, ...]) -> dict
     M X_p M^T - X_p = -I, M = (A_cl + c I) / q.  The checks (name -> LmiCheck, eigenvalues of -X_p and
     of the region matrix), or None when a Lyapunov equation cannot be solved or a piece is not a
     half-plane or a disk."""
-    import scipy.linalg as sla
-
-    from dpdesign.control.lmi.objectives import neg_check
-
     checks = {}
     eye = np.eye(Acl.shape[0])
     try:
@@ -145,8 +143,8 @@ def certified_in_region(Acl: np.ndarray, region: tuple[RegionPiece, ...]) -> boo
 def search(p: LtiPlant, region: tuple[RegionPiece, ...], bracket: tuple[float, float],
            accept=None, deadline=None) -> CentralDesign | None:
     """The central member at the lowest level (to :data:`EXCESS_RTOL`) with its poles in ``region``
-    (:func:`certified_in_region`: the float64 certificate of every piece passes) and ``accept(K)`` true (e.g. a gain bound), or None when no level up to g* (1 + MAX_EXCESS) gives
-    one.  ``bracket``: :func:`.riccati.gamma_bracket` of ``p``; ``deadline()``: called before each
+    (:func:`certified_in_region`: the float64 certificate of every piece passes) and ``accept(K)`` true
+    (e.g. a gain bound), or None when no level up to g* (1 + MAX_EXCESS) gives one.  ``bracket``: :func:`.riccati.gamma_bracket` of ``p``; ``deadline()``: called before each
     Riccati solve (it may raise to end the search)."""
     game = riccati.GameSolver(p)
     if not game.ok:

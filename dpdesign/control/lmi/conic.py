@@ -66,6 +66,11 @@ class Signature:
     z: np.ndarray
     z2: np.ndarray
 
+    def symmetric_gain(self, K: np.ndarray) -> np.ndarray:
+        """K with the entries that couple states and inputs of opposite signature set to exact zeros
+        (K = J_u K J_x), so that the closed loop keeps the mirror symmetry exactly."""
+        return np.where(np.outer(self.u, self.x) > 0, K, 0.0)
+
 
 def _parity_find(parent, parity, i):
     root, par = i, 0

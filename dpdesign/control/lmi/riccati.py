@@ -173,6 +173,8 @@ class GameSolver:
         self.ok = w is not None
         if not self.ok:
             return
+        #: (R, N, Q) of :func:`_weights`: D_zu^T D_zu, C_z^T D_zu, C_z^T C_z
+        self.weights = w
         R, N, Q = w
         self.Rinv_BuT, self.Rinv_NT = np.linalg.solve(R, p.B_u.T), np.linalg.solve(R, N.T)
         self.Ar, Qr = p.A - p.B_u @ self.Rinv_NT, Q - N @ self.Rinv_NT
@@ -194,7 +196,7 @@ def gamma_bracket(p: LtiPlant, start: float | None = None) -> tuple[float, float
     game = GameSolver(p)
     if not game.ok:
         return None
-    R, N, Q = _weights(p, p.C_z, p.D_zu)
+    R, N, Q = game.weights
 
     def feasible(g: float) -> bool:
         return game.solve(g) is not None

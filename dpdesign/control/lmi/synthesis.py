@@ -399,8 +399,8 @@ class LmiSynthesizer:
         """The certified design: for a pure H-inf or H2 objective the Riccati optimum first
         (:mod:`.riccati`, certified with the same float64 re-checks; the LMIs if it does not apply);
         for H-inf with a region of half-planes and disks the central Riccati family
-        (:meth:`_best_of_central_and_lmi`); otherwise the LMIs minimising the objective, and for a multiobjective design whose infimum is
-        approached by high gain (the solver's X numerically singular), the well-posed fixed-level
+        (:meth:`_best_of_central_and_lmi`); otherwise the LMIs minimising the objective, and for a
+        multiobjective design whose infimum is approached by high gain (the solver's X numerically singular), the well-posed fixed-level
         search under ||K||_2 <= max_gain of :mod:`.gainbound` (spec or automatic bound).  A
         multiobjective result carries the single-objective optimum as the lower bound of its level.
 
@@ -448,9 +448,7 @@ class LmiSynthesizer:
     def central_applies(self) -> bool:
         """Whether the central Riccati family is tried (:mod:`.central`): a Riccati-enabled synthesis whose
         goals it applies to."""
-        g = self.goals
-        return (self.riccati and self.use_central
-                and central.applies(self.plant, g.objective, g.region, g.uses_h2, g.hinf_bound, g.rmax_rad_s))
+        return self.riccati and self.use_central and central.applies(self.plant, self.goals)
 
     def _best_of_central_and_lmi(self) -> LmiResult:
         """The central Riccati family where it applies (:mod:`.central`), then the LMIs: from
@@ -481,13 +479,12 @@ class LmiSynthesizer:
         None (the LMIs then run) when the family has no member in the region or it does not certify."""
         t0 = time.perf_counter()
         ps, sc = self.scaled[0], self.scalings[0]
-        if not hasattr(self, "_gamma_bracket"):
-            self._gamma_bracket = riccati.gamma_bracket(ps)
-        if self._gamma_bracket is None:
+        bracket = self.gamma_bracket()
+        if bracket is None:
             return None
         kmax = self.goals.max_gain
         accept = None if kmax is None else (lambda Ks: float(np.linalg.norm(sc.unscale_gain(Ks), 2)) <= kmax)
-        d = central.search(ps, self.goals.region, self._gamma_bracket, accept, self.time_left)
+        d = central.search(ps, self.goals.region, bracket, accept, self.time_left)
         elapsed = time.perf_counter() - t0
         where = f"central H-inf family ({sc.method})"
         if d is None:
@@ -496,11 +493,9 @@ class LmiSynthesizer:
                                          "optimum puts the poles in the region; the LMIs follow", interface="riccati"))
             progress.report(f"lmi: {where}: no member in the region ({elapsed:.2f} s); the LMIs follow")
             return None
-        Ks = d.K
-        if self.signature is not None:
-            # a mirror-symmetric plant's central gain is symmetric to round-off; the exact zeros keep the
-            # closed loop's symmetry exact (what the r_max certificate's mirror reduction needs)
-            Ks = np.where(np.outer(self.signature.u, self.signature.x) > 0, Ks, 0.0)
+        # a mirror-symmetric plant's central gain is symmetric to round-off; the exact zeros keep the
+        # closed loop's symmetry exact (what the r_max certificate's mirror reduction needs)
+        Ks = d.K if self.signature is None else self.signature.symmetric_gain(d.K)
         res = self.certify_closed_loop_gain(Ks, 0, "riccati-central", SolverStatus.OPTIMAL)
         note = (f"{where}: level g* (1 + {d.excess:.3g}) with g* = {d.optimum * sc.g_inf:.8g}, {d.steps} Riccati "
                 f"equations, region {'active' if d.region_active else 'inactive'}")
@@ -534,13 +529,19 @@ class LmiSynthesizer:
         progress.report(f"lmi: {where}: certified H-inf level {res.hinf_bound:.8g} in {res.synthesis_s:.2f} s")
         return res
 
+    def gamma_bracket(self) -> tuple[float, float] | None:
+        """The gamma-iteration's bracket of the H-inf optimum of the scaled plant (:func:`.riccati.gamma_bracket`),
+        computed once per synthesizer: every regularisation of the Riccati design, the single-objective
+        lower bound and the central family's search use it."""
+        if not hasattr(self, "_gamma_bracket"):
+            self._gamma_bracket = riccati.gamma_bracket(self.scaled[0])
+        return self._gamma_bracket
+
     def _riccati_design(self, reg: float = riccati.REG):
         ps = self.scaled[0]
         if self.goals.objective == "hinf":
-            if not hasattr(self, "_gamma_bracket"):   # one gamma-iteration for every regularisation
-                self._gamma_bracket = riccati.gamma_bracket(ps)
             return riccati.hinf_riccati(ps, self.goals.suboptimality or riccati.DEFAULT_SUBOPTIMALITY, reg=reg,
-                                        bracket=self._gamma_bracket)
+                                        bracket=self.gamma_bracket())
         return riccati.h2_riccati(ps)
 
     def single_objective_optimum(self) -> float | None:
@@ -1009,7 +1010,7 @@ class LmiSynthesizer:
         if self.signature is not None and isinstance(v, DirectVariables):
             # X = J X J, Y = J_u Y J (exact zeros): K = J_u K J, so the closed loop keeps the mirror
             # symmetry exactly (the solve above already gives exact zeros; this only makes it explicit)
-            Ks = np.where(np.outer(self.signature.u, self.signature.x) > 0, Ks, 0.0)
+            Ks = self.signature.symmetric_gain(Ks)
         K = sc.unscale_gain(Ks)
         if self.goals.max_gain is not None:
             kn = float(np.linalg.norm(K, 2))
