@@ -42,6 +42,8 @@ numbers only (no timed assertions).  Usage:
         a child process: the automatic path (from 40 states the central Riccati family) and the common-X
         LMIs alone (Clarabel below 60 states, SCS), the relative gap of each certified level to the best
         certified level of the run, with the Riccati lower bound)
+    .venv/bin/python benchmarks/bench_lmi.py --scale --rmax R [--budget S] [n ...]   (the same with a prescribed
+        r_max of R rad/s on the plant with a rotation structure S_T, scale_plant)
 Run with OMP_NUM_THREADS=1 for the one-core numbers.
 """
 
@@ -121,7 +123,7 @@ def bench_row(n: int, time_limit: float, row_limit: float) -> dict:
     out = None
     try:
         out = q.get(timeout=row_limit)
-    except Exception:  # queue.Empty: the row did not finish
+    except queue.Empty:  # the row did not finish
         out = None
     finally:
         proc.join(timeout=5.0 if out is not None else 0.1)
@@ -223,13 +225,24 @@ SCALE_PATHS = (("automatic", {}), ("LMI Clarabel", {"central": False, "large_pro
                                      "scs_settings": {"eps_abs": 5e-6, "eps_rel": 5e-6}}))
 
 
-def _scale_child(n: int, budget: float, kw: dict, q) -> None:
+def scale_plant(n: int, rmax: float | None):
+    """random_plant(n); with ``rmax`` it also has the rotation structure S_T of (5.25) on its first two
+    3-blocks (dpdesign.modelling.kinematics.S_T), so a prescribed r_max (5.41) applies."""
+    import dataclasses
+
+    from dpdesign.modelling.kinematics import S_T
+
+    p = random_plant(n)
+    return p if rmax is None else dataclasses.replace(p, S_T=S_T(n, 2))
+
+
+def _scale_child(n: int, budget: float, kw: dict, q, rmax: float | None = None) -> None:
     from dpdesign.control.lmi.regions import disk, half_plane
 
-    goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)), time_limit_s=budget)
+    goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)), time_limit_s=budget, rmax_rad_s=rmax)
     t0 = time.perf_counter()
     try:
-        r = LmiSynthesizer(random_plant(n), goals, **kw).solve()
+        r = LmiSynthesizer(scale_plant(n, rmax), goals, **kw).solve()
         q.put({"t": time.perf_counter() - t0, "outcome": str(r.outcome), "bound": r.hinf_bound,
                "lmi": r.hinf_bound if r.hinf_bound_lmi is None else r.hinf_bound_lmi,
                "achieved": r.certificate.hinf_achieved if r.certificate else float("nan"), "gain": r.gain_norm,
@@ -240,10 +253,13 @@ def _scale_child(n: int, budget: float, kw: dict, q) -> None:
                "lower": float("nan")})
 
 
-def scale_rows(sizes, budget: float) -> None:
-    """H-inf + half-plane + disk at 40-80 states (issue 14 item 3): each path in a child process under the
-    synthesis' own time budget (the row is stopped at budget + 120 s), same run."""
-    print(f"\nH-inf + half-plane 0.05 + disk 5 on random_plant(n), time budget {budget:g} s per synthesis; "
+def scale_rows(sizes, budget: float, rmax: float | None = None) -> None:
+    """H-inf + half-plane + disk (+ a prescribed r_max ``rmax`` rad/s on the plant with an S_T, :func:`scale_plant`)
+    at 40-80 states (issue 14 item 3): each path in a child process under the synthesis' own time budget (the
+    row is stopped at budget + 120 s), same run; the time includes the independent certificate (with r_max:
+    its certified r_max bisection)."""
+    what = "" if rmax is None else f" + r_max {rmax:g} rad/s (S_T on the first two 3-blocks)"
+    print(f"\nH-inf + half-plane 0.05 + disk 5{what} on random_plant(n), time budget {budget:g} s per synthesis; "
           "certified: the reported bound (SCS: the closed loop's own certificate), LMI level: the common-X "
           "LMIs' certified level (today's bound, same solve); gap: level / best certified level of the row - 1; "
           "lower: the Riccati optimum of H-inf alone")
@@ -256,7 +272,7 @@ def scale_rows(sizes, budget: float) -> None:
             if kw.get("large_problem") is False and n >= LARGE_PROBLEM_STATES:
                 continue   # interior point at 80 states: see SCALE_PATHS
             q = ctx.Queue()
-            proc = ctx.Process(target=_scale_child, args=(n, budget, kw, q))
+            proc = ctx.Process(target=_scale_child, args=(n, budget, kw, q, rmax))
             proc.start()
             try:
                 out = q.get(timeout=budget + 120.0)
@@ -298,7 +314,12 @@ def main(argv: list[str]) -> None:
             i = argv.index("--budget")
             budget = float(argv[i + 1])
             argv = argv[:i] + argv[i + 2:]
-        scale_rows([int(a) for a in argv] or [40, 80], budget)
+        rmax = None
+        if "--rmax" in argv:
+            i = argv.index("--rmax")
+            rmax = float(argv[i + 1])
+            argv = argv[:i] + argv[i + 2:]
+        scale_rows([int(a) for a in argv] or [40, 80], budget, rmax)
         return
     if "--regions" in argv:
         argv.remove("--regions")

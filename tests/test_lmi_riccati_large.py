@@ -14,10 +14,10 @@ from dpdesign.control.lmi.synthesis import LmiSynthesizer
 
 from lmi_reference import hinf_riccati_optimum
 
-#: how far above the optimum the certified level may be: the issue's 1e-4 at n = 40 (8e-5 with the
-#: finer back-off ladder of objectives.LADDER); at n = 80 what the certificate reaches today (2.1e-4:
-#: the float64 re-check needs the design regularised by 1e-4 there, see riccati.REGS)
-CERTIFIED_RTOL = {40: 1e-4, 80: 2.5e-4}
+#: how far above the optimum the certified level may be: the issue's 1e-4 (the design at the default
+#: suboptimality 1e-5; at 40 and 80 states the float64 re-check cannot tell at that level, and the
+#: double-double certificate of dpdesign/certify/brl.py certifies 1.4e-5 above the optimum)
+CERTIFIED_RTOL = {40: 1e-4, 80: 1e-4}
 
 
 @pytest.mark.parametrize("n", [40, 80])
@@ -42,3 +42,5 @@ def test_pure_hinf_is_the_certified_riccati_design(n):
     assert ref * (1 - 1e-7) <= res.certificate.hinf_achieved <= res.hinf_bound <= ref * (1 + CERTIFIED_RTOL[n])
     assert res.single_objective_optimum == pytest.approx(ref, rel=1e-6)
     assert res.gain_norm == pytest.approx(float(np.linalg.norm(res.K, 2)))
+    # certified by the closed loop's double-double bounded-real certificate (the float64 one fails there)
+    assert res.lmi_checks["hinf_brl_riccati"].arithmetic == "double-double"

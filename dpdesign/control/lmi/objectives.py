@@ -267,13 +267,19 @@ class LmiCheck:
     name: str
     lambda_max: float
     tol: float
+    #: where the matrix was formed: "float64", or "double-double" (:mod:`dpdesign.certify.brl`: formed
+    #: with a rigorous rounding bound, which ``tol`` includes)
+    arithmetic: str = "float64"
 
     @property
     def ok(self) -> bool:
         return self.lambda_max < -self.tol
 
     def as_dict(self) -> dict:
-        return {"lambda_max": self.lambda_max, "tol": self.tol, "ok": self.ok}
+        d = {"lambda_max": self.lambda_max, "tol": self.tol, "ok": self.ok}
+        if self.arithmetic != "float64":
+            d["arithmetic"] = self.arithmetic
+        return d
 
 
 def _neg_check(name: str, F: np.ndarray) -> LmiCheck:

@@ -11,11 +11,12 @@ r_max): the Riccati solutions, certified like every LMI result.
   ``suboptimality``, then K at g* (1 + suboptimality): near the optimum the gain grows without bound,
   so the accepted suboptimality is the user's choice (as with hinfsyn).  The optimal P is singular
   when stable modes are not seen by z (P >= 0 is accepted to round-off, :data:`PSD_RTOL`); the design
-  is then posed with regularised weights (:data:`REGS`), and at 40-80 states the float64 re-check
-  needs the larger ones: the certified level is then 8e-5 (random_plant(40)) to 2.1e-4
-  (random_plant(80)) above the optimum (1e-4 is not reached at 80 states yet; the closed loop's own
-  bounded-real Riccati solution near its achieved norm does not pass the re-check: P's condition
-  number ~1e12 beside a high-gain closed loop, ||A_cl|| ~ 1e4).
+  is then posed with regularised weights (:data:`REGS`).  At 40-80 states the near-optimal closed
+  loop has a high gain (||K|| ~ 3e4-6e4, ||A_cl|| ~ 6e4) and the float64 re-check cannot tell: its
+  rounding exceeds the inequality's margin (it passed only with the design regularised by 1e-4,
+  2.1e-4 above the optimum at 80 states).  The closed loop is then certified by its own bounded-real
+  inequality formed in double-double (:func:`accurate_hinf_certificate`, :mod:`dpdesign.certify.brl`):
+  random_plant(40) and random_plant(80) are certified 1.4e-5 above the optimum.
 
 The design is returned as LMI variables so that the synthesis re-checks it in float64 with the
 same inequalities as an LMI result (:func:`.objectives.check_lmis`): for H-inf, X = g P^-1 and
@@ -31,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from dpdesign.certify import brl
 from dpdesign.control.lmi.plant import LtiPlant
 
 #: relative width of the final gamma bracket (far below any suboptimality a user asks for)
@@ -306,6 +308,35 @@ def closed_loop_hinf_certificate(p: LtiPlant, K: np.ndarray, g: float) -> tuple[
     return None
 
 
+#: the relative distances above the closed loop's norm at which :func:`accurate_hinf_certificate` tries,
+#: smallest first (closer than ~3e-6 scipy's Riccati solver no longer returns the stabilising solution
+#: at 80 states)
+ACCURATE_DELTAS = (3e-6, 1e-5, 3e-5, 1e-4)
+
+
+def accurate_hinf_certificate(p: LtiPlant, K: np.ndarray, norm: float,
+                              deltas: tuple[float, ...] = ACCURATE_DELTAS) -> tuple[float, dict, np.ndarray] | None:
+    """The closed loop u = -K x certified at the first level norm (1 + delta) where the bounded-real
+    inequality in the closed loop's own Lyapunov matrix holds with its terms formed in double-double
+    (:mod:`dpdesign.certify.brl`), for a near-optimal high-gain closed loop whose float64 re-check
+    (:func:`hinf_certificate`) cannot tell: its rounding exceeds the margin.  ``norm``: the closed
+    loop's H-inf norm (the Hamiltonian upper bound).  Returns (level, checks, P) like
+    :func:`closed_loop_hinf_certificate`, or None (D_zw != 0, or no level of ``deltas`` certifies)."""
+    from dpdesign.control.lmi.objectives import LmiCheck
+
+    if np.any(p.D_zw != 0) or not np.isfinite(norm) or norm <= 0:
+        return None
+    cl = brl.ClosedLoop(p.A, p.B_u, K, p.B_w, p.C_z, p.D_zu)
+    for d in deltas:
+        c = brl.certify_level(cl, norm * (1.0 + d), norm)
+        if c.ok:
+            dd = "double-double"
+            checks = {"P_positive": LmiCheck("P_positive", c.p_lambda_max, c.p_tol, dd),
+                      "hinf_brl_riccati": LmiCheck("hinf_brl_riccati", c.brl_lambda_max, c.brl_tol, dd)}
+            return c.level, checks, c.P_hi + c.P_lo
+    return None
+
+
 def hinf_certificate(p: LtiPlant, K: np.ndarray, P: np.ndarray, g: float) -> tuple[float, dict]:
     """The float64 re-check of the bounded-real inequality in the Lyapunov matrix P of the closed
     loop u = -K x (the form equivalent to (5.31) with X = g P^-1, but without inverting a P whose
@@ -343,6 +374,7 @@ def sla_version() -> str:
 __all__ = [
     "DEFAULT_SUBOPTIMALITY",
     "RiccatiDesign",
+    "accurate_hinf_certificate",
     "closed_loop_hinf_certificate",
     "gamma_bracket",
     "h2_riccati",

@@ -589,6 +589,12 @@ class LmiSynthesizer:
                         cands.append({"checks": checks, "hinf_level": level, "h2_level_sq": None})
             passed = [c for c in cands if all(x.ok for x in c["checks"].values())
                       and not (hinf and not np.isfinite(c["hinf_level"]))]
+            if not passed and hinf:
+                # a near-optimal high-gain closed loop (40-80 states) whose float64 rounding exceeds its
+                # margin: its own bounded-real certificate with the terms formed in double-double
+                found = self._accurate_certificate(ps, d.K)
+                if found is not None:
+                    passed = [{"checks": found[1], "hinf_level": found[0], "h2_level_sq": None}]
             if passed:   # the lowest certified level of this design
                 chk = min(passed, key=lambda c: c["hinf_level"] if hinf else 0.0)
                 break
@@ -610,6 +616,19 @@ class LmiSynthesizer:
             if not res.certificate.ok:
                 return None
         return res
+
+    @staticmethod
+    def _accurate_certificate(ps: LtiPlant, Ks: np.ndarray):
+        """:func:`.riccati.accurate_hinf_certificate` of the closed loop of ``Ks`` (scaled plant ``ps``) above its
+        Hamiltonian norm, or None."""
+        from dpdesign.certify.norms import hinf_hamiltonian
+
+        Acl = ps.A - ps.B_u @ Ks
+        try:
+            norm = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
+        except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
+            return None
+        return riccati.accurate_hinf_certificate(ps, Ks, norm)
 
     def closed_loop_result(self, v, k: int, solver: str, status: str) -> LmiResult | None:
         """A first-order solution whose common X fails its float64 re-check, certified on its closed loop
@@ -660,11 +679,7 @@ class LmiSynthesizer:
             g_ach = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
         except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
             return None
-        found = None
-        for delta in TIGHTEN_DELTAS:
-            found = riccati.closed_loop_hinf_certificate(ps, Ks, g_ach * (1.0 + delta))
-            if found is not None:
-                break
+        found = self._closed_loop_certificate(ps, Ks, g_ach)
         if found is None:
             return None
         level, hchk, P = found
@@ -704,20 +719,45 @@ class LmiSynthesizer:
             return
         ps = self.scaled[k]
         Ks = (res.K / sc.S_u[:, None]) / sc.T[None, :]      # exact: powers of two
-        for delta in TIGHTEN_DELTAS:
-            g = cert.hinf_achieved * (1.0 + delta) / sc.g_inf
-            if g * sc.g_inf >= res.hinf_bound:
-                return
-            found = riccati.closed_loop_hinf_certificate(ps, Ks, g)
-            if found is None:
-                continue
-            level, checks, _ = found
-            if level * sc.g_inf < res.hinf_bound:
-                res.hinf_bound_lmi = res.hinf_bound
-                res.hinf_bound = float(level * sc.g_inf)
-                res.lmi_checks = {**res.lmi_checks, "hinf_closed_loop_P_positive": checks["P_positive"],
-                                  "hinf_closed_loop_brl": checks["hinf_brl_riccati"]}
-                return
+        found = self._closed_loop_certificate(ps, Ks, cert.hinf_achieved / sc.g_inf, res.hinf_bound / sc.g_inf)
+        if found is None:
+            return
+        level, checks, _ = found
+        if level * sc.g_inf < res.hinf_bound:
+            res.hinf_bound_lmi = res.hinf_bound
+            res.hinf_bound = float(level * sc.g_inf)
+            res.lmi_checks = {**res.lmi_checks, "hinf_closed_loop_P_positive": checks["P_positive"],
+                              "hinf_closed_loop_brl": checks["hinf_brl_riccati"]}
+
+    @staticmethod
+    def _closed_loop_certificate(ps: LtiPlant, Ks: np.ndarray, norm: float, below: float = np.inf):
+        """The closed loop of ``Ks`` (scaled plant ``ps``, H-inf norm ``norm`` there) certified just above its norm,
+        (level, checks, P), or None: the float64 certificate (:func:`.riccati.closed_loop_hinf_certificate`) at
+        norm (1 + 1e-6), and the double-double one (:func:`.riccati.accurate_hinf_certificate`, 3e-6 to 1e-4
+        above: a near-optimal high-gain closed loop whose float64 rounding exceeds its margin) at the levels below
+        the float64 one; the lower certified level is returned; else the float64 one further up
+        (:data:`TIGHTEN_DELTAS`).  Levels at or above ``below`` are not tried."""
+        first, rest = TIGHTEN_DELTAS[0], TIGHTEN_DELTAS[1:]
+        found = None
+        if norm * (1.0 + first) < below:
+            found = riccati.closed_loop_hinf_certificate(ps, Ks, norm * (1.0 + first))
+            if found is not None:
+                # the float64 re-check may pass only after its back-off (objectives.LADDER, up to 1e-4): the
+                # double-double certificate is then tried below that level, and the lower one kept
+                below = min(below, found[0])
+        deltas = tuple(d for d in riccati.ACCURATE_DELTAS if norm * (1.0 + d) < below)
+        accurate = riccati.accurate_hinf_certificate(ps, Ks, norm, deltas) if deltas else None
+        if accurate is not None and (found is None or accurate[0] < found[0]):
+            return accurate
+        if found is not None:
+            return found
+        for delta in rest:
+            if norm * (1.0 + delta) >= below:
+                return None
+            found = riccati.closed_loop_hinf_certificate(ps, Ks, norm * (1.0 + delta))
+            if found is not None:
+                return found
+        return None
 
     def _solve_bounded(self) -> LmiResult:
         base = self.goals
