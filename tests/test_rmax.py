@@ -189,3 +189,37 @@ def test_direct_formulation_agrees_with_cvxpy(cs2_results):
         assert s1 == pytest.approx(s2, rel=2e-4, abs=1e-8)  # solver tolerance 1e-8
         st3, P3, s3 = DirectMarginProblem(As, cl.S_T, cl.mirror).solve(r)
         assert s3 == pytest.approx(s2, rel=2e-4, abs=1e-8)
+
+
+@pytest.mark.parametrize("name", ["cs2-pid", "cs2-afb-high"])
+def test_certify_rate_agrees_with_the_bisection(cs2_results, name):
+    """One SCS margin SDP at a prescribed rate (RmaxSolver.certify_rate, the 40-80-state path) against the
+    bisection's bracket: certified (independent eigenvalue check) at 0.9 of the bisection's r_max, refused
+    above its upper end; the given P of a certificate is accepted without a solve."""
+    cl = cs2_results[name].design.closed_loop
+    full = RmaxSolver().solve(cl.A, cl.S_T)
+    got = RmaxSolver().certify_rate(cl.A, cl.S_T, 0.9 * full.rmax_rad_s)
+    assert got is not None and got.solver == "CLARABEL" and got.check.ok and not got.converged
+    assert 0.9 * full.rmax_rad_s <= got.rmax_rad_s <= full.upper_rad_s
+    lam_p, lam_plus, lam_minus = independent_check(cl.A, cl.S_T, got.P, got.rmax_rad_s)
+    assert lam_p > 0 and lam_plus < 0 and lam_minus < 0
+    assert RmaxSolver().certify_rate(cl.A, cl.S_T, 1.01 * full.upper_rad_s) is None
+    hinted = RmaxSolver().certify_rate(cl.A, cl.S_T, 0.9 * full.rmax_rad_s, hint=full.P)
+    assert hinted.solver == "hint" and hinted.rmax_rad_s >= 0.9 * full.rmax_rad_s
+
+
+@pytest.mark.parametrize("clarabel_states,tries", [(0, [("SCS", 1e-4), ("SCS", 1e-7)]),
+                                                     (100, [("SCS", 1e-4), ("CLARABEL", None)])])
+def test_certify_rate_at_scale_retries_after_scs(monkeypatch, cs2_results, clarabel_states, tries):
+    """The 40-80-state solver order (SCS first) on Cybership II's PID loop, whose margin at trace P = n is
+    ~1e-5: SCS at 1e-4 returns a P that proves nothing; from 60 states (RATE_CLARABEL_STATES) the retry is
+    SCS at 1e-7, below it Clarabel; either certifies (checked here)."""
+    monkeypatch.setattr(rmax_mod, "RATE_SCS_STATES", 0)
+    monkeypatch.setattr(rmax_mod, "RATE_CLARABEL_STATES", clarabel_states)
+    cl = cs2_results["cs2-pid"].design.closed_loop
+    full = RmaxSolver().solve(cl.A, cl.S_T)
+    got = RmaxSolver().certify_rate(cl.A, cl.S_T, 0.9 * full.rmax_rad_s)
+    assert got is not None and got.solver == tries[-1][0]
+    assert [(a["solver"], a.get("eps")) for a in got.steps[-1].attempts] == tries
+    lam_p, lam_plus, lam_minus = independent_check(cl.A, cl.S_T, got.P, got.rmax_rad_s)
+    assert lam_p > 0 and lam_plus < 0 and lam_minus < 0 and got.rmax_rad_s >= 0.9 * full.rmax_rad_s

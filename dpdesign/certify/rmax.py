@@ -228,6 +228,28 @@ class RmaxResult:
         return sum(len(s.attempts) for s in self.steps)
 
 
+#: SCS settings of the one-rate margin SDP of :meth:`RmaxSolver.certify_rate` (the certificate is the float64
+#: re-check of its P, so the solver needs only a P well inside both inequalities: 4.8 s at 80 states, where
+#: the interior-point margin SDP takes 68 s)
+RATE_SCS = {"eps_abs": 1e-4, "eps_rel": 1e-4, "max_iters": 20_000}
+#: ... and the retry when that P does not certify (margins of ~1e-5 at trace P = n, e.g. Cybership II's PID)
+RATE_SCS_FINE = {"eps_abs": 1e-7, "eps_rel": 1e-7, "max_iters": 50_000}
+#: a margin below minus this from the first SCS solve ends the attempt (no retry at RATE_SCS_FINE): 10 times
+#: its tolerance (Cybership II's PID loop, true margin +7e-6, comes back at -2.3e-5 from SCS at 1e-4)
+RATE_SCS_NO_MARGIN = 1e-3
+#: the one-rate solve of :meth:`RmaxSolver.certify_rate`: below RATE_SCS_STATES states interior point (Clarabel)
+#: first, as in the bisection; from there SCS at RATE_SCS first (0.8 s at 40 states, 4.8 s at 80 where the
+#: margin is well scaled), then Clarabel below RATE_CLARABEL_STATES (stiff closed loops, e.g. a DP plant with
+#: decay 0.001 and a bandwidth of 100 rad/s, where SCS needs RATE_SCS_FINE and 30 s at 40 states; Clarabel
+#: 2-3 s), then SCS at RATE_SCS_FINE
+RATE_SCS_STATES = 40
+RATE_CLARABEL_STATES = 60
+#: from this many states a prescribed rate is checked by :meth:`RmaxSolver.certify_rate` (one margin SDP)
+#: instead of the bisection (~20 of them: 27 s at 40 states, ~20 min at 80), by the LMI synthesis'
+#: independent certificate and by ``dpdesign rmax check`` (unless ``--bisect``)
+RATE_ONLY_STATES = 40
+
+
 class CvxpyMarginProblem:
     """max s s.t. A~^T P + P A~ +/- r (P S + S^T P) <= -s I, trace P = n (cvxpy, r a Parameter)."""
 
@@ -248,9 +270,9 @@ class CvxpyMarginProblem:
             cp.trace(self.P) == n,
         ])
 
-    def solve(self, r: float, solver: str):
+    def solve(self, r: float, solver: str, options: dict | None = None, time_limit: float | None = None):
         self.r.value = r
-        out = solve(self.problem, solver)
+        out = solve(self.problem, solver, time_limit=time_limit, options=options)
         P = self.P.value
         s = None if self.s.value is None else float(self.s.value)
         return out, (None if P is None else 0.5 * (P + P.T)), s
@@ -439,6 +461,81 @@ class RmaxSolver:
                     return float(max(hi / (1 + 0.9 * self.rtol), mid))
                 return float(min(lo * (1 + 0.9 * self.rtol), mid))
         return float(mid)
+
+    def certify_rate(self, A: np.ndarray, S_T: np.ndarray, target: float,
+                     hint: np.ndarray | None = None, time_limit=None, quick: bool = False) -> RmaxResult | None:
+        """A certificate of Corollary 5.1 at a rate of at least ``target`` without the bisection (for closed
+        loops of 40-80 states, where one interior-point margin SDP takes 2-70 s and the bisection ~20 of
+        them): first the Lyapunov matrix ``hint`` (original coordinates, e.g. the certificate of a nearby
+        closed loop), then the margin SDP at ``target`` in the balanced coordinates, by the solvers of
+        :data:`RATE_SCS_STATES` / :data:`RATE_CLARABEL_STATES` in turn (a margin clearly below zero,
+        :data:`RATE_SCS_NO_MARGIN`, ends the attempt); each matrix is polished (its own largest rate) and
+        verified in float64 (:func:`check_certificate`) at the backed-off rate, which must reach ``target``.
+        The bracket is not resolved: its upper end is the frozen-rate bound (or the search cap).  None when
+        nothing certifies.  ``time_limit()``: seconds left for the solves (None: no limit), called before each
+        (it may raise).  ``quick`` (from :data:`RATE_SCS_STATES` states): the first SCS solve only, for a
+        search that has seen it certify on a nearby closed loop (a margin SCS cannot resolve then counts as
+        not certified)."""
+        t0 = time.perf_counter()
+        A = np.asarray(A, dtype=float)
+        n = A.shape[0]
+        # necessary: A and both frozen matrices A +/- target S_T Hurwitz (else no P exists; eigenvalues only)
+        if any(np.max(np.linalg.eigvals(M).real) >= 0 for M in (A, A + target * S_T, A - target * S_T)):
+            return None
+        scale_A = max(float(np.max(np.abs(np.linalg.eigvals(A)))), 1e-12)
+        cap = 1e8 * scale_A
+        steps: list[RmaxStep] = []
+        found, scaling = None, np.ones(n)
+        if hint is not None and hint.shape == (n, n) and np.all(np.isfinite(hint)):
+            step = RmaxStep(r=target, attempts=[{"solver": "hint", "interface": "polish", "status": "given"}],
+                            certified=False)
+            steps.append(step)
+            cand = self._certify(A, S_T, np.ones(n), 0.5 * (hint + hint.T), polished_rate(A, S_T, hint), cap)
+            if cand is not None and cand[1] >= target:
+                found, solver = cand, "hint"
+                step.certified = True
+                step.end(BracketEnd.CERTIFIED)
+        if found is None:
+            d = commuting_balance(A, S_T) if self.scale else np.ones(n)
+            As = similarity(A, d)
+            prob = CvxpyMarginProblem(As, S_T)
+            plan = ([("CLARABEL", None), ("SCS", RATE_SCS_FINE)] if n < RATE_SCS_STATES
+                    else [("SCS", RATE_SCS), ("CLARABEL", None), ("SCS", RATE_SCS_FINE)] if n < RATE_CLARABEL_STATES
+                    else [("SCS", RATE_SCS), ("SCS", RATE_SCS_FINE)])
+            if quick and n >= RATE_SCS_STATES:
+                plan = plan[:1]
+            step = RmaxStep(r=target, attempts=[], certified=False)
+            steps.append(step)
+            out = marg = None
+            for name, opts in plan:
+                left = None if time_limit is None else time_limit()
+                out, Ps, marg = prob.solve(target, name, options=opts, time_limit=left)
+                step.attempts.append({"solver": name, "interface": "cvxpy", "status": out.status, "margin": marg,
+                                      "scaling": 0, **({"eps": opts["eps_abs"]} if opts else {})})
+                if Ps is not None and marg is not None and marg > 0:
+                    cand = self._certify(A, S_T, d, Ps, polished_rate(As, S_T, Ps), cap)
+                    if cand is not None and cand[1] >= target:
+                        found, solver, scaling = cand, name, d
+                        step.certified = True
+                        step.end(BracketEnd.CERTIFIED)
+                        break
+                if name == "CLARABEL" and out.solved and marg is not None and marg <= 0:
+                    break          # an accurate solver found no margin: SCS would not either
+                if name == "SCS" and opts is RATE_SCS and marg is not None and marg < -RATE_SCS_NO_MARGIN:
+                    break          # clearly no margin (beyond SCS's tolerance): the other solves would not find one
+            if found is None:
+                step.end(BracketEnd.NOT_CERTIFIABLE if out.solved and marg is not None and marg <= 0
+                         else BracketEnd.NUMERICAL)
+                return None
+        P, rc = found
+        hard_hi = frozen_rate_bound(A, S_T, rc, cap)
+        hi, end = (hard_hi, BracketEnd.FROZEN_RATE_BOUND) if np.isfinite(hard_hi) else (cap, BracketEnd.SEARCH_CAP)
+        return RmaxResult(
+            rmax_rad_s=rc, upper_rad_s=max(hi, rc), upper_reason=end.describe(), upper_end=end,
+            frozen_bound_rad_s=hard_hi, rtol=self.rtol, P=P, check=check_certificate(A, S_T, P, rc),
+            scaling=scaling, solver=solver,
+            solver_version=solver_version(solver) if solver != "hint" else "scipy " + _scipy_version(),
+            steps=steps, elapsed_s=time.perf_counter() - t0)
 
     @staticmethod
     def _certify(A: np.ndarray, S_T: np.ndarray, d: np.ndarray, Ps: np.ndarray, rp: float,

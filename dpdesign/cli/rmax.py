@@ -23,13 +23,16 @@ def rmax_check(
                                           "(default: the vessel's physical limit stored in each file)."),
     json_: bool = typer.Option(False, "--json", help="Print one JSON object per file (a list)."),
     rtol: Optional[float] = typer.Option(None, "--rtol", metavar="RTOL", help="Relative bracket width (default: the file's)."),
+    bisect: bool = typer.Option(False, "--bisect", help="Always resolve the bracket by bisection (from 40 states "
+                                "the check first tries one margin SDP at the limit, which proves r_max >= limit "
+                                "without resolving it; the bisection there takes ~20 SDPs of 1-70 s each)."),
 ):
     """Recompute and certify r_max of each gain file (controller: Corollary 5.1; observer:
     Theorem 4.2) and compare it with the limit.
 
     Exit 0 when every r_max >= limit, 1 when not, 2 for bad input.
     """
-    from dpdesign.certify.rmax import RmaxSolver
+    from dpdesign.certify.rmax import RATE_ONLY_STATES, RmaxSolver
     from dpdesign.control.backstepping import RMAX_SCOPE
     from dpdesign.core.errors import InfeasibleError, InputError
     from dpdesign.control.robust import robust_rmax_of
@@ -69,7 +72,15 @@ def rmax_check(
     for path, name, A, S, mirror, lim_file, rt, stored in jobs:
         lim = limit if limit is not None else lim_file
         try:
-            r = RmaxSolver(rtol=rtol or rt).solve(A, S, mirror)
+            solver = RmaxSolver(rtol=rtol or rt)
+            r = (solver.certify_rate(A, S, math.radians(lim))
+                 if not bisect and A.shape[0] >= RATE_ONLY_STATES else None)
+            at_limit = r is not None
+            if r is None:
+                r = solver.solve(A, S, mirror)
+            elif not json_:
+                progress(f"{name}: r_max >= {lim:g} deg/s proved by one margin SDP at the limit (bracket not "
+                         "resolved; --bisect resolves it)")
             rec = {"file": str(path), "name": name, "rmax_rad_s": r.rmax_rad_s,
                    "rmax_deg_s": r.rmax_deg_s, "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
                    "limit_deg_s": lim, "ok": bool(r.rmax_deg_s >= lim), "certificate": r.check.as_dict(),
@@ -77,7 +88,9 @@ def rmax_check(
                    "elapsed_s": r.elapsed_s}
             if stored is not None:
                 rec["stored_rmax_deg_s"] = stored
-            if not r.converged:
+            if at_limit:
+                rec["proved_at_limit"] = True
+            elif not r.converged:
                 progress(f"warning: {name}: the bracket was closed by numerical trouble "
                          f"({r.upper_reason}); the certified value is still a valid lower bound")
         except InfeasibleError as exc:

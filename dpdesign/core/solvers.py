@@ -148,12 +148,14 @@ def failure_text(exc: BaseException, solver: str) -> str:
 TIME_LIMIT_OPTION = {"CLARABEL": "time_limit", "SCS": "time_limit_secs"}
 
 
-def solve(problem, solver: str = "CLARABEL", time_limit: float | None = None) -> SolveOutcome:
+def solve(problem, solver: str = "CLARABEL", time_limit: float | None = None,
+          options: dict | None = None) -> SolveOutcome:
     """Solve the cvxpy ``problem`` with one solver, capturing solver errors as outcomes;
-    ``time_limit`` (seconds): the solver's own time limit (:data:`TIME_LIMIT_OPTION`)."""
+    ``time_limit`` (seconds): the solver's own time limit (:data:`TIME_LIMIT_OPTION`); ``options``: settings
+    that replace the house defaults of that solver."""
     import cvxpy as cp
 
-    opts = dict(_SOLVER_OPTIONS.get(solver, {}))
+    opts = {**_SOLVER_OPTIONS.get(solver, {}), **(options or {})}
     if time_limit is not None and solver in TIME_LIMIT_OPTION:
         opts[TIME_LIMIT_OPTION[solver]] = float(time_limit)
     try:

@@ -16,15 +16,21 @@ at 40 states, minutes at 80).  The central family costs one Riccati equation per
 whole search at 40-80 states) and, once K is fixed, each promise is certified with its own Lyapunov
 matrix (:meth:`~dpdesign.control.lmi.synthesis.LmiSynthesizer.certify_closed_loop_gain`): per region
 piece the solution of a Lyapunov equation, for H-inf the closed loop's bounded-real Riccati solution
-just above its achieved norm, all re-checked in float64.  On random_plant(40) / (80) with a
-half-plane 0.05 and a disk 5 it certifies 2.1625819 / 1.5849219 (achieved 2.1624716 / 1.5848410)
-where the common-X LMIs certify 2.1641202 (Clarabel) / 1.5899375 (SCS at eps 5e-6);
-benchmarks/bench_lmi.py --scale measures both.
+just above its achieved norm, re-checked in float64 (formed in double-double where float64 cannot tell,
+:mod:`dpdesign.certify.brl`).  On random_plant(40) / (80) with a half-plane 0.05 and a disk 5 it
+certifies 2.1624781 / 1.5848458 (achieved 2.1624716 / 1.5848410) where the common-X LMIs certify
+2.1641202 (Clarabel) / 1.5899375 (SCS at eps 5e-6); benchmarks/bench_lmi.py --scale measures both.
+
+With a prescribed r_max (5.41) (from :data:`CENTRAL_STATES` states): the lowest member in the region is
+found first; if its closed loop has an r_max certificate (Corollary 5.1) at the prescribed rate (its own
+Lyapunov matrix P: one margin SDP, :meth:`dpdesign.certify.rmax.RmaxSolver.certify_rate`) it is the design;
+else the search goes on above it, a member being accepted only with such a certificate (the previous
+member's P polished, else a margin SDP), to :data:`RMAX_EXCESS_RTOL`.
 
 It is not an optimum: the family is one curve in the gain space.  The synthesis uses it where the LMIs
 are expensive (:data:`CENTRAL_STATES` states and more) and falls back to them when no member is
-certified; it does not apply to sectors or strips (no closed-form Lyapunov certificate per piece), a
-prescribed r_max (5.41) or an H2 goal.
+certified; it does not apply to sectors or strips (no closed-form Lyapunov certificate per piece) or an
+H2 goal.
 """
 
 from __future__ import annotations
@@ -55,6 +61,11 @@ MAX_EXCESS = 1e3
 SETTLED_RTOL = 1e-2
 #: bisection to this ratio of the excess bracket (about 1e-3 relative in g - g*, 1e-5 relative in g)
 EXCESS_RTOL = 1e-3
+#: the first step of a scan that starts above a known excess (``after`` of :func:`search`)
+AFTER_FIRST_GROWTH = 1.25
+#: the same with a prescribed r_max, where each member in the region costs a margin SDP (~1 s at 40 states,
+#: ~5 s at 80): 1e-2 of the excess (random_plant(40), excess 0.036: 3.6e-4 relative in g), 6 steps instead of 10
+RMAX_EXCESS_RTOL = 1e-2
 #: the eigenvalue screen before a member's float64 region certificate: every eigenvalue this far
 #: inside every piece (relative to the piece's scale)
 REGION_MARGIN = 1e-6
@@ -86,9 +97,12 @@ class CentralDesign:
 
 def applies(p: LtiPlant, goals: DesignGoals) -> bool:
     """Whether the central family is a candidate: an H-inf objective with a pole region of half-planes
-    and disks only, D_zw = 0, no H2 goal, no H-inf bound and no prescribed r_max."""
+    and disks only, D_zw = 0, no H2 goal, no H-inf bound; a prescribed r_max (5.41) only from
+    :data:`CENTRAL_STATES` states (each member then needs its own r_max certificate, a margin SDP; below,
+    the multiobjective LMIs are fast and handle it as they always did)."""
     return (goals.objective == "hinf" and bool(goals.region) and all(pc.kind in KINDS for pc in goals.region)
-            and not goals.uses_h2 and goals.hinf_bound is None and goals.rmax_rad_s is None
+            and not goals.uses_h2 and goals.hinf_bound is None
+            and (goals.rmax_rad_s is None or (p.S_T is not None and p.n >= CENTRAL_STATES))
             and not np.any(p.D_zw != 0))
 
 
@@ -141,11 +155,13 @@ def certified_in_region(Acl: np.ndarray, region: tuple[RegionPiece, ...]) -> boo
 
 
 def search(p: LtiPlant, region: tuple[RegionPiece, ...], bracket: tuple[float, float],
-           accept=None, deadline=None) -> CentralDesign | None:
+           accept=None, deadline=None, rtol: float = EXCESS_RTOL, after: float | None = None) -> CentralDesign | None:
     """The central member at the lowest level (to :data:`EXCESS_RTOL`) with its poles in ``region``
     (:func:`certified_in_region`: the float64 certificate of every piece passes) and ``accept(K)`` true
-    (e.g. a gain bound), or None when no level up to g* (1 + MAX_EXCESS) gives one.  ``bracket``: :func:`.riccati.gamma_bracket` of ``p``; ``deadline()``: called before each
-    Riccati solve (it may raise to end the search)."""
+    (e.g. a gain bound, an r_max certificate), or None when no level up to g* (1 + MAX_EXCESS) gives one.
+    ``bracket``: :func:`.riccati.gamma_bracket` of ``p``; ``deadline()``: called before each Riccati solve (it
+    may raise to end the search); ``rtol``: the final ratio of the excess bracket; ``after``: an excess known
+    not to be accepted (the scan starts above it, e.g. the region-only member when r_max is added)."""
     game = riccati.GameSolver(p)
     if not game.ok:
         return None
@@ -165,12 +181,14 @@ def search(p: LtiPlant, region: tuple[RegionPiece, ...], bracket: tuple[float, f
         ok = certified_in_region(p.A - p.B_u @ K, region) and (accept is None or accept(K))
         return K, ok
 
-    lo, s = 0.0, FIRST_EXCESS
+    lo, s = (0.0, FIRST_EXCESS) if after is None else (after, after * AFTER_FIRST_GROWTH)
     K, ok = member(s)
     first = ok
     while not ok:
         K_prev = K
-        lo, s = s, s * GROWTH
+        # from ``after``: 1.25, then 2, 4, ... times it (a first bracket of 1.25 saves two bisection steps
+        # when the condition is met just above ``after``, and costs nothing otherwise)
+        lo, s = s, (after * GROWTH if after is not None and s < after * GROWTH else s * GROWTH)
         if s > MAX_EXCESS:
             return None
         K, ok = member(s)
@@ -179,11 +197,12 @@ def search(p: LtiPlant, region: tuple[RegionPiece, ...], bracket: tuple[float, f
             return None   # the members have settled on their large-level limit, which is not in the region
     hi, K_hi = s, K
     if lo > 0.0:
-        while hi / lo - 1.0 > EXCESS_RTOL:
+        while hi / lo - 1.0 > rtol:
             mid = float(np.sqrt(lo * hi))
             Km, okm = member(mid)
             if okm:
                 hi, K_hi = mid, Km
             else:
                 lo = mid
-    return CentralDesign(K_hi, g_opt * (1.0 + hi), g_opt, steps, not first)
+    return CentralDesign(K_hi, g_opt * (1.0 + hi), g_opt, steps, not first or after is not None)
+

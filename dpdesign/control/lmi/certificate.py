@@ -6,7 +6,11 @@ loop A_cl = A - B_u K alone, in the original coordinates:
   App. A) and the H2 norm from the controllability Gramian (:func:`dpdesign.certify.norms.h2`) are at
   most the bounds the synthesis reports;
 * the certified r_max of Corollary 5.1 (:class:`dpdesign.certify.rmax.RmaxSolver`, its own
-  bisection, scaling and float64 re-check) is at least the prescribed value.
+  bisection, scaling and float64 re-check) is at least the prescribed value.  From
+  :data:`dpdesign.certify.rmax.RATE_ONLY_STATES` states the bisection (about 20 margin SDPs: 27 s at
+  40 states, far more at 80) is replaced by one SCS margin SDP at the prescribed rate, polished and re-checked in float64
+  (:meth:`~dpdesign.certify.rmax.RmaxSolver.certify_rate`): the certified value is then a lower bound of
+  at least the prescribed rate, not the resolved bracket (the full bisection runs only if it fails).
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dpdesign.certify.norms import h2, hinf_hamiltonian
-from dpdesign.certify.rmax import RmaxResult, RmaxSolver
+from dpdesign.certify.rmax import RATE_ONLY_STATES, RmaxResult, RmaxSolver
 from dpdesign.control.closedloop import sorted_poles
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
@@ -81,7 +85,10 @@ def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bou
             failures.append(f"H2 norm of the closed loop {nu_ach:.8g} exceeds the reported bound {h2_bound:.8g}")
     rm = None
     if goals.rmax_rad_s is not None:
-        rm = RmaxSolver(rtol=rmax_rtol).solve(A, p.S_T, mirror=mirror)
+        solver = RmaxSolver(rtol=rmax_rtol)
+        rm = solver.certify_rate(A, p.S_T, goals.rmax_rad_s) if p.n >= RATE_ONLY_STATES else None
+        if rm is None:
+            rm = solver.solve(A, p.S_T, mirror=mirror)
         if not rm.rmax_rad_s >= goals.rmax_rad_s:
             failures.append(f"certified r_max of the closed loop {rm.rmax_rad_s:.6g} rad/s is below the "
                             f"prescribed {goals.rmax_rad_s:.6g} rad/s")

@@ -289,6 +289,9 @@ class LmiSynthesizer:
         self.setup_s = time.perf_counter() - t_setup
         self._setup_counted = False
         self.attempts: list[Attempt] = []
+        #: the last r_max certificate P of a central member (:meth:`_rate_certificate`), polished for the next one
+        self._rmax_hint: np.ndarray | None = None
+        self._rmax_quick = False
 
     # -- problem cache ---------------------------------------------------------------
     def problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy",
@@ -483,8 +486,26 @@ class LmiSynthesizer:
         if bracket is None:
             return None
         kmax = self.goals.max_gain
-        accept = None if kmax is None else (lambda Ks: float(np.linalg.norm(sc.unscale_gain(Ks), 2)) <= kmax)
-        d = central.search(ps, self.goals.region, bracket, accept, self.time_left)
+        rmax_checks = [0]
+
+        def gain_ok(Ks: np.ndarray) -> bool:
+            return kmax is None or float(np.linalg.norm(sc.unscale_gain(Ks), 2)) <= kmax
+
+        def rate_ok(Ks: np.ndarray) -> bool:
+            rmax_checks[0] += 1
+            t1 = time.perf_counter()
+            rm = self._rate_certificate(sc.unscale_gain(Ks))
+            progress.report(f"lmi: central H-inf family: member {rmax_checks[0]} in the region, r_max "
+                            f"{self.goals.rmax_rad_s:.6g} rad/s {'certified by ' + rm.solver if rm else 'not certified'} "
+                            f"({time.perf_counter() - t1:.2f} s, {time.perf_counter() - t0:.1f} s so far)")
+            return rm is not None
+
+        # the lowest member in the region (and under the gain bound); with r_max, it stands if its closed loop
+        # meets r_max, else the members above it are searched with r_max as a further condition
+        d = central.search(ps, self.goals.region, bracket, None if kmax is None else gain_ok, self.time_left)
+        if d is not None and self.goals.rmax_rad_s is not None and not rate_ok(d.K):
+            d = central.search(ps, self.goals.region, bracket, lambda Ks: gain_ok(Ks) and rate_ok(Ks),
+                               self.time_left, central.RMAX_EXCESS_RTOL, after=d.excess)
         elapsed = time.perf_counter() - t0
         where = f"central H-inf family ({sc.method})"
         if d is None:
@@ -499,6 +520,8 @@ class LmiSynthesizer:
         res = self.certify_closed_loop_gain(Ks, 0, "riccati-central", SolverStatus.OPTIMAL)
         note = (f"{where}: level g* (1 + {d.excess:.3g}) with g* = {d.optimum * sc.g_inf:.8g}, {d.steps} Riccati "
                 f"equations, region {'active' if d.region_active else 'inactive'}")
+        if self.goals.rmax_rad_s is not None:
+            note += f", r_max certified on {rmax_checks[0]} member(s) in the region"
         if res is not None and self.independent:
             t1 = time.perf_counter()
             res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound, None, self.rmax_rtol,
@@ -660,7 +683,8 @@ class LmiSynthesizer:
         from dpdesign.certify.norms import hinf_hamiltonian
 
         g = self.goals
-        if (g.objective != "hinf" or g.uses_h2 or g.rmax_rad_s is not None or np.any(self.plant.D_zw != 0)
+        if (g.objective != "hinf" or g.uses_h2 or np.any(self.plant.D_zw != 0)
+                or (g.rmax_rad_s is not None and self.plant.S_T is None)
                 or any(pc.kind not in central.KINDS for pc in g.region)):
             return None
         ps, sc = self.scaled[k], self.scalings[k]
@@ -688,12 +712,39 @@ class LmiSynthesizer:
             return None
         checks["hinf_closed_loop_P_positive"] = hchk["P_positive"]
         checks["hinf_closed_loop_brl"] = hchk["hinf_brl_riccati"]
+        if g.rmax_rad_s is not None:
+            rm = self._rate_certificate(K)
+            if rm is None:
+                return None
+            c = rm.check
+            checks["rmax (own P) P_positive"] = LmiCheck("rmax P positive", -c.lambda_min_P, c.tol_P)
+            checks["rmax (own P) +r"] = LmiCheck("rmax (5.28) +r", c.lambda_max_plus, c.tol_L)
+            checks["rmax (own P) -r"] = LmiCheck("rmax (5.28) -r", c.lambda_max_minus, c.tol_L)
         if Xs is None or Ys is None:
             Xs = level * np.linalg.inv(P)
             Xs = 0.5 * (Xs + Xs.T)
             Ys = -Ks @ Xs
         return LmiResult(self.plant, g, K, sc.unscale_X(Xs), (sc.S_u[:, None] * np.asarray(Ys)) / sc.T[None, :],
-                         hinf_b, None, None, checks, None, solver, status, solver_version(solver), sc)
+                         hinf_b, None, g.rmax_rad_s, checks, None, solver, status, solver_version(solver), sc)
+
+    def _rate_certificate(self, K: np.ndarray):
+        """The r_max certificate (Corollary 5.1) of the closed loop of ``K`` (original units) at a rate of at
+        least the prescribed one, its own P (:meth:`dpdesign.certify.rmax.RmaxSolver.certify_rate`: the last
+        certificate found polished, else one SCS margin SDP), or None; the P found is kept for the next call."""
+        from dpdesign.certify.rmax import RmaxSolver
+
+        A = self.plant.closed_loop(K)["A"]
+        if np.max(np.linalg.eigvals(A).real) >= 0:
+            return None
+        rm = RmaxSolver(rtol=self.rmax_rtol).certify_rate(A, self.plant.S_T, float(self.goals.rmax_rad_s),
+                                                           self._rmax_hint, self.time_left, quick=self._rmax_quick)
+        if rm is not None and rm.check.ok:
+            self._rmax_hint = rm.P
+            # SCS's first solve certified here: the margin SDP is well scaled for this plant, so the next members
+            # need no interior-point or finer solve (a margin it cannot resolve then counts as not certified)
+            self._rmax_quick = self._rmax_quick or (rm.solver == "SCS" and len(rm.steps[-1].attempts) == 1)
+            return rm
+        return None
 
     def tighten_hinf(self, res: LmiResult) -> None:
         """The closed loop's own H-inf certificate (an H-inf objective, D_zw = 0): the common Lyapunov
