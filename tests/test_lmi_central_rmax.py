@@ -92,3 +92,5 @@ def test_cli_synth_and_rmax_check_at_forty_states(tmp_path):
     assert ok.exit_code == 0, ok.output
     rec = json.loads(ok.output[ok.output.index("["):])[0]
     assert rec["proved_at_limit"] and rec["rmax_rad_s"] >= 4.0 and rec["certificate"]["ok"]
+    text = CliRunner().invoke(app, ["rmax", "check", str(gains), "--limit", f"{np.rad2deg(4.0):.6f}"])
+    assert text.exit_code == 0 and "certified at the limit, bracket not resolved" in text.output

@@ -116,7 +116,9 @@ def rmax_check(
     else:
         for rec in out:
             verdict = "OK  " if rec["ok"] else "FAIL"
-            extra = (f"(certified; first value not certified {rec['bracket_deg_s'][1]:.1f})"
+            extra = (f"(certified at the limit, bracket not resolved; upper bound {rec['bracket_deg_s'][1]:.1f})"
+                     if rec.get("proved_at_limit") else
+                     f"(certified; first value not certified {rec['bracket_deg_s'][1]:.1f})"
                      if "bracket_deg_s" in rec else f"({rec.get('reason', '')})")
             typer.echo(f"{verdict} {rec['name']}: r_max = {rec['rmax_deg_s']:.1f} deg/s "
                        f"{'>=' if rec['ok'] else '<'} limit {rec['limit_deg_s']:g} deg/s {extra}")
