@@ -62,3 +62,24 @@ def test_scale_and_transpose():
     ex = [[x * Fraction(c) for x in row] for row in _exact_matmul(A, A.T)]
     assert np.all(_distance(ex, S) <= S.err)
     assert np.array_equal(S.T.hi, S.hi.T)
+
+
+def test_chained_products_with_operand_errors_stay_within_their_bound():
+    """The bound carries the operands' own errors: (A B) C and c (W W^T) - the shapes of the bounded-real
+    residual of dpdesign/certify/brl.py - against exact rational values."""
+    rng = np.random.default_rng(11)
+    A = rng.standard_normal((5, 6)) * 1e3
+    B = rng.standard_normal((6, 4))
+    C = rng.standard_normal((4, 5)) * 1e-2
+    AB = DD.of(A) @ DD.of(B)
+    ABC = AB @ DD.of(C)
+    assert np.all(AB.err > 0)                      # the inner product's error enters the outer one
+    ex = _exact_matmul(A, B)
+    exABC = [[sum(ex[i][k] * Fraction(C[k, j]) for k in range(4)) for j in range(5)] for i in range(5)]
+    assert np.all(_distance(exABC, ABC) <= ABC.err)
+    W = AB
+    c = 1.0 / 7.0
+    R = W.scale(c) @ W.T
+    exR = [[sum(ex[i][k] * Fraction(c) * ex[j][k] for k in range(4)) for j in range(5)] for i in range(5)]
+    # two chained products: the bound is still ~1e-27 relative (float64 would give ~1e-16)
+    assert np.all(_distance(exR, R) <= R.err) and np.max(R.err / np.abs(R.hi)) < 1e-26

@@ -94,3 +94,17 @@ def test_cli_synth_and_rmax_check_at_forty_states(tmp_path):
     assert rec["proved_at_limit"] and rec["rmax_rad_s"] >= 4.0 and rec["certificate"]["ok"]
     text = CliRunner().invoke(app, ["rmax", "check", str(gains), "--limit", f"{np.rad2deg(4.0):.6f}"])
     assert text.exit_code == 0 and "certified at the limit, bracket not resolved" in text.output
+
+
+def test_independent_check_under_a_budget_does_not_start_the_bisection(designs):
+    """From 40 states the independent r_max check is one margin SDP at the prescribed rate; under a time
+    budget, when that does not certify (here: the region-only design, whose frozen matrices at RMAX are not
+    Hurwitz), the promise fails at once instead of starting the ~20-SDP bisection."""
+    from dpdesign.control.lmi.certificate import certify_closed_loop
+
+    p, free, _ = designs
+    goals = DesignGoals("hinf", region=REGION, rmax_rad_s=RMAX)
+    cert = certify_closed_loop(p, goals, free.K, free.hinf_bound, None, time_left=lambda: 60.0)
+    # no r_max result at all: the bisection (which would return one, certified below RMAX) did not run
+    assert not cert.ok and cert.rmax is None
+    assert any("bisection is not started under a time budget" in f for f in cert.failures)

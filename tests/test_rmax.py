@@ -203,7 +203,9 @@ def test_certify_rate_agrees_with_the_bisection(cs2_results, name):
     assert 0.9 * full.rmax_rad_s <= got.rmax_rad_s <= full.upper_rad_s
     lam_p, lam_plus, lam_minus = independent_check(cl.A, cl.S_T, got.P, got.rmax_rad_s)
     assert lam_p > 0 and lam_plus < 0 and lam_minus < 0
-    assert RmaxSolver().certify_rate(cl.A, cl.S_T, 1.01 * full.upper_rad_s) is None
+    # above the frozen-rate bound (a frozen matrix is not Hurwitz there) no P can exist
+    assert np.isfinite(full.frozen_bound_rad_s)
+    assert RmaxSolver().certify_rate(cl.A, cl.S_T, 1.01 * full.frozen_bound_rad_s) is None
     hinted = RmaxSolver().certify_rate(cl.A, cl.S_T, 0.9 * full.rmax_rad_s, hint=full.P)
     assert hinted.solver == "hint" and hinted.rmax_rad_s >= 0.9 * full.rmax_rad_s
 

@@ -8,8 +8,8 @@ For the closed loop A_cl = A - B_u K, C_cl = C_z - D_zu K (D_zw = 0) the strict 
 then A_cl is Hurwitz and ||T_zw||_inf < g.  (R < 0 is the Schur complement of
 [[A_cl^T P + P A_cl + C_cl^T C_cl, P B_w], [B_w^T P, -g^2 I]] < 0.)
 
-Why double-double: near the H-inf optimum the gain grows (||K|| ~ 3e4 at 80 states 1e-5 above the
-optimum) and R(P) is a difference of terms ~1e7 times larger than its margin.  Formed in float64 the
+Why double-double: near the H-inf optimum the gain grows (||K|| ~ 3e4-6e4 at 40-80 states 1e-5 above
+the optimum) and R(P) is a difference of terms ~1e7 times larger than its margin.  Formed in float64 the
 rounding of A_cl^T P alone exceeds the margin, so no float64 check can tell; the Riccati solution of a
 float64 solver is, moreover, only accurate to ~1e-9 of those terms.  Here
 
@@ -20,15 +20,18 @@ float64 solver is, moreover, only accurate to ~1e-9 of those terms.  Here
 2. R(P) is formed in double-double (:mod:`dpdesign.core.doubledouble`) with a rigorous entrywise
    bound E of its distance to the exact R(P) of those P, A, B, C, D and K;
 3. after the exact congruence by T = diag(2^k) that gives P a unit diagonal, the check is
-   lambda_max(T R T) < -(||T E T||_F + 100 n u ||T R T||_2) (the second term: the float64
-   eigenvalue solver's error, as in every float64 re-check here), and T P T > 0 by a Cholesky
-   factorisation of T P_hi T - s I in float64 with s = ||T P_lo T||_F + 2 gamma_{n+1} / (1 -
-   gamma_{n+1}) trace(T P_hi T) (Demmel's backward error of Cholesky, Higham Thm 10.5: a
-   factorisation that completes proves lambda_min > s minus that error; P near-singular in some
-   directions, lambda_min(T P T) ~ 6e-12 at 80 states, is beyond the eigenvalue tolerance).
+   lambda_max(T R T) < -(||T E' T||_F + 100 n eps ||T R T||_2), E' = E plus the rounding of R to
+   float64 and of its symmetric part (the second term: the float64 eigenvalue solver's error, the
+   tolerance of every float64 re-check here; ||T R T|| is the size of the residual, not of the
+   large terms), and T P T > 0 by a Cholesky factorisation of T P_hi T - s I in float64 with
+   s = 1.25 (||T P_lo T + rounding||_F + gamma_{n+1} / (1 - gamma_{n+1}) trace(T P_hi T))
+   (Demmel's backward error of Cholesky, Higham Thm 10.3: a factorisation that completes proves
+   lambda_min > s minus that error; P near-singular in some directions, lambda_min(T P T) ~ 6e-12
+   at 80 states, is beyond the eigenvalue tolerance).
 
-Both hold for the exact matrices, so the level is certified without trusting any solver.  The
-reported level is 1/sqrt(c) rounded up (c itself rounded down from 1/g^2).
+Both hold for the exact matrices of the closed loop (up to the eigensolver's tolerance), so the
+level does not rest on the Riccati solver's accuracy.  The reported level is 1/sqrt(c) rounded up
+(c itself rounded down from 1/g^2).
 """
 
 from __future__ import annotations
@@ -189,9 +192,12 @@ def certify_level(cl: ClosedLoop, g: float, norm: float) -> BrlCertificate:
         if np.any(d <= 0):
             continue
         t = 2.0 ** np.round(-0.5 * np.log2(d))
-        lam, tol = _negative_check(t[:, None] * R * t[None, :], t[:, None] * (E + U * np.abs(R)) * t[None, :])
-        Pt = t[:, None] * Pd.hi * t[None, :]
-        plam, ptol, pos = _positive_check(Pt, np.abs(t[:, None] * Pd.lo * t[None, :]))
+        try:
+            lam, tol = _negative_check(t[:, None] * R * t[None, :], t[:, None] * (E + U * np.abs(R)) * t[None, :])
+            Pt = t[:, None] * Pd.hi * t[None, :]
+            plam, ptol, pos = _positive_check(Pt, np.abs(t[:, None] * Pd.lo * t[None, :]))
+        except np.linalg.LinAlgError:       # an eigensolver that does not converge proves nothing
+            continue
         ok = lam < -tol and pos
         last = BrlCertificate(BrlOutcome.CERTIFIED if ok else BrlOutcome.NOT_STRICT, level, Pd.hi, Pd.lo, eps,
                               lam, tol, plam, ptol, res)

@@ -83,7 +83,8 @@ def rmax_check(
                          "resolved; --bisect resolves it)")
             rec = {"file": str(path), "name": name, "rmax_rad_s": r.rmax_rad_s,
                    "rmax_deg_s": r.rmax_deg_s, "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
-                   "limit_deg_s": lim, "ok": bool(r.rmax_deg_s >= lim), "certificate": r.check.as_dict(),
+                   "limit_deg_s": lim, "ok": bool(r.rmax_rad_s >= math.radians(lim) if at_limit else r.rmax_deg_s >= lim),
+                   "certificate": r.check.as_dict(),
                    "converged": r.converged, "solver": r.solver, "solves": r.solves,
                    "elapsed_s": r.elapsed_s}
             if stored is not None:

@@ -56,8 +56,12 @@ class IndependentCertificate:
 
 def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bound: float | None,
                         h2_bound: float | None, rmax_rtol: float = 1e-3,
-                        mirror: np.ndarray | None = None) -> IndependentCertificate:
+                        mirror: np.ndarray | None = None, time_left=None) -> IndependentCertificate:
     """Check every promise of ``goals`` (with the reported bounds) on the closed loop of ``K``.
+
+    ``time_left()`` (the synthesis' budget, None: none): the one-rate r_max solve of 40 states and more gets
+    the time left, and when it does not certify the bisection (minutes at 80 states) is not started: the
+    r_max promise then fails here instead.
 
     ``mirror``: a +/-1 state signature J (:func:`dpdesign.control.lmi.conic.mirror_signature`); the
     r_max bisection uses its symmetry reduction only if J A_cl J = A_cl and J S_T J = -S_T
@@ -86,7 +90,12 @@ def certify_closed_loop(p: LtiPlant, goals: DesignGoals, K: np.ndarray, hinf_bou
     rm = None
     if goals.rmax_rad_s is not None:
         solver = RmaxSolver(rtol=rmax_rtol)
-        rm = solver.certify_rate(A, p.S_T, goals.rmax_rad_s) if p.n >= RATE_ONLY_STATES else None
+        fast = p.n >= RATE_ONLY_STATES
+        rm = solver.certify_rate(A, p.S_T, goals.rmax_rad_s, time_limit=time_left) if fast else None
+        if rm is None and fast and time_left is not None:
+            failures.append(f"r_max not certified at the prescribed {goals.rmax_rad_s:.6g} rad/s by the independent "
+                            "margin SDP (the bisection is not started under a time budget)")
+            return IndependentCertificate(poles, pc, g_ach, nu_ach, None, failures)
         if rm is None:
             rm = solver.solve(A, p.S_T, mirror=mirror)
         if not rm.rmax_rad_s >= goals.rmax_rad_s:

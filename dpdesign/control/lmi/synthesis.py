@@ -487,6 +487,7 @@ class LmiSynthesizer:
             return None
         kmax = self.goals.max_gain
         rmax_checks = [0]
+        self._rmax_hint, self._rmax_quick = None, False     # this search's own history only
 
         def gain_ok(Ks: np.ndarray) -> bool:
             return kmax is None or float(np.linalg.norm(sc.unscale_gain(Ks), 2)) <= kmax
@@ -517,6 +518,7 @@ class LmiSynthesizer:
         # a mirror-symmetric plant's central gain is symmetric to round-off; the exact zeros keep the
         # closed loop's symmetry exact (what the r_max certificate's mirror reduction needs)
         Ks = d.K if self.signature is None else self.signature.symmetric_gain(d.K)
+        self._rmax_quick = False        # the design's own certificate: every solver if the hint does not do
         res = self.certify_closed_loop_gain(Ks, 0, "riccati-central", SolverStatus.OPTIMAL)
         note = (f"{where}: level g* (1 + {d.excess:.3g}) with g* = {d.optimum * sc.g_inf:.8g}, {d.steps} Riccati "
                 f"equations, region {'active' if d.region_active else 'inactive'}")
@@ -525,7 +527,8 @@ class LmiSynthesizer:
         if res is not None and self.independent:
             t1 = time.perf_counter()
             res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound, None, self.rmax_rtol,
-                                                  None if self.signature is None else self.signature.x)
+                                                  None if self.signature is None else self.signature.x,
+                                                  None if self._deadline is None else self.time_left)
             res.certificate_s = time.perf_counter() - t1
             if not res.certificate.ok:
                 note += "; independent closed-loop check failed: " + "; ".join(res.certificate.failures)
@@ -674,10 +677,11 @@ class LmiSynthesizer:
     def certify_closed_loop_gain(self, Ks: np.ndarray, k: int, solver: str, status: str,
                                  Xs: np.ndarray | None = None, Ys: np.ndarray | None = None) -> LmiResult | None:
         """The goals certified for the fixed gain ``Ks`` (scaled coordinates ``k``; H-inf objective, D_zw = 0,
-        no H2 or r_max goal, region pieces half-planes and disks), each promise with its own Lyapunov
-        matrix: per region piece (5.37) that of :func:`.central.region_certificate`, for H-inf the closed
-        loop's bounded-real certificate (:func:`.riccati.closed_loop_hinf_certificate`) just above its
-        achieved norm, each re-checked in float64.  ``Xs``, ``Ys``: the solver's variables kept in the result
+        no H2 goal, an r_max goal only with S_T, region pieces half-planes and disks), each promise with its own
+        Lyapunov matrix: per region piece (5.37) that of :func:`.central.region_certificate`, for H-inf the
+        closed loop's bounded-real certificate (:meth:`_closed_loop_certificate`) just above its achieved norm,
+        for r_max (Corollary 5.1) that of :meth:`_rate_certificate` at the prescribed rate, each re-checked in
+        float64 (the bounded-real one in double-double where float64 cannot tell).  ``Xs``, ``Ys``: the solver's variables kept in the result
         (else X = g P^-1 of the bounded-real P).  The caller's independent closed-loop certificate (poles,
         Hamiltonian norm) follows as for every result.  None when any of it does not apply or does not pass."""
         from dpdesign.certify.norms import hinf_hamiltonian
