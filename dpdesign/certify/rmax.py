@@ -480,9 +480,11 @@ class RmaxSolver:
         A = np.asarray(A, dtype=float)
         n = A.shape[0]
         # necessary: A and both frozen matrices A +/- target S_T Hurwitz (else no P exists; eigenvalues only)
-        if any(np.max(np.linalg.eigvals(M).real) >= 0 for M in (A, A + target * S_T, A - target * S_T)):
+        ev = np.linalg.eigvals(A)
+        if np.max(ev.real) >= 0 or any(np.max(np.linalg.eigvals(M).real) >= 0
+                                       for M in (A + target * S_T, A - target * S_T)):
             return None
-        scale_A = max(float(np.max(np.abs(np.linalg.eigvals(A)))), 1e-12)
+        scale_A = max(float(np.max(np.abs(ev))), 1e-12)
         cap = 1e8 * scale_A
         steps: list[RmaxStep] = []
         found, scaling = None, np.ones(n)

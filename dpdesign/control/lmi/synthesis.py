@@ -618,7 +618,8 @@ class LmiSynthesizer:
             if not passed and hinf:
                 # a near-optimal high-gain closed loop (40-80 states) whose float64 rounding exceeds its
                 # margin: its own bounded-real certificate with the terms formed in double-double
-                found = self._accurate_certificate(ps, d.K)
+                norm = self._closed_loop_norm(ps, d.K)
+                found = None if norm is None else riccati.accurate_hinf_certificate(ps, d.K, norm)
                 if found is not None:
                     passed = [{"checks": found[1], "hinf_level": found[0], "h2_level_sq": None}]
             if passed:   # the lowest certified level of this design
@@ -644,17 +645,15 @@ class LmiSynthesizer:
         return res
 
     @staticmethod
-    def _accurate_certificate(ps: LtiPlant, Ks: np.ndarray):
-        """:func:`.riccati.accurate_hinf_certificate` of the closed loop of ``Ks`` (scaled plant ``ps``) above its
-        Hamiltonian norm, or None."""
+    def _closed_loop_norm(ps: LtiPlant, Ks: np.ndarray) -> float | None:
+        """The H-inf norm of the closed loop of ``Ks`` (scaled plant ``ps``): the upper end of the Hamiltonian
+        level-set bracket, or None when it cannot be computed (not Hurwitz, numerical failure)."""
         from dpdesign.certify.norms import hinf_hamiltonian
 
-        Acl = ps.A - ps.B_u @ Ks
         try:
-            norm = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
+            return float(hinf_hamiltonian(ps.A - ps.B_u @ Ks, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
         except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
             return None
-        return riccati.accurate_hinf_certificate(ps, Ks, norm)
 
     def closed_loop_result(self, v, k: int, solver: str, status: str) -> LmiResult | None:
         """A first-order solution whose common X fails its float64 re-check, certified on its closed loop
@@ -681,11 +680,10 @@ class LmiSynthesizer:
         Lyapunov matrix: per region piece (5.37) that of :func:`.central.region_certificate`, for H-inf the
         closed loop's bounded-real certificate (:meth:`_closed_loop_certificate`) just above its achieved norm,
         for r_max (Corollary 5.1) that of :meth:`_rate_certificate` at the prescribed rate, each re-checked in
-        float64 (the bounded-real one in double-double where float64 cannot tell).  ``Xs``, ``Ys``: the solver's variables kept in the result
-        (else X = g P^-1 of the bounded-real P).  The caller's independent closed-loop certificate (poles,
-        Hamiltonian norm) follows as for every result.  None when any of it does not apply or does not pass."""
-        from dpdesign.certify.norms import hinf_hamiltonian
-
+        float64 (the bounded-real one in double-double where float64 cannot tell).  ``Xs``, ``Ys``: the solver's
+        variables kept in the result (else X = g P^-1 of the bounded-real P).  The caller's independent
+        closed-loop certificate (poles, Hamiltonian norm) follows as for every result.  None when any of it does
+        not apply or does not pass."""
         g = self.goals
         if (g.objective != "hinf" or g.uses_h2 or np.any(self.plant.D_zw != 0)
                 or (g.rmax_rad_s is not None and self.plant.S_T is None)
@@ -703,11 +701,8 @@ class LmiSynthesizer:
         checks = central.region_certificate(Acl, g.region)
         if checks is None or not all(c.ok for c in checks.values()):
             return None
-        try:
-            g_ach = float(hinf_hamiltonian(Acl, ps.B_w, ps.C_z - ps.D_zu @ Ks).upper)
-        except (np.linalg.LinAlgError, ValueError, NotCertifiedError):
-            return None
-        found = self._closed_loop_certificate(ps, Ks, g_ach)
+        g_ach = self._closed_loop_norm(ps, Ks)
+        found = None if g_ach is None else self._closed_loop_certificate(ps, Ks, g_ach)
         if found is None:
             return None
         level, hchk, P = found
@@ -737,9 +732,7 @@ class LmiSynthesizer:
         certificate found polished, else one SCS margin SDP), or None; the P found is kept for the next call."""
         from dpdesign.certify.rmax import RmaxSolver
 
-        A = self.plant.closed_loop(K)["A"]
-        if np.max(np.linalg.eigvals(A).real) >= 0:
-            return None
+        A = self.plant.closed_loop(K)["A"]      # not Hurwitz: certify_rate returns None
         rm = RmaxSolver(rtol=self.rmax_rtol).certify_rate(A, self.plant.S_T, float(self.goals.rmax_rad_s),
                                                            self._rmax_hint, self.time_left, quick=self._rmax_quick)
         if rm is not None and rm.check.ok:
