@@ -12,6 +12,7 @@ allocation (7.7) over the polygonal domains of :mod:`dpdesign.allocation.domains
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -141,21 +142,24 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
     """Solve the QP with DAQP (dual active-set, C), warm-started from ``guess`` (rows marked
     active), and verify its answer here (:func:`kkt_verified`: primal feasibility, complementarity,
     non-negative multipliers and stationarity ``H x + g + G' lam = 0``); an answer that fails is
-    re-solved on DAQP's active set with one refinement step and tested again."""
+    re-solved on DAQP's active set with one refinement step and tested again.  The guess and the
+    active set are handled as Python lists (the arrays are small: numpy calls cost more here)."""
     import daqp
 
     m = G.shape[0]
     sense = np.zeros(m, dtype=np.intc)
     if guess is not None:
-        gs = guess[(guess >= 0) & (guess < m)]
-        sense[gs] = 1
+        for j in guess.tolist():
+            if 0 <= j < m:
+                sense[j] = 1
     lower = _LOWER.get(m)
     if lower is None:
         lower = _LOWER[m] = np.full(m, -1e30)
     x, _, flag, info = daqp.solve(H, g, G, h, lower, sense)
     lam = info["lam"]
     ok = flag == 1 and kkt_verified(H, g, G, h, x, lam, tol)
-    act = np.flatnonzero(lam > 0.0)
+    act_l = [j for j, v in enumerate(lam.tolist()) if v > 0.0]
+    act = np.array(act_l, dtype=np.intp)
     if not ok and flag == 1:
         # DAQP's answer is at the rounding floor of its own factorisation: re-solve the KKT system on
         # its active set here (with one refinement step) and test again
@@ -178,22 +182,32 @@ def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: 
     """Whether (x, lam) (lam: one multiplier per row of G) satisfies the KKT conditions of the QP to
     the tolerances of :func:`tolerances` and :func:`stationarity_tolerance`: ``G x <= h``,
     ``G_i x = h_i`` where ``lam_i > 0``, ``lam >= 0``, ``H x + g + G' lam = 0`` (then x is the unique
-    optimum, H > 0).  A few numpy operations on the small dense arrays."""
+    optimum, H > 0), all in float64.  Three matrix-vector products (``ndarray.dot``: the same BLAS
+    call as ``@`` without its dispatch cost); the tests on the residuals run over Python floats
+    (cheaper than numpy reductions on arrays of 10-30 entries); a non-finite x or lam fails (the
+    stationarity residual is then not finite)."""
     if G.shape[0] == 0 or g.size == 0:
         return bool(np.abs(H @ x + g).max(initial=0.0) <= tol + STATIONARITY_REL * np.abs(g).max(initial=0.0))
-    # ufunc reductions directly (the ndarray methods add a Python layer: several us per call here)
-    ag = max(_MAX(g), -_MIN(g))
-    r = G @ x
+    gl = g.tolist()
+    hl = h.tolist()
+    ag = max(max(gl), -min(gl))
+    tol_p = tol * (1.0 + max(max(hl), -min(hl)))
+    r = G.dot(x)
     r -= h
-    tol_p = tol * (1.0 + max(_MAX(h), -_MIN(h)))
-    if _MAX(r) > tol_p or _MIN(lam) < -tol * (1.0 + DUAL_GROWTH * ag):
+    rl = r.tolist()
+    ll = lam.tolist()
+    if max(rl) > tol_p or min(ll) < -tol * (1.0 + DUAL_GROWTH * ag):
         return False
-    if _MIN(np.where(lam > 0.0, r, 0.0)) < -tol_p:      # complementarity on the rows with lam > 0
-        return False
-    st = H @ x
+    for ri, li in zip(rl, ll):          # complementarity on the rows with lam > 0
+        if li > 0.0 and ri < -tol_p:
+            return False
+    st = H.dot(x)
     st += g
-    st += lam @ G
-    return bool(max(_MAX(st), -_MIN(st)) <= tol + STATIONARITY_REL * ag)
+    st += G.T.dot(lam)
+    sl = st.tolist()
+    if not math.isfinite(sum(sl) + sum(rl) + sum(ll)):     # NaN / inf (Python's max skips a NaN)
+        return False
+    return max(max(sl), -min(sl)) <= tol + STATIONARITY_REL * ag
 
 
 def daqp_raw_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray):
