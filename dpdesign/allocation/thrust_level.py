@@ -254,6 +254,19 @@ class ThrustLevelAllocator:
                 v = np.asarray(t.angle_efficiency.values, dtype=float)
                 self._tables.append((np.r_[a[-1] - 360.0, a, a[0] + 360.0], np.r_[v[-1], v, v[0]], float(t.efficiency)))
         self._tables_py = [(None, None, e) if x is None else (x.tolist(), f.tolist(), e) for x, f, e in self._tables]
+        # the scalar path's per-device constants as Python floats (_finish_one, _tau_list):
+        # rotatable, scale, zero-thrust force, cos / sin of a fixed device's direction, efficiency
+        # forward / reverse (floored), low-thrust force of a turning pod, lever arms
+        self._dev_py = []
+        for d in self.domains:
+            r = math.radians(d.direction_deg)
+            self._dev_py.append((d.rotatable, d.scale_N, settings.zero_thrust_tol * d.scale_N, math.cos(r),
+                                 math.sin(r), max(d.eta_forward, 1e-300), max(d.eta_reverse, 1e-300),
+                                 settings.turn_thrust_fraction * d.cap_N))
+        self._pos_py = [(float(d.position_m[0]), float(d.position_m[1])) for d in self.domains]
+        self._nact = max(8, 2 * self.p)         # width of the warm start's active rows
+        self._offs_py: dict[tuple[bool, ...], list[int]] = {}
+        self._cos_turn = math.cos(math.radians(settings.turn_angle_deg))
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
         if settings.solver is QPSolver.DAQP and not daqp_available():
             raise InputError(None, "solver", "the daqp package (pip install daqp)", "not installed")
@@ -580,37 +593,51 @@ class ThrustLevelAllocator:
         return np.array(self._tau_list(f))
 
     def _tau_list(self, f) -> list[float]:
+        """(7.11) of one member's device forces f ((fx, fy) per device): [X, Y, N]."""
         X = Y = N = 0.0
-        for (fx, fy), d in zip(f, self.domains):
+        for (fx, fy), (lx, ly) in zip(f, self._pos_py):
             X += fx
             Y += fy
-            N += d.position_m[0] * fy - d.position_m[1] * fx
+            N += lx * fy - ly * fx
         return [X, Y, N]
 
     def _finish_one(self, tau_c, T_prev, a_prev, dt, avail, stk, held, lay, ms) -> ThrustLevelResult:
+        """Set-points of one member from its QP solution ``ms`` (None: no device with variables), in
+        Python floats: thrust before losses |f| / eta(direction) and pod angle per device (module
+        docstring), the forces' (7.11) sum and the slack, the turning pods of :meth:`_turn_pods` and
+        the idle pods of :meth:`_idle_angles` (same arithmetic, scalar); the result's arrays are
+        views of one float, one int and one bool array."""
         st = self.settings
         p = self.p
         T = [0.0] * p
         alpha = list(a_prev)
         f = list(held)
-        modes = dict(zip(lay.var, ms.modes)) if ms is not None else {}
-        offs = dict(zip(lay.var, lay.offs))
+        offs = self._offs_py.get(lay.var)
+        if offs is None:
+            offs = [-1] * p
+            for i, off in zip(lay.var, lay.offs):
+                offs[i] = off
+            self._offs_py[lay.var] = offs
+        modes = [0] * p
+        if ms is not None:
+            for i, md in zip(lay.var, ms.modes):
+                modes[i] = md
         v = ms.v.tolist() if ms is not None else []
         idle = []
-        for i, d in enumerate(self.domains):
-            if not d.rotatable:
-                alpha[i] = d.direction_deg
+        for i, (rot, sc, ztol, c, s, eta_f, eta_r, _) in enumerate(self._dev_py):
+            if not rot:
+                alpha[i] = self.domains[i].direction_deg
             if not avail[i]:
                 f[i] = (0.0, 0.0)
                 continue
             if stk[i]:
                 T[i] = T_prev[i]
                 continue
-            off, sc = offs[i], d.scale_N
-            if d.rotatable:
+            off = offs[i]
+            if rot:
                 fx, fy = sc * v[off], sc * v[off + 1]
                 mag = math.hypot(fx, fy)
-                if mag <= st.zero_thrust_tol * sc:
+                if mag <= ztol:
                     f[i] = (0.0, 0.0)
                     idle.append(i)
                     alpha[i] = (a_prev[i] + 180.0) % 360.0 - 180.0
@@ -624,11 +651,10 @@ class ThrustLevelAllocator:
                     f[i] = (fx, fy)
             else:
                 fa = sc * v[off]
-                if abs(fa) <= st.zero_thrust_tol * sc:
+                if abs(fa) <= ztol:
                     fa = 0.0
-                T[i] = fa / max(d.eta_forward, 1e-300) if fa >= 0 else fa / max(d.eta_reverse, 1e-300)
-                r = math.radians(d.direction_deg)
-                f[i] = (fa * math.cos(r), fa * math.sin(r))
+                T[i] = fa / eta_f if fa >= 0 else fa / eta_r
+                f[i] = (fa * c, fa * s)
         ta = self._tau_list(f)
         tc = tau_c.tolist()
         sl = [tc[0] - ta[0], tc[1] - ta[1], tc[2] - ta[2]]
@@ -636,23 +662,25 @@ class ThrustLevelAllocator:
         saturated = max(abs(sl[0]) / S[0], abs(sl[1]) / S[1], abs(sl[2]) / S[2]) > st.met_tol
         stopped = False
         if ms is not None and self._rot_idx:      # turning pods (_turn_pods), in scalar arithmetic
-            cos_lim = math.cos(math.radians(st.turn_angle_deg))
+            cos_lim = self._cos_turn
+            vf = None
             for i in self._rot_idx:
-                if i not in offs or stk[i] or not avail[i]:
+                if offs[i] < 0 or stk[i] or not avail[i]:
                     continue
-                d = self.domains[i]
                 fx, fy = f[i]
                 mag = math.hypot(fx, fy)
-                if mag > st.turn_thrust_fraction * d.cap_N:
+                _, sc, ztol, _, _, _, _, low = self._dev_py[i]
+                if mag > low:
                     continue
-                sc = d.scale_N
-                px, py = sc * float(ms.v_free[offs[i]]), sc * float(ms.v_free[offs[i] + 1])
+                if vf is None:
+                    vf = ms.v_free.tolist()
+                px, py = sc * vf[offs[i]], sc * vf[offs[i] + 1]
                 pm = math.hypot(px, py)
-                if pm <= st.zero_thrust_tol * sc:
+                if pm <= ztol:
                     continue
-                idle_i = mag <= st.zero_thrust_tol * sc
+                idle_i = mag <= ztol
                 wrong = (not idle_i and saturated and fx * px + fy * py < cos_lim * mag * pm
-                         and abs(T_prev[i]) <= d.thrust_rate_N_s * dt)
+                         and abs(T_prev[i]) <= self.domains[i].thrust_rate_N_s * dt)
                 if not (idle_i or wrong):
                     continue
                 if wrong:
@@ -662,31 +690,42 @@ class ThrustLevelAllocator:
                 ta = self._tau_list(f)
                 sl = [tc[0] - ta[0], tc[1] - ta[1], tc[2] - ta[2]]
                 saturated = max(abs(sl[0]) / S[0], abs(sl[1]) / S[1], abs(sl[2]) / S[2]) > st.met_tol
-        # every float output in one array (views of it)
+        if idle and saturated:        # idle pods turn towards where they would help (_idle_angles)
+            q = (st.q_xy, st.q_xy, st.q_yaw)
+            sq = [sl[j] / S[j] * q[j] / S[j] for j in range(3)]
+            for i in idle:
+                if not self.domains[i].rotatable:
+                    continue
+                lx, ly = self._pos_py[i]
+                gx = sq[0] - ly * sq[2]
+                gy = sq[1] + lx * sq[2]
+                if math.hypot(gx, gy) > 0:
+                    alpha[i] = self._towards_one(i, a_prev[i], math.degrees(math.atan2(gy, gx)), dt)
+        # every float output in one array (views of it), likewise the ints and the flags
         vals = np.array(T + alpha + [c for fi in f for c in fi] + ta + sl + [ms.cost if ms else 0.0])[None]
         o = 2 * p
-        T_out, alpha, f_out = vals[:, :p], vals[:, p:o], vals[:, o:o + 2 * p].reshape(1, p, 2)
+        T_out, alpha_out, f_out = vals[:, :p], vals[:, p:o], vals[:, o:o + 2 * p].reshape(1, p, 2)
         o += 2 * p
         ta_out, slack, cost = vals[:, o:o + 3], vals[:, o + 3:o + 6], vals[0, o + 6:o + 7]
-        if idle and saturated:
-            mask = np.zeros((1, p), dtype=bool)
-            mask[0, idle] = True
-            alpha = self._idle_angles(alpha, np.array([a_prev]), dt, slack, mask)
-        active = np.full((1, max(8, 2 * p)), -1, dtype=int)
-        codes = np.full((1, p), -1, dtype=int)
+        w = self._nact
+        codes = [-1] * p
         if ms is not None:
-            codes[0, list(lay.var)] = ms.codes
-            k = min(ms.active.size, active.shape[1])
-            active[0, :k] = ms.active[:k]
+            act = ms.active.tolist()[:w]
+            for i, c in zip(lay.var, ms.codes):
+                codes[i] = c
+            ints = np.array([act + [-1] * (w - len(act)) + codes + [ms.iterations, ms.combinations]])
+        else:
+            ints = np.array([[-1] * w + codes + [0, 0]])
+        o = w + p
+        flg = np.array([bool(ms and ms.combinations > 1), bool(ms and ms.truncated), bool(ms and ms.relaxed),
+                        False, stopped, saturated])
         fb = ms is not None and ms.fallback
         status = (AllocationStatus.FALLBACK if fb else
                   (AllocationStatus.SATURATED if saturated else AllocationStatus.MET),)
-        ints = np.array([[ms.iterations if ms else 0], [ms.combinations if ms else 0]])
-        flg = np.array([[bool(ms and ms.combinations > 1)], [bool(ms and ms.truncated)],
-                        [bool(ms and ms.relaxed)], [False], [stopped]])
-        dg = Diagnostics(ints[0], ints[1], flg[0], flg[1], flg[2], flg[3], cost, flg[4])
-        return ThrustLevelResult(T_out, alpha, f_out, ta_out, slack, status,
-                                 np.array([saturated]), self.names, dg, WarmStart(active, codes))
+        dg = Diagnostics(ints[0, o:o + 1], ints[0, o + 1:o + 2], flg[0:1], flg[1:2], flg[2:3], flg[3:4], cost,
+                         flg[4:5])
+        return ThrustLevelResult(T_out, alpha_out, f_out, ta_out, slack, status, flg[5:6], self.names, dg,
+                                 WarmStart(ints[:, :w], ints[:, w:o]))
 
     def step_batch(self, tau_c, T_prev, alpha_prev_deg, dt: float, available=None, stuck=None,
                    warm: ThrustLevelResult | WarmStart | None = None, batched: bool = True) -> ThrustLevelResult:
