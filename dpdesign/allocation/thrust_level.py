@@ -378,7 +378,7 @@ class ThrustLevelAllocator:
             return None
         pr = math.radians(a_prev)
         c, s = math.cos(pr), math.sin(pr)
-        rows = phi @ np.array([[c, s], [-s, c]])     # the template's normals rotated by a_prev
+        rows = phi.dot(np.array(((c, s), (-s, c))))   # the template's normals rotated by a_prev
         h = radius * hfac
         if lower > 0.0:
             h[2] = -lower
@@ -417,7 +417,7 @@ class ThrustLevelAllocator:
         """G, h (normalised) and, with ``with_x0``, the feasible point of one combination of pieces.
         G is written into a buffer cached per layout and row counts (only the device blocks change
         between steps; the caller must not keep it); h in one concatenation."""
-        key = (lay.var, tuple(pc.h.size for pc in combo))
+        key = (lay.var, tuple([pc.h.size for pc in combo]))
         buf = self._buffers.get(key)
         if buf is None:
             m = sum(key[1])
@@ -427,10 +427,12 @@ class ThrustLevelAllocator:
                 nv = 2 if self.domains[i].rotatable else 1
                 blocks.append((slice(r, r + k), slice(off, off + nv)))
                 r += k
-            buf = self._buffers[key] = (np.zeros((m, lay.n)), 1.0 / sc, blocks)
-        G, inv_sc, blocks = buf
-        for (rs, cs), pc in zip(blocks, combo):
-            G[rs, cs] = pc.rows
+            buf = self._buffers[key] = (np.zeros((m, lay.n)), 1.0 / sc, blocks, [None] * len(blocks))
+        G, inv_sc, blocks, held = buf
+        for j, ((rs, cs), pc) in enumerate(zip(blocks, combo)):
+            if pc.rows is not held[j]:      # a block already holding these rows (a fixed device's) is kept
+                G[rs, cs] = pc.rows
+                held[j] = pc.rows
         h = np.concatenate([pc.h for pc in combo]) * inv_sc
         if not with_x0:
             return G, h, None
@@ -450,7 +452,8 @@ class ThrustLevelAllocator:
         if not sol.converged:
             sol = self._fallback(lay, g, G, h)
             fallback = True
-        cost = float(0.5 * sol.x @ lay.H @ sol.x + g @ sol.x)
+        x = sol.x
+        cost = float((0.5 * x).dot(lay.H).dot(x) + g.dot(x))     # ndarray.dot: the products of @, cheaper
         return sol, cost, fallback
 
     def _fallback(self, lay, g, G, h):
@@ -484,7 +487,7 @@ class ThrustLevelAllocator:
         return QPSolution(xp, active, lam, 1, True)
 
     def _solve_member(self, lay: _Layout, tau_n, t_prev, a_prev, dt, warm_active, warm_codes) -> _MemberSolution:
-        g = self._g(lay, tau_n)
+        g = (-2.0 * (tau_n * lay.Q)).dot(lay.Bn)     # _g of one member (ndarray.dot: the product of @)
         opts, relaxed = [], False
         for i in lay.var:
             pcs, rel = self._pieces(i, float(a_prev[i]), float(t_prev[i]), dt)
@@ -498,9 +501,9 @@ class ThrustLevelAllocator:
         if ncomb == 1:      # convex step: one QP
             combo = tuple(o[0] for o in opts)
             sol, cost, fb = self._solve_combo(lay, g, combo, warm_active if warm_ok else None)
-            return _MemberSolution(sol.x, tuple(pc.code for pc in combo), tuple(pc.mode for pc in combo), sol.active,
-                                   sol.iterations, 1, False, relaxed, fb, cost + float(tau_n * lay.Q @ tau_n),
-                                   -(lay.Hinv @ g))
+            return _MemberSolution(sol.x, tuple([pc.code for pc in combo]), tuple([pc.mode for pc in combo]),
+                                   sol.active, sol.iterations, 1, False, relaxed, fb,
+                                   cost + float((tau_n * lay.Q).dot(tau_n)), -(lay.Hinv.dot(g)))
         best, its, tried, fb_any = None, 0, 0, False
         truncated = ncomb > self.settings.max_combinations
 
@@ -536,7 +539,7 @@ class ThrustLevelAllocator:
         sol, cost, fb, combo = best
         return _MemberSolution(sol.x, tuple(pc.code for pc in combo), tuple(pc.mode for pc in combo), sol.active,
                                its, tried, truncated, relaxed, fb_any and fb,
-                               cost + float(tau_n * lay.Q @ tau_n), -(lay.Hinv @ g))
+                               cost + float((tau_n * lay.Q).dot(tau_n)), -(lay.Hinv.dot(g)))
 
     # ------------------------------------------------------------------ public API
     def step(self, tau_c, T_prev, alpha_prev_deg, dt: float, available=None, stuck=None,
