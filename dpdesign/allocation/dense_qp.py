@@ -144,8 +144,7 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
     non-negative multipliers and stationarity ``H x + g + G' lam = 0``); an answer that fails is
     re-solved on DAQP's active set with one refinement step and tested again.  The guess and the
     active set are handled as Python lists (the arrays are small: numpy calls cost more here)."""
-    import daqp
-
+    solve = _daqp_solve or _load_daqp()
     m = G.shape[0]
     sense = np.zeros(m, dtype=np.intc)
     if guess is not None:
@@ -155,10 +154,11 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
     lower = _LOWER.get(m)
     if lower is None:
         lower = _LOWER[m] = np.full(m, -1e30)
-    x, _, flag, info = daqp.solve(H, g, G, h, lower, sense)
+    x, _, flag, info = solve(H, g, G, h, lower, sense)
     lam = info["lam"]
     ok = flag == 1 and kkt_verified(H, g, G, h, x, lam, tol)
-    act_l = [j for j, v in enumerate(lam.tolist()) if v > 0.0]
+    ll = lam.tolist()
+    act_l = [j for j, v in enumerate(ll) if v > 0.0]
     act = np.array(act_l, dtype=np.intp)
     if not ok and flag == 1:
         # DAQP's answer is at the rounding floor of its own factorisation: re-solve the KKT system on
@@ -174,7 +174,19 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
             return QPSolution(x, act, la, int(info["iterations"]) + 2, bool(ok))
         except np.linalg.LinAlgError:
             pass
-    return QPSolution(x, act, lam[act], int(info["iterations"]), bool(ok))
+    return QPSolution(x, act, np.array([ll[j] for j in act_l]), int(info["iterations"]), bool(ok))
+
+
+_daqp_solve = None
+
+
+def _load_daqp():
+    """daqp.solve, imported on first use (daqp is optional) and kept."""
+    global _daqp_solve
+    import daqp
+
+    _daqp_solve = daqp.solve
+    return _daqp_solve
 
 
 def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: np.ndarray, lam: np.ndarray,

@@ -183,7 +183,7 @@ class _Layout:
     Q: np.ndarray              # (3,)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class _MemberSolution:
     v: np.ndarray
     codes: tuple[int, ...]     # piece code per var device
@@ -265,6 +265,7 @@ class ThrustLevelAllocator:
                                  settings.turn_thrust_fraction * d.cap_N))
         self._pos_py = [(float(d.position_m[0]), float(d.position_m[1])) for d in self.domains]
         self._nact = max(8, 2 * self.p)         # width of the warm start's active rows
+        self._all_p, self._none_p = (True,) * self.p, (False,) * self.p
         self._offs_py: dict[tuple[bool, ...], list[int]] = {}
         self._cos_turn = math.cos(math.radians(settings.turn_angle_deg))
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
@@ -489,21 +490,25 @@ class ThrustLevelAllocator:
     def _solve_member(self, lay: _Layout, tau_n, t_prev, a_prev, dt, warm_active, warm_codes) -> _MemberSolution:
         g = (-2.0 * (tau_n * lay.Q)).dot(lay.Bn)     # _g of one member (ndarray.dot: the product of @)
         opts, relaxed = [], False
+        ncomb = 1
+        warm_ok = warm_codes is not None      # the first choice of every device is its previous piece
         for i in lay.var:
             pcs, rel = self._pieces(i, float(a_prev[i]), float(t_prev[i]), dt)
             relaxed |= rel
-            if len(pcs) > 1 and warm_codes is not None:
-                pcs.sort(key=lambda pc: pc.code != warm_codes[i])
+            if len(pcs) > 1:
+                ncomb *= len(pcs)
+                if warm_codes is not None:
+                    pcs.sort(key=lambda pc: pc.code != warm_codes[i])
+            if warm_ok and pcs[0].code != warm_codes[i]:
+                warm_ok = False
             opts.append(pcs)
-        sizes = [len(o) for o in opts]
-        ncomb = math.prod(sizes)
-        warm_ok = warm_codes is not None and all(o[0].code == warm_codes[i] for i, o in zip(lay.var, opts))
         if ncomb == 1:      # convex step: one QP
-            combo = tuple(o[0] for o in opts)
+            combo = tuple([o[0] for o in opts])
             sol, cost, fb = self._solve_combo(lay, g, combo, warm_active if warm_ok else None)
             return _MemberSolution(sol.x, tuple([pc.code for pc in combo]), tuple([pc.mode for pc in combo]),
                                    sol.active, sol.iterations, 1, False, relaxed, fb,
                                    cost + float((tau_n * lay.Q).dot(tau_n)), -(lay.Hinv.dot(g)))
+        sizes = [len(o) for o in opts]
         best, its, tried, fb_any = None, 0, 0, False
         truncated = ncomb > self.settings.max_combinations
 
@@ -553,9 +558,14 @@ class ThrustLevelAllocator:
         tau_c = np.asarray(tau_c, dtype=float).reshape(3)
         T_prev = np.asarray(T_prev, dtype=float).reshape(p).tolist()
         a_prev = np.asarray(alpha_prev_deg, dtype=float).reshape(p).tolist()
-        avail = (True,) * p if available is None else tuple(bool(x) for x in np.asarray(available).reshape(p))
-        stk = (False,) * p if stuck is None else tuple(bool(x) and y for x, y in zip(np.asarray(stuck).reshape(p), avail))
-        var = tuple(x and not y for x, y in zip(avail, stk))
+        if available is None and stuck is None:       # every device working (the common case)
+            avail, stk = self._all_p, self._none_p
+            var = avail
+        else:
+            avail = self._all_p if available is None else tuple(bool(x) for x in np.asarray(available).reshape(p))
+            stk = (self._none_p if stuck is None
+                   else tuple(bool(x) and y for x, y in zip(np.asarray(stuck).reshape(p), avail)))
+            var = tuple(x and not y for x, y in zip(avail, stk))
         if isinstance(warm, ThrustLevelResult):
             warm = warm.warm
         if warm is not None and warm.pieces.shape != (1, p):
