@@ -215,7 +215,7 @@ def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: 
             return False
     st = H.dot(x)
     st += g
-    st += G.T.dot(lam)
+    st += lam.dot(G)
     sl = st.tolist()
     if not math.isfinite(sum(sl) + sum(rl) + sum(ll)):     # NaN / inf (Python's max skips a NaN)
         return False

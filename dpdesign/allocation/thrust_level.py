@@ -204,6 +204,16 @@ _FIXED_ROWS = np.array([[1.0], [-1.0]])
 _FIXED_ROWS.flags.writeable = False
 
 
+_F64 = np.dtype(np.float64)
+
+
+def _float_list(x, n: int) -> list[float]:
+    """x (n values) as a list of Python floats (an (n,) float64 array directly)."""
+    if type(x) is np.ndarray and x.dtype is _F64 and x.shape == (n,):
+        return x.tolist()
+    return np.asarray(x, dtype=float).reshape(n).tolist()
+
+
 def _wrap180(a):
     return (np.asarray(a, dtype=float) + 180.0) % 360.0 - 180.0
 
@@ -555,9 +565,10 @@ class ThrustLevelAllocator:
         (a stuck device holds these); dt: step, s; available (p,) bool (False: failed, no force);
         stuck (p,) bool; warm: the previous result (warm start).  Returns a result with B = 1."""
         p = self.p
-        tau_c = np.asarray(tau_c, dtype=float).reshape(3)
-        T_prev = np.asarray(T_prev, dtype=float).reshape(p).tolist()
-        a_prev = np.asarray(alpha_prev_deg, dtype=float).reshape(p).tolist()
+        if not (type(tau_c) is np.ndarray and tau_c.dtype is _F64 and tau_c.shape == (3,)):
+            tau_c = np.asarray(tau_c, dtype=float).reshape(3)
+        T_prev = _float_list(T_prev, p)
+        a_prev = _float_list(alpha_prev_deg, p)
         if available is None and stuck is None:       # every device working (the common case)
             avail, stk = self._all_p, self._none_p
             var = avail
@@ -715,27 +726,30 @@ class ThrustLevelAllocator:
                 if math.hypot(gx, gy) > 0:
                     alpha[i] = self._towards_one(i, a_prev[i], math.degrees(math.atan2(gy, gx)), dt)
         # every float output in one array (views of it), likewise the ints and the flags
-        vals = np.array(T + alpha + [c for fi in f for c in fi] + ta + sl + [ms.cost if ms else 0.0])[None]
+        # (dtype given: numpy then skips the type discovery over the list)
+        vals1 = np.array(T + alpha + [c for fi in f for c in fi] + ta + sl + [ms.cost if ms else 0.0], dtype=float)
+        vals = vals1[None]
         o = 2 * p
         T_out, alpha_out, f_out = vals[:, :p], vals[:, p:o], vals[:, o:o + 2 * p].reshape(1, p, 2)
         o += 2 * p
-        ta_out, slack, cost = vals[:, o:o + 3], vals[:, o + 3:o + 6], vals[0, o + 6:o + 7]
+        ta_out, slack, cost = vals[:, o:o + 3], vals[:, o + 3:o + 6], vals1[o + 6:o + 7]
         w = self._nact
         codes = [-1] * p
         if ms is not None:
             act = ms.active.tolist()[:w]
             for i, c in zip(lay.var, ms.codes):
                 codes[i] = c
-            ints = np.array([act + [-1] * (w - len(act)) + codes + [ms.iterations, ms.combinations]])
+            ints1 = np.array(act + [-1] * (w - len(act)) + codes + [ms.iterations, ms.combinations], dtype=int)
         else:
-            ints = np.array([[-1] * w + codes + [0, 0]])
+            ints1 = np.array([-1] * w + codes + [0, 0], dtype=int)
+        ints = ints1[None]
         o = w + p
         flg = np.array([bool(ms and ms.combinations > 1), bool(ms and ms.truncated), bool(ms and ms.relaxed),
-                        False, stopped, saturated])
+                        False, stopped, saturated], dtype=bool)
         fb = ms is not None and ms.fallback
         status = (AllocationStatus.FALLBACK if fb else
                   (AllocationStatus.SATURATED if saturated else AllocationStatus.MET),)
-        dg = Diagnostics(ints[0, o:o + 1], ints[0, o + 1:o + 2], flg[0:1], flg[1:2], flg[2:3], flg[3:4], cost,
+        dg = Diagnostics(ints1[o:o + 1], ints1[o + 1:o + 2], flg[0:1], flg[1:2], flg[2:3], flg[3:4], cost,
                          flg[4:5])
         return ThrustLevelResult(T_out, alpha_out, f_out, ta_out, slack, status, flg[5:6], self.names, dg,
                                  WarmStart(ints[:, :w], ints[:, w:o]))
