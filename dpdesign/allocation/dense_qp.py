@@ -146,18 +146,24 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
     active set are handled as Python lists (the arrays are small: numpy calls cost more here)."""
     solve = _daqp_solve or _load_daqp()
     m = G.shape[0]
-    sense = np.zeros(m, dtype=np.intc)
+    sense_l = [0] * m
     if guess is not None:
         for j in guess.tolist():
             if 0 <= j < m:
-                sense[j] = 1
+                sense_l[j] = 1
+    sense = np.array(sense_l, dtype=np.intc)
     lower = _LOWER.get(m)
     if lower is None:
         lower = _LOWER[m] = np.full(m, -1e30)
     x, _, flag, info = solve(H, g, G, h, lower, sense)
     lam = info["lam"]
-    ok = flag == 1 and kkt_verified(H, g, G, h, x, lam, tol)
     ll = lam.tolist()
+    if flag != 1:
+        ok = False
+    elif m and g.size:
+        ok = _kkt_check(H, g, G, h, x, lam, ll, tol)       # kkt_verified, the list of lam made once
+    else:
+        ok = kkt_verified(H, g, G, h, x, lam, tol)
     act_l = [j for j, v in enumerate(ll) if v > 0.0]
     act = np.array(act_l, dtype=np.intp)
     if not ok and flag == 1:
@@ -200,6 +206,11 @@ def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: 
     stationarity residual is then not finite)."""
     if G.shape[0] == 0 or g.size == 0:
         return bool(np.abs(H @ x + g).max(initial=0.0) <= tol + STATIONARITY_REL * np.abs(g).max(initial=0.0))
+    return _kkt_check(H, g, G, h, x, lam, lam.tolist(), tol)
+
+
+def _kkt_check(H, g, G, h, x, lam, ll: list[float], tol: float) -> bool:
+    """:func:`kkt_verified` of a QP with rows and variables, ``ll`` = ``lam.tolist()``."""
     gl = g.tolist()
     hl = h.tolist()
     ag = max(max(gl), -min(gl))
@@ -207,7 +218,6 @@ def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: 
     r = G.dot(x)
     r -= h
     rl = r.tolist()
-    ll = lam.tolist()
     if max(rl) > tol_p or min(ll) < -tol * (1.0 + DUAL_GROWTH * ag):
         return False
     for ri, li in zip(rl, ll):          # complementarity on the rows with lam > 0
