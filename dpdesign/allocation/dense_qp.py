@@ -157,15 +157,13 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
         lower = _LOWER[m] = np.full(m, -1e30)
     x, _, flag, info = solve(H, g, G, h, lower, sense)
     lam = info["lam"]
-    ll = lam.tolist()
+    act = np.flatnonzero(lam > 0.0)
     if flag != 1:
         ok = False
     elif m and g.size:
-        ok = _kkt_check(H, g, G, h, x, lam, ll, tol)       # kkt_verified, the list of lam made once
+        ok = _kkt_check(H, g, G, h, x, lam, act.tolist(), tol)    # kkt_verified, the active set found once
     else:
         ok = kkt_verified(H, g, G, h, x, lam, tol)
-    act_l = [j for j, v in enumerate(ll) if v > 0.0]
-    act = np.array(act_l, dtype=np.intp)
     if not ok and flag == 1:
         # DAQP's answer is at the rounding floor of its own factorisation: re-solve the KKT system on
         # its active set here (with one refinement step) and test again
@@ -180,7 +178,7 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
             return QPSolution(x, act, la, int(info["iterations"]) + 2, bool(ok))
         except np.linalg.LinAlgError:
             pass
-    return QPSolution(x, act, np.array([ll[j] for j in act_l]), int(info["iterations"]), bool(ok))
+    return QPSolution(x, act, lam[act], int(info["iterations"]), bool(ok))
 
 
 _daqp_solve = None
@@ -206,11 +204,12 @@ def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: 
     stationarity residual is then not finite)."""
     if G.shape[0] == 0 or g.size == 0:
         return bool(np.abs(H @ x + g).max(initial=0.0) <= tol + STATIONARITY_REL * np.abs(g).max(initial=0.0))
-    return _kkt_check(H, g, G, h, x, lam, lam.tolist(), tol)
+    return _kkt_check(H, g, G, h, x, lam, np.flatnonzero(lam > 0.0).tolist(), tol)
 
 
-def _kkt_check(H, g, G, h, x, lam, ll: list[float], tol: float) -> bool:
-    """:func:`kkt_verified` of a QP with rows and variables, ``ll`` = ``lam.tolist()``."""
+def _kkt_check(H, g, G, h, x, lam, act: list[int], tol: float) -> bool:
+    """:func:`kkt_verified` of a QP with rows and variables; ``act``: the rows with ``lam > 0``
+    (complementarity is tested on these only)."""
     gl = g.tolist()
     hl = h.tolist()
     ag = max(max(gl), -min(gl))
@@ -218,10 +217,11 @@ def _kkt_check(H, g, G, h, x, lam, ll: list[float], tol: float) -> bool:
     r = G.dot(x)
     r -= h
     rl = r.tolist()
+    ll = lam.tolist()
     if max(rl) > tol_p or min(ll) < -tol * (1.0 + DUAL_GROWTH * ag):
         return False
-    for ri, li in zip(rl, ll):          # complementarity on the rows with lam > 0
-        if li > 0.0 and ri < -tol_p:
+    for j in act:                       # complementarity on the rows with lam > 0
+        if rl[j] < -tol_p:
             return False
     st = H.dot(x)
     st += g

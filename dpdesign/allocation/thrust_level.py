@@ -276,7 +276,8 @@ class ThrustLevelAllocator:
         self._pos_py = [(float(d.position_m[0]), float(d.position_m[1])) for d in self.domains]
         self._nact = max(8, 2 * self.p)         # width of the warm start's active rows
         self._all_p, self._none_p = (True,) * self.p, (False,) * self.p
-        self._offs_py: dict[tuple[bool, ...], list[int]] = {}
+        self._var_py: dict[tuple[bool, ...], list[tuple]] = {}
+        self._fixed_dirs = [(i, d.direction_deg) for i, d in enumerate(self.domains) if not d.rotatable]
         self._cos_turn = math.cos(math.radians(settings.turn_angle_deg))
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
         if settings.solver is QPSolver.DAQP and not daqp_available():
@@ -639,70 +640,59 @@ class ThrustLevelAllocator:
         p = self.p
         T = [0.0] * p
         alpha = list(a_prev)
-        f = list(held)
-        offs = self._offs_py.get(lay.var)
-        if offs is None:
-            offs = [-1] * p
-            for i, off in zip(lay.var, lay.offs):
-                offs[i] = off
-            self._offs_py[lay.var] = offs
-        modes = [0] * p
-        if ms is not None:
-            for i, md in zip(lay.var, ms.modes):
-                modes[i] = md
-        v = ms.v.tolist() if ms is not None else []
+        f = list(held)              # (0, 0) but for the stuck devices (an unavailable one is never stuck)
+        for i, direc_i in self._fixed_dirs:
+            alpha[i] = direc_i
+        if stk is not self._none_p:
+            for i in range(p):
+                if stk[i]:
+                    T[i] = T_prev[i]
+        devs = self._var_py.get(lay.var)
+        if devs is None:            # the working devices' constants with their column offset, per layout
+            devs = self._var_py[lay.var] = [(i, off) + self._dev_py[i] for i, off in zip(lay.var, lay.offs)]
         idle = []
-        for i, (rot, sc, ztol, c, s, eta_f, eta_r, _) in enumerate(self._dev_py):
-            if not rot:
-                alpha[i] = self.domains[i].direction_deg
-            if not avail[i]:
-                f[i] = (0.0, 0.0)
-                continue
-            if stk[i]:
-                T[i] = T_prev[i]
-                continue
-            off = offs[i]
-            if rot:
-                fx, fy = sc * v[off], sc * v[off + 1]
-                mag = math.hypot(fx, fy)
-                if mag <= ztol:
-                    f[i] = (0.0, 0.0)
-                    idle.append(i)
-                    alpha[i] = (a_prev[i] + 180.0) % 360.0 - 180.0
-                else:
-                    direc = math.degrees(math.atan2(fy, fx))
-                    eta = max(self._eta(i, direc), 1e-300)
-                    if modes[i] < 0:
-                        T[i], alpha[i] = -mag / eta, direc % 360.0 - 180.0
+        if ms is not None:
+            v = ms.v.tolist()
+            for (i, off, rot, sc, ztol, c, s, eta_f, eta_r, _), md in zip(devs, ms.modes):
+                if rot:
+                    fx, fy = sc * v[off], sc * v[off + 1]
+                    mag = math.hypot(fx, fy)
+                    if mag <= ztol:
+                        idle.append(i)
+                        alpha[i] = (a_prev[i] + 180.0) % 360.0 - 180.0
                     else:
-                        T[i], alpha[i] = mag / eta, (direc + 180.0) % 360.0 - 180.0
-                    f[i] = (fx, fy)
-            else:
-                fa = sc * v[off]
-                if abs(fa) <= ztol:
-                    fa = 0.0
-                T[i] = fa / eta_f if fa >= 0 else fa / eta_r
-                f[i] = (fa * c, fa * s)
+                        direc = math.degrees(math.atan2(fy, fx))
+                        eta = max(self._eta(i, direc), 1e-300)
+                        if md < 0:
+                            T[i], alpha[i] = -mag / eta, direc % 360.0 - 180.0
+                        else:
+                            T[i], alpha[i] = mag / eta, (direc + 180.0) % 360.0 - 180.0
+                        f[i] = (fx, fy)
+                else:
+                    fa = sc * v[off]
+                    if abs(fa) <= ztol:
+                        fa = 0.0
+                    T[i] = fa / eta_f if fa >= 0 else fa / eta_r
+                    f[i] = (fa * c, fa * s)
         ta = self._tau_list(f)
         tc = tau_c.tolist()
         sl = [tc[0] - ta[0], tc[1] - ta[1], tc[2] - ta[2]]
         S = self._S_list
         saturated = max(abs(sl[0]) / S[0], abs(sl[1]) / S[1], abs(sl[2]) / S[2]) > st.met_tol
         stopped = False
-        if ms is not None and self._rot_idx:      # turning pods (_turn_pods), in scalar arithmetic
+        if ms is not None:          # turning pods (_turn_pods), in scalar arithmetic
             cos_lim = self._cos_turn
             vf = None
-            for i in self._rot_idx:
-                if offs[i] < 0 or stk[i] or not avail[i]:
+            for i, off, rot, sc, ztol, _, _, _, _, low in devs:
+                if not rot:
                     continue
                 fx, fy = f[i]
                 mag = math.hypot(fx, fy)
-                _, sc, ztol, _, _, _, _, low = self._dev_py[i]
                 if mag > low:
                     continue
                 if vf is None:
                     vf = ms.v_free.tolist()
-                px, py = sc * vf[offs[i]], sc * vf[offs[i] + 1]
+                px, py = sc * vf[off], sc * vf[off + 1]
                 pm = math.hypot(px, py)
                 if pm <= ztol:
                     continue
@@ -722,8 +712,6 @@ class ThrustLevelAllocator:
             q = (st.q_xy, st.q_xy, st.q_yaw)
             sq = [sl[j] / S[j] * q[j] / S[j] for j in range(3)]
             for i in idle:
-                if not self.domains[i].rotatable:
-                    continue
                 lx, ly = self._pos_py[i]
                 gx = sq[0] - ly * sq[2]
                 gy = sq[1] + lx * sq[2]
@@ -731,7 +719,8 @@ class ThrustLevelAllocator:
                     alpha[i] = self._towards_one(i, a_prev[i], math.degrees(math.atan2(gy, gx)), dt)
         # every float output in one array (views of it), likewise the ints and the flags
         # (dtype given: numpy then skips the type discovery over the list)
-        vals1 = np.array(T + alpha + [c for fi in f for c in fi] + ta + sl + [ms.cost if ms else 0.0], dtype=float)
+        vals1 = np.array(T + alpha + list(itertools.chain.from_iterable(f)) + ta + sl + [ms.cost if ms else 0.0],
+                         dtype=float)
         vals = vals1[None]
         o = 2 * p
         T_out, alpha_out, f_out = vals[:, :p], vals[:, p:o], vals[:, o:o + 2 * p].reshape(1, p, 2)
