@@ -142,8 +142,9 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
     """Solve the QP with DAQP (dual active-set, C), warm-started from ``guess`` (rows marked
     active), and verify its answer here (:func:`kkt_verified`: primal feasibility, complementarity,
     non-negative multipliers and stationarity ``H x + g + G' lam = 0``); an answer that fails is
-    re-solved on DAQP's active set with one refinement step and tested again.  The guess and the
-    active set are handled as Python lists (the arrays are small: numpy calls cost more here)."""
+    re-solved on DAQP's active set with one refinement step and tested again.  The warm-start marks
+    are set in a Python list (one array for DAQP); the active set is found once and shared with the
+    KKT test (:func:`_kkt_check`)."""
     solve = _daqp_solve or _load_daqp()
     m = G.shape[0]
     sense_l = [0] * m
