@@ -158,7 +158,7 @@ def solve_qp_daqp(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray,
         lower = _LOWER[m] = np.full(m, -1e30)
     x, _, flag, info = solve(H, g, G, h, lower, sense)
     lam = info["lam"]
-    act = np.flatnonzero(lam > 0.0)
+    act = (lam > 0.0).nonzero()[0]       # (np.flatnonzero: the same, a Python wrapper costing more)
     if flag != 1:
         ok = False
     elif m and g.size:
@@ -205,7 +205,7 @@ def kkt_verified(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, x: 
     stationarity residual is then not finite)."""
     if G.shape[0] == 0 or g.size == 0:
         return bool(np.abs(H @ x + g).max(initial=0.0) <= tol + STATIONARITY_REL * np.abs(g).max(initial=0.0))
-    return _kkt_check(H, g, G, h, x, lam, np.flatnonzero(lam > 0.0).tolist(), tol)
+    return _kkt_check(H, g, G, h, x, lam, (lam > 0.0).nonzero()[0].tolist(), tol)
 
 
 def _kkt_check(H, g, G, h, x, lam, act: list[int], tol: float) -> bool:
