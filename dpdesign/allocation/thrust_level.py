@@ -279,6 +279,7 @@ class ThrustLevelAllocator:
         self._var_py: dict[tuple[bool, ...], list[tuple]] = {}
         self._fixed_dirs = [(i, d.direction_deg) for i, d in enumerate(self.domains) if not d.rotatable]
         self._cos_turn = math.cos(math.radians(settings.turn_angle_deg))
+        self._rot_bufs = [np.empty((2, 2)) for _ in range(self.p)]     # window_piece's rotation matrices
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
         if settings.solver is QPSolver.DAQP and not daqp_available():
             raise InputError(None, "solver", "the daqp package (pip install daqp)", "not installed")
@@ -332,8 +333,7 @@ class ThrustLevelAllocator:
     def _window_template(self, i: int, dt: float):
         """The polygon of a rate window that lies inside one arc, in the frame of the previous
         direction (which is the window's middle): normal angles (rad) of the rows (start side, end
-        side, lower bound, chords) as unit normals (k, 2) and the factors of the radius in h, and a 2 x 2
-        buffer for the rotation to the previous direction; None when the window is not
+        side, lower bound, chords) as unit normals (k, 2) and the factors of the radius in h; None when the window is not
         such a sector (wider than a piece, or no rate window).  Cached per (device, dt)."""
         key = (i, dt)
         tpl = self._templates.get(key, False)
@@ -351,7 +351,7 @@ class ThrustLevelAllocator:
             ph = np.radians(np.array([-half_w - 90.0, half_w + 90.0, 180.0] + mids))
             phi = np.stack((np.cos(ph), np.sin(ph)), axis=1)
             hfac = np.array([0.0, 0.0, 0.0] + [math.cos(math.radians(x)) for x in halves])
-            tpl = (half_w, phi, hfac, np.empty((2, 2)))
+            tpl = (half_w, phi, hfac)
         self._templates[key] = tpl
         return tpl
 
@@ -365,7 +365,7 @@ class ThrustLevelAllocator:
         if tpl is None or t_prev < 0.0:
             return None
         d = self.domains[i]
-        half_w, phi, hfac, rot = tpl
+        half_w, phi, hfac = tpl
         rdt = d.thrust_rate_N_s * dt
         if d.reverse_cap_N > 0 and d.astern_arcs and rdt - t_prev > 0.0:
             return None
@@ -391,7 +391,8 @@ class ThrustLevelAllocator:
             return None
         pr = math.radians(a_prev)
         c, s = math.cos(pr), math.sin(pr)
-        rot[0, 0] = rot[1, 1] = c                     # the template's normals rotated by a_prev
+        rot = self._rot_bufs[i]                       # the template's normals rotated by a_prev
+        rot[0, 0] = rot[1, 1] = c
         rot[0, 1] = s
         rot[1, 0] = -s
         rows = phi.dot(rot)                           # (a new array: the buffer is not kept)
