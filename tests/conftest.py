@@ -46,3 +46,23 @@ def cs2_gainfiles(tmp_path_factory, cs2_results):
     for name, res in cs2_results.items():
         paths[name] = write_gain_file(d / f"{name}.gains.yaml", res.document)
     return paths
+
+
+@pytest.fixture(scope="session")
+def shipped_synthesis(tmp_path_factory):
+    """Every shipped controller spec and hand-tuned observer spec synthesised once for the whole
+    run, all xdist workers together (tests/shared_synthesis.py)."""
+    from shared_synthesis import shared_synthesis
+
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent          # the run's folder, shared by the workers (gw0, gw1, ...)
+    s = shared_synthesis(base)
+    assert s.exit_code == 0, s.output
+    return s
+
+
+@pytest.fixture(scope="session")
+def shipped_gains(shipped_synthesis):
+    """The folder of the shipped designs' gain files (``dpdesign regress --gains`` input)."""
+    return shipped_synthesis.gains

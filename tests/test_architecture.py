@@ -10,16 +10,10 @@ import sys
 from pathlib import Path
 
 import grimp
-import pytest
-from typer.testing import CliRunner
-
-from dpdesign.cli import app
+from shared_synthesis import ALL_SPECS, LOOP_SPECS, SPECS  # the shipped specs; loop_design ones are parsed only
+from shared_synthesis import count_opens as _count_opens
 
 ROOT = Path(__file__).resolve().parents[1]
-ALL_SPECS = sorted((ROOT / "specs" / "controllers").glob("*.yaml")) + sorted((ROOT / "specs" / "observers").glob("*.yaml"))
-#: the observers with loop_design run a search of about a minute in synth: parsed, not synthesised, here
-LOOP_SPECS = [p for p in ALL_SPECS if "loop_design:" in p.read_text()]
-SPECS = [p for p in ALL_SPECS if p not in LOOP_SPECS]
 
 
 def _strongly_connected(adj: dict[str, set[str]]) -> list[list[str]]:
@@ -100,26 +94,6 @@ def test_no_private_name_crosses_a_module_boundary():
     assert bad == []
 
 
-def _count_opens(run) -> dict[Path, int]:
-    """How often ``run()`` opens each YAML file under specs/ (an audit hook; audit hooks cannot be
-    removed, so this one goes quiet once ``run`` returns)."""
-    opened: list[Path] = []
-    active = [True]
-
-    def hook(event, args):
-        if active[0] and event == "open" and isinstance(args[0], (str, bytes, Path)):
-            p = Path(args[0] if not isinstance(args[0], bytes) else args[0].decode())
-            if p.suffix == ".yaml" and ROOT / "specs" in p.resolve().parents:
-                opened.append(p.resolve())
-
-    sys.addaudithook(hook)
-    try:
-        run()
-    finally:
-        active[0] = False
-    return {p: opened.count(p) for p in set(opened)}
-
-
 def test_reading_every_spec_with_loop_designs_opens_each_file_once():
     """The loop_design specs read the controller specs of their loop through the same reader:
     reading every shipped spec (what synth does first) opens each file once."""
@@ -132,18 +106,12 @@ def test_reading_every_spec_with_loop_designs_opens_each_file_once():
     assert max(counts.values()) == 1, {str(p.relative_to(ROOT)): n for p, n in counts.items() if n > 1}
 
 
-@pytest.mark.slow
-def test_synth_opens_every_spec_file_once(tmp_path, monkeypatch):
-    """All shipped specs in one ``synth``: each file (specs, the vessels several of them share,
-    the PID spec the backstepping spec matches) is opened once (a counting audit hook)."""
-    out = {}
-
-    def run():
-        out["res"] = CliRunner().invoke(app, ["-q", "synth", *map(str, SPECS), "-o", str(tmp_path)])
-
-    counts = _count_opens(run)
-    res = out["res"]
-    assert res.exit_code == 0, res.output
+def test_synth_opens_every_spec_file_once(shipped_synthesis):
+    """All shipped specs in one ``synth`` (the run's shared synthesis, tests/shared_synthesis.py):
+    each file (specs, the vessels several of them share, the PID spec the backstepping spec
+    matches) is opened once (a counting audit hook)."""
+    assert shipped_synthesis.exit_code == 0, shipped_synthesis.output
+    counts = shipped_synthesis.opens
     assert {p for p in counts if p.parent.name == "vessels"} == {(ROOT / "specs/vessels/cybership2.yaml").resolve(),
                                                                 (ROOT / "specs/vessels/supply-vessel.yaml").resolve()}
     assert set(SPECS) <= set(counts)

@@ -81,15 +81,42 @@ def test_rmax_check_bad_limit(cs2_gainfiles):
     assert res.exit_code == 2 and "positive" in res.output
 
 
-@pytest.mark.slow
-def test_regress_passes_on_shipped_designs():
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN)])
+def test_regress_passes_on_shipped_designs(shipped_gains):
+    """The shipped controllers, synthesised once for the run (``--gains``), match the golden files."""
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(shipped_gains)])
     assert res.exit_code == 0, res.output
     assert "0 drifted" in res.output
 
 
-@pytest.mark.slow
-def test_regress_fails_on_perturbed_golden(tmp_path):
+def test_regress_resynthesises_by_default(tmp_path):
+    """Without ``--gains`` regress synthesises the specs itself (the pole-placement PID: quick)."""
+    folder = tmp_path / "controllers"
+    folder.mkdir()
+    (folder / "cs2-pid.yaml").write_text((SPECDIR / "cs2-pid.yaml").read_text().replace("../vessels/", f"{SPECDIR.parent}/vessels/"))
+    res = runner.invoke(app, ["regress", str(folder), "--golden", str(GOLDEN), "--json"])
+    assert res.exit_code == 0, res.output
+    assert "regress: synthesising" in res.stderr
+    comps = json.loads(res.stdout)["comparisons"]
+    assert {c["design"] for c in comps} == {"cs2-pid"} and all(c["ok"] for c in comps)
+
+
+def test_regress_refuses_a_stale_gain_file(tmp_path, shipped_gains):
+    """A gain file written from another version of its spec is refused by name (exit 2), not compared."""
+    gains = tmp_path / "gains"
+    shutil.copytree(shipped_gains, gains)
+    p = gains / "cs2-pid.gains.yaml"
+    doc = yaml.safe_load(p.read_text())
+    doc["provenance"]["spec_sha256"] = "0" * 64
+    p.write_text(yaml.safe_dump(doc))
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(gains)])
+    assert res.exit_code == 2, res.output
+    assert "cs2-pid.gains.yaml" in res.output and "provenance.spec_sha256" in res.output and "stale" in res.output
+    p.unlink()
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(gains)])
+    assert res.exit_code == 2 and "cs2-pid.gains.yaml" in res.output and "no such file" in res.output
+
+
+def test_regress_fails_on_perturbed_golden(tmp_path, shipped_gains):
     gold = tmp_path / "golden"
     shutil.copytree(GOLDEN, gold)
     p = gold / "cs2-afb-high.gains.yaml"
@@ -97,7 +124,8 @@ def test_regress_fails_on_perturbed_golden(tmp_path):
     doc["gains"]["Kp"][0][0] *= 1.0 + 1e-6
     doc["rmax"]["deg_s"] *= 1.01
     p.write_text(yaml.safe_dump(doc))
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(gold), "--json"])
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(gold), "--json", "--gains",
+                              str(shipped_gains)])
     assert res.exit_code == 1
     out = json.loads(res.stdout)
     drifted = {(c["design"], c["quantity"]) for c in out["comparisons"] if not c["ok"]}
@@ -105,9 +133,8 @@ def test_regress_fails_on_perturbed_golden(tmp_path):
     assert all(d == "cs2-afb-high" for d, _ in drifted)
 
 
-@pytest.mark.slow
-def test_regress_missing_golden(tmp_path):
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(tmp_path)])
+def test_regress_missing_golden(tmp_path, shipped_gains):
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(tmp_path), "--gains", str(shipped_gains)])
     assert res.exit_code == 1 and "MISSING" in res.output
 
 

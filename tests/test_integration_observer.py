@@ -30,10 +30,9 @@ def _hand_tuned(tmp_path: Path) -> Path:
     return folder
 
 
-@pytest.mark.slow
-def test_regress_observers_pass_and_perturbed_fail(tmp_path):
+def test_regress_observers_pass_and_perturbed_fail(tmp_path, shipped_gains):
     obs = _hand_tuned(tmp_path)
-    res = runner.invoke(app, ["-q", "regress", str(obs), "--golden", str(GOLDEN)])
+    res = runner.invoke(app, ["-q", "regress", str(obs), "--golden", str(GOLDEN), "--gains", str(shipped_gains)])
     assert res.exit_code == 0, res.output
     gold = tmp_path / "golden"
     shutil.copytree(GOLDEN, gold)
@@ -41,7 +40,7 @@ def test_regress_observers_pass_and_perturbed_fail(tmp_path):
     doc = yaml.safe_load(p.read_text())
     doc["gains"]["K21"][0][0] *= 1 + 1e-6
     p.write_text(yaml.safe_dump(doc))
-    res = runner.invoke(app, ["-q", "regress", str(obs), "--golden", str(gold)])
+    res = runner.invoke(app, ["-q", "regress", str(obs), "--golden", str(gold), "--gains", str(shipped_gains)])
     assert res.exit_code == 1 and "gain K21" in res.output and "DRIFT" in res.output
 
 

@@ -226,7 +226,7 @@ def _hand_tuned_observers(tmp_path: Path) -> Path:
 
 @pytest.mark.parametrize("where", ["a file", "under a file", "too long", "a dangling link", "unwritable"])
 @pytest.mark.parametrize("command", ["synth", "report", "allocate", "simulate", "regress"])
-def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, where, command):
+def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, where, command, shipped_gains):
     (tmp_path / "file").write_text("keep")
     (tmp_path / "adir").mkdir()
     out = {"a file": tmp_path / "file" if command != "allocate" else tmp_path / "adir", "under a file": tmp_path / "file" / "sub",
@@ -246,7 +246,8 @@ def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, w
             "simulate": ["simulate", _scenario(tmp_path, duration_s=0.5, analysis_start_s=0.0,
                                                allocation={"alpha_max_deg": [0.0]}), "--design", PD, "--no-plots",
                          "--workers", "1", "-o", out],
-            "regress": ["regress", _hand_tuned_observers(tmp_path), "--golden", out, "--update"]}[command]
+            "regress": ["regress", _hand_tuned_observers(tmp_path), "--golden", out, "--update",
+                        "--gains", shipped_gains]}[command]
     code, msg = run(*args)
     assert code == 2, msg
     assert (tmp_path / "file").read_text() == "keep" and not leftovers(tmp_path)

@@ -143,8 +143,7 @@ def test_synth_writes_the_robust_section_and_rmax_check_recomputes_it(tmp_path):
     assert out.exit_code == 1 and "robust over 8 loading vertices" in out.output and "< limit" in out.output
 
 
-@pytest.mark.slow
-def test_regress_gates_the_robust_numbers(tmp_path):
+def test_regress_gates_the_robust_numbers(tmp_path, shipped_gains):
     import shutil
 
     gold = tmp_path / "golden"
@@ -153,7 +152,8 @@ def test_regress_gates_the_robust_numbers(tmp_path):
     doc = yaml.safe_load(p.read_text())
     doc["robust"]["rmax"]["deg_s"] *= 1.05
     p.write_text(yaml.safe_dump(doc))
-    res = run(app, ["-q", "regress", str(SPECS / "controllers"), "--golden", str(gold), "--json"])
+    res = run(app, ["-q", "regress", str(SPECS / "controllers"), "--golden", str(gold), "--json",
+                    "--gains", str(shipped_gains)])
     assert res.exit_code == 1
     bad = {(c["design"], c["quantity"]) for c in json.loads(res.stdout)["comparisons"] if not c["ok"]}
     assert bad == {("cs2-afb-high", "robust rmax_deg_s")}

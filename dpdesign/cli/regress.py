@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import shlex
 from pathlib import Path
-from typing import List
+from typing import List, Optional
 
 import typer
 
@@ -19,37 +19,54 @@ def regress(
                                          "recursively; vessel and scenario specs, gain files and other "
                                          "documents in them are skipped and listed)."),
     golden: Path = typer.Option(..., "--golden", metavar="DIR", help="Folder of golden gain files (<name>.gains.yaml)."),
+    gains: Optional[Path] = typer.Option(None, "--gains", metavar="DIR", help="Compare the gain files that `dpdesign synth "
+                                         "SPEC... -o DIR` wrote (<name>.gains.yaml) instead of re-synthesising: "
+                                         "synthesise once, then gate (each file's spec and vessel SHA-256 must "
+                                         "match the specs as they are now, else exit 2)."),
     update: bool = typer.Option(False, "--update", help="Rewrite the golden files from the current synthesis."),
     json_: bool = typer.Option(False, "--json", help="Print the comparisons as JSON."),
 ):
-    """Re-synthesise every spec and compare with the golden gain files; exit 1 on drift."""
+    """Re-synthesise every spec (or read its gain file from --gains) and compare with the golden
+    gain files; exit 1 on drift."""
     from dpdesign.core.atomic import AtomicDirWriter
     from dpdesign.files.reader import SpecReader
     from dpdesign.files.serialise import dump_gain_document
-    from dpdesign.pipeline.regress import collect_design_specs, compare_any, drift_table, load_golden
+    from dpdesign.pipeline.regress import (
+        collect_design_specs,
+        compare_any,
+        drift_table,
+        load_golden,
+        recorded_gain_file,
+    )
     from dpdesign.pipeline.synth import synthesize_file
 
     reader = SpecReader()
     specs, skipped = collect_design_specs(specdirs, reader)
     for path, kind in skipped:
         progress(f"regress: skipping {path} ({kind.value}, not a design spec)")
-    results = []
+    current: list[tuple[str, dict]] = []   # (design name, its gain-file document)
     for s in specs:
-        progress(f"regress: synthesising {s}")
-        results.append(synthesize_file(s, reader))
+        if gains is not None:
+            progress(f"regress: reading the gain file of {s} from {gains}")
+            doc = recorded_gain_file(s, gains, reader)
+            current.append((doc["name"], doc))
+        else:
+            progress(f"regress: synthesising {s}")
+            res = synthesize_file(s, reader)
+            current.append((res.name, res.document))
     if update:
         with AtomicDirWriter(golden) as w:
-            for res in results:
-                w.stage_text(golden / f"{res.name}.gains.yaml", dump_gain_document(res.document))
-        typer.echo(f"updated {len(results)} golden file(s) in {golden}")
+            for name, doc in current:
+                w.stage_text(golden / f"{name}.gains.yaml", dump_gain_document(doc))
+        typer.echo(f"updated {len(current)} golden file(s) in {golden}")
         raise typer.Exit(0)
     comps, missing = [], []
-    for res in results:
-        gpath = golden / f"{res.name}.gains.yaml"
+    for name, doc in current:
+        gpath = golden / f"{name}.gains.yaml"
         if not gpath.is_file():
             missing.append(str(gpath))
             continue
-        comps.extend(compare_any(load_golden(gpath), res.document))
+        comps.extend(compare_any(load_golden(gpath), doc))
     bad = [c for c in comps if not c.ok]
     update_cmd = shlex.join(["dpdesign", "regress", *map(str, specdirs), "--golden", str(golden), "--update"])
     if json_:

@@ -36,7 +36,7 @@ from dpdesign.core.errors import GainFileError, InputError
 from dpdesign.core.solvers import Certification
 from dpdesign.core.validate import Node, load_yaml
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
-from dpdesign.files.specs import FileKind, file_kind
+from dpdesign.files.specs import FileKind, file_kind, read_spec
 
 POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
@@ -333,3 +333,32 @@ def drift_table(comps: list[Comparison]) -> str:
     align = ["<", "<", ">", ">", ">", ">", "<"]
     fmt = "  ".join(f"{{:{a}{w}}}" for a, w in zip(align, widths))
     return "\n".join(fmt.format(*r).rstrip() for r in [head] + rows)
+
+
+def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict:
+    """The gain file that ``dpdesign synth`` wrote for the design spec at ``spec_path`` into
+    ``gains_dir`` (``<name>.gains.yaml``), validated like a golden file (:func:`load_golden`), as
+    the current design of a regression that does not re-synthesise (``regress --gains``).
+
+    It must have been written from the spec as it is now: its ``provenance.spec_sha256`` must be
+    the spec file's SHA-256 and, for designs of a vessel, its ``vessel.spec_sha256`` that of the
+    vessel spec the design names; a missing file or a stale one is refused (exit 2, naming the
+    file and the key), so that a regression never compares an old synthesis."""
+    spec = read_spec(spec_path, reader)
+    path = gains_dir / f"{spec.name}.gains.yaml"
+    if not path.is_file():
+        raise InputError(str(path), None, f"the gain file of {spec_path} (dpdesign synth {spec_path} -o {gains_dir})",
+                         "no such file")
+    doc = load_golden(path)
+    root = Node(doc, str(path), error=GainFileError)
+    prov = root["provenance"]
+    if prov["spec_sha256"].value != spec.sha256:
+        raise prov["spec_sha256"].fail(f"the SHA-256 of {spec_path} as it is now ({spec.sha256[:12]}...): the gain "
+                                       f"file is stale, re-run dpdesign synth", repr(prov["spec_sha256"].value))
+    vessel = getattr(spec, "vessel", None)
+    if vessel is not None and getattr(vessel, "sha256", ""):
+        vs = root["vessel"]["spec_sha256"]
+        if vs.value != vessel.sha256:
+            raise vs.fail(f"the SHA-256 of the vessel spec {getattr(vessel, 'source', '')} as it is now "
+                          f"({vessel.sha256[:12]}...): the gain file is stale, re-run dpdesign synth", repr(vs.value))
+    return doc
