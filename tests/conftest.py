@@ -22,10 +22,12 @@ CS2_CONTROLLERS = [SPECS / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb
 
 # Hypothesis profiles of tests/test_properties.py: "ci" by default, "long" for
 # benchmarks/fuzz_long.py (``--hypothesis-profile=NAME`` chooses).  No deadline: a case's
-# time is that of a whole command, and the suite's speed is watched as a whole.
+# time is that of a whole command, and the suite's speed is watched as a whole.  "ci" is
+# derandomised (the same 30 cases on every run and machine: a failing CI run fails again when
+# rerun, and a passing one does not depend on luck); "long" explores new cases each time.
 _PROFILE = dict(deadline=None, print_blob=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-settings.register_profile("ci", max_examples=30, **_PROFILE)
+settings.register_profile("ci", max_examples=30, derandomize=True, **_PROFILE)
 settings.register_profile("long", max_examples=2000, **_PROFILE)
 settings.load_profile("ci")
 

@@ -36,13 +36,16 @@ sensors:
   imu: {acc_noise_std: 0.0012, acc_bias: [0.0, 0.0], gyro_noise_std_deg_s: 0.0075, compensator: dynamic, k_c: 0.05}
 estimator:
   # Output feedback by certainty equivalence (5.71)-(5.72) with the simplified observer of 4.4,
-  # tuned for this loop (specs/observers/cs2-imu-dp.yaml; with the open-loop tuning cs2-imu the
-  # AFB designs do not beat PID, see the report); 'type: perfect' gives ideal wave filtering.
+  # designed for this loop by loop_design (specs/observers/cs2-imu-loop-afb.yaml, its gain file
+  # from `dpdesign synth`), as in cs2-head-seas: it replaces the hand-tuned cs2-imu-dp (peak gain
+  # 1.58 from position measurement to estimate, the report's observer section); with
+  # the open-loop tuning cs2-imu the AFB designs do not beat PID.  'type: perfect' gives ideal
+  # wave filtering.
   # The observer is propagated with the thrust the thrusters produce (from shaft speeds and
   # rudder angles): with the commanded thrust, the rate-limited thrusters' shortfall acts on
   # the observer as an unmodelled force.
   type: observer
-  observer_spec: ../observers/cs2-imu-dp.yaml
+  observer_gains: gains/cs2-imu-loop-afb.gains.yaml
   thrust_input: produced
 controller:
   acceleration_input: estimate   # the LF acceleration estimate (6.3.2)
