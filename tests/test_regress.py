@@ -1,7 +1,8 @@
 """Regression comparisons (dpdesign.pipeline.regress) of r_max: two-sided within the bracket
-tolerance when both brackets ended on a decided upper end, one-sided when either ended on
-the solver's numerical resolution (cs2-position: 32181.5 deg/s with OpenBLAS's AVX512
-kernel, 26681 with its AVX2 kernels, OPENBLAS_CORETYPE=Zen/Haswell); and the promises of
+tolerance when both brackets ended on a decided upper end; when either ended on the solver's
+numerical resolution (cs2-position: 32181.5 deg/s with OpenBLAS's AVX512 kernel, 26681 with its
+AVX2 kernels, OPENBLAS_CORETYPE=Zen/Haswell) a lower bound gated against the vessel's limit (or,
+without a vessel, one-sided against the golden value); and the promises of
 an LMI design (certified, poles in the region (5.34)-(5.35), r_max, norm bounds)."""
 
 import copy
@@ -35,11 +36,25 @@ def test_resolution_limited_reasons():
     (_doc(625.0, DECIDED), _doc(26681.0 / 32181.5 * 625.0, BELOW), True),   # either bracket suffices
     (_doc(625.0, DECIDED), _doc(0.45 * 625.0, BELOW), False),
 ])
-def test_one_sided_when_a_bracket_ended_on_resolution(golden, current, ok):
+def test_one_sided_when_a_bracket_ended_on_resolution_without_a_vessel(golden, current, ok):
     c = rmax_comparison("d", golden, current, 3e-3)
     assert c.ok is ok
     assert c.tol == RESOLUTION_LIMITED_SHORTFALL and "one-sided" in c.quantity
     assert c.rel_diff == pytest.approx(max(0.0, 1 - current["deg_s"] / golden["deg_s"]))
+
+
+@pytest.mark.parametrize("golden,current,limit,ok", [
+    (_doc(32181.5, NUMERICAL), _doc(26681.0, BELOW), 10.0, True),      # the AVX2 kernel's value
+    (_doc(32181.5, NUMERICAL), _doc(15000.0, NUMERICAL), 10.0, True),  # any certified value above the limit
+    (_doc(32181.5, NUMERICAL), _doc(9.9, NUMERICAL), 10.0, False),     # below the vessel's limit
+    (_doc(625.0, DECIDED), _doc(9.99, BELOW), 10.0, False),
+])
+def test_a_resolution_limited_rmax_is_a_lower_bound_gated_against_the_limit(golden, current, limit, ok):
+    """cs2-position's bracket ends on solver resolution: its r_max is gated against the vessel's
+    yaw-rate limit, not against a golden value it could not reproduce on another BLAS kernel."""
+    c = rmax_comparison("d", golden, current, 3e-3, limit)
+    assert c.ok is ok and c.golden == limit and c.tol == 0.0 and "lower bound" in c.quantity
+    assert c.rel_diff == pytest.approx(max(0.0, 1 - current["deg_s"] / limit))
 
 
 @pytest.mark.parametrize("current,ok", [(625.0 * (1 + 2.9e-3), True), (625.0 * (1 - 2.9e-3), True),

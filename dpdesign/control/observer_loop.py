@@ -44,7 +44,9 @@ The method, every step deterministic (no random numbers, fixed evaluation order)
    (logarithmically for rates and widths, linearly for the weight K_f); the full tensor grid of
    ``grid_points`` values per parameter is evaluated in lexicographic order.
 2. *Bounded local search*: a compass (pattern) search in u from the best grid point: try
-   u_k +/- h per coordinate in order, clipped to [0, 1], move to the first strict improvement;
+   u_k +/- h per coordinate in order, clipped to [0, 1], move to the first improvement (by more
+   than :data:`IMPROVEMENT_RTOL` relative: smaller differences are ties, so the path is the same
+   on every machine);
    halve h when no coordinate improves; stop at h < h_min or after ``local_iterations`` moves.
    Points are ranked feasible first (by cost), then infeasible by their violation
    sum_c max(0, g_c / g_c,max - 1) over (C2), (C3), (C5), (C6) (+1 for a failed r_max screen),
@@ -415,10 +417,26 @@ def _rank(p: LoopPoint) -> tuple[int, float]:
     return (2, 0.0)
 
 
+#: a point replaces the incumbent only if it is better by this relative margin (step 2), 1000 x
+#: the tolerance of the H-inf norms that make the cost (:func:`~dpdesign.certify.norms.hinf_hamiltonian`,
+#: rtol 1e-9): a smaller difference is a tie and the incumbent is kept, so that the search takes
+#: the same path on every machine, whatever the last bits of its BLAS kernel (an AVX512 and an
+#: AVX2 OpenBLAS round the norms differently, and a strict ``<`` followed those bits).
+IMPROVEMENT_RTOL = 1e-6
+
+
 def _better(a: LoopPoint, b: LoopPoint | None) -> bool:
-    if _rank(a)[0] == 2:
+    """``a`` ranks before ``b`` (:func:`_rank`) by more than :data:`IMPROVEMENT_RTOL` of ``b``'s
+    cost or violation."""
+    ra = _rank(a)
+    if ra[0] == 2:
         return False
-    return b is None or _rank(a) < _rank(b)
+    if b is None:
+        return True
+    rb = _rank(b)
+    if ra[0] != rb[0]:
+        return ra[0] < rb[0]
+    return ra[1] < rb[1] - IMPROVEMENT_RTOL * abs(rb[1])
 
 
 def _screened(spec: LoopObserverSpec, p: LoopPoint, design: ObserverDesign | None,
@@ -515,9 +533,11 @@ def design_loop_observer(spec: LoopObserverSpec, tradeoff: bool = True) -> LoopD
     if best is None:
         return LoopDesignResult(spec, LoopOutcome.NO_FEASIBLE, None, None, None, points, [])
     r_target = target_rate(spec)
-    # feasible points of the list that were never screened (they did not improve the incumbent
-    # when met) are certified here in order of cost like the others
-    for p in sorted((q for q in points if q.feasible), key=lambda q: q.cost)[:MAX_CERTIFY]:
+    # the search's incumbent first (the feasible points within IMPROVEMENT_RTOL of its cost are
+    # ties it won by coming first), then the other feasible points, some never screened (they did
+    # not improve the incumbent when met), in order of cost
+    others = sorted((q for q in points if q.feasible and q is not best), key=lambda q: q.cost)
+    for p in [best, *others][:MAX_CERTIFY]:
         design, rm = _certify(spec, p, spec.observer.rmax_rtol)
         if rm.rmax_rad_s >= r_target:
             chosen = replace(p, rmax_deg_s=rm.rmax_deg_s)

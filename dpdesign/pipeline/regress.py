@@ -18,9 +18,13 @@ upper end (``upper_reason`` "not certified (...)": a solver failure, or a positi
 float64 cannot confirm, neither of which bounds the true r_max), the certified value is a
 valid lower bound whose size depends on where the solver's accuracy gave out, which changes
 with the BLAS kernel of the CPU (cs2-position: 32182 deg/s with OpenBLAS's AVX512 kernel,
-26681 with its AVX2 kernels).  r_max is then compared one-sidedly: the current value may be
-higher (its certificate is re-verified in float64 at synthesis) and at most
-:data:`RESOLUTION_LIMITED_SHORTFALL` lower.
+26681 with its AVX2 kernels).  Compared with the golden value, such a number could only be
+gated loosely (a 50 % one-sided tolerance caught nothing below it); it is gated as what it is:
+the current certified lower bound (re-verified in float64 at synthesis) must reach the vessel's
+yaw-rate limit.  The design itself is still gated tightly by its gains and state space
+(observers: 1e-9), which catch a 1 % gain change.  Only a design without a vessel (``kind:
+lti-plant``) falls back to the one-sided comparison, at most :data:`RESOLUTION_LIMITED_SHORTFALL`
+below the golden value.
 """
 
 from __future__ import annotations
@@ -74,13 +78,26 @@ def resolution_limited(rmax_doc: dict) -> bool:
     return end is not None and end.undecided
 
 
-def rmax_comparison(name: str, golden: dict, current: dict, tol: float) -> Comparison:
-    """Certified r_max: relative ``tol`` both ways, or one-sided (see the module docstring)."""
+def rmax_comparison(name: str, golden: dict, current: dict, tol: float,
+                    limit_deg_s: float | None = None) -> Comparison:
+    """Certified r_max: relative ``tol`` both ways; or, where either bracket ended on solver
+    resolution (see the module docstring), the current value as what it is, a certified lower
+    bound, gated against the vessel's yaw-rate limit ``limit_deg_s`` (golden column: the limit);
+    without a limit (an ``lti-plant`` design has no vessel) one-sided against the golden value."""
     g, c = float(golden["deg_s"]), float(current["deg_s"])
     if resolution_limited(golden) or resolution_limited(current):
+        if limit_deg_s is not None and limit_deg_s > 0:
+            return Comparison(name, "rmax_deg_s lower bound (bracket ended on solver resolution) >= yaw-rate limit",
+                              float(limit_deg_s), c, max(0.0, (limit_deg_s - c) / limit_deg_s), 0.0)
         return Comparison(name, "rmax_deg_s (bracket ended on solver resolution: one-sided)", g, c,
                           max(0.0, (g - c) / g) if g > 0 else 0.0, RESOLUTION_LIMITED_SHORTFALL)
     return Comparison(name, "rmax_deg_s", g, c, _rel(g, c), tol)
+
+
+def _limit_deg_s(doc: dict) -> float | None:
+    """The yaw-rate limit of the vessel a gain document was designed for (None without one)."""
+    v = (doc.get("vessel") or {}).get("yaw_rate_limit_deg_s")
+    return None if v is None else float(v)
 
 
 #: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy, and a
@@ -114,7 +131,7 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
                               abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
     out.append(rmax_comparison(name, golden["rmax"], current["rmax"],
-                                LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol))
+                                LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol, _limit_deg_s(current)))
     if lmi:
         gv = (golden.get("lmi") or {}).get("objective_value")
         cv = (current.get("lmi") or {}).get("objective_value")
@@ -239,7 +256,8 @@ def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
         out.append(_matrix_comparison(name, f"state_space {k}", golden["state_space"][k],
                                       current["state_space"][k], GAIN_RTOL))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol))
+    out.append(rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol,
+                               _limit_deg_s(current)))
     gs = ((golden.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
     cs = ((current.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
     out.append(Comparison(name, f"structured_P status ({gs} -> {cs})", 1.0, 1.0 if gs == cs else 0.0,
