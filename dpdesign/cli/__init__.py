@@ -27,10 +27,12 @@ def _version(value: bool):
 @app.callback()
 def main_callback(
     traceback_: bool = typer.Option(False, "--traceback", help="Show Python tracebacks on errors."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress messages on stderr."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress messages on stderr (warnings still show)."),
+    strict: bool = typer.Option(False, "--strict", help="Warnings (likely unit mistakes, broken thesis conditions, "
+                                "impractical gains) are errors: exit 2, nothing written."),
     version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version."),
 ):
-    set_options(traceback_, quiet)
+    set_options(traceback_, quiet, strict)
 
 
 app.add_typer(rmax.rmax_app, name="rmax")
@@ -47,7 +49,7 @@ app.command("build")(build.build)
 
 
 #: the global options (of the callback above), accepted anywhere on the command line
-GLOBAL_FLAGS = ("--traceback", "--quiet", "-q")
+GLOBAL_FLAGS = ("--traceback", "--quiet", "-q", "--strict")
 
 
 def hoist_global_options(args: list[str]) -> list[str]:

@@ -1,5 +1,7 @@
-"""What every command shares: global options (quiet, traceback), progress on stderr, and the
-mapping of errors to messages and exit codes (:mod:`dpdesign.core.errors`)."""
+"""What every command shares: global options (quiet, traceback, strict), progress on stderr, the
+warnings (:class:`dpdesign.core.diagnostics.SpecWarning`: on stderr, also with ``-q``, since a warning
+is about the result and not progress; with ``--strict`` an error, exit 2) and the mapping of errors
+to messages and exit codes (:mod:`dpdesign.core.errors`)."""
 
 from __future__ import annotations
 
@@ -10,12 +12,31 @@ import typer
 
 from dpdesign.core.errors import DpdesignError
 
-_state = {"traceback": False, "quiet": False}
+_state = {"traceback": False, "quiet": False, "strict": False}
 
 
-def set_options(show_traceback: bool, quiet: bool) -> None:
+def set_options(show_traceback: bool, quiet: bool, strict: bool = False) -> None:
     _state["traceback"] = show_traceback
     _state["quiet"] = quiet
+    _state["strict"] = strict
+
+
+def report_warnings(warnings, shown: set | None = None) -> list[dict]:
+    """Print each warning on stderr (also with ``-q``; each once when ``shown`` is the set of those
+    printed before) and return them as the ``--json`` list; with ``--strict`` the first one is an
+    error instead (exit 2, nothing written)."""
+    from dpdesign.core.errors import StrictWarningError
+
+    for w in warnings:
+        if shown is not None and w in shown:
+            continue
+        if _state["strict"]:
+            raise StrictWarningError(f"{w} [warning {w.code} made an error by --strict; without --strict it is "
+                                     "a warning and the command goes on]")
+        typer.echo(f"warning: {w}", err=True)
+        if shown is not None:
+            shown.add(w)
+    return [w.as_dict() for w in warnings]
 
 
 def progress(msg: str) -> None:

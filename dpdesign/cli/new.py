@@ -10,7 +10,7 @@ from typing import Optional
 
 import typer
 
-from dpdesign.cli.common import reports_errors
+from dpdesign.cli.common import report_warnings, reports_errors
 
 
 @reports_errors
@@ -32,7 +32,10 @@ def new(
 ):
     """Write a commented template spec that validates as written, with numbers of the right size
     for the vessel (Froude scaling of the thesis's choices). Replace them with your own."""
+    from dataclasses import replace
+
     from dpdesign.core.atomic import write_text_atomic
+    from dpdesign.core.diagnostics import WarningCode, unique
     from dpdesign.core.documents import safe_yaml
     from dpdesign.core.errors import InputError
     from dpdesign.core.validate import Loaded, Node, safe_name
@@ -74,15 +77,24 @@ def new(
             text = tpl.scenario_template(name, ref, v)
     # the template must validate as written: parse it as the spec it will be, at its final path
     loaded = Loaded(target.resolve(), safe_yaml(text), "", text)
-    _validate(tk, loaded, reader)
+    parsed = _validate(tk, loaded, reader)
+    warnings = unique(reader.warnings + tuple(getattr(parsed, "warnings", ())))
+    if tk is tpl.TemplateKind.VESSEL and mass_kg is not None:   # the option is what to fix, not the file
+        warnings = tuple(replace(w, key="--mass-kg", value=f"{mass_kg:g} kg",
+                                 message=f"--mass-kg {mass_kg:g} with --length-m {length_m:g}: {w.message}",
+                                 suggestion=f"--mass-kg is in kg ({mass_kg:g} t is --mass-kg {mass_kg * 1e3:g}); "
+                                            f"without it the template takes a supply-vessel form; {w.suggestion}")
+                         if w.code is WarningCode.MASS else w for w in warnings)
+    listed = report_warnings(warnings)      # before writing: with --strict nothing is written
     write_text_atomic(target, text)
     if json_:
-        typer.echo(json.dumps({"kind": kind, "name": name, "file": str(target)}))
+        typer.echo(json.dumps({"kind": kind, "name": name, "file": str(target), "warnings": listed}))
     else:
         typer.echo(f"wrote {target} ({kind} template; edit it, then see docs/guide.md)")
 
 
-def _validate(tk, loaded, reader) -> None:
+def _validate(tk, loaded, reader):
+    """The template parsed as the spec it will be (its parser refuses it if it does not validate)."""
     from dpdesign.core.validate import Node
     from dpdesign.files.controller_spec import parse_pole_placement
     from dpdesign.files.observer_spec import parse_observer_spec
@@ -91,14 +103,13 @@ def _validate(tk, loaded, reader) -> None:
     from dpdesign.files.vessel_spec import vessel_from_node
 
     if tk is TemplateKind.VESSEL:
-        vessel_from_node(Node(loaded.data, str(loaded.path)), loaded)
-    elif tk is TemplateKind.CONTROLLER:
-        parse_pole_placement(loaded, reader)
-    elif tk is TemplateKind.OBSERVER:
-        parse_observer_spec(loaded, reader)
-    elif tk is TemplateKind.SCENARIO:
-        parse_scenario(loaded, reader)
-    else:
-        from dpdesign.files.project import parse_project
+        return vessel_from_node(Node(loaded.data, str(loaded.path)), loaded)
+    if tk is TemplateKind.CONTROLLER:
+        return parse_pole_placement(loaded, reader)
+    if tk is TemplateKind.OBSERVER:
+        return parse_observer_spec(loaded, reader)
+    if tk is TemplateKind.SCENARIO:
+        return parse_scenario(loaded, reader)
+    from dpdesign.files.project import parse_project
 
-        parse_project(loaded)
+    return parse_project(loaded)

@@ -10,7 +10,7 @@ from typing import List, Optional
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -27,7 +27,9 @@ def synth(
     """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
 
     All specs are processed before anything is written; on any error no file is written.
-    Exit codes: 0, 2 bad spec, 3 numerical trouble, 4 infeasible, 5 time limit reached.
+    Exit codes: 0, 2 bad spec (or a warning with --strict), 3 numerical trouble, 4 infeasible, 5 time limit
+    reached.  Warnings (likely unit mistakes, impractical gains) are printed on stderr also with -q and listed
+    per design in --json.
     """
     from dpdesign.core import progress as progress_sink
     from dpdesign.files.reader import SpecReader
@@ -51,13 +53,14 @@ def _one(spec: Path, reader, time_limit: float | None):
     t0 = time.perf_counter()
     progress(f"synth: {spec} ...")
     parsed = read_spec(spec, reader)
-    for w in parsed.warnings:   # before the design (it may explain its failure), and with -q too
-        typer.echo(f"warning: {w}", err=True)
+    shown: set = set()
+    report_warnings(parsed.warnings, shown)   # before the design (it may explain its failure), and with -q too
     goals = getattr(parsed, "goals", None)
     if time_limit is not None and goals is not None:
         parsed = replace(parsed, goals=replace(goals, time_limit_s=float(time_limit)))
     res = synthesize(parsed)
     progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
+    report_warnings(res.warnings, shown)      # the design's own (impractical gains)
     rb = res.document.get("robust")
     if rb:
         w = rb["worst_case_norms"].get("w_surge->x")

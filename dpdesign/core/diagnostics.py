@@ -1,8 +1,11 @@
-"""Warnings as values: a parameter that breaks a condition the thesis states, named by its
-equation and the key path in the spec (no prose to be parsed).  Specs carry them from parsing,
-design results from their specs; the CLI prints them on stderr and ``synth --json`` lists them.
-Where the result would be meaningless the condition is an error instead (e.g. the observer's
-structural assumptions, :class:`dpdesign.observer.assumptions.AssumptionError`)."""
+"""Warnings as values: a parameter that validates but breaks a condition the thesis states, or
+that is almost surely a unit mistake (:mod:`dpdesign.modelling.plausibility`), named by its code,
+the file and key path of the value, the value, what is wrong and what was probably meant (no
+prose to be parsed).  Vessels and specs carry them from parsing, design results from their specs
+and their own gains; the CLI prints them on stderr (also with ``-q``), lists them in every
+``--json`` output, and ``--strict`` makes them errors (exit 2).  Where the result would be
+meaningless the condition is an error instead (e.g. the observer's structural assumptions,
+:class:`dpdesign.observer.assumptions.AssumptionError`)."""
 
 from __future__ import annotations
 
@@ -11,26 +14,48 @@ from enum import StrEnum
 
 
 class WarningCode(StrEnum):
-    """What kind of condition a :class:`ThesisWarning` is about."""
+    """What kind of condition a :class:`SpecWarning` is about."""
 
     #: the acceleration filter is not fast against the vessel's surge/sway time constants (5.54)
     FILTER_TIME_CONSTANT = "filter-time-constant"
+    #: a yaw-rate limit too low for any vessel (rad/s given as deg/s?)
+    YAW_RATE_LIMIT = "implausible-yaw-rate-limit"
+    #: natural frequencies Omega too high for the vessel's size (deg/s given as rad/s?)
+    NATURAL_FREQUENCY = "implausible-natural-frequency"
+    #: a mass far from a floating hull's for the vessel's length (and beam x draught)
+    MASS = "implausible-mass"
+    #: a certified design whose gains are many orders above the vessel's thrust per metre of error
+    IMPRACTICAL_GAIN = "impractical-gain"
+
+
+#: the codes of unit-mistake checks on the values of a spec (an error after one of them is blamed on it)
+PLAUSIBILITY_CODES = (WarningCode.YAW_RATE_LIMIT, WarningCode.NATURAL_FREQUENCY, WarningCode.MASS)
 
 
 @dataclass(frozen=True)
-class ThesisWarning:
-    """A stated thesis condition that a spec's parameter breaks: ``code``, the ``equation``
-    (e.g. "(5.54)"), the ``file`` and ``key`` path of the parameter, and the ``message`` (which names the key and its value)."""
+class SpecWarning:
+    """A value that validates but is suspect: ``code``, the ``file`` and ``key`` path of the value,
+    the ``value`` (as written, with its unit), the ``message`` (which names the key and its value
+    and says what is wrong), the ``suggestion`` (what was probably meant, what to do) and, for a
+    thesis condition, its ``equation`` (e.g. "(5.54)")."""
 
     code: WarningCode
-    equation: str
     file: str | None
     key: str
+    value: str
     message: str
+    suggestion: str = ""
+    equation: str | None = None
 
     def __str__(self) -> str:
-        return f"{self.file}: {self.message}" if self.file else self.message
+        text = self.message + (f"; {self.suggestion}" if self.suggestion else "")
+        return f"{self.file}: {text}" if self.file else text
 
     def as_dict(self) -> dict:
-        return {"code": str(self.code), "equation": self.equation, "file": self.file, "key": self.key,
-                "message": self.message}
+        return {"code": str(self.code), "file": self.file, "key": self.key, "value": self.value,
+                "message": self.message, "suggestion": self.suggestion, "equation": self.equation}
+
+
+def unique(warnings) -> tuple[SpecWarning, ...]:
+    """``warnings`` in order, each once (a vessel shared by several specs warns once)."""
+    return tuple(dict.fromkeys(warnings))

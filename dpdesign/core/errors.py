@@ -94,3 +94,21 @@ class TimeLimitError(DpdesignError):
     def __init__(self, message: str, best=None):
         super().__init__(message)
         self.best = best
+
+
+class ImplausibleInputError(InputError):
+    """A computation failed on an input that had been warned about as implausible (a likely unit
+    mistake, :mod:`dpdesign.modelling.plausibility`): the failure is blamed on that input, not
+    reported as a property of the design.  ``failure``: the message of the error it replaces."""
+
+    def __init__(self, file: str | None, key: str, value: str, suggestion: str, failure: str):
+        self.failure = failure
+        super().__init__(file, key, f"a plausible value ({suggestion})",
+                         f"{value}, an implausible input with which the computation failed: {failure}. "
+                         "That failure is a numerical artefact of the input, not a property of the design")
+
+
+class StrictWarningError(DpdesignError):
+    """A warning made an error by ``--strict`` (exit 2, bad input)."""
+
+    exit_code = 2

@@ -82,8 +82,9 @@ from dpdesign.control.closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, Acce
 from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, Tuning
 from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
-from dpdesign.core.diagnostics import ThesisWarning, WarningCode
+from dpdesign.core.diagnostics import SpecWarning, WarningCode
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
+from dpdesign.modelling.plausibility import omega_warnings
 from dpdesign.files.reader import SpecReader
 
 CONTROLLER_SCHEMA = "dpdesign.controller/1"
@@ -130,7 +131,7 @@ def parse_measured_filter(af: Node) -> tuple[list[int], AccelerationFilter]:
     return measured, AccelerationFilter(f0.A_f, f0.B_f, Pi, f0.kind, f0.T_f_s)
 
 
-def filter_warnings(af: Node, M: np.ndarray, D: np.ndarray, filt: AccelerationFilter) -> tuple[ThesisWarning, ...]:
+def filter_warnings(af: Node, M: np.ndarray, D: np.ndarray, filt: AccelerationFilter) -> tuple[SpecWarning, ...]:
     """(5.54) on ``acceleration_feedback.filter`` (:func:`dpdesign.control.closedloop.filter_condition`):
     a warning naming the key when T_f is not small against min(m11/d11, m22/d22)."""
     cond = filter_condition(M, D, filt)
@@ -138,13 +139,15 @@ def filter_warnings(af: Node, M: np.ndarray, D: np.ndarray, filt: AccelerationFi
         return ()
     fnode = af["filter"]
     key = f"{fnode.path}.T_f_s" if filt.T_f_s is not None else f"{fnode.path}.A_f"
-    what = f"{key} = {cond.T_f_s:g} s" if filt.T_f_s is not None else \
+    value = f"{cond.T_f_s:g} s"
+    what = f"{key} = {value}" if filt.T_f_s is not None else \
         f"{key} (slowest filter time constant {cond.T_f_s:.4g} s)"
     msg = (f"{what} breaks (5.54): the acceleration filter's time constant must be small against the vessel's "
            f"surge and sway time constants (vessel's min(m11/d11, m22/d22) = {cond.vessel_s:.4g} s; taken as "
            f"T_f <= {cond.limit_s:.4g} s); the filtered acceleration then lags the motion it should feed back "
            "and the r_max bracket may be wide")
-    return (ThesisWarning(WarningCode.FILTER_TIME_CONSTANT, "(5.54)", fnode.file, key, msg),)
+    return (SpecWarning(WarningCode.FILTER_TIME_CONSTANT, fnode.file, key, value, msg,
+                        f"a filter time constant of at most {cond.limit_s:.4g} s", equation="(5.54)"),)
 
 
 def parse_analysis(root: Node) -> AnalysisSettings:
@@ -209,6 +212,7 @@ def parse_pole_placement(loaded: Loaded, reader: SpecReader) -> PolePlacementSpe
         filt = AccelerationFilter.none()
         Ka = np.zeros((3, 0))
     warns = filter_warnings(root["acceleration_feedback"], M, vessel.D, filt) if filt.n_a else ()
+    warns = omega_warnings(np.diag(Omega), vessel, t.file, f"{t.path}.Omega_rad_s") + warns
 
     spec = PolePlacementSpec(name=name, description=description_of(root), vessel=vessel,
                              tuning=Tuning(Omega, Lambda, Ki, Ki_bar, gamma), Ka=Ka, filter=filt,

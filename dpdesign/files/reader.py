@@ -1,13 +1,15 @@
 """Each spec file read and validated once: :class:`SpecReader` caches, by resolved path, the
 YAML documents it has read and what was parsed from them, so a vessel spec shared by
 several designs, or a PID spec that a backstepping spec matches (``match.pid_spec``), is
-read from disk once however many specs name it."""
+read from disk once however many specs name it.  It also collects the warnings of everything it
+parsed (:attr:`SpecReader.warnings`: a vessel's, a spec's; each once), for the command to print."""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Callable, TypeVar
 
+from dpdesign.core.diagnostics import SpecWarning, unique
 from dpdesign.core.validate import Loaded, Node, load_yaml
 from dpdesign.modelling.vessel import Vessel
 
@@ -20,6 +22,16 @@ class SpecReader:
     def __init__(self) -> None:
         self._loaded: dict[Path, Loaded] = {}
         self._parsed: dict[tuple[Path, str], object] = {}
+        self._warnings: list[SpecWarning] = []
+
+    @property
+    def warnings(self) -> tuple[SpecWarning, ...]:
+        """The warnings of every vessel and spec parsed so far, in the order they were parsed, each once."""
+        return unique(self._warnings)
+
+    def note(self, warnings) -> None:
+        """Collect ``warnings`` (of something parsed through this reader)."""
+        self._warnings.extend(warnings)
 
     def load(self, path: str | Path, kind: str = "spec") -> Loaded:
         """The parsed YAML mapping of ``path`` (``kind`` names the file in error messages)."""
@@ -39,7 +51,10 @@ class SpecReader:
         command is that file, and the other way round, so each is refused by its own parser)."""
         key = (Path(path).resolve(), role)
         if key not in self._parsed:
-            self._parsed[key] = parse(self.load(path, kind))
+            res = self._parsed[key] = parse(self.load(path, kind))
+            vessel = getattr(res, "vessel", None)
+            self.note(getattr(vessel, "warnings", ()))
+            self.note(getattr(res, "warnings", ()))
         return self._parsed[key]  # type: ignore[return-value]
 
     def vessel(self, path: str | Path) -> Vessel:

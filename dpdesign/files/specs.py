@@ -11,6 +11,7 @@ or a :class:`~dpdesign.control.lmi.design.DpLmiSpec`; ``method: backstepping`` -
 from __future__ import annotations
 
 import enum
+from dataclasses import replace
 from pathlib import Path
 from typing import Union
 
@@ -20,6 +21,7 @@ from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec
 from dpdesign.control.lmi.design import METHOD as LMI_METHOD
 from dpdesign.control.observer_loop import LoopObserverSpec
 from dpdesign.control.pole_placement import PolePlacementSpec
+from dpdesign.core.diagnostics import unique
 from dpdesign.core.validate import Loaded
 from dpdesign.files.campaign_spec import CAMPAIGN_SCHEMA
 from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, parse_backstepping, parse_pole_placement
@@ -41,6 +43,13 @@ def read_spec(path: str | Path, reader: SpecReader | None = None) -> DesignSpec:
     reader = reader or SpecReader()
 
     def parse(loaded: Loaded) -> DesignSpec:
+        spec = parse_kind(loaded)
+        vessel = getattr(spec, "vessel", None)   # the vessel's warnings are the spec's too
+        if vessel is not None and vessel.warnings:
+            spec = replace(spec, warnings=unique(vessel.warnings + spec.warnings))
+        return spec
+
+    def parse_kind(loaded: Loaded) -> DesignSpec:
         data = loaded.data
         if data.get("schema") == OBSERVER_SCHEMA:
             return parse_observer_spec(loaded, reader)

@@ -9,7 +9,7 @@ Keys and units (SI, angles in radians unless the key name says deg):
 ``schema``                 ``dpdesign.vessel/1``
 ``name``                   free text
 ``description``            free text (optional)
-``length_m``               length over all, m (optional)
+``length_m``               length between perpendiculars L_pp, m (optional)
 ``M``                      3x3 inertia matrix incl. added mass, [kg, kg, kg m^2];
                            symmetric positive definite (Table E.1)
 ``D``                      3x3 linear damping, [kg/s, kg m/s, kg m^2/s]; D + D^T >= 0
@@ -92,6 +92,7 @@ the equations are in :mod:`dpdesign.modelling.plant`):
 from __future__ import annotations
 
 import difflib
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -101,6 +102,7 @@ from dpdesign.core.validate import (Loaded, Node, check_symmetric_pd, descriptio
 from dpdesign.modelling.environment import (AIR_DENSITY_KG_M3, WATER_DENSITY_KG_M3, CurrentCoefficients, DriftTable,
                                             VesselEnvironment, WindCoefficients)
 from dpdesign.modelling.loading import LoadingKind, LoadingRanges, LoadingSet, LoadingVertex
+from dpdesign.modelling.plausibility import vessel_warnings
 from dpdesign.modelling.vessel import (
     ADDED_MASS_KEYS,
     DAMPING_KEYS,
@@ -488,7 +490,7 @@ def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
         if not isinstance(root["truth_model"].value, dict):
             raise root["truth_model"].fail("a mapping")
         truth = parse_truth_model(root["truth_model"])
-    return Vessel(
+    vessel = Vessel(
         name=root["name"].string(),
         M=M, D=D, G=G,
         yaw_rate_limit_deg_s=root["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s"),
@@ -502,6 +504,8 @@ def vessel_from_node(root: Node, loaded: Loaded | None = None) -> Vessel:
         loading=loading,
         environment=environment,
     )
+    area = environment.current.frontal_area_m2 if environment is not None and environment.current else None
+    return replace(vessel, warnings=vessel_warnings(vessel, root.file, area))
 
 
 def load_vessel(path: str | Path) -> Vessel:

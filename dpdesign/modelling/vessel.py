@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from dpdesign.core.diagnostics import SpecWarning
     from dpdesign.modelling.environment import VesselEnvironment
     from dpdesign.modelling.loading import LoadingSet
 
@@ -190,6 +191,8 @@ class Vessel:
     loading: "LoadingSet | None" = field(default=None, compare=False)
     #: tabulated wind, current and wave-drift loads (:mod:`dpdesign.modelling.environment`), or None
     environment: "VesselEnvironment | None" = field(default=None, compare=False)
+    #: values of its spec that validate but are suspect (:mod:`dpdesign.modelling.plausibility`)
+    warnings: tuple["SpecWarning", ...] = field(default=(), compare=False)
 
     def lost_with(self, name: str) -> tuple[str, ...] | None:
         """The thrusters a failure of ``name`` takes out: a redundancy group's, or the thruster of that

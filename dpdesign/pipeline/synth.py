@@ -5,9 +5,9 @@ reading of the spec).
 (:func:`dpdesign.files.specs.read_spec`): pole placement (5.4.2), backstepping (5.5), LMI
 designs of a DP plant or of any LTI plant (5.3.2) and wave-filtering observers (chapter 4).
 Every result has a ``name``, a gain ``document``, a one-line ``progress_line()``, a
-``summary()`` for ``--json`` and the ``warnings`` of its spec (thesis conditions broken,
-:class:`dpdesign.core.diagnostics.ThesisWarning`; not stored in the gain file, whose format has no
-place for them).
+``summary()`` for ``--json`` and the ``warnings`` of its spec and vessel (thesis conditions broken,
+likely unit mistakes) and of its gains (impractical), :class:`dpdesign.core.diagnostics.SpecWarning`;
+not stored in the gain file, whose format has no place for them.
 """
 
 from __future__ import annotations
@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from dpdesign.control.analysis import Analysis, analyze
 from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping
@@ -25,8 +27,8 @@ from dpdesign.control.lmi.synthesis import LmiResult
 from dpdesign.control.observer_loop import LoopObserverSpec, LoopOutcome, design_loop_observer
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.control.robust import robust_analysis
-from dpdesign.core.diagnostics import ThesisWarning
-from dpdesign.core.errors import InfeasibleError
+from dpdesign.core.diagnostics import PLAUSIBILITY_CODES, SpecWarning, unique
+from dpdesign.core.errors import ImplausibleInputError, InfeasibleError, NumericalError
 from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
 from dpdesign.files.observer_gains import loop_observer_document, observer_document
@@ -34,6 +36,7 @@ from dpdesign.files.reader import SpecReader
 from dpdesign.files.robust_section import robust_document
 from dpdesign.files.serialise import plain
 from dpdesign.files.specs import DesignSpec, read_spec
+from dpdesign.modelling.plausibility import gain_warnings
 from dpdesign.observer.spec import ObserverSpec
 from dpdesign.observer.synth import ObserverSynthResult, synthesize_observer
 
@@ -47,7 +50,7 @@ class SynthResult:
     analysis: Analysis
     document: dict
     #: the thesis conditions the spec's parameters break (printed by the CLI, listed by --json)
-    warnings: tuple[ThesisWarning, ...] = field(default=(), kw_only=True)
+    warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
 
     @property
     def name(self) -> str:
@@ -97,7 +100,7 @@ class LmiSynthResult:
     design: Design | None = None
     analysis: Analysis | None = None
     dp: DpPlant | None = None
-    warnings: tuple[ThesisWarning, ...] = field(default=(), kw_only=True)
+    warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
 
     def progress_line(self) -> str:
         r = self.result
@@ -150,7 +153,7 @@ class ObserverSynth:
 
     inner: ObserverSynthResult
     document: dict
-    warnings: tuple[ThesisWarning, ...] = field(default=(), kw_only=True)
+    warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
 
     @property
     def name(self) -> str:
@@ -235,14 +238,33 @@ DESIGNERS = {PolePlacementSpec: _pole_placement, BacksteppingSpec: _backstepping
 def synthesize(spec: DesignSpec):
     """Design, certify and document one parsed spec (see the module docstring); a controller for
     a vessel with loading conditions is also certified over them (the gain file's ``robust``
-    section, :func:`robust_section`)."""
-    res = DESIGNERS[type(spec)](spec)
+    section, :func:`robust_section`).  A certified controller whose gains are impractical gets a
+    warning (:func:`dpdesign.modelling.plausibility.gain_warnings`); a design that fails on a spec
+    warned about as implausible is an :class:`ImplausibleInputError` naming that value (exit 2)."""
+    try:
+        res = DESIGNERS[type(spec)](spec)
+    except (NumericalError, InfeasibleError) as exc:
+        bad = [w for w in spec.warnings if w.code in PLAUSIBILITY_CODES]
+        if not bad:
+            raise
+        w = bad[0]
+        raise ImplausibleInputError(w.file, w.key, w.value, w.suggestion, exc.message) from exc
     design = getattr(res, "design", None)
     vessel = getattr(spec, "vessel", None)
+    if isinstance(design, Design) and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
+        res.warnings = unique(res.warnings + _gain_warnings(spec, res, design))
     if isinstance(design, Design) and vessel is not None and vessel.loading is not None \
             and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
         res.document["robust"] = robust_section(design)
     return res
+
+
+def _gain_warnings(spec: DesignSpec, res, design: Design) -> tuple[SpecWarning, ...]:
+    lmi = getattr(res, "result", None)
+    gain_norm = lmi.gain_norm if lmi is not None else float(np.linalg.norm(design.closed_loop.K, 2))
+    bounded = lmi is not None and lmi.gain_bound is not None
+    return gain_warnings(design.vessel, design.Ki, design.Kp, design.Kd, design.Ka,
+                         str(spec.path) if spec.path else None, gain_norm, bounded)
 
 
 def robust_section(design: Design) -> dict:
