@@ -7,7 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -47,6 +47,7 @@ def allocate(
     if alpha_max_deg is not None and not (0 <= alpha_max_deg < 90):
         raise InputError("--alpha-max-deg", None, "a half-width in [0, 90) deg", f"{alpha_max_deg}")
     v = load_vessel(vessel)
+    report_warnings(v.warnings)
     rnames = {t.name for t in v.thrusters if t.type == "propeller-rudder"}
     for r in rudder or []:
         if r not in rnames:

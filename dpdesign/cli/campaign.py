@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -30,13 +30,18 @@ def campaign(
     finish (the finished ones are kept: rerun to finish).
     """
     from dpdesign.core.errors import InputError
+    from dpdesign.files.campaign_spec import load_campaign
+    from dpdesign.files.reader import SpecReader
     from dpdesign.pipeline.campaign import run_campaign
 
     if workers < 1:
         raise InputError("--workers", None, "a positive number of worker processes", f"{workers}")
     if scheduler is not None and not scheduler.strip():
         raise InputError("--scheduler", None, "a scheduler address such as tcp://host:8786", "an empty string")
-    res = run_campaign(spec, out, scheduler, workers, progress)
+    reader = SpecReader()
+    load_campaign(spec, reader)               # its warnings (its scenario's, vessel's) before the runs
+    listed = report_warnings(reader.warnings)
+    res = run_campaign(spec, out, scheduler, workers, progress, reader=reader)
     progress(f"campaign: {res.n_runs} runs ({res.n_found} found, {res.n_tasks_run} task(s) run) in "
              f"{res.wall_s:.1f} s; wrote {len(res.files)} file(s) to {out}")
     if json_:
@@ -46,4 +51,4 @@ def campaign(
                                                "hs_limit_median_m": r.median_m, "hs_limit_min_m": r.min_m,
                                                "hs_limit_max_m": r.max_m, "held_at_highest_swept": r.at_top,
                                                "diverged": r.n_diverged, "failed": r.n_failed}
-                                              for r in res.capability.rows]}, indent=2))
+                                              for r in res.capability.rows], "warnings": listed}, indent=2))

@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -43,8 +43,10 @@ def capability(
     Exit 0; 2 for a bad vessel, table, failure name or option; 3 numerical trouble.
     """
     from dpdesign.allocation.static_capability import Alignment
+    from dpdesign.files.vessel_spec import load_vessel
     from dpdesign.pipeline.capability import run_capability
 
+    listed = report_warnings(load_vessel(vessel).warnings)   # before the analysis
     fl = tuple(failures) if failures else None
     res = run_capability(vessel, out, table, fl, directions, margin, Alignment(wind_offset, current_offset, 0.0),
                          tuple(campaign or ()))
@@ -52,4 +54,4 @@ def capability(
     progress(f"capability: {len(res.analysis.cases)} case(s) x {len(res.analysis.cases[0].points)} directions in "
              f"{res.wall_s:.1f} s; weakest direction: {worst}; wrote {len(res.files)} file(s) to {out}")
     if json_:
-        typer.echo(json.dumps(res.document, indent=2, allow_nan=True))
+        typer.echo(json.dumps({**res.document, "warnings": listed}, indent=2, allow_nan=True))

@@ -10,7 +10,7 @@ from typing import List
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -33,10 +33,13 @@ def regress(
     specs, skipped = collect_design_specs(specdirs, reader)
     for path, kind in skipped:
         progress(f"regress: skipping {path} ({kind.value}, not a design spec)")
-    results = []
+    results, shown = [], set()
     for s in specs:
         progress(f"regress: synthesising {s}")
-        results.append(synthesize_file(s, reader))
+        res = synthesize_file(s, reader)
+        report_warnings(reader.warnings + tuple(res.warnings), shown)
+        results.append(res)
+    listed = [w.as_dict() for w in shown_in_order(reader.warnings, results)]
     if update:
         with AtomicDirWriter(golden) as w:
             for res in results:
@@ -58,7 +61,7 @@ def regress(
                                "update_command": update_cmd,
                                "comparisons": [{"design": c.design, "quantity": c.quantity, "golden": c.golden,
                                                 "current": c.current, "rel_diff": c.rel_diff, "tol": c.tol,
-                                                "ok": c.ok} for c in comps]}, indent=2))
+                                                "ok": c.ok} for c in comps], "warnings": listed}, indent=2))
     else:
         typer.echo(drift_table(comps))
         for m in missing:
@@ -71,3 +74,10 @@ def regress(
         if bad or missing:
             typer.echo(f"if the change is intended, update the golden files with:\n  {update_cmd}")
     raise typer.Exit(1 if (bad or missing) else 0)
+
+
+def shown_in_order(read, results) -> tuple:
+    """The warnings of what was read and of the designs, each once."""
+    from dpdesign.core.diagnostics import unique
+
+    return unique(tuple(read) + tuple(w for r in results for w in r.warnings))

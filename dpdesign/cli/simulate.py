@@ -10,7 +10,7 @@ from typing import List, Optional
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -34,6 +34,8 @@ def simulate(
     Exit 0, 2 for a bad scenario, gain file or option (nothing written), 3 if a run diverges.
     """
     from dpdesign.core.errors import InputError
+    from dpdesign.files.reader import SpecReader
+    from dpdesign.files.scenario_spec import load_scenario
     from dpdesign.pipeline.simulate import simulate_to_folder
 
     if seeds < 1:
@@ -43,8 +45,11 @@ def simulate(
     if run_timeout is not None and not run_timeout > 0:
         raise InputError("--run-timeout", None, "a positive number of seconds", f"{run_timeout}")
     t0 = time.perf_counter()
+    reader = SpecReader()
+    load_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs
+    listed = report_warnings(reader.warnings)
     sim, files = simulate_to_folder(scenario, design, seeds, out, workers or os.cpu_count() or 1, baseline,
-                                    not no_plots, not no_csv, progress, run_timeout)
+                                    not no_plots, not no_csv, progress, run_timeout, reader=reader)
     scn = sim.scenario
     progress(f"simulate: wrote {len(files)} file(s) to {out} in {time.perf_counter() - t0:.1f} s")
     if json_:
@@ -52,4 +57,4 @@ def simulate(
                                "table_6_3": sim.document["table_6_3"], "power_relative_to_alpha0": sim.power,
                                "runs": [{"label": m.label, "peak_power": m.peak_power, "energy": m.energy,
                                          "s_x": m.indicators["x"].std, "rms_tau1": m.indicators["tau_surge"].rms}
-                                        for m in sim.metrics]}, indent=2))
+                                        for m in sim.metrics], "warnings": listed}, indent=2))

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, referenced_path
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_path
 from dpdesign.files.beaufort_spec import SHIPPED_TABLE, load_beaufort
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.reader import SpecReader
@@ -157,8 +157,10 @@ def _lost(c: Node) -> float | None:
 
 
 def load_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaign:
-    """Load and validate a campaign file (SpecError, exit code 2, on any problem)."""
-    return parse_campaign(load_yaml(path, kind="campaign"), reader or SpecReader())
+    """Load and validate a campaign file (SpecError, exit code 2, on any problem); through
+    ``reader``, parsed once however often it is loaded."""
+    reader = reader or SpecReader()
+    return reader.parsed(path, lambda loaded: parse_campaign(loaded, reader), role="campaign", kind="campaign")
 
 
 def parse_campaign(loaded: Loaded, reader: SpecReader) -> Campaign:

@@ -62,7 +62,7 @@ from dpdesign.allocation.force import SECTOR_LAYOUTS
 from dpdesign.control.reference import SetPoint
 from dpdesign.core.errors import SpecError
 from dpdesign.core.limits import MAX_SIM_STEPS, MAX_TIME_S
-from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, load_yaml, referenced_path
+from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_path
 from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.reader import SpecReader
@@ -354,8 +354,10 @@ def _output(o: Node | None) -> OutputSettings:
 
 
 def load_scenario(path: str | Path, reader: SpecReader | None = None) -> Scenario:
-    """Load and validate a scenario file (SpecError, exit code 2, on any problem)."""
-    return parse_scenario(load_yaml(path, kind="scenario"), reader or SpecReader())
+    """Load and validate a scenario file (SpecError, exit code 2, on any problem); through
+    ``reader``, parsed once however often it is loaded."""
+    reader = reader or SpecReader()
+    return reader.parsed(path, lambda loaded: parse_scenario(loaded, reader), role="scenario", kind="scenario")
 
 
 def parse_scenario(loaded: Loaded, reader: SpecReader) -> Scenario:

@@ -132,12 +132,13 @@ def execute(tasks, out: Path, scheduler: str | None, workers: int, progress: Cal
 
 def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None, workers: int = 2,
                  progress: Callable[[str], None] = lambda m: None,
-                 on_done: Callable[[int], None] | None = None) -> CampaignOutcome:
+                 on_done: Callable[[int], None] | None = None, reader=None) -> CampaignOutcome:
     """Parse the campaign, run what is not finished in ``out``, write results.parquet and the
-    capability summary (capability.csv, capability.md, capability.png)."""
+    capability summary (capability.csv, capability.md, capability.png).  ``reader``: the
+    :class:`~dpdesign.files.reader.SpecReader` that has read (or is to read) the campaign."""
     t0 = time.perf_counter()
     out = Path(out)
-    c = load_campaign(path)
+    c = load_campaign(path, reader)
     points = run_points(c)
     found, bad = finished_rows(out)
     for p in bad:
