@@ -22,7 +22,8 @@ def new(
     vessel: Optional[Path] = typer.Option(None, "--vessel", metavar="VESSEL", help="Vessel spec the controller, observer or scenario "
                                           "is for (its numbers scale the template; the template refers to it by "
                                           "a path relative to the new file)."),
-    length_m: float = typer.Option(80.0, "--length-m", metavar="M", help="vessel: length between perpendiculars, m."),
+    length_m: float = typer.Option(80.0, "--length-m", metavar="M", help="vessel: length between perpendiculars "
+                                   "L_pp, m (the spec's length_m; Froude scaling of the template)."),
     mass_kg: Optional[float] = typer.Option(None, "--mass-kg", metavar="KG", help="vessel: rigid-body mass, kg (default: a "
                                             "supply-vessel form of that length)."),
     afb: Optional[float] = typer.Option(None, "--afb", metavar="GAMMA", help="controller: add surge acceleration "

@@ -47,7 +47,7 @@ def vessel_template(name: str, length_m: float, mass_kg: float | None) -> str:
 schema: dpdesign.vessel/1
 name: {name}
 description: Template vessel, L = {length_m:g} m (Froude-scaled supply-vessel form; replace with real data).
-length_m: {length_m:g}
+length_m: {length_m:g}          # length between perpendiculars L_pp, m
 # Inertia M = M_RB + M_A (rigid body plus zero-frequency added mass), symmetric positive
 # definite; rows and columns surge, sway, yaw.  [kg, kg, kg m^2]
 M:

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: the reference vessel: Cybership II, thesis Table E.1 (length m, rigid-body mass kg)
+#: the reference vessel: Cybership II, thesis Table E.1 (length m, taken as L_pp like every vessel's
+#: ``length_m``; rigid-body mass kg)
 REF_LENGTH_M = 1.255
 REF_MASS_KG = 23.8
 #: Table E.1: M = M_RB + M_A and D_L of the reference (kg, kg m^2; kg/s, kg m/s, kg m^2/s)
