@@ -26,6 +26,8 @@ def new(
                                    "L_pp, m (the spec's length_m; Froude scaling of the template)."),
     mass_kg: Optional[float] = typer.Option(None, "--mass-kg", metavar="KG", help="vessel: rigid-body mass, kg (default: a "
                                             "supply-vessel form of that length)."),
+    method: str = typer.Option("pole-placement", "--method", metavar="METHOD", help="controller: pole-placement "
+                               "(a PID, 5.4.2) or lmi (H-inf state feedback with a pole region and r_max, 5.3.2)."),
     afb: Optional[float] = typer.Option(None, "--afb", metavar="GAMMA", help="controller: add surge acceleration "
                                         "feedback Ka = GAMMA m11 (the thesis: 0.78 low, 2.0 high)."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
@@ -69,9 +71,15 @@ def new(
         v = reader.vessel(vessel)
         ref = Path(os.path.relpath(vessel.resolve(), out_dir.resolve())).as_posix()
         if tk is tpl.TemplateKind.CONTROLLER:
+            if method not in ("pole-placement", "lmi"):
+                raise InputError("--method", None, "pole-placement or lmi", repr(method))
             if afb is not None and not (0.0 <= afb <= 10.0):
                 raise InputError("--afb", None, "a gain fraction between 0 and 10", f"{afb:g}")
-            text = tpl.controller_template(name, ref, v, afb)
+            if method == "lmi" and afb is not None:
+                raise InputError("--afb", None, "no --afb with --method lmi (its Ka is a decision variable)",
+                                 f"--afb {afb:g}")
+            text = (tpl.lmi_controller_template(name, ref, v) if method == "lmi"
+                    else tpl.controller_template(name, ref, v, afb))
         elif tk is tpl.TemplateKind.OBSERVER:
             text = tpl.observer_template(name, ref, v)
         else:
@@ -106,6 +114,10 @@ def _validate(tk, loaded, reader):
     if tk is TemplateKind.VESSEL:
         return vessel_from_node(Node(loaded.data, str(loaded.path)), loaded)
     if tk is TemplateKind.CONTROLLER:
+        if loaded.data.get("method") == "lmi":
+            from dpdesign.files.lmi_spec import parse_dp_lmi_spec
+
+            return parse_dp_lmi_spec(loaded, reader)
         return parse_pole_placement(loaded, reader)
     if tk is TemplateKind.OBSERVER:
         return parse_observer_spec(loaded, reader)

@@ -183,6 +183,62 @@ tuning:
 """
 
 
+def lmi_controller_template(name: str, vessel_ref: str, vessel: Vessel) -> str:
+    """A ``method: lmi`` design (5.3.2): the shipped Cybership II design (specs/controllers/
+    cs2-lmi-hinf-rmax.yaml) Froude-scaled to ``vessel`` by the rules of docs/tuning-guide.md 3:
+    disturbances and thrust weights by mu (moments mu lambda), position weights by 1/lambda, the
+    integral weights by lambda^-1.5, rates by 1/sqrt(lambda)."""
+    fr = _scaling_of(vessel)
+    lam, mu = fr.lam, fr.mu
+
+    def n(x: float) -> str:
+        return f"{round_sig(float(x), 3):g}"
+
+    M, D = vessel.M, vessel.D
+    tcs = [M[i, i] / D[i, i] for i in (0, 1) if D[i, i] > 0]
+    tc = min(tcs) if tcs else float("nan")
+    T_f = round_sig(0.1 * tc, 2) if np.isfinite(tc) else round_sig(fr.time(0.5), 2)
+    rmax = round_sig(10.0 * vessel.yaw_rate_limit_deg_s, 2)
+    xi = 0.01 / lam ** 1.5
+    return f"""\
+# Controller spec written by `dpdesign new controller --method lmi` (schema dpdesign.controller/1;
+# keys in docs/spec-reference.md#lmi-controller, tuning advice in docs/tuning-guide.md 3).
+# State feedback by LMIs (thesis 5.3.2, Theorems 5.2-5.3): minimise the H-inf norm from the
+# weighted disturbance to the weighted output with the poles in a region (5.37) and stability
+# certified for |r| <= rmax_deg_s (5.41); Ki, Kp, Kd and Ka are all decision variables.  The
+# numbers are the shipped Cybership II design (specs/controllers/cs2-lmi-hinf-rmax.yaml)
+# Froude-scaled to this vessel (lambda = {lam:.3g}, mu = {mu:.3g}).
+schema: dpdesign.controller/1
+name: {name}
+description: H-inf LMI design with a pole region and a prescribed r_max, surge and sway acceleration feedback (template).
+vessel: {vessel_ref}
+method: lmi
+acceleration_feedback:
+  measured: [surge, sway]       # Pi of (5.53)
+  filter:
+    type: lowpass
+    # (5.54): T_f << min(m11/d11, m22/d22) = {tc:.3g} s; one tenth of it.
+    T_f_s: {T_f:g}
+# The size of a typical disturbance per DOF (N, N, N m): the column scaling of B_w.
+disturbances: {{w_surge: {n(mu)}, w_sway: {n(mu)}, w_yaw: {n(mu * lam)}}}
+performance:
+  # One weight per output, 1/unit: the inverse of what you accept (1/(m s), 1/m, 1/rad, 1/N, 1/(N m)).
+  hinf: {{xi_x: {n(xi)}, xi_y: {n(xi)}, xi_psi: 0.01, x: {n(1.0 / lam)}, y: {n(1.0 / lam)}, psi: 1.0,
+         tau_surge: {n(0.05 / mu)}, tau_sway: {n(0.05 / mu)}, tau_yaw: {n(0.05 / (mu * lam))}}}
+design:
+  objective: hinf
+  region:                       # always a disk with a sector and a half-plane: it bounds the gain
+    - {{type: half-plane, decay_rate_rad_s: {n(fr.rate(0.02))}}}
+    - {{type: sector, min_damping: 0.5}}
+    - {{type: disk, radius_rad_s: {n(fr.rate(10.0))}}}
+  # Ten times the vessel's yaw-rate limit ({vessel.yaw_rate_limit_deg_s:g} deg/s), the thesis's margin.
+  rmax_deg_s: {rmax:g}
+  # max_gain: 1.0e+6            # optional bound ||K||_2 <= max_gain (plant units), for practical gains
+analysis:
+  rmax_rtol: 1.0e-3
+"""
+
+
 def observer_template(name: str, vessel_ref: str, vessel: Vessel) -> str:
     """The simplified wave-filtering observer of 4.4 (positions and heading measured) for a
     design sea state Froude-scaled from the thesis's experiments."""
@@ -291,5 +347,5 @@ reports: []
 """
 
 
-__all__ = ["TemplateKind", "vessel_template", "controller_template", "observer_template", "scenario_template",
+__all__ = ["TemplateKind", "vessel_template", "controller_template", "lmi_controller_template", "observer_template", "scenario_template",
            "project_template"]

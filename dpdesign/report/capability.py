@@ -206,9 +206,12 @@ def capability_png(cap: Capability, title: str) -> bytes:
         if top.any():
             ax.plot(th[top], med[top], linestyle="none", marker=mk, markersize=9, markerfacecolor="none",
                     markeredgecolor=line.get_color())
-    ax.set_rmin(0.0)
+    from matplotlib.ticker import FuncFormatter
+
+    ax.set_rmin(0.0)                    # the radial axis starts at zero, labelled there, in metres of H_s
     ax.set_rmax(max(cap.hs_swept) * 1.05 if cap.hs_swept else 1.0)
-    ax.set_rticks(list(cap.hs_swept))
+    ax.set_rticks(sorted({0.0, *cap.hs_swept}))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g} m"))
     ax.set_rlabel_position(135)
     ax.set_title(f"{title}\nlargest H_s [m] held vs wave direction [deg, 0 = head seas]", fontsize=10)
     ax.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=8, frameon=False)

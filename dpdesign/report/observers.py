@@ -54,6 +54,8 @@ class ObserverNumbers:
     lf_peak_hz: float = 0.0
     #: relative damping of the observer pole nearest the peak frequency
     lf_peak_damping: float = 1.0
+    #: the observer feeds back measured accelerations (it has a gain K_f, ``acceleration_weight``)
+    has_acceleration_gain: bool = False
     #: how the gains were made (the gain file's ``method``; older files: pole placement)
     method: str = "pole placement 4.4.3, free gains by the critical-lf rule"
     #: the LMI synthesis of the free gains (``free_gain_synthesis`` of the gain file) or None
@@ -132,6 +134,7 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
         notch_depths=depths, passband_gain=pass_gain,
         fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
         lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta,
+        has_acceleration_gain=any(len(row) for row in (doc.get("gains") or {}).get("Ka") or []),
         method=doc.get("method") or ObserverNumbers.method, free_gain_synthesis=doc.get("free_gain_synthesis"),
         loop=loop_tradeoff(doc), certificate_check=((doc["rmax"].get("certificate") or {}).get("check")))
 
@@ -220,6 +223,18 @@ def _lmi_lines(o: ObserverNumbers) -> list[str]:
     return [" ".join(L) + "\n"]
 
 
+def lf_amplification_note(o: ObserverNumbers) -> str:
+    """The paragraph on an observer that amplifies measurements below the wave band; its advice
+    names only gains the observer has (K_f only with acceleration measurements)."""
+    return (f"**{o.name} amplifies measurements below the wave band**: its gain from measured to "
+            f"estimated North position peaks at {o.lf_peak_gain:.2f} at {o.lf_peak_hz:.3g} Hz, so sensor "
+            f"noise there is amplified, not filtered. The peak is the resonance of its low-frequency "
+            f"loop (observer pole of relative damping {o.lf_peak_damping:.2f} near that frequency), "
+            "the price of the high low-frequency gains that keep its estimate close to the motion in "
+            f"the loop; a lower {'K_f or w_b' if o.has_acceleration_gain else 'w_b'} trades it against "
+            "in-loop performance.\n")
+
+
 def render_observer_section(obs: list[ObserverNumbers], in_loop: list | None = None) -> str:
     L = ["## Wave-filtering observers (thesis 4.4, Fig. 4.4)\n",
          "| observer | states | wave peak w0 [rad/s] | notch depth at w0 (x, y, psi) | gain at w0/10 | "
@@ -238,12 +253,7 @@ def render_observer_section(obs: list[ObserverNumbers], in_loop: list | None = N
              "consistent wave model (4.3).\n")
     for o in obs:
         if o.lf_peak_gain > AMPLIFIES:
-            L.append(f"**{o.name} amplifies measurements below the wave band**: its gain from measured to "
-                     f"estimated North position peaks at {o.lf_peak_gain:.2f} at {o.lf_peak_hz:.3g} Hz, so sensor "
-                     f"noise there is amplified, not filtered. The peak is the resonance of its low-frequency "
-                     f"loop (observer pole of relative damping {o.lf_peak_damping:.2f} near that frequency), "
-                     "the price of the high low-frequency gains that keep its estimate close to the motion in "
-                     "the loop; a lower K_f or w_b trades it against in-loop performance.\n")
+            L.append(lf_amplification_note(o))
     for o in obs:
         L.append(f"### {o.name}\n")
         if o.description:

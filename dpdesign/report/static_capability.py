@@ -136,9 +136,14 @@ def _polar_axes(fig, sub=111):
 
 
 def _finish_polar(fig, ax, r_max: float, title: str) -> bytes:
-    """Radial axis from 0 (m/s), title, legend outside; the PNG."""
+    """Radial axis from 0, its tick labels in m/s (0 labelled), title, legend outside; the PNG."""
+    from matplotlib.ticker import FuncFormatter
+
     ax.set_rmin(0.0)
     ax.set_rmax(r_max * 1.02)
+    ticks = [t for t in ax.get_yticks() if 0.0 <= t <= r_max * 1.02]
+    ax.set_rticks(sorted({0.0, *ticks}))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g} m/s"))
     ax.set_rlabel_position(135)
     ax.set_title(title, fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=8, frameon=False)
