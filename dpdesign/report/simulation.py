@@ -198,11 +198,9 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
                 L.append("| design | s_x | thesis | ‖x‖_RMS | thesis | s_τ1 | thesis | ‖τ1‖_RMS | thesis | mean τ1 | thesis |")
                 L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
             else:
-                what = ("no design here is one of the thesis's" if i.get("reproduces") == "thesis-table-6.3"
-                        else "this scenario does not reproduce the thesis's table")
+                # a neutral title: the thesis's table is named only beside the thesis's designs
                 L.append(f"Performance indicators normalised to `{s.baseline}`: the standard deviation and RMS of the "
-                         "North position x and of the surge thrust τ1, and the mean τ1, as defined for thesis Table 6.3 "
-                         f"({what}).\n")
+                         "North position x and of the surge thrust τ1, and the mean τ1.\n")
                 L.append("| design | s_x | ‖x‖_RMS | s_τ1 | ‖τ1‖_RMS | mean τ1 |")
                 L.append("|---|---:|---:|---:|---:|---:|")
             for r in s.table:
