@@ -10,7 +10,7 @@ from typing import List, Optional
 
 import typer
 
-from dpdesign.cli.common import progress, reports_errors
+from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 
 @reports_errors
@@ -45,15 +45,21 @@ def regress(
     for path, kind in skipped:
         progress(f"regress: skipping {path} ({kind.value}, not a design spec)")
     current: list[tuple[str, dict]] = []   # (design name, its gain-file document)
+    design_warnings: list = []
+    shown: set = set()
     for s in specs:
         if gains is not None:
             progress(f"regress: reading the gain file of {s} from {gains}")
             doc = recorded_gain_file(s, gains, reader)
+            report_warnings(reader.warnings, shown)
             current.append((doc["name"], doc))
         else:
             progress(f"regress: synthesising {s}")
             res = synthesize_file(s, reader)
+            report_warnings(reader.warnings + tuple(res.warnings), shown)
+            design_warnings.extend(res.warnings)
             current.append((res.name, res.document))
+    listed = [w.as_dict() for w in shown_in_order(reader.warnings, design_warnings)]
     if update:
         with AtomicDirWriter(golden) as w:
             for name, doc in current:
@@ -75,7 +81,7 @@ def regress(
                                "update_command": update_cmd,
                                "comparisons": [{"design": c.design, "quantity": c.quantity, "golden": c.golden,
                                                 "current": c.current, "rel_diff": c.rel_diff, "tol": c.tol,
-                                                "ok": c.ok} for c in comps]}, indent=2))
+                                                "ok": c.ok} for c in comps], "warnings": listed}, indent=2))
     else:
         typer.echo(drift_table(comps))
         for m in missing:
@@ -88,3 +94,11 @@ def regress(
         if bad or missing:
             typer.echo(f"if the change is intended, update the golden files with:\n  {update_cmd}")
     raise typer.Exit(1 if (bad or missing) else 0)
+
+
+def shown_in_order(read, designed) -> tuple:
+    """The warnings of what was read and of the designs synthesised, each once (with ``--gains``
+    nothing is synthesised: the design checks ran when ``synth`` wrote the gain files)."""
+    from dpdesign.core.diagnostics import unique
+
+    return unique(tuple(read) + tuple(designed))
