@@ -8,7 +8,8 @@ import pytest
 
 from dpdesign.allocation.allocator import ThrustAllocator
 from dpdesign.allocation.force import AllocationSettings
-from dpdesign.allocation.limits import bisect_scale
+from dpdesign.allocation.limits import GRID, scale_search
+from dpdesign.core.backend import ARRAYS, FLOATS
 from dpdesign.files.vessel_spec import load_vessel
 
 CS2 = load_vessel(Path(__file__).resolve().parents[1] / "specs" / "vessels" / "cybership2.yaml")
@@ -62,8 +63,14 @@ def test_random_demands_never_nan_or_beyond_limits():
     assert r.saturated.mean() > 0.5
 
 
-def test_bisect_scale_closed_form():
-    # largest s with s^2 <= 0.5 is 1/sqrt(2), to the 2^-50 bracket
-    s = bisect_scale(lambda s: s * s <= 0.5, np.zeros(2), np.ones(2))
-    np.testing.assert_allclose(s, 2 ** -0.5, atol=2e-15)
-    assert np.all(s * s <= 0.5)
+def test_scale_search_closed_form_both_backends():
+    # largest s = K 2^-50 with s^2 <= c: the bisection's point, by regula falsi on the margin s^2 - c
+    c = np.array([0.5, 0.3, 0.9])
+    feas = lambda s, c=c: (s * s <= c, s * s - c)                       # noqa: E731
+    s = scale_search(lambda a, b, d: feas(a), lambda s: (s, 0.0, 0.0), -c, 1.0 - c, ARRAYS)
+    np.testing.assert_allclose(s, np.sqrt(c), atol=2e-15)
+    assert np.all(s * s <= c) and np.all((s + GRID) ** 2 > c)
+    for i in range(3):                                                   # the same point on floats
+        one = scale_search(lambda a, b, d: (a * a <= c[i], a * a - c[i]), lambda s: (s, 0.0, 0.0),
+                           -c[i], 1.0 - c[i], FLOATS)
+        assert one == s[i]

@@ -1,4 +1,4 @@
-"""Single-sample fast path (dpdesign.allocation.fast) against the vectorised pipeline:
+"""The allocation pipeline on floats (one demand) against the same pipeline on arrays:
 force allocation (7.3.6, 7.4.2), inverse mapping (D.45)-(D.49), limits strategy of
 dpdesign.allocation.limits and forward model (E.5)-(E.8), for attainable and saturating
 demands, both rudders, several settings; and its argument errors."""
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dpdesign.allocation.allocator import ThrustAllocator
-from dpdesign.allocation.fast import SingleForce, SinglePoint
+from dpdesign.allocation.allocator import SingleForce, SinglePoint
 from dpdesign.allocation.force import AllocationSettings
 from dpdesign.files.vessel_spec import load_vessel
 
@@ -155,27 +155,21 @@ def test_batch_does_not_change_a_sample():
         assert alone.scale_xy[0] == pytest.approx(res.scale_xy[i], rel=1e-13)
 
 
-def test_boundary_flip_is_stepped_back(monkeypatch):
-    """If the final evaluation finds a bisected sample just outside the limits, it is moved
-    2^-40 of its scale inward and evaluated again (no ArithmeticError)."""
-    alloc = ThrustAllocator(CS2)
-    tau = np.array([[8.0, 0.0, 0.0], [0.2, 0.05, 0.01], [0.0, 3.0, 0.0]])
-    clean = alloc.allocate(tau)
-    real, calls = alloc.map_demands, []
-
-    def flaky(t):
-        fa, sp, ok = real(t)
-        calls.append(t.copy())
-        if np.array_equal(t, tau * np.column_stack([clean.scale_xy, clean.scale_xy, clean.scale_yaw])):
-            ok = ok.copy()
-            ok[2] = False                                   # pretend sample 2 rounded to 1 + 2e-12
-        return fa, sp, ok
-
-    monkeypatch.setattr(alloc, "map_demands", flaky)
-    res = alloc.allocate(tau)
-    assert res.scale_xy[2] == clean.scale_xy[2] * (1.0 - 2.0 ** -40)
-    np.testing.assert_array_equal(res.scale_xy[:2], clean.scale_xy[:2])
-    assert res.saturated[2]
+def test_floats_and_arrays_give_the_same_bits():
+    """The one pipeline on floats (allocate_one), on arrays (allocate) and on arrays of a few
+    demands (setpoints, one by one below PER_DEMAND_MAX): the same numbers to the last bit."""
+    for name, vessel, kw in CASES:
+        alloc = ThrustAllocator(vessel, AllocationSettings(**kw))
+        tau = _demands(zlib.crc32(name.encode()) % 1000, 200)
+        ref = alloc.allocate(tau)
+        one = [alloc.allocate_one(t) for t in tau]
+        np.testing.assert_array_equal([x.omega_hz for x in one], ref.omega_hz)
+        np.testing.assert_array_equal([x.delta_rad for x in one], ref.delta_rad)
+        np.testing.assert_array_equal([x.scale_xy for x in one], ref.scale_xy)
+        np.testing.assert_array_equal([x.tau_produced for x in one], ref.tau_produced)
+        w, d = alloc.setpoints(tau[:3].T)
+        np.testing.assert_array_equal(w.T, ref.omega_hz[:3])
+        np.testing.assert_array_equal(d.T, ref.delta_rad[:3])
 
 
 def test_input_types_and_result_is_frozen():

@@ -62,7 +62,7 @@ def twenty(head_seas, afb_high):
 
 def test_batch_equals_single_runs_for_20_random_cases(twenty, afb_high):
     mem, res = twenty
-    assert res.meta["batch"] == 20     # > SCALAR_ALLOCATION_MAX: vectorised allocation (single-demand when saturating)
+    assert res.meta["batch"] == 20     # > PER_DEMAND_MAX: the allocation on arrays
     for m, run in zip(mem, res.runs):
         one = simulate(m.scenario, afb_high, m.seed)
         assert run.status is RunStatus.OK

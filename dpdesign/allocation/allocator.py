@@ -8,15 +8,30 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from dpdesign.allocation.actuators import ActuatorModel, actuator_model
-from dpdesign.allocation.fast import SingleForce, SinglePoint, SingleSampleAllocator
-from dpdesign.allocation.force import AllocationSettings, ForceAllocation, SectorAllocator, active_rudders, demand_array
-from dpdesign.allocation.limits import bisect_scale, check_limits
-from dpdesign.allocation.mapping import SetPoints, forward_tau, inscribed_sector_deg, inverse_map
+from dpdesign.allocation.force import (
+    MODE_NO_SOLUTION,
+    AllocationSettings,
+    ForceAllocation,
+    SectorAllocator,
+    active_rudders,
+    demand_array,
+)
+from dpdesign.allocation.limits import SLACK, check_limits, margin, scale_search, within_limits
+from dpdesign.allocation.mapping import (
+    DeviceConstants,
+    SetPoints,
+    device_setpoint,
+    inscribed_sector_deg,
+    inverse_map,
+    produced_tau,
+)
+from dpdesign.core.backend import ARRAYS, FLOATS
 from dpdesign.modelling.vessel import Vessel
 
 
@@ -48,11 +63,92 @@ class AllocationResult:
     force: ForceAllocation = field(repr=False)
 
 
+@dataclass(frozen=True)
+class SingleForce:
+    """Force allocation of one demand (7.3.6, 7.4.2): normalised extended thrust ``u``
+    (n,), device forces ``F_N = F_u u`` (n,), ``tau = A u``, cost |u|^2, the kept
+    configuration and its sector device (-1: none) and MODE_* code (one row of
+    :class:`~dpdesign.allocation.force.ForceAllocation`)."""
+
+    u: tuple[float, ...]
+    F_N: tuple[float, ...]
+    tau: tuple[float, float, float]
+    cost: float
+    config: int
+    device: int
+    mode: int
+
+    @property
+    def ok(self) -> bool:
+        return self.mode != MODE_NO_SOLUTION
+
+
+@dataclass(frozen=True)
+class SinglePoint:
+    """Set-points for one demand; the fields of :class:`AllocationResult` for one row.
+
+    omega_hz, delta_rad: per thruster (rev/s, rad), within the spec's limits.
+    tau_produced: B F(omega, delta) of the forward model (E.5)-(E.8).
+    tau_allocated: the demand after limit handling; scale_xy, scale_yaw its factors.
+    saturated: a limit changed the demand or held a rudder; rudder_limited: a rudder was
+    held at max_rudder_angle_deg; rudder: thruster index of the rudder used (7.4.2), -1 none.
+    """
+
+    omega_hz: tuple[float, ...]
+    delta_rad: tuple[float, ...]
+    tau_produced: tuple[float, float, float]
+    tau_allocated: tuple[float, float, float]
+    saturated: bool
+    rudder: int
+    rudder_limited: bool
+    scale_xy: float
+    scale_yaw: float
+
+
+def _make(cls, **fields):
+    """A frozen dataclass instance without the per-field ``object.__setattr__`` of its
+    generated ``__init__`` (2-3 us for these classes); no validation is skipped (none exists)."""
+    obj = object.__new__(cls)
+    obj.__dict__.update(fields)
+    return obj
+
+
+def demand3(tau_c) -> tuple[float, float, float]:
+    """(surge N, sway N, yaw N m) as Python floats; ValueError unless 3 finite numbers."""
+    if isinstance(tau_c, np.ndarray):
+        if tau_c.shape != (3,):
+            raise ValueError(f"tau_c must be 3 numbers [surge N, sway N, yaw N m]; got shape {tau_c.shape}")
+        tau_c = tau_c.tolist()
+    elif isinstance(tau_c, (str, bytes)):
+        raise ValueError("tau_c must be 3 numbers [surge N, sway N, yaw N m]; got a string")
+    try:
+        X, Y, N = tau_c
+        X, Y, N = float(X), float(Y), float(N)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"tau_c must be 3 numbers [surge N, sway N, yaw N m]; got {tau_c!r}") from exc
+    if not (math.isfinite(X) and math.isfinite(Y) and math.isfinite(N)):
+        raise ValueError("tau_c must be finite (no NaN or inf)")
+    return X, Y, N
+
+
+#: Up to this many demands of a batch (all of them, or those outside the limits) are allocated
+#: one by one with the float backend: numpy's per-call overhead makes the array backend dearer
+#: below it.  Either way the set-points are the same to the last bit (the formulas are
+#: elementwise, with the same operations in the same order).
+PER_DEMAND_MAX = 4
+
+
 class ThrustAllocator:
     """Allocation for one vessel: everything from the vessel spec and the settings.
 
     ``alpha_max_deg`` per rudder: ``settings.alpha_max_deg`` or, if ``None``, the sector
     inscribed in the attainable region at the rudder limit (Fig. 7.4).
+
+    The pipeline (force allocation 7.3.6, 7.4.2, inverse mapping (D.45)-(D.49), the limits
+    strategy of :mod:`.limits`, forward model (E.5)-(E.8)) is :meth:`run`, written once against
+    the backend ``xp`` (:mod:`dpdesign.core.backend`): :meth:`allocate_one` runs it on floats
+    (one demand, a simulator's control step), :meth:`allocate` and :meth:`setpoints` on (B,)
+    arrays.
     """
 
     def __init__(self, vessel: Vessel, settings: AllocationSettings | None = None):
@@ -64,18 +160,118 @@ class ThrustAllocator:
         self.rudders = active_rudders(self.model, self.settings)
         self.force = SectorAllocator(self.model, self.settings,
                                      {k: np.deg2rad(a) for k, a in self.alpha_max_deg.items()})
-        self.single = SingleSampleAllocator(self.force)
+        m = self.model
+        self.devs = tuple(DeviceConstants(t) for t in m.thrusters)
+        self._F_max = tuple(float(f) for f in m.F_max_N)
+        fu = m.F_u_diag
+        # per thruster: (x column, its F_kmax, y column or -1, its F_kmax) of F = F_u u (7.13)
+        self._cols = tuple((c[0], float(fu[c[0]]), c[1] if len(c) > 1 else -1, float(fu[c[1]]) if len(c) > 1 else 0.0)
+                           for c in m.columns)
+        self.n_per_demand = 0   # demands of array calls allocated one by one (float backend)
 
+    # -- the pipeline, on either backend ----------------------------------------------------
+    def _forces(self, u):
+        """Per thruster (Fx, Fy) N of the extended thrust u, F = F_u u (7.13)."""
+        return [(u[ix] * fx, u[iy] * fy if iy >= 0 else 0.0) for ix, fx, iy, fy in self._cols]
+
+    def _setpoints(self, u, xp):
+        """(D.45)-(D.49) for every thruster: (omega, delta, limited) lists of components."""
+        out = [device_setpoint(d, fm, Fx, Fy, xp) for d, fm, (Fx, Fy) in zip(self.devs, self._F_max, self._forces(u))]
+        return [o[0] for o in out], [o[1] for o in out], [o[2] for o in out]
+
+    def _feasible(self, X, Y, N, xp):
+        """(within limits, margin or NaN) of the demand, step 2 of :mod:`.limits`."""
+        cfg = self.force.solve(X, Y, N, xp)
+        found = cfg[0] >= 0
+        m = margin(self.devs, self._F_max, self._forces(cfg[1]), xp)
+        return found & (m <= 0), xp.where(found, m, float("nan"))
+
+    def run(self, X, Y, N, xp, produce: bool = True) -> dict:
+        """Set-points of the demand components (X, Y, N) (floats, or (B,) arrays) by the limits
+        strategy of :mod:`.limits`: a dict of components (``omega``, ``delta``, ``limited``:
+        lists per thruster, ``s_xy``, ``s_n``, ``device``, ``tau`` = B F(omega, delta) if
+        ``produce``).  The limit search runs only for the demands outside the limits (with
+        arrays, on those runs only: ``xp.take``/``xp.put``)."""
+        cfg, u, _, device = self.force.solve(X, Y, N, xp)
+        omega, delta, limited = self._setpoints(u, xp)
+        need = xp.not_((cfg >= 0) & within_limits(self.devs, omega, xp))
+        s_xy = s_n = 1.0
+        if xp.any(need):
+            if xp.name == "arrays" and int(np.count_nonzero(need)) <= PER_DEMAND_MAX:
+                rows = [self.run(float(a), float(b), float(c), FLOATS, False)
+                        for a, b, c in zip(X[need], Y[need], N[need])]
+                self.n_per_demand += len(rows)
+                sub = {k: [r[k] for r in rows] for k in ("s_xy", "s_n", "device")}
+                sub["omega"], sub["delta"], sub["limited"] = ([[r[k][i] for r in rows] for i in range(self.model.p)]
+                                                              for k in ("omega", "delta", "limited"))
+            else:
+                sub = self._limit(*(xp.take(need, a) for a in (X, Y, N, cfg)), [xp.take(need, a) for a in u], xp)
+            put = xp.put
+            s_xy, s_n, device = put(need, s_xy, sub["s_xy"]), put(need, s_n, sub["s_n"]), put(need, device, sub["device"])
+            omega = [put(need, a, b) for a, b in zip(omega, sub["omega"])]
+            delta = [put(need, a, b) for a, b in zip(delta, sub["delta"])]
+            limited = [put(need, a, b) for a, b in zip(limited, sub["limited"])]
+        # the limit check allows a relative slack of 1e-12; clip so that no set-point is ever
+        # outside the spec's limits (the produced force is computed from the clipped values)
+        omega = [xp.minimum(xp.maximum(w, -d.wmax), d.wmax) for w, d in zip(omega, self.devs)]
+        out = {"omega": omega, "delta": delta, "limited": limited, "s_xy": s_xy, "s_n": s_n, "device": device}
+        if produce:
+            out["tau"] = produced_tau(self.model, self.devs, omega, delta, xp)
+        return out
+
+    def _limit(self, X, Y, N, cfg, u, xp) -> dict:
+        """Steps 2-3 of :mod:`.limits` for demands outside the limits: the scale search
+        (:func:`~dpdesign.allocation.limits.scale_search`), yaw kept first, and the set-points
+        of the scaled demand."""
+        where = xp.where
+        m1 = where(cfg >= 0, margin(self.devs, self._F_max, self._forces(u), xp), float("nan"))
+        yaw_ok, m0 = self._feasible(0 * X, 0 * Y, N, xp)
+        s = scale_search(lambda a, b, c: self._feasible(a, b, c, xp),
+                         lambda s: (where(yaw_ok, s * X, 0.0), where(yaw_ok, s * Y, 0.0), where(yaw_ok, N, s * N)),
+                         where(yaw_ok, m0, -SLACK), where(yaw_ok, m1, m0), xp)
+        s_xy, s_n = where(yaw_ok, s, 0.0), where(yaw_ok, 1.0, s)
+        cfg, u, _, device = self.force.solve(X * s_xy, Y * s_xy, N * s_n, xp)
+        omega, delta, limited = self._setpoints(u, xp)
+        if xp.any(xp.not_((cfg >= 0) & within_limits(self.devs, omega, xp))):  # pragma: no cover - search invariant
+            raise ArithmeticError("limit handling left the demand outside the limits")
+        return {"omega": omega, "delta": delta, "limited": limited, "s_xy": s_xy, "s_n": s_n, "device": device}
+
+    # -- the callers ------------------------------------------------------------------------
     def allocate_one(self, tau_c) -> SinglePoint:
-        """One demand [surge N, sway N, yaw N m] (any sequence of 3 finite numbers): the same
-        set-points as one row of :meth:`allocate`, computed with plain floats (fast path for
-        a simulator's control step, :mod:`dpdesign.allocation.fast`)."""
-        return self.single.allocate(tau_c)
+        """One demand [surge N, sway N, yaw N m] (any sequence of 3 finite numbers): :meth:`run`
+        on floats; the same set-points as one row of :meth:`allocate`."""
+        X, Y, N = demand3(tau_c)
+        r = self.run(X, Y, N, FLOATS)
+        s_xy, s_n = r["s_xy"], r["s_n"]
+        lim = True in r["limited"]
+        return _make(SinglePoint, omega_hz=tuple(r["omega"]), delta_rad=tuple(r["delta"]), tau_produced=r["tau"],
+                     tau_allocated=(X * s_xy, Y * s_xy, N * s_n), saturated=s_xy < 1 or s_n < 1 or lim,
+                     rudder=r["device"], rudder_limited=lim, scale_xy=s_xy, scale_yaw=s_n)
 
     def allocate_force_one(self, tau_c) -> SingleForce:
-        """Force allocation only (7.3.6, 7.4.2) of one demand, plain floats; the same as one
-        row of ``self.force.allocate``."""
-        return self.single.force(tau_c)
+        """Force allocation only (7.3.6, 7.4.2) of one demand, on floats; the same as one row
+        of ``self.force.allocate``."""
+        X, Y, N = demand3(tau_c)
+        cfg, u, mode, device = self.force.solve(X, Y, N, FLOATS)
+        cost = 0.0
+        for x in u:
+            cost += x * x
+        tau = tuple(sum(a * x for a, x in zip(row, u)) for row in self.force.A_rows)
+        return _make(SingleForce, u=tuple(u), F_N=tuple(x * f for x, f in zip(u, self.force.F_u)), tau=tau,
+                     cost=cost, config=cfg, device=device, mode=mode)
+
+    def setpoints(self, tau_c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Shaft speeds and rudder angles (p, B) for the demands ``tau_c`` (3, B) (the limits
+        strategy; no produced force): a simulator's control step of B runs."""
+        X, Y, N = np.asarray(tau_c, dtype=float)
+        B = X.shape[0]
+        if B <= PER_DEMAND_MAX:
+            rows = [self.run(a, b, c, FLOATS, False) for a, b, c in zip(X.tolist(), Y.tolist(), N.tolist())]
+            self.n_per_demand += B
+            return (np.array([r["omega"] for r in rows]).T, np.array([r["delta"] for r in rows]).T)
+        with np.errstate(all="ignore"):
+            r = self.run(X, Y, N, ARRAYS, False)
+        return (np.array(np.broadcast_arrays(*r["omega"], X))[:-1], np.array(np.broadcast_arrays(*r["delta"], X))[:-1])
 
     def map_demands(self, tau: np.ndarray) -> tuple[ForceAllocation, SetPoints, np.ndarray]:
         """Force allocation, inverse map and limit check of the demands ``tau`` (no scaling)."""
@@ -84,64 +280,24 @@ class ThrustAllocator:
         return fa, sp, check_limits(self.model, sp, fa.ok).ok
 
     def allocate(self, tau_c: np.ndarray) -> AllocationResult:
-        """Allocate a time series of demands (m x 3) [surge N, sway N, yaw N m]."""
+        """Allocate a time series of demands (m x 3) [surge N, sway N, yaw N m]: :meth:`run` on
+        arrays."""
         tau_c = demand_array(tau_c)
         m = tau_c.shape[0]
-        s_xy, s_n = np.ones(m), np.ones(m)
-        _, _, ok = self.map_demands(tau_c)
-        bad = np.flatnonzero(~ok)
-        if bad.size:
-            T = tau_c[bad]
-
-            def feas_xy(s):
-                return self.map_demands(np.column_stack([s * T[:, 0], s * T[:, 1], T[:, 2]]))[2]
-
-            yaw_ok = feas_xy(np.zeros(len(bad)))
-            sxy = np.zeros(len(bad))
-            if np.any(yaw_ok):
-                idx = np.flatnonzero(yaw_ok)
-                T1 = T[idx]
-                sxy[idx] = bisect_scale(
-                    lambda s: self.map_demands(np.column_stack([s * T1[:, 0], s * T1[:, 1], T1[:, 2]]))[2],
-                    np.zeros(len(idx)), np.ones(len(idx)))
-            sn = np.ones(len(bad))
-            if np.any(~yaw_ok):
-                idx = np.flatnonzero(~yaw_ok)
-                T2 = T[idx]
-                sn[idx] = bisect_scale(
-                    lambda s: self.map_demands(np.column_stack([0 * s, 0 * s, s * T2[:, 2]]))[2],
-                    np.zeros(len(idx)), np.ones(len(idx)))
-            s_xy[bad], s_n[bad] = sxy, sn
+        X, Y, N = np.ascontiguousarray(tau_c.T)
+        with np.errstate(all="ignore"):
+            r = self.run(X, Y, N, ARRAYS)
+        col = lambda a, dt=float: np.array(np.broadcast_to(a, (m,)), dtype=dt)   # noqa: E731
+        stack = lambda a, dt=float: (np.column_stack([col(x, dt) for x in a]) if a else np.zeros((m, 0), dt))  # noqa: E731
+        s_xy, s_n = col(r["s_xy"]), col(r["s_n"])
         tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
-        fa, sp, ok = self.map_demands(tau_a)
-        # A sample the bisection left exactly at its boundary (the 1e-12 slack of the limit
-        # check, or a rudder-selection tie of 7.4.2) can flip when it is evaluated again in
-        # another batch: the force step's sums round differently with the batch size (~1e-15).
-        # Such samples are stepped back from the boundary, 2^-40 (~1e-12) of the scale first,
-        # 16 times more each round, and the whole batch is evaluated again.
-        step = 2.0 ** -40
-        for _ in range(8):
-            if np.all(ok):
-                break
-            flip = np.flatnonzero(~ok)
-            on_xy = s_xy[flip] > 0
-            s_xy[flip[on_xy]] *= 1.0 - step
-            s_n[flip[~on_xy]] *= 1.0 - step
-            step *= 16.0
-            tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
-            fa, sp, ok = self.map_demands(tau_a)
-        if not np.all(ok):  # pragma: no cover - bisection invariant
-            raise ArithmeticError("limit handling left samples outside the limits")
-        limited = np.any(sp.rudder_limited, axis=1)
-        # the limit check allows a relative slack of 1e-12; clip so that no set-point is ever
-        # outside the spec's limits (the produced force is computed from the clipped values)
-        wmax = np.array([t.max_shaft_speed_hz for t in self.model.thrusters])
-        omega = np.clip(sp.omega_hz, -wmax[None, :], wmax[None, :])
+        limited = np.any(stack(r["limited"], bool), axis=1)
         return AllocationResult(
-            tau_c=tau_c, tau_allocated=tau_a, tau_produced=forward_tau(self.model, omega, sp.delta_rad),
-            omega_hz=omega, delta_rad=sp.delta_rad,
+            tau_c=tau_c, tau_allocated=tau_a, tau_produced=stack(r["tau"]),
+            omega_hz=stack(r["omega"]), delta_rad=stack(r["delta"]),
             saturated=(s_xy < 1) | (s_n < 1) | limited, scale_xy=s_xy, scale_yaw=s_n,
-            rudder_limited=limited, rudder=fa.device, names=self.model.names, force=fa)
+            rudder_limited=limited, rudder=col(r["device"], int), names=self.model.names,
+            force=self.force.allocate(tau_a))
 
 
 def allocate(vessel: Vessel, tau_c: np.ndarray, settings: AllocationSettings | None = None) -> AllocationResult:

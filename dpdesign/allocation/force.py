@@ -41,21 +41,19 @@ Notes on the derivation (the extracted thesis text is garbled in places):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from math import erf
-
 import numpy as np
 from scipy.linalg import null_space
 
 from dpdesign.allocation.actuators import ROTATABLE, SECTOR_LAYOUTS, ActuatorModel, SectorDomain, sector_domain
 
-_erf = np.vectorize(erf, otypes=[float])
-
-#: Weighting functions f: R>=0 -> [0, 1] of Fig. 7.9 (7.50)-(7.51).
+#: Weighting functions f: R>=0 -> [0, 1] of Fig. 7.9 (7.50)-(7.51), f(s, xp) for the backend xp
+#: (:mod:`dpdesign.core.backend`).
 WEIGHTINGS = {
-    "sat": lambda s: np.clip(s, 0.0, 1.0),
-    "tanh": lambda s: np.tanh(2.0 * np.maximum(s, 0.0)),
-    "erf": lambda s: _erf(2.0 * np.maximum(s, 0.0)),
+    "sat": lambda s, xp: xp.minimum(xp.maximum(s, 0.0), 1.0),
+    "tanh": lambda s, xp: xp.tanh(2.0 * xp.maximum(s, 0.0)),
+    "erf": lambda s, xp: xp.erf(2.0 * xp.maximum(s, 0.0)),
 }
+_INF = float("inf")
 
 #: Per-sample mode codes of :class:`ForceAllocation`.
 MODE_FEASIBLE = 0        # u* already in D (step 2)
@@ -308,6 +306,70 @@ def active_rudders(model: ActuatorModel, settings: AllocationSettings) -> tuple[
     return tuple(k for k in model.sector_devices if model.thrusters[k].name in settings.rudders)
 
 
+def _sumsq(xs):
+    """sum of x^2 over the components, left to right."""
+    cost = 0.0
+    for x in xs:
+        cost = cost + x * x
+    return cost
+
+
+def _t(a) -> tuple:
+    """Nested tuples of Python floats from an array."""
+    return tuple(_t(x) for x in a) if np.ndim(a) > 1 else tuple(float(x) for x in np.ravel(a))
+
+
+class ConfigConstants:
+    """The constants of one :class:`Configuration` as Python floats, for the formulas of
+    :meth:`SectorAllocator._steps` on either backend (a float times a (B,) array is one numpy
+    call; a float times a float no numpy call at all): A^+ of (7.18) by rows, N (Pi_k N)^+ of
+    (7.32), the sector edges, the step operators of (7.35), the equicost line e_l of
+    (7.42)-(7.44), the rank-1 crossings of (7.31); ``pos[j]``: the position of extended-thrust
+    column j in this configuration's u (-1: not used, its rudder is at zero)."""
+
+    __slots__ = ("device", "Ap", "P", "rank", "k", "regions", "v", "cands", "pos", "W")
+
+    def __init__(self, cfg: Configuration, model: ActuatorModel):
+        self.device = -1 if cfg.device is None else int(cfg.device)
+        self.Ap = _t(cfg.A_pinv)                                 # (7.18), rows (a0, a1, a2)
+        where = {int(c): j for j, c in enumerate(cfg.cols)}
+        self.pos = tuple(where.get(j, -1) for j in range(model.n))
+        self.rank = 0
+        self.P = ()
+        if cfg.device is None:
+            return
+        dom = cfg.domain
+        self.rank = cfg.rank
+        self.P = _t(cfg.P)                                       # N (Pi_k N)^+ (7.32), rows (p0, p1)
+        elo, ehi, ss = _t(dom.e_lo), _t(dom.e_hi), _t(dom.e_lo + dom.e_hi)
+        r0x, r0y = _t(dom.r_o)
+        self.k = (cfg.k_cols[0], cfg.k_cols[1], r0x, r0y, elo[0], elo[1], ehi[0], ehi[1], ss[0], ss[1])
+        self.regions = []
+        for reg in cfg.regions:                                  # (upper, lower)
+            a1p = (-float(reg.a1[1]), float(reg.a1[0]))          # a_perp (7.24)
+            a2p = (-float(reg.a2[1]), float(reg.a2[0]))
+            md1, md2 = _t(-reg.d1), _t(-reg.d2)
+            el = None if reg.e_l is None else _t(reg.e_l)
+            self.regions.append((a1p[0], a1p[1], a2p[0], a2p[1], float(reg.s1), float(reg.s2),
+                                 md1[0], md1[1], md2[0], md2[1], el))
+        self.regions = tuple(self.regions)
+        self.W = None
+        if cfg.rank == 2:
+            Wk = np.linalg.inv(cfg.W_inv)
+            self.W = (float(Wk[0, 0]), float(Wk[0, 1]), float(Wk[1, 1]))
+        self.v = None if cfg.v is None else _t(cfg.v)
+        # rank 1 (step 5): crossings of the x-axis line and of the two edge rays (7.31)
+        cands = []
+        if self.v is not None:
+            for a, need_ray, code in (((1.0, 0.0), False, MODE_AXIS), (ehi, True, MODE_EDGE), (elo, True, MODE_EDGE)):
+                ap = (-a[1], a[0])
+                den = float(np.array(ap) @ np.array(self.v))
+                if abs(den) < 1e-14:
+                    continue
+                cands.append((ap[0], ap[1], den, a[0], a[1], need_ray, code))
+        self.cands = tuple(cands)
+
+
 class SectorAllocator:
     """The analytic force allocation of 7.3.6 for a vessel's actuator model.
 
@@ -322,7 +384,6 @@ class SectorAllocator:
         self.model = model
         self.settings = settings
         self.alpha_max_rad = dict(alpha_max_rad)
-        self._f = WEIGHTINGS[settings.weighting]
         devs = active_rudders(model, settings)
         if devs:
             self.configs = tuple(
@@ -331,125 +392,154 @@ class SectorAllocator:
                 for k in devs)
         else:
             self.configs = (build_configuration(model, None, None),)
+        self.consts = tuple(ConfigConstants(c, model) for c in self.configs)
+        self.A_rows = _t(model.A)
+        self.F_u = _t(model.F_u_diag)
 
     # -- one configuration -------------------------------------------------------------
-    def _solve_config(self, cfg: Configuration, tau: np.ndarray) -> dict[str, np.ndarray]:
-        return self._steps(cfg, tau @ cfg.A_pinv.T)                   # (7.19)
+    def _steps(self, c: "ConfigConstants", us: list, xp, diag: bool = False):
+        """Steps 2-6 of 7.3.6 for one configuration, run by run: ``us`` are the components of
+        u* over ``c.cols`` (floats, or (B,) arrays, backend ``xp``).  Returns (u components,
+        mode, |u|^2 (inf: no solution), diagnostics) with diagnostics (gamma, f, J_opt, J_apex,
+        |u*|^2) of :class:`ForceAllocation` if ``diag`` (else None).
 
-    def _steps(self, cfg: Configuration, u_star: np.ndarray) -> dict[str, np.ndarray]:
-        """Steps 2-6 of 7.3.6 for the unconstrained solutions u* (m x n_c)."""
-        m = u_star.shape[0]
-        out = {"u": u_star, "mode": np.zeros(m, dtype=np.int8), "gamma": np.full(m, np.nan),
-               "f": np.ones(m), "J_opt": np.zeros(m), "J_apex": np.zeros(m),
-               "cost_star": np.einsum("ij,ij->i", u_star, u_star)}
-        if cfg.device is None:
-            return out
-        dom = cfg.domain
-        kx, ky = cfg.k_cols
-        p = u_star[:, [kx, ky]] - dom.r_o[None, :]                    # B-frame (7.34)
-        e_lo, e_hi = dom.e_lo, dom.e_hi
-        in_sector = (_cross(e_lo, p) >= 0) & (_cross(p, e_hi) >= 0) & (p @ (e_lo + e_hi) >= 0)
-        on_ray = (p[:, 1] == 0) & (p[:, 0] <= 0)
-        bad = ~(in_sector | on_ray)                                    # step 2
-        if not np.any(bad):
-            return out
-        delta = np.zeros((m, 2))
-        mode = out["mode"]
-        gamma, fval = out["gamma"], out["f"]
-        upper = bad & (p[:, 1] > 0)
-        lower = bad & ~upper
-        if cfg.rank == 2:
-            for mask, reg in ((upper, cfg.regions[0]), (lower, cfg.regions[1])):
-                if not np.any(mask):
-                    continue
-                q = p[mask]
-                g1 = q @ _rot90(reg.a1)                                # a1_perp^T p
-                g2 = q @ _rot90(reg.a2)
-                J1, J2 = g1 * g1 / reg.s1, g2 * g2 / reg.s2           # (7.41)
-                pick1 = J1 < J2
-                du = np.where(pick1[:, None], -reg.d1[None, :] * g1[:, None],
-                              -reg.d2[None, :] * g2[:, None])          # (7.35)
-                mode[mask] = np.where(pick1, MODE_EDGE, MODE_AXIS)
-                out["J_opt"][mask] = np.minimum(J1, J2)               # = |N (Pi_k N)^+ du|^2
-                if reg.e_l is not None:                                # (7.45)-(7.49)
-                    el = reg.e_l
-                    ndu = np.hypot(du[:, 0], du[:, 1])
-                    small = ndu <= 1e-14 * (1.0 + np.hypot(q[:, 0], q[:, 1]))
-                    ed = du / np.where(small, 1.0, ndu)[:, None]
-                    det = el[0] * ed[:, 1] - el[1] * ed[:, 0]
-                    sing = small | (np.abs(det) < 1e-12)
-                    dets = np.where(sing, 1.0, det)
-                    c1 = (q[:, 0] * ed[:, 1] - q[:, 1] * ed[:, 0]) / dets
-                    c2 = (el[0] * q[:, 1] - el[1] * q[:, 0]) / dets
-                    b = q + du - c1[:, None] * el[None, :]
-                    nb = np.hypot(b[:, 0], b[:, 1])
-                    g = np.where(sing | (nb <= 0), 1.0, np.maximum(c2, 0.0) / np.where(nb > 0, nb, 1.0))
-                    gamma[mask] = g
-                    fv = self._f(g / self.settings.gamma_r)
-                    fval[mask] = fv
-                    du = fv[:, None] * (q + du) - q                   # (7.50)-(7.51)
-                delta[mask] = du
-        elif cfg.rank == 1:                                            # dim N(A) = 1 (step 5)
-            v = cfg.v
-            q = p[bad]
-            best = np.full(q.shape[0], np.inf)
-            which = np.full(q.shape[0], MODE_NO_SOLUTION, dtype=np.int8)
-            for a, need_ray, code in ((np.array([1.0, 0.0]), False, MODE_AXIS), (e_hi, True, MODE_EDGE),
-                                      (e_lo, True, MODE_EDGE)):
-                ap = _rot90(a)
-                den = ap @ v
-                if abs(den) < 1e-14:
-                    continue
-                s = -(q @ ap) / den                                   # crossing of line(a), (7.31)
-                land = q + s[:, None] * v[None, :]
-                okl = (land @ a >= -1e-12 * (1 + np.abs(s))) if need_ray else np.ones(len(s), dtype=bool)
-                better = okl & (np.abs(s) < np.abs(best))
-                best = np.where(better, s, best)
-                which = np.where(better, code, which)
-            found = np.isfinite(best)
-            du = np.where(found[:, None], best[:, None] * v[None, :], 0.0)
-            delta[bad] = du
-            mode[bad] = which
-            out["J_opt"][bad] = np.where(found, np.einsum("ij,ij->i", du @ cfg.P.T, du @ cfg.P.T), np.inf)
-            out["J_apex"][bad] = out["J_opt"][bad]
+        The sector test of step 2 decides whether steps 3-5 run (``xp.any``); the region of
+        step 3 (upper or lower half-plane) is a lazy selection (``xp.branch``); the rest are
+        elementwise formulas and ``where`` selections, the same operations for both backends.
+        """
+        dg = (float("nan"), 1.0, 0.0, 0.0) if diag else ()
+        if c.device < 0:
+            return us, MODE_FEASIBLE, _sumsq(us), dg + (_sumsq(us),) if diag else None
+        kx, ky, r0x, r0y, elo0, elo1, ehi0, ehi1, ss0, ss1 = c.k
+        px = us[kx] - r0x                                                 # B-frame (7.34)
+        py = us[ky] - r0y
+        bad = xp.not_(((elo0 * py - elo1 * px >= 0) & (px * ehi1 - py * ehi0 >= 0) & (px * ss0 + py * ss1 >= 0))
+                      | ((py == 0) & (px <= 0)))                         # step 2: outside D_k
+        if not xp.any(bad):
+            cost = _sumsq(us)
+            return us, MODE_FEASIBLE, cost, dg + (cost,) if diag else None
+        n = len(us)
+        out = xp.branch(bad, lambda: self._outside(c, us, px, py, xp, diag),
+                        lambda: (*us, MODE_FEASIBLE, _sumsq(us)) + dg)
+        if diag:
+            return list(out[:n]), out[n], out[n + 1], out[n + 2:] + (_sumsq(us),)
+        return list(out[:n]), out[n], out[n + 1], None
+
+    def _outside(self, c: "ConfigConstants", us: list, px, py, xp, diag: bool):
+        """Steps 3-6 of 7.3.6 for u* outside D_k: (*u, mode, |u|^2[, gamma, f, J_opt, J_apex])."""
+        where = xp.where
+        rank = c.rank
+        found = True
+        gamma, fval = float("nan"), 1.0
+        if rank == 1:                                                     # step 5
+            v0, v1 = c.v
+            best, mode = _INF, MODE_NO_SOLUTION
+            for ap0, ap1, den, a0, a1, need_ray, code in c.cands:
+                sv = -(px * ap0 + py * ap1) / den                         # crossing of line(a), (7.31)
+                better = xp.abs(sv) < xp.abs(best)
+                if need_ray:
+                    better = better & ((px + sv * v0) * a0 + (py + sv * v1) * a1 >= -1e-12 * (1 + xp.abs(sv)))
+                best = where(better, sv, best)
+                mode = where(better, code, mode)
+            found = best != _INF
+            du0, du1 = best * v0, best * v1
+        elif rank == 2:
+            up, lo = c.regions
+            du0, du1, mode, gamma, fval, J_opt = xp.branch(
+                py > 0, lambda: self._region_step(up, px, py, xp), lambda: self._region_step(lo, px, py, xp))
         else:
-            mode[bad] = MODE_NO_SOLUTION
-            out["J_opt"][bad] = np.inf
-        if cfg.W_inv is not None and cfg.rank == 2:
-            # J_apex = p^T W_k p (the cost of Delta u_k = -p); W_k = (W_k^-1)^-1 (7.26)
-            Wk = np.linalg.inv(cfg.W_inv)
-            out["J_apex"] = np.where(bad, np.einsum("ij,jk,ik->i", p, Wk, p), 0.0)
-        out["u"] = u_star + delta @ cfg.P.T                           # (7.36)-(7.37)
-        return out
+            mode, du0, du1, found = MODE_NO_SOLUTION, 0.0, 0.0, False
+        dg = ()
+        if diag:
+            if rank == 2:
+                w00, w01, w11 = c.W                                       # W_k = (W_k^-1)^-1 (7.26)
+                dg = (gamma, fval, J_opt, w00 * px * px + 2.0 * w01 * px * py + w11 * py * py)
+            else:                                                         # |N (Pi_k N)^+ du|^2
+                J = where(found, _sumsq([du0 * p0 + du1 * p1 for p0, p1 in c.P]), _INF)
+                dg = (gamma, fval, J, J)
+        return xp.branch(found, lambda: self._moved(us, c.P, du0, du1, mode),
+                         lambda: (*us, MODE_NO_SOLUTION, _INF)) + dg
+
+    @staticmethod
+    def _moved(us, P, du0, du1, mode):
+        u = [uj + (du0 * p0 + du1 * p1) for uj, (p0, p1) in zip(us, P)]   # (7.36)-(7.37)
+        return (*u, mode, _sumsq(u))
+
+    def _region_step(self, reg: tuple, px, py, xp):
+        """Steps 3-4 of 7.3.6 in one infeasible region: the cheaper boundary (7.41), its step
+        (7.35) and the continuity restoration (7.45)-(7.51): (du0, du1, mode, gamma, f, J_opt)."""
+        where, hypot = xp.where, xp.hypot
+        a10, a11, a20, a21, s1, s2, m10, m11, m20, m21, el = reg
+        g1 = px * a10 + py * a11                                          # a1_perp^T p
+        g2 = px * a20 + py * a21
+        J1, J2 = g1 * g1 / s1, g2 * g2 / s2                               # (7.41)
+        pick1 = J1 < J2
+        mode = where(pick1, MODE_EDGE, MODE_AXIS)
+        du0 = where(pick1, m10 * g1, m20 * g2)                            # (7.35)
+        du1 = where(pick1, m11 * g1, m21 * g2)
+        if el is None:
+            return du0, du1, mode, float("nan"), 1.0, xp.minimum(J1, J2)
+        el0, el1 = el                                                     # (7.45)-(7.49)
+        ndu = hypot(du0, du1)
+        small = ndu <= 1e-14 * (1.0 + hypot(px, py))
+        n_ = where(small, 1.0, ndu)
+        ed0, ed1 = du0 / n_, du1 / n_
+        det = el0 * ed1 - el1 * ed0
+        sing = small | (xp.abs(det) < 1e-12)
+        dets = where(sing, 1.0, det)
+        c1 = (px * ed1 - py * ed0) / dets
+        c2 = (el0 * py - el1 * px) / dets
+        nb = hypot(px + du0 - c1 * el0, py + du1 - c1 * el1)
+        g = where(sing | (nb <= 0), 1.0, xp.maximum(c2, 0.0) / where(nb > 0, nb, 1.0))   # gamma (7.49)
+        fv = WEIGHTINGS[self.settings.weighting](g / self.settings.gamma_r, xp)           # (7.50)-(7.51)
+        return fv * (px + du0) - px, fv * (py + du1) - py, mode, g, fv, xp.minimum(J1, J2)
+
+    def _solve(self, c: "ConfigConstants", X, Y, N, xp, diag: bool = False):
+        """One configuration for the demand (X, Y, N): u* = A^+ tau (7.19), then :meth:`_steps`."""
+        return self._steps(c, [a0 * X + a1 * Y + a2 * N for a0, a1, a2 in c.Ap], xp, diag)
 
     # -- all configurations (7.4.2) ---------------------------------------------------
+    def solve(self, X, Y, N, xp, diag: bool = False):
+        """Force allocation (7.3.6, 7.4.2) of the demand components (X, Y, N) (floats, or (B,)
+        arrays, backend ``xp``): (config, u, mode, device[, per-configuration results]) with u
+        the n components of the extended thrust (7.7); config -1 (mode MODE_NO_SOLUTION) where
+        no configuration has a solution.  The kept configuration is the cheapest, the first
+        one among costs within :data:`SELECT_RTOL` of it (:func:`select_configuration`)."""
+        consts = self.consts
+        sols = [self._solve(c, X, Y, N, xp, diag) for c in consts]
+        where = xp.where
+        lim = sols[0][2]
+        for s in sols[1:]:
+            lim = xp.minimum(lim, s[2])
+        lim = lim * (1.0 + SELECT_RTOL)
+        sel = len(sols) - 1
+        for j in range(len(sols) - 2, -1, -1):
+            sel = where(sols[j][2] <= lim, j, sel)
+        none = lim == _INF
+        choose = xp.choose
+        u = choose(sel, [[s[0][p] if p >= 0 else 0.0 for p in c.pos] for c, s in zip(consts, sols)])
+        mode = where(none, MODE_NO_SOLUTION, choose(sel, [s[1] for s in sols]))
+        device = where(none, -1, choose(sel, [c.device for c in consts]))
+        out = (where(none, -1, sel), u, mode, device)
+        return out + ((sel, sols),) if diag else out
+
     def allocate(self, tau_c: np.ndarray) -> ForceAllocation:
         """Allocate demands ``tau_c`` (m x 3: surge N, sway N, yaw N m) to extended thrust."""
+        from dpdesign.core.backend import ARRAYS as xp
         tau = demand_array(tau_c)
         m, n = tau.shape[0], self.model.n
-        results = [self._solve_config(c, tau) for c in self.configs]
-        costs = np.stack([np.where(r["mode"] == MODE_NO_SOLUTION, np.inf, np.einsum("ij,ij->i", r["u"], r["u"]))
-                          for r in results], axis=1)
-        best = select_configuration(costs)
-        none = ~np.isfinite(costs[np.arange(m), best])
-        u = np.zeros((m, n))
-        fields = {k: np.zeros(m) for k in ("gamma", "f", "J_opt", "J_apex", "cost_star")}
-        mode = np.zeros(m, dtype=np.int8)
-        for j, (cfg, r) in enumerate(zip(self.configs, results)):
-            sel = best == j
-            if not np.any(sel):
-                continue
-            u[np.ix_(sel, cfg.cols)] = r["u"][sel]
-            mode[sel] = r["mode"][sel]
-            for k in fields:
-                fields[k][sel] = r[k][sel]
-        mode[none] = MODE_NO_SOLUTION
-        devices = np.array([-1 if c.device is None else c.device for c in self.configs])
+        with np.errstate(all="ignore"):
+            config, u, mode, device, (sel, sols) = self.solve(*np.ascontiguousarray(tau.T), xp, diag=True)
+        full = lambda a, dt=float: np.array(np.broadcast_to(a, (m,)), dtype=dt)   # noqa: E731
+        u = np.column_stack([full(x) for x in u]) if n else np.zeros((m, 0))
+        costs = np.column_stack([full(s[2]) for s in sols])
+        dg = {k: full(xp.choose(sel, [s[3][i] for s in sols]))
+              for i, k in enumerate(("gamma", "f", "J_opt", "J_apex", "cost_star"))}
         F = u * self.model.F_u_diag[None, :]
         return ForceAllocation(u=u, F_N=F, tau=u @ self.model.A.T, cost=np.einsum("ij,ij->i", u, u),
-                               config=np.where(none, -1, best), device=np.where(none, -1, devices[best]),
-                               mode=mode, cost_per_config=costs,
-                               f_per_config=np.stack([r["f"] for r in results], axis=1), **fields)
+                               config=full(config, int), device=full(device, int), mode=full(mode, np.int8),
+                               cost_per_config=costs,
+                               f_per_config=np.column_stack([full(s[3][1]) for s in sols]), **dg)
 
     # -- continuity bound -----------------------------------------------------------
     def lipschitz_bound(self, n_dir: int = 7200) -> float:
@@ -482,9 +572,13 @@ class SectorAllocator:
 
     def _g(self, cfg: Configuration, p: np.ndarray) -> np.ndarray:
         """u_k^b = Pi_k u - r_o as a function of the B-frame p = Pi_k u* - r_o (steps 2-5)."""
+        from dpdesign.core.backend import ARRAYS
+        c = next(k for k, g in zip(self.consts, self.configs) if g is cfg)
         kx, ky = cfg.k_cols
-        u_star = np.zeros((p.shape[0], len(cfg.cols)))
-        u_star[:, kx] = p[:, 0] + cfg.domain.r_o[0]
-        u_star[:, ky] = p[:, 1] + cfg.domain.r_o[1]
-        u = self._steps(cfg, u_star)["u"]
-        return u[:, [kx, ky]] - cfg.domain.r_o[None, :]
+        us = [np.zeros(p.shape[0]) for _ in cfg.cols]
+        us[kx] = p[:, 0] + cfg.domain.r_o[0]
+        us[ky] = p[:, 1] + cfg.domain.r_o[1]
+        with np.errstate(all="ignore"):
+            u = self._steps(c, us, ARRAYS)[0]
+        return np.column_stack([np.broadcast_to(u[kx], p.shape[:1]), np.broadcast_to(u[ky], p.shape[:1])]) \
+            - cfg.domain.r_o[None, :]

@@ -17,6 +17,12 @@ corrections ``(1 + k w)`` depend on the shaft speed itself, so (D.47)-(D.49) are
 iterated on omega to a fixed point (the corrections vary by a few per cent over the
 speed range, and the iteration contracts quickly); the result is exact for the
 forward model to rounding, which :func:`forward_forces` confirms.
+
+Each formula is written once, componentwise against a backend ``xp``
+(:mod:`dpdesign.core.backend`): Python floats for one demand (a simulator's control step),
+(B,) numpy arrays for a batch; :func:`device_forces`, :func:`rudder_setpoint` and
+:func:`produced_tau` are those implementations, the array functions (:func:`inverse_map`,
+:func:`forward_tau`, ...) call them on columns.
 """
 
 from __future__ import annotations
@@ -26,10 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.allocation.actuators import ROTATABLE, ActuatorModel
+from dpdesign.core.backend import ARRAYS
 from dpdesign.modelling.vessel import Thruster
 
 #: iterations of the fixed point of the rudder inverse map (D.45)-(D.49)
 MAX_ITER = 60
+_INF = float("inf")
 
 
 @dataclass(frozen=True)
@@ -54,19 +62,45 @@ def _rudder(t: Thruster) -> dict[str, float]:
     return t.rudder or {}
 
 
+class DeviceConstants:
+    """One thruster's constants of (E.5)-(E.8) as Python floats, for the formulas below on
+    either backend (:mod:`dpdesign.core.backend`): ``rudder`` (a propeller-rudder pair),
+    k_Tp, k_Tn, the rudder's (k_Lw, k_Ld1, k_Ld2, k_Dw, k_Dd1, k_Dd2), max_shaft_speed_hz
+    ``wmax`` and max_rudder_angle_deg in rad ``dmax``."""
+
+    __slots__ = ("rudder", "kTp", "kTn", "r", "wmax", "dmax")
+
+    def __init__(self, t: Thruster):
+        self.rudder = t.type == "propeller-rudder"
+        self.kTp, self.kTn = float(t.k_Tp), float(t.k_Tn)
+        self.wmax = float(t.max_shaft_speed_hz)
+        r = _rudder(t)
+        self.r = tuple(float(r.get(k, 0.0)) for k in ("k_Lw", "k_Ld1", "k_Ld2", "k_Dw", "k_Dd1", "k_Dd2"))
+        self.dmax = float(np.deg2rad(r.get("max_rudder_angle_deg", 0.0)))
+
+
+def device_forces(d: DeviceConstants, w, de, xp):
+    """Body force (F_x, F_y) N of one thruster at shaft speed ``w`` rev/s and rudder angle ``de``
+    rad, (E.5)-(E.8), componentwise (backend ``xp``): T = k_Tp w^2 (w >= 0), k_Tn |w| w (w < 0);
+    for a propeller-rudder pair [T - D, L] with lift and drag only for w >= 0; a tunnel gives
+    (0 T, T)."""
+    pos = w >= 0
+    T = xp.where(pos, d.kTp * w * w, -d.kTn * w * w)                     # (E.5)
+    if not d.rudder:
+        return 0.0 * T, T
+    kLw, kLd1, kLd2, kDw, kDd1, kDd2 = d.r
+    ad = xp.abs(de)
+    fy = xp.where(pos, T * (1 + kLw * w) * (kLd1 + kLd2 * ad) * de, 0.0)             # L (E.6)
+    fx = xp.where(pos, T - T * (1 + kDw * w) * (kDd1 * ad + kDd2 * de * de), T)      # T - D (E.7)-(E.8)
+    return fx, fy
+
+
 def device_force(t: Thruster, omega: np.ndarray, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Body force [F_x, F_y] (N) of one thruster, (E.5)-(E.8); a tunnel gives [0, T]."""
+    """Body force [F_x, F_y] (N) of one thruster, (E.5)-(E.8) (:func:`device_forces` on arrays);
+    a tunnel gives [0, T]."""
     omega = np.asarray(omega, dtype=float)
-    T = t.thrust(omega)
-    if t.type != "propeller-rudder":
-        return np.zeros_like(T), T
-    r = _rudder(t)
-    d = np.asarray(delta, dtype=float)
-    ad = np.abs(d)
-    fwd = omega >= 0
-    L = np.where(fwd, T * (1 + r["k_Lw"] * omega) * (r["k_Ld1"] + r["k_Ld2"] * ad) * d, 0.0)
-    D = np.where(fwd, T * (1 + r["k_Dw"] * omega) * (r["k_Dd1"] * ad + r["k_Dd2"] * d * d), 0.0)
-    return T - D, L
+    fx, fy = device_forces(DeviceConstants(t), omega, np.asarray(delta, dtype=float) + 0.0 * omega, ARRAYS)
+    return np.zeros_like(omega) + fx, np.zeros_like(omega) + fy
 
 
 def forward_forces(model: ActuatorModel, omega_hz: np.ndarray, delta_rad: np.ndarray) -> np.ndarray:
@@ -86,83 +120,144 @@ def forward_forces(model: ActuatorModel, omega_hz: np.ndarray, delta_rad: np.nda
 
 def forward_tau(model: ActuatorModel, omega_hz: np.ndarray, delta_rad: np.ndarray) -> np.ndarray:
     """Generalised force tau = B F (m x 3) produced by the set-points, (7.9) with (E.5)-(E.8)."""
-    return forward_forces(model, omega_hz, delta_rad) @ model.B.T
+    omega_hz = np.atleast_2d(np.asarray(omega_hz, dtype=float))
+    delta_rad = np.atleast_2d(np.asarray(delta_rad, dtype=float))
+    devs = [DeviceConstants(t) for t in model.thrusters]
+    tau = produced_tau(model, devs, omega_hz.T, delta_rad.T, ARRAYS)
+    return np.column_stack([np.broadcast_to(x, omega_hz.shape[:1]) for x in tau])
 
 
-def _omega_of_thrust(T: np.ndarray, t: Thruster) -> np.ndarray:
+def produced_tau(model: ActuatorModel, devs, omega, delta, xp) -> tuple:
+    """tau = B F(omega, delta) componentwise, (7.9) with (E.5)-(E.8): ``omega``, ``delta`` per
+    thruster (floats, or (B,) arrays); the sums over the thrusters in spec order."""
+    t0 = t1 = t2 = 0.0
+    for (rot, b0, b1, b2, e0, e1, e2), d, w, de in zip(_b_columns(model), devs, omega, delta):
+        fx, fy = device_forces(d, w, de, xp)
+        if rot:
+            t0 = t0 + (fx * b0 + fy * e0)
+            t1 = t1 + (fx * b1 + fy * e1)
+            t2 = t2 + (fx * b2 + fy * e2)
+        else:
+            t0 = t0 + fy * b0
+            t1 = t1 + fy * b1
+            t2 = t2 + fy * b2
+    return t0, t1, t2
+
+
+def _b_columns(model: ActuatorModel) -> tuple:
+    """Per thruster (rotatable, its B columns (7.10)-(7.12) as floats: x, then y or zeros),
+    kept on the model."""
+    cols = model.__dict__.get("_b_columns")
+    if cols is None:
+        cols = []
+        for i, c in enumerate(model.columns):
+            b = [float(x) for x in model.B[:, c[0]]]
+            e = [float(x) for x in model.B[:, c[1]]] if len(c) > 1 else [0.0] * 3
+            cols.append((model.kinds[i] == ROTATABLE, *b, *e))
+        cols = tuple(cols)
+        object.__setattr__(model, "_b_columns", cols)
+    return cols
+
+
+def omega_of_thrust(d: DeviceConstants, T, xp):
     """Inverse of (E.5): the shaft speed giving nominal thrust T."""
-    return np.where(T >= 0, np.sqrt(np.maximum(T, 0.0) / t.k_Tp), -np.sqrt(np.maximum(-T, 0.0) / t.k_Tn))
+    return xp.branch(T >= 0, lambda: (xp.sqrt(T / d.kTp),), lambda: (-xp.sqrt(-T / d.kTn),))[0]
 
 
-def _delta_for_ratio(tb: np.ndarray, kL: np.ndarray, kD: np.ndarray, r: dict) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest positive root of (D.47)/(D.48) for ``tan beta = tb >= 0``.
+def _fixed_point_map(d: DeviceConstants, fx, tb, w, xp):
+    """One step of the fixed point (D.47)-(D.49) at shaft speed w for tan beta = tb >= 0
+    (finite): (w_new, delta >= 0, limited).
 
-    ``kL (c_L1 d + c_L2 d^2) = tb (1 - kD (c_D1 d + c_D2 d^2))``, i.e.
-    ``a d^2 + b d - tb = 0`` with a = kL c_L2 + tb kD c_D2, b = kL c_L1 + tb kD c_D1.
-    Returns (delta >= 0, ok) where ok is False if no real positive root exists.
-    """
-    a = kL * r["k_Ld2"] + tb * kD * r["k_Dd2"]
-    b = kL * r["k_Ld1"] + tb * kD * r["k_Dd1"]
+    (D.47)/(D.48): ``kL (c_L1 d + c_L2 d^2) = tb (1 - kD (c_D1 d + c_D2 d^2))``, i.e.
+    ``a d^2 + b d - tb = 0`` with a = kL c_L2 + tb kD c_D2, b = kL c_L1 + tb kD c_D1, kL = 1 +
+    k_Lw w, kD = 1 + k_Dw w; the smallest positive root (stable form of (-b + sqrt) / (2a)),
+    the rudder held at its limit where none exists or it exceeds it; then (D.49):
+    T = Fx / (1 - C_D kD)."""
+    kLw, kLd1, kLd2, kDw, kDd1, kDd2 = d.r
+    kL = 1 + kLw * w
+    kD = 1 + kDw * w
+    a = kL * kLd2 + tb * kD * kDd2
+    b = kL * kLd1 + tb * kD * kDd1
     disc = b * b + 4.0 * a * tb
     ok = (disc >= 0) & (b > 0)
-    sq = np.sqrt(np.maximum(disc, 0.0))
-    delta = np.where(ok, 2.0 * tb / np.where(ok, b + sq, 1.0), 0.0)  # stable form of (-b + sq) / (2a)
-    return delta, ok
+    de = 2.0 * tb / xp.where(ok, b + xp.sqrt(xp.maximum(disc, 0.0)), 1.0)
+    lim = xp.not_(ok) | (de > d.dmax)
+    de = xp.where(lim, d.dmax, de)
+    cd = 1.0 - kD * (kDd1 * de + kDd2 * de * de)
+    return xp.sqrt(xp.maximum(fx, 0.0) / (d.kTp * xp.maximum(cd, 1e-9))), de, lim
 
 
-def inverse_device(t: Thruster, Fx: np.ndarray, Fy: np.ndarray, atol_N: float = 1e-12
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+def rudder_setpoint(d: DeviceConstants, Fx, Fy, atol, xp):
     """Set-points (omega [rev/s], delta [rad], limited, iterations) of one propeller-rudder
-    pair producing [Fx, Fy] N, (D.48)-(D.49) with the sign cases of (E.5)-(E.7):
+    pair producing [Fx, Fy] N, (D.48)-(D.49) with the sign cases of (E.5)-(E.7), componentwise
+    (backend ``xp``; ``atol`` N may be a component too):
 
     * ``Fx < 0``: reverse thrust, rudder inactive (E.6)-(E.7): delta = 0, and a lateral
-      force larger than ``atol_N`` cannot be produced (flagged ``limited``);
-    * ``Fy = 0`` (within ``atol_N``): delta = 0, omega from (E.5);
+      force larger than ``atol`` cannot be produced (flagged ``limited``);
+    * ``|Fy| <= atol``: delta = 0, omega from (E.5);
+    * ``Fx = 0`` with a lateral force: omega = 0, the rudder held at its limit, flagged;
     * otherwise delta from (D.48) with the sign of Fy, omega from (D.49), iterated.
 
     If the force angle needs more rudder than ``max_rudder_angle_deg`` the rudder is held
     at its limit, omega matches Fx, and the sample is flagged ``limited``.
+
+    The fixed point omega = h(omega) of (D.47)-(D.49) starts at sqrt(|F| / k_Tp) and takes
+    secant steps on h(w) - w (a step is kept when it is positive and closer to h(w) than
+    |h(w) - w|, else the plain step h(w)); each run stops at its own first step with
+    |h(w) - w| / (1 + h(w)) <= 1e-15, returning h(w) and the rudder angle computed at w, so
+    that its set-point does not depend on the other runs of a batch.
     """
-    r = _rudder(t)
+    where = xp.where
+    lateral = xp.abs(Fy) > atol
+    use = lateral & (Fx >= 0)
+    w0 = omega_of_thrust(d, Fx, xp)
+    if not xp.any(use):
+        return w0, 0.0 * w0, lateral, 0
+    ay = xp.abs(Fy)
+    pos = Fx > 0
+    tb = ay / where(pos, Fx, 1.0)                                         # tan beta (D.48)
+    w = xp.sqrt(xp.hypot(Fx, ay) / d.kTp)
+    active = use & pos & (tb != _INF)
+    wo, deo, limo = 0.0, d.dmax, True                                     # Fx = 0: omega 0, rudder at its limit
+    its = 0
+    if xp.any(active):
+        tb = where(active, tb, 0.0)
+        wp = gp = 0.0
+        has = False
+        for its in range(1, MAX_ITER + 1):
+            hw, de, lim = _fixed_point_map(d, Fx, tb, w, xp)
+            g = hw - w
+            wo, deo, limo = where(active, hw, wo), where(active, de, deo), where(active, lim, limo)
+            active = active & xp.not_(xp.abs(g) / (1.0 + hw) <= 1e-15)
+            if not xp.any(active):
+                break
+            sec = has & (g != gp)
+            ws = w - g * (w - wp) / where(sec, g - gp, 1.0)               # secant on h(w) - w
+            wn = where(sec & (ws > 0) & (xp.abs(ws - hw) < xp.abs(g)), ws, hw)
+            wp, gp, w, has = w, g, wn, True
+    return (where(use, wo, w0), where(use, where(Fy < 0, -deo, deo), 0.0), where(use, limo, lateral), its)
+
+
+def inverse_device(t: Thruster, Fx: np.ndarray, Fy: np.ndarray, atol_N: float = 1e-12
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """:func:`rudder_setpoint` of one propeller-rudder pair on arrays Fx, Fy (N):
+    (omega [rev/s], delta [rad], limited, iterations)."""
     Fx = np.asarray(Fx, dtype=float)
     Fy = np.asarray(Fy, dtype=float)
-    dmax = np.deg2rad(r["max_rudder_angle_deg"])
-    lateral = np.abs(Fy) > atol_N
-    rev = Fx < 0
-    limited = rev & lateral
-    use = lateral & ~rev
-    sgn = np.where(Fy < 0, -1.0, 1.0)
-    omega = _omega_of_thrust(np.where(use, 0.0, Fx), t)
-    delta = np.zeros_like(Fx)
-    its = 0
-    if np.any(use):
-        fx, ay = Fx[use], np.abs(Fy[use])
-        tb = np.where(fx > 0, ay / np.where(fx > 0, fx, 1.0), np.inf)
-        w = np.sqrt(np.hypot(fx, ay) / t.k_Tp)
-        d = np.zeros_like(fx)
-        lim = np.zeros(fx.shape, dtype=bool)
-        # Each sample stops at its own first step with |w_new - w| / (1 + w_new) <= 1e-15 and
-        # is frozen there, so its set-point does not depend on the other samples of the batch
-        # (a batch-wide stop made the limit check at the 1e-12 slack flip between the
-        # bisection's batch and the final one).
-        active = np.ones(fx.shape, dtype=bool)
-        for its in range(1, MAX_ITER + 1):
-            kL, kD = 1 + r["k_Lw"] * w, 1 + r["k_Dw"] * w
-            d_new, ok = _delta_for_ratio(np.where(np.isfinite(tb), tb, 0.0), kL, kD, r)
-            lim_new = ~ok | (d_new > dmax) | ~np.isfinite(tb)
-            d_new = np.where(lim_new, dmax, d_new)
-            cd = 1.0 - kD * (r["k_Dd1"] * d_new + r["k_Dd2"] * d_new * d_new)  # (D.49): T = Fx / (1 - C_D kD)
-            w_new = np.sqrt(np.maximum(fx, 0.0) / (t.k_Tp * np.maximum(cd, 1e-9)))
-            conv = np.abs(w_new - w) / (1.0 + w_new) <= 1e-15
-            d = np.where(active, d_new, d)
-            lim = np.where(active, lim_new, lim)
-            w = np.where(active, w_new, w)
-            active &= ~conv
-            if not np.any(active):
-                break
-        omega[use], delta[use] = w, sgn[use] * d
-        limited[use] = lim
-    return omega, delta, limited, its
+    with np.errstate(all="ignore"):
+        w, de, lim, its = rudder_setpoint(DeviceConstants(t), Fx, Fy, atol_N, ARRAYS)
+    z = np.zeros(np.broadcast(Fx, Fy).shape)
+    return z + w, z + de, np.asarray(lim, dtype=bool) | (z != 0), its
+
+
+def device_setpoint(d: DeviceConstants, F_max: float, Fx, Fy, xp):
+    """Set-point (omega, delta, limited, iterations) of one thruster for its device force
+    ((Fx, Fy) of a propeller-rudder pair, Fx = T of a tunnel, Fy ignored), (D.45)-(D.49); the
+    lateral tolerance is 1e-12 F_max + 1e-10 |F|."""
+    if not d.rudder:
+        w = omega_of_thrust(d, Fx, xp)
+        return w, 0.0 * w, w != w, 0
+    return rudder_setpoint(d, Fx, Fy, 1e-12 * F_max + 1e-10 * xp.hypot(Fx, Fy), xp)
 
 
 def inverse_map(model: ActuatorModel, F: np.ndarray) -> SetPoints:
@@ -179,14 +274,14 @@ def inverse_map(model: ActuatorModel, F: np.ndarray) -> SetPoints:
     delta = np.zeros((m, model.p))
     limited = np.zeros((m, model.p), dtype=bool)
     its = 0
-    for i, t in enumerate(model.thrusters):
-        c = model.columns[i]
-        if model.kinds[i] == ROTATABLE:
-            atol = 1e-12 * model.F_max_N[i] + 1e-10 * np.hypot(F[:, c[0]], F[:, c[1]])
-            omega[:, i], delta[:, i], limited[:, i], k = inverse_device(t, F[:, c[0]], F[:, c[1]], atol)
+    with np.errstate(all="ignore"):
+        for i, t in enumerate(model.thrusters):
+            c = model.columns[i]
+            Fx = np.ascontiguousarray(F[:, c[0]])
+            Fy = np.ascontiguousarray(F[:, c[1]]) if len(c) > 1 else 0.0 * Fx
+            omega[:, i], delta[:, i], limited[:, i], k = device_setpoint(DeviceConstants(t), float(model.F_max_N[i]),
+                                                                         Fx, Fy, ARRAYS)
             its = max(its, k)
-        else:
-            omega[:, i] = _omega_of_thrust(F[:, c[0]], t)
     return SetPoints(omega_hz=omega, delta_rad=delta, rudder_limited=limited, iterations=its)
 
 

@@ -36,18 +36,12 @@ import numpy as np
 
 from dpdesign.allocation.allocator import ThrustAllocator
 from dpdesign.allocation.force import AllocationSettings
-from dpdesign.core.backend import ARRAYS
+from dpdesign.core.backend import ARRAYS, FLOATS
 from dpdesign.modelling.vessel import Vessel
 from dpdesign.sim.thrusters import RateLimits, ThrusterBank
 
 #: a thruster counts as saturated when |omega| >= SATURATED * omega_max
 SATURATED = 0.999
-#: up to this many runs a demand is allocated by the single-demand path
-#: (:meth:`ThrustAllocator.allocate_one`, ~60 us) instead of the vectorised one (~2.3 ms for
-#: one demand, numpy overhead on 1-row arrays); larger batches use the vectorised path and the
-#: single-demand path only for the demands outside the limits
-SCALAR_ALLOCATION_MAX = 12
-
 
 class ActuatorBank(Protocol):
     """An actuator bank of B runs (module docstring)."""
@@ -119,29 +113,17 @@ class RudderAllocation:
         self.wmax = self.bank.wmax
         self._omega_sp = xp.unbatch(np.zeros((self.p, B)))
         self._delta_sp = xp.unbatch(np.zeros((self.p, B)))
-        self.n_single = 0       # demands allocated by the single-demand path
 
     def command(self, tau_c: np.ndarray, k: int) -> None:
-        T = np.ascontiguousarray(np.asarray(tau_c, dtype=float).T)
-        B = T.shape[0]
-        if B <= SCALAR_ALLOCATION_MAX:
-            omega, delta = np.empty((B, self.p)), np.empty((B, self.p))
-            for b in range(B):
-                r = self.allocator.allocate_one(T[b])
-                omega[b], delta[b] = r.omega_hz, r.delta_rad
-            self.n_single += B
+        """Set-points of the demands (3, B) by the allocator's one pipeline
+        (:meth:`ThrustAllocator.run`): on floats for one run, on (B,) arrays for a batch."""
+        xp = self.bank.xp
+        if xp is FLOATS:
+            X, Y, N = np.asarray(tau_c, dtype=float)[:, 0].tolist()
+            r = self.allocator.run(X, Y, N, FLOATS, produce=False)
+            self._omega_sp, self._delta_sp = r["omega"], r["delta"]
         else:
-            _, sp, ok = self.allocator.map_demands(T)
-            omega = np.clip(sp.omega_hz, -self.wmax[None, :], self.wmax[None, :])
-            delta = sp.delta_rad
-            bad = np.flatnonzero(~ok)
-            if bad.size:              # outside the limits: the limits strategy of allocation.limits
-                omega, delta = omega.copy(), delta.copy()
-                for b in bad:
-                    r = self.allocator.allocate_one(T[b])
-                    omega[b], delta[b] = r.omega_hz, r.delta_rad
-                self.n_single += bad.size
-        self._omega_sp, self._delta_sp = self.bank.xp.unbatch(omega.T), self.bank.xp.unbatch(delta.T)
+            self._omega_sp, self._delta_sp = self.allocator.setpoints(tau_c)
 
     def track(self, h: float) -> None:
         self.bank.track(self._omega_sp, self._delta_sp, h)
@@ -173,4 +155,4 @@ class RudderAllocation:
         self._delta_sp[:, idx] = 0.0
 
     def meta(self) -> dict:
-        return {"allocation": type(self).__name__, "single_allocations": int(self.n_single)}
+        return {"allocation": type(self).__name__, "single_allocations": int(self.allocator.n_per_demand)}
