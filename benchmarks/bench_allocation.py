@@ -1,7 +1,10 @@
 """Benchmark: analytic force allocation (7.3.6, 7.4.2) against the global baseline
-(active-set enumeration per sample), one call and a 10^5-sample batch, same run; and the
-single-sample fast path (dpdesign.allocation.fast: ``allocate_force_one``, ``allocate_one``)
-with its largest deviation from the vectorised pipeline.
+(active-set enumeration per sample), one call and a 10^5-sample batch, same run; the one
+pipeline on floats (``allocate_force_one``, ``allocate_one``: one demand) with its largest
+deviation from the same pipeline on arrays; and, measured in the same run, the one-demand cost
+against the scalar twin this pipeline replaced (``dpdesign/allocation/fast.py`` of commit
+459ac80, read from git into a temporary module; skipped without git) and the batch cost of
+``ThrustAllocator.setpoints`` (a simulator's control step of B runs) at B = 64 and 256.
 
 Usage: .venv/bin/python benchmarks/bench_allocation.py [--samples 100000] [--baseline-samples 2000]
 The baseline is timed on a subset and reported per sample (it is linear in the samples).
@@ -17,6 +20,10 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import argparse
+import importlib.util
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -39,6 +46,25 @@ def best_of(fn, repeat=5):
         fn()
         ts.append(time.perf_counter() - t0)
     return min(ts)
+
+
+OLD_FAST = "459ac80:dpdesign/allocation/fast.py"
+
+
+def old_fast_allocator(sector):
+    """The scalar twin of commit 459ac80 (deleted since) built on ``sector``, or None without git."""
+    try:
+        src = subprocess.run(["git", "-C", str(ROOT), "show", OLD_FAST], capture_output=True, text=True,
+                             check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
+        f.write(src)
+    spec = importlib.util.spec_from_file_location("old_fast", f.name)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["old_fast"] = mod
+    spec.loader.exec_module(mod)
+    return mod.SingleSampleAllocator(sector)
 
 
 def main() -> None:
@@ -96,6 +122,23 @@ def main() -> None:
           f"max deviation "
           f"from the vectorised batch: omega {dev_w:.1e} rel, delta {dev_d:.1e} rad, tau_produced {dev_t:.1e} rel; "
           f"rudder choice differs on {int(np.sum(np.array([x.rudder for x in fast]) != ref.rudder))}")
+    old = old_fast_allocator(full.force)
+    if old is not None:
+        # interleaved, best of 7: the old scalar twin against the one pipeline on floats
+        t_old, t_new, t_olds, t_news = [], [], [], []
+        for _ in range(7):
+            t_old.append(best_of(lambda: [old.allocate(one[0]) for _ in range(n2)], 1) / n2)
+            t_new.append(best_of(lambda: [full.allocate_one(one[0]) for _ in range(n2)], 1) / n2)
+            t_olds.append(best_of(lambda: [old.allocate(sat_one) for _ in range(n2 // 10)], 1) / (n2 // 10))
+            t_news.append(best_of(lambda: [full.allocate_one(sat_one) for _ in range(n2 // 10)], 1) / (n2 // 10))
+        same = all(old.allocate(t).omega_hz == full.allocate_one(t).omega_hz for t in mix)
+        print(f"one demand   : old fast.py {min(t_old) * 1e6:7.1f} us, one pipeline on floats {min(t_new) * 1e6:7.1f} us "
+              f"({min(t_new) / min(t_old):.2f}x) attainable; saturating {min(t_olds) * 1e6:7.1f} us vs "
+              f"{min(t_news) * 1e6:7.1f} us ({min(t_news) / min(t_olds):.2f}x); same omega on the {nb} demands: {same}")
+    for B in (64, 256):
+        T = mix[:B].T.copy()
+        t_b = best_of(lambda: full.setpoints(T), 5)
+        print(f"setpoints B={B:4d}: {t_b * 1e3:7.2f} ms ({np.mean(full.allocate(mix[:B]).saturated):.0%} saturated)")
 
 
 if __name__ == "__main__":

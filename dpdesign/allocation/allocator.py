@@ -287,8 +287,8 @@ class ThrustAllocator:
         X, Y, N = np.ascontiguousarray(tau_c.T)
         with np.errstate(all="ignore"):
             r = self.run(X, Y, N, ARRAYS)
-        col = lambda a, dt=float: np.array(np.broadcast_to(a, (m,)), dtype=dt)   # noqa: E731
-        stack = lambda a, dt=float: (np.column_stack([col(x, dt) for x in a]) if a else np.zeros((m, 0), dt))  # noqa: E731
+        col = lambda a, dt=float: np.array(np.broadcast_to(a, (m,)), dtype=dt)
+        stack = lambda a, dt=float: (np.column_stack([col(x, dt) for x in a]) if a else np.zeros((m, 0), dt))
         s_xy, s_n = col(r["s_xy"]), col(r["s_n"])
         tau_a = tau_c * np.column_stack([s_xy, s_xy, s_n])
         limited = np.any(stack(r["limited"], bool), axis=1)

@@ -41,6 +41,7 @@ Notes on the derivation (the extracted thesis text is garbled in places):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+
 import numpy as np
 from scipy.linalg import null_space
 
@@ -279,7 +280,8 @@ class ForceAllocation:
 #: Cybership II both rudders' lateral columns are [0, 1, l_x] (7.11), so the two
 #: configurations have the same u* and, when both are feasible, the same cost; without a
 #: tolerance the choice would follow rounding noise, which differs between batch sizes
-#: (BLAS kernels) and between the vectorised and single-sample paths.
+#: (BLAS kernels).  The allocation is now written elementwise (no BLAS), the same on floats and
+#: arrays; the tolerance keeps the choice robust to any such reordering.
 SELECT_RTOL = 1e-12
 
 
@@ -289,10 +291,6 @@ def select_configuration(costs: np.ndarray) -> np.ndarray:
     :data:`SELECT_RTOL` of it (0 where no configuration has a solution)."""
     cmin = np.min(costs, axis=1, keepdims=True)
     return np.argmax(costs <= cmin * (1.0 + SELECT_RTOL), axis=1)
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
 def active_rudders(model: ActuatorModel, settings: AllocationSettings) -> tuple[int, ...]:
@@ -327,7 +325,7 @@ class ConfigConstants:
     (7.42)-(7.44), the rank-1 crossings of (7.31); ``pos[j]``: the position of extended-thrust
     column j in this configuration's u (-1: not used, its rudder is at zero)."""
 
-    __slots__ = ("device", "Ap", "P", "rank", "k", "regions", "v", "cands", "pos", "W")
+    __slots__ = ("Ap", "P", "W", "cands", "device", "k", "pos", "rank", "regions", "v")
 
     def __init__(self, cfg: Configuration, model: ActuatorModel):
         self.device = -1 if cfg.device is None else int(cfg.device)
@@ -397,7 +395,7 @@ class SectorAllocator:
         self.F_u = _t(model.F_u_diag)
 
     # -- one configuration -------------------------------------------------------------
-    def _steps(self, c: "ConfigConstants", us: list, xp, diag: bool = False):
+    def _steps(self, c: ConfigConstants, us: list, xp, diag: bool = False):
         """Steps 2-6 of 7.3.6 for one configuration, run by run: ``us`` are the components of
         u* over ``c.cols`` (floats, or (B,) arrays, backend ``xp``).  Returns (u components,
         mode, |u|^2 (inf: no solution), diagnostics) with diagnostics (gamma, f, J_opt, J_apex,
@@ -425,7 +423,7 @@ class SectorAllocator:
             return list(out[:n]), out[n], out[n + 1], out[n + 2:] + (_sumsq(us),)
         return list(out[:n]), out[n], out[n + 1], None
 
-    def _outside(self, c: "ConfigConstants", us: list, px, py, xp, diag: bool):
+    def _outside(self, c: ConfigConstants, us: list, px, py, xp, diag: bool):
         """Steps 3-6 of 7.3.6 for u* outside D_k: (*u, mode, |u|^2[, gamma, f, J_opt, J_apex])."""
         where = xp.where
         rank = c.rank
@@ -494,7 +492,7 @@ class SectorAllocator:
         fv = WEIGHTINGS[self.settings.weighting](g / self.settings.gamma_r, xp)           # (7.50)-(7.51)
         return fv * (px + du0) - px, fv * (py + du1) - py, mode, g, fv, xp.minimum(J1, J2)
 
-    def _solve(self, c: "ConfigConstants", X, Y, N, xp, diag: bool = False):
+    def _solve(self, c: ConfigConstants, X, Y, N, xp, diag: bool = False):
         """One configuration for the demand (X, Y, N): u* = A^+ tau (7.19), then :meth:`_steps`."""
         return self._steps(c, [a0 * X + a1 * Y + a2 * N for a0, a1, a2 in c.Ap], xp, diag)
 
@@ -530,7 +528,7 @@ class SectorAllocator:
         m, n = tau.shape[0], self.model.n
         with np.errstate(all="ignore"):
             config, u, mode, device, (sel, sols) = self.solve(*np.ascontiguousarray(tau.T), xp, diag=True)
-        full = lambda a, dt=float: np.array(np.broadcast_to(a, (m,)), dtype=dt)   # noqa: E731
+        full = lambda a, dt=float: np.array(np.broadcast_to(a, (m,)), dtype=dt)
         u = np.column_stack([full(x) for x in u]) if n else np.zeros((m, 0))
         costs = np.column_stack([full(s[2]) for s in sols])
         dg = {k: full(xp.choose(sel, [s[3][i] for s in sols]))

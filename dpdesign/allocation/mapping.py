@@ -68,7 +68,7 @@ class DeviceConstants:
     k_Tp, k_Tn, the rudder's (k_Lw, k_Ld1, k_Ld2, k_Dw, k_Dd1, k_Dd2), max_shaft_speed_hz
     ``wmax`` and max_rudder_angle_deg in rad ``dmax``."""
 
-    __slots__ = ("rudder", "kTp", "kTn", "r", "wmax", "dmax")
+    __slots__ = ("dmax", "kTn", "kTp", "r", "rudder", "wmax")
 
     def __init__(self, t: Thruster):
         self.rudder = t.type == "propeller-rudder"
