@@ -136,6 +136,7 @@ def demand3(tau_c) -> tuple[float, float, float]:
 #: below it.  Either way the set-points are the same to the last bit (the formulas are
 #: elementwise, with the same operations in the same order).
 PER_DEMAND_MAX = 4
+_NAN = float("nan")
 
 
 class ThrustAllocator:
@@ -163,28 +164,19 @@ class ThrustAllocator:
         m = self.model
         self.devs = tuple(DeviceConstants(t) for t in m.thrusters)
         self._F_max = tuple(float(f) for f in m.F_max_N)
-        fu = m.F_u_diag
-        # per thruster: (x column, its F_kmax, y column or -1, its F_kmax) of F = F_u u (7.13)
-        self._cols = tuple((c[0], float(fu[c[0]]), c[1] if len(c) > 1 else -1, float(fu[c[1]]) if len(c) > 1 else 0.0)
-                           for c in m.columns)
         self.n_per_demand = 0   # demands of array calls allocated one by one (float backend)
 
     # -- the pipeline, on either backend ----------------------------------------------------
-    def _forces(self, u):
-        """Per thruster (Fx, Fy) N of the extended thrust u, F = F_u u (7.13)."""
-        return [(u[ix] * fx, u[iy] * fy if iy >= 0 else 0.0) for ix, fx, iy, fy in self._cols]
-
-    def _setpoints(self, u, xp):
-        """(D.45)-(D.49) for every thruster: (omega, delta, limited) lists of components."""
-        out = [device_setpoint(d, fm, Fx, Fy, xp) for d, fm, (Fx, Fy) in zip(self.devs, self._F_max, self._forces(u))]
+    def _setpoints(self, forces, xp):
+        """(D.45)-(D.49) for every thruster's (Fx, Fy): (omega, delta, limited) lists of components."""
+        out = [device_setpoint(d, fm, Fx, Fy, xp) for d, fm, (Fx, Fy) in zip(self.devs, self._F_max, forces)]
         return [o[0] for o in out], [o[1] for o in out], [o[2] for o in out]
 
     def _feasible(self, X, Y, N, xp):
         """(within limits, margin or NaN) of the demand, step 2 of :mod:`.limits`."""
-        cfg = self.force.solve(X, Y, N, xp)
-        found = cfg[0] >= 0
-        m = margin(self.devs, self._F_max, self._forces(cfg[1]), xp)
-        return found & (m <= 0), xp.where(found, m, float("nan"))
+        found, forces = self.force.forces(X, Y, N, xp)
+        m = margin(self.devs, self._F_max, forces, xp)
+        return found & (m <= 0), xp.where(found, m, _NAN)
 
     def run(self, X, Y, N, xp, produce: bool = True) -> dict:
         """Set-points of the demand components (X, Y, N) (floats, or (B,) arrays) by the limits
@@ -192,8 +184,8 @@ class ThrustAllocator:
         lists per thruster, ``s_xy``, ``s_n``, ``device``, ``tau`` = B F(omega, delta) if
         ``produce``).  The limit search runs only for the demands outside the limits (with
         arrays, on those runs only: ``xp.take``/``xp.put``)."""
-        cfg, u, _, device = self.force.solve(X, Y, N, xp)
-        omega, delta, limited = self._setpoints(u, xp)
+        cfg, forces, _, device = self.force.solve(X, Y, N, xp, layout="forces")
+        omega, delta, limited = self._setpoints(forces, xp)
         need = xp.not_((cfg >= 0) & within_limits(self.devs, omega, xp))
         s_xy = s_n = 1.0
         if xp.any(need):
@@ -205,7 +197,8 @@ class ThrustAllocator:
                 sub["omega"], sub["delta"], sub["limited"] = ([[r[k][i] for r in rows] for i in range(self.model.p)]
                                                               for k in ("omega", "delta", "limited"))
             else:
-                sub = self._limit(*(xp.take(need, a) for a in (X, Y, N, cfg)), [xp.take(need, a) for a in u], xp)
+                sub = self._limit(*(xp.take(need, a) for a in (X, Y, N, cfg)),
+                                  [(xp.take(need, a), xp.take(need, b)) for a, b in forces], xp)
             put = xp.put
             s_xy, s_n, device = put(need, s_xy, sub["s_xy"]), put(need, s_n, sub["s_n"]), put(need, device, sub["device"])
             omega = [put(need, a, b) for a, b in zip(omega, sub["omega"])]
@@ -219,19 +212,19 @@ class ThrustAllocator:
             out["tau"] = produced_tau(self.model, self.devs, omega, delta, xp)
         return out
 
-    def _limit(self, X, Y, N, cfg, u, xp) -> dict:
+    def _limit(self, X, Y, N, cfg, forces, xp) -> dict:
         """Steps 2-3 of :mod:`.limits` for demands outside the limits: the scale search
         (:func:`~dpdesign.allocation.limits.scale_search`), yaw kept first, and the set-points
         of the scaled demand."""
         where = xp.where
-        m1 = where(cfg >= 0, margin(self.devs, self._F_max, self._forces(u), xp), float("nan"))
+        m1 = where(cfg >= 0, margin(self.devs, self._F_max, forces, xp), _NAN)
         yaw_ok, m0 = self._feasible(0 * X, 0 * Y, N, xp)
         s = scale_search(lambda a, b, c: self._feasible(a, b, c, xp),
                          lambda s: (where(yaw_ok, s * X, 0.0), where(yaw_ok, s * Y, 0.0), where(yaw_ok, N, s * N)),
                          where(yaw_ok, m0, -SLACK), where(yaw_ok, m1, m0), xp)
         s_xy, s_n = where(yaw_ok, s, 0.0), where(yaw_ok, 1.0, s)
-        cfg, u, _, device = self.force.solve(X * s_xy, Y * s_xy, N * s_n, xp)
-        omega, delta, limited = self._setpoints(u, xp)
+        cfg, forces, _, device = self.force.solve(X * s_xy, Y * s_xy, N * s_n, xp, layout="forces")
+        omega, delta, limited = self._setpoints(forces, xp)
         if xp.any(xp.not_((cfg >= 0) & within_limits(self.devs, omega, xp))):  # pragma: no cover - search invariant
             raise ArithmeticError("limit handling left the demand outside the limits")
         return {"omega": omega, "delta": delta, "limited": limited, "s_xy": s_xy, "s_n": s_n, "device": device}

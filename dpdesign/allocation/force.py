@@ -55,6 +55,8 @@ WEIGHTINGS = {
     "erf": lambda s, xp: xp.erf(2.0 * xp.maximum(s, 0.0)),
 }
 _INF = float("inf")
+_NAN = float("nan")
+_NO_STEP = (_NAN, 1.0, 0.0, 0.0)         # diagnostics (gamma, f, J_opt, J_apex) of u* in D_k
 
 #: Per-sample mode codes of :class:`ForceAllocation`.
 MODE_FEASIBLE = 0        # u* already in D (step 2)
@@ -312,6 +314,11 @@ def _sumsq(xs):
     return cost
 
 
+def _flat(res: tuple, diag: bool) -> tuple:
+    """(u, mode, cost, dg) of :meth:`SectorAllocator._outside` as one flat tuple (for ``xp.branch``)."""
+    return (*res[0], res[1], res[2]) + (res[3] if diag else ())
+
+
 def _t(a) -> tuple:
     """Nested tuples of Python floats from an array."""
     return tuple(_t(x) for x in a) if np.ndim(a) > 1 else tuple(float(x) for x in np.ravel(a))
@@ -325,13 +332,16 @@ class ConfigConstants:
     (7.42)-(7.44), the rank-1 crossings of (7.31); ``pos[j]``: the position of extended-thrust
     column j in this configuration's u (-1: not used, its rudder is at zero)."""
 
-    __slots__ = ("Ap", "P", "W", "cands", "device", "k", "pos", "rank", "regions", "v")
+    __slots__ = ("Ap", "P", "W", "cands", "device", "fmap", "k", "pos", "rank", "regions", "v")
 
     def __init__(self, cfg: Configuration, model: ActuatorModel):
         self.device = -1 if cfg.device is None else int(cfg.device)
         self.Ap = _t(cfg.A_pinv)                                 # (7.18), rows (a0, a1, a2)
         where = {int(c): j for j, c in enumerate(cfg.cols)}
         self.pos = tuple(where.get(j, -1) for j in range(model.n))
+        fu = model.F_u_diag               # per thruster (x position, F_kmax, y position or -1, F_kmax), (7.13)
+        self.fmap = tuple((where[c[0]], float(fu[c[0]]), where.get(c[1], -1) if len(c) > 1 else -1,
+                           float(fu[c[1]]) if len(c) > 1 and c[1] in where else 0.0) for c in model.columns)
         self.rank = 0
         self.P = ()
         if cfg.device is None:
@@ -367,6 +377,10 @@ class ConfigConstants:
                 cands.append((ap[0], ap[1], den, a[0], a[1], need_ray, code))
         self.cands = tuple(cands)
 
+    def forces(self, u: list) -> list:
+        """Per thruster (Fx, Fy) N of this configuration's u, F = F_u u (7.13) (0 for a rudder held at zero)."""
+        return [(u[ix] * fx, u[iy] * fy if iy >= 0 else 0.0) for ix, fx, iy, fy in self.fmap]
+
 
 class SectorAllocator:
     """The analytic force allocation of 7.3.6 for a vessel's actuator model.
@@ -391,6 +405,9 @@ class SectorAllocator:
         else:
             self.configs = (build_configuration(model, None, None),)
         self.consts = tuple(ConfigConstants(c, model) for c in self.configs)
+        self._devices = [c.device for c in self.consts]
+        self._weighting = WEIGHTINGS[settings.weighting]
+        self._gamma_r = float(settings.gamma_r)
         self.A_rows = _t(model.A)
         self.F_u = _t(model.F_u_diag)
 
@@ -401,13 +418,14 @@ class SectorAllocator:
         mode, |u|^2 (inf: no solution), diagnostics) with diagnostics (gamma, f, J_opt, J_apex,
         |u*|^2) of :class:`ForceAllocation` if ``diag`` (else None).
 
-        The sector test of step 2 decides whether steps 3-5 run (``xp.any``); the region of
-        step 3 (upper or lower half-plane) is a lazy selection (``xp.branch``); the rest are
+        The sector test of step 2 decides whether steps 3-5 run (``xp.any``); where it holds for
+        every run (always, with floats) they run directly, else as a lazy selection
+        (``xp.branch``); the region of step 3 (upper or lower half-plane) likewise; the rest are
         elementwise formulas and ``where`` selections, the same operations for both backends.
         """
-        dg = (float("nan"), 1.0, 0.0, 0.0) if diag else ()
         if c.device < 0:
-            return us, MODE_FEASIBLE, _sumsq(us), dg + (_sumsq(us),) if diag else None
+            cost = _sumsq(us)
+            return us, MODE_FEASIBLE, cost, (_NO_STEP + (cost,) if diag else None)
         kx, ky, r0x, r0y, elo0, elo1, ehi0, ehi1, ss0, ss1 = c.k
         px = us[kx] - r0x                                                 # B-frame (7.34)
         py = us[ky] - r0y
@@ -415,39 +433,53 @@ class SectorAllocator:
                       | ((py == 0) & (px <= 0)))                         # step 2: outside D_k
         if not xp.any(bad):
             cost = _sumsq(us)
-            return us, MODE_FEASIBLE, cost, dg + (cost,) if diag else None
+            return us, MODE_FEASIBLE, cost, (_NO_STEP + (cost,) if diag else None)
+        if xp.all(bad):
+            u, mode, cost, dg = self._outside(c, us, px, py, xp, diag)
+            return u, mode, cost, (dg + (_sumsq(us),) if diag else None)
         n = len(us)
-        out = xp.branch(bad, lambda: self._outside(c, us, px, py, xp, diag),
-                        lambda: (*us, MODE_FEASIBLE, _sumsq(us)) + dg)
-        if diag:
-            return list(out[:n]), out[n], out[n + 1], out[n + 2:] + (_sumsq(us),)
-        return list(out[:n]), out[n], out[n + 1], None
+        cost = _sumsq(us)
+        out = xp.branch(bad, lambda: _flat(self._outside(c, us, px, py, xp, diag), diag),
+                        lambda: (*us, MODE_FEASIBLE, cost) + (_NO_STEP if diag else ()))
+        return list(out[:n]), out[n], out[n + 1], (out[n + 2:] + (cost,) if diag else None)
 
     def _outside(self, c: ConfigConstants, us: list, px, py, xp, diag: bool):
-        """Steps 3-6 of 7.3.6 for u* outside D_k: (*u, mode, |u|^2[, gamma, f, J_opt, J_apex])."""
+        """Steps 3-6 of 7.3.6 for u* outside D_k: (u, mode, |u|^2, (gamma, f, J_opt, J_apex) or None)."""
         where = xp.where
         rank = c.rank
         found = True
-        gamma, fval = float("nan"), 1.0
+        gamma, fval = _NAN, 1.0
         if rank == 1:                                                     # step 5
             v0, v1 = c.v
-            best, mode = _INF, MODE_NO_SOLUTION
+            abs_ = xp.abs
+            best, s_axis = _INF, None
             for ap0, ap1, den, a0, a1, need_ray, code in c.cands:
                 sv = -(px * ap0 + py * ap1) / den                         # crossing of line(a), (7.31)
-                better = xp.abs(sv) < xp.abs(best)
+                asv = abs_(sv)
+                better = asv < abs_(best)
                 if need_ray:
-                    better = better & ((px + sv * v0) * a0 + (py + sv * v1) * a1 >= -1e-12 * (1 + xp.abs(sv)))
+                    better = better & ((px + sv * v0) * a0 + (py + sv * v1) * a1 >= -1e-12 * (1 + asv))
+                else:
+                    s_axis = sv
                 best = where(better, sv, best)
-                mode = where(better, code, mode)
             found = best != _INF
+            # the x-axis line's crossing, if any, comes first; a later crossing replaces it only
+            # when strictly nearer, hence with another value: best == s_axis iff the axis was kept
+            mode = MODE_EDGE if s_axis is None else where(best == s_axis, MODE_AXIS, MODE_EDGE)
             du0, du1 = best * v0, best * v1
         elif rank == 2:
             up, lo = c.regions
-            du0, du1, mode, gamma, fval, J_opt = xp.branch(
-                py > 0, lambda: self._region_step(up, px, py, xp), lambda: self._region_step(lo, px, py, xp))
+            upper = py > 0
+            if xp.all(upper):
+                du0, du1, mode, gamma, fval, J_opt = self._region_step(up, px, py, xp)
+            elif not xp.any(upper):
+                du0, du1, mode, gamma, fval, J_opt = self._region_step(lo, px, py, xp)
+            else:
+                du0, du1, mode, gamma, fval, J_opt = xp.branch(
+                    upper, lambda: self._region_step(up, px, py, xp), lambda: self._region_step(lo, px, py, xp))
         else:
             mode, du0, du1, found = MODE_NO_SOLUTION, 0.0, 0.0, False
-        dg = ()
+        dg = None
         if diag:
             if rank == 2:
                 w00, w01, w11 = c.W                                       # W_k = (W_k^-1)^-1 (7.26)
@@ -455,8 +487,14 @@ class SectorAllocator:
             else:                                                         # |N (Pi_k N)^+ du|^2
                 J = where(found, _sumsq([du0 * p0 + du1 * p1 for p0, p1 in c.P]), _INF)
                 dg = (gamma, fval, J, J)
-        return xp.branch(found, lambda: self._moved(us, c.P, du0, du1, mode),
-                         lambda: (*us, MODE_NO_SOLUTION, _INF)) + dg
+        if found is True or xp.all(found):
+            u = [uj + (du0 * p0 + du1 * p1) for uj, (p0, p1) in zip(us, c.P)]   # (7.36)-(7.37)
+            return u, mode, _sumsq(u), dg
+        if not xp.any(found):
+            return us, MODE_NO_SOLUTION, _INF, dg
+        n = len(us)
+        out = xp.branch(found, lambda: self._moved(us, c.P, du0, du1, mode), lambda: (*us, MODE_NO_SOLUTION, _INF))
+        return list(out[:n]), out[n], out[n + 1], dg
 
     @staticmethod
     def _moved(us, P, du0, du1, mode):
@@ -476,7 +514,7 @@ class SectorAllocator:
         du0 = where(pick1, m10 * g1, m20 * g2)                            # (7.35)
         du1 = where(pick1, m11 * g1, m21 * g2)
         if el is None:
-            return du0, du1, mode, float("nan"), 1.0, xp.minimum(J1, J2)
+            return du0, du1, mode, _NAN, 1.0, xp.minimum(J1, J2)
         el0, el1 = el                                                     # (7.45)-(7.49)
         ndu = hypot(du0, du1)
         small = ndu <= 1e-14 * (1.0 + hypot(px, py))
@@ -489,22 +527,18 @@ class SectorAllocator:
         c2 = (el0 * py - el1 * px) / dets
         nb = hypot(px + du0 - c1 * el0, py + du1 - c1 * el1)
         g = where(sing | (nb <= 0), 1.0, xp.maximum(c2, 0.0) / where(nb > 0, nb, 1.0))   # gamma (7.49)
-        fv = WEIGHTINGS[self.settings.weighting](g / self.settings.gamma_r, xp)           # (7.50)-(7.51)
+        fv = self._weighting(g / self._gamma_r, xp)                                         # (7.50)-(7.51)
         return fv * (px + du0) - px, fv * (py + du1) - py, mode, g, fv, xp.minimum(J1, J2)
 
-    def _solve(self, c: ConfigConstants, X, Y, N, xp, diag: bool = False):
-        """One configuration for the demand (X, Y, N): u* = A^+ tau (7.19), then :meth:`_steps`."""
-        return self._steps(c, [a0 * X + a1 * Y + a2 * N for a0, a1, a2 in c.Ap], xp, diag)
-
     # -- all configurations (7.4.2) ---------------------------------------------------
-    def solve(self, X, Y, N, xp, diag: bool = False):
-        """Force allocation (7.3.6, 7.4.2) of the demand components (X, Y, N) (floats, or (B,)
-        arrays, backend ``xp``): (config, u, mode, device[, per-configuration results]) with u
-        the n components of the extended thrust (7.7); config -1 (mode MODE_NO_SOLUTION) where
-        no configuration has a solution.  The kept configuration is the cheapest, the first
-        one among costs within :data:`SELECT_RTOL` of it (:func:`select_configuration`)."""
-        consts = self.consts
-        sols = [self._solve(c, X, Y, N, xp, diag) for c in consts]
+    def _select(self, X, Y, N, xp, diag: bool = False):
+        """Every configuration's :meth:`_steps` for the demand (X, Y, N) and the kept one (7.4.2):
+        (results, sel, none): the cheapest, the first one among costs within :data:`SELECT_RTOL`
+        of it (:func:`select_configuration`); ``none`` where no configuration has a solution."""
+        steps = self._steps
+        sols = [steps(c, [a0 * X + a1 * Y + a2 * N for a0, a1, a2 in c.Ap], xp, diag) for c in self.consts]   # (7.19)
+        if len(sols) == 1:
+            return sols, 0, sols[0][2] == _INF
         where = xp.where
         lim = sols[0][2]
         for s in sols[1:]:
@@ -513,13 +547,34 @@ class SectorAllocator:
         sel = len(sols) - 1
         for j in range(len(sols) - 2, -1, -1):
             sel = where(sols[j][2] <= lim, j, sel)
-        none = lim == _INF
-        choose = xp.choose
-        u = choose(sel, [[s[0][p] if p >= 0 else 0.0 for p in c.pos] for c, s in zip(consts, sols)])
-        mode = where(none, MODE_NO_SOLUTION, choose(sel, [s[1] for s in sols]))
-        device = where(none, -1, choose(sel, [c.device for c in consts]))
-        out = (where(none, -1, sel), u, mode, device)
+        return sols, sel, lim == _INF
+
+    def solve(self, X, Y, N, xp, diag: bool = False, layout: str = "u"):
+        """Force allocation (7.3.6, 7.4.2) of the demand components (X, Y, N) (floats, or (B,)
+        arrays, backend ``xp``): (config, u, mode, device[, per-configuration results]) with u
+        the n components of the extended thrust (7.7) (``layout="forces"``: instead the device
+        forces F = F_u u (7.13), per thruster (Fx, Fy) N); config -1 (mode MODE_NO_SOLUTION)
+        where no configuration has a solution (:meth:`_select`).  u (or F) is assembled for the
+        kept configuration only (``xp.pick``)."""
+        sols, sel, none = self._select(X, Y, N, xp, diag)
+        consts = self.consts
+        if layout == "u":
+            u = xp.pick(sel, len(sols), lambda j: [sols[j][0][p] if p >= 0 else 0.0 for p in consts[j].pos])
+        else:
+            u = xp.pick(sel, len(sols), lambda j: consts[j].forces(sols[j][0]))
+        where = xp.where
+        if not xp.any(none):
+            out = (sel, u, xp.choose(sel, [s[1] for s in sols]), xp.choose(sel, self._devices))
+        else:
+            out = (where(none, -1, sel), u, where(none, MODE_NO_SOLUTION, xp.choose(sel, [s[1] for s in sols])),
+                   where(none, -1, xp.choose(sel, self._devices)))
         return out + ((sel, sols),) if diag else out
+
+    def forces(self, X, Y, N, xp):
+        """(found, device forces): :meth:`solve`'s ``config >= 0`` and forces (``layout="forces"``)."""
+        sols, sel, none = self._select(X, Y, N, xp)
+        consts = self.consts
+        return xp.not_(none), xp.pick(sel, len(sols), lambda j: consts[j].forces(sols[j][0]))
 
     def allocate(self, tau_c: np.ndarray) -> ForceAllocation:
         """Allocate demands ``tau_c`` (m x 3: surge N, sway N, yaw N m) to extended thrust."""

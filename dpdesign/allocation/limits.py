@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.allocation.actuators import ActuatorModel
-from dpdesign.allocation.mapping import DeviceConstants, SetPoints, _fixed_point_map, omega_of_thrust, rudder_setpoint
+from dpdesign.allocation.mapping import DeviceConstants, SetPoints, _fixed_point_map, rudder_setpoint, speed_of_thrust
 
 BISECTION_STEPS = 50
 #: Halvings of the limit search done literally before the bracketed regula falsi.
@@ -81,24 +81,37 @@ def margin(devs: tuple[DeviceConstants, ...], F_max: tuple[float, ...], forces, 
     h(c) <= c, so one evaluation of h replaces the iteration (the full iteration is used
     where h(c) is within 1e-9 of c)."""
     m = -_INF
+    maximum = xp.maximum
     for d, fmax, (Fx, Fy) in zip(devs, F_max, forces):
         if d.rudder:
-            atol = 1e-12 * fmax + 1e-10 * xp.hypot(Fx, Fy)
-            lat = (Fy != 0.0) & (Fx > 0) & (xp.abs(Fy) > atol)
-            r = xp.branch(lat, lambda: (_rudder_margin(d, Fx, Fy, atol, xp),),
-                          lambda: (xp.abs(omega_of_thrust(d, Fx, xp)) / d.wmax - SLACK,))[0]
-        else:
-            r = xp.abs(omega_of_thrust(d, Fx, xp)) / d.wmax - SLACK
-        m = xp.maximum(m, r)
+            lat = (Fy != 0.0) & (Fx > 0)
+            if xp.any(lat):                                               # a lateral force
+                atol = 1e-12 * fmax + 1e-10 * xp.hypot(Fx, Fy)
+                lat = lat & (xp.abs(Fy) > atol)
+                if xp.all(lat):
+                    m = maximum(m, _rudder_margin(d, Fx, Fy, atol, xp))
+                    continue
+                if xp.any(lat):
+                    m = maximum(m, xp.branch(lat, lambda: (_rudder_margin(d, Fx, Fy, atol, xp),),
+                                             lambda: (speed_of_thrust(d, Fx, xp) / d.wmax - SLACK,))[0])
+                    continue
+        m = maximum(m, speed_of_thrust(d, Fx, xp) / d.wmax - SLACK)
     return m
 
 
 def _rudder_margin(d: DeviceConstants, Fx, Fy, atol, xp):
+    where = xp.where
     c = d.wmax * SLACK
     tb = xp.abs(Fy) / Fx
     fin = tb != _INF
-    hc = xp.where(fin, _fixed_point_map(d, Fx, xp.where(fin, tb, 0.0), c, xp)[0], c)
-    return xp.branch(xp.abs(hc - c) > 1e-9 * c, lambda: ((hc - c) / d.wmax,),
+    if xp.all(fin):
+        hc = _fixed_point_map(d, Fx, tb, c, xp)[0]
+    else:
+        hc = where(fin, _fixed_point_map(d, Fx, where(fin, tb, 0.0), c, xp)[0], c)
+    far = xp.abs(hc - c) > 1e-9 * c
+    if xp.all(far):
+        return (hc - c) / d.wmax
+    return xp.branch(far, lambda: ((hc - c) / d.wmax,),
                      lambda: (xp.abs(rudder_setpoint(d, Fx, Fy, atol, xp)[0]) / d.wmax - SLACK,))[0]
 
 

@@ -159,9 +159,16 @@ def _b_columns(model: ActuatorModel) -> tuple:
     return cols
 
 
+def speed_of_thrust(d: DeviceConstants, T, xp):
+    """|omega| of :func:`omega_of_thrust`: sqrt(T / k_Tp) (T >= 0), sqrt(-T / k_Tn) (T < 0)."""
+    return xp.sqrt(xp.where(T >= 0, T / d.kTp, -T / d.kTn))
+
+
 def omega_of_thrust(d: DeviceConstants, T, xp):
     """Inverse of (E.5): the shaft speed giving nominal thrust T."""
-    return xp.branch(T >= 0, lambda: (xp.sqrt(T / d.kTp),), lambda: (-xp.sqrt(-T / d.kTn),))[0]
+    pos = T >= 0
+    w = xp.sqrt(xp.where(pos, T / d.kTp, -T / d.kTn))
+    return xp.where(pos, w, -w)
 
 
 def _fixed_point_map(d: DeviceConstants, fx, tb, w, xp):
@@ -180,11 +187,16 @@ def _fixed_point_map(d: DeviceConstants, fx, tb, w, xp):
     b = kL * kLd1 + tb * kD * kDd1
     disc = b * b + 4.0 * a * tb
     ok = (disc >= 0) & (b > 0)
-    de = 2.0 * tb / xp.where(ok, b + xp.sqrt(xp.maximum(disc, 0.0)), 1.0)
-    lim = xp.not_(ok) | (de > d.dmax)
-    de = xp.where(lim, d.dmax, de)
+    where, maximum = xp.where, xp.maximum
+    if xp.all(ok):                                                        # (the sqrt needs disc >= 0 on floats)
+        de = 2.0 * tb / (b + xp.sqrt(disc))
+        lim = de > d.dmax
+    else:
+        de = 2.0 * tb / where(ok, b + xp.sqrt(maximum(disc, 0.0)), 1.0)
+        lim = xp.not_(ok) | (de > d.dmax)
+    de = where(lim, d.dmax, de)
     cd = 1.0 - kD * (kDd1 * de + kDd2 * de * de)
-    return xp.sqrt(xp.maximum(fx, 0.0) / (d.kTp * xp.maximum(cd, 1e-9))), de, lim
+    return xp.sqrt(maximum(fx, 0.0) / (d.kTp * maximum(cd, 1e-9))), de, lim
 
 
 def rudder_setpoint(d: DeviceConstants, Fx, Fy, atol, xp):
@@ -210,8 +222,8 @@ def rudder_setpoint(d: DeviceConstants, Fx, Fy, atol, xp):
     where = xp.where
     lateral = xp.abs(Fy) > atol
     use = lateral & (Fx >= 0)
-    w0 = omega_of_thrust(d, Fx, xp)
     if not xp.any(use):
+        w0 = omega_of_thrust(d, Fx, xp)
         return w0, 0.0 * w0, lateral, 0
     ay = xp.abs(Fy)
     pos = Fx > 0
@@ -221,21 +233,32 @@ def rudder_setpoint(d: DeviceConstants, Fx, Fy, atol, xp):
     wo, deo, limo = 0.0, d.dmax, True                                     # Fx = 0: omega 0, rudder at its limit
     its = 0
     if xp.any(active):
-        tb = where(active, tb, 0.0)
+        if not xp.all(active):
+            tb = where(active, tb, 0.0)
         wp = gp = 0.0
         has = False
         for its in range(1, MAX_ITER + 1):
             hw, de, lim = _fixed_point_map(d, Fx, tb, w, xp)
             g = hw - w
-            wo, deo, limo = where(active, hw, wo), where(active, de, deo), where(active, lim, limo)
-            active = active & xp.not_(xp.abs(g) / (1.0 + hw) <= 1e-15)
+            if xp.all(active):                                            # (always, with floats)
+                wo, deo, limo = hw, de, lim
+            else:
+                wo, deo, limo = where(active, hw, wo), where(active, de, deo), where(active, lim, limo)
+            ag = xp.abs(g)
+            active = active & xp.not_(ag / (1.0 + hw) <= 1e-15)
             if not xp.any(active):
                 break
-            sec = has & (g != gp)
-            ws = w - g * (w - wp) / where(sec, g - gp, 1.0)               # secant on h(w) - w
-            wn = where(sec & (ws > 0) & (xp.abs(ws - hw) < xp.abs(g)), ws, hw)
+            if has:
+                sec = g != gp
+                ws = w - g * (w - wp) / where(sec, g - gp, 1.0)           # secant on h(w) - w
+                wn = where(sec & (ws > 0) & (xp.abs(ws - hw) < ag), ws, hw)
+            else:
+                wn = hw
             wp, gp, w, has = w, g, wn, True
-    return (where(use, wo, w0), where(use, where(Fy < 0, -deo, deo), 0.0), where(use, limo, lateral), its)
+    delta = where(Fy < 0, -deo, deo)
+    if xp.all(use):
+        return wo, delta, limo, its
+    return where(use, wo, omega_of_thrust(d, Fx, xp)), where(use, delta, 0.0), where(use, limo, lateral), its
 
 
 def inverse_device(t: Thruster, Fx: np.ndarray, Fy: np.ndarray, atol_N: float = 1e-12

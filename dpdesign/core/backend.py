@@ -24,8 +24,10 @@ Data-dependent control flow (the chapter-7 allocation of :mod:`dpdesign.allocati
 sector test of 7.3.6, the fixed point of (D.47)-(D.49), the limit search) is written once with
 ``any`` (is the branch needed by some run?), ``branch`` (a lazy selection: the float backend
 evaluates only the taken side, the array backend both sides, and only where the condition is
-mixed), ``choose`` (options[idx] run by run) and ``take``/``put`` (the runs of a mask as a smaller batch, and back); with floats the
-first is the bool itself, the last two are the identity.  Logical negation is ``not_``
+mixed; where a condition holds for every run, ``all``, the callers run the one side directly),
+``choose`` (options[idx] run by run), ``pick`` (the same with options made on demand: the float
+backend makes only the one chosen) and ``take``/``put`` (the runs of a mask as a smaller batch,
+and back); with floats ``any`` and ``all`` are the bool itself, ``take``/``put`` the identity.  Logical negation is ``not_``
 (``~`` is an integer operation on Python bools).
 """
 
@@ -67,12 +69,16 @@ def _array_branch(c, if_true, if_false):
 
 
 def _array_choose(idx, options):
-    if isinstance(options[0], list):            # lists of components: each component chosen
+    if isinstance(options[0], (list, tuple)):   # sequences of components: each component chosen
         return [_array_choose(idx, [o[j] for o in options]) for j in range(len(options[0]))]
     out = options[-1]
     for k in range(len(options) - 2, -1, -1):
         out = np.where(idx == k, options[k], out)
     return out
+
+
+def _array_pick(idx, n, make):
+    return _array_choose(idx, [make(j) for j in range(n)])
 
 
 def _array_put(mask, full, sub):
@@ -110,8 +116,8 @@ class _Arrays:
     minimum, maximum, where, isfinite = np.minimum, np.maximum, staticmethod(np.where), np.isfinite
     floor, not_ = np.floor, np.logical_not
     hypot, tanh, erf = staticmethod(_hypot_array), staticmethod(_tanh_array), staticmethod(_erf_array)
-    any = staticmethod(np.any)
-    branch, choose = staticmethod(_array_branch), staticmethod(_array_choose)
+    any, all = staticmethod(np.any), staticmethod(np.all)
+    branch, choose, pick = staticmethod(_array_branch), staticmethod(_array_choose), staticmethod(_array_pick)
 
     @staticmethod
     def take(mask: np.ndarray, a):
@@ -149,13 +155,19 @@ class _Floats:
     cos, sin, arctan2, sqrt, abs = math.cos, math.sin, math.atan2, math.sqrt, abs
     minimum, maximum, where, isfinite = staticmethod(_minimum), staticmethod(_maximum), staticmethod(_where), \
         math.isfinite
-    hypot, floor, tanh, erf, not_, any = math.hypot, math.floor, math.tanh, math.erf, operator.not_, bool
+    hypot, floor, tanh, erf, not_, any, all = math.hypot, math.floor, math.tanh, math.erf, operator.not_, bool, bool
     branch = staticmethod(_branch)
 
     @staticmethod
     def choose(idx, options):
-        """options[idx] (run by run with arrays; options may be lists of components)."""
+        """options[idx] (run by run with arrays; options may be sequences of components)."""
         return options[idx]
+
+    @staticmethod
+    def pick(idx, n, make):
+        """make(idx): option idx of the n options ``make(j)``, made on demand (with arrays all n
+        are made and chosen from run by run, :meth:`choose`)."""
+        return make(idx)
 
     @staticmethod
     def take(mask, a):
