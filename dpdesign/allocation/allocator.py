@@ -131,11 +131,15 @@ def demand3(tau_c) -> tuple[float, float, float]:
     return X, Y, N
 
 
-#: Up to this many demands of a batch (all of them, or those outside the limits) are allocated
-#: one by one with the float backend: numpy's per-call overhead makes the array backend dearer
+#: Up to this many demands of a batch are allocated one by one with the float backend: numpy's per-call overhead makes the array backend dearer
 #: below it.  Either way the set-points are the same to the last bit (the formulas are
 #: elementwise, with the same operations in the same order).
 PER_DEMAND_MAX = 4
+#: Up to this many demands of a batch outside the limits run the limit search one by one on
+#: floats, more on arrays (a batch searches in lockstep: its iterations are those of its slowest
+#: run, each costing numpy's per-call overhead).  Measured on Cybership II (2 cores, loaded):
+#: 29 of 64 demands 14.7 ms one by one vs 23 ms on arrays, 112 of 256 52 ms vs 25 ms.
+LIMIT_PER_DEMAND_MAX = 48
 _NAN = float("nan")
 
 
@@ -189,7 +193,7 @@ class ThrustAllocator:
         need = xp.not_((cfg >= 0) & within_limits(self.devs, omega, xp))
         s_xy = s_n = 1.0
         if xp.any(need):
-            if xp.name == "arrays" and int(np.count_nonzero(need)) <= PER_DEMAND_MAX:
+            if xp.name == "arrays" and int(np.count_nonzero(need)) <= LIMIT_PER_DEMAND_MAX:
                 rows = [self.run(float(a), float(b), float(c), FLOATS, False)
                         for a, b, c in zip(X[need], Y[need], N[need])]
                 self.n_per_demand += len(rows)

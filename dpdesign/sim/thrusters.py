@@ -5,9 +5,10 @@ rate limits, and produce the body force of (E.5)-(E.8) through the thrust config
 Array-shaped: omega and delta are (p, B) for B runs advanced together
 (:mod:`dpdesign.sim.kernel`), each thruster a contiguous row; the force is (3, B).  With the
 float backend (``xp``, :mod:`dpdesign.core.backend`; one run) omega and delta are lists of p
-floats, the set-points too, and the force a (3, 1) array.
-:func:`dpdesign.allocation.mapping.forward_tau` is the independent implementation (one
-thruster model over a demand series) the tests compare it with.  Parameters come
+floats, the set-points too, and the force a (3, 1) array.  Each device's force is the
+allocation's forward model :func:`dpdesign.allocation.mapping.device_forces` (one formula);
+:func:`dpdesign.allocation.mapping.forward_tau` sums it through the columns of B (7.9), the
+tests compare the two sums.  Parameters come
 from the vessel spec's ``thrusters``; rate limits (rev/s per s, rad/s) from the scenario.
 """
 
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dpdesign.allocation.mapping import DeviceConstants, device_forces
 from dpdesign.core.backend import ARRAYS
 from dpdesign.modelling.vessel import Vessel
 
@@ -51,6 +53,7 @@ class ThrusterBank:
         self.names = tuple(t.name for t in vessel.thrusters)
         self.p = len(vessel.thrusters)
         self._par = thruster_parameters(vessel)
+        self._devs = tuple(DeviceConstants(t) for t in vessel.thrusters)
         self.wmax = np.array([t.max_shaft_speed_hz for t in vessel.thrusters])
         self.limits = limits
         self.xp = xp
@@ -73,21 +76,12 @@ class ThrusterBank:
         self.omega, self.delta = omega, delta
 
     def tau(self) -> np.ndarray:
-        """Body force (3, B) (surge N, sway N, yaw N m) of the present actuator states, (E.5)-(E.8), (7.9)."""
+        """Body force (3, B) (surge N, sway N, yaw N m) of the present actuator states, (E.5)-(E.8)
+        (:func:`~dpdesign.allocation.mapping.device_forces`), (7.9)."""
         X = Y = N = 0.0
-        where, ab = self.xp.where, self.xp.abs
-        for i, par in enumerate(self._par):
-            rud, lx, ly, kTp, kTn, kLw, kL1, kL2, kDw, kD1, kD2 = par[:11]
-            w = self.omega[i]
-            pos = w >= 0
-            T = where(pos, kTp * w * w, -kTn * w * w)
-            if rud:
-                d = self.delta[i]
-                ad = ab(d)
-                fy = where(pos, T * (1 + kLw * w) * (kL1 + kL2 * ad) * d, 0.0)
-                fx = where(pos, T - T * (1 + kDw * w) * (kD1 * ad + kD2 * d * d), T)
-            else:
-                fx, fy = 0.0 * T, T
+        for i, (par, dev) in enumerate(zip(self._par, self._devs)):
+            fx, fy = device_forces(dev, self.omega[i], self.delta[i], self.xp)
+            lx, ly = par[1], par[2]
             X = X + fx
             Y = Y + fy
             N = N + (lx * fy - ly * fx)
