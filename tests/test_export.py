@@ -26,8 +26,11 @@ import dpdesign
 from dpdesign.cli import app
 
 ROOT = Path(__file__).resolve().parents[1]
-SHIPPED = sorted((ROOT / "tests" / "golden").glob("*.gains.yaml")) + sorted(
-    (ROOT / "specs" / "scenarios" / "gains").glob("*.gains.yaml"))
+#: every shipped gain file: the golden ones and the scenarios' own (the loop-designed observers are
+#: in both, with the same design: the golden copy is taken)
+_GOLDEN = sorted((ROOT / "tests" / "golden").glob("*.gains.yaml"))
+SHIPPED = _GOLDEN + [p for p in sorted((ROOT / "specs" / "scenarios" / "gains").glob("*.gains.yaml"))
+                     if p.name not in {g.name for g in _GOLDEN}]
 TAU = ["tau_surge", "tau_sway", "tau_yaw"]
 W = ["w_surge", "w_sway", "w_yaw"]
 HINF_RTOL = 1e-6
