@@ -184,6 +184,44 @@ class _Layout:
 
 
 @dataclass(frozen=True)
+class _BatchPlan:
+    """Constant parts of the batched rows of one layout and step (ThrustLevelAllocator._batch_plan)."""
+
+    m: int                     # rows
+    G0: np.ndarray             # (1, m n) the constant entries (fixed devices' +-1), flattened
+    inv_sc: np.ndarray         # (m,) 1 / scale of the row's device
+    rot: np.ndarray            # rotatable devices (thruster indices) and their positions in lay.var
+    rot_pos: np.ndarray
+    fix: np.ndarray            # fixed devices and their positions in lay.var
+    fix_pos: np.ndarray
+    cap: np.ndarray            # (nrot,) per rotatable device
+    rdt: np.ndarray
+    astern: np.ndarray
+    half_w: np.ndarray
+    arc_start: np.ndarray      # (nrot, arcs) padded (width -1: no arc)
+    arc_width: np.ndarray
+    arc_full: np.ndarray
+    arc_fmin: np.ndarray
+    arc_fmax: np.ndarray
+    arc_code: np.ndarray
+    rot_rows: np.ndarray       # (R,) the G rows of the rotatable devices' templates
+    row_dev: np.ndarray        # (R,) their device (index into rot)
+    phix: np.ndarray           # (R,) template normals
+    phiy: np.ndarray
+    hfac: np.ndarray           # (R,) template factors of the radius
+    lower: np.ndarray          # (nrot,) index into the R rows of each device's lower-bound row
+    lower_rows: np.ndarray
+    flat: np.ndarray           # (2R,) flat positions in G (m n) of the x then y entries
+    f_cap: np.ndarray          # (nfix,) per fixed device
+    f_rev: np.ndarray
+    f_rdt: np.ndarray
+    f_etaf: np.ndarray
+    f_etar: np.ndarray
+    f_hi: np.ndarray           # their upper / lower rows
+    f_lo: np.ndarray
+
+
+@dataclass(frozen=True)
 class _MemberSolution:
     v: np.ndarray
     codes: tuple[int, ...]     # piece code per var device
@@ -241,6 +279,7 @@ class ThrustLevelAllocator:
             self.w = np.ones(self.p)
         self._layouts: dict[tuple[bool, ...], _Layout] = {}
         self._templates: dict = {}
+        self._plans: dict = {}
         self._buffers: dict = {}
         self._last_arc = [0] * self.p
         self._last_fixed: list = [None] * self.p
@@ -769,10 +808,155 @@ class ThrustLevelAllocator:
         flags["fallback"][b] = ms.fallback
         cost[b] = ms.cost
 
-    def _batch_group(self, lay, members, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active, diag,
-                     flags, cost) -> np.ndarray:
-        """Vectorised rows of the single-piece members and the guess test; returns which members
-        of ``members`` are done."""
+    def _batch_plan(self, lay: _Layout, dt: float) -> _BatchPlan | None:
+        """The constant parts of the rows of a layout's single-piece members for the step dt (cached
+        per layout and dt): the rate-window templates (:meth:`_window_template`) of its rotatable
+        devices stacked (a member's polygon is its template rotated by its previous angle:
+        ``cos(prev + o) = cos prev cos o - sin prev sin o``), the fixed devices' +-1 rows in a
+        constant G, the flat positions of the rotated entries, the padded arcs.  None when a
+        rotatable device has no template (:meth:`_batch_rows_general` builds the rows then)."""
+        key = (lay.var, dt)
+        plan = self._plans.get(key, False)
+        if plan is not False:
+            return plan
+        plan = None
+        rot, rot_pos, fix, fix_pos, tpls = [], [], [], [], []
+        for q, i in enumerate(lay.var):
+            if self.domains[i].rotatable:
+                tpl = self._window_template(i, dt)
+                if tpl is None:
+                    self._plans[key] = None
+                    return None
+                rot.append(i)
+                rot_pos.append(q)
+                tpls.append(tpl)
+            else:
+                fix.append(i)
+                fix_pos.append(q)
+        n = lay.n
+        G0, inv_sc, rot_rows, row_dev, phi, hfac, lower_rows, cols, fix_rows = [], [], [], [], [], [], [], [], []
+        r = 0
+        for q, (i, off) in enumerate(zip(lay.var, lay.offs)):
+            d = self.domains[i]
+            if d.rotatable:
+                ri = rot.index(i)
+                _, ph, hf = tpls[ri]
+                k = ph.shape[0]
+                rot_rows += range(r, r + k)
+                row_dev += [ri] * k
+                phi.append(ph)
+                hfac.append(hf)
+                lower_rows.append(len(row_dev) - k + 2)
+                cols.append(off)
+                blk = np.zeros((k, n))
+            else:
+                k = 2
+                fix_rows.append(r)
+                blk = np.zeros((k, n))
+                blk[0, off], blk[1, off] = 1.0, -1.0
+            G0.append(blk)
+            inv_sc += [1.0 / d.scale_N] * k
+            r += k
+        m = r
+        rot_rows = np.array(rot_rows, dtype=int)
+        row_dev = np.array(row_dev, dtype=int)
+        phi = np.concatenate(phi) if phi else np.zeros((0, 2))
+        col0 = np.array(cols, dtype=int)[row_dev] if rot else np.zeros(0, dtype=int)
+        flat = np.concatenate((rot_rows * n + col0, rot_rows * n + col0 + 1))
+        na = max((len(self.domains[i].forward_arcs) for i in rot), default=0)
+        nr = len(rot)
+        arc = {x: np.full((nr, max(na, 1)), v) for x, v in
+               (("start", 0.0), ("width", -1.0), ("fmin", 0.0), ("fmax", 0.0), ("code", -1.0))}
+        full = np.zeros((nr, max(na, 1)), dtype=bool)
+        for ri, i in enumerate(rot):
+            for j, a in enumerate(self.domains[i].forward_arcs):
+                arc["start"][ri, j], arc["width"][ri, j] = a.start_deg, a.width_deg
+                arc["fmin"][ri, j], arc["fmax"][ri, j] = a.factor_min, a.factor_max
+                arc["code"][ri, j] = piece_code(j, 0, 0, False)
+                full[ri, j] = a.width_deg >= 360.0 - 1e-9
+        dr = [self.domains[i] for i in rot]
+        df = [self.domains[i] for i in fix]
+        fr = np.array(fix_rows, dtype=int)
+        plan = _BatchPlan(
+            m=m, G0=np.concatenate(G0).reshape(1, m * n), inv_sc=np.array(inv_sc),
+            rot=np.array(rot, dtype=int), rot_pos=np.array(rot_pos, dtype=int),
+            fix=np.array(fix, dtype=int), fix_pos=np.array(fix_pos, dtype=int),
+            cap=np.array([d.cap_N for d in dr]), rdt=np.array([d.thrust_rate_N_s * dt for d in dr]),
+            astern=np.array([bool(d.reverse_cap_N > 0 and d.astern_arcs) for d in dr], dtype=bool),
+            half_w=np.array([t[0] for t in tpls]), arc_start=arc["start"], arc_width=arc["width"], arc_full=full,
+            arc_fmin=arc["fmin"], arc_fmax=arc["fmax"], arc_code=arc["code"].astype(int),
+            rot_rows=rot_rows, row_dev=row_dev, phix=phi[:, 0].copy(), phiy=phi[:, 1].copy(),
+            hfac=np.concatenate(hfac) if hfac else np.zeros(0), lower=np.array(lower_rows, dtype=int),
+            lower_rows=rot_rows[np.array(lower_rows, dtype=int)] if rot else np.zeros(0, dtype=int), flat=flat,
+            f_cap=np.array([d.cap_N for d in df]), f_rev=np.array([d.reverse_cap_N for d in df]),
+            f_rdt=np.array([d.thrust_rate_N_s * dt for d in df]),
+            f_etaf=np.array([d.eta_forward for d in df]), f_etar=np.array([d.eta_reverse for d in df]),
+            f_hi=fr, f_lo=fr + 1)
+        self._plans[key] = plan
+        return plan
+
+    def _batch_rows(self, plan: _BatchPlan, lay: _Layout, members, T_prev, a_prev):
+        """The rows of the members whose every rotatable device's piece is its rate window in one
+        arc (the condition and the rows of :meth:`window_piece`, vectorised over members and
+        devices) and the fixed devices' intervals (:func:`~dpdesign.allocation.domains.fixed_interval`).
+        Returns the mask of such members and their G (k, m, n), h (k, m) normalised, piece codes
+        (k, number of var devices)."""
+        nb = members.size
+        Tm, am = T_prev[members], a_prev[members]
+        codes = np.zeros((nb, len(lay.var)), dtype=int)
+        h = np.empty((nb, plan.m))
+        G = np.empty((nb, plan.m * lay.n))
+        G[:] = plan.G0
+        fast = np.ones(nb, dtype=bool)
+        if plan.rot.size:
+            tp, ap = Tm[:, plan.rot], am[:, plan.rot]
+            rdt = plan.rdt
+            t_hi = np.minimum(plan.cap, tp + rdt)
+            lo = (ap - plan.half_w) % 360.0
+            inside = plan.arc_full | (((lo[:, :, None] - plan.arc_start) % 360.0)
+                                      <= plan.arc_width - (2.0 * plan.half_w)[:, None])
+            j = inside.argmax(axis=2)
+            ri = np.arange(plan.rot.size)
+            t_lo = tp - rdt
+            radius = plan.arc_fmin[ri, j] * t_hi
+            has_lo = t_lo > 0.0
+            lower = np.where(has_lo, plan.arc_fmax[ri, j] * np.where(has_lo, t_lo, 0.0), 0.0)
+            has_lo = lower > 0.0
+            ok = (tp >= 0.0) & (t_hi > 0.0) & inside.any(axis=2) & ~(plan.astern & (rdt - tp > 0.0)) \
+                & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
+            fast = ok.all(axis=1)
+            pr = np.radians(ap)
+            c, s = np.cos(pr), np.sin(pr)
+            cr, sr = c[:, plan.row_dev], s[:, plan.row_dev]
+            gx = plan.phix * cr - plan.phiy * sr
+            gy = plan.phix * sr + plan.phiy * cr
+            L = plan.lower
+            gx[:, L] = np.where(has_lo, gx[:, L], 0.0)
+            gy[:, L] = np.where(has_lo, gy[:, L], 0.0)
+            G[:, plan.flat] = np.concatenate((gx, gy), axis=1)
+            hr = radius[:, plan.row_dev] * plan.hfac
+            hr[:, L] = np.where(has_lo, -lower, 1.0)
+            h[:, plan.rot_rows] = hr
+            codes[:, plan.rot_pos] = plan.arc_code[ri, j]
+        if plan.fix.size:
+            tp = Tm[:, plan.fix]
+            t_lo = np.maximum(-plan.f_rev, tp - plan.f_rdt)
+            t_hi = np.minimum(plan.f_cap, tp + plan.f_rdt)
+            cross = t_lo > t_hi          # the previous thrust outside the (reduced) range: towards it
+            if cross.any():
+                tc = np.minimum(np.maximum(tp, -plan.f_rev), plan.f_cap)
+                t_lo, t_hi = np.where(cross, tc, t_lo), np.where(cross, tc, t_hi)
+            h[:, plan.f_hi] = np.where(t_hi >= 0, plan.f_etaf * t_hi, plan.f_etar * t_hi)
+            h[:, plan.f_lo] = -np.where(t_lo >= 0, plan.f_etaf * t_lo, plan.f_etar * t_lo)
+        h *= plan.inv_sc
+        G = G.reshape(nb, plan.m, lay.n)
+        if not fast.all():
+            G, h, codes = G[fast], h[fast], codes[fast]
+        return fast, G, h, codes
+
+    def _batch_rows_general(self, lay, members, T_prev, a_prev, dt):
+        """:meth:`_batch_rows` for layouts without templates (a rate window wider than a piece or
+        no rate limit), built from the arcs per device (also a full-circle window)."""
         ds = self.settings.domain
         delta = ds.delta_deg
         nb = members.size
@@ -793,7 +977,7 @@ class ThrustLevelAllocator:
                 rows = np.zeros((nb, 2, 1))
                 rows[:, 0, 0], rows[:, 1, 0] = 1.0, -1.0
                 blocks.append((off, 1, rows, np.stack((f_hi, -f_lo), axis=1) / sc))
-                code_cols.append((i, np.zeros(nb, dtype=int)))
+                code_cols.append(np.zeros(nb, dtype=int))
                 continue
             dd = d.azimuth_rate_deg_s * dt
             if d.reverse_cap_N > 0 and d.astern_arcs:
@@ -807,7 +991,7 @@ class ThrustLevelAllocator:
             which = np.full(nb, -1)
             if 2.0 * dd < 360.0:
                 if 2.0 * dd > ds.max_piece_deg or dd <= 1e-9:
-                    return np.zeros(nb, dtype=bool)
+                    return np.zeros(nb, dtype=bool), None, None, None
                 lo = (ap - dd) % 360.0
                 for j in range(len(arcs) - 1, -1, -1):
                     a = arcs[j]
@@ -816,7 +1000,7 @@ class ThrustLevelAllocator:
                 disc = False
             else:
                 if len(arcs) != 1 or arcs[0].width_deg < 360.0 - 1e-9:
-                    return np.zeros(nb, dtype=bool)
+                    return np.zeros(nb, dtype=bool), None, None, None
                 which[:] = 0
                 disc = True
             fast &= which >= 0
@@ -860,10 +1044,10 @@ class ThrustLevelAllocator:
             rows[:, nside + 1:, 1] = np.sin(mid)
             hh[:, nside + 1:] = radius[:, None] * np.cos(half)
             blocks.append((off, 2, rows, hh / sc))
-            code_cols.append((i, np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
-                              if arcs else np.zeros(nb, dtype=int)))
+            code_cols.append(np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
+                             if arcs else np.zeros(nb, dtype=int))
         if not fast.any():
-            return fast
+            return fast, None, None, None
         sel = np.flatnonzero(fast)
         m = sum(bl[3].shape[1] for bl in blocks)
         G = np.zeros((sel.size, m, lay.n))
@@ -874,13 +1058,29 @@ class ThrustLevelAllocator:
             G[:, r:r + k, off:off + nv] = rows[sel]
             h[:, r:r + k] = hh[sel]
             r += k
+        return fast, G, h, np.stack(code_cols, axis=1)[sel]
+
+    def _batch_group(self, lay, members, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active, diag,
+                     flags, cost) -> np.ndarray:
+        """Vectorised rows of the single-piece members (:meth:`_batch_rows`) and their batched
+        solve (:meth:`_batch_active_set`, then DAQP member by member on the built rows); returns
+        which members of ``members`` are done."""
+        nb = members.size
+        plan = self._batch_plan(lay, dt)
+        if plan is not None:
+            fast, G, h, cc = self._batch_rows(plan, lay, members, T_prev, a_prev)
+        else:
+            fast, G, h, cc = self._batch_rows_general(lay, members, T_prev, a_prev, dt)
+        if not fast.any():
+            return fast
+        sel = np.flatnonzero(fast)
+        m = G.shape[1]
+        var = list(lay.var)
         bsel = members[sel]
         g = self._g(lay, tau_n[bsel])
         if warm is not None:
             guess = warm.active[bsel]
-            same = np.ones(sel.size, dtype=bool)
-            for i, cc in code_cols:
-                same &= warm.pieces[bsel, i] == cc[sel]
+            same = (warm.pieces[bsel][:, var] == cc).all(axis=1)
             guess = np.where(same[:, None] & (guess < m), guess, -1)
         else:
             guess = np.full((sel.size, 1), -1, dtype=int)
@@ -907,24 +1107,25 @@ class ThrustLevelAllocator:
             order = np.argsort(~act, axis=1, kind="stable")[:, :guess.shape[1]]
             guess[gb] = np.where(np.take_along_axis(act, order, axis=1), order, -1)
         done = np.zeros(nb, dtype=bool)
-        done[sel[ok]] = True
-        bok = bsel[ok]
-        xo = x[ok]
-        for i, off in zip(lay.var, lay.offs):
-            nv = 2 if self.domains[i].rotatable else 1
-            v_all[bok, 2 * i:2 * i + nv] = xo[:, off:off + nv]
-            modes[bok, i] = 1 if self.domains[i].rotatable else 0
-        for i, cc in code_cols:
-            codes[bok, i] = cc[sel[ok]]
-        gk = guess[ok]
+        allok = bool(ok.all())
+        so = sel if allok else sel[ok]
+        done[so] = True
+        bok = members[so]
+        xo = x if allok else x[ok]
+        vcols = np.concatenate([[2 * i, 2 * i + 1] if self.domains[i].rotatable else [2 * i] for i in var])
+        v_all[bok[:, None], vcols] = xo
+        modes[bok[:, None], var] = np.array([1 if self.domains[i].rotatable else 0 for i in var])
+        codes[bok[:, None], var] = cc if allok else cc[ok]
+        gk = guess if allok else guess[ok]
         k = min(gk.shape[1], active.shape[1])
         active[bok] = -1
         active[bok, :k] = gk[:, :k]
-        diag["iterations"][bok] = its[ok]
+        diag["iterations"][bok] = its if allok else its[ok]
         diag["combinations"][bok] = 1
         flags["batched"][bok] = True
         tq = tau_n[bok]
-        cost[bok] = 0.5 * np.einsum("bn,nm,bm->b", xo, lay.H, xo) + np.einsum("bn,bn->b", g[ok], xo) \
+        go = g if allok else g[ok]
+        cost[bok] = 0.5 * np.einsum("bn,nm,bm->b", xo, lay.H, xo) + np.einsum("bn,bn->b", go, xo) \
             + np.einsum("bk,k,bk->b", tq, lay.Q, tq)
         return done
 
