@@ -245,49 +245,77 @@ def solve_guess_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndar
     g (B, n), G (B, M, n), h (B, M), guess (B, k) row indices, -1 = none.  Returns x (B, n),
     lam (B, k) (0 where no row) and ok (B,): the guess is the optimal active set (x primal
     feasible, the guessed rows hold with equality, lam >= 0, to the tolerances of
-    :func:`tolerances` per member; x is stationary by construction).  A member whose guessed
-    rows are dependent (singular Schur matrix) is not proved.  With ``H``
-    given, one step of iterative refinement polishes x and lam before the test."""
+    :func:`tolerances` per member; x is stationary by construction: it solves the KKT system of
+    the guessed rows).  A member whose guessed rows are dependent (singular Schur matrix) is not
+    proved.  With ``H`` given, one step of iterative refinement polishes x and lam before the
+    test (:func:`guess_test_batch`, which also returns the residuals)."""
+    x, lam, ok, _, _, _ = guess_test_batch(Hinv, g, G, h, guess, tol, H)
+    return x, lam, ok
+
+
+def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
+                     tol: float = 1e-9, H: np.ndarray | None = None):
+    """:func:`solve_guess_batch` returning also the row residuals ``G x - h`` (B, M) and the
+    primal and dual tolerances (B,) of each member (for an active-set update of the members it
+    does not prove).  One batched inverse of the Schur matrices; only when one is
+    exactly singular (LinAlgError) are the singular members found (slogdet) and not proved."""
     B, M, n = G.shape
-    k = max(guess.shape[1], 1)
     if guess.shape[1] == 0:
         guess = np.full((B, 1), -1, dtype=int)
+    k = guess.shape[1]
     pad = guess < 0
-    idx = np.where(pad, 0, guess)
+    anypad = bool(pad.any())
     ar = np.arange(B)[:, None]
-    A = G[ar, idx]                                  # (B, k, n), the guessed rows
-    A[pad] = 0.0
-    b = h[ar, idx]
-    b[pad] = 0.0
+    if anypad:
+        idx = np.where(pad, 0, guess)
+        A = G[ar, idx]                              # (B, k, n), the guessed rows
+        A[pad] = 0.0
+        b = h[ar, idx]
+        b[pad] = 0.0
+    else:
+        idx = guess
+        A = G[ar, idx]
+        b = h[ar, idx]
     HiA = A @ Hinv                                  # (B, k, n) = (H^-1 A')'
     S = HiA @ A.transpose(0, 2, 1)
-    S[:, np.arange(k), np.arange(k)] += pad
+    if anypad:
+        dg = np.arange(k)
+        S[:, dg, dg] += pad
     hg = g @ Hinv                                   # H^-1 g (H symmetric)
     rhs = -b - (A @ hg[:, :, None])[:, :, 0]
-    # members whose guess has dependent rows (S exactly singular: LU would raise) are marked not
-    # proved and solved with S = I, so that one batched inverse serves all (near-singular ones give
-    # a point that fails the tests below)
-    ok = np.linalg.slogdet(S)[0] > 0
-    if not ok.all():
+    ok = np.ones(B, dtype=bool)
+    try:
+        Si = np.linalg.inv(S)
+    except np.linalg.LinAlgError:
+        # members whose guess has dependent rows (S exactly singular) are marked not proved and
+        # solved with S = I, so that one batched inverse serves all (near-singular ones give a
+        # point that fails the tests below)
+        ok = np.linalg.slogdet(S)[0] > 0
         S[~ok] = np.eye(k)
-    Si = np.linalg.inv(S)
+        Si = np.linalg.inv(S)
     lam = (Si @ rhs[:, :, None])[:, :, 0]
-    lam[pad] = 0.0
+    if anypad:
+        lam[pad] = 0.0
     x = -(hg + (lam[:, None, :] @ HiA)[:, 0])
     if H is not None:
         # one step of iterative refinement of the KKT system (H is ill-conditioned: the slack weights)
         r1 = -g - x @ H - (lam[:, None, :] @ A)[:, 0]
         r2 = b - (A @ x[:, :, None])[:, :, 0]
-        r2[pad] = 0.0
+        if anypad:
+            r2[pad] = 0.0
         dlam = (Si @ ((HiA @ r1[:, :, None])[:, :, 0] - r2)[:, :, None])[:, :, 0]
-        dlam[pad] = 0.0
+        if anypad:
+            dlam[pad] = 0.0
         x = x + r1 @ Hinv - (dlam[:, None, :] @ HiA)[:, 0]
         lam = lam + dlam
     tol_p = tol * (1.0 + np.abs(h).max(axis=1))
     tol_d = tol * (1.0 + DUAL_GROWTH * np.abs(g).max(axis=1))
-    Gx = (G @ x[:, :, None])[:, :, 0]
-    viol = (Gx - h).max(axis=1)
+    r = (G @ x[:, :, None])[:, :, 0]
+    r -= h
     # complementarity: the guessed rows hold with equality (x is stationary by construction)
-    eq = np.where(pad, 0.0, np.abs(Gx[ar, idx] - b)).max(axis=1)
-    ok &= (viol <= tol_p) & (eq <= tol_p) & (lam.min(axis=1) >= -tol_d) & np.isfinite(x).all(axis=1)
-    return x, lam, ok
+    eq = np.abs(r[ar, idx])
+    if anypad:
+        eq[pad] = 0.0
+    ok &= (r.max(axis=1) <= tol_p) & (eq.max(axis=1) <= tol_p) & (lam.min(axis=1) >= -tol_d) \
+        & np.isfinite(x).all(axis=1)
+    return x, lam, ok, r, tol_p, tol_d

@@ -49,6 +49,7 @@ from dpdesign.allocation.dense_qp import (
     QPSolution,
     daqp_available,
     daqp_raw_batch,
+    guess_test_batch,
     kkt_point,
     kkt_verified,
     kkt_verified_batch,
@@ -242,6 +243,9 @@ _FIXED_ROWS = np.array([[1.0], [-1.0]])
 _FIXED_ROWS.flags.writeable = False
 
 
+_STATUS = (AllocationStatus.MET, AllocationStatus.SATURATED, AllocationStatus.FALLBACK)
+
+
 def _wrap180(a):
     return (np.asarray(a, dtype=float) + 180.0) % 360.0 - 180.0
 
@@ -280,6 +284,8 @@ class ThrustLevelAllocator:
         self._layouts: dict[tuple[bool, ...], _Layout] = {}
         self._templates: dict = {}
         self._plans: dict = {}
+        self._vcols: dict = {}
+        self._lay_rot: dict = {}
         self._buffers: dict = {}
         self._last_arc = [0] * self.p
         self._last_fixed: list = [None] * self.p
@@ -293,9 +299,46 @@ class ThrustLevelAllocator:
                 v = np.asarray(t.angle_efficiency.values, dtype=float)
                 self._tables.append((np.r_[a[-1] - 360.0, a, a[0] + 360.0], np.r_[v[-1], v, v[0]], float(t.efficiency)))
         self._tables_py = [(None, None, e) if x is None else (x.tolist(), f.tolist(), e) for x, f, e in self._tables]
+        self._dev = self._device_arrays()
+        tm = np.zeros((2 * self.p, 3))
+        tm[0::2, 0], tm[1::2, 1] = 1.0, 1.0
+        tm[0::2, 2], tm[1::2, 2] = -pos[:, 1], pos[:, 0]
+        self._tau_mat = tm
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
         if settings.solver is QPSolver.DAQP and not daqp_available():
             raise InputError(None, "solver", "the daqp package (pip install daqp)", "not installed")
+
+    def _device_arrays(self) -> dict:
+        """Per-device constants of the batched set-points (:meth:`_finish`), rotatable and fixed
+        devices apart; allowed sectors of the rotatable ones padded (lo 0, hi -1: never inside)."""
+        rot = np.array(self._rot_idx, dtype=int)
+        fix = np.array([i for i, d in enumerate(self.domains) if not d.rotatable], dtype=int)
+        dr = [self.domains[i] for i in rot]
+        df = [self.domains[i] for i in fix]
+        full = np.array([any(hi - lo >= 360.0 - 1e-9 for lo, hi in d.thruster.allowed_sectors_deg) for d in dr],
+                        dtype=bool)
+        nsec = max((len(d.thruster.allowed_sectors_deg) for d, fu in zip(dr, full) if not fu), default=0)
+        sec_lo = sec_hi = None
+        if nsec:
+            sec_lo, sec_hi = np.zeros((nsec, rot.size)), np.full((nsec, rot.size), -1.0)
+            for q, d in enumerate(dr):
+                if not full[q]:
+                    for j, (lo, hi) in enumerate(d.thruster.allowed_sectors_deg):
+                        sec_lo[j, q], sec_hi[j, q] = lo, hi
+        rad = np.radians([d.direction_deg for d in df])
+        return {
+            "rot": rot, "fix": fix, "vx_rot": 2 * rot, "vy_rot": 2 * rot + 1,
+            "sc_rot": np.array([d.scale_N for d in dr]), "cap_rot": np.array([d.cap_N for d in dr]),
+            "trate_rot": np.array([d.thrust_rate_N_s for d in dr]), "rate_rot": np.array([d.azimuth_rate_deg_s for d in dr]),
+            "lx_rot": np.array([d.position_m[0] for d in dr]), "ly_rot": np.array([d.position_m[1] for d in dr]),
+            "eff_rot": np.array([self._tables[i][2] for i in rot]),
+            "tab_rot": [(q, int(i)) for q, i in enumerate(rot) if self._tables[i][0] is not None],
+            "full_rot": full, "sec_lo": sec_lo, "sec_hi": sec_hi,
+            "sc_fix": np.array([d.scale_N for d in df]), "dir_fix": np.array([d.direction_deg for d in df]),
+            "etaf_fix": np.array([max(d.eta_forward, 1e-300) for d in df]),
+            "etar_fix": np.array([max(d.eta_reverse, 1e-300) for d in df]),
+            "c_fix": np.array([math.cos(r) for r in rad]), "s_fix": np.array([math.sin(r) for r in rad]),
+        }
 
     @property
     def solver_name(self) -> str:
@@ -733,9 +776,10 @@ class ThrustLevelAllocator:
         available / stuck (B, p) bool or None, warm: the previous step's result of the same B.
 
         ``batched``: the members whose domains are one convex piece are first tested with their
-        previous active set in one vectorised KKT solve (:func:`~dpdesign.allocation.dense_qp.solve_guess_batch`);
-        only those that fail the primal/dual check, and the non-convex ones, are solved member by
-        member.  ``batched=False`` solves every member alone (the reference path)."""
+        previous active set in one vectorised KKT solve (:func:`~dpdesign.allocation.dense_qp.guess_test_batch`);
+        only those that fail the primal/dual check are solved by DAQP on the same rows, and the
+        non-convex ones (and any DAQP does not prove) member by member.  ``batched=False`` solves
+        every member alone (the reference path)."""
         tau_c = np.asarray(tau_c, dtype=float)
         T_prev = np.asarray(T_prev, dtype=float)
         a_prev = np.asarray(alpha_prev_deg, dtype=float)
@@ -743,18 +787,31 @@ class ThrustLevelAllocator:
         if tau_c.shape != (Bm, 3) or a_prev.shape != (Bm, p) or p != self.p:
             raise InputError(None, "tau_c/T_prev/alpha_prev_deg", f"shapes ({Bm}, 3), ({Bm}, {self.p})",
                              f"{tau_c.shape}, {T_prev.shape}, {a_prev.shape}")
-        avail = np.ones((Bm, p), dtype=bool) if available is None else np.asarray(available, dtype=bool)
-        stk = np.zeros((Bm, p), dtype=bool) if stuck is None else np.asarray(stuck, dtype=bool) & avail
-        var = avail & ~stk
+        avail = None if available is None else np.asarray(available, dtype=bool)
+        if avail is not None and avail.all():
+            avail = None
+        stk = None if stuck is None else np.asarray(stuck, dtype=bool)
+        if stk is not None:
+            stk = stk if avail is None else stk & avail
+            if not stk.any():
+                stk = None
+        if avail is None and stk is None:
+            var = None                  # every device of every member works (the common case)
+        else:
+            var = np.ones((Bm, p), dtype=bool) if avail is None else avail.copy()
+            if stk is not None:
+                var &= ~stk
         if isinstance(warm, ThrustLevelResult):
             warm = warm.warm
         if warm is not None and warm.pieces.shape != (Bm, p):
             warm = None
         # fixed contributions: stuck devices hold T_prev, alpha_prev
-        f_stuck = (self._held_forces(T_prev, a_prev) * stk[:, :, None] if stk.any()
-                   else np.zeros((Bm, p, 2)))
-        tau_stuck = self._tau_of(f_stuck)
-        tau_n = (tau_c - tau_stuck) / self.S
+        if stk is not None:
+            f_stuck = self._held_forces(T_prev, a_prev) * stk[:, :, None]
+            tau_n = (tau_c - self._tau_of(f_stuck)) / self.S
+        else:
+            f_stuck = None
+            tau_n = tau_c / self.S
         v_all = np.zeros((Bm, 2 * p))  # per device (normalised) force components, packed later
         v_free = np.zeros((Bm, 2 * p))  # the same of the unconstrained optimum (turning pods)
         modes = np.zeros((Bm, p), dtype=int)
@@ -764,32 +821,44 @@ class ThrustLevelAllocator:
         diag = {k: np.zeros(Bm, dtype=int) for k in ("iterations", "combinations")}
         flags = {k: np.zeros(Bm, dtype=bool) for k in ("nonconvex", "truncated", "lower_relaxed", "batched", "fallback")}
         cost = np.zeros(Bm)
-        keys, inverse = np.unique(var, axis=0, return_inverse=True)
-        inverse = inverse.reshape(-1)
-        for gi, key in enumerate(keys):
-            members = np.flatnonzero(inverse == gi)
-            lay = self._layout(tuple(bool(b) for b in key))
-            done = np.zeros(members.size, dtype=bool)
+        if var is None:
+            groups = [((True,) * p, None)]
+        else:
+            keys, inverse = np.unique(var, axis=0, return_inverse=True)
+            inverse = inverse.reshape(-1)
+            groups = [(tuple(bool(b) for b in key), np.flatnonzero(inverse == gi)) for gi, key in enumerate(keys)]
+        for key, members in groups:
+            lay = self._layout(key)
             if lay.n == 0:
-                done[:] = True
-            if lay.n:
-                vf = -(self._g(lay, tau_n[members]) @ lay.Hinv)
-                for i, off in zip(lay.var, lay.offs):
-                    nv = 2 if self.domains[i].rotatable else 1
-                    v_free[members, 2 * i:2 * i + nv] = vf[:, off:off + nv]
-            if lay.n == 0:
-                pass
-            elif batched:
-                done = self._batch_group(lay, members, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes,
-                                         active, diag, flags, cost)
+                continue
+            vc = self._var_cols(lay)
+            if members is None:
+                g = self._g(lay, tau_n)
+                v_free[:, vc] = -(g @ lay.Hinv)
+                mem = np.arange(Bm)
+            else:
+                g = self._g(lay, tau_n[members])
+                v_free[members[:, None], vc] = -(g @ lay.Hinv)
+                mem = members
+            done = (self._batch_group(lay, mem, members is None, g, tau_n, T_prev, a_prev, dt, warm, v_all, modes,
+                                      codes, active, diag, flags, cost)
+                    if batched else np.zeros(mem.size, dtype=bool))
             for j in np.flatnonzero(~done):
-                b = members[j]
+                b = mem[j]
                 wa = None if warm is None else warm.active[b]
                 wc = None if warm is None else warm.pieces[b]
                 ms = self._solve_member(lay, tau_n[b], T_prev[b], a_prev[b], dt, wa, wc)
                 self._store(lay, b, ms, v_all, modes, codes, active, diag, flags, cost)
         return self._finish(tau_c, T_prev, a_prev, dt, avail, stk, var, f_stuck, v_all, modes, codes, active,
                             diag, flags, cost, v_free)
+
+    def _var_cols(self, lay: _Layout) -> np.ndarray:
+        """The columns of v_all (2 per device) of a layout's variables, in layout order (cached)."""
+        vc = self._vcols.get(lay.var)
+        if vc is None:
+            vc = self._vcols[lay.var] = np.array(
+                [c for i in lay.var for c in ((2 * i, 2 * i + 1) if self.domains[i].rotatable else (2 * i,))], dtype=int)
+        return vc
 
     # ------------------------------------------------------------------ batch path
     def _store(self, lay, b, ms: _MemberSolution, v_all, modes, codes, active, diag, flags, cost):
@@ -1060,11 +1129,12 @@ class ThrustLevelAllocator:
             r += k
         return fast, G, h, np.stack(code_cols, axis=1)[sel]
 
-    def _batch_group(self, lay, members, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active, diag,
-                     flags, cost) -> np.ndarray:
+    def _batch_group(self, lay, members, whole, g_all, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active,
+                     diag, flags, cost) -> np.ndarray:
         """Vectorised rows of the single-piece members (:meth:`_batch_rows`) and their batched
         solve (:meth:`_batch_active_set`, then DAQP member by member on the built rows); returns
-        which members of ``members`` are done."""
+        which members of ``members`` are done.  ``whole``: ``members`` is every member in order;
+        ``g_all``: the linear terms of ``members``."""
         nb = members.size
         plan = self._batch_plan(lay, dt)
         if plan is not None:
@@ -1073,14 +1143,18 @@ class ThrustLevelAllocator:
             fast, G, h, cc = self._batch_rows_general(lay, members, T_prev, a_prev, dt)
         if not fast.any():
             return fast
+        allfast = bool(fast.all())
         sel = np.flatnonzero(fast)
         m = G.shape[1]
         var = list(lay.var)
-        bsel = members[sel]
-        g = self._g(lay, tau_n[bsel])
+        g = g_all if allfast else g_all[sel]
         if warm is not None:
-            guess = warm.active[bsel]
-            same = (warm.pieces[bsel][:, var] == cc).all(axis=1)
+            if whole and allfast:
+                guess, wp = warm.active, warm.pieces
+            else:
+                bsel = members[sel]
+                guess, wp = warm.active[bsel], warm.pieces[bsel]
+            same = (wp[:, var] == cc).all(axis=1)
             guess = np.where(same[:, None] & (guess < m), guess, -1)
         else:
             guess = np.full((sel.size, 1), -1, dtype=int)
@@ -1106,67 +1180,92 @@ class ThrustLevelAllocator:
             act = lams[good] > 0.0
             order = np.argsort(~act, axis=1, kind="stable")[:, :guess.shape[1]]
             guess[gb] = np.where(np.take_along_axis(act, order, axis=1), order, -1)
-        done = np.zeros(nb, dtype=bool)
         allok = bool(ok.all())
-        so = sel if allok else sel[ok]
-        done[so] = True
-        bok = members[so]
-        xo = x if allok else x[ok]
-        vcols = np.concatenate([[2 * i, 2 * i + 1] if self.domains[i].rotatable else [2 * i] for i in var])
-        v_all[bok[:, None], vcols] = xo
-        modes[bok[:, None], var] = np.array([1 if self.domains[i].rotatable else 0 for i in var])
-        codes[bok[:, None], var] = cc if allok else cc[ok]
-        gk = guess if allok else guess[ok]
+        if allok and allfast:
+            done = np.ones(nb, dtype=bool)
+            so = None if whole else members
+            xo, go, gk, ito = x, g, guess, its
+        else:
+            done = np.zeros(nb, dtype=bool)
+            done[sel[ok]] = True
+            so = members[sel[ok]]
+            xo, go, gk, ito, cc = x[ok], g[ok], guess[ok], its[ok], cc[ok]
+        bo = slice(None) if so is None else so
+        vc = self._var_cols(lay)
         k = min(gk.shape[1], active.shape[1])
-        active[bok] = -1
-        active[bok, :k] = gk[:, :k]
-        diag["iterations"][bok] = its if allok else its[ok]
-        diag["combinations"][bok] = 1
-        flags["batched"][bok] = True
-        tq = tau_n[bok]
-        go = g if allok else g[ok]
-        cost[bok] = 0.5 * np.einsum("bn,nm,bm->b", xo, lay.H, xo) + np.einsum("bn,bn->b", go, xo) \
-            + np.einsum("bk,k,bk->b", tq, lay.Q, tq)
+        if so is None:
+            v_all[:, vc] = xo
+            codes[:, var] = cc
+            active[:, :k] = gk[:, :k]
+        else:
+            v_all[so[:, None], vc] = xo
+            codes[so[:, None], var] = cc
+            active[so, :k] = gk[:, :k]
+        rot = self._rot_of(lay)
+        if rot.size:
+            if so is None:
+                modes[:, rot] = 1
+            else:
+                modes[so[:, None], rot] = 1
+        diag["iterations"][bo] = ito
+        diag["combinations"][bo] = 1
+        flags["batched"][bo] = True
+        tq = tau_n[bo]
+        cost[bo] = ((0.5 * (xo @ lay.H) + go) * xo).sum(axis=1) + (tq * tq) @ lay.Q
         return done
 
+    def _rot_of(self, lay: _Layout) -> np.ndarray:
+        """The rotatable devices of a layout (cached)."""
+        r = self._lay_rot.get(lay.var)
+        if r is None:
+            r = self._lay_rot[lay.var] = np.array([i for i in lay.var if self.domains[i].rotatable], dtype=int)
+        return r
+
     def _batch_active_set(self, lay, g, G, h, guess):
-        """The guess test of :func:`~dpdesign.allocation.dense_qp.solve_guess_batch`, then up to
-        ``batch_rounds`` vectorised repairs of the members that fail it: rows with a negative
-        multiplier leave the active set, violated rows join it (a primal-dual active-set update);
-        every accepted member passed the primal and dual feasibility test.  Returns x, lam, ok,
-        the active rows (-1 padded, width n) and the KKT solves per member."""
+        """The guess test of :func:`~dpdesign.allocation.dense_qp.guess_test_batch`, then up to
+        ``batch_rounds`` vectorised repairs of the members that fail it, one change of the active
+        set per round (the most negative multiplier's row leaves it, else the most violated row
+        joins it); every accepted member passed the primal and dual feasibility test (x solves the
+        KKT system of its rows, so it is stationary).  Returns x, lam, ok, the active rows (-1
+        padded, width n) and the KKT solves per member."""
         nsel, M = h.shape
         width = lay.n
+        used = guess[:, :width] >= 0
+        k = int(used.any(axis=0).nonzero()[0].max(initial=-1)) + 1
         gs = np.full((nsel, width), -1, dtype=int)
         k0 = min(width, guess.shape[1])
         gs[:, :k0] = guess[:, :k0]
-        x, lam, ok = solve_guess_batch(lay.Hinv, g, G, h, gs, self.settings.tol, lay.H)
+        kk = max(k, 1)
+        tol = self.settings.tol
+        x, lam, ok, r, tol_p, tol_d = guess_test_batch(lay.Hinv, g, G, h, gs[:, :kk], tol, lay.H)
         its = np.ones(nsel, dtype=int)
-        rows = np.arange(nsel)
         for _ in range(self.settings.batch_rounds):
             bad = np.flatnonzero(~ok)
             if bad.size == 0:
                 break
-            mask = np.zeros((bad.size, M + 1), dtype=bool)
             gb = gs[bad]
             lb = lam[bad]
-            tol_d = self.settings.tol * (1.0 + DUAL_GROWTH * np.abs(g[bad]).max(axis=1))
-            tol_p = self.settings.tol * (1.0 + np.abs(h[bad]).max(axis=1))
-            keep = (gb >= 0) & (lb >= -tol_d[:, None])
-            mask[rows[:bad.size, None].repeat(width, 1)[keep], gb[keep]] = True
-            viol = np.einsum("bmn,bn->bm", G[bad], x[bad]) - h[bad]
-            mask[:, :M] |= viol > tol_p[:, None]
-            mask = mask[:, :M]
-            cnt = mask.sum(axis=1)
-            order = np.argsort(~mask, axis=1, kind="stable")[:, :width]
-            new = np.where(np.take_along_axis(mask, order, axis=1), order, -1)
-            fine = cnt <= width
-            if not fine.any():
+            neg = lb.min(axis=1) < -tol_d[bad]
+            jdrop = lb.argmin(axis=1)
+            rb = r[bad]
+            jadd = rb.argmax(axis=1)
+            free = (gb < 0)
+            has_free = free.any(axis=1)
+            slot = free.argmax(axis=1)
+            add = ~neg & has_free & (rb[np.arange(bad.size), jadd] > tol_p[bad])
+            ch = neg | add
+            if not ch.any():
                 break
-            sub = bad[fine]
-            gs[sub] = new[fine]
-            xs, ls, oks = solve_guess_batch(lay.Hinv, g[sub], G[sub], h[sub], gs[sub], self.settings.tol, lay.H)
-            x[sub], lam[sub], ok[sub] = xs, ls, oks
+            rows = np.arange(bad.size)
+            gb[rows[neg], jdrop[neg]] = -1
+            gb[rows[add], slot[add]] = jadd[add]
+            sub = bad[ch]
+            gs[sub] = gb[ch]
+            kk = max(kk, int(slot[add].max(initial=-1)) + 1)
+            xs, ls, oks, rs, _, _ = guess_test_batch(lay.Hinv, g[sub], G[sub], h[sub], gs[sub, :kk], tol, lay.H)
+            if ls.shape[1] > lam.shape[1]:
+                lam = np.concatenate((lam, np.zeros((nsel, ls.shape[1] - lam.shape[1]))), axis=1)
+            x[sub], lam[sub], ok[sub], r[sub] = xs, ls, oks, rs
             its[sub] += 1
         return x, lam, ok, gs, its
 
@@ -1192,68 +1291,176 @@ class ThrustLevelAllocator:
         return f
 
     def _tau_of(self, f: np.ndarray) -> np.ndarray:
-        pos = self._pos
-        fx, fy = f[..., 0], f[..., 1]
-        return np.stack((fx.sum(-1), fy.sum(-1), (pos[:, 0] * fy - pos[:, 1] * fx).sum(-1)), axis=-1)
+        """The generalised force (..., 3) of the device forces f (..., p, 2): one product with the
+        (2p, 3) matrix of (7.11)."""
+        return f.reshape(f.shape[:-2] + (2 * self.p,)) @ self._tau_mat
 
     def _finish(self, tau_c, T_prev, a_prev, dt, avail, stk, var, f_stuck, v_all, modes, codes, active, diag,
                 flags, cost, v_free=None) -> ThrustLevelResult:
+        """Set-points, forces and status of B members from the normalised solutions ``v_all``,
+        vectorised over the rotatable and the fixed devices (the arithmetic of :meth:`_finish_one`).
+        ``avail``, ``stk``, ``var`` (B, p) or None (every device works; ``f_stuck`` None: none stuck)."""
         st = self.settings
-        f = f_stuck.copy()
-        T = np.where(stk, T_prev, 0.0)
+        dv = self._dev
+        B = v_all.shape[0]
+        f = np.zeros((B, self.p, 2)) if f_stuck is None else f_stuck.copy()
+        T = np.zeros((B, self.p)) if stk is None else np.where(stk, T_prev, 0.0)
         alpha = a_prev.copy()
         idle = np.zeros(T.shape, dtype=bool)
-        for i, d in enumerate(self.domains):
-            on = var[:, i]
-            if not d.rotatable:
-                alpha[:, i] = d.direction_deg
-            if not on.any():
-                continue
-            sc = d.scale_N
-            if d.rotatable:
-                fx, fy = sc * v_all[:, 2 * i], sc * v_all[:, 2 * i + 1]
-                mag = np.hypot(fx, fy)
-                direc = np.degrees(np.arctan2(fy, fx))
-                zero = mag <= st.zero_thrust_tol * sc
-                eta = np.maximum(self._factor(i, direc), 1e-300)
-                astern = modes[:, i] < 0
-                t = np.where(zero, 0.0, np.where(astern, -mag / eta, mag / eta))
-                a_new = np.where(zero, a_prev[:, i], np.where(astern, direc - 180.0, direc))
-                idle[:, i] = on & zero
-                T[:, i] = np.where(on, t, T[:, i])
-                alpha[:, i] = np.where(on, _wrap180(a_new), alpha[:, i])
-                f[:, i, 0] = np.where(on & ~zero, fx, f[:, i, 0] * ~on)
-                f[:, i, 1] = np.where(on & ~zero, fy, f[:, i, 1] * ~on)
+        R, F = dv["rot"], dv["fix"]
+        if R.size:
+            sc = dv["sc_rot"]
+            fx, fy = sc * v_all[:, dv["vx_rot"]], sc * v_all[:, dv["vy_rot"]]
+            mag = np.hypot(fx, fy)
+            direc = np.degrees(np.arctan2(fy, fx))
+            zero = mag <= st.zero_thrust_tol * sc
+            if dv["tab_rot"]:
+                eta = np.empty_like(direc)
+                eta[:] = dv["eff_rot"]
+                for q, i in dv["tab_rot"]:
+                    eta[:, q] = self._factor(i, direc[:, q])
+                eta = np.maximum(eta, 1e-300)
             else:
-                fa = sc * v_all[:, 2 * i]
-                zero = np.abs(fa) <= st.zero_thrust_tol * sc
-                t = np.where(fa >= 0, fa / max(d.eta_forward, 1e-300), fa / max(d.eta_reverse, 1e-300))
-                t = np.where(zero, 0.0, t)
-                fa = np.where(zero, 0.0, fa)
-                c, s = math.cos(math.radians(d.direction_deg)), math.sin(math.radians(d.direction_deg))
-                T[:, i] = np.where(on, t, T[:, i])
-                f[:, i, 0] = np.where(on, fa * c, f[:, i, 0])
-                f[:, i, 1] = np.where(on, fa * s, f[:, i, 1])
-        f = f * avail[:, :, None]
-        T = np.where(avail, T, 0.0)
+                eta = np.maximum(dv["eff_rot"], 1e-300)
+            astern = modes[:, R] < 0
+            if astern.any():
+                t = np.where(zero, 0.0, np.where(astern, -mag / eta, mag / eta))
+                a_new = np.where(zero, a_prev[:, R], np.where(astern, direc - 180.0, direc))
+            else:
+                t = np.where(zero, 0.0, mag / eta)
+                a_new = np.where(zero, a_prev[:, R], direc)
+            a_new = (a_new + 180.0) % 360.0 - 180.0
+            if var is None:
+                idle[:, R] = zero
+                T[:, R] = t
+                alpha[:, R] = a_new
+                nz = ~zero
+                f[:, R, 0] = np.where(nz, fx, 0.0)
+                f[:, R, 1] = np.where(nz, fy, 0.0)
+            else:
+                on = var[:, R]
+                idle[:, R] = on & zero
+                T[:, R] = np.where(on, t, T[:, R])
+                alpha[:, R] = np.where(on, a_new, alpha[:, R])
+                w = on & ~zero
+                f[:, R, 0] = np.where(w, fx, f[:, R, 0] * ~on)
+                f[:, R, 1] = np.where(w, fy, f[:, R, 1] * ~on)
+        if F.size:
+            sc = dv["sc_fix"]
+            alpha[:, F] = dv["dir_fix"]
+            fa = sc * v_all[:, 2 * F]
+            zero = np.abs(fa) <= st.zero_thrust_tol * sc
+            t = np.where(fa >= 0, fa / dv["etaf_fix"], fa / dv["etar_fix"])
+            t = np.where(zero, 0.0, t)
+            fa = np.where(zero, 0.0, fa)
+            if var is None:
+                T[:, F] = t
+                f[:, F, 0] = fa * dv["c_fix"]
+                f[:, F, 1] = fa * dv["s_fix"]
+            else:
+                on = var[:, F]
+                T[:, F] = np.where(on, t, T[:, F])
+                f[:, F, 0] = np.where(on, fa * dv["c_fix"], f[:, F, 0])
+                f[:, F, 1] = np.where(on, fa * dv["s_fix"], f[:, F, 1])
+        if avail is not None:
+            f *= avail[:, :, None]
+            T = np.where(avail, T, 0.0)
         tau_a = self._tau_of(f)
         slack = tau_c - tau_a
         saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
-        f_qp = f.copy() if v_free is not None else None
-        if v_free is not None and self._turn_pods(T, alpha, f, T_prev, a_prev, dt, v_free, var, saturated):
-            tau_a = self._tau_of(f)
-            slack = tau_c - tau_a
-            saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
-        if (idle & saturated[:, None]).any():
-            alpha = self._idle_angles(alpha, a_prev, dt, slack, idle & saturated[:, None])
-        status = tuple(AllocationStatus.FALLBACK if fb else (AllocationStatus.SATURATED if sa else AllocationStatus.MET)
-                       for fb, sa in zip(flags["fallback"], saturated))
-        stopped = (np.zeros(T.shape[0], dtype=bool) if f_qp is None
-                   else (f_qp != f).any(axis=(1, 2)))
+        stopped = None
+        if v_free is not None:
+            stopped = self._turn_pods(T, alpha, f, T_prev, a_prev, dt, v_free, var, saturated)
+            if stopped is not None:
+                tau_a = self._tau_of(f)
+                slack = tau_c - tau_a
+                saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
+        im = idle & saturated[:, None]
+        if im.any():
+            alpha = self._idle_angles_batch(alpha, a_prev, dt, slack, im)
+        which = np.where(flags["fallback"], 2, saturated.view(np.int8))
+        status = tuple(map(_STATUS.__getitem__, which.tolist()))
+        if stopped is None:
+            stopped = np.zeros(T.shape[0], dtype=bool)
         dg = Diagnostics(diag["iterations"], diag["combinations"], flags["nonconvex"], flags["truncated"],
                          flags["lower_relaxed"], flags["batched"], cost, stopped)
         return ThrustLevelResult(T, alpha, f, tau_a, slack, status, saturated, self.names, dg,
                                  WarmStart(active, codes))
+
+    def _towards_rot(self, a_prev: np.ndarray, target: np.ndarray, dt: float) -> np.ndarray:
+        """:meth:`_towards` of every rotatable device at once (columns of ``a_prev``, ``target``
+        (B, rotatable devices)): the same arithmetic, the allowed sectors padded."""
+        dv = self._dev
+        dd = dv["rate_rot"] * dt
+        out = _wrap180(a_prev + np.clip(_wrap180(target - a_prev), -dd, dd))
+        if dv["sec_lo"] is None:
+            return out
+        sec = np.where(dv["full_rot"], out, a_prev)
+        for lo, hi in zip(dv["sec_lo"], dv["sec_hi"]):
+            inside = ((a_prev - lo) % 360.0) <= hi - lo
+            s = lo + (a_prev - lo) % 360.0
+            t = lo + (target - lo) % 360.0
+            t = np.where(t > hi, np.where(t - hi < lo + 360.0 - t, hi, lo), t)
+            sec = np.where(inside & ~dv["full_rot"], _wrap180(s + np.clip(t - s, -dd, dd)), sec)
+        return sec
+
+    def _idle_angles_batch(self, alpha, a_prev, dt, slack, mask) -> np.ndarray:
+        """:meth:`_idle_angles` vectorised over the rotatable devices.  Returns a new array."""
+        dv = self._dev
+        R = dv["rot"]
+        out = alpha.copy()
+        sq = slack / self.S * np.array([self.settings.q_xy, self.settings.q_xy, self.settings.q_yaw]) / self.S
+        gx = sq[:, 0:1] - dv["ly_rot"] * sq[:, 2:3]
+        gy = sq[:, 1:2] + dv["lx_rot"] * sq[:, 2:3]
+        psi = np.degrees(np.arctan2(gy, gx))
+        ok = mask[:, R] & (np.hypot(gx, gy) > 0)
+        out[:, R] = np.where(ok, self._towards_rot(a_prev[:, R], psi, dt), out[:, R])
+        return out
+
+    def _turn_pods(self, T, alpha, f, T_prev, a_prev, dt, v_free, on, saturated) -> np.ndarray | None:
+        """Pods that do not help where they point turn round (in place on T, alpha, f; (B, p)).
+
+        The QP only moves a pod within its rate window, so a pod can stay where it is locally best
+        but globally wrong (pushing astern for yaw while the surge demand is not met, or idle at the
+        edge of a forbidden sector).  The direction where azimuth k helps is that of its force in
+        the unconstrained optimum ``v* = -H^-1 g`` (no domains: one product with the cached H^-1).
+        A working azimuth (``on``) turns at its full rate towards that direction, the allowed way
+        round its pod range (:meth:`_towards`), when it is planned at zero thrust, or when its planned
+        force is at most ``turn_thrust_fraction`` of its cap and more than ``turn_angle_deg`` away from
+        that direction while the demand is not met (``saturated`` (B,)) and zero thrust is within its
+        thrust-rate window; in the latter case it stops
+        pushing (T = 0, no force) while it turns (settings ``turn_thrust_fraction = 0``: only idle
+        pods turn; the QP's forces are then returned unchanged).  Idle
+        pods while the demand is not met are then steered by :meth:`_idle_angles`.  Vectorised over
+        the rotatable devices.  Returns the members where a pod stopped (the forces changed), (B,),
+        or None when none did."""
+        st = self.settings
+        dv = self._dev
+        R = dv["rot"]
+        if not R.size:
+            return None
+        cos_lim = math.cos(math.radians(st.turn_angle_deg))
+        sc = dv["sc_rot"]
+        px, py = sc * v_free[:, dv["vx_rot"]], sc * v_free[:, dv["vy_rot"]]
+        pm = np.hypot(px, py)
+        fx, fy = f[:, R, 0], f[:, R, 1]
+        mag = np.hypot(fx, fy)
+        idle = mag <= st.zero_thrust_tol * sc
+        wrong = (~idle & (mag <= st.turn_thrust_fraction * dv["cap_rot"]) & (fx * px + fy * py < cos_lim * mag * pm)
+                 & (np.abs(T_prev[:, R]) <= dv["trate_rot"] * dt) & saturated[:, None])
+        cand = (idle | wrong) & (pm > st.zero_thrust_tol * sc)
+        if on is not None:
+            cand &= on[:, R]
+        if not cand.any():
+            return None
+        stop = cand & wrong
+        psi = np.degrees(np.arctan2(py, px))
+        alpha[:, R] = np.where(cand, self._towards_rot(a_prev[:, R], psi, dt), alpha[:, R])
+        if not stop.any():
+            return None
+        T[:, R] = np.where(stop, 0.0, T[:, R])
+        f[:, R, :] = np.where(stop[:, :, None], 0.0, f[:, R, :])
+        return stop.any(axis=1)
 
     def _idle_angles(self, alpha, a_prev, dt, slack, mask) -> np.ndarray:
         """Pod angles of azimuths planned at zero thrust while the demand is not met: towards the
@@ -1271,49 +1478,6 @@ class ThrustLevelAllocator:
             ok = mask[:, i] & (np.hypot(gx, gy) > 0)
             out[:, i] = np.where(ok, self._towards(i, a_prev[:, i], psi, dt), out[:, i])
         return out
-
-    def _turn_pods(self, T, alpha, f, T_prev, a_prev, dt, v_free, on, saturated) -> bool:
-        """Pods that do not help where they point turn round (in place on T, alpha, f; (B, p)).
-
-        The QP only moves a pod within its rate window, so a pod can stay where it is locally best
-        but globally wrong (pushing astern for yaw while the surge demand is not met, or idle at the
-        edge of a forbidden sector).  The direction where azimuth k helps is that of its force in
-        the unconstrained optimum ``v* = -H^-1 g`` (no domains: one product with the cached H^-1).
-        A working azimuth (``on``) turns at its full rate towards that direction, the allowed way
-        round its pod range (:meth:`_towards`), when it is planned at zero thrust, or when its planned
-        force is at most ``turn_thrust_fraction`` of its cap and more than ``turn_angle_deg`` away from
-        that direction while the demand is not met (``saturated`` (B,)) and zero thrust is within its
-        thrust-rate window; in the latter case it stops
-        pushing (T = 0, no force) while it turns (settings ``turn_thrust_fraction = 0``: only idle
-        pods turn; the QP's forces are then returned unchanged).  Idle
-        pods while the demand is not met are then steered by :meth:`_idle_angles`.  Returns whether
-        a pod stopped (the forces changed)."""
-        st = self.settings
-        stopped = False
-        cos_lim = math.cos(math.radians(st.turn_angle_deg))
-        for i in self._rot_idx:
-            m = on[:, i]
-            if not m.any():
-                continue
-            d = self.domains[i]
-            sc = d.scale_N
-            px, py = sc * v_free[:, 2 * i], sc * v_free[:, 2 * i + 1]
-            pm = np.hypot(px, py)
-            fx, fy = f[:, i, 0], f[:, i, 1]
-            mag = np.hypot(fx, fy)
-            idle = mag <= st.zero_thrust_tol * sc
-            wrong = (~idle & (mag <= st.turn_thrust_fraction * d.cap_N) & (fx * px + fy * py < cos_lim * mag * pm)
-                     & (np.abs(T_prev[:, i]) <= d.thrust_rate_N_s * dt) & saturated)
-            cand = m & (idle | wrong) & (pm > st.zero_thrust_tol * sc)
-            if not cand.any():
-                continue
-            stop = cand & wrong
-            stopped |= bool(stop.any())
-            T[:, i] = np.where(stop, 0.0, T[:, i])
-            f[:, i, :] = np.where(stop[:, None], 0.0, f[:, i, :])
-            psi = np.degrees(np.arctan2(py, px))
-            alpha[:, i] = np.where(cand, self._towards(i, a_prev[:, i], psi, dt), alpha[:, i])
-        return stopped
 
     def _towards_one(self, i: int, a_prev: float, target: float, dt: float) -> float:
         """:meth:`_towards` of one member, in plain Python."""
