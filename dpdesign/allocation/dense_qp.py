@@ -245,10 +245,11 @@ def solve_guess_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndar
     g (B, n), G (B, M, n), h (B, M), guess (B, k) row indices, -1 = none.  Returns x (B, n),
     lam (B, k) (0 where no row) and ok (B,): the guess is the optimal active set (x primal
     feasible, the guessed rows hold with equality, lam >= 0, to the tolerances of
-    :func:`tolerances` per member; x is stationary by construction: it solves the KKT system of
-    the guessed rows).  A member whose guessed rows are dependent (singular Schur matrix) is not
-    proved.  With ``H`` given, one step of iterative refinement polishes x and lam before the
-    test (:func:`guess_test_batch`, which also returns the residuals)."""
+    :func:`tolerances` per member; x solves the KKT system of the guessed rows, so it is
+    stationary by construction; with ``H`` given, one step of iterative refinement polishes x and
+    lam and stationarity is checked as well).  A member whose guessed rows are dependent
+    (singular Schur matrix) is not proved.  See :func:`guess_test_batch` (also returns the
+    residuals)."""
     x, lam, ok, _, _, _ = guess_test_batch(Hinv, g, G, h, guess, tol, H)
     return x, lam, ok
 
@@ -257,26 +258,26 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
                      tol: float = 1e-9, H: np.ndarray | None = None):
     """:func:`solve_guess_batch` returning also the row residuals ``G x - h`` (B, M) and the
     primal and dual tolerances (B,) of each member (for an active-set update of the members it
-    does not prove).  One batched inverse of the Schur matrices; only when one is
-    exactly singular (LinAlgError) are the singular members found (slogdet) and not proved."""
+    does not prove).  With ``H``, all KKT conditions are checked in float64: primal feasibility, the
+    guessed rows with equality, lam >= 0 and stationarity ``|H x + g + A' lam| <= tol +
+    STATIONARITY_REL |g|`` (as :func:`kkt_verified`); without, stationarity holds by construction
+    (x solves the KKT system of the guessed rows).  One batched inverse of the Schur matrices;
+    only when one is exactly singular (LinAlgError) are the singular members found (slogdet) and
+    not proved."""
     B, M, n = G.shape
     if guess.shape[1] == 0:
         guess = np.full((B, 1), -1, dtype=int)
     k = guess.shape[1]
     pad = guess < 0
     anypad = bool(pad.any())
-    ar = np.arange(B)[:, None]
+    idx = np.where(pad, 0, guess) if anypad else guess
+    flat = (idx + (M * np.arange(B))[:, None]).ravel()
+    A = np.take(G.reshape(B * M, n), flat, axis=0).reshape(B, k, n)     # the guessed rows
+    b = np.take(h.reshape(B * M), flat).reshape(B, k)
     if anypad:
-        idx = np.where(pad, 0, guess)
-        A = G[ar, idx]                              # (B, k, n), the guessed rows
         A[pad] = 0.0
-        b = h[ar, idx]
         b[pad] = 0.0
-    else:
-        idx = guess
-        A = G[ar, idx]
-        b = h[ar, idx]
-    HiA = A @ Hinv                                  # (B, k, n) = (H^-1 A')'
+    HiA = (A.reshape(B * k, n) @ Hinv).reshape(B, k, n)                 # (H^-1 A')'
     S = HiA @ A.transpose(0, 2, 1)
     if anypad:
         dg = np.arange(k)
@@ -297,6 +298,7 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
     if anypad:
         lam[pad] = 0.0
     x = -(hg + (lam[:, None, :] @ HiA)[:, 0])
+    ag = np.abs(g).max(axis=1)
     if H is not None:
         # one step of iterative refinement of the KKT system (H is ill-conditioned: the slack weights)
         r1 = -g - x @ H - (lam[:, None, :] @ A)[:, 0]
@@ -308,12 +310,15 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
             dlam[pad] = 0.0
         x = x + r1 @ Hinv - (dlam[:, None, :] @ HiA)[:, 0]
         lam = lam + dlam
+        # stationarity checked too (not only by construction): H x + g + A' lam = 0
+        st = x @ H + g + (lam[:, None, :] @ A)[:, 0]
+        ok &= np.abs(st).max(axis=1) <= tol + STATIONARITY_REL * ag
     tol_p = tol * (1.0 + np.abs(h).max(axis=1))
-    tol_d = tol * (1.0 + DUAL_GROWTH * np.abs(g).max(axis=1))
+    tol_d = tol * (1.0 + DUAL_GROWTH * ag)
     r = (G @ x[:, :, None])[:, :, 0]
     r -= h
-    # complementarity: the guessed rows hold with equality (x is stationary by construction)
-    eq = np.abs(r[ar, idx])
+    # complementarity: the guessed rows hold with equality
+    eq = np.abs(np.take(r.reshape(B * M), flat).reshape(B, k))
     if anypad:
         eq[pad] = 0.0
     ok &= (r.max(axis=1) <= tol_p) & (eq.max(axis=1) <= tol_p) & (lam.min(axis=1) >= -tol_d) \

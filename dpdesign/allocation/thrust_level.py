@@ -45,7 +45,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dpdesign.allocation.dense_qp import (
-    DUAL_GROWTH,
     QPSolution,
     daqp_available,
     daqp_raw_batch,
@@ -53,7 +52,6 @@ from dpdesign.allocation.dense_qp import (
     kkt_point,
     kkt_verified,
     kkt_verified_batch,
-    solve_guess_batch,
     solve_qp,
     solve_qp_daqp,
     tolerances,
@@ -199,7 +197,11 @@ class _BatchPlan:
     rdt: np.ndarray
     astern: np.ndarray
     half_w: np.ndarray
-    arc_start: np.ndarray      # (nrot, arcs) padded (width -1: no arc)
+    arc_key: np.ndarray        # (arcs,) the rotatable devices' forward arcs, start + 360 q (q: device), sorted
+    arc_first: np.ndarray      # (nrot,) each device's first and last arc in them
+    arc_last: np.ndarray
+    arc_off: np.ndarray        # (nrot,) 360 q
+    arc_start: np.ndarray      # (arcs,) start, width, full circle, factors, piece code of each
     arc_width: np.ndarray
     arc_full: np.ndarray
     arc_fmin: np.ndarray
@@ -304,13 +306,15 @@ class ThrustLevelAllocator:
         tm[0::2, 0], tm[1::2, 1] = 1.0, 1.0
         tm[0::2, 2], tm[1::2, 2] = -pos[:, 1], pos[:, 0]
         self._tau_mat = tm
+        self._slack_w = np.array([settings.q_xy, settings.q_xy, settings.q_yaw]) / self.S / self.S
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
         if settings.solver is QPSolver.DAQP and not daqp_available():
             raise InputError(None, "solver", "the daqp package (pip install daqp)", "not installed")
 
     def _device_arrays(self) -> dict:
         """Per-device constants of the batched set-points (:meth:`_finish`), rotatable and fixed
-        devices apart; allowed sectors of the rotatable ones padded (lo 0, hi -1: never inside)."""
+        devices apart; the allowed sectors of the rotatable ones that do not turn fully round
+        (``part_rot``), padded (lo 0, hi -1: never inside)."""
         rot = np.array(self._rot_idx, dtype=int)
         fix = np.array([i for i, d in enumerate(self.domains) if not d.rotatable], dtype=int)
         dr = [self.domains[i] for i in rot]
@@ -319,12 +323,12 @@ class ThrustLevelAllocator:
                         dtype=bool)
         nsec = max((len(d.thruster.allowed_sectors_deg) for d, fu in zip(dr, full) if not fu), default=0)
         sec_lo = sec_hi = None
+        part = np.flatnonzero(~full)
         if nsec:
-            sec_lo, sec_hi = np.zeros((nsec, rot.size)), np.full((nsec, rot.size), -1.0)
-            for q, d in enumerate(dr):
-                if not full[q]:
-                    for j, (lo, hi) in enumerate(d.thruster.allowed_sectors_deg):
-                        sec_lo[j, q], sec_hi[j, q] = lo, hi
+            sec_lo, sec_hi = np.zeros((nsec, part.size)), np.full((nsec, part.size), -1.0)
+            for c, q in enumerate(part):
+                for j, (lo, hi) in enumerate(dr[q].thruster.allowed_sectors_deg):
+                    sec_lo[j, c], sec_hi[j, c] = lo, hi
         rad = np.radians([d.direction_deg for d in df])
         return {
             "rot": rot, "fix": fix, "vx_rot": 2 * rot, "vy_rot": 2 * rot + 1,
@@ -333,7 +337,7 @@ class ThrustLevelAllocator:
             "lx_rot": np.array([d.position_m[0] for d in dr]), "ly_rot": np.array([d.position_m[1] for d in dr]),
             "eff_rot": np.array([self._tables[i][2] for i in rot]),
             "tab_rot": [(q, int(i)) for q, i in enumerate(rot) if self._tables[i][0] is not None],
-            "full_rot": full, "sec_lo": sec_lo, "sec_hi": sec_hi,
+            "full_rot": full, "part_rot": part, "sec_lo": sec_lo, "sec_hi": sec_hi,
             "sc_fix": np.array([d.scale_N for d in df]), "dir_fix": np.array([d.direction_deg for d in df]),
             "etaf_fix": np.array([max(d.eta_forward, 1e-300) for d in df]),
             "etar_fix": np.array([max(d.eta_reverse, 1e-300) for d in df]),
@@ -932,17 +936,30 @@ class ThrustLevelAllocator:
         phi = np.concatenate(phi) if phi else np.zeros((0, 2))
         col0 = np.array(cols, dtype=int)[row_dev] if rot else np.zeros(0, dtype=int)
         flat = np.concatenate((rot_rows * n + col0, rot_rows * n + col0 + 1))
-        na = max((len(self.domains[i].forward_arcs) for i in rot), default=0)
-        nr = len(rot)
-        arc = {x: np.full((nr, max(na, 1)), v) for x, v in
-               (("start", 0.0), ("width", -1.0), ("fmin", 0.0), ("fmax", 0.0), ("code", -1.0))}
-        full = np.zeros((nr, max(na, 1)), dtype=bool)
-        for ri, i in enumerate(rot):
-            for j, a in enumerate(self.domains[i].forward_arcs):
-                arc["start"][ri, j], arc["width"][ri, j] = a.start_deg, a.width_deg
-                arc["fmin"][ri, j], arc["fmax"][ri, j] = a.factor_min, a.factor_max
-                arc["code"][ri, j] = piece_code(j, 0, 0, False)
-                full[ri, j] = a.width_deg >= 360.0 - 1e-9
+        # the forward arcs of the rotatable devices, sorted by start per device, in one flat array
+        # keyed by start + 360 q (q: the device): the arc that can hold a window starting at lo is
+        # the last one starting at or before lo (else the device's last, which wraps past 360)
+        keys, arcs_f, first, last = [], [], [], []
+        for q, i in enumerate(rot):
+            arcs = self.domains[i].forward_arcs
+            if not arcs or any(not 0.0 <= a.start_deg < 360.0 for a in arcs):
+                self._plans[key] = None
+                return None
+            order = sorted(range(len(arcs)), key=lambda j: arcs[j].start_deg)
+            srt = [arcs[j] for j in order]
+            ends = [a.start_deg + a.width_deg for a in srt]
+            if any(srt[t + 1].start_deg < ends[t] - 1e-9 for t in range(len(srt) - 1)) or \
+                    (len(srt) > 1 and ends[-1] > srt[0].start_deg + 360.0 + 1e-9):
+                self._plans[key] = None       # overlapping arcs: the general rows
+                return None
+            first.append(len(keys))
+            for j in order:
+                a = arcs[j]
+                keys.append(a.start_deg + 360.0 * q)
+                arcs_f.append((a.start_deg, a.width_deg, a.width_deg >= 360.0 - 1e-9, a.factor_min, a.factor_max,
+                               piece_code(j, 0, 0, False)))
+            last.append(len(keys) - 1)
+        af = list(zip(*arcs_f)) if arcs_f else [()] * 6
         dr = [self.domains[i] for i in rot]
         df = [self.domains[i] for i in fix]
         fr = np.array(fix_rows, dtype=int)
@@ -952,8 +969,11 @@ class ThrustLevelAllocator:
             fix=np.array(fix, dtype=int), fix_pos=np.array(fix_pos, dtype=int),
             cap=np.array([d.cap_N for d in dr]), rdt=np.array([d.thrust_rate_N_s * dt for d in dr]),
             astern=np.array([bool(d.reverse_cap_N > 0 and d.astern_arcs) for d in dr], dtype=bool),
-            half_w=np.array([t[0] for t in tpls]), arc_start=arc["start"], arc_width=arc["width"], arc_full=full,
-            arc_fmin=arc["fmin"], arc_fmax=arc["fmax"], arc_code=arc["code"].astype(int),
+            half_w=np.array([t[0] for t in tpls]), arc_key=np.array(keys), arc_first=np.array(first, dtype=int),
+            arc_last=np.array(last, dtype=int), arc_off=360.0 * np.arange(len(rot)),
+            arc_start=np.array(af[0], dtype=float), arc_width=np.array(af[1], dtype=float),
+            arc_full=np.array(af[2], dtype=bool), arc_fmin=np.array(af[3], dtype=float),
+            arc_fmax=np.array(af[4], dtype=float), arc_code=np.array(af[5], dtype=int),
             rot_rows=rot_rows, row_dev=row_dev, phix=phi[:, 0].copy(), phiy=phi[:, 1].copy(),
             hfac=np.concatenate(hfac) if hfac else np.zeros(0), lower=np.array(lower_rows, dtype=int),
             lower_rows=rot_rows[np.array(lower_rows, dtype=int)] if rot else np.zeros(0, dtype=int), flat=flat,
@@ -969,7 +989,8 @@ class ThrustLevelAllocator:
         arc (the condition and the rows of :meth:`window_piece`, vectorised over members and
         devices) and the fixed devices' intervals (:func:`~dpdesign.allocation.domains.fixed_interval`).
         Returns the mask of such members and their G (k, m, n), h (k, m) normalised, piece codes
-        (k, number of var devices)."""
+        (k, number of var devices) and where a rotatable device has no lower bound (k, nrot) (its
+        lower-bound row is the zero row 0 <= 1), or None without rotatable devices."""
         nb = members.size
         Tm, am = T_prev[members], a_prev[members]
         codes = np.zeros((nb, len(lay.var)), dtype=int)
@@ -977,21 +998,22 @@ class ThrustLevelAllocator:
         G = np.empty((nb, plan.m * lay.n))
         G[:] = plan.G0
         fast = np.ones(nb, dtype=bool)
+        nolo = None
         if plan.rot.size:
             tp, ap = Tm[:, plan.rot], am[:, plan.rot]
             rdt = plan.rdt
             t_hi = np.minimum(plan.cap, tp + rdt)
             lo = (ap - plan.half_w) % 360.0
-            inside = plan.arc_full | (((lo[:, :, None] - plan.arc_start) % 360.0)
-                                      <= plan.arc_width - (2.0 * plan.half_w)[:, None])
-            j = inside.argmax(axis=2)
-            ri = np.arange(plan.rot.size)
+            # the one arc that can hold the window (sorted disjoint arcs), then the test of window_piece
+            j = np.searchsorted(plan.arc_key, lo + plan.arc_off, side="right") - 1
+            j = np.where(j < plan.arc_first, plan.arc_last, np.minimum(j, plan.arc_last))
+            inside = plan.arc_full[j] | (((lo - plan.arc_start[j]) % 360.0) <= plan.arc_width[j] - 2.0 * plan.half_w)
             t_lo = tp - rdt
-            radius = plan.arc_fmin[ri, j] * t_hi
+            radius = plan.arc_fmin[j] * t_hi
             has_lo = t_lo > 0.0
-            lower = np.where(has_lo, plan.arc_fmax[ri, j] * np.where(has_lo, t_lo, 0.0), 0.0)
+            lower = np.where(has_lo, plan.arc_fmax[j] * np.where(has_lo, t_lo, 0.0), 0.0)
             has_lo = lower > 0.0
-            ok = (tp >= 0.0) & (t_hi > 0.0) & inside.any(axis=2) & ~(plan.astern & (rdt - tp > 0.0)) \
+            ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(plan.astern & (rdt - tp > 0.0)) \
                 & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
             fast = ok.all(axis=1)
             pr = np.radians(ap)
@@ -1006,7 +1028,8 @@ class ThrustLevelAllocator:
             hr = radius[:, plan.row_dev] * plan.hfac
             hr[:, L] = np.where(has_lo, -lower, 1.0)
             h[:, plan.rot_rows] = hr
-            codes[:, plan.rot_pos] = plan.arc_code[ri, j]
+            codes[:, plan.rot_pos] = plan.arc_code[j]
+            nolo = ~has_lo
         if plan.fix.size:
             tp = Tm[:, plan.fix]
             t_lo = np.maximum(-plan.f_rev, tp - plan.f_rdt)
@@ -1021,7 +1044,9 @@ class ThrustLevelAllocator:
         G = G.reshape(nb, plan.m, lay.n)
         if not fast.all():
             G, h, codes = G[fast], h[fast], codes[fast]
-        return fast, G, h, codes
+            if nolo is not None:
+                nolo = nolo[fast]
+        return fast, G, h, codes, nolo
 
     def _batch_rows_general(self, lay, members, T_prev, a_prev, dt):
         """:meth:`_batch_rows` for layouts without templates (a rate window wider than a piece or
@@ -1060,7 +1085,7 @@ class ThrustLevelAllocator:
             which = np.full(nb, -1)
             if 2.0 * dd < 360.0:
                 if 2.0 * dd > ds.max_piece_deg or dd <= 1e-9:
-                    return np.zeros(nb, dtype=bool), None, None, None
+                    return np.zeros(nb, dtype=bool), None, None, None, None
                 lo = (ap - dd) % 360.0
                 for j in range(len(arcs) - 1, -1, -1):
                     a = arcs[j]
@@ -1069,7 +1094,7 @@ class ThrustLevelAllocator:
                 disc = False
             else:
                 if len(arcs) != 1 or arcs[0].width_deg < 360.0 - 1e-9:
-                    return np.zeros(nb, dtype=bool), None, None, None
+                    return np.zeros(nb, dtype=bool), None, None, None, None
                 which[:] = 0
                 disc = True
             fast &= which >= 0
@@ -1116,7 +1141,7 @@ class ThrustLevelAllocator:
             code_cols.append(np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
                              if arcs else np.zeros(nb, dtype=int))
         if not fast.any():
-            return fast, None, None, None
+            return fast, None, None, None, None
         sel = np.flatnonzero(fast)
         m = sum(bl[3].shape[1] for bl in blocks)
         G = np.zeros((sel.size, m, lay.n))
@@ -1127,7 +1152,7 @@ class ThrustLevelAllocator:
             G[:, r:r + k, off:off + nv] = rows[sel]
             h[:, r:r + k] = hh[sel]
             r += k
-        return fast, G, h, np.stack(code_cols, axis=1)[sel]
+        return fast, G, h, np.stack(code_cols, axis=1)[sel], None
 
     def _batch_group(self, lay, members, whole, g_all, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active,
                      diag, flags, cost) -> np.ndarray:
@@ -1138,9 +1163,9 @@ class ThrustLevelAllocator:
         nb = members.size
         plan = self._batch_plan(lay, dt)
         if plan is not None:
-            fast, G, h, cc = self._batch_rows(plan, lay, members, T_prev, a_prev)
+            fast, G, h, cc, nolo = self._batch_rows(plan, lay, members, T_prev, a_prev)
         else:
-            fast, G, h, cc = self._batch_rows_general(lay, members, T_prev, a_prev, dt)
+            fast, G, h, cc, nolo = self._batch_rows_general(lay, members, T_prev, a_prev, dt)
         if not fast.any():
             return fast
         allfast = bool(fast.all())
@@ -1156,9 +1181,11 @@ class ThrustLevelAllocator:
                 guess, wp = warm.active[bsel], warm.pieces[bsel]
             same = (wp[:, var] == cc).all(axis=1)
             guess = np.where(same[:, None] & (guess < m), guess, -1)
+            if nolo is not None:
+                guess = self._guess_without_lower(plan, guess, nolo)
         else:
             guess = np.full((sel.size, 1), -1, dtype=int)
-        x, lam, ok, guess, its = self._batch_active_set(lay, g, G, h, guess)
+        x, _, ok, guess, its = self._batch_active_set(lay, g, G, h, guess)
         # members still unproved: DAQP member by member on the rows built here (the raw call, warm
         # started from the guess), its answers verified together (kkt_verified_batch); the few that
         # fail that are polished and verified one by one (solve_qp_daqp), else left to the full path
@@ -1214,6 +1241,25 @@ class ThrustLevelAllocator:
         cost[bo] = ((0.5 * (xo @ lay.H) + go) * xo).sum(axis=1) + (tq * tq) @ lay.Q
         return done
 
+    @staticmethod
+    def _guess_without_lower(plan: _BatchPlan, guess: np.ndarray, nolo: np.ndarray) -> np.ndarray:
+        """The guessed active rows where a device's lower-bound row of the previous step is now the
+        zero row (its thrust fell to within the rate window of zero): that row is replaced by the
+        device's other side (both sides active: the device at zero force, the usual next step of
+        a thrust lowered at its rate limit while the pod turns), or dropped when no side is
+        guessed.  Only a guess: the test decides."""
+        for q in range(nolo.shape[1]):
+            L = plan.rot_rows[plan.lower[q]]
+            hit = nolo[:, q] & (guess == L).any(axis=1)
+            if not hit.any():
+                continue
+            S0, E0 = L - 2, L - 1
+            gq = guess[hit]
+            inS, inE = (gq == S0).any(axis=1), (gq == E0).any(axis=1)
+            rep = np.where(inS & ~inE, E0, np.where(inE & ~inS, S0, -1))
+            guess[hit] = np.where(gq == L, rep[:, None], gq)
+        return guess
+
     def _rot_of(self, lay: _Layout) -> np.ndarray:
         """The rotatable devices of a layout (cached)."""
         r = self._lay_rot.get(lay.var)
@@ -1228,7 +1274,7 @@ class ThrustLevelAllocator:
         joins it); every accepted member passed the primal and dual feasibility test (x solves the
         KKT system of its rows, so it is stationary).  Returns x, lam, ok, the active rows (-1
         padded, width n) and the KKT solves per member."""
-        nsel, M = h.shape
+        nsel = h.shape[0]
         width = lay.n
         used = guess[:, :width] >= 0
         k = int(used.any(axis=0).nonzero()[0].max(initial=-1)) + 1
@@ -1369,15 +1415,24 @@ class ThrustLevelAllocator:
         slack = tau_c - tau_a
         saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
         stopped = None
-        if v_free is not None:
-            stopped = self._turn_pods(T, alpha, f, T_prev, a_prev, dt, v_free, var, saturated)
-            if stopped is not None:
+        if R.size:
+            # pods turning round (_turn_pods) and idle pods steered by the cost (_idle_angles), one
+            # step towards each pod's target (the idle pods' target wins, as _idle_angles runs last)
+            turn = self._turn_pods(T, f, T_prev, dt, v_free, var, saturated) if v_free is not None else None
+            if turn is not None and turn[2] is not None:
+                stopped = turn[2]
                 tau_a = self._tau_of(f)
                 slack = tau_c - tau_a
                 saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
-        im = idle & saturated[:, None]
-        if im.any():
-            alpha = self._idle_angles_batch(alpha, a_prev, dt, slack, im)
+            im = idle[:, R] & saturated[:, None]
+            mask, target = (turn[0], turn[1]) if turn is not None else (None, None)
+            if im.any():
+                psi, nz = self._idle_targets(slack)
+                im &= nz
+                target = psi if target is None else np.where(im, psi, target)
+                mask = im if mask is None else mask | im
+            if mask is not None:
+                alpha[:, R] = np.where(mask, self._towards_rot(a_prev[:, R], target, dt), alpha[:, R])
         which = np.where(flags["fallback"], 2, saturated.view(np.int8))
         status = tuple(map(_STATUS.__getitem__, which.tolist()))
         if stopped is None:
@@ -1392,75 +1447,32 @@ class ThrustLevelAllocator:
         (B, rotatable devices)): the same arithmetic, the allowed sectors padded."""
         dv = self._dev
         dd = dv["rate_rot"] * dt
-        out = _wrap180(a_prev + np.clip(_wrap180(target - a_prev), -dd, dd))
+        e = (target - a_prev + 180.0) % 360.0 - 180.0
+        out = (a_prev + np.minimum(np.maximum(e, -dd), dd) + 180.0) % 360.0 - 180.0
         if dv["sec_lo"] is None:
             return out
-        sec = np.where(dv["full_rot"], out, a_prev)
+        part = dv["part_rot"]
+        ap, tg, ddp = a_prev[:, part], target[:, part], dd[part]
+        sec = ap
         for lo, hi in zip(dv["sec_lo"], dv["sec_hi"]):
-            inside = ((a_prev - lo) % 360.0) <= hi - lo
-            s = lo + (a_prev - lo) % 360.0
-            t = lo + (target - lo) % 360.0
+            rel = (ap - lo) % 360.0
+            inside = rel <= hi - lo
+            s = lo + rel
+            t = lo + (tg - lo) % 360.0
             t = np.where(t > hi, np.where(t - hi < lo + 360.0 - t, hi, lo), t)
-            sec = np.where(inside & ~dv["full_rot"], _wrap180(s + np.clip(t - s, -dd, dd)), sec)
-        return sec
-
-    def _idle_angles_batch(self, alpha, a_prev, dt, slack, mask) -> np.ndarray:
-        """:meth:`_idle_angles` vectorised over the rotatable devices.  Returns a new array."""
-        dv = self._dev
-        R = dv["rot"]
-        out = alpha.copy()
-        sq = slack / self.S * np.array([self.settings.q_xy, self.settings.q_xy, self.settings.q_yaw]) / self.S
-        gx = sq[:, 0:1] - dv["ly_rot"] * sq[:, 2:3]
-        gy = sq[:, 1:2] + dv["lx_rot"] * sq[:, 2:3]
-        psi = np.degrees(np.arctan2(gy, gx))
-        ok = mask[:, R] & (np.hypot(gx, gy) > 0)
-        out[:, R] = np.where(ok, self._towards_rot(a_prev[:, R], psi, dt), out[:, R])
+            sec = np.where(inside, (s + np.minimum(np.maximum(t - s, -ddp), ddp) + 180.0) % 360.0 - 180.0, sec)
+        out[:, part] = sec
         return out
 
-    def _turn_pods(self, T, alpha, f, T_prev, a_prev, dt, v_free, on, saturated) -> np.ndarray | None:
-        """Pods that do not help where they point turn round (in place on T, alpha, f; (B, p)).
-
-        The QP only moves a pod within its rate window, so a pod can stay where it is locally best
-        but globally wrong (pushing astern for yaw while the surge demand is not met, or idle at the
-        edge of a forbidden sector).  The direction where azimuth k helps is that of its force in
-        the unconstrained optimum ``v* = -H^-1 g`` (no domains: one product with the cached H^-1).
-        A working azimuth (``on``) turns at its full rate towards that direction, the allowed way
-        round its pod range (:meth:`_towards`), when it is planned at zero thrust, or when its planned
-        force is at most ``turn_thrust_fraction`` of its cap and more than ``turn_angle_deg`` away from
-        that direction while the demand is not met (``saturated`` (B,)) and zero thrust is within its
-        thrust-rate window; in the latter case it stops
-        pushing (T = 0, no force) while it turns (settings ``turn_thrust_fraction = 0``: only idle
-        pods turn; the QP's forces are then returned unchanged).  Idle
-        pods while the demand is not met are then steered by :meth:`_idle_angles`.  Vectorised over
-        the rotatable devices.  Returns the members where a pod stopped (the forces changed), (B,),
-        or None when none did."""
-        st = self.settings
+    def _idle_targets(self, slack):
+        """The targets of idle pods while the demand is not met (:meth:`_idle_angles`): the descent
+        direction of the cost for each rotatable device's force, deg (B, nrot), and where it is
+        defined (non-zero)."""
         dv = self._dev
-        R = dv["rot"]
-        if not R.size:
-            return None
-        cos_lim = math.cos(math.radians(st.turn_angle_deg))
-        sc = dv["sc_rot"]
-        px, py = sc * v_free[:, dv["vx_rot"]], sc * v_free[:, dv["vy_rot"]]
-        pm = np.hypot(px, py)
-        fx, fy = f[:, R, 0], f[:, R, 1]
-        mag = np.hypot(fx, fy)
-        idle = mag <= st.zero_thrust_tol * sc
-        wrong = (~idle & (mag <= st.turn_thrust_fraction * dv["cap_rot"]) & (fx * px + fy * py < cos_lim * mag * pm)
-                 & (np.abs(T_prev[:, R]) <= dv["trate_rot"] * dt) & saturated[:, None])
-        cand = (idle | wrong) & (pm > st.zero_thrust_tol * sc)
-        if on is not None:
-            cand &= on[:, R]
-        if not cand.any():
-            return None
-        stop = cand & wrong
-        psi = np.degrees(np.arctan2(py, px))
-        alpha[:, R] = np.where(cand, self._towards_rot(a_prev[:, R], psi, dt), alpha[:, R])
-        if not stop.any():
-            return None
-        T[:, R] = np.where(stop, 0.0, T[:, R])
-        f[:, R, :] = np.where(stop[:, :, None], 0.0, f[:, R, :])
-        return stop.any(axis=1)
+        sq = slack * self._slack_w
+        gx = sq[:, 0:1] - dv["ly_rot"] * sq[:, 2:3]
+        gy = sq[:, 1:2] + dv["lx_rot"] * sq[:, 2:3]
+        return np.degrees(np.arctan2(gy, gx)), np.hypot(gx, gy) > 0
 
     def _idle_angles(self, alpha, a_prev, dt, slack, mask) -> np.ndarray:
         """Pod angles of azimuths planned at zero thrust while the demand is not met: towards the
@@ -1478,6 +1490,48 @@ class ThrustLevelAllocator:
             ok = mask[:, i] & (np.hypot(gx, gy) > 0)
             out[:, i] = np.where(ok, self._towards(i, a_prev[:, i], psi, dt), out[:, i])
         return out
+
+    def _turn_pods(self, T, f, T_prev, dt, v_free, on, saturated):
+        """Pods that do not help where they point turn round (T, f (B, p) changed in place).
+
+        The QP only moves a pod within its rate window, so a pod can stay where it is locally best
+        but globally wrong (pushing astern for yaw while the surge demand is not met, or idle at the
+        edge of a forbidden sector).  The direction where azimuth k helps is that of its force in
+        the unconstrained optimum ``v* = -H^-1 g`` (no domains: one product with the cached H^-1).
+        A working azimuth (``on``; None: all) turns at its full rate towards that direction, the
+        allowed way round its pod range (:meth:`_towards`), when it is planned at zero thrust, or
+        when its planned force is at most ``turn_thrust_fraction`` of its cap and more than
+        ``turn_angle_deg`` away from that direction while the demand is not met (``saturated``
+        (B,)) and zero thrust is within its thrust-rate window; in the latter case it stops
+        pushing (T = 0, no force) while it turns (settings ``turn_thrust_fraction = 0``: only idle
+        pods turn; the QP's forces are then returned unchanged).  Idle pods while the demand is not
+        met are then steered by :meth:`_idle_angles`.  Vectorised over the rotatable devices.
+        Returns None when no pod turns, else the pods that turn (B, nrot), their targets (deg) and
+        the members where a pod stopped (B,) (the forces changed) or None."""
+        st = self.settings
+        dv = self._dev
+        R = dv["rot"]
+        cos_lim = math.cos(math.radians(st.turn_angle_deg))
+        sc = dv["sc_rot"]
+        px, py = sc * v_free[:, dv["vx_rot"]], sc * v_free[:, dv["vy_rot"]]
+        pm = np.hypot(px, py)
+        fx, fy = f[:, R, 0], f[:, R, 1]
+        mag = np.hypot(fx, fy)
+        idle = mag <= st.zero_thrust_tol * sc
+        wrong = (~idle & (mag <= st.turn_thrust_fraction * dv["cap_rot"]) & (fx * px + fy * py < cos_lim * mag * pm)
+                 & (np.abs(T_prev[:, R]) <= dv["trate_rot"] * dt) & saturated[:, None])
+        cand = (idle | wrong) & (pm > st.zero_thrust_tol * sc)
+        if on is not None:
+            cand &= on[:, R]
+        if not cand.any():
+            return None
+        stop = cand & wrong
+        psi = np.degrees(np.arctan2(py, px))
+        if not stop.any():
+            return cand, psi, None
+        T[:, R] = np.where(stop, 0.0, T[:, R])
+        f[:, R, :] = np.where(stop[:, :, None], 0.0, f[:, R, :])
+        return cand, psi, stop.any(axis=1)
 
     def _towards_one(self, i: int, a_prev: float, target: float, dt: float) -> float:
         """:meth:`_towards` of one member, in plain Python."""
