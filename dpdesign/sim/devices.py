@@ -85,6 +85,28 @@ class DeviceBank:
         self.stuck = np.zeros((self.p, B), dtype=bool)
         self._cache: tuple | None = None      # (state version, speed, delivered, forces)
         self._version = 0
+        self._any_failed = False
+        # the pods apart: fully rotatable ones and those inside a range (from, to), as column arrays
+        rot = np.flatnonzero(self.rot)
+        self._rot_full = np.array([i for i in rot if self.sectors[i] is None], dtype=int)
+        self._rot_sec = np.array([i for i in rot if self.sectors[i] is not None], dtype=int)
+        self._sec_lo = np.array([self.sectors[i][0] for i in self._rot_sec], dtype=float)[:, None]
+        self._sec_hi = np.array([self.sectors[i][1] for i in self._rot_sec], dtype=float)[:, None]
+        self._track_h: tuple | None = None    # (h, lag, thrust step limit, azimuth step limits)
+        # the efficiency tables as np.interp's arrays (those of AngleTable / SpeedTable.__call__)
+        self._angle_tabs = []
+        for i, t in enumerate(thrusters):
+            if t.angle_efficiency is not None:
+                a = np.asarray(t.angle_efficiency.angles_deg, dtype=float)
+                v = np.asarray(t.angle_efficiency.values, dtype=float)
+                self._angle_tabs.append((i, np.r_[a[-1] - 360.0, a, a[0] + 360.0], np.r_[v[-1], v, v[0]]))
+        self._speed_tabs = [(i, t.speed_efficiency.speeds_m_s, t.speed_efficiency.values)
+                            for i, t in enumerate(thrusters) if t.speed_efficiency is not None]
+        rp = np.array([t.rated_power_kW for t in thrusters], dtype=float)
+        self._rated_P = np.where(np.isfinite(rp), rp, np.nan)[:, None]
+        self._rated_T = np.array([t.rated_thrust_N if np.isfinite(t.rated_power_kW) else 1.0 for t in thrusters],
+                                 dtype=float)[:, None]
+        self._fixed = ~self.rot[:, None]
 
     # ------------------------------------------------------------------ set-points and motion
     def set_points(self, T_sp: np.ndarray, alpha_sp_deg: np.ndarray) -> None:
@@ -94,48 +116,55 @@ class DeviceBank:
 
     def track(self, h: float) -> None:
         """Move every working device towards its set-points for h seconds (module docstring)."""
-        lag = np.where(self.tc > 0.0, -np.expm1(-h / np.where(self.tc > 0.0, self.tc, 1.0)), 1.0)
-        dT = np.clip((self.T_sp - self.T) * lag, -self.rate_T * h, self.rate_T * h)
-        T = self.T + dT
-        da_max = self.rate_a * h
+        c = self._track_h
+        if c is None or c[0] != h:
+            lag = np.where(self.tc > 0.0, -np.expm1(-h / np.where(self.tc > 0.0, self.tc, 1.0)), 1.0)
+            da = self.rate_a * h
+            c = self._track_h = (h, lag, -self.rate_T * h, self.rate_T * h, da[self._rot_full], da[self._rot_sec])
+        _, lag, lo_T, hi_T, da_f, da_s = c
+        T = self.T + np.minimum(np.maximum((self.T_sp - self.T) * lag, lo_T), hi_T)
         alpha = self.alpha.copy()
-        for i in np.flatnonzero(self.rot):
-            sec = self.sectors[i]
-            a, sp = self.alpha[i], self.alpha_sp[i]
-            if sec is None:
-                e = (sp - a + 180.0) % 360.0 - 180.0
-                alpha[i] = (a + np.clip(e, -da_max[i], da_max[i]) + 180.0) % 360.0 - 180.0
-            else:                       # in the pod's own coordinate s = from + ((angle - from) mod 360)
-                lo, hi = sec
-                s = lo + (a - lo) % 360.0
-                g = np.clip(lo + (sp - lo) % 360.0, lo, hi)
-                s = s + np.clip(g - s, -da_max[i], da_max[i])
-                alpha[i] = (s + 180.0) % 360.0 - 180.0
-        hold = self.stuck
-        self.T = np.where(self.failed & ~hold, 0.0, np.where(hold, self.T, T))
-        self.alpha = np.where(hold, self.alpha, alpha)
+        if self._rot_full.size:
+            R = self._rot_full
+            a, sp = self.alpha[R], self.alpha_sp[R]
+            e = (sp - a + 180.0) % 360.0 - 180.0
+            alpha[R] = (a + np.minimum(np.maximum(e, -da_f), da_f) + 180.0) % 360.0 - 180.0
+        if self._rot_sec.size:          # in the pod's own coordinate s = from + ((angle - from) mod 360)
+            R, lo, hi = self._rot_sec, self._sec_lo, self._sec_hi
+            a, sp = self.alpha[R], self.alpha_sp[R]
+            s = lo + (a - lo) % 360.0
+            g = np.minimum(np.maximum(lo + (sp - lo) % 360.0, lo), hi)
+            s = s + np.minimum(np.maximum(g - s, -da_s), da_s)
+            alpha[R] = (s + 180.0) % 360.0 - 180.0
+        if self._any_failed:
+            hold = self.stuck
+            self.T = np.where(self.failed & ~hold, 0.0, np.where(hold, self.T, T))
+            self.alpha = np.where(hold, self.alpha, alpha)
+        else:
+            self.T, self.alpha = T, alpha
         self._version += 1
 
     # ------------------------------------------------------------------ force
     def direction_deg(self) -> np.ndarray:
         """Direction of each device's force (p, B), deg in (-180, 180]."""
-        d = np.where(self.T < 0.0, self.alpha + 180.0, self.alpha)
-        fixed = ~self.rot[:, None]
-        d = np.where(fixed, self.alpha, d)
+        d = np.where(~self._fixed & (self.T < 0.0), self.alpha + 180.0, self.alpha)
         return (d + 180.0) % 360.0 - 180.0
 
     def delivered(self, speed_m_s: np.ndarray | None = None) -> np.ndarray:
         """Delivered thrust after losses (p, B), N: signed along a fixed device's direction,
         >= 0 along a rotatable device's force direction."""
-        d = self.direction_deg()
-        f = np.repeat(self.eff, self.B, axis=1)
-        for i, t in enumerate(self.thrusters):
-            if t.angle_efficiency is not None:
-                f[i] = f[i] * t.angle_efficiency(d[i])
-            if t.speed_efficiency is not None and speed_m_s is not None:
-                f[i] = f[i] * t.speed_efficiency(speed_m_s)
+        return self._delivered(self.direction_deg(), speed_m_s)
+
+    def _delivered(self, d: np.ndarray, speed_m_s) -> np.ndarray:
+        f = np.empty((self.p, self.B))
+        f[:] = self.eff
+        for i, xp, fp in self._angle_tabs:
+            f[i] = f[i] * np.interp(np.mod(d[i], 360.0), xp, fp)
+        if speed_m_s is not None:
+            for i, xp, fp in self._speed_tabs:
+                f[i] = f[i] * np.interp(np.abs(np.asarray(speed_m_s, dtype=float)), xp, fp)
         mag = f * self.T
-        return np.where(self.rot[:, None], np.abs(mag), mag)
+        return np.where(self._fixed, mag, np.abs(mag))
 
     def forces(self, speed_m_s: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(F_x, F_y) per device (p, B), N, and the generalised force (3, B) of (7.9)-(7.11)."""
@@ -147,8 +176,9 @@ class DeviceBank:
         if c is not None and c[0] == self._version and (c[1] is speed_m_s or (
                 c[1] is not None and speed_m_s is not None and np.array_equal(c[1], speed_m_s))):
             return c[2], c[3]
-        F = self.delivered(speed_m_s)
-        d = np.deg2rad(np.where(self.rot[:, None], self.direction_deg(), self.alpha))
+        dd = self.direction_deg()
+        F = self._delivered(dd, speed_m_s)
+        d = np.deg2rad(np.where(self._fixed, self.alpha, dd))
         fx, fy = F * np.cos(d), F * np.sin(d)
         tau = np.array([fx.sum(axis=0), fy.sum(axis=0), (self.lx * fy - self.ly * fx).sum(axis=0)])
         self._cache = (self._version, speed_m_s, F, (fx, fy, tau))
@@ -160,13 +190,13 @@ class DeviceBank:
 
     def power_kW(self) -> np.ndarray:
         """P = P_rated (|T| / T_rated)^1.5 per device (p, B), kW (NaN where no rating is given)."""
-        return np.vstack([t.power_kW(self.T[i]) for i, t in enumerate(self.thrusters)]) if self.p else \
-            np.zeros((0, self.B))
+        return self._rated_P * (np.abs(self.T) / self._rated_T) ** 1.5
 
     # ------------------------------------------------------------------ failures
     def fail(self, devices: tuple[int, ...], mode: FailureMode, members: np.ndarray | None = None) -> None:
         """Devices ``devices`` fail in ``mode`` in ``members`` (a (B,) mask; None = all)."""
         m = np.ones(self.B, dtype=bool) if members is None else np.asarray(members, dtype=bool)
+        self._any_failed = True
         for i in devices:
             self.failed[i] |= m
             if mode is FailureMode.STUCK:
