@@ -132,6 +132,15 @@ def daqp_available() -> bool:
 
 
 _LOWER: dict[int, np.ndarray] = {}
+_ZERO1 = np.zeros(1)
+_ZEROS: dict[int, np.ndarray] = {}
+
+
+def _zero_row(n: int) -> np.ndarray:
+    z = _ZEROS.get(n)
+    if z is None:
+        z = _ZEROS[n] = np.zeros((1, n))
+    return z
 _MAX = np.maximum.reduce
 _MIN = np.minimum.reduce
 
@@ -269,21 +278,19 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
         guess = np.full((B, 1), -1, dtype=int)
     k = guess.shape[1]
     pad = guess < 0
-    anypad = bool(pad.any())
-    idx = np.where(pad, 0, guess) if anypad else guess
-    flat = (idx + (M * np.arange(B))[:, None]).ravel()
-    A = np.take(G.reshape(B * M, n), flat, axis=0).reshape(B, k, n)     # the guessed rows
-    b = np.take(h.reshape(B * M), flat).reshape(B, k)
-    if anypad:
-        A[pad] = 0.0
-        b[pad] = 0.0
+    # the guessed rows gathered from G with one zero row appended (a padded slot takes it: its row
+    # and right-hand side are 0, its Schur diagonal 1, so its multiplier and update are exactly 0)
+    flat = np.where(pad, B * M, guess + (M * np.arange(B))[:, None]).ravel()
+    A = np.take(np.concatenate((G.reshape(B * M, n), _zero_row(n))), flat, axis=0).reshape(B, k, n)
+    b = np.take(np.concatenate((h.reshape(B * M), _ZERO1)), flat).reshape(B, k)
     HiA = (A.reshape(B * k, n) @ Hinv).reshape(B, k, n)                 # (H^-1 A')'
-    S = HiA @ A.transpose(0, 2, 1)
-    if anypad:
+    At = A.transpose(0, 2, 1)
+    S = HiA @ At
+    if pad.any():
         dg = np.arange(k)
         S[:, dg, dg] += pad
     hg = g @ Hinv                                   # H^-1 g (H symmetric)
-    rhs = -b - (A @ hg[:, :, None])[:, :, 0]
+    rhs = -b - (hg[:, None, :] @ At)[:, 0]
     ok = np.ones(B, dtype=bool)
     try:
         Si = np.linalg.inv(S)
@@ -294,20 +301,14 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
         ok = np.linalg.slogdet(S)[0] > 0
         S[~ok] = np.eye(k)
         Si = np.linalg.inv(S)
-    lam = (Si @ rhs[:, :, None])[:, :, 0]
-    if anypad:
-        lam[pad] = 0.0
+    lam = (rhs[:, None, :] @ Si)[:, 0]              # Si symmetric
     x = -(hg + (lam[:, None, :] @ HiA)[:, 0])
     ag = np.abs(g).max(axis=1)
     if H is not None:
         # one step of iterative refinement of the KKT system (H is ill-conditioned: the slack weights)
         r1 = -g - x @ H - (lam[:, None, :] @ A)[:, 0]
-        r2 = b - (A @ x[:, :, None])[:, :, 0]
-        if anypad:
-            r2[pad] = 0.0
-        dlam = (Si @ ((HiA @ r1[:, :, None])[:, :, 0] - r2)[:, :, None])[:, :, 0]
-        if anypad:
-            dlam[pad] = 0.0
+        r2 = b - (x[:, None, :] @ At)[:, 0]
+        dlam = (((r1[:, None, :] @ HiA.transpose(0, 2, 1))[:, 0] - r2)[:, None, :] @ Si)[:, 0]
         x = x + r1 @ Hinv - (dlam[:, None, :] @ HiA)[:, 0]
         lam = lam + dlam
         # stationarity checked too (not only by construction): H x + g + A' lam = 0
@@ -317,10 +318,8 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
     tol_d = tol * (1.0 + DUAL_GROWTH * ag)
     r = (G @ x[:, :, None])[:, :, 0]
     r -= h
-    # complementarity: the guessed rows hold with equality
-    eq = np.abs(np.take(r.reshape(B * M), flat).reshape(B, k))
-    if anypad:
-        eq[pad] = 0.0
+    # complementarity: the guessed rows hold with equality (a padded slot: 0 = 0)
+    eq = np.abs((x[:, None, :] @ At)[:, 0] - b)
     ok &= (r.max(axis=1) <= tol_p) & (eq.max(axis=1) <= tol_p) & (lam.min(axis=1) >= -tol_d) \
         & np.isfinite(x).all(axis=1)
     return x, lam, ok, r, tol_p, tol_d

@@ -1248,11 +1248,13 @@ class ThrustLevelAllocator:
         device's other side (both sides active: the device at zero force, the usual next step of
         a thrust lowered at its rate limit while the pod turns), or dropped when no side is
         guessed.  Only a guess: the test decides."""
-        for q in range(nolo.shape[1]):
-            L = plan.rot_rows[plan.lower[q]]
-            hit = nolo[:, q] & (guess == L).any(axis=1)
-            if not hit.any():
-                continue
+        hits = (guess[:, :, None] == plan.lower_rows) & nolo[:, None, :]
+        if not hits.any():
+            return guess
+        hits = hits.any(axis=1)
+        for q in np.flatnonzero(hits.any(axis=0)):
+            L = plan.lower_rows[q]
+            hit = hits[:, q]
             S0, E0 = L - 2, L - 1
             gq = guess[hit]
             inS, inE = (gq == S0).any(axis=1), (gq == E0).any(axis=1)
@@ -1352,7 +1354,6 @@ class ThrustLevelAllocator:
         f = np.zeros((B, self.p, 2)) if f_stuck is None else f_stuck.copy()
         T = np.zeros((B, self.p)) if stk is None else np.where(stk, T_prev, 0.0)
         alpha = a_prev.copy()
-        idle = np.zeros(T.shape, dtype=bool)
         R, F = dv["rot"], dv["fix"]
         if R.size:
             sc = dv["sc_rot"]
@@ -1376,21 +1377,23 @@ class ThrustLevelAllocator:
                 t = np.where(zero, 0.0, mag / eta)
                 a_new = np.where(zero, a_prev[:, R], direc)
             a_new = (a_new + 180.0) % 360.0 - 180.0
+            fx = np.where(zero, 0.0, fx)
+            fy = np.where(zero, 0.0, fy)
+            mag = np.where(zero, 0.0, mag)
+            zero_r = zero
             if var is None:
-                idle[:, R] = zero
+                idle_r = zero
                 T[:, R] = t
                 alpha[:, R] = a_new
-                nz = ~zero
-                f[:, R, 0] = np.where(nz, fx, 0.0)
-                f[:, R, 1] = np.where(nz, fy, 0.0)
+                f[:, R, 0] = fx
+                f[:, R, 1] = fy
             else:
                 on = var[:, R]
-                idle[:, R] = on & zero
+                idle_r = on & zero
                 T[:, R] = np.where(on, t, T[:, R])
                 alpha[:, R] = np.where(on, a_new, alpha[:, R])
-                w = on & ~zero
-                f[:, R, 0] = np.where(w, fx, f[:, R, 0] * ~on)
-                f[:, R, 1] = np.where(w, fy, f[:, R, 1] * ~on)
+                f[:, R, 0] = np.where(on, fx, f[:, R, 0])
+                f[:, R, 1] = np.where(on, fy, f[:, R, 1])
         if F.size:
             sc = dv["sc_fix"]
             alpha[:, F] = dv["dir_fix"]
@@ -1418,13 +1421,14 @@ class ThrustLevelAllocator:
         if R.size:
             # pods turning round (_turn_pods) and idle pods steered by the cost (_idle_angles), one
             # step towards each pod's target (the idle pods' target wins, as _idle_angles runs last)
-            turn = self._turn_pods(T, f, T_prev, dt, v_free, var, saturated) if v_free is not None else None
+            turn = (self._turn_pods(T, f, T_prev, dt, v_free, var, saturated, fx, fy, mag, zero_r)
+                    if v_free is not None else None)
             if turn is not None and turn[2] is not None:
                 stopped = turn[2]
                 tau_a = self._tau_of(f)
                 slack = tau_c - tau_a
                 saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
-            im = idle[:, R] & saturated[:, None]
+            im = idle_r & saturated[:, None]
             mask, target = (turn[0], turn[1]) if turn is not None else (None, None)
             if im.any():
                 psi, nz = self._idle_targets(slack)
@@ -1433,8 +1437,9 @@ class ThrustLevelAllocator:
                 mask = im if mask is None else mask | im
             if mask is not None:
                 alpha[:, R] = np.where(mask, self._towards_rot(a_prev[:, R], target, dt), alpha[:, R])
-        which = np.where(flags["fallback"], 2, saturated.view(np.int8))
-        status = tuple(map(_STATUS.__getitem__, which.tolist()))
+        fb = flags["fallback"]
+        status = tuple(map(_STATUS.__getitem__, (np.where(fb, 2, saturated.view(np.int8)) if fb.any()
+                                                 else saturated.view(np.int8)).tolist()))
         if stopped is None:
             stopped = np.zeros(T.shape[0], dtype=bool)
         dg = Diagnostics(diag["iterations"], diag["combinations"], flags["nonconvex"], flags["truncated"],
@@ -1491,7 +1496,7 @@ class ThrustLevelAllocator:
             out[:, i] = np.where(ok, self._towards(i, a_prev[:, i], psi, dt), out[:, i])
         return out
 
-    def _turn_pods(self, T, f, T_prev, dt, v_free, on, saturated):
+    def _turn_pods(self, T, f, T_prev, dt, v_free, on, saturated, fx, fy, mag, idle):
         """Pods that do not help where they point turn round (T, f (B, p) changed in place).
 
         The QP only moves a pod within its rate window, so a pod can stay where it is locally best
@@ -1506,8 +1511,10 @@ class ThrustLevelAllocator:
         pushing (T = 0, no force) while it turns (settings ``turn_thrust_fraction = 0``: only idle
         pods turn; the QP's forces are then returned unchanged).  Idle pods while the demand is not
         met are then steered by :meth:`_idle_angles`.  Vectorised over the rotatable devices.
-        Returns None when no pod turns, else the pods that turn (B, nrot), their targets (deg) and
-        the members where a pod stopped (B,) (the forces changed) or None."""
+        ``fx, fy, mag, idle`` (B, nrot): the rotatable devices' planned forces, N, and which are
+        planned at zero thrust (as in ``f``).  Returns None when no pod turns, else the pods that
+        turn (B, nrot), their targets (deg) and the members where a pod stopped (B,) (the forces
+        changed) or None."""
         st = self.settings
         dv = self._dev
         R = dv["rot"]
@@ -1515,9 +1522,6 @@ class ThrustLevelAllocator:
         sc = dv["sc_rot"]
         px, py = sc * v_free[:, dv["vx_rot"]], sc * v_free[:, dv["vy_rot"]]
         pm = np.hypot(px, py)
-        fx, fy = f[:, R, 0], f[:, R, 1]
-        mag = np.hypot(fx, fy)
-        idle = mag <= st.zero_thrust_tol * sc
         wrong = (~idle & (mag <= st.turn_thrust_fraction * dv["cap_rot"]) & (fx * px + fy * py < cos_lim * mag * pm)
                  & (np.abs(T_prev[:, R]) <= dv["trate_rot"] * dt) & saturated[:, None])
         cand = (idle | wrong) & (pm > st.zero_thrust_tol * sc)
