@@ -238,13 +238,13 @@ def kkt_verified_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarra
     """:func:`kkt_verified` for B members at once (shapes of :func:`daqp_raw_batch`), (B,) bool."""
     if x.shape[0] == 0:
         return np.zeros(0, dtype=bool)
-    ag = np.abs(g).max(axis=1)
+    ag = _MAX(np.abs(g), axis=1)
     r = (G @ x[:, :, None])[:, :, 0] - h
-    tol_p = tol * (1.0 + np.abs(h).max(axis=1))
+    tol_p = tol * (1.0 + _MAX(np.abs(h), axis=1))
     st = x @ H + g + (lam[:, None, :] @ G)[:, 0]
-    return ((r.max(axis=1) <= tol_p) & (np.where(lam > 0.0, r, 0.0).min(axis=1) >= -tol_p)
-            & (lam.min(axis=1) >= -tol * (1.0 + DUAL_GROWTH * ag))
-            & (np.abs(st).max(axis=1) <= tol + STATIONARITY_REL * ag) & np.isfinite(x).all(axis=1))
+    return ((_MAX(r, axis=1) <= tol_p) & (_MIN(np.where(lam > 0.0, r, 0.0), axis=1) >= -tol_p)
+            & (_MIN(lam, axis=1) >= -tol * (1.0 + DUAL_GROWTH * ag))
+            & (_MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag) & np.logical_and.reduce(np.isfinite(x), axis=1))
 
 
 def solve_guess_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
@@ -303,7 +303,7 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
         Si = np.linalg.inv(S)
     lam = (rhs[:, None, :] @ Si)[:, 0]              # Si symmetric
     x = -(hg + (lam[:, None, :] @ HiA)[:, 0])
-    ag = np.abs(g).max(axis=1)
+    ag = _MAX(np.abs(g), axis=1)
     if H is not None:
         # one step of iterative refinement of the KKT system (H is ill-conditioned: the slack weights)
         r1 = -g - x @ H - (lam[:, None, :] @ A)[:, 0]
@@ -313,13 +313,13 @@ def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarr
         lam = lam + dlam
         # stationarity checked too (not only by construction): H x + g + A' lam = 0
         st = x @ H + g + (lam[:, None, :] @ A)[:, 0]
-        ok &= np.abs(st).max(axis=1) <= tol + STATIONARITY_REL * ag
-    tol_p = tol * (1.0 + np.abs(h).max(axis=1))
+        ok &= _MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag
+    tol_p = tol * (1.0 + _MAX(np.abs(h), axis=1))
     tol_d = tol * (1.0 + DUAL_GROWTH * ag)
     r = (G @ x[:, :, None])[:, :, 0]
     r -= h
     # complementarity: the guessed rows hold with equality (a padded slot: 0 = 0)
     eq = np.abs((x[:, None, :] @ At)[:, 0] - b)
-    ok &= (r.max(axis=1) <= tol_p) & (eq.max(axis=1) <= tol_p) & (lam.min(axis=1) >= -tol_d) \
-        & np.isfinite(x).all(axis=1)
+    ok &= (_MAX(r, axis=1) <= tol_p) & (_MAX(eq, axis=1) <= tol_p) & (_MIN(lam, axis=1) >= -tol_d) \
+        & np.logical_and.reduce(np.isfinite(x), axis=1)
     return x, lam, ok, r, tol_p, tol_d

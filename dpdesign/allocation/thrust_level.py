@@ -214,6 +214,7 @@ class _BatchPlan:
     hfac: np.ndarray           # (R,) template factors of the radius
     lower: np.ndarray          # (nrot,) index into the R rows of each device's lower-bound row
     lower_rows: np.ndarray
+    rate_limited: np.ndarray   # the rotatable devices (index into rot) with a finite thrust rate
     flat: np.ndarray           # (2R,) flat positions in G (m n) of the x then y entries
     f_cap: np.ndarray          # (nfix,) per fixed device
     f_rev: np.ndarray
@@ -245,6 +246,8 @@ _FIXED_ROWS = np.array([[1.0], [-1.0]])
 _FIXED_ROWS.flags.writeable = False
 
 
+_ANY = np.logical_or.reduce
+_ALL = np.logical_and.reduce
 _STATUS = (AllocationStatus.MET, AllocationStatus.SATURATED, AllocationStatus.FALLBACK)
 
 
@@ -792,12 +795,12 @@ class ThrustLevelAllocator:
             raise InputError(None, "tau_c/T_prev/alpha_prev_deg", f"shapes ({Bm}, 3), ({Bm}, {self.p})",
                              f"{tau_c.shape}, {T_prev.shape}, {a_prev.shape}")
         avail = None if available is None else np.asarray(available, dtype=bool)
-        if avail is not None and avail.all():
+        if avail is not None and _ALL(avail, axis=None):
             avail = None
         stk = None if stuck is None else np.asarray(stuck, dtype=bool)
         if stk is not None:
             stk = stk if avail is None else stk & avail
-            if not stk.any():
+            if not _ANY(stk, axis=None):
                 stk = None
         if avail is None and stk is None:
             var = None                  # every device of every member works (the common case)
@@ -977,6 +980,7 @@ class ThrustLevelAllocator:
             rot_rows=rot_rows, row_dev=row_dev, phix=phi[:, 0].copy(), phiy=phi[:, 1].copy(),
             hfac=np.concatenate(hfac) if hfac else np.zeros(0), lower=np.array(lower_rows, dtype=int),
             lower_rows=rot_rows[np.array(lower_rows, dtype=int)] if rot else np.zeros(0, dtype=int), flat=flat,
+            rate_limited=np.array([q for q, d in enumerate(dr) if np.isfinite(d.thrust_rate_N_s * dt)], dtype=int),
             f_cap=np.array([d.cap_N for d in df]), f_rev=np.array([d.reverse_cap_N for d in df]),
             f_rdt=np.array([d.thrust_rate_N_s * dt for d in df]),
             f_etaf=np.array([d.eta_forward for d in df]), f_etar=np.array([d.eta_reverse for d in df]),
@@ -1015,7 +1019,7 @@ class ThrustLevelAllocator:
             has_lo = lower > 0.0
             ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(plan.astern & (rdt - tp > 0.0)) \
                 & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
-            fast = ok.all(axis=1)
+            fast = _ALL(ok, axis=1)
             pr = np.radians(ap)
             c, s = np.cos(pr), np.sin(pr)
             cr, sr = c[:, plan.row_dev], s[:, plan.row_dev]
@@ -1035,14 +1039,14 @@ class ThrustLevelAllocator:
             t_lo = np.maximum(-plan.f_rev, tp - plan.f_rdt)
             t_hi = np.minimum(plan.f_cap, tp + plan.f_rdt)
             cross = t_lo > t_hi          # the previous thrust outside the (reduced) range: towards it
-            if cross.any():
+            if _ANY(cross, axis=None):
                 tc = np.minimum(np.maximum(tp, -plan.f_rev), plan.f_cap)
                 t_lo, t_hi = np.where(cross, tc, t_lo), np.where(cross, tc, t_hi)
             h[:, plan.f_hi] = np.where(t_hi >= 0, plan.f_etaf * t_hi, plan.f_etar * t_hi)
             h[:, plan.f_lo] = -np.where(t_lo >= 0, plan.f_etaf * t_lo, plan.f_etar * t_lo)
         h *= plan.inv_sc
         G = G.reshape(nb, plan.m, lay.n)
-        if not fast.all():
+        if not _ALL(fast, axis=None):
             G, h, codes = G[fast], h[fast], codes[fast]
             if nolo is not None:
                 nolo = nolo[fast]
@@ -1140,7 +1144,7 @@ class ThrustLevelAllocator:
             blocks.append((off, 2, rows, hh / sc))
             code_cols.append(np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
                              if arcs else np.zeros(nb, dtype=int))
-        if not fast.any():
+        if not _ANY(fast, axis=None):
             return fast, None, None, None, None
         sel = np.flatnonzero(fast)
         m = sum(bl[3].shape[1] for bl in blocks)
@@ -1166,9 +1170,9 @@ class ThrustLevelAllocator:
             fast, G, h, cc, nolo = self._batch_rows(plan, lay, members, T_prev, a_prev)
         else:
             fast, G, h, cc, nolo = self._batch_rows_general(lay, members, T_prev, a_prev, dt)
-        if not fast.any():
+        if not _ANY(fast, axis=None):
             return fast
-        allfast = bool(fast.all())
+        allfast = bool(_ALL(fast, axis=None))
         sel = np.flatnonzero(fast)
         m = G.shape[1]
         var = list(lay.var)
@@ -1207,7 +1211,7 @@ class ThrustLevelAllocator:
             act = lams[good] > 0.0
             order = np.argsort(~act, axis=1, kind="stable")[:, :guess.shape[1]]
             guess[gb] = np.where(np.take_along_axis(act, order, axis=1), order, -1)
-        allok = bool(ok.all())
+        allok = bool(_ALL(ok, axis=None))
         if allok and allfast:
             done = np.ones(nb, dtype=bool)
             so = None if whole else members
@@ -1248,13 +1252,16 @@ class ThrustLevelAllocator:
         device's other side (both sides active: the device at zero force, the usual next step of
         a thrust lowered at its rate limit while the pod turns), or dropped when no side is
         guessed.  Only a guess: the test decides."""
-        hits = (guess[:, :, None] == plan.lower_rows) & nolo[:, None, :]
-        if not hits.any():
+        lim = plan.rate_limited           # only a rate-limited device has a lower-bound row
+        if not lim.size:
             return guess
-        hits = hits.any(axis=1)
-        for q in np.flatnonzero(hits.any(axis=0)):
-            L = plan.lower_rows[q]
-            hit = hits[:, q]
+        hits = (guess[:, :, None] == plan.lower_rows[lim]) & nolo[:, None, lim]
+        if not _ANY(hits, axis=None):
+            return guess
+        hits = _ANY(hits, axis=1)
+        for c in np.flatnonzero(_ANY(hits, axis=0)):
+            L = plan.lower_rows[lim[c]]
+            hit = hits[:, c]
             S0, E0 = L - 2, L - 1
             gq = guess[hit]
             inS, inE = (gq == S0).any(axis=1), (gq == E0).any(axis=1)
@@ -1279,7 +1286,7 @@ class ThrustLevelAllocator:
         nsel = h.shape[0]
         width = lay.n
         used = guess[:, :width] >= 0
-        k = int(used.any(axis=0).nonzero()[0].max(initial=-1)) + 1
+        k = int(_ANY(used, axis=0).nonzero()[0].max(initial=-1)) + 1
         gs = np.full((nsel, width), -1, dtype=int)
         k0 = min(width, guess.shape[1])
         gs[:, :k0] = guess[:, :k0]
@@ -1298,11 +1305,11 @@ class ThrustLevelAllocator:
             rb = r[bad]
             jadd = rb.argmax(axis=1)
             free = (gb < 0)
-            has_free = free.any(axis=1)
+            has_free = _ANY(free, axis=1)
             slot = free.argmax(axis=1)
             add = ~neg & has_free & (rb[np.arange(bad.size), jadd] > tol_p[bad])
             ch = neg | add
-            if not ch.any():
+            if not _ANY(ch, axis=None):
                 break
             rows = np.arange(bad.size)
             gb[rows[neg], jdrop[neg]] = -1
@@ -1370,7 +1377,7 @@ class ThrustLevelAllocator:
             else:
                 eta = np.maximum(dv["eff_rot"], 1e-300)
             astern = modes[:, R] < 0
-            if astern.any():
+            if _ANY(astern, axis=None):
                 t = np.where(zero, 0.0, np.where(astern, -mag / eta, mag / eta))
                 a_new = np.where(zero, a_prev[:, R], np.where(astern, direc - 180.0, direc))
             else:
@@ -1430,7 +1437,7 @@ class ThrustLevelAllocator:
                 saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
             im = idle_r & saturated[:, None]
             mask, target = (turn[0], turn[1]) if turn is not None else (None, None)
-            if im.any():
+            if _ANY(im, axis=None):
                 psi, nz = self._idle_targets(slack)
                 im &= nz
                 target = psi if target is None else np.where(im, psi, target)
@@ -1438,7 +1445,7 @@ class ThrustLevelAllocator:
             if mask is not None:
                 alpha[:, R] = np.where(mask, self._towards_rot(a_prev[:, R], target, dt), alpha[:, R])
         fb = flags["fallback"]
-        status = tuple(map(_STATUS.__getitem__, (np.where(fb, 2, saturated.view(np.int8)) if fb.any()
+        status = tuple(map(_STATUS.__getitem__, (np.where(fb, 2, saturated.view(np.int8)) if _ANY(fb, axis=None)
                                                  else saturated.view(np.int8)).tolist()))
         if stopped is None:
             stopped = np.zeros(T.shape[0], dtype=bool)
@@ -1527,15 +1534,15 @@ class ThrustLevelAllocator:
         cand = (idle | wrong) & (pm > st.zero_thrust_tol * sc)
         if on is not None:
             cand &= on[:, R]
-        if not cand.any():
+        if not _ANY(cand, axis=None):
             return None
         stop = cand & wrong
         psi = np.degrees(np.arctan2(py, px))
-        if not stop.any():
+        if not _ANY(stop, axis=None):
             return cand, psi, None
         T[:, R] = np.where(stop, 0.0, T[:, R])
         f[:, R, :] = np.where(stop[:, :, None], 0.0, f[:, R, :])
-        return cand, psi, stop.any(axis=1)
+        return cand, psi, _ANY(stop, axis=1)
 
     def _towards_one(self, i: int, a_prev: float, target: float, dt: float) -> float:
         """:meth:`_towards` of one member, in plain Python."""

@@ -179,7 +179,8 @@ class DeviceBank:
         dd = self.direction_deg()
         F = self._delivered(dd, speed_m_s)
         d = np.deg2rad(np.where(self._fixed, self.alpha, dd))
-        fx, fy = F * np.cos(d), F * np.sin(d)
+        c, s = np.cos(d), np.sin(d)
+        fx, fy = F * c, F * s
         tau = np.array([fx.sum(axis=0), fy.sum(axis=0), (self.lx * fy - self.ly * fx).sum(axis=0)])
         self._cache = (self._version, speed_m_s, F, (fx, fy, tau))
         return F, (fx, fy, tau)
