@@ -196,6 +196,7 @@ class _BatchPlan:
     cap: np.ndarray            # (nrot,) per rotatable device
     rdt: np.ndarray
     astern: np.ndarray
+    any_astern: bool
     half_w: np.ndarray
     arc_key: np.ndarray        # (arcs,) the rotatable devices' forward arcs, start + 360 q (q: device), sorted
     arc_first: np.ndarray      # (nrot,) each device's first and last arc in them
@@ -339,7 +340,7 @@ class ThrustLevelAllocator:
             "trate_rot": np.array([d.thrust_rate_N_s for d in dr]), "rate_rot": np.array([d.azimuth_rate_deg_s for d in dr]),
             "lx_rot": np.array([d.position_m[0] for d in dr]), "ly_rot": np.array([d.position_m[1] for d in dr]),
             "eff_rot": np.array([self._tables[i][2] for i in rot]),
-            "tab_rot": [(q, int(i)) for q, i in enumerate(rot) if self._tables[i][0] is not None],
+            "tab_rot": [(q, *self._tables[i]) for q, i in enumerate(rot) if self._tables[i][0] is not None],
             "full_rot": full, "part_rot": part, "sec_lo": sec_lo, "sec_hi": sec_hi,
             "sc_fix": np.array([d.scale_N for d in df]), "dir_fix": np.array([d.direction_deg for d in df]),
             "etaf_fix": np.array([max(d.eta_forward, 1e-300) for d in df]),
@@ -972,6 +973,7 @@ class ThrustLevelAllocator:
             fix=np.array(fix, dtype=int), fix_pos=np.array(fix_pos, dtype=int),
             cap=np.array([d.cap_N for d in dr]), rdt=np.array([d.thrust_rate_N_s * dt for d in dr]),
             astern=np.array([bool(d.reverse_cap_N > 0 and d.astern_arcs) for d in dr], dtype=bool),
+            any_astern=any(d.reverse_cap_N > 0 and d.astern_arcs for d in dr),
             half_w=np.array([t[0] for t in tpls]), arc_key=np.array(keys), arc_first=np.array(first, dtype=int),
             arc_last=np.array(last, dtype=int), arc_off=360.0 * np.arange(len(rot)),
             arc_start=np.array(af[0], dtype=float), arc_width=np.array(af[1], dtype=float),
@@ -996,7 +998,7 @@ class ThrustLevelAllocator:
         (k, number of var devices) and where a rotatable device has no lower bound (k, nrot) (its
         lower-bound row is the zero row 0 <= 1), or None without rotatable devices."""
         nb = members.size
-        Tm, am = T_prev[members], a_prev[members]
+        Tm, am = (T_prev, a_prev) if nb == T_prev.shape[0] else (T_prev[members], a_prev[members])
         codes = np.zeros((nb, len(lay.var)), dtype=int)
         h = np.empty((nb, plan.m))
         G = np.empty((nb, plan.m * lay.n))
@@ -1017,8 +1019,9 @@ class ThrustLevelAllocator:
             has_lo = t_lo > 0.0
             lower = np.where(has_lo, plan.arc_fmax[j] * np.where(has_lo, t_lo, 0.0), 0.0)
             has_lo = lower > 0.0
-            ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(plan.astern & (rdt - tp > 0.0)) \
-                & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
+            ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
+            if plan.any_astern:
+                ok &= ~(plan.astern & (rdt - tp > 0.0))
             fast = _ALL(ok, axis=1)
             pr = np.radians(ap)
             c, s = np.cos(pr), np.sin(pr)
@@ -1371,8 +1374,8 @@ class ThrustLevelAllocator:
             if dv["tab_rot"]:
                 eta = np.empty_like(direc)
                 eta[:] = dv["eff_rot"]
-                for q, i in dv["tab_rot"]:
-                    eta[:, q] = self._factor(i, direc[:, q])
+                for q, xp, fp, eff in dv["tab_rot"]:        # _factor
+                    eta[:, q] = eff * np.interp(direc[:, q] % 360.0, xp, fp)
                 eta = np.maximum(eta, 1e-300)
             else:
                 eta = np.maximum(dv["eff_rot"], 1e-300)

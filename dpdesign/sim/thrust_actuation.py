@@ -57,6 +57,7 @@ class ThrustLevelActuation:
                         + tuple(f"azimuth_{x}" for x, r in zip(self.names, rot) if r)
                         + tuple(f"power_{x}" for x in self.names) + tuple(f"load_{x}" for x in self.names))
         self._rot = np.flatnonzero(rot)
+        self._rev_div = np.where(self.devices.rev > 0.0, self.devices.rev, 1.0)
         ev = events if events is not None else [()] * B
         if len(ev) != B:
             raise ValueError(f"{len(ev)} event lists for {B} runs")
@@ -152,13 +153,9 @@ class ThrustLevelActuation:
     def record(self) -> dict[str, np.ndarray]:
         dev = self.devices
         F = dev.delivered_cached(self._speed)
-        out = {f"thrust_{x}": F[i] for i, x in enumerate(self.names)}
-        out.update({f"azimuth_{self.names[i]}": dev.alpha[i] for i in self._rot})
-        pw = dev.power_kW()
-        out.update({f"power_{x}": pw[i] for i, x in enumerate(self.names)})
-        load = np.abs(dev.T) / np.where(dev.T >= 0.0, dev.cap, np.where(dev.rev > 0.0, dev.rev, 1.0))
-        out.update({f"load_{x}": load[i] for i, x in enumerate(self.names)})
-        return out
+        load = np.abs(dev.T) / np.where(dev.T >= 0.0, dev.cap, self._rev_div)
+        # the columns in self.columns order (thrust, azimuth, power, load), rows of one array
+        return dict(zip(self.columns, np.concatenate((F, dev.alpha[self._rot], dev.power_kW(), load))))
 
     def _stack(self, window: dict[str, np.ndarray], prefix: str) -> np.ndarray:
         return np.stack([window[f"{prefix}_{x}"] for x in self.names], axis=1)       # (m, p, B)
