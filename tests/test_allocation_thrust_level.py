@@ -365,3 +365,37 @@ def test_window_template_equals_general_pieces(osv):
             np.testing.assert_allclose(pc.h, ref[0].h, atol=1e-9 * d.cap_N)
             n += 1
     assert n > 2000
+
+
+def test_batched_rows_equal_the_per_member_pieces(osv):
+    """The vectorised rows of the batch path (_batch_plan/_batch_rows: rate-window templates rotated
+    by each member's previous angle, fixed devices' intervals) are the per-member path's rows
+    (_pieces/_assemble) of every member it takes, and it takes every member whose rotatable
+    devices all have a rate-window piece (window_piece)."""
+    from dpdesign.files.vessel_spec import load_vessel
+    from shipped import ROOT
+    for alloc in (osv, ThrustLevelAllocator(load_vessel(ROOT / "specs/vessels/supply-vessel-truth.yaml"))):
+        rng = np.random.default_rng(3)
+        B = 1500
+        caps = np.array([d.cap_N for d in alloc.domains])
+        T = rng.uniform(-0.2, 1.0, (B, alloc.p)) * caps
+        T[rng.random((B, alloc.p)) < 0.2] = 0.0
+        a = rng.uniform(-180, 180, (B, alloc.p))
+        lay = alloc._layout((True,) * alloc.p)
+        plan = alloc._batch_plan(lay, DT)
+        assert plan is not None
+        fast, G, h, codes, _ = alloc._batch_rows(plan, lay, np.arange(B), T, a)
+        assert 0 < fast.sum() < B
+        for q, b in enumerate(np.flatnonzero(fast)):
+            combo = []
+            for i in lay.var:
+                pcs, relaxed = alloc._pieces(i, float(a[b, i]), float(T[b, i]), DT)
+                assert len(pcs) == 1 and not relaxed
+                combo.append(pcs[0])
+            G1, h1, _ = alloc._assemble(lay, tuple(combo))
+            np.testing.assert_allclose(G[q], G1, rtol=0, atol=1e-14)
+            np.testing.assert_allclose(h[q], h1, rtol=1e-14, atol=1e-14)
+            assert tuple(codes[q]) == tuple(pc.code for pc in combo)
+        for b in np.flatnonzero(~fast):
+            assert any(alloc.window_piece(i, float(a[b, i]), float(T[b, i]), DT) is None
+                       for i in lay.var if alloc.domains[i].rotatable)
