@@ -223,13 +223,18 @@ def daqp_raw_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, g
     rows, cols = np.nonzero((guess >= 0) & (guess < M))
     sense[rows, guess[rows, cols]] = 1
     solve = daqp.solve
-    for j in range(B):
-        xj, _, fl, info = solve(H, g[j], G[j], h[j], lower, sense[j])
-        if fl == 1:
-            x[j] = xj
-            lam[j] = info["lam"]
-            flag[j] = True
-            its[j] = info["iterations"]
+    xs, lams, fls, ns = [], [], [], []
+    for gj, Gj, hj, sj in zip(g, G, h, sense):
+        xj, _, fl, info = solve(H, gj, Gj, hj, lower, sj)
+        xs.append(xj)
+        lams.append(info["lam"])
+        fls.append(fl == 1)
+        ns.append(info["iterations"])
+    if B:
+        flag = np.array(fls, dtype=bool)
+        x, lam, its = np.array(xs), np.array(lams), np.array(ns, dtype=int)
+        if not flag.all():              # no answer where DAQP reported no optimum
+            x[~flag], lam[~flag], its[~flag] = 0.0, 0.0, 0
     return x, lam, flag, its
 
 
