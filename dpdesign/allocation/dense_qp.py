@@ -132,6 +132,15 @@ def daqp_available() -> bool:
 
 
 _LOWER: dict[int, np.ndarray] = {}
+_ZERO1 = np.zeros(1)
+_ZEROS: dict[int, np.ndarray] = {}
+
+
+def _zero_row(n: int) -> np.ndarray:
+    z = _ZEROS.get(n)
+    if z is None:
+        z = _ZEROS[n] = np.zeros((1, n))
+    return z
 _MAX = np.maximum.reduce
 _MIN = np.minimum.reduce
 
@@ -214,13 +223,18 @@ def daqp_raw_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, g
     rows, cols = np.nonzero((guess >= 0) & (guess < M))
     sense[rows, guess[rows, cols]] = 1
     solve = daqp.solve
-    for j in range(B):
-        xj, _, fl, info = solve(H, g[j], G[j], h[j], lower, sense[j])
-        if fl == 1:
-            x[j] = xj
-            lam[j] = info["lam"]
-            flag[j] = True
-            its[j] = info["iterations"]
+    xs, lams, fls, ns = [], [], [], []
+    for gj, Gj, hj, sj in zip(g, G, h, sense):
+        xj, _, fl, info = solve(H, gj, Gj, hj, lower, sj)
+        xs.append(xj)
+        lams.append(info["lam"])
+        fls.append(fl == 1)
+        ns.append(info["iterations"])
+    if B:
+        flag = np.array(fls, dtype=bool)
+        x, lam, its = np.array(xs), np.array(lams), np.array(ns, dtype=int)
+        if not flag.all():              # no answer where DAQP reported no optimum
+            x[~flag], lam[~flag], its[~flag] = 0.0, 0.0, 0
     return x, lam, flag, its
 
 
@@ -229,13 +243,13 @@ def kkt_verified_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarra
     """:func:`kkt_verified` for B members at once (shapes of :func:`daqp_raw_batch`), (B,) bool."""
     if x.shape[0] == 0:
         return np.zeros(0, dtype=bool)
-    ag = np.abs(g).max(axis=1)
+    ag = _MAX(np.abs(g), axis=1)
     r = (G @ x[:, :, None])[:, :, 0] - h
-    tol_p = tol * (1.0 + np.abs(h).max(axis=1))
+    tol_p = tol * (1.0 + _MAX(np.abs(h), axis=1))
     st = x @ H + g + (lam[:, None, :] @ G)[:, 0]
-    return ((r.max(axis=1) <= tol_p) & (np.where(lam > 0.0, r, 0.0).min(axis=1) >= -tol_p)
-            & (lam.min(axis=1) >= -tol * (1.0 + DUAL_GROWTH * ag))
-            & (np.abs(st).max(axis=1) <= tol + STATIONARITY_REL * ag) & np.isfinite(x).all(axis=1))
+    return ((_MAX(r, axis=1) <= tol_p) & (_MIN(np.where(lam > 0.0, r, 0.0), axis=1) >= -tol_p)
+            & (_MIN(lam, axis=1) >= -tol * (1.0 + DUAL_GROWTH * ag))
+            & (_MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag) & np.logical_and.reduce(np.isfinite(x), axis=1))
 
 
 def solve_guess_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
@@ -245,49 +259,72 @@ def solve_guess_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndar
     g (B, n), G (B, M, n), h (B, M), guess (B, k) row indices, -1 = none.  Returns x (B, n),
     lam (B, k) (0 where no row) and ok (B,): the guess is the optimal active set (x primal
     feasible, the guessed rows hold with equality, lam >= 0, to the tolerances of
-    :func:`tolerances` per member; x is stationary by construction).  A member whose guessed
-    rows are dependent (singular Schur matrix) is not proved.  With ``H``
-    given, one step of iterative refinement polishes x and lam before the test."""
+    :func:`tolerances` per member; x solves the KKT system of the guessed rows, so it is
+    stationary by construction; with ``H`` given, one step of iterative refinement polishes x and
+    lam and stationarity is checked as well).  A member whose guessed rows are dependent
+    (singular Schur matrix) is not proved.  See :func:`guess_test_batch` (also returns the
+    residuals)."""
+    x, lam, ok, _, _, _ = guess_test_batch(Hinv, g, G, h, guess, tol, H)
+    return x, lam, ok
+
+
+def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
+                     tol: float = 1e-9, H: np.ndarray | None = None):
+    """:func:`solve_guess_batch` returning also the row residuals ``G x - h`` (B, M) and the
+    primal and dual tolerances (B,) of each member (for an active-set update of the members it
+    does not prove).  With ``H``, all KKT conditions are checked in float64: primal feasibility, the
+    guessed rows with equality, lam >= 0 and stationarity ``|H x + g + A' lam| <= tol +
+    STATIONARITY_REL |g|`` (as :func:`kkt_verified`); without, stationarity holds by construction
+    (x solves the KKT system of the guessed rows).  One batched inverse of the Schur matrices;
+    only when one is exactly singular (LinAlgError) are the singular members found (slogdet) and
+    not proved."""
     B, M, n = G.shape
-    k = max(guess.shape[1], 1)
     if guess.shape[1] == 0:
         guess = np.full((B, 1), -1, dtype=int)
+    k = guess.shape[1]
     pad = guess < 0
-    idx = np.where(pad, 0, guess)
-    ar = np.arange(B)[:, None]
-    A = G[ar, idx]                                  # (B, k, n), the guessed rows
-    A[pad] = 0.0
-    b = h[ar, idx]
-    b[pad] = 0.0
-    HiA = A @ Hinv                                  # (B, k, n) = (H^-1 A')'
-    S = HiA @ A.transpose(0, 2, 1)
-    S[:, np.arange(k), np.arange(k)] += pad
+    # the guessed rows gathered from G with one zero row appended (a padded slot takes it: its row
+    # and right-hand side are 0, its Schur diagonal 1, so its multiplier and update are exactly 0)
+    flat = np.where(pad, B * M, guess + (M * np.arange(B))[:, None]).ravel()
+    A = np.take(np.concatenate((G.reshape(B * M, n), _zero_row(n))), flat, axis=0).reshape(B, k, n)
+    b = np.take(np.concatenate((h.reshape(B * M), _ZERO1)), flat).reshape(B, k)
+    HiA = (A.reshape(B * k, n) @ Hinv).reshape(B, k, n)                 # (H^-1 A')'
+    At = A.transpose(0, 2, 1)
+    S = HiA @ At
+    if pad.any():
+        dg = np.arange(k)
+        S[:, dg, dg] += pad
     hg = g @ Hinv                                   # H^-1 g (H symmetric)
-    rhs = -b - (A @ hg[:, :, None])[:, :, 0]
-    # members whose guess has dependent rows (S exactly singular: LU would raise) are marked not
-    # proved and solved with S = I, so that one batched inverse serves all (near-singular ones give
-    # a point that fails the tests below)
-    ok = np.linalg.slogdet(S)[0] > 0
-    if not ok.all():
+    rhs = -b - (hg[:, None, :] @ At)[:, 0]
+    ok = np.ones(B, dtype=bool)
+    try:
+        Si = np.linalg.inv(S)
+    except np.linalg.LinAlgError:
+        # members whose guess has dependent rows (S exactly singular) are marked not proved and
+        # solved with S = I, so that one batched inverse serves all (near-singular ones give a
+        # point that fails the tests below)
+        ok = np.linalg.slogdet(S)[0] > 0
         S[~ok] = np.eye(k)
-    Si = np.linalg.inv(S)
-    lam = (Si @ rhs[:, :, None])[:, :, 0]
-    lam[pad] = 0.0
+        Si = np.linalg.inv(S)
+    lam = (rhs[:, None, :] @ Si)[:, 0]              # Si symmetric
     x = -(hg + (lam[:, None, :] @ HiA)[:, 0])
+    ag = _MAX(np.abs(g), axis=1)
     if H is not None:
         # one step of iterative refinement of the KKT system (H is ill-conditioned: the slack weights)
         r1 = -g - x @ H - (lam[:, None, :] @ A)[:, 0]
-        r2 = b - (A @ x[:, :, None])[:, :, 0]
-        r2[pad] = 0.0
-        dlam = (Si @ ((HiA @ r1[:, :, None])[:, :, 0] - r2)[:, :, None])[:, :, 0]
-        dlam[pad] = 0.0
+        r2 = b - (x[:, None, :] @ At)[:, 0]
+        dlam = (((r1[:, None, :] @ HiA.transpose(0, 2, 1))[:, 0] - r2)[:, None, :] @ Si)[:, 0]
         x = x + r1 @ Hinv - (dlam[:, None, :] @ HiA)[:, 0]
         lam = lam + dlam
-    tol_p = tol * (1.0 + np.abs(h).max(axis=1))
-    tol_d = tol * (1.0 + DUAL_GROWTH * np.abs(g).max(axis=1))
-    Gx = (G @ x[:, :, None])[:, :, 0]
-    viol = (Gx - h).max(axis=1)
-    # complementarity: the guessed rows hold with equality (x is stationary by construction)
-    eq = np.where(pad, 0.0, np.abs(Gx[ar, idx] - b)).max(axis=1)
-    ok &= (viol <= tol_p) & (eq <= tol_p) & (lam.min(axis=1) >= -tol_d) & np.isfinite(x).all(axis=1)
-    return x, lam, ok
+        # stationarity checked too (not only by construction): H x + g + A' lam = 0
+        st = x @ H + g + (lam[:, None, :] @ A)[:, 0]
+        ok &= _MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag
+    tol_p = tol * (1.0 + _MAX(np.abs(h), axis=1))
+    tol_d = tol * (1.0 + DUAL_GROWTH * ag)
+    r = (G @ x[:, :, None])[:, :, 0]
+    r -= h
+    # complementarity: the guessed rows hold with equality (a padded slot: 0 = 0)
+    eq = np.abs((x[:, None, :] @ At)[:, 0] - b)
+    ok &= (_MAX(r, axis=1) <= tol_p) & (_MAX(eq, axis=1) <= tol_p) & (_MIN(lam, axis=1) >= -tol_d) \
+        & np.logical_and.reduce(np.isfinite(x), axis=1)
+    return x, lam, ok, r, tol_p, tol_d
