@@ -45,14 +45,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dpdesign.allocation.dense_qp import (
-    DUAL_GROWTH,
     QPSolution,
     daqp_available,
     daqp_raw_batch,
+    guess_test_batch,
     kkt_point,
     kkt_verified,
     kkt_verified_batch,
-    solve_guess_batch,
     solve_qp,
     solve_qp_daqp,
     tolerances,
@@ -183,6 +182,50 @@ class _Layout:
     Q: np.ndarray              # (3,)
 
 
+@dataclass(frozen=True)
+class _BatchPlan:
+    """Constant parts of the batched rows of one layout and step (ThrustLevelAllocator._batch_plan)."""
+
+    m: int                     # rows
+    G0: np.ndarray             # (1, m n) the constant entries (fixed devices' +-1), flattened
+    inv_sc: np.ndarray         # (m,) 1 / scale of the row's device
+    rot: np.ndarray            # rotatable devices (thruster indices) and their positions in lay.var
+    rot_pos: np.ndarray
+    fix: np.ndarray            # fixed devices and their positions in lay.var
+    fix_pos: np.ndarray
+    cap: np.ndarray            # (nrot,) per rotatable device
+    rdt: np.ndarray
+    astern: np.ndarray
+    any_astern: bool
+    half_w: np.ndarray
+    arc_key: np.ndarray        # (arcs,) the rotatable devices' forward arcs, start + 360 q (q: device), sorted
+    arc_first: np.ndarray      # (nrot,) each device's first and last arc in them
+    arc_last: np.ndarray
+    arc_off: np.ndarray        # (nrot,) 360 q
+    arc_start: np.ndarray      # (arcs,) start, width, full circle, factors, piece code of each
+    arc_width: np.ndarray
+    arc_full: np.ndarray
+    arc_fmin: np.ndarray
+    arc_fmax: np.ndarray
+    arc_code: np.ndarray
+    rot_rows: np.ndarray       # (R,) the G rows of the rotatable devices' templates
+    row_dev: np.ndarray        # (R,) their device (index into rot)
+    phix: np.ndarray           # (R,) template normals
+    phiy: np.ndarray
+    hfac: np.ndarray           # (R,) template factors of the radius
+    lower: np.ndarray          # (nrot,) index into the R rows of each device's lower-bound row
+    lower_rows: np.ndarray
+    rate_limited: np.ndarray   # the rotatable devices (index into rot) with a finite thrust rate
+    flat: np.ndarray           # (2R,) flat positions in G (m n) of the x then y entries
+    f_cap: np.ndarray          # (nfix,) per fixed device
+    f_rev: np.ndarray
+    f_rdt: np.ndarray
+    f_etaf: np.ndarray
+    f_etar: np.ndarray
+    f_hi: np.ndarray           # their upper / lower rows
+    f_lo: np.ndarray
+
+
 @dataclass(slots=True)
 class _MemberSolution:
     v: np.ndarray
@@ -212,6 +255,11 @@ def _float_list(x, n: int) -> list[float]:
     if type(x) is np.ndarray and x.dtype is _F64 and x.shape == (n,):
         return x.tolist()
     return np.asarray(x, dtype=float).reshape(n).tolist()
+
+
+_ANY = np.logical_or.reduce
+_ALL = np.logical_and.reduce
+_STATUS = (AllocationStatus.MET, AllocationStatus.SATURATED, AllocationStatus.FALLBACK)
 
 
 def _wrap180(a):
@@ -251,6 +299,9 @@ class ThrustLevelAllocator:
             self.w = np.ones(self.p)
         self._layouts: dict[tuple[bool, ...], _Layout] = {}
         self._templates: dict = {}
+        self._plans: dict = {}
+        self._vcols: dict = {}
+        self._lay_rot: dict = {}
         self._buffers: dict = {}
         self._last_arc = [0] * self.p
         self._last_fixed: list = [None] * self.p
@@ -280,9 +331,48 @@ class ThrustLevelAllocator:
         self._fixed_dirs = [(i, d.direction_deg) for i, d in enumerate(self.domains) if not d.rotatable]
         self._cos_turn = math.cos(math.radians(settings.turn_angle_deg))
         self._rot_bufs = [np.empty((2, 2)) for _ in range(self.p)]     # window_piece's rotation matrices
+        self._dev = self._device_arrays()
+        tm = np.zeros((2 * self.p, 3))
+        tm[0::2, 0], tm[1::2, 1] = 1.0, 1.0
+        tm[0::2, 2], tm[1::2, 2] = -pos[:, 1], pos[:, 0]
+        self._tau_mat = tm
+        self._slack_w = np.array([settings.q_xy, settings.q_xy, settings.q_yaw]) / self.S / self.S
         self._use_daqp = settings.solver is QPSolver.DAQP or (settings.solver is QPSolver.AUTO and daqp_available())
         if settings.solver is QPSolver.DAQP and not daqp_available():
             raise InputError(None, "solver", "the daqp package (pip install daqp)", "not installed")
+
+    def _device_arrays(self) -> dict:
+        """Per-device constants of the batched set-points (:meth:`_finish`), rotatable and fixed
+        devices apart; the allowed sectors of the rotatable ones that do not turn fully round
+        (``part_rot``), padded (lo 0, hi -1: never inside)."""
+        rot = np.array(self._rot_idx, dtype=int)
+        fix = np.array([i for i, d in enumerate(self.domains) if not d.rotatable], dtype=int)
+        dr = [self.domains[i] for i in rot]
+        df = [self.domains[i] for i in fix]
+        full = np.array([any(hi - lo >= 360.0 - 1e-9 for lo, hi in d.thruster.allowed_sectors_deg) for d in dr],
+                        dtype=bool)
+        nsec = max((len(d.thruster.allowed_sectors_deg) for d, fu in zip(dr, full) if not fu), default=0)
+        sec_lo = sec_hi = None
+        part = np.flatnonzero(~full)
+        if nsec:
+            sec_lo, sec_hi = np.zeros((nsec, part.size)), np.full((nsec, part.size), -1.0)
+            for c, q in enumerate(part):
+                for j, (lo, hi) in enumerate(dr[q].thruster.allowed_sectors_deg):
+                    sec_lo[j, c], sec_hi[j, c] = lo, hi
+        rad = np.radians([d.direction_deg for d in df])
+        return {
+            "rot": rot, "fix": fix, "vx_rot": 2 * rot, "vy_rot": 2 * rot + 1,
+            "sc_rot": np.array([d.scale_N for d in dr]), "cap_rot": np.array([d.cap_N for d in dr]),
+            "trate_rot": np.array([d.thrust_rate_N_s for d in dr]), "rate_rot": np.array([d.azimuth_rate_deg_s for d in dr]),
+            "lx_rot": np.array([d.position_m[0] for d in dr]), "ly_rot": np.array([d.position_m[1] for d in dr]),
+            "eff_rot": np.array([self._tables[i][2] for i in rot]),
+            "tab_rot": [(q, *self._tables[i]) for q, i in enumerate(rot) if self._tables[i][0] is not None],
+            "full_rot": full, "part_rot": part, "sec_lo": sec_lo, "sec_hi": sec_hi,
+            "sc_fix": np.array([d.scale_N for d in df]), "dir_fix": np.array([d.direction_deg for d in df]),
+            "etaf_fix": np.array([max(d.eta_forward, 1e-300) for d in df]),
+            "etar_fix": np.array([max(d.eta_reverse, 1e-300) for d in df]),
+            "c_fix": np.array([math.cos(r) for r in rad]), "s_fix": np.array([math.sin(r) for r in rad]),
+        }
 
     @property
     def solver_name(self) -> str:
@@ -754,9 +844,10 @@ class ThrustLevelAllocator:
         available / stuck (B, p) bool or None, warm: the previous step's result of the same B.
 
         ``batched``: the members whose domains are one convex piece are first tested with their
-        previous active set in one vectorised KKT solve (:func:`~dpdesign.allocation.dense_qp.solve_guess_batch`);
-        only those that fail the primal/dual check, and the non-convex ones, are solved member by
-        member.  ``batched=False`` solves every member alone (the reference path)."""
+        previous active set in one vectorised KKT solve (:func:`~dpdesign.allocation.dense_qp.guess_test_batch`);
+        only those that fail the primal/dual check are solved by DAQP on the same rows, and the
+        non-convex ones (and any DAQP does not prove) member by member.  ``batched=False`` solves
+        every member alone (the reference path)."""
         tau_c = np.asarray(tau_c, dtype=float)
         T_prev = np.asarray(T_prev, dtype=float)
         a_prev = np.asarray(alpha_prev_deg, dtype=float)
@@ -764,18 +855,31 @@ class ThrustLevelAllocator:
         if tau_c.shape != (Bm, 3) or a_prev.shape != (Bm, p) or p != self.p:
             raise InputError(None, "tau_c/T_prev/alpha_prev_deg", f"shapes ({Bm}, 3), ({Bm}, {self.p})",
                              f"{tau_c.shape}, {T_prev.shape}, {a_prev.shape}")
-        avail = np.ones((Bm, p), dtype=bool) if available is None else np.asarray(available, dtype=bool)
-        stk = np.zeros((Bm, p), dtype=bool) if stuck is None else np.asarray(stuck, dtype=bool) & avail
-        var = avail & ~stk
+        avail = None if available is None else np.asarray(available, dtype=bool)
+        if avail is not None and _ALL(avail, axis=None):
+            avail = None
+        stk = None if stuck is None else np.asarray(stuck, dtype=bool)
+        if stk is not None:
+            stk = stk if avail is None else stk & avail
+            if not _ANY(stk, axis=None):
+                stk = None
+        if avail is None and stk is None:
+            var = None                  # every device of every member works (the common case)
+        else:
+            var = np.ones((Bm, p), dtype=bool) if avail is None else avail.copy()
+            if stk is not None:
+                var &= ~stk
         if isinstance(warm, ThrustLevelResult):
             warm = warm.warm
         if warm is not None and warm.pieces.shape != (Bm, p):
             warm = None
         # fixed contributions: stuck devices hold T_prev, alpha_prev
-        f_stuck = (self._held_forces(T_prev, a_prev) * stk[:, :, None] if stk.any()
-                   else np.zeros((Bm, p, 2)))
-        tau_stuck = self._tau_of(f_stuck)
-        tau_n = (tau_c - tau_stuck) / self.S
+        if stk is not None:
+            f_stuck = self._held_forces(T_prev, a_prev) * stk[:, :, None]
+            tau_n = (tau_c - self._tau_of(f_stuck)) / self.S
+        else:
+            f_stuck = None
+            tau_n = tau_c / self.S
         v_all = np.zeros((Bm, 2 * p))  # per device (normalised) force components, packed later
         v_free = np.zeros((Bm, 2 * p))  # the same of the unconstrained optimum (turning pods)
         modes = np.zeros((Bm, p), dtype=int)
@@ -785,32 +889,44 @@ class ThrustLevelAllocator:
         diag = {k: np.zeros(Bm, dtype=int) for k in ("iterations", "combinations")}
         flags = {k: np.zeros(Bm, dtype=bool) for k in ("nonconvex", "truncated", "lower_relaxed", "batched", "fallback")}
         cost = np.zeros(Bm)
-        keys, inverse = np.unique(var, axis=0, return_inverse=True)
-        inverse = inverse.reshape(-1)
-        for gi, key in enumerate(keys):
-            members = np.flatnonzero(inverse == gi)
-            lay = self._layout(tuple(bool(b) for b in key))
-            done = np.zeros(members.size, dtype=bool)
+        if var is None:
+            groups = [((True,) * p, None)]
+        else:
+            keys, inverse = np.unique(var, axis=0, return_inverse=True)
+            inverse = inverse.reshape(-1)
+            groups = [(tuple(bool(b) for b in key), np.flatnonzero(inverse == gi)) for gi, key in enumerate(keys)]
+        for key, members in groups:
+            lay = self._layout(key)
             if lay.n == 0:
-                done[:] = True
-            if lay.n:
-                vf = -(self._g(lay, tau_n[members]) @ lay.Hinv)
-                for i, off in zip(lay.var, lay.offs):
-                    nv = 2 if self.domains[i].rotatable else 1
-                    v_free[members, 2 * i:2 * i + nv] = vf[:, off:off + nv]
-            if lay.n == 0:
-                pass
-            elif batched:
-                done = self._batch_group(lay, members, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes,
-                                         active, diag, flags, cost)
+                continue
+            vc = self._var_cols(lay)
+            if members is None:
+                g = self._g(lay, tau_n)
+                v_free[:, vc] = -(g @ lay.Hinv)
+                mem = np.arange(Bm)
+            else:
+                g = self._g(lay, tau_n[members])
+                v_free[members[:, None], vc] = -(g @ lay.Hinv)
+                mem = members
+            done = (self._batch_group(lay, mem, members is None, g, tau_n, T_prev, a_prev, dt, warm, v_all, modes,
+                                      codes, active, diag, flags, cost)
+                    if batched else np.zeros(mem.size, dtype=bool))
             for j in np.flatnonzero(~done):
-                b = members[j]
+                b = mem[j]
                 wa = None if warm is None else warm.active[b]
                 wc = None if warm is None else warm.pieces[b]
                 ms = self._solve_member(lay, tau_n[b], T_prev[b], a_prev[b], dt, wa, wc)
                 self._store(lay, b, ms, v_all, modes, codes, active, diag, flags, cost)
         return self._finish(tau_c, T_prev, a_prev, dt, avail, stk, var, f_stuck, v_all, modes, codes, active,
                             diag, flags, cost, v_free)
+
+    def _var_cols(self, lay: _Layout) -> np.ndarray:
+        """The columns of v_all (2 per device) of a layout's variables, in layout order (cached)."""
+        vc = self._vcols.get(lay.var)
+        if vc is None:
+            vc = self._vcols[lay.var] = np.array(
+                [c for i in lay.var for c in ((2 * i, 2 * i + 1) if self.domains[i].rotatable else (2 * i,))], dtype=int)
+        return vc
 
     # ------------------------------------------------------------------ batch path
     def _store(self, lay, b, ms: _MemberSolution, v_all, modes, codes, active, diag, flags, cost):
@@ -829,10 +945,179 @@ class ThrustLevelAllocator:
         flags["fallback"][b] = ms.fallback
         cost[b] = ms.cost
 
-    def _batch_group(self, lay, members, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active, diag,
-                     flags, cost) -> np.ndarray:
-        """Vectorised rows of the single-piece members and the guess test; returns which members
-        of ``members`` are done."""
+    def _batch_plan(self, lay: _Layout, dt: float) -> _BatchPlan | None:
+        """The constant parts of the rows of a layout's single-piece members for the step dt (cached
+        per layout and dt): the rate-window templates (:meth:`_window_template`) of its rotatable
+        devices stacked (a member's polygon is its template rotated by its previous angle:
+        ``cos(prev + o) = cos prev cos o - sin prev sin o``), the fixed devices' +-1 rows in a
+        constant G, the flat positions of the rotated entries, the padded arcs.  None when a
+        rotatable device has no template (:meth:`_batch_rows_general` builds the rows then)."""
+        key = (lay.var, dt)
+        plan = self._plans.get(key, False)
+        if plan is not False:
+            return plan
+        plan = None
+        rot, rot_pos, fix, fix_pos, tpls = [], [], [], [], []
+        for q, i in enumerate(lay.var):
+            if self.domains[i].rotatable:
+                tpl = self._window_template(i, dt)
+                if tpl is None:
+                    self._plans[key] = None
+                    return None
+                rot.append(i)
+                rot_pos.append(q)
+                tpls.append(tpl)
+            else:
+                fix.append(i)
+                fix_pos.append(q)
+        n = lay.n
+        G0, inv_sc, rot_rows, row_dev, phi, hfac, lower_rows, cols, fix_rows = [], [], [], [], [], [], [], [], []
+        r = 0
+        for q, (i, off) in enumerate(zip(lay.var, lay.offs)):
+            d = self.domains[i]
+            if d.rotatable:
+                ri = rot.index(i)
+                _, ph, hf = tpls[ri]
+                k = ph.shape[0]
+                rot_rows += range(r, r + k)
+                row_dev += [ri] * k
+                phi.append(ph)
+                hfac.append(hf)
+                lower_rows.append(len(row_dev) - k + 2)
+                cols.append(off)
+                blk = np.zeros((k, n))
+            else:
+                k = 2
+                fix_rows.append(r)
+                blk = np.zeros((k, n))
+                blk[0, off], blk[1, off] = 1.0, -1.0
+            G0.append(blk)
+            inv_sc += [1.0 / d.scale_N] * k
+            r += k
+        m = r
+        rot_rows = np.array(rot_rows, dtype=int)
+        row_dev = np.array(row_dev, dtype=int)
+        phi = np.concatenate(phi) if phi else np.zeros((0, 2))
+        col0 = np.array(cols, dtype=int)[row_dev] if rot else np.zeros(0, dtype=int)
+        flat = np.concatenate((rot_rows * n + col0, rot_rows * n + col0 + 1))
+        # the forward arcs of the rotatable devices, sorted by start per device, in one flat array
+        # keyed by start + 360 q (q: the device): the arc that can hold a window starting at lo is
+        # the last one starting at or before lo (else the device's last, which wraps past 360)
+        keys, arcs_f, first, last = [], [], [], []
+        for q, i in enumerate(rot):
+            arcs = self.domains[i].forward_arcs
+            if not arcs or any(not 0.0 <= a.start_deg < 360.0 for a in arcs):
+                self._plans[key] = None
+                return None
+            order = sorted(range(len(arcs)), key=lambda j: arcs[j].start_deg)
+            srt = [arcs[j] for j in order]
+            ends = [a.start_deg + a.width_deg for a in srt]
+            if any(srt[t + 1].start_deg < ends[t] - 1e-9 for t in range(len(srt) - 1)) or \
+                    (len(srt) > 1 and ends[-1] > srt[0].start_deg + 360.0 + 1e-9):
+                self._plans[key] = None       # overlapping arcs: the general rows
+                return None
+            first.append(len(keys))
+            for j in order:
+                a = arcs[j]
+                keys.append(a.start_deg + 360.0 * q)
+                arcs_f.append((a.start_deg, a.width_deg, a.width_deg >= 360.0 - 1e-9, a.factor_min, a.factor_max,
+                               piece_code(j, 0, 0, False)))
+            last.append(len(keys) - 1)
+        af = list(zip(*arcs_f)) if arcs_f else [()] * 6
+        dr = [self.domains[i] for i in rot]
+        df = [self.domains[i] for i in fix]
+        fr = np.array(fix_rows, dtype=int)
+        plan = _BatchPlan(
+            m=m, G0=np.concatenate(G0).reshape(1, m * n), inv_sc=np.array(inv_sc),
+            rot=np.array(rot, dtype=int), rot_pos=np.array(rot_pos, dtype=int),
+            fix=np.array(fix, dtype=int), fix_pos=np.array(fix_pos, dtype=int),
+            cap=np.array([d.cap_N for d in dr]), rdt=np.array([d.thrust_rate_N_s * dt for d in dr]),
+            astern=np.array([bool(d.reverse_cap_N > 0 and d.astern_arcs) for d in dr], dtype=bool),
+            any_astern=any(d.reverse_cap_N > 0 and d.astern_arcs for d in dr),
+            half_w=np.array([t[0] for t in tpls]), arc_key=np.array(keys), arc_first=np.array(first, dtype=int),
+            arc_last=np.array(last, dtype=int), arc_off=360.0 * np.arange(len(rot)),
+            arc_start=np.array(af[0], dtype=float), arc_width=np.array(af[1], dtype=float),
+            arc_full=np.array(af[2], dtype=bool), arc_fmin=np.array(af[3], dtype=float),
+            arc_fmax=np.array(af[4], dtype=float), arc_code=np.array(af[5], dtype=int),
+            rot_rows=rot_rows, row_dev=row_dev, phix=phi[:, 0].copy(), phiy=phi[:, 1].copy(),
+            hfac=np.concatenate(hfac) if hfac else np.zeros(0), lower=np.array(lower_rows, dtype=int),
+            lower_rows=rot_rows[np.array(lower_rows, dtype=int)] if rot else np.zeros(0, dtype=int), flat=flat,
+            rate_limited=np.array([q for q, d in enumerate(dr) if np.isfinite(d.thrust_rate_N_s * dt)], dtype=int),
+            f_cap=np.array([d.cap_N for d in df]), f_rev=np.array([d.reverse_cap_N for d in df]),
+            f_rdt=np.array([d.thrust_rate_N_s * dt for d in df]),
+            f_etaf=np.array([d.eta_forward for d in df]), f_etar=np.array([d.eta_reverse for d in df]),
+            f_hi=fr, f_lo=fr + 1)
+        self._plans[key] = plan
+        return plan
+
+    def _batch_rows(self, plan: _BatchPlan, lay: _Layout, members, T_prev, a_prev):
+        """The rows of the members whose every rotatable device's piece is its rate window in one
+        arc (the condition and the rows of :meth:`window_piece`, vectorised over members and
+        devices) and the fixed devices' intervals (:func:`~dpdesign.allocation.domains.fixed_interval`).
+        Returns the mask of such members and their G (k, m, n), h (k, m) normalised, piece codes
+        (k, number of var devices) and where a rotatable device has no lower bound (k, nrot) (its
+        lower-bound row is the zero row 0 <= 1), or None without rotatable devices."""
+        nb = members.size
+        Tm, am = (T_prev, a_prev) if nb == T_prev.shape[0] else (T_prev[members], a_prev[members])
+        codes = np.zeros((nb, len(lay.var)), dtype=int)
+        h = np.empty((nb, plan.m))
+        G = np.empty((nb, plan.m * lay.n))
+        G[:] = plan.G0
+        fast = np.ones(nb, dtype=bool)
+        nolo = None
+        if plan.rot.size:
+            tp, ap = Tm[:, plan.rot], am[:, plan.rot]
+            rdt = plan.rdt
+            t_hi = np.minimum(plan.cap, tp + rdt)
+            lo = (ap - plan.half_w) % 360.0
+            # the one arc that can hold the window (sorted disjoint arcs), then the test of window_piece
+            j = np.searchsorted(plan.arc_key, lo + plan.arc_off, side="right") - 1
+            j = np.where(j < plan.arc_first, plan.arc_last, np.minimum(j, plan.arc_last))
+            inside = plan.arc_full[j] | (((lo - plan.arc_start[j]) % 360.0) <= plan.arc_width[j] - 2.0 * plan.half_w)
+            t_lo = tp - rdt
+            radius = plan.arc_fmin[j] * t_hi
+            has_lo = t_lo > 0.0
+            lower = np.where(has_lo, plan.arc_fmax[j] * np.where(has_lo, t_lo, 0.0), 0.0)
+            has_lo = lower > 0.0
+            ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
+            if plan.any_astern:
+                ok &= ~(plan.astern & (rdt - tp > 0.0))
+            fast = _ALL(ok, axis=1)
+            pr = np.radians(ap)
+            c, s = np.cos(pr), np.sin(pr)
+            cr, sr = c[:, plan.row_dev], s[:, plan.row_dev]
+            gx = plan.phix * cr - plan.phiy * sr
+            gy = plan.phix * sr + plan.phiy * cr
+            L = plan.lower
+            gx[:, L] = np.where(has_lo, gx[:, L], 0.0)
+            gy[:, L] = np.where(has_lo, gy[:, L], 0.0)
+            G[:, plan.flat] = np.concatenate((gx, gy), axis=1)
+            hr = radius[:, plan.row_dev] * plan.hfac
+            hr[:, L] = np.where(has_lo, -lower, 1.0)
+            h[:, plan.rot_rows] = hr
+            codes[:, plan.rot_pos] = plan.arc_code[j]
+            nolo = ~has_lo
+        if plan.fix.size:
+            tp = Tm[:, plan.fix]
+            t_lo = np.maximum(-plan.f_rev, tp - plan.f_rdt)
+            t_hi = np.minimum(plan.f_cap, tp + plan.f_rdt)
+            cross = t_lo > t_hi          # the previous thrust outside the (reduced) range: towards it
+            if _ANY(cross, axis=None):
+                tc = np.minimum(np.maximum(tp, -plan.f_rev), plan.f_cap)
+                t_lo, t_hi = np.where(cross, tc, t_lo), np.where(cross, tc, t_hi)
+            h[:, plan.f_hi] = np.where(t_hi >= 0, plan.f_etaf * t_hi, plan.f_etar * t_hi)
+            h[:, plan.f_lo] = -np.where(t_lo >= 0, plan.f_etaf * t_lo, plan.f_etar * t_lo)
+        h *= plan.inv_sc
+        G = G.reshape(nb, plan.m, lay.n)
+        if not _ALL(fast, axis=None):
+            G, h, codes = G[fast], h[fast], codes[fast]
+            if nolo is not None:
+                nolo = nolo[fast]
+        return fast, G, h, codes, nolo
+
+    def _batch_rows_general(self, lay, members, T_prev, a_prev, dt):
+        """:meth:`_batch_rows` for layouts without templates (a rate window wider than a piece or
+        no rate limit), built from the arcs per device (also a full-circle window)."""
         ds = self.settings.domain
         delta = ds.delta_deg
         nb = members.size
@@ -853,7 +1138,7 @@ class ThrustLevelAllocator:
                 rows = np.zeros((nb, 2, 1))
                 rows[:, 0, 0], rows[:, 1, 0] = 1.0, -1.0
                 blocks.append((off, 1, rows, np.stack((f_hi, -f_lo), axis=1) / sc))
-                code_cols.append((i, np.zeros(nb, dtype=int)))
+                code_cols.append(np.zeros(nb, dtype=int))
                 continue
             dd = d.azimuth_rate_deg_s * dt
             if d.reverse_cap_N > 0 and d.astern_arcs:
@@ -867,7 +1152,7 @@ class ThrustLevelAllocator:
             which = np.full(nb, -1)
             if 2.0 * dd < 360.0:
                 if 2.0 * dd > ds.max_piece_deg or dd <= 1e-9:
-                    return np.zeros(nb, dtype=bool)
+                    return np.zeros(nb, dtype=bool), None, None, None, None
                 lo = (ap - dd) % 360.0
                 for j in range(len(arcs) - 1, -1, -1):
                     a = arcs[j]
@@ -876,7 +1161,7 @@ class ThrustLevelAllocator:
                 disc = False
             else:
                 if len(arcs) != 1 or arcs[0].width_deg < 360.0 - 1e-9:
-                    return np.zeros(nb, dtype=bool)
+                    return np.zeros(nb, dtype=bool), None, None, None, None
                 which[:] = 0
                 disc = True
             fast &= which >= 0
@@ -920,10 +1205,10 @@ class ThrustLevelAllocator:
             rows[:, nside + 1:, 1] = np.sin(mid)
             hh[:, nside + 1:] = radius[:, None] * np.cos(half)
             blocks.append((off, 2, rows, hh / sc))
-            code_cols.append((i, np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
-                              if arcs else np.zeros(nb, dtype=int)))
-        if not fast.any():
-            return fast
+            code_cols.append(np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
+                             if arcs else np.zeros(nb, dtype=int))
+        if not _ANY(fast, axis=None):
+            return fast, None, None, None, None
         sel = np.flatnonzero(fast)
         m = sum(bl[3].shape[1] for bl in blocks)
         G = np.zeros((sel.size, m, lay.n))
@@ -934,17 +1219,40 @@ class ThrustLevelAllocator:
             G[:, r:r + k, off:off + nv] = rows[sel]
             h[:, r:r + k] = hh[sel]
             r += k
-        bsel = members[sel]
-        g = self._g(lay, tau_n[bsel])
+        return fast, G, h, np.stack(code_cols, axis=1)[sel], None
+
+    def _batch_group(self, lay, members, whole, g_all, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active,
+                     diag, flags, cost) -> np.ndarray:
+        """Vectorised rows of the single-piece members (:meth:`_batch_rows`) and their batched
+        solve (:meth:`_batch_active_set`, then DAQP member by member on the built rows); returns
+        which members of ``members`` are done.  ``whole``: ``members`` is every member in order;
+        ``g_all``: the linear terms of ``members``."""
+        nb = members.size
+        plan = self._batch_plan(lay, dt)
+        if plan is not None:
+            fast, G, h, cc, nolo = self._batch_rows(plan, lay, members, T_prev, a_prev)
+        else:
+            fast, G, h, cc, nolo = self._batch_rows_general(lay, members, T_prev, a_prev, dt)
+        if not _ANY(fast, axis=None):
+            return fast
+        allfast = bool(_ALL(fast, axis=None))
+        sel = np.flatnonzero(fast)
+        m = G.shape[1]
+        var = list(lay.var)
+        g = g_all if allfast else g_all[sel]
         if warm is not None:
-            guess = warm.active[bsel]
-            same = np.ones(sel.size, dtype=bool)
-            for i, cc in code_cols:
-                same &= warm.pieces[bsel, i] == cc[sel]
+            if whole and allfast:
+                guess, wp = warm.active, warm.pieces
+            else:
+                bsel = members[sel]
+                guess, wp = warm.active[bsel], warm.pieces[bsel]
+            same = (wp[:, var] == cc).all(axis=1)
             guess = np.where(same[:, None] & (guess < m), guess, -1)
+            if nolo is not None:
+                guess = self._guess_without_lower(plan, guess, nolo)
         else:
             guess = np.full((sel.size, 1), -1, dtype=int)
-        x, lam, ok, guess, its = self._batch_active_set(lay, g, G, h, guess)
+        x, _, ok, guess, its = self._batch_active_set(lay, g, G, h, guess)
         # members still unproved: DAQP member by member on the rows built here (the raw call, warm
         # started from the guess), its answers verified together (kkt_verified_batch); the few that
         # fail that are polished and verified one by one (solve_qp_daqp), else left to the full path
@@ -966,66 +1274,116 @@ class ThrustLevelAllocator:
             act = lams[good] > 0.0
             order = np.argsort(~act, axis=1, kind="stable")[:, :guess.shape[1]]
             guess[gb] = np.where(np.take_along_axis(act, order, axis=1), order, -1)
-        done = np.zeros(nb, dtype=bool)
-        done[sel[ok]] = True
-        bok = bsel[ok]
-        xo = x[ok]
-        for i, off in zip(lay.var, lay.offs):
-            nv = 2 if self.domains[i].rotatable else 1
-            v_all[bok, 2 * i:2 * i + nv] = xo[:, off:off + nv]
-            modes[bok, i] = 1 if self.domains[i].rotatable else 0
-        for i, cc in code_cols:
-            codes[bok, i] = cc[sel[ok]]
-        gk = guess[ok]
+        allok = bool(_ALL(ok, axis=None))
+        if allok and allfast:
+            done = np.ones(nb, dtype=bool)
+            so = None if whole else members
+            xo, go, gk, ito = x, g, guess, its
+        else:
+            done = np.zeros(nb, dtype=bool)
+            done[sel[ok]] = True
+            so = members[sel[ok]]
+            xo, go, gk, ito, cc = x[ok], g[ok], guess[ok], its[ok], cc[ok]
+        bo = slice(None) if so is None else so
+        vc = self._var_cols(lay)
         k = min(gk.shape[1], active.shape[1])
-        active[bok] = -1
-        active[bok, :k] = gk[:, :k]
-        diag["iterations"][bok] = its[ok]
-        diag["combinations"][bok] = 1
-        flags["batched"][bok] = True
-        tq = tau_n[bok]
-        cost[bok] = 0.5 * np.einsum("bn,nm,bm->b", xo, lay.H, xo) + np.einsum("bn,bn->b", g[ok], xo) \
-            + np.einsum("bk,k,bk->b", tq, lay.Q, tq)
+        if so is None:
+            v_all[:, vc] = xo
+            codes[:, var] = cc
+            active[:, :k] = gk[:, :k]
+        else:
+            v_all[so[:, None], vc] = xo
+            codes[so[:, None], var] = cc
+            active[so, :k] = gk[:, :k]
+        rot = self._rot_of(lay)
+        if rot.size:
+            if so is None:
+                modes[:, rot] = 1
+            else:
+                modes[so[:, None], rot] = 1
+        diag["iterations"][bo] = ito
+        diag["combinations"][bo] = 1
+        flags["batched"][bo] = True
+        tq = tau_n[bo]
+        cost[bo] = ((0.5 * (xo @ lay.H) + go) * xo).sum(axis=1) + (tq * tq) @ lay.Q
         return done
 
+    @staticmethod
+    def _guess_without_lower(plan: _BatchPlan, guess: np.ndarray, nolo: np.ndarray) -> np.ndarray:
+        """The guessed active rows where a device's lower-bound row of the previous step is now the
+        zero row (its thrust fell to within the rate window of zero): that row is replaced by the
+        device's other side (both sides active: the device at zero force, the usual next step of
+        a thrust lowered at its rate limit while the pod turns), or dropped when no side is
+        guessed.  Only a guess: the test decides."""
+        lim = plan.rate_limited           # only a rate-limited device has a lower-bound row
+        if not lim.size:
+            return guess
+        hits = (guess[:, :, None] == plan.lower_rows[lim]) & nolo[:, None, lim]
+        if not _ANY(hits, axis=None):
+            return guess
+        hits = _ANY(hits, axis=1)
+        for c in np.flatnonzero(_ANY(hits, axis=0)):
+            L = plan.lower_rows[lim[c]]
+            hit = hits[:, c]
+            S0, E0 = L - 2, L - 1
+            gq = guess[hit]
+            inS, inE = (gq == S0).any(axis=1), (gq == E0).any(axis=1)
+            rep = np.where(inS & ~inE, E0, np.where(inE & ~inS, S0, -1))
+            guess[hit] = np.where(gq == L, rep[:, None], gq)
+        return guess
+
+    def _rot_of(self, lay: _Layout) -> np.ndarray:
+        """The rotatable devices of a layout (cached)."""
+        r = self._lay_rot.get(lay.var)
+        if r is None:
+            r = self._lay_rot[lay.var] = np.array([i for i in lay.var if self.domains[i].rotatable], dtype=int)
+        return r
+
     def _batch_active_set(self, lay, g, G, h, guess):
-        """The guess test of :func:`~dpdesign.allocation.dense_qp.solve_guess_batch`, then up to
-        ``batch_rounds`` vectorised repairs of the members that fail it: rows with a negative
-        multiplier leave the active set, violated rows join it (a primal-dual active-set update);
-        every accepted member passed the primal and dual feasibility test.  Returns x, lam, ok,
-        the active rows (-1 padded, width n) and the KKT solves per member."""
-        nsel, M = h.shape
+        """The guess test of :func:`~dpdesign.allocation.dense_qp.guess_test_batch`, then up to
+        ``batch_rounds`` vectorised repairs of the members that fail it, one change of the active
+        set per round (the most negative multiplier's row leaves it, else the most violated row
+        joins it); every accepted member passed the primal and dual feasibility test (x solves the
+        KKT system of its rows, so it is stationary).  Returns x, lam, ok, the active rows (-1
+        padded, width n) and the KKT solves per member."""
+        nsel = h.shape[0]
         width = lay.n
+        used = guess[:, :width] >= 0
+        k = int(_ANY(used, axis=0).nonzero()[0].max(initial=-1)) + 1
         gs = np.full((nsel, width), -1, dtype=int)
         k0 = min(width, guess.shape[1])
         gs[:, :k0] = guess[:, :k0]
-        x, lam, ok = solve_guess_batch(lay.Hinv, g, G, h, gs, self.settings.tol, lay.H)
+        kk = max(k, 1)
+        tol = self.settings.tol
+        x, lam, ok, r, tol_p, tol_d = guess_test_batch(lay.Hinv, g, G, h, gs[:, :kk], tol, lay.H)
         its = np.ones(nsel, dtype=int)
-        rows = np.arange(nsel)
         for _ in range(self.settings.batch_rounds):
             bad = np.flatnonzero(~ok)
             if bad.size == 0:
                 break
-            mask = np.zeros((bad.size, M + 1), dtype=bool)
             gb = gs[bad]
             lb = lam[bad]
-            tol_d = self.settings.tol * (1.0 + DUAL_GROWTH * np.abs(g[bad]).max(axis=1))
-            tol_p = self.settings.tol * (1.0 + np.abs(h[bad]).max(axis=1))
-            keep = (gb >= 0) & (lb >= -tol_d[:, None])
-            mask[rows[:bad.size, None].repeat(width, 1)[keep], gb[keep]] = True
-            viol = np.einsum("bmn,bn->bm", G[bad], x[bad]) - h[bad]
-            mask[:, :M] |= viol > tol_p[:, None]
-            mask = mask[:, :M]
-            cnt = mask.sum(axis=1)
-            order = np.argsort(~mask, axis=1, kind="stable")[:, :width]
-            new = np.where(np.take_along_axis(mask, order, axis=1), order, -1)
-            fine = cnt <= width
-            if not fine.any():
+            neg = lb.min(axis=1) < -tol_d[bad]
+            jdrop = lb.argmin(axis=1)
+            rb = r[bad]
+            jadd = rb.argmax(axis=1)
+            free = (gb < 0)
+            has_free = _ANY(free, axis=1)
+            slot = free.argmax(axis=1)
+            add = ~neg & has_free & (rb[np.arange(bad.size), jadd] > tol_p[bad])
+            ch = neg | add
+            if not _ANY(ch, axis=None):
                 break
-            sub = bad[fine]
-            gs[sub] = new[fine]
-            xs, ls, oks = solve_guess_batch(lay.Hinv, g[sub], G[sub], h[sub], gs[sub], self.settings.tol, lay.H)
-            x[sub], lam[sub], ok[sub] = xs, ls, oks
+            rows = np.arange(bad.size)
+            gb[rows[neg], jdrop[neg]] = -1
+            gb[rows[add], slot[add]] = jadd[add]
+            sub = bad[ch]
+            gs[sub] = gb[ch]
+            kk = max(kk, int(slot[add].max(initial=-1)) + 1)
+            xs, ls, oks, rs, _, _ = guess_test_batch(lay.Hinv, g[sub], G[sub], h[sub], gs[sub, :kk], tol, lay.H)
+            if ls.shape[1] > lam.shape[1]:
+                lam = np.concatenate((lam, np.zeros((nsel, ls.shape[1] - lam.shape[1]))), axis=1)
+            x[sub], lam[sub], ok[sub], r[sub] = xs, ls, oks, rs
             its[sub] += 1
         return x, lam, ok, gs, its
 
@@ -1051,68 +1409,145 @@ class ThrustLevelAllocator:
         return f
 
     def _tau_of(self, f: np.ndarray) -> np.ndarray:
-        pos = self._pos
-        fx, fy = f[..., 0], f[..., 1]
-        return np.stack((fx.sum(-1), fy.sum(-1), (pos[:, 0] * fy - pos[:, 1] * fx).sum(-1)), axis=-1)
+        """The generalised force (..., 3) of the device forces f (..., p, 2): one product with the
+        (2p, 3) matrix of (7.11)."""
+        return f.reshape(f.shape[:-2] + (2 * self.p,)) @ self._tau_mat
 
     def _finish(self, tau_c, T_prev, a_prev, dt, avail, stk, var, f_stuck, v_all, modes, codes, active, diag,
                 flags, cost, v_free=None) -> ThrustLevelResult:
+        """Set-points, forces and status of B members from the normalised solutions ``v_all``,
+        vectorised over the rotatable and the fixed devices (the arithmetic of :meth:`_finish_one`).
+        ``avail``, ``stk``, ``var`` (B, p) or None (every device works; ``f_stuck`` None: none stuck)."""
         st = self.settings
-        f = f_stuck.copy()
-        T = np.where(stk, T_prev, 0.0)
+        dv = self._dev
+        B = v_all.shape[0]
+        f = np.zeros((B, self.p, 2)) if f_stuck is None else f_stuck.copy()
+        T = np.zeros((B, self.p)) if stk is None else np.where(stk, T_prev, 0.0)
         alpha = a_prev.copy()
-        idle = np.zeros(T.shape, dtype=bool)
-        for i, d in enumerate(self.domains):
-            on = var[:, i]
-            if not d.rotatable:
-                alpha[:, i] = d.direction_deg
-            if not on.any():
-                continue
-            sc = d.scale_N
-            if d.rotatable:
-                fx, fy = sc * v_all[:, 2 * i], sc * v_all[:, 2 * i + 1]
-                mag = np.hypot(fx, fy)
-                direc = np.degrees(np.arctan2(fy, fx))
-                zero = mag <= st.zero_thrust_tol * sc
-                eta = np.maximum(self._factor(i, direc), 1e-300)
-                astern = modes[:, i] < 0
-                t = np.where(zero, 0.0, np.where(astern, -mag / eta, mag / eta))
-                a_new = np.where(zero, a_prev[:, i], np.where(astern, direc - 180.0, direc))
-                idle[:, i] = on & zero
-                T[:, i] = np.where(on, t, T[:, i])
-                alpha[:, i] = np.where(on, _wrap180(a_new), alpha[:, i])
-                f[:, i, 0] = np.where(on & ~zero, fx, f[:, i, 0] * ~on)
-                f[:, i, 1] = np.where(on & ~zero, fy, f[:, i, 1] * ~on)
+        R, F = dv["rot"], dv["fix"]
+        if R.size:
+            sc = dv["sc_rot"]
+            fx, fy = sc * v_all[:, dv["vx_rot"]], sc * v_all[:, dv["vy_rot"]]
+            mag = np.hypot(fx, fy)
+            direc = np.degrees(np.arctan2(fy, fx))
+            zero = mag <= st.zero_thrust_tol * sc
+            if dv["tab_rot"]:
+                eta = np.empty_like(direc)
+                eta[:] = dv["eff_rot"]
+                for q, xp, fp, eff in dv["tab_rot"]:        # _factor
+                    eta[:, q] = eff * np.interp(direc[:, q] % 360.0, xp, fp)
+                eta = np.maximum(eta, 1e-300)
             else:
-                fa = sc * v_all[:, 2 * i]
-                zero = np.abs(fa) <= st.zero_thrust_tol * sc
-                t = np.where(fa >= 0, fa / max(d.eta_forward, 1e-300), fa / max(d.eta_reverse, 1e-300))
-                t = np.where(zero, 0.0, t)
-                fa = np.where(zero, 0.0, fa)
-                c, s = math.cos(math.radians(d.direction_deg)), math.sin(math.radians(d.direction_deg))
-                T[:, i] = np.where(on, t, T[:, i])
-                f[:, i, 0] = np.where(on, fa * c, f[:, i, 0])
-                f[:, i, 1] = np.where(on, fa * s, f[:, i, 1])
-        f = f * avail[:, :, None]
-        T = np.where(avail, T, 0.0)
+                eta = np.maximum(dv["eff_rot"], 1e-300)
+            astern = modes[:, R] < 0
+            if _ANY(astern, axis=None):
+                t = np.where(zero, 0.0, np.where(astern, -mag / eta, mag / eta))
+                a_new = np.where(zero, a_prev[:, R], np.where(astern, direc - 180.0, direc))
+            else:
+                t = np.where(zero, 0.0, mag / eta)
+                a_new = np.where(zero, a_prev[:, R], direc)
+            a_new = (a_new + 180.0) % 360.0 - 180.0
+            fx = np.where(zero, 0.0, fx)
+            fy = np.where(zero, 0.0, fy)
+            mag = np.where(zero, 0.0, mag)
+            zero_r = zero
+            if var is None:
+                idle_r = zero
+                T[:, R] = t
+                alpha[:, R] = a_new
+                f[:, R, 0] = fx
+                f[:, R, 1] = fy
+            else:
+                on = var[:, R]
+                idle_r = on & zero
+                T[:, R] = np.where(on, t, T[:, R])
+                alpha[:, R] = np.where(on, a_new, alpha[:, R])
+                f[:, R, 0] = np.where(on, fx, f[:, R, 0])
+                f[:, R, 1] = np.where(on, fy, f[:, R, 1])
+        if F.size:
+            sc = dv["sc_fix"]
+            alpha[:, F] = dv["dir_fix"]
+            fa = sc * v_all[:, 2 * F]
+            zero = np.abs(fa) <= st.zero_thrust_tol * sc
+            t = np.where(fa >= 0, fa / dv["etaf_fix"], fa / dv["etar_fix"])
+            t = np.where(zero, 0.0, t)
+            fa = np.where(zero, 0.0, fa)
+            if var is None:
+                T[:, F] = t
+                f[:, F, 0] = fa * dv["c_fix"]
+                f[:, F, 1] = fa * dv["s_fix"]
+            else:
+                on = var[:, F]
+                T[:, F] = np.where(on, t, T[:, F])
+                f[:, F, 0] = np.where(on, fa * dv["c_fix"], f[:, F, 0])
+                f[:, F, 1] = np.where(on, fa * dv["s_fix"], f[:, F, 1])
+        if avail is not None:
+            f *= avail[:, :, None]
+            T = np.where(avail, T, 0.0)
         tau_a = self._tau_of(f)
         slack = tau_c - tau_a
         saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
-        f_qp = f.copy() if v_free is not None else None
-        if v_free is not None and self._turn_pods(T, alpha, f, T_prev, a_prev, dt, v_free, var, saturated):
-            tau_a = self._tau_of(f)
-            slack = tau_c - tau_a
-            saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
-        if (idle & saturated[:, None]).any():
-            alpha = self._idle_angles(alpha, a_prev, dt, slack, idle & saturated[:, None])
-        status = tuple(AllocationStatus.FALLBACK if fb else (AllocationStatus.SATURATED if sa else AllocationStatus.MET)
-                       for fb, sa in zip(flags["fallback"], saturated))
-        stopped = (np.zeros(T.shape[0], dtype=bool) if f_qp is None
-                   else (f_qp != f).any(axis=(1, 2)))
+        stopped = None
+        if R.size:
+            # pods turning round (_turn_pods) and idle pods steered by the cost (_idle_angles), one
+            # step towards each pod's target (the idle pods' target wins, as _idle_angles runs last)
+            turn = (self._turn_pods(T, f, T_prev, dt, v_free, var, saturated, fx, fy, mag, zero_r)
+                    if v_free is not None else None)
+            if turn is not None and turn[2] is not None:
+                stopped = turn[2]
+                tau_a = self._tau_of(f)
+                slack = tau_c - tau_a
+                saturated = (np.abs(slack) / self.S).max(axis=1) > st.met_tol
+            im = idle_r & saturated[:, None]
+            mask, target = (turn[0], turn[1]) if turn is not None else (None, None)
+            if _ANY(im, axis=None):
+                psi, nz = self._idle_targets(slack)
+                im &= nz
+                target = psi if target is None else np.where(im, psi, target)
+                mask = im if mask is None else mask | im
+            if mask is not None:
+                alpha[:, R] = np.where(mask, self._towards_rot(a_prev[:, R], target, dt), alpha[:, R])
+        fb = flags["fallback"]
+        status = tuple(map(_STATUS.__getitem__, (np.where(fb, 2, saturated.view(np.int8)) if _ANY(fb, axis=None)
+                                                 else saturated.view(np.int8)).tolist()))
+        if stopped is None:
+            stopped = np.zeros(T.shape[0], dtype=bool)
         dg = Diagnostics(diag["iterations"], diag["combinations"], flags["nonconvex"], flags["truncated"],
                          flags["lower_relaxed"], flags["batched"], cost, stopped)
         return ThrustLevelResult(T, alpha, f, tau_a, slack, status, saturated, self.names, dg,
                                  WarmStart(active, codes))
+
+    def _towards_rot(self, a_prev: np.ndarray, target: np.ndarray, dt: float) -> np.ndarray:
+        """:meth:`_towards` of every rotatable device at once (columns of ``a_prev``, ``target``
+        (B, rotatable devices)): the same arithmetic, the allowed sectors padded."""
+        dv = self._dev
+        dd = dv["rate_rot"] * dt
+        e = (target - a_prev + 180.0) % 360.0 - 180.0
+        out = (a_prev + np.minimum(np.maximum(e, -dd), dd) + 180.0) % 360.0 - 180.0
+        if dv["sec_lo"] is None:
+            return out
+        part = dv["part_rot"]
+        ap, tg, ddp = a_prev[:, part], target[:, part], dd[part]
+        sec = ap
+        for lo, hi in zip(dv["sec_lo"], dv["sec_hi"]):
+            rel = (ap - lo) % 360.0
+            inside = rel <= hi - lo
+            s = lo + rel
+            t = lo + (tg - lo) % 360.0
+            t = np.where(t > hi, np.where(t - hi < lo + 360.0 - t, hi, lo), t)
+            sec = np.where(inside, (s + np.minimum(np.maximum(t - s, -ddp), ddp) + 180.0) % 360.0 - 180.0, sec)
+        out[:, part] = sec
+        return out
+
+    def _idle_targets(self, slack):
+        """The targets of idle pods while the demand is not met (:meth:`_idle_angles`): the descent
+        direction of the cost for each rotatable device's force, deg (B, nrot), and where it is
+        defined (non-zero)."""
+        dv = self._dev
+        sq = slack * self._slack_w
+        gx = sq[:, 0:1] - dv["ly_rot"] * sq[:, 2:3]
+        gy = sq[:, 1:2] + dv["lx_rot"] * sq[:, 2:3]
+        return np.degrees(np.arctan2(gy, gx)), np.hypot(gx, gy) > 0
 
     def _idle_angles(self, alpha, a_prev, dt, slack, mask) -> np.ndarray:
         """Pod angles of azimuths planned at zero thrust while the demand is not met: towards the
@@ -1131,48 +1566,46 @@ class ThrustLevelAllocator:
             out[:, i] = np.where(ok, self._towards(i, a_prev[:, i], psi, dt), out[:, i])
         return out
 
-    def _turn_pods(self, T, alpha, f, T_prev, a_prev, dt, v_free, on, saturated) -> bool:
-        """Pods that do not help where they point turn round (in place on T, alpha, f; (B, p)).
+    def _turn_pods(self, T, f, T_prev, dt, v_free, on, saturated, fx, fy, mag, idle):
+        """Pods that do not help where they point turn round (T, f (B, p) changed in place).
 
         The QP only moves a pod within its rate window, so a pod can stay where it is locally best
         but globally wrong (pushing astern for yaw while the surge demand is not met, or idle at the
         edge of a forbidden sector).  The direction where azimuth k helps is that of its force in
         the unconstrained optimum ``v* = -H^-1 g`` (no domains: one product with the cached H^-1).
-        A working azimuth (``on``) turns at its full rate towards that direction, the allowed way
-        round its pod range (:meth:`_towards`), when it is planned at zero thrust, or when its planned
-        force is at most ``turn_thrust_fraction`` of its cap and more than ``turn_angle_deg`` away from
-        that direction while the demand is not met (``saturated`` (B,)) and zero thrust is within its
-        thrust-rate window; in the latter case it stops
+        A working azimuth (``on``; None: all) turns at its full rate towards that direction, the
+        allowed way round its pod range (:meth:`_towards`), when it is planned at zero thrust, or
+        when its planned force is at most ``turn_thrust_fraction`` of its cap and more than
+        ``turn_angle_deg`` away from that direction while the demand is not met (``saturated``
+        (B,)) and zero thrust is within its thrust-rate window; in the latter case it stops
         pushing (T = 0, no force) while it turns (settings ``turn_thrust_fraction = 0``: only idle
-        pods turn; the QP's forces are then returned unchanged).  Idle
-        pods while the demand is not met are then steered by :meth:`_idle_angles`.  Returns whether
-        a pod stopped (the forces changed)."""
+        pods turn; the QP's forces are then returned unchanged).  Idle pods while the demand is not
+        met are then steered by :meth:`_idle_angles`.  Vectorised over the rotatable devices.
+        ``fx, fy, mag, idle`` (B, nrot): the rotatable devices' planned forces, N, and which are
+        planned at zero thrust (as in ``f``).  Returns None when no pod turns, else the pods that
+        turn (B, nrot), their targets (deg) and the members where a pod stopped (B,) (the forces
+        changed) or None."""
         st = self.settings
-        stopped = False
+        dv = self._dev
+        R = dv["rot"]
         cos_lim = math.cos(math.radians(st.turn_angle_deg))
-        for i in self._rot_idx:
-            m = on[:, i]
-            if not m.any():
-                continue
-            d = self.domains[i]
-            sc = d.scale_N
-            px, py = sc * v_free[:, 2 * i], sc * v_free[:, 2 * i + 1]
-            pm = np.hypot(px, py)
-            fx, fy = f[:, i, 0], f[:, i, 1]
-            mag = np.hypot(fx, fy)
-            idle = mag <= st.zero_thrust_tol * sc
-            wrong = (~idle & (mag <= st.turn_thrust_fraction * d.cap_N) & (fx * px + fy * py < cos_lim * mag * pm)
-                     & (np.abs(T_prev[:, i]) <= d.thrust_rate_N_s * dt) & saturated)
-            cand = m & (idle | wrong) & (pm > st.zero_thrust_tol * sc)
-            if not cand.any():
-                continue
-            stop = cand & wrong
-            stopped |= bool(stop.any())
-            T[:, i] = np.where(stop, 0.0, T[:, i])
-            f[:, i, :] = np.where(stop[:, None], 0.0, f[:, i, :])
-            psi = np.degrees(np.arctan2(py, px))
-            alpha[:, i] = np.where(cand, self._towards(i, a_prev[:, i], psi, dt), alpha[:, i])
-        return stopped
+        sc = dv["sc_rot"]
+        px, py = sc * v_free[:, dv["vx_rot"]], sc * v_free[:, dv["vy_rot"]]
+        pm = np.hypot(px, py)
+        wrong = (~idle & (mag <= st.turn_thrust_fraction * dv["cap_rot"]) & (fx * px + fy * py < cos_lim * mag * pm)
+                 & (np.abs(T_prev[:, R]) <= dv["trate_rot"] * dt) & saturated[:, None])
+        cand = (idle | wrong) & (pm > st.zero_thrust_tol * sc)
+        if on is not None:
+            cand &= on[:, R]
+        if not _ANY(cand, axis=None):
+            return None
+        stop = cand & wrong
+        psi = np.degrees(np.arctan2(py, px))
+        if not _ANY(stop, axis=None):
+            return cand, psi, None
+        T[:, R] = np.where(stop, 0.0, T[:, R])
+        f[:, R, :] = np.where(stop[:, :, None], 0.0, f[:, R, :])
+        return cand, psi, _ANY(stop, axis=1)
 
     def _towards_one(self, i: int, a_prev: float, target: float, dt: float) -> float:
         """:meth:`_towards` of one member, in plain Python."""
