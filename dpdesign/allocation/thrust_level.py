@@ -226,7 +226,7 @@ class _BatchPlan:
     f_lo: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class _MemberSolution:
     v: np.ndarray
     codes: tuple[int, ...]     # piece code per var device
@@ -245,6 +245,16 @@ _ZERO2 = np.zeros(2)
 _ZERO2.flags.writeable = False
 _FIXED_ROWS = np.array([[1.0], [-1.0]])
 _FIXED_ROWS.flags.writeable = False
+
+
+_F64 = np.dtype(np.float64)
+
+
+def _float_list(x, n: int) -> list[float]:
+    """x (n values) as a list of Python floats (an (n,) float64 array directly)."""
+    if type(x) is np.ndarray and x.dtype is _F64 and x.shape == (n,):
+        return x.tolist()
+    return np.asarray(x, dtype=float).reshape(n).tolist()
 
 
 _ANY = np.logical_or.reduce
@@ -305,6 +315,22 @@ class ThrustLevelAllocator:
                 v = np.asarray(t.angle_efficiency.values, dtype=float)
                 self._tables.append((np.r_[a[-1] - 360.0, a, a[0] + 360.0], np.r_[v[-1], v, v[0]], float(t.efficiency)))
         self._tables_py = [(None, None, e) if x is None else (x.tolist(), f.tolist(), e) for x, f, e in self._tables]
+        # the scalar path's per-device constants as Python floats (_finish_one, _tau_list):
+        # rotatable, scale, zero-thrust force, cos / sin of a fixed device's direction, efficiency
+        # forward / reverse (floored), low-thrust force of a turning pod, lever arms
+        self._dev_py = []
+        for d in self.domains:
+            r = math.radians(d.direction_deg)
+            self._dev_py.append((d.rotatable, d.scale_N, settings.zero_thrust_tol * d.scale_N, math.cos(r),
+                                 math.sin(r), max(d.eta_forward, 1e-300), max(d.eta_reverse, 1e-300),
+                                 settings.turn_thrust_fraction * d.cap_N))
+        self._pos_py = [(float(d.position_m[0]), float(d.position_m[1])) for d in self.domains]
+        self._nact = max(8, 2 * self.p)         # width of the warm start's active rows
+        self._all_p, self._none_p = (True,) * self.p, (False,) * self.p
+        self._var_py: dict[tuple[bool, ...], list[tuple]] = {}
+        self._fixed_dirs = [(i, d.direction_deg) for i, d in enumerate(self.domains) if not d.rotatable]
+        self._cos_turn = math.cos(math.radians(settings.turn_angle_deg))
+        self._rot_bufs = [np.empty((2, 2)) for _ in range(self.p)]     # window_piece's rotation matrices
         self._dev = self._device_arrays()
         tm = np.zeros((2 * self.p, 3))
         tm[0::2, 0], tm[1::2, 1] = 1.0, 1.0
@@ -455,7 +481,11 @@ class ThrustLevelAllocator:
             return None
         pr = math.radians(a_prev)
         c, s = math.cos(pr), math.sin(pr)
-        rows = phi @ np.array([[c, s], [-s, c]])     # the template's normals rotated by a_prev
+        rot = self._rot_bufs[i]                       # the template's normals rotated by a_prev
+        rot[0, 0] = rot[1, 1] = c
+        rot[0, 1] = s
+        rot[1, 0] = -s
+        rows = phi.dot(rot)                           # (a new array: the buffer is not kept)
         h = radius * hfac
         if lower > 0.0:
             h[2] = -lower
@@ -494,7 +524,7 @@ class ThrustLevelAllocator:
         """G, h (normalised) and, with ``with_x0``, the feasible point of one combination of pieces.
         G is written into a buffer cached per layout and row counts (only the device blocks change
         between steps; the caller must not keep it); h in one concatenation."""
-        key = (lay.var, tuple(pc.h.size for pc in combo))
+        key = (lay.var, tuple([pc.h.size for pc in combo]))
         buf = self._buffers.get(key)
         if buf is None:
             m = sum(key[1])
@@ -504,10 +534,12 @@ class ThrustLevelAllocator:
                 nv = 2 if self.domains[i].rotatable else 1
                 blocks.append((slice(r, r + k), slice(off, off + nv)))
                 r += k
-            buf = self._buffers[key] = (np.zeros((m, lay.n)), 1.0 / sc, blocks)
-        G, inv_sc, blocks = buf
-        for (rs, cs), pc in zip(blocks, combo):
-            G[rs, cs] = pc.rows
+            buf = self._buffers[key] = (np.zeros((m, lay.n)), 1.0 / sc, blocks, [None] * len(blocks))
+        G, inv_sc, blocks, held = buf
+        for j, ((rs, cs), pc) in enumerate(zip(blocks, combo)):
+            if pc.rows is not held[j]:      # a block already holding these rows (a fixed device's) is kept
+                G[rs, cs] = pc.rows
+                held[j] = pc.rows
         h = np.concatenate([pc.h for pc in combo]) * inv_sc
         if not with_x0:
             return G, h, None
@@ -527,7 +559,8 @@ class ThrustLevelAllocator:
         if not sol.converged:
             sol = self._fallback(lay, g, G, h)
             fallback = True
-        cost = float(0.5 * sol.x @ lay.H @ sol.x + g @ sol.x)
+        x = sol.x
+        cost = float((0.5 * x).dot(lay.H).dot(x) + g.dot(x))     # ndarray.dot: the products of @, cheaper
         return sol, cost, fallback
 
     def _fallback(self, lay, g, G, h):
@@ -561,23 +594,27 @@ class ThrustLevelAllocator:
         return QPSolution(xp, active, lam, 1, True)
 
     def _solve_member(self, lay: _Layout, tau_n, t_prev, a_prev, dt, warm_active, warm_codes) -> _MemberSolution:
-        g = self._g(lay, tau_n)
+        g = (-2.0 * (tau_n * lay.Q)).dot(lay.Bn)     # _g of one member (ndarray.dot: the product of @)
         opts, relaxed = [], False
+        ncomb = 1
+        warm_ok = warm_codes is not None      # the first choice of every device is its previous piece
         for i in lay.var:
             pcs, rel = self._pieces(i, float(a_prev[i]), float(t_prev[i]), dt)
             relaxed |= rel
-            if len(pcs) > 1 and warm_codes is not None:
-                pcs.sort(key=lambda pc: pc.code != warm_codes[i])
+            if len(pcs) > 1:
+                ncomb *= len(pcs)
+                if warm_codes is not None:
+                    pcs.sort(key=lambda pc: pc.code != warm_codes[i])
+            if warm_ok and pcs[0].code != warm_codes[i]:
+                warm_ok = False
             opts.append(pcs)
-        sizes = [len(o) for o in opts]
-        ncomb = math.prod(sizes)
-        warm_ok = warm_codes is not None and all(o[0].code == warm_codes[i] for i, o in zip(lay.var, opts))
         if ncomb == 1:      # convex step: one QP
-            combo = tuple(o[0] for o in opts)
+            combo = tuple([o[0] for o in opts])
             sol, cost, fb = self._solve_combo(lay, g, combo, warm_active if warm_ok else None)
-            return _MemberSolution(sol.x, tuple(pc.code for pc in combo), tuple(pc.mode for pc in combo), sol.active,
-                                   sol.iterations, 1, False, relaxed, fb, cost + float(tau_n * lay.Q @ tau_n),
-                                   -(lay.Hinv @ g))
+            return _MemberSolution(sol.x, tuple([pc.code for pc in combo]), tuple([pc.mode for pc in combo]),
+                                   sol.active, sol.iterations, 1, False, relaxed, fb,
+                                   cost + float((tau_n * lay.Q).dot(tau_n)), -(lay.Hinv.dot(g)))
+        sizes = [len(o) for o in opts]
         best, its, tried, fb_any = None, 0, 0, False
         truncated = ncomb > self.settings.max_combinations
 
@@ -613,7 +650,7 @@ class ThrustLevelAllocator:
         sol, cost, fb, combo = best
         return _MemberSolution(sol.x, tuple(pc.code for pc in combo), tuple(pc.mode for pc in combo), sol.active,
                                its, tried, truncated, relaxed, fb_any and fb,
-                               cost + float(tau_n * lay.Q @ tau_n), -(lay.Hinv @ g))
+                               cost + float((tau_n * lay.Q).dot(tau_n)), -(lay.Hinv.dot(g)))
 
     # ------------------------------------------------------------------ public API
     def step(self, tau_c, T_prev, alpha_prev_deg, dt: float, available=None, stuck=None,
@@ -624,12 +661,18 @@ class ThrustLevelAllocator:
         (a stuck device holds these); dt: step, s; available (p,) bool (False: failed, no force);
         stuck (p,) bool; warm: the previous result (warm start).  Returns a result with B = 1."""
         p = self.p
-        tau_c = np.asarray(tau_c, dtype=float).reshape(3)
-        T_prev = np.asarray(T_prev, dtype=float).reshape(p).tolist()
-        a_prev = np.asarray(alpha_prev_deg, dtype=float).reshape(p).tolist()
-        avail = (True,) * p if available is None else tuple(bool(x) for x in np.asarray(available).reshape(p))
-        stk = (False,) * p if stuck is None else tuple(bool(x) and y for x, y in zip(np.asarray(stuck).reshape(p), avail))
-        var = tuple(x and not y for x, y in zip(avail, stk))
+        if not (type(tau_c) is np.ndarray and tau_c.dtype is _F64 and tau_c.shape == (3,)):
+            tau_c = np.asarray(tau_c, dtype=float).reshape(3)
+        T_prev = _float_list(T_prev, p)
+        a_prev = _float_list(alpha_prev_deg, p)
+        if available is None and stuck is None:       # every device working (the common case)
+            avail, stk = self._all_p, self._none_p
+            var = avail
+        else:
+            avail = self._all_p if available is None else tuple(bool(x) for x in np.asarray(available).reshape(p))
+            stk = (self._none_p if stuck is None
+                   else tuple(bool(x) and y for x, y in zip(np.asarray(stuck).reshape(p), avail)))
+            var = tuple(x and not y for x, y in zip(avail, stk))
         if isinstance(warm, ThrustLevelResult):
             warm = warm.warm
         if warm is not None and warm.pieces.shape != (1, p):
@@ -670,79 +713,83 @@ class ThrustLevelAllocator:
         return np.array(self._tau_list(f))
 
     def _tau_list(self, f) -> list[float]:
+        """(7.11) of one member's device forces f ((fx, fy) per device): [X, Y, N]."""
         X = Y = N = 0.0
-        for (fx, fy), d in zip(f, self.domains):
+        for (fx, fy), (lx, ly) in zip(f, self._pos_py):
             X += fx
             Y += fy
-            N += d.position_m[0] * fy - d.position_m[1] * fx
+            N += lx * fy - ly * fx
         return [X, Y, N]
 
     def _finish_one(self, tau_c, T_prev, a_prev, dt, avail, stk, held, lay, ms) -> ThrustLevelResult:
+        """Set-points of one member from its QP solution ``ms`` (None: no device with variables), in
+        Python floats: thrust before losses |f| / eta(direction) and pod angle per device (module
+        docstring), the forces' (7.11) sum and the slack, the turning pods of :meth:`_turn_pods` and
+        the idle pods of :meth:`_idle_angles` (same arithmetic, scalar); the result's arrays are
+        views of one float, one int and one bool array."""
         st = self.settings
         p = self.p
         T = [0.0] * p
         alpha = list(a_prev)
-        f = list(held)
-        modes = dict(zip(lay.var, ms.modes)) if ms is not None else {}
-        offs = dict(zip(lay.var, lay.offs))
-        v = ms.v.tolist() if ms is not None else []
+        f = list(held)              # (0, 0) but for the stuck devices (an unavailable one is never stuck)
+        for i, direc_i in self._fixed_dirs:
+            alpha[i] = direc_i
+        if stk is not self._none_p:
+            for i in range(p):
+                if stk[i]:
+                    T[i] = T_prev[i]
+        devs = self._var_py.get(lay.var)
+        if devs is None:            # the working devices' constants with their column offset, per layout
+            devs = self._var_py[lay.var] = [(i, off) + self._dev_py[i] for i, off in zip(lay.var, lay.offs)]
         idle = []
-        for i, d in enumerate(self.domains):
-            if not d.rotatable:
-                alpha[i] = d.direction_deg
-            if not avail[i]:
-                f[i] = (0.0, 0.0)
-                continue
-            if stk[i]:
-                T[i] = T_prev[i]
-                continue
-            off, sc = offs[i], d.scale_N
-            if d.rotatable:
-                fx, fy = sc * v[off], sc * v[off + 1]
-                mag = math.hypot(fx, fy)
-                if mag <= st.zero_thrust_tol * sc:
-                    f[i] = (0.0, 0.0)
-                    idle.append(i)
-                    alpha[i] = (a_prev[i] + 180.0) % 360.0 - 180.0
-                else:
-                    direc = math.degrees(math.atan2(fy, fx))
-                    eta = max(self._eta(i, direc), 1e-300)
-                    if modes[i] < 0:
-                        T[i], alpha[i] = -mag / eta, direc % 360.0 - 180.0
+        if ms is not None:
+            v = ms.v.tolist()
+            for (i, off, rot, sc, ztol, c, s, eta_f, eta_r, _), md in zip(devs, ms.modes):
+                if rot:
+                    fx, fy = sc * v[off], sc * v[off + 1]
+                    mag = math.hypot(fx, fy)
+                    if mag <= ztol:
+                        idle.append(i)
+                        alpha[i] = (a_prev[i] + 180.0) % 360.0 - 180.0
                     else:
-                        T[i], alpha[i] = mag / eta, (direc + 180.0) % 360.0 - 180.0
-                    f[i] = (fx, fy)
-            else:
-                fa = sc * v[off]
-                if abs(fa) <= st.zero_thrust_tol * sc:
-                    fa = 0.0
-                T[i] = fa / max(d.eta_forward, 1e-300) if fa >= 0 else fa / max(d.eta_reverse, 1e-300)
-                r = math.radians(d.direction_deg)
-                f[i] = (fa * math.cos(r), fa * math.sin(r))
+                        direc = math.degrees(math.atan2(fy, fx))
+                        eta = max(self._eta(i, direc), 1e-300)
+                        if md < 0:
+                            T[i], alpha[i] = -mag / eta, direc % 360.0 - 180.0
+                        else:
+                            T[i], alpha[i] = mag / eta, (direc + 180.0) % 360.0 - 180.0
+                        f[i] = (fx, fy)
+                else:
+                    fa = sc * v[off]
+                    if abs(fa) <= ztol:
+                        fa = 0.0
+                    T[i] = fa / eta_f if fa >= 0 else fa / eta_r
+                    f[i] = (fa * c, fa * s)
         ta = self._tau_list(f)
         tc = tau_c.tolist()
         sl = [tc[0] - ta[0], tc[1] - ta[1], tc[2] - ta[2]]
         S = self._S_list
         saturated = max(abs(sl[0]) / S[0], abs(sl[1]) / S[1], abs(sl[2]) / S[2]) > st.met_tol
         stopped = False
-        if ms is not None and self._rot_idx:      # turning pods (_turn_pods), in scalar arithmetic
-            cos_lim = math.cos(math.radians(st.turn_angle_deg))
-            for i in self._rot_idx:
-                if i not in offs or stk[i] or not avail[i]:
+        if ms is not None:          # turning pods (_turn_pods), in scalar arithmetic
+            cos_lim = self._cos_turn
+            vf = None
+            for i, off, rot, sc, ztol, _, _, _, _, low in devs:
+                if not rot:
                     continue
-                d = self.domains[i]
                 fx, fy = f[i]
                 mag = math.hypot(fx, fy)
-                if mag > st.turn_thrust_fraction * d.cap_N:
+                if mag > low:
                     continue
-                sc = d.scale_N
-                px, py = sc * float(ms.v_free[offs[i]]), sc * float(ms.v_free[offs[i] + 1])
+                if vf is None:
+                    vf = ms.v_free.tolist()
+                px, py = sc * vf[off], sc * vf[off + 1]
                 pm = math.hypot(px, py)
-                if pm <= st.zero_thrust_tol * sc:
+                if pm <= ztol:
                     continue
-                idle_i = mag <= st.zero_thrust_tol * sc
+                idle_i = mag <= ztol
                 wrong = (not idle_i and saturated and fx * px + fy * py < cos_lim * mag * pm
-                         and abs(T_prev[i]) <= d.thrust_rate_N_s * dt)
+                         and abs(T_prev[i]) <= self.domains[i].thrust_rate_N_s * dt)
                 if not (idle_i or wrong):
                     continue
                 if wrong:
@@ -752,31 +799,44 @@ class ThrustLevelAllocator:
                 ta = self._tau_list(f)
                 sl = [tc[0] - ta[0], tc[1] - ta[1], tc[2] - ta[2]]
                 saturated = max(abs(sl[0]) / S[0], abs(sl[1]) / S[1], abs(sl[2]) / S[2]) > st.met_tol
-        # every float output in one array (views of it)
-        vals = np.array(T + alpha + [c for fi in f for c in fi] + ta + sl + [ms.cost if ms else 0.0])[None]
+        if idle and saturated:        # idle pods turn towards where they would help (_idle_angles)
+            q = (st.q_xy, st.q_xy, st.q_yaw)
+            sq = [sl[j] / S[j] * q[j] / S[j] for j in range(3)]
+            for i in idle:
+                lx, ly = self._pos_py[i]
+                gx = sq[0] - ly * sq[2]
+                gy = sq[1] + lx * sq[2]
+                if math.hypot(gx, gy) > 0:
+                    alpha[i] = self._towards_one(i, a_prev[i], math.degrees(math.atan2(gy, gx)), dt)
+        # every float output in one array (views of it), likewise the ints and the flags
+        # (dtype given: numpy then skips the type discovery over the list)
+        vals1 = np.array(T + alpha + list(itertools.chain.from_iterable(f)) + ta + sl + [ms.cost if ms else 0.0],
+                         dtype=float)
+        vals = vals1[None]
         o = 2 * p
-        T_out, alpha, f_out = vals[:, :p], vals[:, p:o], vals[:, o:o + 2 * p].reshape(1, p, 2)
+        T_out, alpha_out, f_out = vals[:, :p], vals[:, p:o], vals[:, o:o + 2 * p].reshape(1, p, 2)
         o += 2 * p
-        ta_out, slack, cost = vals[:, o:o + 3], vals[:, o + 3:o + 6], vals[0, o + 6:o + 7]
-        if idle and saturated:
-            mask = np.zeros((1, p), dtype=bool)
-            mask[0, idle] = True
-            alpha = self._idle_angles(alpha, np.array([a_prev]), dt, slack, mask)
-        active = np.full((1, max(8, 2 * p)), -1, dtype=int)
-        codes = np.full((1, p), -1, dtype=int)
+        ta_out, slack, cost = vals[:, o:o + 3], vals[:, o + 3:o + 6], vals1[o + 6:o + 7]
+        w = self._nact
+        codes = [-1] * p
         if ms is not None:
-            codes[0, list(lay.var)] = ms.codes
-            k = min(ms.active.size, active.shape[1])
-            active[0, :k] = ms.active[:k]
+            act = ms.active.tolist()[:w]
+            for i, c in zip(lay.var, ms.codes):
+                codes[i] = c
+            ints1 = np.array(act + [-1] * (w - len(act)) + codes + [ms.iterations, ms.combinations], dtype=int)
+        else:
+            ints1 = np.array([-1] * w + codes + [0, 0], dtype=int)
+        ints = ints1[None]
+        o = w + p
+        flg = np.array([bool(ms and ms.combinations > 1), bool(ms and ms.truncated), bool(ms and ms.relaxed),
+                        False, stopped, saturated], dtype=bool)
         fb = ms is not None and ms.fallback
         status = (AllocationStatus.FALLBACK if fb else
                   (AllocationStatus.SATURATED if saturated else AllocationStatus.MET),)
-        ints = np.array([[ms.iterations if ms else 0], [ms.combinations if ms else 0]])
-        flg = np.array([[bool(ms and ms.combinations > 1)], [bool(ms and ms.truncated)],
-                        [bool(ms and ms.relaxed)], [False], [stopped]])
-        dg = Diagnostics(ints[0], ints[1], flg[0], flg[1], flg[2], flg[3], cost, flg[4])
-        return ThrustLevelResult(T_out, alpha, f_out, ta_out, slack, status,
-                                 np.array([saturated]), self.names, dg, WarmStart(active, codes))
+        dg = Diagnostics(ints1[o:o + 1], ints1[o + 1:o + 2], flg[0:1], flg[1:2], flg[2:3], flg[3:4], cost,
+                         flg[4:5])
+        return ThrustLevelResult(T_out, alpha_out, f_out, ta_out, slack, status, flg[5:6], self.names, dg,
+                                 WarmStart(ints[:, :w], ints[:, w:o]))
 
     def step_batch(self, tau_c, T_prev, alpha_prev_deg, dt: float, available=None, stuck=None,
                    warm: ThrustLevelResult | WarmStart | None = None, batched: bool = True) -> ThrustLevelResult:
