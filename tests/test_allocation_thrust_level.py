@@ -368,9 +368,9 @@ def test_window_template_equals_general_pieces(osv):
 
 
 def test_batched_rows_equal_the_per_member_pieces(osv):
-    """The vectorised rows of the batch path (_batch_plan/_batch_rows: rate-window templates rotated
+    """The vectorised rows of the batch path (batch_constraint_rows: rate-window templates rotated
     by each member's previous angle, fixed devices' intervals) are the per-member path's rows
-    (_pieces/_assemble) of every member it takes, and it takes every member whose rotatable
+    (member_constraint_rows) of every member it takes, and it takes every member whose rotatable
     devices all have a rate-window piece (window_piece)."""
     from dpdesign.files.vessel_spec import load_vessel
     from shipped import ROOT
@@ -381,21 +381,17 @@ def test_batched_rows_equal_the_per_member_pieces(osv):
         T = rng.uniform(-0.2, 1.0, (B, alloc.p)) * caps
         T[rng.random((B, alloc.p)) < 0.2] = 0.0
         a = rng.uniform(-180, 180, (B, alloc.p))
-        lay = alloc._layout((True,) * alloc.p)
-        plan = alloc._batch_plan(lay, DT)
-        assert plan is not None
-        fast, G, h, codes, _ = alloc._batch_rows(plan, lay, np.arange(B), T, a)
+        rows = alloc.batch_constraint_rows(T, a, DT)
+        assert rows is not None
+        fast, G, h, codes = rows
         assert 0 < fast.sum() < B
         for q, b in enumerate(np.flatnonzero(fast)):
-            combo = []
-            for i in lay.var:
-                pcs, relaxed = alloc._pieces(i, float(a[b, i]), float(T[b, i]), DT)
-                assert len(pcs) == 1 and not relaxed
-                combo.append(pcs[0])
-            G1, h1, _ = alloc._assemble(lay, tuple(combo))
+            one = alloc.member_constraint_rows(T[b], a[b], DT)
+            assert one is not None
+            G1, h1, codes1 = one
             np.testing.assert_allclose(G[q], G1, rtol=0, atol=1e-14)
             np.testing.assert_allclose(h[q], h1, rtol=1e-14, atol=1e-14)
-            assert tuple(codes[q]) == tuple(pc.code for pc in combo)
+            assert tuple(codes[q]) == codes1
         for b in np.flatnonzero(~fast):
             assert any(alloc.window_piece(i, float(a[b, i]), float(T[b, i]), DT) is None
-                       for i in lay.var if alloc.domains[i].rotatable)
+                       for i in range(alloc.p) if alloc.domains[i].rotatable)

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.allocation.actuators import ActuatorModel
-from dpdesign.allocation.mapping import DeviceConstants, SetPoints, _fixed_point_map, rudder_setpoint, speed_of_thrust
+from dpdesign.allocation.mapping import DeviceConstants, SetPoints, fixed_point_map, rudder_setpoint, speed_of_thrust
 
 BISECTION_STEPS = 50
 #: Halvings of the limit search done literally before the bracketed regula falsi.
@@ -105,9 +105,9 @@ def _rudder_margin(d: DeviceConstants, Fx, Fy, atol, xp):
     tb = xp.abs(Fy) / Fx
     fin = tb != _INF
     if xp.all(fin):
-        hc = _fixed_point_map(d, Fx, tb, c, xp)[0]
+        hc = fixed_point_map(d, Fx, tb, c, xp)[0]
     else:
-        hc = where(fin, _fixed_point_map(d, Fx, where(fin, tb, 0.0), c, xp)[0], c)
+        hc = where(fin, fixed_point_map(d, Fx, where(fin, tb, 0.0), c, xp)[0], c)
     far = xp.abs(hc - c) > 1e-9 * c
     if xp.all(far):
         return (hc - c) / d.wmax

@@ -171,7 +171,7 @@ def omega_of_thrust(d: DeviceConstants, T, xp):
     return xp.where(pos, w, -w)
 
 
-def _fixed_point_map(d: DeviceConstants, fx, tb, w, xp):
+def fixed_point_map(d: DeviceConstants, fx, tb, w, xp):
     """One step of the fixed point (D.47)-(D.49) at shaft speed w for tan beta = tb >= 0
     (finite): (w_new, delta >= 0, limited).
 
@@ -238,7 +238,7 @@ def rudder_setpoint(d: DeviceConstants, Fx, Fy, atol, xp):
         wp = gp = 0.0
         has = False
         for its in range(1, MAX_ITER + 1):
-            hw, de, lim = _fixed_point_map(d, Fx, tb, w, xp)
+            hw, de, lim = fixed_point_map(d, Fx, tb, w, xp)
             g = hw - w
             if xp.all(active):                                            # (always, with floats)
                 wo, deo, limo = hw, de, lim

@@ -945,6 +945,33 @@ class ThrustLevelAllocator:
         flags["fallback"][b] = ms.fallback
         cost[b] = ms.cost
 
+    def batch_constraint_rows(self, T_prev, alpha_prev_deg, dt: float):
+        """The batch path's constraint rows with every device working (for inspection and tests):
+        ``(taken, G, h, codes)``, ``taken`` (B,) the members whose rotatable devices each have one
+        rate-window piece (those the vectorised rows serve), G (k, m, n), h (k, m) and the piece
+        codes (k, devices) of the k taken members; None where the layout has no batch plan."""
+        lay = self._layout((True,) * self.p)
+        plan = self._batch_plan(lay, dt)
+        if plan is None:
+            return None
+        T_prev = np.asarray(T_prev, dtype=float)
+        taken, G, h, codes, _ = self._batch_rows(plan, lay, np.arange(T_prev.shape[0]), T_prev,
+                                                 np.asarray(alpha_prev_deg, dtype=float))
+        return taken, G, h, codes
+
+    def member_constraint_rows(self, T_prev, alpha_prev_deg, dt: float):
+        """The per-member path's constraint rows of one member with every device working, when each
+        device's domain gives one piece (``(G, h, codes)``), else None (for inspection and tests)."""
+        lay = self._layout((True,) * self.p)
+        combo = []
+        for i in lay.var:
+            pcs, relaxed = self._pieces(i, float(alpha_prev_deg[i]), float(T_prev[i]), dt)
+            if len(pcs) != 1 or relaxed:
+                return None
+            combo.append(pcs[0])
+        G, h, _ = self._assemble(lay, tuple(combo))
+        return G, h, tuple(pc.code for pc in combo)
+
     def _batch_plan(self, lay: _Layout, dt: float) -> _BatchPlan | None:
         """The constant parts of the rows of a layout's single-piece members for the step dt (cached
         per layout and dt): the rate-window templates (:meth:`_window_template`) of its rotatable
