@@ -139,6 +139,7 @@ def test_omega_1e8_warns_before_and_blames_the_input(tmp_path):
     assert res.exit_code == 2 and "made an error by --strict" in res.stderr and "Hurwitz" not in res.stderr
 
 
+@pytest.mark.slow
 def test_pure_hinf_design_with_huge_gain_warns_and_points_to_max_gain(tmp_path):
     doc = yaml.safe_load((ROOT / "specs" / "controllers" / "sv-lmi-hinf-rmax.yaml").read_text())
     doc["vessel"] = str(VESSELS / "supply-vessel.yaml")
