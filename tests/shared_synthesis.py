@@ -5,13 +5,15 @@
 gain files into one folder of the run's base temporary directory.  The first worker to need
 them takes a lock (an atomic ``mkdir``) and runs the synthesis in-process, counting the YAML
 files it opens (an audit hook, for tests/test_architecture.py); the others wait for its
-``done.json`` (or its ``failed.txt``).  The regression tests then compare these gain files
+``done.json`` (or its ``failed.txt``; if the lock holder dies without writing either, its
+``owner.pid`` names a process that no longer exists and the waiters fail at once).  The regression tests then compare these gain files
 (``dpdesign regress --gains``) instead of each re-synthesising the same specs.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -70,6 +72,19 @@ def _synthesise(folder: Path) -> SharedSynthesis:
     return SharedSynthesis(gains, res.exit_code, res.output, opens)
 
 
+def _alive(pid_text: str) -> bool:
+    """Whether the process ``pid_text`` exists (a pid not yet written counts as alive)."""
+    try:
+        os.kill(int(pid_text), 0)
+    except ValueError:
+        return True
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def shared_synthesis(base: Path) -> SharedSynthesis:
     """The run's shared synthesis under ``base`` (made by the first caller, waited for by the rest)."""
     folder = base / "shared-synthesis"
@@ -80,6 +95,7 @@ def shared_synthesis(base: Path) -> SharedSynthesis:
     except FileExistsError:
         mine = False
     if mine:
+        (folder / "owner.pid").write_text(str(os.getpid()))
         try:
             s = _synthesise(folder)
         except BaseException as e:   # the waiting workers must not hang on a crash
@@ -94,6 +110,9 @@ def shared_synthesis(base: Path) -> SharedSynthesis:
     while not done.exists():
         if failed.exists():
             raise RuntimeError(f"the shared synthesis failed in another worker: {failed.read_text()}")
+        owner = folder / "owner.pid"
+        if owner.exists() and not _alive(owner.read_text()) and not done.exists():
+            raise RuntimeError(f"the worker making the shared synthesis in {folder} died (pid {owner.read_text()})")
         if time.monotonic() - t0 > WAIT_S:
             raise TimeoutError(f"no shared synthesis in {folder} after {WAIT_S:.0f} s")
         time.sleep(0.5)

@@ -82,10 +82,27 @@ def test_rmax_check_bad_limit(cs2_gainfiles):
 
 
 def test_regress_passes_on_shipped_designs(shipped_gains):
-    """The shipped controllers, synthesised once for the run (``--gains``), match the golden files."""
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(shipped_gains)])
+    """The shipped controllers, synthesised once for the run (``--gains``), match the golden files;
+    the backstepping spec, which reads the PID spec it matches (a file its gain file records no
+    SHA-256 of), is re-synthesised rather than trusted."""
+    res = runner.invoke(app, ["regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(shipped_gains)])
     assert res.exit_code == 0, res.output
-    assert "0 drifted" in res.output
+    assert "0 drifted" in res.stdout
+    assert "cs2-backstepping.yaml reads other specs" in res.stderr
+    synthesised = [ln for ln in res.stderr.splitlines() if ln.startswith("regress: synthesising")]
+    assert len(synthesised) == 1 and synthesised[0].endswith("cs2-backstepping.yaml")
+
+
+def test_regress_refuses_a_golden_limit_that_is_not_a_number(tmp_path, shipped_gains):
+    gold = tmp_path / "golden"
+    shutil.copytree(GOLDEN, gold)
+    p = gold / "cs2-pid.gains.yaml"
+    doc = yaml.safe_load(p.read_text())
+    doc["vessel"]["yaw_rate_limit_deg_s"] = "abc"
+    p.write_text(yaml.safe_dump(doc))
+    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(gold), "--gains", str(shipped_gains)])
+    assert res.exit_code == 2, res.output
+    assert "cs2-pid.gains.yaml" in res.output and "vessel.yaw_rate_limit_deg_s" in res.output
 
 
 def test_regress_resynthesises_by_default(tmp_path):

@@ -5,9 +5,11 @@ allocation (7.7) over the polygonal domains of :mod:`dpdesign.allocation.domains
   optionally first trying a guessed active set (the previous step's, warm start): the
   equality-constrained KKT system of the guess is solved once and accepted when the point is
   primal feasible and the multipliers are non-negative (then it is the unique optimum, H > 0).
-* :func:`solve_guess_batch`: the same guess test for B problems with one H at once: one
-  vectorised ``np.linalg.solve`` of the Schur systems ``(A H^-1 A') lam = -b - A H^-1 g``; returns
-  which members it proved optimal (primal and dual feasibility checked per member).
+* :func:`guess_test_batch`: the same guess test for B problems with one H at once: one batched
+  inverse of the Schur matrices ``A H^-1 A'`` for ``lam = (A H^-1 A')^-1 (-b - A H^-1 g)``, one step
+  of iterative refinement; returns which members it proved optimal (every KKT condition checked
+  per member in float64: primal feasibility, the guessed rows with equality, lam >= 0 and
+  stationarity).
 """
 
 from __future__ import annotations
@@ -289,27 +291,13 @@ def kkt_verified_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarra
             & (_MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag) & np.logical_and.reduce(np.isfinite(x), axis=1))
 
 
-def solve_guess_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
-                      tol: float = 1e-9, H: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Test guessed active sets of B QPs sharing H (``Hinv`` = H^-1).
-
-    g (B, n), G (B, M, n), h (B, M), guess (B, k) row indices, -1 = none.  Returns x (B, n),
-    lam (B, k) (0 where no row) and ok (B,): the guess is the optimal active set (x primal
-    feasible, the guessed rows hold with equality, lam >= 0, to the tolerances of
-    :func:`tolerances` per member; x solves the KKT system of the guessed rows, so it is
-    stationary by construction; with ``H`` given, one step of iterative refinement polishes x and
-    lam and stationarity is checked as well).  A member whose guessed rows are dependent
-    (singular Schur matrix) is not proved.  See :func:`guess_test_batch` (also returns the
-    residuals)."""
-    x, lam, ok, _, _, _ = guess_test_batch(Hinv, g, G, h, guess, tol, H)
-    return x, lam, ok
-
-
 def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
                      tol: float = 1e-9, H: np.ndarray | None = None):
-    """:func:`solve_guess_batch` returning also the row residuals ``G x - h`` (B, M) and the
-    primal and dual tolerances (B,) of each member (for an active-set update of the members it
-    does not prove).  With ``H``, all KKT conditions are checked in float64: primal feasibility, the
+    """Test guessed active sets of B QPs sharing H (``Hinv`` = H^-1): g (B, n), G (B, M, n), h (B, M),
+    guess (B, k) row indices, -1 = none.  Returns x (B, n), lam (B, k) (0 where no row), ok (B,)
+    (the guess is the optimal active set), the row residuals ``G x - h`` (B, M) and the primal
+    and dual tolerances (B,) of each member (for an active-set update of the members it does not
+    prove).  With ``H`` (the allocator always passes it), all KKT conditions are checked in float64: primal feasibility, the
     guessed rows with equality, lam >= 0 and stationarity ``|H x + g + A' lam| <= tol +
     STATIONARITY_REL |g|`` (as :func:`kkt_verified`); without, stationarity holds by construction
     (x solves the KKT system of the guessed rows).  One batched inverse of the Schur matrices;

@@ -22,7 +22,9 @@ def regress(
     gains: Optional[Path] = typer.Option(None, "--gains", metavar="DIR", help="Compare the gain files that `dpdesign synth "
                                          "SPEC... -o DIR` wrote (<name>.gains.yaml) instead of re-synthesising: "
                                          "synthesise once, then gate (each file's spec and vessel SHA-256 must "
-                                         "match the specs as they are now, else exit 2)."),
+                                         "match the specs as they are now, else exit 2; a spec that reads other specs, "
+                                         "as backstepping's match.pid_spec or a loop_design, is re-synthesised). The "
+                                         "design checks of synth (impractical gains) are not repeated."),
     update: bool = typer.Option(False, "--update", help="Rewrite the golden files from the current synthesis."),
     json_: bool = typer.Option(False, "--json", help="Print the comparisons as JSON."),
 ):
@@ -48,12 +50,16 @@ def regress(
     design_warnings: list = []
     shown: set = set()
     for s in specs:
+        doc = None
         if gains is not None:
             progress(f"regress: reading the gain file of {s} from {gains}")
             doc = recorded_gain_file(s, gains, reader)
-            report_warnings(reader.warnings, shown)
-            current.append((doc["name"], doc))
-        else:
+            if doc is not None:
+                report_warnings(reader.warnings, shown)
+                current.append((doc["name"], doc))
+            else:
+                progress(f"regress: {s} reads other specs, whose SHA-256 its gain file does not record: re-synthesising it")
+        if doc is None:
             progress(f"regress: synthesising {s}")
             res = synthesize_file(s, reader)
             report_warnings(reader.warnings + tuple(res.warnings), shown)

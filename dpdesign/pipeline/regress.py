@@ -39,14 +39,17 @@ from dpdesign.control.lmi.regions import RegionPiece, check_poles
 from dpdesign.core.errors import GainFileError, InputError
 from dpdesign.core.solvers import Certification
 from dpdesign.core.validate import Node, load_yaml
+from dpdesign.files.gainfile import read_gain_file
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
+from dpdesign.files.reader import SpecReader
 from dpdesign.files.specs import FileKind, file_kind, read_spec
 
 POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
 GAIN_RTOL = 1e-9
 RMAX_RTOL_FACTOR = 3.0
-#: relative shortfall of r_max allowed when a bracket ended on numerical resolution
+#: relative shortfall of r_max allowed when a bracket ended on numerical resolution and the design
+#: has no vessel (``kind: lti-plant``); with a vessel the value is gated against its yaw-rate limit
 RESOLUTION_LIMITED_SHORTFALL = 0.5
 DETERMINISTIC_METHODS = ("pole-placement", "backstepping")
 
@@ -285,6 +288,8 @@ def load_golden(path: Path) -> dict:
     root = Node(loaded.data, str(path), error=GainFileError)
     r = root["rmax"]
     r["deg_s"].number(nonnegative=True)
+    if root.has("vessel") and root["vessel"].has("yaw_rate_limit_deg_s"):
+        root["vessel"]["yaw_rate_limit_deg_s"].number(nonnegative=True)   # the limit a lower-bound r_max is gated against
     if r.has("rtol"):
         r["rtol"].number(minimum=1e-6, maximum=0.1)
     try:
@@ -353,7 +358,7 @@ def drift_table(comps: list[Comparison]) -> str:
     return "\n".join(fmt.format(*r).rstrip() for r in [head] + rows)
 
 
-def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict:
+def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict | None:
     """The gain file that ``dpdesign synth`` wrote for the design spec at ``spec_path`` into
     ``gains_dir`` (``<name>.gains.yaml``), validated like a golden file (:func:`load_golden`), as
     the current design of a regression that does not re-synthesise (``regress --gains``).
@@ -361,19 +366,33 @@ def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict:
     It must have been written from the spec as it is now: its ``provenance.spec_sha256`` must be
     the spec file's SHA-256 and, for designs of a vessel, its ``vessel.spec_sha256`` that of the
     vessel spec the design names; a missing file or a stale one is refused (exit 2, naming the
-    file and the key), so that a regression never compares an old synthesis."""
+    file and the key), so that a regression never compares an old synthesis.  The file is read
+    as every gain file is (:func:`~dpdesign.files.gainfile.read_gain_file`: validated, an
+    observer's stored certificate re-checked in float64), so an edited number is refused too.
+
+    Returns None for a spec that reads design inputs besides itself and its vessel (a backstepping
+    spec's ``match.pid_spec``, a ``loop_design``'s controllers): the gain file records no SHA-256
+    of those, so it cannot be proved current and the caller re-synthesises that spec."""
+    probe = SpecReader()            # which files this spec alone reads
+    read_spec(spec_path, probe)
     spec = read_spec(spec_path, reader)
+    vessel = getattr(spec, "vessel", None)
+    own = {Path(spec_path).resolve()}
+    if vessel is not None and getattr(vessel, "source", None):
+        own.add(Path(vessel.source).resolve())
+    if set(probe.sources()) - own:
+        return None
     path = gains_dir / f"{spec.name}.gains.yaml"
     if not path.is_file():
         raise InputError(str(path), None, f"the gain file of {spec_path} (dpdesign synth {spec_path} -o {gains_dir})",
                          "no such file")
+    read_gain_file(path, allow_lti=True)
     doc = load_golden(path)
     root = Node(doc, str(path), error=GainFileError)
     prov = root["provenance"]
     if prov["spec_sha256"].value != spec.sha256:
         raise prov["spec_sha256"].fail(f"the SHA-256 of {spec_path} as it is now ({spec.sha256[:12]}...): the gain "
                                        f"file is stale, re-run dpdesign synth", repr(prov["spec_sha256"].value))
-    vessel = getattr(spec, "vessel", None)
     if vessel is not None and getattr(vessel, "sha256", ""):
         vs = root["vessel"]["spec_sha256"]
         if vs.value != vessel.sha256:
