@@ -48,6 +48,7 @@ def _channel_peaks(system) -> list[float]:
     return out
 
 
+@pytest.mark.slow
 def test_largest_channel_gain_lowered_and_matches_a_sweep(noise):
     res = noise.inner.design.lmi
     assert res.objective is LmiObjective.NOISE and res.outcome in (LmiOutcome.IMPROVED, LmiOutcome.CONVERGED)
@@ -59,6 +60,7 @@ def test_largest_channel_gain_lowered_and_matches_a_sweep(noise):
     assert res.value < 0.85 * res.start_value            # two gain steps: 1.581 -> 1.286
 
 
+@pytest.mark.slow
 def test_certificates_reverify_in_float64(noise):
     res = noise.inner.design.lmi
     sysm = res.system
@@ -76,6 +78,7 @@ def test_certificates_reverify_in_float64(noise):
     assert again.rmax_rad_s >= r and again.rmax_rad_s == pytest.approx(noise.inner.rmax.rmax_rad_s, rel=2e-3)
 
 
+@pytest.mark.slow
 def test_notch_is_that_of_pole_placement(noise):
     sysm = noise.inner.design.system
     for k, (inp, est) in enumerate(CHANNELS):
@@ -91,6 +94,7 @@ def test_min_decay_rate_belongs_to_the_noise_objective(tmp_path):
     assert "free_gains.min_decay_rate_1_s" in str(e.value) and "noise" in str(e.value)
 
 
+@pytest.mark.slow
 def test_agreement_with_h_d_above_w0_over_5_no_worse_than_the_start(noise):
     """h_d of (4.101) above w0/5: the pole-placement start (w_b = 0.5 rad/s) departs from it by up to 63 %
     in its low-frequency loop; the noise design may not depart further."""
@@ -107,6 +111,7 @@ def test_agreement_with_h_d_above_w0_over_5_no_worse_than_the_start(noise):
         assert dev <= dev0 and dev0 > 0.4
 
 
+@pytest.mark.slow
 def test_gain_file_certificates_are_rechecked_on_load(noise, tmp_path):
     """The gain file's decay P and the three bounded-real P are re-verified when the file is read;
     a bounded-real P scaled down by 10 (it then proves nothing at the stored level) is refused."""

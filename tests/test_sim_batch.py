@@ -97,6 +97,7 @@ def test_batch_of_three_equals_three_single_runs(head_seas, afb_high):
             assert _rel(series, one.columns[name]) < 1e-12, name
 
 
+@pytest.mark.slow
 def test_head_seas_table_63_unchanged(head_seas):
     """Table 6.3 ratios and indicators of a 120 s head-seas run (3 thesis designs, 2 seeds) equal
     those loop.simulate gave before the batched simulator, by the single run and by the batch."""
