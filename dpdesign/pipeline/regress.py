@@ -284,8 +284,13 @@ def load_golden(path: Path) -> dict:
     """A golden gain file's document, with every value the comparisons read validated (exit 2
     naming the key): the poles, r_max (its bracket end one dpdesign writes), the norms and the
     gains, or for an observer the gains and the state space."""
-    loaded = load_yaml(path, error=GainFileError, kind="golden gain file")
-    root = Node(loaded.data, str(path), error=GainFileError)
+    return compared_document(load_yaml(path, error=GainFileError, kind="golden gain file").data, path)
+
+
+def compared_document(data: dict, path: Path) -> dict:
+    """``data``, the document of the gain file at ``path``, with every value the comparisons read
+    validated (:func:`load_golden`)."""
+    root = Node(data, str(path), error=GainFileError)
     r = root["rmax"]
     r["deg_s"].number(nonnegative=True)
     if root.has("vessel") and root["vessel"].has("yaw_rate_limit_deg_s"):
@@ -300,16 +305,16 @@ def load_golden(path: Path) -> dict:
     for _, node in root["gains"].items():
         if node.value not in (None, []):
             node.matrix()
-    if loaded.data.get("schema") == OBSERVER_SCHEMA:
+    if data.get("schema") == OBSERVER_SCHEMA:
         for k in ("A", "B", "C", "D"):
             root["state_space"][k].matrix()
-        return loaded.data
+        return data
     for p in root["closed_loop"]["poles"].list():
         p.vector(2)
     for label, n in (root["norms"].items() if root.has("norms") else []):
         for q in ("hinf", "h2", "energy_to_peak"):
             n[q].number(nonnegative=True)
-    return loaded.data
+    return data
 
 
 def collect_design_specs(specdirs: list[Path], reader) -> tuple[list[Path], list[tuple[Path, FileKind]]]:
@@ -386,8 +391,7 @@ def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict | None:
     if not path.is_file():
         raise InputError(str(path), None, f"the gain file of {spec_path} (dpdesign synth {spec_path} -o {gains_dir})",
                          "no such file")
-    read_gain_file(path, allow_lti=True)
-    doc = load_golden(path)
+    doc = compared_document(read_gain_file(path, allow_lti=True).doc, path)   # the file read once
     root = Node(doc, str(path), error=GainFileError)
     prov = root["provenance"]
     if prov["spec_sha256"].value != spec.sha256:
