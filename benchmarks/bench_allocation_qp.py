@@ -20,22 +20,21 @@ import os
 for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
-import argparse  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import sys
+import time
+import warnings
+from pathlib import Path
 
-import warnings  # noqa: E402
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from dpdesign.allocation.thrust_level import QPSolver, ThrustLevelAllocator, ThrustLevelSettings  # noqa: E402
-from dpdesign.files.vessel_spec import load_vessel  # noqa: E402
-from dpdesign.sim.devices import initial_angle_deg  # noqa: E402
+from dpdesign.allocation.thrust_level import ThrustLevelAllocator
+from dpdesign.files.vessel_spec import load_vessel
+from dpdesign.sim.devices import initial_angle_deg
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-from thrust_level_reference import ReferenceQP  # noqa: E402
+from thrust_level_reference import ReferenceQP
 
 DT_S = 0.1  # the step of the full-scale scenario (specs/scenarios/sv-head-seas.yaml)
 

@@ -18,21 +18,21 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"
 
-import argparse  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from dataclasses import replace  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dpdesign.files.gainfile import load_gain_file  # noqa: E402
-from dpdesign.files.scenario_spec import load_scenario  # noqa: E402
-from dpdesign.sim.batch import BatchMember, simulate_batch  # noqa: E402
-from dpdesign.sim.loop import simulate  # noqa: E402
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.sim.batch import BatchMember, simulate_batch
+from dpdesign.sim.loop import simulate
 
 
 def members(scn, B: int, rng: np.random.Generator) -> list[BatchMember]:

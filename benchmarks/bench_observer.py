@@ -23,11 +23,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dpdesign.certify.rmax import naive_rmax  # noqa: E402
-from dpdesign.files.observer_spec import load_observer_spec  # noqa: E402
-from dpdesign.modelling.kinematics import S as S_SKEW  # noqa: E402
-from dpdesign.observer.consistent import structured_p_certificate  # noqa: E402
-from dpdesign.observer.synth import consistent_from_spec, design_observer, observer_rmax  # noqa: E402
+from dpdesign.certify.rmax import naive_rmax
+from dpdesign.files.observer_spec import load_observer_spec
+from dpdesign.modelling.kinematics import S as S_SKEW
+from dpdesign.observer.consistent import structured_p_certificate
+from dpdesign.observer.synth import consistent_from_spec, design_observer, observer_rmax
 
 SPEC = ROOT / "specs" / "observers" / "cs2-imu.yaml"
 

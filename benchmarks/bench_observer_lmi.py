@@ -21,9 +21,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dpdesign.files.observer_spec import load_observer_spec  # noqa: E402
-from dpdesign.observer.lmi_gains import LmiGainSpec, LmiObjective  # noqa: E402
-from dpdesign.observer.synth import synthesize_observer  # noqa: E402
+from dpdesign.files.observer_spec import load_observer_spec
+from dpdesign.observer.lmi_gains import LmiGainSpec, LmiObjective
+from dpdesign.observer.synth import synthesize_observer
 
 
 def timed(spec, repeats: int):

@@ -17,10 +17,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dpdesign.certify.rmax import RmaxSolver  # noqa: E402
-from dpdesign.control.robust import loop_at, robust_rmax_of  # noqa: E402
-from dpdesign.files.gainfile import load_gain_file  # noqa: E402
-from dpdesign.files.vessel_spec import load_vessel  # noqa: E402
+from dpdesign.certify.rmax import RmaxSolver
+from dpdesign.control.robust import loop_at, robust_rmax_of
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.vessel_spec import load_vessel
 
 RTOL = 1e-3
 

@@ -20,10 +20,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dpdesign.files.gainfile import load_gain_file  # noqa: E402
-from dpdesign.files.scenario_spec import load_scenario  # noqa: E402
-from dpdesign.sim.loop import simulate  # noqa: E402
-from dpdesign.sim.scenario import EstimatorSettings  # noqa: E402
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.sim.loop import simulate
+from dpdesign.sim.scenario import EstimatorSettings
 
 
 def main(argv: list[str]) -> None:

@@ -21,21 +21,20 @@ import os
 for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_v] = "1"
 
-import argparse  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from dataclasses import replace  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import time
+from dataclasses import replace
+from pathlib import Path
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from dpdesign.files.gainfile import load_gain_file  # noqa: E402
-from dpdesign.files.scenario_spec import load_scenario  # noqa: E402
-from dpdesign.sim.batch import BatchMember, simulate_batch  # noqa: E402
-from dpdesign.sim.loop import simulate  # noqa: E402
-from dpdesign.sim.scenario import AllocationConfig  # noqa: E402
+from dpdesign.files.gainfile import load_gain_file
+from dpdesign.files.scenario_spec import load_scenario
+from dpdesign.sim.batch import BatchMember, simulate_batch
+from dpdesign.sim.loop import simulate
+from dpdesign.sim.scenario import AllocationConfig
 
 
 def members(scn, B: int, seed: int) -> list[BatchMember]:

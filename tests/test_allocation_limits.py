@@ -66,7 +66,7 @@ def test_random_demands_never_nan_or_beyond_limits():
 def test_scale_search_closed_form_both_backends():
     # largest s = K 2^-50 with s^2 <= c: the bisection's point, by regula falsi on the margin s^2 - c
     c = np.array([0.5, 0.3, 0.9])
-    feas = lambda s, c=c: (s * s <= c, s * s - c)                       # noqa: E731
+    feas = lambda s, c=c: (s * s <= c, s * s - c)
     s = scale_search(lambda a, b, d: feas(a), lambda s: (s, 0.0, 0.0), -c, 1.0 - c, ARRAYS)
     np.testing.assert_allclose(s, np.sqrt(c), atol=2e-15)
     assert np.all(s * s <= c) and np.all((s + GRID) ** 2 > c)

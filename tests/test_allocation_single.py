@@ -11,8 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from dpdesign.allocation.allocator import ThrustAllocator
-from dpdesign.allocation.allocator import SingleForce, SinglePoint
+from dpdesign.allocation.allocator import SingleForce, SinglePoint, ThrustAllocator
 from dpdesign.allocation.force import AllocationSettings
 from dpdesign.files.vessel_spec import load_vessel
 

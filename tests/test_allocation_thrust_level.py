@@ -11,8 +11,13 @@ import pytest
 from thrust_level_reference import ReferenceQP, osv_vessel
 
 from dpdesign.allocation.domains import DomainSettings, device_domain, sector_rows
-from dpdesign.allocation.thrust_level import (AllocationStatus, QPSolver, ThrustLevelAllocator,
-                                              ThrustLevelSettings, Weighting)
+from dpdesign.allocation.thrust_level import (
+    AllocationStatus,
+    QPSolver,
+    ThrustLevelAllocator,
+    ThrustLevelSettings,
+    Weighting,
+)
 from dpdesign.modelling.vessel import Thruster
 
 DT = 0.1
@@ -321,8 +326,9 @@ def test_wrong_way_pod_turns_round(start):
     or at the edge of their forbidden sectors) must still turn round, the allowed way (never through
     the forbidden sectors), and after N steps deliver what the vessel delivers from a good start (the
     static optimum of the same demand)."""
-    from dpdesign.files.vessel_spec import load_vessel
     from shipped import ROOT
+
+    from dpdesign.files.vessel_spec import load_vessel
     vessel = load_vessel(ROOT / "specs/vessels/supply-vessel-truth.yaml")
     alloc = ThrustLevelAllocator(vessel)
     tau = np.array([400e3, 0.0, -1e6])      # beyond the bow devices: the stern pods are needed ahead
@@ -372,8 +378,9 @@ def test_batched_rows_equal_the_per_member_pieces(osv):
     by each member's previous angle, fixed devices' intervals) are the per-member path's rows
     (member_constraint_rows) of every member it takes, and it takes every member whose rotatable
     devices all have a rate-window piece (window_piece)."""
-    from dpdesign.files.vessel_spec import load_vessel
     from shipped import ROOT
+
+    from dpdesign.files.vessel_spec import load_vessel
     for alloc in (osv, ThrustLevelAllocator(load_vessel(ROOT / "specs/vessels/supply-vessel-truth.yaml"))):
         rng = np.random.default_rng(3)
         B = 1500

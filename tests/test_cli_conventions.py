@@ -9,10 +9,10 @@ import sys
 import click
 import pytest
 import typer
+from shipped import ROOT
 from typer.testing import CliRunner
 
 from dpdesign.cli import app, hoist_global_options
-from shipped import ROOT
 
 
 def _commands():

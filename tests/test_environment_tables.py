@@ -8,9 +8,20 @@ import math
 import numpy as np
 import pytest
 
-from dpdesign.modelling.environment import (Current, CurrentCoefficients, DriftCoefficient, DriftTable, Wind,
-                                            WindCoefficients, current_force, mean_drift_force,
-                                            mean_drift_force_sea, periodic_interp, relative_flow, wind_force)
+from dpdesign.modelling.environment import (
+    Current,
+    CurrentCoefficients,
+    DriftCoefficient,
+    DriftTable,
+    Wind,
+    WindCoefficients,
+    current_force,
+    mean_drift_force,
+    mean_drift_force_sea,
+    periodic_interp,
+    relative_flow,
+    wind_force,
+)
 from dpdesign.modelling.waves import SeaState, wave_components
 
 ANG = np.array([0.0, 90.0, 180.0, 270.0])

@@ -65,11 +65,11 @@ def test_pure_objectives_are_the_riccati_optimum_certified():
     and equals the independent Riccati optimum of tests/lmi_reference.py to 1e-4 (H-inf, at the
     default suboptimality 1e-5) and 1e-7 (H2), with every LMI re-checked in float64 and the closed
     loop certified independently; a multiobjective design reports it as its lower bound."""
-    from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
-
     from dpdesign.control.lmi.objectives import DesignGoals
     from dpdesign.control.lmi.regions import half_plane
     from dpdesign.control.lmi.synthesis import LmiSynthesizer
+
+    from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 
     for name, p in generic_plants().items():
         r2 = LmiSynthesizer(p, DesignGoals("h2")).solve()

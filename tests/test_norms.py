@@ -51,7 +51,7 @@ def test_h2_against_frequency_integral(cs2_results):
     """||G||_2^2 = (1/pi) int_0^inf |G(jw)|^2 dw (Parseval), by adaptive quadrature."""
     cl = cs2_results["cs2-afb-low"].design.closed_loop
     ch = cl.channel("w_surge", "tau_surge")
-    f = lambda w: abs(freqresp(ch.A, ch.B, ch.C, ch.D, w)[0, 0]) ** 2  # noqa: E731
+    f = lambda w: abs(freqresp(ch.A, ch.B, ch.C, ch.D, w)[0, 0]) ** 2
     parts = np.concatenate([[0.0], np.logspace(-5, 4, 40)])
     total = sum(quad(f, a, b, limit=200, epsabs=0, epsrel=1e-11)[0] for a, b in zip(parts[:-1], parts[1:]))
     total += quad(f, parts[-1], np.inf, limit=200)[0]

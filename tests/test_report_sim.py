@@ -216,8 +216,7 @@ def test_aborted_writer_removes_the_folders_it_created(tmp_path):
     from dpdesign.core.atomic import AtomicDirWriter
 
     target = tmp_path / "new" / "deeper"
-    with pytest.raises(RuntimeError):
-        with AtomicDirWriter() as w:
-            w.stage_text(target / "a.txt", "x")
-            raise RuntimeError("rendering failed")
+    with pytest.raises(RuntimeError), AtomicDirWriter() as w:
+        w.stage_text(target / "a.txt", "x")
+        raise RuntimeError("rendering failed")
     assert not (tmp_path / "new").exists() and list(tmp_path.iterdir()) == []

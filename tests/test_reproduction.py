@@ -1,11 +1,11 @@
 """Thesis Tables 6.1 and 6.2 reproduced (acceptance criteria of the foundation issue)."""
 
 import pytest
+from shipped import GOLDEN
 
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.report.controllers import compute_report, ratios
 from dpdesign.report.thesis import THESIS
-from shipped import GOLDEN
 
 
 @pytest.fixture(scope="module")

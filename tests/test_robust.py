@@ -10,6 +10,7 @@ import json
 import numpy as np
 import pytest
 import yaml
+from shipped import GOLDEN, ROOT, SPECS
 from typer.testing import CliRunner
 
 from dpdesign.certify.rmax import RmaxSolver, check_certificate
@@ -20,7 +21,6 @@ from dpdesign.core.errors import InfeasibleError
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.vessel_spec import load_vessel
 from dpdesign.modelling.loading import LoadingVertex, scaled_model
-from shipped import GOLDEN, ROOT, SPECS
 
 run = CliRunner().invoke
 VESSEL = SPECS / "vessels" / "cybership2.yaml"

@@ -15,11 +15,17 @@ constrained allocation (7.7) with a yaw-first force slack, one member or a batch
 
 from dpdesign.allocation.actuators import ActuatorModel, SectorDomain, actuator_model, sector_domain
 from dpdesign.allocation.allocator import AllocationResult, ThrustAllocator, allocate
-from dpdesign.allocation.force import WEIGHTINGS, AllocationSettings, ForceAllocation, SectorAllocator
 from dpdesign.allocation.domains import DomainSettings
-from dpdesign.allocation.thrust_level import (AllocationStatus, QPSolver, ThrustLevelAllocator, ThrustLevelResult,
-                                              ThrustLevelSettings, Weighting)
+from dpdesign.allocation.force import WEIGHTINGS, AllocationSettings, ForceAllocation, SectorAllocator
 from dpdesign.allocation.mapping import SetPoints, forward_forces, forward_tau, inscribed_sector_deg, inverse_map
+from dpdesign.allocation.thrust_level import (
+    AllocationStatus,
+    QPSolver,
+    ThrustLevelAllocator,
+    ThrustLevelResult,
+    ThrustLevelSettings,
+    Weighting,
+)
 
 __all__ = ["ActuatorModel", "SectorDomain", "actuator_model", "sector_domain", "AllocationResult",
            "ThrustAllocator", "allocate", "WEIGHTINGS", "AllocationSettings", "ForceAllocation",

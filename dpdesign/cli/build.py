@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -23,7 +22,7 @@ def build(
     update_golden: bool = typer.Option(False, "--update-golden", metavar="", help="Rewrite the golden files from "
                                        "the current synthesis (after an intended change)."),
     force: bool = typer.Option(False, "--force", metavar="", help="Rebuild every step, current or not."),
-    workers: Optional[int] = typer.Option(None, "--workers", metavar="N", help="Simulation worker processes "
+    workers: int | None = typer.Option(None, "--workers", metavar="N", help="Simulation worker processes "
                                           "(default: CPU count)."),
     json_: bool = typer.Option(False, "--json", metavar="", help="Print the steps (or the check) as JSON."),
 ):

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -17,7 +16,7 @@ def campaign(
     spec: Path = typer.Argument(..., metavar="CAMPAIGN", help="Campaign file (schema: dpdesign.campaign/1)."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output folder (parts/, results.parquet, "
                              "capability.csv/.md/.png); a rerun into it runs only the unfinished runs."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="An existing Dask "
+    scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="An existing Dask "
                                             "scheduler (tcp://host:port); default: a local cluster."),
     workers: int = typer.Option(2, "--workers", metavar="N", help="Worker processes of the local cluster."),
     json_: bool = typer.Option(False, "--json", help="Print the capability table and the run counts as JSON."),

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -18,11 +17,11 @@ def capability(
                                   "environment section (wind, current, wave-drift tables)."),
     out: Path = typer.Option(Path("capability"), "-o", "--out", metavar="DIR",
                              help="Output folder: capability.json/.csv/.md and the figures."),
-    failures: Optional[list[str]] = typer.Option(None, "--failures", metavar="all|GROUP|THRUSTER",
+    failures: list[str] | None = typer.Option(None, "--failures", metavar="all|GROUP|THRUSTER",
                                                  help="Failure cases besides intact: 'all' (default: every "
                                                       "redundancy group), or group / thruster names (repeat)."),
     directions: float = typer.Option(10.0, "--directions", metavar="STEP", help="Direction step, deg (0 to 360)."),
-    table: Optional[Path] = typer.Option(None, "--beaufort", metavar="TABLE", help="Beaufort table "
+    table: Path | None = typer.Option(None, "--beaufort", metavar="TABLE", help="Beaufort table "
                                          "(schema dpdesign.beaufort/1); default specs/environments/beaufort-wmo.yaml."),
     margin: float = typer.Option(0.0, "--margin", metavar="F", help="Dynamic allowance: the thrusters must "
                                  "balance (1 + F) times the mean load."),
@@ -30,7 +29,7 @@ def capability(
                                       "waves (0: collinear)."),
     current_offset: float = typer.Option(0.0, "--current-offset", metavar="DEG", help="Current direction relative "
                                          "to the waves (0: collinear)."),
-    campaign: Optional[list[Path]] = typer.Option(None, "--campaign", metavar="DIR", help="A dpdesign campaign "
+    campaign: list[Path] | None = typer.Option(None, "--campaign", metavar="DIR", help="A dpdesign campaign "
                                                   "folder over the table's Beaufort environments: its time-domain "
                                                   "envelope is drawn beside the static one."),
     json_: bool = typer.Option(False, "--json", help="Print every number of the analysis as JSON."),

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import List
 
 import typer
 
@@ -13,7 +12,7 @@ from dpdesign.cli.common import progress, reports_errors
 
 @reports_errors
 def export(
-    gainfiles: List[Path] = typer.Argument(..., metavar="GAINFILE", help="Controller or observer gain files (*.gains.yaml)."),
+    gainfiles: list[Path] = typer.Argument(..., metavar="GAINFILE", help="Controller or observer gain files (*.gains.yaml)."),
     fmt: str = typer.Option("mat", "--format", "-f",
                             metavar="mat|json", help="mat: MATLAB level-5 file (scipy.io.savemat); json: the same content as JSON."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Folder for the exported files (<name>.mat or <name>.json)."),

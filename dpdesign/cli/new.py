@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
-from typing import Optional
 
 import typer
 
@@ -19,16 +18,16 @@ def new(
     name: str = typer.Argument(..., metavar="NAME", help="Name of the vessel, design or scenario (the file is NAME.yaml; "
                                          "a project file is always dpdesign.yaml)."),
     out_dir: Path = typer.Option(Path("."), "--output-dir", "-o", metavar="DIR", help="Folder to write into (created if needed)."),
-    vessel: Optional[Path] = typer.Option(None, "--vessel", metavar="VESSEL", help="Vessel spec the controller, observer or scenario "
+    vessel: Path | None = typer.Option(None, "--vessel", metavar="VESSEL", help="Vessel spec the controller, observer or scenario "
                                           "is for (its numbers scale the template; the template refers to it by "
                                           "a path relative to the new file)."),
     length_m: float = typer.Option(80.0, "--length-m", metavar="M", help="vessel: length between perpendiculars "
                                    "L_pp, m (the spec's length_m; Froude scaling of the template)."),
-    mass_kg: Optional[float] = typer.Option(None, "--mass-kg", metavar="KG", help="vessel: rigid-body mass, kg (default: a "
+    mass_kg: float | None = typer.Option(None, "--mass-kg", metavar="KG", help="vessel: rigid-body mass, kg (default: a "
                                             "supply-vessel form of that length)."),
     method: str = typer.Option("pole-placement", "--method", metavar="METHOD", help="controller: pole-placement "
                                "(a PID, 5.4.2) or lmi (H-inf state feedback with a pole region and r_max, 5.3.2)."),
-    afb: Optional[float] = typer.Option(None, "--afb", metavar="GAMMA", help="controller: add surge acceleration "
+    afb: float | None = typer.Option(None, "--afb", metavar="GAMMA", help="controller: add surge acceleration "
                                         "feedback Ka = GAMMA m11 (the thesis: 0.78 low, 2.0 high)."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
     json_: bool = typer.Option(False, "--json", help="Print the written file as JSON."),

@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import shlex
 from pathlib import Path
-from typing import List, Optional
 
 import typer
 
@@ -15,11 +14,11 @@ from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 @reports_errors
 def regress(
-    specdirs: List[Path] = typer.Argument(..., metavar="SPECDIR", help="Folders of controller and observer specs (*.yaml, searched "
+    specdirs: list[Path] = typer.Argument(..., metavar="SPECDIR", help="Folders of controller and observer specs (*.yaml, searched "
                                          "recursively; vessel and scenario specs, gain files and other "
                                          "documents in them are skipped and listed)."),
     golden: Path = typer.Option(..., "--golden", metavar="DIR", help="Folder of golden gain files (<name>.gains.yaml)."),
-    gains: Optional[Path] = typer.Option(None, "--gains", metavar="DIR", help="Compare the gain files that `dpdesign synth "
+    gains: Path | None = typer.Option(None, "--gains", metavar="DIR", help="Compare the gain files that `dpdesign synth "
                                          "SPEC... -o DIR` wrote (<name>.gains.yaml) instead of re-synthesising: "
                                          "synthesise once, then gate (each file's spec and vessel SHA-256 must "
                                          "match the specs as they are now, else exit 2; a spec that reads other specs, "

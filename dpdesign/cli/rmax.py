@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import List, Optional
 
 import typer
 
@@ -18,11 +17,11 @@ rmax_app = typer.Typer(no_args_is_help=True, help="Certified yaw-rate bounds (Co
 @rmax_app.command("check")
 @reports_errors
 def rmax_check(
-    gainfiles: List[Path] = typer.Argument(..., metavar="GAINFILE", help="Gain files (dpdesign.gains/1)."),
-    limit: Optional[float] = typer.Option(None, "--limit", metavar="DEG_PER_S", help="Yaw-rate limit in deg/s "
+    gainfiles: list[Path] = typer.Argument(..., metavar="GAINFILE", help="Gain files (dpdesign.gains/1)."),
+    limit: float | None = typer.Option(None, "--limit", metavar="DEG_PER_S", help="Yaw-rate limit in deg/s "
                                           "(default: the vessel's physical limit stored in each file)."),
     json_: bool = typer.Option(False, "--json", help="Print one JSON object per file (a list)."),
-    rtol: Optional[float] = typer.Option(None, "--rtol", metavar="RTOL", help="Relative bracket width (default: the file's)."),
+    rtol: float | None = typer.Option(None, "--rtol", metavar="RTOL", help="Relative bracket width (default: the file's)."),
     bisect: bool = typer.Option(False, "--bisect", help="Always resolve the bracket by bisection (from 40 states "
                                 "the check first tries one margin SDP at the limit, which proves r_max >= limit "
                                 "without resolving it; the bisection there takes ~20 SDPs of 1-70 s each)."),
@@ -34,8 +33,8 @@ def rmax_check(
     """
     from dpdesign.certify.rmax import RATE_ONLY_STATES, RmaxSolver
     from dpdesign.control.backstepping import RMAX_SCOPE
-    from dpdesign.core.errors import InfeasibleError, InputError
     from dpdesign.control.robust import robust_rmax_of
+    from dpdesign.core.errors import InfeasibleError, InputError
     from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
     from dpdesign.observer.model import mirror_from_state_names
 

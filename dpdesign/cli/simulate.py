@@ -6,7 +6,6 @@ import json
 import os
 import time
 from pathlib import Path
-from typing import List, Optional
 
 import typer
 
@@ -16,16 +15,16 @@ from dpdesign.cli.common import progress, report_warnings, reports_errors
 @reports_errors
 def simulate(
     scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario file (schema: dpdesign.scenario/1)."),
-    design: List[Path] = typer.Option(..., "--design", metavar="GAINFILE", help="Gain file(s) (dpdesign.gains/1); repeatable."),
+    design: list[Path] = typer.Option(..., "--design", metavar="GAINFILE", help="Gain file(s) (dpdesign.gains/1); repeatable."),
     seeds: int = typer.Option(1, "--seeds", metavar="N", help="Number of seeds (0..N-1) per design and variant."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output folder (runs/*.csv, metrics.json, PNG)."),
     json_: bool = typer.Option(False, "--json", help="Print the normalised Table 6.3 and power ratios as JSON."),
-    workers: Optional[int] = typer.Option(None, "--workers", metavar="N", help="Worker processes (default: CPU count)."),
-    baseline: Optional[str] = typer.Option(None, "--baseline", metavar="NAME", help="Design the metrics are normalised to "
+    workers: int | None = typer.Option(None, "--workers", metavar="N", help="Worker processes (default: CPU count)."),
+    baseline: str | None = typer.Option(None, "--baseline", metavar="NAME", help="Design the metrics are normalised to "
                                            "(default: the scenario's output.baseline, else the first design)."),
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the figures."),
     no_csv: bool = typer.Option(False, "--no-csv", help="Skip the per-run time series (runs/*.csv)."),
-    run_timeout: Optional[float] = typer.Option(None, "--run-timeout", metavar="S", help="Stop (exit 3, nothing written) when "
+    run_timeout: float | None = typer.Option(None, "--run-timeout", metavar="S", help="Stop (exit 3, nothing written) when "
                                                 "one run takes longer than this many seconds of wall time."),
 ):
     """Simulate the closed loop of each design in the scenario and write time series, the

@@ -6,7 +6,6 @@ import json
 import time
 from dataclasses import replace
 from pathlib import Path
-from typing import List, Optional
 
 import typer
 
@@ -15,10 +14,10 @@ from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 @reports_errors
 def synth(
-    specs: List[Path] = typer.Argument(..., metavar="SPEC", help="Controller design spec files (YAML)."),
+    specs: list[Path] = typer.Argument(..., metavar="SPEC", help="Controller design spec files (YAML)."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Folder for the gain files (<name>.gains.yaml)."),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON on stdout."),
-    time_limit: Optional[float] = typer.Option(
+    time_limit: float | None = typer.Option(
         None, "--time-limit", metavar="SECONDS", min=0.0,
         help="Time budget of each LMI synthesis (overrides the spec's design.time_limit_s); when it runs out the "
              "command ends with exit 5 and the best certified bound found (no file written). Each solver call and "

@@ -76,7 +76,7 @@ class AccelerationFilter:
         return -np.linalg.solve(self.A_f, self.B_f)
 
     @staticmethod
-    def lowpass(T_f_s: float, measured: list[int]) -> "AccelerationFilter":
+    def lowpass(T_f_s: float, measured: list[int]) -> AccelerationFilter:
         """First-order low-pass of eq. (5.52): A_f = -B_f = -I / T_f."""
         n = len(measured)
         Pi = np.zeros((n, 3))
@@ -85,7 +85,7 @@ class AccelerationFilter:
         return AccelerationFilter(-np.eye(n) / T_f_s, np.eye(n) / T_f_s, Pi, "lowpass", T_f_s)
 
     @staticmethod
-    def none() -> "AccelerationFilter":
+    def none() -> AccelerationFilter:
         return AccelerationFilter(np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 3)), "none", None)
 
 
@@ -109,7 +109,7 @@ class FilterCondition:
         return self.T_f_s <= self.limit_s
 
 
-def filter_condition(M: np.ndarray, D: np.ndarray, filt: "AccelerationFilter") -> FilterCondition | None:
+def filter_condition(M: np.ndarray, D: np.ndarray, filt: AccelerationFilter) -> FilterCondition | None:
     """(5.54) for ``filt`` on the vessel (M, D); None without a filter or without surge/sway
     damping (no time constant to compare with)."""
     if filt.n_a == 0:

@@ -238,7 +238,7 @@ class AtomicDirWriter:
                 pass
         self._created.clear()
 
-    def __enter__(self) -> "AtomicDirWriter":
+    def __enter__(self) -> AtomicDirWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:

@@ -13,11 +13,12 @@ import difflib
 import hashlib
 import math
 import re
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import Any
 
 import numpy as np
 import yaml
@@ -173,7 +174,7 @@ class Node:
         return f"{self.path}.{key}" if self.path else str(key)
 
     # -- mappings --------------------------------------------------------
-    def mapping(self, allowed: Iterable[str], required: Iterable[str] = ()) -> "Node":
+    def mapping(self, allowed: Iterable[str], required: Iterable[str] = ()) -> Node:
         """Check that this node is a mapping with only ``allowed`` keys and all ``required`` ones
         (recorded under :func:`recording_keys`)."""
         allowed = list(allowed)
@@ -199,24 +200,24 @@ class Node:
     def has(self, key: str) -> bool:
         return isinstance(self.value, dict) and key in self.value and self.value[key] is not None
 
-    def __getitem__(self, key: str | int) -> "Node":
+    def __getitem__(self, key: str | int) -> Node:
         if isinstance(key, int):
             return Node(self.value[key], self.file, self._child_path(key), self.error)
         if not isinstance(self.value, dict) or key not in self.value:
             raise self.error(self.file, self._child_path(key), "this required key", "it missing")
         return Node(self.value[key], self.file, self._child_path(key), self.error)
 
-    def get(self, key: str) -> "Node | None":
+    def get(self, key: str) -> Node | None:
         if self.has(key):
             return self[key]
         return None
 
-    def items(self) -> list[tuple[str, "Node"]]:
+    def items(self) -> list[tuple[str, Node]]:
         if not isinstance(self.value, dict):
             raise self.fail("a mapping")
         return [(k, self[k]) for k in self.value]
 
-    def list(self, min_len: int = 0, max_len: int | None = None) -> list["Node"]:
+    def list(self, min_len: int = 0, max_len: int | None = None) -> list[Node]:
         if not isinstance(self.value, list):
             raise self.fail("a list")
         n = len(self.value)

@@ -60,8 +60,8 @@ surge, sway, yaw):
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Callable, Mapping
 
 import numpy as np
 
@@ -84,8 +84,8 @@ from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.core.diagnostics import SpecWarning, WarningCode
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
-from dpdesign.modelling.plausibility import omega_warnings
 from dpdesign.files.reader import SpecReader
+from dpdesign.modelling.plausibility import omega_warnings
 
 CONTROLLER_SCHEMA = "dpdesign.controller/1"
 METHODS = (POLE_PLACEMENT_METHOD,)

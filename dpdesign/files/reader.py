@@ -6,8 +6,9 @@ parsed (:attr:`SpecReader.warnings`: a vessel's, a spec's; each once), for the c
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import TypeVar
 
 from dpdesign.core.diagnostics import SpecWarning, unique
 from dpdesign.core.validate import Loaded, Node, load_yaml

@@ -7,7 +7,6 @@ read back into a :class:`~dpdesign.modelling.loading.LoadingSet`."""
 
 from __future__ import annotations
 
-
 from dpdesign.control.robust import RobustAnalysis
 from dpdesign.core.validate import Node, check_symmetric_pd
 from dpdesign.files.serialise import mat

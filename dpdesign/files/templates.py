@@ -11,8 +11,17 @@ import enum
 
 import numpy as np
 
-from dpdesign.modelling.froude import (REF_HS_M, REF_LAMBDA, REF_LENGTH_M, REF_MASS_KG, REF_OMEGA_RAD_S, REF_TP_S,
-                                       REF_YAW_RATE_LIMIT_DEG_S, Froude, round_sig)
+from dpdesign.modelling.froude import (
+    REF_HS_M,
+    REF_LAMBDA,
+    REF_LENGTH_M,
+    REF_MASS_KG,
+    REF_OMEGA_RAD_S,
+    REF_TP_S,
+    REF_YAW_RATE_LIMIT_DEG_S,
+    Froude,
+    round_sig,
+)
 from dpdesign.modelling.vessel import Vessel
 
 

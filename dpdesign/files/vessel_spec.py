@@ -97,10 +97,15 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.validate import (Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml,
-                                    safe_name)
-from dpdesign.modelling.environment import (AIR_DENSITY_KG_M3, WATER_DENSITY_KG_M3, CurrentCoefficients, DriftTable,
-                                            VesselEnvironment, WindCoefficients)
+from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml, safe_name
+from dpdesign.modelling.environment import (
+    AIR_DENSITY_KG_M3,
+    WATER_DENSITY_KG_M3,
+    CurrentCoefficients,
+    DriftTable,
+    VesselEnvironment,
+    WindCoefficients,
+)
 from dpdesign.modelling.loading import LoadingKind, LoadingRanges, LoadingSet, LoadingVertex
 from dpdesign.modelling.plausibility import vessel_warnings
 from dpdesign.modelling.vessel import (

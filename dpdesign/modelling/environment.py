@@ -46,8 +46,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dpdesign.modelling.waves import (WAVE_BAND, WF_DOF, WF_PHASE, SeaState, WaveComponents, WaveResponse,
-                                      jonswap_scaled, phasor_chunks)
+from dpdesign.modelling.waves import (
+    WAVE_BAND,
+    WF_DOF,
+    WF_PHASE,
+    SeaState,
+    WaveComponents,
+    WaveResponse,
+    jonswap_scaled,
+    phasor_chunks,
+)
 
 
 @dataclass(frozen=True)
@@ -123,7 +131,7 @@ class SeaBatch:
     GROUP = 8
 
     def __init__(self, comps: list[WaveComponents], responses: list[WaveResponse], betas: list[float],
-                 drifts: list["DriftCoefficient | None"], h: float):
+                 drifts: list[DriftCoefficient | None], h: float):
         B = len(comps)
         N = max(1, max(c.omega.size for c in comps))
         self.W, self.PH, self.A = np.zeros((B, N)), np.zeros((B, N)), np.zeros((B, N))

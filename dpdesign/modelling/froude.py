@@ -46,14 +46,14 @@ class Froude:
     mu: float
 
     @classmethod
-    def of(cls, length_m: float, mass_kg: float | None = None) -> "Froude":
+    def of(cls, length_m: float, mass_kg: float | None = None) -> Froude:
         """The scaling to a vessel of ``length_m`` (and ``mass_kg``; default: the reference's
         displacement scaled by lambda^3, a hull of the same form)."""
         lam = length_m / REF_LENGTH_M
         return cls(lam, (mass_kg / REF_MASS_KG) if mass_kg is not None else lam ** 3)
 
     @classmethod
-    def from_inertia(cls, M: np.ndarray, length_m: float | None = None) -> "Froude":
+    def from_inertia(cls, M: np.ndarray, length_m: float | None = None) -> Froude:
         """The scaling of a vessel given by its inertia M (and length, when known): without the
         length, lambda from the surge mass as if the hull had the reference's form."""
         mu = M[0, 0] / REF_M[0, 0]

@@ -81,7 +81,7 @@ class LoadingSet:
     D0: np.ndarray | None = None
 
     @classmethod
-    def from_ranges(cls, M0: np.ndarray, D0: np.ndarray, ranges: LoadingRanges) -> "LoadingSet":
+    def from_ranges(cls, M0: np.ndarray, D0: np.ndarray, ranges: LoadingRanges) -> LoadingSet:
         """The corners of the box of factors (2^k for k non-zero ranges), named by their signs."""
         facs = ranges.factors()
         verts = []

@@ -186,13 +186,13 @@ class Vessel:
     description: str = ""
     source: Path | None = None
     sha256: str = ""
-    truth_model: "TruthModel | None" = field(default=None, compare=False)
+    truth_model: TruthModel | None = field(default=None, compare=False)
     #: the loading conditions the vessel is operated in (:mod:`dpdesign.modelling.loading`), or None
-    loading: "LoadingSet | None" = field(default=None, compare=False)
+    loading: LoadingSet | None = field(default=None, compare=False)
     #: tabulated wind, current and wave-drift loads (:mod:`dpdesign.modelling.environment`), or None
-    environment: "VesselEnvironment | None" = field(default=None, compare=False)
+    environment: VesselEnvironment | None = field(default=None, compare=False)
     #: values of its spec that validate but are suspect (:mod:`dpdesign.modelling.plausibility`)
-    warnings: tuple["SpecWarning", ...] = field(default=(), compare=False)
+    warnings: tuple[SpecWarning, ...] = field(default=(), compare=False)
 
     def lost_with(self, name: str) -> tuple[str, ...] | None:
         """The thrusters a failure of ``name`` takes out: a redundancy group's, or the thruster of that

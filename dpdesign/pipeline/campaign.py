@@ -18,9 +18,9 @@ from __future__ import annotations
 import logging
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 from dpdesign.core.atomic import AtomicDirWriter
 from dpdesign.core.errors import DpdesignError

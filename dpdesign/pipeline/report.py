@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from dpdesign.core.errors import InputError
 from dpdesign.files.campaign_results import load_campaign_results

@@ -6,18 +6,18 @@ caller's (:mod:`dpdesign.files.scenario_spec`, :mod:`dpdesign.files.sim_results`
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
 from dpdesign.control.law import ControlLaw
 from dpdesign.core.errors import InputError, NumericalError
 from dpdesign.files.sim_results import METRICS_SCHEMA
-from dpdesign.sim.devices import limit_violations
 from dpdesign.report.reproduction import thesis_design
 from dpdesign.report.thesis import TABLE_63_COLUMNS, THESIS_TABLE_63
+from dpdesign.sim.devices import limit_violations
 from dpdesign.sim.loop import SimResult
 from dpdesign.sim.metrics import NormalisedRow, RunMetrics, power_fractions, run_metrics, table_63
 from dpdesign.sim.runner import run_all, run_matrix
@@ -133,8 +133,7 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
                        metrics: list[RunMetrics]) -> dict[str, bytes]:
     """Fig. 6.4-6.8-style time series, thrust and performance figures, and per design the
     thrusters of Fig. 7.11-7.16 (file name -> PNG)."""
-    from dpdesign.sim.plots import (fig_devices, fig_failure, fig_performance, fig_thrust, fig_thrusters,
-                                    fig_time_series)
+    from dpdesign.sim.plots import fig_devices, fig_failure, fig_performance, fig_thrust, fig_thrusters, fig_time_series
 
     extra = {}
     first = {}

@@ -14,10 +14,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from dpdesign.control.tuning import pole_placement, virtual_mass
 from dpdesign.control.law import ControlLaw
-from dpdesign.report.thesis import (THESIS_GAIN_FRACTION, THESIS_KI, THESIS_LAMBDA, THESIS_MODEL_D,
-                                    THESIS_MODEL_M, THESIS_OMEGA)
+from dpdesign.control.tuning import pole_placement, virtual_mass
+from dpdesign.report.thesis import (
+    THESIS_GAIN_FRACTION,
+    THESIS_KI,
+    THESIS_LAMBDA,
+    THESIS_MODEL_D,
+    THESIS_MODEL_M,
+    THESIS_OMEGA,
+)
 
 #: relative tolerance of the comparison (the published values have 2-4 digits; the shipped
 #: specs hold them exactly, so anything looser than rounding would only admit other designs)
