@@ -137,7 +137,7 @@ def main() -> None:
               f"{min(t_news) * 1e6:7.1f} us ({min(t_news) / min(t_olds):.2f}x); same omega on the {nb} demands: {same}")
     for B in (64, 256):
         T = mix[:B].T.copy()
-        t_b = best_of(lambda: full.setpoints(T), 5)
+        t_b = best_of(lambda: full.setpoints(T), 5)  # noqa: B023 - run at once
         print(f"setpoints B={B:4d}: {t_b * 1e3:7.2f} ms ({np.mean(full.allocate(mix[:B]).saturated):.0%} saturated)")
 
 

@@ -53,8 +53,8 @@ def main() -> None:
     worst_ratio, worst_time = float("inf"), 0.0
     for res in results:
         cl = res.design.closed_loop
-        t_ours, r = timed(lambda: RmaxSolver().solve(cl.A, cl.S_T, cl.mirror), args.repeat)
-        t_naive, (rn, nsolves) = timed(lambda: naive_rmax(cl.A, cl.S_T), 1)
+        t_ours, r = timed(lambda: RmaxSolver().solve(cl.A, cl.S_T, cl.mirror), args.repeat)  # noqa: B023 - run at once
+        t_naive, (rn, nsolves) = timed(lambda: naive_rmax(cl.A, cl.S_T), 1)  # noqa: B023 - run at once
         ratio = t_naive / t_ours
         worst_ratio, worst_time = min(worst_ratio, ratio), max(worst_time, t_ours)
         ok = t_ours < 0.2 and ratio >= 3

@@ -96,12 +96,12 @@ def main(argv=None) -> None:
         mem_r, mem_i = members(scn, B, 7), members(scn_i, B, 7)
 
         def real():
-            res = simulate_batch(mem_r, law)
+            res = simulate_batch(mem_r, law)  # noqa: B023 - run at once
             ok = [r for r in res.runs if r.capability is not None]
             util = max((r.capability.util_peak for r in ok), default=float("nan"))
-            return f"(runs OK {len(ok)}/{B}, peak thrust utilisation {util:.2f})"
+            return f"(runs OK {len(ok)}/{B}, peak thrust utilisation {util:.2f})"  # noqa: B023 - run at once
 
-        worst = max(worst, row(f"batch B = {B}", B, a.duration, lambda: simulate_batch(mem_i, law), real))
+        worst = max(worst, row(f"batch B = {B}", B, a.duration, lambda: simulate_batch(mem_i, law), real))  # noqa: B023 - run at once
     print(f"largest batch ratio real/ideal: {worst:.2f}x (target <= 2)")
 
 

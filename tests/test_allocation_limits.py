@@ -71,6 +71,6 @@ def test_scale_search_closed_form_both_backends():
     np.testing.assert_allclose(s, np.sqrt(c), atol=2e-15)
     assert np.all(s * s <= c) and np.all((s + GRID) ** 2 > c)
     for i in range(3):                                                   # the same point on floats
-        one = scale_search(lambda a, b, d: (a * a <= c[i], a * a - c[i]), lambda s: (s, 0.0, 0.0),
+        one = scale_search(lambda a, b, d: (a * a <= c[i], a * a - c[i]), lambda s: (s, 0.0, 0.0),  # noqa: B023 - run at once
                            -c[i], 1.0 - c[i], FLOATS)
         assert one == s[i]

@@ -26,7 +26,8 @@ def design(request):
 
 def test_every_promise_holds(design):
     key, res = design
-    spec = yaml.safe_load(open(SPECS[key]))
+    with open(SPECS[key]) as fh:
+        spec = yaml.safe_load(fh)
     doc = res.document
     g = doc["gains"]
     f = doc["acceleration_filter"]

@@ -112,7 +112,8 @@ def test_ill_posed_lti_specs(tmp_path, patch, key, expected):
 
 
 def test_ill_posed_dp_spec(tmp_path):
-    doc = yaml.safe_load(open(str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml")))
+    with open(str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml")) as fh:
+        doc = yaml.safe_load(fh)
     doc["vessel"] = str(ROOT / "specs/vessels/cybership2.yaml")
     doc["performance"]["hinf"]["tau_surgee"] = 1.0
     with pytest.raises(SpecError) as ei:

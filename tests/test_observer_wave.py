@@ -33,7 +33,7 @@ def test_jonswap_scaled_to_significant_height_and_peak():
     wp = 2 * np.pi / 0.75
     w = np.linspace(0.05 * wp, 20 * wp, 400001)
     S = jonswap(w, 0.75, 3.3, fit.alpha)
-    m0 = np.trapezoid(S, w) if hasattr(np, "trapezoid") else np.trapz(S, w)
+    m0 = np.trapezoid(S, w) if hasattr(np, "trapezoid") else np.trapz(S, w)  # noqa: NPY201 - numpy < 2 has no trapezoid
     assert 4 * np.sqrt(m0) == pytest.approx(0.02, rel=1e-3)      # 4 sqrt(m0) = H_s
     assert w[np.argmax(S)] == pytest.approx(wp, rel=1e-3)         # peak at 2 pi / T_p
     assert fit.omega0_rad_s == pytest.approx(8.37758, rel=1e-5)   # w0 = 8.38 rad/s (issue 4)

@@ -453,7 +453,7 @@ class SectorAllocator:
             v0, v1 = c.v
             abs_ = xp.abs
             best, s_axis = _INF, None
-            for ap0, ap1, den, a0, a1, need_ray, code in c.cands:
+            for ap0, ap1, den, a0, a1, need_ray, _code in c.cands:
                 sv = -(px * ap0 + py * ap1) / den                         # crossing of line(a), (7.31)
                 asv = abs_(sv)
                 better = asv < abs_(best)

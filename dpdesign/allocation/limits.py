@@ -92,8 +92,8 @@ def margin(devs: tuple[DeviceConstants, ...], F_max: tuple[float, ...], forces, 
                     m = maximum(m, _rudder_margin(d, Fx, Fy, atol, xp))
                     continue
                 if xp.any(lat):
-                    m = maximum(m, xp.branch(lat, lambda: (_rudder_margin(d, Fx, Fy, atol, xp),),
-                                             lambda: (speed_of_thrust(d, Fx, xp) / d.wmax - SLACK,))[0])
+                    m = maximum(m, xp.branch(lat, lambda: (_rudder_margin(d, Fx, Fy, atol, xp),),  # noqa: B023 - run at once
+                                             lambda: (speed_of_thrust(d, Fx, xp) / d.wmax - SLACK,))[0])  # noqa: B023 - run at once
                     continue
         m = maximum(m, speed_of_thrust(d, Fx, xp) / d.wmax - SLACK)
     return m
@@ -137,8 +137,8 @@ def scale_search(feasible, tau_of, m0, m1, xp):
         tries = where(quarter & (kb - ka > width // 2), tries + 1, tries)  # if 3 steps did not
         width = where(quarter, kb - ka, width)
         rf = (tries % 4 != 0) & (tries <= 64) & (mhi > 0) & (0 >= mlo)    # NaN margins: no regula falsi
-        k = xp.branch(rf, lambda: (xp.minimum(xp.maximum(xp.floor(ka + (kb - ka) * (-mlo / (mhi - mlo))), ka + 1),
-                                              kb - 1),), lambda: (k,))[0]
+        k = xp.branch(rf, lambda: (xp.minimum(xp.maximum(xp.floor(ka + (kb - ka) * (-mlo / (mhi - mlo))), ka + 1),  # noqa: B023 - run at once
+                                              kb - 1),), lambda: (k,))[0]  # noqa: B023 - run at once
         ok, m = feasible(*tau_of(k * GRID))
         up = active & ok
         down = active & xp.not_(ok)

@@ -237,7 +237,7 @@ def rudder_setpoint(d: DeviceConstants, Fx, Fy, atol, xp):
             tb = where(active, tb, 0.0)
         wp = gp = 0.0
         has = False
-        for its in range(1, MAX_ITER + 1):
+        for its in range(1, MAX_ITER + 1):  # noqa: B007 - its last value is the count returned below
             hw, de, lim = fixed_point_map(d, Fx, tb, w, xp)
             g = hw - w
             if xp.all(active):                                            # (always, with floats)

@@ -21,6 +21,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import tempfile
@@ -232,10 +233,8 @@ class AtomicDirWriter:
             tmp.unlink(missing_ok=True)
         self._staged.clear()
         for d in reversed(self._created):
-            try:
+            with contextlib.suppress(OSError):
                 d.rmdir()
-            except OSError:
-                pass
         self._created.clear()
 
     def __enter__(self) -> AtomicDirWriter:

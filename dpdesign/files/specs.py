@@ -13,7 +13,6 @@ from __future__ import annotations
 import enum
 from dataclasses import replace
 from pathlib import Path
-from typing import Union
 
 from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.backstepping import BacksteppingSpec
@@ -35,7 +34,7 @@ from dpdesign.files.vessel_spec import VESSEL_SCHEMA
 from dpdesign.observer.spec import ObserverSpec
 
 #: a design spec of any kind
-DesignSpec = Union[PolePlacementSpec, BacksteppingSpec, DpLmiSpec, LtiPlantSpec, ObserverSpec, LoopObserverSpec]
+DesignSpec = PolePlacementSpec | BacksteppingSpec | DpLmiSpec | LtiPlantSpec | ObserverSpec | LoopObserverSpec
 
 
 def read_spec(path: str | Path, reader: SpecReader | None = None) -> DesignSpec:

@@ -202,7 +202,7 @@ def allowed_from_forbidden(forbidden: list[tuple[float, float]]) -> tuple[tuple[
     between them on the circle, each (from, to) with from in [0, 360) and to > from."""
     fs = sorted((float(np.mod(a, 360.0)), float(np.mod(a, 360.0) + (b - a))) for a, b in forbidden)
     gaps = []
-    for (a0, b0), (a1, _) in zip(fs, fs[1:] + [(fs[0][0] + 360.0, 0.0)]):
+    for (_, b0), (a1, _) in zip(fs, fs[1:] + [(fs[0][0] + 360.0, 0.0)]):
         if a1 - b0 > 1e-9:
             lo = b0 % 360.0
             gaps.append((lo, lo + (a1 - b0)))

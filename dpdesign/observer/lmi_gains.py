@@ -221,8 +221,8 @@ def _gain_step(A0: np.ndarray, Gs: list[np.ndarray], S: np.ndarray, P: np.ndarra
         v = cp.Variable()
 
         def lyap(M):
-            Ms = similarity(M, d)
-            return Ps @ Ms + Ms.T @ Ps
+            Ms = similarity(M, d)  # noqa: B023 - run at once
+            return Ps @ Ms + Ms.T @ Ps  # noqa: B023 - run at once
 
         nrm = np.linalg.norm(lyap(A_ref), 2)
         L0 = (lyap(A0) - sum(g[j] * (f_hi[j] * lyap(Gs[j])) for j in range(len(Gs)))) / nrm

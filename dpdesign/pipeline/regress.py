@@ -311,7 +311,7 @@ def compared_document(data: dict, path: Path) -> dict:
         return data
     for p in root["closed_loop"]["poles"].list():
         p.vector(2)
-    for label, n in (root["norms"].items() if root.has("norms") else []):
+    for _label, n in (root["norms"].items() if root.has("norms") else []):
         for q in ("hinf", "h2", "energy_to_peak"):
             n[q].number(nonnegative=True)
     return data

@@ -214,7 +214,7 @@ def fig_static_vs_dynamic(cap: StaticCapability, table: BeaufortTable,
         th = np.deg2rad([p.direction_deg for p in c.points])
         v = np.array([p.wind_speed_m_s for p in c.points])
         ax.plot(_close(th), _close(v), "-", lw=1.6, label=f"static: {c.name}")
-    for k, (lab, pts) in enumerate(dynamic.items()):
+    for lab, pts in dynamic.items():
         pts = sorted(pts, key=lambda x: x[0] % 360.0)
         th = np.deg2rad([x[0] for x in pts])
         v = np.array([x[1] for x in pts])
