@@ -11,18 +11,25 @@ from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 @reports_errors
 def allocate(
-    vessel: Path = typer.Option(..., "--vessel", metavar="VESSEL", help="Vessel spec (dpdesign.vessel/1) with thrusters."),
-    input_: Path = typer.Option(..., "--input", metavar="DEMANDS.csv", help="Demand CSV: t, tau_surge, tau_sway, tau_yaw (s, N, N, N m)."),
+    vessel: Path = typer.Option(..., "--vessel", metavar="VESSEL",
+                                help="Vessel spec (dpdesign.vessel/1) with thrusters."),
+    input_: Path = typer.Option(..., "--input", metavar="DEMANDS.csv",
+                                help="Demand CSV: t, tau_surge, tau_sway, tau_yaw (s, N, N, N m)."),
     output: Path = typer.Option(..., "--output", metavar="SETPOINTS.csv", help="Set-point CSV to write (atomically)."),
     alpha_max_deg: float | None = typer.Option(
-        None, "--alpha-max-deg", metavar="DEG", help="Feasible sector half-width (Fig. 7.4); default: the sector inscribed "
-                                      "in each rudder's attainable region."),
-    layout: str = typer.Option("inward", "--layout", metavar="inward|symmetric", help="Sector layout: inward (7.4.2) or symmetric."),
+        None, "--alpha-max-deg", metavar="DEG",
+        help="Feasible sector half-width (Fig. 7.4); default: the sector inscribed "
+             "in each rudder's attainable region."),
+    layout: str = typer.Option("inward", "--layout", metavar="inward|symmetric",
+                               help="Sector layout: inward (7.4.2) or symmetric."),
     r_o_mN: float = typer.Option(1.5, "--r-o-mN", metavar="MN", help="Anti-chattering offset r_o along x, mN (7.56)."),
-    gamma_r: float = typer.Option(0.25, "--gamma-r", metavar="G", help="Continuity sector width gamma_r in (0, 1) (7.50)."),
-    weighting: str = typer.Option("sat", "--weighting", metavar="sat|tanh|erf", help="Weighting function f: sat, tanh or erf (Fig. 7.9)."),
-    rudder: list[str] | None = typer.Option(None, "--rudder", metavar="NAME", help="Rudder that may be used (repeatable); "
-                                                                        "default: all."),
+    gamma_r: float = typer.Option(0.25, "--gamma-r", metavar="G",
+                                  help="Continuity sector width gamma_r in (0, 1) (7.50)."),
+    weighting: str = typer.Option("sat", "--weighting", metavar="sat|tanh|erf",
+                                  help="Weighting function f: sat, tanh or erf (Fig. 7.9)."),
+    rudder: list[str] | None = typer.Option(None, "--rudder", metavar="NAME",
+                                            help="Rudder that may be used (repeatable); "
+                                                 "default: all."),
 ):
     """Allocate commanded forces to shaft speeds and rudder angles (7.3.6, 7.4.2, (D.45)-(D.49)).
 

@@ -12,10 +12,13 @@ from dpdesign.cli.common import progress, reports_errors
 
 @reports_errors
 def export(
-    gainfiles: list[Path] = typer.Argument(..., metavar="GAINFILE", help="Controller or observer gain files (*.gains.yaml)."),
+    gainfiles: list[Path] = typer.Argument(..., metavar="GAINFILE",
+                                           help="Controller or observer gain files (*.gains.yaml)."),
     fmt: str = typer.Option("mat", "--format", "-f",
-                            metavar="mat|json", help="mat: MATLAB level-5 file (scipy.io.savemat); json: the same content as JSON."),
-    out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Folder for the exported files (<name>.mat or <name>.json)."),
+                            metavar="mat|json",
+                            help="mat: MATLAB level-5 file (scipy.io.savemat); json: the same content as JSON."),
+    out: Path = typer.Option(..., "-o", "--out", metavar="DIR",
+                             help="Folder for the exported files (<name>.mat or <name>.json)."),
     json_: bool = typer.Option(False, "--json", metavar="", help="Print what was written as JSON on stdout."),
 ):
     """Export gain files for python-control and MATLAB: the closed loop (controller) or the

@@ -14,16 +14,20 @@ from dpdesign.cli.common import progress, report_warnings, reports_errors
 
 @reports_errors
 def regress(
-    specdirs: list[Path] = typer.Argument(..., metavar="SPECDIR", help="Folders of controller and observer specs (*.yaml, searched "
-                                         "recursively; vessel and scenario specs, gain files and other "
-                                         "documents in them are skipped and listed)."),
-    golden: Path = typer.Option(..., "--golden", metavar="DIR", help="Folder of golden gain files (<name>.gains.yaml)."),
-    gains: Path | None = typer.Option(None, "--gains", metavar="DIR", help="Compare the gain files that `dpdesign synth "
-                                         "SPEC... -o DIR` wrote (<name>.gains.yaml) instead of re-synthesising: "
-                                         "synthesise once, then gate (each file's spec and vessel SHA-256 must "
-                                         "match the specs as they are now, else exit 2; a spec that reads other specs, "
-                                         "as backstepping's match.pid_spec or a loop_design, is re-synthesised). The "
-                                         "design checks of synth (impractical gains) are not repeated."),
+    specdirs: list[Path] = typer.Argument(..., metavar="SPECDIR",
+                                          help="Folders of controller and observer specs (*.yaml, searched "
+                                               "recursively; vessel and scenario specs, gain files and other "
+                                               "documents in them are skipped and listed)."),
+    golden: Path = typer.Option(..., "--golden", metavar="DIR",
+                                help="Folder of golden gain files (<name>.gains.yaml)."),
+    gains: Path | None = typer.Option(None, "--gains", metavar="DIR",
+                                      help="Compare the gain files that `dpdesign synth "
+                                           "SPEC... -o DIR` wrote (<name>.gains.yaml) instead of re-synthesising: "
+                                           "synthesise once, then gate (each file's spec and vessel SHA-256 must "
+                                           "match the specs as they are now, else exit 2; a spec that reads other "
+                                           "specs, as backstepping's match.pid_spec or a loop_design, is "
+                                           "re-synthesised). The design checks of synth (impractical gains) are not "
+                                           "repeated."),
     update: bool = typer.Option(False, "--update", help="Rewrite the golden files from the current synthesis."),
     json_: bool = typer.Option(False, "--json", help="Print the comparisons as JSON."),
 ):
@@ -57,7 +61,8 @@ def regress(
                 report_warnings(reader.warnings, shown)
                 current.append((doc["name"], doc))
             else:
-                progress(f"regress: {s} reads other specs, whose SHA-256 its gain file does not record: re-synthesising it")
+                progress(f"regress: {s} reads other specs, whose SHA-256 its gain file does not record: "
+                         "re-synthesising it")
         if doc is None:
             progress(f"regress: synthesising {s}")
             res = synthesize_file(s, reader)

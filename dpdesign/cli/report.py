@@ -14,14 +14,17 @@ from dpdesign.cli.common import progress, reports_errors
 def report(
     gainfiles: list[Path] = typer.Argument(None, metavar="GAINFILE", help="Gain files to put in the report."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output folder (report.md, PNG, CSV)."),
-    baseline: str | None = typer.Option(None, "--baseline", metavar="NAME", help="Design name the ratios are normalised to "
-                                           "(default: the design without acceleration feedback)."),
+    baseline: str | None = typer.Option(None, "--baseline", metavar="NAME",
+                                        help="Design name the ratios are normalised to "
+                                             "(default: the design without acceleration feedback)."),
     no_sweep: bool = typer.Option(False, "--no-sweep", help="Skip the T_f sensitivity sweep."),
-    simulation: list[Path] = typer.Option([], "--simulation", metavar="SIMDIR", help="A 'dpdesign simulate -o DIR' output folder "
-                                          "to include (indicators, power; the thesis's Table 6.3 or Fig. 7.14-7.16 where the scenario "
-                                          "reproduces it); repeatable."),
-    campaign: list[Path] = typer.Option([], "--campaign", metavar="DIR", help="A 'dpdesign campaign -o DIR' output folder "
-                                        "to include (capability table and polar plot); repeatable."),
+    simulation: list[Path] = typer.Option([], "--simulation", metavar="SIMDIR",
+                                          help="A 'dpdesign simulate -o DIR' output folder "
+                                               "to include (indicators, power; the thesis's Table 6.3 or Fig. "
+                                               "7.14-7.16 where the scenario reproduces it); repeatable."),
+    campaign: list[Path] = typer.Option([], "--campaign", metavar="DIR",
+                                        help="A 'dpdesign campaign -o DIR' output folder "
+                                             "to include (capability table and polar plot); repeatable."),
 ):
     """Write the Markdown design report: certified r_max, induced gains, T_f sensitivity, Bode plots;
     thesis Tables 6.1-6.3 beside the designs that reproduce the thesis.

@@ -21,7 +21,8 @@ def rmax_check(
     limit: float | None = typer.Option(None, "--limit", metavar="DEG_PER_S", help="Yaw-rate limit in deg/s "
                                           "(default: the vessel's physical limit stored in each file)."),
     json_: bool = typer.Option(False, "--json", help="Print one JSON object per file (a list)."),
-    rtol: float | None = typer.Option(None, "--rtol", metavar="RTOL", help="Relative bracket width (default: the file's)."),
+    rtol: float | None = typer.Option(None, "--rtol", metavar="RTOL",
+                                      help="Relative bracket width (default: the file's)."),
     bisect: bool = typer.Option(False, "--bisect", help="Always resolve the bracket by bisection (from 40 states "
                                 "the check first tries one margin SDP at the limit, which proves r_max >= limit "
                                 "without resolving it; the bisection there takes ~20 SDPs of 1-70 s each)."),
@@ -82,7 +83,8 @@ def rmax_check(
                          "resolved; --bisect resolves it)")
             rec = {"file": str(path), "name": name, "rmax_rad_s": r.rmax_rad_s,
                    "rmax_deg_s": r.rmax_deg_s, "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
-                   "limit_deg_s": lim, "ok": bool(r.rmax_rad_s >= math.radians(lim) if at_limit else r.rmax_deg_s >= lim),
+                   "limit_deg_s": lim,
+                   "ok": bool(r.rmax_rad_s >= math.radians(lim) if at_limit else r.rmax_deg_s >= lim),
                    "certificate": r.check.as_dict(),
                    "converged": r.converged, "solver": r.solver, "solves": r.solves,
                    "elapsed_s": r.elapsed_s}

@@ -15,7 +15,8 @@ from dpdesign.cli.common import progress, report_warnings, reports_errors
 @reports_errors
 def simulate(
     scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario file (schema: dpdesign.scenario/1)."),
-    design: list[Path] = typer.Option(..., "--design", metavar="GAINFILE", help="Gain file(s) (dpdesign.gains/1); repeatable."),
+    design: list[Path] = typer.Option(..., "--design", metavar="GAINFILE",
+                                      help="Gain file(s) (dpdesign.gains/1); repeatable."),
     seeds: int = typer.Option(1, "--seeds", metavar="N", help="Number of seeds (0..N-1) per design and variant."),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output folder (runs/*.csv, metrics.json, PNG)."),
     json_: bool = typer.Option(False, "--json", help="Print the normalised Table 6.3 and power ratios as JSON."),
@@ -24,8 +25,9 @@ def simulate(
                                            "(default: the scenario's output.baseline, else the first design)."),
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the figures."),
     no_csv: bool = typer.Option(False, "--no-csv", help="Skip the per-run time series (runs/*.csv)."),
-    run_timeout: float | None = typer.Option(None, "--run-timeout", metavar="S", help="Stop (exit 3, nothing written) when "
-                                                "one run takes longer than this many seconds of wall time."),
+    run_timeout: float | None = typer.Option(None, "--run-timeout", metavar="S",
+                                             help="Stop (exit 3, nothing written) when "
+                                                  "one run takes longer than this many seconds of wall time."),
 ):
     """Simulate the closed loop of each design in the scenario and write time series, the
     Table 6.3 indicators (normalised to a baseline), power/energy (Fig. 7.15) and plots.
