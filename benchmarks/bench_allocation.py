@@ -132,8 +132,8 @@ def main() -> None:
             t_olds.append(best_of(lambda: [old.allocate(sat_one) for _ in range(n2 // 10)], 1) / (n2 // 10))
             t_news.append(best_of(lambda: [full.allocate_one(sat_one) for _ in range(n2 // 10)], 1) / (n2 // 10))
         same = all(old.allocate(t).omega_hz == full.allocate_one(t).omega_hz for t in mix)
-        print(f"one demand   : old fast.py {min(t_old) * 1e6:7.1f} us, one pipeline on floats {min(t_new) * 1e6:7.1f} us "
-              f"({min(t_new) / min(t_old):.2f}x) attainable; saturating {min(t_olds) * 1e6:7.1f} us vs "
+        print(f"one demand   : old fast.py {min(t_old) * 1e6:7.1f} us, one pipeline on floats {min(t_new) * 1e6:7.1f} "
+              f"us ({min(t_new) / min(t_old):.2f}x) attainable; saturating {min(t_olds) * 1e6:7.1f} us vs "
               f"{min(t_news) * 1e6:7.1f} us ({min(t_news) / min(t_olds):.2f}x); same omega on the {nb} demands: {same}")
     for B in (64, 256):
         T = mix[:B].T.copy()

@@ -1,13 +1,14 @@
 """Benchmark: per-step constrained thrust allocation of thrust-level devices
-(:class:`dpdesign.allocation.thrust_level.ThrustLevelAllocator`) against the same QP posed in
-cvxpy and solved by Clarabel (a parametrised problem re-solved per step,
+(:class:`dpdesign.allocation.thrust_level.ThrustLevelAllocator`) against the same QP posed in cvxpy
+and solved by Clarabel (a parametrised problem re-solved per step,
 ``tests/thrust_level_reference.py``), on one sequence of demands of the shipped full-scale supply
 vessel (``specs/vessels/supply-vessel-truth.yaml``: two stern azimuths with forbidden sectors and
-loss bands, two bow tunnels, a bow azimuth), the rate limits taken from the previous step.  Prints the time per step of both and the
-ratio, the largest relative force difference on the convex steps (against Clarabel at tight
-tolerances), the cost check on the non-convex steps (Clarabel enumerating every piece combination),
-the QP solvers measured on the same QPs, and the batched throughput (B members at once) against B
-sequential calls.  Ratios are against the baseline measured in the same run.
+loss bands, two bow tunnels, a bow azimuth), the rate limits taken from the previous step.  Prints
+the time per step of both and the ratio, the largest relative force difference on the convex steps
+(against Clarabel at tight tolerances), the cost check on the non-convex steps (Clarabel enumerating
+every piece combination), the QP solvers measured on the same QPs, and the batched throughput (B
+members at once) against B sequential calls.  Ratios are against the baseline measured in the same
+run.
 
 Usage: .venv/bin/python benchmarks/bench_allocation_qp.py [--steps 10000] [--batch 256] [--batch-steps 40]
        [--vessel specs/vessels/supply-vessel-truth.yaml]
@@ -174,7 +175,8 @@ def qp_solvers(alloc, res, taus, n: int = 400) -> None:
     bench("numpy active set (cold, feasible start)", lambda H, g, G, h, x0, w: dense_qp.solve_qp(H, g, G, h, x0).x)
     bench("numpy active set (previous active set)", lambda H, g, G, h, x0, w: dense_qp.solve_qp(H, g, G, h, x0, w).x)
     bench("daqp (cold) + KKT verification", lambda H, g, G, h, x0, w: dense_qp.solve_qp_daqp(H, g, G, h).x)
-    bench("daqp (previous active set) + verification", lambda H, g, G, h, x0, w: dense_qp.solve_qp_daqp(H, g, G, h, w).x)
+    bench("daqp (previous active set) + verification",
+          lambda H, g, G, h, x0, w: dense_qp.solve_qp_daqp(H, g, G, h, w).x)
 
     def daqp_raw(H, g, G, h, x0, w):
         import daqp

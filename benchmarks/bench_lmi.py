@@ -11,12 +11,12 @@ synthesizer is built):
                i.e. the cvxpy problem built and canonicalised from scratch for every call;
 * ratios ``rebuild/cached`` and ``rebuild/first``.
 
-The random plants (dpdesign.control.lmi.plant.random_plant) are well posed: A = Q Lambda Q^T normal (Q random orthogonal) with its
-spectrum in a bounded region (real 2x2 blocks sigma +/- j omega, sigma in [-1, -0.1], two
-unstable modes at sigma = 0.1, omega in [0, 1]); B_u, B_w with unit columns; z = [C_1 x +
-D_1 u; u] with 3 unit rows C_1 and D_1 = 0.1 N(0, 1) (C_z^T D_zu != 0, D_zu of full column
-rank, a regular problem); the H-inf optimum stays between 1 and 3 for every n.  They have no
-mirror symmetry, so these columns show the interface gain alone.
+The random plants (dpdesign.control.lmi.plant.random_plant) are well posed: A = Q Lambda Q^T normal
+(Q random orthogonal) with its spectrum in a bounded region (real 2x2 blocks sigma +/- j omega,
+sigma in [-1, -0.1], two unstable modes at sigma = 0.1, omega in [0, 1]); B_u, B_w with unit
+columns; z = [C_1 x + D_1 u; u] with 3 unit rows C_1 and D_1 = 0.1 N(0, 1) (C_z^T D_zu != 0, D_zu of
+full column rank, a regular problem); the H-inf optimum stays between 1 and 3 for every n.  They have
+no mirror symmetry, so these columns show the interface gain alone.
 
 The interior-point cost of an SDP grows like n^6 (about n^2 / 2 variables, cones of order n
 whose Newton blocks are dense (n^2 / 2)^2 matrices).  From
@@ -82,7 +82,8 @@ def bench(n: int, time_limit: float) -> dict:
         a = syn0.attempts[0] if syn0.attempts else None
         prob = syn0.problem(0, (), "hinf", "direct")[1]
         return {"n": n, "error": f"{type(exc).__name__}: first attempt {a.status if a else '?'} after "
-                                  f"{a.elapsed_s if a else float('nan'):.1f} s, {prob.iterations} {syn0.solvers[0]} iterations "
+                                  f"{a.elapsed_s if a else float('nan'):.1f} s, {prob.iterations} {syn0.solvers[0]} "
+                                  "iterations "
                                   f"({(a.elapsed_s / max(prob.iterations, 1)) if a else float('nan'):.2f} s each)"}
     t_first = time.perf_counter() - t0
     prob = syn0.problem(0, (), "hinf", "direct")[1]
@@ -249,8 +250,8 @@ def _scale_child(n: int, budget: float, kw: dict, q, rmax: float | None = None) 
                "solver": r.solver, "calls": len(r.attempts), "lower": r.single_objective_optimum})
     except DpdesignError as exc:
         q.put({"t": time.perf_counter() - t0, "outcome": f"exit {exc.exit_code} ({type(exc).__name__})",
-               "bound": float("nan"), "lmi": float("nan"), "achieved": float("nan"), "gain": float("nan"), "solver": "-", "calls": 0,
-               "lower": float("nan")})
+               "bound": float("nan"), "lmi": float("nan"), "achieved": float("nan"), "gain": float("nan"),
+               "solver": "-", "calls": 0, "lower": float("nan")})
 
 
 def scale_rows(sizes, budget: float, rmax: float | None = None) -> None:
@@ -288,9 +289,9 @@ def scale_rows(sizes, budget: float, rmax: float | None = None) -> None:
             rows.append((label, out))
         best = min((o["bound"] for _, o in rows if o["bound"] == o["bound"]), default=float("nan"))
         for label, o in rows:
-            print(f"{n:>4} {label:<20} {o['outcome']:<10} {o['t']:>8.1f} {o['bound']:>11.8g} {o['bound'] / best - 1:>9.2e} "
-                  f"{o['lmi']:>11.8g} {o['lmi'] / best - 1:>9.2e} {o['achieved']:>11.8g} {o['lower']:>9.6g} "
-                  f"{o['gain']:>8.4g} {o['calls']:>5} {o['solver']}", flush=True)
+            print(f"{n:>4} {label:<20} {o['outcome']:<10} {o['t']:>8.1f} {o['bound']:>11.8g} "
+                  f"{o['bound'] / best - 1:>9.2e} {o['lmi']:>11.8g} {o['lmi'] / best - 1:>9.2e} {o['achieved']:>11.8g} "
+                  f"{o['lower']:>9.6g} {o['gain']:>8.4g} {o['calls']:>5} {o['solver']}", flush=True)
 
 
 def main(argv: list[str]) -> None:

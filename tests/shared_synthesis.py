@@ -6,8 +6,8 @@ gain files into one folder of the run's base temporary directory.  The first wor
 them takes a lock (an atomic ``mkdir``) and runs the synthesis in-process, counting the YAML
 files it opens (an audit hook, for tests/test_architecture.py); the others wait for its
 ``done.json`` (or its ``failed.txt``; if the lock holder dies without writing either, its
-``owner.pid`` names a process that no longer exists and the waiters fail at once).  The regression tests then compare these gain files
-(``dpdesign regress --gains``) instead of each re-synthesising the same specs.
+``owner.pid`` names a process that no longer exists and the waiters fail at once).  The regression tests then compare
+these gain files (``dpdesign regress --gains``) instead of each re-synthesising the same specs.
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-ALL_SPECS = sorted((ROOT / "specs" / "controllers").glob("*.yaml")) + sorted((ROOT / "specs" / "observers").glob("*.yaml"))
+ALL_SPECS = (sorted((ROOT / "specs" / "controllers").glob("*.yaml"))
+             + sorted((ROOT / "specs" / "observers").glob("*.yaml")))
 LOOP_SPECS = [p for p in ALL_SPECS if "loop_design:" in p.read_text()]
 SPECS = [p for p in ALL_SPECS if p not in LOOP_SPECS]
 WAIT_S = 1800.0

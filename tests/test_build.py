@@ -33,7 +33,8 @@ def _project(tmp_path):
     ok(run(app, ["-q", "new", "controller", "boat-pid", "--vessel", str(v), "-o", str(tmp_path / "specs" /
                                                                                      "controllers")]))
     ok(run(app, ["-q", "new", "observer", "boat-obs", "--vessel", str(v), "-o", str(tmp_path / "specs" / "observers")]))
-    ok(run(app, ["-q", "new", "scenario", "boat-step", "--vessel", str(v), "-o", str(tmp_path / "specs" / "scenarios")]))
+    ok(run(app, ["-q", "new", "scenario", "boat-step", "--vessel", str(v),
+                 "-o", str(tmp_path / "specs" / "scenarios")]))
     doc = yaml.safe_load((tmp_path / "dpdesign.yaml").read_text())
     doc["simulations"] = [{"scenario": "specs/scenarios/boat-step.yaml", "designs": ["boat-pid"],
                            "output": "out/sim/boat-step"}]

@@ -109,7 +109,8 @@ def test_regress_resynthesises_by_default(tmp_path):
     """Without ``--gains`` regress synthesises the specs itself (the pole-placement PID: quick)."""
     folder = tmp_path / "controllers"
     folder.mkdir()
-    (folder / "cs2-pid.yaml").write_text((SPECDIR / "cs2-pid.yaml").read_text().replace("../vessels/", f"{SPECDIR.parent}/vessels/"))
+    (folder / "cs2-pid.yaml").write_text((SPECDIR / "cs2-pid.yaml").read_text()
+                                         .replace("../vessels/", f"{SPECDIR.parent}/vessels/"))
     res = runner.invoke(app, ["regress", str(folder), "--golden", str(GOLDEN), "--json"])
     assert res.exit_code == 0, res.output
     assert "regress: synthesising" in res.stderr

@@ -43,7 +43,8 @@ def test_events_parse_in_time_order_with_defaults():
 @pytest.mark.parametrize("mutate, key, found", [
     (lambda d: d["events"][0].update(fail="bwo-azimuth"), "events[0].fail", "bwo-azimuth"),
     (lambda d: d["events"][0].update(time_s=60.0), "events[0].time_s", "60 s"),
-    (lambda d: d.update(vessel=str(ROOT / "specs" / "vessels" / "cybership2.yaml")), "events", "port (propeller-rudder)"),
+    (lambda d: d.update(vessel=str(ROOT / "specs" / "vessels" / "cybership2.yaml")), "events",
+     "port (propeller-rudder)"),
     (lambda d: d["events"][1].update(mode="jammed"), "events[1].mode", "jammed"),
     (lambda d: d["events"][0].update(detection_delay_s=-1.0), "events[0].detection_delay_s", "-1"),
     (lambda d: d.update(allocation={"type": "ideal"}), "events", "2 event(s)"),

@@ -78,7 +78,8 @@ def test_cli_synth_and_rmax_check_at_forty_states(tmp_path):
     doc = {"kind": "lti-plant", "name": "rot40", "A": p.A.tolist(), "B_w": p.B_w.tolist(), "B_u": p.B_u.tolist(),
            "C_z": p.C_z.tolist(), "D_zu": p.D_zu.tolist(), "S_T": p.S_T.tolist(),
            "design": {"objective": "hinf", "rmax_rad_s": 4.0,
-                      "region": [{"type": "half-plane", "decay_rate_rad_s": 0.05}, {"type": "disk", "radius_rad_s": 5.0}]}}
+                      "region": [{"type": "half-plane", "decay_rate_rad_s": 0.05},
+                                 {"type": "disk", "radius_rad_s": 5.0}]}}
     spec = tmp_path / "rot40.yaml"
     spec.write_text(yaml.safe_dump(doc))
     out = tmp_path / "out"

@@ -49,7 +49,8 @@ def test_velocity_channel_with_damping_has_exact_poles_and_closed_form_gain():
     # surge alone is decoupled (D12 = D13 = 0): h = (k / w_c) h_d with k = D_d(-a)(w_c - a)/D_w(-a), a = d11/m11
     sysm, t = _system(4, SensorConfig((0,), ()), D)
     a = D[0, 0] / M[0, 0]
-    k = np.polyval(section_polynomial(W0, DELTA * ZETA, 2), -a) * (WC - a) / np.polyval(section_polynomial(W0, ZETA, 2), -a)
+    k = (np.polyval(section_polynomial(W0, DELTA * ZETA, 2), -a) * (WC - a)
+         / np.polyval(section_polynomial(W0, ZETA, 2), -a))
     assert t.velocity[0].k_lf == pytest.approx(k, rel=1e-12)
     ref = (k / WC) * h_d(W, W0, ZETA, DELTA, WC, 2)
     rel = np.abs(sysm.response("y_u", "u_hat", W) - ref) / np.abs(ref)

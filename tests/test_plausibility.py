@@ -69,7 +69,8 @@ def test_no_shipped_design_has_impractical_gains(gains):
     gf = read_gain_file(gains, verify_observer=False)
     if not isinstance(gf, GainFile):
         pytest.skip("observer gain file")
-    vessel = load_vessel(VESSELS / ("supply-vessel.yaml" if "Supply" in gf.doc["vessel"]["name"] else "cybership2.yaml"))
+    name = "supply-vessel.yaml" if "Supply" in gf.doc["vessel"]["name"] else "cybership2.yaml"
+    vessel = load_vessel(VESSELS / name)
     g = gf.doc["gains"]
     Ka = np.array(g["Ka"], float) if g.get("Ka") else np.zeros((3, 0))
     ng = pl.normalised_gain(vessel, *(np.array(g[k], float) for k in ("Ki", "Kp", "Kd")), Ka)

@@ -229,7 +229,8 @@ def _hand_tuned_observers(tmp_path: Path) -> Path:
 def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, where, command, shipped_gains):
     (tmp_path / "file").write_text("keep")
     (tmp_path / "adir").mkdir()
-    out = {"a file": tmp_path / "file" if command != "allocate" else tmp_path / "adir", "under a file": tmp_path / "file" / "sub",
+    out = {"a file": tmp_path / "file" if command != "allocate" else tmp_path / "adir",
+           "under a file": tmp_path / "file" / "sub",
            "too long": tmp_path / ("x" * 300), "a dangling link": tmp_path / "link",
            "unwritable": tmp_path / "ro"}[where]
     if where == "a dangling link":

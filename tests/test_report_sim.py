@@ -32,7 +32,8 @@ def sway_sim(tmp_path_factory):
     scn = d / "short.yaml"
     scn.write_text(yaml.safe_dump(doc))
     out = d / "out"
-    res = CliRunner().invoke(app, ["-q", "simulate", str(scn), "--design", str(SCN / "gains" / "cs2-sway-step-pd.gains.yaml"),
+    res = CliRunner().invoke(app, ["-q", "simulate", str(scn),
+                                   "--design", str(SCN / "gains" / "cs2-sway-step-pd.gains.yaml"),
                                    "-o", str(out), "--no-csv", "--workers", "1"])
     assert res.exit_code == 0, res.output
     return out
@@ -171,7 +172,8 @@ def test_rerun_into_the_same_folder_removes_its_own_stale_outputs_and_nothing_el
 
 def test_in_loop_section_states_what_its_rows_show(tmp_path):
     out = tmp_path / "rep"
-    res = CliRunner().invoke(app, ["-q", "report", str(GOLDEN / "cs2-pid.gains.yaml"), str(GOLDEN / "cs2-afb-high.gains.yaml"),
+    res = CliRunner().invoke(app, ["-q", "report", str(GOLDEN / "cs2-pid.gains.yaml"),
+                                   str(GOLDEN / "cs2-afb-high.gains.yaml"),
                                    str(GOLDEN / "cs2-imu.gains.yaml"), str(GOLDEN / "cs2-imu-dp.gains.yaml"),
                                    "--no-sweep", "-o", str(out)])
     assert res.exit_code == 0, res.output

@@ -131,9 +131,9 @@ def demand3(tau_c) -> tuple[float, float, float]:
     return X, Y, N
 
 
-#: Up to this many demands of a batch are allocated one by one with the float backend: numpy's per-call overhead makes the array backend dearer
-#: below it.  Either way the set-points are the same to the last bit (the formulas are
-#: elementwise, with the same operations in the same order).
+#: Up to this many demands of a batch are allocated one by one with the float backend: numpy's
+#: per-call overhead makes the array backend dearer below it.  Either way the set-points are the same
+#: to the last bit (the formulas are elementwise, with the same operations in the same order).
 PER_DEMAND_MAX = 4
 #: Up to this many demands of a batch outside the limits run the limit search one by one on
 #: floats, more on arrays (a batch searches in lockstep: its iterations are those of its slowest
@@ -204,7 +204,8 @@ class ThrustAllocator:
                 sub = self._limit(*(xp.take(need, a) for a in (X, Y, N, cfg)),
                                   [(xp.take(need, a), xp.take(need, b)) for a, b in forces], xp)
             put = xp.put
-            s_xy, s_n, device = put(need, s_xy, sub["s_xy"]), put(need, s_n, sub["s_n"]), put(need, device, sub["device"])
+            s_xy, s_n, device = (put(need, s_xy, sub["s_xy"]), put(need, s_n, sub["s_n"]),
+                                 put(need, device, sub["device"]))
             omega = [put(need, a, b) for a, b in zip(omega, sub["omega"])]
             delta = [put(need, a, b) for a, b in zip(delta, sub["delta"])]
             limited = [put(need, a, b) for a, b in zip(limited, sub["limited"])]

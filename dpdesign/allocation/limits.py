@@ -70,7 +70,8 @@ def check_limits(model: ActuatorModel, sp: SetPoints, force_ok: np.ndarray) -> L
     devs = tuple(DeviceConstants(t) for t in model.thrusters)
     wmax = np.array([d.wmax for d in devs])
     ok = within_limits(devs, sp.omega_hz.T, ARRAYS)
-    return LimitCheck(ok=np.broadcast_to(ok, force_ok.shape) & force_ok, omega_ratio=np.abs(sp.omega_hz) / wmax[None, :])
+    return LimitCheck(ok=np.broadcast_to(ok, force_ok.shape) & force_ok,
+                      omega_ratio=np.abs(sp.omega_hz) / wmax[None, :])
 
 
 def margin(devs: tuple[DeviceConstants, ...], F_max: tuple[float, ...], forces, xp):

@@ -239,7 +239,8 @@ class StaticBalance:
         for i, w in cols:
             f = u[off:off + w]
             sc = self.devices[i].dom.scale_N
-            if not any(np.all(G @ f <= h + tol * sc * (1.0 + np.abs(G).sum(axis=1))) for G, h in self.devices[i].pieces):
+            if not any(np.all(G @ f <= h + tol * sc * (1.0 + np.abs(G).sum(axis=1)))
+                       for G, h in self.devices[i].pieces):
                 raise NumericalError(f"static balance: the force of {self.names[i]} lies outside its domain")
             off += w
 

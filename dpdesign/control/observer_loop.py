@@ -342,7 +342,8 @@ def thrust_noise(loop, obs) -> float:
     return out
 
 
-def evaluate(spec: LoopObserverSpec, params: dict[str, float], stage: str = "grid") -> tuple[LoopPoint, ObserverDesign | None]:
+def evaluate(spec: LoopObserverSpec, params: dict[str, float],
+             stage: str = "grid") -> tuple[LoopPoint, ObserverDesign | None]:
     """Design the observer at ``params`` and check (C1)-(C3) and the (C4) screen; the cost is
     computed for every point whose loops are stable (so infeasible points still show on the
     trade-off plots)."""

@@ -27,8 +27,8 @@ evaluates only the taken side, the array backend both sides, and only where the 
 mixed; where a condition holds for every run, ``all``, the callers run the one side directly),
 ``choose`` (options[idx] run by run), ``pick`` (the same with options made on demand: the float
 backend makes only the one chosen) and ``take``/``put`` (the runs of a mask as a smaller batch,
-and back); with floats ``any`` and ``all`` are the bool itself, ``take``/``put`` the identity.  Logical negation is ``not_``
-(``~`` is an integer operation on Python bools).
+and back); with floats ``any`` and ``all`` are the bool itself, ``take``/``put`` the identity.  Logical negation is
+``not_`` (``~`` is an integer operation on Python bools).
 """
 
 from __future__ import annotations

@@ -197,7 +197,8 @@ def parse_campaign(loaded: Loaded, reader: SpecReader) -> Campaign:
                                             "recovery radius)", "no return_radius_m")
     for r in axes.beaufort or ():
         if scn.step_s > r.Tp_s / (2 * WAVE_BAND[1]):
-            raise root["axes"]["beaufort"].fail(f"Beaufort numbers whose T_p is at least {2 * WAVE_BAND[1] * scn.step_s:g} s "
+            raise root["axes"]["beaufort"].fail("Beaufort numbers whose T_p is at least "
+                                                f"{2 * WAVE_BAND[1] * scn.step_s:g} s "
                                                 "(the scenario's step must sample the highest wave component)",
                                                 f"{r.beaufort} (T_p {r.Tp_s:g} s)")
     if axes.Tp_s is not None:

@@ -56,8 +56,8 @@ from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, p
 from dpdesign.files.reader import SpecReader
 
 REGION_TYPES = ("half-plane", "disk", "sector", "vertical-strip", "horizontal-strip")
-_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust", "suboptimality",
-                "time_limit_s"]
+_DESIGN_KEYS = ["objective", "hinf_bound", "h2_bound", "region", "rmax_rad_s", "rmax_deg_s", "max_gain", "robust",
+                "suboptimality", "time_limit_s"]
 
 
 def _region_piece(node: Node):

@@ -151,7 +151,8 @@ def parse_loop_design(node: Node, reader: SpecReader, vessel: Vessel, has_accele
         kw["acceleration_leak_max"] = node["acceleration_leak_max"].number(positive=True)
     if node.has("acceleration_error_gain_max"):
         if not has_acceleration:
-            raise node["acceleration_error_gain_max"].fail("no acceleration_error_gain_max (no acceleration is measured)")
+            raise node["acceleration_error_gain_max"].fail("no acceleration_error_gain_max (no acceleration is "
+                                                           "measured)")
         kw["acceleration_error_gain_max"] = node["acceleration_error_gain_max"].number(positive=True,
                                                                                     units="m/(m/s^2)")
     if node.has("thrust_noise_max"):
@@ -180,5 +181,6 @@ def parse_loop_design(node: Node, reader: SpecReader, vessel: Vessel, has_accele
             kw["screen_rtol"] = sn["screen_rtol"].number(minimum=1e-4, maximum=0.5)
     if kw.get("grid_points", 3) ** len(kw["box"]) > 4096:
         raise node.fail("at most 4096 grid points (grid_points ** number of searched parameters)",
-                                  f"{kw.get('grid_points', 3)} ** {len(kw['box'])}", key=f"{node.path}.search.grid_points")
+                                  f"{kw.get('grid_points', 3)} ** {len(kw['box'])}",
+                                  key=f"{node.path}.search.grid_points")
     return LoopTargets(**kw), laws, tuple(c.string() for c in items)

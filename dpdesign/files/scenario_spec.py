@@ -94,8 +94,9 @@ SCENARIO_SCHEMA = "dpdesign.scenario/1"
 #: thesis results a scenario may declare that it reproduces (its report then shows them beside ours)
 REPRODUCES = ("thesis-table-6.3", "thesis-fig-7.14")
 
-_TOP = ["schema", "name", "description", "reproduces", "vessel", "plant", "duration_s", "analysis_start_s", "timing", "waves",
-        "drift", "current", "wind", "sensors", "estimator", "controller", "reference", "allocation", "events", "output"]
+_TOP = ["schema", "name", "description", "reproduces", "vessel", "plant", "duration_s", "analysis_start_s", "timing",
+        "waves", "drift", "current", "wind", "sensors", "estimator", "controller", "reference", "allocation", "events",
+        "output"]
 
 
 def _path(node: Node, base: str) -> Path:

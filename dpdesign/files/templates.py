@@ -245,7 +245,7 @@ design:
   # max_gain: 1.0e+6            # optional bound ||K||_2 <= max_gain (plant units), for practical gains
 analysis:
   rmax_rtol: 1.0e-3
-"""
+"""  # noqa: E501 - the template text is written verbatim into the new spec
 
 
 def observer_template(name: str, vessel_ref: str, vessel: Vessel) -> str:
@@ -356,5 +356,5 @@ reports: []
 """
 
 
-__all__ = ["TemplateKind", "vessel_template", "controller_template", "lmi_controller_template", "observer_template", "scenario_template",
-           "project_template"]
+__all__ = ["TemplateKind", "vessel_template", "controller_template", "lmi_controller_template", "observer_template",
+           "scenario_template", "project_template"]

@@ -2,12 +2,13 @@
 
 With the length L, the mass m and the time sqrt(L/g) as units (the "Bis" system of
 T. I. Fossen, *Guidance and Control of Ocean Vehicles*, 1994; the thesis itself works in SI
-units on the 1:70 model), two geometrically similar hulls have the same normalised model: a quantity with units kg^a m^b s^c scales by mu^a lambda^(b + c/2), where
-lambda = L / L_ref and mu = m / m_ref.  dpdesign uses it to write templates (`dpdesign new`)
-whose numbers are of the right size for the engineer's vessel: the thesis's Cybership II
-(1:70 model of a supply vessel, L = 1.255 m, m = 23.8 kg, Table E.1) and its tuning of 6.2
-(Omega = diag(1.2, 0.7, 0.8) rad/s, Lambda = I, Ki = 0.02 I) scaled to the target length and
-mass.  A template is a starting point of the right order of magnitude, not a model: its numbers
+units on the 1:70 model), two geometrically similar hulls have the same normalised model: a quantity
+with units kg^a m^b s^c scales by mu^a lambda^(b + c/2), where lambda = L / L_ref and mu = m /
+m_ref.  dpdesign uses it to write templates (`dpdesign new`) whose numbers are of the right size for
+the engineer's vessel: the thesis's Cybership II (1:70 model of a supply vessel, L = 1.255 m, m =
+23.8 kg, Table E.1) and its tuning of 6.2 (Omega = diag(1.2, 0.7, 0.8) rad/s, Lambda = I, Ki = 0.02
+I) scaled to the target length and mass.  A template is a starting point of the right order of
+magnitude, not a model: its numbers
 are to be replaced by the vessel's own hydrodynamic data.
 """
 

@@ -378,7 +378,8 @@ def synthesise_noise_gains(model: SimplifiedModel, gains: SimplifiedGains, setti
         if xn is None:
             outcome = LmiOutcome.NUMERICAL
             note = ("the gain step could not be solved by any solver "
-                    f"({'; '.join(a['solver'] + ': ' + a['status'] for a in attempts)}); the last certified gains are kept")
+                    f"({'; '.join(a['solver'] + ': ' + a['status'] for a in attempts)}); the last certified "
+                    "gains are kept")
             break
         fn = f_hi * xn
         kb, kv = (float(fn[0]), float(fn[1])), tuple(float(v) for v in fn[2:])

@@ -40,7 +40,8 @@ class ObserverDesign:
     @property
     def method(self) -> str:
         return ("pole placement 4.4.3, free gains by the critical-lf rule" if self.lmi is None else
-                f"pole placement 4.4.3, free gains by LMI synthesis (Theorem 4.2, objective {self.lmi.objective.value})")
+                "pole placement 4.4.3, free gains by LMI synthesis "
+                f"(Theorem 4.2, objective {self.lmi.objective.value})")
 
 
 @dataclass

@@ -168,8 +168,8 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             floor = 1e-9 * max(float(np.max(np.abs(a))), 1e-300)
             rel = np.abs(a - b) / np.maximum(np.abs(a), floor)
             i = np.unravel_index(int(np.argmax(rel)), rel.shape)
-            out.append(Comparison(name, f"gain {g}" + "".join(f"[{int(k)}]" for k in i), float(a[i]), float(b[i]), float(rel[i]),
-                                  GAIN_RTOL))
+            out.append(Comparison(name, f"gain {g}" + "".join(f"[{int(k)}]" for k in i), float(a[i]), float(b[i]),
+                                  float(rel[i]), GAIN_RTOL))
     return out
 
 
@@ -294,7 +294,8 @@ def compared_document(data: dict, path: Path) -> dict:
     r = root["rmax"]
     r["deg_s"].number(nonnegative=True)
     if root.has("vessel") and root["vessel"].has("yaw_rate_limit_deg_s"):
-        root["vessel"]["yaw_rate_limit_deg_s"].number(nonnegative=True)   # the limit a lower-bound r_max is gated against
+        # the limit a lower-bound r_max is gated against
+        root["vessel"]["yaw_rate_limit_deg_s"].number(nonnegative=True)
     if r.has("rtol"):
         r["rtol"].number(minimum=1e-6, maximum=0.1)
     try:

@@ -122,7 +122,8 @@ def render_markdown(data: ReportData) -> str:
                  "thesis [deg/s] | ours / thesis | ours / physical limit | naive raw solve [deg/s] |")
         L.append("|---|---|---:|---:|---:|---:|---:|---:|")
     else:
-        L.append("| design | Ka | r_max certified [deg/s] | first value not certified [deg/s] | ours / physical limit |")
+        L.append("| design | Ka | r_max certified [deg/s] | first value not certified [deg/s] "
+                 "| ours / physical limit |")
         L.append("|---|---|---:|---:|---:|")
     for r in t61:
         lim = f"{r['ratio_to_limit']:.1f} (limit {r['limit_deg_s']:g})"
@@ -358,7 +359,8 @@ def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) ->
         swept = {r["design"] for r in data.tf_sweep}
         refs = {d.name: THESIS[d.thesis]["e2p_tau"] for d in data.designs if d.thesis and d.name in swept}
         wr.stage_bytes(out / "tf_sweep.png", tf_sweep_png(data.tf_sweep, refs, data.baseline))
-    for key, fname, title, unit in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x", "dB re 1 m/N"),
+    for key, fname, title, unit in (("x", "bode_w1_x", "TF from surge disturbance w1 to North position x",
+                                     "dB re 1 m/N"),
                                     ("tau", "bode_w1_tau1", "TF from surge disturbance w1 to surge thrust tau1",
                                      "dB re 1 N/N")):
         rows = []

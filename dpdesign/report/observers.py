@@ -209,7 +209,8 @@ def _lmi_lines(o: ObserverNumbers) -> list[str]:
         L.append("Largest gain from measurement to low-frequency estimate (" + ", ".join(det["channels"]) + "): "
                  + ", ".join(f"{g:.4g}" for g in det["pole_placement_channel_gains"]) + " with the critical-lf gains, "
                  + ", ".join(f"{g:.4g}" for g in det["channel_gains"]) + " with these (bounded-real lemma per "
-                 f"channel, certified at {det['certificate_level_factor']:g} times each), keeping the decay rate {det['min_decay_rate_1_s']:.4g} 1/s "
+                 f"channel, certified at {det['certificate_level_factor']:g} times each), keeping the decay rate "
+                 f"{det['min_decay_rate_1_s']:.4g} 1/s "
                  f"certified at {np.rad2deg(det['yaw_rate_rad_s']):.4g} deg/s (Theorem 4.2).")
     cert = fs.get("gain_step_certificate")
     if cert:
@@ -247,8 +248,8 @@ def render_observer_section(obs: list[ObserverNumbers], in_loop: list | None = N
                  f"{o.rmax_deg_s:.1f} | {o.structured or '—'} |")
     L.append("")
     peaks = ", ".join(f"{o.omega0_rad_s / (2 * np.pi):.3g} Hz" for o in obs)
-    L.append("The observer passes measured low-frequency motion (gain a decade below the wave peak above) and removes it "
-             f"at the wave peak w0 ({peaks}; notch depth, linear gain). Observer r_max is Theorem 4.2 "
+    L.append("The observer passes measured low-frequency motion (gain a decade below the wave peak above) and removes "
+             f"it at the wave peak w0 ({peaks}; notch depth, linear gain). Observer r_max is Theorem 4.2 "
              "certified like the controller's; the structured-P verdict is Theorem 4.1 for the observer with "
              "consistent wave model (4.3).\n")
     for o in obs:

@@ -60,7 +60,8 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
             progress(f"report: {g.name}: robust r_max over {len(g.loading.vertices)} loading vertices")
         cl = g.closed_loop()
         known = (nominal_rmax_deg_s or {}).get(g.name)
-        nominal_deg_s = known if known is not None else RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
+        nominal_deg_s = (known if known is not None
+                         else RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s)
         rr = robust_rmax_of(g, g.loading, g.rtol)
         pts = [(v.name, loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)) for v in g.loading.vertices]
         worst = max((_hinf_x(c), n) for n, c in pts)
@@ -102,7 +103,8 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
     L.append("")
     low = [r.design for r in rep.rows if r.robust_rmax_deg_s < r.limit_deg_s]
     L.append(("Below the physical yaw-rate limit over the loading set: " + ", ".join(low) + ".") if low else
-             f"Every design stays certified over its loading set at {min(r.robust_rmax_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
+             "Every design stays certified over its loading set at "
+             f"{min(r.robust_rmax_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
              "times the physical yaw-rate limit or more.")
     L.append("")
     for vessel in rep.paths:

@@ -127,7 +127,8 @@ def render_in_loop_section(rows: list[InLoopRow]) -> str:
          "Linear loop of the design model, the observer and the controller by certainty equivalence "
          "(`dpdesign/control/outputfeedback.py`; its poles are the controller's and the observer's, checked in the "
          "tests). H-inf norms from the surge disturbance w1; the ratio is to the first design of each observer; "
-         "the state-feedback columns are the absolute norms of the closed loop (5.50), whose ratios are in the induced-gain table above.\n",
+         "the state-feedback columns are the absolute norms of the closed loop (5.50), whose ratios are in the "
+         "induced-gain table above.\n",
          "| observer | design | w1->x in loop [m/N] | ratio | state feedback | in loop / state | "
          "w1->tau1 in loop | state feedback |",
          "|---|---|---:|---:|---:|---:|---:|---:|"]
@@ -175,7 +176,8 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
         L.append(f"Scenario `{i.get('scenario_file', '?')}`; plant: {i.get('plant', '?')} model; estimator: {est}; "
                  f"{i.get('duration_s', float('nan')):g} s per run, analysed from {i.get('analysis_start_s', 0):g} s; "
                  f"{i.get('seeds', '?')} seed(s)" + (f"; normalised to {s.baseline} per seed, mean ± standard "
-                                                     "deviation over the seeds.\n" if len(i.get("alpha_max_deg") or [None]) == 1
+                                                     "deviation over the seeds.\n"
+                                                     if len(i.get("alpha_max_deg") or [None]) == 1
                                                      else "; one run per rudder sector width.\n"))
         act = i.get("actuation") or {}
         if act.get("text"):
@@ -195,7 +197,8 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
             if rows_63:
                 L.append("Thesis Table 6.3 beside ours for " + ", ".join(
                     f"`{d}` ({THESIS[k]['label']})" for d, k in i["thesis_designs"].items() if d in rows_63) + ".\n")
-                L.append("| design | s_x | thesis | ‖x‖_RMS | thesis | s_τ1 | thesis | ‖τ1‖_RMS | thesis | mean τ1 | thesis |")
+                L.append("| design | s_x | thesis | ‖x‖_RMS | thesis | s_τ1 | thesis | ‖τ1‖_RMS | thesis | mean τ1 | "
+                         "thesis |")
                 L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
             else:
                 # a neutral title: the thesis's table is named only beside the thesis's designs
@@ -223,10 +226,12 @@ def render_simulation_section(sims: list[SimulationNumbers], figure_name) -> str
         if fails:
             L.append("Failure transients (after the event; return: time until the position is back inside the "
                      "recovery radius for the rest of the run):\n")
-            L.append("| run | failure | max offset [m] | max heading error [deg] | return [s] | peak power after [kW] |")
+            L.append("| run | failure | max offset [m] | max heading error [deg] | return [s] "
+                     "| peak power after [kW] |")
             L.append("|---|---|---:|---:|---:|---|")
             for label, f in fails:
-                ret = "not within the run" if f["return_s"] is None else f"{f['return_s']:.1f} (radius {f['return_radius_m']:g} m)"
+                ret = ("not within the run" if f["return_s"] is None
+                       else f"{f['return_s']:.1f} (radius {f['return_radius_m']:g} m)")
                 pk = ", ".join(f"{n} {v:.0f}" for n, v in f["peak_power_after"].items())
                 L.append(f"| {label} | {f['fail']} ({f['mode']}) at {f['time_s']:g} s, detected after "
                          f"{f['detection_delay_s']:g} s | {f['max_offset_m']:.2f} | {f['max_heading_err_deg']:.2f} | "
