@@ -75,7 +75,7 @@ def _alive(pid: int) -> bool:
 
 def remove_leftovers(folder: Path) -> list[Path]:
     """Remove the temporary files of dpdesign processes that no longer run from ``folder``."""
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(folder.iterdir()) if folder.is_dir() else []
     except OSError:
@@ -167,13 +167,16 @@ class AtomicDirWriter:
     # -- manifest -----------------------------------------------------------------
     @property
     def manifest_path(self) -> Path | None:
-        return None if self.owner is None else self.root / f".dpdesign-{self.owner}.manifest.json"
+        # an owner always has a root (the constructor refuses one without)
+        return None if self.owner is None or self.root is None else self.root / f".dpdesign-{self.owner}.manifest.json"
 
     def _previous_files(self) -> list[Path]:
         """The files the previous run of this owner recorded (nothing if unreadable)."""
-        m = self.manifest_path
+        m, root = self.manifest_path, self.root
+        if m is None or root is None:
+            return []
         try:
-            doc = json.loads(m.read_text()) if m is not None and m.is_file() else None
+            doc = json.loads(m.read_text()) if m.is_file() else None
         except (OSError, ValueError):
             return []
         if not (isinstance(doc, dict) and doc.get("schema") == MANIFEST_SCHEMA and isinstance(doc.get("files"), list)):
@@ -181,7 +184,7 @@ class AtomicDirWriter:
         out = []
         for rel in doc["files"]:
             if isinstance(rel, str) and rel and not Path(rel).is_absolute() and ".." not in Path(rel).parts:
-                out.append(self.root / rel)
+                out.append(root / rel)
         return out
 
     # -- commit / abort -----------------------------------------------------------
@@ -192,20 +195,21 @@ class AtomicDirWriter:
         current = self.root or Path(".")
         try:
             stale = self._previous_files() if self.owner is not None else []
-            if self.owner is not None:
-                rel = sorted(str(t.relative_to(self.root)) for t in self.staged if not _same(t, self.manifest_path))
-                self.stage_text(self.manifest_path, json.dumps({"schema": MANIFEST_SCHEMA, "owner": self.owner,
-                                                                "files": rel}, indent=1) + "\n")
+            manifest = self.manifest_path
+            if manifest is not None and self.root is not None:     # an owner: its manifest
+                rel = sorted(str(t.relative_to(self.root)) for t in self.staged if not _same(t, manifest))
+                self.stage_text(manifest, json.dumps({"schema": MANIFEST_SCHEMA, "owner": self.owner,
+                                                      "files": rel}, indent=1) + "\n")
             for tmp, target in self._staged:
                 current = target
                 if target.is_dir():
                     raise OutputError(str(target), None, "a file path", "a folder")
                 if target.exists() or target.is_symlink():
-                    fd, backup = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".old",
-                                                  dir=target.parent)
+                    fd, backup_name = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".old",
+                                                       dir=target.parent)
                     os.close(fd)
-                    os.replace(target, backup)
-                    moved.append((target, Path(backup)))
+                    os.replace(target, backup_name)
+                    moved.append((target, Path(backup_name)))
                 os.replace(tmp, target)
                 placed.append(target)
         except BaseException as exc:

@@ -7,13 +7,16 @@ expands in memory)."""
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from dpdesign.core.limits import MAX_DEPTH, MAX_NODES
 
-_BASE_LOADER = yaml.CSafeLoader if yaml.__with_libyaml__ else yaml.SafeLoader
+if TYPE_CHECKING:   # one base class for the type checker; CSafeLoader has SafeLoader's interface
+    _BASE_LOADER = yaml.SafeLoader
+else:
+    _BASE_LOADER = yaml.CSafeLoader if yaml.__with_libyaml__ else yaml.SafeLoader
 _MERGE = "tag:yaml.org,2002:merge"
 
 

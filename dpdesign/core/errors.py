@@ -33,7 +33,7 @@ class DpdesignError(Exception):
         return restore_error, (type(self), dict(self.__dict__))
 
 
-def restore_error(cls: type, state: dict) -> DpdesignError:
+def restore_error(cls: type[DpdesignError], state: dict) -> DpdesignError:
     """The error of :meth:`DpdesignError.__reduce__`, rebuilt from its attributes."""
     err = cls.__new__(cls)
     Exception.__init__(err, state.get("message", ""))
@@ -78,6 +78,10 @@ class InfeasibleError(DpdesignError):
     """The requested design or certificate does not exist (or was not found)."""
 
     exit_code = 4
+    # set by the raiser where known (annotations only: an error without them has none)
+    file: str                   # the spec file
+    key: str                    # the key in it
+    diagnosis: dict             # the LMI synthesis's diagnosis (control.lmi.synthesis)
 
 
 class NotCertifiedError(NumericalError):

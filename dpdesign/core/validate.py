@@ -103,9 +103,10 @@ def load_yaml(path: str | Path, error: type[InputError] = SpecError, kind: str =
     try:
         data = safe_yaml(text)
     except DuplicateKeyError as exc:
-        mark = exc.problem_mark
+        mark = exc.problem_mark     # always set: documents.py raises it with the key's mark
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
         raise error(str(p), None, "every key once in a mapping (YAML would keep the last one silently)",
-                    f"{exc.problem} at line {mark.line + 1}, column {mark.column + 1}") from None
+                    f"{exc.problem}{where}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

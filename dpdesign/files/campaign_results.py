@@ -64,7 +64,8 @@ def parquet_bytes(rows: list[dict], meta: dict | None = None) -> bytes:
         elif isinstance(kind, (bool, np.bool_)):
             arrays[c] = pa.array([bool(v) for v in vals], type=pa.bool_())
         elif isinstance(kind, (int, np.integer)) and all(isinstance(v, (int, np.integer)) for v in vals):
-            arrays[c] = pa.array([int(v) for v in vals], type=pa.int64())
+            arrays[c] = pa.array([int(v) for v in vals if isinstance(v, (int, np.integer))],   # all of them
+                                 type=pa.int64())
         else:
             arrays[c] = pa.array([math.nan if v is None else float(v) for v in vals], type=pa.float64())
     table = pa.table(arrays) if arrays else pa.table({})

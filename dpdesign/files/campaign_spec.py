@@ -180,7 +180,7 @@ def parse_campaign(loaded: Loaded, reader: SpecReader) -> Campaign:
         raise root["analysis_start_s"].fail(f"a start at least two steps before the end of the run ({T:g} s)",
                                             f"{t0:g}")
     scn = replace(scn, duration_s=T, analysis_start_s=t0)
-    designs = []
+    designs: list[Design] = []
     for node in root["designs"].list(min_len=1, max_len=100):
         gpath = referenced_path(node, f, "gain file")
         law = load_gain_file(gpath)

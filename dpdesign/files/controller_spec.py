@@ -152,7 +152,8 @@ def filter_warnings(af: Node, M: np.ndarray, D: np.ndarray, filt: AccelerationFi
 
 def parse_analysis(root: Node) -> AnalysisSettings:
     """The optional ``analysis`` mapping: r_max bracket tolerance and the norm channels."""
-    rtol, channels = DEFAULT_RTOL, DEFAULT_CHANNELS
+    rtol = DEFAULT_RTOL
+    channels: tuple[tuple[str, str], ...] = DEFAULT_CHANNELS
     if root.has("analysis"):
         an = root["analysis"].mapping(["rmax_rtol", "channels"])
         if an.has("rmax_rtol"):

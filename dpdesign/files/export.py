@@ -99,11 +99,11 @@ def _norms(root: Node, system: NamedSystem) -> dict:
         return {}
     ins = {a: INPUTS[i] for a, i in INPUT_ALIASES.items()}
     outs = {a: system.states[i] if kind == "state" else TAU[i] for a, (kind, i) in OUTPUT_ALIASES.items()}
-    out = {}
+    out: dict[str, dict] = {}
     for label, node in root["norms"].items():
         inp = _signal(node["input"], ins)
         outp = _signal(node["output"], outs)
-        entry = {"channel": label, "input": inp, "output": outp}
+        entry: dict[str, str | float] = {"channel": label, "input": inp, "output": outp}
         for k in NORM_KEYS:
             if node.has(k):
                 entry[k] = node[k].number(nonnegative=True)

@@ -49,6 +49,7 @@ from dpdesign.control.lmi.regions import (
     sector,
     vertical_strip,
 )
+from dpdesign.core.diagnostics import SpecWarning
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
@@ -211,7 +212,7 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     name = design_name(root)
     vessel = reader.vessel(referenced_file(root, "vessel", path, "vessel spec"))
     filt = AccelerationFilter.none()
-    warns = ()
+    warns: tuple[SpecWarning, ...] = ()
     if root.has("acceleration_feedback"):
         af = root["acceleration_feedback"].mapping(["measured", "filter"], ["measured", "filter"])
         _, filt = parse_measured_filter(af)

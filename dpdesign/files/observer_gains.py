@@ -93,6 +93,8 @@ def loop_observer_document(res: LoopDesignResult) -> dict:
     """The gain-file mapping of an observer chosen for the loop (:mod:`dpdesign.control.observer_loop`):
     the observer's document at the chosen point with the method's record under ``loop_design``
     (targets, box, every explored point, the trade-off sweep) and ``method`` naming it."""
+    if res.design is None or res.rmax is None:
+        raise ValueError("a loop design without a certified observer has no gain file")
     doc = observer_document(res.design, res.rmax, None, None)
     doc["method"] = ("pole placement 4.4.3 with the free tuning parameters chosen for the loop: "
                      "grid + compass search, cost max in-loop ||w1 -> x||_inf over "

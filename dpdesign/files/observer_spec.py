@@ -32,6 +32,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from pathlib import Path
 
 import numpy as np
@@ -93,25 +94,30 @@ def _tb_inv(node: Node | None) -> np.ndarray:
 
 
 def _wave(node: Node, n: int, sea: JonswapFit | None, accel: bool,
-          searched: set[LoopParameter] = frozenset()) -> WaveChannelSpec:
+          searched: Collection[LoopParameter] = frozenset()) -> WaveChannelSpec:
     """One wave model; a key that ``loop_design.box`` searches must be absent (a placeholder is
     used until the box centre replaces it)."""
-    chosen = {k for k, pair in _WAVE_CHOSEN.items() if pair[1 if accel else 0] in searched}
+    side = 1 if accel else 0
+    chosen = {k: p for k, pair in _WAVE_CHOSEN.items() if (p := pair[side]) is not None and p in searched}
     node.mapping(_WAVE_KEYS + (["weight"] if accel else []),
                  [k for k in ("order", "delta", "omega_c_rad_s") if k not in chosen])
     for k in sorted(chosen):
         if node.has(k):
             raise node[k].fail(f"no '{k}': loop_design.box chooses it "
-                               f"(loop_design.box.{_WAVE_CHOSEN[k][1 if accel else 0].value})")
+                               f"(loop_design.box.{chosen[k].value})")
     order = int(node["order"].number())
     if order not in (2, 4) or node["order"].value != order:
         raise node["order"].fail("2 or 4 (a cascade of one or two second-order sections, (4.98)-(4.104))")
     for key in ("omega0_rad_s", "zeta"):
         if not node.has(key) and sea is None:
             raise node.fail(f"'{key}' (or a sea_state to derive it from)", "neither", key=f"{node.path}.{key}")
-    w0 = _per_channel(node["omega0_rad_s"], n, "rad/s", positive=True) if node.has("omega0_rad_s") \
-        else np.full(n, sea.omega0_rad_s)
-    zeta = _per_channel(node["zeta"], n, "", nonnegative=True) if node.has("zeta") else np.full(n, sea.zeta)
+    if sea is None:     # then both keys are given (refused above if not)
+        w0 = _per_channel(node["omega0_rad_s"], n, "rad/s", positive=True)
+        zeta = _per_channel(node["zeta"], n, "", nonnegative=True)
+    else:
+        w0 = _per_channel(node["omega0_rad_s"], n, "rad/s", positive=True) if node.has("omega0_rad_s") \
+            else np.full(n, sea.omega0_rad_s)
+        zeta = _per_channel(node["zeta"], n, "", nonnegative=True) if node.has("zeta") else np.full(n, sea.zeta)
     delta = _per_channel(node["delta"], n, "", minimum=1.0) if "delta" not in chosen \
         else np.where(zeta > 0, 1.0 / np.where(zeta > 0, zeta, 1.0), 1.0)
     if "delta" not in chosen and np.any(delta * zeta <= 0):
@@ -126,7 +132,7 @@ def _wave(node: Node, n: int, sea: JonswapFit | None, accel: bool,
     return WaveChannelSpec(make_wave_model(w0, zeta, order, n), NotchSpec(delta, wc), weight)
 
 
-def load_observer_spec(path: str | Path) -> ObserverSpec:
+def load_observer_spec(path: str | Path) -> ObserverSpec | LoopObserverSpec:
     """Load and validate the observer spec at ``path``."""
     return parse_observer_spec(load_yaml(path, kind="observer spec"), SpecReader())
 
@@ -154,7 +160,8 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec | Lo
         sea = fit_jonswap(ss["peak_period_s"].number(positive=True, units="s"),
                           ss["significant_height_m"].number(positive=True, units="m"),
                           ss["gamma"].number(minimum=1.0) if ss.has("gamma") else 3.3)
-    vel, acc = (), ()
+    vel: tuple[int, ...] = ()
+    acc: tuple[int, ...] = ()
     if root.has("sensors"):
         sn = root["sensors"].mapping(["velocity", "acceleration"])
         vel = _dofs(sn["velocity"]) if sn.has("velocity") else ()

@@ -55,6 +55,7 @@ Keys (SI units; angles in degrees where the key says ``deg``):
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -180,6 +181,7 @@ def _wind(wn: Node | None) -> Wind:
         return Wind()
     keys = ["speed_m_s", "direction_deg", "from_deg", "rho_a", "A_T_m2", "A_L_m2", "length_m", "c_x", "c_y", "c_n"]
     wn.mapping(keys, ["speed_m_s"])
+    ranges: dict[str, dict[str, Any]]
     ranges = {"speed_m_s": dict(nonnegative=True, units="m/s"), "rho_a": dict(positive=True, units="kg/m^3"),
               "A_T_m2": dict(nonnegative=True, units="m^2"), "A_L_m2": dict(nonnegative=True, units="m^2"),
               "length_m": dict(nonnegative=True, units="m")}
@@ -261,7 +263,8 @@ def _reference(r: Node | None) -> Reference:
     if r is None:
         return Reference()
     r.mapping(["centre_of_rotation_m", "setpoints"])
-    cor, sps = (0.0, 0.0), ()
+    cor = (0.0, 0.0)
+    sps: tuple[SetPoint, ...] = ()
     if r.has("centre_of_rotation_m"):
         v = r["centre_of_rotation_m"].vector(2, "m")
         cor = (float(v[0]), float(v[1]))
@@ -330,6 +333,8 @@ def _events(ev: Node | None, vessel: Vessel, alloc: AllocationConfig, T: float) 
             raise n["time_s"].fail(f"a time before the end of the run ({T:g} s)", f"{t:g} s")
         target = n["fail"].string(thr + groups)
         names = vessel.lost_with(target)
+        if names is None:   # not reached: string() accepted only thruster and group names
+            raise n["fail"].fail("a thruster or redundancy group of the vessel", f"'{target}'")
         if target in groups and target in thr:
             raise n["fail"].fail("a name that is not both a thruster and a redundancy group", f"'{target}'")
         mode = FailureMode(n["mode"].string([m.value for m in FailureMode])) if n.has("mode") else FailureMode.ZERO

@@ -11,6 +11,7 @@ import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -133,6 +134,7 @@ def load_simulation(folder: str | Path) -> SimulationNumbers:
     runs = []
     for r in root["runs"].list():
         ind = r["indicators"]
+        run: dict[str, Any]
         run = {"design": r["design"].string(),
                "label": r["label"].string() if r.has("label") else r["design"].string(),
                "indicators": {"x": {"std": ind["x"]["std"].number(nonnegative=True)},

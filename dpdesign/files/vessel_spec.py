@@ -457,7 +457,7 @@ def parse_loading(node: Node, M0: np.ndarray, D0: np.ndarray) -> LoadingSet:
                                       "ranges do not enclose the set: give the loading as 'conditions')",
                                       f"M with off-diagonal entries {M0[1, 2]:g} (m23)")
         return LoadingSet.from_ranges(M0, D0, ranges)
-    verts = []
+    verts: list[LoadingVertex] = []
     for c in node["conditions"].list(1, MAX_CONDITIONS):
         c.mapping(["name", "M", "D"], ["name", "M", "D"])
         name = safe_name(c["name"], "loading condition name")
