@@ -277,8 +277,9 @@ def test_power_weighting_prefers_the_cheaper_device():
 
 
 def test_solver_failure_falls_back_and_is_flagged(monkeypatch, plain):
-    import dpdesign.allocation.thrust_level as tl
+    import dpdesign.allocation.thrust_member as tm
     from dpdesign.allocation.dense_qp import QPSolution
+    from dpdesign.core.errors import NumericalError
 
     tau, T, a = next(_states(plain, 1, 9))
     good = plain.step(tau, T, a, DT)
@@ -286,17 +287,17 @@ def test_solver_failure_falls_back_and_is_flagged(monkeypatch, plain):
     def broken(H, g, G, h, *args, **kw):
         return QPSolution(np.zeros(H.shape[0]), np.zeros(0, dtype=int), np.zeros(0), 1, False)
 
-    monkeypatch.setattr(tl, "solve_qp", broken)
-    monkeypatch.setattr(tl, "solve_qp_daqp", broken)
+    monkeypatch.setattr(tm, "solve_qp", broken)        # the per-member path's solvers (thrust_member)
+    monkeypatch.setattr(tm, "solve_qp_daqp", broken)
     r = plain.step(tau, T, a, DT)
     assert r.status[0] is AllocationStatus.FALLBACK
     assert np.abs(r.force_N - good.force_N).max() <= 1e-5 * plain.F0
 
     def no_fallback(self, lay, g, G, h):
-        raise tl.NumericalError("fallback failed")
+        raise NumericalError("fallback failed")
 
-    monkeypatch.setattr(tl.ThrustLevelAllocator, "_fallback", no_fallback)
-    with pytest.raises(tl.NumericalError):
+    monkeypatch.setattr(tm.MemberSolver, "_fallback", no_fallback)
+    with pytest.raises(NumericalError):
         plain.step(tau, T, a, DT)
 
 

@@ -1,0 +1,374 @@
+"""The constraint rows of B members at once for the batched thrust-level allocation
+(:mod:`dpdesign.allocation.thrust_batch`): for the members whose every rotatable device's piece is
+its rate window inside one forward arc (the common case, the piece of
+:meth:`~dpdesign.allocation.thrust_problem.ThrustProblem.window_piece`), the rows are the device's
+cached rate-window template rotated by its previous angle, vectorised over members and devices;
+fixed devices' intervals as :func:`~dpdesign.allocation.domains.fixed_interval`.  Equal to the
+per-member rows to rounding (tested)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dpdesign.allocation.domains import piece_code
+from dpdesign.allocation.thrust_problem import ThrustProblem
+from dpdesign.allocation.thrust_types import Layout
+
+_ANY = np.logical_or.reduce
+_ALL = np.logical_and.reduce
+
+
+@dataclass(frozen=True)
+class BatchPlan:
+    """Constant parts of the batched rows of one layout and step (:meth:`BatchRows.plan`)."""
+
+    m: int                     # rows
+    G0: np.ndarray             # (1, m n) the constant entries (fixed devices' +-1), flattened
+    inv_sc: np.ndarray         # (m,) 1 / scale of the row's device
+    rot: np.ndarray            # rotatable devices (thruster indices) and their positions in lay.var
+    rot_pos: np.ndarray
+    fix: np.ndarray            # fixed devices and their positions in lay.var
+    fix_pos: np.ndarray
+    cap: np.ndarray            # (nrot,) per rotatable device
+    rdt: np.ndarray
+    astern: np.ndarray
+    any_astern: bool
+    half_w: np.ndarray
+    arc_key: np.ndarray        # (arcs,) the rotatable devices' forward arcs, start + 360 q (q: device), sorted
+    arc_first: np.ndarray      # (nrot,) each device's first and last arc in them
+    arc_last: np.ndarray
+    arc_off: np.ndarray        # (nrot,) 360 q
+    arc_start: np.ndarray      # (arcs,) start, width, full circle, factors, piece code of each
+    arc_width: np.ndarray
+    arc_full: np.ndarray
+    arc_fmin: np.ndarray
+    arc_fmax: np.ndarray
+    arc_code: np.ndarray
+    rot_rows: np.ndarray       # (R,) the G rows of the rotatable devices' templates
+    row_dev: np.ndarray        # (R,) their device (index into rot)
+    phix: np.ndarray           # (R,) template normals
+    phiy: np.ndarray
+    hfac: np.ndarray           # (R,) template factors of the radius
+    lower: np.ndarray          # (nrot,) index into the R rows of each device's lower-bound row
+    lower_rows: np.ndarray
+    rate_limited: np.ndarray   # the rotatable devices (index into rot) with a finite thrust rate
+    flat: np.ndarray           # (2R,) flat positions in G (m n) of the x then y entries
+    f_cap: np.ndarray          # (nfix,) per fixed device
+    f_rev: np.ndarray
+    f_rdt: np.ndarray
+    f_etaf: np.ndarray
+    f_etar: np.ndarray
+    f_hi: np.ndarray           # their upper / lower rows
+    f_lo: np.ndarray
+
+
+class BatchRows:
+    """The batched rows of a problem's layouts (module docstring); the constant parts cached per
+    layout and step (:meth:`plan`)."""
+
+    def __init__(self, problem: ThrustProblem):
+        self.pb = problem
+        self._plans: dict = {}
+
+    def plan(self, lay: Layout, dt: float) -> BatchPlan | None:
+        """The constant parts of the rows of a layout's single-piece members for the step dt (cached
+        per layout and dt): the rate-window templates (:meth:`ThrustProblem.window_template`) of its rotatable
+        devices stacked (a member's polygon is its template rotated by its previous angle:
+        ``cos(prev + o) = cos prev cos o - sin prev sin o``), the fixed devices' +-1 rows in a
+        constant G, the flat positions of the rotated entries, the padded arcs.  None when a
+        rotatable device has no template (:meth:`rows_general` builds the rows then)."""
+        key = (lay.var, dt)
+        plan = self._plans.get(key, False)
+        if plan is not False:
+            return plan
+        plan = None
+        rot, rot_pos, fix, fix_pos, tpls = [], [], [], [], []
+        for q, i in enumerate(lay.var):
+            if self.pb.domains[i].rotatable:
+                tpl = self.pb.window_template(i, dt)
+                if tpl is None:
+                    self._plans[key] = None
+                    return None
+                rot.append(i)
+                rot_pos.append(q)
+                tpls.append(tpl)
+            else:
+                fix.append(i)
+                fix_pos.append(q)
+        n = lay.n
+        G0, inv_sc, rot_rows, row_dev, phi, hfac, lower_rows, cols, fix_rows = [], [], [], [], [], [], [], [], []
+        r = 0
+        for q, (i, off) in enumerate(zip(lay.var, lay.offs)):
+            d = self.pb.domains[i]
+            if d.rotatable:
+                ri = rot.index(i)
+                _, ph, hf = tpls[ri]
+                k = ph.shape[0]
+                rot_rows += range(r, r + k)
+                row_dev += [ri] * k
+                phi.append(ph)
+                hfac.append(hf)
+                lower_rows.append(len(row_dev) - k + 2)
+                cols.append(off)
+                blk = np.zeros((k, n))
+            else:
+                k = 2
+                fix_rows.append(r)
+                blk = np.zeros((k, n))
+                blk[0, off], blk[1, off] = 1.0, -1.0
+            G0.append(blk)
+            inv_sc += [1.0 / d.scale_N] * k
+            r += k
+        m = r
+        rot_rows = np.array(rot_rows, dtype=int)
+        row_dev = np.array(row_dev, dtype=int)
+        phi = np.concatenate(phi) if phi else np.zeros((0, 2))
+        col0 = np.array(cols, dtype=int)[row_dev] if rot else np.zeros(0, dtype=int)
+        flat = np.concatenate((rot_rows * n + col0, rot_rows * n + col0 + 1))
+        # the forward arcs of the rotatable devices, sorted by start per device, in one flat array
+        # keyed by start + 360 q (q: the device): the arc that can hold a window starting at lo is
+        # the last one starting at or before lo (else the device's last, which wraps past 360)
+        keys, arcs_f, first, last = [], [], [], []
+        for q, i in enumerate(rot):
+            arcs = self.pb.domains[i].forward_arcs
+            if not arcs or any(not 0.0 <= a.start_deg < 360.0 for a in arcs):
+                self._plans[key] = None
+                return None
+            order = sorted(range(len(arcs)), key=lambda j: arcs[j].start_deg)
+            srt = [arcs[j] for j in order]
+            ends = [a.start_deg + a.width_deg for a in srt]
+            if any(srt[t + 1].start_deg < ends[t] - 1e-9 for t in range(len(srt) - 1)) or \
+                    (len(srt) > 1 and ends[-1] > srt[0].start_deg + 360.0 + 1e-9):
+                self._plans[key] = None       # overlapping arcs: the general rows
+                return None
+            first.append(len(keys))
+            for j in order:
+                a = arcs[j]
+                keys.append(a.start_deg + 360.0 * q)
+                arcs_f.append((a.start_deg, a.width_deg, a.width_deg >= 360.0 - 1e-9, a.factor_min, a.factor_max,
+                               piece_code(j, 0, 0, False)))
+            last.append(len(keys) - 1)
+        af = list(zip(*arcs_f)) if arcs_f else [()] * 6
+        dr = [self.pb.domains[i] for i in rot]
+        df = [self.pb.domains[i] for i in fix]
+        fr = np.array(fix_rows, dtype=int)
+        plan = BatchPlan(
+            m=m, G0=np.concatenate(G0).reshape(1, m * n), inv_sc=np.array(inv_sc),
+            rot=np.array(rot, dtype=int), rot_pos=np.array(rot_pos, dtype=int),
+            fix=np.array(fix, dtype=int), fix_pos=np.array(fix_pos, dtype=int),
+            cap=np.array([d.cap_N for d in dr]), rdt=np.array([d.thrust_rate_N_s * dt for d in dr]),
+            astern=np.array([bool(d.reverse_cap_N > 0 and d.astern_arcs) for d in dr], dtype=bool),
+            any_astern=any(d.reverse_cap_N > 0 and d.astern_arcs for d in dr),
+            half_w=np.array([t[0] for t in tpls]), arc_key=np.array(keys), arc_first=np.array(first, dtype=int),
+            arc_last=np.array(last, dtype=int), arc_off=360.0 * np.arange(len(rot)),
+            arc_start=np.array(af[0], dtype=float), arc_width=np.array(af[1], dtype=float),
+            arc_full=np.array(af[2], dtype=bool), arc_fmin=np.array(af[3], dtype=float),
+            arc_fmax=np.array(af[4], dtype=float), arc_code=np.array(af[5], dtype=int),
+            rot_rows=rot_rows, row_dev=row_dev, phix=phi[:, 0].copy(), phiy=phi[:, 1].copy(),
+            hfac=np.concatenate(hfac) if hfac else np.zeros(0), lower=np.array(lower_rows, dtype=int),
+            lower_rows=rot_rows[np.array(lower_rows, dtype=int)] if rot else np.zeros(0, dtype=int), flat=flat,
+            rate_limited=np.array([q for q, d in enumerate(dr) if np.isfinite(d.thrust_rate_N_s * dt)], dtype=int),
+            f_cap=np.array([d.cap_N for d in df]), f_rev=np.array([d.reverse_cap_N for d in df]),
+            f_rdt=np.array([d.thrust_rate_N_s * dt for d in df]),
+            f_etaf=np.array([d.eta_forward for d in df]), f_etar=np.array([d.eta_reverse for d in df]),
+            f_hi=fr, f_lo=fr + 1)
+        self._plans[key] = plan
+        return plan
+
+    def rows(self, plan: BatchPlan, lay: Layout, members, T_prev, a_prev):
+        """The rows of the members whose every rotatable device's piece is its rate window in one
+        arc (the condition and the rows of :meth:`window_piece`, vectorised over members and
+        devices) and the fixed devices' intervals (:func:`~dpdesign.allocation.domains.fixed_interval`).
+        Returns the mask of such members and their G (k, m, n), h (k, m) normalised, piece codes
+        (k, number of var devices) and where a rotatable device has no lower bound (k, nrot) (its
+        lower-bound row is the zero row 0 <= 1), or None without rotatable devices."""
+        nb = members.size
+        Tm, am = (T_prev, a_prev) if nb == T_prev.shape[0] else (T_prev[members], a_prev[members])
+        codes = np.zeros((nb, len(lay.var)), dtype=int)
+        h = np.empty((nb, plan.m))
+        G = np.empty((nb, plan.m * lay.n))
+        G[:] = plan.G0
+        fast = np.ones(nb, dtype=bool)
+        nolo = None
+        if plan.rot.size:
+            tp, ap = Tm[:, plan.rot], am[:, plan.rot]
+            rdt = plan.rdt
+            t_hi = np.minimum(plan.cap, tp + rdt)
+            lo = (ap - plan.half_w) % 360.0
+            # the one arc that can hold the window (sorted disjoint arcs), then the test of window_piece
+            j = np.searchsorted(plan.arc_key, lo + plan.arc_off, side="right") - 1
+            j = np.where(j < plan.arc_first, plan.arc_last, np.minimum(j, plan.arc_last))
+            inside = plan.arc_full[j] | (((lo - plan.arc_start[j]) % 360.0) <= plan.arc_width[j] - 2.0 * plan.half_w)
+            t_lo = tp - rdt
+            radius = plan.arc_fmin[j] * t_hi
+            has_lo = t_lo > 0.0
+            lower = np.where(has_lo, plan.arc_fmax[j] * np.where(has_lo, t_lo, 0.0), 0.0)
+            has_lo = lower > 0.0
+            ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
+            if plan.any_astern:
+                ok &= ~(plan.astern & (rdt - tp > 0.0))
+            fast = _ALL(ok, axis=1)
+            pr = np.radians(ap)
+            c, s = np.cos(pr), np.sin(pr)
+            cr, sr = c[:, plan.row_dev], s[:, plan.row_dev]
+            gx = plan.phix * cr - plan.phiy * sr
+            gy = plan.phix * sr + plan.phiy * cr
+            L = plan.lower
+            gx[:, L] = np.where(has_lo, gx[:, L], 0.0)
+            gy[:, L] = np.where(has_lo, gy[:, L], 0.0)
+            G[:, plan.flat] = np.concatenate((gx, gy), axis=1)
+            hr = radius[:, plan.row_dev] * plan.hfac
+            hr[:, L] = np.where(has_lo, -lower, 1.0)
+            h[:, plan.rot_rows] = hr
+            codes[:, plan.rot_pos] = plan.arc_code[j]
+            nolo = ~has_lo
+        if plan.fix.size:
+            tp = Tm[:, plan.fix]
+            t_lo = np.maximum(-plan.f_rev, tp - plan.f_rdt)
+            t_hi = np.minimum(plan.f_cap, tp + plan.f_rdt)
+            cross = t_lo > t_hi          # the previous thrust outside the (reduced) range: towards it
+            if _ANY(cross, axis=None):
+                tc = np.minimum(np.maximum(tp, -plan.f_rev), plan.f_cap)
+                t_lo, t_hi = np.where(cross, tc, t_lo), np.where(cross, tc, t_hi)
+            h[:, plan.f_hi] = np.where(t_hi >= 0, plan.f_etaf * t_hi, plan.f_etar * t_hi)
+            h[:, plan.f_lo] = -np.where(t_lo >= 0, plan.f_etaf * t_lo, plan.f_etar * t_lo)
+        h *= plan.inv_sc
+        G = G.reshape(nb, plan.m, lay.n)
+        if not _ALL(fast, axis=None):
+            G, h, codes = G[fast], h[fast], codes[fast]
+            if nolo is not None:
+                nolo = nolo[fast]
+        return fast, G, h, codes, nolo
+
+    def rows_general(self, lay, members, T_prev, a_prev, dt):
+        """:meth:`rows` for layouts without templates (a rate window wider than a piece or
+        no rate limit), built from the arcs per device (also a full-circle window)."""
+        ds = self.pb.settings.domain
+        delta = ds.delta_deg
+        nb = members.size
+        fast = np.ones(nb, dtype=bool)
+        blocks, code_cols = [], []
+        for i, off in zip(lay.var, lay.offs):
+            d = self.pb.domains[i]
+            tp = T_prev[members, i]
+            ap = a_prev[members, i]
+            sc = d.scale_N
+            rdt = d.thrust_rate_N_s * dt
+            if not d.rotatable:
+                rdt_lo = np.maximum(-d.reverse_cap_N, tp - rdt)
+                rdt_hi = np.minimum(d.cap_N, tp + rdt)
+                fast &= rdt_lo <= rdt_hi
+                f_lo = np.where(rdt_lo >= 0, d.eta_forward * rdt_lo, d.eta_reverse * rdt_lo)
+                f_hi = np.where(rdt_hi >= 0, d.eta_forward * rdt_hi, d.eta_reverse * rdt_hi)
+                rows = np.zeros((nb, 2, 1))
+                rows[:, 0, 0], rows[:, 1, 0] = 1.0, -1.0
+                blocks.append((off, 1, rows, np.stack((f_hi, -f_lo), axis=1) / sc))
+                code_cols.append(np.zeros(nb, dtype=int))
+                continue
+            dd = d.azimuth_rate_deg_s * dt
+            if d.reverse_cap_N > 0 and d.astern_arcs:
+                fast &= (-tp + rdt) <= 0.0
+            fast &= tp >= 0.0
+            t_hi = np.minimum(d.cap_N, tp + rdt)
+            fast &= t_hi > 0.0
+            t_lo = tp - rdt
+            prev = ap % 360.0
+            arcs = d.forward_arcs
+            which = np.full(nb, -1)
+            if 2.0 * dd < 360.0:
+                if 2.0 * dd > ds.max_piece_deg or dd <= 1e-9:
+                    return np.zeros(nb, dtype=bool), None, None, None, None
+                lo = (ap - dd) % 360.0
+                for j in range(len(arcs) - 1, -1, -1):
+                    a = arcs[j]
+                    inside = (a.width_deg >= 360.0 - 1e-9) | (((lo - a.start_deg) % 360.0) <= a.width_deg - 2.0 * dd)
+                    which = np.where(inside, j, which)
+                disc = False
+            else:
+                if len(arcs) != 1 or arcs[0].width_deg < 360.0 - 1e-9:
+                    return np.zeros(nb, dtype=bool), None, None, None, None
+                which[:] = 0
+                disc = True
+            fast &= which >= 0
+            jj = np.maximum(which, 0)
+            fmin = np.array([a.factor_min for a in arcs])[jj]
+            fmax = np.array([a.factor_max for a in arcs])[jj]
+            radius = fmin * t_hi
+            lower = np.where(t_lo > 0, fmax * t_lo, 0.0)
+            # the scalar path rejects a piece whose lower bound leaves it empty
+            if disc:
+                k = math.ceil(360.0 / delta - 1e-9)
+                angles = prev[:, None] + 360.0 * np.arange(k + 1) / k
+                fast &= np.max(radius[:, None] * np.cos(np.radians(angles - prev[:, None])), axis=1) >= lower * (1 + 1e-12)
+                side = None
+            else:
+                w = 2.0 * dd
+                rel = (prev - lo) % 360.0
+                k1 = math.ceil(dd / delta - 1e-9)
+                k2 = k1
+                fast &= (np.ceil(rel / delta - 1e-9) == k1) & (np.ceil((w - rel) / delta - 1e-9) == k2)
+                fast &= (rel > 1e-9) & (rel < w - 1e-9)
+                angles = np.concatenate((lo[:, None] + rel[:, None] * np.arange(k1) / k1,
+                                         (lo + rel)[:, None] + (w - rel)[:, None] * np.arange(k2 + 1) / k2), axis=1)
+                fast &= radius >= lower * (1 + 1e-12)  # the vertex at prev
+                side = (np.radians(lo - 90.0), np.radians(lo + w + 90.0))
+            mid = np.radians(0.5 * (angles[:, :-1] + angles[:, 1:]))
+            half = np.radians(0.5 * (angles[:, 1:] - angles[:, :-1]))
+            nch = mid.shape[1]
+            nside = 0 if side is None else 2
+            rows = np.zeros((nb, nside + 1 + nch, 2))
+            hh = np.zeros((nb, nside + 1 + nch))
+            if side is not None:
+                rows[:, 0, 0], rows[:, 0, 1] = np.cos(side[0]), np.sin(side[0])
+                rows[:, 1, 0], rows[:, 1, 1] = np.cos(side[1]), np.sin(side[1])
+            pr = np.radians(prev)
+            has_lo = lower > 0
+            rows[:, nside, 0] = np.where(has_lo, -np.cos(pr), 0.0)
+            rows[:, nside, 1] = np.where(has_lo, -np.sin(pr), 0.0)
+            hh[:, nside] = np.where(has_lo, -lower, 1.0)
+            rows[:, nside + 1:, 0] = np.cos(mid)
+            rows[:, nside + 1:, 1] = np.sin(mid)
+            hh[:, nside + 1:] = radius[:, None] * np.cos(half)
+            blocks.append((off, 2, rows, hh / sc))
+            code_cols.append(np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
+                             if arcs else np.zeros(nb, dtype=int))
+        if not _ANY(fast, axis=None):
+            return fast, None, None, None, None
+        sel = np.flatnonzero(fast)
+        m = sum(bl[3].shape[1] for bl in blocks)
+        G = np.zeros((sel.size, m, lay.n))
+        h = np.empty((sel.size, m))
+        r = 0
+        for off, nv, rows, hh in blocks:
+            k = hh.shape[1]
+            G[:, r:r + k, off:off + nv] = rows[sel]
+            h[:, r:r + k] = hh[sel]
+            r += k
+        return fast, G, h, np.stack(code_cols, axis=1)[sel], None
+
+    @staticmethod
+    def guess_without_lower(plan: BatchPlan, guess: np.ndarray, nolo: np.ndarray) -> np.ndarray:
+        """The guessed active rows where a device's lower-bound row of the previous step is now the
+        zero row (its thrust fell to within the rate window of zero): that row is replaced by the
+        device's other side (both sides active: the device at zero force, the usual next step of
+        a thrust lowered at its rate limit while the pod turns), or dropped when no side is
+        guessed.  Only a guess: the test decides."""
+        lim = plan.rate_limited           # only a rate-limited device has a lower-bound row
+        if not lim.size:
+            return guess
+        hits = (guess[:, :, None] == plan.lower_rows[lim]) & nolo[:, None, lim]
+        if not _ANY(hits, axis=None):
+            return guess
+        hits = _ANY(hits, axis=1)
+        for c in np.flatnonzero(_ANY(hits, axis=0)):
+            L = plan.lower_rows[lim[c]]
+            hit = hits[:, c]
+            S0, E0 = L - 2, L - 1
+            gq = guess[hit]
+            inS, inE = (gq == S0).any(axis=1), (gq == E0).any(axis=1)
+            rep = np.where(inS & ~inE, E0, np.where(inE & ~inS, S0, -1))
+            guess[hit] = np.where(gq == L, rep[:, None], gq)
+        return guess

@@ -1,0 +1,153 @@
+"""The types of the per-step thrust-level allocation (:mod:`dpdesign.allocation.thrust_level`):
+settings, outcomes as enums, the result of B members and its warm start, the per-layout QP data
+shared by the per-member and the batched paths."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dpdesign.allocation.domains import DomainSettings
+
+
+class AllocationStatus(enum.Enum):
+    """MET: the force error is below ``met_tol``; SATURATED: the slack is used (demand beyond the
+    domains); FALLBACK: the active-set method did not converge and the interior-point fallback
+    (cvxpy/Clarabel) gave the verified solution (see ``saturated`` for its slack)."""
+
+    MET = "met"
+    SATURATED = "saturated"
+    FALLBACK = "fallback"
+
+
+class QPSolver(enum.Enum):
+    """Per-member QP solver: AUTO = DAQP when installed, else the numpy active-set method;
+    NUMPY = always the numpy method (:func:`~dpdesign.allocation.dense_qp.solve_qp`)."""
+
+    AUTO = "auto"
+    DAQP = "daqp"
+    NUMPY = "numpy"
+
+
+class Weighting(enum.Enum):
+    NORMALISED = "normalised"
+    POWER = "power"
+
+
+@dataclass(frozen=True)
+class ThrustLevelSettings:
+    """Weights and tolerances of the per-step QP (module docstring)."""
+
+    domain: DomainSettings = DomainSettings()
+    weighting: Weighting = Weighting.NORMALISED
+    q_xy: float = 1e5
+    q_yaw: float = 1e8
+    met_tol: float = 1e-4
+    max_combinations: int = 64
+    tol: float = 1e-9
+    max_iter: int = 200
+    zero_thrust_tol: float = 1e-7
+    solver: QPSolver = QPSolver.AUTO
+    batch_rounds: int = 0
+    turn_thrust_fraction: float = 0.1
+    turn_angle_deg: float = 90.0
+
+
+@dataclass(frozen=True)
+class WarmStart:
+    """The previous step's active rows (B, k) (-1 padded) and piece codes (B, p) (-1: none)."""
+
+    active: np.ndarray
+    pieces: np.ndarray
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """Per member: iterations (KKT solves), combinations of pieces tried, nonconvex (more than one
+    combination), truncated (coordinate descent instead of full enumeration), lower_relaxed (the
+    thrust-rate lower bound was dropped for a device to keep its domain non-empty), batched (proved
+    optimal by the vectorised guess test), cost (QP objective incl. slack, normalised), stopped (a
+    pod at low thrust pointing the wrong way stopped to turn round: the forces are not the QP's)."""
+
+    iterations: np.ndarray
+    combinations: np.ndarray
+    nonconvex: np.ndarray
+    truncated: np.ndarray
+    lower_relaxed: np.ndarray
+    batched: np.ndarray
+    cost: np.ndarray
+    stopped: np.ndarray | None = None   # (B,) a pod stopped to turn round (forces differ from the QP's)
+
+
+@dataclass(frozen=True)
+class ThrustLevelResult:
+    """Set-points of B members (B = 1 for :meth:`ThrustLevelAllocator.step`).
+
+    T_N (B, p): thrust before losses, N (signed: azimuth astern / fixed device towards its negative
+    side negative); alpha_deg (B, p): pod angle, deg in [-180, 180) (fixed devices: their direction);
+    force_N (B, p, 2): delivered force (F_x, F_y) per device, N; tau_achieved (B, 3) = sum of the
+    forces and moments (7.11), [N, N, N m]; slack (B, 3) = tau_c - tau_achieved; status (B,) of
+    :class:`AllocationStatus`; saturated (B,) slack above met_tol; names: the devices."""
+
+    T_N: np.ndarray
+    alpha_deg: np.ndarray
+    force_N: np.ndarray
+    tau_achieved: np.ndarray
+    slack: np.ndarray
+    status: tuple[AllocationStatus, ...]
+    saturated: np.ndarray
+    names: tuple[str, ...]
+    diagnostics: Diagnostics = field(repr=False)
+    warm: WarmStart = field(repr=False)
+
+
+@dataclass(frozen=True)
+class QPData:
+    """One step's QP ``min 1/2 v'Hv + g'v s.t. G v <= h`` (normalised) and a feasible point x0."""
+
+    H: np.ndarray
+    g: np.ndarray
+    G: np.ndarray
+    h: np.ndarray
+    x0: np.ndarray
+
+
+@dataclass(frozen=True)
+class Layout:
+    """The QP layout of one set of working devices: the devices with variables, their column
+    offsets, n variables, the normalised (7.11) matrix B_n (3, n), the Hessian H, its inverse and
+    the slack weights Q (3,)."""
+
+    var: tuple[int, ...]       # devices with variables
+    offs: tuple[int, ...]      # column offset of each
+    n: int
+    Bn: np.ndarray             # (3, n)
+    H: np.ndarray
+    Hinv: np.ndarray
+    Q: np.ndarray              # (3,)
+
+
+
+@dataclass(slots=True)
+class MemberSolution:
+    """One member's QP solution on the per-member path: normalised v, the piece code and mode of
+    each device with variables, active rows, KKT solves, combinations tried, truncated / relaxed /
+    fallback flags, cost; v_free the unconstrained optimum -H^-1 g (turning pods)."""
+
+    v: np.ndarray
+    codes: tuple[int, ...]     # piece code per var device
+    modes: tuple[int, ...]
+    active: np.ndarray
+    iterations: int
+    combinations: int
+    truncated: bool
+    relaxed: bool
+    fallback: bool
+    cost: float
+    v_free: np.ndarray | None = None   # the unconstrained optimum -H^-1 g (normalised), for turning pods
+
+
+#: the status of a member by code: 0 met, 1 saturated, 2 fallback
+STATUS = (AllocationStatus.MET, AllocationStatus.SATURATED, AllocationStatus.FALLBACK)
