@@ -80,9 +80,21 @@ def _float_list(x, n: int) -> list[float]:
 class ThrustLevelAllocator:
     """Constrained per-step allocation for the thrust-level devices of a vessel (module docstring).
 
-    >>> alloc = ThrustLevelAllocator(vessel)                                      # doctest: +SKIP
-    >>> r = alloc.step(tau_c, T_prev, alpha_prev_deg, dt)                         # one member
-    >>> rb = alloc.step_batch(tau_c_B3, T_prev_Bp, alpha_prev_Bp, dt, warm=rb)    # B members
+    One step of the shipped supply vessel's five thrusters from 60 kN ahead on each stern azimuth
+    (``step``: one member; ``step_batch``: B members, the same answers; pass the previous result as
+    ``warm`` in a loop):
+
+    >>> import numpy as np
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> alloc = ThrustLevelAllocator(load_vessel("specs/vessels/supply-vessel-truth.yaml"))
+    >>> T_prev, alpha_prev = np.array([60e3, 60e3, 0.0, 0.0, 0.0]), np.zeros(5)
+    >>> r = alloc.step([100e3, 0.0, 0.0], T_prev, alpha_prev, 0.1)    # 100 kN surge, 0.1 s step
+    >>> r.status[0].value, round(float(r.tau_achieved[0, 0]) / 1e3, 1)
+    ('met', 100.0)
+    >>> rb = alloc.step_batch(np.tile([100e3, 0.0, 0.0], (4, 1)), np.tile(T_prev, (4, 1)),
+    ...                       np.zeros((4, 5)), 0.1)
+    >>> rb.T_N.shape, bool(np.array_equal(rb.T_N[0], r.T_N[0]))
+    ((4, 5), True)
     """
 
     def __init__(self, vessel: Vessel | tuple[Thruster, ...], settings: ThrustLevelSettings = ThrustLevelSettings()):

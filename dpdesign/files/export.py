@@ -67,13 +67,52 @@ class NamedSystem:
 
 
 def closed_loop_system(cl: ClosedLoop, name: str) -> NamedSystem:
-    """The closed loop w -> [x_e; tau] of :meth:`ClosedLoop.full_channel` (module docstring)."""
+    """The closed loop w -> [x_e; tau] of :meth:`ClosedLoop.full_channel` (module docstring).
+
+    Parameters
+    ----------
+    cl : ClosedLoop
+        The closed loop (5.21) / (5.50) of a control law (``law.closed_loop()``).
+    name : str
+        The design's name, kept with the system.
+
+    Returns
+    -------
+    NamedSystem
+        A, B, C, D with the state, input and output names (``.statespace()``: python-control).
+
+    Examples
+    --------
+    >>> import dpdesign
+    >>> g = dpdesign.load_gains("tests/golden/cs2-pid.gains.yaml")
+    >>> s = dpdesign.closed_loop_system(g.closed_loop(), g.name)
+    >>> s.name, s.A.shape, s.inputs
+    ('cs2-pid', (9, 9), ('w_surge', 'w_sway', 'w_yaw'))
+    """
     ch = cl.full_channel()
     return NamedSystem(name, ch.A, ch.B, ch.C, ch.D, tuple(cl.state_names), ch.inputs, ch.outputs)
 
 
 def observer_system(og: ObserverGainFile) -> NamedSystem:
-    """The stored linear observer at psi = 0, r = 0 (states z1... when the file names none)."""
+    """The stored linear observer at psi = 0, r = 0 (states z1... when the file names none).
+
+    Parameters
+    ----------
+    og : ObserverGainFile
+        An observer gain file as read by :func:`dpdesign.load_gains`.
+
+    Returns
+    -------
+    NamedSystem
+        A, B, C, D with the state, input (measurements, thrust) and output (estimates) names.
+
+    Examples
+    --------
+    >>> import dpdesign
+    >>> s = dpdesign.observer_system(dpdesign.load_gains("tests/golden/cs2-imu.gains.yaml"))
+    >>> s.name, s.outputs[:2]
+    ('cs2-imu', ('x_hat', 'y_hat'))
+    """
     ss = og.state_space
     states = og.states or tuple(f"z{i + 1}" for i in range(ss.A.shape[0]))
     return NamedSystem(og.name, ss.A, ss.B, ss.C, ss.D, states, tuple(ss.inputs), tuple(ss.outputs))
