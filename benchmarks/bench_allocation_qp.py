@@ -1,13 +1,14 @@
 """Benchmark: per-step constrained thrust allocation of thrust-level devices
-(:class:`dpdesign.allocation.thrust_level.ThrustLevelAllocator`) against the same QP posed in
-cvxpy and solved by Clarabel (a parametrised problem re-solved per step,
+(:class:`dpdesign.allocation.thrust_level.ThrustLevelAllocator`) against the same QP posed in cvxpy
+and solved by Clarabel (a parametrised problem re-solved per step,
 ``tests/thrust_level_reference.py``), on one sequence of demands of the shipped full-scale supply
 vessel (``specs/vessels/supply-vessel-truth.yaml``: two stern azimuths with forbidden sectors and
-loss bands, two bow tunnels, a bow azimuth), the rate limits taken from the previous step.  Prints the time per step of both and the
-ratio, the largest relative force difference on the convex steps (against Clarabel at tight
-tolerances), the cost check on the non-convex steps (Clarabel enumerating every piece combination),
-the QP solvers measured on the same QPs, and the batched throughput (B members at once) against B
-sequential calls.  Ratios are against the baseline measured in the same run.
+loss bands, two bow tunnels, a bow azimuth), the rate limits taken from the previous step.  Prints
+the time per step of both and the ratio, the largest relative force difference on the convex steps
+(against Clarabel at tight tolerances), the cost check on the non-convex steps (Clarabel enumerating
+every piece combination), the QP solvers measured on the same QPs, and the batched throughput (B
+members at once) against B sequential calls.  Ratios are against the baseline measured in the same
+run.
 
 Usage: .venv/bin/python benchmarks/bench_allocation_qp.py [--steps 10000] [--batch 256] [--batch-steps 40]
        [--vessel specs/vessels/supply-vessel-truth.yaml]
@@ -20,22 +21,21 @@ import os
 for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
-import argparse  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import sys
+import time
+import warnings
+from pathlib import Path
 
-import warnings  # noqa: E402
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from dpdesign.allocation.thrust_level import QPSolver, ThrustLevelAllocator, ThrustLevelSettings  # noqa: E402
-from dpdesign.files.vessel_spec import load_vessel  # noqa: E402
-from dpdesign.sim.devices import initial_angle_deg  # noqa: E402
+from dpdesign.allocation.thrust_level import ThrustLevelAllocator
+from dpdesign.files.vessel_spec import load_vessel
+from dpdesign.sim.devices import initial_angle_deg
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-from thrust_level_reference import ReferenceQP  # noqa: E402
+from thrust_level_reference import ReferenceQP
 
 DT_S = 0.1  # the step of the full-scale scenario (specs/scenarios/sv-head-seas.yaml)
 
@@ -175,7 +175,8 @@ def qp_solvers(alloc, res, taus, n: int = 400) -> None:
     bench("numpy active set (cold, feasible start)", lambda H, g, G, h, x0, w: dense_qp.solve_qp(H, g, G, h, x0).x)
     bench("numpy active set (previous active set)", lambda H, g, G, h, x0, w: dense_qp.solve_qp(H, g, G, h, x0, w).x)
     bench("daqp (cold) + KKT verification", lambda H, g, G, h, x0, w: dense_qp.solve_qp_daqp(H, g, G, h).x)
-    bench("daqp (previous active set) + verification", lambda H, g, G, h, x0, w: dense_qp.solve_qp_daqp(H, g, G, h, w).x)
+    bench("daqp (previous active set) + verification",
+          lambda H, g, G, h, x0, w: dense_qp.solve_qp_daqp(H, g, G, h, w).x)
 
     def daqp_raw(H, g, G, h, x0, w):
         import daqp

@@ -97,10 +97,15 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.core.validate import (Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml,
-                                    safe_name)
-from dpdesign.modelling.environment import (AIR_DENSITY_KG_M3, WATER_DENSITY_KG_M3, CurrentCoefficients, DriftTable,
-                                            VesselEnvironment, WindCoefficients)
+from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, description_of, expect_schema, load_yaml, safe_name
+from dpdesign.modelling.environment import (
+    AIR_DENSITY_KG_M3,
+    WATER_DENSITY_KG_M3,
+    CurrentCoefficients,
+    DriftTable,
+    VesselEnvironment,
+    WindCoefficients,
+)
 from dpdesign.modelling.loading import LoadingKind, LoadingRanges, LoadingSet, LoadingVertex
 from dpdesign.modelling.plausibility import vessel_warnings
 from dpdesign.modelling.vessel import (
@@ -197,7 +202,7 @@ def allowed_from_forbidden(forbidden: list[tuple[float, float]]) -> tuple[tuple[
     between them on the circle, each (from, to) with from in [0, 360) and to > from."""
     fs = sorted((float(np.mod(a, 360.0)), float(np.mod(a, 360.0) + (b - a))) for a, b in forbidden)
     gaps = []
-    for (a0, b0), (a1, _) in zip(fs, fs[1:] + [(fs[0][0] + 360.0, 0.0)]):
+    for (_, b0), (a1, _) in zip(fs, fs[1:] + [(fs[0][0] + 360.0, 0.0)]):
         if a1 - b0 > 1e-9:
             lo = b0 % 360.0
             gaps.append((lo, lo + (a1 - b0)))
@@ -452,7 +457,7 @@ def parse_loading(node: Node, M0: np.ndarray, D0: np.ndarray) -> LoadingSet:
                                       "ranges do not enclose the set: give the loading as 'conditions')",
                                       f"M with off-diagonal entries {M0[1, 2]:g} (m23)")
         return LoadingSet.from_ranges(M0, D0, ranges)
-    verts = []
+    verts: list[LoadingVertex] = []
     for c in node["conditions"].list(1, MAX_CONDITIONS):
         c.mapping(["name", "M", "D"], ["name", "M", "D"])
         name = safe_name(c["name"], "loading condition name")
