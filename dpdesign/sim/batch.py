@@ -22,8 +22,8 @@ not disturb the other members, and its metrics are not reported.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -44,7 +44,8 @@ class CapabilityMetrics:
     max_heading_err_deg: float   # max over t of |psi_total - psi_d| (wrapped)
     util_peak: float             # max over t and i of the thrust utilisation (omega_i / omega_max,i)^2
     util_mean: float             # mean over t of max_i (omega_i / omega_max,i)^2
-    saturated_fraction: float    # fraction of t with a thruster at its limit (the bank's capability; |omega_i| >= 0.999 omega_max,i)
+    # fraction of t with a thruster at its limit (the bank's capability; |omega_i| >= 0.999 omega_max,i)
+    saturated_fraction: float
 
 
 @dataclass(frozen=True)

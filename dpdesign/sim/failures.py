@@ -27,7 +27,6 @@ from enum import Enum
 
 import numpy as np
 
-
 #: the default radius of the recovery metric, as a fraction of the vessel's length
 RETURN_RADIUS_OF_LENGTH = 0.02
 

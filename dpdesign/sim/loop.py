@@ -9,7 +9,7 @@ message ``the simulation diverged at t = ... s`` and the run's rows up to the di
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -20,8 +20,8 @@ import numpy as np
 from dpdesign.core.plotting import png_bytes, pyplot
 from dpdesign.modelling.vessel import Thruster
 from dpdesign.sim.failures import FailureEvent
-from dpdesign.sim.run_result import SimResult
 from dpdesign.sim.metrics import energy_series, power
+from dpdesign.sim.run_result import SimResult
 
 
 def _png(fig) -> bytes:
@@ -92,7 +92,7 @@ def fig_performance(rows: list[tuple[str, float, float, float, float]], ellipses
     if ellipses:
         a1 = axes[0, 0]
         th = np.linspace(0, 2 * np.pi, 200)
-        for k, (d, sx, sy, t1, t2) in enumerate(rows):
+        for k, (d, sx, sy, _t1, _t2) in enumerate(rows):
             a1.plot(sy * np.sin(th), sx * np.cos(th), _STYLES[k % 4], label=d)
         a1.set_xlabel("East s_y [m]")
         a1.set_ylabel("North s_x [m]")

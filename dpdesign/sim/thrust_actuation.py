@@ -94,7 +94,8 @@ class ThrustLevelActuation:
             while todo and todo[0][0] <= k:
                 e = todo.pop(0)[1]
                 for n in e.thrusters:
-                    (self.known_stuck if e.mode is FailureMode.STUCK else self.known_failed)[b, self.names.index(n)] = True
+                    known = self.known_stuck if e.mode is FailureMode.STUCK else self.known_failed
+                    known[b, self.names.index(n)] = True
 
     # ------------------------------------------------------------------ the interface
     def command(self, tau_c: np.ndarray, k: int) -> None:
