@@ -214,6 +214,11 @@ def batched(alloc, B: int, steps: int) -> None:
     taus = np.stack([demands(steps, 100 + b) for b in range(B)], axis=1)  # (steps, B, 3)
     T0, a0 = initial_state(alloc)
     T, a = np.tile(T0, (B, 1)), np.tile(a0, (B, 1))
+    t0 = time.perf_counter()      # the compiled kernels (qp_kernel) compiled, or loaded from numba's cache, first
+    alloc.step_batch(taus[0], T, a, DT_S)
+    alloc.step_batch(taus[1], T, a, DT_S, warm=alloc.step_batch(taus[0], T, a, DT_S))
+    print(f"batched path's first calls (compiling the kernels, or loading them from numba's cache): "
+          f"{time.perf_counter() - t0:.2f} s, not in the times below")
     warm = None
     t0 = time.perf_counter()
     states = []
@@ -237,7 +242,7 @@ def batched(alloc, B: int, steps: int) -> None:
                 diff = max(diff, float(np.abs(r1.force_N[0] - rb.force_N[b]).max()) / alloc.F0)
     t_seq = (time.perf_counter() - t0) / (steps * B)
     print(f"batched B = {B}, {steps} steps: {t_batch * 1e6:.1f} us per member-step "
-          f"({n_fast / (steps * B) * 100:.0f} % proved by the vectorised KKT test), B sequential calls "
+          f"({n_fast / (steps * B) * 100:.0f} % solved by the compiled batched QP), B sequential calls "
           f"{t_seq * 1e6:.1f} us per member-step: {t_seq / t_batch:.1f}x; largest batch/per-member force "
           f"difference {diff:.1e} of F0")
 

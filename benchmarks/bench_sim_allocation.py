@@ -91,6 +91,10 @@ def main(argv=None) -> None:
         row("single run (loop.py)", 1, a.single, lambda: simulate(scn_i, law, seed=0), real1)
     scn = replace(base, duration_s=a.duration, analysis_start_s=min(base.analysis_start_s, a.duration / 3))
     scn_i = replace(scn, allocation=ideal_alloc)
+    t0 = time.perf_counter()      # the batched path's compiled kernels (qp_kernel): compiled or loaded first
+    simulate_batch(members(replace(scn, duration_s=2.0, analysis_start_s=0.5), 2, 1), law)
+    print(f"batched allocation's first run (compiling its kernels, or loading them from numba's cache): "
+          f"{time.perf_counter() - t0:.2f} s, not in the times below")
     worst = 0.0
     for B in (int(x) for x in a.sizes.split(",")):
         mem_r, mem_i = members(scn, B, 7), members(scn_i, B, 7)

@@ -5,11 +5,9 @@ allocation (7.7) over the polygonal domains of :mod:`dpdesign.allocation.domains
   optionally first trying a guessed active set (the previous step's, warm start): the
   equality-constrained KKT system of the guess is solved once and accepted when the point is
   primal feasible and the multipliers are non-negative (then it is the unique optimum, H > 0).
-* :func:`guess_test_batch`: the same guess test for B problems with one H at once: one batched
-  inverse of the Schur matrices ``A H^-1 A'`` for ``lam = (A H^-1 A')^-1 (-b - A H^-1 g)``, one step
-  of iterative refinement; returns which members it proved optimal (every KKT condition checked
-  per member in float64: primal feasibility, the guessed rows with equality, lam >= 0 and
-  stationarity).
+* :func:`daqp_raw_batch` and :func:`kkt_verified_batch`: DAQP on B problems member by member and the
+  KKT test of B answers at once (the batched path's fall-back for the members its compiled solve,
+  :mod:`dpdesign.allocation.qp_kernel`, does not accept).
 """
 
 from __future__ import annotations
@@ -135,15 +133,6 @@ def daqp_available() -> bool:
 
 
 _LOWER: dict[int, np.ndarray] = {}
-_ZERO1 = np.zeros(1)
-_ZEROS: dict[int, np.ndarray] = {}
-
-
-def _zero_row(n: int) -> np.ndarray:
-    z = _ZEROS.get(n)
-    if z is None:
-        z = _ZEROS[n] = np.zeros((1, n))
-    return z
 _MAX = np.maximum.reduce
 _MIN = np.minimum.reduce
 
@@ -289,67 +278,3 @@ def kkt_verified_batch(H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarra
     return ((_MAX(r, axis=1) <= tol_p) & (_MIN(np.where(lam > 0.0, r, 0.0), axis=1) >= -tol_p)
             & (_MIN(lam, axis=1) >= -tol * (1.0 + DUAL_GROWTH * ag))
             & (_MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag) & np.logical_and.reduce(np.isfinite(x), axis=1))
-
-
-def guess_test_batch(Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
-                     tol: float = 1e-9, H: np.ndarray | None = None):
-    """Test guessed active sets of B QPs sharing H (``Hinv`` = H^-1): g (B, n), G (B, M, n), h (B, M),
-    guess (B, k) row indices, -1 = none.  Returns x (B, n), lam (B, k) (0 where no row), ok (B,)
-    (the guess is the optimal active set), the row residuals ``G x - h`` (B, M) and the primal
-    and dual tolerances (B,) of each member (for an active-set update of the members it does not
-    prove).  With ``H`` (the allocator always passes it), all KKT conditions are checked in float64: primal feasibility, the
-    guessed rows with equality, lam >= 0 and stationarity ``|H x + g + A' lam| <= tol +
-    STATIONARITY_REL |g|`` (as :func:`kkt_verified`); without, stationarity holds by construction
-    (x solves the KKT system of the guessed rows).  One batched inverse of the Schur matrices;
-    only when one is exactly singular (LinAlgError) are the singular members found (slogdet) and
-    not proved."""
-    B, M, n = G.shape
-    if guess.shape[1] == 0:
-        guess = np.full((B, 1), -1, dtype=int)
-    k = guess.shape[1]
-    pad = guess < 0
-    # the guessed rows gathered from G with one zero row appended (a padded slot takes it: its row
-    # and right-hand side are 0, its Schur diagonal 1, so its multiplier and update are exactly 0)
-    flat = np.where(pad, B * M, guess + (M * np.arange(B))[:, None]).ravel()
-    A = np.take(np.concatenate((G.reshape(B * M, n), _zero_row(n))), flat, axis=0).reshape(B, k, n)
-    b = np.take(np.concatenate((h.reshape(B * M), _ZERO1)), flat).reshape(B, k)
-    HiA = (A.reshape(B * k, n) @ Hinv).reshape(B, k, n)                 # (H^-1 A')'
-    At = A.transpose(0, 2, 1)
-    S = HiA @ At
-    if pad.any():
-        dg = np.arange(k)
-        S[:, dg, dg] += pad
-    hg = g @ Hinv                                   # H^-1 g (H symmetric)
-    rhs = -b - (hg[:, None, :] @ At)[:, 0]
-    ok = np.ones(B, dtype=bool)
-    try:
-        Si = np.linalg.inv(S)
-    except np.linalg.LinAlgError:
-        # members whose guess has dependent rows (S exactly singular) are marked not proved and
-        # solved with S = I, so that one batched inverse serves all (near-singular ones give a
-        # point that fails the tests below)
-        ok = np.linalg.slogdet(S)[0] > 0
-        S[~ok] = np.eye(k)
-        Si = np.linalg.inv(S)
-    lam = (rhs[:, None, :] @ Si)[:, 0]              # Si symmetric
-    x = -(hg + (lam[:, None, :] @ HiA)[:, 0])
-    ag = _MAX(np.abs(g), axis=1)
-    if H is not None:
-        # one step of iterative refinement of the KKT system (H is ill-conditioned: the slack weights)
-        r1 = -g - x @ H - (lam[:, None, :] @ A)[:, 0]
-        r2 = b - (x[:, None, :] @ At)[:, 0]
-        dlam = (((r1[:, None, :] @ HiA.transpose(0, 2, 1))[:, 0] - r2)[:, None, :] @ Si)[:, 0]
-        x = x + r1 @ Hinv - (dlam[:, None, :] @ HiA)[:, 0]
-        lam = lam + dlam
-        # stationarity checked too (not only by construction): H x + g + A' lam = 0
-        st = x @ H + g + (lam[:, None, :] @ A)[:, 0]
-        ok &= _MAX(np.abs(st), axis=1) <= tol + STATIONARITY_REL * ag
-    tol_p = tol * (1.0 + _MAX(np.abs(h), axis=1))
-    tol_d = tol * (1.0 + DUAL_GROWTH * ag)
-    r = (G @ x[:, :, None])[:, :, 0]
-    r -= h
-    # complementarity: the guessed rows hold with equality (a padded slot: 0 = 0)
-    eq = np.abs((x[:, None, :] @ At)[:, 0] - b)
-    ok &= (_MAX(r, axis=1) <= tol_p) & (_MAX(eq, axis=1) <= tol_p) & (_MIN(lam, axis=1) >= -tol_d) \
-        & np.logical_and.reduce(np.isfinite(x), axis=1)
-    return x, lam, ok, r, tol_p, tol_d

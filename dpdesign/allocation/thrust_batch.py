@@ -1,22 +1,32 @@
 """The batched solve of the thrust-level allocation (:mod:`dpdesign.allocation.thrust_level`):
 the members of one layout whose domains give one convex piece each (rows of
-:mod:`~dpdesign.allocation.thrust_batch_rows`) are first tested with their previous active set in
-one vectorised KKT solve (:func:`~dpdesign.allocation.dense_qp.guess_test_batch`); the members it
-does not prove are solved by DAQP member by member on the same rows and verified together
-(:func:`~dpdesign.allocation.dense_qp.kkt_verified_batch`); what is still unproved is left to the
-per-member path (:mod:`~dpdesign.allocation.thrust_member`)."""
+:mod:`~dpdesign.allocation.thrust_batch_rows`) are solved together by the compiled dual
+active-set method of :func:`~dpdesign.allocation.qp_kernel.solve_batch`, warm-started from their
+previous active rows, each answer accepted only when every KKT condition holds in float64; the
+few it does not accept are solved by DAQP member by member on the same rows and verified
+together (:func:`~dpdesign.allocation.dense_qp.kkt_verified_batch`); what is still unproved is
+left to the per-member path (:mod:`~dpdesign.allocation.thrust_member`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from dpdesign.allocation.dense_qp import daqp_raw_batch, guess_test_batch, kkt_verified_batch, solve_qp_daqp
+from dpdesign.allocation.dense_qp import (
+    DUAL_GROWTH,
+    STATIONARITY_REL,
+    daqp_raw_batch,
+    kkt_verified_batch,
+    solve_qp_daqp,
+)
+from dpdesign.allocation.qp_kernel import qp_costs, solve_batch, warm_guess
 from dpdesign.allocation.thrust_batch_rows import BatchRows
 from dpdesign.allocation.thrust_problem import ThrustProblem
 from dpdesign.allocation.thrust_types import MemberSolution
 
 _ANY = np.logical_or.reduce
 _ALL = np.logical_and.reduce
+_NO_INT = np.zeros(0, dtype=np.int64)
+_NO_BOOL = np.zeros((0, 0), dtype=bool)
 
 
 class BatchSolver:
@@ -28,9 +38,11 @@ class BatchSolver:
         self.use_daqp = use_daqp
 
     def group(self, lay, members, whole, g_all, tau_n, T_prev, a_prev, dt, warm, v_all, modes, codes, active,
-                     diag, flags, cost) -> np.ndarray:
+              diag, flags, cost) -> np.ndarray:
         """Vectorised rows of the single-piece members (:meth:`BatchRows.rows`) and their batched
-        solve (:meth:`_active_set`, then DAQP member by member on the built rows); returns
+        solve (:func:`~dpdesign.allocation.qp_kernel.solve_batch`, warm-started from the previous
+        step's active rows, :func:`~dpdesign.allocation.qp_kernel.warm_guess`; then DAQP member by
+        member on the built rows for the few it does not accept); returns
         which members of ``members`` are done.  ``whole``: ``members`` is every member in order;
         ``g_all``: the linear terms of ``members``."""
         nb = members.size
@@ -52,13 +64,18 @@ class BatchSolver:
             else:
                 bsel = members[sel]
                 guess, wp = warm.active[bsel], warm.pieces[bsel]
-            same = (wp[:, var] == cc).all(axis=1)
-            guess = np.where(same[:, None] & (guess < m), guess, -1)
             if nolo is not None:
-                guess = self.rows.guess_without_lower(plan, guess, nolo)
+                lim = plan.rate_limited
+                guess = warm_guess(guess, np.ascontiguousarray(wp[:, var]), cc, m, True, plan.lower_rows[lim], lim,
+                                   nolo)
+            else:
+                guess = warm_guess(guess, np.ascontiguousarray(wp[:, var]), cc, m, False, _NO_INT, _NO_INT,
+                                   _NO_BOOL)
         else:
             guess = np.full((sel.size, 1), -1, dtype=int)
-        x, _, ok, guess, its = self._active_set(lay, g, G, h, guess)
+        st = self.pb.settings
+        x, guess, ok, its = solve_batch(lay.H, lay.Hinv, np.ascontiguousarray(g), G, h, guess, st.tol, DUAL_GROWTH,
+                                        STATIONARITY_REL, st.kernel_rounds)
         # members still unproved: DAQP member by member on the rows built here (the raw call, warm
         # started from the guess), its answers verified together (kkt_verified_batch); the few that
         # fail that are polished and verified one by one (solve_qp_daqp), else left to the full path
@@ -111,56 +128,8 @@ class BatchSolver:
         diag["combinations"][bo] = 1
         flags["batched"][bo] = True
         tq = tau_n[bo]
-        cost[bo] = ((0.5 * (xo @ lay.H) + go) * xo).sum(axis=1) + (tq * tq) @ lay.Q
+        cost[bo] = qp_costs(xo, go, lay.H, tq, lay.Q)
         return done
-
-    def _active_set(self, lay, g, G, h, guess):
-        """The guess test of :func:`~dpdesign.allocation.dense_qp.guess_test_batch`, then up to
-        ``batch_rounds`` vectorised repairs of the members that fail it, one change of the active
-        set per round (the most negative multiplier's row leaves it, else the most violated row
-        joins it); every accepted member passed the primal and dual feasibility test (x solves the
-        KKT system of its rows, so it is stationary).  Returns x, lam, ok, the active rows (-1
-        padded, width n) and the KKT solves per member."""
-        nsel = h.shape[0]
-        width = lay.n
-        used = guess[:, :width] >= 0
-        k = int(_ANY(used, axis=0).nonzero()[0].max(initial=-1)) + 1
-        gs = np.full((nsel, width), -1, dtype=int)
-        k0 = min(width, guess.shape[1])
-        gs[:, :k0] = guess[:, :k0]
-        kk = max(k, 1)
-        tol = self.pb.settings.tol
-        x, lam, ok, r, tol_p, tol_d = guess_test_batch(lay.Hinv, g, G, h, gs[:, :kk], tol, lay.H)
-        its = np.ones(nsel, dtype=int)
-        for _ in range(self.pb.settings.batch_rounds):
-            bad = np.flatnonzero(~ok)
-            if bad.size == 0:
-                break
-            gb = gs[bad]
-            lb = lam[bad]
-            neg = lb.min(axis=1) < -tol_d[bad]
-            jdrop = lb.argmin(axis=1)
-            rb = r[bad]
-            jadd = rb.argmax(axis=1)
-            free = (gb < 0)
-            has_free = _ANY(free, axis=1)
-            slot = free.argmax(axis=1)
-            add = ~neg & has_free & (rb[np.arange(bad.size), jadd] > tol_p[bad])
-            ch = neg | add
-            if not _ANY(ch, axis=None):
-                break
-            rows = np.arange(bad.size)
-            gb[rows[neg], jdrop[neg]] = -1
-            gb[rows[add], slot[add]] = jadd[add]
-            sub = bad[ch]
-            gs[sub] = gb[ch]
-            kk = max(kk, int(slot[add].max(initial=-1)) + 1)
-            xs, ls, oks, rs, _, _ = guess_test_batch(lay.Hinv, g[sub], G[sub], h[sub], gs[sub, :kk], tol, lay.H)
-            if ls.shape[1] > lam.shape[1]:
-                lam = np.concatenate((lam, np.zeros((nsel, ls.shape[1] - lam.shape[1]))), axis=1)
-            x[sub], lam[sub], ok[sub], r[sub] = xs, ls, oks, rs
-            its[sub] += 1
-        return x, lam, ok, gs, its
 
     def store(self, lay, b, ms: MemberSolution, v_all, modes, codes, active, diag, flags, cost):
         for i, off, c, md in zip(lay.var, lay.offs, ms.codes, ms.modes):

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.allocation.domains import piece_code
+from dpdesign.allocation.qp_kernel import window_rows
 from dpdesign.allocation.thrust_problem import ThrustProblem
 from dpdesign.allocation.thrust_types import Layout
 
@@ -64,6 +65,15 @@ class BatchPlan:
     f_hi: np.ndarray           # their upper / lower rows
     f_lo: np.ndarray
 
+    @property
+    def arrays(self) -> tuple:
+        """The plan's arrays in the order :func:`~dpdesign.allocation.qp_kernel.window_rows` takes them."""
+        return (self.G0.reshape(-1), self.inv_sc, self.rot, self.rot_pos, self.fix, self.cap, self.rdt, self.astern,
+                self.half_w, self.arc_key, self.arc_first, self.arc_last, self.arc_off, self.arc_start,
+                self.arc_width, self.arc_full, self.arc_fmin, self.arc_fmax, self.arc_code, self.rot_rows,
+                self.row_dev, self.phix, self.phiy, self.hfac, self.lower, self.flat, self.f_cap, self.f_rev,
+                self.f_rdt, self.f_etaf, self.f_etar, self.f_hi, self.f_lo)
+
 
 class BatchRows:
     """The batched rows of a problem's layouts (module docstring); the constant parts cached per
@@ -101,7 +111,7 @@ class BatchRows:
         n = lay.n
         G0, inv_sc, rot_rows, row_dev, phi, hfac, lower_rows, cols, fix_rows = [], [], [], [], [], [], [], [], []
         r = 0
-        for q, (i, off) in enumerate(zip(lay.var, lay.offs)):
+        for i, off in zip(lay.var, lay.offs):
             d = self.pb.domains[i]
             if d.rotatable:
                 ri = rot.index(i)
@@ -187,56 +197,11 @@ class BatchRows:
         lower-bound row is the zero row 0 <= 1), or None without rotatable devices."""
         nb = members.size
         Tm, am = (T_prev, a_prev) if nb == T_prev.shape[0] else (T_prev[members], a_prev[members])
-        codes = np.zeros((nb, len(lay.var)), dtype=int)
-        h = np.empty((nb, plan.m))
-        G = np.empty((nb, plan.m * lay.n))
-        G[:] = plan.G0
-        fast = np.ones(nb, dtype=bool)
-        nolo = None
-        if plan.rot.size:
-            tp, ap = Tm[:, plan.rot], am[:, plan.rot]
-            rdt = plan.rdt
-            t_hi = np.minimum(plan.cap, tp + rdt)
-            lo = (ap - plan.half_w) % 360.0
-            # the one arc that can hold the window (sorted disjoint arcs), then the test of window_piece
-            j = np.searchsorted(plan.arc_key, lo + plan.arc_off, side="right") - 1
-            j = np.where(j < plan.arc_first, plan.arc_last, np.minimum(j, plan.arc_last))
-            inside = plan.arc_full[j] | (((lo - plan.arc_start[j]) % 360.0) <= plan.arc_width[j] - 2.0 * plan.half_w)
-            t_lo = tp - rdt
-            radius = plan.arc_fmin[j] * t_hi
-            has_lo = t_lo > 0.0
-            lower = np.where(has_lo, plan.arc_fmax[j] * np.where(has_lo, t_lo, 0.0), 0.0)
-            has_lo = lower > 0.0
-            ok = (tp >= 0.0) & (t_hi > 0.0) & inside & ~(has_lo & (radius < lower * (1.0 + 1e-12)))
-            if plan.any_astern:
-                ok &= ~(plan.astern & (rdt - tp > 0.0))
-            fast = _ALL(ok, axis=1)
-            pr = np.radians(ap)
-            c, s = np.cos(pr), np.sin(pr)
-            cr, sr = c[:, plan.row_dev], s[:, plan.row_dev]
-            gx = plan.phix * cr - plan.phiy * sr
-            gy = plan.phix * sr + plan.phiy * cr
-            L = plan.lower
-            gx[:, L] = np.where(has_lo, gx[:, L], 0.0)
-            gy[:, L] = np.where(has_lo, gy[:, L], 0.0)
-            G[:, plan.flat] = np.concatenate((gx, gy), axis=1)
-            hr = radius[:, plan.row_dev] * plan.hfac
-            hr[:, L] = np.where(has_lo, -lower, 1.0)
-            h[:, plan.rot_rows] = hr
-            codes[:, plan.rot_pos] = plan.arc_code[j]
-            nolo = ~has_lo
-        if plan.fix.size:
-            tp = Tm[:, plan.fix]
-            t_lo = np.maximum(-plan.f_rev, tp - plan.f_rdt)
-            t_hi = np.minimum(plan.f_cap, tp + plan.f_rdt)
-            cross = t_lo > t_hi          # the previous thrust outside the (reduced) range: towards it
-            if _ANY(cross, axis=None):
-                tc = np.minimum(np.maximum(tp, -plan.f_rev), plan.f_cap)
-                t_lo, t_hi = np.where(cross, tc, t_lo), np.where(cross, tc, t_hi)
-            h[:, plan.f_hi] = np.where(t_hi >= 0, plan.f_etaf * t_hi, plan.f_etar * t_hi)
-            h[:, plan.f_lo] = -np.where(t_lo >= 0, plan.f_etaf * t_lo, plan.f_etar * t_lo)
-        h *= plan.inv_sc
-        G = G.reshape(nb, plan.m, lay.n)
+        fast, G, h, codes, nolo = window_rows(np.ascontiguousarray(Tm, dtype=float),
+                                              np.ascontiguousarray(am, dtype=float), lay.n, *plan.arrays,
+                                              len(lay.var))
+        if not plan.rot.size:
+            nolo = None
         if not _ALL(fast, axis=None):
             G, h, codes = G[fast], h[fast], codes[fast]
             if nolo is not None:
@@ -302,7 +267,8 @@ class BatchRows:
             if disc:
                 k = math.ceil(360.0 / delta - 1e-9)
                 angles = prev[:, None] + 360.0 * np.arange(k + 1) / k
-                fast &= np.max(radius[:, None] * np.cos(np.radians(angles - prev[:, None])), axis=1) >= lower * (1 + 1e-12)
+                reach = np.max(radius[:, None] * np.cos(np.radians(angles - prev[:, None])), axis=1)
+                fast &= reach >= lower * (1 + 1e-12)
                 side = None
             else:
                 w = 2.0 * dd
@@ -348,27 +314,3 @@ class BatchRows:
             h[:, r:r + k] = hh[sel]
             r += k
         return fast, G, h, np.stack(code_cols, axis=1)[sel], None
-
-    @staticmethod
-    def guess_without_lower(plan: BatchPlan, guess: np.ndarray, nolo: np.ndarray) -> np.ndarray:
-        """The guessed active rows where a device's lower-bound row of the previous step is now the
-        zero row (its thrust fell to within the rate window of zero): that row is replaced by the
-        device's other side (both sides active: the device at zero force, the usual next step of
-        a thrust lowered at its rate limit while the pod turns), or dropped when no side is
-        guessed.  Only a guess: the test decides."""
-        lim = plan.rate_limited           # only a rate-limited device has a lower-bound row
-        if not lim.size:
-            return guess
-        hits = (guess[:, :, None] == plan.lower_rows[lim]) & nolo[:, None, lim]
-        if not _ANY(hits, axis=None):
-            return guess
-        hits = _ANY(hits, axis=1)
-        for c in np.flatnonzero(_ANY(hits, axis=0)):
-            L = plan.lower_rows[lim[c]]
-            hit = hits[:, c]
-            S0, E0 = L - 2, L - 1
-            gq = guess[hit]
-            inS, inE = (gq == S0).any(axis=1), (gq == E0).any(axis=1)
-            rep = np.where(inS & ~inE, E0, np.where(inE & ~inS, S0, -1))
-            guess[hit] = np.where(gq == L, rep[:, None], gq)
-        return guess

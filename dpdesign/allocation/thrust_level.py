@@ -81,8 +81,8 @@ class ThrustLevelAllocator:
     """Constrained per-step allocation for the thrust-level devices of a vessel (module docstring).
 
     One step of the shipped supply vessel's five thrusters from 60 kN ahead on each stern azimuth
-    (``step``: one member; ``step_batch``: B members, the same answers; pass the previous result as
-    ``warm`` in a loop):
+    (``step``: one member; ``step_batch``: B members, the same optimum to the QP's tolerance; pass the
+    previous result as ``warm`` in a loop):
 
     >>> import numpy as np
     >>> from dpdesign.files.vessel_spec import load_vessel
@@ -93,7 +93,7 @@ class ThrustLevelAllocator:
     ('met', 100.0)
     >>> rb = alloc.step_batch(np.tile([100e3, 0.0, 0.0], (4, 1)), np.tile(T_prev, (4, 1)),
     ...                       np.zeros((4, 5)), 0.1)
-    >>> rb.T_N.shape, bool(np.array_equal(rb.T_N[0], r.T_N[0]))
+    >>> rb.T_N.shape, bool(np.abs(rb.T_N - r.T_N).max() < 1e-6 * alloc.F0)   # the same optimum
     ((4, 5), True)
     """
 
@@ -172,14 +172,16 @@ class ThrustLevelAllocator:
         """One control step of B members: tau_c (B, 3), T_prev (B, p), alpha_prev_deg (B, p),
         available / stuck (B, p) bool or None, warm: the previous step's result of the same B.
 
-        ``batched``: the members whose domains are one convex piece are first tested with their
-        previous active set in one vectorised KKT solve (:func:`~dpdesign.allocation.dense_qp.guess_test_batch`);
-        only those that fail the primal/dual check are solved by DAQP on the same rows, and the
-        non-convex ones (and any DAQP does not prove) member by member.  ``batched=False`` solves
-        every member alone (the reference path)."""
-        tau_c = np.asarray(tau_c, dtype=float)
-        T_prev = np.asarray(T_prev, dtype=float)
-        a_prev = np.asarray(alpha_prev_deg, dtype=float)
+        ``batched``: the members whose domains are one convex piece are solved together by the
+        compiled dual active-set method (:func:`~dpdesign.allocation.qp_kernel.solve_batch`,
+        warm-started from their previous active rows, every answer KKT-verified in float64), the few
+        it does not accept by DAQP on the same rows, and the non-convex ones (and any DAQP does not
+        prove) member by member; their set-points by
+        :func:`~dpdesign.allocation.qp_kernel.set_points`.  ``batched=False`` solves every member
+        alone (the reference path)."""
+        tau_c = np.ascontiguousarray(tau_c, dtype=float)
+        T_prev = np.ascontiguousarray(T_prev, dtype=float)      # C order: the compiled kernels' one layout
+        a_prev = np.ascontiguousarray(alpha_prev_deg, dtype=float)
         Bm, p = T_prev.shape
         if tau_c.shape != (Bm, 3) or a_prev.shape != (Bm, p) or p != self._pb.p:
             raise InputError(None, "tau_c/T_prev/alpha_prev_deg", f"shapes ({Bm}, 3), ({Bm}, {self._pb.p})",
@@ -216,7 +218,8 @@ class ThrustLevelAllocator:
         nact = max(8, 2 * p)
         active = np.full((Bm, nact), -1, dtype=int)
         diag = {k: np.zeros(Bm, dtype=int) for k in ("iterations", "combinations")}
-        flags = {k: np.zeros(Bm, dtype=bool) for k in ("nonconvex", "truncated", "lower_relaxed", "batched", "fallback")}
+        flags = {k: np.zeros(Bm, dtype=bool)
+                 for k in ("nonconvex", "truncated", "lower_relaxed", "batched", "fallback")}
         cost = np.zeros(Bm)
         if var is None:
             groups = [((True,) * p, None)]

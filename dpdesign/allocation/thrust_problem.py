@@ -120,7 +120,8 @@ class ThrustProblem:
         return {
             "rot": rot, "fix": fix, "vx_rot": 2 * rot, "vy_rot": 2 * rot + 1,
             "sc_rot": np.array([d.scale_N for d in dr]), "cap_rot": np.array([d.cap_N for d in dr]),
-            "trate_rot": np.array([d.thrust_rate_N_s for d in dr]), "rate_rot": np.array([d.azimuth_rate_deg_s for d in dr]),
+            "trate_rot": np.array([d.thrust_rate_N_s for d in dr]),
+            "rate_rot": np.array([d.azimuth_rate_deg_s for d in dr]),
             "lx_rot": np.array([d.position_m[0] for d in dr]), "ly_rot": np.array([d.position_m[1] for d in dr]),
             "eff_rot": np.array([self.tables[i][2] for i in rot]),
             "tab_rot": [(q, *self.tables[i]) for q, i in enumerate(rot) if self.tables[i][0] is not None],
@@ -165,7 +166,8 @@ class ThrustProblem:
     def window_template(self, i: int, dt: float):
         """The polygon of a rate window that lies inside one arc, in the frame of the previous
         direction (which is the window's middle): normal angles (rad) of the rows (start side, end
-        side, lower bound, chords) as unit normals (k, 2) and the factors of the radius in h; None when the window is not
+        side, lower bound, chords) as unit normals (k, 2) and the factors of the radius in h; None when
+        the window is not
         such a sector (wider than a piece, or no rate window).  Cached per (device, dt)."""
         key = (i, dt)
         tpl = self._templates.get(key, False)
@@ -292,7 +294,8 @@ class ThrustProblem:
         vc = self._vcols.get(lay.var)
         if vc is None:
             vc = self._vcols[lay.var] = np.array(
-                [c for i in lay.var for c in ((2 * i, 2 * i + 1) if self.domains[i].rotatable else (2 * i,))], dtype=int)
+                [c for i in lay.var for c in ((2 * i, 2 * i + 1) if self.domains[i].rotatable else (2 * i,))],
+                dtype=int)
         return vc
 
     def rot_of(self, lay: Layout) -> np.ndarray:

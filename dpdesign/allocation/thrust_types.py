@@ -50,7 +50,7 @@ class ThrustLevelSettings:
     max_iter: int = 200
     zero_thrust_tol: float = 1e-7
     solver: QPSolver = QPSolver.AUTO
-    batch_rounds: int = 0
+    kernel_rounds: int = 40
     turn_thrust_fraction: float = 0.1
     turn_angle_deg: float = 90.0
 
