@@ -392,3 +392,12 @@ def test_backstepping_gain_file_with_mooring_is_refused_with_the_found_G(tmp_pat
     p.write_text(yaml.safe_dump(doc))
     with pytest.raises(GainFileError, match=r"vessel.G = 0.*found vessel.G = \[\[0.5, 0.0, 0.0\], \[0.0, 0.25"):
         load_gain_file(p)
+
+
+def test_backstepping_controller_refuses_a_gain_file_without_its_law():
+    """The simulator's backstepping law needs the gain file's backstepping section; a PID gain file
+    is refused naming its method (read from the typed gain file, not its raw document)."""
+    pid = load_gain_file(ROOT / "tests/golden/cs2-pid.gains.yaml")
+    assert pid.method == "pole-placement" and pid.backstepping is None
+    with pytest.raises(GainFileError, match="method 'pole-placement' without one"):
+        BacksteppingController(pid, 0.1)

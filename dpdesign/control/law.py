@@ -34,6 +34,7 @@ class ControlLaw:
     filter: AccelerationFilter
     backstepping: BacksteppingLaw | None = None  # the law of thesis 5.5 when the gains are its r = 0 values
     path: Path | None = None
+    method: str | None = None   # the design method that produced the gains (a gain file's ``method``)
 
     def closed_loop(self) -> ClosedLoop:
         """The closed loop (5.21) / (5.50) of these gains on the design model."""

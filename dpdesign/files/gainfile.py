@@ -366,4 +366,5 @@ def gain_file(loaded: Loaded) -> GainFile:
     loading = loading_from_section(root["robust"], M, D) if root.has("robust") else None
     return GainFile(path=Path(path), doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
                     Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs,
-                    sha256=loaded.sha256, loading=loading)
+                    sha256=loaded.sha256, loading=loading,
+                    method=str(loaded.data["method"]) if loaded.data.get("method") is not None else None)

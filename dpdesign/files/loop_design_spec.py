@@ -126,7 +126,7 @@ def loop_law(node: Node, reader: SpecReader, vessel: Vessel) -> ControlLaw:
             raise node.fail(f"a controller designed for the observer's vessel model ({key} of {vessel.source})",
                             f"{key} = {np.asarray(theirs).tolist()}")
     return ControlLaw(name=d.name, M=d.vessel.M, D=d.vessel.D, G=d.vessel.G, Ki=d.Ki, Kp=d.Kp, Kd=d.Kd,
-                      Ka=d.Ka, filter=d.filter, path=p)
+                      Ka=d.Ka, filter=d.filter, path=p, method=d.method)
 
 
 def parse_loop_design(node: Node, reader: SpecReader, vessel: Vessel, has_acceleration: bool, zeta_p: float,

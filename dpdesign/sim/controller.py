@@ -123,7 +123,7 @@ class BacksteppingController:
         law = gains.backstepping
         if law is None:
             raise GainFileError(str(gains.path), "backstepping", "a gain file with a backstepping section",
-                                f"method {gains.doc.get('method')!r} without one")
+                                f"method {gains.method!r} without one")
         self.gains = gains
         self.law = law
         self.name = gains.name
