@@ -1,6 +1,7 @@
 """The docstring examples of the package, run as doctests from the repository root (their paths
-are relative to it), and the public API's docstrings held to the numpydoc sections every public
-function of ``import dpdesign`` carries (Parameters, Returns, Examples)."""
+are relative to it), and the public docstrings held to the numpydoc sections (Parameters, Returns,
+Examples) that every function of ``import dpdesign`` and every public function of a package that
+declares its public names (``__all__``) carries."""
 
 from __future__ import annotations
 
@@ -43,3 +44,25 @@ def test_public_api_documented(name):
     for section in ("Parameters\n----------", "Returns\n-------", "Examples\n--------"):
         assert section in doc, f"dpdesign.{name}: no '{section.splitlines()[0]}' section"
     assert ">>>" in doc.split("Examples\n--------", 1)[1]
+
+
+def _package_functions() -> list[tuple[str, str]]:
+    """The public functions of every package that declares its public names (``__all__``)."""
+    out = []
+    for init in sorted((ROOT / "dpdesign").glob("*/__init__.py")):
+        pkg = importlib.import_module(f"dpdesign.{init.parent.name}")
+        for name in getattr(pkg, "__all__", ()):
+            if inspect.isfunction(getattr(pkg, name)):
+                out.append((pkg.__name__, name))
+    return out
+
+
+def test_package_functions_are_found():
+    assert ("dpdesign.allocation", "allocate") in _package_functions()
+
+
+@pytest.mark.parametrize("package,name", _package_functions())
+def test_package_functions_documented(package, name):
+    doc = inspect.getdoc(getattr(importlib.import_module(package), name)) or ""
+    for section in ("Parameters\n----------", "Returns\n-------", "Examples\n--------"):
+        assert section in doc, f"{package}.{name}: no '{section.splitlines()[0]}' section"

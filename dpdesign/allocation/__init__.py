@@ -10,7 +10,13 @@ tests and benchmarks only), :mod:`.allocator` (the pipeline; its CSV files are r
 Thrust-level devices (azimuths, tunnels and plain propellers given in thrust): :mod:`.domains`
 (the domains D_k of (7.8)-(7.11) as unions of convex polygonal pieces), :mod:`.dense_qp` (the
 small dense QP, numpy active set / DAQP, batched KKT test), :mod:`.thrust_level` (the per-step
-constrained allocation (7.7) with a yaw-first force slack, one member or a batch).
+constrained allocation (7.7) with a yaw-first force slack, one member or a batch; its parts in
+:mod:`.thrust_problem`, :mod:`.thrust_member`, :mod:`.thrust_batch_rows`, :mod:`.thrust_batch`,
+:mod:`.thrust_setpoints`, :mod:`.thrust_types`; the batched path's compiled kernels in
+:mod:`.qp_kernel`).
+
+The public functions below carry numpydoc sections with runnable examples (on the shipped Cybership
+II vessel, from the repository root).
 """
 
 from dpdesign.allocation.actuators import ActuatorModel, SectorDomain, actuator_model, sector_domain

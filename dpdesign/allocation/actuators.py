@@ -89,9 +89,31 @@ class ActuatorModel:
 def actuator_model(vessel: Vessel) -> ActuatorModel:
     """Build the actuator model of (7.1)-(7.13) from a vessel spec.
 
-    Raises :class:`~dpdesign.core.errors.SpecError` when the vessel has no thrusters, a
-    thruster without a finite ``max_shaft_speed_hz`` (``F_kmax`` of (7.2) needs it),
-    or thrusters that cannot produce all three generalised forces (rank B < 3).
+    Parameters
+    ----------
+    vessel : Vessel
+        A vessel with propeller-rudder pairs and tunnels (``dpdesign.vessel/1``).
+
+    Returns
+    -------
+    ActuatorModel
+        The extended thrust u of (7.3): its layout (``columns``, ``labels``), the matrix B of
+        (7.11) (3 x n), the devices' maximum forces F_kmax of (7.2) and the sector devices.
+
+    Raises
+    ------
+    dpdesign.core.errors.SpecError
+        The vessel has no thrusters, a thruster has no finite ``max_shaft_speed_hz`` (``F_kmax``
+        of (7.2) needs it), or the thrusters cannot produce all three generalised forces
+        (rank B < 3).
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> model = actuator_model(vessel)
+    >>> model.p, model.n, model.B.shape                 # 3 devices, 5 extended-thrust entries
+    (3, 5, (3, 5))
     """
     file = str(vessel.source) if vessel.source else None
     if not vessel.thrusters:
@@ -166,10 +188,37 @@ class SectorDomain:
 
 def sector_domain(model: ActuatorModel, device: int, alpha_max_rad: float, layout: str,
                   r_o_N: np.ndarray | tuple[float, float]) -> SectorDomain:
-    """The domain D_k of propeller-rudder ``device`` for sector half-width ``alpha_max_rad``.
+    """The domain D_k of propeller-rudder ``device`` for sector half-width ``alpha_max_rad``
+    (Fig. 7.4, (7.56)).
 
-    ``layout`` is one of :data:`SECTOR_LAYOUTS`; with ``inward`` a device on the
-    centre line (l_y = 0) gets the symmetric sector.  ``r_o_N`` is r_o of (7.56) in N.
+    Parameters
+    ----------
+    model : ActuatorModel
+        From :func:`actuator_model`.
+    device : int
+        The device's index in the model (a propeller-rudder pair).
+    alpha_max_rad : float
+        The sector's half-width, rad.
+    layout : str
+        One of :data:`SECTOR_LAYOUTS`: ``symmetric`` about the device's axis, or ``inward``
+        (towards the centre line; a device on the centre line, l_y = 0, gets the symmetric one).
+    r_o_N : array_like
+        r_o of (7.56), N (the sector's origin offset).
+
+    Returns
+    -------
+    SectorDomain
+        The sector's edges (``theta_lo``, ``theta_hi``, unit vectors ``e_lo``, ``e_hi``), its origin
+        and ``contains`` for membership.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import math
+    >>> d = sector_domain(actuator_model(vessel), 0, math.radians(30.0), "symmetric", (0.5, 0.0))
+    >>> round(math.degrees(d.theta_hi - d.theta_lo), 6)
+    60.0
     """
     t = model.thrusters[device]
     if t.type != "propeller-rudder":

@@ -299,5 +299,31 @@ class ThrustAllocator:
 
 
 def allocate(vessel: Vessel, tau_c: np.ndarray, settings: AllocationSettings | None = None) -> AllocationResult:
-    """Vectorised thrust allocation of a whole time series (m x 3) for ``vessel``."""
+    """Vectorised thrust allocation of a whole time series for ``vessel`` (thesis chapter 7: the
+    extended-thrust solution (7.12)-(7.13) in the rudder sectors, the inverse map (D.45)-(D.49), the
+    shaft-speed and rudder limits with yaw kept first).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        A vessel with propeller-rudder pairs and tunnels.
+    tau_c : ndarray, shape (m, 3)
+        Commanded generalised forces [X, Y, N] (N, N, N m), one row per sample.
+    settings : AllocationSettings, optional
+        Sector half-width and layout, weights, limits (defaults: the thesis's).
+
+    Returns
+    -------
+    AllocationResult
+        Per sample the shaft speeds ``omega_hz`` and rudder angles ``delta_rad``, the device
+        forces, ``tau_produced`` and which samples ``saturated``.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import numpy as np
+    >>> r = allocate(vessel, np.array([[1.0, 0.0, 0.0], [0.5, 0.3, 0.05]]))
+    >>> r.omega_hz.shape, bool(np.allclose(r.tau_produced, r.tau_c, atol=1e-6))
+    ((2, 3), True)"""
     return ThrustAllocator(vessel, settings).allocate(tau_c)

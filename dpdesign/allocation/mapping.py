@@ -104,7 +104,32 @@ def device_force(t: Thruster, omega: np.ndarray, delta: np.ndarray) -> tuple[np.
 
 
 def forward_forces(model: ActuatorModel, omega_hz: np.ndarray, delta_rad: np.ndarray) -> np.ndarray:
-    """Device forces in extended-thrust layout (m x n), N, from set-points, (E.5)-(E.8)."""
+    """Device forces in extended-thrust layout from set-points, (E.5)-(E.8).
+
+    Parameters
+    ----------
+    model : ActuatorModel
+        From :func:`actuator_model`.
+    omega_hz : ndarray, shape (m, p)
+        Shaft speeds, rev/s (signed).
+    delta_rad : ndarray, shape (m, p)
+        Rudder angles, rad (0 for devices without a rudder).
+
+    Returns
+    -------
+    ndarray, shape (m, n)
+        The extended thrust u (7.3), N, in the model's ``columns``.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> from dpdesign.allocation.actuators import actuator_model
+    >>> import numpy as np
+    >>> model = actuator_model(vessel)
+    >>> F = forward_forces(model, np.array([[10.0, 10.0, 20.0]]), np.array([[0.2, -0.1, 0.0]]))
+    >>> F.shape
+    (1, 5)"""
     omega_hz = np.atleast_2d(np.asarray(omega_hz, dtype=float))
     delta_rad = np.atleast_2d(np.asarray(delta_rad, dtype=float))
     F = np.zeros((omega_hz.shape[0], model.n))
@@ -119,7 +144,29 @@ def forward_forces(model: ActuatorModel, omega_hz: np.ndarray, delta_rad: np.nda
 
 
 def forward_tau(model: ActuatorModel, omega_hz: np.ndarray, delta_rad: np.ndarray) -> np.ndarray:
-    """Generalised force tau = B F (m x 3) produced by the set-points, (7.9) with (E.5)-(E.8)."""
+    """Generalised force tau = B F produced by the set-points, (7.9) with (E.5)-(E.8).
+
+    Parameters
+    ----------
+    model : ActuatorModel
+        From :func:`actuator_model`.
+    omega_hz, delta_rad : ndarray, shape (m, p)
+        Shaft speeds (rev/s) and rudder angles (rad), as :func:`forward_forces`.
+
+    Returns
+    -------
+    ndarray, shape (m, 3)
+        [X, Y, N] in N, N, N m.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> from dpdesign.allocation.actuators import actuator_model
+    >>> import numpy as np
+    >>> tau = forward_tau(actuator_model(vessel), np.array([[10.0, 10.0, 0.0]]), np.zeros((1, 3)))
+    >>> np.round(tau, 3).tolist()                       # both main propellers ahead, rudders amidships
+    [[0.748, 0.0, 0.0]]"""
     omega_hz = np.atleast_2d(np.asarray(omega_hz, dtype=float))
     delta_rad = np.atleast_2d(np.asarray(delta_rad, dtype=float))
     devs = [DeviceConstants(t) for t in model.thrusters]
@@ -284,10 +331,35 @@ def device_setpoint(d: DeviceConstants, F_max: float, Fx, Fy, xp):
 
 
 def inverse_map(model: ActuatorModel, F: np.ndarray) -> SetPoints:
-    """Set-points for device forces ``F`` (m x n, extended-thrust layout, N), (D.45)-(D.49).
+    """Set-points for device forces ``F``, (D.45)-(D.49): the inverse of :func:`forward_forces`.
 
     Does not apply shaft-speed limits (see :mod:`dpdesign.allocation.limits`); it never
     returns NaN for finite input.
+
+    Parameters
+    ----------
+    model : ActuatorModel
+        From :func:`actuator_model`.
+    F : ndarray, shape (m, n)
+        Device forces in the extended-thrust layout, N.
+
+    Returns
+    -------
+    SetPoints
+        Shaft speeds ``omega_hz`` and rudder angles ``delta_rad`` (m, p), where a rudder angle hit
+        its limit (``rudder_limited``) and the fixed-point iterations taken.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> from dpdesign.allocation.actuators import actuator_model
+    >>> import numpy as np
+    >>> model = actuator_model(vessel)
+    >>> omega, delta = np.array([[10.0, 10.0, 20.0]]), np.array([[0.2, -0.1, 0.0]])
+    >>> sp = inverse_map(model, forward_forces(model, omega, delta))
+    >>> bool(np.allclose(sp.omega_hz, omega) and np.allclose(sp.delta_rad, delta))
+    True
     """
     F = np.atleast_2d(np.asarray(F, dtype=float))
     if F.ndim != 2 or F.shape[1] != model.n:
@@ -323,9 +395,29 @@ def max_force_angle_rad(t: Thruster, omega_hz: float | np.ndarray, n_delta: int 
 
 
 def inscribed_sector_deg(t: Thruster, n_omega: int = 201) -> float:
-    """Half-width (deg) of the largest circular sector inscribed in the attainable force
-    region of a propeller-rudder pair for 0 <= omega <= max_shaft_speed_hz (Fig. 7.4):
-    the smallest, over shaft speed, of the largest reachable force angle."""
+    """Half-width of the largest circular sector inscribed in the attainable force region of a
+    propeller-rudder pair for 0 <= omega <= max_shaft_speed_hz (Fig. 7.4): the smallest, over shaft
+    speed, of the largest reachable force angle.
+
+    Parameters
+    ----------
+    t : Thruster
+        A propeller-rudder pair.
+    n_omega : int
+        Shaft speeds sampled between 0 and the maximum.
+
+    Returns
+    -------
+    float
+        The half-width, deg.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> from dpdesign.allocation.actuators import actuator_model
+    >>> round(inscribed_sector_deg(vessel.thrusters[0]), 2)
+    26.39"""
     if t.type != "propeller-rudder":
         raise ValueError(f"{t.name} has no rudder")
     w = np.linspace(0.0, t.max_shaft_speed_hz, n_omega)
