@@ -5,7 +5,9 @@ files and messages carry.
 Decided ends bound the r_max that the LMI can certify: the solver proved no certificate
 exists at the rate (:attr:`BracketEnd.NOT_CERTIFIABLE`), the solver's certificate held in
 float64 only up to a lower rate (:attr:`BracketEnd.VERIFIED_BELOW`), the frozen-rate
-eigenvalue bound (A +/- r S_T not Hurwitz, rigorous) or the search cap.  Undecided ends do
+eigenvalue bound (A +/- r S_T not Hurwitz, rigorous), the frozen-loading bound of a
+parameter-dependent certificate over a loading set (:mod:`dpdesign.certify.pdl`: Corollary 5.1 at
+one loading of the set decided not certifiable there) or the search cap.  Undecided ends do
 not: a solver failure after rescaling and fall-back (:attr:`BracketEnd.NUMERICAL`) or a
 positive margin below what float64 can confirm (:attr:`BracketEnd.BELOW_RESOLUTION`); the
 certified value is then still a valid lower bound, but where the bracket closed depends on
@@ -27,6 +29,7 @@ class BracketEnd(StrEnum):
     NUMERICAL = "numerical"
     FROZEN_RATE_BOUND = "frozen-rate-bound"
     SEARCH_CAP = "search-cap"
+    FROZEN_LOADING_BOUND = "frozen-loading-bound"
 
     @property
     def undecided(self) -> bool:
@@ -61,6 +64,8 @@ _PROSE = {
                            "fall-back)"),
     BracketEnd.FROZEN_RATE_BOUND: "frozen-rate eigenvalue bound (A_c +/- r S_T not Hurwitz)",
     BracketEnd.SEARCH_CAP: "search cap (no frozen-rate instability found)",
+    BracketEnd.FROZEN_LOADING_BOUND: ("frozen-loading bound (Corollary 5.1 at one loading of the set is not certifiable "
+                                      "there, so no parameter-dependent certificate is)"),
 }
 
 

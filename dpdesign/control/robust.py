@@ -1,7 +1,10 @@
 """A control law over a vessel's loading set (:mod:`dpdesign.modelling.loading`): the closed
-loop (5.21) / (5.50) at every vertex with the gains held, the robust r_max (one P for all
-vertices, :mod:`dpdesign.certify.robust`), the worst-case induced norms over the vertices with
-the vertex that attains each, and the frozen-parameter check on a grid inside the set.
+loop (5.21) / (5.50) at every vertex with the gains held, the robust r_max as a bracket (below:
+the certified value, one P for all vertices, :mod:`dpdesign.certify.robust`, and one P_i per
+vertex, :mod:`dpdesign.certify.pdl`; above: the frozen-loading bound, the smallest Corollary 5.1
+r_max of one loading over the vertices and an interior grid, each resolved by its own bisection),
+the worst-case induced norms over the vertices with the vertex that attains each, and the
+frozen-parameter check on a grid inside the set.
 
 The worst case over the vertices is a lower bound of the worst case over the set (the norm is
 not convex in the parameters); the grid adds interior points to it, and the report says so.
@@ -9,14 +12,21 @@ not convex in the parameters); the grid adds interior points to it, and the repo
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 
 import numpy as np
 
+from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.norms import h2, hinf_hamiltonian
+from dpdesign.certify.pdl import InteriorCheck, PdlRmaxResult, interior_check, pdl_rmax
+from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
-from dpdesign.modelling.loading import LoadingSet, LoadingVertex
+from dpdesign.modelling.loading import LoadingKind, LoadingSet, LoadingVertex, box_weights, interior_points
+
+#: random interior loadings at which the parameter-dependent certificate is re-checked (evidence)
+INTERIOR_POINTS = 20
 
 
 @dataclass(frozen=True)
@@ -32,11 +42,100 @@ class WorstCase:
 
 
 @dataclass(frozen=True)
+class FrozenPoint:
+    """Corollary 5.1 at one frozen loading: its certified value and the upper end of its bracket."""
+
+    name: str
+    rmax_rad_s: float
+    upper_rad_s: float
+    upper_end: BracketEnd
+
+
+@dataclass(frozen=True)
+class FrozenLoadingBound:
+    """The upper end of the robust bracket: no certificate of Corollary 5.1's form for the whole set
+    (common or parameter-dependent: either restricts to one at each loading) exceeds the smallest
+    upper end over the points, when that end is decided (:attr:`BracketEnd.undecided`)."""
+
+    points: tuple[FrozenPoint, ...]
+
+    @property
+    def limiting(self) -> FrozenPoint:
+        return min(self.points, key=lambda p: p.upper_rad_s)
+
+    @property
+    def upper_rad_s(self) -> float:
+        return self.limiting.upper_rad_s
+
+    @property
+    def upper_deg_s(self) -> float:
+        return float(np.rad2deg(self.upper_rad_s))
+
+    @property
+    def decided(self) -> bool:
+        return not self.limiting.upper_end.undecided
+
+
+def frozen_loading_bound(loops: list[ClosedLoop], names: list[str], rtol: float) -> FrozenLoadingBound:
+    """:class:`FrozenLoadingBound` of the closed loops ``loops`` (one per loading), each by
+    :class:`~dpdesign.certify.rmax.RmaxSolver` (an independent bisection per loading)."""
+    pts = []
+    for cl, name in zip(loops, names):
+        r = RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T, cl.mirror)
+        pts.append(FrozenPoint(name, r.rmax_rad_s, r.upper_rad_s, r.upper_end))
+    return FrozenLoadingBound(tuple(pts))
+
+
+class CertifiedBy(str, enum.Enum):
+    """Which certificate gives the robust r_max (the larger of the two)."""
+
+    PARAMETER_DEPENDENT = "parameter-dependent"
+    COMMON_P = "common-P"
+
+
+@dataclass(frozen=True)
 class RobustAnalysis:
     loading: LoadingSet
-    rmax: RobustRmaxResult
+    rmax: RobustRmaxResult               # one P for every vertex (quadratic stability)
     worst: dict[str, WorstCase]          # channel label "w_surge->x" -> worst case
     grid: GridCheck
+    pdl: PdlRmaxResult | None = None     # one P_i per vertex, P(lambda) affine over the hull
+    frozen: FrozenLoadingBound | None = None
+    interior: InteriorCheck | None = None
+
+    @property
+    def certified_by(self) -> CertifiedBy:
+        if self.pdl is not None and self.pdl.ok and self.pdl.rmax_rad_s > self.rmax.rmax_rad_s:
+            return CertifiedBy.PARAMETER_DEPENDENT
+        return CertifiedBy.COMMON_P
+
+    @property
+    def certified_rad_s(self) -> float:
+        """The robust r_max: the larger of the two certified values."""
+        return (self.pdl.rmax_rad_s if self.certified_by is CertifiedBy.PARAMETER_DEPENDENT
+                else self.rmax.rmax_rad_s)
+
+    @property
+    def certified_deg_s(self) -> float:
+        return float(np.rad2deg(self.certified_rad_s))
+
+    @property
+    def ratio(self) -> float | None:
+        """certified / frozen-loading upper bound (None without the bound)."""
+        return None if self.frozen is None else self.certified_rad_s / self.frozen.upper_rad_s
+
+
+def hull_weighted_points(loading: LoadingSet, count: int = INTERIOR_POINTS) -> list[tuple[LoadingVertex, np.ndarray]]:
+    """The grid points of a ``ranges`` set with their box weights, and ``count`` random interior
+    loadings (:func:`~dpdesign.modelling.loading.interior_points`), for the interior check."""
+    pts = interior_points(loading, count)
+    if loading.kind is LoadingKind.RANGES:
+        for v in loading.grid():
+            f_m, f_i = v.M[0, 0] / loading.M0[0, 0], v.M[2, 2] / loading.M0[2, 2]
+            k = np.flatnonzero(loading.D0)[0]
+            f_d = v.D.flat[k] / loading.D0.flat[k]
+            pts.append((v, box_weights(loading, f_m, f_i, f_d)))
+    return pts
 
 
 def loop_at(v: LoadingVertex, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G) -> ClosedLoop:
@@ -44,15 +143,36 @@ def loop_at(v: LoadingVertex, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G) -> Cl
     return closed_loop(v.M, v.D, Ki, Kp, Kd, Ka, filt, G)
 
 
+def robust_bracket(loading: LoadingSet, loops: list[ClosedLoop], grid: list[LoadingVertex],
+                   grid_loops: list[ClosedLoop], S_T, mirror, rtol: float, rr: RobustRmaxResult,
+                   law_loop) -> tuple[PdlRmaxResult, FrozenLoadingBound, InteriorCheck]:
+    """The parameter-dependent certificate (started from the common P ``rr``, its first rate just
+    below the frozen-loading bound), that bound over the vertices and ``grid`` (vertices first, the
+    grid's own copies of them skipped), and the interior check of the certificate."""
+    verts = list(loading.vertices)
+    seen = {(v.M.tobytes(), v.D.tobytes()) for v in verts}
+    extra = [(v, c) for v, c in zip(grid, grid_loops) if (v.M.tobytes(), v.D.tobytes()) not in seen]
+    frozen = frozen_loading_bound(loops + [c for _, c in extra], [v.name for v in verts] + [v.name for v, _ in extra],
+                                  rtol)
+    pdl = pdl_rmax([c.A for c in loops], [v.name for v in verts], S_T, rtol, mirror,
+                   start=(rr.rmax_rad_s, rr.P), upper=frozen.upper_rad_s if frozen.decided else None)
+    pts = hull_weighted_points(loading)
+    ic = interior_check([law_loop(v).A for v, _ in pts], [w for _, w in pts], [v.name for v, _ in pts], S_T,
+                        pdl.certificate, pdl.rmax_rad_s)
+    return pdl, frozen, ic
+
+
 def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G,
                     channels, rtol: float) -> RobustAnalysis:
-    """Robust r_max, worst-case norms of ``channels`` ((input, output) pairs) and the grid check."""
+    """Robust r_max bracket, worst-case norms of ``channels`` ((input, output) pairs) and the grid check."""
     verts = list(loading.vertices)
     loops = [loop_at(v, Ki, Kp, Kd, Ka, filt, G) for v in verts]
     rr = robust_rmax([c.A for c in loops], [v.name for v in verts], nominal.S_T, rtol, nominal.mirror)
     grid = loading.grid()
     grid_loops = [loop_at(v, Ki, Kp, Kd, Ka, filt, G) for v in grid]
     gc = frozen_grid_check([c.A for c in grid_loops], [v.name for v in grid], nominal.S_T, rr.P, rr.rmax_rad_s)
+    pdl, frozen, ic = robust_bracket(loading, loops, grid, grid_loops, nominal.S_T, nominal.mirror, rtol, rr,
+                                     lambda v: loop_at(v, Ki, Kp, Kd, Ka, filt, G))
     worst = {}
     points = list(zip([v.name for v in verts], loops)) + [(v.name, c) for v, c in zip(grid, grid_loops)]
     for inp, out in channels:
@@ -66,7 +186,7 @@ def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, fi
         worst[f"{inp}->{out}"] = WorstCase(hi[0], hi[1], h2i[0], h2i[1],
                                            hinf_hamiltonian(ch0.A, ch0.B, ch0.C, ch0.D).value,
                                            h2(ch0.A, ch0.B, ch0.C) if not np.any(ch0.D) else float("inf"))
-    return RobustAnalysis(loading, rr, worst, gc)
+    return RobustAnalysis(loading, rr, worst, gc, pdl, frozen, ic)
 
 
 def robust_rmax_of(law, loading: LoadingSet, rtol: float) -> RobustRmaxResult:
@@ -76,4 +196,5 @@ def robust_rmax_of(law, loading: LoadingSet, rtol: float) -> RobustRmaxResult:
     return robust_rmax([c.A for c in loops], [v.name for v in loading.vertices], nominal.S_T, rtol, nominal.mirror)
 
 
-__all__ = ["RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at"]
+__all__ = ["RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at", "FrozenPoint",
+           "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_bracket", "hull_weighted_points"]

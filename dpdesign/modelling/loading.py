@@ -116,6 +116,63 @@ class LoadingSet:
         return pts
 
 
+def hull_point(ls: LoadingSet, weights, name: str) -> LoadingVertex:
+    """The loading sum_i w_i (M_i^-1, M_i^-1 D_i) of the hull of the vertices (weights in the simplex),
+    as an (M, D) pair: its closed loop is sum_i w_i A_i (the closed loop is affine in these)."""
+    w = np.asarray(weights, dtype=float)
+    if w.shape != (len(ls.vertices),) or np.any(w < 0) or abs(w.sum() - 1) > 1e-12:
+        raise ValueError("hull weights must be one non-negative number per vertex, summing to 1")
+    Minv = sum(wi * np.linalg.inv(v.M) for wi, v in zip(w, ls.vertices))
+    MinvD = sum(wi * np.linalg.solve(v.M, v.D) for wi, v in zip(w, ls.vertices))
+    M = np.linalg.inv(Minv)
+    M = 0.5 * (M + M.T)
+    return LoadingVertex(name, M, M @ MinvD)
+
+
+def box_weights(ls: LoadingSet, f_m: float, f_i: float, f_d: float) -> np.ndarray:
+    """The hull weights of the loading (f_m, f_i, f_d) of a ``ranges`` box: products over the factors
+    of the weights along 1/f_m, 1/f_i and f_d (the coordinates the closed loop is multilinear in),
+    so that sum_i w_i A_i is that loading's closed loop.  The vertex of each weight is found by its
+    factors (M and D against M0 and D0), not by its position in the list."""
+    if ls.kind is not LoadingKind.RANGES:
+        raise ValueError("box weights exist for a 'ranges' loading set only")
+    f = {"mass": f_m, "yaw_inertia": f_i, "damping": f_d}
+    out = np.ones(len(ls.vertices))
+    for key, a in ls.ranges.factors():
+        if key == "damping":
+            w_low = ((1 + a) - f[key]) / (2 * a)
+        else:
+            u = 1.0 / f[key]
+            w_low = (u - 1 / (1 + a)) / (1 / (1 - a) - 1 / (1 + a))
+        if not -1e-12 <= w_low <= 1 + 1e-12:
+            raise ValueError(f"{key} factor {f[key]} outside the box")
+        for k, v in enumerate(ls.vertices):
+            vf = (v.D[np.nonzero(ls.D0)][0] / ls.D0[np.nonzero(ls.D0)][0] if key == "damping"
+                  else v.M[(0, 0) if key == "mass" else (2, 2)] / ls.M0[(0, 0) if key == "mass" else (2, 2)])
+            out[k] *= w_low if vf < 1 else 1 - w_low
+    return out
+
+
+def interior_points(ls: LoadingSet, count: int, seed: int = 0) -> list[tuple[LoadingVertex, np.ndarray]]:
+    """``count`` random loadings inside the set with their hull weights: for ``ranges`` factors drawn
+    uniformly in the box (:func:`box_weights`), for ``conditions`` Dirichlet(1) weights
+    (:func:`hull_point`).  Seeded: the same points every run."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(count):
+        if ls.kind is LoadingKind.RANGES:
+            f = {"mass": 1.0, "yaw_inertia": 1.0, "damping": 1.0}
+            for key, a in ls.ranges.factors():
+                f[key] = float(rng.uniform(1 - a, 1 + a))
+            M, D = scaled_model(ls.M0, ls.D0, f["mass"], f["yaw_inertia"], f["damping"])
+            name = "random " + ", ".join(f"{key} x{f[key]:.3g}" for key, _ in ls.ranges.factors())
+            out.append((LoadingVertex(name, M, D), box_weights(ls, f["mass"], f["yaw_inertia"], f["damping"])))
+        else:
+            w = rng.dirichlet(np.ones(len(ls.vertices)))
+            out.append((hull_point(ls, w, f"random hull point {k + 1}"), w))
+    return out
+
+
 def loading_path(ls: LoadingSet, points: int = 7) -> list[tuple[float, LoadingVertex]]:
     """A path through the set from its lightest to its heaviest loading, for plots: for ranges the
     diagonal of the box (every factor from 1 - a to 1 + a together, t from -1 to 1); for
@@ -150,4 +207,5 @@ def interpolate(a: LoadingVertex, b: LoadingVertex, t: float) -> LoadingVertex:
     return LoadingVertex(f"{a.name}-{b.name} {t:.2f}", M, M @ MinvD)
 
 
-__all__ = ["LoadingKind", "LoadingVertex", "LoadingRanges", "LoadingSet", "scaled_model", "interpolate", "loading_path"]
+__all__ = ["LoadingKind", "LoadingVertex", "LoadingRanges", "LoadingSet", "scaled_model", "interpolate", "loading_path",
+           "hull_point", "box_weights", "interior_points"]
