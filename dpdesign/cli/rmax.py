@@ -35,7 +35,7 @@ def rmax_check(
     from dpdesign.certify.rmax import RATE_ONLY_STATES, RmaxSolver
     from dpdesign.control.backstepping import RMAX_SCOPE
     from dpdesign.core.errors import InfeasibleError, InputError
-    from dpdesign.control.robust import robust_rmax_of
+    from dpdesign.control.robust import check_pdl_of, robust_rmax_of
     from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
     from dpdesign.observer.model import mirror_from_state_names
 
@@ -107,6 +107,17 @@ def rmax_check(
                                  "bracket_deg_s": [rr.rmax_deg_s, rr.upper_deg_s], "upper_end": rr.upper_end,
                                  "vertices": len(rr.vertices), "limiting_vertex": rr.limiting_vertex,
                                  "certificate_ok": rr.ok, "ok": bool(rr.ok and rr.rmax_deg_s >= lim)}
+                if law.pdl is not None:
+                    # the stored parameter-dependent certificate, re-verified at the vertices (no solve)
+                    chk = check_pdl_of(law, law.loading, law.pdl.rmax_rad_s, law.pdl.P)
+                    pd = {"rmax_deg_s": law.pdl.rmax_deg_s, "certificate_ok": chk.ok, "check": chk.as_dict()}
+                    rec["robust"]["parameter_dependent"] = pd
+                    if not chk.ok:
+                        rec["robust"]["ok"] = False
+                        rec["robust"]["reason"] = ("the stored parameter-dependent certificate does not satisfy its "
+                                                   "vertex and pair inequalities in float64")
+                    elif law.pdl.rmax_deg_s > rr.rmax_deg_s:
+                        rec["robust"]["ok"] = bool(rr.ok and law.pdl.rmax_deg_s >= lim)
             except InfeasibleError as exc:
                 rec["robust"] = {"rmax_deg_s": 0.0, "ok": False, "reason": exc.message}
             rec["ok"] = bool(rec["ok"] and rec["robust"]["ok"])
@@ -133,6 +144,10 @@ def rmax_check(
                     typer.echo(f"     robust over {rb['vertices']} loading vertices (one P, Corollary 5.1 at each): "
                                f"r_max = {rb['rmax_deg_s']:.1f} deg/s {'>=' if rb['ok'] else '<'} limit "
                                f"{rec['limit_deg_s']:g} deg/s (limiting vertex: {rb['limiting_vertex']})")
+                pd = rb.get("parameter_dependent")
+                if pd is not None and pd["certificate_ok"]:
+                    typer.echo(f"     stored parameter-dependent certificate (one P_i per vertex) re-verified at "
+                               f"r_max = {pd['rmax_deg_s']:.1f} deg/s")
     raise typer.Exit(0 if all_ok else 1)
 
 

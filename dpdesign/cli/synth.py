@@ -67,6 +67,11 @@ def _one(spec: Path, reader, time_limit: float | None):
         progress(f"synth: {res.name}: robust r_max = {rb['rmax']['deg_s']:.1f} deg/s over "
                  f"{len(rb['vertices'])} loading vertices (limiting: {rb['rmax']['limiting_vertex']})"
                  + (f", worst-case H-inf w_surge->x {w['hinf']:.4g} at {w['hinf_at']}" if w else ""))
+        bk = rb.get("rmax_bracket")
+        if bk:
+            progress(f"synth: {res.name}: robust r_max bracket [{bk['certified_deg_s']:.1f}, {bk['upper_deg_s']:.1f}] "
+                     f"deg/s (certified {bk['certified_by']}, one P {rb['rmax']['deg_s']:.1f}; upper: Corollary 5.1 "
+                     f"at the frozen loading {bk['upper_at']}), ratio {bk['ratio']:.3f}")
     return res
 
 

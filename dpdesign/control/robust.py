@@ -19,7 +19,7 @@ import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.norms import h2, hinf_hamiltonian
-from dpdesign.certify.pdl import InteriorCheck, PdlRmaxResult, interior_check, pdl_rmax
+from dpdesign.certify.pdl import InteriorCheck, PdlCheck, PdlRmaxResult, check_pdl, interior_check, pdl_rmax
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
@@ -196,5 +196,12 @@ def robust_rmax_of(law, loading: LoadingSet, rtol: float) -> RobustRmaxResult:
     return robust_rmax([c.A for c in loops], [v.name for v in loading.vertices], nominal.S_T, rtol, nominal.mirror)
 
 
-__all__ = ["RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at", "FrozenPoint",
+def check_pdl_of(law, loading: LoadingSet, rate_rad_s: float, Ps) -> PdlCheck:
+    """Re-verify a stated parameter-dependent certificate (one P_i per vertex of ``loading``, e.g. a
+    gain file's) for the gains of ``law`` at ``rate_rad_s``, in float64, without solving."""
+    loops = [loop_at(v, law.Ki, law.Kp, law.Kd, law.Ka, law.filter, law.G) for v in loading.vertices]
+    return check_pdl([c.A for c in loops], loops[0].S_T, list(Ps), rate_rad_s)
+
+
+__all__ = ["check_pdl_of", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at", "FrozenPoint",
            "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_bracket", "hull_weighted_points"]

@@ -52,7 +52,7 @@ from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, design_name, display_path, expect_schema, load_yaml
 from dpdesign.files.controller_spec import checked_law
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, ObserverGainFile, observer_gain_file
-from dpdesign.files.robust_section import loading_from_section
+from dpdesign.files.robust_section import StoredPdl, loading_from_section, pdl_from_section
 from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
 from dpdesign.modelling.loading import LoadingSet
 
@@ -260,6 +260,8 @@ class GainFile(ControlLaw):
     rtol: float
     #: the loading set of the gain file's ``robust`` section (its vertices), or None
     loading: LoadingSet | None = None
+    #: the parameter-dependent certificate of the ``robust`` section (re-verified by ``rmax check``), or None
+    pdl: StoredPdl | None = None
     sha256: str = ""   # of the file's bytes
 
 
@@ -364,6 +366,8 @@ def gain_file(loaded: Loaded) -> GainFile:
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
     loading = loading_from_section(root["robust"], M, D) if root.has("robust") else None
+    pdl = (pdl_from_section(root["robust"], [v.name for v in loading.vertices], 9 + n_a)
+           if loading is not None else None)
     return GainFile(path=Path(path), doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
                     Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs,
-                    sha256=loaded.sha256, loading=loading)
+                    sha256=loaded.sha256, loading=loading, pdl=pdl)

@@ -176,7 +176,8 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
 def robust_comparisons(name: str, golden: dict | None, current: dict | None, rmax_tol: float,
                        norm_tol: float) -> list[Comparison]:
     """The robust numbers over the loading set, gated as the nominal ones: the robust r_max, the
-    worst-case H-inf and H2 of every channel, the number of vertices and the grid check.  A section
+    worst-case H-inf and H2 of every channel, the number of vertices, the grid check, and the robust
+    bracket (certified value, frozen-loading upper bound, the parameter-dependent interior check).  A section
     in one file and not in the other is a drift (the loading set was added or removed)."""
     if golden is None and current is None:
         return []
@@ -197,6 +198,17 @@ def robust_comparisons(name: str, golden: dict | None, current: dict | None, rma
     ok = bool((current.get("grid_check") or {}).get("ok"))
     out.append(Comparison(name, "robust grid check (frozen parameters)", 1.0, 1.0 if ok else 0.0,
                           0.0 if ok else float("inf"), 0.0))
+    gb, cb = golden.get("rmax_bracket"), current.get("rmax_bracket")
+    if gb is not None or cb is not None:      # golden files written before the bracket existed carry neither
+        if gb is None or cb is None:
+            out.append(Comparison(name, "robust r_max bracket " + ("added" if gb is None else "removed"),
+                                  float(gb is not None), float(cb is not None), float("inf"), 0.0))
+        else:
+            for q in ("certified_deg_s", "upper_deg_s"):
+                out.append(Comparison(name, f"robust bracket {q}", gb[q], cb[q], _rel(gb[q], cb[q]), rmax_tol))
+            ic = bool(((current.get("rmax_parameter_dependent") or {}).get("interior_check") or {}).get("ok"))
+            out.append(Comparison(name, "robust parameter-dependent interior check", 1.0, 1.0 if ic else 0.0,
+                                  0.0 if ic else float("inf"), 0.0))
     return out
 
 

@@ -1,6 +1,8 @@
 """The report's loading-conditions section: per design with a loading set (the gain file's
 ``robust`` section), the nominal and the robust r_max (one P at every vertex, recomputed here from
-the vertices and the gains), the worst-case H-inf w1 -> x with the point that attains it, and the
+the vertices and the gains), the robust bracket (the parameter-dependent certificate of the gain
+file re-verified here at its vertices, the frozen-loading upper bound as the gain file states it,
+their ratio), the worst-case H-inf w1 -> x with the point that attains it, and the
 frozen r_max and H-inf w1 -> x along a path from the lightest to the heaviest loading
 (:func:`dpdesign.modelling.loading.loading_path`).  Compute only; the figure is
 :func:`dpdesign.report.figures.loading_png`."""
@@ -11,7 +13,7 @@ from dataclasses import dataclass, field
 
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.certify.rmax import RmaxSolver
-from dpdesign.control.robust import loop_at, robust_rmax_of
+from dpdesign.control.robust import check_pdl_of, loop_at, robust_rmax_of
 from dpdesign.files.gainfile import GainFile
 from dpdesign.modelling.loading import LoadingKind, loading_path
 
@@ -33,6 +35,19 @@ class RobustRow:
     worst_hinf_x_at: str
     nominal_hinf_x: float
     grid_ok: bool | None
+    pdl_rmax_deg_s: float | None = None      # the gain file's parameter-dependent value, re-verified here
+    pdl_verified: bool | None = None
+    upper_deg_s: float | None = None         # the frozen-loading upper bound the gain file states
+    upper_at: str = ""
+
+    @property
+    def certified_deg_s(self) -> float:
+        """The robust r_max: the larger of the one-P value and a re-verified parameter-dependent one."""
+        return max(self.robust_rmax_deg_s, self.pdl_rmax_deg_s if self.pdl_verified else 0.0)
+
+    @property
+    def ratio(self) -> float | None:
+        return None if not self.upper_deg_s else self.certified_deg_s / self.upper_deg_s
 
 
 @dataclass
@@ -66,9 +81,16 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
         worst = max((_hinf_x(c), n) for n, c in pts)
         grid = (g.doc.get("robust") or {}).get("grid_check") or {}
         vessel = str(g.doc["vessel"].get("name", ""))
-        rep.rows.append(RobustRow(g.name, vessel, len(g.loading.vertices), g.loading.kind.value, nominal_deg_s,
-                                  rr.rmax_deg_s, rr.limiting_vertex, g.yaw_rate_limit_deg_s, worst[0], worst[1],
-                                  _hinf_x(cl), grid.get("ok")))
+        row = RobustRow(g.name, vessel, len(g.loading.vertices), g.loading.kind.value, nominal_deg_s,
+                        rr.rmax_deg_s, rr.limiting_vertex, g.yaw_rate_limit_deg_s, worst[0], worst[1],
+                        _hinf_x(cl), grid.get("ok"))
+        if g.pdl is not None:
+            row.pdl_rmax_deg_s = g.pdl.rmax_deg_s
+            row.pdl_verified = check_pdl_of(g, g.loading, g.pdl.rmax_rad_s, g.pdl.P).ok
+        bracket = (g.doc.get("robust") or {}).get("rmax_bracket") or {}
+        if bracket.get("upper_decided"):
+            row.upper_deg_s, row.upper_at = float(bracket["upper_deg_s"]), str(bracket.get("upper_at", ""))
+        rep.rows.append(row)
         path = rep.paths.setdefault(vessel, {"label": ("loading t: every factor 1 + t a (light -1, heavy +1)"
                                                        if g.loading.kind is LoadingKind.RANGES else
                                                        "loading: " + " -> ".join(v.name for v in g.loading.vertices))})
@@ -97,12 +119,32 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
     for r in rep.rows:
         grid = "—" if r.grid_ok is None else ("ok" if r.grid_ok else "FAILED")
         L.append(f"| {r.design} | {r.vessel} | {r.vertices} ({r.kind}) | {r.nominal_rmax_deg_s:.1f} | "
-                 f"{r.robust_rmax_deg_s:.1f} | {r.robust_rmax_deg_s / r.limit_deg_s:.1f} | {r.limiting_vertex} | "
+                 f"{r.certified_deg_s:.1f} | {r.certified_deg_s / r.limit_deg_s:.1f} | {r.limiting_vertex} | "
                  f"{r.nominal_hinf_x:.4g} | {r.worst_hinf_x:.4g} | {r.worst_hinf_x_at} | {grid} |")
     L.append("")
-    low = [r.design for r in rep.rows if r.robust_rmax_deg_s < r.limit_deg_s]
+    if any(r.pdl_rmax_deg_s is not None for r in rep.rows):
+        L += ["### Robust r_max as a bracket\n",
+              "Below: the certified value, one P (above, recomputed) or one P_i per vertex with P(lambda) affine "
+              "over the hull (`dpdesign/certify/pdl.py`: vertex and vertex-pair LMIs, Ramos & Peres 2002; the "
+              "gain file's certificate re-verified here in float64, without solving); the robust r_max is the "
+              "larger. Above: the smallest Corollary 5.1 r_max of one frozen loading over the vertices and an "
+              "interior grid (the upper end of each loading's bracket, from the gain file): no certificate of "
+              "this form for the whole set can exceed it. The parameter-dependent certificate holds for every "
+              "loading that is constant in time; the one P also for a loading that changes while turning.\n",
+              "| design | one P [deg/s] | P(lambda) [deg/s] | re-verified | frozen-loading upper [deg/s] | at | "
+              "certified / upper |",
+              "|---|---:|---:|---|---:|---|---:|"]
+        for r in rep.rows:
+            pdl = "—" if r.pdl_rmax_deg_s is None else f"{r.pdl_rmax_deg_s:.1f}"
+            ver = "—" if r.pdl_verified is None else ("yes" if r.pdl_verified else "FAILED")
+            up = "—" if r.upper_deg_s is None else f"{r.upper_deg_s:.1f}"
+            ratio = "—" if r.ratio is None else f"{r.ratio:.3f}"
+            L.append(f"| {r.design} | {r.robust_rmax_deg_s:.1f} | {pdl} | {ver} | {up} | {r.upper_at or '—'} | "
+                     f"{ratio} |")
+        L.append("")
+    low = [r.design for r in rep.rows if r.certified_deg_s < r.limit_deg_s]
     L.append(("Below the physical yaw-rate limit over the loading set: " + ", ".join(low) + ".") if low else
-             f"Every design stays certified over its loading set at {min(r.robust_rmax_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
+             f"Every design stays certified over its loading set at {min(r.certified_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
              "times the physical yaw-rate limit or more.")
     L.append("")
     for vessel in rep.paths:
