@@ -137,10 +137,15 @@ def test_synth_writes_the_robust_section_and_rmax_check_recomputes_it(tmp_path):
     assert out.exit_code == 0, out.output
     rec = json.loads(out.output)[0]
     assert rec["robust"]["rmax_deg_s"] == pytest.approx(rb["rmax"]["deg_s"], rel=1e-6)
-    # a limit between the robust and the nominal bound: nominal ok, robust not, the check fails
-    lim = 0.5 * (rb["rmax"]["deg_s"] + doc["rmax"]["deg_s"])
+    # a limit between the certified robust and the nominal bound: nominal ok, robust not, the check fails
+    certified = rb["rmax_bracket"]["certified_deg_s"]
+    lim = 0.5 * (certified + doc["rmax"]["deg_s"])
     out = run(app, ["-q", "rmax", "check", str(tmp_path / "cs2-afb-low.gains.yaml"), "--limit", str(lim)])
     assert out.exit_code == 1 and "robust over 8 loading vertices" in out.output and "< limit" in out.output
+    # between the one-P value and the parameter-dependent one: the stored P_i, re-verified, carry it
+    lim = 0.5 * (rb["rmax"]["deg_s"] + certified)
+    out = run(app, ["-q", "rmax", "check", str(tmp_path / "cs2-afb-low.gains.yaml"), "--limit", str(lim)])
+    assert out.exit_code == 0 and "parameter-dependent certificate (one P_i per vertex) re-verified" in out.output
 
 
 def test_regress_gates_the_robust_numbers(tmp_path, shipped_gains):
