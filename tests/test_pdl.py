@@ -164,3 +164,26 @@ def test_rmax_check_re_verifies_the_stored_certificate(tmp_path):
     p.write_text(yaml.safe_dump(doc))
     out = run(app, ["-q", "rmax", "check", str(p)])
     assert out.exit_code == 1 and "parameter-dependent certificate does not satisfy" in out.output
+
+
+def test_hinf_bound_over_the_hull_bounds_every_loading(pid):
+    """Item 3 of issue 27: the bounded-real lemma with P(lambda) certifies an H-inf bound over the whole
+    hull.  Checked independently: the Hamiltonian norm (dpdesign/certify/norms.py) at every vertex and
+    at 10 random loadings of the box is below it; it is within 1 % of the largest vertex norm (the
+    bracket is narrow); and the float64 check refuses the same P_i 1 % below the largest vertex norm
+    (where no certificate can exist)."""
+    from dpdesign.certify.norms import hinf_hamiltonian
+    from dpdesign.certify.pdl_brl import check_hull_bound, hull_hinf_bound
+
+    g, ls, loops, _, _, _ = pid
+    chs = [c.channel("w_surge", "x") for c in loops]
+    lower = max(hinf_hamiltonian(c.A, c.B, c.C, c.D).value for c in chs)
+    b = hull_hinf_bound([c.A for c in chs], [c.B for c in chs], [c.C for c in chs], [c.D for c in chs], lower,
+                        loops[0].mirror)
+    assert b.ok and lower <= b.level <= 1.01 * lower
+    for v, _ in interior_points(ls, 10, seed=9):
+        ch = loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G).channel("w_surge", "x")
+        assert hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value < b.level, v.name
+    args = ([c.A for c in chs], [c.B for c in chs], [c.C for c in chs], [c.D for c in chs], b.P)
+    assert check_hull_bound(*args, b.level).ok
+    assert not check_hull_bound(*args, 0.99 * lower).ok

@@ -125,38 +125,50 @@ class PdlCheck:
                 "vertex_scaled": max(self.vertex_scaled), "pair_scaled": self.pair_scaled, "ok": self.ok}
 
 
-def check_pdl(As: list[np.ndarray], S_T: np.ndarray, Ps, r: float) -> PdlCheck:
-    """The theorem's inequalities for the vertices ``As`` with ``Ps`` at rate ``r`` (both signs), in
-    float64 (:class:`PdlCheck`)."""
+def simplex_check(blocks: dict, Ps, r: float) -> PdlCheck:
+    """The theorem's inequalities for the matrices ``blocks[(k, i, j)] = (Q_ij, rounding bound)`` of
+    one or more families k (e.g. the two signs of r), with ``Ps`` the P_i, in float64
+    (:class:`PdlCheck`): the margin s from the unscaled eigenvalues, then the signs."""
     Ps = [0.5 * (P + P.T) for P in Ps]
-    N = len(As)
+    N = len(Ps)
     c = pair_weight(N)
     minP = np.inf
     for P in Ps:
         lam, tol = max_eig_scaled(-P, np.zeros_like(P))
         minP = min(minP, -lam - tol)
-    Q = {}
-    for sgn in (1.0, -1.0):
-        Bs = [A + sgn * r * S_T for A in As]
-        for i, j in itertools.product(range(N), repeat=2):
-            Q[sgn, i, j] = _q(Bs[i], Ps[j])
-    pairs = {(sgn, i, j): (Q[sgn, i, j][0] + Q[sgn, j, i][0], Q[sgn, i, j][1] + Q[sgn, j, i][1])
-             for sgn in (1.0, -1.0) for i, j in itertools.combinations(range(N), 2)}
-    s_d = min(-np.linalg.eigvalsh(Q[sgn, i, i][0])[-1] for sgn in (1.0, -1.0) for i in range(N))
+    fams = sorted({k for k, _, _ in blocks})
+    pairs = {(k, i, j): (blocks[k, i, j][0] + blocks[k, j, i][0], blocks[k, i, j][1] + blocks[k, j, i][1])
+             for k in fams for i, j in itertools.combinations(range(N), 2)}
+    s_d = min(-np.linalg.eigvalsh(blocks[k, i, i][0])[-1] for k in fams for i in range(N))
     s_p = max((np.linalg.eigvalsh(X)[-1] / c for X, _ in pairs.values()), default=-np.inf)
     s = 0.5 * (max(s_p, 0.0) + s_d)
-    I = np.eye(As[0].shape[0])
+    m = blocks[fams[0], 0, 0][0].shape[0]
+    I = np.eye(m)
     vert = [-np.inf] * N
-    for sgn in (1.0, -1.0):
+    for k in fams:
         for i in range(N):
-            lam, tol = max_eig_scaled(Q[sgn, i, i][0] + s * I, Q[sgn, i, i][1])
+            X, E = blocks[k, i, i]
+            lam, tol = max_eig_scaled(X + s * I, E)
             vert[i] = max(vert[i], lam + tol)
     worst, pair_val = None, -np.inf
-    for (sgn, i, j), (X, E) in pairs.items():
+    for (k, i, j), (X, E) in pairs.items():
         lam, tol = max_eig_scaled(X - c * s * I, E)
         if lam + tol > pair_val:
             pair_val, worst = lam + tol, (i, j)
     return PdlCheck(float(r), N, float(s), float(minP), tuple(float(v) for v in vert), float(pair_val), worst)
+
+
+def check_pdl(As: list[np.ndarray], S_T: np.ndarray, Ps, r: float) -> PdlCheck:
+    """The theorem's inequalities for the vertices ``As`` with ``Ps`` at rate ``r`` (both signs), in
+    float64 (:class:`PdlCheck`)."""
+    Ps = [0.5 * (P + P.T) for P in Ps]
+    N = len(As)
+    blocks = {}
+    for sgn in (1.0, -1.0):
+        Bs = [A + sgn * r * S_T for A in As]
+        for i, j in itertools.product(range(N), repeat=2):
+            blocks[sgn, i, j] = _q(Bs[i], Ps[j])
+    return simplex_check(blocks, Ps, r)
 
 
 @dataclass(frozen=True)
@@ -466,5 +478,5 @@ def interior_check(As: list[np.ndarray], weights, names: list[str], S_T: np.ndar
     return InteriorCheck(len(checks), tuple(nm for nm, c in zip(names, checks) if not c.ok), float(worst))
 
 
-__all__ = ["PdlCertificate", "PdlRmaxResult", "PdlCheck", "PdlMarginProblem", "InteriorCheck", "check_pdl",
+__all__ = ["simplex_check", "PdlCertificate", "PdlRmaxResult", "PdlCheck", "PdlMarginProblem", "InteriorCheck", "check_pdl",
            "cvxpy_pdl_margin", "pair_weight", "pdl_rmax", "interior_check", "mirror_of"]

@@ -19,6 +19,7 @@ import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.norms import h2, hinf_hamiltonian
+from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
 from dpdesign.certify.pdl import InteriorCheck, PdlCheck, PdlRmaxResult, check_pdl, interior_check, pdl_rmax
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
@@ -31,7 +32,9 @@ INTERIOR_POINTS = 20
 
 @dataclass(frozen=True)
 class WorstCase:
-    """The largest H-inf and H2 norm of one channel over the vertices and grid points."""
+    """The largest H-inf and H2 norm of one channel over the vertices and grid points (lower bounds
+    of the worst case over the set), and the certified H-inf upper bound over the hull
+    (:mod:`dpdesign.certify.pdl_brl`; None when it was not certified)."""
 
     hinf: float
     hinf_at: str
@@ -39,6 +42,12 @@ class WorstCase:
     h2_at: str
     nominal_hinf: float
     nominal_h2: float
+    hinf_upper: HinfHullBound | None = None
+
+    @property
+    def hinf_ratio(self) -> float | None:
+        """certified upper bound / grid maximum (>= 1)."""
+        return self.hinf_upper.level / self.hinf if self.hinf_upper is not None and self.hinf_upper.ok else None
 
 
 @dataclass(frozen=True)
@@ -162,6 +171,22 @@ def robust_bracket(loading: LoadingSet, loops: list[ClosedLoop], grid: list[Load
     return pdl, frozen, ic
 
 
+def hull_bound(loading: LoadingSet, vertex_channels, scale: float, mirror, channel_at) -> HinfHullBound:
+    """The certified H-inf bound of one channel over the hull (:func:`hull_hinf_bound`), after checking
+    that the channel's (A, B, C, D) at interior loadings is the weighted sum of the vertex ones (the
+    premise of the bound; a channel that fails it gets no bound)."""
+    for v, w in interior_points(loading, 5, seed=1):
+        ch = channel_at(v)
+        for key in ("A", "B", "C", "D"):
+            X = getattr(ch, key)
+            Y = sum(wi * getattr(c, key) for wi, c in zip(w, vertex_channels))
+            if not np.allclose(X, Y, rtol=1e-10, atol=1e-10 * max(1.0, float(np.max(np.abs(X))))):
+                return HinfHullBound(BoundOutcome.NOT_CERTIFIED, float("nan"), None,
+                                     f"the channel's {key} is not affine over the hull", 0, 0.0)
+    return hull_hinf_bound([c.A for c in vertex_channels], [c.B for c in vertex_channels],
+                           [c.C for c in vertex_channels], [c.D for c in vertex_channels], scale, mirror)
+
+
 def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G,
                     channels, rtol: float) -> RobustAnalysis:
     """Robust r_max bracket, worst-case norms of ``channels`` ((input, output) pairs) and the grid check."""
@@ -185,7 +210,10 @@ def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, fi
         hi, h2i = max(hs), max(h2s)
         worst[f"{inp}->{out}"] = WorstCase(hi[0], hi[1], h2i[0], h2i[1],
                                            hinf_hamiltonian(ch0.A, ch0.B, ch0.C, ch0.D).value,
-                                           h2(ch0.A, ch0.B, ch0.C) if not np.any(ch0.D) else float("inf"))
+                                           h2(ch0.A, ch0.B, ch0.C) if not np.any(ch0.D) else float("inf"),
+                                           hull_bound(loading, [c.channel(inp, out) for c in loops], hi[0],
+                                                      nominal.mirror,
+                                                      lambda v: loop_at(v, Ki, Kp, Kd, Ka, filt, G).channel(inp, out)))
     return RobustAnalysis(loading, rr, worst, gc, pdl, frozen, ic)
 
 
@@ -203,5 +231,5 @@ def check_pdl_of(law, loading: LoadingSet, rate_rad_s: float, Ps) -> PdlCheck:
     return check_pdl([c.A for c in loops], loops[0].S_T, list(Ps), rate_rad_s)
 
 
-__all__ = ["check_pdl_of", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at", "FrozenPoint",
+__all__ = ["check_pdl_of", "hull_bound", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at", "FrozenPoint",
            "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_bracket", "hull_weighted_points"]

@@ -36,11 +36,21 @@ def robust_document(ra: RobustAnalysis) -> dict:
         },
         **(_pdl_document(ra) if ra.pdl is not None else {}),
         "worst_case_norms": {label: {"hinf": w.hinf, "hinf_at": w.hinf_at, "h2": w.h2, "h2_at": w.h2_at,
-                                     "nominal_hinf": w.nominal_hinf, "nominal_h2": w.nominal_h2}
+                                     "nominal_hinf": w.nominal_hinf, "nominal_h2": w.nominal_h2,
+                                     **_hull_document(w)}
                              for label, w in ra.worst.items()},
         "grid_check": {"points": g.points, "unstable": list(g.unstable), "not_proved": list(g.not_proved),
                        "max_real_part_at_rmax": g.max_real_part, "ok": g.ok},
     }
+
+
+def _hull_document(w) -> dict:
+    b = w.hinf_upper
+    if b is None:
+        return {}
+    return {"hinf_upper": b.level if b.ok else None, "hinf_upper_outcome": b.outcome.value,
+            "hinf_ratio": w.hinf_ratio,
+            **({"hinf_upper_check": b.check.as_dict()} if b.check is not None else {"hinf_upper_status": b.status})}
 
 
 def _pdl_document(ra: RobustAnalysis) -> dict:

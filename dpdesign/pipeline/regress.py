@@ -177,7 +177,8 @@ def robust_comparisons(name: str, golden: dict | None, current: dict | None, rma
                        norm_tol: float) -> list[Comparison]:
     """The robust numbers over the loading set, gated as the nominal ones: the robust r_max, the
     worst-case H-inf and H2 of every channel, the number of vertices, the grid check, and the robust
-    bracket (certified value, frozen-loading upper bound, the parameter-dependent interior check).  A section
+    bracket (certified value, frozen-loading upper bound, the parameter-dependent interior check) and
+    the certified H-inf upper bound over the hull of every channel.  A section
     in one file and not in the other is a drift (the loading set was added or removed)."""
     if golden is None and current is None:
         return []
@@ -195,6 +196,15 @@ def robust_comparisons(name: str, golden: dict | None, current: dict | None, rma
                 out.append(Comparison(name, f"robust {label} worst {q}", gw[q], float("nan"), float("inf"), norm_tol))
             else:
                 out.append(Comparison(name, f"robust {label} worst {q}", gw[q], cw[q], _rel(gw[q], cw[q]), norm_tol))
+        if cw is not None and ("hinf_upper" in gw or "hinf_upper" in cw):
+            gu, cu = gw.get("hinf_upper"), cw.get("hinf_upper")
+            if gu is None or cu is None:       # certified in one file only (or not stated in the golden one)
+                out.append(Comparison(name, f"robust {label} hinf upper bound over the hull",
+                                      float("nan") if gu is None else gu, float("nan") if cu is None else cu,
+                                      0.0 if gu is None and cu is None else float("inf"), norm_tol))
+            else:
+                out.append(Comparison(name, f"robust {label} hinf upper bound over the hull", gu, cu, _rel(gu, cu),
+                                      norm_tol))
     ok = bool((current.get("grid_check") or {}).get("ok"))
     out.append(Comparison(name, "robust grid check (frozen parameters)", 1.0, 1.0 if ok else 0.0,
                           0.0 if ok else float("inf"), 0.0))

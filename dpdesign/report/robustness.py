@@ -39,6 +39,7 @@ class RobustRow:
     pdl_verified: bool | None = None
     upper_deg_s: float | None = None         # the frozen-loading upper bound the gain file states
     upper_at: str = ""
+    hinf_x_upper: float | None = None        # the certified H-inf w1 -> x bound over the hull (gain file)
 
     @property
     def certified_deg_s(self) -> float:
@@ -87,6 +88,9 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
         if g.pdl is not None:
             row.pdl_rmax_deg_s = g.pdl.rmax_deg_s
             row.pdl_verified = check_pdl_of(g, g.loading, g.pdl.rmax_rad_s, g.pdl.P).ok
+        wx = ((g.doc.get("robust") or {}).get("worst_case_norms") or {}).get("w_surge->x") or {}
+        if isinstance(wx.get("hinf_upper"), (int, float)):
+            row.hinf_x_upper = float(wx["hinf_upper"])
         bracket = (g.doc.get("robust") or {}).get("rmax_bracket") or {}
         if bracket.get("upper_decided"):
             row.upper_deg_s, row.upper_at = float(bracket["upper_deg_s"]), str(bracket.get("upper_at", ""))
@@ -141,6 +145,20 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
             ratio = "—" if r.ratio is None else f"{r.ratio:.3f}"
             L.append(f"| {r.design} | {r.robust_rmax_deg_s:.1f} | {pdl} | {ver} | {up} | {r.upper_at or '—'} | "
                      f"{ratio} |")
+        L.append("")
+    if any(r.hinf_x_upper is not None for r in rep.rows):
+        L += ["### Worst-case H-inf w1→x as a bracket\n",
+              "Below: the largest norm over the vertices (recomputed here; the gain file's grid maximum adds "
+              "interior points), a lower bound of the worst case. Above: the bounded-real lemma with one P_i per "
+              "vertex, P(lambda) affine over the hull, proven by the vertex and pair LMIs "
+              "(`dpdesign/certify/pdl_brl.py`, from the gain file, re-checked in float64 when it was written): the "
+              "norm at every loading of the set is below it.\n",
+              "| design | worst over vertices | certified upper over the hull | upper / lower |",
+              "|---|---:|---:|---:|"]
+        for r in rep.rows:
+            up = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper:.5g}"
+            ratio = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper / r.worst_hinf_x:.4f}"
+            L.append(f"| {r.design} | {r.worst_hinf_x:.5g} | {up} | {ratio} |")
         L.append("")
     low = [r.design for r in rep.rows if r.certified_deg_s < r.limit_deg_s]
     L.append(("Below the physical yaw-rate limit over the loading set: " + ", ".join(low) + ".") if low else
