@@ -184,6 +184,7 @@ def test_hinf_bound_over_the_hull_bounds_every_loading(pid):
     for v, _ in interior_points(ls, 10, seed=9):
         ch = loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G).channel("w_surge", "x")
         assert hinf_hamiltonian(ch.A, ch.B, ch.C, ch.D).value < b.level, v.name
-    args = ([c.A for c in chs], [c.B for c in chs], [c.C for c in chs], [c.D for c in chs], b.P)
-    assert check_hull_bound(*args, b.level).ok
-    assert not check_hull_bound(*args, 0.99 * lower).ok
+    be, ka = b.io_scale          # the P_i are those of the channel scaled by these powers of two
+    args = ([c.A for c in chs], [c.B / be for c in chs], [c.C / ka for c in chs], [c.D / (be * ka) for c in chs], b.P)
+    assert check_hull_bound(*args, b.level / (be * ka)).ok
+    assert not check_hull_bound(*args, 0.99 * lower / (be * ka)).ok

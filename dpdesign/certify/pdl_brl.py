@@ -27,7 +27,8 @@ Phi_ij + Phi_ji <= 2 eps / (N - 1) I (eps = :data:`EPS_REL` times the grid's lar
 the solution is strictly feasible by more than the rounding), in coordinates balanced on the first
 vertex (T A T^-1, T B, C T^-1: the norm is unchanged and Phi transforms by the congruence
 blkdiag(T, I, I)), built once and handed to Clarabel directly, with the port-starboard mirror
-reduction when the channel has it.  The level reported is the solver's g rounded up by
+reduction when the channel has it, and the input and output scaled by powers of two so that the
+scaled norm is of order one (exact; the level scales back exactly).  The level reported is the solver's g rounded up by
 :data:`LEVEL_BACKOFF` (a larger g only makes Phi more negative); it counts only after the float64
 re-check in the original coordinates (:func:`~dpdesign.certify.pdl.simplex_check`: the sign of every
 P_i, Phi_ii + s I and Phi_ij + Phi_ji - 2 s / (N - 1) I with rounding bounds); a solve that fails,
@@ -77,6 +78,8 @@ class HinfHullBound:
     solves: int
     elapsed_s: float
     P: tuple[np.ndarray, ...] = ()
+    io_scale: tuple[float, float] = (1.0, 1.0)   # (beta, kappa): the P_i and the check are for the channel with
+    #                                             B / beta, C / kappa, D / (beta kappa), level / (beta kappa)
 
     @property
     def ok(self) -> bool:
@@ -213,6 +216,10 @@ class HullBrlProblem:
         return status, tuple(Ps), float(x[-1])
 
 
+def _pow2(x: float) -> float:
+    return float(2.0 ** np.round(np.log2(x))) if x > 0 and np.isfinite(x) else 1.0
+
+
 def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = None) -> HinfHullBound:
     """The certified H-inf bound over the hull of the vertex channels (A_i, B_i, C_i, D_i);
     ``scale``: a norm of the order of the result (the grid's largest), which sets the margin."""
@@ -221,6 +228,14 @@ def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = No
     Bs = [np.asarray(B, dtype=float) for B in Bs]
     Cs = [np.asarray(C, dtype=float) for C in Cs]
     Ds = [np.asarray(D, dtype=float) for D in Ds]
+    # exact power-of-two input / output scaling so that the scaled norm is of order one (a full-scale
+    # vessel's w -> x channel is ~1e-7 in SI units): T^ = T / (beta kappa), the level scales back exactly
+    beta = _pow2(max(float(np.max(np.abs(B))) for B in Bs))
+    kappa = _pow2(max(scale, 1e-300) / beta)
+    Bs = [B / beta for B in Bs]
+    Cs = [C / kappa for C in Cs]
+    Ds = [D / (beta * kappa) for D in Ds]
+    scale = scale / (beta * kappa)
     d = commuting_balance(As[0], None)
     As_s = [(d[:, None] * A) / d[None, :] for A in As]
     Bs_s = [d[:, None] * B for B in Bs]
@@ -238,8 +253,8 @@ def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = No
         level = g * (1 + LEVEL_BACKOFF)
         chk = check_hull_bound(As, Bs, Cs, Ds, Ps, level)
         if chk.ok:
-            return HinfHullBound(BoundOutcome.CERTIFIED, float(level), chk, str(status), solves,
-                                 time.perf_counter() - t0, Ps)
+            return HinfHullBound(BoundOutcome.CERTIFIED, float(level * beta * kappa), chk, str(status), solves,
+                                 time.perf_counter() - t0, Ps, (beta, kappa))
     return HinfHullBound(BoundOutcome.NOT_CERTIFIED, float("nan"), None, str(status), solves,
                          time.perf_counter() - t0)
 

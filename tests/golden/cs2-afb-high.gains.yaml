@@ -720,6 +720,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.008972936365968687
       nominal_h2: 0.004732984155159326
+      hinf_upper: 0.009001991716910603
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.003228298823844
+      hinf_upper_check:
+        r_rad_s: 0.009001991716910603
+        s: 2.0653143104961833e-07
+        P_scaled: 0.03451005855458493
+        vertex_scaled: -1.4727661595434073e-05
+        pair_scaled: -4.917335657630462e-05
+        ok: true
     w_surge->tau_surge:
       hinf: 1.0478815672773265
       hinf_at: mass x1.25, yaw_inertia x1, damping x0.5
@@ -727,6 +737,16 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0337878909159532
       nominal_h2: 2.3269202984313484
+      hinf_upper: 1.4393209305028114
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.3735530573770354
+      hinf_upper_check:
+        r_rad_s: 1.4393209305028114
+        s: 3.5020931521608533e-06
+        P_scaled: 0.03198628634185629
+        vertex_scaled: -1.1163650377154476e-06
+        pair_scaled: -2.445672724824069e-06
+        ok: true
     w_sway->y:
       hinf: 0.06047169441340586
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -734,6 +754,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999282
       nominal_h2: 0.02526932419868662
+      hinf_upper: 0.0605769726885006
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0017409513015298
+      hinf_upper_check:
+        r_rad_s: 0.0605769726885006
+        s: 1.528267495710893e-09
+        P_scaled: 0.0034464694089077737
+        vertex_scaled: -1.8999426116216187e-06
+        pair_scaled: -2.0342041467755175e-06
+        ok: true
     w_sway->tau_sway:
       hinf: 1.1551115221341186
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -741,6 +771,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.052781746118565
       nominal_h2: 0.8266691005654274
+      hinf_upper: 1.1551955141451822
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000727133349934
+      hinf_upper_check:
+        r_rad_s: 1.1551955141451822
+        s: 1.1633955455342624e-06
+        P_scaled: 0.0029926359523454625
+        vertex_scaled: -7.293561600689522e-07
+        pair_scaled: -3.0806492518329356e-06
+        ok: true
     w_yaw->psi:
       hinf: 0.5730339840899091
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -748,6 +788,16 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469995036635
       nominal_h2: 0.2540785812885764
+      hinf_upper: 0.573061514674583
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.000048043546174
+      hinf_upper_check:
+        r_rad_s: 0.573061514674583
+        s: 4.9913372594460335e-09
+        P_scaled: 0.002784176710711761
+        vertex_scaled: -7.788924535549094e-07
+        pair_scaled: -1.4477509467433132e-06
+        ok: true
     w_yaw->tau_yaw:
       hinf: 1.167207429947661
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -755,6 +805,16 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0776157473790942
       nominal_h2: 0.9113698056330658
+      hinf_upper: 1.1672099746205247
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000021801376504
+      hinf_upper_check:
+        r_rad_s: 1.1672099746205247
+        s: 3.865445482969529e-07
+        P_scaled: 0.002519692347192477
+        vertex_scaled: -1.0984781186877217e-07
+        pair_scaled: -6.029258300985001e-07
+        ok: true
   grid_check:
     points: 27
     unstable: []

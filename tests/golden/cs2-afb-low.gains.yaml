@@ -720,6 +720,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.015123834421870692
       nominal_h2: 0.008078066726179304
+      hinf_upper: 0.015159492037659284
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0023292239495576
+      hinf_upper_check:
+        r_rad_s: 0.015159492037659284
+        s: 1.6225620473822544e-07
+        P_scaled: 0.03013697401416321
+        vertex_scaled: -1.1991239714049127e-05
+        pair_scaled: -2.021734291948827e-05
+        ok: true
     w_surge->tau_surge:
       hinf: 1.086639065810101
       hinf_at: mass x1.25, yaw_inertia x1, damping x0.5
@@ -727,6 +737,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0615459939159495
       nominal_h2: 1.6923051372164348
+      hinf_upper: 1.0874291695869582
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0007271078334259
+      hinf_upper_check:
+        r_rad_s: 1.0874291695869582
+        s: 1.1698412348659282e-06
+        P_scaled: 0.026891024434106996
+        vertex_scaled: -4.826999338637253e-07
+        pair_scaled: -4.044428519097726e-07
+        ok: true
     w_sway->y:
       hinf: 0.060471694413405865
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -734,6 +754,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999282
       nominal_h2: 0.02526932419868662
+      hinf_upper: 0.060578156683040896
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.001760530619619
+      hinf_upper_check:
+        r_rad_s: 0.060578156683040896
+        s: 1.3042791623152586e-08
+        P_scaled: 0.02394518417069622
+        vertex_scaled: -3.9158577161420555e-06
+        pair_scaled: -4.170245874990645e-06
+        ok: true
     w_sway->tau_sway:
       hinf: 1.1551115214870586
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -741,6 +771,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.05278174562992
       nominal_h2: 0.8266691005654274
+      hinf_upper: 1.1551949176705223
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000721975167872
+      hinf_upper_check:
+        r_rad_s: 1.1551949176705223
+        s: 1.1530657029240589e-06
+        P_scaled: 0.02044522437751874
+        vertex_scaled: -7.228911950909793e-07
+        pair_scaled: -2.9661279540217707e-06
+        ok: true
     w_yaw->psi:
       hinf: 0.5730339838429916
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -748,6 +788,16 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469995037406
       nominal_h2: 0.2540785812885767
+      hinf_upper: 0.5730615719648287
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000481439541369
+      hinf_upper_check:
+        r_rad_s: 0.5730615719648287
+        s: 5.05264995984326e-09
+        P_scaled: 0.019799068675774523
+        vertex_scaled: -7.857903205306336e-07
+        pair_scaled: -1.5601674389436688e-06
+        ok: true
     w_yaw->tau_yaw:
       hinf: 1.1672074299476611
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -755,6 +805,16 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.077615747379093
       nominal_h2: 0.9113698056330657
+      hinf_upper: 1.1672099731653875
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000021788909677
+      hinf_upper_check:
+        r_rad_s: 1.1672099731653875
+        s: 3.799962801792144e-07
+        P_scaled: 0.017525389754585934
+        vertex_scaled: -1.0793675766745108e-07
+        pair_scaled: -6.064280352729561e-07
+        ok: true
   grid_check:
     points: 27
     unstable: []

@@ -841,6 +841,16 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 0.013654098069387248
       nominal_h2: 0.005106489539277731
+      hinf_upper: 0.01372271971182657
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0045115347243574
+      hinf_upper_check:
+        r_rad_s: 0.01372271971182657
+        s: 2.1729346236142456e-07
+        P_scaled: 0.006221603577539255
+        vertex_scaled: -5.235542984685322e-06
+        pair_scaled: -2.2436565619751055e-05
+        ok: true
     w_surge->tau_surge:
       hinf: 1.0256279800772128
       hinf_at: mass+25% yaw_inertia+25% damping-50%
@@ -848,6 +858,16 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0166868841939454
       nominal_h2: 2.2424902456610543
+      hinf_upper: 1.0788478155318288
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.051889999579194
+      hinf_upper_check:
+        r_rad_s: 1.0788478155318288
+        s: 1.3285130337400248e-06
+        P_scaled: 0.009028916669945734
+        vertex_scaled: -7.595811583045829e-07
+        pair_scaled: -8.151762871182227e-07
+        ok: true
     w_sway->y:
       hinf: 0.01417817847208815
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -855,6 +875,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.01417024043520482
       nominal_h2: 0.00453745336091
+      hinf_upper: 0.014255794733720384
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0054743464955695
+      hinf_upper_check:
+        r_rad_s: 0.014255794733720384
+        s: 1.7619307945332043e-07
+        P_scaled: 0.01374430488528213
+        vertex_scaled: -3.5047777734034435e-06
+        pair_scaled: -1.1408083569601717e-05
+        ok: true
     w_sway->tau_sway:
       hinf: 1.0128843817602777
       hinf_at: mass+25% yaw_inertia+25% damping-50%
@@ -862,6 +892,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0021213710160148
       nominal_h2: 2.208633127970616
+      hinf_upper: 1.0173097347971103
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0043690603947726
+      hinf_upper_check:
+        r_rad_s: 1.0173097347971103
+        s: 1.6621027730509164e-06
+        P_scaled: 0.013126378028016786
+        vertex_scaled: -8.509264713701578e-07
+        pair_scaled: -9.369425970143246e-07
+        ok: true
     w_yaw->psi:
       hinf: 0.02343893677278766
       hinf_at: mass+25% yaw_inertia+25% damping-50%
@@ -869,6 +909,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.023414605868061558
       nominal_h2: 0.019619855201763445
+      hinf_upper: 0.02346419653329203
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0010776837170232
+      hinf_upper_check:
+        r_rad_s: 0.02346419653329203
+        s: 5.673415947929313e-08
+        P_scaled: 0.012226121482140093
+        vertex_scaled: -1.6563273712546308e-06
+        pair_scaled: -2.2105963862866693e-06
+        ok: true
     w_yaw->tau_yaw:
       hinf: 1.1030394606681824
       hinf_at: mass+25% yaw_inertia+25% damping-50%
@@ -876,6 +926,16 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.075872707791151
       nominal_h2: 2.4568179564562973
+      hinf_upper: 1.1030418678373415
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000021823055703
+      hinf_upper_check:
+        r_rad_s: 1.1030418678373415
+        s: 1.1060772572909478e-06
+        P_scaled: 0.01863038531612238
+        vertex_scaled: -4.668085333550775e-08
+        pair_scaled: -1.1735636968962275e-07
+        ok: true
   grid_check:
     points: 27
     unstable: []

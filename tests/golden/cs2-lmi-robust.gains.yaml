@@ -558,7 +558,7 @@ lmi:
       rmax_certified_deg_s: 1788.2168663900363
       rmax_bracket_rad_s: [31.21027205820166, 31.235881649159982]
     ok: true
-    elapsed_s: 22.92607154199868
+    elapsed_s: 9.861403498001891
     robust_rmax_deg_s: 1687.9725982717025
     robust_rmax_limiting_vertex: mass+25% yaw_inertia+25% damping-50%
 robust:
@@ -1169,6 +1169,16 @@ robust:
       h2_at: mass x1.25, yaw_inertia x1, damping x0.5
       nominal_hinf: 0.008461511157967148
       nominal_h2: 0.004686786189829927
+      hinf_upper: 0.008492168575832125
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0028604189969401
+      hinf_upper_check:
+        r_rad_s: 0.008492168575832125
+        s: 1.8440919407216055e-07
+        P_scaled: 0.04336341873690734
+        vertex_scaled: -7.259179865024032e-06
+        pair_scaled: -3.2508561371936676e-05
+        ok: true
     w_surge->tau_surge:
       hinf: 1.070490136590132
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -1176,6 +1186,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0522090580112393
       nominal_h2: 1.990863628474783
+      hinf_upper: 1.0913284630247329
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0194661545420474
+      hinf_upper_check:
+        r_rad_s: 1.0913284630247329
+        s: 2.3487087350924724e-06
+        P_scaled: 0.031890484932652875
+        vertex_scaled: -1.1798989995190724e-06
+        pair_scaled: -1.3630536470196076e-06
+        ok: true
     w_sway->y:
       hinf: 0.008326843308676914
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -1183,6 +1203,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.008320392295810134
       nominal_h2: 0.004059485056340868
+      hinf_upper: 0.008359232644991513
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.003889749706332
+      hinf_upper_check:
+        r_rad_s: 0.008359232644991513
+        s: 1.2229027390707054e-07
+        P_scaled: 0.046889411131063145
+        vertex_scaled: -4.855320987214735e-06
+        pair_scaled: -2.449180851212414e-05
+        ok: true
     w_sway->tau_sway:
       hinf: 1.0492144741632536
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -1190,6 +1220,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0256156277192754
       nominal_h2: 1.941437256017751
+      hinf_upper: 1.0648419687751223
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0148944710511467
+      hinf_upper_check:
+        r_rad_s: 1.0648419687751223
+        s: 1.7249368309498502e-06
+        P_scaled: 0.0591061004096424
+        vertex_scaled: -1.1286316179133996e-06
+        pair_scaled: -1.998760039008378e-06
+        ok: true
     w_yaw->psi:
       hinf: 0.03076553743858208
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -1197,6 +1237,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.030723931444914827
       nominal_h2: 0.026124483090930645
+      hinf_upper: 0.03079158111905069
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0008465212259205
+      hinf_upper_check:
+        r_rad_s: 0.03079158111905069
+        s: 5.411999809075031e-08
+        P_scaled: 0.030963839407170946
+        vertex_scaled: -1.147493542014169e-06
+        pair_scaled: -1.8576386475021964e-06
+        ok: true
     w_yaw->tau_yaw:
       hinf: 1.1369934101579906
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -1204,6 +1254,16 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.1008349487988165
       nominal_h2: 2.1508398317778137
+      hinf_upper: 1.1369961451670956
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.000002405474896
+      hinf_upper_check:
+        r_rad_s: 1.1369961451670956
+        s: 1.1394681249432987e-06
+        P_scaled: 0.0325090456480098
+        vertex_scaled: -5.963829743160304e-08
+        pair_scaled: -1.2585347916867128e-07
+        ok: true
   grid_check:
     points: 27
     unstable: []

@@ -640,6 +640,16 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 0.026923526094821685
       nominal_h2: 0.014744401269268593
+      hinf_upper: 0.02697941304606113
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0019810785340755
+      hinf_upper_check:
+        r_rad_s: 0.02697941304606113
+        s: 3.3964251858989956e-09
+        P_scaled: 0.028610354802951186
+        vertex_scaled: -4.209104700189806e-06
+        pair_scaled: -2.4555282748705253e-06
+        ok: true
     w_surge->tau_surge:
       hinf: 1.1789748000517233
       hinf_at: mass+25% yaw_inertia+25% damping-50%
@@ -647,6 +657,16 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.130376755730357
       nominal_h2: 1.1932309647443122
+      hinf_upper: 1.1789771745612956
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000020140460781
+      hinf_upper_check:
+        r_rad_s: 1.1789771745612956
+        s: 1.1829640693137168e-06
+        P_scaled: 0.01624602360760609
+        vertex_scaled: -1.1049717855768832e-07
+        pair_scaled: -1.1366462143567471e-07
+        ok: true
     w_sway->y:
       hinf: 0.06047169441340586
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -654,6 +674,16 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999283
       nominal_h2: 0.025269324198686608
+      hinf_upper: 0.0605788008208943
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.00177118250989
+      hinf_upper_check:
+        r_rad_s: 0.0605788008208943
+        s: 5.219236939432037e-09
+        P_scaled: 0.04630336707439103
+        vertex_scaled: -2.2351779357901957e-06
+        pair_scaled: -1.471672734600004e-06
+        ok: true
     w_sway->tau_sway:
       hinf: 1.1551115221341186
       hinf_at: mass+25% yaw_inertia-25% damping-50%
@@ -661,6 +691,16 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0527817461266384
       nominal_h2: 0.826669100565428
+      hinf_upper: 1.1551139494249967
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.000002101347646
+      hinf_upper_check:
+        r_rad_s: 1.1551139494249967
+        s: 1.1661044916106367e-06
+        P_scaled: 0.16921148461713875
+        vertex_scaled: -1.497846160604529e-07
+        pair_scaled: -1.82788940023729e-07
+        ok: true
     w_yaw->psi:
       hinf: 0.5730339840899089
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -668,6 +708,16 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469994094012
       nominal_h2: 0.25407858128857674
+      hinf_upper: 0.5730614994174029
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.000048016920912
+      hinf_upper_check:
+        r_rad_s: 0.5730614994174029
+        s: 4.97786292610359e-09
+        P_scaled: 0.07551776796795882
+        vertex_scaled: -7.800928458958642e-07
+        pair_scaled: -1.2068930242088857e-06
+        ok: true
     w_yaw->tau_yaw:
       hinf: 1.1672074299476611
       hinf_at: mass-25% yaw_inertia+25% damping-50%
@@ -675,6 +725,16 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0776157473790682
       nominal_h2: 0.9113698056330659
+      hinf_upper: 1.1672100174133397
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000022168002123
+      hinf_upper_check:
+        r_rad_s: 1.1672100174133397
+        s: 4.109029745068535e-07
+        P_scaled: 0.11542280179141164
+        vertex_scaled: -1.1750566853709976e-07
+        pair_scaled: -7.174560133882389e-07
+        ok: true
   grid_check:
     points: 27
     unstable: []

@@ -503,6 +503,16 @@ robust:
       h2_at: ballast
       nominal_hinf: 2.873701418072976e-07
       nominal_h2: 1.3229935015165184e-07
+      hinf_upper: 3.939266018163784e-06
+      hinf_upper_outcome: certified
+      hinf_ratio: 13.69389389637977
+      hinf_upper_check:
+        r_rad_s: 3.939266018163784e-06
+        s: 3.353006786959478e-07
+        P_scaled: 0.03479733147623246
+        vertex_scaled: -0.049782609333972404
+        pair_scaled: -0.1374461742421364
+        ok: true
     w_surge->tau_surge:
       hinf: 1.2240752860605202
       hinf_at: loaded
@@ -510,6 +520,10 @@ robust:
       h2_at: ballast
       nominal_hinf: 1.2008582055977033
       nominal_h2: 0.8991386417025655
+      hinf_upper: null
+      hinf_upper_outcome: not-certified
+      hinf_ratio: null
+      hinf_upper_status: infeasible
     w_sway->y:
       hinf: 2.2497253564013035e-07
       hinf_at: loaded
@@ -517,6 +531,16 @@ robust:
       h2_at: ballast
       nominal_hinf: 2.248382563202173e-07
       nominal_h2: 9.723550652736599e-08
+      hinf_upper: 2.9194990180481837e-06
+      hinf_upper_outcome: certified
+      hinf_ratio: 12.977135230045416
+      hinf_upper_check:
+        r_rad_s: 2.9194990180481837e-06
+        s: 3.0915518776162853e-07
+        P_scaled: 0.012214386324333476
+        vertex_scaled: -0.05852398164810204
+        pair_scaled: -0.1776051028543966
+        ok: true
     w_sway->tau_sway:
       hinf: 1.2304810380569957
       hinf_at: loaded
@@ -524,6 +548,10 @@ robust:
       h2_at: ballast
       nominal_hinf: 1.2088351135046824
       nominal_h2: 0.8318366192688827
+      hinf_upper: null
+      hinf_upper_outcome: not-certified
+      hinf_ratio: null
+      hinf_upper_status: infeasible
     w_yaw->psi:
       hinf: 2.310143584649735e-10
       hinf_at: loaded
@@ -531,6 +559,10 @@ robust:
       h2_at: ballast
       nominal_hinf: 2.3014712883225645e-10
       nominal_h2: 1.35158495058527e-10
+      hinf_upper: null
+      hinf_upper_outcome: not-certified
+      hinf_ratio: null
+      hinf_upper_status: solver_error (InsufficientProgress)
     w_yaw->tau_yaw:
       hinf: 1.24225788378801
       hinf_at: loaded
@@ -538,6 +570,10 @@ robust:
       h2_at: ballast
       nominal_hinf: 1.223127049900783
       nominal_h2: 0.9926858230227336
+      hinf_upper: null
+      hinf_upper_outcome: not-certified
+      hinf_ratio: null
+      hinf_upper_status: infeasible
   grid_check:
     points: 5
     unstable: []
