@@ -720,15 +720,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.008972936365968687
       nominal_h2: 0.004732984155159326
-      hinf_upper: 0.009001991716910603
+      hinf_upper: 0.00899055016009271
       hinf_upper_outcome: certified
-      hinf_ratio: 1.003228298823844
+      hinf_ratio: 1.0019531928313834
       hinf_upper_check:
-        r_rad_s: 0.009001991716910603
-        s: 2.0653143104961833e-07
-        P_scaled: 0.03451005855458493
-        vertex_scaled: -1.4727661595434073e-05
-        pair_scaled: -4.917335657630462e-05
+        r_rad_s: 1.1507904204918669
+        s: 2.364780938505042e-09
+        P_scaled: 0.04310390618065191
+        vertex_scaled: -1.5045010338607208e-06
+        pair_scaled: -4.882341804505404e-07
         ok: true
     w_surge->tau_surge:
       hinf: 1.0478815672773265
@@ -737,15 +737,15 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0337878909159532
       nominal_h2: 2.3269202984313484
-      hinf_upper: 1.4393209305028114
+      hinf_upper: 1.0478837060170125
       hinf_upper_outcome: certified
-      hinf_ratio: 1.3735530573770354
+      hinf_ratio: 1.0000020410127946
       hinf_upper_check:
-        r_rad_s: 1.4393209305028114
-        s: 3.5020931521608533e-06
-        P_scaled: 0.03198628634185629
-        vertex_scaled: -1.1163650377154476e-06
-        pair_scaled: -2.445672724824069e-06
+        r_rad_s: 1.0478837060170125
+        s: 2.711729530650994e-07
+        P_scaled: 0.03609014428429636
+        vertex_scaled: -6.392467309440999e-08
+        pair_scaled: -3.3775776462294236e-08
         ok: true
     w_sway->y:
       hinf: 0.06047169441340586
@@ -754,15 +754,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999282
       nominal_h2: 0.02526932419868662
-      hinf_upper: 0.0605769726885006
+      hinf_upper: 0.06057372889913432
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0017409513015298
+      hinf_ratio: 1.0016873098516295
       hinf_upper_check:
-        r_rad_s: 0.0605769726885006
-        s: 1.528267495710893e-09
-        P_scaled: 0.0034464694089077737
-        vertex_scaled: -1.8999426116216187e-06
-        pair_scaled: -2.0342041467755175e-06
+        r_rad_s: 0.9691796623861492
+        s: 5.120288441760715e-10
+        P_scaled: 0.003818835028826356
+        vertex_scaled: -1.7308617635597013e-06
+        pair_scaled: -8.51239662949396e-07
         ok: true
     w_sway->tau_sway:
       hinf: 1.1551115221341186
@@ -771,15 +771,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.052781746118565
       nominal_h2: 0.8266691005654274
-      hinf_upper: 1.1551955141451822
+      hinf_upper: 1.1551143207952828
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000727133349934
+      hinf_ratio: 1.0000024228493185
       hinf_upper_check:
-        r_rad_s: 1.1551955141451822
-        s: 1.1633955455342624e-06
-        P_scaled: 0.0029926359523454625
-        vertex_scaled: -7.293561600689522e-07
-        pair_scaled: -3.0806492518329356e-06
+        r_rad_s: 1.1551143207952828
+        s: 1.1226379506654717e-07
+        P_scaled: 0.003734116291100678
+        vertex_scaled: -3.870443832601835e-07
+        pair_scaled: -3.006176974913726e-07
         ok: true
     w_yaw->psi:
       hinf: 0.5730339840899091
@@ -788,15 +788,15 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469995036635
       nominal_h2: 0.2540785812885764
-      hinf_upper: 0.573061514674583
+      hinf_upper: 0.5730618883492188
       hinf_upper_outcome: certified
-      hinf_ratio: 1.000048043546174
+      hinf_ratio: 1.0000486956447339
       hinf_upper_check:
-        r_rad_s: 0.573061514674583
-        s: 4.9913372594460335e-09
-        P_scaled: 0.002784176710711761
-        vertex_scaled: -7.788924535549094e-07
-        pair_scaled: -1.4477509467433132e-06
+        r_rad_s: 1.1461237766984376
+        s: 9.140639956522714e-09
+        P_scaled: 0.0032737567459507557
+        vertex_scaled: -1.8558248930804458e-06
+        pair_scaled: -4.243268485934384e-07
         ok: true
     w_yaw->tau_yaw:
       hinf: 1.167207429947661
@@ -805,15 +805,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0776157473790942
       nominal_h2: 0.9113698056330658
-      hinf_upper: 1.1672099746205247
+      hinf_upper: 1.167210378131124
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000021801376504
+      hinf_ratio: 1.0000025258436398
       hinf_upper_check:
-        r_rad_s: 1.1672099746205247
-        s: 3.865445482969529e-07
-        P_scaled: 0.002519692347192477
-        vertex_scaled: -1.0984781186877217e-07
-        pair_scaled: -6.029258300985001e-07
+        r_rad_s: 1.167210378131124
+        s: 2.1296821578077818e-07
+        P_scaled: 0.00275328602494408
+        vertex_scaled: -2.1899252737626528e-07
+        pair_scaled: -8.593523438504606e-07
         ok: true
   grid_check:
     points: 27

@@ -720,15 +720,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.015123834421870692
       nominal_h2: 0.008078066726179304
-      hinf_upper: 0.015159492037659284
+      hinf_upper: 0.015153527294626767
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0023292239495576
+      hinf_ratio: 1.0019348415889884
       hinf_upper_check:
-        r_rad_s: 0.015159492037659284
-        s: 1.6225620473822544e-07
-        P_scaled: 0.03013697401416321
-        vertex_scaled: -1.1991239714049127e-05
-        pair_scaled: -2.021734291948827e-05
+        r_rad_s: 0.9698257468561131
+        s: 2.2971832546191055e-09
+        P_scaled: 0.046932461796460365
+        vertex_scaled: -1.3898705725755538e-06
+        pair_scaled: -7.191190398914696e-07
         ok: true
     w_surge->tau_surge:
       hinf: 1.086639065810101
@@ -737,15 +737,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0615459939159495
       nominal_h2: 1.6923051372164348
-      hinf_upper: 1.0874291695869582
+      hinf_upper: 1.086641292340459
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0007271078334259
+      hinf_ratio: 1.0000020490063608
       hinf_upper_check:
-        r_rad_s: 1.0874291695869582
-        s: 1.1698412348659282e-06
-        P_scaled: 0.026891024434106996
-        vertex_scaled: -4.826999338637253e-07
-        pair_scaled: -4.044428519097726e-07
+        r_rad_s: 1.086641292340459
+        s: 4.5657142059079143e-07
+        P_scaled: 0.02707017968789094
+        vertex_scaled: -1.1805591224117105e-07
+        pair_scaled: -7.356921658873444e-08
         ok: true
     w_sway->y:
       hinf: 0.060471694413405865
@@ -754,15 +754,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999282
       nominal_h2: 0.02526932419868662
-      hinf_upper: 0.060578156683040896
+      hinf_upper: 0.06057360150842797
       hinf_upper_outcome: certified
-      hinf_ratio: 1.001760530619619
+      hinf_ratio: 1.0016852032345156
       hinf_upper_check:
-        r_rad_s: 0.060578156683040896
-        s: 1.3042791623152586e-08
-        P_scaled: 0.02394518417069622
-        vertex_scaled: -3.9158577161420555e-06
-        pair_scaled: -4.170245874990645e-06
+        r_rad_s: 0.9691776241348475
+        s: 4.865682245502939e-10
+        P_scaled: 0.0215353523838167
+        vertex_scaled: -1.6501809169565633e-06
+        pair_scaled: -6.249076111305032e-07
         ok: true
     w_sway->tau_sway:
       hinf: 1.1551115214870586
@@ -771,15 +771,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.05278174562992
       nominal_h2: 0.8266691005654274
-      hinf_upper: 1.1551949176705223
+      hinf_upper: 1.1551143222082403
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000721975167872
+      hinf_ratio: 1.0000024246327126
       hinf_upper_check:
-        r_rad_s: 1.1551949176705223
-        s: 1.1530657029240589e-06
-        P_scaled: 0.02044522437751874
-        vertex_scaled: -7.228911950909793e-07
-        pair_scaled: -2.9661279540217707e-06
+        r_rad_s: 1.1551143222082403
+        s: 1.123496898712275e-07
+        P_scaled: 0.02596116296372131
+        vertex_scaled: -3.877990449854245e-07
+        pair_scaled: -3.0090381768107614e-07
         ok: true
     w_yaw->psi:
       hinf: 0.5730339838429916
@@ -788,15 +788,15 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469995037406
       nominal_h2: 0.2540785812885767
-      hinf_upper: 0.5730615719648287
+      hinf_upper: 0.57306188823333
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000481439541369
+      hinf_ratio: 1.0000486958734127
       hinf_upper_check:
-        r_rad_s: 0.5730615719648287
-        s: 5.05264995984326e-09
-        P_scaled: 0.019799068675774523
-        vertex_scaled: -7.857903205306336e-07
-        pair_scaled: -1.5601674389436688e-06
+        r_rad_s: 1.14612377646666
+        s: 9.140595136820905e-09
+        P_scaled: 0.0123039658342408
+        vertex_scaled: -1.8559879244193213e-06
+        pair_scaled: -4.2414375967198016e-07
         ok: true
     w_yaw->tau_yaw:
       hinf: 1.1672074299476611
@@ -805,15 +805,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.077615747379093
       nominal_h2: 0.9113698056330657
-      hinf_upper: 1.1672099731653875
+      hinf_upper: 1.167210378751981
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000021788909677
+      hinf_ratio: 1.000002526375556
       hinf_upper_check:
-        r_rad_s: 1.1672099731653875
-        s: 3.799962801792144e-07
-        P_scaled: 0.017525389754585934
-        vertex_scaled: -1.0793675766745108e-07
-        pair_scaled: -6.064280352729561e-07
+        r_rad_s: 1.167210378751981
+        s: 2.1324688023276634e-07
+        P_scaled: 0.019150698784416085
+        vertex_scaled: -2.1932009677729682e-07
+        pair_scaled: -8.564651428433761e-07
         ok: true
   grid_check:
     points: 27

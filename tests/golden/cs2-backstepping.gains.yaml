@@ -698,15 +698,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 0.026923526094821685
       nominal_h2: 0.014744401269268601
-      hinf_upper: 0.026979253889851607
+      hinf_upper: 0.02697662914631756
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0019751676749251
+      hinf_ratio: 1.0018776880391513
       hinf_upper_check:
-        r_rad_s: 0.026979253889851607
-        s: 3.7031644052288804e-09
-        P_scaled: 0.01963826225005563
-        vertex_scaled: -4.0593982579903945e-06
-        pair_scaled: -2.413205257484436e-06
+        r_rad_s: 0.8632521326821619
+        s: 4.3631608830439865e-10
+        P_scaled: 0.024175602107097606
+        vertex_scaled: -7.698538881286431e-07
+        pair_scaled: -8.513169272740839e-07
         ok: true
     w_surge->tau_surge:
       hinf: 1.178974800051723
@@ -715,15 +715,15 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.1303767557303568
       nominal_h2: 1.1932309647443122
-      hinf_upper: 1.1789771734833232
+      hinf_upper: 1.1789772678711543
       hinf_upper_outcome: certified
-      hinf_ratio: 1.000002013131748
+      hinf_ratio: 1.000002093190992
       hinf_upper_check:
-        r_rad_s: 1.1789771734833232
-        s: 1.1830774863721143e-06
-        P_scaled: 0.01624408822684315
-        vertex_scaled: -1.1011376296102147e-07
-        pair_scaled: -1.1363379059537433e-07
+        r_rad_s: 1.1789772678711543
+        s: 2.1357806820484032e-07
+        P_scaled: 0.018801888039966762
+        vertex_scaled: -3.015602195277756e-07
+        pair_scaled: -1.9643342991845465e-07
         ok: true
     w_sway->y:
       hinf: 0.060471694413405844
@@ -732,15 +732,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999282
       nominal_h2: 0.02526932419868663
-      hinf_upper: 0.06057881886408254
+      hinf_upper: 0.060573064628318574
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0017714808840044
+      hinf_ratio: 1.0016763250293554
       hinf_upper_check:
-        r_rad_s: 0.06057881886408254
-        s: 4.373357953064181e-09
-        P_scaled: 0.04631886520001322
-        vertex_scaled: -2.1671531022586365e-06
-        pair_scaled: -1.4199173387190748e-06
+        r_rad_s: 0.9691690340530972
+        s: 4.83012987726725e-10
+        P_scaled: 0.015236768654483687
+        vertex_scaled: -2.6987834554019977e-06
+        pair_scaled: -6.189689224974505e-07
         ok: true
     w_sway->tau_sway:
       hinf: 1.1551115221341186
@@ -749,15 +749,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0527817461266387
       nominal_h2: 0.826669100565428
-      hinf_upper: 1.1551139368418581
+      hinf_upper: 1.1551154650600082
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000020904542057
+      hinf_ratio: 1.0000034134590592
       hinf_upper_check:
-        r_rad_s: 1.1551139368418581
-        s: 1.1634106139186183e-06
-        P_scaled: 0.1690785777213566
-        vertex_scaled: -1.5688644579886752e-07
-        pair_scaled: -1.8550021738484313e-07
+        r_rad_s: 1.1551154650600082
+        s: 3.6448090646412074e-08
+        P_scaled: 0.13672976666884615
+        vertex_scaled: -7.914594835231025e-07
+        pair_scaled: -8.245755278875088e-07
         ok: true
     w_yaw->psi:
       hinf: 0.573033984089909
@@ -766,15 +766,15 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469994094011
       nominal_h2: 0.25407858128857685
-      hinf_upper: 0.5730614678304083
+      hinf_upper: 0.5730618963660947
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000479617985363
+      hinf_ratio: 1.0000487096349617
       hinf_upper_check:
-        r_rad_s: 0.5730614678304083
-        s: 4.944015490764634e-09
-        P_scaled: 0.07551290581341816
-        vertex_scaled: -7.754537325236318e-07
-        pair_scaled: -1.1129188057957943e-06
+        r_rad_s: 1.1461237927321895
+        s: 9.119385741483491e-09
+        P_scaled: 0.059552302316064336
+        vertex_scaled: -1.8533623266906559e-06
+        pair_scaled: -3.614327360600723e-07
         ok: true
     w_yaw->tau_yaw:
       hinf: 1.167207429947661
@@ -783,15 +783,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0776157473790684
       nominal_h2: 0.9113698056330662
-      hinf_upper: 1.167210016465208
+      hinf_upper: 1.1672103826092293
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000022159879047
+      hinf_ratio: 1.0000025296802373
       hinf_upper_check:
-        r_rad_s: 1.167210016465208
-        s: 4.017547621596132e-07
-        P_scaled: 0.11526789893272643
-        vertex_scaled: -1.1471931931702884e-07
-        pair_scaled: -7.204199107365946e-07
+        r_rad_s: 1.1672103826092293
+        s: 2.1311119497126115e-07
+        P_scaled: 0.13276484388674759
+        vertex_scaled: -2.1917399043327397e-07
+        pair_scaled: -9.398537121123544e-07
         ok: true
   grid_check:
     points: 27

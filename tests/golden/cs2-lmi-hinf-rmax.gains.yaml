@@ -841,15 +841,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 0.013654098069387248
       nominal_h2: 0.005106489539277731
-      hinf_upper: 0.01372271971182657
+      hinf_upper: 0.01368130682875429
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0045115347243574
+      hinf_ratio: 1.0014800861772852
       hinf_upper_check:
-        r_rad_s: 0.01372271971182657
-        s: 2.1729346236142456e-07
-        P_scaled: 0.006221603577539255
-        vertex_scaled: -5.235542984685322e-06
-        pair_scaled: -2.2436565619751055e-05
+        r_rad_s: 0.8756036370402746
+        s: 1.1482425271409147e-07
+        P_scaled: 0.00943586776294883
+        vertex_scaled: -6.727890545925297e-07
+        pair_scaled: -1.065327855449605e-06
         ok: true
     w_surge->tau_surge:
       hinf: 1.0256279800772128
@@ -858,15 +858,15 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0166868841939454
       nominal_h2: 2.2424902456610543
-      hinf_upper: 1.0788478155318288
+      hinf_upper: 1.0260837136114622
       hinf_upper_outcome: certified
-      hinf_ratio: 1.051889999579194
+      hinf_ratio: 1.0004443458477168
       hinf_upper_check:
-        r_rad_s: 1.0788478155318288
-        s: 1.3285130337400248e-06
-        P_scaled: 0.009028916669945734
-        vertex_scaled: -7.595811583045829e-07
-        pair_scaled: -8.151762871182227e-07
+        r_rad_s: 1.0260837136114622
+        s: 5.588599417792995e-07
+        P_scaled: 0.009190434884321799
+        vertex_scaled: -1.1632655670955604e-07
+        pair_scaled: -2.4194691943420927e-07
         ok: true
     w_sway->y:
       hinf: 0.01417817847208815
@@ -875,15 +875,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.01417024043520482
       nominal_h2: 0.00453745336091
-      hinf_upper: 0.014255794733720384
+      hinf_upper: 0.014199685216002624
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0054743464955695
+      hinf_ratio: 1.0015168904776317
       hinf_upper_check:
-        r_rad_s: 0.014255794733720384
-        s: 1.7619307945332043e-07
-        P_scaled: 0.01374430488528213
-        vertex_scaled: -3.5047777734034435e-06
-        pair_scaled: -1.1408083569601717e-05
+        r_rad_s: 0.9087798538241679
+        s: 1.1658527222271625e-07
+        P_scaled: 0.012165475759015996
+        vertex_scaled: -3.3693761553825066e-07
+        pair_scaled: -2.2190089614858095e-07
         ok: true
     w_sway->tau_sway:
       hinf: 1.0128843817602777
@@ -892,15 +892,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0021213710160148
       nominal_h2: 2.208633127970616
-      hinf_upper: 1.0173097347971103
+      hinf_upper: 1.0133108277406295
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0043690603947726
+      hinf_ratio: 1.0004210213801605
       hinf_upper_check:
-        r_rad_s: 1.0173097347971103
-        s: 1.6621027730509164e-06
-        P_scaled: 0.013126378028016786
-        vertex_scaled: -8.509264713701578e-07
-        pair_scaled: -9.369425970143246e-07
+        r_rad_s: 1.0133108277406295
+        s: 1.4260314903085107e-07
+        P_scaled: 0.004339619720243445
+        vertex_scaled: -1.2040013725634593e-07
+        pair_scaled: -3.5320502339000846e-07
         ok: true
     w_yaw->psi:
       hinf: 0.02343893677278766
@@ -909,15 +909,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.023414605868061558
       nominal_h2: 0.019619855201763445
-      hinf_upper: 0.02346419653329203
+      hinf_upper: 0.023463792053760105
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0010776837170232
+      hinf_ratio: 1.0010604269815386
       hinf_upper_check:
-        r_rad_s: 0.02346419653329203
-        s: 5.673415947929313e-08
-        P_scaled: 0.012226121482140093
-        vertex_scaled: -1.6563273712546308e-06
-        pair_scaled: -2.2105963862866693e-06
+        r_rad_s: 0.7508413457203233
+        s: 8.337888643628996e-07
+        P_scaled: 0.013556148963318717
+        vertex_scaled: -3.8238008255379077e-07
+        pair_scaled: -9.568850878166557e-07
         ok: true
     w_yaw->tau_yaw:
       hinf: 1.1030394606681824
@@ -926,15 +926,15 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.075872707791151
       nominal_h2: 2.4568179564562973
-      hinf_upper: 1.1030418678373415
+      hinf_upper: 1.1030420394425504
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000021823055703
+      hinf_ratio: 1.0000023378804295
       hinf_upper_check:
-        r_rad_s: 1.1030418678373415
-        s: 1.1060772572909478e-06
-        P_scaled: 0.01863038531612238
-        vertex_scaled: -4.668085333550775e-08
-        pair_scaled: -1.1735636968962275e-07
+        r_rad_s: 1.1030420394425504
+        s: 1.1327979209397041e-06
+        P_scaled: 0.0194457706650478
+        vertex_scaled: -2.1375768332537962e-07
+        pair_scaled: -1.7593734125049508e-07
         ok: true
   grid_check:
     points: 27

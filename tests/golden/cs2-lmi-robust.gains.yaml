@@ -558,7 +558,7 @@ lmi:
       rmax_certified_deg_s: 1788.2168663900363
       rmax_bracket_rad_s: [31.21027205820166, 31.235881649159982]
     ok: true
-    elapsed_s: 9.861403498001891
+    elapsed_s: 14.521100563997607
     robust_rmax_deg_s: 1687.9725982717025
     robust_rmax_limiting_vertex: mass+25% yaw_inertia+25% damping-50%
 robust:
@@ -1169,15 +1169,15 @@ robust:
       h2_at: mass x1.25, yaw_inertia x1, damping x0.5
       nominal_hinf: 0.008461511157967148
       nominal_h2: 0.004686786189829927
-      hinf_upper: 0.008492168575832125
+      hinf_upper: 0.008478681805821286
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0028604189969401
+      hinf_ratio: 1.0012677341952658
       hinf_upper_check:
-        r_rad_s: 0.008492168575832125
-        s: 1.8440919407216055e-07
-        P_scaled: 0.04336341873690734
-        vertex_scaled: -7.259179865024032e-06
-        pair_scaled: -3.2508561371936676e-05
+        r_rad_s: 1.0852712711451247
+        s: 1.739874325568245e-07
+        P_scaled: 0.031099022822187447
+        vertex_scaled: -4.0599628232550795e-07
+        pair_scaled: -3.814694833533531e-07
         ok: true
     w_surge->tau_surge:
       hinf: 1.070490136590132
@@ -1186,15 +1186,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0522090580112393
       nominal_h2: 1.990863628474783
-      hinf_upper: 1.0913284630247329
+      hinf_upper: 1.0704923849498915
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0194661545420474
+      hinf_ratio: 1.0000021003087116
       hinf_upper_check:
-        r_rad_s: 1.0913284630247329
-        s: 2.3487087350924724e-06
-        P_scaled: 0.031890484932652875
-        vertex_scaled: -1.1798989995190724e-06
-        pair_scaled: -1.3630536470196076e-06
+        r_rad_s: 1.0704923849498915
+        s: 1.0743112972825692e-06
+        P_scaled: 0.03782066097231625
+        vertex_scaled: -1.8279506014672455e-07
+        pair_scaled: -1.2786201281764522e-07
         ok: true
     w_sway->y:
       hinf: 0.008326843308676914
@@ -1203,15 +1203,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.008320392295810134
       nominal_h2: 0.004059485056340868
-      hinf_upper: 0.008359232644991513
+      hinf_upper: 0.008337685898435148
       hinf_upper_outcome: certified
-      hinf_ratio: 1.003889749706332
+      hinf_ratio: 1.0013021248696894
       hinf_upper_check:
-        r_rad_s: 0.008359232644991513
-        s: 1.2229027390707054e-07
-        P_scaled: 0.046889411131063145
-        vertex_scaled: -4.855320987214735e-06
-        pair_scaled: -2.449180851212414e-05
+        r_rad_s: 1.067223794999699
+        s: 1.4071436985528822e-07
+        P_scaled: 0.04954511406421258
+        vertex_scaled: -8.261806047770472e-07
+        pair_scaled: -3.2652168637348067e-07
         ok: true
     w_sway->tau_sway:
       hinf: 1.0492144741632536
@@ -1220,15 +1220,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0256156277192754
       nominal_h2: 1.941437256017751
-      hinf_upper: 1.0648419687751223
+      hinf_upper: 1.049217303597228
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0148944710511467
+      hinf_ratio: 1.0000026967164903
       hinf_upper_check:
-        r_rad_s: 1.0648419687751223
-        s: 1.7249368309498502e-06
-        P_scaled: 0.0591061004096424
-        vertex_scaled: -1.1286316179133996e-06
-        pair_scaled: -1.998760039008378e-06
+        r_rad_s: 1.049217303597228
+        s: 1.046674540580445e-06
+        P_scaled: 0.05611239487523178
+        vertex_scaled: -8.282961556753004e-08
+        pair_scaled: -1.6663036971578964e-08
         ok: true
     w_yaw->psi:
       hinf: 0.03076553743858208
@@ -1237,15 +1237,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.030723931444914827
       nominal_h2: 0.026124483090930645
-      hinf_upper: 0.03079158111905069
+      hinf_upper: 0.030791372381738694
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0008465212259205
+      hinf_ratio: 1.0008397364488817
       hinf_upper_check:
-        r_rad_s: 0.03079158111905069
-        s: 5.411999809075031e-08
-        P_scaled: 0.030963839407170946
-        vertex_scaled: -1.147493542014169e-06
-        pair_scaled: -1.8576386475021964e-06
+        r_rad_s: 0.9853239162156382
+        s: 6.056926915194262e-07
+        P_scaled: 0.03613891411645483
+        vertex_scaled: -3.060810904837917e-07
+        pair_scaled: -6.617814288961769e-07
         ok: true
     w_yaw->tau_yaw:
       hinf: 1.1369934101579906
@@ -1254,15 +1254,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.1008349487988165
       nominal_h2: 2.1508398317778137
-      hinf_upper: 1.1369961451670956
+      hinf_upper: 1.1369961005254088
       hinf_upper_outcome: certified
-      hinf_ratio: 1.000002405474896
+      hinf_ratio: 1.000002366211971
       hinf_upper_check:
-        r_rad_s: 1.1369961451670956
-        s: 1.1394681249432987e-06
-        P_scaled: 0.0325090456480098
-        vertex_scaled: -5.963829743160304e-08
-        pair_scaled: -1.2585347916867128e-07
+        r_rad_s: 1.1369961005254088
+        s: 1.1396862414292526e-06
+        P_scaled: 0.033257887099867656
+        vertex_scaled: -1.2062342428378485e-07
+        pair_scaled: -9.648219679623972e-08
         ok: true
   grid_check:
     points: 27

@@ -640,15 +640,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 0.026923526094821685
       nominal_h2: 0.014744401269268593
-      hinf_upper: 0.02697941304606113
+      hinf_upper: 0.026976627895696294
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0019810785340755
+      hinf_ratio: 1.0018776415926685
       hinf_upper_check:
-        r_rad_s: 0.02697941304606113
-        s: 3.3964251858989956e-09
-        P_scaled: 0.028610354802951186
-        vertex_scaled: -4.209104700189806e-06
-        pair_scaled: -2.4555282748705253e-06
+        r_rad_s: 0.8632520926622814
+        s: 4.3651610478717923e-10
+        P_scaled: 0.024151663888253003
+        vertex_scaled: -7.680469619660754e-07
+        pair_scaled: -8.329152285735814e-07
         ok: true
     w_surge->tau_surge:
       hinf: 1.1789748000517233
@@ -657,15 +657,15 @@ robust:
       h2_at: mass-25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.130376755730357
       nominal_h2: 1.1932309647443122
-      hinf_upper: 1.1789771745612956
+      hinf_upper: 1.1789772693191356
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000020140460781
+      hinf_ratio: 1.0000020944191617
       hinf_upper_check:
-        r_rad_s: 1.1789771745612956
-        s: 1.1829640693137168e-06
-        P_scaled: 0.01624602360760609
-        vertex_scaled: -1.1049717855768832e-07
-        pair_scaled: -1.1366462143567471e-07
+        r_rad_s: 1.1789772693191356
+        s: 2.1365820398830146e-07
+        P_scaled: 0.018780332564207317
+        vertex_scaled: -3.017058834413664e-07
+        pair_scaled: -1.9678444301886974e-07
         ok: true
     w_sway->y:
       hinf: 0.06047169441340586
@@ -674,15 +674,15 @@ robust:
       h2_at: mass+25% yaw_inertia+25% damping-50%
       nominal_hinf: 0.06044024507999283
       nominal_h2: 0.025269324198686608
-      hinf_upper: 0.0605788008208943
+      hinf_upper: 0.060573065539035846
       hinf_upper_outcome: certified
-      hinf_ratio: 1.00177118250989
+      hinf_ratio: 1.0016763400895794
       hinf_upper_check:
-        r_rad_s: 0.0605788008208943
-        s: 5.219236939432037e-09
-        P_scaled: 0.04630336707439103
-        vertex_scaled: -2.2351779357901957e-06
-        pair_scaled: -1.471672734600004e-06
+        r_rad_s: 0.9691690486245735
+        s: 4.830448340868965e-10
+        P_scaled: 0.015312725213693366
+        vertex_scaled: -2.700467810736157e-06
+        pair_scaled: -6.202425061012253e-07
         ok: true
     w_sway->tau_sway:
       hinf: 1.1551115221341186
@@ -691,15 +691,15 @@ robust:
       h2_at: mass-25% yaw_inertia+25% damping-50%
       nominal_hinf: 1.0527817461266384
       nominal_h2: 0.826669100565428
-      hinf_upper: 1.1551139494249967
+      hinf_upper: 1.1551154643011956
       hinf_upper_outcome: certified
-      hinf_ratio: 1.000002101347646
+      hinf_ratio: 1.000003412802142
       hinf_upper_check:
-        r_rad_s: 1.1551139494249967
-        s: 1.1661044916106367e-06
-        P_scaled: 0.16921148461713875
-        vertex_scaled: -1.497846160604529e-07
-        pair_scaled: -1.82788940023729e-07
+        r_rad_s: 1.1551154643011956
+        s: 3.6450116969013615e-08
+        P_scaled: 0.13678963143609366
+        vertex_scaled: -7.918328482281917e-07
+        pair_scaled: -8.185218311084673e-07
         ok: true
     w_yaw->psi:
       hinf: 0.5730339840899089
@@ -708,15 +708,15 @@ robust:
       h2_at: mass x1, yaw_inertia x1.25, damping x0.5
       nominal_hinf: 0.5708469994094012
       nominal_h2: 0.25407858128857674
-      hinf_upper: 0.5730614994174029
+      hinf_upper: 0.5730619552248174
       hinf_upper_outcome: certified
-      hinf_ratio: 1.000048016920912
+      hinf_ratio: 1.000048812349154
       hinf_upper_check:
-        r_rad_s: 0.5730614994174029
-        s: 4.97786292610359e-09
-        P_scaled: 0.07551776796795882
-        vertex_scaled: -7.800928458958642e-07
-        pair_scaled: -1.2068930242088857e-06
+        r_rad_s: 1.1461239104496348
+        s: 9.15178072414494e-09
+        P_scaled: 0.05846308690182706
+        vertex_scaled: -1.8661683720907664e-06
+        pair_scaled: -4.4971396258607215e-07
         ok: true
     w_yaw->tau_yaw:
       hinf: 1.1672074299476611
@@ -725,15 +725,15 @@ robust:
       h2_at: mass+25% yaw_inertia-25% damping-50%
       nominal_hinf: 1.0776157473790682
       nominal_h2: 0.9113698056330659
-      hinf_upper: 1.1672100174133397
+      hinf_upper: 1.1672103819232769
       hinf_upper_outcome: certified
-      hinf_ratio: 1.0000022168002123
+      hinf_ratio: 1.0000025290925503
       hinf_upper_check:
-        r_rad_s: 1.1672100174133397
-        s: 4.109029745068535e-07
-        P_scaled: 0.11542280179141164
-        vertex_scaled: -1.1750566853709976e-07
-        pair_scaled: -7.174560133882389e-07
+        r_rad_s: 1.1672103819232769
+        s: 2.1309295526804719e-07
+        P_scaled: 0.13275776791112467
+        vertex_scaled: -2.1914752398516183e-07
+        pair_scaled: -9.34650803026317e-07
         ok: true
   grid_check:
     points: 27

@@ -503,15 +503,15 @@ robust:
       h2_at: ballast
       nominal_hinf: 2.873701418072976e-07
       nominal_h2: 1.3229935015165184e-07
-      hinf_upper: 3.939266018163784e-06
+      hinf_upper: 2.8766688443454527e-07
       hinf_upper_outcome: certified
-      hinf_ratio: 13.69389389637977
+      hinf_ratio: 1.0000034967897464
       hinf_upper_check:
-        r_rad_s: 3.939266018163784e-06
-        s: 3.353006786959478e-07
-        P_scaled: 0.03479733147623246
-        vertex_scaled: -0.049782609333972404
-        pair_scaled: -0.1374461742421364
+        r_rad_s: 1.206562364051351
+        s: 2.388181881092572e-09
+        P_scaled: 0.05231067874629209
+        vertex_scaled: -1.9278673181452022e-06
+        pair_scaled: -0.00010264136796050376
         ok: true
     w_surge->tau_surge:
       hinf: 1.2240752860605202
@@ -520,10 +520,16 @@ robust:
       h2_at: ballast
       nominal_hinf: 1.2008582055977033
       nominal_h2: 0.8991386417025655
-      hinf_upper: null
-      hinf_upper_outcome: not-certified
-      hinf_ratio: null
-      hinf_upper_status: infeasible
+      hinf_upper: 1.224078451949456
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000025863514868
+      hinf_upper_check:
+        r_rad_s: 1.224078451949456
+        s: 2.1842825679107735e-07
+        P_scaled: 0.06288078645710793
+        vertex_scaled: -5.448911003148226e-07
+        pair_scaled: -0.004654810571145474
+        ok: true
     w_sway->y:
       hinf: 2.2497253564013035e-07
       hinf_at: loaded
@@ -531,15 +537,15 @@ robust:
       h2_at: ballast
       nominal_hinf: 2.248382563202173e-07
       nominal_h2: 9.723550652736599e-08
-      hinf_upper: 2.9194990180481837e-06
+      hinf_upper: 2.2497362213541015e-07
       hinf_upper_outcome: certified
-      hinf_ratio: 12.977135230045416
+      hinf_ratio: 1.0000048294574122
       hinf_upper_check:
-        r_rad_s: 2.9194990180481837e-06
-        s: 3.0915518776162853e-07
-        P_scaled: 0.012214386324333476
-        vertex_scaled: -0.05852398164810204
-        pair_scaled: -0.1776051028543966
+        r_rad_s: 0.9436077632170393
+        s: 4.632128957568298e-10
+        P_scaled: 0.04201723123835334
+        vertex_scaled: -1.2847327911048426e-06
+        pair_scaled: -8.27651885210373e-05
         ok: true
     w_sway->tau_sway:
       hinf: 1.2304810380569957
@@ -548,10 +554,16 @@ robust:
       h2_at: ballast
       nominal_hinf: 1.2088351135046824
       nominal_h2: 0.8318366192688827
-      hinf_upper: null
-      hinf_upper_outcome: not-certified
-      hinf_ratio: null
-      hinf_upper_status: infeasible
+      hinf_upper: 1.2304851311161469
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000033263894563
+      hinf_upper_check:
+        r_rad_s: 1.2304851311161469
+        s: 1.1721218448025574e-07
+        P_scaled: 0.03535676982957339
+        vertex_scaled: -5.971029434553976e-07
+        pair_scaled: -0.0013848849868498242
+        ok: true
     w_yaw->psi:
       hinf: 2.310143584649735e-10
       hinf_at: loaded
@@ -559,10 +571,16 @@ robust:
       h2_at: ballast
       nominal_hinf: 2.3014712883225645e-10
       nominal_h2: 1.35158495058527e-10
-      hinf_upper: null
-      hinf_upper_outcome: not-certified
-      hinf_ratio: null
-      hinf_upper_status: solver_error (InsufficientProgress)
+      hinf_upper: 2.310149309151945e-10
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.0000024779854586
+      hinf_upper_check:
+        r_rad_s: 0.9922015731684597
+        s: 1.3116344551088323e-08
+        P_scaled: 0.008975936732860736
+        vertex_scaled: -2.9982283839908203e-07
+        pair_scaled: -0.001315208981364744
+        ok: true
     w_yaw->tau_yaw:
       hinf: 1.24225788378801
       hinf_at: loaded
@@ -570,10 +588,16 @@ robust:
       h2_at: ballast
       nominal_hinf: 1.223127049900783
       nominal_h2: 0.9926858230227336
-      hinf_upper: null
-      hinf_upper_outcome: not-certified
-      hinf_ratio: null
-      hinf_upper_status: infeasible
+      hinf_upper: 1.2422609420780788
+      hinf_upper_outcome: certified
+      hinf_ratio: 1.000002461880185
+      hinf_upper_check:
+        r_rad_s: 1.2422609420780788
+        s: 4.546603343689046e-07
+        P_scaled: 0.0009764855129171653
+        vertex_scaled: -1.1993822261688092e-07
+        pair_scaled: -0.0007996071511413205
+        ok: true
   grid_check:
     points: 5
     unstable: []
