@@ -24,6 +24,7 @@ from dpdesign.certify.pdl import InteriorCheck, PdlCheck, PdlRmaxResult, check_p
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
+from dpdesign.core.errors import NotCertifiedError
 from dpdesign.modelling.loading import LoadingKind, LoadingSet, LoadingVertex, box_weights, interior_points
 
 #: random interior loadings at which the parameter-dependent certificate is re-checked (evidence)
@@ -154,17 +155,21 @@ def loop_at(v: LoadingVertex, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G) -> Cl
 
 def robust_bracket(loading: LoadingSet, loops: list[ClosedLoop], grid: list[LoadingVertex],
                    grid_loops: list[ClosedLoop], S_T, mirror, rtol: float, rr: RobustRmaxResult,
-                   law_loop) -> tuple[PdlRmaxResult, FrozenLoadingBound, InteriorCheck]:
+                   law_loop) -> tuple[PdlRmaxResult | None, FrozenLoadingBound, InteriorCheck | None]:
     """The parameter-dependent certificate (started from the common P ``rr``, its first rate just
-    below the frozen-loading bound), that bound over the vertices and ``grid`` (vertices first, the
-    grid's own copies of them skipped), and the interior check of the certificate."""
+    below the frozen-loading bound; None when none could be verified in float64), that bound over the
+    vertices and ``grid`` (vertices first, the grid's own copies of them skipped), and the interior
+    check of the certificate."""
     verts = list(loading.vertices)
     seen = {(v.M.tobytes(), v.D.tobytes()) for v in verts}
     extra = [(v, c) for v, c in zip(grid, grid_loops) if (v.M.tobytes(), v.D.tobytes()) not in seen]
     frozen = frozen_loading_bound(loops + [c for _, c in extra], [v.name for v in verts] + [v.name for v, _ in extra],
                                   rtol)
-    pdl = pdl_rmax([c.A for c in loops], [v.name for v in verts], S_T, rtol, mirror,
-                   start=(rr.rmax_rad_s, rr.P), upper=frozen.upper_rad_s if frozen.decided else None)
+    try:
+        pdl = pdl_rmax([c.A for c in loops], [v.name for v in verts], S_T, rtol, mirror,
+                       start=(rr.rmax_rad_s, rr.P), upper=frozen.upper_rad_s if frozen.decided else None)
+    except NotCertifiedError:
+        return None, frozen, None      # the common P stands alone (the bracket says so: certified by it)
     pts = hull_weighted_points(loading)
     ic = interior_check([law_loop(v).A for v, _ in pts], [w for _, w in pts], [v.name for v, _ in pts], S_T,
                         pdl.certificate, pdl.rmax_rad_s)

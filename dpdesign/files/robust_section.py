@@ -34,7 +34,7 @@ def robust_document(ra: RobustAnalysis) -> dict:
             "certificate": {"P": mat(r.P),
                             "checks": [{"vertex": name, **c.as_dict()} for name, c in zip(r.vertices, r.checks)]},
         },
-        **(_pdl_document(ra) if ra.pdl is not None else {}),
+        **(_pdl_document(ra) if ra.frozen is not None else {}),
         "worst_case_norms": {label: {"hinf": w.hinf, "hinf_at": w.hinf_at, "h2": w.h2, "h2_at": w.h2_at,
                                      "nominal_hinf": w.nominal_hinf, "nominal_h2": w.nominal_h2,
                                      **_hull_document(w)}
@@ -56,7 +56,7 @@ def _hull_document(w) -> dict:
 def _pdl_document(ra: RobustAnalysis) -> dict:
     p, f, ic = ra.pdl, ra.frozen, ra.interior
     return {
-        "rmax_parameter_dependent": {
+        **({} if p is None else {"rmax_parameter_dependent": {
             "rad_s": p.rmax_rad_s, "deg_s": p.rmax_deg_s, "bracket_deg_s": [p.rmax_deg_s, p.upper_deg_s],
             "upper_end": p.upper_end, "rtol": p.rtol, "limiting_vertex": p.limiting_vertex, "solver": p.solver,
             "solves": p.solves,
@@ -64,7 +64,7 @@ def _pdl_document(ra: RobustAnalysis) -> dict:
                             "check": p.check.as_dict()},
             "interior_check": {"points": ic.points, "not_proved": list(ic.not_proved),
                                "max_lambda": ic.worst_lambda, "ok": ic.ok},
-        },
+        }}),
         "rmax_bracket": {
             "certified_deg_s": ra.certified_deg_s, "certified_by": ra.certified_by.value,
             "upper_deg_s": f.upper_deg_s, "upper_at": f.limiting.name, "upper_end": f.limiting.upper_end,
