@@ -14,7 +14,9 @@ the first vertex; every P is mapped back and re-verified in float64 at every ver
 (:func:`~dpdesign.certify.rmax.check_certificate`).  A rigorous upper end is the smallest
 frozen-rate bound of the vertices (the first rate at which some A_k +/- r S_T is not Hurwitz:
 no P can exist there); a rate where the solver proves the stacked SDP has no positive margin is
-"not certifiable" for a common P (a parameter-dependent P might still exist).
+"not certifiable" for a common P (a parameter-dependent P may still exist:
+:mod:`dpdesign.certify.pdl` certifies one, and for a loading constant in time it is usually far
+less conservative).
 
 With one vertex this is the nominal r_max (same SDP, same coordinates, the same bracket to within
 the tolerance).
