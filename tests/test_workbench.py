@@ -119,7 +119,10 @@ def test_report_of_the_supply_vessel_alone(tmp_path):
     for phrase in THESIS_PHRASES:
         assert phrase not in md, phrase
     assert "normalised to" not in md and "ordering" not in md     # nothing to compare with
-    assert "sv-lmi-hinf-rmax | custom | 632." in md
+    # the golden file's nominal r_max (an LMI design: its closed loop, and so this number, moves with the
+    # BLAS kernel, 632.3 deg/s with OpenBLAS's AVX512 kernel, 642.6 with its AVX2 one)
+    nominal = yaml.safe_load((GOLDEN / "sv-lmi-hinf-rmax.gains.yaml").read_text())["rmax"]["deg_s"]
+    assert f"sv-lmi-hinf-rmax | custom | {nominal:.1f}" in md
 
 
 def test_simulate_the_new_scenario(project):
