@@ -122,6 +122,7 @@ def test_a_vertex_where_the_design_is_unstable_is_named(tmp_path):
     assert robust_rmax_of(g, load_vessel(v).loading, 1e-2).ok
 
 
+@pytest.mark.slow     # 12 s alone, 30 s in the parallel fast tier: synth now adds the robust bracket and the hull norms
 def test_synth_writes_the_robust_section_and_rmax_check_recomputes_it(tmp_path):
     res = run(app, ["-q", "synth", str(SPECS / "controllers" / "cs2-afb-low.yaml"), "-o", str(tmp_path)])
     assert res.exit_code == 0, res.output

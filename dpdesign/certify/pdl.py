@@ -82,8 +82,9 @@ except ImportError:  # pragma: no cover
 BACKOFFS = (1e-6, 1e-4, 1e-3)
 #: the first rates tried below a frozen-loading bound hi: hi (1 - f rtol) for f in turn (then bisection)
 PROBES = (0.5, 4.0, 20.0, 100.0)
-#: bisection steps of the polish (the largest rate the float64 check accepts, above the solver's rate)
-POLISH_STEPS = 12
+#: bisection steps of the polish (the largest rate the float64 check accepts, above the solver's rate, to
+#: rtol / 4: each step is one float64 check of every vertex and pair, ~25 ms for 8 vertices)
+POLISH_STEPS = 4
 
 
 def pair_weight(N: int) -> float:
