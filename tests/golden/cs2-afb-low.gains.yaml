@@ -381,9 +381,9 @@ robust:
         tol_L: 1.705335808031308e-10
         ok: true
   rmax_parameter_dependent:
-    rad_s: 9.295878991152136
-    deg_s: 532.614633057347
-    bracket_deg_s: [532.614633057347, 532.7806067033807]
+    rad_s: 9.295869910316418
+    deg_s: 532.6141127637858
+    bracket_deg_s: [532.6141127637858, 532.7806067033807]
     upper_end: frozen-loading-bound
     rtol: 0.001
     limiting_vertex: mass+25% yaw_inertia+25% damping-50%
@@ -584,25 +584,25 @@ robust:
         - [0.0, 1.179965549531588e-06, -0.00041290068012982866, 0.0, 0.0025817594448208467, -0.0015263827534138616, 0.0, -0.05508915302679535,
           -0.0003960613553531904, 0.0, 0.03223005841723952]
       check:
-        r_rad_s: 9.295878991152136
-        s: 3.3710657944535496e-14
+        r_rad_s: 9.295869910316418
+        s: 3.1898510595670393e-13
         P_scaled: 0.07639071357300589
-        vertex_scaled: -1.7948866179453338e-08
-        pair_scaled: -6.8594219733984095e-06
+        vertex_scaled: -1.986497110587968e-07
+        pair_scaled: -7.419107485373281e-06
         ok: true
     interior_check:
       points: 47
       not_proved: []
-      max_lambda: -3.624773937494924e-08
+      max_lambda: -3.7782671098606564e-07
       ok: true
   rmax_bracket:
-    certified_deg_s: 532.614633057347
+    certified_deg_s: 532.6141127637858
     certified_by: parameter-dependent
     upper_deg_s: 532.7806067033807
     upper_at: mass+25% yaw_inertia-25% damping-50%
     upper_end: not-certifiable
     upper_decided: true
-    ratio: 0.9996884765624997
+    ratio: 0.9996874999999998
     frozen_loadings:
     - name: mass-25% yaw_inertia-25% damping-50%
       rmax_deg_s: 895.2261706780405

@@ -415,9 +415,9 @@ robust:
         tol_L: 9.665710672181157e-11
         ok: true
   rmax_parameter_dependent:
-    rad_s: 12.066118184781015
-    deg_s: 691.3376470940061
-    bracket_deg_s: [691.3376470940061, 691.6176036337582]
+    rad_s: 12.066100502645739
+    deg_s: 691.336633982282
+    bracket_deg_s: [691.336633982282, 691.6176036337582]
     upper_end: frozen-loading-bound
     rtol: 0.001
     limiting_vertex: mass+25% yaw_inertia-25% damping-50%
@@ -562,25 +562,25 @@ robust:
         - [0.0, 3.439158821329785e-08, 0.10723759692952858, 0.0, 4.937155176600631e-05, 0.3988738388905619, 0.0, -8.124570655455385e-05,
           0.34401797033416487]
       check:
-        r_rad_s: 12.066118184781015
-        s: 2.1710028681085988e-12
+        r_rad_s: 12.066100502645739
+        s: 2.4655637028893204e-12
         P_scaled: 0.08929782765799324
-        vertex_scaled: -2.5063608846343088e-08
-        pair_scaled: -3.1305860531323978e-09
+        vertex_scaled: -4.937145414721162e-07
+        pair_scaled: -7.85688708668301e-07
         ok: true
     interior_check:
       points: 47
       not_proved: []
-      max_lambda: -2.072086807458048e-07
+      max_lambda: -7.081984234380392e-07
       ok: true
   rmax_bracket:
-    certified_deg_s: 691.3376470940061
+    certified_deg_s: 691.336633982282
     certified_by: parameter-dependent
     upper_deg_s: 691.6176036337582
     upper_at: mass+25% yaw_inertia+25% damping-50%
     upper_end: not-certifiable
     upper_decided: true
-    ratio: 0.9995952148437501
+    ratio: 0.9995937500000001
     frozen_loadings:
     - name: mass-25% yaw_inertia-25% damping-50%
       rmax_deg_s: 1154.4502442093167

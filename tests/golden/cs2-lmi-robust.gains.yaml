@@ -558,7 +558,7 @@ lmi:
       rmax_certified_deg_s: 1788.2168663900363
       rmax_bracket_rad_s: [31.21027205820166, 31.235881649159982]
     ok: true
-    elapsed_s: 14.521100563997607
+    elapsed_s: 16.95544607800184
     robust_rmax_deg_s: 1687.9725982717025
     robust_rmax_limiting_vertex: mass+25% yaw_inertia+25% damping-50%
 robust:
@@ -749,9 +749,9 @@ robust:
         tol_L: 2.6761019729965623e-11
         ok: true
   rmax_parameter_dependent:
-    rad_s: 30.912696044356423
-    deg_s: 1771.1670167123777
-    bracket_deg_s: [1771.1670167123777, 1771.9844397101394]
+    rad_s: 30.912465753251833
+    deg_s: 1771.1538220040254
+    bracket_deg_s: [1771.1538220040254, 1771.9844397101394]
     upper_end: frozen-loading-bound
     rtol: 0.001
     limiting_vertex: mass+25% yaw_inertia+25% damping-50%
@@ -1033,25 +1033,25 @@ robust:
           7.925958630882405e-08, -5.7291153507673244e-11, -1.7756592851219608e-07, -2.2372791480521898e-08, -1.5128337991236415e-13,
           4.4965833188178676e-08]
       check:
-        r_rad_s: 30.912696044356423
-        s: 2.6921265046468467e-09
+        r_rad_s: 30.912465753251833
+        s: 1.3593720837401332e-08
         P_scaled: 0.23405948406878743
-        vertex_scaled: -1.0229297140997497e-07
-        pair_scaled: -6.239079014128975e-08
+        vertex_scaled: -5.088425534343655e-06
+        pair_scaled: -5.941307321324597e-06
         ok: true
     interior_check:
       points: 47
       not_proved: []
-      max_lambda: -2.0117243177695974e-07
+      max_lambda: -5.620469355627001e-06
       ok: true
   rmax_bracket:
-    certified_deg_s: 1771.1670167123777
+    certified_deg_s: 1771.1538220040254
     certified_by: parameter-dependent
     upper_deg_s: 1771.9844397101394
     upper_at: mass+25% yaw_inertia+25% damping-50%
     upper_end: not-certifiable
     upper_decided: true
-    ratio: 0.9995386962890626
+    ratio: 0.99953125
     frozen_loadings:
     - name: mass-25% yaw_inertia-25% damping-50%
       rmax_deg_s: 2955.7540353576137

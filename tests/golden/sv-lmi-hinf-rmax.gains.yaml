@@ -396,9 +396,9 @@ robust:
         tol_L: 1.920230924497994e-11
         ok: true
   rmax_parameter_dependent:
-    rad_s: 9.765489926913485
-    deg_s: 559.5213576896615
-    bracket_deg_s: [559.5213576896615, 559.7112987798236]
+    rad_s: 9.76544699759453
+    deg_s: 559.5188980208679
+    bracket_deg_s: [559.5188980208679, 559.7112987798236]
     upper_end: frozen-loading-bound
     rtol: 0.001
     limiting_vertex: loaded
@@ -455,25 +455,25 @@ robust:
         - [0.0, -8.281893255474356e-06, -0.0022761121405114656, 0.0, -0.002538768520828866, -0.5396777416186785, 0.0, -0.12302158532632168,
           -0.7315981009202093, 0.0, 0.5355875598039139]
       check:
-        r_rad_s: 9.765489926913485
-        s: 5.102031648305719e-13
+        r_rad_s: 9.76544699759453
+        s: 4.381880674532044e-11
         P_scaled: 0.039557306624840714
-        vertex_scaled: -2.648672062865252e-08
-        pair_scaled: -0.009738018190236704
+        vertex_scaled: -2.2966457013060248e-06
+        pair_scaled: -0.00977473046977521
         ok: true
     interior_check:
       points: 20
       not_proved: []
-      max_lambda: -0.014426743722069807
+      max_lambda: -0.014428033450892138
       ok: true
   rmax_bracket:
-    certified_deg_s: 559.5213576896615
+    certified_deg_s: 559.5188980208679
     certified_by: parameter-dependent
     upper_deg_s: 559.7112987798236
     upper_at: loaded
     upper_end: not-certifiable
     upper_decided: true
-    ratio: 0.9996606445312501
+    ratio: 0.99965625
     frozen_loadings:
     - name: ballast
       rmax_deg_s: 755.2613818302406
