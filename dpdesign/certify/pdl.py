@@ -36,7 +36,7 @@ multilinearity, with the product weights as lambda: :meth:`LoadingSet.weights_of
 
 A dilated (Finsler) form with one slack pair common to the vertices (Peaucelle, Arzelier,
 Bachelier & Bernussou, Systems & Control Letters 40(1), 2000) was tried first: on the Cybership II
-PID it certifies 661 deg/s against 696 here, with a 2n x 2n LMI per vertex whose shared slack
+PID it certifies 661 deg/s against 690.7 here, with a 2n x 2n LMI per vertex whose shared slack
 makes the interior-point step ~20 times slower.
 
 **Numerics** (as :mod:`dpdesign.certify.robust`): bisection on r of the margin SDP
