@@ -11,10 +11,10 @@ import shutil
 import numpy as np
 import pytest
 import yaml
+from shipped import GOLDEN, VESSEL
 from typer.testing import CliRunner
 
-from dpdesign.certify.pdl import (PdlMarginProblem, check_pdl, cvxpy_pdl_margin, interior_check, pair_weight,
-                                  pdl_rmax)
+from dpdesign.certify.pdl import PdlMarginProblem, check_pdl, cvxpy_pdl_margin, interior_check, pair_weight, pdl_rmax
 from dpdesign.certify.rmax import RmaxSolver, check_certificate
 from dpdesign.certify.robust import robust_rmax
 from dpdesign.certify.scaling import commuting_balance, similarity
@@ -23,7 +23,6 @@ from dpdesign.control.robust import frozen_loading_bound, loop_at
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.vessel_spec import load_vessel
 from dpdesign.modelling.loading import box_weights, hull_point, interior_points
-from shipped import GOLDEN, VESSEL
 
 run = CliRunner().invoke
 

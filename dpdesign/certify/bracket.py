@@ -64,8 +64,8 @@ _PROSE = {
                            "fall-back)"),
     BracketEnd.FROZEN_RATE_BOUND: "frozen-rate eigenvalue bound (A_c +/- r S_T not Hurwitz)",
     BracketEnd.SEARCH_CAP: "search cap (no frozen-rate instability found)",
-    BracketEnd.FROZEN_LOADING_BOUND: ("frozen-loading bound (Corollary 5.1 at one loading of the set is not certifiable "
-                                      "there, so no parameter-dependent certificate is)"),
+    BracketEnd.FROZEN_LOADING_BOUND: ("frozen-loading bound (Corollary 5.1 at one loading of the set is not "
+                                      "certifiable there, so no parameter-dependent certificate is)"),
 }
 
 

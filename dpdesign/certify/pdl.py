@@ -67,8 +67,7 @@ import scipy.sparse as sp
 
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.margin_sdp import smat, svec, svec_indices
-from dpdesign.certify.rmax import (CertificateCheck, check_certificate, frozen_rate_bound, max_eig_scaled,
-                                   polished_rate)
+from dpdesign.certify.rmax import CertificateCheck, check_certificate, frozen_rate_bound, max_eig_scaled, polished_rate
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError
 from dpdesign.core.solvers import SolverStatus, clarabel_status
@@ -152,7 +151,7 @@ def simplex_check(blocks: dict, Ps, r: float) -> PdlCheck:
             lam, tol = max_eig_scaled(X + s * I, E)
             vert[i] = max(vert[i], lam + tol)
     worst, pair_val = None, -np.inf
-    for (k, i, j), (X, E) in pairs.items():
+    for (_, i, j), (X, E) in pairs.items():
         lam, tol = max_eig_scaled(X - c * s * I, E)
         if lam + tol > pair_val:
             pair_val, worst = lam + tol, (i, j)
@@ -354,7 +353,6 @@ def pdl_rmax(As: list[np.ndarray], names: list[str], S_T: np.ndarray, rtol: floa
     refused, naming it."""
     t0 = time.perf_counter()
     As = [np.asarray(A, dtype=float) for A in As]
-    n = As[0].shape[0]
     for A, name in zip(As, names):
         ev = np.linalg.eigvals(A)
         if np.max(ev.real) >= 0:
@@ -452,7 +450,8 @@ def pdl_rmax(As: list[np.ndarray], names: list[str], S_T: np.ndarray, rtol: floa
     return PdlRmaxResult(rmax_rad_s=lo, upper_rad_s=max(hi, lo), upper_end=hi_end,
                          certificate=PdlCertificate(tuple(best)), vertices=tuple(names),
                          check=check_pdl(As, S_T, best, lo),
-                         vertex_rates=tuple(polished_rate(A, S_T, P) for A, P in zip(As, best)), rtol=rtol, solves=solves,
+                         vertex_rates=tuple(polished_rate(A, S_T, P) for A, P in zip(As, best)), rtol=rtol,
+                         solves=solves,
                          elapsed_s=time.perf_counter() - t0, solver=solver, attempts=attempts)
 
 
@@ -479,5 +478,5 @@ def interior_check(As: list[np.ndarray], weights, names: list[str], S_T: np.ndar
     return InteriorCheck(len(checks), tuple(nm for nm, c in zip(names, checks) if not c.ok), float(worst))
 
 
-__all__ = ["simplex_check", "PdlCertificate", "PdlRmaxResult", "PdlCheck", "PdlMarginProblem", "InteriorCheck", "check_pdl",
-           "cvxpy_pdl_margin", "pair_weight", "pdl_rmax", "interior_check", "mirror_of"]
+__all__ = ["simplex_check", "PdlCertificate", "PdlRmaxResult", "PdlCheck", "PdlMarginProblem", "InteriorCheck",
+           "check_pdl", "cvxpy_pdl_margin", "pair_weight", "pdl_rmax", "interior_check", "mirror_of"]

@@ -19,8 +19,8 @@ import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.norms import h2, hinf_hamiltonian
-from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
 from dpdesign.certify.pdl import InteriorCheck, PdlCheck, PdlRmaxResult, check_pdl, interior_check, pdl_rmax
+from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
@@ -218,7 +218,8 @@ def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, fi
                                            h2(ch0.A, ch0.B, ch0.C) if not np.any(ch0.D) else float("inf"),
                                            hull_bound(loading, [c.channel(inp, out) for c in loops], hi[0],
                                                       nominal.mirror,
-                                                      lambda v: loop_at(v, Ki, Kp, Kd, Ka, filt, G).channel(inp, out)))
+                                                      lambda v, i=inp, o=out:
+                                                      loop_at(v, Ki, Kp, Kd, Ka, filt, G).channel(i, o)))
     return RobustAnalysis(loading, rr, worst, gc, pdl, frozen, ic)
 
 
@@ -236,5 +237,6 @@ def check_pdl_of(law, loading: LoadingSet, rate_rad_s: float, Ps) -> PdlCheck:
     return check_pdl([c.A for c in loops], loops[0].S_T, list(Ps), rate_rad_s)
 
 
-__all__ = ["check_pdl_of", "hull_bound", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at", "FrozenPoint",
+__all__ = ["check_pdl_of", "hull_bound", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at",
+           "FrozenPoint",
            "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_bracket", "hull_weighted_points"]

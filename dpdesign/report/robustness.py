@@ -162,7 +162,8 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
         L.append("")
     low = [r.design for r in rep.rows if r.certified_deg_s < r.limit_deg_s]
     L.append(("Below the physical yaw-rate limit over the loading set: " + ", ".join(low) + ".") if low else
-             f"Every design stays certified over its loading set at {min(r.certified_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
+             "Every design stays certified over its loading set at "
+             f"{min(r.certified_deg_s / r.limit_deg_s for r in rep.rows):.1f} "
              "times the physical yaw-rate limit or more.")
     L.append("")
     for vessel in rep.paths:
