@@ -55,8 +55,10 @@ def _hull_document(w) -> dict:
 
 def _pdl_document(ra: RobustAnalysis) -> dict:
     p, f, ic = ra.pdl, ra.frozen, ra.interior
+    if f is None:                       # no frozen-loading bound: no bracket (the caller writes none)
+        return {}
     return {
-        **({} if p is None else {"rmax_parameter_dependent": {
+        **({} if p is None or ic is None else {"rmax_parameter_dependent": {
             "rad_s": p.rmax_rad_s, "deg_s": p.rmax_deg_s, "bracket_deg_s": [p.rmax_deg_s, p.upper_deg_s],
             "upper_end": p.upper_end, "rtol": p.rtol, "limiting_vertex": p.limiting_vertex, "solver": p.solver,
             "solves": p.solves,
