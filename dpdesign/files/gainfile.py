@@ -201,6 +201,7 @@ def lmi_section(r: LmiResult) -> dict:
         "gain_norm": r.gain_norm,
         "gain_bound": None if r.gain_bound is None else r.gain_bound.as_dict(),
         "single_objective_optimum": r.single_objective_optimum,
+        "second_stage": None if r.second_stage is None else r.second_stage.as_dict(),
         "rmax_design_rad_s": r.rmax_design_rad_s,
         "certificate": {
             "lmi_float64_checks": r.lmi_margins(),

@@ -60,6 +60,7 @@ from dpdesign.control.lmi.objectives import (
 )
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import describe_piece, real_section, region_intersection
+from dpdesign.control.lmi.unique import SecondStage, Uniqueness, level_cap, quantise_gain, second_stage_problem
 from dpdesign.core import progress
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError, NumericalError, TimeLimitError
 from dpdesign.core.solvers import (
@@ -180,6 +181,9 @@ class LmiResult:
     #: the H-inf level the common-X LMIs certify, when the closed loop's own bounded-real certificate
     #: (:meth:`LmiSynthesizer.tighten_hinf`) certified the lower ``hinf_bound``; else None
     hinf_bound_lmi: float | None = None
+    #: the second stage that makes the gain unique (:mod:`.unique`); None: not run (a Riccati or
+    #: central design, whose gain is unique by construction)
+    second_stage: SecondStage | None = None
 
     @property
     def gain_norm(self) -> float:
@@ -887,6 +891,8 @@ class LmiSynthesizer:
         best.attempts = list(self.attempts)
         best.synthesis_s = time.perf_counter() - t0
         best.gain_bound = GainBound(kmax, origin, self.lqr_gain_norm, end, lo, first, n_solves)
+        best.second_stage = SecondStage(Uniqueness.FIRST_STAGE, reason="the gain-bounded level search's central "
+                                                                         "solution (no second stage)")
         return best
 
     def _solve_lmi(self, watch_high_gain: bool = False) -> LmiResult:
@@ -949,21 +955,33 @@ class LmiSynthesizer:
                     problems.append("SCS time limit reached; no further attempts")
                     break
                 continue
-            res.synthesis_s = time.perf_counter() - t0 + (0.0 if self._setup_counted else self.setup_s)
+            unique = self.second_stage(res, k, groups)
+            for cand in ((unique, res) if unique is not res else (res,)):
+                cand.synthesis_s = time.perf_counter() - t0 + (0.0 if self._setup_counted else self.setup_s)
+                if self.independent:
+                    t1 = time.perf_counter()
+                    cand.certificate = certify_closed_loop(self.plant, self.goals, cand.K, cand.hinf_bound,
+                                                           cand.h2_bound, self.rmax_rtol,
+                                                           None if self.signature is None else self.signature.x)
+                    cand.certificate_s = time.perf_counter() - t1
+                    if not cand.certificate.ok:
+                        if cand is unique and unique is not res:
+                            res.second_stage = SecondStage(Uniqueness.FIRST_STAGE, unique.second_stage.level_cap,
+                                                           unique.second_stage.status,
+                                                           "independent closed-loop check of the second stage "
+                                                           "failed: " + "; ".join(cand.certificate.failures))
+                            continue
+                        problems.append(f"{where}: independent closed-loop check failed: "
+                                        + "; ".join(cand.certificate.failures))
+                        cand = None
+                        break
+                    self.tighten_hinf(cand)
+                break
             self._setup_counted = True
-            if self.independent:
-                t1 = time.perf_counter()
-                res.certificate = certify_closed_loop(self.plant, self.goals, res.K, res.hinf_bound,
-                                                      res.h2_bound, self.rmax_rtol,
-                                                      None if self.signature is None else self.signature.x)
-                res.certificate_s = time.perf_counter() - t1
-                if not res.certificate.ok:
-                    problems.append(f"{where}: independent closed-loop check failed: "
-                                    + "; ".join(res.certificate.failures))
-                    continue
-                self.tighten_hinf(res)
-            res.attempts = list(self.attempts)
-            return res
+            if cand is None:
+                continue
+            cand.attempts = list(self.attempts)
+            return cand
         proof = None if proof_tried else self._relaxation_proof()
         if proof is not None:
             raise _infeasible(self.diagnose(proof=proof))
@@ -1114,6 +1132,73 @@ class LmiSynthesizer:
         Y = (sc.S_u[:, None] * Ys) / sc.T[None, :]
         return LmiResult(self.plant, self.goals, K, X, Y, hinf_b, h2_b, r_design, chk["checks"], None, solver,
                          status, solver_version(solver), sc)
+
+    def second_stage(self, res: LmiResult, k: int, groups: tuple[str, ...]) -> LmiResult:
+        """The unique gain of :mod:`.unique` for the certified first-stage ``res`` (scaled coordinates
+        ``k``): the LMIs re-solved at the decimal level cap above ``res``'s certified level with the
+        margin :data:`.unique.MARGIN` and the strictly convex objective ||X||_F^2 + ||Y||_F^2, the gain
+        rounded to its power-of-two grid (mirror zeros kept exact), and every inequality re-checked in
+        float64 at (X, -K_q X) with the level at the cap.  Returns the new result, or ``res`` itself with
+        ``second_stage`` saying why it stands (the goals are not H-inf with the linear bounded-real form,
+        the large-problem path, a solver status other than optimal, a failed re-check)."""
+        g = self.goals
+        form = hinf_form(g.uses_hinf, g.uses_h2)
+        if g.objective != "hinf" or form != "linear" or self.large or res.hinf_bound is None:
+            res.second_stage = SecondStage(Uniqueness.FIRST_STAGE,
+                                           reason="the second stage is posed for an H-inf objective alone "
+                                                  "(linear bounded-real form) below the large-problem size")
+            return res
+        ps, sc = self.scaled[k], self.scalings[k]
+        cap = level_cap(res.hinf_bound)
+        if g.hinf_bound is not None and cap > g.hinf_bound:
+            cap = float(g.hinf_bound) * (1.0 - BOUND_MARGIN)
+        cap_s = cap / sc.g_inf
+        bounds = {}
+        if g.hinf_bound is not None:
+            bounds["hinf_bound"] = (1.0 - BOUND_MARGIN) * g.hinf_bound / sc.g_inf
+        r_param = None if g.rmax_rad_s is None else g.rmax_rad_s * (1 + RMAX_DESIGN_MARGIN)
+        t0 = time.perf_counter()
+        v, prob = second_stage_problem(ps, g, groups, cap_s, r_param, bounds)
+        out = solve(prob, "CLARABEL")
+        self.attempts.append(Attempt(groups, "CLARABEL", sc.method, out.status, time.perf_counter() - t0, out.error,
+                                     note="second stage (unique gain)"))
+        progress.report(f"lmi: second stage at level {cap:.8g}: {out.status} in {time.perf_counter() - t0:.2f} s")
+
+        def stands(reason: str) -> LmiResult:
+            res.second_stage = SecondStage(Uniqueness.FIRST_STAGE, cap, str(out.status), reason)
+            return res
+
+        if out.status not in SOLVED or v.X.value is None or v.Y.value is None:
+            return stands(f"second stage not solved to optimality (status {out.status})")
+        Xs = 0.5 * (v.X.value + v.X.value.T)
+        if self.signature is not None:
+            sx = self.signature.x
+            Xs = np.where(np.outer(sx, sx) > 0, Xs, 0.0)
+        try:
+            Ks = -np.linalg.solve(Xs, np.asarray(v.Y.value).T).T
+        except np.linalg.LinAlgError:
+            return stands("second stage: X singular")
+        Kq = quantise_gain(Ks)
+        if self.signature is not None:
+            Kq = self.signature.symmetric_gain(Kq)
+        Yq = -Kq @ Xs
+        r_design = None if g.rmax_rad_s is None else g.rmax_rad_s * (1 + RMAX_DESIGN_MARGIN)
+        chk = check_lmis(ps, g, groups, Xs, Yq, cap_s, None, r_design, form)
+        bad = [name for name, c in chk["checks"].items() if not c.ok]
+        if bad or chk["hinf_level"] is None or not np.isfinite(chk["hinf_level"]):
+            return stands("float64 re-check of the rounded second-stage gain failed for " + ", ".join(bad))
+        K = sc.unscale_gain(Kq)
+        if g.max_gain is not None and not float(np.linalg.norm(K, 2)) <= g.max_gain:
+            return stands("the second-stage gain exceeds design.max_gain")
+        hinf_b = float(chk["hinf_level"] * sc.g_inf)
+        if g.hinf_bound is not None and hinf_b > g.hinf_bound:
+            return stands("the second stage's certified level exceeds the requested bound")
+        out_res = LmiResult(self.plant, g, K, sc.unscale_X(Xs), (sc.S_u[:, None] * Yq) / sc.T[None, :], hinf_b, None,
+                            r_design, chk["checks"], None, "CLARABEL", str(out.status), solver_version("CLARABEL"),
+                            sc)
+        out_res.second_stage = SecondStage(Uniqueness.UNIQUE, cap, str(out.status))
+        out_res.gain_bound = res.gain_bound
+        return out_res
 
     def _relaxation_proof(self) -> str | None:
         """When the full problem is undecided: a norm bound below the optimum of a relaxation
