@@ -16,6 +16,17 @@ re-checked in float64 at every vertex at the decoded (X, Y, g), and the closed l
 certified independently at every vertex (:func:`.certificate.certify_closed_loop`: poles in the
 region, Hamiltonian H-inf at most the bound, r_max at least the prescribed value) and by the
 robust r_max of one P.  Objective: H-inf (an H2 objective over the set is not offered).
+
+As for the nominal synthesis (:mod:`.unique`), the optimum over the common X is flat, so a second
+stage makes the gain unique and reproducible across BLAS kernels: the same LMIs at every vertex
+with the level capped at :func:`.unique.level_cap` of the first stage's certified level, the
+margin :data:`.unique.MARGIN` and the strictly convex objective ||X||_F^2 + ||Y||_F^2; the gain is
+rounded (:func:`.unique.quantise_gain`) and every inequality re-checked in float64 at every vertex
+at (X, -K_q X) with the level at the cap.  If it does not pass, the first stage's point stands
+(``result.second_stage`` says why).  For the shipped ``cs2-lmi-robust`` (nine plants) Clarabel ends the
+second stage "optimal_inaccurate" at the margin the rounding needs (also at margins down to 1e-6 and a
+cap 1 % above the optimum; with its gap tolerance loosened to 1e-7 it solves, but the two BLAS kernels'
+gains still differ by 2e-4), so its first-stage point stands and its gain depends on the BLAS kernel.
 """
 
 from __future__ import annotations
@@ -32,6 +43,7 @@ from dpdesign.control.lmi.objectives import (EPS_LMI, RMAX_DESIGN_MARGIN, Design
                                              region_matrix, rmax_matrices, sym)
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.synthesis import Attempt, LmiResult
+from dpdesign.control.lmi.unique import MARGIN, SecondStage, Uniqueness, level_cap, quantise_gain
 from dpdesign.core.errors import NumericalError, SpecError
 from dpdesign.core.solvers import SolverStatus, solve, solver_version
 
@@ -95,21 +107,61 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
     X = cp.Variable((n, n), symmetric=True)
     Y = cp.Variable((m, n))
     g = cp.Variable(nonneg=True)
-    eps = EPS_LMI
-    cons = [X >> eps * np.eye(n)]
-    for ps in scaled:
-        F = brl_matrix(ps, X, Y, g, lib=cp)
-        cons.append(sym(F) << -eps * np.eye(F.shape[0]))
-        for piece in goals.region:
-            R = region_matrix(piece, ps, X, Y, lib=cp)
-            cons.append(sym(R) << -eps * np.eye(R.shape[0]))
-        if r_design is not None:
-            Lp, Lm = rmax_matrices(ps, X, Y, r_design)
-            cons += [sym(Lp) << -eps * np.eye(n), sym(Lm) << -eps * np.eye(n)]
-    if goals.hinf_bound is not None:
-        cons.append(g <= goals.hinf_bound / sc.g_inf)
-    prob = cp.Problem(cp.Minimize(g), cons)
+
+    def constraints(eps: float) -> list:
+        cons = [X >> eps * np.eye(n)]
+        for ps in scaled:
+            F = brl_matrix(ps, X, Y, g, lib=cp)
+            cons.append(sym(F) << -eps * np.eye(F.shape[0]))
+            for piece in goals.region:
+                R = region_matrix(piece, ps, X, Y, lib=cp)
+                cons.append(sym(R) << -eps * np.eye(R.shape[0]))
+            if r_design is not None:
+                Lp, Lm = rmax_matrices(ps, X, Y, r_design)
+                cons += [sym(Lp) << -eps * np.eye(n), sym(Lm) << -eps * np.eye(n)]
+        if goals.hinf_bound is not None:
+            cons.append(g <= goals.hinf_bound / sc.g_inf)
+        return cons
+
+    prob = cp.Problem(cp.Minimize(g), constraints(EPS_LMI))
     attempts, reasons = [], []
+
+    def recheck(Xs: np.ndarray, Ys: np.ndarray, gv: float) -> tuple[list[float], list[str]]:
+        levels, bad = [], []
+        for lab, ps in zip(labels, scaled):
+            chk = check_lmis(ps, goals, groups, Xs, Ys, gv, None, r_design)
+            bad += [f"{lab}: {k}" for k, c in chk["checks"].items() if not c.ok]
+            levels.append(chk["hinf_level"] * sc.g_inf if chk["hinf_level"] is not None else float("nan"))
+        return levels, bad
+
+    def second_stage(first_bound: float):
+        """(Xs, Ys, g, K, levels, SecondStage) of the unique point, or (None, ..., SecondStage) when the
+        first stage stands."""
+        cap = level_cap(first_bound)
+        if goals.hinf_bound is not None and cap > goals.hinf_bound:
+            cap = float(goals.hinf_bound)
+        cap_s = cap / sc.g_inf
+        p2 = cp.Problem(cp.Minimize(cp.sum_squares(X) + cp.sum_squares(Y)), constraints(MARGIN) + [g <= cap_s])
+        ts = time.perf_counter()
+        out2 = solve(p2, "CLARABEL")
+        attempts.append(Attempt(groups, "CLARABEL", sc.method, out2.status, time.perf_counter() - ts, out2.error,
+                                note=f"second stage (unique gain), robust over {len(plants)} plants"))
+        if out2.status != SolverStatus.OPTIMAL or X.value is None or Y.value is None:
+            return None, SecondStage(Uniqueness.FIRST_STAGE, cap, str(out2.status),
+                                     f"second stage not solved to optimality (status {out2.status})")
+        Xs2 = 0.5 * (X.value + X.value.T)
+        try:
+            Kq = quantise_gain(-np.linalg.solve(Xs2, np.asarray(Y.value).T).T)
+        except np.linalg.LinAlgError:
+            return None, SecondStage(Uniqueness.FIRST_STAGE, cap, str(out2.status), "second stage: X singular")
+        Yq = -Kq @ Xs2
+        levels2, bad2 = recheck(Xs2, Yq, cap_s)
+        if bad2 or not np.all(np.isfinite(levels2)) or (goals.hinf_bound is not None
+                                                        and max(levels2) > goals.hinf_bound):
+            return None, SecondStage(Uniqueness.FIRST_STAGE, cap, str(out2.status),
+                                     "float64 re-check of the rounded second-stage gain failed at "
+                                     + ", ".join(bad2[:4]))
+        return (Xs2, Yq, cap_s, sc.unscale_gain(Kq), levels2), SecondStage(Uniqueness.UNIQUE, cap, str(out2.status))
     for solver in SOLVERS:
         ts = time.perf_counter()
         out = solve(prob, solver)
@@ -120,11 +172,7 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
             reasons.append(f"{solver}: {out.status}")
             continue
         Xs, Ys, gv = 0.5 * (X.value + X.value.T), np.array(Y.value), float(g.value)
-        levels, bad = [], []
-        for lab, ps in zip(labels, scaled):
-            chk = check_lmis(ps, goals, groups, Xs, Ys, gv, None, r_design)
-            bad += [f"{lab}: {k}" for k, c in chk["checks"].items() if not c.ok]
-            levels.append(chk["hinf_level"] * sc.g_inf if chk["hinf_level"] is not None else float("nan"))
+        levels, bad = recheck(Xs, Ys, gv)
         if bad or not np.all(np.isfinite(levels)):
             reasons.append(f"{solver} ({out.status}): float64 re-check failed at " + ", ".join(bad[:4]))
             continue
@@ -133,17 +181,34 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
             reasons.append(f"{solver}: certified level {bound:.8g} exceeds the bound after round-off")
             continue
         K = sc.unscale_gain(-np.linalg.solve(Xs, Ys.T).T)
-        certs = tuple(certify_closed_loop(p, goals, K, bound, None, rmax_rtol) for p in plants)
-        rr = None
-        if goals.rmax_rad_s is not None:
-            rr = robust_rmax([p.closed_loop(K)["A"] for p in plants], labels, nominal.S_T, rmax_rtol)
-            if rr.rmax_rad_s < goals.rmax_rad_s:
-                reasons.append(f"{solver}: robust r_max {rr.rmax_deg_s:.1f} deg/s below the prescribed value")
-                continue
+        first = (Xs, Ys, gv, K, levels)
+        unique, stage = second_stage(bound)
+        found = None
+        for Xc, Yc, gc, Kc, lv in ((unique, first) if unique is not None else (first,)):
+            bc = float(max(lv))
+            certs = tuple(certify_closed_loop(p, goals, Kc, bc, None, rmax_rtol) for p in plants)
+            rr = None
+            if goals.rmax_rad_s is not None:
+                rr = robust_rmax([p.closed_loop(Kc)["A"] for p in plants], labels, nominal.S_T, rmax_rtol)
+            if not all(c.ok for c in certs) or (rr is not None and rr.rmax_rad_s < goals.rmax_rad_s):
+                if unique is not None and Kc is unique[3]:
+                    stage = SecondStage(Uniqueness.FIRST_STAGE, stage.level_cap, stage.status,
+                                        "independent certificate of the second stage's gain did not pass at "
+                                        "every vertex")
+                    continue
+                if rr is not None and rr.rmax_rad_s < goals.rmax_rad_s:
+                    reasons.append(f"{solver}: robust r_max {rr.rmax_deg_s:.1f} deg/s below the prescribed value")
+                    break
+            found = (Xc, Yc, gc, Kc, lv, bc, certs, rr)
+            break
+        if found is None:
+            continue
+        Xs, Ys, gv, K, levels, bound, certs, rr = found
         nominal_chk = check_lmis(scaled[0], goals, groups, Xs, Ys, gv, None, r_design)
         res = LmiResult(nominal, goals, K, sc.unscale_X(Xs), (sc.S_u[:, None] * Ys) / sc.T[None, :], bound, None,
                         r_design, nominal_chk["checks"], certs[0], solver, out.status, solver_version(solver), sc,
                         attempts=attempts, synthesis_s=time.perf_counter() - t0)
+        res.second_stage = stage
         return RobustLmiResult(res, tuple(labels), bound, certs, rr, tuple(levels), attempts,
                                time.perf_counter() - t0)
     raise NumericalError(
