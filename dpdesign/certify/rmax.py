@@ -441,6 +441,65 @@ class RmaxSolver:
             solver_version=solver_version(best_solver) if best_solver != "lyapunov" else "scipy " + _scipy_version(),
             steps=steps, elapsed_s=elapsed)
 
+    def solve_on_grid(self, A: np.ndarray, S_T: np.ndarray, mirror: np.ndarray | None = None) -> RmaxResult:
+        """:meth:`solve`, then :meth:`on_grid`: the bound a report writes."""
+        return self.on_grid(self.solve(A, S_T, mirror), A, S_T, mirror)
+
+    def on_grid(self, res: RmaxResult, A: np.ndarray, S_T: np.ndarray, mirror: np.ndarray | None = None) -> RmaxResult:
+        """``res`` (a result of :meth:`solve` for ``A``, ``S_T``) on the decimal grid of
+        :mod:`dpdesign.certify.grid` in deg/s: the certified value rounded down to the grid step
+        10^floor(log10(rtol r_max)) deg/s, raised by fixed-rate margin SDPs (balanced coordinates of
+        ``res``, each P re-checked in float64 at its grid rate) to the largest grid point certified; the
+        upper end is the first grid point that is not.  The digits a report writes, reproducible across
+        BLAS kernels; the returned certificate P is the one that re-verifies at the grid value."""
+        from dpdesign.certify.grid import grid_bound
+
+        t0 = time.perf_counter()
+        A = np.asarray(A, dtype=float)
+        n = A.shape[0]
+        d = res.scaling
+        if mirror is not None:
+            J = np.asarray(mirror, dtype=float)
+            if not (J.shape == (n,) and np.array_equal(J[:, None] * A * J[None, :], A)
+                    and np.array_equal(J[:, None] * S_T * J[None, :], -S_T)):
+                mirror = None
+        prob = DirectMarginProblem(similarity(A, d), S_T, mirror)
+        found: dict[float, np.ndarray] = {}
+        steps = list(res.steps)
+
+        def trusted(x_deg: float) -> bool:
+            if check_certificate(A, S_T, res.P, float(np.deg2rad(x_deg))).ok:
+                found[x_deg] = res.P
+                return True
+            return False
+
+        def test(x_deg: float) -> BracketEnd:
+            r = float(np.deg2rad(x_deg))
+            status, Ps, s = prob.solve(r)
+            step = RmaxStep(r=r, attempts=[{"solver": "CLARABEL", "interface": "direct", "status": status,
+                                            "margin": s, "scaling": 0, "grid": True}], certified=False)
+            steps.append(step)
+            if Ps is not None and s is not None and s > 0:
+                P = d[:, None] * Ps * d[None, :]
+                if check_certificate(A, S_T, P, r).ok:
+                    found[x_deg] = P
+                    step.certified = True
+                    step.end(BracketEnd.CERTIFIED)
+                    return BracketEnd.CERTIFIED
+                step.end(BracketEnd.BELOW_RESOLUTION if status == "optimal" else BracketEnd.NUMERICAL)
+                return step.outcome
+            step.end(BracketEnd.NOT_CERTIFIABLE if status == "optimal" and s is not None else BracketEnd.NUMERICAL)
+            return step.outcome
+
+        gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, self.rtol, test, trusted)
+        P = found[gb.proof_point]
+        r_lo = float(np.deg2rad(gb.lower))
+        return RmaxResult(
+            rmax_rad_s=r_lo, upper_rad_s=float(np.deg2rad(gb.upper)), upper_reason=gb.upper_end.describe(),
+            upper_end=gb.upper_end, frozen_bound_rad_s=res.frozen_bound_rad_s, rtol=self.rtol, P=P,
+            check=check_certificate(A, S_T, P, r_lo), scaling=d, solver=res.solver, solver_version=res.solver_version,
+            steps=steps, elapsed_s=res.elapsed_s + time.perf_counter() - t0)
+
     def _next_rate(self, lo: float, hi: float, pts: list[tuple[float, float]]) -> float:
         """Next r to test: geometric bisection while the bracket is wide, then a
         safeguarded secant step on the margin s(r) (which vanishes at r_max),

@@ -190,6 +190,61 @@ def robust_rmax(As: list[np.ndarray], names: list[str], S_T: np.ndarray, rtol: f
                             elapsed_s=time.perf_counter() - t0, solver=solver, attempts=attempts)
 
 
+def robust_on_grid(res: RobustRmaxResult, As: list[np.ndarray], S_T: np.ndarray,
+                   mirror: np.ndarray | None = None) -> RobustRmaxResult:
+    """``res`` (of :func:`robust_rmax` for the vertices ``As``) on the decimal grid of
+    :mod:`dpdesign.certify.grid` in deg/s (the digits a report writes, reproducible across BLAS kernels):
+    the certified value rounded down to the grid, raised by fixed-rate stacked margin SDPs (each P
+    re-checked in float64 at every vertex at its grid rate) to the largest grid point certified."""
+    from dpdesign.certify.grid import grid_bound
+
+    t0 = time.perf_counter()
+    As = [np.asarray(A, dtype=float) for A in As]
+    d = commuting_balance(As[0], S_T)
+    As_s = [similarity(A, d) for A in As]
+    if mirror is not None:
+        J = np.asarray(mirror, dtype=float)
+        if not all(np.array_equal(J[:, None] * A * J[None, :], A) for A in As) or \
+                not np.array_equal(J[:, None] * S_T * J[None, :], -S_T):
+            mirror = None
+    prob = DirectMarginProblem(As_s, S_T, mirror)
+    found: dict[float, np.ndarray] = {}
+    attempts = list(res.attempts)
+
+    def holds(P: np.ndarray, r: float) -> bool:
+        return all(check_certificate(A, S_T, P, r).ok for A in As)
+
+    def trusted(x_deg: float) -> bool:
+        if holds(res.P, float(np.deg2rad(x_deg))):
+            found[x_deg] = res.P
+            return True
+        return False
+
+    def test(x_deg: float) -> BracketEnd:
+        r = float(np.deg2rad(x_deg))
+        status, Ps, s = prob.solve(r)
+        attempts.append({"r_rad_s": r, "solver": "CLARABEL", "scaling": "grid", "status": status, "margin": s})
+        if Ps is not None and s is not None and s > 0:
+            P = d[:, None] * Ps * d[None, :]
+            if holds(P, r):
+                found[x_deg] = P
+                return BracketEnd.CERTIFIED
+            return BracketEnd.BELOW_RESOLUTION if status == SolverStatus.OPTIMAL else BracketEnd.NUMERICAL
+        return (BracketEnd.NOT_CERTIFIABLE if status == SolverStatus.OPTIMAL and s is not None
+                else BracketEnd.NUMERICAL)
+
+    gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, res.rtol, test, trusted)
+    P = found[gb.proof_point]
+    lo = float(np.deg2rad(gb.lower))
+    Ps_best = P / (d[:, None] * d[None, :])
+    rates = [polished_rate(A, S_T, Ps_best) for A in As_s]
+    return RobustRmaxResult(rmax_rad_s=lo, upper_rad_s=float(np.deg2rad(gb.upper)), upper_end=gb.upper_end, P=P,
+                            vertices=res.vertices, checks=tuple(check_certificate(A, S_T, P, lo) for A in As),
+                            limiting_vertex=res.vertices[int(np.argmin(rates))], rtol=res.rtol,
+                            solves=res.solves + gb.tests, elapsed_s=res.elapsed_s + time.perf_counter() - t0,
+                            solver=res.solver, attempts=attempts)
+
+
 @dataclass(frozen=True)
 class GridCheck:
     """The frozen-parameter sanity check at points inside the loading set, at the robust r_max:
@@ -220,4 +275,4 @@ def frozen_grid_check(As: list[np.ndarray], names: list[str], S_T: np.ndarray, P
     return GridCheck(len(As), tuple(unstable), tuple(not_proved), worst)
 
 
-__all__ = ["RobustRmaxResult", "robust_rmax", "GridCheck", "frozen_grid_check"]
+__all__ = ["RobustRmaxResult", "robust_rmax", "robust_on_grid", "GridCheck", "frozen_grid_check"]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dpdesign.certify.norms import h2, hinf_hamiltonian
-from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
+from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_on_grid, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
 from dpdesign.modelling.loading import LoadingSet, LoadingVertex
 
@@ -69,11 +69,15 @@ def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, fi
     return RobustAnalysis(loading, rr, worst, gc)
 
 
-def robust_rmax_of(law, loading: LoadingSet, rtol: float) -> RobustRmaxResult:
-    """The robust r_max of a control law (its Ki, Kp, Kd, Ka, filter, G) over ``loading``."""
+def robust_rmax_of(law, loading: LoadingSet, rtol: float, on_grid: bool = False) -> RobustRmaxResult:
+    """The robust r_max of a control law (its Ki, Kp, Kd, Ka, filter, G) over ``loading``; ``on_grid``:
+    put on the decimal grid of :mod:`dpdesign.certify.grid` (:func:`~dpdesign.certify.robust.robust_on_grid`,
+    the digits a report writes)."""
     loops = [loop_at(v, law.Ki, law.Kp, law.Kd, law.Ka, law.filter, law.G) for v in loading.vertices]
     nominal = law.closed_loop()
-    return robust_rmax([c.A for c in loops], [v.name for v in loading.vertices], nominal.S_T, rtol, nominal.mirror)
+    As = [c.A for c in loops]
+    res = robust_rmax(As, [v.name for v in loading.vertices], nominal.S_T, rtol, nominal.mirror)
+    return robust_on_grid(res, As, nominal.S_T, nominal.mirror) if on_grid else res
 
 
 __all__ = ["RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at"]

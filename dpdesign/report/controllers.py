@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dpdesign.certify.norms import energy_to_peak, freqresp, hinf_hamiltonian
-from dpdesign.certify.rmax import RmaxSolver, naive_rmax
+from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.tuning import pole_placement, virtual_mass
 from dpdesign.files.gainfile import GainFile
@@ -43,7 +43,6 @@ class DesignNumbers:
     e2p_x: float
     e2p_tau: float
     T_f_s: float | None
-    naive_raw_rmax_deg_s: float | None = None
     #: the thesis design this one is (a key of THESIS), None for any other design
     thesis: str | None = None
 
@@ -192,13 +191,10 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         if progress:
             progress(f"report: {g.name}: r_max and norms")
         cl = g.closed_loop()
-        r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
+        r = RmaxSolver(rtol=g.rtol).solve_on_grid(cl.A, cl.S_T, cl.mirror)
         hx, ht, ex, et = _surge_norms(cl)
-        # the unscaled solve explains the differences from the thesis: only where there is one
-        naive = (float(np.rad2deg(naive_rmax(cl.A, cl.S_T, g.rtol)[0]))
-                 if tf_sweep and thesis_of[g.name] is not None else None)
         rows.append(DesignNumbers(g.name, _ka_text(g), r.rmax_deg_s, r.upper_deg_s, r.bracket_rel_width,
-                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s, naive,
+                                  r.check.ok, g.yaw_rate_limit_deg_s, hx, ht, ex, et, g.filter.T_f_s,
                                   thesis_of[g.name]))
         bode_data[g.name] = {"x": bode(cl, "w_surge", "x", w), "tau": bode(cl, "w_surge", "tau_surge", w)}
     base_g = next(g for g in gainfiles if g.name == baseline)
@@ -209,7 +205,7 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         if progress:
             progress(f"report: {g.name}: r_max and norms ({g.doc['vessel'].get('name')})")
         cl = g.closed_loop()
-        rmax_of[g.name] = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
+        rmax_of[g.name] = RmaxSolver(rtol=g.rtol).solve_on_grid(cl.A, cl.S_T, cl.mirror).rmax_deg_s
         vname = g.doc["vessel"].get("name")
         vb = data.other_bode.setdefault(vname, {"w": bode_grid([h for h in others
                                                                if h.doc["vessel"].get("name") == vname])})
@@ -229,7 +225,7 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
                 if progress:
                     progress(f"report: {g.name}: T_f = {T_f:g} s")
                 hx, ht, ex, et = _surge_norms(cl)
-                r = RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror)
+                r = RmaxSolver(rtol=g.rtol).solve_on_grid(cl.A, cl.S_T, cl.mirror)
                 data.tf_sweep.append({"design": g.name, "T_f_s": T_f, "hinf_x": hx / bx, "hinf_tau": ht / bt,
                                       "e2p_x": ex / bex, "e2p_tau": et / bet, "rmax_deg_s": r.rmax_deg_s})
     return data

@@ -60,8 +60,8 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
             progress(f"report: {g.name}: robust r_max over {len(g.loading.vertices)} loading vertices")
         cl = g.closed_loop()
         known = (nominal_rmax_deg_s or {}).get(g.name)
-        nominal_deg_s = known if known is not None else RmaxSolver(rtol=g.rtol).solve(cl.A, cl.S_T, cl.mirror).rmax_deg_s
-        rr = robust_rmax_of(g, g.loading, g.rtol)
+        nominal_deg_s = known if known is not None else RmaxSolver(rtol=g.rtol).solve_on_grid(cl.A, cl.S_T, cl.mirror).rmax_deg_s
+        rr = robust_rmax_of(g, g.loading, g.rtol, on_grid=True)
         pts = [(v.name, loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)) for v in g.loading.vertices]
         worst = max((_hinf_x(c), n) for n, c in pts)
         grid = (g.doc.get("robust") or {}).get("grid_check") or {}
@@ -75,7 +75,7 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
         series = []
         for t, v in loading_path(g.loading):
             c = loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)
-            r = RmaxSolver(rtol=PATH_RTOL).solve(c.A, c.S_T, c.mirror).rmax_deg_s
+            r = RmaxSolver(rtol=PATH_RTOL).solve_on_grid(c.A, c.S_T, c.mirror).rmax_deg_s
             series.append((t, r, _hinf_x(c)))
         path[g.name] = series
     return rep
