@@ -86,7 +86,8 @@ def run_capability(vessel_path: Path, out: Path, table_path: Path | None = None,
     dirs = np.arange(0.0, 360.0, step_deg)
     cap = quasi_static_capability(vessel, table, dirs, failures, margin, align)
     doc = capability_document(cap, table)
-    doc["wall_s"] = time.perf_counter() - t0
+    # no wall time in the document: it is a committed output of `dpdesign build`, which writes the same bytes
+    # on every machine (the time is the outcome's wall_s and the CLI's progress line)
     figs = {"polar": "capability-polar.png", "utilisation": "capability-utilisation.png"}
     data = {"capability-polar.png": fig_polar(cap, table), "capability-utilisation.png": fig_utilisation(cap)}
     if dyn:

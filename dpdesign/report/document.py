@@ -55,8 +55,7 @@ def table61_rows(data: ReportData) -> list[dict]:
                      "thesis_rmax_deg_s": pub if pub is not None else "",
                      "ratio_to_thesis": d.rmax_deg_s / pub if pub else "",
                      "limit_deg_s": d.limit_deg_s, "ratio_to_limit": d.rmax_deg_s / d.limit_deg_s,
-                     "certificate_ok": d.rmax_check_ok,
-                     "naive_raw_rmax_deg_s": d.naive_raw_rmax_deg_s if d.naive_raw_rmax_deg_s is not None else ""})
+                     "certificate_ok": d.rmax_check_ok})
     return rows
 
 
@@ -119,8 +118,8 @@ def render_markdown(data: ReportData) -> str:
     L.append(head + "\n")
     if thesis:
         L.append("| design | Ka | r_max certified [deg/s] | first value not certified [deg/s] | "
-                 "thesis [deg/s] | ours / thesis | ours / physical limit | naive raw solve [deg/s] |")
-        L.append("|---|---|---:|---:|---:|---:|---:|---:|")
+                 "thesis [deg/s] | ours / thesis | ours / physical limit |")
+        L.append("|---|---|---:|---:|---:|---:|---:|")
     else:
         L.append("| design | Ka | r_max certified [deg/s] | first value not certified [deg/s] | ours / physical limit |")
         L.append("|---|---|---:|---:|---:|")
@@ -128,18 +127,21 @@ def render_markdown(data: ReportData) -> str:
         lim = f"{r['ratio_to_limit']:.1f} (limit {r['limit_deg_s']:g})"
         if thesis:
             pub = r["thesis_rmax_deg_s"]
-            nv = r["naive_raw_rmax_deg_s"]
             L.append(f"| {r['design']} | {r['Ka']} | {r['rmax_deg_s']:.2f} | {r['bracket_upper_deg_s']:.2f} | "
                      f"{pub if pub != '' else '—'} | {(_f(r['ratio_to_thesis'], 2) if pub != '' else '—')} | "
-                     f"{lim} | {f'{nv:.1f}' if nv != '' else '—'} |")
+                     f"{lim} |")
         else:
             L.append(f"| {r['design']} | {r['Ka']} | {r['rmax_deg_s']:.2f} | {r['bracket_upper_deg_s']:.2f} | {lim} |")
     L.append("")
     below = [r["design"] for r in t61 if r["ratio_to_limit"] < 1.0]
-    L.append(f"Each r_max is a certified lower bound: the Lyapunov matrix P is stored in the gain file and was "
-             f"re-verified in float64 (P > 0 and both inequalities of (5.28) negative definite at the reported "
-             f"value). The bracket [certified, first value not certified] has relative width at most "
-             f"{data.rtol:g}. All certificates re-verified: "
+    L.append(f"Each r_max is a certified lower bound written to the digits its certificate supports: the "
+             f"bisection's certified end rounded down to a decimal grid of step at most {data.rtol:g} relative, then "
+             f"raised by margin SDPs at fixed grid rates to the largest grid point certified "
+             f"(`dpdesign/certify/grid.py`; the same digits on any x86-64 BLAS kernel); a Lyapunov matrix P "
+             f"was re-verified in float64 at the reported value (P > 0 and both inequalities of (5.28) negative "
+             f"definite; the gain file stores the bisection's own certificate). The first value not certified is "
+             f"the next grid point (one digit coarser where that point could not be decided). "
+             f"All certificates re-verified: "
              f"{'yes' if all(r['certificate_ok'] for r in t61) else 'NO'}. "
              + (f"Below the vessel's physical yaw-rate limit: {', '.join(below)}.\n" if below else
                 f"Every design's bound is at least {min(r['ratio_to_limit'] for r in t61):.1f} times the vessel's "
@@ -154,10 +156,12 @@ def render_markdown(data: ReportData) -> str:
                  f"{data.rtol:g} relative, so each value is, up to that tolerance, the largest rate this LMI "
                  "certifies for these matrices. The thesis used Matlab's LMI Toolbox and does not say how the "
                  "problem was scaled. In the raw coordinates the slow integral action makes the Lyapunov margins "
-                 "tiny, and a straightforward solve (last column: the same margin problem, unscaled, bisected "
-                 "while trusting the solver's status; not a certificate) stops far below the certifiable value: "
-                 "a plausible source of the differences, which cannot be checked without the thesis's "
-                 "computation.")
+                 "tiny, and a straightforward solve (the same margin problem, unscaled, bisected while trusting the "
+                 "solver's status; not a certificate: `benchmarks/bench_foundation.py`) stops far below the "
+                 "certifiable value, at a rate that even depends on the CPU's BLAS kernel (for the low AFB "
+                 "design 585 or 690 deg/s with OpenBLAS's Sandybridge or Haswell kernel), so it is not part of "
+                 "this report: a plausible source of the differences, which cannot be checked without the "
+                 "thesis's computation.")
         if len(known) >= 2:
             ours_order = [r["design"] for r in sorted(known, key=lambda r: -r["rmax_deg_s"])]
             pub_order = [r["design"] for r in sorted(known, key=lambda r: -r["thesis_rmax_deg_s"])]

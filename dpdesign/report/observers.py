@@ -7,10 +7,14 @@ when the file is loaded.  Writing and plotting are in :mod:`dpdesign.report`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from decimal import Decimal
 
 import numpy as np
 
+from dpdesign.certify.bracket import BracketEnd
+from dpdesign.certify.grid import grid_exponent, grid_value, resolution_limited_floor
 from dpdesign.core.solvers import Certification
 from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity, fig44_data, notch_depth, notch_sensitivity
 
@@ -64,6 +68,9 @@ class ObserverNumbers:
     loop: LoopTradeoff | None = None
     #: the float64 re-check of the stored r_max certificate (``rmax.certificate.check``)
     certificate_check: dict | None = None
+    #: how the r_max bracket ended (``rmax.upper_end`` of the gain file) and its relative width
+    rmax_upper_end: str = ""
+    rmax_rtol: float = 1e-3
 
 
 #: gain above which the report says that an observer amplifies measurements (5 %)
@@ -130,7 +137,8 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
     return ObserverNumbers(
         name=doc["name"], description=doc.get("description", ""), n_states=len(view.A),
         omega0_rad_s=w0, rmax_deg_s=float(doc["rmax"]["deg_s"]),
-        rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), structured=structured,
+        rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), rmax_upper_end=str(doc["rmax"].get("upper_end", "")),
+        rmax_rtol=float(doc["rmax"].get("rtol", 1e-3)), structured=structured,
         notch_depths=depths, passband_gain=pass_gain,
         fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
         lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta,
@@ -169,14 +177,33 @@ def _loop_lines(o: ObserverNumbers) -> list[str]:
     return L
 
 
+def rmax_text(o: ObserverNumbers) -> tuple[str, str]:
+    """(certified, upper) r_max of an observer as the report writes them, to the digits the certificate
+    supports (:mod:`dpdesign.certify.grid`): the certified end rounded down, the upper end up, to the grid
+    step 10^floor(log10(rtol r_max)) deg/s; a bracket that ended below the solver's resolution gives
+    "≥" its lower end cut at its first significant digit and no upper end (both depend on the solver's
+    last bits: cs2-position 26681 or 27237 deg/s between two OpenBLAS kernels)."""
+    v, u = o.rmax_deg_s, o.rmax_upper_deg_s
+    if not (np.isfinite(v) and v > 0):
+        return f"{v:.1f}", f"{u:.1f}"
+    if o.rmax_upper_end == BracketEnd.BELOW_RESOLUTION:
+        return f"≥ {resolution_limited_floor(v):g}", "not resolved"
+    e = grid_exponent(v, o.rmax_rtol)
+    nd = max(0, -e)
+    lo = grid_value(math.floor(Decimal(repr(v)).scaleb(-e)), e)
+    hi = grid_value(math.ceil(Decimal(repr(u)).scaleb(-e)), e) if np.isfinite(u) else u
+    return f"{lo:.{nd}f}", f"{hi:.{nd}f}"
+
+
 def _certificate_line(o: ObserverNumbers) -> list[str]:
     c = o.certificate_check
     if not c:
         return []
-    return [(f"Certificate (Theorem 4.2, (4.92)): r_max = {o.rmax_deg_s:.1f} deg/s (bracket to "
-             f"{o.rmax_upper_deg_s:.1f}); P re-checked in float64 at r = {np.rad2deg(c['r_rad_s']):.4g} deg/s: "
-             f"lambda_min(P) = {c['lambda_min_P']:.3g}, lambda_max of the inequalities at +r / -r = "
-             f"{c['lambda_max_plus']:.3g} / {c['lambda_max_minus']:.3g}.\n")]
+    lo, hi = rmax_text(o)
+    ok = "both hold" if c.get("ok", True) else "NOT ALL HOLD"
+    return [(f"Certificate (Theorem 4.2, (4.92)): r_max = {lo} deg/s (bracket to {hi}); P re-checked in float64 "
+             f"at the certified rate: P > 0 and both inequalities at +r / -r negative definite, {ok} (the "
+             f"eigenvalues of this Lyapunov matrix, one of many, are in the gain file's rmax.certificate).\n")]
 
 
 def _in_loop_lines(o: ObserverNumbers, in_loop: list) -> list[str]:
@@ -244,7 +271,7 @@ def render_observer_section(obs: list[ObserverNumbers], in_loop: list | None = N
         d = ", ".join(f"{o.notch_depths[k]:.2e}" for k in ("y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat")
                       if k in o.notch_depths)
         L.append(f"| {o.name} | {o.n_states} | {o.omega0_rad_s:.3f} | {d} | {o.passband_gain:.4f} | "
-                 f"{o.rmax_deg_s:.1f} | {o.structured or '—'} |")
+                 f"{rmax_text(o)[0]} | {o.structured or '—'} |")
     L.append("")
     peaks = ", ".join(f"{o.omega0_rad_s / (2 * np.pi):.3g} Hz" for o in obs)
     L.append("The observer passes measured low-frequency motion (gain a decade below the wave peak above) and removes it "
