@@ -26,6 +26,10 @@ class BracketEnd(StrEnum):
     BELOW_RESOLUTION = "below-resolution"
     NUMERICAL = "numerical"
     FROZEN_RATE_BOUND = "frozen-rate-bound"
+    #: a fixed-rate grid test (:mod:`dpdesign.certify.grid`) whose solver margin was positive but below the
+    #: grid's threshold: decided (not certified on the grid), so that the answer does not depend on the solver's
+    #: last bits near the boundary
+    GRID_MARGIN = "grid-margin"
     SEARCH_CAP = "search-cap"
 
     @property
@@ -54,6 +58,7 @@ class BracketEnd(StrEnum):
 
 _VERIFIED_BELOW_PREFIX = "certificate verified only up to "
 _PROSE = {
+    BracketEnd.GRID_MARGIN: "not certified on the grid (solver margin below the grid test's threshold)",
     BracketEnd.CERTIFIED: "certified",
     BracketEnd.NOT_CERTIFIABLE: "not certifiable (solver optimal, margin <= 0)",
     BracketEnd.BELOW_RESOLUTION: "not certified (solver margin below the float64 verification resolution)",

@@ -8,11 +8,10 @@ Sandybridge kernels put the lower end of the same closed loop at 685.12 and 685.
 float is therefore not a reproducible number; only its digits down to the bracket's width are.
 
 :func:`grid_bound` puts the result on the decimal grid of step h = 10^floor(log10(rtol r)) deg/s (at
-most the bisection tolerance): the certified lower end rounded *down* to the grid (still certified:
-the inequalities (5.28) are affine in r, so a P that holds at +/-r holds at every smaller rate), then
-the grid points up to the bracket's upper end searched by bisection on their index, each tested by its
-own margin SDP at that fixed rate and a float64 re-check of its P *at that rate* (no polishing, no
-back-off).  The result is [largest certified grid point, first grid point not certified]: a test
+most the bisection tolerance): the certified lower end rounded *down* to the grid, then the grid points around the bracket searched by
+bisection on their index, each tested by its
+own margin SDP at that fixed rate (certified only with a margin of at least :data:`GRID_MIN_MARGIN`)
+and a float64 re-check of its P *at that rate* (no polishing, no back-off).  The result is [largest certified grid point, first grid point not certified]: a test
 at a fixed rate gives the same answer on every kernel unless the certifiable boundary lies within
 the solver's accuracy (about 1e-8 relative) of that grid point, so both ends are reproducible with
 high probability, and the bracket's width is one grid step (at most rtol relative).
@@ -36,6 +35,14 @@ from typing import Callable
 
 from dpdesign.certify.bracket import BracketEnd
 
+#: a fixed-rate grid test certifies only when the margin SDP's margin s (trace P = n, balanced coordinates)
+#: is at least this.  Near the boundary s(r) is flat for the stiff DP loops (cs2-pid: s ~ 1e-7 over several
+#: deg/s below its bisection's bracket [909.35, 910.17]), so where s crosses a smaller threshold depends on
+#: the solver's last bits (at s -> 0 the float64 re-check itself flips: certified at 909.8 and not at 909.7
+#: deg/s in one run; with 1e-7, 905.8 or 905.5 deg/s between OpenBLAS kernels); at 1e-6 the shipped designs'
+#: grid values agree between kernels, at the price of reporting a lower bound below the bisection's (cs2-pid
+#: 895.5 instead of 909.3 deg/s: what the certificate supports reproducibly)
+GRID_MIN_MARGIN = 1e-6
 #: at most this many doublings above the bracket's upper end while its grid points still certify
 MAX_GRID_TESTS = 40
 
@@ -68,38 +75,46 @@ class GridBound:
     proof_point: float = float("nan")
 
 
-def grid_bound(lower: float, upper: float, rtol: float, test: Callable[[float], BracketEnd],
-               trusted: Callable[[float], bool]) -> GridBound:
+def grid_bound(lower: float, upper: float, rtol: float, test: Callable[[float], BracketEnd]) -> GridBound:
     """The bound of the module docstring for a bisection bracket [``lower``, ``upper``] (certified,
     first not certified; in the grid's unit, deg/s).
 
-    ``trusted(x)``: whether the bisection's own certificate re-verifies at the grid point x <= lower
-    (convexity in r); ``test(x)``: a fixed-rate test at x, :attr:`BracketEnd.CERTIFIED` when its own
-    certificate re-verifies at x, else how it failed.  The grid points between are searched by
-    bisection on their index (the first grid point at or above ``upper`` is tested too, and the search
-    goes on above it while it certifies): for a certification that holds at every rate below its
-    boundary the result is the last certified grid point whatever the bracket it started from."""
+    ``test(x)``: a fixed-rate test at the grid point x, :attr:`BracketEnd.CERTIFIED` when its own
+    certificate re-verifies at x, else how it failed.  Every grid point of the answer is decided by this
+    test alone (not by the bisection's certificates, whose polished rates the test need not reach): the
+    grid point below ``lower`` first, then up to and beyond ``upper`` while it certifies (or down while
+    it does not, by doubling steps), then bisection on the index; for a test that certifies at every
+    rate below its own boundary the result is its last certified grid point whatever the bracket it
+    started from."""
     e = grid_exponent(lower, rtol)
-    k_lo = math.floor(Decimal(repr(lower)).scaleb(-e))
-    tests = 0
-    while k_lo > 0 and not trusted(grid_value(k_lo, e)):
-        tests += 1
-        if test(grid_value(k_lo, e)) is BracketEnd.CERTIFIED:
-            break
-        k_lo -= 1
-    if k_lo <= 0:
-        raise ValueError(f"no grid point at or below the certified {lower!r} certifies")
-    k_hi = max(k_lo + 1, math.ceil(Decimal(repr(upper)).scaleb(-e))) if math.isfinite(upper) else k_lo + 1
+    k0 = math.floor(Decimal(repr(lower)).scaleb(-e))
+    tests = 1
+    out = test(grid_value(k0, e))
     end = BracketEnd.SEARCH_CAP
-    for _ in range(MAX_GRID_TESTS):
-        tests += 1
-        out = test(grid_value(k_hi, e))
-        if out is not BracketEnd.CERTIFIED:
-            end = out
-            break
-        k_lo, k_hi = k_hi, k_hi + 2 * (k_hi - k_lo)
+    if out is BracketEnd.CERTIFIED:
+        k_lo = k0
+        k_hi = max(k0 + 1, math.ceil(Decimal(repr(upper)).scaleb(-e))) if math.isfinite(upper) else k0 + 1
+        for _ in range(MAX_GRID_TESTS):
+            tests += 1
+            out = test(grid_value(k_hi, e))
+            if out is not BracketEnd.CERTIFIED:
+                end = out
+                break
+            k_lo, k_hi = k_hi, k_hi + 2 * (k_hi - k_lo)
+        else:
+            return GridBound(grid_value(k_lo, e), grid_value(k_hi, e), float(Decimal(1).scaleb(e)), end, tests,
+                             grid_value(k_lo, e))
     else:
-        return GridBound(grid_value(k_lo, e), grid_value(k_hi, e), float(Decimal(1).scaleb(e)), end, tests)
+        k_hi, end, step = k0, out, 1
+        while True:
+            k_lo = k0 - step
+            if k_lo <= 0 or tests >= MAX_GRID_TESTS:
+                raise ValueError(f"no grid point below the certified {lower!r} passes the fixed-rate test")
+            tests += 1
+            out = test(grid_value(k_lo, e))
+            if out is BracketEnd.CERTIFIED:
+                break
+            k_hi, end, step = k_lo, out, 2 * step
     while k_hi - k_lo > 1 and tests < 2 * MAX_GRID_TESTS:
         mid = (k_lo + k_hi) // 2
         tests += 1
@@ -125,4 +140,4 @@ def resolution_limited_floor(lower: float) -> float:
     return grid_value(math.floor(Decimal(repr(lower)).scaleb(-e)), e)
 
 
-__all__ = ["GridBound", "MAX_GRID_TESTS", "grid_bound", "grid_exponent", "grid_value", "resolution_limited_floor"]
+__all__ = ["GRID_MIN_MARGIN", "GridBound", "MAX_GRID_TESTS", "grid_bound", "grid_exponent", "grid_value", "resolution_limited_floor"]

@@ -452,7 +452,7 @@ class RmaxSolver:
         ``res``, each P re-checked in float64 at its grid rate) to the largest grid point certified; the
         upper end is the first grid point that is not.  The digits a report writes, reproducible across
         BLAS kernels; the returned certificate P is the one that re-verifies at the grid value."""
-        from dpdesign.certify.grid import grid_bound
+        from dpdesign.certify.grid import GRID_MIN_MARGIN, grid_bound
 
         t0 = time.perf_counter()
         A = np.asarray(A, dtype=float)
@@ -467,18 +467,15 @@ class RmaxSolver:
         found: dict[float, np.ndarray] = {}
         steps = list(res.steps)
 
-        def trusted(x_deg: float) -> bool:
-            if check_certificate(A, S_T, res.P, float(np.deg2rad(x_deg))).ok:
-                found[x_deg] = res.P
-                return True
-            return False
-
         def test(x_deg: float) -> BracketEnd:
             r = float(np.deg2rad(x_deg))
             status, Ps, s = prob.solve(r)
             step = RmaxStep(r=r, attempts=[{"solver": "CLARABEL", "interface": "direct", "status": status,
                                             "margin": s, "scaling": 0, "grid": True}], certified=False)
             steps.append(step)
+            if Ps is not None and s is not None and 0 < s < GRID_MIN_MARGIN:
+                step.end(BracketEnd.GRID_MARGIN)
+                return BracketEnd.GRID_MARGIN
             if Ps is not None and s is not None and s > 0:
                 P = d[:, None] * Ps * d[None, :]
                 if check_certificate(A, S_T, P, r).ok:
@@ -491,7 +488,7 @@ class RmaxSolver:
             step.end(BracketEnd.NOT_CERTIFIABLE if status == "optimal" and s is not None else BracketEnd.NUMERICAL)
             return step.outcome
 
-        gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, self.rtol, test, trusted)
+        gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, self.rtol, test)
         P = found[gb.proof_point]
         r_lo = float(np.deg2rad(gb.lower))
         return RmaxResult(

@@ -196,7 +196,7 @@ def robust_on_grid(res: RobustRmaxResult, As: list[np.ndarray], S_T: np.ndarray,
     :mod:`dpdesign.certify.grid` in deg/s (the digits a report writes, reproducible across BLAS kernels):
     the certified value rounded down to the grid, raised by fixed-rate stacked margin SDPs (each P
     re-checked in float64 at every vertex at its grid rate) to the largest grid point certified."""
-    from dpdesign.certify.grid import grid_bound
+    from dpdesign.certify.grid import GRID_MIN_MARGIN, grid_bound
 
     t0 = time.perf_counter()
     As = [np.asarray(A, dtype=float) for A in As]
@@ -214,16 +214,12 @@ def robust_on_grid(res: RobustRmaxResult, As: list[np.ndarray], S_T: np.ndarray,
     def holds(P: np.ndarray, r: float) -> bool:
         return all(check_certificate(A, S_T, P, r).ok for A in As)
 
-    def trusted(x_deg: float) -> bool:
-        if holds(res.P, float(np.deg2rad(x_deg))):
-            found[x_deg] = res.P
-            return True
-        return False
-
     def test(x_deg: float) -> BracketEnd:
         r = float(np.deg2rad(x_deg))
         status, Ps, s = prob.solve(r)
         attempts.append({"r_rad_s": r, "solver": "CLARABEL", "scaling": "grid", "status": status, "margin": s})
+        if Ps is not None and s is not None and 0 < s < GRID_MIN_MARGIN:
+            return BracketEnd.GRID_MARGIN
         if Ps is not None and s is not None and s > 0:
             P = d[:, None] * Ps * d[None, :]
             if holds(P, r):
@@ -233,7 +229,7 @@ def robust_on_grid(res: RobustRmaxResult, As: list[np.ndarray], S_T: np.ndarray,
         return (BracketEnd.NOT_CERTIFIABLE if status == SolverStatus.OPTIMAL and s is not None
                 else BracketEnd.NUMERICAL)
 
-    gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, res.rtol, test, trusted)
+    gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, res.rtol, test)
     P = found[gb.proof_point]
     lo = float(np.deg2rad(gb.lower))
     Ps_best = P / (d[:, None] * d[None, :])
