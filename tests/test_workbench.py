@@ -119,7 +119,7 @@ def test_report_of_the_supply_vessel_alone(tmp_path):
     for phrase in THESIS_PHRASES:
         assert phrase not in md, phrase
     assert "normalised to" not in md and "ordering" not in md     # nothing to compare with
-    assert "sv-lmi-hinf-rmax | custom | 632." in md
+    assert "sv-lmi-hinf-rmax | custom | 528.40 | 528.50 |" in md    # the grid r_max of its golden file
 
 
 def test_simulate_the_new_scenario(project):

@@ -71,7 +71,8 @@ class GridBound:
     upper_end: BracketEnd
     tests: int
     #: the grid point whose fixed-rate certificate proves ``lower`` (``lower`` itself, or the finer
-    #: grid point above it when an undecided upper end coarsened the grid)
+    #: grid point above it when an undecided upper end coarsened the grid); NaN: none passed the test, and
+    #: the bisection's own certificate proves ``lower``
     proof_point: float = float("nan")
 
 
@@ -109,7 +110,10 @@ def grid_bound(lower: float, upper: float, rtol: float, test: Callable[[float], 
         while True:
             k_lo = k0 - step
             if k_lo <= 0 or tests >= MAX_GRID_TESTS:
-                raise ValueError(f"no grid point below the certified {lower!r} passes the fixed-rate test")
+                # no grid point passes the test: the bisection's own certificate (at ``lower``) proves the
+                # lower bound cut at its first significant digit (no proof point of the grid)
+                cut = resolution_limited_floor(lower)
+                return GridBound(cut, lower, cut, BracketEnd.GRID_MARGIN, tests)
             tests += 1
             out = test(grid_value(k_lo, e))
             if out is BracketEnd.CERTIFIED:

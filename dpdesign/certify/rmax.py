@@ -489,7 +489,7 @@ class RmaxSolver:
             return step.outcome
 
         gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, self.rtol, test)
-        P = found[gb.proof_point]
+        P = found.get(gb.proof_point, res.P)
         r_lo = float(np.deg2rad(gb.lower))
         return RmaxResult(
             rmax_rad_s=r_lo, upper_rad_s=float(np.deg2rad(gb.upper)), upper_reason=gb.upper_end.describe(),

@@ -230,7 +230,7 @@ def robust_on_grid(res: RobustRmaxResult, As: list[np.ndarray], S_T: np.ndarray,
                 else BracketEnd.NUMERICAL)
 
     gb = grid_bound(res.rmax_deg_s, res.upper_deg_s, res.rtol, test)
-    P = found[gb.proof_point]
+    P = found.get(gb.proof_point, res.P)
     lo = float(np.deg2rad(gb.lower))
     Ps_best = P / (d[:, None] * d[None, :])
     rates = [polished_rate(A, S_T, Ps_best) for A in As_s]

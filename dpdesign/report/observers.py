@@ -201,7 +201,9 @@ def _certificate_line(o: ObserverNumbers) -> list[str]:
         return []
     lo, hi = rmax_text(o)
     ok = "both hold" if c.get("ok", True) else "NOT ALL HOLD"
-    return [(f"Certificate (Theorem 4.2, (4.92)): r_max = {lo} deg/s (bracket to {hi}); P re-checked in float64 "
+    head = (f"r_max {lo} deg/s (its bracket ended below the solver's resolution)" if lo.startswith("≥")
+            else f"r_max = {lo} deg/s (bracket to {hi})")
+    return [(f"Certificate (Theorem 4.2, (4.92)): {head}; P re-checked in float64 "
              f"at the certified rate: P > 0 and both inequalities at +r / -r negative definite, {ok} (the "
              f"eigenvalues of this Lyapunov matrix, one of many, are in the gain file's rmax.certificate).\n")]
 
