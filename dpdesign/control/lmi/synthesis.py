@@ -10,7 +10,12 @@ every inequality in float64 (:func:`dpdesign.control.lmi.objectives.check_lmis`)
 the closed loop independently (:mod:`dpdesign.control.lmi.certificate`).  Before the LMIs: the Riccati
 optimum of a pure H-inf or H2 objective (:mod:`.riccati`), and for H-inf with a region of half-planes
 and disks the lowest central Riccati controller in the region (:mod:`.central`; from 40 states it is
-the design when certified, below both run and the lower certified level is kept).
+the design when certified, below both run and the lower certified level is kept).  After the LMIs'
+solve, the second stage of :mod:`.unique` (H-inf objective) re-solves them at a decimal level cap 0.1 %
+above the certified optimum with the strictly convex objective ||X||_F^2 + ||Y||_F^2: its minimiser is
+unique, so the returned gain does not depend on which near-optimal point the solver's BLAS kernel led
+it to (uniqueness -> reproducibility); the gain is rounded to a power-of-two grid and every inequality
+re-checked in float64 at it, and the first stage's point stands when that does not pass.
 
 Outcomes: a certified :class:`LmiResult`; :class:`~dpdesign.core.errors.InfeasibleError` (exit 4)
 when the solver proves the problem infeasible, with the minimal conflicting constraint
