@@ -30,6 +30,10 @@ from dpdesign.report.thesis import THESIS
 TABLE62_TOL = 0.02
 
 
+
+#: decimals of the Bode CSVs (dB, deg): absolute digits the frequency response supports on any BLAS kernel
+BODE_DIGITS = 6
+
 def _csv(rows: list[dict]) -> str:
     if not rows:
         return ""
@@ -370,8 +374,10 @@ def _stage_controller_files(wr: AtomicDirWriter, out: Path, data: ReportData) ->
             row = {"w_rad_s": float(wi)}
             for n in names:
                 mag, ph = data.bode[n][key]
-                row[f"{n}_mag_db"] = float(mag[i])
-                row[f"{n}_phase_deg"] = float(ph[i])
+                # to BODE_DIGITS decimals: near 0 dB the last digits of 20 log10 |T| are the BLAS kernel's
+                # rounding (8.682916713e-08 or 8.682916906e-08 dB for the same loop)
+                row[f"{n}_mag_db"] = round(float(mag[i]), BODE_DIGITS) + 0.0
+                row[f"{n}_phase_deg"] = round(float(ph[i]), BODE_DIGITS) + 0.0
             rows.append(row)
         wr.stage_text(out / f"{fname}.csv", _csv(rows))
         wr.stage_bytes(out / f"{fname}.png", bode_png(w, {n: data.bode[n][key] for n in names}, title, unit))

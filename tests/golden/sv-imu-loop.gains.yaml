@@ -537,9 +537,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.576337515585134e-05
+    cost: 1.476672255912729e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.576337515585134e-05
+      sv-lmi-hinf-rmax: 1.476672255912729e-05
     lf_gain: 1.0476998214148372
     notch_depth: 3.535246406459666e-07
     acceleration_leak: 0.029912007915299608
@@ -548,7 +548,7 @@ loop_design:
     rmax_deg_s: 15.963159786586457
     violation: 0.0
   tau1_peaks:
-    sv-lmi-hinf-rmax: 1.3804316851739709
+    sv-lmi-hinf-rmax: 1.3543387404021316
   explored:
   - stage: grid
     params:
@@ -703,9 +703,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: feasible
-    cost: 7.467758571642567e-05
+    cost: 7.476306759448837e-05
     peaks:
-      sv-lmi-hinf-rmax: 7.467758571642567e-05
+      sv-lmi-hinf-rmax: 7.476306759448837e-05
     lf_gain: 1.0232299052233902
     notch_depth: 1.3968406384992184e-07
     acceleration_leak: 0.01373659595789261
@@ -722,9 +722,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 7.45009403539125e-05
+    cost: 7.45841581572143e-05
     peaks:
-      sv-lmi-hinf-rmax: 7.45009403539125e-05
+      sv-lmi-hinf-rmax: 7.45841581572143e-05
     lf_gain: 1.0229786535997445
     notch_depth: 1.3968406384992592e-07
     acceleration_leak: 0.00244682072390551
@@ -741,9 +741,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: wave-band acceleration gain
-    cost: 7.574709477762682e-05
+    cost: 7.579407649897702e-05
     peaks:
-      sv-lmi-hinf-rmax: 7.574709477762682e-05
+      sv-lmi-hinf-rmax: 7.579407649897702e-05
     lf_gain: 1.0244856591395595
     notch_depth: 1.396840638497137e-07
     acceleration_leak: 0.11448688322483613
@@ -760,9 +760,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 7.537323296855555e-05
+    cost: 7.545705443537558e-05
     peaks:
-      sv-lmi-hinf-rmax: 7.537323296855555e-05
+      sv-lmi-hinf-rmax: 7.545705443537558e-05
     lf_gain: 1.0242019961013715
     notch_depth: 1.3968406384991292e-07
     acceleration_leak: 0.020448363997734538
@@ -779,9 +779,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: feasible
-    cost: 5.073263921007916e-05
+    cost: 5.039682460619888e-05
     peaks:
-      sv-lmi-hinf-rmax: 5.073263921007916e-05
+      sv-lmi-hinf-rmax: 5.039682460619888e-05
     lf_gain: 1.0166240274988925
     notch_depth: 3.534434871671766e-07
     acceleration_leak: 0.01378284968337928
@@ -798,9 +798,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 5.062596174337875e-05
+    cost: 5.028245855834602e-05
     peaks:
-      sv-lmi-hinf-rmax: 5.062596174337875e-05
+      sv-lmi-hinf-rmax: 5.028245855834602e-05
     lf_gain: 1.016621849024915
     notch_depth: 3.534434871671877e-07
     acceleration_leak: 0.002455061094041274
@@ -817,9 +817,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: wave-band acceleration gain
-    cost: 5.14389147767399e-05
+    cost: 5.108501531642336e-05
     peaks:
-      sv-lmi-hinf-rmax: 5.14389147767399e-05
+      sv-lmi-hinf-rmax: 5.108501531642336e-05
     lf_gain: 1.016897809258338
     notch_depth: 3.534434871666124e-07
     acceleration_leak: 0.11487170944214148
@@ -836,9 +836,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 5.116497069383314e-05
+    cost: 5.0846176366978856e-05
     peaks:
-      sv-lmi-hinf-rmax: 5.116497069383314e-05
+      sv-lmi-hinf-rmax: 5.0846176366978856e-05
     lf_gain: 1.0166724553797037
     notch_depth: 3.5344348716715244e-07
     acceleration_leak: 0.02051722931796564
@@ -855,9 +855,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 3.428857297566185e-05
+    cost: 3.272456970631484e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.428857297566185e-05
+      sv-lmi-hinf-rmax: 3.272456970631484e-05
     lf_gain: 2.0941020331857563
     notch_depth: 1.3984253540734164e-07
     acceleration_leak: 0.01399933455992838
@@ -874,9 +874,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 3.7284540683628855e-05
+    cost: 3.5584510234398945e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.7284540683628855e-05
+      sv-lmi-hinf-rmax: 3.5584510234398945e-05
     lf_gain: 2.147486093722516
     notch_depth: 1.3984253540697199e-07
     acceleration_leak: 0.0024936826474828053
@@ -893,9 +893,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 2.2526546685091738e-05
+    cost: 2.149483360268162e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.2526546685091738e-05
+      sv-lmi-hinf-rmax: 2.149483360268162e-05
     lf_gain: 1.8763711986351823
     notch_depth: 1.3984253541677684e-07
     acceleration_leak: 0.11668217010971835
@@ -912,9 +912,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 2.7927761842739433e-05
+    cost: 2.666162343738466e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.7927761842739433e-05
+      sv-lmi-hinf-rmax: 2.666162343738466e-05
     lf_gain: 2.003727748963456
     notch_depth: 1.3984253540756168e-07
     acceleration_leak: 0.020837947405987673
@@ -931,9 +931,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 1.7445573401825214e-05
+    cost: 1.632212666078787e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.7445573401825214e-05
+      sv-lmi-hinf-rmax: 1.632212666078787e-05
     lf_gain: 1.6375208929221277
     notch_depth: 3.537256289947124e-07
     acceleration_leak: 0.014883722341411379
@@ -950,9 +950,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.8741195704909075e-05
+    cost: 1.7534323005118026e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.8741195704909075e-05
+      sv-lmi-hinf-rmax: 1.7534323005118026e-05
     lf_gain: 1.6594303390222427
     notch_depth: 3.5372562899322745e-07
     acceleration_leak: 0.002651016943427047
@@ -969,9 +969,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 1.2037927718154466e-05
+    cost: 1.1261586000316815e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.2037927718154466e-05
+      sv-lmi-hinf-rmax: 1.1261586000316815e-05
     lf_gain: 1.5452655217370002
     notch_depth: 3.537256290316198e-07
     acceleration_leak: 0.12415959568443827
@@ -988,9 +988,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.4978905322288854e-05
+    cost: 1.4021342209290898e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.4978905322288854e-05
+      sv-lmi-hinf-rmax: 1.4021342209290898e-05
     lf_gain: 1.6196537685603698
     notch_depth: 3.5372562899553413e-07
     acceleration_leak: 0.02215191311786107
@@ -1007,9 +1007,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 4.347790778922656e-05
+    cost: 4.157971880243182e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.347790778922656e-05
+      sv-lmi-hinf-rmax: 4.157971880243182e-05
     lf_gain: 1.1716115340915998
     notch_depth: 1.397522600724332e-07
     acceleration_leak: 0.013811574152845741
@@ -1026,9 +1026,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 4.457217473581001e-05
+    cost: 4.261303928503913e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.457217473581001e-05
+      sv-lmi-hinf-rmax: 4.261303928503913e-05
     lf_gain: 1.1740404982598904
     notch_depth: 1.3975226007246974e-07
     acceleration_leak: 0.002460180765056718
@@ -1045,9 +1045,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 4.0564368154289104e-05
+    cost: 3.887155610018551e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.0564368154289104e-05
+      sv-lmi-hinf-rmax: 3.887155610018551e-05
     lf_gain: 1.160227403502949
     notch_depth: 1.397522600712028e-07
     acceleration_leak: 0.11511242434450697
@@ -1064,9 +1064,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 3.9774489778479494e-05
+    cost: 3.810413164439234e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.9774489778479494e-05
+      sv-lmi-hinf-rmax: 3.810413164439234e-05
     lf_gain: 1.1628172570494857
     notch_depth: 1.3975226007239282e-07
     acceleration_leak: 0.020559849226915033
@@ -1083,9 +1083,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 8.941392194388488e-06
+    cost: 8.48506043309706e-06
     peaks:
-      sv-lmi-hinf-rmax: 8.941392194388488e-06
+      sv-lmi-hinf-rmax: 8.48506043309706e-06
     lf_gain: 1.782291933195571
     notch_depth: 3.633592173985589e-07
     acceleration_leak: 0.01719053428265023
@@ -1102,9 +1102,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 8.999972239023359e-06
+    cost: 8.535658335401942e-06
     peaks:
-      sv-lmi-hinf-rmax: 8.999972239023359e-06
+      sv-lmi-hinf-rmax: 8.535658335401942e-06
     lf_gain: 1.7845320518295953
     notch_depth: 3.63359217401025e-07
     acceleration_leak: 0.0030619818079410097
@@ -1121,9 +1121,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 8.180236673275768e-06
+    cost: 7.785103296068316e-06
     peaks:
-      sv-lmi-hinf-rmax: 8.180236673275768e-06
+      sv-lmi-hinf-rmax: 7.785103296068316e-06
     lf_gain: 1.7660478778594462
     notch_depth: 3.6335921735542456e-07
     acceleration_leak: 0.14334063071040234
@@ -1140,9 +1140,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 9.49624827072986e-06
+    cost: 9.01481219970033e-06
     peaks:
-      sv-lmi-hinf-rmax: 9.49624827072986e-06
+      sv-lmi-hinf-rmax: 9.01481219970033e-06
     lf_gain: 1.783325950566437
     notch_depth: 3.633592173983291e-07
     acceleration_leak: 0.025587249913270053
@@ -1447,9 +1447,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 3.079033528756439e-05
+    cost: 2.9395230577253877e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.079033528756439e-05
+      sv-lmi-hinf-rmax: 2.9395230577253877e-05
     lf_gain: 2.060242625533126
     notch_depth: 1.3984253540819592e-07
     acceleration_leak: 0.044309510248510556
@@ -1466,9 +1466,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 3.855076157406083e-05
+    cost: 3.6803558271043346e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.855076157406083e-05
+      sv-lmi-hinf-rmax: 3.6803558271043346e-05
     lf_gain: 2.2043339453959314
     notch_depth: 1.398425354070254e-07
     acceleration_leak: 0.007897256787193638
@@ -1485,9 +1485,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 1.204825987198251e-05
+    cost: 1.1521691708147386e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.204825987198251e-05
+      sv-lmi-hinf-rmax: 1.1521691708147386e-05
     lf_gain: 1.694969967631253
     notch_depth: 1.3984253543807406e-07
     acceleration_leak: 0.3672640125762995
@@ -1504,9 +1504,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 2.543408513655965e-05
+    cost: 2.4313455770699145e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.543408513655965e-05
+      sv-lmi-hinf-rmax: 2.4313455770699145e-05
     lf_gain: 1.9758047928970035
     notch_depth: 1.398425354088928e-07
     acceleration_leak: 0.06599080200099826
@@ -1523,9 +1523,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 1.599236320665065e-05
+    cost: 1.4968322250812672e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.599236320665065e-05
+      sv-lmi-hinf-rmax: 1.4968322250812672e-05
     lf_gain: 1.6343020778501753
     notch_depth: 3.5372562899814437e-07
     acceleration_leak: 0.04711473549858895
@@ -1542,9 +1542,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.9370850017366e-05
+    cost: 1.8128893716225726e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.9370850017366e-05
+      sv-lmi-hinf-rmax: 1.8128893716225726e-05
     lf_gain: 1.691724935601748
     notch_depth: 3.5372562899344196e-07
     acceleration_leak: 0.008395218617631305
@@ -1561,9 +1561,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 7.695893648709147e-06
+    cost: 7.234479120143379e-06
     peaks:
-      sv-lmi-hinf-rmax: 7.695893648709147e-06
+      sv-lmi-hinf-rmax: 7.234479120143379e-06
     lf_gain: 1.4865192694134635
     notch_depth: 3.5372562911501787e-07
     acceleration_leak: 0.3915705492767249
@@ -1580,9 +1580,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.4734936709972834e-05
+    cost: 1.3820613368165413e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.4734936709972834e-05
+      sv-lmi-hinf-rmax: 1.3820613368165413e-05
     lf_gain: 1.6440162526184636
     notch_depth: 3.537256290007465e-07
     acceleration_leak: 0.07014421291628023
@@ -1599,9 +1599,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 3.224624969655728e-05
+    cost: 3.078693932961939e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.224624969655728e-05
+      sv-lmi-hinf-rmax: 3.078693932961939e-05
     lf_gain: 1.166413361751526
     notch_depth: 1.3975226007234888e-07
     acceleration_leak: 0.04371860160326677
@@ -1618,9 +1618,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 3.708719922167742e-05
+    cost: 3.5404849748258725e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.708719922167742e-05
+      sv-lmi-hinf-rmax: 3.5404849748258725e-05
     lf_gain: 1.1726815169730906
     notch_depth: 1.3975226007246447e-07
     acceleration_leak: 0.007791375630597059
@@ -1637,9 +1637,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 9.556160473080682e-06
+    cost: 9.11202370323278e-06
     peaks:
-      sv-lmi-hinf-rmax: 9.556160473080682e-06
+      sv-lmi-hinf-rmax: 9.11202370323278e-06
     lf_gain: 1.1386072765707684
     notch_depth: 1.3975226006845253e-07
     acceleration_leak: 0.3623164322021094
@@ -1656,9 +1656,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.8547158196845364e-05
+    cost: 1.768920104479529e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.8547158196845364e-05
+      sv-lmi-hinf-rmax: 1.768920104479529e-05
     lf_gain: 1.150009089211046
     notch_depth: 1.3975226007222092e-07
     acceleration_leak: 0.06512462506294082
@@ -1675,9 +1675,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 9.235151912798425e-06
+    cost: 8.767562139206548e-06
     peaks:
-      sv-lmi-hinf-rmax: 9.235151912798425e-06
+      sv-lmi-hinf-rmax: 8.767562139206548e-06
     lf_gain: 1.7818371267357744
     notch_depth: 3.6335921739285966e-07
     acceleration_leak: 0.0544151861464448
@@ -1694,9 +1694,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 9.398652378548967e-06
+    cost: 8.907426207419771e-06
     peaks:
-      sv-lmi-hinf-rmax: 9.398652378548967e-06
+      sv-lmi-hinf-rmax: 8.907426207419771e-06
     lf_gain: 1.7889875987769173
     notch_depth: 3.633592174006688e-07
     acceleration_leak: 0.009696931419517172
@@ -1713,9 +1713,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 0.5
     status: low-frequency gain
-    cost: 8.51804853808215e-06
+    cost: 8.140015317573648e-06
     peaks:
-      sv-lmi-hinf-rmax: 8.51804853808215e-06
+      sv-lmi-hinf-rmax: 8.140015317573648e-06
     lf_gain: 1.7348511488130645
     notch_depth: 3.633592172562675e-07
     acceleration_leak: 0.45162420493030375
@@ -1732,9 +1732,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.111303030893934e-05
+    cost: 1.05543778254324e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.111303030893934e-05
+      sv-lmi-hinf-rmax: 1.05543778254324e-05
     lf_gain: 1.78403054344371
     notch_depth: 3.6335921739213174e-07
     acceleration_leak: 0.08103349184536825
@@ -1751,9 +1751,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 3.672815399797502e-05
+    cost: 3.6627985040999994e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.672815399797502e-05
+      sv-lmi-hinf-rmax: 3.6627985040999994e-05
     lf_gain: 1.0160705027926638
     notch_depth: 3.534434871671869e-07
     acceleration_leak: 0.0051149812041140375
@@ -1788,9 +1788,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.626184290201784e-05
+    cost: 1.5219464960802461e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.626184290201784e-05
+      sv-lmi-hinf-rmax: 1.5219464960802461e-05
     lf_gain: 1.1963428835056311
     notch_depth: 3.5426201267212365e-07
     acceleration_leak: 0.005386135629707398
@@ -1825,9 +1825,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.025999999999999995
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 4.245677679810692e-05
+    cost: 4.255155419451013e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.245677679810692e-05
+      sv-lmi-hinf-rmax: 4.255155419451013e-05
     lf_gain: 1.0186789019422358
     notch_depth: 2.4454863366409286e-07
     acceleration_leak: 0.005107717584005163
@@ -1844,9 +1844,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 3.590184049870523e-05
+    cost: 3.6304103992140586e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.590184049870523e-05
+      sv-lmi-hinf-rmax: 3.6304103992140586e-05
     lf_gain: 1.016924072616034
     notch_depth: 3.534434871671785e-07
     acceleration_leak: 0.015868981435551894
@@ -1881,9 +1881,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 5.0926408749755926e-05
+    cost: 5.06302138795138e-05
     peaks:
-      sv-lmi-hinf-rmax: 5.0926408749755926e-05
+      sv-lmi-hinf-rmax: 5.06302138795138e-05
     lf_gain: 1.016629376018598
     notch_depth: 3.534434871671836e-07
     acceleration_leak: 0.00761605830996313
@@ -1900,9 +1900,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.3758124408908883e-05
+    cost: 1.2867167128586814e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.3758124408908883e-05
+      sv-lmi-hinf-rmax: 1.2867167128586814e-05
     lf_gain: 1.1946400469912863
     notch_depth: 3.54262012672036e-07
     acceleration_leak: 0.01671032172227732
@@ -1937,9 +1937,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 4.178193237479944e-05
+    cost: 4.232341504039462e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.178193237479944e-05
+      sv-lmi-hinf-rmax: 4.232341504039462e-05
     lf_gain: 1.0200022305067922
     notch_depth: 2.445486336640872e-07
     acceleration_leak: 0.015846446288406153
@@ -1956,9 +1956,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.26
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 3.6157633600176245e-05
+    cost: 3.658378417362768e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.6157633600176245e-05
+      sv-lmi-hinf-rmax: 3.658378417362768e-05
     lf_gain: 1.0176055879503394
     notch_depth: 3.534434871671134e-07
     acceleration_leak: 0.042750718178864736
@@ -1975,9 +1975,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 1.0
     status: wave-band acceleration gain
-    cost: 3.6053657872376464e-05
+    cost: 3.647127880732039e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.6053657872376464e-05
+      sv-lmi-hinf-rmax: 3.647127880732039e-05
     lf_gain: 1.017231831970593
     notch_depth: 3.534434871671488e-07
     acceleration_leak: 0.046328056886022095
@@ -2012,9 +2012,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 4.4363195164345787e-05
+    cost: 4.4468855478519074e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.4363195164345787e-05
+      sv-lmi-hinf-rmax: 4.4468855478519074e-05
     lf_gain: 1.0166781553591278
     notch_depth: 3.534434871671812e-07
     acceleration_leak: 0.011742234744646998
@@ -2031,9 +2031,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.7379059109408646e-05
+    cost: 1.6315609247572905e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.7379059109408646e-05
+      sv-lmi-hinf-rmax: 1.6315609247572905e-05
     lf_gain: 1.0732843795917537
     notch_depth: 3.5361781206251587e-07
     acceleration_leak: 0.016149821334400197
@@ -2068,9 +2068,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 3.8320919174148056e-05
+    cost: 3.8785143863987206e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.8320919174148056e-05
+      sv-lmi-hinf-rmax: 3.8785143863987206e-05
     lf_gain: 1.0182461219779557
     notch_depth: 3.026169209264681e-07
     acceleration_leak: 0.015859730816106043
@@ -2087,9 +2087,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.14620874454949076
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 3.6040004488136995e-05
+    cost: 3.646290866467868e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.6040004488136995e-05
+      sv-lmi-hinf-rmax: 3.646290866467868e-05
     lf_gain: 1.0172505706983088
     notch_depth: 3.534434871671612e-07
     acceleration_leak: 0.02702172852086948
@@ -2106,9 +2106,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 3.588637340420966e-05
+    cost: 3.619886998876583e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.588637340420966e-05
+      sv-lmi-hinf-rmax: 3.619886998876583e-05
     lf_gain: 1.0164208917243047
     notch_depth: 3.5344348716718473e-07
     acceleration_leak: 0.009053866903096314
@@ -2143,9 +2143,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 4.417145788204287e-05
+    cost: 4.425410106418231e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.417145788204287e-05
+      sv-lmi-hinf-rmax: 4.425410106418231e-05
     lf_gain: 1.016544386874694
     notch_depth: 3.5344348716718563e-07
     acceleration_leak: 0.00669956518825317
@@ -2162,9 +2162,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 2.0318848745428385e-05
+    cost: 1.906267153155212e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.0318848745428385e-05
+      sv-lmi-hinf-rmax: 1.906267153155212e-05
     lf_gain: 1.0727691324185349
     notch_depth: 3.536178120625477e-07
     acceleration_leak: 0.009214080150230362
@@ -2199,9 +2199,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 3.8279543888442954e-05
+    cost: 3.865960539656994e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.8279543888442954e-05
+      sv-lmi-hinf-rmax: 3.865960539656994e-05
     lf_gain: 1.0177045419703463
     notch_depth: 3.026169209264733e-07
     acceleration_leak: 0.00904858891706895
@@ -2218,9 +2218,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 1.414213562373095
     status: feasible
-    cost: 3.5893716232003926e-05
+    cost: 3.6234348370006994e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.5893716232003926e-05
+      sv-lmi-hinf-rmax: 3.6234348370006994e-05
     lf_gain: 1.0165795660808314
     notch_depth: 3.5344348716718087e-07
     acceleration_leak: 0.016120820619454395
@@ -2237,9 +2237,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 3.09664644660143e-05
+    cost: 3.125739197410774e-05
     peaks:
-      sv-lmi-hinf-rmax: 3.09664644660143e-05
+      sv-lmi-hinf-rmax: 3.125739197410774e-05
     lf_gain: 1.0684261022822341
     notch_depth: 3.534434871671842e-07
     acceleration_leak: 0.010231095849562997
@@ -2256,9 +2256,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 4.027732313715751e-05
+    cost: 4.0503221832840313e-05
     peaks:
-      sv-lmi-hinf-rmax: 4.027732313715751e-05
+      sv-lmi-hinf-rmax: 4.0503221832840313e-05
     lf_gain: 1.0164482570276154
     notch_depth: 3.534434871671851e-07
     acceleration_leak: 0.007876690016354155
@@ -2275,9 +2275,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.4540835594780057e-05
+    cost: 2.3507667258592628e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.4540835594780057e-05
+      sv-lmi-hinf-rmax: 2.3507667258592628e-05
     lf_gain: 1.0391462826501856
     notch_depth: 3.5350256878700534e-07
     acceleration_leak: 0.009120225435922624
@@ -2294,9 +2294,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.280646303489927e-05
+    cost: 2.1524163514183258e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.280646303489927e-05
+      sv-lmi-hinf-rmax: 2.1524163514183258e-05
     lf_gain: 1.039018456095089
     notch_depth: 3.535025687870039e-07
     acceleration_leak: 0.010306084346577012
@@ -2313,9 +2313,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.2061766779015385e-05
+    cost: 2.0745444918452194e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.2061766779015385e-05
+      sv-lmi-hinf-rmax: 2.0745444918452194e-05
     lf_gain: 1.0388971091905665
     notch_depth: 3.5350256878700243e-07
     acceleration_leak: 0.01149199609010417
@@ -2332,9 +2332,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.177794611857146e-05
+    cost: 2.0455931321062313e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.177794611857146e-05
+      sv-lmi-hinf-rmax: 2.0455931321062313e-05
     lf_gain: 1.0387679189664083
     notch_depth: 3.53502568787001e-07
     acceleration_leak: 0.012677960667629096
@@ -2351,9 +2351,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.1768506097662855e-05
+    cost: 2.0439683634226003e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.1768506097662855e-05
+      sv-lmi-hinf-rmax: 2.0439683634226003e-05
     lf_gain: 1.038649155832115
     notch_depth: 3.535025687869995e-07
     acceleration_leak: 0.013863978080276443
@@ -2370,9 +2370,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.9910269781621455e-05
+    cost: 1.8653980701943393e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.9910269781621455e-05
+      sv-lmi-hinf-rmax: 1.8653980701943393e-05
     lf_gain: 1.0716378716105623
     notch_depth: 3.536178120625365e-07
     acceleration_leak: 0.014006660941129557
@@ -2425,9 +2425,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.046235264661012
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.236210837696055e-05
+    cost: 2.1030802308945605e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.236210837696055e-05
+      sv-lmi-hinf-rmax: 2.1030802308945605e-05
     lf_gain: 1.0400324310295515
     notch_depth: 3.2949378794113306e-07
     acceleration_leak: 0.013854991181233943
@@ -2444,9 +2444,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.06165571634720303
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.9562757718097945e-05
+    cost: 1.8351137048863473e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.9562757718097945e-05
+      sv-lmi-hinf-rmax: 1.8351137048863473e-05
     lf_gain: 1.0392895527496888
     notch_depth: 3.5350256878698957e-07
     acceleration_leak: 0.01839159828269177
@@ -2463,9 +2463,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.06165571634720303
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.9554151352259504e-05
+    cost: 1.8351065264069344e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.9554151352259504e-05
+      sv-lmi-hinf-rmax: 1.8351065264069344e-05
     lf_gain: 1.0393573626102306
     notch_depth: 3.535025687869919e-07
     acceleration_leak: 0.016818158382870787
@@ -2482,9 +2482,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.06165571634720303
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.987347907270879e-05
+    cost: 1.868051743223668e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.987347907270879e-05
+      sv-lmi-hinf-rmax: 1.868051743223668e-05
     lf_gain: 1.0394337355037082
     notch_depth: 3.535025687869942e-07
     acceleration_leak: 0.01524480719794336
@@ -2501,9 +2501,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.06165571634720303
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.812017798064182e-05
+    cost: 1.6969290784914576e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.812017798064182e-05
+      sv-lmi-hinf-rmax: 1.6969290784914576e-05
     lf_gain: 1.0721146457182729
     notch_depth: 3.536178120625225e-07
     acceleration_leak: 0.01699125178114208
@@ -2538,9 +2538,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.06165571634720303
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.0119933338889507e-05
+    cost: 1.8913697674750078e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.0119933338889507e-05
+      sv-lmi-hinf-rmax: 1.8913697674750078e-05
     lf_gain: 1.0307851750445383
     notch_depth: 3.534699487998249e-07
     acceleration_leak: 0.01676673084844166
@@ -2557,9 +2557,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.06165571634720303
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 2.0086333406641725e-05
+    cost: 1.8881019110020764e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.0086333406641725e-05
+      sv-lmi-hinf-rmax: 1.8881019110020764e-05
     lf_gain: 1.0407732519606516
     notch_depth: 3.294937879411259e-07
     acceleration_leak: 0.016807256737605417
@@ -2576,9 +2576,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.7610409112896364e-05
+    cost: 1.6516890791923734e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.7610409112896364e-05
+      sv-lmi-hinf-rmax: 1.6516890791923734e-05
     lf_gain: 1.040005483074452
     notch_depth: 3.535025687869768e-07
     acceleration_leak: 0.022221892973105988
@@ -2595,9 +2595,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.7624872216618442e-05
+    cost: 1.6521714908778796e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.7624872216618442e-05
+      sv-lmi-hinf-rmax: 1.6521714908778796e-05
     lf_gain: 1.0399830300252466
     notch_depth: 3.5350256878697316e-07
     acceleration_leak: 0.02430104569348066
@@ -2614,9 +2614,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.800841521218451e-05
+    cost: 1.6936760231259928e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.800841521218451e-05
+      sv-lmi-hinf-rmax: 1.6936760231259928e-05
     lf_gain: 1.0400185080709776
     notch_depth: 3.5350256878698057e-07
     acceleration_leak: 0.020142884995323667
@@ -2633,9 +2633,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.6572677033599546e-05
+    cost: 1.551422173884076e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6572677033599546e-05
+      sv-lmi-hinf-rmax: 1.551422173884076e-05
     lf_gain: 1.0726457182015277
     notch_depth: 3.5361781206249506e-07
     acceleration_leak: 0.022450618846366673
@@ -2670,9 +2670,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.804089259231189e-05
+    cost: 1.6950545503841668e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.804089259231189e-05
+      sv-lmi-hinf-rmax: 1.6950545503841668e-05
     lf_gain: 1.031254704143246
     notch_depth: 3.5346994879981554e-07
     acceleration_leak: 0.02215393339034406
@@ -2689,9 +2689,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.08221921916437787
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.8087912824601468e-05
+    cost: 1.6992398447734146e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.8087912824601468e-05
+      sv-lmi-hinf-rmax: 1.6992398447734146e-05
     lf_gain: 1.0414430160504053
     notch_depth: 3.2949378794111194e-07
     acceleration_leak: 0.022207489154921347
@@ -2708,9 +2708,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.5966229122706887e-05
+    cost: 1.496937111383113e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5966229122706887e-05
+      sv-lmi-hinf-rmax: 1.496937111383113e-05
     lf_gain: 1.0405971442671347
     notch_depth: 3.5350256878695166e-07
     acceleration_leak: 0.0291627058107997
@@ -2727,9 +2727,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.5972241747766732e-05
+    cost: 1.4965219196111965e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5972241747766732e-05
+      sv-lmi-hinf-rmax: 1.4965219196111965e-05
     lf_gain: 1.0406255165575504
     notch_depth: 3.535025687869456e-07
     acceleration_leak: 0.031891472167720494
@@ -2746,9 +2746,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.654920681711664e-05
+    cost: 1.563525973476093e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.654920681711664e-05
+      sv-lmi-hinf-rmax: 1.563525973476093e-05
     lf_gain: 1.0405704581005844
     notch_depth: 3.535025687869577e-07
     acceleration_leak: 0.026434165052668622
@@ -2765,9 +2765,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.5197187099385256e-05
+    cost: 1.4222926545982303e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5197187099385256e-05
+      sv-lmi-hinf-rmax: 1.4222926545982303e-05
     lf_gain: 1.073331876535596
     notch_depth: 3.5361781206244964e-07
     acceleration_leak: 0.029462897689818145
@@ -2802,9 +2802,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6316749470753146e-05
+    cost: 1.533041790670281e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6316749470753146e-05
+      sv-lmi-hinf-rmax: 1.533041790670281e-05
     lf_gain: 1.0316582015928628
     notch_depth: 3.534699487997998e-07
     acceleration_leak: 0.029073507341081738
@@ -2821,9 +2821,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6397835646196834e-05
+    cost: 1.539921192026243e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6397835646196834e-05
+      sv-lmi-hinf-rmax: 1.539921192026243e-05
     lf_gain: 1.042056836131599
     notch_depth: 3.294937879410886e-07
     acceleration_leak: 0.029143804445486067
@@ -2840,9 +2840,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.14620874454949076
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.461693701166133e-05
+    cost: 1.3702429052381843e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.461693701166133e-05
+      sv-lmi-hinf-rmax: 1.3702429052381843e-05
     lf_gain: 1.0410989887467377
     notch_depth: 3.5350256878690947e-07
     acceleration_leak: 0.037840803460919455
@@ -2859,9 +2859,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 1.681792830507429
     status: wave-band acceleration gain
-    cost: 1.4987814493882713e-05
+    cost: 1.4053180955952866e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.4987814493882713e-05
+      sv-lmi-hinf-rmax: 1.4053180955952866e-05
     lf_gain: 1.0409656497644633
     notch_depth: 3.5350256878692477e-07
     acceleration_leak: 0.03923972403038927
@@ -2878,9 +2878,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.5930756309333227e-05
+    cost: 1.4929304135809441e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5930756309333227e-05
+      sv-lmi-hinf-rmax: 1.4929304135809441e-05
     lf_gain: 1.0406118264360806
     notch_depth: 3.535025687869486e-07
     acceleration_leak: 0.03052706078996188
@@ -2897,9 +2897,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6120808166259464e-05
+    cost: 1.5132116224870872e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6120808166259464e-05
+      sv-lmi-hinf-rmax: 1.5132116224870872e-05
     lf_gain: 1.0405869526011413
     notch_depth: 3.5350256878695473e-07
     acceleration_leak: 0.027798407231335167
@@ -2916,9 +2916,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.558250214115955e-05
+    cost: 1.459249415257468e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.558250214115955e-05
+      sv-lmi-hinf-rmax: 1.459249415257468e-05
     lf_gain: 1.0554748193666517
     notch_depth: 3.5355071462749904e-07
     acceleration_leak: 0.029299835679869716
@@ -2953,9 +2953,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6134030477496542e-05
+    cost: 1.5138629767638423e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6134030477496542e-05
+      sv-lmi-hinf-rmax: 1.5138629767638423e-05
     lf_gain: 1.0359921550429185
     notch_depth: 3.534852261509354e-07
     acceleration_leak: 0.02911664193720963
@@ -2972,9 +2972,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6172625403278664e-05
+    cost: 1.5174913591174257e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6172625403278664e-05
+      sv-lmi-hinf-rmax: 1.5174913591174257e-05
     lf_gain: 1.0413001874078773
     notch_depth: 3.418974700706842e-07
     acceleration_leak: 0.029153806961794797
@@ -2991,9 +2991,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.12661155654312442
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.525576515168457e-05
+    cost: 1.4301887297237943e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.525576515168457e-05
+      sv-lmi-hinf-rmax: 1.4301887297237943e-05
     lf_gain: 1.0408601844880125
     notch_depth: 3.535025687869333e-07
     acceleration_leak: 0.03327863889575953
@@ -3010,9 +3010,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.09494527308625779
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6750683032848702e-05
+    cost: 1.5707240983711533e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6750683032848702e-05
+      sv-lmi-hinf-rmax: 1.5707240983711533e-05
     lf_gain: 1.0403112206809473
     notch_depth: 3.5350256878696585e-07
     acceleration_leak: 0.025484515227236104
@@ -3029,9 +3029,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 1.8340080864093424
     status: wave-band acceleration gain
-    cost: 1.5460085590359027e-05
+    cost: 1.449525945809978e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5460085590359027e-05
+      sv-lmi-hinf-rmax: 1.449525945809978e-05
     lf_gain: 1.040787417256597
     notch_depth: 3.535025687869394e-07
     acceleration_leak: 0.03389068879725583
@@ -3048,9 +3048,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.59371840243272e-05
+    cost: 1.4938045039929787e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.59371840243272e-05
+      sv-lmi-hinf-rmax: 1.4938045039929787e-05
     lf_gain: 1.0406024723348541
     notch_depth: 3.5350256878695013e-07
     acceleration_leak: 0.0298448762504874
@@ -3067,9 +3067,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.576337515585134e-05
+    cost: 1.476672255912729e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.576337515585134e-05
+      sv-lmi-hinf-rmax: 1.476672255912729e-05
     lf_gain: 1.0476998214148372
     notch_depth: 3.535246406459666e-07
     acceleration_leak: 0.029912007915299608
@@ -3086,9 +3086,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.5770989252655896e-05
+    cost: 1.4772322877659396e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5770989252655896e-05
+      sv-lmi-hinf-rmax: 1.4772322877659396e-05
     lf_gain: 1.0476995109065048
     notch_depth: 3.535246406459648e-07
     acceleration_leak: 0.030595727664393852
@@ -3105,9 +3105,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.5772645078952648e-05
+    cost: 1.4777581493089265e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5772645078952648e-05
+      sv-lmi-hinf-rmax: 1.4777581493089265e-05
     lf_gain: 1.0477015033645647
     notch_depth: 3.5352464064596845e-07
     acceleration_leak: 0.02922830233058462
@@ -3124,9 +3124,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.5587360884187644e-05
+    cost: 1.4595790664816329e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5587360884187644e-05
+      sv-lmi-hinf-rmax: 1.4595790664816329e-05
     lf_gain: 1.055462951225942
     notch_depth: 3.5355071462749687e-07
     acceleration_leak: 0.029985215315885008
@@ -3143,9 +3143,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.5836410868020378e-05
+    cost: 1.4837889315641782e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5836410868020378e-05
+      sv-lmi-hinf-rmax: 1.4837889315641782e-05
     lf_gain: 1.0451686434744651
     notch_depth: 3.535140632430155e-07
     acceleration_leak: 0.029885878754951967
@@ -3162,9 +3162,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.586395639473498e-05
+    cost: 1.4866787281677147e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.586395639473498e-05
+      sv-lmi-hinf-rmax: 1.4866787281677147e-05
     lf_gain: 1.0481062786036497
     notch_depth: 3.478260263159513e-07
     acceleration_leak: 0.029906730014178866
@@ -3181,9 +3181,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.11782117457762124
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.540846127014517e-05
+    cost: 1.4433211936096327e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.540846127014517e-05
+      sv-lmi-hinf-rmax: 1.4433211936096327e-05
     lf_gain: 1.0478565940875666
     notch_depth: 3.5352464064595617e-07
     acceleration_leak: 0.031965791817711184
@@ -3200,9 +3200,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.10202893372059793
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.6134970939926758e-05
+    cost: 1.5116053635017354e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.6134970939926758e-05
+      sv-lmi-hinf-rmax: 1.5116053635017354e-05
     lf_gain: 1.0475370215663693
     notch_depth: 3.5352464064597576e-07
     acceleration_leak: 0.027970689191250623
@@ -3219,9 +3219,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 1.9152065613971474
     status: wave-band acceleration gain
-    cost: 1.5506169508175004e-05
+    cost: 1.4525588931905543e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5506169508175004e-05
+      sv-lmi-hinf-rmax: 1.4525588931905543e-05
     lf_gain: 1.047813852763981
     notch_depth: 3.535246406459594e-07
     acceleration_leak: 0.03225971294885107
@@ -3238,9 +3238,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.5765220307691363e-05
+    cost: 1.4767617463730764e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5765220307691363e-05
+      sv-lmi-hinf-rmax: 1.4767617463730764e-05
     lf_gain: 1.0476998474064108
     notch_depth: 3.535246406459657e-07
     acceleration_leak: 0.030253866019307903
@@ -3257,9 +3257,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.5765736229905707e-05
+    cost: 1.4769926691090074e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5765736229905707e-05
+      sv-lmi-hinf-rmax: 1.4769926691090074e-05
     lf_gain: 1.0476994309022003
     notch_depth: 3.535246406459675e-07
     acceleration_leak: 0.02957015335238613
@@ -3276,9 +3276,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: low-frequency gain
-    cost: 1.5675805753724743e-05
+    cost: 1.4681428605325216e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.5675805753724743e-05
+      sv-lmi-hinf-rmax: 1.4681428605325216e-05
     lf_gain: 1.0514962182785477
     notch_depth: 3.5353713582261273e-07
     acceleration_leak: 0.029947819046345105
@@ -3295,9 +3295,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.585036997433473e-05
+    cost: 1.4852078643375708e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.585036997433473e-05
+      sv-lmi-hinf-rmax: 1.4852078643375708e-05
     lf_gain: 1.0440787329854269
     notch_depth: 3.5351314435427123e-07
     acceleration_leak: 0.02987771502418854
@@ -3314,9 +3314,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.579992705023238e-05
+    cost: 1.4802292915942845e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.579992705023238e-05
+      sv-lmi-hinf-rmax: 1.4802292915942845e-05
     lf_gain: 1.046428199022351
     notch_depth: 3.53519268609257e-07
     acceleration_leak: 0.02989883606922796
@@ -3333,9 +3333,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.58131171659825e-05
+    cost: 1.4816208568775215e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.58131171659825e-05
+      sv-lmi-hinf-rmax: 1.4816208568775215e-05
     lf_gain: 1.0479012156474712
     notch_depth: 3.507018931076087e-07
     acceleration_leak: 0.029909409053961715
@@ -3352,9 +3352,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.11365756512788833
       acceleration_delta_zeta: 2.0
     status: wave-band acceleration gain
-    cost: 1.558384152212594e-05
+    cost: 1.4597999021361438e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.558384152212594e-05
+      sv-lmi-hinf-rmax: 1.4597999021361438e-05
     lf_gain: 1.0477789875719474
     notch_depth: 3.535246406459616e-07
     acceleration_leak: 0.030924713922939467
@@ -3371,9 +3371,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.10576655234815925
       acceleration_delta_zeta: 2.0
     status: feasible
-    cost: 1.594708031470232e-05
+    cost: 1.4939402168853955e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.594708031470232e-05
+      sv-lmi-hinf-rmax: 1.4939402168853955e-05
     lf_gain: 1.0476191463042892
     notch_depth: 3.535246406459713e-07
     acceleration_leak: 0.028927431711591033
@@ -3390,9 +3390,9 @@ loop_design:
       acceleration_omega_c_rad_s: 0.1096410908914314
       acceleration_delta_zeta: 1.9571441241754002
     status: wave-band acceleration gain
-    cost: 1.563376758178671e-05
+    cost: 1.464520859252878e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.563376758178671e-05
+      sv-lmi-hinf-rmax: 1.464520859252878e-05
     lf_gain: 1.0477572660640468
     notch_depth: 3.535246406459631e-07
     acceleration_leak: 0.031066952850129982
@@ -3411,9 +3411,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 0.375
     status: wave-band acceleration gain
-    cost: 1.1403071711140987e-05
+    cost: 1.0425423528422734e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.1403071711140987e-05
+      sv-lmi-hinf-rmax: 1.0425423528422734e-05
     lf_gain: 1.0296520564511211
     notch_depth: 1.414098577444639e-06
     acceleration_leak: 0.03018969285787386
@@ -3431,9 +3431,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 0.4724703937105774
     status: wave-band acceleration gain
-    cost: 1.2523293915729481e-05
+    cost: 1.154052981556305e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.2523293915729481e-05
+      sv-lmi-hinf-rmax: 1.154052981556305e-05
     lf_gain: 1.0344591505234326
     notch_depth: 8.908262775537706e-07
     acceleration_leak: 0.030140673297425903
@@ -3451,9 +3451,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 0.5952753944880748
     status: wave-band acceleration gain
-    cost: 1.3947972489459484e-05
+    cost: 1.2958931439210746e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.3947972489459484e-05
+      sv-lmi-hinf-rmax: 1.2958931439210746e-05
     lf_gain: 1.0403859819422963
     notch_depth: 5.611853876127078e-07
     acceleration_leak: 0.030043181848408165
@@ -3471,9 +3471,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 0.75
     status: feasible
-    cost: 1.576337515585134e-05
+    cost: 1.476672255912729e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.576337515585134e-05
+      sv-lmi-hinf-rmax: 1.476672255912729e-05
     lf_gain: 1.0476998214148372
     notch_depth: 3.535246406459666e-07
     acceleration_leak: 0.029912007915299608
@@ -3491,9 +3491,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 0.9449407874211548
     status: low-frequency gain
-    cost: 1.8081697571922526e-05
+    cost: 1.707595805505261e-05
     peaks:
-      sv-lmi-hinf-rmax: 1.8081697571922526e-05
+      sv-lmi-hinf-rmax: 1.707595805505261e-05
     lf_gain: 1.0567477245850887
     notch_depth: 2.2270656791500536e-07
     acceleration_leak: 0.029775348918561977
@@ -3511,9 +3511,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 1.1905507889761497
     status: low-frequency gain
-    cost: 2.1049256879161298e-05
+    cost: 2.0032882922168517e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.1049256879161298e-05
+      sv-lmi-hinf-rmax: 2.0032882922168517e-05
     lf_gain: 1.0679569924494354
     notch_depth: 1.4029634621655666e-07
     acceleration_leak: 0.029659609289066385
@@ -3531,9 +3531,9 @@ loop_design:
       acceleration_delta_zeta: 2.0
       position_delta_zeta: 1.5
     status: low-frequency gain
-    cost: 2.4857354771302538e-05
+    cost: 2.3828828013680424e-05
     peaks:
-      sv-lmi-hinf-rmax: 2.4857354771302538e-05
+      sv-lmi-hinf-rmax: 2.3828828013680424e-05
     lf_gain: 1.0818558382214256
     notch_depth: 8.838115992870022e-08
     acceleration_leak: 0.02957715005534266
