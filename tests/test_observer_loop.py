@@ -165,11 +165,12 @@ def test_shipped_gain_file_is_a_fixed_point_of_its_spec(name):
     design = design_observer(observer_spec_at(spec.observer, chosen["params"]))
     assert np.allclose(design.system.A, gf.state_space.A, rtol=1e-12, atol=1e-12)
     point, _ = evaluate(spec, chosen["params"])
-    # an LMI controller in the loop is re-synthesised here, and its closed loop is not unique at the
-    # optimum: it moves with the OpenBLAS kernel (README, Development), and so do the in-loop norms
-    # (sv-imu-loop's cost, with sv-lmi-hinf-rmax: 1.58487e-5 on an AVX512 machine, 1.57634e-5 with AVX2,
-    # the Hamiltonian norm agreeing with a 20000-point sweep on each); the observer-only quantities and
-    # the targets (point.status) do not depend on it
+    # an LMI controller in the loop is re-synthesised here; before the synthesis' second stage
+    # (dpdesign/control/lmi/unique.py) its closed loop was not unique at the optimum and moved with the
+    # OpenBLAS kernel, and so did the in-loop norms (sv-imu-loop's cost, with sv-lmi-hinf-rmax: 1.58487e-5
+    # on an AVX512 machine, 1.57634e-5 with AVX2); the second stage makes sv-lmi-hinf-rmax's gain the same
+    # on both kernels, the tolerance stays for LMI designs whose second stage does not apply; the
+    # observer-only quantities and the targets (point.status) do not depend on it
     lmi_in_loop = any(yaml.safe_load((SPECS / "observers" / c).read_text()).get("method") == "lmi"
                       for c in spec.controller_specs)
     rel = 2e-2 if lmi_in_loop else 1e-9
