@@ -91,7 +91,7 @@ def test_lmi_promises_catch_each_broken_promise():
     d["rmax"]["rad_s"] = 0.5                            # requested 30 deg/s = 0.5236 rad/s
     assert _failed(d) == {"LMI promise: r_max >= requested [rad/s]"}
     d = copy.deepcopy(SV)
-    d["lmi"]["certificate"]["independent"]["hinf_achieved"] = 0.2361
+    d["lmi"]["certificate"]["independent"]["hinf_achieved"] = d["lmi"]["bounds"]["hinf"] * 1.001   # above the bound
     assert _failed(d) == {"LMI promise: hinf achieved <= certified bound"}
     d = copy.deepcopy(SV)
     d["lmi"]["certificate"]["lmi_float64_checks"]["hinf_brl"]["ok"] = False
