@@ -80,7 +80,9 @@ def test_below_40_states_the_lower_of_the_central_member_and_the_lmis_is_the_des
     res = LmiSynthesizer(p, goals).solve()
     assert res.solver == "riccati-central" and res.hinf_bound < lmi.hinf_bound
     assert f"{lmi.hinf_bound:.8g}" in res.note
-    assert [a.solver for a in res.attempts] == ["riccati-central", "CLARABEL"]
+    # the central member, the LMIs' level search and their second stage (dpdesign/control/lmi/unique.py)
+    assert [a.solver for a in res.attempts] == ["riccati-central", "CLARABEL", "CLARABEL"]
+    assert res.attempts[-1].note.startswith("second stage")
     _check_certified(p, res)
 
 
