@@ -22,7 +22,7 @@ from dpdesign.certify.norms import h2, hinf_hamiltonian
 from dpdesign.certify.pdl import InteriorCheck, PdlCheck, PdlRmaxResult, check_pdl, interior_check, pdl_rmax
 from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
 from dpdesign.certify.rmax import RmaxSolver
-from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_rmax
+from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_on_grid, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
 from dpdesign.core.errors import NotCertifiedError
 from dpdesign.modelling.loading import LoadingKind, LoadingSet, LoadingVertex, box_weights, interior_points
@@ -223,11 +223,15 @@ def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, fi
     return RobustAnalysis(loading, rr, worst, gc, pdl, frozen, ic)
 
 
-def robust_rmax_of(law, loading: LoadingSet, rtol: float) -> RobustRmaxResult:
-    """The robust r_max of a control law (its Ki, Kp, Kd, Ka, filter, G) over ``loading``."""
+def robust_rmax_of(law, loading: LoadingSet, rtol: float, on_grid: bool = False) -> RobustRmaxResult:
+    """The robust r_max of a control law (its Ki, Kp, Kd, Ka, filter, G) over ``loading``; ``on_grid``:
+    put on the decimal grid of :mod:`dpdesign.certify.grid` (:func:`~dpdesign.certify.robust.robust_on_grid`,
+    the digits a report writes)."""
     loops = [loop_at(v, law.Ki, law.Kp, law.Kd, law.Ka, law.filter, law.G) for v in loading.vertices]
     nominal = law.closed_loop()
-    return robust_rmax([c.A for c in loops], [v.name for v in loading.vertices], nominal.S_T, rtol, nominal.mirror)
+    As = [c.A for c in loops]
+    res = robust_rmax(As, [v.name for v in loading.vertices], nominal.S_T, rtol, nominal.mirror)
+    return robust_on_grid(res, As, nominal.S_T, nominal.mirror) if on_grid else res
 
 
 def check_pdl_of(law, loading: LoadingSet, rate_rad_s: float, Ps) -> PdlCheck:
