@@ -8,10 +8,11 @@ Sandybridge kernels put the lower end of the same closed loop at 685.12 and 685.
 float is therefore not a reproducible number; only its digits down to the bracket's width are.
 
 :func:`grid_bound` puts the result on the decimal grid of step h = 10^floor(log10(rtol r)) deg/s (at
-most the bisection tolerance): the certified lower end rounded *down* to the grid, then the grid points around the bracket searched by
-bisection on their index, each tested by its
-own margin SDP at that fixed rate (certified only with a margin of at least :data:`GRID_MIN_MARGIN`)
-and a float64 re-check of its P *at that rate* (no polishing, no back-off).  The result is [largest certified grid point, first grid point not certified]: a test
+most the bisection tolerance): the certified lower end rounded *down* to the grid, then the grid
+points around the bracket searched by bisection on their index, each tested by its own margin SDP at
+that fixed rate (certified only with a margin of at least :data:`GRID_MIN_MARGIN`) and a float64 re-
+check of its P *at that rate* (no polishing, no back-off). The result is [largest certified grid
+point, first grid point not certified]: a test
 at a fixed rate gives the same answer on every kernel unless the certifiable boundary lies within
 the solver's accuracy (about 1e-8 relative) of that grid point, so both ends are reproducible with
 high probability, and the bracket's width is one grid step (at most rtol relative).
@@ -29,9 +30,9 @@ a positive margin float64 cannot confirm) has no reproducible digits beyond its 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from decimal import Decimal
-from typing import Callable
 
 from dpdesign.certify.bracket import BracketEnd
 
@@ -144,4 +145,5 @@ def resolution_limited_floor(lower: float) -> float:
     return grid_value(math.floor(Decimal(repr(lower)).scaleb(-e)), e)
 
 
-__all__ = ["GRID_MIN_MARGIN", "GridBound", "MAX_GRID_TESTS", "grid_bound", "grid_exponent", "grid_value", "resolution_limited_floor"]
+__all__ = ["GRID_MIN_MARGIN", "GridBound", "MAX_GRID_TESTS", "grid_bound", "grid_exponent", "grid_value",
+           "resolution_limited_floor"]

@@ -25,7 +25,8 @@ rounded (:func:`.unique.quantise_gain`) and every inequality re-checked in float
 at (X, -K_q X) with the level at the cap.  If it does not pass, the first stage's point stands
 (``result.second_stage`` says why).  For the shipped ``cs2-lmi-robust`` (nine plants) Clarabel ends the
 second stage "optimal_inaccurate" at the margin the rounding needs (also at margins down to 1e-6, a
-cap 1 % above the optimum, without the nominal plant's implied LMIs, with or without equilibration; with its gap tolerance loosened to 1e-7 it solves, but the two BLAS kernels'
+cap 1 % above the optimum, without the nominal plant's implied LMIs, with or without equilibration;
+with its gap tolerance loosened to 1e-7 it solves, but the two BLAS kernels'
 gains still differ by 2e-4), so its first-stage point stands and its gain depends on the BLAS kernel.
 """
 
