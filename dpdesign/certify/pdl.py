@@ -65,7 +65,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from dpdesign.certify.bracket import BracketEnd
+from dpdesign.certify.bracket import BracketEnd, DegreeBracket
 from dpdesign.certify.margin_sdp import smat, svec, svec_indices
 from dpdesign.certify.rmax import CertificateCheck, check_certificate, frozen_rate_bound, max_eig_scaled, polished_rate
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
@@ -182,6 +182,22 @@ class PdlCertificate:
         return sum(wi * Pi for wi, Pi in zip(w, self.P))
 
 
+def reduced_basis(n: int, J: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """The svec entries a symmetric n x n variable keeps under the mirror signature J (entries
+    (a, b) with J_a J_b > 0; all without J) and their orthonormal basis matrices E_k (nb, n, n):
+    P = sum_k p_k E_k with p the reduced svec (off-diagonal entries scaled by 1/sqrt(2))."""
+    ii, jj = svec_indices(n)
+    keep = np.array([k for k, (a, b) in enumerate(zip(ii, jj)) if J is None or J[a] * J[b] > 0])
+    E = np.zeros((len(keep), n, n))
+    for k, idx in enumerate(keep):
+        a, b = ii[idx], jj[idx]
+        if a == b:
+            E[k, a, a] = 1.0
+        else:
+            E[k, a, b] = E[k, b, a] = 1.0 / np.sqrt(2.0)
+    return keep, E
+
+
 class PdlMarginProblem:
     """The margin SDP of the module docstring for the (scaled) vertices ``As``, built once and solved
     for many r by Clarabel directly; x = [reduced svec(P_1), ..., reduced svec(P_N), s]."""
@@ -194,17 +210,10 @@ class PdlMarginProblem:
         self.n, self.N = n, N
         J = None if mirror is None else np.asarray(mirror, dtype=float)
         ii, jj = svec_indices(n)
-        keep = np.array([k for k, (a, b) in enumerate(zip(ii, jj)) if J is None or J[a] * J[b] > 0])
+        keep, E = reduced_basis(n, J)
         self._keep = keep
         nb = len(keep)
         self._nb = nb
-        E = np.zeros((nb, n, n))
-        for k, idx in enumerate(keep):
-            a, b = ii[idx], jj[idx]
-            if a == b:
-                E[k, a, a] = 1.0
-            else:
-                E[k, a, b] = E[k, b, a] = 1.0 / np.sqrt(2.0)
         w = np.where(ii == jj, 1.0, np.sqrt(2.0))
 
         def lin(B):          # columns svec(B^T E_k + E_k B)
@@ -295,7 +304,7 @@ def cvxpy_pdl_margin(As_s: list[np.ndarray], S_T: np.ndarray, r: float, solver: 
 
 
 @dataclass
-class PdlRmaxResult:
+class PdlRmaxResult(DegreeBracket):
     """The parameter-dependent robust r_max with its certificate, re-verified at the vertices."""
 
     rmax_rad_s: float
@@ -310,14 +319,6 @@ class PdlRmaxResult:
     elapsed_s: float = 0.0
     solver: str = "CLARABEL"
     attempts: list = field(default_factory=list)
-
-    @property
-    def rmax_deg_s(self) -> float:
-        return float(np.rad2deg(self.rmax_rad_s))
-
-    @property
-    def upper_deg_s(self) -> float:
-        return float(np.rad2deg(self.upper_rad_s))
 
     @property
     def limiting_vertex(self) -> str:

@@ -47,7 +47,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from dpdesign.certify.margin_sdp import smat, svec, svec_indices
-from dpdesign.certify.pdl import PdlCheck, pair_weight, simplex_check
+from dpdesign.certify.pdl import PdlCheck, pair_weight, reduced_basis, simplex_check
 from dpdesign.certify.scaling import commuting_balance
 from dpdesign.core.solvers import clarabel_status
 
@@ -133,17 +133,9 @@ class HullBrlProblem:
         m, p = Bs[0].shape[1], Cs[0].shape[0]
         self.n, self.N = n, N
         K = n + m + p
-        ii, jj = svec_indices(n)
-        keep = np.array([k for k, (a, b) in enumerate(zip(ii, jj)) if J is None or J[a] * J[b] > 0])
+        keep, E = reduced_basis(n, J)
         self._keep, nb = keep, len(keep)
         self._nb = nb
-        E = np.zeros((nb, n, n))
-        for k, idx in enumerate(keep):
-            a, b = ii[idx], jj[idx]
-            if a == b:
-                E[k, a, a] = 1.0
-            else:
-                E[k, a, b] = E[k, b, a] = 1.0 / np.sqrt(2.0)
         iK, jK = svec_indices(K)
         wK = np.where(iK == jK, 1.0, np.sqrt(2.0))
 
