@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from enum import StrEnum
 
+import numpy as np
+
 
 class BracketEnd(StrEnum):
     """Outcome of one bisection step; every one but CERTIFIED can end the bracket from above."""
@@ -83,3 +85,19 @@ def bracket_end_of(rmax_section: dict) -> BracketEnd | None:
     if rmax_section.get("upper_reason") is not None:
         return BracketEnd.from_reason(str(rmax_section["upper_reason"]))
     return None
+
+
+class DegreeBracket:
+    """The deg/s view of a certified bracket [rmax_rad_s, upper_rad_s] (rad/s inside): mixed into
+    every r_max result (nominal, common-P robust, parameter-dependent)."""
+
+    rmax_rad_s: float
+    upper_rad_s: float
+
+    @property
+    def rmax_deg_s(self) -> float:
+        return float(np.rad2deg(self.rmax_rad_s))
+
+    @property
+    def upper_deg_s(self) -> float:
+        return float(np.rad2deg(self.upper_rad_s))

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from dpdesign.certify.bracket import BracketEnd
+from dpdesign.certify.bracket import BracketEnd, DegreeBracket
 from dpdesign.certify.margin_sdp import DirectMarginProblem
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError
@@ -182,7 +182,7 @@ class RmaxStep:
 
 
 @dataclass
-class RmaxResult:
+class RmaxResult(DegreeBracket):
     """Certified lower bound on r_max with the final bracket and its certificate."""
 
     rmax_rad_s: float
@@ -198,14 +198,6 @@ class RmaxResult:
     solver_version: str
     steps: list[RmaxStep] = field(default_factory=list)
     elapsed_s: float = 0.0
-
-    @property
-    def rmax_deg_s(self) -> float:
-        return float(np.rad2deg(self.rmax_rad_s))
-
-    @property
-    def upper_deg_s(self) -> float:
-        return float(np.rad2deg(self.upper_rad_s))
 
     @property
     def bracket_rel_width(self) -> float:

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from dpdesign.certify.bracket import BracketEnd
+from dpdesign.certify.bracket import BracketEnd, DegreeBracket
 from dpdesign.certify.margin_sdp import DirectMarginProblem
 from dpdesign.certify.rmax import CertificateCheck, check_certificate, frozen_rate_bound, polished_rate
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
@@ -42,7 +42,7 @@ _BACKOFFS = (1e-6, 1e-4, 1e-3)
 
 
 @dataclass
-class RobustRmaxResult:
+class RobustRmaxResult(DegreeBracket):
     """The robust r_max with its certificate: one P, re-verified at every vertex."""
 
     rmax_rad_s: float
@@ -57,14 +57,6 @@ class RobustRmaxResult:
     elapsed_s: float = 0.0
     solver: str = "CLARABEL"
     attempts: list = field(default_factory=list)
-
-    @property
-    def rmax_deg_s(self) -> float:
-        return float(np.rad2deg(self.rmax_rad_s))
-
-    @property
-    def upper_deg_s(self) -> float:
-        return float(np.rad2deg(self.upper_rad_s))
 
     @property
     def ok(self) -> bool:
