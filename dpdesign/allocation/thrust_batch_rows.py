@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -65,9 +66,10 @@ class BatchPlan:
     f_hi: np.ndarray           # their upper / lower rows
     f_lo: np.ndarray
 
-    @property
+    @cached_property
     def arrays(self) -> tuple:
-        """The plan's arrays in the order :func:`~dpdesign.allocation.qp_kernel.window_rows` takes them."""
+        """The plan's arrays in the order :func:`~dpdesign.allocation.qp_kernel.window_rows` takes them
+        (built once per plan: every control step passes them)."""
         return (self.G0.reshape(-1), self.inv_sc, self.rot, self.rot_pos, self.fix, self.cap, self.rdt, self.astern,
                 self.half_w, self.arc_key, self.arc_first, self.arc_last, self.arc_off, self.arc_start,
                 self.arc_width, self.arc_full, self.arc_fmin, self.arc_fmax, self.arc_code, self.rot_rows,
