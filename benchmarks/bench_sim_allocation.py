@@ -4,14 +4,18 @@ five thrusters) once with ``allocation: ideal`` (the demand is the force, no dev
 the real thrusters (:class:`~dpdesign.sim.thrust_actuation.ThrustLevelActuation`: the per-step QP
 of :mod:`dpdesign.allocation.thrust_level` and the plant-side devices of
 :mod:`dpdesign.sim.devices`), at B = 64 and B = 256 members (:func:`dpdesign.sim.batch.simulate_batch`),
-and the single run (B = 1, :func:`dpdesign.sim.loop.simulate`) on sv-head-seas shortened to 300 s.
+and the single run (B = 1, :func:`dpdesign.sim.loop.simulate`) on sv-head-seas shortened to 300 s;
+with ``--campaign``, also the shipped capability campaign's intact case
+(``specs/campaigns/sv-capability.yaml`` without its failure cases: 84 runs of 900 s in Beaufort
+3-9 from 12 directions, one batch, :func:`dpdesign.sim.campaign.run_task`), the high sea states
+where pods saturate and their rate windows cross interaction sectors.
 Prints wall time, the real-time factor per core (simulated seconds of all members per wall
 second) and the ratio real / ideal; the two variants of each size are run back to back
 (interleaved), so that the ratio is measured under the same load.  Target: ratio <= 2 for the
 batches.  BLAS limited to one thread.
 
 Usage: .venv/bin/python benchmarks/bench_sim_allocation.py [--duration 120] [--sizes 64,256]
-       [--single 300] [--repeat 1]
+       [--single 300] [--repeat 1] [--campaign]
 """
 
 from __future__ import annotations
@@ -30,9 +34,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 
+from dpdesign.files.campaign_spec import load_campaign
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.sim.batch import BatchMember, simulate_batch
+from dpdesign.sim.campaign import make_tasks, run_points, run_task
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.scenario import AllocationConfig
 
@@ -56,6 +62,8 @@ def main(argv=None) -> None:
     ap.add_argument("--single", type=float, default=300.0, help="single-run duration, s (0: skip)")
     ap.add_argument("--repeat", type=int, default=1, help="measurements per variant (the best is kept)")
     ap.add_argument("--design", type=Path, default=ROOT / "tests/golden/sv-lmi-hinf-rmax.gains.yaml")
+    ap.add_argument("--campaign", action="store_true",
+                    help="also the shipped capability campaign's intact case (84 runs of 900 s; about a minute)")
     a = ap.parse_args(argv)
     base = load_scenario(ROOT / "specs/scenarios/sv-head-seas.yaml")
     law = load_gain_file(a.design)
@@ -106,6 +114,22 @@ def main(argv=None) -> None:
             return f"(runs OK {len(ok)}/{B}, peak thrust utilisation {util:.2f})"  # noqa: B023 - run at once
 
         worst = max(worst, row(f"batch B = {B}", B, a.duration, lambda: simulate_batch(mem_i, law), real))  # noqa: B023 - run at once
+    if a.campaign:
+        camp = load_campaign(ROOT / "specs/campaigns/sv-capability.yaml")
+        camp = replace(camp, axes=replace(camp.axes, failures=None))
+        camp_i = replace(camp, scenario=replace(camp.scenario, allocation=ideal_alloc))
+        tasks_r, tasks_i = (make_tasks(c, run_points(c)) for c in (camp, camp_i))
+        if len(tasks_r) != 1 or len(tasks_i) != 1:
+            raise SystemExit(f"expected one task per variant, got {len(tasks_r)} and {len(tasks_i)}")
+        nr = len(tasks_r[0].points)
+
+        def real_c():
+            res = run_task(tasks_r[0])
+            st = [r["status"] for r in res.rows]
+            return f"(runs {', '.join(f'{k} {st.count(k)}' for k in sorted(set(st)))})"
+
+        worst = max(worst, row("capability campaign, intact", nr, camp.scenario.duration_s,
+                               lambda: run_task(tasks_i[0]), real_c))
     print(f"largest batch ratio real/ideal: {worst:.2f}x (target <= 2)")
 
 

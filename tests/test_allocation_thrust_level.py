@@ -219,12 +219,18 @@ def test_batched_equals_per_member(osv):
     tau2 = tau + rng.normal(0, 1, tau.shape) * [1e3, 1e3, 2e4]
     rb = osv.step_batch(tau2, r0.T_N, r0.alpha_deg, DT, available=avail, warm=r0)
     assert rb.diagnostics.batched.sum() >= B // 3 and rb.diagnostics.nonconvex.sum() >= 6
+    # cold saturated vertices: the compiled method declines most non-convex members here (they take
+    # the per-member path); test_batched_sequence_equals_per_member has them warm-started
+    assert (rb.diagnostics.batched & rb.diagnostics.nonconvex).sum() >= 1
+    # thrust before losses is |f| / eta: a force difference at rounding level grows by 1 / eta
+    eta_min = np.array([min(a.factor_min for a in d.forward_arcs + d.astern_arcs) if d.rotatable
+                        else min(e for e in (d.eta_forward, d.eta_reverse) if e > 0) for d in osv.domains])
     for b in range(B):
         w = type(r0.warm)(r0.warm.active[b:b + 1], r0.warm.pieces[b:b + 1])
         r1 = osv.step(tau2[b], r0.T_N[b], r0.alpha_deg[b], DT, available=avail[b], warm=w)
         scale = osv.F0
         assert np.abs(r1.force_N[0] - rb.force_N[b]).max() <= 1e-9 * scale
-        assert np.abs(r1.T_N[0] - rb.T_N[b]).max() <= 1e-9 * scale
+        assert (np.abs(r1.T_N[0] - rb.T_N[b]) * eta_min).max() <= 1e-9 * scale
         assert np.abs(_wrap(r1.alpha_deg[0] - rb.alpha_deg[b])).max() <= 1e-5
         assert r1.status[0] is rb.status[b]
     # the vectorised path is also the per-member path's answer without warm start
@@ -403,3 +409,110 @@ def test_batched_rows_equal_the_per_member_pieces(osv):
         for b in np.flatnonzero(~fast):
             assert any(alloc.window_piece(i, float(a[b, i]), float(T[b, i]), DT) is None
                        for i in range(alloc.p) if alloc.domains[i].rotatable)
+
+
+def test_compiled_combinations_are_the_per_member_pieces():
+    """The compiled pieces of the batch's non-template members (piece_kernel.combination_rows) are
+    the general construction's (domains.rotatable_pieces, domains.fixed_interval) and its
+    combinations are the per-member path's, in its order (itertools.product over the devices,
+    each device's previous piece first): same codes, modes and rows (the polygon's arithmetic
+    repeated, so equal to rounding), zero rows padding."""
+    import itertools
+
+    from shipped import ROOT
+
+    from dpdesign.allocation.domains import fixed_interval, rotatable_pieces
+    from dpdesign.allocation.piece_kernel import combination_rows
+    from dpdesign.allocation.thrust_problem import ThrustProblem
+    from dpdesign.files.vessel_spec import load_vessel
+
+    alloc = ThrustLevelAllocator(load_vessel(ROOT / "specs/vessels/supply-vessel-truth.yaml"))
+    pb = ThrustProblem(alloc.thrusters, alloc.settings)
+    ds = pb.settings.domain
+    rng = np.random.default_rng(5)
+    B = 800
+    caps = np.array([d.cap_N for d in pb.domains])
+    T = rng.uniform(-0.3, 1.0, (B, pb.p)) * caps
+    T[rng.random((B, pb.p)) < 0.2] = 0.0
+    a = rng.uniform(-180, 180, (B, pb.p))
+    lay = pb.layout((True,) * pb.p)
+    var, offs = np.array(lay.var), np.array(lay.offs)
+    arrs, P, R = pb.piece_arrays
+    # the previous pieces: each device's second general piece where it has two (else -1), so that
+    # the previous-first order is exercised
+    warm = np.full((B, pb.p), -1, dtype=np.int64)
+    for b in range(B):
+        for i, d in enumerate(pb.domains):
+            if d.rotatable:
+                pcs = rotatable_pieces(d, a[b, i], T[b, i], DT, ds)
+                if len(pcs) > 1:
+                    warm[b, i] = pcs[1].code
+    ok, first, G, h, codes, modes, same = combination_rows(T, a, var, offs, lay.n, DT, *arrs, warm, True, 64, P, R)
+    multi = 0
+    for b in range(B):
+        opts = []
+        for i, d in zip(lay.var, (pb.domains[i] for i in lay.var)):
+            if d.rotatable:
+                pcs = rotatable_pieces(d, a[b, i], T[b, i], DT, ds)
+                pcs.sort(key=lambda pc: pc.code != warm[b, i])
+                opts.append([(pc.code, pc.mode, pc.rows, pc.h) for pc in pcs])
+            else:
+                lo, hi = fixed_interval(d, T[b, i], DT)
+                opts.append([(0, 0, np.array([[1.0], [-1.0]]), np.array([hi, -lo]))])
+        if any(not o for o in opts):
+            assert not ok[b]
+            continue
+        combos = list(itertools.product(*opts))
+        assert ok[b] and first[b + 1] - first[b] == len(combos)
+        multi += len(combos) > 1
+        for kk, combo in zip(range(first[b], first[b + 1]), combos):
+            assert tuple(codes[kk]) == tuple(c[0] for c in combo)
+            assert tuple(modes[kk]) == tuple(c[1] for c in combo)
+            assert same[kk] == all(c[0] == warm[b, i] for c, i in zip(combo, lay.var))
+            r = 0
+            for (_, _, rows, hh), i, off in zip(combo, lay.var, lay.offs):
+                k = hh.size
+                nv = rows.shape[1]
+                np.testing.assert_allclose(G[kk, r:r + k, off:off + nv], rows, rtol=0, atol=1e-15)
+                np.testing.assert_array_equal(np.delete(G[kk, r:r + k], np.s_[off:off + nv], axis=1), 0.0)
+                np.testing.assert_allclose(h[kk, r:r + k], hh / pb.domains[i].scale_N, rtol=1e-15, atol=1e-15)
+                r += k
+            assert not G[kk, r:].any() and not h[kk, r:].any()
+    assert multi > 40
+
+
+def test_batched_sequence_equals_per_member():
+    """A warm-started sequence of saturating steps of the supply vessel (every pod near its cap,
+    the demand turning slowly): the batched step (compiled, the non-convex members' combinations
+    included, piece_kernel.solve_group) gives the per-member path's forces at every step, and
+    solves most non-convex members itself."""
+    from shipped import ROOT
+
+    from dpdesign.files.vessel_spec import load_vessel
+
+    alloc = ThrustLevelAllocator(load_vessel(ROOT / "specs/vessels/supply-vessel-truth.yaml"))
+    rng = np.random.default_rng(9)
+    B, steps = 32, 40
+    caps = np.array([d.cap_N for d in alloc.domains])
+    T = rng.uniform(0.3, 0.9, (B, alloc.p)) * caps
+    a = rng.uniform(-180, 180, (B, alloc.p))
+    big = 1.2 * alloc.F0
+    phase = rng.uniform(0, 2 * np.pi, B)
+    warm = None
+    both = nonconvex = 0
+    for k in range(steps):
+        ang = phase + 0.02 * k
+        tau = np.stack((big * np.cos(ang), 0.6 * big * np.sin(ang), 0.05 * big * alloc.L0 * np.sin(2 * ang)), 1)
+        rb = alloc.step_batch(tau, T, a, DT, warm=warm)
+        rp = alloc.step_batch(tau, T, a, DT, warm=warm, batched=False)
+        # both answers pass the KKT test, whose stationarity tolerance 1e-9 + 3e-13 |g| grows with the
+        # slack weights' gradient (|g| up to 1e5 here): forces equal to some 1e-8 of F0, costs to
+        # some 1e-8 of themselves (two pieces that share the optimum on their common side may also
+        # be swapped by a tie: the pieces are not compared)
+        assert np.abs(rb.force_N - rp.force_N).max() <= 1e-7 * alloc.F0
+        np.testing.assert_allclose(rb.diagnostics.cost, rp.diagnostics.cost, rtol=1e-7)
+        dg = rb.diagnostics
+        both += int((dg.batched & dg.nonconvex).sum())
+        nonconvex += int(dg.nonconvex.sum())
+        T, a, warm = rb.T_N, rb.alpha_deg, rb
+    assert nonconvex >= 50 and both >= 0.5 * nonconvex       # measured: 113 of 169

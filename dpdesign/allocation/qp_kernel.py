@@ -145,6 +145,178 @@ def _drop(W: np.ndarray, lam: np.ndarray, k: int, i: int) -> int:
 
 
 @njit(cache=True, nogil=True)
+def scratch(n: int, m: int):
+    """The work arrays of :func:`qp_one` for n variables and up to m rows."""
+    return (np.empty(n + 1, dtype=np.int64), np.empty((n + 1, n)), np.empty((n + 1, n + 1)), np.empty((n + 1, n + 1)),
+            np.empty(n + 1), np.empty(n + 1), np.empty(n + 1), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
+            np.empty(n), np.empty(m))
+
+
+@njit(cache=True, nogil=True)
+def qp_one(H: np.ndarray, Hinv: np.ndarray, gb: np.ndarray, Gb: np.ndarray, hb: np.ndarray, guess_b: np.ndarray,
+           tol: float, dual_growth: float, stationarity_rel: float, max_rounds: int, work, x_out: np.ndarray,
+           w_out: np.ndarray):
+    """One member's QP of :func:`solve_batch` (module docstring): g (n,), G (m, n), h (m,), the guessed
+    working rows (k,); ``work`` from :func:`scratch` (n, >= m).  Writes x (zero unless accepted)
+    and the working rows (-1 padded) into x_out (n,) and w_out (n,); returns (accepted, steps)."""
+    W, HiA, S, L, lam, du, dlam, hg, hn, dz, x, r1, res = work
+    m, n = Gb.shape
+    accepted = False
+    ag = 0.0
+    for j in range(n):
+        ag = max(ag, abs(gb[j]))
+    ah = 0.0
+    for i in range(m):
+        ah = max(ah, abs(hb[i]))
+    tol_p = tol * (1.0 + ah)
+    tol_d = tol * (1.0 + dual_growth * ag)
+    tol_s = tol + stationarity_rel * ag
+    for j in range(n):                      # H^-1 g
+        t = 0.0
+        for q in range(n):
+            t += Hinv[j, q] * gb[q]
+        hg[j] = t
+    k = 0
+    for c in range(guess_b.shape[0]):
+        q = guess_b[c]
+        if q < 0 or q >= m or k >= n:
+            continue
+        seen = False
+        for c2 in range(k):
+            if W[c2] == q:
+                seen = True
+        if not seen:
+            W[k] = q
+            k += 1
+    steps = 0
+    failed = False
+    # a dual-feasible start: the guessed rows, dependent ones and negative multipliers dropped
+    while True:
+        steps += 1
+        bad = _schur(Gb, Hinv, W, k, HiA, S, L)
+        if bad >= 0:
+            k = _drop(W, lam, k, bad)
+            continue
+        _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam)
+        lmin, imin = 0.0, -1
+        for i in range(k):
+            if lam[i] < lmin:
+                lmin, imin = lam[i], i
+        if lmin < 0.0:
+            k = _drop(W, lam, k, imin)
+            continue
+        break
+    while not failed:
+        # the most violated row
+        rmax, pv = -np.inf, -1
+        for i in range(m):
+            row = Gb[i]
+            t = -hb[i]
+            for j in range(n):
+                t += row[j] * x[j]
+            res[i] = t
+            if t > rmax:
+                rmax, pv = t, i
+        if rmax <= tol_p:
+            break
+        if steps >= max_rounds:
+            failed = True
+            break
+        npv = Gb[pv]
+        for j in range(n):
+            t = 0.0
+            for q in range(n):
+                t += Hinv[j, q] * npv[q]
+            hn[j] = t
+        nhn = 0.0
+        for j in range(n):
+            nhn += npv[j] * hn[j]
+        tp = 0.0
+        while True:                         # steps taking row pv in
+            steps += 1
+            if steps > max_rounds:
+                failed = True
+                break
+            if k:
+                if _schur(Gb, Hinv, W, k, HiA, S, L) >= 0:
+                    failed = True
+                    break
+                for i in range(k):
+                    t = 0.0
+                    for j in range(n):
+                        t -= HiA[i, j] * npv[j]
+                    du[i] = t
+                _solve(L, k, du)
+            for j in range(n):
+                t = -hn[j]
+                for i in range(k):
+                    t -= HiA[i, j] * du[i]
+                dz[j] = t
+            ndz = 0.0
+            viol = -hb[pv]
+            for j in range(n):
+                ndz += npv[j] * dz[j]
+                viol += npv[j] * x[j]
+            tf = np.inf
+            if -ndz > 1e-12 * nhn:
+                tf = max(viol, 0.0) / -ndz
+            td, jd = np.inf, -1
+            for i in range(k):
+                if du[i] < 0.0:
+                    ti = -lam[i] / du[i]
+                    if ti < td:
+                        td, jd = ti, i
+            if tf == np.inf and td == np.inf:
+                failed = True               # the rows are infeasible
+                break
+            t = min(tf, td)
+            for j in range(n):
+                x[j] += t * dz[j]
+            for i in range(k):
+                lam[i] += t * du[i]
+            tp += t
+            if td < tf:                     # partial step: a working row leaves
+                k = _drop(W, lam, k, jd)
+                continue
+            W[k] = pv                       # full step: row pv joins
+            lam[k] = tp
+            k += 1
+            break
+        if failed:
+            break
+        if k > n or _schur(Gb, Hinv, W, k, HiA, S, L) >= 0:
+            failed = True
+            break
+        _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam)
+    if not failed:
+        good = True
+        for i in range(k):
+            if lam[i] < -tol_d:
+                good = False
+        for i in range(m):                  # feasibility (the residuals of the last scan, at this x)
+            if not res[i] <= tol_p:
+                good = False
+        for c in range(k):                  # the working rows with equality
+            if abs(res[W[c]]) > tol_p:
+                good = False
+        for j in range(n):                  # stationarity H x + g + A' lam = 0, x finite
+            t = gb[j]
+            for q in range(n):
+                t += H[j, q] * x[q]
+            for i in range(k):
+                t += Gb[W[i], j] * lam[i]
+            if not abs(t) <= tol_s or not np.isfinite(x[j]):
+                good = False
+        if good:
+            accepted = True
+            for j in range(n):
+                x_out[j] = x[j]
+    for i in range(min(k, n)):              # the working rows (a warm start also where not accepted)
+        w_out[i] = W[i]
+    return accepted, steps
+
+
+@njit(cache=True, nogil=True)
 def solve_batch(H: np.ndarray, Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, guess: np.ndarray,
                 tol: float, dual_growth: float, stationarity_rel: float, max_rounds: int):
     """The QPs of B members (module docstring): H, Hinv (n, n); g (B, n); G (B, m, n); h (B, m);
@@ -157,175 +329,10 @@ def solve_batch(H: np.ndarray, Hinv: np.ndarray, g: np.ndarray, G: np.ndarray, h
     w_out = np.full((B, n), -1, dtype=np.int64)
     ok = np.zeros(B, dtype=np.bool_)
     its = np.zeros(B, dtype=np.int64)
-    W = np.empty(n + 1, dtype=np.int64)
-    HiA = np.empty((n + 1, n))
-    S = np.empty((n + 1, n + 1))
-    L = np.empty((n + 1, n + 1))
-    lam = np.empty(n + 1)
-    du = np.empty(n + 1)
-    dlam = np.empty(n + 1)
-    hg = np.empty(n)
-    hn = np.empty(n)
-    dz = np.empty(n)
-    x = np.empty(n)
-    r1 = np.empty(n)
-    res = np.empty(m)
+    work = scratch(n, m)
     for b in range(B):
-        gb = g[b]
-        Gb = G[b]
-        hb = h[b]
-        ag = 0.0
-        for j in range(n):
-            ag = max(ag, abs(gb[j]))
-        ah = 0.0
-        for i in range(m):
-            ah = max(ah, abs(hb[i]))
-        tol_p = tol * (1.0 + ah)
-        tol_d = tol * (1.0 + dual_growth * ag)
-        tol_s = tol + stationarity_rel * ag
-        for j in range(n):                      # H^-1 g
-            t = 0.0
-            for q in range(n):
-                t += Hinv[j, q] * gb[q]
-            hg[j] = t
-        k = 0
-        for c in range(guess.shape[1]):
-            q = guess[b, c]
-            if q < 0 or q >= m or k >= n:
-                continue
-            seen = False
-            for c2 in range(k):
-                if W[c2] == q:
-                    seen = True
-            if not seen:
-                W[k] = q
-                k += 1
-        steps = 0
-        failed = False
-        # a dual-feasible start: the guessed rows, dependent ones and negative multipliers dropped
-        while True:
-            steps += 1
-            bad = _schur(Gb, Hinv, W, k, HiA, S, L)
-            if bad >= 0:
-                k = _drop(W, lam, k, bad)
-                continue
-            _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam)
-            lmin, imin = 0.0, -1
-            for i in range(k):
-                if lam[i] < lmin:
-                    lmin, imin = lam[i], i
-            if lmin < 0.0:
-                k = _drop(W, lam, k, imin)
-                continue
-            break
-        while not failed:
-            # the most violated row
-            rmax, pv = -np.inf, -1
-            for i in range(m):
-                row = Gb[i]
-                t = -hb[i]
-                for j in range(n):
-                    t += row[j] * x[j]
-                res[i] = t
-                if t > rmax:
-                    rmax, pv = t, i
-            if rmax <= tol_p:
-                break
-            if steps >= max_rounds:
-                failed = True
-                break
-            npv = Gb[pv]
-            for j in range(n):
-                t = 0.0
-                for q in range(n):
-                    t += Hinv[j, q] * npv[q]
-                hn[j] = t
-            nhn = 0.0
-            for j in range(n):
-                nhn += npv[j] * hn[j]
-            tp = 0.0
-            while True:                         # steps taking row pv in
-                steps += 1
-                if steps > max_rounds:
-                    failed = True
-                    break
-                if k:
-                    if _schur(Gb, Hinv, W, k, HiA, S, L) >= 0:
-                        failed = True
-                        break
-                    for i in range(k):
-                        t = 0.0
-                        for j in range(n):
-                            t -= HiA[i, j] * npv[j]
-                        du[i] = t
-                    _solve(L, k, du)
-                for j in range(n):
-                    t = -hn[j]
-                    for i in range(k):
-                        t -= HiA[i, j] * du[i]
-                    dz[j] = t
-                ndz = 0.0
-                viol = -hb[pv]
-                for j in range(n):
-                    ndz += npv[j] * dz[j]
-                    viol += npv[j] * x[j]
-                tf = np.inf
-                if -ndz > 1e-12 * nhn:
-                    tf = max(viol, 0.0) / -ndz
-                td, jd = np.inf, -1
-                for i in range(k):
-                    if du[i] < 0.0:
-                        ti = -lam[i] / du[i]
-                        if ti < td:
-                            td, jd = ti, i
-                if tf == np.inf and td == np.inf:
-                    failed = True               # the rows are infeasible
-                    break
-                t = min(tf, td)
-                for j in range(n):
-                    x[j] += t * dz[j]
-                for i in range(k):
-                    lam[i] += t * du[i]
-                tp += t
-                if td < tf:                     # partial step: a working row leaves
-                    k = _drop(W, lam, k, jd)
-                    continue
-                W[k] = pv                       # full step: row pv joins
-                lam[k] = tp
-                k += 1
-                break
-            if failed:
-                break
-            if k > n or _schur(Gb, Hinv, W, k, HiA, S, L) >= 0:
-                failed = True
-                break
-            _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam)
-        its[b] = steps
-        if not failed:
-            good = True
-            for i in range(k):
-                if lam[i] < -tol_d:
-                    good = False
-            for i in range(m):                  # feasibility (the residuals of the last scan, at this x)
-                if not res[i] <= tol_p:
-                    good = False
-            for c in range(k):                  # the working rows with equality
-                if abs(res[W[c]]) > tol_p:
-                    good = False
-            for j in range(n):                  # stationarity H x + g + A' lam = 0, x finite
-                t = gb[j]
-                for q in range(n):
-                    t += H[j, q] * x[q]
-                for i in range(k):
-                    t += Gb[W[i], j] * lam[i]
-                if not abs(t) <= tol_s or not np.isfinite(x[j]):
-                    good = False
-            if good:
-                ok[b] = True
-                for j in range(n):
-                    x_out[b, j] = x[j]
-        for i in range(min(k, n)):              # the working rows (a warm start also where not accepted)
-            w_out[b, i] = W[i]
+        ok[b], its[b] = qp_one(H, Hinv, g[b], G[b], h[b], guess[b], tol, dual_growth, stationarity_rel, max_rounds,
+                               work, x_out[b], w_out[b])
     return x_out, w_out, ok, its
 
 

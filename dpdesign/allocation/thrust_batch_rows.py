@@ -8,7 +8,6 @@ per-member rows to rounding (tested)."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -19,7 +18,6 @@ from dpdesign.allocation.qp_kernel import window_rows
 from dpdesign.allocation.thrust_problem import ThrustProblem
 from dpdesign.allocation.thrust_types import Layout
 
-_ANY = np.logical_or.reduce
 _ALL = np.logical_and.reduce
 
 
@@ -91,7 +89,8 @@ class BatchRows:
         devices stacked (a member's polygon is its template rotated by its previous angle:
         ``cos(prev + o) = cos prev cos o - sin prev sin o``), the fixed devices' +-1 rows in a
         constant G, the flat positions of the rotated entries, the padded arcs.  None when a
-        rotatable device has no template (:meth:`rows_general` builds the rows then)."""
+        rotatable device has no template (every member then takes the general pieces of
+        :func:`~dpdesign.allocation.piece_kernel.combination_rows`)."""
         key = (lay.var, dt)
         plan = self._plans.get(key, False)
         if plan is not False:
@@ -209,110 +208,3 @@ class BatchRows:
             if nolo is not None:
                 nolo = nolo[fast]
         return fast, G, h, codes, nolo
-
-    def rows_general(self, lay, members, T_prev, a_prev, dt):
-        """:meth:`rows` for layouts without templates (a rate window wider than a piece or
-        no rate limit), built from the arcs per device (also a full-circle window)."""
-        ds = self.pb.settings.domain
-        delta = ds.delta_deg
-        nb = members.size
-        fast = np.ones(nb, dtype=bool)
-        blocks, code_cols = [], []
-        for i, off in zip(lay.var, lay.offs):
-            d = self.pb.domains[i]
-            tp = T_prev[members, i]
-            ap = a_prev[members, i]
-            sc = d.scale_N
-            rdt = d.thrust_rate_N_s * dt
-            if not d.rotatable:
-                rdt_lo = np.maximum(-d.reverse_cap_N, tp - rdt)
-                rdt_hi = np.minimum(d.cap_N, tp + rdt)
-                fast &= rdt_lo <= rdt_hi
-                f_lo = np.where(rdt_lo >= 0, d.eta_forward * rdt_lo, d.eta_reverse * rdt_lo)
-                f_hi = np.where(rdt_hi >= 0, d.eta_forward * rdt_hi, d.eta_reverse * rdt_hi)
-                rows = np.zeros((nb, 2, 1))
-                rows[:, 0, 0], rows[:, 1, 0] = 1.0, -1.0
-                blocks.append((off, 1, rows, np.stack((f_hi, -f_lo), axis=1) / sc))
-                code_cols.append(np.zeros(nb, dtype=int))
-                continue
-            dd = d.azimuth_rate_deg_s * dt
-            if d.reverse_cap_N > 0 and d.astern_arcs:
-                fast &= (-tp + rdt) <= 0.0
-            fast &= tp >= 0.0
-            t_hi = np.minimum(d.cap_N, tp + rdt)
-            fast &= t_hi > 0.0
-            t_lo = tp - rdt
-            prev = ap % 360.0
-            arcs = d.forward_arcs
-            which = np.full(nb, -1)
-            if 2.0 * dd < 360.0:
-                if 2.0 * dd > ds.max_piece_deg or dd <= 1e-9:
-                    return np.zeros(nb, dtype=bool), None, None, None, None
-                lo = (ap - dd) % 360.0
-                for j in range(len(arcs) - 1, -1, -1):
-                    a = arcs[j]
-                    inside = (a.width_deg >= 360.0 - 1e-9) | (((lo - a.start_deg) % 360.0) <= a.width_deg - 2.0 * dd)
-                    which = np.where(inside, j, which)
-                disc = False
-            else:
-                if len(arcs) != 1 or arcs[0].width_deg < 360.0 - 1e-9:
-                    return np.zeros(nb, dtype=bool), None, None, None, None
-                which[:] = 0
-                disc = True
-            fast &= which >= 0
-            jj = np.maximum(which, 0)
-            fmin = np.array([a.factor_min for a in arcs])[jj]
-            fmax = np.array([a.factor_max for a in arcs])[jj]
-            radius = fmin * t_hi
-            lower = np.where(t_lo > 0, fmax * t_lo, 0.0)
-            # the scalar path rejects a piece whose lower bound leaves it empty
-            if disc:
-                k = math.ceil(360.0 / delta - 1e-9)
-                angles = prev[:, None] + 360.0 * np.arange(k + 1) / k
-                reach = np.max(radius[:, None] * np.cos(np.radians(angles - prev[:, None])), axis=1)
-                fast &= reach >= lower * (1 + 1e-12)
-                side = None
-            else:
-                w = 2.0 * dd
-                rel = (prev - lo) % 360.0
-                k1 = math.ceil(dd / delta - 1e-9)
-                k2 = k1
-                fast &= (np.ceil(rel / delta - 1e-9) == k1) & (np.ceil((w - rel) / delta - 1e-9) == k2)
-                fast &= (rel > 1e-9) & (rel < w - 1e-9)
-                angles = np.concatenate((lo[:, None] + rel[:, None] * np.arange(k1) / k1,
-                                         (lo + rel)[:, None] + (w - rel)[:, None] * np.arange(k2 + 1) / k2), axis=1)
-                fast &= radius >= lower * (1 + 1e-12)  # the vertex at prev
-                side = (np.radians(lo - 90.0), np.radians(lo + w + 90.0))
-            mid = np.radians(0.5 * (angles[:, :-1] + angles[:, 1:]))
-            half = np.radians(0.5 * (angles[:, 1:] - angles[:, :-1]))
-            nch = mid.shape[1]
-            nside = 0 if side is None else 2
-            rows = np.zeros((nb, nside + 1 + nch, 2))
-            hh = np.zeros((nb, nside + 1 + nch))
-            if side is not None:
-                rows[:, 0, 0], rows[:, 0, 1] = np.cos(side[0]), np.sin(side[0])
-                rows[:, 1, 0], rows[:, 1, 1] = np.cos(side[1]), np.sin(side[1])
-            pr = np.radians(prev)
-            has_lo = lower > 0
-            rows[:, nside, 0] = np.where(has_lo, -np.cos(pr), 0.0)
-            rows[:, nside, 1] = np.where(has_lo, -np.sin(pr), 0.0)
-            hh[:, nside] = np.where(has_lo, -lower, 1.0)
-            rows[:, nside + 1:, 0] = np.cos(mid)
-            rows[:, nside + 1:, 1] = np.sin(mid)
-            hh[:, nside + 1:] = radius[:, None] * np.cos(half)
-            blocks.append((off, 2, rows, hh / sc))
-            code_cols.append(np.array([piece_code(int(j), 0, 0, False) for j in range(len(arcs))])[jj]
-                             if arcs else np.zeros(nb, dtype=int))
-        if not _ANY(fast, axis=None):
-            return fast, None, None, None, None
-        sel = np.flatnonzero(fast)
-        m = sum(bl[3].shape[1] for bl in blocks)
-        G = np.zeros((sel.size, m, lay.n))
-        h = np.empty((sel.size, m))
-        r = 0
-        for off, nv, rows, hh in blocks:
-            k = hh.shape[1]
-            G[:, r:r + k, off:off + nv] = rows[sel]
-            h[:, r:r + k] = hh[sel]
-            r += k
-        return fast, G, h, np.stack(code_cols, axis=1)[sel], None

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import bisect
 import math
+from functools import cached_property
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from dpdesign.allocation.domains import (
     piece_code,
     rotatable_pieces,
 )
+from dpdesign.allocation.piece_kernel import piece_bounds
 from dpdesign.allocation.thrust_types import Layout, ThrustLevelSettings, Weighting
 from dpdesign.core.errors import InputError
 from dpdesign.modelling.vessel import Thruster
@@ -131,6 +133,33 @@ class ThrustProblem:
             "etar_fix": np.array([max(d.eta_reverse, 1e-300) for d in df]),
             "c_fix": np.array([math.cos(r) for r in rad]), "s_fix": np.array([math.sin(r) for r in rad]),
         }
+
+    @cached_property
+    def piece_arrays(self) -> tuple:
+        """The devices' constants of the compiled pieces
+        (:func:`~dpdesign.allocation.piece_kernel.combination_rows`, after ``T, a, var, offs, n,
+        dt``): rotatable, caps, azimuth and thrust rates, scales, a fixed device's efficiencies,
+        the arcs of both modes padded (p, 2, A, 4) and their numbers (p, 2), the polygon's chord
+        spacing and the largest piece (deg); then the buffer sizes (pieces, rows per piece)."""
+        p = self.p
+        ds = self.settings.domain
+        A = max([max(len(d.forward_arcs), len(d.astern_arcs)) for d in self.domains] + [1])
+        arcs = np.zeros((p, 2, A, 4))
+        narcs = np.zeros((p, 2), dtype=np.int64)
+        P = 1
+        for i, d in enumerate(self.domains):
+            for md, group in enumerate((d.forward_arcs, d.astern_arcs)):
+                narcs[i, md] = len(group)
+                for j, a in enumerate(group):
+                    arcs[i, md, j] = (a.start_deg, a.width_deg, a.factor_min, a.factor_max)
+            P = max(P, piece_bounds(len(d.forward_arcs), len(d.astern_arcs), ds.edges, ds.max_piece_deg)[0])
+        R = piece_bounds(0, 0, ds.edges, ds.max_piece_deg)[1]
+        dm = self.domains
+        return (np.array([d.rotatable for d in dm], dtype=np.bool_), np.array([d.cap_N for d in dm]),
+                np.array([d.reverse_cap_N for d in dm]), np.array([d.azimuth_rate_deg_s for d in dm]),
+                np.array([d.thrust_rate_N_s for d in dm]), np.array([d.scale_N for d in dm]),
+                np.array([d.eta_forward for d in dm]), np.array([d.eta_reverse for d in dm]), arcs, narcs,
+                float(ds.delta_deg), float(ds.max_piece_deg)), P, R
 
     def layout(self, var: tuple[bool, ...]) -> Layout:
         lay = self._layouts.get(var)
