@@ -70,18 +70,23 @@ def _solve(L: np.ndarray, k: int, v: np.ndarray) -> None:
 
 
 @njit(cache=True, nogil=True)
-def _schur(Gb: np.ndarray, Hinv: np.ndarray, W: np.ndarray, k: int, HiA: np.ndarray, S: np.ndarray,
-           L: np.ndarray) -> int:
-    """HiA = A H^-1 and the Cholesky factor of S = A H^-1 A' of the working rows W[:k] of Gb;
-    :func:`_factor`'s answer."""
+def _hia(Gb: np.ndarray, Hinv: np.ndarray, q: int, HiA: np.ndarray, i: int) -> None:
+    """HiA[i] = (row q of Gb) H^-1: the row of A H^-1 of a row that joins the working set at i
+    (kept with the working rows, :func:`_drop`)."""
     n = Hinv.shape[0]
-    for i in range(k):
-        row = Gb[W[i]]
-        for j in range(n):
-            t = 0.0
-            for q in range(n):
-                t += row[q] * Hinv[q, j]
-            HiA[i, j] = t
+    row = Gb[q]
+    for j in range(n):
+        t = 0.0
+        for c in range(n):
+            t += row[c] * Hinv[c, j]
+        HiA[i, j] = t
+
+
+@njit(cache=True, nogil=True)
+def _schur(Gb: np.ndarray, W: np.ndarray, k: int, HiA: np.ndarray, S: np.ndarray, L: np.ndarray) -> int:
+    """The Cholesky factor of S = A H^-1 A' of the working rows W[:k] of Gb (HiA = A H^-1 kept
+    with them, :func:`_hia`); :func:`_factor`'s answer."""
+    n = HiA.shape[1]
     for i in range(k):
         for c in range(i + 1):
             rowc = Gb[W[c]]
@@ -137,10 +142,14 @@ def _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam) -> None:
 
 
 @njit(cache=True, nogil=True)
-def _drop(W: np.ndarray, lam: np.ndarray, k: int, i: int) -> int:
+def _drop(W: np.ndarray, lam: np.ndarray, HiA: np.ndarray, k: int, i: int) -> int:
+    """Working row i leaves (the later ones, their multipliers and HiA rows move up)."""
+    n = HiA.shape[1]
     for c in range(i, k - 1):
         W[c] = W[c + 1]
         lam[c] = lam[c + 1]
+        for j in range(n):
+            HiA[c, j] = HiA[c + 1, j]
     return k - 1
 
 
@@ -187,15 +196,16 @@ def qp_one(H: np.ndarray, Hinv: np.ndarray, gb: np.ndarray, Gb: np.ndarray, hb: 
                 seen = True
         if not seen:
             W[k] = q
+            _hia(Gb, Hinv, q, HiA, k)
             k += 1
     steps = 0
     failed = False
     # a dual-feasible start: the guessed rows, dependent ones and negative multipliers dropped
     while True:
         steps += 1
-        bad = _schur(Gb, Hinv, W, k, HiA, S, L)
+        bad = _schur(Gb, W, k, HiA, S, L)
         if bad >= 0:
-            k = _drop(W, lam, k, bad)
+            k = _drop(W, lam, HiA, k, bad)
             continue
         _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam)
         lmin, imin = 0.0, -1
@@ -203,7 +213,7 @@ def qp_one(H: np.ndarray, Hinv: np.ndarray, gb: np.ndarray, Gb: np.ndarray, hb: 
             if lam[i] < lmin:
                 lmin, imin = lam[i], i
         if lmin < 0.0:
-            k = _drop(W, lam, k, imin)
+            k = _drop(W, lam, HiA, k, imin)
             continue
         break
     while not failed:
@@ -238,7 +248,7 @@ def qp_one(H: np.ndarray, Hinv: np.ndarray, gb: np.ndarray, Gb: np.ndarray, hb: 
                 failed = True
                 break
             if k:
-                if _schur(Gb, Hinv, W, k, HiA, S, L) >= 0:
+                if _schur(Gb, W, k, HiA, S, L) >= 0:
                     failed = True
                     break
                 for i in range(k):
@@ -276,15 +286,16 @@ def qp_one(H: np.ndarray, Hinv: np.ndarray, gb: np.ndarray, Gb: np.ndarray, hb: 
                 lam[i] += t * du[i]
             tp += t
             if td < tf:                     # partial step: a working row leaves
-                k = _drop(W, lam, k, jd)
+                k = _drop(W, lam, HiA, k, jd)
                 continue
             W[k] = pv                       # full step: row pv joins
+            _hia(Gb, Hinv, pv, HiA, k)
             lam[k] = tp
             k += 1
             break
         if failed:
             break
-        if k > n or _schur(Gb, Hinv, W, k, HiA, S, L) >= 0:
+        if k > n or _schur(Gb, W, k, HiA, S, L) >= 0:
             failed = True
             break
         _kkt(H, Hinv, gb, Gb, hb, W, k, HiA, L, hg, x, lam, r1, dlam)
