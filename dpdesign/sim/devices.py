@@ -28,7 +28,21 @@ from __future__ import annotations
 import numpy as np
 
 from dpdesign.modelling.vessel import Thruster
+from dpdesign.sim import device_kernel
 from dpdesign.sim.failures import FailureMode
+
+_NO_SPEED = np.zeros(0)
+
+
+def _padded(tabs: list) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Tables ``(device, x, f)`` as the kernel's arrays: devices (k,), x and f padded (k, L), lengths (k,)."""
+    L = max((x.size for _, x, _ in tabs), default=1)
+    dev = np.array([i for i, _, _ in tabs], dtype=np.int64)
+    X, Fv = np.zeros((len(tabs), L)), np.zeros((len(tabs), L))
+    n = np.array([x.size for _, x, _ in tabs], dtype=np.int64)
+    for q, (_, x, f) in enumerate(tabs):
+        X[q, :x.size], Fv[q, :f.size] = x, f
+    return dev, X, Fv, n
 
 
 def _pod_sector(t: Thruster) -> tuple[float, float] | None:
@@ -100,48 +114,38 @@ class DeviceBank:
                 a = np.asarray(t.angle_efficiency.angles_deg, dtype=float)
                 v = np.asarray(t.angle_efficiency.values, dtype=float)
                 self._angle_tabs.append((i, np.r_[a[-1] - 360.0, a, a[0] + 360.0], np.r_[v[-1], v, v[0]]))
-        self._speed_tabs = [(i, t.speed_efficiency.speeds_m_s, t.speed_efficiency.values)
+        self._speed_tabs = [(i, np.asarray(t.speed_efficiency.speeds_m_s, dtype=float),
+                             np.asarray(t.speed_efficiency.values, dtype=float))
                             for i, t in enumerate(thrusters) if t.speed_efficiency is not None]
+        self._tables = (_padded(self._angle_tabs), _padded(self._speed_tabs))
         rp = np.array([t.rated_power_kW for t in thrusters], dtype=float)
         self._rated_P = np.where(np.isfinite(rp), rp, np.nan)[:, None]
         self._rated_T = np.array([t.rated_thrust_N if np.isfinite(t.rated_power_kW) else 1.0 for t in thrusters],
                                  dtype=float)[:, None]
         self._fixed = ~self.rot[:, None]
+        self._fixed_p = ~self.rot                          # the same as (p,) arrays, for the kernels
+        self._eff_p, self._lx_p, self._ly_p = self.eff[:, 0].copy(), self.lx[:, 0].copy(), self.ly[:, 0].copy()
 
     # ------------------------------------------------------------------ set-points and motion
     def set_points(self, T_sp: np.ndarray, alpha_sp_deg: np.ndarray) -> None:
         """New set-points (p, B): thrust N (signed), pod angle deg (ignored for fixed devices)."""
-        self.T_sp = np.clip(np.asarray(T_sp, dtype=float), -self.rev, self.cap)
-        self.alpha_sp = np.where(self.rot[:, None], np.asarray(alpha_sp_deg, dtype=float), self.alpha)
+        self.T_sp = np.ascontiguousarray(np.clip(np.asarray(T_sp, dtype=float), -self.rev, self.cap))
+        self.alpha_sp = np.ascontiguousarray(np.where(self.rot[:, None], np.asarray(alpha_sp_deg, dtype=float),
+                                                      self.alpha))
 
     def track(self, h: float) -> None:
-        """Move every working device towards its set-points for h seconds (module docstring)."""
+        """Move every working device towards its set-points for h seconds (module docstring;
+        :func:`~dpdesign.sim.device_kernel.track`)."""
         c = self._track_h
         if c is None or c[0] != h:
-            lag = np.where(self.tc > 0.0, -np.expm1(-h / np.where(self.tc > 0.0, self.tc, 1.0)), 1.0)
-            da = self.rate_a * h
-            c = self._track_h = (h, lag, -self.rate_T * h, self.rate_T * h, da[self._rot_full], da[self._rot_sec])
-        _, lag, lo_T, hi_T, da_f, da_s = c
-        T = self.T + np.minimum(np.maximum((self.T_sp - self.T) * lag, lo_T), hi_T)
-        alpha = self.alpha.copy()
-        if self._rot_full.size:
-            R = self._rot_full
-            a, sp = self.alpha[R], self.alpha_sp[R]
-            e = (sp - a + 180.0) % 360.0 - 180.0
-            alpha[R] = (a + np.minimum(np.maximum(e, -da_f), da_f) + 180.0) % 360.0 - 180.0
-        if self._rot_sec.size:          # in the pod's own coordinate s = from + ((angle - from) mod 360)
-            R, lo, hi = self._rot_sec, self._sec_lo, self._sec_hi
-            a, sp = self.alpha[R], self.alpha_sp[R]
-            s = lo + (a - lo) % 360.0
-            g = np.minimum(np.maximum(lo + (sp - lo) % 360.0, lo), hi)
-            s = s + np.minimum(np.maximum(g - s, -da_s), da_s)
-            alpha[R] = (s + 180.0) % 360.0 - 180.0
-        if self._any_failed:
-            hold = self.stuck
-            self.T = np.where(self.failed & ~hold, 0.0, np.where(hold, self.T, T))
-            self.alpha = np.where(hold, self.alpha, alpha)
-        else:
-            self.T, self.alpha = T, alpha
+            lag = np.where(self.tc > 0.0, -np.expm1(-h / np.where(self.tc > 0.0, self.tc, 1.0)), 1.0)[:, 0]
+            da = (self.rate_a * h)[:, 0]
+            c = self._track_h = (h, lag, (-self.rate_T * h)[:, 0], (self.rate_T * h)[:, 0], da[self._rot_full],
+                                 da[self._rot_sec], self._sec_lo[:, 0].copy(), self._sec_hi[:, 0].copy())
+        _, lag, lo_T, hi_T, da_f, da_s, sec_lo, sec_hi = c
+        self.T, self.alpha = device_kernel.track(self.T, self.T_sp, self.alpha, self.alpha_sp, lag, lo_T, hi_T,
+                                                 self._rot_full, da_f, self._rot_sec, sec_lo, sec_hi, da_s,
+                                                 self._any_failed, self.failed, self.stuck)
         self._version += 1
 
     # ------------------------------------------------------------------ force
@@ -153,35 +157,24 @@ class DeviceBank:
     def delivered(self, speed_m_s: np.ndarray | None = None) -> np.ndarray:
         """Delivered thrust after losses (p, B), N: signed along a fixed device's direction,
         >= 0 along a rotatable device's force direction."""
-        return self._delivered(self.direction_deg(), speed_m_s)
-
-    def _delivered(self, d: np.ndarray, speed_m_s) -> np.ndarray:
-        f = np.empty((self.p, self.B))
-        f[:] = self.eff
-        for i, xp, fp in self._angle_tabs:
-            f[i] = f[i] * np.interp(np.mod(d[i], 360.0), xp, fp)
-        if speed_m_s is not None:
-            for i, xp, fp in self._speed_tabs:
-                f[i] = f[i] * np.interp(np.abs(np.asarray(speed_m_s, dtype=float)), xp, fp)
-        mag = f * self.T
-        return np.where(self._fixed, mag, np.abs(mag))
+        return self._evaluate(speed_m_s)[0]
 
     def forces(self, speed_m_s: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(F_x, F_y) per device (p, B), N, and the generalised force (3, B) of (7.9)-(7.11)."""
         return self._evaluate(speed_m_s)[1]
 
     def _evaluate(self, speed_m_s):
-        """(delivered thrust, (F_x, F_y, tau)) of the present state, computed once per state and speed."""
+        """(delivered thrust, (F_x, F_y, tau)) of the present state
+        (:func:`~dpdesign.sim.device_kernel.forces`), computed once per state and speed."""
         c = self._cache
         if c is not None and c[0] == self._version and (c[1] is speed_m_s or (
                 c[1] is not None and speed_m_s is not None and np.array_equal(c[1], speed_m_s))):
             return c[2], c[3]
-        dd = self.direction_deg()
-        F = self._delivered(dd, speed_m_s)
-        d = np.deg2rad(np.where(self._fixed, self.alpha, dd))
-        c, s = np.cos(d), np.sin(d)
-        fx, fy = F * c, F * s
-        tau = np.array([fx.sum(axis=0), fy.sum(axis=0), (self.lx * fy - self.ly * fx).sum(axis=0)])
+        (ad, ax, af, an), (sd, sx, sf, sn) = self._tables
+        has_speed = speed_m_s is not None
+        spd = np.asarray(speed_m_s, dtype=float).reshape(-1) if has_speed else _NO_SPEED
+        F, fx, fy, tau = device_kernel.forces(self.T, self.alpha, self._fixed_p, self._eff_p, self._lx_p, self._ly_p,
+                                              ad, ax, af, an, sd, sx, sf, sn, spd, has_speed)
         self._cache = (self._version, speed_m_s, F, (fx, fy, tau))
         return F, (fx, fy, tau)
 
