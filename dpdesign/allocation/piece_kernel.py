@@ -227,23 +227,30 @@ def combination_rows(T: np.ndarray, a: np.ndarray, var: np.ndarray, offs: np.nda
     piece codes and modes (K, nvar) and which combinations are the previous pieces (K,)."""
     B = T.shape[0]
     nv = var.shape[0]
-    rows = np.empty((nv, P, R, 3))          # only the rows counted in nrow are read
-    nrow = np.zeros((nv, P), dtype=np.int64)
-    code = np.zeros((nv, P), dtype=np.int64)
-    mode = np.zeros((nv, P), dtype=np.int64)
-    npc = np.zeros(nv, dtype=np.int64)
+    rows = np.empty((P, R, 3))                  # one device's pieces (only the rows counted are read)
+    nrow = np.zeros(P, dtype=np.int64)
+    code = np.zeros(P, dtype=np.int64)
+    mode = np.zeros(P, dtype=np.int64)
     sub = np.empty((2, 2))
+    # every member's pieces, built once: rows in one store, each piece's place, count, code, mode
+    store = np.empty((max(1, B * nv * 4 * R), 3))
+    used = 0
+    p_off = np.zeros((B, nv, P), dtype=np.int64)
+    p_n = np.zeros((B, nv, P), dtype=np.int64)
+    p_code = np.zeros((B, nv, P), dtype=np.int64)
+    p_mode = np.zeros((B, nv, P), dtype=np.int64)
+    npc = np.zeros((B, nv), dtype=np.int64)
     ok = np.zeros(B, dtype=np.bool_)
     first = np.zeros(B + 1, dtype=np.int64)
     m = 1
-    for b in range(B):                          # the number of combinations and of rows
+    for b in range(B):
         good = True
         nc = 1
         mb = 0
         for c in range(nv):
             i = var[c]
             k = _device(i, a[b, i], T[b, i], dt, rot, cap, rev, azr, trate, etaf, etar, arcs, narcs, delta, max_piece,
-                        rows[c], nrow[c], code[c], mode[c], sub)
+                        rows, nrow, code, mode, sub)
             if k <= 0:
                 good = False
                 break
@@ -253,7 +260,19 @@ def combination_rows(T: np.ndarray, a: np.ndarray, var: np.ndarray, offs: np.nda
                 break
             rmax = 0
             for j in range(k):
-                rmax = max(rmax, nrow[c, j])
+                rmax = max(rmax, nrow[j])
+                need = used + nrow[j]
+                if need > store.shape[0]:       # grow the store
+                    bigger = np.empty((2 * need, 3))
+                    bigger[:used] = store[:used]
+                    store = bigger
+                store[used:need] = rows[j, :nrow[j]]
+                p_off[b, c, j] = used
+                p_n[b, c, j] = nrow[j]
+                p_code[b, c, j] = code[j]
+                p_mode[b, c, j] = mode[j]
+                used = need
+            npc[b, c] = k
             mb += rmax
         ok[b] = good
         first[b + 1] = first[b] + (nc if good else 0)
@@ -272,17 +291,15 @@ def combination_rows(T: np.ndarray, a: np.ndarray, var: np.ndarray, offs: np.nda
             continue
         for c in range(nv):
             i = var[c]
-            k = _device(i, a[b, i], T[b, i], dt, rot, cap, rev, azr, trate, etaf, etar, arcs, narcs, delta, max_piece,
-                        rows[c], nrow[c], code[c], mode[c], sub)
-            npc[c] = k
+            k = npc[b, c]
             o = 0                               # the previous piece first, the others in their order
             if has_warm:
                 for j in range(k):
-                    if code[c, j] == warm_codes[b, i]:
+                    if p_code[b, c, j] == warm_codes[b, i]:
                         order[c, o] = j
                         o += 1
             for j in range(k):
-                if not (has_warm and code[c, j] == warm_codes[b, i]):
+                if not (has_warm and p_code[b, c, j] == warm_codes[b, i]):
                     order[c, o] = j
                     o += 1
         for c in range(nv):
@@ -295,20 +312,21 @@ def combination_rows(T: np.ndarray, a: np.ndarray, var: np.ndarray, offs: np.nda
                 j = order[c, choice[c]]
                 inv = 1.0 / scale[i]
                 two = rot[i]
-                for q in range(nrow[c, j]):
-                    G[kk, r, offs[c]] = rows[c, j, q, 0]
+                o0 = p_off[b, c, j]
+                for q in range(p_n[b, c, j]):
+                    G[kk, r, offs[c]] = store[o0 + q, 0]
                     if two:
-                        G[kk, r, offs[c] + 1] = rows[c, j, q, 1]
-                    h[kk, r] = rows[c, j, q, 2] * inv
+                        G[kk, r, offs[c] + 1] = store[o0 + q, 1]
+                    h[kk, r] = store[o0 + q, 2] * inv
                     r += 1
-                codes[kk, c] = code[c, j]
-                modes[kk, c] = mode[c, j]
-                if has_warm and code[c, j] != warm_codes[b, i]:
+                codes[kk, c] = p_code[b, c, j]
+                modes[kk, c] = p_mode[b, c, j]
+                if has_warm and p_code[b, c, j] != warm_codes[b, i]:
                     same = False
             warm[kk] = same
             for c in range(nv - 1, -1, -1):     # the next combination (itertools.product's order)
                 choice[c] += 1
-                if choice[c] < npc[c]:
+                if choice[c] < npc[b, c]:
                     break
                 choice[c] = 0
     return ok, first, G, h, codes, modes, warm
