@@ -53,7 +53,7 @@ capabilities:
   - vessel: specs/vessels/supply-vessel-truth.yaml
     output: reports/supply-vessel-capability
     # the time-domain envelope of the same vessel and thrusters (dpdesign campaign
-    # specs/campaigns/sv-capability.yaml -o reports/sv-capability: 252 runs, about 4-5 minutes on
+    # specs/campaigns/sv-capability.yaml -o reports/sv-capability: 252 runs, about 1-2 minutes on
     # 2 workers; not re-run by build) on the static-vs-dynamic figure
     campaigns: [reports/sv-capability]
   # Cybership II with its Appendix E thrusters (rudder sectors, astern thrust, the bow tunnel) and
