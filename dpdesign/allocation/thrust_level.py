@@ -34,7 +34,8 @@ such a pod could stay pointing the wrong way: ``SetpointFinisher``).
 
 The allocator is a thin front over its parts: the problem data (:mod:`~dpdesign.allocation.thrust_problem`),
 the per-member path (:mod:`~dpdesign.allocation.thrust_member`), the batched rows and solve
-(:mod:`~dpdesign.allocation.thrust_batch_rows`, :mod:`~dpdesign.allocation.thrust_batch`) and the
+(:mod:`~dpdesign.allocation.thrust_batch_rows`, :mod:`~dpdesign.allocation.thrust_batch`, compiled
+in :mod:`~dpdesign.allocation.qp_kernel` and :mod:`~dpdesign.allocation.piece_kernel`) and the
 batched set-points (:mod:`~dpdesign.allocation.thrust_setpoints`); its types are in
 :mod:`~dpdesign.allocation.thrust_types`.
 """
@@ -172,13 +173,14 @@ class ThrustLevelAllocator:
         """One control step of B members: tau_c (B, 3), T_prev (B, p), alpha_prev_deg (B, p),
         available / stuck (B, p) bool or None, warm: the previous step's result of the same B.
 
-        ``batched``: the members whose domains are one convex piece are solved together by the
-        compiled dual active-set method (:func:`~dpdesign.allocation.qp_kernel.solve_batch`,
-        warm-started from their previous active rows, every answer KKT-verified in float64), the few
-        it does not accept by DAQP on the same rows, and the non-convex ones (and any DAQP does not
-        prove) member by member; their set-points by
-        :func:`~dpdesign.allocation.qp_kernel.set_points`.  ``batched=False`` solves every member
-        alone (the reference path)."""
+        ``batched``: every member of a layout is solved in one compiled call
+        (:func:`~dpdesign.allocation.piece_kernel.solve_group`): those whose pods each have one
+        rate-window piece warm-started from their previous active rows, the others over every
+        combination of their pieces, each QP by the dual active-set method of
+        :mod:`~dpdesign.allocation.qp_kernel` and KKT-verified in float64; the few template members
+        it does not accept by DAQP on the same rows, and what is still unproved member by member;
+        their set-points by :func:`~dpdesign.allocation.qp_kernel.set_points`.  ``batched=False``
+        solves every member alone (the reference path)."""
         tau_c = np.ascontiguousarray(tau_c, dtype=float)
         T_prev = np.ascontiguousarray(T_prev, dtype=float)      # C order: the compiled kernels' one layout
         a_prev = np.ascontiguousarray(alpha_prev_deg, dtype=float)
