@@ -113,3 +113,33 @@ def test_a_golden_file_with_an_unknown_bracket_end_is_refused(tmp_path):
             load_golden(f)
         assert e.value.exit_code == 2 and repr(value) in e.value.message
     assert load_golden(GOLDEN / "cs2-pid.gains.yaml")["rmax"]["upper_reason"].startswith("not certifiable")
+
+
+@pytest.mark.parametrize("name", ["sv-lmi-hinf-rmax", "cs2-lmi-hinf-rmax"])
+def test_a_one_percent_change_of_a_unique_lmi_gain_is_caught(name):
+    """Issue 25: the CI gate catches a 1 % gain change.  An LMI design whose second stage made its
+    gain unique (both files say so) is compared entry by entry (LMI_UNIQUE_GAIN_RTOL): the golden
+    file against itself passes with every tolerance tight, a 1 % change of any one gain matrix's
+    largest entry drifts; the same change in a design whose second stage did not finish
+    (cs2-lmi-robust, first-stage gain) is not gated on its gains."""
+    from dpdesign.pipeline.regress import LMI_NORM_RTOL, LMI_UNIQUE_GAIN_RTOL, compare_documents
+
+    gold = yaml.safe_load((GOLDEN / f"{name}.gains.yaml").read_text())
+    assert gold["lmi"]["second_stage"]["uniqueness"] == "unique"
+    same = compare_documents(gold, copy.deepcopy(gold))
+    assert all(c.ok for c in same)
+    assert any(c.quantity.startswith("gain Kp") and c.tol == LMI_UNIQUE_GAIN_RTOL for c in same)
+    assert all(c.tol < LMI_NORM_RTOL for c in same if c.quantity.startswith("poles"))
+    for g in ("Ki", "Kp", "Kd"):
+        cur = copy.deepcopy(gold)
+        M = cur["gains"][g]
+        i, j = max(((i, j) for i in range(len(M)) for j in range(len(M[i]))), key=lambda ij: abs(M[ij[0]][ij[1]]))
+        M[i][j] *= 1.01
+        bad = [c for c in compare_documents(gold, cur) if not c.ok]
+        assert [c.quantity for c in bad] == [f"gain {g}[{i}][{j}]"]
+    rob = yaml.safe_load((GOLDEN / "cs2-lmi-robust.gains.yaml").read_text())
+    assert rob["lmi"]["second_stage"]["uniqueness"] != "unique"
+    cur = copy.deepcopy(rob)
+    cur["gains"]["Kp"][0][0] *= 1.01
+    comps = compare_documents(rob, cur)
+    assert all(c.ok for c in comps) and not any(c.quantity.startswith("gain") for c in comps)

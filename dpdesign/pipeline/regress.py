@@ -9,9 +9,10 @@ What must not drift, with the tolerances printed in the output:
 * raw gains Ki, Kp, Kd, Ka for deterministic methods (pole placement): 1e-9 relative, entry by
   entry (the worst entry is shown);
 * LMI designs: the certified objective value 1e-3 and the promises of the spec exactly
-  (certified, poles in the requested region, r_max >= requested, norms <= bounds); poles,
-  norms and r_max against the golden file 0.15 (the optimal K is not unique, see
-  LMI_OBJECTIVE_RTOL).
+  (certified, poles in the requested region, r_max >= requested, norms <= bounds); when the
+  second stage made the gain unique (both files), the gains entry by entry 1e-3 and poles,
+  norms and r_max as above (LMI_UNIQUE_GAIN_RTOL); otherwise poles, norms and r_max against the
+  golden file 0.15 (the optimal K is not unique, see LMI_OBJECTIVE_RTOL).
 
 Where either file's r_max bracket ended on numerical resolution rather than on a decided
 upper end (``upper_reason`` "not certified (...)": a solver failure, or a positive margin
@@ -112,6 +113,22 @@ def _limit_deg_s(doc: dict) -> float | None:
 LMI_OBJECTIVE_RTOL = 1e-3
 LMI_POLE_RTOL = 0.15
 LMI_NORM_RTOL = 0.15
+#: an LMI design whose second stage made its gain unique (``lmi.second_stage.uniqueness: unique``
+#: in both files: the strictly convex second stage has one minimiser, rounded to a power-of-two
+#: grid; bit-identical across the OpenBLAS kernels tried, AVX512, Haswell, Sandybridge) is gated
+#: like a deterministic one: its gains entry by entry to 1e-3 relative, so a 1 % gain change is
+#: caught (entries below 1e-6 of the matrix's largest count against that floor), and its poles,
+#: norms and r_max to the tolerances of the other designs.  Should a kernel ever round an entry to
+#: the neighbouring grid point (one step is up to about 1 % of the smallest entries), the gate
+#: reports it: a real, if tiny, change of the design.  A design whose second stage did not finish
+#: keeps the loose LMI tolerances (its first-stage gain is not unique).
+LMI_UNIQUE_GAIN_RTOL = 1e-3
+#: the certified H-inf upper bound over the loading hull is the optimum of a parameter-dependent
+#: SDP (certify.pdl_brl): its last digits follow the solver's path, which follows the BLAS kernel
+#: (measured: up to 4.3e-6 relative between OpenBLAS's AVX512 and Sandybridge kernels), so it is
+#: compared to 1e-4; the design itself is gated by its gains and norms
+HULL_BOUND_RTOL = 1e-4
+LMI_UNIQUE_GAIN_FLOOR = 1e-6
 #: the independent H-inf computation may exceed the certified bound by its own accuracy
 PROMISE_NORM_RTOL = 1e-6
 
@@ -121,8 +138,11 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
     name = current.get("name", "?")
     out: list[Comparison] = []
     lmi = current.get("method") == "lmi"
-    pole_rtol = LMI_POLE_RTOL if lmi else POLE_RTOL
-    norm_rtol = LMI_NORM_RTOL if lmi else NORM_RTOL
+    unique = lmi and all(((d.get("lmi") or {}).get("second_stage") or {}).get("uniqueness") == "unique"
+                         for d in (golden, current))
+    loose = lmi and not unique
+    pole_rtol = LMI_POLE_RTOL if loose else POLE_RTOL
+    norm_rtol = LMI_NORM_RTOL if loose else NORM_RTOL
     gp = sorted((complex(*p) for p in golden["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
     cp_ = sorted((complex(*p) for p in current["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
     if len(gp) != len(cp_):
@@ -134,7 +154,7 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
                               abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
     rtol = float(golden["rmax"].get("rtol", 1e-3))
     out.append(rmax_comparison(name, golden["rmax"], current["rmax"],
-                                LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol, _limit_deg_s(current)))
+                                LMI_NORM_RTOL if loose else RMAX_RTOL_FACTOR * rtol, _limit_deg_s(current)))
     if lmi:
         gv = (golden.get("lmi") or {}).get("objective_value")
         cv = (current.get("lmi") or {}).get("objective_value")
@@ -152,8 +172,9 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             else:
                 out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), norm_rtol))
     out.extend(robust_comparisons(name, golden.get("robust"), current.get("robust"),
-                                  LMI_NORM_RTOL if lmi else RMAX_RTOL_FACTOR * rtol, norm_rtol))
-    if current.get("method") in DETERMINISTIC_METHODS:
+                                  LMI_NORM_RTOL if loose else RMAX_RTOL_FACTOR * rtol, norm_rtol))
+    if current.get("method") in DETERMINISTIC_METHODS or unique:
+        gtol, gfloor = (LMI_UNIQUE_GAIN_RTOL, LMI_UNIQUE_GAIN_FLOOR) if unique else (GAIN_RTOL, 1e-9)
         for g in ("Ki", "Kp", "Kd", "Ka"):
             a = np.array(golden["gains"].get(g) or [], dtype=float)
             b = np.array(current["gains"].get(g) or [], dtype=float)
@@ -165,11 +186,11 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
             # entry by entry, relative to each entry (a full-scale vessel's surge gains are 1e-4 of
             # its yaw gains: relative to the largest entry their drift would go unseen); entries
             # below 1e-9 of the largest count against that floor
-            floor = 1e-9 * max(float(np.max(np.abs(a))), 1e-300)
+            floor = gfloor * max(float(np.max(np.abs(a))), 1e-300)
             rel = np.abs(a - b) / np.maximum(np.abs(a), floor)
             i = np.unravel_index(int(np.argmax(rel)), rel.shape)
             out.append(Comparison(name, f"gain {g}" + "".join(f"[{int(k)}]" for k in i), float(a[i]), float(b[i]),
-                                  float(rel[i]), GAIN_RTOL))
+                                  float(rel[i]), gtol))
     return out
 
 
@@ -204,7 +225,7 @@ def robust_comparisons(name: str, golden: dict | None, current: dict | None, rma
                                       0.0 if gu is None and cu is None else float("inf"), norm_tol))
             else:
                 out.append(Comparison(name, f"robust {label} hinf upper bound over the hull", gu, cu, _rel(gu, cu),
-                                      norm_tol))
+                                      max(norm_tol, HULL_BOUND_RTOL)))
     ok = bool((current.get("grid_check") or {}).get("ok"))
     out.append(Comparison(name, "robust grid check (frozen parameters)", 1.0, 1.0 if ok else 0.0,
                           0.0 if ok else float("inf"), 0.0))
