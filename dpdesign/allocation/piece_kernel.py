@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
-from dpdesign.allocation.qp_kernel import qp_costs, qp_one, scratch, warm_guess
+from dpdesign.allocation.qp_kernel import objective, qp_costs, qp_one, scratch, warm_guess
 
 _EPS_DEG = 1e-9
 
@@ -338,7 +338,6 @@ def pick_combinations(first: np.ndarray, ok: np.ndarray, x: np.ndarray, g: np.nd
     cost ``1/2 x'Hx + g'x``, a later one only when cheaper by more than ``1e-12 (1 + |cost|)`` (the
     per-member path's rule); ``g`` (K, n) per combination."""
     B = first.shape[0] - 1
-    n = x.shape[1]
     out = np.full(B, -1, dtype=np.int64)
     for b in range(B):
         best = -1
@@ -347,12 +346,7 @@ def pick_combinations(first: np.ndarray, ok: np.ndarray, x: np.ndarray, g: np.nd
             if not ok[kk]:
                 best = -1
                 break
-            t = 0.0
-            for i in range(n):
-                hx = 0.0
-                for j in range(n):
-                    hx += H[i, j] * x[kk, j]
-                t += (0.5 * hx + g[kk, i]) * x[kk, i]
+            t = objective(H, x[kk], g[kk])
             if best < 0 or t < bc - 1e-12 * (1.0 + abs(bc)):
                 best, bc = kk, t
         out[b] = best

@@ -661,18 +661,26 @@ def warm_guess(guess: np.ndarray, pieces: np.ndarray, codes: np.ndarray, m: int,
 
 
 @njit(cache=True, nogil=True)
+def objective(H: np.ndarray, x: np.ndarray, g: np.ndarray) -> float:
+    """The QP's objective ``1/2 x'Hx + g'x`` of one point x (n,)."""
+    n = x.shape[0]
+    t = 0.0
+    for i in range(n):
+        hx = 0.0
+        for j in range(n):
+            hx += H[i, j] * x[j]
+        t += (0.5 * hx + g[i]) * x[i]
+    return t
+
+
+@njit(cache=True, nogil=True)
 def qp_costs(x: np.ndarray, g: np.ndarray, H: np.ndarray, tau_n: np.ndarray, Q: np.ndarray) -> np.ndarray:
     """The allocation cost of B members, ``1/2 x'Hx + g'x + tau_n' Q tau_n`` (the QP's objective plus
     the constant of the slack term), (B,)."""
-    B, n = x.shape
+    B = x.shape[0]
     out = np.empty(B)
     for b in range(B):
-        t = 0.0
-        for i in range(n):
-            hx = 0.0
-            for j in range(n):
-                hx += H[i, j] * x[b, j]
-            t += (0.5 * hx + g[b, i]) * x[b, i]
+        t = objective(H, x[b], g[b])
         for c in range(3):
             t += tau_n[b, c] * tau_n[b, c] * Q[c]
         out[b] = t

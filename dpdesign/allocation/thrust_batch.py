@@ -82,7 +82,7 @@ class BatchSolver:
         tq = np.ascontiguousarray(tau_n if whole else tau_n[members])
         status, x, wk, cq, mq, its, ncomb, cst = solve_group(
             fast, G, h, cc, nolo, has_nolo, lower_rows, lower_dev, Tm, am, g, tq, lay.H, lay.Hinv, lay.Q,
-            self._var_arrays(lay)[0], self._var_arrays(lay)[1], rot_pos, float(dt), arrs, P, R, warm is not None,
+            *self._var_arrays(lay), rot_pos, float(dt), arrs, P, R, warm is not None,
             w_active, w_codes, st.max_combinations, st.tol, DUAL_GROWTH, STATIONARITY_REL, st.kernel_rounds)
         # template members not accepted: DAQP member by member on the rows built (the raw call, warm
         # started from the kernel's working rows), its answers verified together (kkt_verified_batch);

@@ -23,6 +23,13 @@ def _min(a: float, b: float) -> float:
 
 
 @njit(cache=True, nogil=True)
+def _scale(f: np.ndarray, xv: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> None:
+    """f[b] *= the table (xs, ys) at xv[b] (np.interp), in place: one device's efficiency factor."""
+    for b in range(f.shape[0]):
+        f[b] = f[b] * np.interp(xv[b], xs, ys)
+
+
+@njit(cache=True, nogil=True)
 def track(T: np.ndarray, T_sp: np.ndarray, alpha: np.ndarray, alpha_sp: np.ndarray, lag: np.ndarray,
           lo_T: np.ndarray, hi_T: np.ndarray, rot_full: np.ndarray, da_f: np.ndarray, rot_sec: np.ndarray,
           sec_lo: np.ndarray, sec_hi: np.ndarray, da_s: np.ndarray, any_failed: bool, failed: np.ndarray,
@@ -86,19 +93,11 @@ def forces(T: np.ndarray, alpha: np.ndarray, fixed: np.ndarray, eff: np.ndarray,
             F[i, b] = eff[i]
     for q in range(ang_dev.shape[0]):
         i = ang_dev[q]
-        n = ang_n[q]
-        xs = ang_x[q, :n]
-        ys = ang_f[q, :n]
-        for b in range(B):
-            F[i, b] = F[i, b] * np.interp(dd[i, b] % 360.0, xs, ys)
+        _scale(F[i], dd[i] % 360.0, ang_x[q, :ang_n[q]], ang_f[q, :ang_n[q]])
     if has_speed:
+        spd_abs = np.abs(speed)
         for q in range(spd_dev.shape[0]):
-            i = spd_dev[q]
-            n = spd_n[q]
-            xs = spd_x[q, :n]
-            ys = spd_f[q, :n]
-            for b in range(B):
-                F[i, b] = F[i, b] * np.interp(abs(speed[b]), xs, ys)
+            _scale(F[spd_dev[q]], spd_abs, spd_x[q, :spd_n[q]], spd_f[q, :spd_n[q]])
     for i in range(p):
         for b in range(B):
             mag = F[i, b] * T[i, b]
