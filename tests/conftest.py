@@ -33,10 +33,15 @@ settings.load_profile("ci")
 
 
 @pytest.fixture(scope="session")
-def cs2_results():
+def cs2_results(tmp_path_factory):
+    """The three thesis designs (cs2-pid, cs2-afb-low, cs2-afb-high), synthesised on the nominal
+    vessel (:func:`nominal_vessel`: the gain files without their ``robust`` section)."""
+    from shipped import nominal_spec
+
     from dpdesign.pipeline.synth import synthesize_file
 
-    return {p.stem: synthesize_file(p) for p in CS2_CONTROLLERS}
+    folder = tmp_path_factory.mktemp("nominal-specs")
+    return {p.stem: synthesize_file(nominal_spec(p, folder)) for p in CS2_CONTROLLERS}
 
 
 @pytest.fixture(scope="session")
@@ -50,21 +55,48 @@ def cs2_gainfiles(tmp_path_factory, cs2_results):
     return paths
 
 
-@pytest.fixture(scope="session")
-def shipped_synthesis(tmp_path_factory):
-    """Every shipped controller spec and hand-tuned observer spec synthesised once for the whole
-    run, all xdist workers together (tests/shared_synthesis.py)."""
+def _shared(tmp_path_factory, which: str):
     from shared_synthesis import shared_synthesis
 
     base = tmp_path_factory.getbasetemp()
     if os.environ.get("PYTEST_XDIST_WORKER"):
         base = base.parent          # the run's folder, shared by the workers (gw0, gw1, ...)
-    s = shared_synthesis(base)
+    s = shared_synthesis(base, which)
     assert s.exit_code == 0, s.output
     return s
 
 
 @pytest.fixture(scope="session")
-def shipped_gains(shipped_synthesis):
-    """The folder of the shipped designs' gain files (``dpdesign regress --gains`` input)."""
-    return shipped_synthesis.gains
+def shipped_synthesis(tmp_path_factory):
+    """Every shipped controller spec and hand-tuned observer spec synthesised once for the whole
+    run, all xdist workers together (tests/shared_synthesis.py; about 100 s: slow-tier tests only)."""
+    return _shared(tmp_path_factory, "all")
+
+
+@pytest.fixture(scope="session")
+def quick_synthesis(tmp_path_factory):
+    """The fast tier's shared synthesis (tests/shared_synthesis.py ``QUICK_SPECS``): cs2-pid,
+    cs2-afb-high, cs2-backstepping and the hand-tuned observers, once for all workers."""
+    return _shared(tmp_path_factory, "quick")
+
+
+@pytest.fixture(scope="session")
+def shipped_gains(quick_synthesis):
+    """The folder of the quick set's gain files (``dpdesign regress --gains`` input); a regress of
+    shipped controller specs against it takes :func:`quick_controllers` as its spec folder."""
+    return quick_synthesis.gains
+
+
+@pytest.fixture(scope="session")
+def quick_controllers(tmp_path_factory):
+    """A spec folder with links to the shipped cs2-pid and cs2-afb-high controller specs (their
+    text, hence their SHA-256, unchanged), beside a link to the shipped vessels."""
+    from shared_synthesis import QUICK_CONTROLLERS
+
+    root = tmp_path_factory.mktemp("quick-specs")
+    (root / "vessels").symlink_to(SPECS / "vessels")
+    folder = root / "controllers"
+    folder.mkdir()
+    for p in QUICK_CONTROLLERS:
+        (folder / p.name).symlink_to(p)
+    return folder

@@ -1,8 +1,12 @@
 """The shipped design specs synthesised once per test run, shared by every pytest-xdist worker.
 
-``dpdesign synth`` of every controller spec and every observer spec without ``loop_design``
-(those run a search of about a minute each: they are parsed, not synthesised, here) writes its
-gain files into one folder of the run's base temporary directory.  The first worker to need
+``dpdesign synth`` of a set of shipped specs writes its gain files into one folder of the run's
+base temporary directory.  Two sets: ``all`` (:data:`SPECS`: every controller spec and every
+observer spec without ``loop_design``; those run a search of about a minute each: they are parsed,
+not synthesised, here), about 100 s on one core, for the slow tier; and ``quick``
+(:data:`QUICK_SPECS`: the PID and high-AFB thesis designs, the backstepping design that reads the
+PID spec, and the hand-tuned observers), about 20 s, for the regression tests of the README's fast
+test command, which need gain files of shipped specs but not all of them.  The first worker to need
 them takes a lock (an atomic ``mkdir``) and runs the synthesis in-process, counting the YAML
 files it opens (an audit hook, for tests/test_architecture.py); the others wait for its
 ``done.json`` (or its ``failed.txt``; if the lock holder dies without writing either, its
@@ -24,6 +28,11 @@ ALL_SPECS = (sorted((ROOT / "specs" / "controllers").glob("*.yaml"))
              + sorted((ROOT / "specs" / "observers").glob("*.yaml")))
 LOOP_SPECS = [p for p in ALL_SPECS if "loop_design:" in p.read_text()]
 SPECS = [p for p in ALL_SPECS if p not in LOOP_SPECS]
+#: the fast tier's set: regress tests compare cs2-pid and cs2-afb-high (:data:`QUICK_CONTROLLERS`)
+QUICK_CONTROLLERS = [ROOT / "specs" / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb-high")]
+QUICK_SPECS = (QUICK_CONTROLLERS + [ROOT / "specs" / "controllers" / "cs2-backstepping.yaml"]
+               + [p for p in SPECS if p.parent.name == "observers"])
+SETS = {"all": SPECS, "quick": QUICK_SPECS}
 WAIT_S = 1800.0
 
 
@@ -57,7 +66,7 @@ def count_opens(run) -> dict[Path, int]:
     return {p: opened.count(p) for p in set(opened)}
 
 
-def _synthesise(folder: Path) -> SharedSynthesis:
+def _synthesise(folder: Path, specs: list[Path]) -> SharedSynthesis:
     from typer.testing import CliRunner
 
     from dpdesign.cli import app
@@ -66,7 +75,7 @@ def _synthesise(folder: Path) -> SharedSynthesis:
     out = {}
 
     def run():
-        out["res"] = CliRunner().invoke(app, ["-q", "synth", *map(str, SPECS), "-o", str(gains)])
+        out["res"] = CliRunner().invoke(app, ["-q", "synth", *map(str, specs), "-o", str(gains)])
 
     opens = count_opens(run)
     res = out["res"]
@@ -86,9 +95,10 @@ def _alive(pid_text: str) -> bool:
     return True
 
 
-def shared_synthesis(base: Path) -> SharedSynthesis:
-    """The run's shared synthesis under ``base`` (made by the first caller, waited for by the rest)."""
-    folder = base / "shared-synthesis"
+def shared_synthesis(base: Path, which: str = "all") -> SharedSynthesis:
+    """The run's shared synthesis of the set ``which`` (:data:`SETS`) under ``base`` (made by the
+    first caller, waited for by the rest)."""
+    folder = base / f"shared-synthesis-{which}"
     done, failed = folder / "done.json", folder / "failed.txt"
     try:
         folder.mkdir()
@@ -98,7 +108,7 @@ def shared_synthesis(base: Path) -> SharedSynthesis:
     if mine:
         (folder / "owner.pid").write_text(str(os.getpid()))
         try:
-            s = _synthesise(folder)
+            s = _synthesise(folder, SETS[which])
         except BaseException as e:   # the waiting workers must not hang on a crash
             failed.write_text(f"{type(e).__name__}: {e}")
             raise

@@ -1,4 +1,5 @@
-"""Paths of the shipped Cybership II files that the reliability and property tests start from."""
+"""Paths of the shipped Cybership II files that the reliability and property tests start from, and
+copies of them on the nominal vessel (without its loading set: quick to synthesise)."""
 
 from pathlib import Path
 
@@ -10,3 +11,37 @@ TRUTH = SPECS / "vessels" / "cybership2-truth.yaml"
 PID = SPECS / "controllers" / "cs2-pid.yaml"
 SWAY = SPECS / "scenarios" / "cs2-sway-step.yaml"
 PD = SPECS / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
+
+
+def nominal_vessel(folder: Path) -> Path:
+    """The shipped Cybership II vessel spec without its ``loading:`` set, written into ``folder``.
+
+    A design on it is synthesised and analysed exactly as the shipped one (same gains, nominal r_max,
+    norms) but without the robust analysis over the loading set, which is most of a thesis design's
+    synthesis time (8 of 10 s for cs2-pid); tests/test_robust.py and the shared synthesis of the
+    shipped specs cover that analysis."""
+    lines, out, skipping = VESSEL.read_text().splitlines(), [], False
+    for ln in lines:
+        if ln.startswith("loading:"):
+            skipping = True
+            continue
+        if skipping and ln.startswith((" ", "#")):
+            continue
+        skipping = False
+        out.append(ln)
+    assert not any(ln.startswith("loading:") for ln in out) and len(out) < len(lines)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "cybership2.yaml"
+    path.write_text("\n".join(out) + "\n")
+    return path
+
+
+def nominal_spec(spec: Path, folder: Path) -> Path:
+    """A copy of the shipped Cybership II controller spec ``spec`` in ``folder`` that reads
+    :func:`nominal_vessel` instead of ``../vessels/cybership2.yaml``."""
+    vessel = nominal_vessel(folder / "vessels")
+    text = spec.read_text()
+    assert "vessel: ../vessels/cybership2.yaml" in text
+    path = folder / spec.name
+    path.write_text(text.replace("vessel: ../vessels/cybership2.yaml", f"vessel: {vessel}"))
+    return path

@@ -10,7 +10,10 @@ import sys
 from pathlib import Path
 
 import grimp
-from shared_synthesis import ALL_SPECS, LOOP_SPECS, SPECS  # the shipped specs; loop_design ones are parsed only
+import pytest
+
+# the shipped specs (loop_design ones are parsed only) and the fast tier's set
+from shared_synthesis import ALL_SPECS, LOOP_SPECS, QUICK_SPECS, SPECS
 from shared_synthesis import count_opens as _count_opens
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -106,10 +109,20 @@ def test_reading_every_spec_with_loop_designs_opens_each_file_once():
     assert max(counts.values()) == 1, {str(p.relative_to(ROOT)): n for p, n in counts.items() if n > 1}
 
 
-def test_synth_opens_every_spec_file_once(shipped_synthesis):
-    """All shipped specs in one ``synth`` (the run's shared synthesis, tests/shared_synthesis.py):
-    each file (specs, the vessels several of them share, the PID spec the backstepping spec
-    matches) is opened once (a counting audit hook)."""
+def test_synth_opens_every_spec_file_once(quick_synthesis):
+    """Shipped specs in one ``synth`` (the run's quick shared synthesis, tests/shared_synthesis.py):
+    each file (specs, the vessel they share, the PID spec the backstepping spec matches and that is
+    also synthesised itself) is opened once (a counting audit hook)."""
+    assert quick_synthesis.exit_code == 0, quick_synthesis.output
+    counts = quick_synthesis.opens
+    assert {p for p in counts if p.parent.name == "vessels"} == {(ROOT / "specs/vessels/cybership2.yaml").resolve()}
+    assert set(QUICK_SPECS) <= set(counts) and (ROOT / "specs/controllers/cs2-backstepping.yaml") in counts
+    assert max(counts.values()) == 1, {str(p.relative_to(ROOT)): n for p, n in counts.items() if n > 1}
+
+
+@pytest.mark.slow
+def test_synth_of_all_shipped_specs_opens_every_spec_file_once(shipped_synthesis):
+    """The same for every shipped spec at once (the slow tier's shared synthesis: both vessels)."""
     assert shipped_synthesis.exit_code == 0, shipped_synthesis.output
     counts = shipped_synthesis.opens
     assert {p for p in counts if p.parent.name == "vessels"} == {(ROOT / "specs/vessels/cybership2.yaml").resolve(),

@@ -32,8 +32,9 @@ def test_synth_json_and_files(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cs2-afb-low.gains.yaml"]
 
 
-def test_rmax_check_ok_and_fail_and_json(cs2_gainfiles):
-    files = [str(p) for p in cs2_gainfiles.values()]
+def test_rmax_check_ok_and_fail_and_json():
+    # the committed gain files of the three thesis designs, with their robust section
+    files = [str(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-pid", "cs2-afb-low", "cs2-afb-high")]
     res = runner.invoke(app, ["rmax", "check", *files])
     assert res.exit_code == 0, res.output
     assert res.output.count("OK") == 3
@@ -81,11 +82,14 @@ def test_rmax_check_bad_limit(cs2_gainfiles):
     assert res.exit_code == 2 and "positive" in res.output
 
 
-def test_regress_passes_on_shipped_designs(shipped_gains):
+@pytest.mark.slow
+def test_regress_passes_on_shipped_designs(shipped_synthesis):
     """The shipped controllers, synthesised once for the run (``--gains``), match the golden files;
     the backstepping spec, which reads the PID spec it matches (a file its gain file records no
-    SHA-256 of), is re-synthesised rather than trusted."""
-    res = runner.invoke(app, ["regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(shipped_gains)])
+    SHA-256 of), is re-synthesised rather than trusted.  (Slow tier: the synthesis of every shipped
+    spec takes about 100 s; .ci/run's ``dpdesign build --check`` is the same gate.)"""
+    res = runner.invoke(app, ["regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains",
+                              str(shipped_synthesis.gains)])
     assert res.exit_code == 0, res.output
     assert "0 drifted" in res.stdout
     assert "cs2-backstepping.yaml reads other specs" in res.stderr
@@ -93,14 +97,15 @@ def test_regress_passes_on_shipped_designs(shipped_gains):
     assert len(synthesised) == 1 and synthesised[0].endswith("cs2-backstepping.yaml")
 
 
-def test_regress_refuses_a_golden_limit_that_is_not_a_number(tmp_path, shipped_gains):
+def test_regress_refuses_a_golden_limit_that_is_not_a_number(tmp_path, shipped_gains, quick_controllers):
     gold = tmp_path / "golden"
     shutil.copytree(GOLDEN, gold)
     p = gold / "cs2-pid.gains.yaml"
     doc = yaml.safe_load(p.read_text())
     doc["vessel"]["yaw_rate_limit_deg_s"] = "abc"
     p.write_text(yaml.safe_dump(doc))
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(gold), "--gains", str(shipped_gains)])
+    res = runner.invoke(app, ["-q", "regress", str(quick_controllers), "--golden", str(gold),
+                              "--gains", str(shipped_gains)])
     assert res.exit_code == 2, res.output
     assert "cs2-pid.gains.yaml" in res.output and "vessel.yaw_rate_limit_deg_s" in res.output
 
@@ -118,7 +123,7 @@ def test_regress_resynthesises_by_default(tmp_path):
     assert {c["design"] for c in comps} == {"cs2-pid"} and all(c["ok"] for c in comps)
 
 
-def test_regress_refuses_a_stale_gain_file(tmp_path, shipped_gains):
+def test_regress_refuses_a_stale_gain_file(tmp_path, shipped_gains, quick_controllers):
     """A gain file written from another version of its spec is refused by name (exit 2), not compared."""
     gains = tmp_path / "gains"
     shutil.copytree(shipped_gains, gains)
@@ -126,15 +131,15 @@ def test_regress_refuses_a_stale_gain_file(tmp_path, shipped_gains):
     doc = yaml.safe_load(p.read_text())
     doc["provenance"]["spec_sha256"] = "0" * 64
     p.write_text(yaml.safe_dump(doc))
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(gains)])
+    res = runner.invoke(app, ["-q", "regress", str(quick_controllers), "--golden", str(GOLDEN), "--gains", str(gains)])
     assert res.exit_code == 2, res.output
     assert "cs2-pid.gains.yaml" in res.output and "provenance.spec_sha256" in res.output and "stale" in res.output
     p.unlink()
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(GOLDEN), "--gains", str(gains)])
+    res = runner.invoke(app, ["-q", "regress", str(quick_controllers), "--golden", str(GOLDEN), "--gains", str(gains)])
     assert res.exit_code == 2 and "cs2-pid.gains.yaml" in res.output and "no such file" in res.output
 
 
-def test_regress_fails_on_perturbed_golden(tmp_path, shipped_gains):
+def test_regress_fails_on_perturbed_golden(tmp_path, shipped_gains, quick_controllers):
     gold = tmp_path / "golden"
     shutil.copytree(GOLDEN, gold)
     p = gold / "cs2-afb-high.gains.yaml"
@@ -142,7 +147,7 @@ def test_regress_fails_on_perturbed_golden(tmp_path, shipped_gains):
     doc["gains"]["Kp"][0][0] *= 1.0 + 1e-6
     doc["rmax"]["deg_s"] *= 1.01
     p.write_text(yaml.safe_dump(doc))
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(gold), "--json", "--gains",
+    res = runner.invoke(app, ["-q", "regress", str(quick_controllers), "--golden", str(gold), "--json", "--gains",
                               str(shipped_gains)])
     assert res.exit_code == 1
     out = json.loads(res.stdout)
@@ -151,13 +156,15 @@ def test_regress_fails_on_perturbed_golden(tmp_path, shipped_gains):
     assert all(d == "cs2-afb-high" for d, _ in drifted)
 
 
-def test_regress_missing_golden(tmp_path, shipped_gains):
-    res = runner.invoke(app, ["-q", "regress", str(SPECDIR), "--golden", str(tmp_path), "--gains", str(shipped_gains)])
+def test_regress_missing_golden(tmp_path, shipped_gains, quick_controllers):
+    res = runner.invoke(app, ["-q", "regress", str(quick_controllers), "--golden", str(tmp_path),
+                              "--gains", str(shipped_gains)])
     assert res.exit_code == 1 and "MISSING" in res.output
 
 
-def test_report_writes_everything(tmp_path, cs2_gainfiles):
-    files = [str(cs2_gainfiles[n]) for n in ("cs2-pid", "cs2-afb-low", "cs2-afb-high")]
+def test_report_writes_everything(tmp_path):
+    # the committed gain files of the three thesis designs, with their robust section (loading.csv)
+    files = [str(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-pid", "cs2-afb-low", "cs2-afb-high")]
     res = runner.invoke(app, ["-q", "report", *files, "-o", str(tmp_path), "--no-sweep"])
     assert res.exit_code == 0, res.output
     names = sorted(p.name for p in tmp_path.iterdir())

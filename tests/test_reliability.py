@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from shipped import GOLDEN, PD, PID, ROOT, SPECS, SWAY, VESSEL
+from shipped import GOLDEN, PD, PID, ROOT, SPECS, SWAY, VESSEL, nominal_spec
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
@@ -81,16 +81,16 @@ def test_a_path_as_name_in_an_lti_plant_spec_or_a_gain_file_writes_nothing_outsi
 
 @pytest.mark.slow
 def test_a_plant_beyond_the_state_limit_is_refused_before_it_is_built(tmp_path):
-    """A 1000-state kind: lti-plant spec (10^6 values, under the document's value limit) is
-    refused by its state count (docs/reliability.md: 400), in well under the time one LMI
+    """A 401-state kind: lti-plant spec (160,801 values, under the document's value limit) is
+    refused by its state count (docs/reliability.md: at most 400), in well under the time one LMI
     iteration of that size would take."""
-    n = 1000
+    n = 401
     row = "[" + ", ".join(["0.0"] * n) + "]"
     text = ("kind: lti-plant\nname: big\nA:\n" + "".join(f"  - {row}\n" for _ in range(n))
             + "B_w: [[1.0]]\nB_u: [[1.0]]\nC_z: [[1.0]]\nD_zu: [[1.0]]\ndesign: {objective: hinf}\n")
     (tmp_path / "big.yaml").write_text(text)
     code, msg = run("synth", tmp_path / "big.yaml", "-o", tmp_path / "o")
-    assert code == 2 and "at 'A'" in msg and "at most 400 states" in msg and "1000 rows" in msg, msg
+    assert code == 2 and "at 'A'" in msg and "at most 400 states" in msg and "401 rows" in msg, msg
     assert not (tmp_path / "o").exists()
 
 
@@ -201,8 +201,7 @@ def test_an_overlong_csv_field_is_refused(tmp_path):
 
 
 def test_a_malformed_golden_file_is_refused_by_name(tmp_path):
-    (tmp_path / "specs").mkdir()
-    (tmp_path / "specs" / "cs2-pid.yaml").write_text(PID.read_text().replace("../vessels/", f"{SPECS}/vessels/"))
+    nominal_spec(PID, tmp_path / "specs")      # on the nominal vessel: quick to synthesise
     gold = tmp_path / "gold"
     gold.mkdir()
     doc = yaml.safe_load((GOLDEN / "cs2-pid.gains.yaml").read_text())
@@ -254,6 +253,47 @@ def test_output_locations_that_cannot_be_written_exit_2(tmp_path, monkeypatch, w
     assert (tmp_path / "file").read_text() == "keep" and not leftovers(tmp_path)
 
 
+@pytest.mark.parametrize("where", ["under a file", "a dangling link", "unwritable", "target is a folder"])
+def test_synth_refuses_an_unusable_output_before_it_synthesises(tmp_path, monkeypatch, where):
+    """The gain file's location is checked between parsing and synthesis (AtomicDirWriter.check_target):
+    the synthesis never starts, and the error is the writer's (exit 2, the path named)."""
+    from dpdesign.pipeline import synth as pipeline_synth
+
+    def no_synthesis(*a, **k):
+        raise AssertionError("synthesised although the output cannot be written")
+
+    monkeypatch.setattr(pipeline_synth, "synthesize", no_synthesis)
+    (tmp_path / "file").write_text("keep")
+    out = {"under a file": tmp_path / "file" / "sub", "a dangling link": tmp_path / "link",
+           "unwritable": tmp_path / "ro", "target is a folder": tmp_path / "gains"}[where]
+    if where == "a dangling link":
+        os.symlink(tmp_path / "nowhere" / "deeper", out)
+    if where == "unwritable":
+        def refuse(*a, **k):
+            raise PermissionError(13, "Permission denied")
+        monkeypatch.setattr(atomic.tempfile, "mkstemp", refuse)
+    if where == "target is a folder":
+        (out / "cs2-pid.gains.yaml").mkdir(parents=True)
+    code, msg = run("synth", PID, "-o", out)
+    assert code == 2 and str(out) in msg, msg
+    assert {"target is a folder": "a folder", "under a file": "is a file", "a dangling link": "dangling",
+            "unwritable": "Permission denied"}[where] in msg
+    assert (tmp_path / "file").read_text() == "keep" and not leftovers(tmp_path)
+
+
+def test_the_output_check_leaves_no_folder_behind(tmp_path):
+    """check_target makes the missing folders to probe them and removes them again: a synthesis that
+    then fails (here: proven infeasible, exit 4) leaves no empty output folder."""
+    w = AtomicDirWriter(tmp_path / "a" / "b")
+    w.check_target(tmp_path / "a" / "b" / "c" / "x.yaml")
+    assert list(tmp_path.iterdir()) == []
+    (tmp_path / "keep").mkdir()
+    AtomicDirWriter(tmp_path / "keep").check_target(tmp_path / "keep" / "x.yaml")
+    assert [p.name for p in tmp_path.iterdir()] == ["keep"] and list((tmp_path / "keep").iterdir()) == []
+    with pytest.raises(atomic.OutputError, match="outside"):
+        AtomicDirWriter(tmp_path / "keep").check_target(tmp_path / "elsewhere.yaml")
+
+
 # -- atomicity, leftovers, permissions --------------------------------------------------------
 def test_a_failed_commit_restores_the_folder(tmp_path, monkeypatch):
     """The second of three renames fails: the first file's old content is back, the other
@@ -282,7 +322,8 @@ def test_a_failed_commit_restores_the_folder(tmp_path, monkeypatch):
 def test_a_target_that_is_a_folder_writes_nothing(tmp_path):
     out = tmp_path / "gains"
     (out / "cs2-pid.gains.yaml").mkdir(parents=True)
-    code, msg = run("synth", SPECS / "controllers" / "cs2-afb-low.yaml", PID, "-o", out)
+    # the observer (quick) is synthesised, then the PID's target refused: neither file is written
+    code, msg = run("synth", SPECS / "observers" / "cs2-imu-dp.yaml", PID, "-o", out)
     assert code == 2 and "a folder" in msg
     assert sorted(p.name for p in out.iterdir()) == ["cs2-pid.gains.yaml"] and not leftovers(tmp_path)
 

@@ -149,7 +149,7 @@ def test_synth_writes_the_robust_section_and_rmax_check_recomputes_it(tmp_path):
     assert out.exit_code == 0 and "parameter-dependent certificate (one P_i per vertex) re-verified" in out.output
 
 
-def test_regress_gates_the_robust_numbers(tmp_path, shipped_gains):
+def test_regress_gates_the_robust_numbers(tmp_path, shipped_gains, quick_controllers):
     import shutil
 
     gold = tmp_path / "golden"
@@ -158,7 +158,7 @@ def test_regress_gates_the_robust_numbers(tmp_path, shipped_gains):
     doc = yaml.safe_load(p.read_text())
     doc["robust"]["rmax"]["deg_s"] *= 1.05
     p.write_text(yaml.safe_dump(doc))
-    res = run(app, ["-q", "regress", str(SPECS / "controllers"), "--golden", str(gold), "--json",
+    res = run(app, ["-q", "regress", str(quick_controllers), "--golden", str(gold), "--json",
                     "--gains", str(shipped_gains)])
     assert res.exit_code == 1
     bad = {(c["design"], c["quantity"]) for c in json.loads(res.stdout)["comparisons"] if not c["ok"]}

@@ -33,12 +33,14 @@ def report(
     vessel, the output-feedback norms (observer in the loop); --simulation folders add the
     closed-loop simulation results; --campaign folders the capability summary of a campaign.
     """
+    from dpdesign.core.atomic import AtomicDirWriter
     from dpdesign.core.errors import InputError
     from dpdesign.pipeline.report import report_to_folder
 
     gainfiles = list(gainfiles or [])
     if not gainfiles and not campaign:
         raise InputError("GAINFILE", None, "at least one gain file (or a --campaign folder)", "none")
+    AtomicDirWriter(out).check_target(out / "report.md")   # an unusable folder refused before the work
     files = report_to_folder(gainfiles, out, baseline, not no_sweep, simulation, progress, campaign)
     for f in files:
         progress(f"wrote {f}")

@@ -34,6 +34,7 @@ def simulate(
 
     Exit 0, 2 for a bad scenario, gain file or option (nothing written), 3 if a run diverges.
     """
+    from dpdesign.core.atomic import AtomicDirWriter
     from dpdesign.core.errors import InputError
     from dpdesign.files.reader import SpecReader
     from dpdesign.files.scenario_spec import load_scenario
@@ -45,6 +46,7 @@ def simulate(
         raise InputError("--workers", None, "a positive number of worker processes", f"{workers}")
     if run_timeout is not None and not run_timeout > 0:
         raise InputError("--run-timeout", None, "a positive number of seconds", f"{run_timeout}")
+    AtomicDirWriter(out).check_target(out / "metrics.json")   # an unusable folder refused before the runs
     t0 = time.perf_counter()
     reader = SpecReader()
     load_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs

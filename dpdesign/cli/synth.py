@@ -25,38 +25,59 @@ def synth(
 ):
     """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
 
-    All specs are processed before anything is written; on any error no file is written.
+    Every spec is parsed (and its gain file's location checked) before the first synthesis, and all are
+    synthesised before anything is written; on any error no file is written.
     Exit codes: 0, 2 bad spec (or a warning with --strict), 3 numerical trouble, 4 infeasible, 5 time limit
     reached.  Warnings (likely unit mistakes, impractical gains) are printed on stderr also with -q and listed
     per design in --json.
     """
     from dpdesign.core import progress as progress_sink
-    from dpdesign.files.reader import SpecReader
 
+    parsed = _parse_all(specs, out, time_limit)
     results = []
-    reader = SpecReader()
     progress_sink.set_sink(progress)   # the LMI synthesis' solver calls and bisection steps (not with -q)
     try:
-        for spec in specs:
-            results.append(_one(spec, reader, time_limit))
+        for spec, p in zip(specs, parsed, strict=True):
+            results.append(_one(spec, p))
     finally:
         progress_sink.set_sink(None)
     _write(results, out, json_)
 
 
-def _one(spec: Path, reader, time_limit: float | None):
-    """Parse and synthesise one spec (the CLI's time limit replacing the spec's own)."""
+def _parse_all(specs: list[Path], out: Path, time_limit: float | None) -> list:
+    """Every spec parsed (its warnings printed, the CLI's time limit replacing the spec's own) and
+    its gain file's location checked before any synthesis: a bad spec, two specs of one name or an
+    output folder that cannot be written is refused before minutes of synthesis, not after them."""
+    from dpdesign.core.atomic import AtomicDirWriter
+    from dpdesign.core.errors import InputError
+    from dpdesign.files.reader import SpecReader
     from dpdesign.files.specs import read_spec
+
+    reader = SpecReader()
+    probe = AtomicDirWriter(out)
+    parsed = []
+    for spec in specs:
+        p = read_spec(spec, reader)
+        report_warnings(p.warnings)   # before the design (it may explain its failure), and with -q too
+        probe.check_target(out / f"{p.name}.gains.yaml")
+        goals = getattr(p, "goals", None)
+        if time_limit is not None and goals is not None:
+            p = replace(p, goals=replace(goals, time_limit_s=float(time_limit)))
+        parsed.append(p)
+    names = [p.name for p in parsed]
+    dup = {n for n in names if names.count(n) > 1}
+    if dup:
+        raise InputError(None, None, "distinct design names across the specs", f"duplicates {sorted(dup)}")
+    return parsed
+
+
+def _one(spec: Path, parsed):
+    """Synthesise one parsed spec and print what it gave."""
     from dpdesign.pipeline.synth import synthesize
 
     t0 = time.perf_counter()
     progress(f"synth: {spec} ...")
-    parsed = read_spec(spec, reader)
-    shown: set = set()
-    report_warnings(parsed.warnings, shown)   # before the design (it may explain its failure), and with -q too
-    goals = getattr(parsed, "goals", None)
-    if time_limit is not None and goals is not None:
-        parsed = replace(parsed, goals=replace(goals, time_limit_s=float(time_limit)))
+    shown: set = set(parsed.warnings)       # printed when it was parsed
     res = synthesize(parsed)
     progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
     report_warnings(res.warnings, shown)      # the design's own (impractical gains)
@@ -77,13 +98,8 @@ def _one(spec: Path, reader, time_limit: float | None):
 def _write(results: list, out: Path, json_: bool) -> None:
     """Write every gain file (all or nothing) and the JSON summary."""
     from dpdesign.core.atomic import AtomicDirWriter
-    from dpdesign.core.errors import InputError
     from dpdesign.files.serialise import dump_gain_document
 
-    names = [r.name for r in results]
-    dup = {n for n in names if names.count(n) > 1}
-    if dup:
-        raise InputError(None, None, "distinct design names across the specs", f"duplicates {sorted(dup)}")
     with AtomicDirWriter(out) as w:
         for res in results:
             w.stage_text(out / f"{res.name}.gains.yaml", dump_gain_document(res.document))

@@ -134,8 +134,8 @@ class AtomicDirWriter:
         folder.mkdir(parents=True, exist_ok=True)
         self._created.extend(reversed(missing))
 
-    def stage_bytes(self, path: str | os.PathLike, data: bytes) -> None:
-        target = self._inside(Path(path))
+    def _temporary_beside(self, target: Path) -> tuple[int, str]:
+        """A new temporary file beside ``target`` (its folders made, old leftovers removed), open."""
         try:
             self._make_dirs(target.parent)
             if target.parent not in self._cleaned:
@@ -146,9 +146,41 @@ class AtomicDirWriter:
         except OSError as exc:
             raise _os_error(target, exc) from None
         try:
-            fd, tmp = tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".part", dir=target.parent)
+            return tempfile.mkstemp(prefix=f"{TMP_PREFIX}{os.getpid()}-", suffix=".part", dir=target.parent)
         except OSError as exc:
             raise _os_error(target.parent, exc) from None
+
+    def check_target(self, path: str | os.PathLike) -> None:
+        """Raise now the :class:`OutputError` that staging a file at ``path`` would raise (its folder
+        cannot be made or written, ``path`` is a folder or outside ``root``), and leave nothing behind
+        (a probe file beside ``path`` and the folders made for it are removed).  For the commands that
+        compute for minutes before they write: an unusable output location is refused before the work.
+
+        Parameters
+        ----------
+        path
+            The file the command will write.
+
+        Raises
+        ------
+        OutputError
+            The same error (exit 2) as :meth:`stage_bytes` for that path.
+        """
+        target = self._inside(Path(path))
+        made = len(self._created)
+        try:
+            fd, tmp = self._temporary_beside(target)
+            os.close(fd)
+            Path(tmp).unlink(missing_ok=True)
+        finally:
+            for d in reversed(self._created[made:]):
+                with contextlib.suppress(OSError):
+                    d.rmdir()
+            del self._created[made:]
+
+    def stage_bytes(self, path: str | os.PathLike, data: bytes) -> None:
+        target = self._inside(Path(path))
+        fd, tmp = self._temporary_beside(target)
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
