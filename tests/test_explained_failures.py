@@ -13,6 +13,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+import dpdesign.control.lmi.second_stage as second_stage
 import dpdesign.control.lmi.synthesis as synthesis
 from dpdesign.cli import app
 from dpdesign.control.lmi.conic import DirectLmiProblem
@@ -90,7 +91,8 @@ def test_empty_region_refused_before_any_solve(tmp_path, monkeypatch):
     def no_solve(*a, **k):  # the refusal needs no solver
         raise AssertionError("a solver was called for an empty region")
 
-    monkeypatch.setattr(synthesis, "solve", no_solve)
+    monkeypatch.setattr(synthesis, "solve", no_solve)          # the synthesizer's solver calls
+    monkeypatch.setattr(second_stage, "solve", no_solve)       # and the second stage's
     spec = _spec(tmp_path, design={"region": [{"type": "disk", "radius_rad_s": 0.001},
                                               {"type": "half-plane", "decay_rate_rad_s": 0.005}]})
     res = _synth(spec, tmp_path)
@@ -154,7 +156,11 @@ def test_rmax_advice_states_a_certified_rate():
 # -- 3. numerical trouble: what to change in the spec ---------------------------------------
 def _inaccurate(monkeypatch):
     """Every solver attempt (after every fall-back) ends inaccurate, without solving."""
-    monkeypatch.setattr(synthesis, "solve", lambda prob, solver: SolveOutcome(solver, "optimal_inaccurate", None))
+    def inaccurate(prob, solver):
+        return SolveOutcome(solver, "optimal_inaccurate", None)
+
+    monkeypatch.setattr(synthesis, "solve", inaccurate)        # the synthesizer's solver calls
+    monkeypatch.setattr(second_stage, "solve", inaccurate)     # and the second stage's
 
 
 def test_numerical_trouble_says_what_to_change(tmp_path, monkeypatch):

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
+import dpdesign.control.lmi.second_stage as second_stage
 import dpdesign.control.lmi.synthesis as synthesis
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
@@ -56,7 +57,11 @@ def test_conflicting_objectives_reported_as_a_combination():
 
 
 def test_solver_error_is_numerical_not_infeasible(monkeypatch):
-    monkeypatch.setattr(synthesis, "solve", lambda prob, solver: SolveOutcome(solver, "solver_error", None, "boom"))
+    def boom(prob, solver):
+        return SolveOutcome(solver, "solver_error", None, "boom")
+
+    monkeypatch.setattr(synthesis, "solve", boom)       # the synthesizer's solver calls
+    monkeypatch.setattr(second_stage, "solve", boom)    # and the second stage's
     # the LMI path (a pure objective is answered by its Riccati optimum first, which needs no conic solver)
     with pytest.raises(NumericalError) as ei:
         LmiSynthesizer(generic_plants()["random4"], DesignGoals("h2"), riccati=False).solve()
@@ -74,7 +79,8 @@ def test_inaccurate_status_is_never_success(monkeypatch):
         out = real(prob, solver)
         return SolveOutcome(solver, "optimal_inaccurate", out.value)
 
-    monkeypatch.setattr(synthesis, "solve", inaccurate)
+    monkeypatch.setattr(synthesis, "solve", inaccurate)       # the synthesizer's solver calls
+    monkeypatch.setattr(second_stage, "solve", inaccurate)    # and the second stage's
     with pytest.raises(NumericalError) as ei:
         LmiSynthesizer(generic_plants()["random4"], DesignGoals("hinf"), riccati=False).solve()
     assert "optimal_inaccurate" in ei.value.message

@@ -63,11 +63,11 @@ def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loo
     region pieces as failed."""
     import numpy as np
 
-    from dpdesign.control.lmi import synthesis
+    from dpdesign.control.lmi import decode
     from dpdesign.control.lmi.objectives import LmiCheck
     from dpdesign.control.lmi.regions import disk, half_plane
 
-    real = synthesis.check_lmis
+    real = decode.check_lmis
 
     def region_fails(*args, **kwargs):
         out = real(*args, **kwargs)
@@ -75,7 +75,7 @@ def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loo
                          for n, c in out["checks"].items()}
         return out
 
-    monkeypatch.setattr(synthesis, "check_lmis", region_fails)
+    monkeypatch.setattr(decode, "check_lmis", region_fails)     # the re-check of a solver's common X
     p = random_plant(24)
     res = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True,
                          central=False).solve()

@@ -45,7 +45,7 @@ from dpdesign.control.closedloop import AccelerationFilter
 from dpdesign.control.design import Design
 from dpdesign.control.law import ControlLaw
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiDesign, LtiLmiDesign
-from dpdesign.control.lmi.synthesis import LmiResult
+from dpdesign.control.lmi.results import LmiResult
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.limits import MAX_STATES

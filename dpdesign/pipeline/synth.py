@@ -23,7 +23,7 @@ from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_b
 from dpdesign.control.design import Design
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
 from dpdesign.control.lmi.plant import DpPlant
-from dpdesign.control.lmi.synthesis import LmiResult
+from dpdesign.control.lmi.results import LmiResult
 from dpdesign.control.observer_loop import LoopObserverSpec, LoopOutcome, design_loop_observer
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.control.robust import robust_analysis

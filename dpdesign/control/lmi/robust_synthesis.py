@@ -43,7 +43,7 @@ from dpdesign.control.lmi.conditioning import choose_scaling
 from dpdesign.control.lmi.objectives import (EPS_LMI, RMAX_DESIGN_MARGIN, DesignGoals, brl_matrix, check_lmis,
                                              region_matrix, rmax_matrices, sym)
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.control.lmi.synthesis import Attempt, LmiResult
+from dpdesign.control.lmi.results import Attempt, LmiResult
 from dpdesign.control.lmi.unique import MARGIN, SecondStage, Uniqueness, level_cap, quantise_gain
 from dpdesign.core.errors import NumericalError, SpecError
 from dpdesign.core.solvers import SolverStatus, solve, solver_version

@@ -1,0 +1,100 @@
+"""The running LMI synthesis as its parts see it (thesis 5.3.2): :class:`SynthesisContext` is what the
+solve strategies (:mod:`.strategies`), decode-and-certify (:mod:`.decode`), the second stage
+(:mod:`.second_stage`) and the diagnosis (:mod:`.diagnosis`) read and call -- the plant (5.29), its
+scalings and scaled copies (:mod:`.conditioning`), the goals, the solver calls with the user's time
+budget, and the public entry points that tests and callers may replace on one synthesizer.
+:class:`dpdesign.control.lmi.synthesis.LmiSynthesizer` implements it.  :class:`RateHint` is the r_max
+certificates' history (Corollary 5.1) a central-family search keeps between its members.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+
+from dpdesign.control.lmi.conditioning import Scaling
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.plant import LtiPlant
+from dpdesign.control.lmi.results import Attempt, LmiResult
+
+
+class RateHint:
+    """The r_max certificates' history of one central-family search: the last P found (polished for the
+    next member) and whether SCS's first solve was enough (``quick``)."""
+
+    def __init__(self):
+        self.P: np.ndarray | None = None
+        self.quick = False
+
+    def reset(self) -> None:
+        """Forget the history (a new search).
+
+        Returns
+        -------
+        None
+        """
+        self.P, self.quick = None, False
+
+
+class SynthesisContext(Protocol):
+    """The running synthesis as the strategies, :mod:`.decode` and :mod:`.diagnosis` see it."""
+
+    plant: LtiPlant
+    #: the goals of the running solve (the gain-bound search sets its bound here while it runs)
+    goals: DesignGoals
+    scalings: list[Scaling]
+    scaled: list[LtiPlant]
+    signature: object | None
+    solvers: tuple[str, ...]
+    large: bool
+    direct: bool
+    cvxpy_fallback: bool
+    independent: bool
+    rmax_rtol: float
+    riccati: bool
+    use_central: bool
+    well_posed: bool
+    lqr_gain_norm: float | None
+    attempts: list[Attempt]
+    deadline: float | None
+    t_solve: float
+    best: LmiResult | None
+    setup_s: float
+    setup_counted: bool
+    rate_hint: RateHint
+
+    def time_left(self) -> float | None: ...
+
+    def run(self, groups: tuple[str, ...], objective: str | None = None, values: dict | None = None,
+            k: int = 0, solver: str | None = None, interface: str | None = None,
+            feasibility: bool = False) -> tuple[str, object]: ...
+
+    def problem(self, k: int, groups: tuple[str, ...], objective: str, interface: str = "cvxpy",
+                feasibility: bool = False) -> tuple: ...
+
+    def candidate(self, status: str) -> bool: ...
+
+    def direct_for(self, solver: str) -> bool: ...
+
+    def gamma_bracket(self) -> tuple[float, float] | None: ...
+
+    def second_stage(self, res: LmiResult, k: int, groups: tuple[str, ...]) -> LmiResult: ...
+
+    def tighten_hinf(self, res: LmiResult) -> None: ...
+
+    def closed_loop_result(self, v, k: int, solver: str, status: str) -> LmiResult | None: ...
+
+    def certify_closed_loop_gain(self, Ks: np.ndarray, k: int, solver: str, status: str,
+                                 Xs: np.ndarray | None = None, Ys: np.ndarray | None = None) -> LmiResult | None: ...
+
+    def diagnose(self, k: int = 0, solver: str | None = None, proof: str | None = None) -> dict: ...
+
+    def certified_at(self, groups, k: int, solver: str, values: dict): ...
+
+    def rmax_advice(self, conflict: tuple[str, ...], k: int = 0, solver: str | None = None) -> str: ...
+
+    def best_achievable(self, conflicts: list[tuple[str, ...]], k: int = 0,
+                        solver: str | None = None) -> list[str]: ...
+
+    def numerical_advice(self) -> list[str]: ...
