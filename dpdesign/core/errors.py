@@ -81,7 +81,7 @@ class InfeasibleError(DpdesignError):
     # set by the raiser where known (annotations only: an error without them has none)
     file: str                   # the spec file
     key: str                    # the key in it
-    diagnosis: dict             # the LMI synthesis's diagnosis (control.lmi.synthesis)
+    diagnosis: dict             # the LMI synthesis's diagnosis (control.lmi.diagnosis)
 
 
 class NotCertifiedError(NumericalError):

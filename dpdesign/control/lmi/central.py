@@ -14,7 +14,7 @@ Why: the multiobjective LMIs impose one Lyapunov matrix X on the bounded-real in
 region piece (5.37), which is conservative, and their interior-point solve grows like n^6 (about 40 s
 at 40 states, minutes at 80).  The central family costs one Riccati equation per step (0.5-2 s for a
 whole search at 40-80 states) and, once K is fixed, each promise is certified with its own Lyapunov
-matrix (:meth:`~dpdesign.control.lmi.synthesis.LmiSynthesizer.certify_closed_loop_gain`): per region
+matrix (:func:`~dpdesign.control.lmi.decode.certify_closed_loop_gain`): per region
 piece the solution of a Lyapunov equation, for H-inf the closed loop's bounded-real Riccati solution
 just above its achieved norm, re-checked in float64 (formed in double-double where float64 cannot tell,
 :mod:`dpdesign.certify.brl`).  On random_plant(40) / (80) with a half-plane 0.05 and a disk 5 it

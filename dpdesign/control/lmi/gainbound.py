@@ -40,7 +40,7 @@ class LevelEnd(StrEnum):
     BRACKET = "bracket"
     GAIN_LIMITED = "gain-limited"
     BUDGET = "budget"
-    #: the user's time budget ran out (:class:`~dpdesign.control.lmi.synthesis.SynthesisOutcome`)
+    #: the user's time budget ran out (:class:`~dpdesign.control.lmi.results.SynthesisOutcome`)
     TIME_LIMIT = "time-limit"
 
 
