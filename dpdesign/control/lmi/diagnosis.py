@@ -43,7 +43,17 @@ class Verdict(StrEnum):
     UNDECIDED = "undecided"
 
     def describe(self, status: str = "") -> str:
-        """The prose of the diagnosis: an undecided verdict names the last solver status."""
+        """The prose of the diagnosis: an undecided verdict names the last solver status.
+
+        Parameters
+        ----------
+        status : str
+            The last solver status of the subproblem.
+
+        Returns
+        -------
+        str
+        """
         return f"undecided ({status})" if self is Verdict.UNDECIDED else self.value
 
 

@@ -58,6 +58,12 @@ class Attempt:
     interface: str = "cvxpy"
 
     def as_dict(self) -> dict:
+        """The attempt as the gain file's ``attempts`` entry.
+
+        Returns
+        -------
+        dict
+        """
         return {"groups": list(self.groups), "solver": self.solver, "interface": self.interface,
                 "scaling": self.scaling, "status": self.status, "error": self.error,
                 "note": self.note}
@@ -118,4 +124,10 @@ class LmiResult:
         return sorted_poles(self.plant.A - self.plant.B_u @ self.K)
 
     def lmi_margins(self) -> dict:
+        """The float64 re-check of every inequality, by name.
+
+        Returns
+        -------
+        dict
+        """
         return {k: c.as_dict() for k, c in self.lmi_checks.items()}

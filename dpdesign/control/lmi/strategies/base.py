@@ -38,11 +38,32 @@ class Strategy(Protocol):
     name: StrategyName
 
     def accepts(self, ctx: SynthesisContext) -> bool:
-        """Whether the strategy applies to the running synthesis' plant, goals and options."""
+        """Whether the strategy applies to the running synthesis' plant, goals and options.
+
+        Parameters
+        ----------
+        ctx : SynthesisContext
+            The running synthesis.
+
+        Returns
+        -------
+        bool
+        """
         ...
 
     def solve(self, ctx: SynthesisContext) -> LmiResult | None:
-        """The certified design, or None (the next strategy is tried); raises the typed errors of
-        :mod:`dpdesign.core.errors` when it decides the problem, and
-        :class:`~dpdesign.control.lmi.results.BudgetExhausted` when the time budget ran out."""
+        """The certified design of an accepted problem.
+
+        Parameters
+        ----------
+        ctx : SynthesisContext
+            The running synthesis: its solver calls, attempts and time budget.
+
+        Returns
+        -------
+        LmiResult or None
+            None: the next strategy is tried.  Raises the typed errors of :mod:`dpdesign.core.errors`
+            when it decides the problem, and :class:`~dpdesign.control.lmi.results.BudgetExhausted` when
+            the time budget ran out.
+        """
         ...

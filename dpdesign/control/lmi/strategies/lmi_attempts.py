@@ -55,7 +55,7 @@ def attempt_plan(ctx: SynthesisContext) -> list[tuple[int, str, str]]:
     list of tuple
         (scaling index, solver, interface).
     """
-    plan = []
+    plan: list[tuple[int, str, str]] = []
     for s in ctx.solvers:
         ifaces = ["direct"] if ctx.direct_for(s) else []
         if ctx.cvxpy_fallback or not ifaces:
