@@ -8,8 +8,8 @@ Paths in the examples are relative to a clone of the repository (they are run as
     dpdesign.export(["tests/golden/cs2-pid.gains.yaml"], "out", fmt="mat")
 
 Every function is a thin layer over the pipelines and file readers the commands use
-(:mod:`dpdesign.pipeline.synth`, :mod:`dpdesign.files.specs`, :mod:`dpdesign.files.gainfile`,
-:mod:`dpdesign.files.export`); errors are the :mod:`dpdesign.core.errors` exceptions the
+(:mod:`dpdesign.pipeline.synth`, :mod:`dpdesign.pipeline.inputs`, :mod:`dpdesign.files.specs`,
+:mod:`dpdesign.files.gainfile`, :mod:`dpdesign.files.export`); errors are the :mod:`dpdesign.core.errors` exceptions the
 commands map to exit codes.  The closed loop and the observer as python-control systems, and
 the ``.mat`` / JSON export, are described in docs/handoff.md.
 """
@@ -22,9 +22,10 @@ from dpdesign.control.design import Design
 from dpdesign.control.law import ControlLaw
 from dpdesign.core.errors import InputError
 from dpdesign.files.export import NamedSystem, closed_loop_system, export_document, observer_system, write_exports
-from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
+from dpdesign.files.gainfile import GainFile, LtiGainFile
 from dpdesign.files.observer_gains import ObserverGainFile
 from dpdesign.files.specs import DesignSpec, read_spec
+from dpdesign.pipeline.inputs import read_gains
 from dpdesign.pipeline.synth import ObserverSynth, synthesize, synthesize_file
 
 __all__ = ["closed_loop_ss", "closed_loop_system", "export", "load_gains", "load_spec", "observer_ss",
@@ -65,7 +66,7 @@ def load_gains(path: PathLike) -> GainFile | ObserverGainFile | LtiGainFile:
     >>> type(dpdesign.load_gains("tests/golden/cs2-imu.gains.yaml")).__name__
     'ObserverGainFile'
     """
-    return read_gain_file(path, allow_lti=True)
+    return read_gains(path, allow_lti=True)
 
 
 def load_spec(path: PathLike) -> DesignSpec:
@@ -260,5 +261,5 @@ def export(gainfiles: list[PathLike], out: PathLike, fmt: str = "mat") -> list[P
     ...     [p.name for p in dpdesign.export(["tests/golden/cs2-pid.gains.yaml"], d)]
     ['cs2-pid.mat']
     """
-    docs = [export_document(read_gain_file(p)) for p in gainfiles]
+    docs = [export_document(read_gains(p)) for p in gainfiles]
     return write_exports(docs, Path(out), fmt)

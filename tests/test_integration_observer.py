@@ -8,6 +8,7 @@ import yaml
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
+from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.report.observers import StateSpaceView
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,7 +52,7 @@ def test_synth_and_report_observer(tmp_path):
     doc = yaml.safe_load(gf.read_text())
     assert doc["schema"] == "dpdesign.observer-gains/1"
     # the stored linear observer notches the wave peak w0 and passes low frequencies (Fig. 4.4)
-    view = StateSpaceView(doc)
+    view = StateSpaceView(load_observer_gain_file(gf).state_space)
     w0 = doc["sea_state"]["omega0_rad_s"]
     assert abs(view.response("y_x", "x_hat", np.array([w0]))[0]) < 1e-6
     assert abs(abs(view.response("y_x", "x_hat", np.array([1e-3]))[0]) - 1) < 1e-3

@@ -14,12 +14,12 @@ import yaml
 from dpdesign.certify.rmax import RmaxSolver, check_certificate
 from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.files.gainfile import write_gain_file
-from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import load_observer_spec
 from dpdesign.observer.consistent import check_structured
 from dpdesign.observer.lmi_gains import LmiObjective, LmiOutcome
 from dpdesign.observer.plotdata import notch_depth
 from dpdesign.observer.tuning import h_d
+from dpdesign.pipeline.inputs import load_observer_gains
 from dpdesign.pipeline.synth import synthesize_file
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -95,7 +95,7 @@ def test_gain_step_certificate_and_structured_p(lmi):
 
 def test_gain_file_stores_and_rechecks_the_certificate(lmi, tmp_path):
     p = write_gain_file(tmp_path / "obs.yaml", lmi.document)
-    gf = load_observer_gain_file(p)
+    gf = load_observer_gains(p)
     fs = gf.doc["free_gain_synthesis"]
     assert fs["rule"] == "lmi" and "LMI" in gf.doc["method"]
     if fs["gain_step_certificate"] is None:
@@ -106,7 +106,7 @@ def test_gain_file_stores_and_rechecks_the_certificate(lmi, tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(raw))
     with pytest.raises(GainFileError, match="gain_step_certificate"):
-        load_observer_gain_file(bad)
+        load_observer_gains(bad)
 
 
 def test_lmi_settings_need_rule_lmi(tmp_path):

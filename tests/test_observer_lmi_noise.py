@@ -117,10 +117,10 @@ def test_gain_file_certificates_are_rechecked_on_load(noise, tmp_path):
     a bounded-real P scaled down by 10 (it then proves nothing at the stored level) is refused."""
     from dpdesign.core.errors import GainFileError
     from dpdesign.files.gainfile import write_gain_file
-    from dpdesign.files.observer_gains import load_observer_gain_file
+    from dpdesign.pipeline.inputs import load_observer_gains
 
     p = write_gain_file(tmp_path / "obs.yaml", noise.document)
-    gf = load_observer_gain_file(p)
+    gf = load_observer_gains(p)
     det = gf.doc["free_gain_synthesis"]["details"]
     assert det["channels"] == ["y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat"]
     doc = yaml.safe_load(p.read_text())
@@ -129,4 +129,4 @@ def test_gain_file_certificates_are_rechecked_on_load(noise, tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(doc, sort_keys=False))
     with pytest.raises(GainFileError, match=r"bounded_real_P\[0\]"):
-        load_observer_gain_file(bad)
+        load_observer_gains(bad)

@@ -32,11 +32,11 @@ from dpdesign.control.observer_loop import (
 )
 from dpdesign.control.outputfeedback import output_feedback_loop
 from dpdesign.core.errors import SpecError
-from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.files.observer_spec import load_observer_spec, observer_matrices_from_spec
 from dpdesign.observer.linear import observer_matrices_from_system
 from dpdesign.observer.synth import design_observer
 from dpdesign.observer.tuning import free_gains
+from dpdesign.pipeline.inputs import load_observer_gains
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs"
@@ -156,7 +156,7 @@ def test_shipped_gain_file_is_a_fixed_point_of_its_spec(name):
     """Each committed loop_design gain file (specs/scenarios/gains) is the design of its spec at
     the chosen point it stores (same spec bytes), and meets every target of the spec."""
     spec = load_observer_spec(SPECS / "observers" / f"{name}.yaml")
-    gf = load_observer_gain_file(SPECS / "scenarios" / "gains" / f"{name}.gains.yaml")  # re-verifies r_max
+    gf = load_observer_gains(SPECS / "scenarios" / "gains" / f"{name}.gains.yaml")  # re-verifies r_max
     doc = gf.doc
     assert doc["provenance"]["spec_sha256"] == spec.sha256
     ld = doc["loop_design"]

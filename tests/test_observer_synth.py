@@ -14,6 +14,7 @@ from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, load_observer_g
 from dpdesign.observer.consistent import check_structured
 from dpdesign.observer.plotdata import fig44_data, notch_depth, notch_sensitivity
 from dpdesign.observer.tuning import h_d
+from dpdesign.pipeline.inputs import load_observer_gains, verify_observer_gains
 from dpdesign.pipeline.synth import synthesize_file
 from dpdesign.report.figures import fig44_png
 
@@ -67,8 +68,8 @@ def test_structured_p_certificate(synth):
 
 def test_gain_file_round_trip_and_tamper(synth, tmp_path):
     p = write_gain_file(tmp_path / "obs.yaml", synth.document)
-    gf = load_observer_gain_file(p)
-    assert gf.doc["schema"] == OBSERVER_GAINS_SCHEMA and gf.rmax_check.ok
+    gf = load_observer_gain_file(p)   # the reader verifies nothing: the pipeline does
+    assert gf.doc["schema"] == OBSERVER_GAINS_SCHEMA and verify_observer_gains(gf).ok
     ss = gf.doc["state_space"]
     assert ss["inputs"][:3] == ["y_x", "y_y", "y_psi"] and ss["outputs"][-1] == "b_psi_hat"
     A = np.array(ss["A"])
@@ -77,8 +78,9 @@ def test_gain_file_round_trip_and_tamper(synth, tmp_path):
     raw["rmax"]["rad_s"] *= 10  # claim more than the certificate proves
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(raw))
+    load_observer_gain_file(bad)      # read as data
     with pytest.raises(GainFileError, match="certificate"):
-        load_observer_gain_file(bad)
+        load_observer_gains(bad)
 
 
 def test_fig44_and_sensitivity_data(synth, tmp_path):

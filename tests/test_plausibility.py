@@ -66,7 +66,7 @@ def test_no_shipped_spec_warns():
 
 @pytest.mark.parametrize("gains", sorted((ROOT / "tests" / "golden").glob("*.gains.yaml")), ids=lambda p: p.name)
 def test_no_shipped_design_has_impractical_gains(gains):
-    gf = read_gain_file(gains, verify_observer=False)
+    gf = read_gain_file(gains)
     if not isinstance(gf, GainFile):
         pytest.skip("observer gain file")
     name = "supply-vessel.yaml" if "Supply" in gf.doc["vessel"]["name"] else "cybership2.yaml"

@@ -200,10 +200,10 @@ def test_bad_simulation_folders_are_refused(tmp_path):
 
 def test_in_loop_rows_put_the_baseline_first_and_skip_backstepping():
     gfs = [load_gain_file(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-afb-high", "cs2-backstepping", "cs2-pid")]
-    from dpdesign.files.observer_gains import load_observer_gain_file
+    from dpdesign.pipeline.inputs import load_observer_gains
 
     path = GOLDEN / "cs2-imu-dp.gains.yaml"
-    obs = load_observer_gain_file(path)
+    obs = load_observer_gains(path)
     rows = in_loop_norms(gfs, [obs], baseline="cs2-pid")
     assert [r.design for r in rows] == ["cs2-pid", "cs2-afb-high"]
     # the state-feedback column is Table 6.2's w1 -> x H-inf of the same design

@@ -39,8 +39,7 @@ def allocate(
     from dpdesign.allocation.allocator import ThrustAllocator
     from dpdesign.allocation.force import WEIGHTINGS, AllocationSettings
     from dpdesign.core.errors import InputError
-    from dpdesign.files.allocation_csv import read_demands, write_setpoints
-    from dpdesign.files.vessel_spec import load_vessel
+    from dpdesign.pipeline.inputs import load_vessel, read_demands, write_setpoints
 
     if layout not in ("inward", "symmetric"):
         raise InputError("--layout", None, "inward or symmetric", f"'{layout}'")

@@ -29,8 +29,8 @@ def build(
     """Bring every gain file, simulation and report of the project up to date, skipping the
     steps whose inputs (by content hash), options and outputs are unchanged since the last build."""
     from dpdesign.core.errors import InputError
-    from dpdesign.files.project import load_project
     from dpdesign.pipeline import build as b
+    from dpdesign.pipeline.inputs import load_project
     from dpdesign.pipeline.regress import drift_table
 
     if workers is not None and workers < 1:

@@ -29,16 +29,15 @@ def campaign(
     finish (the finished ones are kept: rerun to finish).
     """
     from dpdesign.core.errors import InputError
-    from dpdesign.files.campaign_spec import load_campaign
-    from dpdesign.files.reader import SpecReader
     from dpdesign.pipeline.campaign import run_campaign
+    from dpdesign.pipeline.inputs import SpecReader, read_campaign
 
     if workers < 1:
         raise InputError("--workers", None, "a positive number of worker processes", f"{workers}")
     if scheduler is not None and not scheduler.strip():
         raise InputError("--scheduler", None, "a scheduler address such as tcp://host:8786", "an empty string")
     reader = SpecReader()
-    load_campaign(spec, reader)               # its warnings (its scenario's, vessel's) before the runs
+    read_campaign(spec, reader)               # its warnings (its scenario's, vessel's) before the runs
     listed = report_warnings(reader.warnings)
     res = run_campaign(spec, out, scheduler, workers, progress, reader=reader)
     progress(f"campaign: {res.n_runs} runs ({res.n_found} found, {res.n_tasks_run} task(s) run) in "

@@ -42,8 +42,8 @@ def capability(
     Exit 0; 2 for a bad vessel, table, failure name or option; 3 numerical trouble.
     """
     from dpdesign.allocation.static_capability import Alignment
-    from dpdesign.files.vessel_spec import load_vessel
     from dpdesign.pipeline.capability import run_capability
+    from dpdesign.pipeline.inputs import load_vessel
 
     listed = report_warnings(load_vessel(vessel).warnings)   # before the analysis
     fl = tuple(failures) if failures else None

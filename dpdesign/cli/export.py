@@ -27,14 +27,14 @@ def export(
     Every file is read and checked before anything is written; on any error no file is written.
     """
     from dpdesign.core.errors import InputError
-    from dpdesign.files.export import FORMATS, export_document, write_exports
-    from dpdesign.files.gainfile import read_gain_file
+    from dpdesign.pipeline.inputs import export_document, export_formats, read_gains, write_exports
 
-    if fmt not in FORMATS:
-        raise InputError("--format", None, f"one of {sorted(FORMATS)}", f"'{fmt}'")
+    formats = export_formats()
+    if fmt not in formats:
+        raise InputError("--format", None, f"one of {sorted(formats)}", f"'{fmt}'")
     docs = []
     for p in gainfiles:
-        doc = export_document(read_gain_file(p))
+        doc = export_document(read_gains(p))
         progress(f"export: {p}: {doc['kind']} {doc['name']}, {len(doc['states'])} states, "
                  f"{len(doc['inputs'])} inputs, {len(doc['outputs'])} outputs")
         docs.append((p, doc))

@@ -34,8 +34,7 @@ def regress(
     """Re-synthesise every spec (or read its gain file from --gains) and compare with the golden
     gain files; exit 1 on drift."""
     from dpdesign.core.atomic import AtomicDirWriter
-    from dpdesign.files.reader import SpecReader
-    from dpdesign.files.serialise import dump_gain_document
+    from dpdesign.pipeline.inputs import SpecReader, dump_gain_document
     from dpdesign.pipeline.regress import (
         collect_design_specs,
         compare_any,

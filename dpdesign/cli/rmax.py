@@ -36,8 +36,8 @@ def rmax_check(
     from dpdesign.control.backstepping import RMAX_SCOPE
     from dpdesign.control.robust import check_pdl_of, robust_rmax_of
     from dpdesign.core.errors import InfeasibleError, InputError
-    from dpdesign.files.gainfile import GainFile, LtiGainFile, read_gain_file
     from dpdesign.observer.model import mirror_from_state_names
+    from dpdesign.pipeline.inputs import GainFileKind, read_gains
 
     if limit is not None and not limit > 0:
         raise InputError("--limit", None, "a positive yaw-rate limit in deg/s", f"{limit}")
@@ -47,9 +47,9 @@ def rmax_check(
     scope = {}  # path -> what the certified r_max covers (backstepping gain files)
     laws = {}   # path -> controller gain file (for the robust r_max over its loading set)
     for p in gainfiles:
-        gf = read_gain_file(p, verify_observer=False, allow_lti=True)   # r_max is recomputed, not trusted
-        stored = _stored_rmax_deg_s(gf.doc)
-        if isinstance(gf, LtiGainFile):
+        gf = read_gains(p, verify_observer=False, allow_lti=True)   # r_max is recomputed, not trusted
+        stored = gf.stored_rmax_deg_s
+        if gf.kind is GainFileKind.LTI:
             if gf.S_T is None:
                 raise InputError(str(p), "plant.S_T", "a plant with a rotation structure S_T for an r_max "
                                  "(Corollary 5.1)", "no S_T")
@@ -57,7 +57,7 @@ def rmax_check(
                 raise InputError("--limit", None, "a yaw-rate limit in deg/s for a 'kind: lti-plant' gain file "
                                  "(it carries no vessel limit)", "none")
             jobs.append((gf.path, gf.name, gf.A, gf.S_T, None, limit, gf.rtol, stored))
-        elif isinstance(gf, GainFile):
+        elif gf.kind is GainFileKind.CONTROLLER:
             laws[str(gf.path)] = gf
             cl = gf.closed_loop()
             jobs.append((gf.path, gf.name, cl.A, cl.S_T, cl.mirror, gf.yaw_rate_limit_deg_s, gf.rtol, stored))
@@ -151,12 +151,3 @@ def rmax_check(
                                f"r_max = {pd['rmax_deg_s']:.1f} deg/s")
     raise typer.Exit(0 if all_ok else 1)
 
-
-def _stored_rmax_deg_s(doc: dict) -> float | None:
-    """The r_max a gain file states (shown beside the recomputed one, never used): its
-    ``rmax.deg_s`` when that is a finite number, else None (the section is not trusted)."""
-    section = doc.get("rmax")
-    value = section.get("deg_s") if isinstance(section, dict) else None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        return None
-    return float(value)

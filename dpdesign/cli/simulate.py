@@ -35,8 +35,7 @@ def simulate(
     Exit 0, 2 for a bad scenario, gain file or option (nothing written), 3 if a run diverges.
     """
     from dpdesign.core.errors import InputError
-    from dpdesign.files.reader import SpecReader
-    from dpdesign.files.scenario_spec import load_scenario
+    from dpdesign.pipeline.inputs import SpecReader, read_scenario
     from dpdesign.pipeline.simulate import simulate_to_folder
 
     if seeds < 1:
@@ -47,7 +46,7 @@ def simulate(
         raise InputError("--run-timeout", None, "a positive number of seconds", f"{run_timeout}")
     t0 = time.perf_counter()
     reader = SpecReader()
-    load_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs
+    read_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs
     listed = report_warnings(reader.warnings)
     sim, files = simulate_to_folder(scenario, design, seeds, out, workers or os.cpu_count() or 1, baseline,
                                     not no_plots, not no_csv, progress, run_timeout, reader=reader)

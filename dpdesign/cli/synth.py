@@ -31,7 +31,7 @@ def synth(
     per design in --json.
     """
     from dpdesign.core import progress as progress_sink
-    from dpdesign.files.reader import SpecReader
+    from dpdesign.pipeline.inputs import SpecReader
 
     results = []
     reader = SpecReader()
@@ -46,7 +46,7 @@ def synth(
 
 def _one(spec: Path, reader, time_limit: float | None):
     """Parse and synthesise one spec (the CLI's time limit replacing the spec's own)."""
-    from dpdesign.files.specs import read_spec
+    from dpdesign.pipeline.inputs import read_spec
     from dpdesign.pipeline.synth import synthesize
 
     t0 = time.perf_counter()
@@ -78,7 +78,7 @@ def _write(results: list, out: Path, json_: bool) -> None:
     """Write every gain file (all or nothing) and the JSON summary."""
     from dpdesign.core.atomic import AtomicDirWriter
     from dpdesign.core.errors import InputError
-    from dpdesign.files.serialise import dump_gain_document
+    from dpdesign.pipeline.inputs import dump_gain_document
 
     names = [r.name for r in results]
     dup = {n for n in names if names.count(n) > 1}

@@ -51,12 +51,23 @@ from dpdesign.core.errors import GainFileError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, design_name, display_path, expect_schema, load_yaml
 from dpdesign.files.controller_spec import checked_law
-from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, ObserverGainFile, observer_gain_file
-from dpdesign.files.robust_section import StoredPdl, loading_from_section, pdl_from_section
+from dpdesign.files.gain_views import (
+    GAINS_SCHEMA,
+    OBSERVER_GAINS_SCHEMA,
+    GainFileKind,
+    comparable_document,
+    stored_rmax_deg_s,
+)
+from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
+from dpdesign.files.robust_section import (
+    RobustSection,
+    StoredPdl,
+    loading_from_section,
+    pdl_from_section,
+    robust_from_section,
+)
 from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
 from dpdesign.modelling.loading import LoadingSet
-
-GAINS_SCHEMA = "dpdesign.gains/1"
 
 CONTROL_LAW = "tau = -Ki R^T(psi) xi - Kp R^T(psi) eta_e - Kd nu_e - Ka a_f"
 UNITS = {
@@ -68,6 +79,54 @@ UNITS = {
     "rmax": "rad/s and deg/s", "poles": "rad/s (real, imaginary)",
 }
 
+
+@dataclass(frozen=True)
+class TuningSection:
+    """The gain file's ``tuning`` mapping, the pole-placement parameters of a design (5.61)-(5.63),
+    Table 6.1: one schema for the writer (:meth:`of_design`, :meth:`to_dict`) and the reader
+    (:meth:`from_node`), so the two cannot drift."""
+
+    Omega_rad_s: tuple[float, ...]
+    Lambda: tuple[float, ...]
+    Ki: np.ndarray | None = None
+    Ki_bar: np.ndarray | None = None
+    #: gamma per measured DOF (Ka column j = gamma_j m_jj e_j), None for a Ka given as a matrix
+    gain_fraction: tuple[float, ...] | None = None
+    M_a: np.ndarray | None = None
+
+    @classmethod
+    def of_design(cls, design: Design) -> TuningSection:
+        """The section of a design that has a tuning (``design.tuning`` not None)."""
+        tun = design.tuning
+        if tun is None:
+            raise ValueError(f"design {design.name} has no pole-placement tuning")
+        return cls(tuple(float(x) for x in np.diag(tun.Omega)), tuple(float(x) for x in np.diag(tun.Lambda)),
+                   tun.Ki, tun.Ki_bar,
+                   None if tun.gain_fraction is None else tuple(float(x) for x in tun.gain_fraction), design.M_a)
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {
+            "Omega_rad_s": list(self.Omega_rad_s),
+            "Lambda": list(self.Lambda),
+            "Ki": None if self.Ki is None else mat(self.Ki),
+            "Ki_bar": None if self.Ki_bar is None else mat(self.Ki_bar),
+            "gain_fraction": None if self.gain_fraction is None else list(self.gain_fraction),
+            "M_a": None if self.M_a is None else mat(self.M_a),
+        }
+
+    @classmethod
+    def from_node(cls, node: Node) -> TuningSection:
+        """The section read back (validated, errors name the key)."""
+        def given(key: str) -> Node | None:
+            return node[key] if node.has(key) and node[key].value is not None else None
+
+        ki, ki_bar, gam, m_a = given("Ki"), given("Ki_bar"), given("gain_fraction"), given("M_a")
+        return cls(tuple(float(x) for x in node["Omega_rad_s"].vector(3, "rad/s")),
+                   tuple(float(x) for x in node["Lambda"].vector(3)),
+                   None if ki is None else ki.matrix(3, 3), None if ki_bar is None else ki_bar.matrix(3, 3),
+                   None if gam is None else tuple(float(x) for x in gam.vector()),
+                   None if m_a is None else m_a.matrix(3, 3))
 
 
 def gain_document(design: Design, analysis: Analysis) -> dict:
@@ -94,14 +153,7 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
             "type": f.kind, "T_f_s": f.T_f_s, "n_a": f.n_a,
             "A_f": mat(f.A_f), "B_f": mat(f.B_f), "Pi": mat(f.Pi),
         },
-        "tuning": None if tun is None else {
-            "Omega_rad_s": [float(x) for x in np.diag(tun.Omega)],
-            "Lambda": [float(x) for x in np.diag(tun.Lambda)],
-            "Ki": None if tun.Ki is None else mat(tun.Ki),
-            "Ki_bar": None if tun.Ki_bar is None else mat(tun.Ki_bar),
-            "gain_fraction": None if tun.gain_fraction is None else [float(x) for x in tun.gain_fraction],
-            "M_a": None if design.M_a is None else mat(design.M_a),
-        },
+        "tuning": None if tun is None else TuningSection.of_design(design).to_dict(),
         "closed_loop": {
             "n_states": design.closed_loop.n,
             "states": design.closed_loop.state_names,
@@ -250,10 +302,36 @@ def write_gain_file(path: str | Path, doc: dict) -> Path:
     return write_text_atomic(path, dump_gain_document(doc))
 
 
+@dataclass(frozen=True)
+class LmiSummary:
+    """What the report reads of an LMI design's ``lmi`` mapping: the objective it minimised and the
+    certified bounds (``bounds.hinf``, ``bounds.h2``)."""
+
+    objective: str | None
+    bounds: dict[str, float | None]
+
+    @property
+    def objective_bound(self) -> float | None:
+        """The certified bound of the minimised objective (None without an objective)."""
+        return self.bounds.get(self.objective) if self.objective else None
+
+
+def lmi_summary_of(node: Node) -> LmiSummary | None:
+    """The :class:`LmiSummary` of an ``lmi`` mapping (None when the value is not a mapping); an
+    objective stated only under the older ``goals`` key is read there."""
+    sec = node.value
+    if not isinstance(sec, dict):
+        return None
+    objective = sec.get("objective") or (sec.get("goals") or {}).get("objective")
+    bounds = sec.get("bounds") or {}
+    return LmiSummary(None if objective is None else str(objective), dict(bounds))
+
+
 @dataclass(kw_only=True)
 class GainFile(ControlLaw):
     """A validated gain file: the control law with its design model (enough to rebuild the
-    closed loop), the vessel's yaw-rate limit, the r_max bracket tolerance and the document."""
+    closed loop), the vessel's yaw-rate limit, the r_max bracket tolerance, what the report reads
+    of the file (typed), and the document (``doc``, read only by :mod:`dpdesign.files`)."""
 
     path: Path
     doc: dict
@@ -264,6 +342,24 @@ class GainFile(ControlLaw):
     #: the parameter-dependent certificate of the ``robust`` section (re-verified by ``rmax check``), or None
     pdl: StoredPdl | None = None
     sha256: str = ""   # of the file's bytes
+    #: ``vessel.name`` (None when the file names no vessel)
+    vessel_name: str | None = None
+    #: the pole-placement parameters (``tuning``), None for a design without them (LMI, hand-written)
+    tuning: TuningSection | None = None
+    #: the LMI objective and certified bounds (``lmi``), None for other methods
+    lmi: LmiSummary | None = None
+    #: the grid check, hull bounds and frozen-loading bound of the ``robust`` section, or None
+    robust: RobustSection | None = None
+    #: the r_max the file states (:func:`stored_rmax_deg_s`; never trusted, only shown)
+    stored_rmax_deg_s: float | None = None
+
+    @property
+    def kind(self) -> GainFileKind:
+        return GainFileKind.CONTROLLER
+
+    def comparable(self) -> dict:
+        """The document as the regression compares it (:func:`comparable_document`)."""
+        return comparable_document(self.doc, self.path)
 
 
 def _read_backstepping(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> BacksteppingLaw | None:
@@ -299,6 +395,16 @@ class LtiGainFile:
     A: np.ndarray
     S_T: np.ndarray | None
     rtol: float
+    #: the r_max the file states (:func:`stored_rmax_deg_s`; never trusted, only shown)
+    stored_rmax_deg_s: float | None = None
+
+    @property
+    def kind(self) -> GainFileKind:
+        return GainFileKind.LTI
+
+    def comparable(self) -> dict:
+        """The document as the regression compares it (:func:`comparable_document`)."""
+        return comparable_document(self.doc, self.path)
 
 
 def lti_gain_file(loaded: Loaded) -> LtiGainFile:
@@ -312,17 +418,16 @@ def lti_gain_file(loaded: Loaded) -> LtiGainFile:
         raise root["closed_loop"]["A"].fail(f"a square matrix of at most {MAX_STATES} states", f"shape {A.shape}")
     plant = root["plant"]
     S = plant["S_T"].matrix(n, n) if plant.has("S_T") else None
-    return LtiGainFile(Path(loaded.path), loaded.data, name, A, S, DEFAULT_RTOL)
+    return LtiGainFile(Path(loaded.path), loaded.data, name, A, S, DEFAULT_RTOL, stored_rmax_deg_s(loaded.data))
 
 
-def read_gain_file(path: str | Path, verify_observer: bool = True,
-                   allow_lti: bool = False) -> GainFile | ObserverGainFile | LtiGainFile:
-    """A controller or an observer gain file, by its schema, read once; ``verify_observer``:
-    refuse an observer gain file whose stored certificate fails its float64 re-check;
-    ``allow_lti``: read a ``kind: lti-plant`` file (else refused naming its ``kind``)."""
+def read_gain_file(path: str | Path, allow_lti: bool = False) -> GainFile | ObserverGainFile | LtiGainFile:
+    """A controller or an observer gain file, by its schema, read once; ``allow_lti``: read a
+    ``kind: lti-plant`` file (else refused naming its ``kind``).  An observer's stored certificates
+    are returned as data (:func:`dpdesign.pipeline.inputs.read_gains` re-verifies them)."""
     loaded = load_yaml(path, error=GainFileError, kind="gain file")
     if loaded.data.get("schema") == OBSERVER_GAINS_SCHEMA:
-        return observer_gain_file(loaded, verify_observer)
+        return observer_gain_file(loaded)
     if allow_lti and loaded.data.get("kind") == LTI_KIND:
         return lti_gain_file(loaded)
     return gain_file(loaded)
@@ -369,7 +474,13 @@ def gain_file(loaded: Loaded) -> GainFile:
     loading = loading_from_section(root["robust"], M, D) if root.has("robust") else None
     pdl = (pdl_from_section(root["robust"], [v.name for v in loading.vertices], 9 + n_a)
            if loading is not None else None)
+    tuning = TuningSection.from_node(root["tuning"]) if root.has("tuning") and root["tuning"].value else None
+    vname = v.value.get("name")
     return GainFile(path=Path(path), doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
                     Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs,
                     sha256=loaded.sha256, loading=loading, pdl=pdl,
-                    method=str(loaded.data["method"]) if loaded.data.get("method") is not None else None)
+                    method=str(loaded.data["method"]) if loaded.data.get("method") is not None else None,
+                    vessel_name=None if vname is None else str(vname), tuning=tuning,
+                    lmi=lmi_summary_of(root["lmi"]) if root.has("lmi") else None,
+                    robust=robust_from_section(root["robust"]) if root.has("robust") else None,
+                    stored_rmax_deg_s=stored_rmax_deg_s(loaded.data))

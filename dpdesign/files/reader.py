@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from dpdesign.core.diagnostics import SpecWarning, unique
+from dpdesign.core.errors import InputError, SpecError
 from dpdesign.core.validate import Loaded, Node, load_yaml
 from dpdesign.modelling.vessel import Vessel
 
@@ -34,11 +35,12 @@ class SpecReader:
         """Collect ``warnings`` (of something parsed through this reader)."""
         self._warnings.extend(warnings)
 
-    def load(self, path: str | Path, kind: str = "spec") -> Loaded:
-        """The parsed YAML mapping of ``path`` (``kind`` names the file in error messages)."""
+    def load(self, path: str | Path, kind: str = "spec", error: type[InputError] = SpecError) -> Loaded:
+        """The parsed YAML mapping of ``path`` (``kind`` names the file in error messages, ``error``
+        is the class of a read or YAML error)."""
         key = Path(path).resolve()
         if key not in self._loaded:
-            self._loaded[key] = load_yaml(path, kind=kind)
+            self._loaded[key] = load_yaml(path, error=error, kind=kind)
         return self._loaded[key]
 
     def sources(self) -> dict[Path, str]:
@@ -46,13 +48,14 @@ class SpecReader:
         parsed, for ``dpdesign build``'s up-to-date check."""
         return {p: ld.sha256 for p, ld in self._loaded.items()}
 
-    def parsed(self, path: str | Path, parse: Callable[[Loaded], T], role: str, kind: str = "spec") -> T:
+    def parsed(self, path: str | Path, parse: Callable[[Loaded], T], role: str, kind: str = "spec",
+               error: type[InputError] = SpecError) -> T:
         """``parse`` of the document at ``path``, parsed once for its ``role`` ("vessel" or
         "design": a file named as a vessel is parsed as one even when a design spec of the same
         command is that file, and the other way round, so each is refused by its own parser)."""
         key = (Path(path).resolve(), role)
         if key not in self._parsed:
-            res = self._parsed[key] = parse(self.load(path, kind))
+            res = self._parsed[key] = parse(self.load(path, kind, error))
             vessel = getattr(res, "vessel", None)
             self.note(getattr(vessel, "warnings", ()))
             self.note(getattr(res, "warnings", ()))

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dpdesign.certify.robust import GridCheck
 from dpdesign.control.robust import RobustAnalysis
 from dpdesign.core.validate import Node, check_symmetric_pd
 from dpdesign.files.serialise import mat
@@ -39,8 +40,7 @@ def robust_document(ra: RobustAnalysis) -> dict:
                                      "nominal_hinf": w.nominal_hinf, "nominal_h2": w.nominal_h2,
                                      **_hull_document(w)}
                              for label, w in ra.worst.items()},
-        "grid_check": {"points": g.points, "unstable": list(g.unstable), "not_proved": list(g.not_proved),
-                       "max_real_part_at_rmax": g.max_real_part, "ok": g.ok},
+        "grid_check": GridCheckSection.of(g).to_dict(),
     }
 
 
@@ -76,6 +76,81 @@ def _pdl_document(ra: RobustAnalysis) -> dict:
                                 for q in f.points],
         },
     }
+
+
+@dataclass(frozen=True)
+class GridCheckSection:
+    """The ``robust.grid_check`` mapping (:class:`~dpdesign.certify.robust.GridCheck` at the robust
+    r_max): one schema for the writer (:meth:`of`, :meth:`to_dict`) and the reader (:meth:`from_node`);
+    ``ok`` is the verdict the file states."""
+
+    points: int
+    unstable: tuple[str, ...]
+    not_proved: tuple[str, ...]
+    max_real_part_at_rmax: float
+    ok: bool
+
+    @classmethod
+    def of(cls, g: GridCheck) -> GridCheckSection:
+        """The section of a computed grid check."""
+        return cls(g.points, tuple(g.unstable), tuple(g.not_proved), g.max_real_part, g.ok)
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"points": self.points, "unstable": list(self.unstable), "not_proved": list(self.not_proved),
+                "max_real_part_at_rmax": self.max_real_part_at_rmax, "ok": self.ok}
+
+    @classmethod
+    def from_node(cls, node: Node) -> GridCheckSection:
+        """The section read back (validated, errors name the key)."""
+        return cls(node["points"].integer(minimum=0), tuple(x.string() for x in node["unstable"].list()),
+                   tuple(x.string() for x in node["not_proved"].list()),
+                   node["max_real_part_at_rmax"].number(allow_nan=True), node["ok"].boolean())
+
+
+@dataclass(frozen=True)
+class FrozenUpper:
+    """The frozen-loading upper bound of the robust r_max as ``robust.rmax_bracket`` states it
+    (present only when its bracket end was decided): its value and the loading that attains it."""
+
+    upper_deg_s: float
+    upper_at: str
+
+
+@dataclass(frozen=True)
+class RobustSection:
+    """What the report reads of a gain file's ``robust`` section besides the loading set and the
+    parameter-dependent certificate (:attr:`GainFile.loading`, :attr:`GainFile.pdl`, re-verified
+    there): the grid check the file states, the certified H-inf upper bound over the hull of each
+    channel that has one (``worst_case_norms.<label>.hinf_upper``), and the decided frozen-loading
+    upper bound of the robust r_max (``rmax_bracket``)."""
+
+    grid: GridCheckSection | None
+    hinf_upper: dict[str, float]
+    frozen_upper: FrozenUpper | None
+
+    @property
+    def grid_ok(self) -> bool | None:
+        """The grid check's verdict, None when the file states none."""
+        return None if self.grid is None else self.grid.ok
+
+
+def robust_from_section(node: Node) -> RobustSection:
+    """The :class:`RobustSection` of a gain file's ``robust`` mapping."""
+    grid = GridCheckSection.from_node(node["grid_check"]) if node.has("grid_check") and node["grid_check"].value \
+        else None
+    upper: dict[str, float] = {}
+    if node.has("worst_case_norms") and isinstance(node["worst_case_norms"].value, dict):
+        for label, w in node["worst_case_norms"].items():
+            value = w.value.get("hinf_upper") if isinstance(w.value, dict) else None
+            if isinstance(value, (int, float)):
+                upper[label] = float(value)
+    frozen = None
+    if node.has("rmax_bracket") and isinstance(node["rmax_bracket"].value, dict):
+        b = node["rmax_bracket"].value
+        if b.get("upper_decided"):
+            frozen = FrozenUpper(float(b["upper_deg_s"]), str(b.get("upper_at", "")))
+    return RobustSection(grid, upper, frozen)
 
 
 @dataclass(frozen=True)
@@ -130,4 +205,5 @@ def loading_from_section(node: Node, M0=None, D0=None) -> LoadingSet:
     return LoadingSet(LoadingKind(kind), tuple(verts), ranges, M0 if ranges else None, D0 if ranges else None)
 
 
-__all__ = ["robust_document", "loading_from_section", "StoredPdl", "pdl_from_section"]
+__all__ = ["robust_document", "loading_from_section", "StoredPdl", "pdl_from_section", "GridCheckSection",
+           "FrozenUpper", "RobustSection", "robust_from_section"]

@@ -61,10 +61,10 @@ import numpy as np
 
 from dpdesign.allocation.force import SECTOR_LAYOUTS
 from dpdesign.control.reference import SetPoint
-from dpdesign.core.errors import SpecError
+from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.core.limits import MAX_SIM_STEPS, MAX_TIME_S
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_path
-from dpdesign.files.observer_gains import load_observer_gain_file
+from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
 from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
@@ -245,8 +245,21 @@ def _estimator(e: Node | None, f: str, reader: SpecReader) -> EstimatorSettings:
         return EstimatorSettings(kind=est, observer=observer_matrices_from_spec(ospec, reader), observer_spec=ospec,
                                  thrust_input=thrust_in)
     ogains = _path(e["observer_gains"], f)
-    return EstimatorSettings(kind=est, observer=load_observer_gain_file(ogains).state_space, observer_gains=ogains,
+    return EstimatorSettings(kind=est, observer=_observer_gains(ogains, reader).state_space, observer_gains=ogains,
                              thrust_input=thrust_in)
+
+
+def _observer_gains(path: Path, reader: SpecReader) -> ObserverGainFile:
+    return reader.parsed(path, observer_gain_file, role="observer gains", kind="observer gain file",
+                         error=GainFileError)
+
+
+def scenario_observer_gains(scn: Scenario, reader: SpecReader) -> ObserverGainFile | None:
+    """The observer gain file a scenario's estimator reads (``estimator.observer_gains``), as the
+    scenario's parse read it through ``reader`` (not read again), None for any other estimator;
+    its stored certificates are data (:func:`dpdesign.pipeline.inputs.verify_observer_gains`)."""
+    path = scn.estimator.observer_gains
+    return None if path is None else _observer_gains(path, reader)
 
 
 def _controller(c: Node | None) -> ControlSettings:

@@ -31,7 +31,7 @@ from dpdesign.files.campaign_results import (
     parquet_bytes,
     write_part,
 )
-from dpdesign.files.campaign_spec import load_campaign
+from dpdesign.pipeline.inputs import read_campaign
 from dpdesign.report.capability import Capability, capability, capability_csv, capability_png, render_capability_section
 from dpdesign.sim.campaign import Campaign, make_tasks, run_points, run_task
 
@@ -138,7 +138,7 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
     :class:`~dpdesign.files.reader.SpecReader` that has read (or is to read) the campaign."""
     t0 = time.perf_counter()
     out = Path(out)
-    c = load_campaign(path, reader)
+    c = read_campaign(path, reader)
     points = run_points(c)
     found, bad = finished_rows(out)
     for p in bad:

@@ -35,15 +35,16 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.certify.bracket import BracketEnd, bracket_end_of
+from dpdesign.certify.bracket import bracket_end_of
 from dpdesign.control.lmi.regions import RegionPiece, check_poles
-from dpdesign.core.errors import GainFileError, InputError
+from dpdesign.core.errors import InputError
 from dpdesign.core.solvers import Certification
-from dpdesign.core.validate import Node, load_yaml
-from dpdesign.files.gainfile import read_gain_file
-from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
+from dpdesign.files.gain_views import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
+from dpdesign.files.gain_views import check_current
+from dpdesign.files.gain_views import load_golden as load_golden  # the golden files, read as compared
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.specs import FileKind, file_kind, read_spec
+from dpdesign.pipeline.inputs import read_gains
 
 POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
@@ -323,44 +324,6 @@ def compare_any(golden: dict, current: dict) -> list[Comparison]:
     return compare_documents(golden, current)
 
 
-def load_golden(path: Path) -> dict:
-    """A golden gain file's document, with every value the comparisons read validated (exit 2
-    naming the key): the poles, r_max (its bracket end one dpdesign writes), the norms and the
-    gains, or for an observer the gains and the state space."""
-    return compared_document(load_yaml(path, error=GainFileError, kind="golden gain file").data, path)
-
-
-def compared_document(data: dict, path: Path) -> dict:
-    """``data``, the document of the gain file at ``path``, with every value the comparisons read
-    validated (:func:`load_golden`)."""
-    root = Node(data, str(path), error=GainFileError)
-    r = root["rmax"]
-    r["deg_s"].number(nonnegative=True)
-    if root.has("vessel") and root["vessel"].has("yaw_rate_limit_deg_s"):
-        # the limit a lower-bound r_max is gated against
-        root["vessel"]["yaw_rate_limit_deg_s"].number(nonnegative=True)
-    if r.has("rtol"):
-        r["rtol"].number(minimum=1e-6, maximum=0.1)
-    try:
-        bracket_end_of(r.value)
-    except ValueError:
-        key = "upper_end" if r.has("upper_end") else "upper_reason"
-        raise r[key].fail(f"one of {[e.value for e in BracketEnd]} (or its prose)", repr(r[key].value)) from None
-    for _, node in root["gains"].items():
-        if node.value not in (None, []):
-            node.matrix()
-    if data.get("schema") == OBSERVER_SCHEMA:
-        for k in ("A", "B", "C", "D"):
-            root["state_space"][k].matrix()
-        return data
-    for p in root["closed_loop"]["poles"].list():
-        p.vector(2)
-    for _label, n in (root["norms"].items() if root.has("norms") else []):
-        for q in ("hinf", "h2", "energy_to_peak"):
-            n[q].number(nonnegative=True)
-    return data
-
-
 def collect_design_specs(specdirs: list[Path], reader) -> tuple[list[Path], list[tuple[Path, FileKind]]]:
     """The design specs under ``specdirs`` (``*.yaml``, recursively, sorted) and the other
     YAML documents found there with their kind (vessel and scenario specs, gain files written
@@ -416,7 +379,7 @@ def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict | None:
     the spec file's SHA-256 and, for designs of a vessel, its ``vessel.spec_sha256`` that of the
     vessel spec the design names; a missing file or a stale one is refused (exit 2, naming the
     file and the key), so that a regression never compares an old synthesis.  The file is read
-    as every gain file is (:func:`~dpdesign.files.gainfile.read_gain_file`: validated, an
+    as every gain file is (:func:`~dpdesign.pipeline.inputs.read_gains`: validated, an
     observer's stored certificate re-checked in float64), so an edited number is refused too.
 
     Returns None for a spec that reads design inputs besides itself and its vessel (a backstepping
@@ -435,15 +398,7 @@ def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict | None:
     if not path.is_file():
         raise InputError(str(path), None, f"the gain file of {spec_path} (dpdesign synth {spec_path} -o {gains_dir})",
                          "no such file")
-    doc = compared_document(read_gain_file(path, allow_lti=True).doc, path)   # the file read once
-    root = Node(doc, str(path), error=GainFileError)
-    prov = root["provenance"]
-    if prov["spec_sha256"].value != spec.sha256:
-        raise prov["spec_sha256"].fail(f"the SHA-256 of {spec_path} as it is now ({spec.sha256[:12]}...): the gain "
-                                       f"file is stale, re-run dpdesign synth", repr(prov["spec_sha256"].value))
-    if vessel is not None and getattr(vessel, "sha256", ""):
-        vs = root["vessel"]["spec_sha256"]
-        if vs.value != vessel.sha256:
-            raise vs.fail(f"the SHA-256 of the vessel spec {getattr(vessel, 'source', '')} as it is now "
-                          f"({vessel.sha256[:12]}...): the gain file is stale, re-run dpdesign synth", repr(vs.value))
+    doc = read_gains(path, allow_lti=True).comparable()   # the file read once
+    check_current(doc, path, spec_path, spec.sha256, getattr(vessel, "source", ""),
+                  getattr(vessel, "sha256", "") if vessel is not None else "")
     return doc

@@ -8,8 +8,9 @@ from pathlib import Path
 
 from dpdesign.core.errors import InputError
 from dpdesign.files.campaign_results import load_campaign_results
-from dpdesign.files.gainfile import GainFile, read_gain_file
+from dpdesign.files.gainfile import GainFile
 from dpdesign.files.sim_results import load_simulation
+from dpdesign.pipeline.inputs import read_gains
 from dpdesign.report.capability import capability, criteria_from_meta
 from dpdesign.report.controllers import compute_report
 from dpdesign.report.document import write_report
@@ -25,12 +26,12 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
     folder, compute the report's numbers and write it to ``out`` (all or nothing); the files written."""
     gfs, obs, obs_files = [], [], []
     for p in gainfiles:
-        gf = read_gain_file(p)
+        gf = read_gains(p)
         if isinstance(gf, GainFile):
             gfs.append(gf)
         else:
             progress(f"report: {p}: observer (certificate re-verified)")
-            obs.append(observer_numbers(gf.doc))
+            obs.append(observer_numbers(gf))
             obs_files.append(gf)
     sims = [load_simulation(d) for d in simulations]
     camps = []

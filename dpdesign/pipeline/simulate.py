@@ -219,10 +219,10 @@ def simulate_to_folder(scenario: Path, designs: list[Path], seeds: int, out: Pat
     """Read the scenario and the gain files, run :func:`simulate_designs` and write its outputs
     to ``out`` (all or nothing); shared by ``dpdesign simulate`` and ``dpdesign build``."""
     from dpdesign.files.gainfile import load_gain_file
-    from dpdesign.files.scenario_spec import load_scenario
     from dpdesign.files.sim_results import write_outputs
+    from dpdesign.pipeline.inputs import read_scenario
 
-    scn = load_scenario(scenario, reader)
+    scn = read_scenario(scenario, reader)
     laws = [load_gain_file(p) for p in designs]
     sim = simulate_designs(scn, laws, seeds, workers, baseline, plots, str(scenario), progress, run_timeout_s)
     files = write_outputs(out, sim.results, sim.document, sim.table, scn.output.csv_every, sim.figures, csv=csv)

@@ -92,8 +92,7 @@ class ReportData:
 def _ka_text(gf: GainFile) -> str:
     if gf.Ka.size == 0:
         return "0"
-    tun = gf.doc.get("tuning") or {}
-    gam = tun.get("gain_fraction")
+    gam = None if gf.tuning is None else gf.tuning.gain_fraction
     if gam is not None:
         dofs = [int(np.argmax(row)) for row in gf.filter.Pi]
         parts = [f"{g:g} m{d + 1}{d + 1}" for g, d in zip(gam, dofs)]
@@ -110,18 +109,16 @@ def _surge_norms(gf_cl) -> tuple[float, float, float, float]:
 
 def redesign_with_tf(gf: GainFile, T_f: float):
     """The same pole-placement design (5.4.2) with another low-pass constant T_f."""
-    tun = gf.doc.get("tuning")
-    if not tun or tun.get("gain_fraction") is None or gf.filter.kind != "lowpass":
+    tun = gf.tuning
+    if tun is None or tun.gain_fraction is None or gf.filter.kind != "lowpass":
         return None
     measured = [int(np.argmax(row)) for row in gf.filter.Pi]
     filt = AccelerationFilter.lowpass(T_f, measured)
     Ka = np.zeros((3, len(measured)))
     for k, i in enumerate(measured):
-        Ka[i, k] = tun["gain_fraction"][k] * gf.M[i, i]
+        Ka[i, k] = tun.gain_fraction[k] * gf.M[i, i]
     M_a = virtual_mass(gf.M, Ka, filt.dc_gain, filt.Pi)
-    Ki = None if tun.get("Ki") is None else np.array(tun["Ki"], dtype=float)
-    Ki_bar = None if tun.get("Ki_bar") is None else np.array(tun["Ki_bar"], dtype=float)
-    pp = pole_placement(gf.D, np.diag(tun["Omega_rad_s"]), np.diag(tun["Lambda"]), M_a, Ki=Ki, Ki_bar=Ki_bar)
+    pp = pole_placement(gf.D, np.diag(tun.Omega_rad_s), np.diag(tun.Lambda), M_a, Ki=tun.Ki, Ki_bar=tun.Ki_bar)
     return closed_loop(gf.M, gf.D, pp.Ki, pp.Kp, pp.Kd, Ka, filt, gf.G)
 
 
@@ -154,11 +151,9 @@ def summarize(g: GainFile, rmax_deg_s: float) -> DesignSummary:
         h2s[label] = h2(ch.A, ch.B, ch.C)
     p = cl.poles
     damping = np.where(np.abs(p) > 0, -p.real / np.abs(p), 1.0)
-    lmi = (g.doc.get("lmi") or {}) if isinstance(g.doc.get("lmi"), dict) else {}
-    bounds = lmi.get("bounds") or {}
-    objective = lmi.get("objective") or (lmi.get("goals") or {}).get("objective")
-    bound = bounds.get(objective) if objective else None
-    return DesignSummary(g.name, str(g.doc.get("method", "")), str(g.doc["vessel"].get("name", "")), rmax_deg_s,
+    objective = None if g.lmi is None else g.lmi.objective
+    bound = None if g.lmi is None else g.lmi.objective_bound
+    return DesignSummary(g.name, g.method or "", g.vessel_name or "", rmax_deg_s,
                          g.yaw_rate_limit_deg_s, hinf, h2s, float(np.max(p.real)), float(np.min(damping)),
                          float(np.max(np.abs(p))), bound, objective)
 
@@ -171,13 +166,13 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
     vessel; every design (any vessel) enters the method comparison with absolute numbers.
     """
     if baseline is None:
-        pid = [g for g in gainfiles if g.Ka.size == 0 and g.doc.get("method") == "pole-placement"]
+        pid = [g for g in gainfiles if g.Ka.size == 0 and g.method == "pole-placement"]
         baseline = pid[0].name if pid else gainfiles[0].name
     if baseline not in [g.name for g in gainfiles]:
         raise ValueError(f"baseline '{baseline}' is not among the gain files {[g.name for g in gainfiles]}")
-    base_vessel = next(g for g in gainfiles if g.name == baseline).doc["vessel"].get("name")
-    others = [g for g in gainfiles if g.doc["vessel"].get("name") != base_vessel]
-    gainfiles = [g for g in gainfiles if g.doc["vessel"].get("name") == base_vessel]
+    base_vessel = next(g for g in gainfiles if g.name == baseline).vessel_name
+    others = [g for g in gainfiles if g.vessel_name != base_vessel]
+    gainfiles = [g for g in gainfiles if g.vessel_name == base_vessel]
     # rows: baseline first, then the thesis's order, then the rest as given
     order = list(THESIS)
     thesis_of = {g.name: thesis_design(g) for g in gainfiles}
@@ -203,12 +198,11 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
     rmax_of = {d.name: d.rmax_deg_s for d in rows}
     for g in others:
         if progress:
-            progress(f"report: {g.name}: r_max and norms ({g.doc['vessel'].get('name')})")
+            progress(f"report: {g.name}: r_max and norms ({g.vessel_name})")
         cl = g.closed_loop()
         rmax_of[g.name] = RmaxSolver(rtol=g.rtol).solve_on_grid(cl.A, cl.S_T, cl.mirror).rmax_deg_s
-        vname = g.doc["vessel"].get("name")
-        vb = data.other_bode.setdefault(vname, {"w": bode_grid([h for h in others
-                                                               if h.doc["vessel"].get("name") == vname])})
+        vname = g.vessel_name
+        vb = data.other_bode.setdefault(vname, {"w": bode_grid([h for h in others if h.vessel_name == vname])})
         vb[g.name] = {"x": bode(cl, "w_surge", "x", vb["w"]), "tau": bode(cl, "w_surge", "tau_surge", vb["w"])}
     data.summaries = [summarize(g, rmax_of[g.name]) for g in gainfiles + others]
     if tf_sweep:

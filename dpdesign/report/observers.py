@@ -1,8 +1,9 @@
 """Observer section of the report (thesis 4.4, Fig. 4.4): compute from observer gain files.
 
 Everything is recomputed from the linear observer stored in the gain file (state space
-at psi = 0, r = 0 with named inputs and outputs); the r_max certificate is re-verified
-when the file is loaded.  Writing and plotting are in :mod:`dpdesign.report`.
+at psi = 0, r = 0 with named inputs and outputs, read by :mod:`dpdesign.files.observer_gains`);
+the r_max certificate is re-verified when the pipeline reads the file
+(:mod:`dpdesign.pipeline.inputs`).  Writing and plotting are in :mod:`dpdesign.report`.
 """
 
 from __future__ import annotations
@@ -15,21 +16,21 @@ import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.grid import grid_exponent, grid_value, resolution_limited_floor
-from dpdesign.core.solvers import Certification
+from dpdesign.files.observer_gains import LoopTradeoff, ObserverGainFile
+from dpdesign.observer.linear import ObserverMatrices
 from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity, fig44_data, notch_depth, notch_sensitivity
 
 
 class StateSpaceView:
     """Frequency responses of the stored linear observer (the interface plotdata needs)."""
 
-    def __init__(self, doc: dict):
-        ss = doc["state_space"]
-        self.A = np.array(ss["A"], dtype=float)
-        self.B = np.array(ss["B"], dtype=float)
-        self.C = np.array(ss["C"], dtype=float)
-        self.D = np.array(ss["D"], dtype=float)
-        self.inputs = list(ss["inputs"])
-        self.outputs = list(ss["outputs"])
+    def __init__(self, mats: ObserverMatrices):
+        self.A = mats.A
+        self.B = mats.B
+        self.C = mats.C
+        self.D = mats.D
+        self.inputs = list(mats.inputs)
+        self.outputs = list(mats.outputs)
 
     def response(self, inp: str, out: str, w: np.ndarray) -> np.ndarray:
         i, o = self.inputs.index(inp), self.outputs.index(out)
@@ -64,7 +65,7 @@ class ObserverNumbers:
     method: str = "pole placement 4.4.3, free gains by the critical-lf rule"
     #: the LMI synthesis of the free gains (``free_gain_synthesis`` of the gain file) or None
     free_gain_synthesis: dict | None = None
-    #: the method's record of a ``loop_design`` observer (:func:`loop_tradeoff`) or None
+    #: the method's record of a ``loop_design`` observer (:func:`dpdesign.files.observer_gains.loop_tradeoff`) or None
     loop: LoopTradeoff | None = None
     #: the float64 re-check of the stored r_max certificate (``rmax.certificate.check``)
     certificate_check: dict | None = None
@@ -77,49 +78,10 @@ class ObserverNumbers:
 AMPLIFIES = 1.05
 
 
-@dataclass(frozen=True)
-class LoopTradeoff:
-    """What a ``loop_design`` observer's method explored (the gain file's ``loop_design``, read,
-    not re-run): the trade-off sweep of the position notch width and every explored point."""
-
-    outcome: str
-    controllers: tuple[str, ...]
-    targets: dict
-    chosen: dict
-    tau1_peaks: dict
-    #: the sweep: (delta zeta, certified r_max deg/s or nan, max in-loop w1 -> x peak m/N, status)
-    sweep: tuple[tuple[float, float, float, str], ...]
-    #: every explored point: (LF gain, max in-loop w1 -> x peak, feasible)
-    explored: tuple[tuple[float, float, bool], ...]
-    statuses: dict[str, int]
-    chosen_delta_zeta: float
-
-
-def loop_tradeoff(doc: dict) -> LoopTradeoff | None:
-    """The :class:`LoopTradeoff` of an observer gain file, None without ``loop_design``."""
-    ld = doc.get("loop_design")
-    if not ld:
-        return None
-    pos = (doc.get("tuning") or {}).get("position") or [{}]
-    dz0 = float(pos[0].get("delta", np.nan)) * float(pos[0].get("zeta", np.nan))
-    sweep = tuple((float(p["params"].get("position_delta_zeta", dz0)),
-                   float("nan") if p.get("rmax_deg_s") is None else float(p["rmax_deg_s"]),
-                   float("nan") if p.get("cost") is None else float(p["cost"]), p["status"]) for p in ld["tradeoff"])
-    explored = tuple((float("nan") if p.get("lf_gain") is None else float(p["lf_gain"]),
-                      float("nan") if p.get("cost") is None else float(p["cost"]), p["status"] == "feasible")
-                     for p in ld["explored"])
-    statuses: dict[str, int] = {}
-    for p in ld["explored"]:
-        statuses[p["status"]] = statuses.get(p["status"], 0) + 1
-    return LoopTradeoff(ld["outcome"], tuple(ld.get("controller_names") or ()), dict(ld["targets"]),
-                        dict(ld["chosen"] or {}), dict(ld.get("tau1_peaks") or {}), sweep, explored, statuses,
-                        float(ld["chosen"]["params"].get("position_delta_zeta", dz0)) if ld.get("chosen") else dz0)
-
-
-def observer_numbers(doc: dict) -> ObserverNumbers:
+def observer_numbers(gf: ObserverGainFile) -> ObserverNumbers:
     """Notch depth at the wave peak, pass-band gain a decade below it, Fig. 4.4 curves, sensitivity."""
-    view = StateSpaceView(doc)
-    w0 = float(doc["sea_state"]["omega0_rad_s"])
+    view = StateSpaceView(gf.state_space)
+    w0 = float(gf.omega0_rad_s)
     depths = {}
     for inp, out in (("y_x", "x_hat"), ("y_y", "y_hat"), ("y_psi", "psi_hat"), ("y_udot", "udot_hat"),
                      ("y_vdot", "vdot_hat")):
@@ -132,19 +94,18 @@ def observer_numbers(doc: dict) -> ObserverNumbers:
     poles = np.linalg.eigvals(view.A)
     near = poles[np.argmin(np.abs(np.abs(poles) - w_lf[k]))]
     zeta = float(-near.real / abs(near)) if abs(near) > 0 else 1.0
-    sp = (doc.get("consistent_observer") or {}).get("structured_P") or {}
-    structured = sp.get("classification") if sp.get("status") == Certification.CERTIFIED else sp.get("status")
+    rm = gf.rmax
     return ObserverNumbers(
-        name=doc["name"], description=doc.get("description", ""), n_states=len(view.A),
-        omega0_rad_s=w0, rmax_deg_s=float(doc["rmax"]["deg_s"]),
-        rmax_upper_deg_s=float(doc["rmax"]["bracket_deg_s"][1]), rmax_upper_end=str(doc["rmax"].get("upper_end", "")),
-        rmax_rtol=float(doc["rmax"].get("rtol", 1e-3)), structured=structured,
+        name=gf.name, description=gf.description, n_states=len(view.A),
+        omega0_rad_s=w0, rmax_deg_s=float(rm.deg_s),
+        rmax_upper_deg_s=float(rm.upper_deg_s), rmax_upper_end=rm.upper_end,
+        rmax_rtol=rm.stated_rtol, structured=gf.structured,
         notch_depths=depths, passband_gain=pass_gain,
         fig44=fig44_data(view), sensitivity=notch_sensitivity(view, "y_x", "x_hat", 2 * np.pi / w0),
         lf_peak_gain=float(g_lf[k]), lf_peak_hz=float(w_lf[k] / (2 * np.pi)), lf_peak_damping=zeta,
-        has_acceleration_gain=any(len(row) for row in (doc.get("gains") or {}).get("Ka") or []),
-        method=doc.get("method") or ObserverNumbers.method, free_gain_synthesis=doc.get("free_gain_synthesis"),
-        loop=loop_tradeoff(doc), certificate_check=((doc["rmax"].get("certificate") or {}).get("check")))
+        has_acceleration_gain=gf.has_acceleration_gain,
+        method=gf.method or ObserverNumbers.method, free_gain_synthesis=gf.free_gain_synthesis,
+        loop=gf.loop, certificate_check=rm.stated_check)
 
 
 def _loop_lines(o: ObserverNumbers) -> list[str]:

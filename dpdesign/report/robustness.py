@@ -81,20 +81,17 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
         rr = robust_rmax_of(g, g.loading, g.rtol, on_grid=True)
         pts = [(v.name, loop_at(v, g.Ki, g.Kp, g.Kd, g.Ka, g.filter, g.G)) for v in g.loading.vertices]
         worst = max((_hinf_x(c), n) for n, c in pts)
-        grid = (g.doc.get("robust") or {}).get("grid_check") or {}
-        vessel = str(g.doc["vessel"].get("name", ""))
+        vessel = g.vessel_name or ""
         row = RobustRow(g.name, vessel, len(g.loading.vertices), g.loading.kind.value, nominal_deg_s,
                         rr.rmax_deg_s, rr.limiting_vertex, g.yaw_rate_limit_deg_s, worst[0], worst[1],
-                        _hinf_x(cl), grid.get("ok"))
+                        _hinf_x(cl), None if g.robust is None else g.robust.grid_ok)
         if g.pdl is not None:
             row.pdl_rmax_deg_s = g.pdl.rmax_deg_s
             row.pdl_verified = check_pdl_of(g, g.loading, g.pdl.rmax_rad_s, g.pdl.P).ok
-        wx = ((g.doc.get("robust") or {}).get("worst_case_norms") or {}).get("w_surge->x") or {}
-        if isinstance(wx.get("hinf_upper"), (int, float)):
-            row.hinf_x_upper = float(wx["hinf_upper"])
-        bracket = (g.doc.get("robust") or {}).get("rmax_bracket") or {}
-        if bracket.get("upper_decided"):
-            row.upper_deg_s, row.upper_at = float(bracket["upper_deg_s"]), str(bracket.get("upper_at", ""))
+        if g.robust is not None:
+            row.hinf_x_upper = g.robust.hinf_upper.get("w_surge->x")
+            if g.robust.frozen_upper is not None:
+                row.upper_deg_s, row.upper_at = g.robust.frozen_upper.upper_deg_s, g.robust.frozen_upper.upper_at
         rep.rows.append(row)
         path = rep.paths.setdefault(vessel, {"label": ("loading t: every factor 1 + t a (light -1, heavy +1)"
                                                        if g.loading.kind is LoadingKind.RANGES else

@@ -1,0 +1,96 @@
+"""What the gain-file formats (:mod:`dpdesign.files.gainfile`, :mod:`dpdesign.files.observer_gains`)
+share: their schema names, the r_max a document states, and the document view the regression
+compares (:func:`comparable_document`, with the golden files' reader and the check that a recorded
+gain file is current)."""
+
+from __future__ import annotations
+
+import enum
+import math
+from pathlib import Path
+
+from dpdesign.certify.bracket import BracketEnd, bracket_end_of
+from dpdesign.core.errors import GainFileError
+from dpdesign.core.validate import Node, load_yaml
+
+GAINS_SCHEMA = "dpdesign.gains/1"
+OBSERVER_GAINS_SCHEMA = "dpdesign.observer-gains/1"
+
+
+class GainFileKind(str, enum.Enum):
+    """Which gain file a reader returned: a DP controller (``dpdesign.gains/1``), an observer
+    (``dpdesign.observer-gains/1``) or u = -K x of a general plant (``kind: lti-plant``)."""
+
+    CONTROLLER = "controller"
+    OBSERVER = "observer"
+    LTI = "lti-plant"
+
+
+def stored_rmax_deg_s(doc: dict) -> float | None:
+    """The r_max a gain document states: its ``rmax.deg_s`` when that is a finite number, else
+    None (the section is not trusted: ``rmax check`` shows it beside the recomputed value only)."""
+    section = doc.get("rmax")
+    value = section.get("deg_s") if isinstance(section, dict) else None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return None
+    return float(value)
+
+
+def comparable_document(data: dict, path: str | Path) -> dict:
+    """``data``, the document of the gain file at ``path``, as the regression compares it
+    (:mod:`dpdesign.pipeline.regress`): the document itself, with every value the comparisons read
+    validated (exit 2 naming the key): the poles, r_max (its bracket end one dpdesign writes), the
+    norms and the gains, or for an observer the gains and the state space."""
+    root = Node(data, str(path), error=GainFileError)
+    r = root["rmax"]
+    r["deg_s"].number(nonnegative=True)
+    if root.has("vessel") and root["vessel"].has("yaw_rate_limit_deg_s"):
+        # the limit a lower-bound r_max is gated against
+        root["vessel"]["yaw_rate_limit_deg_s"].number(nonnegative=True)
+    if r.has("rtol"):
+        r["rtol"].number(minimum=1e-6, maximum=0.1)
+    try:
+        bracket_end_of(r.value)
+    except ValueError:
+        key = "upper_end" if r.has("upper_end") else "upper_reason"
+        raise r[key].fail(f"one of {[e.value for e in BracketEnd]} (or its prose)", repr(r[key].value)) from None
+    for _, node in root["gains"].items():
+        if node.value not in (None, []):
+            node.matrix()
+    if data.get("schema") == OBSERVER_GAINS_SCHEMA:
+        for k in ("A", "B", "C", "D"):
+            root["state_space"][k].matrix()
+        return data
+    for p in root["closed_loop"]["poles"].list():
+        p.vector(2)
+    for _label, n in (root["norms"].items() if root.has("norms") else []):
+        for q in ("hinf", "h2", "energy_to_peak"):
+            n[q].number(nonnegative=True)
+    return data
+
+
+def load_golden(path: str | Path) -> dict:
+    """A golden gain file's document as the regression compares it (:func:`comparable_document`)."""
+    return comparable_document(load_yaml(path, error=GainFileError, kind="golden gain file").data, path)
+
+
+def check_current(doc: dict, path: str | Path, spec_path: str | Path, spec_sha256: str,
+                  vessel_source: object = "", vessel_sha256: str = "") -> None:
+    """Refuse (exit 2, naming the file and the key) the gain document ``doc`` of the file at
+    ``path`` unless it was written from the spec at ``spec_path`` as it is now: its
+    ``provenance.spec_sha256`` must be ``spec_sha256`` and, for a design of a vessel
+    (``vessel_sha256`` given), its ``vessel.spec_sha256`` the vessel spec's."""
+    root = Node(doc, str(path), error=GainFileError)
+    prov = root["provenance"]
+    if prov["spec_sha256"].value != spec_sha256:
+        raise prov["spec_sha256"].fail(f"the SHA-256 of {spec_path} as it is now ({spec_sha256[:12]}...): the gain "
+                                       f"file is stale, re-run dpdesign synth", repr(prov["spec_sha256"].value))
+    if vessel_sha256:
+        vs = root["vessel"]["spec_sha256"]
+        if vs.value != vessel_sha256:
+            raise vs.fail(f"the SHA-256 of the vessel spec {vessel_source} as it is now "
+                          f"({vessel_sha256[:12]}...): the gain file is stale, re-run dpdesign synth", repr(vs.value))
+
+
+__all__ = ["GAINS_SCHEMA", "OBSERVER_GAINS_SCHEMA", "GainFileKind", "stored_rmax_deg_s", "comparable_document",
+           "load_golden", "check_current"]
