@@ -21,7 +21,7 @@ from dpdesign.files.gainfile import load_gain_file, write_gain_file
 from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.files.specs import read_spec
 from dpdesign.modelling.kinematics import S
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import resolve_backstepping, synthesize_file
 from dpdesign.sim.controller import BacksteppingController, DiscreteController, make_controller
 from dpdesign.sim.loop import simulate
 
@@ -55,7 +55,7 @@ def _spec(tmp_path: Path, params: dict, vessel: Path | None = None, name: str = 
 
 @pytest.fixture(scope="module")
 def cs2_bs():
-    return design_backstepping(read_spec(SPEC))
+    return design_backstepping(resolve_backstepping(read_spec(SPEC)))
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def test_r0_gains_equal_589_591_by_hand(tmp_path):
     """Closed form for diagonal data, A = Delta2^-1 Delta1 = 0.25 I:
     Ki_ii = (d + c2) a - m a l, Kp_ii = delta2 + (d + c2) c12 + m a, Kd_ii = c2 + m c12,
     dKi/dr = M A S^T, dKp/dr = M C12 S^T."""
-    d = design_backstepping(read_spec(_spec(tmp_path, HAND)))
+    d = design_backstepping(resolve_backstepping(read_spec(_spec(tmp_path, HAND))))
     assert np.allclose(d.Ki0, np.diag([2 * 0.25 - 2 * 0.25 * 0.1, 3 * 0.25 - 3 * 0.25 * 0.1, 1 * 0.25 - 0.25 * 0.2]),
                        rtol=0, atol=1e-14)
     assert np.allclose(d.Ki0, np.diag([0.45, 0.675, 0.2]), rtol=0, atol=1e-14)
@@ -118,7 +118,7 @@ def test_matching_rule_reproduces_cs2_pid(cs2_bs):
 def test_refuses_specs_violating_theorem_5_5(tmp_path, key, value, fragment):
     spec = _spec(tmp_path, {**HAND, key: value})
     with pytest.raises(SpecError) as ei:
-        design_backstepping(read_spec(spec))
+        design_backstepping(resolve_backstepping(read_spec(spec)))
     assert ei.value.key == f"parameters.{key}" and fragment in ei.value.message
     res = runner.invoke(app, ["synth", str(spec), "-o", str(tmp_path / "out")])
     assert res.exit_code == 2
@@ -132,7 +132,7 @@ def test_refuses_match_and_parameters_together(tmp_path):
     doc["match"] = {"pid_spec": str(PID_SPEC), "Lambda": [0.01, 0.01, 0.01]}
     spec.write_text(yaml.safe_dump(doc))
     with pytest.raises(SpecError, match="exactly one of the keys 'parameters' and 'match'"):
-        design_backstepping(read_spec(spec))
+        design_backstepping(resolve_backstepping(read_spec(spec)))
 
 
 # -- UGES, Appendix B.2 ----------------------------------------------------------------------------
@@ -147,7 +147,7 @@ def test_lyapunov_derivative_negative_for_any_yaw_rate(cs2_bs, tmp_path):
     random states and yaw rates; the other sign of either yaw-rate term of (5.89)-(5.90), or
     S^T C12 for C12 S^T, breaks the identity (the reading of the garbled equations)."""
     rng = np.random.default_rng(5)
-    hand = design_backstepping(read_spec(_spec(tmp_path, HAND))).law
+    hand = design_backstepping(resolve_backstepping(read_spec(_spec(tmp_path, HAND)))).law
     for law in (cs2_bs.law, hand, _fast_law(cs2_bs.M, cs2_bs.D_L)):
         ly = lyapunov(law)
         TQT = ly.T.T @ ly.Q @ ly.T

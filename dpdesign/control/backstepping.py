@@ -67,7 +67,7 @@ state feedback), see :data:`RMAX_SCOPE`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +75,8 @@ from scipy.linalg import eigh
 
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop, sorted_poles
 from dpdesign.control.design import AnalysisSettings, Design
+from dpdesign.control.pole_placement import PolePlacementSpec
+from dpdesign.core.errors import SpecError
 from dpdesign.core.spec import TypedSpec
 from dpdesign.core.validate import symmetric_pd_violation
 from dpdesign.modelling.kinematics import S
@@ -326,14 +328,52 @@ def relative_mismatch(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
 
 
+@dataclass(frozen=True)
+class PidMatch:
+    """A spec's ``match`` as parsed, not yet resolved: the PID spec it names (parsed, not designed:
+    the synthesis designs it, :func:`matched`), the leak Lambda, and where an error of the match is
+    reported (the spec file and the key paths of ``match`` and ``match.Lambda``)."""
+
+    pid: PolePlacementSpec
+    Lambda: np.ndarray
+    pid_spec: Path
+    pid_spec_as_written: str  # relative to the backstepping spec, for reproducible gain files
+    file: str
+    key: str = "match"
+    lambda_key: str = "match.Lambda"
+
+
 @dataclass(frozen=True, kw_only=True)
 class BacksteppingSpec(TypedSpec):
-    """A validated ``method: backstepping`` spec: the law (parameters given or matched to a PID)."""
+    """A validated ``method: backstepping`` spec: the law (parameters given, or matched to a PID:
+    then ``law`` is None and ``pid_match`` says what to match until :func:`matched` resolves it)."""
 
     vessel: Vessel
-    law: BacksteppingLaw
+    law: BacksteppingLaw | None
     match: Match | None
     analysis: AnalysisSettings
+    pid_match: PidMatch | None = None
+
+
+def matched(spec: BacksteppingSpec, pid: Design) -> BacksteppingSpec:
+    """``spec`` with its ``match`` resolved against ``pid``, the design of its PID spec: the law the
+    matching rule derives from the PID's gains (:func:`match_pid`, validated against Theorem 5.5)
+    and the :class:`Match` record; a :class:`LawError` is reported as a
+    :class:`~dpdesign.core.errors.SpecError` at ``match`` (``match.Lambda`` for the leak)."""
+    m = spec.pid_match
+    if m is None:
+        return spec
+    M, D_L = spec.vessel.M, spec.vessel.D
+    try:
+        law = match_pid(M, D_L, pid.Ki, pid.Kp, pid.Kd, m.Lambda)
+        validate_law(law)
+    except LawError as exc:
+        key = m.lambda_key if exc.parameter == "Lambda" else m.key
+        raise SpecError(m.file, key, exc.expected, exc.found) from None
+    match = Match(m.pid_spec, m.pid_spec_as_written, pid.name, pid.Ki, pid.Kp, pid.Kd,
+                  {"Ki": relative_mismatch(law.Ki(0.0), pid.Ki), "Kp": relative_mismatch(law.Kp(0.0), pid.Kp),
+                   "Kd": relative_mismatch(law.Kd, pid.Kd)})
+    return replace(spec, law=law, match=match, pid_match=None)
 
 
 @dataclass
@@ -380,6 +420,9 @@ def design_backstepping(spec: BacksteppingSpec) -> BacksteppingDesign:
     (5.17) with the gains Ki(0), Kp(0), Kd and a pure integrator), which is what r_max, the
     norms and the gain file's ``gains`` describe."""
     law, vessel = spec.law, spec.vessel
+    if law is None:
+        raise ValueError(f"{spec.name}: a backstepping spec whose match is not resolved (matched(spec, "
+                         "design_pole_placement(spec.pid_match.pid)))")
     filt = AccelerationFilter.none()
     Ki0, Kp0, Kd = law.Ki(0.0), law.Kp(0.0), law.Kd
     lin = Design(name=spec.name, method=METHOD, vessel=vessel, Ki=Ki0, Kp=Kp0, Kd=Kd, Ka=np.zeros((3, 0)),

@@ -72,16 +72,14 @@ from dpdesign.control.backstepping import (
     BacksteppingLaw,
     BacksteppingSpec,
     LawError,
-    Match,
-    match_pid,
-    relative_mismatch,
+    PidMatch,
     validate_law,
 )
 from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter, filter_condition
 from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, Tuning
 from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD
-from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
+from dpdesign.control.pole_placement import PolePlacementSpec
 from dpdesign.core.diagnostics import SpecWarning, WarningCode
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
 from dpdesign.files.reader import SpecReader
@@ -247,7 +245,8 @@ def _diag3(node: Node, units: str, equal12: str | None) -> np.ndarray:
 
 def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
     """A ``method: backstepping`` spec (keys in :mod:`dpdesign.control.backstepping`); the
-    ``match`` rule reads the PID spec it names and matches its gains at r = 0."""
+    ``match`` rule reads the PID spec it names (parsed, not designed: the spec's ``pid_match``, which
+    the synthesis resolves, :func:`dpdesign.control.backstepping.matched`)."""
     path = loaded.path
     root = Node(loaded.data, str(path))
     root.mapping(["schema", "name", "description", "vessel", "method", "parameters", "match", "analysis"],
@@ -281,8 +280,8 @@ def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
         pid_kind = reader.load(pid_path, kind="controller spec").data.get("method")
         if pid_kind != POLE_PLACEMENT_METHOD:
             raise mn["pid_spec"].fail("a 'method: pole-placement' spec", f"method {pid_kind!r}")
-        pid = design_pole_placement(reader.parsed(pid_path, lambda ld: parse_pole_placement(ld, reader),
-                                                  role="design", kind="controller spec"))
+        pid = reader.parsed(pid_path, lambda ld: parse_pole_placement(ld, reader), role="design",
+                            kind="controller spec")   # parsed; the synthesis designs it (control.backstepping.matched)
         if pid.Ka.size:
             raise mn["pid_spec"].fail("a commutating PID without acceleration_feedback (the backstepping law "
                                       "has no Ka)", f"Ka of shape {pid.Ka.shape}")
@@ -290,10 +289,9 @@ def parse_backstepping(loaded: Loaded, reader: SpecReader) -> BacksteppingSpec:
             if not np.allclose(mine, theirs, rtol=1e-12, atol=0.0):
                 raise mn["pid_spec"].fail(f"a PID designed for the same vessel model ({key} of {vessel.source})",
                                           f"{key} = {theirs.tolist()}")
-        law = checked_law(lambda: match_pid(M, D_L, pid.Ki, pid.Kp, pid.Kd, Lambda),
-                          {None: mn, "Delta1": mn, "Delta2": mn, "C12": mn, "C2": mn, "Lambda": mn["Lambda"]})
-        match = Match(pid_path, mn["pid_spec"].string(), pid.name, pid.Ki, pid.Kp, pid.Kd,
-                      {"Ki": relative_mismatch(law.Ki(0.0), pid.Ki), "Kp": relative_mismatch(law.Kp(0.0), pid.Kp),
-                       "Kd": relative_mismatch(law.Kd, pid.Kd)})
+        pid_match = PidMatch(pid, Lambda, pid_path, mn["pid_spec"].string(), mn.file, mn.path, mn["Lambda"].path)
+        return BacksteppingSpec(name=name, description=description_of(root), vessel=vessel, law=None, match=None,
+                                analysis=parse_analysis(root), path=Path(path), sha256=loaded.sha256,
+                                pid_match=pid_match)
     return BacksteppingSpec(name=name, description=description_of(root), vessel=vessel, law=law, match=match,
                             analysis=parse_analysis(root), path=Path(path), sha256=loaded.sha256)

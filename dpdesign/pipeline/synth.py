@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign.control.analysis import Analysis, analyze
-from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping
+from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping, matched
 from dpdesign.control.design import Design
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
 from dpdesign.control.lmi.plant import DpPlant
@@ -190,8 +190,28 @@ def _pole_placement(spec: PolePlacementSpec) -> SynthResult:
     return SynthResult(spec.path, design, analysis, gain_document(design, analysis), warnings=spec.warnings)
 
 
+def resolve_backstepping(spec: BacksteppingSpec) -> BacksteppingSpec:
+    """A backstepping spec with its ``match`` resolved: the PID spec it names designed by pole
+    placement (5.4.2) and its gains matched at r = 0 (:func:`dpdesign.control.backstepping.matched`);
+    a spec that gives its parameters is returned as it is.
+
+    Parameters
+    ----------
+    spec : BacksteppingSpec
+        The spec as :mod:`dpdesign.files.controller_spec` parsed it.
+
+    Returns
+    -------
+    BacksteppingSpec
+        The spec with its law.
+    """
+    if spec.pid_match is None:
+        return spec
+    return matched(spec, design_pole_placement(spec.pid_match.pid))
+
+
 def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
-    bs = design_backstepping(spec)
+    bs = design_backstepping(resolve_backstepping(spec))
     design = bs.linearisation
     analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
     return BacksteppingSynth(spec.path, design, analysis, backstepping_document(bs, analysis),
