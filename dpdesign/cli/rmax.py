@@ -34,7 +34,7 @@ def rmax_check(
     """
     from dpdesign.certify.rmax import RATE_ONLY_STATES, RmaxSolver
     from dpdesign.control.backstepping import RMAX_SCOPE
-    from dpdesign.control.robust import check_pdl_of, robust_rmax_of
+    from dpdesign.control.robust import CertifiedBy, check_pdl_of, robust_certified_by, robust_rmax_of
     from dpdesign.core.errors import InfeasibleError, InputError
     from dpdesign.observer.model import mirror_from_state_names
     from dpdesign.pipeline.inputs import GainFileKind, read_gains
@@ -117,7 +117,8 @@ def rmax_check(
                         rec["robust"]["ok"] = False
                         rec["robust"]["reason"] = ("the stored parameter-dependent certificate does not satisfy its "
                                                    "vertex and pair inequalities in float64")
-                    elif law.pdl.rmax_deg_s > rr.rmax_deg_s:
+                    elif (robust_certified_by(rr.rmax_deg_s, law.pdl.rmax_deg_s, chk.ok)
+                          is CertifiedBy.PARAMETER_DEPENDENT):
                         rec["robust"]["ok"] = bool(rr.ok and law.pdl.rmax_deg_s >= lim)
             except InfeasibleError as exc:
                 rec["robust"] = {"rmax_deg_s": 0.0, "ok": False, "reason": exc.message}

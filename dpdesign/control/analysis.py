@@ -19,6 +19,29 @@ class Analysis:
     norms: dict[str, tuple[str, str, ChannelNorms]]
 
 
+def reported_rmax(analysis: Analysis | None, certificate: RmaxResult | None = None) -> RmaxResult | None:
+    """The certified r_max a design reports: its analysis's (the value its gain file's ``rmax``
+    states, Corollary 5.1 on the closed loop) when it has one, else the synthesis certificate's
+    (an LMI design of a general plant, ``kind: lti-plant``), else None.  The one place that choice is
+    made (the synthesis results' summaries, progress lines and ``build --check``'s limit check).
+
+    Parameters
+    ----------
+    analysis : Analysis or None
+        The design's analysis.
+    certificate : RmaxResult or None
+        The r_max of the synthesis's own closed-loop certificate.
+
+    Returns
+    -------
+    RmaxResult or None
+        The reported r_max.
+    """
+    if analysis is not None:
+        return analysis.rmax
+    return certificate
+
+
 def analyze(cl: ClosedLoop, channels, rtol: float, lmi_norms: bool = True) -> Analysis:
     """Poles, r_max and norms of ``cl`` for the (input, output) ``channels``."""
     rmax = RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T, cl.mirror)

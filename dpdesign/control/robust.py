@@ -103,6 +103,30 @@ class CertifiedBy(str, enum.Enum):
     COMMON_P = "common-P"
 
 
+def robust_certified_by(common_p: float, parameter_dependent: float | None, verified: bool) -> CertifiedBy:
+    """Which certificate gives the robust r_max a design reports: the parameter-dependent one when it
+    is there, verified, and larger than the common-P value, else the common P.  The one place that
+    choice is made (the gain file's ``rmax_bracket``, the report's loading section, ``rmax check``).
+
+    Parameters
+    ----------
+    common_p : float
+        The common-P (quadratic stability) robust r_max.
+    parameter_dependent : float or None
+        The parameter-dependent r_max, in the same unit (None when there is none).
+    verified : bool
+        Whether the parameter-dependent certificate passed its check.
+
+    Returns
+    -------
+    CertifiedBy
+        The certificate of the reported value.
+    """
+    if parameter_dependent is not None and verified and parameter_dependent > common_p:
+        return CertifiedBy.PARAMETER_DEPENDENT
+    return CertifiedBy.COMMON_P
+
+
 @dataclass(frozen=True)
 class RobustAnalysis:
     loading: LoadingSet
@@ -115,9 +139,8 @@ class RobustAnalysis:
 
     @property
     def certified_by(self) -> CertifiedBy:
-        if self.pdl is not None and self.pdl.ok and self.pdl.rmax_rad_s > self.rmax.rmax_rad_s:
-            return CertifiedBy.PARAMETER_DEPENDENT
-        return CertifiedBy.COMMON_P
+        return robust_certified_by(self.rmax.rmax_rad_s, None if self.pdl is None else self.pdl.rmax_rad_s,
+                                   self.pdl is not None and self.pdl.ok)
 
     @property
     def certified_rad_s(self) -> float:
@@ -243,4 +266,5 @@ def check_pdl_of(law, loading: LoadingSet, rate_rad_s: float, Ps) -> PdlCheck:
 
 __all__ = ["check_pdl_of", "hull_bound", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at",
            "FrozenPoint",
-           "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_bracket", "hull_weighted_points"]
+           "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_certified_by", "robust_bracket",
+           "hull_weighted_points"]

@@ -348,24 +348,26 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
         raise SpecError(str(project.path), "golden", "a folder of golden gain files for build --check", "no key")
     reader = SpecReader()
     specs, skipped = project_designs(project, reader)
-    docs = []
+    results = []
     for f in specs:
         progress(f"check: synthesising {f}")
-        docs.append(synthesize(read_spec(f, reader)).document)
+        results.append(synthesize(read_spec(f, reader)))
+    docs = [res.document for res in results]
     if update_golden:
         for d in docs:
             write_text_atomic(project.golden / f"{d['name']}.gains.yaml", dump_gain_document(d))
         return CheckResult([], [], [], skipped)
     comps, missing, limits = [], [], []
-    for d in docs:
+    for res in results:
+        d = res.document
         g = project.golden / f"{d['name']}.gains.yaml"
         if not g.is_file():
             missing.append(g)
         else:
             comps.extend(compare_any(load_golden(g), d))
-        r, v = d.get("rmax") or {}, d.get("vessel") or {}
-        if isinstance(r.get("deg_s"), (int, float)) and isinstance(v.get("yaw_rate_limit_deg_s"), (int, float)):
-            limits.append(LimitCheck(d["name"], float(r["deg_s"]), float(v["yaw_rate_limit_deg_s"])))
+        rm, limit = res.rmax, res.yaw_rate_limit_deg_s   # the r_max the design reports (its gain file's rmax)
+        if rm is not None and limit is not None:
+            limits.append(LimitCheck(d["name"], float(rm.rmax_deg_s), float(limit)))
         else:
             raise InputError(d["name"], "rmax", "a certified r_max and the vessel's yaw-rate limit", "none")
     return CheckResult(comps, missing, limits, skipped, check_capabilities(project, progress))

@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.control.analysis import Analysis, analyze
+from dpdesign.certify.rmax import RmaxResult
+from dpdesign.control.analysis import Analysis, analyze, reported_rmax
 from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping, matched
 from dpdesign.control.design import Design
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
@@ -55,6 +56,16 @@ class SynthResult:
     @property
     def name(self) -> str:
         return self.design.name
+
+    @property
+    def rmax(self) -> RmaxResult | None:
+        """The certified r_max the design reports (:func:`~dpdesign.control.analysis.reported_rmax`)."""
+        return reported_rmax(self.analysis)
+
+    @property
+    def yaw_rate_limit_deg_s(self) -> float | None:
+        """The physical yaw-rate limit of the design's vessel."""
+        return self.design.vessel.yaw_rate_limit_deg_s
 
     def summary(self) -> dict:
         r = self.analysis.rmax
@@ -102,12 +113,23 @@ class LmiSynthResult:
     dp: DpPlant | None = None
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
 
+    @property
+    def rmax(self) -> RmaxResult | None:
+        """The certified r_max the design reports (:func:`~dpdesign.control.analysis.reported_rmax`): the
+        analysis's, else the synthesis certificate's."""
+        cert = self.result.certificate
+        return reported_rmax(self.analysis, cert.rmax if cert is not None else None)
+
+    @property
+    def yaw_rate_limit_deg_s(self) -> float | None:
+        """The physical yaw-rate limit of the design's vessel (None for a general plant)."""
+        return None if self.design is None else self.design.vessel.yaw_rate_limit_deg_s
+
     def progress_line(self) -> str:
         r = self.result
         parts = [f"LMI {r.goals.objective} bound {r.objective_value:.6g}" if r.objective_value is not None
                  else "LMI design", f"status {r.status}"]
-        rm = self.analysis.rmax if self.analysis is not None else (
-            r.certificate.rmax if r.certificate is not None else None)
+        rm = self.rmax
         if rm is not None:
             parts.append(f"r_max = {rm.rmax_deg_s:.1f} deg/s certified")
         parts.append(f"||K||_2 = {r.gain_norm:.4g}")
@@ -136,12 +158,10 @@ class LmiSynthResult:
         }
         if r.certificate is not None:
             out["achieved"] = {"hinf": r.certificate.hinf_achieved, "h2": r.certificate.h2_achieved}
-            if r.certificate.rmax is not None:
-                out["rmax_rad_s"] = r.certificate.rmax.rmax_rad_s
-                out["rmax_deg_s"] = r.certificate.rmax.rmax_deg_s
-        if self.analysis is not None:
-            out["rmax_rad_s"] = self.analysis.rmax.rmax_rad_s
-            out["rmax_deg_s"] = self.analysis.rmax.rmax_deg_s
+        rm = self.rmax
+        if rm is not None:
+            out["rmax_rad_s"] = rm.rmax_rad_s
+            out["rmax_deg_s"] = rm.rmax_deg_s
         if self.dp is not None:
             out["gains"] = {k: v.tolist() for k, v in self.dp.split_gain(r.K).items()}
         return plain(out)
@@ -158,6 +178,16 @@ class ObserverSynth:
     @property
     def name(self) -> str:
         return self.inner.name
+
+    @property
+    def rmax(self) -> RmaxResult:
+        """The observer's certified r_max (Theorem 4.2)."""
+        return self.inner.rmax
+
+    @property
+    def yaw_rate_limit_deg_s(self) -> float | None:
+        """The physical yaw-rate limit of the observer's vessel."""
+        return self.inner.design.spec.vessel.yaw_rate_limit_deg_s
 
     def progress_line(self) -> str:
         r = self.inner.rmax

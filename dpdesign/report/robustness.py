@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.certify.rmax import RmaxSolver
-from dpdesign.control.robust import check_pdl_of, loop_at, robust_rmax_of
+from dpdesign.control.robust import CertifiedBy, check_pdl_of, loop_at, robust_certified_by, robust_rmax_of
 from dpdesign.files.gainfile import GainFile
 from dpdesign.modelling.loading import LoadingKind, loading_path
 
@@ -43,8 +43,10 @@ class RobustRow:
 
     @property
     def certified_deg_s(self) -> float:
-        """The robust r_max: the larger of the one-P value and a re-verified parameter-dependent one."""
-        return max(self.robust_rmax_deg_s, self.pdl_rmax_deg_s if self.pdl_verified else 0.0)
+        """The robust r_max: the larger of the one-P value and a re-verified parameter-dependent one
+        (:func:`~dpdesign.control.robust.robust_certified_by`)."""
+        by = robust_certified_by(self.robust_rmax_deg_s, self.pdl_rmax_deg_s, bool(self.pdl_verified))
+        return self.pdl_rmax_deg_s if by is CertifiedBy.PARAMETER_DEPENDENT else self.robust_rmax_deg_s
 
     @property
     def ratio(self) -> float | None:
