@@ -36,8 +36,7 @@ def simulate(
     """
     from dpdesign.core.atomic import AtomicDirWriter
     from dpdesign.core.errors import InputError
-    from dpdesign.files.reader import SpecReader
-    from dpdesign.files.scenario_spec import load_scenario
+    from dpdesign.pipeline.inputs import SpecReader, read_scenario
     from dpdesign.pipeline.simulate import simulate_to_folder
 
     if seeds < 1:
@@ -49,7 +48,7 @@ def simulate(
     AtomicDirWriter(out).check_target(out / "metrics.json")   # an unusable folder refused before the runs
     t0 = time.perf_counter()
     reader = SpecReader()
-    load_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs
+    read_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs
     listed = report_warnings(reader.warnings)
     sim, files = simulate_to_folder(scenario, design, seeds, out, workers or os.cpu_count() or 1, baseline,
                                     not no_plots, not no_csv, progress, run_timeout, reader=reader)

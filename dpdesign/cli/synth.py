@@ -50,8 +50,7 @@ def _parse_all(specs: list[Path], out: Path, time_limit: float | None) -> list:
     output folder that cannot be written is refused before minutes of synthesis, not after them."""
     from dpdesign.core.atomic import AtomicDirWriter
     from dpdesign.core.errors import InputError
-    from dpdesign.files.reader import SpecReader
-    from dpdesign.files.specs import read_spec
+    from dpdesign.pipeline.inputs import SpecReader, read_spec
 
     reader = SpecReader()
     probe = AtomicDirWriter(out)
@@ -98,7 +97,7 @@ def _one(spec: Path, parsed):
 def _write(results: list, out: Path, json_: bool) -> None:
     """Write every gain file (all or nothing) and the JSON summary."""
     from dpdesign.core.atomic import AtomicDirWriter
-    from dpdesign.files.serialise import dump_gain_document
+    from dpdesign.pipeline.inputs import dump_gain_document
 
     with AtomicDirWriter(out) as w:
         for res in results:
