@@ -13,13 +13,13 @@ SWAY = SPECS / "scenarios" / "cs2-sway-step.yaml"
 PD = SPECS / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
 
 
-def nominal_vessel(folder: Path) -> Path:
-    """The shipped Cybership II vessel spec without its ``loading:`` set, written into ``folder``.
+def nominal_vessel_text() -> str:
+    """The text of the shipped Cybership II vessel spec without its ``loading:`` set.
 
     A design on it is synthesised and analysed exactly as the shipped one (same gains, nominal r_max,
     norms) but without the robust analysis over the loading set, which is most of a thesis design's
-    synthesis time (8 of 10 s for cs2-pid); tests/test_robust.py and the shared synthesis of the
-    shipped specs cover that analysis."""
+    synthesis time (8 of 10 s for cs2-pid); tests/test_robust.py, the committed gain files and the
+    shared synthesis of the shipped specs cover that analysis."""
     lines, out, skipping = VESSEL.read_text().splitlines(), [], False
     for ln in lines:
         if ln.startswith("loading:"):
@@ -30,9 +30,14 @@ def nominal_vessel(folder: Path) -> Path:
         skipping = False
         out.append(ln)
     assert not any(ln.startswith("loading:") for ln in out) and len(out) < len(lines)
+    return "\n".join(out) + "\n"
+
+
+def nominal_vessel(folder: Path) -> Path:
+    """:func:`nominal_vessel_text` written to ``folder/cybership2.yaml``."""
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "cybership2.yaml"
-    path.write_text("\n".join(out) + "\n")
+    path.write_text(nominal_vessel_text())
     return path
 
 

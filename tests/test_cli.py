@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from shipped import nominal_spec
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
@@ -17,19 +18,20 @@ runner = CliRunner()
 
 
 def test_synth_json_and_files(tmp_path):
-    spec = SPECDIR / "cs2-afb-low.yaml"
-    res = runner.invoke(app, ["-q", "synth", str(spec), "-o", str(tmp_path), "--json"])
+    spec = nominal_spec(SPECDIR / "cs2-afb-low.yaml", tmp_path / "specs")    # quick: no loading set
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["-q", "synth", str(spec), "-o", str(out), "--json"])
     assert res.exit_code == 0, res.output
     payload = json.loads(res.stdout)
     assert payload[0]["name"] == "cs2-afb-low"
     assert len(payload[0]["K"]) == 3 and len(payload[0]["K"][0]) == 11  # [Ki Kp Kd Ka], 9 + n_a
     assert payload[0]["status"] == "certified"
-    gf = tmp_path / "cs2-afb-low.gains.yaml"
+    gf = out / "cs2-afb-low.gains.yaml"
     doc = yaml.safe_load(gf.read_text())
     assert doc["schema"] == "dpdesign.gains/1"
     assert doc["rmax"]["certificate"]["check"]["ok"] is True
     # no temporary files left behind
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["cs2-afb-low.gains.yaml"]
+    assert sorted(p.name for p in out.iterdir()) == ["cs2-afb-low.gains.yaml"]
 
 
 def test_rmax_check_ok_and_fail_and_json():

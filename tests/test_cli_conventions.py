@@ -9,7 +9,7 @@ import sys
 import click
 import pytest
 import typer
-from shipped import ROOT
+from shipped import ROOT, nominal_spec
 from typer.testing import CliRunner
 
 from dpdesign.cli import app, hoist_global_options
@@ -49,7 +49,8 @@ def test_global_options_are_moved_before_the_subcommand():
 
 
 def test_quiet_after_the_subcommand_silences_progress(tmp_path):
-    cmd = [sys.executable, "-m", "dpdesign", "synth", str(ROOT / "specs" / "controllers" / "cs2-pid.yaml"), "-o"]
+    spec = nominal_spec(ROOT / "specs" / "controllers" / "cs2-pid.yaml", tmp_path / "specs")   # quick: no loading set
+    cmd = [sys.executable, "-m", "dpdesign", "synth", str(spec), "-o"]
     loud = subprocess.run(cmd + [str(tmp_path / "a")], capture_output=True, text=True, cwd=ROOT)
     quiet = subprocess.run(cmd + [str(tmp_path / "b"), "-q"], capture_output=True, text=True, cwd=ROOT)
     assert loud.returncode == quiet.returncode == 0, loud.stderr + quiet.stderr

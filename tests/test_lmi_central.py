@@ -8,6 +8,7 @@ scipy gamma-iteration (tests/lmi_reference.py) for the optimum below it, and the
 import numpy as np
 import pytest
 import scipy.linalg as sla
+from shipped import nominal_vessel
 
 from dpdesign.certify.norms import hinf_sweep
 from dpdesign.control.lmi import central, riccati
@@ -123,7 +124,7 @@ def test_the_gain_file_records_the_central_attempt(tmp_path):
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     doc = yaml.safe_load((root / "specs/controllers/cs2-lmi-hinf-rmax.yaml").read_text())
     doc["name"] = "cs2-central"
-    doc["vessel"] = str(root / "specs/vessels/cybership2.yaml")
+    doc["vessel"] = str(nominal_vessel(tmp_path / "vessels"))     # no loading set: no robust analysis
     doc["design"] = {"objective": "hinf", "region": [{"type": "half-plane", "decay_rate_rad_s": 0.001},
                                                      {"type": "disk", "radius_rad_s": 100.0}]}
     spec = tmp_path / "cs2-central.yaml"

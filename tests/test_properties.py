@@ -28,7 +28,7 @@ import pytest
 import yaml
 from hypothesis import event, given
 from hypothesis import strategies as st
-from shipped import PD, PID, SWAY, TRUTH, VESSEL
+from shipped import GOLDEN, PD, PID, SWAY, TRUTH, VESSEL, nominal_vessel_text
 from typer.testing import CliRunner
 
 from dpdesign.cli import app
@@ -164,15 +164,20 @@ def _load(path: Path) -> dict:
     return yaml.safe_load(path.read_text())
 
 
-PID_BASE = {**_load(PID), "vessel": str(VESSEL)}
+# the controller spec's vessel: the shipped one without its loading set, written beside the spec by
+# each case (a design that validates is then synthesised in ~1 s instead of ~10 s: the loading-set
+# analysis is not what these cases probe; the vessel property below keeps the loading set)
+PID_BASE = {**_load(PID), "vessel": "vessel.yaml"}
+NOMINAL_VESSEL = nominal_vessel_text()
 VESSEL_BASE = _load(VESSEL)
 SCENARIO_BASE = {**_load(SWAY), "vessel": str(TRUTH), "duration_s": 1.0, "output": {}}
 SCENARIO_BASE["allocation"] = {**SCENARIO_BASE["allocation"], "alpha_max_deg": [10.0]}
 
 
 @pytest.fixture(scope="module")
-def pid_gain_doc(cs2_gainfiles) -> dict:
-    return _load(cs2_gainfiles["cs2-pid"])
+def pid_gain_doc() -> dict:
+    """The committed cs2-pid gain file, with its robust section (its P_i tampered with too)."""
+    return _load(GOLDEN / "cs2-pid.gains.yaml")
 
 
 # -- properties ---------------------------------------------------------------------------------
@@ -185,12 +190,12 @@ def _synth(root: Path):
 
 @given(text=edited_text(PID_BASE))
 def test_malformed_controller_specs(text):
-    run_case({"spec.yaml": text}, _synth, frozenset({0, 2, 3, 4}))
+    run_case({"spec.yaml": text, "vessel.yaml": NOMINAL_VESSEL}, _synth, frozenset({0, 2, 3, 4}))
 
 
 @given(text=edited_text(VESSEL_BASE))
 def test_malformed_vessel_specs(text):
-    spec = yaml.safe_dump({**PID_BASE, "vessel": "vessel.yaml"})
+    spec = yaml.safe_dump(PID_BASE)
     run_case({"vessel.yaml": text, "spec.yaml": spec}, _synth, frozenset({0, 2, 3, 4}))
 
 
