@@ -13,14 +13,14 @@ SWAY = SPECS / "scenarios" / "cs2-sway-step.yaml"
 PD = SPECS / "scenarios" / "gains" / "cs2-sway-step-pd.gains.yaml"
 
 
-def nominal_vessel_text() -> str:
-    """The text of the shipped Cybership II vessel spec without its ``loading:`` set.
+def nominal_vessel_text(vessel: Path = VESSEL) -> str:
+    """The text of a shipped vessel spec (by default Cybership II's) without its ``loading:`` set.
 
     A design on it is synthesised and analysed exactly as the shipped one (same gains, nominal r_max,
     norms) but without the robust analysis over the loading set, which is most of a thesis design's
     synthesis time (8 of 10 s for cs2-pid); tests/test_robust.py, the committed gain files and the
     shared synthesis of the shipped specs cover that analysis."""
-    lines, out, skipping = VESSEL.read_text().splitlines(), [], False
+    lines, out, skipping = vessel.read_text().splitlines(), [], False
     for ln in lines:
         if ln.startswith("loading:"):
             skipping = True
@@ -33,20 +33,20 @@ def nominal_vessel_text() -> str:
     return "\n".join(out) + "\n"
 
 
-def nominal_vessel(folder: Path) -> Path:
-    """:func:`nominal_vessel_text` written to ``folder/cybership2.yaml``."""
+def nominal_vessel(folder: Path, vessel: Path = VESSEL) -> Path:
+    """:func:`nominal_vessel_text` of ``vessel`` written to ``folder`` under its name."""
     folder.mkdir(parents=True, exist_ok=True)
-    path = folder / "cybership2.yaml"
-    path.write_text(nominal_vessel_text())
+    path = folder / vessel.name
+    path.write_text(nominal_vessel_text(vessel))
     return path
 
 
 def nominal_spec(spec: Path, folder: Path) -> Path:
-    """A copy of the shipped Cybership II controller spec ``spec`` in ``folder`` that reads
-    :func:`nominal_vessel` instead of ``../vessels/cybership2.yaml``."""
-    vessel = nominal_vessel(folder / "vessels")
+    """A copy of the shipped controller spec ``spec`` in ``folder`` that reads its vessel without the
+    loading set (:func:`nominal_vessel`) instead of ``../vessels/<vessel>.yaml``."""
     text = spec.read_text()
-    assert "vessel: ../vessels/cybership2.yaml" in text
+    line = next(ln for ln in text.splitlines() if ln.startswith("vessel: ../vessels/"))
+    vessel = nominal_vessel(folder / "vessels", SPECS / "vessels" / line.split("/")[-1].strip())
     path = folder / spec.name
-    path.write_text(text.replace("vessel: ../vessels/cybership2.yaml", f"vessel: {vessel}"))
+    path.write_text(text.replace(line, f"vessel: {vessel}"))
     return path

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from shipped import nominal_spec
 
 from dpdesign.certify.norms import hinf_hamiltonian, hinf_sweep
 from dpdesign.certify.rmax import RmaxSolver
@@ -20,8 +21,11 @@ SPECS = {"cs2": str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml"),
 
 
 @pytest.fixture(scope="module", params=sorted(SPECS))
-def design(request):
-    return request.param, synthesize_file(SPECS[request.param])
+def design(request, tmp_path_factory):
+    """The shipped spec synthesised on its vessel without the loading set (the same gains and nominal
+    certificates; the robust analysis over loading is tests/test_robust.py's)."""
+    spec = nominal_spec(Path(SPECS[request.param]), tmp_path_factory.mktemp(request.param))
+    return request.param, synthesize_file(spec)
 
 
 def test_every_promise_holds(design):

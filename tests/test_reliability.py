@@ -364,12 +364,13 @@ def test_output_permissions_follow_the_umask(tmp_path, umask, mode):
         os.umask(old)
 
 
-def test_a_report_rerun_removes_only_its_own_stale_files(tmp_path):
+def test_a_report_rerun_removes_only_its_own_stale_files(tmp_path, cs2_gainfiles):
     out = tmp_path / "rep"
     out.mkdir()
     (out / "notes.md").write_text("mine")
-    assert run("report", GOLDEN / "cs2-pid.gains.yaml", GOLDEN / "cs2-imu.gains.yaml", "--no-sweep", "-o", out)[0] == 0
+    pid = cs2_gainfiles["cs2-pid"]      # without a loading set: no robust section to recompute
+    assert run("report", pid, GOLDEN / "cs2-imu.gains.yaml", "--no-sweep", "-o", out)[0] == 0
     assert (out / "observer_cs2-imu_fig44.png").exists()
-    assert run("report", GOLDEN / "cs2-pid.gains.yaml", "--no-sweep", "-o", out)[0] == 0
+    assert run("report", pid, "--no-sweep", "-o", out)[0] == 0
     assert not (out / "observer_cs2-imu_fig44.png").exists() and (out / "notes.md").read_text() == "mine"
     assert (out / "report.md").exists() and not leftovers(out)

@@ -56,9 +56,9 @@ def test_simulate_writes_a_readable_metrics_document(sway_sim):
         assert v["peak_power"] == pytest.approx(runs[a32]["peak_power"][n] / runs[a0]["peak_power"][n], rel=1e-12)
 
 
-def test_report_includes_the_simulation_beside_the_thesis(sway_sim, tmp_path):
-    out = tmp_path / "rep"
-    res = CliRunner().invoke(app, ["-q", "report", str(GOLDEN / "cs2-pid.gains.yaml"), "--no-sweep",
+def test_report_includes_the_simulation_beside_the_thesis(sway_sim, tmp_path, cs2_gainfiles):
+    out = tmp_path / "rep"      # the PID without a loading set: no robust section to recompute
+    res = CliRunner().invoke(app, ["-q", "report", str(cs2_gainfiles["cs2-pid"]), "--no-sweep",
                                    "--simulation", str(sway_sim), "-o", str(out)])
     assert res.exit_code == 0, res.output
     md = (out / "report.md").read_text()
@@ -170,10 +170,10 @@ def test_rerun_into_the_same_folder_removes_its_own_stale_outputs_and_nothing_el
     assert not [p for p in d.rglob("*") if p.name.startswith(".dpdesign-tmp-")]
 
 
-def test_in_loop_section_states_what_its_rows_show(tmp_path):
-    out = tmp_path / "rep"
-    res = CliRunner().invoke(app, ["-q", "report", str(GOLDEN / "cs2-pid.gains.yaml"),
-                                   str(GOLDEN / "cs2-afb-high.gains.yaml"),
+def test_in_loop_section_states_what_its_rows_show(tmp_path, cs2_gainfiles):
+    out = tmp_path / "rep"      # the designs without a loading set: no robust section to recompute
+    res = CliRunner().invoke(app, ["-q", "report", str(cs2_gainfiles["cs2-pid"]),
+                                   str(cs2_gainfiles["cs2-afb-high"]),
                                    str(GOLDEN / "cs2-imu.gains.yaml"), str(GOLDEN / "cs2-imu-dp.gains.yaml"),
                                    "--no-sweep", "-o", str(out)])
     assert res.exit_code == 0, res.output
