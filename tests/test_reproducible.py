@@ -157,3 +157,22 @@ def test_gain_is_the_same_with_two_openblas_kernels():
         assert p.returncode == 0, p.stderr
         digests.append(p.stdout.strip().splitlines()[-1])
     assert digests[0] == digests[1]
+
+
+def test_loading_bracket_numbers_on_their_certified_digits():
+    """The report's SDP-derived loading numbers (reports/cybership2/loading.csv: cs2-pid's P(lambda) r_max
+    690.7376527, frozen upper 691.1480758, hull H-inf bound 0.0269766279 as the gain file states them)
+    do not depend on digits that differ between BLAS kernels (~1e-6 relative): the lower end rounded
+    down and the upper end up on the 0.1 deg/s grid, the H-inf upper bound up to 4 digits."""
+    import math
+
+    from dpdesign.report.robustness import certified_digits
+
+    assert certified_digits(690.7376527, 691.1480758, 0.0269766279) == (690.7, 691.2, 0.02698)
+    for f in (1 - 1e-6, 1 + 1e-6):        # a kernel's last digits
+        assert certified_digits(690.7376527 * f, 691.1480758 * f, 0.0269766279 * f) == (690.7, 691.2, 0.02698)
+    lo, up, h = certified_digits(690.7376527, 691.1480758, 0.0269766279)
+    assert lo <= 690.7376527 and up >= 691.1480758 and h >= 0.0269766279        # the bounds stay bounds
+    assert certified_digits(691.2, 691.2, 0.02698) == (691.2, 691.2, 0.02698)     # values on the grid stay
+    assert certified_digits(None, None, None) == (None, None, None)
+    assert math.isclose(certified_digits(5321.14, 5321.14, 1.0)[0], 5321.0)      # grid step 1 deg/s above 1000

@@ -338,7 +338,7 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
         if in_loop:
             wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
         if robust is not None and robust.rows:
-            wr.stage_text(out / "loading.csv", _csv([dict(r.__dict__) for r in robust.rows]))
+            wr.stage_text(out / "loading.csv", _csv([r.csv_record() for r in robust.rows]))
             for vessel, path in robust.paths.items():
                 wr.stage_bytes(out / f"loading_{_slug(vessel)}.png", loading_png(path, vessel))
         for name, blob in copies.items():

@@ -9,10 +9,12 @@ frozen r_max and H-inf w1 -> x along a path from the lightest to the heaviest lo
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
+from dpdesign.certify.grid import grid_exponent
 from dpdesign.certify.norms import hinf_hamiltonian
-from dpdesign.certify.rmax import RmaxSolver
+from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
 from dpdesign.control.robust import CertifiedBy, check_pdl_of, loop_at, robust_certified_by, robust_rmax_of
 from dpdesign.files.gainfile import GainFile
 from dpdesign.modelling.loading import LoadingKind, loading_path
@@ -51,6 +53,52 @@ class RobustRow:
     @property
     def ratio(self) -> float | None:
         return None if not self.upper_deg_s else self.certified_deg_s / self.upper_deg_s
+
+    def csv_record(self) -> dict:
+        """The row for ``loading.csv``: the Hamiltonian norms (relative tolerance 1e-9) to 8 significant
+        digits; the SDP-derived numbers are already on their certified digits (:func:`certified_digits`)."""
+        rec = dict(self.__dict__)
+        for k in ("worst_hinf_x", "nominal_hinf_x"):
+            rec[k] = float(f"{rec[k]:.8g}")
+        return rec
+
+
+def certified_digits(pdl_rmax_deg_s: float | None, upper_deg_s: float | None,
+                     hinf_x_upper: float | None) -> tuple[float | None, float | None, float | None]:
+    """The gain file's SDP-derived bracket numbers to the digits their certificates support, so that the
+    report does not depend on the BLAS kernel that solved the SDPs (their optima agree to ~1e-6 between
+    kernels): the parameter-dependent r_max (a certified lower end) rounded down and the frozen-loading
+    upper end rounded up on the decimal r_max grid (:func:`~dpdesign.certify.grid.grid_exponent` at the
+    default bracket tolerance: 0.1 deg/s from 100 to 1000 deg/s), the hull H-inf bound (an SDP upper
+    bound) rounded up to 4 significant digits.
+
+    Parameters
+    ----------
+    pdl_rmax_deg_s, upper_deg_s, hinf_x_upper
+        The values as the gain file states them (None: absent).
+
+    Returns
+    -------
+    tuple
+        The three values rounded (None stays None).
+    """
+    return (None if pdl_rmax_deg_s is None else _on_grid(pdl_rmax_deg_s, math.floor),
+            None if upper_deg_s is None else _on_grid(upper_deg_s, math.ceil),
+            None if hinf_x_upper is None else _significant_up(hinf_x_upper, 4))
+
+
+def _on_grid(deg_s: float, direction) -> float:
+    """``deg_s`` rounded with ``direction`` (floor or ceil) to a step of the decimal r_max grid."""
+    e = grid_exponent(deg_s, DEFAULT_RTOL)
+    steps = deg_s / 10.0 ** e
+    steps *= (1 - 1e-12) if direction is math.ceil else (1 + 1e-12)   # a value on the grid stays on it
+    return float(f"{direction(steps) * 10.0 ** e:.12g}")
+
+
+def _significant_up(x: float, digits: int) -> float:
+    """``x`` > 0 rounded up to ``digits`` significant digits."""
+    e = math.floor(math.log10(x)) - digits + 1
+    return float(f"{math.ceil(x / 10.0 ** e * (1 - 1e-12)) * 10.0 ** e:.12g}")
 
 
 @dataclass
@@ -94,6 +142,8 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
             row.hinf_x_upper = g.robust.hinf_upper.get("w_surge->x")
             if g.robust.frozen_upper is not None:
                 row.upper_deg_s, row.upper_at = g.robust.frozen_upper.upper_deg_s, g.robust.frozen_upper.upper_at
+        row.pdl_rmax_deg_s, row.upper_deg_s, row.hinf_x_upper = certified_digits(
+            row.pdl_rmax_deg_s, row.upper_deg_s, row.hinf_x_upper)
         rep.rows.append(row)
         path = rep.paths.setdefault(vessel, {"label": ("loading t: every factor 1 + t a (light -1, heavy +1)"
                                                        if g.loading.kind is LoadingKind.RANGES else
@@ -134,7 +184,8 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
               "larger. Above: the smallest Corollary 5.1 r_max of one frozen loading over the vertices and an "
               "interior grid (the upper end of each loading's bracket, from the gain file): no certificate of "
               "this form for the whole set can exceed it. The parameter-dependent certificate holds for every "
-              "loading that is constant in time; the one P also for a loading that changes while turning.\n",
+              "loading that is constant in time; the one P also for a loading that changes while turning. "
+              "Lower ends are rounded down and upper ends up to the digits their certificates support.\n",
               "| design | one P [deg/s] | P(lambda) [deg/s] | re-verified | frozen-loading upper [deg/s] | at | "
               "certified / upper |",
               "|---|---:|---:|---|---:|---|---:|"]
@@ -156,7 +207,7 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
               "| design | worst over vertices | certified upper over the hull | upper / lower |",
               "|---|---:|---:|---:|"]
         for r in rep.rows:
-            up = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper:.5g}"
+            up = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper:.4g}"
             ratio = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper / r.worst_hinf_x:.4f}"
             L.append(f"| {r.design} | {r.worst_hinf_x:.5g} | {up} | {ratio} |")
         L.append("")
