@@ -9,6 +9,8 @@ bisection) and compared with the norms the gain files store.
 
 from __future__ import annotations
 
+import copy
+import functools
 import hashlib
 import json
 import subprocess
@@ -20,6 +22,7 @@ import numpy as np
 import pytest
 import yaml
 from scipy.io import loadmat
+from shipped import nominal_spec
 from typer.testing import CliRunner
 
 import dpdesign
@@ -36,8 +39,15 @@ W = ["w_surge", "w_sway", "w_yaw"]
 HINF_RTOL = 1e-6
 
 
-def _doc(path: Path) -> dict:
+@functools.cache
+def _parsed(path: Path) -> dict:
     return yaml.safe_load(path.read_text())
+
+
+def _doc(path: Path) -> dict:
+    """The gain file's document, parsed once per path (the loop observers' files are 130-160 kB of YAML:
+    about a second each); a copy, so a test may edit it."""
+    return copy.deepcopy(_parsed(path))
 
 
 def _is_observer(path: Path) -> bool:
@@ -106,9 +116,10 @@ def test_load_gains_and_spec_dispatch():
     assert type(spec).__name__ == "PolePlacementSpec"
 
 
-def test_synthesise_gives_the_golden_closed_loop():
-    """synthesise(spec) is what synth writes: its closed loop is the golden file's (regress tolerance)."""
-    res = dpdesign.synthesise(dpdesign.load_spec(ROOT / "specs/controllers/cs2-pid.yaml"))
+def test_synthesise_gives_the_golden_closed_loop(tmp_path):
+    """synthesise(spec) is what synth writes: its closed loop is the golden file's (regress tolerance);
+    the spec on its vessel without the loading set (the same gains; no robust analysis to wait for)."""
+    res = dpdesign.synthesise(dpdesign.load_spec(nominal_spec(ROOT / "specs/controllers/cs2-pid.yaml", tmp_path)))
     assert res.name == "cs2-pid" and res.document["schema"] == "dpdesign.gains/1"
     fresh = dpdesign.closed_loop_ss(res)
     gold = dpdesign.closed_loop_ss(ROOT / "tests/golden/cs2-pid.gains.yaml")
