@@ -18,6 +18,20 @@
 ``max_gain``                           optional bound ||K||_2 <= max_gain (original units) for a
                                        design whose infimum is approached by high gain
                                        (:mod:`dpdesign.control.lmi.gainbound`)
+``robust``                             ``method: lmi`` with a vessel that has a ``loading``
+                                       section only: ``true`` designs ONE gain for the nominal
+                                       model and every vertex of the loading set with a common
+                                       X (:mod:`dpdesign.control.lmi.robust_synthesis`). With
+                                       ``objective: hinf`` the certified level bounds the H-inf
+                                       norm at every plant of the hull (quadratic H-inf
+                                       performance); with ``objective: h2`` one (X, Z) at every
+                                       vertex gives a guaranteed H2 cost: ||T_zw||_2 <= the
+                                       bound for every plant of the hull (recorded in the gain
+                                       file's ``lmi.robust_synthesis.h2_bound`` with the
+                                       per-vertex norms). ``hinf_bound`` / ``h2_bound`` beside
+                                       either objective hold over the hull too (mixed design);
+                                       region and r_max hold at every vertex. No second stage
+                                       (unique gain) for h2 or mixed designs
 =====================================  =========================================================
 
 ``method: lmi`` controller spec (``schema: dpdesign.controller/1``): ``name``, ``description``,
@@ -49,6 +63,7 @@ from dpdesign.control.lmi.regions import (
     sector,
     vertical_strip,
 )
+from dpdesign.control.lmi.robust_synthesis import ROBUST_OBJECTIVES
 from dpdesign.core.diagnostics import SpecWarning
 from dpdesign.core.errors import InfeasibleError
 from dpdesign.core.limits import MAX_STATES
@@ -233,8 +248,8 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     if robust and vessel.loading is None:
         raise root["design"]["robust"].fail("a vessel spec with a loading section (conditions or ranges) for "
                                             "robust: true", f"{vessel.source} without loading")
-    if robust and goals.objective != "hinf":
-        raise root["design"]["objective"].fail("objective: hinf for a robust design over the loading set",
+    if robust and goals.objective not in ROBUST_OBJECTIVES:
+        raise root["design"]["objective"].fail("objective: hinf or h2 for a robust design over the loading set",
                                                f"objective: {goals.objective}")
     return DpLmiSpec(name=name, description=description_of(root),
                      vessel=vessel, filter=filt, disturbances=dist, hinf_weights=hinf_w, h2_weights=h2_w,

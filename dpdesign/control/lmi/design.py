@@ -19,10 +19,16 @@ from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
-from dpdesign.control.lmi.robust_synthesis import RobustLmiResult, robust_lmi_synthesis
+from dpdesign.control.lmi.robust_synthesis import (
+    INTERIOR_SAMPLES,
+    INTERIOR_SEED,
+    RobustLmiResult,
+    robust_lmi_synthesis,
+)
 from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesizer, SynthesisOutcome
 from dpdesign.core.errors import NotCertifiedError, SpecError, TimeLimitError
 from dpdesign.core.spec import TypedSpec
+from dpdesign.modelling.loading import interior_points
 from dpdesign.modelling.vessel import Vessel
 
 METHOD = "lmi"
@@ -125,7 +131,12 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
         verts = vessel.loading.vertices
         plants = [dp_plant(v.M, v.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w, h2_w if hinf_w else None).plant
                   for v in verts]
-        rob = robust_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals, an.rmax_rtol)
+        inside = None
+        if spec.goals.uses_h2:     # evidence for the guaranteed H2 cost: seeded random loadings inside the set
+            inside = [(v.name, dp_plant(v.M, v.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w,
+                                        h2_w if hinf_w else None).plant)
+                      for v, _ in interior_points(vessel.loading, INTERIOR_SAMPLES, INTERIOR_SEED)]
+        rob = robust_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals, an.rmax_rtol, inside)
         r = rob.result
     else:
         r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
