@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign.certify.rmax import RmaxSolver, naive_rmax
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = [ROOT / "specs" / "controllers" / f"cs2-{n}.yaml" for n in ("pid", "afb-low", "afb-high")]
@@ -43,8 +43,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
 
-    synthesize_file(SPECS[0])  # warm-up: imports, cvxpy and Clarabel first-call costs
-    t_all, results = timed(lambda: [synthesize_file(s) for s in SPECS], args.repeat)
+    synthesise_file(SPECS[0])  # warm-up: imports, cvxpy and Clarabel first-call costs
+    t_all, results = timed(lambda: [synthesise_file(s) for s in SPECS], args.repeat)
     print(f"whole reproduction (3 syntheses: design, certified r_max, 6 channels x 3 norms + LMI H-inf): "
           f"{t_all:.3f} s   target < 3 s   {'OK' if t_all < 3 else 'MISSED'}")
     print()

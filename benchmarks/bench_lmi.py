@@ -2,12 +2,12 @@
 Cybership II H-inf + region + r_max design against its 0.5 s target.
 
 Columns (seconds per synthesis, certificate excluded, scaling included where a new
-synthesizer is built):
+synthesiser is built):
 
-* ``first``    a new LmiSynthesizer: scaling, conic data built once, one direct Clarabel solve;
-* ``cached``   the same synthesizer re-solved with a new H-inf bound (the bound is a parameter
+* ``first``    a new LmiSynthesiser: scaling, conic data built once, one direct Clarabel solve;
+* ``cached``   the same synthesiser re-solved with a new H-inf bound (the bound is a parameter
                of the conic data; only Clarabel runs);
-* ``rebuild``  the baseline: a new synthesizer with the cvxpy formulation (``direct=False``),
+* ``rebuild``  the baseline: a new synthesiser with the cvxpy formulation (``direct=False``),
                i.e. the cvxpy problem built and canonicalised from scratch for every call;
 * ratios ``rebuild/cached`` and ``rebuild/first``.
 
@@ -20,7 +20,7 @@ no mirror symmetry, so these columns show the interface gain alone.
 
 The interior-point cost of an SDP grows like n^6 (about n^2 / 2 variables, cones of order n
 whose Newton blocks are dense (n^2 / 2)^2 matrices).  From
-``dpdesign.control.lmi.synthesis.LARGE_PROBLEM_STATES`` (60) states the synthesizer takes its
+``dpdesign.control.lmi.synthesis.LARGE_PROBLEM_STATES`` (60) states the synthesiser takes its
 large-problem path automatically: SCS (first order) on the same direct conic data, LMI
 margin ``LARGE_PROBLEM_EPS``, the float64 re-check deciding what is certified (the certified
 gamma is then a little above the optimum).  The baseline of those rows uses the same solver
@@ -57,9 +57,9 @@ from pathlib import Path
 
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_plant, random_unstable_plant
-from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES, LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES, LmiSynthesiser
 from dpdesign.core.errors import DpdesignError
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 0.5
@@ -74,7 +74,7 @@ def bench(n: int, time_limit: float) -> dict:
     st = {"time_limit": float(time_limit)}
     sst = {"time_limit_secs": float(time_limit)}
     t0 = time.perf_counter()
-    syn0 = LmiSynthesizer(p, DesignGoals("hinf"), independent=False, solvers=("CLARABEL",), clarabel_settings=st,
+    syn0 = LmiSynthesiser(p, DesignGoals("hinf"), independent=False, solvers=("CLARABEL",), clarabel_settings=st,
                           cvxpy_fallback=False, scs_settings=sst)
     try:
         free = syn0.solve()
@@ -90,7 +90,7 @@ def bench(n: int, time_limit: float) -> dict:
     iters = prob.iterations
     cones = [d for _, d in prob.cone_dims]
     bounds = [f * free.hinf_bound for f in (1.5, 1.2, 1.05)][:_calls(n)]
-    syn = LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=bounds[0]), independent=False, clarabel_settings=st,
+    syn = LmiSynthesiser(p, DesignGoals("hinf", hinf_bound=bounds[0]), independent=False, clarabel_settings=st,
                          scs_settings=sst)
     syn.solve()  # builds the conic data (counted in 'first' above for the free problem)
     t0 = time.perf_counter()
@@ -100,7 +100,7 @@ def bench(n: int, time_limit: float) -> dict:
     t_cached = (time.perf_counter() - t0) / len(bounds)
     t0 = time.perf_counter()
     for b in bounds:
-        LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=b), independent=False, direct=False, clarabel_settings=st,
+        LmiSynthesiser(p, DesignGoals("hinf", hinf_bound=b), independent=False, direct=False, clarabel_settings=st,
                        scs_settings=sst).solve()
     t_rebuild = (time.perf_counter() - t0) / len(bounds)
     return {"n": n, "first": t_first, "cached": t_cached, "rebuild": t_rebuild, "gamma": free.hinf_bound,
@@ -141,7 +141,7 @@ def cybership(reps: int = 3) -> None:
     rows = []
     for _ in range(reps):
         t0 = time.perf_counter()
-        res = synthesize_file(spec)
+        res = synthesise_file(spec)
         total = time.perf_counter() - t0
         r = res.result
         rows.append((r.synthesis_s, r.certificate_s, total, r))
@@ -178,13 +178,13 @@ def region_rows(cases) -> None:
         p = random_unstable_plant(n, seed)
         t0 = time.perf_counter()
         try:
-            old = LmiSynthesizer(p, goals, well_posed=False).solve()
+            old = LmiSynthesiser(p, goals, well_posed=False).solve()
             today = f"certified {old.hinf_bound:.4g}"
         except DpdesignError as exc:
             today = f"exit {exc.exit_code} ({type(exc).__name__})"
         t_old = time.perf_counter() - t0
         t0 = time.perf_counter()
-        r = LmiSynthesizer(p, goals).solve()
+        r = LmiSynthesiser(p, goals).solve()
         t_new = time.perf_counter() - t0
         gb = r.gain_bound
         print(f"{n:>4} {seed:>4} {today:>22} {t_old:>8.2f} {'certified':>10} {t_new:>7.2f} {t_old / t_new:>6.2f} "
@@ -208,14 +208,14 @@ def riccati_rows(sizes) -> None:
         ref = hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
         t_ref = time.perf_counter() - t0
         t0 = time.perf_counter()
-        r = LmiSynthesizer(p, DesignGoals("hinf")).solve()
+        r = LmiSynthesiser(p, DesignGoals("hinf")).solve()
         t_r = time.perf_counter() - t0
         ach = r.certificate.hinf_achieved
         print(f"{n:>4} {t_ref:>7.2f} {t_r:>9.2f} {r.hinf_bound:>12.8g} {ach:>12.8g} {ref:>12.8g} "
               f"{r.hinf_bound / ref - 1:>10.2e} {ach / ref - 1:>10.2e} {r.gain_norm:>10.4g} {r.solver}", flush=True)
 
 
-#: the paths of --scale: (label, LmiSynthesizer keyword arguments)
+#: the paths of --scale: (label, LmiSynthesiser keyword arguments)
 #: "automatic" is the synthesis as shipped (from 40 states the central Riccati family, dpdesign/control/lmi/
 #: central.py, the LMIs only without a certified member); the others are the common-X LMIs alone
 #: (central=False): interior point (Clarabel, below 60 states only: at 80 its dense KKT blocks alone need
@@ -243,7 +243,7 @@ def _scale_child(n: int, budget: float, kw: dict, q, rmax: float | None = None) 
     goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)), time_limit_s=budget, rmax_rad_s=rmax)
     t0 = time.perf_counter()
     try:
-        r = LmiSynthesizer(scale_plant(n, rmax), goals, **kw).solve()
+        r = LmiSynthesiser(scale_plant(n, rmax), goals, **kw).solve()
         q.put({"t": time.perf_counter() - t0, "outcome": str(r.outcome), "bound": r.hinf_bound,
                "lmi": r.hinf_bound if r.hinf_bound_lmi is None else r.hinf_bound_lmi,
                "achieved": r.certificate.hinf_achieved if r.certificate else float("nan"), "gain": r.gain_norm,

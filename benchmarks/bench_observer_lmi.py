@@ -3,7 +3,7 @@ IMU configuration with fourth-order wave models (specs/observers/cs2-imu.yaml), 
 pole-placement + check path (critical-lf gains, certified r_max of Theorem 4.2, structured-P
 check of Theorem 4.1) in the same run.
 
-Both paths run ``synthesize_observer`` on the same spec, the LMI path with
+Both paths run ``synthesise_observer`` on the same spec, the LMI path with
 ``free_gains: {rule: lmi}`` and each objective.  Prints the times, their ratios to the
 pole-placement path, and the certified values; never asserts on time (the machine is shared:
 compare the ratios, not the seconds).
@@ -23,14 +23,14 @@ sys.path.insert(0, str(ROOT))
 
 from dpdesign.files.observer_spec import load_observer_spec
 from dpdesign.observer.lmi_gains import LmiGainSpec, LmiObjective
-from dpdesign.observer.synth import synthesize_observer
+from dpdesign.observer.synth import synthesise_observer
 
 
 def timed(spec, repeats: int):
     best, res = float("inf"), None
     for _ in range(repeats):
         t0 = time.perf_counter()
-        res = synthesize_observer(spec)
+        res = synthesise_observer(spec)
         best = min(best, time.perf_counter() - t0)
     return best, res
 

@@ -25,8 +25,9 @@ from dpdesign.files.export import NamedSystem, closed_loop_system, export_docume
 from dpdesign.files.gainfile import GainFile, LtiGainFile
 from dpdesign.files.observer_gains import ObserverGainFile
 from dpdesign.files.specs import DesignSpec, read_spec
+from dpdesign.pipeline import synth as pipeline_synth
 from dpdesign.pipeline.inputs import read_gains
-from dpdesign.pipeline.synth import ObserverSynth, synthesize, synthesize_file
+from dpdesign.pipeline.synth import ObserverSynth
 
 __all__ = ["closed_loop_ss", "closed_loop_system", "export", "load_gains", "load_spec", "observer_ss",
            "observer_system", "synthesise"]
@@ -133,7 +134,7 @@ def synthesise(spec: PathLike | DesignSpec):
     >>> rmax.rmax_rad_s < rmax.upper_rad_s <= rmax.rmax_rad_s * (1 + rmax.rtol)
     True
     """
-    return synthesize_file(spec) if isinstance(spec, (str, Path)) else synthesize(spec)
+    return pipeline_synth.synthesise_file(spec) if isinstance(spec, (str, Path)) else pipeline_synth.synthesise(spec)
 
 
 def _controller(source) -> NamedSystem:

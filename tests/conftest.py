@@ -38,10 +38,10 @@ def cs2_results(tmp_path_factory):
     vessel (:func:`nominal_vessel`: the gain files without their ``robust`` section)."""
     from shipped import nominal_spec
 
-    from dpdesign.pipeline.synth import synthesize_file
+    from dpdesign.pipeline.synth import synthesise_file
 
     folder = tmp_path_factory.mktemp("nominal-specs")
-    return {p.stem: synthesize_file(nominal_spec(p, folder)) for p in CS2_CONTROLLERS}
+    return {p.stem: synthesise_file(nominal_spec(p, folder)) for p in CS2_CONTROLLERS}
 
 
 @pytest.fixture(scope="session")

@@ -21,7 +21,7 @@ from dpdesign.files.gainfile import load_gain_file, write_gain_file
 from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.files.specs import read_spec
 from dpdesign.modelling.kinematics import S
-from dpdesign.pipeline.synth import resolve_backstepping, synthesize_file
+from dpdesign.pipeline.synth import resolve_backstepping, synthesise_file
 from dpdesign.sim.controller import BacksteppingController, DiscreteController, make_controller
 from dpdesign.sim.loop import simulate
 
@@ -61,7 +61,7 @@ def cs2_bs():
 @pytest.fixture(scope="module")
 def bs_gainfile(tmp_path_factory):
     d = tmp_path_factory.mktemp("bs")
-    return write_gain_file(d / "cs2-backstepping.gains.yaml", synthesize_file(SPEC).document)
+    return write_gain_file(d / "cs2-backstepping.gains.yaml", synthesise_file(SPEC).document)
 
 
 # -- (5.89)-(5.91) ---------------------------------------------------------------------------------

@@ -29,7 +29,7 @@ from dpdesign.control.lmi.regions import (
     sector,
     vertical_strip,
 )
-from dpdesign.control.lmi.synthesis import LmiSynthesizer, Verdict
+from dpdesign.control.lmi.synthesis import LmiSynthesiser, Verdict
 from dpdesign.core.solvers import SolveOutcome, failure_text
 
 from lmi_reference import rotation_plant
@@ -91,7 +91,7 @@ def test_empty_region_refused_before_any_solve(tmp_path, monkeypatch):
     def no_solve(*a, **k):  # the refusal needs no solver
         raise AssertionError("a solver was called for an empty region")
 
-    monkeypatch.setattr(synthesis, "solve", no_solve)          # the synthesizer's solver calls
+    monkeypatch.setattr(synthesis, "solve", no_solve)          # the synthesiser's solver calls
     monkeypatch.setattr(second_stage, "solve", no_solve)       # and the second stage's
     spec = _spec(tmp_path, design={"region": [{"type": "disk", "radius_rad_s": 0.001},
                                               {"type": "half-plane", "decay_rate_rad_s": 0.005}]})
@@ -134,7 +134,7 @@ def test_impossible_hinf_bound_reports_the_best_achievable(tmp_path):
 
 def test_rmax_advice_never_states_an_uncertified_rate(monkeypatch):
     """The r_max of a conflict with nothing certified below it is said plainly, not 'about 0'."""
-    syn = LmiSynthesizer(rotation_plant(), DesignGoals("hinf", region=(half_plane(0.05),), rmax_rad_s=25.0))
+    syn = LmiSynthesiser(rotation_plant(), DesignGoals("hinf", region=(half_plane(0.05),), rmax_rad_s=25.0))
     monkeypatch.setattr(syn, "certified_at", lambda *a, **k: Verdict.UNDECIDED)
     text = syn.rmax_advice(("region", "rmax"))
     assert "no prescribed r_max was certified with the pole region" in text and "no achievable r_max is known" in text
@@ -144,12 +144,12 @@ def test_rmax_advice_never_states_an_uncertified_rate(monkeypatch):
 def test_rmax_advice_states_a_certified_rate():
     p = rotation_plant()
     region = (half_plane(0.05), min_damping(0.7), disk(5.0))
-    syn = LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=25.0))
+    syn = LmiSynthesiser(p, DesignGoals("hinf", region=region, rmax_rad_s=25.0))
     text = syn.rmax_advice(("region", "rmax"))
     m = re.search(r"the largest certified with the pole region is ([0-9.e+-]+) rad/s", text)
     assert m, text
     found = float(m.group(1))
-    r = LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=found)).solve()
+    r = LmiSynthesiser(p, DesignGoals("hinf", region=region, rmax_rad_s=found)).solve()
     assert r.certificate.ok
 
 
@@ -159,7 +159,7 @@ def _inaccurate(monkeypatch):
     def inaccurate(prob, solver):
         return SolveOutcome(solver, "optimal_inaccurate", None)
 
-    monkeypatch.setattr(synthesis, "solve", inaccurate)        # the synthesizer's solver calls
+    monkeypatch.setattr(synthesis, "solve", inaccurate)        # the synthesiser's solver calls
     monkeypatch.setattr(second_stage, "solve", inaccurate)     # and the second stage's
 
 

@@ -16,7 +16,7 @@ from dpdesign.control.lmi.central import CentralOutcome
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_plant
 from dpdesign.control.lmi.regions import disk, half_plane
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 
 from lmi_reference import hinf_riccati_optimum
 
@@ -44,7 +44,7 @@ def test_at_40_states_the_central_member_is_the_design_and_the_lmis_do_not_run()
     well under a second of Riccati equations instead of a ~40 s interior-point solve."""
     p = random_plant(40)
     assert p.n >= central.CENTRAL_STATES
-    res = LmiSynthesizer(p, DesignGoals("hinf", region=REGION)).solve()
+    res = LmiSynthesiser(p, DesignGoals("hinf", region=REGION)).solve()
     assert res.solver == "riccati-central" and len(res.attempts) == 1
     assert res.attempts[0].status == CentralOutcome.CERTIFIED and "region active" in res.attempts[0].note
     _check_certified(p, res)
@@ -76,9 +76,9 @@ def test_below_40_states_the_lower_of_the_central_member_and_the_lmis_is_the_des
     here, so the central member stands and its note gives the LMI level."""
     p = random_plant(20)
     goals = DesignGoals("hinf", region=REGION)
-    lmi = LmiSynthesizer(p, goals, central=False).solve()
+    lmi = LmiSynthesiser(p, goals, central=False).solve()
     assert lmi.solver == "CLARABEL" and lmi.certificate.ok
-    res = LmiSynthesizer(p, goals).solve()
+    res = LmiSynthesiser(p, goals).solve()
     assert res.solver == "riccati-central" and res.hinf_bound < lmi.hinf_bound
     assert f"{lmi.hinf_bound:.8g}" in res.note
     # the central member, the LMIs' level search and their second stage (dpdesign/control/lmi/unique.py)
@@ -93,7 +93,7 @@ def test_no_member_in_the_region_falls_back_to_the_lmis():
     give the design."""
     p = random_plant(10, 0)
     region = (half_plane(0.5), disk(3.0))
-    res = LmiSynthesizer(p, DesignGoals("hinf", region=region)).solve()
+    res = LmiSynthesiser(p, DesignGoals("hinf", region=region)).solve()
     assert res.attempts[0].solver == "riccati-central" and res.attempts[0].status == CentralOutcome.NO_MEMBER
     assert res.solver == "CLARABEL" and res.certificate.ok
     poles = np.linalg.eigvals(p.A - p.B_u @ res.K)
@@ -104,9 +104,9 @@ def test_a_gain_bound_moves_the_member_up_the_family():
     """design.max_gain: members with ||K||_2 above it are rejected, so the design is a member at a higher
     level with a smaller gain, still certified, and the bound is stated."""
     p = random_plant(40)
-    free = LmiSynthesizer(p, DesignGoals("hinf", region=REGION)).solve()
+    free = LmiSynthesiser(p, DesignGoals("hinf", region=REGION)).solve()
     kmax = 0.5 * free.gain_norm
-    res = LmiSynthesizer(p, DesignGoals("hinf", region=REGION, max_gain=kmax)).solve()
+    res = LmiSynthesiser(p, DesignGoals("hinf", region=REGION, max_gain=kmax)).solve()
     assert res.solver == "riccati-central" and res.gain_norm <= kmax
     assert res.gain_bound is not None and res.gain_bound.value == kmax
     assert res.hinf_bound > free.hinf_bound
@@ -119,7 +119,7 @@ def test_the_gain_file_records_the_central_attempt(tmp_path):
     and the design kept is the lower certified level of the two."""
     import yaml
 
-    from dpdesign.pipeline.synth import synthesize_file
+    from dpdesign.pipeline.synth import synthesise_file
 
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     doc = yaml.safe_load((root / "specs/controllers/cs2-lmi-hinf-rmax.yaml").read_text())
@@ -129,7 +129,7 @@ def test_the_gain_file_records_the_central_attempt(tmp_path):
                                                      {"type": "disk", "radius_rad_s": 100.0}]}
     spec = tmp_path / "cs2-central.yaml"
     spec.write_text(yaml.safe_dump(doc))
-    out = synthesize_file(spec)
+    out = synthesise_file(spec)
     attempts = out.document["lmi"]["solver"]["attempts"]
     assert attempts[0]["solver"] == "riccati-central" and attempts[0]["status"] == CentralOutcome.CERTIFIED
     assert attempts[1]["solver"] == "CLARABEL"
@@ -146,5 +146,5 @@ def test_the_search_respects_the_time_budget():
     from dpdesign.core.errors import TimeLimitError
 
     with pytest.raises(TimeLimitError) as exc:
-        LmiSynthesizer(random_plant(40), DesignGoals("hinf", region=REGION, time_limit_s=1e-9)).solve()
+        LmiSynthesiser(random_plant(40), DesignGoals("hinf", region=REGION, time_limit_s=1e-9)).solve()
     assert exc.value.exit_code == 5

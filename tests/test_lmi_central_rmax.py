@@ -13,7 +13,7 @@ from dpdesign.control.lmi import central
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_plant
 from dpdesign.control.lmi.regions import disk, half_plane
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.modelling.kinematics import S_T
 
 REGION = (half_plane(0.05), disk(5.0))
@@ -28,8 +28,8 @@ def _plant(n: int):
 @pytest.fixture(scope="module")
 def designs():
     p = _plant(40)
-    free = LmiSynthesizer(p, DesignGoals("hinf", region=REGION)).solve()
-    held = LmiSynthesizer(p, DesignGoals("hinf", region=REGION, rmax_rad_s=RMAX)).solve()
+    free = LmiSynthesiser(p, DesignGoals("hinf", region=REGION)).solve()
+    held = LmiSynthesiser(p, DesignGoals("hinf", region=REGION, rmax_rad_s=RMAX)).solve()
     return p, free, held
 
 

@@ -11,7 +11,7 @@ import yaml
 from dpdesign.certify.norms import hinf_hamiltonian, hinf_sweep
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = {"cs2": str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml"),
@@ -21,7 +21,7 @@ SPECS = {"cs2": str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml"),
 
 @pytest.fixture(scope="module", params=sorted(SPECS))
 def design(request):
-    return request.param, synthesize_file(SPECS[request.param])
+    return request.param, synthesise_file(SPECS[request.param])
 
 
 def test_every_promise_holds(design):

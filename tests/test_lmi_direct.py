@@ -11,7 +11,7 @@ from dpdesign.control.lmi.conic import mirror_signature
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import dp_plant
 from dpdesign.control.lmi.regions import disk, half_plane, min_damping
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.files.vessel_spec import load_vessel
 
 from lmi_reference import generic_plants
@@ -45,7 +45,7 @@ def cs2_results():
     p, goals = _cs2()
     out = {}
     for key, kw in (("reduced", {}), ("full", {"symmetry": False}), ("cvxpy", {"direct": False})):
-        out[key] = LmiSynthesizer(p, goals, independent=(key == "reduced"), **kw).solve()
+        out[key] = LmiSynthesiser(p, goals, independent=(key == "reduced"), **kw).solve()
     return p, out
 
 
@@ -73,7 +73,7 @@ def test_reduced_gain_keeps_the_symmetry_exactly(cs2_results):
 def test_direct_matches_cvxpy_without_symmetry(obj):
     p = generic_plants()["unstable6"]
     goals = DesignGoals(obj, region=(half_plane(0.1), disk(50.0)))
-    a = LmiSynthesizer(p, goals, independent=False, central=False).solve()
-    b = LmiSynthesizer(p, goals, independent=False, direct=False, central=False).solve()
+    a = LmiSynthesiser(p, goals, independent=False, central=False).solve()
+    b = LmiSynthesiser(p, goals, independent=False, direct=False, central=False).solve()
     assert a.attempts[0].interface == "direct" and b.attempts[0].interface == "cvxpy"
     assert abs(a.objective_value / b.objective_value - 1) < 1e-3   # the acceptance tolerance of the optimality tests

@@ -13,10 +13,10 @@ import dpdesign.control.lmi.synthesis as synthesis
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import disk, half_plane, min_damping
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.core.errors import InfeasibleError, NumericalError, SpecError
 from dpdesign.core.solvers import SolveOutcome
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum, rotation_plant
 
@@ -35,7 +35,7 @@ def _uncontrollable():
 
 def test_infeasible_region_names_the_region_and_the_fixed_pole():
     with pytest.raises(InfeasibleError) as ei:
-        LmiSynthesizer(_uncontrollable(), DesignGoals("hinf", region=(half_plane(1.0),))).solve()
+        LmiSynthesiser(_uncontrollable(), DesignGoals("hinf", region=(half_plane(1.0),))).solve()
     msg = ei.value.message
     assert ei.value.exit_code == 4
     assert "the pole region" in msg and "uncontrollable" in msg and "-0.1" in msg
@@ -48,7 +48,7 @@ def test_conflicting_objectives_reported_as_a_combination():
     g2 = h2_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
     goals = DesignGoals("hinf", hinf_bound=1.01 * gi, h2_bound=1.01 * g2)
     with pytest.raises(InfeasibleError) as ei:
-        LmiSynthesizer(p, goals).solve()
+        LmiSynthesiser(p, goals).solve()
     msg = ei.value.message
     assert "the H-inf bound + the H2 bound together cannot be met" in msg
     assert ei.value.diagnosis["conflicts"] == [["hinf_bound", "h2_bound"]]
@@ -60,15 +60,15 @@ def test_solver_error_is_numerical_not_infeasible(monkeypatch):
     def boom(prob, solver):
         return SolveOutcome(solver, "solver_error", None, "boom")
 
-    monkeypatch.setattr(synthesis, "solve", boom)       # the synthesizer's solver calls
+    monkeypatch.setattr(synthesis, "solve", boom)       # the synthesiser's solver calls
     monkeypatch.setattr(second_stage, "solve", boom)    # and the second stage's
     # the LMI path (a pure objective is answered by its Riccati optimum first, which needs no conic solver)
     with pytest.raises(NumericalError) as ei:
-        LmiSynthesizer(generic_plants()["random4"], DesignGoals("h2"), riccati=False).solve()
+        LmiSynthesiser(generic_plants()["random4"], DesignGoals("h2"), riccati=False).solve()
     assert ei.value.exit_code == 3
     assert "numerical trouble" in ei.value.message and "not a proof of infeasibility" in ei.value.message
     assert not isinstance(ei.value, InfeasibleError)
-    res = LmiSynthesizer(generic_plants()["random4"], DesignGoals("h2")).solve()
+    res = LmiSynthesiser(generic_plants()["random4"], DesignGoals("h2")).solve()
     assert res.solver == "riccati" and res.certificate.ok
 
 
@@ -79,10 +79,10 @@ def test_inaccurate_status_is_never_success(monkeypatch):
         out = real(prob, solver)
         return SolveOutcome(solver, "optimal_inaccurate", out.value)
 
-    monkeypatch.setattr(synthesis, "solve", inaccurate)       # the synthesizer's solver calls
+    monkeypatch.setattr(synthesis, "solve", inaccurate)       # the synthesiser's solver calls
     monkeypatch.setattr(second_stage, "solve", inaccurate)    # and the second stage's
     with pytest.raises(NumericalError) as ei:
-        LmiSynthesizer(generic_plants()["random4"], DesignGoals("hinf"), riccati=False).solve()
+        LmiSynthesiser(generic_plants()["random4"], DesignGoals("hinf"), riccati=False).solve()
     assert "optimal_inaccurate" in ei.value.message
 
 
@@ -110,7 +110,7 @@ def _write(tmp_path, doc):
 ])
 def test_ill_posed_lti_specs(tmp_path, patch, key, expected):
     with pytest.raises(SpecError) as ei:
-        synthesize_file(_write(tmp_path, {**LTI, **patch}))
+        synthesise_file(_write(tmp_path, {**LTI, **patch}))
     assert ei.value.exit_code == 2
     assert expected in ei.value.message
     if key is not None:
@@ -123,13 +123,13 @@ def test_ill_posed_dp_spec(tmp_path):
     doc["vessel"] = str(ROOT / "specs/vessels/cybership2.yaml")
     doc["performance"]["hinf"]["tau_surgee"] = 1.0
     with pytest.raises(SpecError) as ei:
-        synthesize_file(_write(tmp_path, doc))
+        synthesise_file(_write(tmp_path, doc))
     assert ei.value.key == "performance.hinf.tau_surgee" and "did you mean 'tau_surge'" in ei.value.message
 
 
 def test_lti_plant_spec_document(tmp_path):
     """Mass-spring-damper, H2 = LQR optimum (Riccati), document holds K and the closed loop."""
-    res = synthesize_file(_write(tmp_path, {**LTI, "design": {"objective": "h2"}}))
+    res = synthesise_file(_write(tmp_path, {**LTI, "design": {"objective": "h2"}}))
     A, B, C, D = (np.array(LTI[k]) for k in ("A", "B_u", "C_z", "D_zu"))
     ref = h2_riccati_optimum(A, B, np.array(LTI["B_w"]), C, D)
     s = res.summary()
@@ -146,11 +146,11 @@ def test_an_undecided_prescribed_rmax_reports_the_largest_certified_rate():
     p = rotation_plant()
     region = (half_plane(0.05), min_damping(0.7), disk(5.0))
     with pytest.raises(NumericalError) as e:
-        LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=25.0)).solve()
+        LmiSynthesiser(p, DesignGoals("hinf", region=region, rmax_rad_s=25.0)).solve()
     m = re.search(r"largest prescribed r_max found .* is ([0-9.]+) rad/s \(([0-9.]+) deg/s\), against the 25 rad/s",
                   e.value.message)
     assert m and e.value.exit_code == 3, e.value.message
     found = float(m.group(1))
     assert 2.5 <= found < 25.0 and float(m.group(2)) == pytest.approx(np.rad2deg(found), rel=1e-5)
-    r = LmiSynthesizer(p, DesignGoals("hinf", region=region, rmax_rad_s=found)).solve()
+    r = LmiSynthesiser(p, DesignGoals("hinf", region=region, rmax_rad_s=found)).solve()
     assert r.certificate.ok and r.certificate.rmax.rmax_rad_s >= found

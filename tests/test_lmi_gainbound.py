@@ -12,7 +12,7 @@ from dpdesign.control.lmi.gainbound import GainBoundOrigin, LevelEnd
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import LtiPlant, random_unstable_plant
 from dpdesign.control.lmi.regions import check_poles, half_plane, min_damping
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 
 from lmi_reference import hinf_riccati_optimum
 
@@ -37,7 +37,7 @@ def _check(p: LtiPlant, r, max_gain: float):
 @pytest.mark.parametrize("n, seed", [(6, 0), (6, 1), (8, 0), (10, 1)])
 def test_high_gain_infimum_is_bounded_and_certified(n, seed):
     p = unstable_plant(n, seed)
-    r = LmiSynthesizer(p, DesignGoals("hinf", region=REGION)).solve()
+    r = LmiSynthesiser(p, DesignGoals("hinf", region=REGION)).solve()
     gb = r.gain_bound
     assert gb is not None and gb.origin is GainBoundOrigin.AUTOMATIC
     assert gb.value == pytest.approx(1e3 * gb.lqr_gain)
@@ -52,9 +52,9 @@ def test_high_gain_infimum_is_bounded_and_certified(n, seed):
 
 def test_spec_gain_bound_overrides_and_costs_level():
     p = unstable_plant(6, 0)
-    auto = LmiSynthesizer(p, DesignGoals("hinf", region=REGION)).solve()
+    auto = LmiSynthesiser(p, DesignGoals("hinf", region=REGION)).solve()
     tight = auto.gain_bound.value / 30
-    r = LmiSynthesizer(p, DesignGoals("hinf", region=REGION, max_gain=tight)).solve()
+    r = LmiSynthesiser(p, DesignGoals("hinf", region=REGION, max_gain=tight)).solve()
     assert r.gain_bound.origin is GainBoundOrigin.SPEC and r.gain_bound.value == tight
     _check(p, r, tight)
     assert r.hinf_bound >= auto.hinf_bound * (1 - 1e-4)     # a smaller gain costs level, never gains it
@@ -62,6 +62,6 @@ def test_spec_gain_bound_overrides_and_costs_level():
 
 def test_well_posed_design_keeps_its_minimum_and_reports_its_gain():
     p = unstable_plant(6, 0)
-    r = LmiSynthesizer(p, DesignGoals("hinf")).solve()      # no region: the optimum is attained
+    r = LmiSynthesiser(p, DesignGoals("hinf")).solve()      # no region: the optimum is attained
     assert r.gain_bound is None
     assert r.gain_norm == pytest.approx(np.linalg.norm(r.K, 2), rel=1e-12)

@@ -7,7 +7,7 @@ import pytest
 from dpdesign.certify.norms import hinf_sweep
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_plant
-from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES, LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LARGE_PROBLEM_STATES, LmiSynthesiser
 
 from lmi_reference import hinf_riccati_optimum
 
@@ -16,11 +16,11 @@ from lmi_reference import hinf_riccati_optimum
 def test_large_problem_path_certifies_30_states_when_forced():
     p = random_plant(30)
     assert p.n < LARGE_PROBLEM_STATES
-    assert not LmiSynthesizer(p, DesignGoals("hinf")).large          # automatic: Clarabel below the threshold
+    assert not LmiSynthesiser(p, DesignGoals("hinf")).large          # automatic: Clarabel below the threshold
     # an iteration cap, not a wall-clock limit, so a loaded machine gets the same answer
     # (SCS reaches "optimal" in < 10^4 iterations here, ~3 s); speed is benchmarks/bench_lmi.py's job
     # (the LMI path: a pure objective is otherwise answered by its Riccati optimum first)
-    syn = LmiSynthesizer(p, DesignGoals("hinf"), large_problem=True, scs_settings={"max_iters": 50_000},
+    syn = LmiSynthesiser(p, DesignGoals("hinf"), large_problem=True, scs_settings={"max_iters": 50_000},
                          riccati=False)
     res = syn.solve()
     assert res.solver == "SCS" and res.attempts[-1].interface == "direct"
@@ -42,9 +42,9 @@ def test_large_path_certifies_the_closed_loop_just_above_its_norm():
     p = random_plant(10)
     goals = DesignGoals("hinf", region=(half_plane(0.05), disk(5.0)))
     # the LMIs themselves (central=False: not the central Riccati family of test_lmi_central.py)
-    ipm = LmiSynthesizer(p, goals, central=False).solve()
+    ipm = LmiSynthesiser(p, goals, central=False).solve()
     assert ipm.solver == "CLARABEL" and ipm.hinf_bound_lmi is None        # interior point: as before
-    res = LmiSynthesizer(p, goals, large_problem=True, scs_settings={"max_iters": 50_000}, central=False).solve()
+    res = LmiSynthesiser(p, goals, large_problem=True, scs_settings={"max_iters": 50_000}, central=False).solve()
     assert res.solver == "SCS" and res.certificate.ok
     assert res.hinf_bound_lmi is not None and res.hinf_bound < res.hinf_bound_lmi
     assert res.lmi_checks["hinf_closed_loop_brl"].ok and res.lmi_checks["hinf_closed_loop_P_positive"].ok
@@ -77,7 +77,7 @@ def test_large_path_solution_failing_its_common_X_is_certified_on_the_closed_loo
 
     monkeypatch.setattr(decode, "check_lmis", region_fails)     # the re-check of a solver's common X
     p = random_plant(24)
-    res = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True,
+    res = LmiSynthesiser(p, DesignGoals("hinf", region=(half_plane(0.05), disk(5.0))), large_problem=True,
                          central=False).solve()
     assert res.solver == "SCS" and len(res.attempts) == 1 and res.certificate.ok
     assert "certified on the closed loop instead" in res.attempts[0].note

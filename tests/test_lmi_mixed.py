@@ -12,7 +12,7 @@ from scipy.linalg import solve_continuous_lyapunov
 
 from dpdesign.certify.norms import hinf_lmi
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 
@@ -30,7 +30,7 @@ def test_mixed_bounds_1p5_times_single_optima_feasible_and_certified(name, obj):
     p = PLANTS[name]
     gi, g2 = _optima(p)
     goals = DesignGoals(obj, hinf_bound=1.5 * gi, h2_bound=1.5 * g2)
-    r = LmiSynthesizer(p, goals).solve()
+    r = LmiSynthesiser(p, goals).solve()
     # the closed loop's norms, by other methods than the certificate's, are below the bounds
     A, C = p.A - p.B_u @ r.K, p.C_z - p.D_zu @ r.K
     assert hinf_lmi(A, p.B_w, C).value <= r.hinf_bound * (1 + 1e-5)
@@ -52,7 +52,7 @@ def test_mixed_optimum_does_not_depend_on_internal_scaling(name):
     goals = DesignGoals("hinf", h2_bound=1.5 * g2)
     vals = []
     for variant in ("scaled", "identity", "outputs"):
-        syn = LmiSynthesizer(p, goals, scale=(variant != "identity"), independent=False)
+        syn = LmiSynthesiser(p, goals, scale=(variant != "identity"), independent=False)
         if variant == "outputs":
             sc = replace(syn.scalings[0], g_inf=16.0 * syn.scalings[0].g_inf, g_2=syn.scalings[0].g_2 / 8.0)
             syn.scalings[0] = sc
@@ -65,7 +65,7 @@ def test_mixed_optimum_does_not_depend_on_internal_scaling(name):
 
 def test_mixed_uses_the_squared_form_and_pure_designs_the_linear_one():
     p = PLANTS["random4"]
-    syn = LmiSynthesizer(p, DesignGoals("hinf", h2_bound=10.0), independent=False)
+    syn = LmiSynthesiser(p, DesignGoals("hinf", h2_bound=10.0), independent=False)
     v, _ = syn.problem(0, ("h2_bound",), "hinf", "direct")
     assert v.hinf_form == "square"
     v, _ = syn.problem(0, (), "hinf", "direct")

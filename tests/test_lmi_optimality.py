@@ -6,7 +6,7 @@ import pytest
 
 from dpdesign.certify.norms import h2, hinf_hamiltonian
 from dpdesign.control.lmi.objectives import DesignGoals
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.core.errors import InfeasibleError
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
@@ -37,7 +37,7 @@ def test_plants_have_cross_terms_and_one_is_ill_conditioned():
 def test_optimum_matches_riccati(name, obj):
     p = PLANTS[name]
     ref = _ref(p, obj)
-    r = LmiSynthesizer(p, DesignGoals(obj)).solve()
+    r = LmiSynthesiser(p, DesignGoals(obj)).solve()
     bound = r.objective_value
     achieved = _achieved(p, r.K, obj)
     assert abs(bound - ref) / ref < 1e-3          # LMI optimum = Riccati optimum
@@ -52,10 +52,10 @@ def test_tightness(name, obj):
     p = PLANTS[name]
     ref = _ref(p, obj)
     with pytest.raises(InfeasibleError) as ei:
-        LmiSynthesizer(p, DesignGoals(obj, **{f"{obj}_bound": 0.999 * ref})).solve()
+        LmiSynthesiser(p, DesignGoals(obj, **{f"{obj}_bound": 0.999 * ref})).solve()
     assert ei.value.exit_code == 4
     assert ("H-inf bound" if obj == "hinf" else "H2 bound") in ei.value.message
-    r = LmiSynthesizer(p, DesignGoals(obj, **{f"{obj}_bound": 1.001 * ref})).solve()
+    r = LmiSynthesiser(p, DesignGoals(obj, **{f"{obj}_bound": 1.001 * ref})).solve()
     assert abs(r.objective_value - ref) <= 1e-3 * ref        # the minimised norm reaches the optimum
     assert abs(_achieved(p, r.K, obj) - ref) <= 1e-3 * ref
 
@@ -67,20 +67,20 @@ def test_pure_objectives_are_the_riccati_optimum_certified():
     loop certified independently; a multiobjective design reports it as its lower bound."""
     from dpdesign.control.lmi.objectives import DesignGoals
     from dpdesign.control.lmi.regions import half_plane
-    from dpdesign.control.lmi.synthesis import LmiSynthesizer
+    from dpdesign.control.lmi.synthesis import LmiSynthesiser
 
     from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum
 
     for name, p in generic_plants().items():
-        r2 = LmiSynthesizer(p, DesignGoals("h2")).solve()
+        r2 = LmiSynthesiser(p, DesignGoals("h2")).solve()
         assert r2.solver == "riccati" and r2.certificate.ok, name
         assert r2.h2_bound == pytest.approx(h2_riccati_optimum(p.A, p.B_u, p.B_w, p.h2_C, p.h2_D), rel=1e-7), name
-        ri = LmiSynthesizer(p, DesignGoals("hinf")).solve()
+        ri = LmiSynthesiser(p, DesignGoals("hinf")).solve()
         opt = hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
         assert ri.certificate.ok and opt <= ri.hinf_bound <= opt * (1 + 1e-4), name
         assert ri.certificate.hinf_achieved <= ri.hinf_bound
     p = generic_plants()["unstable6"]
-    multi = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.5),))).solve()
+    multi = LmiSynthesiser(p, DesignGoals("hinf", region=(half_plane(0.5),))).solve()
     assert multi.single_objective_optimum == pytest.approx(hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu),
                                                            rel=1e-6)
     assert multi.hinf_bound >= multi.single_objective_optimum

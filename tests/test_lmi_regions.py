@@ -6,7 +6,7 @@ import pytest
 
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.regions import check_poles, disk, half_plane, horizontal_strip, min_damping, vertical_strip
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 
 from lmi_reference import rotation_plant
 
@@ -28,7 +28,7 @@ def test_region_membership_closed_form(piece, inside):
 def test_region_promises_hold_independently():
     p = rotation_plant()
     region = (half_plane(0.05), min_damping(0.7), disk(5.0))
-    r = LmiSynthesizer(p, DesignGoals("hinf", region=region)).solve()
+    r = LmiSynthesiser(p, DesignGoals("hinf", region=region)).solve()
     poles = np.linalg.eigvals(p.A - p.B_u @ r.K)
     assert np.all(poles.real < -0.05)                       # decay rate, closed form
     assert np.all(-poles.real / np.abs(poles) > 0.7)        # damping

@@ -10,7 +10,7 @@ import pytest
 from dpdesign.control.lmi import riccati
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_plant
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 
 from lmi_reference import hinf_riccati_optimum
 
@@ -33,7 +33,7 @@ def test_gamma_bracket_contains_the_reference_optimum(n):
 @pytest.mark.parametrize("n", [40, pytest.param(80, marks=pytest.mark.slow)])
 def test_pure_hinf_is_the_certified_riccati_design(n):
     p = random_plant(n)
-    res = LmiSynthesizer(p, DesignGoals("hinf")).solve()
+    res = LmiSynthesiser(p, DesignGoals("hinf")).solve()
     ref = hinf_riccati_optimum(p.A, p.B_u, p.B_w, p.C_z, p.D_zu)
     assert res.solver == "riccati" and res.certificate.ok
     assert all(c.ok for c in res.lmi_checks.values())

@@ -1,6 +1,6 @@
 """Each solve strategy of the LMI synthesis (dpdesign/control/lmi/strategies/) on its own: which problems
 its ``accepts`` takes (the rules documented in control/lmi/central.py ``applies``, objectives.py
-``DesignGoals.single_objective`` and the synthesizer's switches), and its ``solve`` on a small plant
+``DesignGoals.single_objective`` and the synthesiser's switches), and its ``solve`` on a small plant
 checked against independent numbers: the game Riccati and LQR optima of tests/lmi_reference.py
 (scipy's own Riccati solver, bisection), the Hamiltonian H-inf norm and the H2 norm of
 dpdesign.certify.norms at the returned K, numpy eigenvalues for the pole region, numpy's SVD for
@@ -27,7 +27,7 @@ from dpdesign.control.lmi.strategies import (
     accepted,
 )
 from dpdesign.control.lmi.strategies.gain_bound import level_search
-from dpdesign.control.lmi.synthesis import LmiSynthesizer
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.core.errors import InfeasibleError
 
 from lmi_reference import generic_plants, h2_riccati_optimum, hinf_riccati_optimum, rotation_plant
@@ -84,7 +84,7 @@ ACCEPTS = {
 @pytest.mark.parametrize("case", sorted(ACCEPTS))
 def test_each_strategy_accepts_the_problems_it_should(case):
     p, goals, kw, want = ACCEPTS[case]
-    syn = LmiSynthesizer(p, goals, **kw)
+    syn = LmiSynthesiser(p, goals, **kw)
     assert accepted(CHAIN, syn) == want
     assert syn.central_applies is (C in want)
     assert LmiStrategy().accepts(syn)        # the last of the chain takes every problem
@@ -92,7 +92,7 @@ def test_each_strategy_accepts_the_problems_it_should(case):
 
 def test_the_central_family_is_the_design_from_40_states():
     assert central.CENTRAL_STATES == 40
-    small, large = (LmiSynthesizer(random_plant(n), DesignGoals("hinf", region=REGION)) for n in (39, 40))
+    small, large = (LmiSynthesiser(random_plant(n), DesignGoals("hinf", region=REGION)) for n in (39, 40))
     assert not CentralStrategy().final(small) and CentralStrategy().final(large)
     assert CentralStrategy().accepts(small) and CentralStrategy().accepts(large)
 
@@ -106,13 +106,13 @@ def test_riccati_strategy_reaches_the_independent_optimum_and_the_lmi_level(name
     (Clarabel, the same problem) certifies the same level to 1e-3."""
     p = PLANTS[name]
     ref = _ref(p, obj)
-    res = RiccatiStrategy().solve(LmiSynthesizer(p, DesignGoals(obj)))
+    res = RiccatiStrategy().solve(LmiSynthesiser(p, DesignGoals(obj)))
     assert res is not None and res.solver == "riccati" and res.certificate.ok
     level = res.objective_value
     assert ref * (1 - 1e-6) <= level <= ref * (1 + 1e-4)
     assert _achieved(p, res.K, obj) <= level
     assert res.single_objective_optimum == pytest.approx(ref, rel=1e-6)
-    lmi = LmiStrategy().solve(LmiSynthesizer(p, DesignGoals(obj), riccati=False))
+    lmi = LmiStrategy().solve(LmiSynthesiser(p, DesignGoals(obj), riccati=False))
     assert lmi.solver == "CLARABEL" and lmi.certificate.ok
     assert lmi.objective_value >= ref * (1 - 1e-6)
     assert abs(lmi.objective_value - level) <= 1e-3 * ref
@@ -126,7 +126,7 @@ def test_central_strategy_certifies_a_member_in_the_region_at_the_lmi_level():
     it to 0.2 %."""
     p = random_plant(8)
     goals = DesignGoals("hinf", region=REGION)
-    ctx = LmiSynthesizer(p, goals)
+    ctx = LmiSynthesiser(p, goals)
     res = CentralStrategy().solve(ctx)
     assert res is not None and res.solver == "riccati-central" and res.certificate.ok
     assert ctx.attempts[-1].status == CentralOutcome.CERTIFIED and "region inactive" in ctx.attempts[-1].note
@@ -136,7 +136,7 @@ def test_central_strategy_certifies_a_member_in_the_region_at_the_lmi_level():
     assert swept <= res.hinf_bound <= res.certificate.hinf_achieved * (1 + 2e-4)
     ref = _ref(p, "hinf")
     assert ref * (1 - 1e-6) <= res.hinf_bound <= ref * (1 + 2e-5)
-    lmi = LmiStrategy().solve(LmiSynthesizer(p, goals, central=False))
+    lmi = LmiStrategy().solve(LmiSynthesiser(p, goals, central=False))
     assert lmi.solver == "CLARABEL" and lmi.certificate.ok
     assert res.hinf_bound * (1 - 2e-5) <= lmi.hinf_bound <= res.hinf_bound * (1 + 2e-3)
 
@@ -146,7 +146,7 @@ def test_central_strategy_without_a_member_in_the_region_returns_none():
     None, the attempt says so, and the LMI strategy meets the region (numpy eigenvalues)."""
     p = random_plant(10, 0)
     goals = DesignGoals("hinf", region=(half_plane(0.5), disk(3.0)))
-    ctx = LmiSynthesizer(p, goals)
+    ctx = LmiSynthesiser(p, goals)
     assert CentralStrategy().solve(ctx) is None
     assert [a.status for a in ctx.attempts] == [CentralOutcome.NO_MEMBER]
     res = LmiStrategy().solve(ctx)
@@ -170,15 +170,15 @@ def test_gain_bound_strategy_bounds_a_high_gain_infimum():
     p = random_unstable_plant(6, 0)
     goals = DesignGoals("hinf", region=SECTOR)
     with pytest.raises(HighGain) as hg:
-        LmiStrategy(watch_high_gain=True).solve(LmiSynthesizer(p, goals))
-    ctx = LmiSynthesizer(p, goals)
+        LmiStrategy(watch_high_gain=True).solve(LmiSynthesiser(p, goals))
+    ctx = LmiSynthesiser(p, goals)
     res = GainBoundStrategy().solve(ctx)
     assert res.gain_bound.origin is GainBoundOrigin.AUTOMATIC
     assert res.gain_bound.value == pytest.approx(1e3 * ctx.lqr_gain_norm, rel=1e-12)
     _check_bounded(p, res, res.gain_bound.value)
     assert hg.value.level <= res.hinf_bound
     tight = 0.5 * res.gain_norm
-    ctx = LmiSynthesizer(p, DesignGoals("hinf", region=SECTOR, max_gain=tight))
+    ctx = LmiSynthesiser(p, DesignGoals("hinf", region=SECTOR, max_gain=tight))
     bounded = GainBoundStrategy().solve(ctx)
     assert bounded.gain_bound.origin is GainBoundOrigin.SPEC and bounded.gain_bound.value == tight
     _check_bounded(p, bounded, tight)
@@ -190,7 +190,7 @@ def test_level_search_keeps_the_gain_bound_it_is_given():
     goals it ran with are restored."""
     p = random_unstable_plant(6, 0)
     goals = DesignGoals("hinf", region=SECTOR)
-    ctx = LmiSynthesizer(p, goals)
+    ctx = LmiSynthesiser(p, goals)
     kmax = 100.0 * ctx.lqr_gain_norm
     res = level_search(ctx, kmax, GainBoundOrigin.SPEC, None)
     assert ctx.goals is goals and res.goals is goals
@@ -203,11 +203,11 @@ def test_lmi_strategy_meets_the_region_and_the_bound_and_proves_a_bound_below_th
     optimum is proven infeasible."""
     p = PLANTS["random4"]
     ref = _ref(p, "hinf")
-    res = LmiStrategy().solve(LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(0.5),))))
+    res = LmiStrategy().solve(LmiSynthesiser(p, DesignGoals("hinf", region=(half_plane(0.5),))))
     assert res.certificate.ok and np.max(np.linalg.eigvals(p.A - p.B_u @ res.K).real) < -0.5
     assert ref * (1 - 1e-6) <= res.hinf_bound and _achieved(p, res.K, "hinf") <= res.hinf_bound
     with pytest.raises(InfeasibleError) as ei:
-        LmiStrategy().solve(LmiSynthesizer(p, DesignGoals("hinf", hinf_bound=0.999 * ref)))
+        LmiStrategy().solve(LmiSynthesiser(p, DesignGoals("hinf", hinf_bound=0.999 * ref)))
     assert ei.value.exit_code == 4 and "H-inf bound" in ei.value.message
 
 
@@ -219,7 +219,7 @@ def test_lmi_strategy_refuses_an_uncontrollable_mode_outside_the_region_before_a
     p = LtiPlant(A, np.eye(2), np.array([[1.0], [0.0]]), np.array([[1.0, 1.0], [0.0, 0.0]]),
                  np.array([[0.0], [1.0]]), np.zeros((2, 2)))
     assert advice.uncontrollable_modes(p) == [complex(-0.1)]
-    ctx = LmiSynthesizer(p, DesignGoals("hinf", region=(half_plane(1.0),)))
+    ctx = LmiSynthesiser(p, DesignGoals("hinf", region=(half_plane(1.0),)))
     with pytest.raises(InfeasibleError) as ei:
         LmiStrategy().solve(ctx)
     assert ctx.attempts == [] and "-0.1" in ei.value.message

@@ -12,7 +12,7 @@ from dpdesign.cli import app
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import random_unstable_plant
 from dpdesign.control.lmi.regions import half_plane, min_damping
-from dpdesign.control.lmi.synthesis import BudgetExhausted, LmiSynthesizer, SynthesisOutcome
+from dpdesign.control.lmi.synthesis import BudgetExhausted, LmiSynthesiser, SynthesisOutcome
 from dpdesign.core import progress
 from dpdesign.core.errors import InfeasibleError, NumericalError, TimeLimitError
 
@@ -21,7 +21,7 @@ REGION = (min_damping(0.5), half_plane(0.5))
 
 def test_tiny_budget_ends_with_the_time_limit_error_not_numerical_nor_infeasible():
     p = random_unstable_plant(16, 0)
-    syn = LmiSynthesizer(p, DesignGoals("hinf", region=REGION, time_limit_s=1e-3))
+    syn = LmiSynthesiser(p, DesignGoals("hinf", region=REGION, time_limit_s=1e-3))
     with pytest.raises(TimeLimitError) as exc:
         syn.solve()
     err = exc.value
@@ -36,7 +36,7 @@ def test_budget_end_keeps_the_best_certified_point(monkeypatch):
     budget the same synthesis finishes at a level no higher."""
     p = random_unstable_plant(8, 0)
     goals = DesignGoals("hinf", region=REGION)
-    full = LmiSynthesizer(p, goals).solve()
+    full = LmiSynthesiser(p, goals).solve()
     assert full.outcome is SynthesisOutcome.COMPLETE and full.gain_bound is not None   # the level search ran
 
     calls = {"n": 0}
@@ -48,10 +48,10 @@ def test_budget_end_keeps_the_best_certified_point(monkeypatch):
         return 1e6
 
     lines = []
-    monkeypatch.setattr(LmiSynthesizer, "time_left", time_left)
+    monkeypatch.setattr(LmiSynthesiser, "time_left", time_left)
     progress.set_sink(lines.append)
     try:
-        syn = LmiSynthesizer(p, goals, time_limit_s=1e6)
+        syn = LmiSynthesiser(p, goals, time_limit_s=1e6)
         res = syn.solve()
     finally:
         progress.set_sink(None)

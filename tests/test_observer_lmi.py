@@ -20,7 +20,7 @@ from dpdesign.observer.lmi_gains import LmiObjective, LmiOutcome
 from dpdesign.observer.plotdata import notch_depth
 from dpdesign.observer.tuning import h_d
 from dpdesign.pipeline.inputs import load_observer_gains
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 ROOT = Path(__file__).resolve().parents[1]
 IMU = ROOT / "specs" / "observers" / "cs2-imu.yaml"
@@ -39,13 +39,13 @@ def _lmi_spec(tmp: Path, **free) -> Path:
 @pytest.fixture(scope="module")
 def reference():
     """The pole-placement observer of the shipped IMU configuration and its certified r_max."""
-    return synthesize_file(IMU)
+    return synthesise_file(IMU)
 
 
 @pytest.fixture(scope="module", params=["decay", "rmax"])
 def lmi(request, tmp_path_factory):
     free = {"objective": request.param, "iterations": 2}
-    return synthesize_file(_lmi_spec(tmp_path_factory.mktemp("lmi"), **free))
+    return synthesise_file(_lmi_spec(tmp_path_factory.mktemp("lmi"), **free))
 
 
 def test_certified_rmax_at_least_pole_placement(lmi, reference):

@@ -19,7 +19,7 @@ from dpdesign.files.observer_spec import load_observer_spec
 from dpdesign.observer.lmi_gains import LmiObjective, LmiOutcome, decay_check
 from dpdesign.observer.lmi_noise import CHANNELS, INTERIOR, brl_check
 from dpdesign.observer.plotdata import notch_depth
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 ROOT = Path(__file__).resolve().parents[1]
 DP = ROOT / "specs" / "observers" / "cs2-imu-dp.yaml"
@@ -37,7 +37,7 @@ def _spec(tmp: Path, **free) -> Path:
 
 @pytest.fixture(scope="module")
 def noise(tmp_path_factory):
-    return synthesize_file(_spec(tmp_path_factory.mktemp("noise"), objective="noise", iterations=2))
+    return synthesise_file(_spec(tmp_path_factory.mktemp("noise"), objective="noise", iterations=2))
 
 
 def _channel_peaks(system) -> list[float]:
@@ -100,7 +100,7 @@ def test_agreement_with_h_d_above_w0_over_5_no_worse_than_the_start(noise):
     in its low-frequency loop; the noise design may not depart further."""
     from dpdesign.observer.tuning import h_d
 
-    start = synthesize_file(DP).inner.design.system
+    start = synthesise_file(DP).inner.design.system
     sysm = noise.inner.design.system
     for k, (inp, est) in enumerate(CHANNELS):
         d = noise.inner.design.tuning.position[k]

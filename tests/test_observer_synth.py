@@ -15,7 +15,7 @@ from dpdesign.observer.consistent import check_structured
 from dpdesign.observer.plotdata import fig44_data, notch_depth, notch_sensitivity
 from dpdesign.observer.tuning import h_d
 from dpdesign.pipeline.inputs import load_observer_gains, verify_observer_gains
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 from dpdesign.report.figures import fig44_png
 
 SPECS = Path(__file__).resolve().parents[1] / "specs" / "observers"
@@ -24,7 +24,7 @@ W0 = 2 * np.pi / 0.75
 
 @pytest.fixture(scope="module", params=["cs2-position", "cs2-imu"])
 def synth(request):
-    return synthesize_file(SPECS / f"{request.param}.yaml")
+    return synthesise_file(SPECS / f"{request.param}.yaml")
 
 
 def test_shipped_free_gains_keep_the_notch(synth):

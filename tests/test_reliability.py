@@ -262,7 +262,7 @@ def test_synth_refuses_an_unusable_output_before_it_synthesises(tmp_path, monkey
     def no_synthesis(*a, **k):
         raise AssertionError("synthesised although the output cannot be written")
 
-    monkeypatch.setattr(pipeline_synth, "synthesize", no_synthesis)
+    monkeypatch.setattr(pipeline_synth, "synthesise", no_synthesis)
     (tmp_path / "file").write_text("keep")
     out = {"under a file": tmp_path / "file" / "sub", "a dangling link": tmp_path / "link",
            "unwritable": tmp_path / "ro", "target is a folder": tmp_path / "gains"}[where]

@@ -99,7 +99,7 @@ def test_second_stage_gain_is_the_same_from_two_first_stages():
 
     from dpdesign.control.lmi.objectives import check_lmis
     from dpdesign.control.lmi.plant import dp_plant
-    from dpdesign.control.lmi.synthesis import LmiSynthesizer
+    from dpdesign.control.lmi.synthesis import LmiSynthesiser
     from dpdesign.files.specs import read_spec
 
     spec = read_spec(ROOT / "specs" / "controllers" / "cs2-lmi-hinf-rmax.yaml")
@@ -107,7 +107,7 @@ def test_second_stage_gain_is_the_same_from_two_first_stages():
     plant = dp_plant(v.M, v.D, spec.filter, v.G, spec.disturbances, spec.hinf_weights, None).plant
     out = []
     for direct in (True, False):
-        syn = LmiSynthesizer(plant, spec.goals, direct=direct, independent=False, riccati=False)
+        syn = LmiSynthesiser(plant, spec.goals, direct=direct, independent=False, riccati=False)
         res = syn.solve()
         assert res.second_stage is not None and res.second_stage.uniqueness is Uniqueness.UNIQUE
         first = next(a for a in res.attempts if "second stage" not in a.note)
@@ -144,8 +144,8 @@ def test_gain_is_the_same_with_two_openblas_kernels():
     one with its Sandybridge (AVX) kernel: the same gain to the last bit (before the second stage they
     differed at 1e-3)."""
     code = ("import sys, hashlib, numpy as np\n"
-            "from dpdesign.pipeline.synth import synthesize_file\n"
-            "r = synthesize_file(sys.argv[1])\n"
+            "from dpdesign.pipeline.synth import synthesise_file\n"
+            "r = synthesise_file(sys.argv[1])\n"
             "g = r.document['gains']\n"
             "print(hashlib.sha256(np.array([g['Ki'], g['Kp'], g['Kd']], dtype=float).tobytes()"
             " + np.array(g['Ka'], dtype=float).tobytes()).hexdigest())\n")

@@ -6,7 +6,7 @@ The closed loop z' = (A_c + r S_T) z (5.25) is exponentially stable for all
     A_c^T P + P A_c + r (P S_T + S_T^T P) < 0   and
     A_c^T P + P A_c - r (P S_T + S_T^T P) < 0          (5.28)
 
-(linear in r, so both signs cover the whole interval).  The generalized
+(linear in r, so both signs cover the whole interval).  The generalised
 eigenvalue problem (5.28) is quasi-convex in r and is solved here as a
 bisection on r of the well-posed *margin* problem
 

@@ -42,7 +42,7 @@ def regress(
         load_golden,
         recorded_gain_file,
     )
-    from dpdesign.pipeline.synth import synthesize_file
+    from dpdesign.pipeline.synth import synthesise_file
 
     reader = SpecReader()
     specs, skipped = collect_design_specs(specdirs, reader)
@@ -64,7 +64,7 @@ def regress(
                          "re-synthesising it")
         if doc is None:
             progress(f"regress: synthesising {s}")
-            res = synthesize_file(s, reader)
+            res = synthesise_file(s, reader)
             report_warnings(reader.warnings + tuple(res.warnings), shown)
             design_warnings.extend(res.warnings)
             current.append((res.name, res.document))

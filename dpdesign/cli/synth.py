@@ -72,12 +72,12 @@ def _parse_all(specs: list[Path], out: Path, time_limit: float | None) -> list:
 
 def _one(spec: Path, parsed):
     """Synthesise one parsed spec and print what it gave."""
-    from dpdesign.pipeline.synth import synthesize
+    from dpdesign.pipeline.synth import synthesise
 
     t0 = time.perf_counter()
     progress(f"synth: {spec} ...")
     shown: set = set(parsed.warnings)       # printed when it was parsed
-    res = synthesize(parsed)
+    res = synthesise(parsed)
     progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
     report_warnings(res.warnings, shown)      # the design's own (impractical gains)
     rb = res.document.get("robust")

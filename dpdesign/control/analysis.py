@@ -42,7 +42,7 @@ def reported_rmax(analysis: Analysis | None, certificate: RmaxResult | None = No
     return certificate
 
 
-def analyze(cl: ClosedLoop, channels, rtol: float, lmi_norms: bool = True) -> Analysis:
+def analyse(cl: ClosedLoop, channels, rtol: float, lmi_norms: bool = True) -> Analysis:
     """Poles, r_max and norms of ``cl`` for the (input, output) ``channels``."""
     rmax = RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T, cl.mirror)
     norms = {}

@@ -106,7 +106,7 @@ def consistent_from_spec(spec: ObserverSpec, design: ObserverDesign | None = Non
     return replace(cons, gains=g)
 
 
-def synthesize_observer(spec: ObserverSpec) -> ObserverSynthResult:
+def synthesise_observer(spec: ObserverSpec) -> ObserverSynthResult:
     """Tune the observer of ``spec``, certify its r_max and (if asked) check the 4.3 structured P."""
     design = design_observer(spec)
     rmax = design.lmi.rmax if design.lmi is not None else observer_rmax(design.system, spec.rmax_rtol)

@@ -163,7 +163,7 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
     """Bring every output of ``project`` up to date (module docstring); ``force`` rebuilds all."""
     from dpdesign.pipeline.report import report_to_folder
     from dpdesign.pipeline.simulate import simulate_to_folder
-    from dpdesign.pipeline.synth import synthesize
+    from dpdesign.pipeline.synth import synthesise
 
     state = BuildState(project.state, project.root)
     result = BuildResult()
@@ -187,7 +187,7 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
         t0 = time.perf_counter()
         progress(f"build: {name}: synthesising {f}")
         reader = SpecReader()
-        res = synthesize(read_spec(f, reader))
+        res = synthesise(read_spec(f, reader))
         write_text_atomic(out, dump_gain_document(res.document))
         state.record(step, {}, reader.sources(), [out])
         result.steps.append(StepResult(step, Outcome.BUILT, [out], time.perf_counter() - t0))
@@ -342,7 +342,7 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
     against the vessel's yaw-rate limit; writes nothing (``update_golden``: rewrite the golden files
     instead of comparing)."""
     from dpdesign.pipeline.regress import compare_any, load_golden
-    from dpdesign.pipeline.synth import synthesize
+    from dpdesign.pipeline.synth import synthesise
 
     if project.golden is None:
         raise SpecError(str(project.path), "golden", "a folder of golden gain files for build --check", "no key")
@@ -351,7 +351,7 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
     results = []
     for f in specs:
         progress(f"check: synthesising {f}")
-        results.append(synthesize(read_spec(f, reader)))
+        results.append(synthesise(read_spec(f, reader)))
     docs = [res.document for res in results]
     if update_golden:
         for d in docs:

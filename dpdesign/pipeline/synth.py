@@ -1,7 +1,7 @@
 """Synthesis pipeline: typed spec -> design -> analysis -> gain document (no file I/O but the
 reading of the spec).
 
-:func:`synthesize` dispatches on the type of the parsed spec
+:func:`synthesise` dispatches on the type of the parsed spec
 (:func:`dpdesign.files.specs.read_spec`): pole placement (5.4.2), backstepping (5.5), LMI
 designs of a DP plant or of any LTI plant (5.3.2) and wave-filtering observers (chapter 4).
 Every result has a ``name``, a gain ``document``, a one-line ``progress_line()``, a
@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign.certify.rmax import RmaxResult
-from dpdesign.control.analysis import Analysis, analyze, reported_rmax
+from dpdesign.control.analysis import Analysis, analyse, reported_rmax
 from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping, matched
 from dpdesign.control.design import Design
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
@@ -39,7 +39,7 @@ from dpdesign.files.serialise import plain
 from dpdesign.files.specs import DesignSpec, read_spec
 from dpdesign.modelling.plausibility import gain_warnings
 from dpdesign.observer.spec import ObserverSpec
-from dpdesign.observer.synth import ObserverSynthResult, synthesize_observer
+from dpdesign.observer.synth import ObserverSynthResult, synthesise_observer
 
 
 @dataclass
@@ -216,7 +216,7 @@ class ObserverSynth:
 
 def _pole_placement(spec: PolePlacementSpec) -> SynthResult:
     design = design_pole_placement(spec)
-    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
+    analysis = analyse(design.closed_loop, design.channels, design.rmax_rtol)
     return SynthResult(spec.path, design, analysis, gain_document(design, analysis), warnings=spec.warnings)
 
 
@@ -243,7 +243,7 @@ def resolve_backstepping(spec: BacksteppingSpec) -> BacksteppingSpec:
 def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
     bs = design_backstepping(resolve_backstepping(spec))
     design = bs.linearisation
-    analysis = analyze(design.closed_loop, design.channels, design.rmax_rtol)
+    analysis = analyse(design.closed_loop, design.channels, design.rmax_rtol)
     return BacksteppingSynth(spec.path, design, analysis, backstepping_document(bs, analysis),
                              warnings=spec.warnings)
 
@@ -274,7 +274,7 @@ def _loop_observer(spec: LoopObserverSpec) -> ObserverSynth:
 
 
 def _observer(spec: ObserverSpec) -> ObserverSynth:
-    res = synthesize_observer(spec)
+    res = synthesise_observer(spec)
     return ObserverSynth(res, observer_document(res.design, res.rmax, res.consistent, res.structured),
                          warnings=spec.warnings)
 
@@ -285,7 +285,7 @@ DESIGNERS = {PolePlacementSpec: _pole_placement, BacksteppingSpec: _backstepping
              LoopObserverSpec: _loop_observer}
 
 
-def synthesize(spec: DesignSpec):
+def synthesise(spec: DesignSpec):
     """Design, certify and document one parsed spec (see the module docstring); a controller for
     a vessel with loading conditions is also certified over them (the gain file's ``robust``
     section, :func:`robust_section`).  A certified controller whose gains are impractical gets a
@@ -326,6 +326,6 @@ def robust_section(design: Design) -> dict:
     return plain(robust_document(ra))
 
 
-def synthesize_file(path: str | Path, reader: SpecReader | None = None):
-    """:func:`synthesize` of the spec in the file at ``path``."""
-    return synthesize(read_spec(path, reader))
+def synthesise_file(path: str | Path, reader: SpecReader | None = None):
+    """:func:`synthesise` of the spec in the file at ``path``."""
+    return synthesise(read_spec(path, reader))

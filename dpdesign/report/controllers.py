@@ -139,7 +139,7 @@ def bode(cl, inp: str, out: str, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return 20 * np.log10(np.abs(h)), np.rad2deg(np.unwrap(np.angle(h)))
 
 
-def summarize(g: GainFile, rmax_deg_s: float) -> DesignSummary:
+def summarise(g: GainFile, rmax_deg_s: float) -> DesignSummary:
     """Absolute norms (Hamiltonian H-inf, Gramian H2) and pole statistics of one design."""
     from dpdesign.certify.norms import h2
 
@@ -204,7 +204,7 @@ def compute_report(gainfiles: list[GainFile], baseline: str | None = None, tf_sw
         vname = g.vessel_name
         vb = data.other_bode.setdefault(vname, {"w": bode_grid([h for h in others if h.vessel_name == vname])})
         vb[g.name] = {"x": bode(cl, "w_surge", "x", vb["w"]), "tau": bode(cl, "w_surge", "tau_surge", vb["w"])}
-    data.summaries = [summarize(g, rmax_of[g.name]) for g in gainfiles + others]
+    data.summaries = [summarise(g, rmax_of[g.name]) for g in gainfiles + others]
     if tf_sweep:
         base = next(g for g in gainfiles if g.name == baseline)
         bx, bt, bex, bet = _surge_norms(base.closed_loop())

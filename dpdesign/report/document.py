@@ -153,7 +153,7 @@ def render_markdown(data: ReportData) -> str:
                 "physical yaw-rate limit.\n"))
     if thesis:
         known = [r for r in t61 if r["thesis_rmax_deg_s"] != ""]
-        why = ("**Why ours differ from the thesis.** The bound of Corollary 5.1 depends on how the generalized "
+        why = ("**Why ours differ from the thesis.** The bound of Corollary 5.1 depends on how the generalised "
                  "eigenvalue problem is posed and solved, and on design details the thesis leaves open (the "
                  "acceleration-filter constant T_f; whether the sway gain g2 = 0 of the experiments was also used "
                  "for Table 6.1). We pose it in balanced coordinates that commute with S_T (they leave r_max "

@@ -2,8 +2,8 @@
 solve strategies (:mod:`.strategies`), decode-and-certify (:mod:`.decode`), the second stage
 (:mod:`.second_stage`) and the diagnosis (:mod:`.diagnosis`) read and call -- the plant (5.29), its
 scalings and scaled copies (:mod:`.conditioning`), the goals, the solver calls with the user's time
-budget, and the public entry points that tests and callers may replace on one synthesizer.
-:class:`dpdesign.control.lmi.synthesis.LmiSynthesizer` implements it.  :class:`RateHint` is the r_max
+budget, and the public entry points that tests and callers may replace on one synthesiser.
+:class:`dpdesign.control.lmi.synthesis.LmiSynthesiser` implements it.  :class:`RateHint` is the r_max
 certificates' history (Corollary 5.1) a central-family search keeps between its members.
 """
 

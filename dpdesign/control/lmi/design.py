@@ -20,7 +20,7 @@ from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
 from dpdesign.control.lmi.robust_synthesis import RobustLmiResult, robust_lmi_synthesis
-from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesizer, SynthesisOutcome
+from dpdesign.control.lmi.synthesis import LmiResult, LmiSynthesiser, SynthesisOutcome
 from dpdesign.core.errors import NotCertifiedError, SpecError, TimeLimitError
 from dpdesign.core.spec import TypedSpec
 from dpdesign.modelling.vessel import Vessel
@@ -84,16 +84,16 @@ DP_SCALING_ADVICE = ("rescale the disturbances and weights: give 'disturbances' 
                      "1/disturbance size)")
 
 
-def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None,
+def synthesise_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Path | None,
                      scaling_advice: str | None = None) -> LmiResult:
-    """:class:`~.synthesis.LmiSynthesizer` for the plant and goals (a goal the plant cannot pose
+    """:class:`~.synthesis.LmiSynthesiser` for the plant and goals (a goal the plant cannot pose
     is a spec error naming the ``design`` section); raises NumericalError / InfeasibleError, and
     TimeLimitError (exit 5) when the goals' time budget ran out, also when a certified point was found
     by then (its bound is in the message and the error's ``best``; a design whose search did not finish
     is not a spec's answer).  ``scaling_advice``: how to rescale this kind of spec, the first advice
     after numerical trouble."""
     try:
-        syn = LmiSynthesizer(plant, goals, rmax_rtol=rtol,
+        syn = LmiSynthesiser(plant, goals, rmax_rtol=rtol,
                              **({} if scaling_advice is None else {"scaling_advice": scaling_advice}))
     except ValueError as exc:
         raise SpecError(str(path), "design", "a well-posed design", str(exc)) from None
@@ -109,7 +109,7 @@ def synthesize_goals(plant: LtiPlant, goals: DesignGoals, rtol: float, path: Pat
 
 
 def design_lti_lmi(spec: LtiPlantSpec) -> LtiLmiDesign:
-    r = synthesize_goals(spec.plant, spec.goals, DEFAULT_RTOL, spec.path)
+    r = synthesise_goals(spec.plant, spec.goals, DEFAULT_RTOL, spec.path)
     return LtiLmiDesign(spec, r, spec.plant.closed_loop(r.K))
 
 
@@ -128,7 +128,7 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
         rob = robust_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals, an.rmax_rtol)
         r = rob.result
     else:
-        r = synthesize_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
+        r = synthesise_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
     gains = dp.split_gain(r.K)
     cl = closed_loop(vessel.M, vessel.D, gains["Ki"], gains["Kp"], gains["Kd"], gains["Ka"], filt, vessel.G)
     rm = r.certificate.rmax if (r.certificate is not None and r.certificate.rmax is not None) else \

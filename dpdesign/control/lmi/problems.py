@@ -29,7 +29,7 @@ class ProblemCache:
     Parameters
     ----------
     scaled : list of LtiPlant
-        The plant in the coordinates of each scaling (the synthesizer's own list: read at build time).
+        The plant in the coordinates of each scaling (the synthesiser's own list: read at build time).
     eps : float
         The LMI margin (F <= -eps I in scaled coordinates).
     signature

@@ -39,8 +39,8 @@ class SynthesisOutcome(StrEnum):
 
 
 class BudgetExhausted(Exception):
-    """The user's time budget ran out (raised by :meth:`.synthesis.LmiSynthesizer.time_left` before a solver
-    call and after one that did not give a candidate; :meth:`.synthesis.LmiSynthesizer.solve` turns it into
+    """The user's time budget ran out (raised by :meth:`.synthesis.LmiSynthesiser.time_left` before a solver
+    call and after one that did not give a candidate; :meth:`.synthesis.LmiSynthesiser.solve` turns it into
     its outcome)."""
 
 

@@ -1,7 +1,7 @@
 """Multiobjective LMI state-feedback synthesis with certificates and diagnosis,
 thesis 5.3.2 (5.29)-(5.43) and Theorems 5.2-5.3: the orchestrator.
 
-:class:`LmiSynthesizer` scales the plant (:mod:`dpdesign.control.lmi.conditioning`), builds one
+:class:`LmiSynthesiser` scales the plant (:mod:`dpdesign.control.lmi.conditioning`), builds one
 problem per set of constraints -- the conic data handed to Clarabel directly, with the
 mirror-symmetry reduction when the plant has one (:mod:`dpdesign.control.lmi.conic`), and a cvxpy
 problem for the fall-backs (bounds and r_max are parameters in both, so re-solving with new
@@ -72,7 +72,7 @@ LARGE_PROBLEM_SCS = {"eps_abs": 1e-5, "eps_rel": 1e-5}
 LTI_SCALING_ADVICE = advice.LTI_SCALING_ADVICE
 
 
-class LmiSynthesizer:
+class LmiSynthesiser:
     """Synthesis for one plant and one set of goals (see module docstring); the
     :class:`~.context.SynthesisContext` of its strategies.
 
@@ -304,13 +304,13 @@ class LmiSynthesizer:
 
     def gamma_bracket(self) -> tuple[float, float] | None:
         """The gamma-iteration's bracket of the H-inf optimum of the scaled plant (:func:`.riccati.gamma_bracket`),
-        computed once per synthesizer: every regularisation of the Riccati design, the single-objective
+        computed once per synthesiser: every regularisation of the Riccati design, the single-objective
         lower bound and the central family's search use it."""
         if not self._gamma_bracket_cache:
             self._gamma_bracket_cache.append(riccati.gamma_bracket(self.scaled[0]))
         return self._gamma_bracket_cache[0]
 
-    # -- the parts' entry points (each replaceable on one synthesizer) ----------------------
+    # -- the parts' entry points (each replaceable on one synthesiser) ----------------------
     def single_objective_optimum(self) -> float | None:
         """:func:`.strategies.riccati_optimum.single_objective_optimum`: the optimum of the objective alone."""
         return single_objective_optimum(self)
@@ -354,5 +354,5 @@ class LmiSynthesizer:
 
 
 __all__ = ["BOUND_MARGIN", "CONSERVATISM_NOTE", "LARGE_PROBLEM_EPS", "LARGE_PROBLEM_SCS", "LARGE_PROBLEM_STATES",
-           "LTI_SCALING_ADVICE", "Attempt", "BudgetExhausted", "LmiResult", "LmiSynthesizer", "SynthesisOutcome",
+           "LTI_SCALING_ADVICE", "Attempt", "BudgetExhausted", "LmiResult", "LmiSynthesiser", "SynthesisOutcome",
            "Verdict"]

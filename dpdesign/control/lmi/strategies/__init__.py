@@ -11,13 +11,13 @@ behind the :class:`~.base.Strategy` interface (``accepts(ctx)``, ``solve(ctx)``)
   by scaling, with the diagnosis of an infeasible or undecided problem (the last of the chain: it
   accepts every problem).
 
-The orchestrator :class:`dpdesign.control.lmi.synthesis.LmiSynthesizer` picks them (:data:`CHAIN`):
+The orchestrator :class:`dpdesign.control.lmi.synthesis.LmiSynthesiser` picks them (:data:`CHAIN`):
 the Riccati optimum first; then the central family where it applies (from
 :data:`dpdesign.control.lmi.central.CENTRAL_STATES` states a certified member is the design); then the
 first LMI strategy that accepts and returns a design (:data:`LMI_CHAIN`, :func:`first_result`), the
 lower certified H-inf level of it and a central member being kept.  The robust design over a loading
 set (:mod:`dpdesign.control.lmi.robust_synthesis`) is a design of its own, not a strategy of this
-synthesizer.
+synthesiser.
 """
 
 from __future__ import annotations
