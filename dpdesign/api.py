@@ -119,6 +119,8 @@ def synthesise(spec: PathLike | DesignSpec):
     ------
     dpdesign.core.errors.SpecError
         A bad spec.
+    dpdesign.core.errors.InputError
+        ``spec`` is neither a path nor a spec read by :func:`load_spec` (the error names ``spec``).
     dpdesign.core.errors.InfeasibleError
         The LMIs are proved infeasible (with the conflicting constraints and what to relax).
     dpdesign.core.errors.NumericalError
@@ -254,6 +256,8 @@ def export(gainfiles: list[PathLike], out: PathLike, fmt: str = "mat") -> list[P
     ------
     dpdesign.core.errors.GainFileError
         A gain file that does not read (nothing is written then).
+    dpdesign.core.errors.InputError
+        An unknown ``fmt`` (named as the command's ``--format``; nothing is written).
 
     Examples
     --------

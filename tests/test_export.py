@@ -174,6 +174,19 @@ def test_wrong_kind_of_gain_file_for_the_system_is_refused():
         dpdesign.observer_ss(ROOT / "tests/golden/cs2-pid.gains.yaml")
 
 
+def test_api_refuses_a_bad_format_and_a_non_spec_with_the_typed_error(tmp_path):
+    """A bad argument of an api function is an InputError naming it (exit 2 on the command line), not an
+    internal KeyError."""
+    from dpdesign.core.errors import InputError
+
+    with pytest.raises(InputError, match="--format.*'xls'") as ei:
+        dpdesign.export([ROOT / "tests/golden/cs2-pid.gains.yaml"], tmp_path / "x", fmt="xls")
+    assert ei.value.exit_code == 2 and not (tmp_path / "x").exists()
+    with pytest.raises(InputError, match="at 'spec'.*found a int") as ei:
+        dpdesign.synthesise(42)
+    assert ei.value.key == "spec" and ei.value.exit_code == 2
+
+
 # -- H-inf by python-control against the stored norms --------------------------------------
 
 

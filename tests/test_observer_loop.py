@@ -24,6 +24,7 @@ from dpdesign.control.observer_loop import (
     LoopOutcome,
     PointStatus,
     acceleration_error_gain,
+    acceleration_gains,
     design_loop_observer,
     evaluate,
     loop_search,
@@ -226,3 +227,10 @@ def test_placeholders_are_replaced_by_the_box_centre():
     box = spec.targets.box
     lo, hi = box[next(k for k in box if k.value == "omega_b_rad_s")]
     assert spec.observer.omega_b[0] == pytest.approx(np.sqrt(lo * hi))
+
+
+def test_acceleration_gains_of_a_position_only_observer_are_an_empty_table():
+    """No measured acceleration: no rows, one column per frequency (a loop_design spec with position
+    sensors only once failed here with an internal error, numpy's reshape of an empty array)."""
+    design = design_observer(load_observer_spec(ROOT / "specs/observers/cs2-position.yaml"))
+    assert acceleration_gains(design, np.array([0.5, 1.0, 3.0])).shape == (0, 3)

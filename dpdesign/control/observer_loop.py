@@ -297,7 +297,8 @@ def position_gains(design: ObserverDesign, w: np.ndarray) -> np.ndarray:
 def acceleration_gains(design: ObserverDesign, w: np.ndarray) -> np.ndarray:
     """|y_a -> a^(j w)| for each measured acceleration (rows; none: an empty array)."""
     names = [n[2:] for n in design.system.inputs if n.startswith("y_") and n.endswith("dot")]
-    return np.array([np.abs(design.system.response(f"y_{n}", f"{n}_hat", w)) for n in names]).reshape(len(names), -1)
+    return np.array([np.abs(design.system.response(f"y_{n}", f"{n}_hat", w)) for n in names]).reshape(len(names),
+                                                                                                     np.size(w))
 
 
 def measurement_error_column(loop, obs, inp: str) -> np.ndarray:

@@ -255,7 +255,9 @@ def export_path(out: Path, name: str, fmt: str) -> Path:
 
 def write_exports(docs: list[dict], out: str | Path, fmt: str) -> list[Path]:
     """Write one file ``out/<name>.<fmt>`` per document, all or nothing (:mod:`dpdesign.core.atomic`);
-    two documents of the same name are refused before anything is written."""
+    two documents of the same name, or an unknown format, are refused before anything is written."""
+    if fmt not in FORMATS:
+        raise InputError("--format", None, f"one of {sorted(FORMATS)}", f"'{fmt}'")
     names = [d["name"] for d in docs]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:

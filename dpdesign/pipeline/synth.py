@@ -29,7 +29,7 @@ from dpdesign.control.observer_loop import LoopObserverSpec, LoopOutcome, design
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.control.robust import robust_analysis
 from dpdesign.core.diagnostics import PLAUSIBILITY_CODES, SpecWarning, unique
-from dpdesign.core.errors import ImplausibleInputError, InfeasibleError, NumericalError
+from dpdesign.core.errors import ImplausibleInputError, InfeasibleError, InputError, NumericalError
 from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
 from dpdesign.files.observer_gains import loop_observer_document, observer_document
@@ -291,8 +291,12 @@ def synthesise(spec: DesignSpec):
     section, :func:`robust_section`).  A certified controller whose gains are impractical gets a
     warning (:func:`dpdesign.modelling.plausibility.gain_warnings`); a design that fails on a spec
     warned about as implausible is an :class:`ImplausibleInputError` naming that value (exit 2)."""
+    designer = DESIGNERS.get(type(spec))
+    if designer is None:
+        raise InputError(None, "spec", "a spec file or a spec read by dpdesign.load_spec (a DesignSpec: "
+                         f"{', '.join(sorted(t.__name__ for t in DESIGNERS))})", f"a {type(spec).__name__}")
     try:
-        res = DESIGNERS[type(spec)](spec)
+        res = designer(spec)
     except (NumericalError, InfeasibleError) as exc:
         bad = [w for w in spec.warnings if w.code in PLAUSIBILITY_CODES]
         if not bad:
