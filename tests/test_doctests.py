@@ -1,13 +1,16 @@
 """The docstring examples of the package, run as doctests from the repository root (their paths
 are relative to it), and the public docstrings held to the numpydoc sections (Parameters, Returns,
-Examples) that every function of ``import dpdesign`` and every public function of a package that
-declares its public names (``__all__``) carries."""
+Raises where the function itself raises, Examples) that every function of ``import dpdesign`` and
+every public function of a package that declares its public names (``__all__``) carries; a public
+class of such a package documents its Parameters (or, an enum, its Attributes) with an example."""
 
 from __future__ import annotations
 
 import doctest
 import importlib
+import ast
 import inspect
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -44,17 +47,54 @@ def test_public_api_documented(name):
     for section in ("Parameters\n----------", "Returns\n-------", "Examples\n--------"):
         assert section in doc, f"dpdesign.{name}: no '{section.splitlines()[0]}' section"
     assert ">>>" in doc.split("Examples\n--------", 1)[1]
+    _raises_documented(getattr(dpdesign, name), f"dpdesign.{name}")
 
 
-def _package_functions() -> list[tuple[str, str]]:
-    """The public functions of every package that declares its public names (``__all__``)."""
+def _raises_itself(func) -> bool:
+    """Whether the body of ``func`` (not of a function nested in it) has a ``raise`` statement."""
+    tree = ast.parse(textwrap.dedent(inspect.getsource(func))).body[0]
+    todo, found = list(ast.iter_child_nodes(tree)), False
+    while todo and not found:
+        node = todo.pop()
+        found = isinstance(node, ast.Raise)
+        if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda, ast.ClassDef)):
+            todo.extend(ast.iter_child_nodes(node))
+    return found
+
+
+def _raises_documented(func, label: str) -> None:
+    if _raises_itself(func):
+        assert "Raises\n------" in (inspect.getdoc(func) or ""), f"{label} raises but has no 'Raises' section"
+
+
+def test_raises_is_seen():
+    def plain():
+        def inner():
+            raise ValueError
+        return inner
+
+    def raising(x):
+        if x:
+            raise ValueError(x)
+
+    assert _raises_itself(raising) and not _raises_itself(plain)
+
+
+def _package_names(kind) -> list[tuple[str, str]]:
+    """The public names of every package that declares them (``__all__``) that are of ``kind``
+    (``inspect.isfunction``, ``inspect.isclass``)."""
     out = []
     for init in sorted((ROOT / "dpdesign").glob("*/__init__.py")):
         pkg = importlib.import_module(f"dpdesign.{init.parent.name}")
         for name in getattr(pkg, "__all__", ()):
-            if inspect.isfunction(getattr(pkg, name)):
+            if kind(getattr(pkg, name)):
                 out.append((pkg.__name__, name))
     return out
+
+
+def _package_functions() -> list[tuple[str, str]]:
+    """The public functions of every package that declares its public names (``__all__``)."""
+    return _package_names(inspect.isfunction)
 
 
 def test_package_functions_are_found():
@@ -63,6 +103,21 @@ def test_package_functions_are_found():
 
 @pytest.mark.parametrize("package,name", _package_functions())
 def test_package_functions_documented(package, name):
-    doc = inspect.getdoc(getattr(importlib.import_module(package), name)) or ""
+    func = getattr(importlib.import_module(package), name)
+    doc = inspect.getdoc(func) or ""
     for section in ("Parameters\n----------", "Returns\n-------", "Examples\n--------"):
         assert section in doc, f"{package}.{name}: no '{section.splitlines()[0]}' section"
+    assert ">>>" in doc.split("Examples\n--------", 1)[1]
+    _raises_documented(func, f"{package}.{name}")
+
+
+@pytest.mark.parametrize("package,name", _package_names(inspect.isclass))
+def test_package_classes_documented(package, name):
+    """A public class's own docstring (not one inherited, e.g. Enum's) names its constructor's
+    parameters (an enum: its members as Attributes) and shows it in an example."""
+    cls = getattr(importlib.import_module(package), name)
+    doc = cls.__doc__ or ""
+    doc = inspect.cleandoc(doc) if doc else ""
+    assert "Parameters\n----------" in doc or "Attributes\n----------" in doc, f"{package}.{name}: no Parameters"
+    assert "Examples\n--------" in doc and ">>>" in doc.split("Examples\n--------", 1)[1], \
+        f"{package}.{name}: no example"

@@ -41,15 +41,35 @@ SECTOR_LAYOUTS = ("symmetric", "inward")
 class ActuatorModel:
     """Devices, extended-thrust matrix and normalisation of one vessel, (7.1)-(7.13).
 
-    Attributes
+    Built by :func:`actuator_model` from a vessel spec.
+
+    Parameters
     ----------
-    thrusters: the thrusters of the spec, in order.
-    kinds: ``"rotatable"`` or ``"fixed"`` per thruster.
-    columns: per thruster, the indices of its entries in the extended thrust ``u``.
-    B: extended-thrust matrix (3 x n), (7.10)-(7.12); rows surge [N], sway [N], yaw [N m].
-    F_max_N: per thruster, ``F_kmax`` of (7.2), N.
-    F_u_diag: the diagonal of ``F_u`` (n,), N.
-    labels: name of every extended-thrust entry (``"port.x"``, ``"bow"``, ...).
+    vessel_name : str
+        The vessel's name.
+    thrusters : tuple of Thruster
+        The thrusters of the spec, in order.
+    kinds : tuple of str
+        ``"rotatable"`` (a propeller-rudder pair: two extended-thrust entries) or ``"fixed"``
+        (a tunnel: one) per thruster.
+    columns : tuple of tuple of int
+        Per thruster, the indices of its entries in the extended thrust ``u``.
+    B : ndarray, shape (3, n)
+        The extended-thrust matrix (7.10)-(7.12); rows surge [N], sway [N], yaw [N m].
+    F_max_N : ndarray, shape (p,)
+        Per thruster, ``F_kmax`` of (7.2), N.
+    F_u_diag : ndarray, shape (n,)
+        The diagonal of ``F_u``, N.
+    labels : tuple of str
+        The name of every extended-thrust entry (``"port.x"``, ``"bow"``, ...).
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> model = actuator_model(vessel)
+    >>> model.labels, model.B.shape
+    (('port.x', 'port.y', 'starboard.x', 'starboard.y', 'bow'), (3, 5))
     """
 
     vessel_name: str
@@ -154,13 +174,27 @@ def actuator_model(vessel: Vessel) -> ActuatorModel:
 
 @dataclass(frozen=True)
 class SectorDomain:
-    """Feasible domain D_k of one propeller-rudder pair in normalised extended thrust
-    (Fig. 7.4, 7.6): ``u_k - r_o`` lies in the circular sector
-    ``theta_lo <= angle <= theta_hi`` or on the negative x-axis.
+    """Feasible domain D_k of one propeller-rudder pair in normalised extended thrust (Fig. 7.4, 7.6):
+    ``u_k - r_o`` lies in the circular sector ``theta_lo <= angle <= theta_hi`` or on the negative
+    x-axis.  Built by :func:`sector_domain`.
 
-    ``r_o`` is the anti-chattering offset of (7.34)-(7.38) divided by F_kmax, so the
-    rudder is used only when the device's surge force exceeds ``r_o[0] * F_kmax``.
-    ``theta_lo <= 0 <= theta_hi`` always (the positive x-axis, zero rudder, is feasible).
+    Parameters
+    ----------
+    theta_lo, theta_hi : float
+        The sector's edges, rad; ``theta_lo <= 0 <= theta_hi`` always (the positive x-axis, zero
+        rudder, is feasible).
+    r_o : ndarray, shape (2,)
+        The anti-chattering offset of (7.34)-(7.38) divided by F_kmax: the rudder is used only when
+        the device's surge force exceeds ``r_o[0] * F_kmax``.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import math, numpy as np
+    >>> d = sector_domain(actuator_model(vessel), 0, math.radians(30.0), "symmetric", (0.0, 0.0))
+    >>> d.contains(np.array([[0.5, 0.1], [0.5, 0.5], [-0.3, 0.0]]))   # inside, outside, astern
+    array([ True, False,  True])
     """
 
     theta_lo: float
@@ -210,6 +244,12 @@ def sector_domain(model: ActuatorModel, device: int, alpha_max_rad: float, layou
     SectorDomain
         The sector's edges (``theta_lo``, ``theta_hi``, unit vectors ``e_lo``, ``e_hi``), its origin
         and ``contains`` for membership.
+
+    Raises
+    ------
+    ValueError
+        ``device`` is not a propeller-rudder pair, ``alpha_max_rad`` is outside [0, pi/2) or
+        ``layout`` is not one of :data:`SECTOR_LAYOUTS`.
 
     Examples
     --------

@@ -37,16 +37,42 @@ from dpdesign.modelling.vessel import Vessel
 
 @dataclass(frozen=True)
 class AllocationResult:
-    """Set-points and diagnostics for m demands.
+    """Set-points and diagnostics for m demands (m samples, p devices): what :func:`allocate` and
+    :meth:`ThrustAllocator.allocate` return.
 
-    tau_c: the demands (m x 3); tau_allocated: the demand actually allocated after
-    limit handling; tau_produced: B F(omega, delta) through the forward model (E.5)-(E.8).
-    omega_hz (m x p) shaft speeds, rev/s; delta_rad (m x p) rudder angles.
-    saturated: (m,) a limit changed the demand (scale < 1) or held a rudder.
-    scale_xy, scale_yaw: factors applied to (surge, sway) and yaw (limits strategy).
-    rudder_limited: (m,) a rudder was held at max_rudder_angle_deg.
-    rudder: (m,) index of the thruster whose rudder was used (7.4.2), -1 for none.
-    force: the :class:`~dpdesign.allocation.force.ForceAllocation` of tau_allocated.
+    Parameters
+    ----------
+    tau_c : ndarray, shape (m, 3)
+        The demands [surge N, sway N, yaw N m].
+    tau_allocated : ndarray, shape (m, 3)
+        The demand actually allocated after limit handling.
+    tau_produced : ndarray, shape (m, 3)
+        B F(omega, delta) through the forward model (E.5)-(E.8).
+    omega_hz : ndarray, shape (m, p)
+        Shaft speeds, rev/s.
+    delta_rad : ndarray, shape (m, p)
+        Rudder angles, rad.
+    saturated : ndarray of bool, shape (m,)
+        A limit changed the demand (scale < 1) or held a rudder.
+    scale_xy, scale_yaw : ndarray, shape (m,)
+        The factors applied to (surge, sway) and to yaw (the limits strategy).
+    rudder_limited : ndarray of bool, shape (m,)
+        A rudder was held at ``max_rudder_angle_deg``.
+    rudder : ndarray of int, shape (m,)
+        The index of the thruster whose rudder was used (7.4.2), -1 for none.
+    names : tuple of str
+        The devices, in the order of the columns.
+    force : ForceAllocation
+        The force allocation of ``tau_allocated``.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import numpy as np
+    >>> r = allocate(vessel, np.array([[1.0, 0.0, 0.0], [0.5, 0.3, 0.05]]))
+    >>> r.names, r.saturated.tolist(), r.rudder.tolist()
+    (('port', 'starboard', 'bow'), [False, False], [0, 1])
     """
 
     tau_c: np.ndarray
@@ -154,6 +180,29 @@ class ThrustAllocator:
     the backend ``xp`` (:mod:`dpdesign.core.backend`): :meth:`allocate_one` runs it on floats
     (one demand, a simulator's control step), :meth:`allocate` and :meth:`setpoints` on (B,)
     arrays.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        A vessel with propeller-rudder pairs and tunnels.
+    settings : AllocationSettings, optional
+        Sector half-width and layout, weights, rudders used (default: the thesis's).
+
+    Raises
+    ------
+    ValueError
+        A setting the vessel cannot take (a rudder that is not one of its propeller-rudder pairs).
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import numpy as np
+    >>> alloc = ThrustAllocator(vessel)
+    >>> one = alloc.allocate_one([1.0, 0.0, 0.0])                 # one demand, on floats
+    >>> many = alloc.allocate(np.array([[1.0, 0.0, 0.0]]))         # (m, 3) demands, on arrays
+    >>> bool(np.allclose(one.omega_hz, many.omega_hz[0]))
+    True
     """
 
     def __init__(self, vessel: Vessel, settings: AllocationSettings | None = None):
@@ -318,6 +367,12 @@ def allocate(vessel: Vessel, tau_c: np.ndarray, settings: AllocationSettings | N
         Per sample the shaft speeds ``omega_hz`` and rudder angles ``delta_rad``, the device
         forces, ``tau_produced`` and which samples ``saturated``.
 
+    Raises
+    ------
+    ValueError
+        ``tau_c`` is not (m, 3) or not finite, or a setting is out of its range or names a
+        rudder the vessel does not have (the message names it).
+
     Examples
     --------
     >>> from dpdesign.files.vessel_spec import load_vessel
@@ -325,5 +380,10 @@ def allocate(vessel: Vessel, tau_c: np.ndarray, settings: AllocationSettings | N
     >>> import numpy as np
     >>> r = allocate(vessel, np.array([[1.0, 0.0, 0.0], [0.5, 0.3, 0.05]]))
     >>> r.omega_hz.shape, bool(np.allclose(r.tau_produced, r.tau_c, atol=1e-6))
-    ((2, 3), True)"""
+    ((2, 3), True)
+    >>> allocate(vessel, np.array([[1.0, 0.0]]))
+    Traceback (most recent call last):
+        ...
+    ValueError: tau_c must have shape (m, 3) [surge N, sway N, yaw N m]; got (1, 2)
+    """
     return ThrustAllocator(vessel, settings).allocate(tau_c)

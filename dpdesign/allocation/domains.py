@@ -63,13 +63,26 @@ class Arc:
 
 @dataclass(frozen=True)
 class DomainSettings:
-    """Polygon and piece parameters of the domains (documented in the module docstring).
+    """Polygon and piece parameters of the thrust-level domains (the module docstring describes them).
 
-    edges: N, edges of the polygon of a full circle; chords span at most 360/N deg (radius loss
-    ``cos(pi/N)``).  factor_step: width of the efficiency levels of the angle table.
-    min_factor: directions whose factor is below it are forbidden.  max_piece_deg: pieces wider
-    than this are split (convexity needs <= 180; 150 keeps the sides well apart).
-    grid_deg: resolution at which the table's level boundaries are located.
+    Parameters
+    ----------
+    edges : int
+        N, the edges of the polygon of a full circle; chords span at most 360/N deg (radius loss
+        ``cos(pi/N)``).
+    factor_step : float
+        The width of the efficiency levels of the angle table.
+    min_factor : float
+        Directions whose efficiency factor is below it are forbidden.
+    max_piece_deg : float
+        Pieces wider than this are split (convexity needs <= 180; 150 keeps the sides well apart).
+    grid_deg : float
+        The resolution at which the table's level boundaries are located, deg.
+
+    Examples
+    --------
+    >>> DomainSettings(edges=64).edges, DomainSettings().max_piece_deg
+    (64, 150.0)
     """
 
     edges: int = 32

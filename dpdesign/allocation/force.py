@@ -79,15 +79,37 @@ def demand_array(tau_c) -> np.ndarray:
 class AllocationSettings:
     """Settings of the force allocation (7.3.6), all in SI units except where named.
 
-    alpha_max_deg: feasible sector half-width (Fig. 7.4, (7.55)); ``None`` means the
-        sector inscribed in the attainable region of each rudder at its
-        ``max_rudder_angle_deg`` (:func:`~dpdesign.allocation.mapping.inscribed_sector_deg`).
-    layout: ``"inward"`` (7.4.2 experiment) or ``"symmetric"`` (Fig. 7.4).
-    r_o_N: anti-chattering offset r_o (7.56), N, default (1.5 mN, 0).
-    gamma_r: width of the continuity sector, 0 < gamma_r < 1 (7.50).
-    weighting: one of :data:`WEIGHTINGS` (Fig. 7.9).
-    rudders: names of the propeller-rudder pairs whose rudders may be used (one
-        configuration each, 7.4.2); the others keep their rudder at zero.  ``None``: all.
+    Parameters
+    ----------
+    alpha_max_deg : float or None
+        The feasible sector half-width (Fig. 7.4, (7.55)), deg in [0, 90); ``None`` means the
+        sector inscribed in the attainable region of each rudder at its ``max_rudder_angle_deg``
+        (:func:`~dpdesign.allocation.mapping.inscribed_sector_deg`).
+    layout : {"inward", "symmetric"}
+        ``"inward"`` (the 7.4.2 experiment) or ``"symmetric"`` (Fig. 7.4).
+    r_o_N : tuple of float
+        The anti-chattering offset r_o (7.56), N, (r_x >= 0, 0); default (1.5 mN, 0).
+    gamma_r : float
+        The width of the continuity sector, 0 < gamma_r < 1 (7.50).
+    weighting : str
+        One of :data:`WEIGHTINGS` (Fig. 7.9).
+    rudders : tuple of str or None
+        The names of the propeller-rudder pairs whose rudders may be used (one configuration
+        each, 7.4.2); the others keep their rudder at zero.  ``None``: all.
+
+    Raises
+    ------
+    ValueError
+        A setting out of its range (the message names it).
+
+    Examples
+    --------
+    >>> AllocationSettings(alpha_max_deg=30.0, layout="symmetric").gamma_r
+    0.25
+    >>> AllocationSettings(gamma_r=1.5)
+    Traceback (most recent call last):
+        ...
+    ValueError: gamma_r must be in (0, 1); got 1.5
     """
 
     alpha_max_deg: float | None = None
@@ -244,17 +266,48 @@ def build_configuration(model: ActuatorModel, device: int | None, domain: Sector
 
 @dataclass(frozen=True)
 class ForceAllocation:
-    """Result of the force allocation for m demands.
+    """Result of the force allocation for m demands (n extended-thrust entries, n_config
+    configurations).
 
-    u: normalised extended thrust (m x n), (7.7); F_N: device forces F_u u (m x n), N.
-    tau: A u (m x 3), the generalised force allocated.
-    cost: |u|^2 (7.21); config: index of the configuration kept (7.4.2), -1 if none.
-    device: thruster index of its sector device (-1: none).
-    mode: MODE_* code; gamma: (7.49) (NaN where not computed); f: f(gamma/gamma_r).
-    J_opt, J_apex: extra cost |sigma|^2 of the optimal step (7.35) and of moving device k
-        to the B-frame origin; the continuity bound is cost - |u*|^2 <= f J_opt + (1-f) J_apex.
-    cost_per_config: |u|^2 of every configuration (m x n_config; inf = no solution).
-    f_per_config: f(gamma/gamma_r) of every configuration (m x n_config; 1 = optimal step).
+    Parameters
+    ----------
+    u : ndarray, shape (m, n)
+        Normalised extended thrust (7.7).
+    F_N : ndarray, shape (m, n)
+        Device forces F_u u, N.
+    tau : ndarray, shape (m, 3)
+        A u, the generalised force allocated.
+    cost : ndarray, shape (m,)
+        |u|^2 (7.21).
+    config : ndarray of int, shape (m,)
+        The index of the configuration kept (7.4.2), -1 if none.
+    device : ndarray of int, shape (m,)
+        The thruster index of its sector device (-1: none).
+    mode : ndarray of int, shape (m,)
+        A ``MODE_*`` code.
+    gamma : ndarray, shape (m,)
+        gamma of (7.49) (NaN where not computed).
+    f : ndarray, shape (m,)
+        f(gamma / gamma_r).
+    J_opt, J_apex : ndarray, shape (m,)
+        The extra cost |sigma|^2 of the optimal step (7.35) and of moving device k to the B-frame
+        origin; the continuity bound is cost - |u*|^2 <= f J_opt + (1 - f) J_apex.
+    cost_star : ndarray, shape (m,)
+        |u*|^2, the cost of the unconstrained optimum.
+    cost_per_config : ndarray, shape (m, n_config)
+        |u|^2 of every configuration (inf: no solution).
+    f_per_config : ndarray, shape (m, n_config)
+        f(gamma / gamma_r) of every configuration (1: the optimal step).
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import numpy as np
+    >>> from dpdesign.allocation import allocate
+    >>> fa = allocate(vessel, np.array([[1.0, 0.0, 0.0]])).force
+    >>> fa.u.shape, bool(np.allclose(fa.tau, [[1.0, 0.0, 0.0]]))
+    ((1, 5), True)
     """
 
     u: np.ndarray
@@ -383,13 +436,27 @@ class ConfigConstants:
 
 
 class SectorAllocator:
-    """The analytic force allocation of 7.3.6 for a vessel's actuator model.
+    """The analytic force allocation of 7.3.6 for a vessel's actuator model (the force step of
+    :class:`~dpdesign.allocation.allocator.ThrustAllocator`).
 
     Parameters
     ----------
-    model: :class:`~dpdesign.allocation.actuators.ActuatorModel`.
-    settings: :class:`AllocationSettings`.
-    alpha_max_rad: per thruster, the sector half-width actually used (rad).
+    model : ActuatorModel
+        From :func:`~dpdesign.allocation.actuators.actuator_model`.
+    settings : AllocationSettings
+        Layout, offset, continuity sector and weighting.
+    alpha_max_rad : dict of int to float
+        Per thruster index, the sector half-width actually used, rad.
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import math, numpy as np
+    >>> from dpdesign.allocation.actuators import actuator_model
+    >>> sa = SectorAllocator(actuator_model(vessel), AllocationSettings(), {0: math.radians(30), 1: math.radians(30)})
+    >>> sa.allocate(np.array([[1.0, 0.0, 0.0]])).tau
+    array([[1., 0., 0.]])
     """
 
     def __init__(self, model: ActuatorModel, settings: AllocationSettings, alpha_max_rad: dict[int, float]):

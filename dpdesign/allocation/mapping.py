@@ -42,14 +42,31 @@ _INF = float("inf")
 
 @dataclass(frozen=True)
 class SetPoints:
-    """Actuator set-points for a time series (m samples, p devices).
+    """Actuator set-points for a time series (m samples, p devices): what :func:`inverse_map` returns.
 
-    omega_hz: shaft speeds, rev/s (m x p).
-    delta_rad: rudder angles, rad (m x p; zero for devices without a rudder).
-    rudder_limited: (m x p) True where the force angle needed more than
-        ``max_rudder_angle_deg`` (the rudder was held at its limit; the force then
-        differs from the demand) or a lateral force was asked for in reverse.
-    iterations: fixed-point iterations used by (D.47)-(D.49).
+    Parameters
+    ----------
+    omega_hz : ndarray, shape (m, p)
+        Shaft speeds, rev/s.
+    delta_rad : ndarray, shape (m, p)
+        Rudder angles, rad (zero for devices without a rudder).
+    rudder_limited : ndarray of bool, shape (m, p)
+        True where the force angle needed more than ``max_rudder_angle_deg`` (the rudder was held
+        at its limit; the force then differs from the demand) or a lateral force was asked for in
+        reverse.
+    iterations : int
+        The fixed-point iterations used by (D.47)-(D.49).
+
+    Examples
+    --------
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> vessel = load_vessel("specs/vessels/cybership2.yaml")   # two propeller-rudder pairs, a bow tunnel
+    >>> import numpy as np
+    >>> from dpdesign.allocation.actuators import actuator_model
+    >>> model = actuator_model(vessel)
+    >>> sp = inverse_map(model, forward_forces(model, np.array([[10.0, 10.0, 20.0]]), np.array([[0.2, -0.1, 0.0]])))
+    >>> sp.omega_hz.shape, bool(sp.rudder_limited.any())
+    ((1, 3), False)
     """
 
     omega_hz: np.ndarray
@@ -349,6 +366,11 @@ def inverse_map(model: ActuatorModel, F: np.ndarray) -> SetPoints:
         Shaft speeds ``omega_hz`` and rudder angles ``delta_rad`` (m, p), where a rudder angle hit
         its limit (``rudder_limited``) and the fixed-point iterations taken.
 
+    Raises
+    ------
+    ValueError
+        ``F`` is not (m, n) for the model's n extended-thrust entries.
+
     Examples
     --------
     >>> from dpdesign.files.vessel_spec import load_vessel
@@ -410,6 +432,11 @@ def inscribed_sector_deg(t: Thruster, n_omega: int = 201) -> float:
     -------
     float
         The half-width, deg.
+
+    Raises
+    ------
+    ValueError
+        ``t`` has no rudder (it is not a propeller-rudder pair).
 
     Examples
     --------

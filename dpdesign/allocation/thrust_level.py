@@ -83,8 +83,18 @@ class ThrustLevelAllocator:
 
     One step of the shipped supply vessel's five thrusters from 60 kN ahead on each stern azimuth
     (``step``: one member; ``step_batch``: B members, the same optimum to the QP's tolerance; pass the
-    previous result as ``warm`` in a loop):
+    previous result as ``warm`` in a loop).
 
+    Parameters
+    ----------
+    vessel : Vessel or tuple of Thruster
+        A vessel with thrust-level devices (azimuths, tunnels in thrust, plain propellers), or
+        its thrusters.
+    settings : ThrustLevelSettings, optional
+        Weights, tolerances and the QP solver (default: :class:`ThrustLevelSettings`'s).
+
+    Examples
+    --------
     >>> import numpy as np
     >>> from dpdesign.files.vessel_spec import load_vessel
     >>> alloc = ThrustLevelAllocator(load_vessel("specs/vessels/supply-vessel-truth.yaml"))

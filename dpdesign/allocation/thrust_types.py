@@ -13,9 +13,23 @@ from dpdesign.allocation.domains import DomainSettings
 
 
 class AllocationStatus(enum.Enum):
-    """MET: the force error is below ``met_tol``; SATURATED: the slack is used (demand beyond the
-    domains); FALLBACK: the active-set method did not converge and the interior-point fallback
-    (cvxpy/Clarabel) gave the verified solution (see ``saturated`` for its slack)."""
+    """The outcome of one member's thrust-level allocation (``ThrustLevelResult.status``).
+
+    Attributes
+    ----------
+    MET
+        The force error is below ``met_tol``.
+    SATURATED
+        The slack is used (a demand beyond the domains).
+    FALLBACK
+        The active-set method did not converge and the interior-point fallback (cvxpy/Clarabel)
+        gave the verified solution (see ``saturated`` for its slack).
+
+    Examples
+    --------
+    >>> AllocationStatus("met") is AllocationStatus.MET
+    True
+    """
 
     MET = "met"
     SATURATED = "saturated"
@@ -23,8 +37,22 @@ class AllocationStatus(enum.Enum):
 
 
 class QPSolver(enum.Enum):
-    """Per-member QP solver: AUTO = DAQP when installed, else the numpy active-set method;
-    NUMPY = always the numpy method (:func:`~dpdesign.allocation.dense_qp.solve_qp`)."""
+    """The per-member QP solver of the thrust-level allocation (``ThrustLevelSettings.solver``).
+
+    Attributes
+    ----------
+    AUTO
+        DAQP when installed, else the numpy active-set method.
+    DAQP
+        Always DAQP.
+    NUMPY
+        Always the numpy method (:func:`~dpdesign.allocation.dense_qp.solve_qp`).
+
+    Examples
+    --------
+    >>> [s.value for s in QPSolver]
+    ['auto', 'daqp', 'numpy']
+    """
 
     AUTO = "auto"
     DAQP = "daqp"
@@ -32,13 +60,63 @@ class QPSolver(enum.Enum):
 
 
 class Weighting(enum.Enum):
+    """The device weights w_k of the thrust-level QP (:mod:`~dpdesign.allocation.thrust_level`).
+
+    Attributes
+    ----------
+    NORMALISED
+        w_k = 1 on the normalised thrust (1 / cap_k^2 on the force).
+    POWER
+        w_k = P_k(cap_k) / max_j P_j(cap_j): the quadratic proxy of P ~ T^1.5 matched at full thrust.
+
+    Examples
+    --------
+    >>> Weighting("power")
+    <Weighting.POWER: 'power'>
+    """
+
     NORMALISED = "normalised"
     POWER = "power"
 
 
 @dataclass(frozen=True)
 class ThrustLevelSettings:
-    """Weights and tolerances of the per-step QP (module docstring)."""
+    """Weights and tolerances of the per-step QP (:mod:`~dpdesign.allocation.thrust_level`'s module
+    docstring states the problem).
+
+    Parameters
+    ----------
+    domain : DomainSettings
+        The polygons and pieces of the device domains.
+    weighting : Weighting
+        The device weights w_k.
+    q_xy, q_yaw : float
+        The slack weights Q = diag(q_xy, q_xy, q_yaw) on the normalised force error: yaw is met first.
+    met_tol : float
+        A member is ``MET`` when its normalised force error is below it (of F0, resp. F0 L0).
+    max_combinations : int
+        The combinations of domain pieces enumerated at most (beyond: coordinate descent, flagged
+        ``truncated``).
+    tol : float
+        The QP solver's tolerance.
+    max_iter : int
+        The active-set iterations at most (per member).
+    zero_thrust_tol : float
+        A device below this fraction of its thrust scale is at zero thrust (and turns freely).
+    solver : QPSolver
+        The per-member QP solver.
+    kernel_rounds : int
+        The active-set rounds of the batched (compiled) kernel at most.
+    turn_thrust_fraction, turn_angle_deg : float
+        While a demand is not met, a pod at no more than this fraction of its cap pushing more than
+        this angle away from where it would help stops and turns round.
+
+    Examples
+    --------
+    >>> s = ThrustLevelSettings(weighting=Weighting.POWER)
+    >>> s.weighting.value, s.q_yaw / s.q_xy
+    ('power', 1000.0)
+    """
 
     domain: DomainSettings = DomainSettings()
     weighting: Weighting = Weighting.NORMALISED
@@ -83,13 +161,42 @@ class Diagnostics:
 
 @dataclass(frozen=True)
 class ThrustLevelResult:
-    """Set-points of B members (B = 1 for :meth:`ThrustLevelAllocator.step`).
+    """Set-points of B members (B = 1 for :meth:`ThrustLevelAllocator.step`; p devices).
 
-    T_N (B, p): thrust before losses, N (signed: azimuth astern / fixed device towards its negative
-    side negative); alpha_deg (B, p): pod angle, deg in [-180, 180) (fixed devices: their direction);
-    force_N (B, p, 2): delivered force (F_x, F_y) per device, N; tau_achieved (B, 3) = sum of the
-    forces and moments (7.11), [N, N, N m]; slack (B, 3) = tau_c - tau_achieved; status (B,) of
-    :class:`AllocationStatus`; saturated (B,) slack above met_tol; names: the devices."""
+    Parameters
+    ----------
+    T_N : ndarray, shape (B, p)
+        Thrust before losses, N (signed: an azimuth astern or a fixed device towards its negative
+        side is negative).
+    alpha_deg : ndarray, shape (B, p)
+        The pod angle, deg in [-180, 180) (fixed devices: their direction).
+    force_N : ndarray, shape (B, p, 2)
+        The delivered force (F_x, F_y) per device, N.
+    tau_achieved : ndarray, shape (B, 3)
+        The sum of the forces and moments (7.11), [N, N, N m].
+    slack : ndarray, shape (B, 3)
+        tau_c - tau_achieved.
+    status : tuple of AllocationStatus
+        Per member.
+    saturated : ndarray of bool, shape (B,)
+        The slack is above ``met_tol``.
+    names : tuple of str
+        The devices.
+    diagnostics : Diagnostics
+        Per member: iterations, piece combinations tried, whether truncated, the QP cost, ...
+    warm : WarmStart
+        The warm start of the next step (pass it as ``warm``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from dpdesign.allocation.thrust_level import ThrustLevelAllocator
+    >>> from dpdesign.files.vessel_spec import load_vessel
+    >>> alloc = ThrustLevelAllocator(load_vessel("specs/vessels/supply-vessel-truth.yaml"))
+    >>> r = alloc.step([0.0, 0.0, 0.0], np.zeros(5), np.zeros(5), 0.1)   # no demand: no thrust
+    >>> r.T_N.shape, r.status[0].value, bool(np.all(r.T_N == 0.0))
+    ((1, 5), 'met', True)
+    """
 
     T_N: np.ndarray
     alpha_deg: np.ndarray
