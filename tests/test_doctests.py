@@ -6,9 +6,9 @@ class of such a package documents its Parameters (or, an enum, its Attributes) w
 
 from __future__ import annotations
 
+import ast
 import doctest
 import importlib
-import ast
 import inspect
 import textwrap
 from pathlib import Path
@@ -98,7 +98,10 @@ def _package_functions() -> list[tuple[str, str]]:
 
 
 def test_package_functions_are_found():
-    assert ("dpdesign.allocation", "allocate") in _package_functions()
+    found = _package_functions()
+    assert {("dpdesign.allocation", "allocate"), ("dpdesign.observer", "design_observer"),
+            ("dpdesign.sim", "simulate")} <= set(found)
+    assert ("dpdesign.allocation", "ThrustAllocator") in _package_names(inspect.isclass)
 
 
 @pytest.mark.parametrize("package,name", _package_functions())

@@ -58,7 +58,42 @@ class ObserverSynthResult:
 
 
 def design_observer(spec: ObserverSpec, free: bool = True) -> ObserverDesign:
-    """Model and gains of the simplified observer for a loaded spec."""
+    """Model and gains of the simplified observer of 4.4 for a loaded spec: the notch pole placement
+    of 4.4.3, the free gains by the spec's rule (``critical-lf``, or the LMI synthesis of
+    ``free_gains: {rule: lmi}``), and the error dynamics A_z (4.90) as a state space.
+
+    Parameters
+    ----------
+    spec : ObserverSpec
+        A parsed observer spec (:func:`dpdesign.load_spec` or
+        :func:`dpdesign.files.observer_spec.load_observer_spec`).
+    free : bool
+        Design the free gains (K31, K61) by the spec's rule; ``False`` keeps the critical-lf
+        starting point and skips an LMI synthesis.
+
+    Returns
+    -------
+    ObserverDesign
+        The ``spec``, the simplified ``model``, the ``tuning`` (notch and free gains) and the
+        ``system`` (inputs the measurements ``y_*`` and the thrust ``tau_*``, outputs the estimates),
+        with the LMI synthesis record ``lmi`` when one ran.
+
+    Raises
+    ------
+    dpdesign.core.errors.SpecError
+        The gains break the commuting assumption A3b (named with the spec's file and key).
+    dpdesign.core.errors.InfeasibleError
+        The LMI synthesis of the free gains has no solution.
+    dpdesign.core.errors.NumericalError
+        No solver attempt of that synthesis gives a certified answer.
+
+    Examples
+    --------
+    >>> from dpdesign.files.observer_spec import load_observer_spec
+    >>> d = design_observer(load_observer_spec("specs/observers/cs2-position.yaml"))
+    >>> d.system.A.shape, d.system.inputs[:3], d.system.outputs[:3]
+    ((21, 21), ['y_x', 'y_y', 'y_psi'], ['x_hat', 'y_hat', 'psi_hat'])
+    """
     v = spec.vessel
     model = SimplifiedModel(v.M, v.D, v.G, spec.Tb_inv, spec.sensors, spec.position.wave,
                             spec.velocity.wave if spec.velocity else None,

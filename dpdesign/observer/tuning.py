@@ -187,8 +187,46 @@ class FreeGainDesign:
 
 def free_gains(omega_c: float, d: float, t: float, m: float, omega_b: float | None = None,
                zeta_b: float = 1.0) -> FreeGainDesign:
-    """k_v (K61_ii, 1/s^2) and k_b (K31_ii, N/(m s)) placing (s + c)(s^2 + 2 zeta_b w_b s + w_b^2)
-    (module docstring; zeta_b = 1 is the critically damped pair (s + w_b)^2)."""
+    """The free gains of one DOF by the critical-lf rule: k_v (K61_ii, 1/s^2) and k_b (K31_ii,
+    N/(m s)) placing the low-frequency poles at (s + c)(s^2 + 2 zeta_b w_b s + w_b^2) (module
+    docstring; zeta_b = 1 is the critically damped pair (s + w_b)^2).
+
+    Parameters
+    ----------
+    omega_c : float
+        The roll-off frequency w_c of the position notch, rad/s.
+    d : float
+        The DOF's linear damping over its mass, D_ii / M_ii, 1/s.
+    t : float
+        The bias rate 1/T_b, 1/s (0: an integrating bias).
+    m : float
+        The DOF's mass or inertia M_ii (kg, kg m^2).
+    omega_b : float, optional
+        The low-frequency bandwidth w_b, rad/s (default (d + t) / 2).
+    zeta_b : float
+        The damping of the low-frequency pair.
+
+    Returns
+    -------
+    FreeGainDesign
+        ``omega_b_rad_s``, the third pole ``c``, ``k_v`` and ``k_b``, with the inputs.
+
+    Raises
+    ------
+    ValueError
+        w_b or zeta_b not positive, or w_b too large for w_c (the third pole c would not be
+        stable); the message names the value.
+
+    Examples
+    --------
+    >>> g = free_gains(omega_c=1.0, d=0.1, t=0.0, m=10.0)     # w_b = (d + t) / 2 = 0.05 rad/s
+    >>> g.omega_b_rad_s, round(g.c, 6), round(g.k_v, 6), round(g.k_b, 6)
+    (0.05, 1.0, 0.0025, 0.025)
+    >>> free_gains(omega_c=1.0, d=0.1, t=0.0, m=10.0, omega_b=2.0)
+    Traceback (most recent call last):
+        ...
+    ValueError: w_b = 2.0 is too large for w_c = 1.0: ...
+    """
     if omega_b is None:
         omega_b = 0.5 * (d + t)
     if not (omega_b > 0 and np.isfinite(omega_b)):

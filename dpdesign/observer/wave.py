@@ -105,7 +105,36 @@ def section_polynomial(omega0: float, zeta: float, p: int) -> np.ndarray:
 
 
 def make_wave_model(omega0, zeta, order: int, n: int) -> WaveModel:
-    """Broadcast scalar or per-channel parameters; refuse bad orders or values."""
+    """A wave model of n channels (4.98)-(4.104): scalar or per-channel parameters broadcast to the
+    channels; bad orders or values are refused.
+
+    Parameters
+    ----------
+    omega0 : float or array_like
+        The wave peak frequencies w0, rad/s (positive), one or one per channel.
+    zeta : float or array_like
+        The relative damping of the wave model (non-negative), one or one per channel.
+    order : {2, 4}
+        A cascade of one or two second-order sections.
+    n : int
+        The number of channels.
+
+    Returns
+    -------
+    WaveModel
+        ``omega0_rad_s`` and ``zeta`` per channel and the ``order``.
+
+    Raises
+    ------
+    ValueError
+        An order other than 2 or 4, a non-positive w0 or a negative zeta.
+
+    Examples
+    --------
+    >>> w = make_wave_model(0.8, [0.1, 0.1, 0.05], order=4, n=3)
+    >>> w.omega0_rad_s.tolist(), w.zeta.tolist(), w.order
+    ([0.8, 0.8, 0.8], [0.1, 0.1, 0.05], 4)
+    """
     if order not in (2, 4):
         raise ValueError(f"wave model order must be 2 or 4 (a cascade of 1 or 2 second-order "
                          f"sections, (4.98)-(4.104)); got {order}")

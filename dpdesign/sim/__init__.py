@@ -25,4 +25,24 @@ This package holds what only the simulator needs, one concept per module:
   :mod:`dpdesign.files.scenario_spec`); :mod:`.campaign` -- a campaign's runs, keys and tasks.
 * :mod:`.metrics` -- Table 6.3 indicators, power (kW or |n|^3) and energy, failure transients.
 * :mod:`.plots` -- figures (writing the results is :mod:`dpdesign.files.sim_results`).
+
+The public functions (``__all__``) are attributes of the package, loaded on first use (PEP 562) so
+that importing one module of the package loads no other; they carry numpydoc sections with
+runnable examples.
 """
+
+#: the module of each public function
+_HOME = {"simulate": "loop", "run_metrics": "metrics", "indicators": "metrics"}
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name: str):
+    if name in _HOME:
+        import importlib
+
+        return getattr(importlib.import_module(f"dpdesign.sim.{_HOME[name]}"), name)
+    raise AttributeError(f"module 'dpdesign.sim' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *__all__])

@@ -67,10 +67,49 @@ def environment(scn: Scenario, seed: int, t: np.ndarray) -> tuple[WaveMotion, np
 
 def simulate(scn: Scenario, gains: ControlLaw, seed: int = 0, alpha_max_deg: float | None = None,
              progress: Callable[[float], None] | None = None, estimator=None, actuation=None) -> SimResult:
-    """Run one closed loop of scenario ``scn`` with the controller of ``gains``.
+    """Run one closed loop of scenario ``scn`` with the controller of ``gains`` (every series
+    recorded; a campaign's many runs use :mod:`.batch`).
 
     ``estimator`` (:mod:`.estimators`) and ``actuation`` (an actuator bank of :mod:`.actuation`
     for B = 1) override the scenario's; they are initialised by the run.
+
+    Parameters
+    ----------
+    scn : Scenario
+        A scenario (``dpdesign.pipeline.inputs.read_scenario`` reads its file).
+    gains : ControlLaw
+        The controller: a gain file read by :func:`dpdesign.load_gains`.
+    seed : int
+        The seed of the waves and sensor noise.
+    alpha_max_deg : float, optional
+        The rudder sector half-width of this run (one of the scenario's ``allocation.alpha_max_deg``).
+    progress : callable, optional
+        Called with the simulated time, s.
+    estimator, actuation : optional
+        Replace the scenario's estimator and actuator bank.
+
+    Returns
+    -------
+    SimResult
+        The time ``t`` and the recorded ``columns`` (``x``, ``y``, ``psi``, ``tau_*``, ``omega_*``,
+        ...), the thrusters, the block timings and the run's metadata.
+
+    Raises
+    ------
+    dpdesign.core.errors.GainFileError
+        The gain file's design model is not the scenario's vessel (the key named).
+    SimulationDiverged
+        The states left every plausible range (the partial result is attached).
+
+    Examples
+    --------
+    >>> import dataclasses, dpdesign
+    >>> from dpdesign.pipeline.inputs import read_scenario
+    >>> scn = read_scenario("specs/scenarios/cs2-sway-step.yaml")   # a 0.30 m sway step at t = 2 s
+    >>> gains = dpdesign.load_gains("tests/golden/cs2-pid.gains.yaml")
+    >>> res = simulate(dataclasses.replace(scn, duration_s=10.0), gains)
+    >>> res.t.size, float(res.t[-1]), bool(0.1 < res.columns["y"][-1] < 0.4)
+    (201, 10.0, True)
     """
     check_gains_match(scn, gains)
     out = run_kernel([BatchMember(scn, seed)], gains, alpha_max_deg, record="all", progress=progress,

@@ -53,6 +53,24 @@ class RunMetrics:
 
 
 def indicators(y: np.ndarray) -> Indicators:
+    """The Table 6.3 indicators of one signal: its mean, standard deviation (ddof = 1) and RMS.
+
+    Parameters
+    ----------
+    y : array_like
+        The samples (at least two).
+
+    Returns
+    -------
+    Indicators
+        ``mean``, ``std`` and ``rms``, in the signal's unit.
+
+    Examples
+    --------
+    >>> indicators([1.0, -1.0, 1.0, -1.0])
+    Indicators(mean=0.0, std=1.1547005383792515, rms=1.0)
+    """
+
     y = np.asarray(y, dtype=float)
     return Indicators(float(np.mean(y)), float(np.std(y, ddof=1)), float(np.sqrt(np.mean(y * y))))
 
@@ -80,7 +98,34 @@ def power_series(res: SimResult) -> tuple[dict[str, np.ndarray], str]:
 
 def run_metrics(res: SimResult, t_start: float, events: tuple[FailureEvent, ...] = ()) -> RunMetrics:
     """Table 6.3 indicators over t >= ``t_start``, peak power and energy per thruster, and the
-    transient of every failure ``event`` (:func:`~dpdesign.sim.failures.failure_transient`)."""
+    transient of every failure ``event`` (:func:`~dpdesign.sim.failures.failure_transient`).
+
+    Parameters
+    ----------
+    res : SimResult
+        A run of :func:`~dpdesign.sim.loop.simulate`.
+    t_start : float
+        The start of the analysis window, s.
+    events : tuple of FailureEvent
+        The run's failure events.
+
+    Returns
+    -------
+    RunMetrics
+        ``indicators`` per Table 6.3 signal (``x``, ``y``, ``psi``, their low-frequency parts,
+        ``tau_*``), ``peak_power`` and ``energy`` per thruster in ``power_unit`` (kW, or (rev/s)^3 for
+        the Appendix E devices), the ``window_s`` and the ``failures``.
+
+    Examples
+    --------
+    >>> import dataclasses, dpdesign
+    >>> from dpdesign.pipeline.inputs import read_scenario
+    >>> from dpdesign.sim.loop import simulate
+    >>> scn = dataclasses.replace(read_scenario("specs/scenarios/cs2-sway-step.yaml"), duration_s=10.0)
+    >>> m = run_metrics(simulate(scn, dpdesign.load_gains("tests/golden/cs2-pid.gains.yaml")), t_start=5.0)
+    >>> m.window_s, sorted(m.peak_power), m.power_unit
+    ((5.0, 10.0), ['bow', 'port', 'starboard'], '(rev/s)^3')
+    """
     sel = res.t >= t_start - 1e-9
     ind = {k: indicators(res.columns[k][sel]) for k in TABLE_SIGNALS}
     pw, unit = power_series(res)
