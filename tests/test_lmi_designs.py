@@ -12,7 +12,7 @@ from shipped import nominal_spec
 from dpdesign.certify.norms import hinf_hamiltonian, hinf_sweep
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
-from dpdesign.pipeline.synth import synthesize_file
+from dpdesign.pipeline.synth import synthesise_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = {"cs2": str(ROOT / "specs/controllers/cs2-lmi-hinf-rmax.yaml"),
@@ -25,7 +25,7 @@ def design(request, tmp_path_factory):
     """The shipped spec synthesised on its vessel without the loading set (the same gains and nominal
     certificates; the robust analysis over loading is tests/test_robust.py's)."""
     spec = nominal_spec(Path(SPECS[request.param]), tmp_path_factory.mktemp(request.param))
-    return request.param, synthesize_file(spec)
+    return request.param, synthesise_file(spec)
 
 
 def test_every_promise_holds(design):

@@ -127,7 +127,7 @@ def test_mixed_robust_design_keeps_both_bounds_over_the_set():
 def _check_spec_gain_file(spec_path, out) -> dict:
     """The gain file of a robust H2 spec: certified, the guaranteed bound recorded, and the H2 norm
     recomputed here at every vertex and at random loadings inside the set at most that bound."""
-    from dpdesign.report.controllers import summarize
+    from dpdesign.report.controllers import summarise
 
     res = run(app, ["-q", "synth", str(spec_path), "-o", str(out)])
     assert res.exit_code == 0, res.output
@@ -153,7 +153,7 @@ def _check_spec_gain_file(spec_path, out) -> dict:
     assert np.allclose(rs["vertex_h2_norms"], vertex_norms, rtol=1e-6)
     for v, _ in interior_points(ls, 10, seed=3):
         assert closed_h2(dp_plant(v.M, v.D, spec.filter, spec.vessel.G, spec.disturbances, w, None).plant, K) <= bound
-    s = summarize(g, 0.0)                               # what the report's comparison table prints
+    s = summarise(g, 0.0)                               # what the report's comparison table prints
     assert s.lmi_objective == "h2" and s.lmi_bound == bound
     return rs
 
