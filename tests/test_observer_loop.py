@@ -33,11 +33,11 @@ from dpdesign.control.observer_loop import (
 )
 from dpdesign.control.outputfeedback import output_feedback_loop
 from dpdesign.core.errors import SpecError
-from dpdesign.files.observer_spec import load_observer_spec, observer_matrices_from_spec
+from dpdesign.files.observer_spec import load_observer_spec
 from dpdesign.observer.linear import observer_matrices_from_system
 from dpdesign.observer.synth import design_observer
 from dpdesign.observer.tuning import free_gains
-from dpdesign.pipeline.inputs import load_observer_gains
+from dpdesign.pipeline.inputs import load_observer_gains, observer_matrices_from_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs"

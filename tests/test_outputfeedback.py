@@ -21,7 +21,7 @@ import pytest
 from dpdesign.certify.norms import freqresp, hinf_hamiltonian, hinf_sweep
 from dpdesign.control.outputfeedback import output_feedback_loop
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.files.observer_spec import observer_matrices_from_spec
+from dpdesign.pipeline.inputs import observer_matrices_from_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"

@@ -19,10 +19,10 @@ import pytest
 
 from dpdesign.core.errors import SpecError
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.modelling.environment import Wind, drift_force, drift_force_direct
 from dpdesign.modelling.waves import wave_motion
+from dpdesign.pipeline.inputs import observer_matrices_from_spec
 from dpdesign.sim.batch import BatchMember, RunStatus, simulate_batch
 from dpdesign.sim.loop import SimulationDiverged, environment, sea_inputs, simulate
 from dpdesign.sim.metrics import run_metrics, table_63

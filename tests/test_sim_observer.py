@@ -23,12 +23,12 @@ import numpy as np
 import pytest
 
 from dpdesign.files.gainfile import load_gain_file
-from dpdesign.files.observer_spec import observer_matrices_from_spec
 from dpdesign.files.scenario_spec import load_scenario
 from dpdesign.files.vessel_spec import load_vessel
 from dpdesign.modelling.constants import GRAVITY
 from dpdesign.modelling.plant import PlantDynamics, plant_model
 from dpdesign.modelling.waves import wave_components, wave_motion
+from dpdesign.pipeline.inputs import observer_matrices_from_spec
 from dpdesign.sim.estimators import LinearObserverEstimator, foh
 from dpdesign.sim.loop import simulate
 from dpdesign.sim.scenario import Sensors

@@ -125,3 +125,30 @@ def test_an_invalid_observer_spec_is_refused_before_any_worker_starts(tmp_path):
                                    "--workers", "2", "-o", str(tmp_path / "out")])
     assert res.exit_code == 2 and "wave_models.position.order" in res.output
     assert not (tmp_path / "out").exists()
+
+
+def test_the_scenario_reader_parses_the_observer_spec_and_the_pipeline_designs_it(tmp_path):
+    """Parsing parses: files' load_scenario keeps the estimator's observer spec parsed, not designed;
+    pipeline.inputs.read_scenario designs it, the same state space as designing that spec alone
+    (observer_matrices_from_spec), and simulating an undesigned one is refused by name."""
+    import numpy as np
+
+    from dpdesign.pipeline.inputs import observer_matrices_from_spec, read_scenario
+    from dpdesign.sim.kernel import make_estimator
+
+    obs = yaml.safe_load((ROOT / "specs/observers/cs2-imu-dp.yaml").read_text())
+    obs["vessel"] = str(ROOT / "specs/vessels/cybership2.yaml")
+    (tmp_path / "obs.yaml").write_text(yaml.safe_dump(obs))
+    scn = yaml.safe_load(HEAD.read_text())
+    scn.update(vessel=str(ROOT / "specs/vessels/cybership2-truth.yaml"))
+    scn["estimator"].pop("observer_gains", None)
+    scn["estimator"]["observer_spec"] = "obs.yaml"
+    (tmp_path / "scn.yaml").write_text(yaml.safe_dump(scn))
+    parsed = load_scenario(tmp_path / "scn.yaml")
+    assert parsed.estimator.observer is None and parsed.estimator.observer_design.name == "cs2-imu-dp"
+    with pytest.raises(ValueError, match="not designed"):
+        make_estimator(parsed)
+    designed = read_scenario(tmp_path / "scn.yaml").estimator
+    ref = observer_matrices_from_spec(tmp_path / "obs.yaml")
+    assert designed.observer_design is None and np.array_equal(designed.observer.A, ref.A)
+    assert np.array_equal(designed.observer.B, ref.B) and np.array_equal(designed.observer.C, ref.C)

@@ -45,11 +45,9 @@ from dpdesign.files.loop_design_spec import box_centre, parse_loop_design, searc
 from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.spectra import JonswapFit, fit_jonswap
 from dpdesign.observer.assumptions import AssumptionError
-from dpdesign.observer.linear import ObserverMatrices, observer_matrices_from_system
 from dpdesign.observer.lmi_gains import LmiGainSpec, LmiObjective
 from dpdesign.observer.model import DOF, SensorConfig
 from dpdesign.observer.spec import ConsistentSpec, ObserverSpec, WaveChannelSpec
-from dpdesign.observer.synth import design_observer
 from dpdesign.observer.tuning import NotchSpec
 from dpdesign.observer.wave import make_wave_model
 
@@ -268,8 +266,10 @@ def parse_observer_spec(loaded: Loaded, reader: SpecReader) -> ObserverSpec | Lo
                             targets=targets)
 
 
-def observer_matrices_from_spec(path, reader: SpecReader | None = None) -> ObserverMatrices:
-    """Design the simplified observer of an observer spec (4.4) and wrap its state space."""
+def simulated_observer_spec(path, reader: SpecReader | None = None) -> ObserverSpec:
+    """The observer spec a scenario's estimator designs from (``estimator.observer_spec``), parsed (through
+    ``reader``: once) but not designed: a spec with ``loop_design`` is refused (its search runs in
+    ``dpdesign synth``); the design is the pipeline's (:func:`dpdesign.pipeline.inputs.observer_matrices_from_spec`)."""
     reader = reader or SpecReader()
     spec = reader.parsed(path, lambda loaded: parse_observer_spec(loaded, reader), role="design",
                          kind="observer spec")
@@ -277,4 +277,4 @@ def observer_matrices_from_spec(path, reader: SpecReader | None = None) -> Obser
         raise SpecError(str(path), "loop_design", "an observer spec without loop_design (its search runs in "
                          "'dpdesign synth'): name the gain file it writes with estimator.observer_gains",
                          "a loop_design section")
-    return observer_matrices_from_system(design_observer(spec).system, spec.name)
+    return spec

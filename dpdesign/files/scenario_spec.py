@@ -65,7 +65,7 @@ from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.core.limits import MAX_SIM_STEPS, MAX_TIME_S
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_path
 from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
-from dpdesign.files.observer_spec import observer_matrices_from_spec
+from dpdesign.files.observer_spec import simulated_observer_spec
 from dpdesign.files.reader import SpecReader
 from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
 from dpdesign.modelling.plant import PLANT_KINDS
@@ -224,8 +224,8 @@ def _sensors(s: Node | None, h: float, T: float) -> Sensors:
 
 
 def _estimator(e: Node | None, f: str, reader: SpecReader) -> EstimatorSettings:
-    """The observer (designed from its spec, or read from its verified gain file) is built here,
-    once, for every run of the scenario."""
+    """The observer: its spec parsed (the pipeline designs it: :func:`dpdesign.pipeline.inputs.read_scenario`)
+    or its gain file read (its certificates re-verified by the pipeline), once for every run of the scenario."""
     if e is None:
         return EstimatorSettings()
     e.mapping(["type", "observer_spec", "observer_gains", "thrust_input"], ["type"])
@@ -242,7 +242,7 @@ def _estimator(e: Node | None, f: str, reader: SpecReader) -> EstimatorSettings:
         raise e.fail("exactly one of observer_spec or observer_gains for estimator type 'observer'")
     if e.has("observer_spec"):
         ospec = _path(e["observer_spec"], f)
-        return EstimatorSettings(kind=est, observer=observer_matrices_from_spec(ospec, reader), observer_spec=ospec,
+        return EstimatorSettings(kind=est, observer_spec=ospec, observer_design=simulated_observer_spec(ospec, reader),
                                  thrust_input=thrust_in)
     ogains = _path(e["observer_gains"], f)
     return EstimatorSettings(kind=est, observer=_observer_gains(ogains, reader).state_space, observer_gains=ogains,

@@ -26,6 +26,8 @@ if TYPE_CHECKING:
     from dpdesign.files.project import Project
     from dpdesign.files.specs import DesignSpec
     from dpdesign.modelling.vessel import Vessel
+    from dpdesign.observer.linear import ObserverMatrices
+    from dpdesign.observer.spec import ObserverSpec
     from dpdesign.sim.scenario import Scenario
 
 # the readers are imported where they are called: a command loads only those it uses
@@ -160,7 +162,61 @@ def read_scenario(path: str | Path, reader: SpecReader | None = None) -> Scenari
     gf = scenario_observer_gains(scn, reader)
     if gf is not None:
         verify_observer_gains(gf)
-    return scn
+    return with_designed_observer(scn)
+
+
+def observer_matrices_from_spec(path: str | Path, reader: SpecReader | None = None) -> ObserverMatrices:
+    """The simplified observer (4.4) of the observer spec at ``path``, designed, as a state space.
+
+    Parameters
+    ----------
+    path : str or Path
+        An observer spec without ``loop_design``.
+    reader : SpecReader, optional
+        The reader of the command (each file read once).
+
+    Returns
+    -------
+    ObserverMatrices
+        The observer's state space (A_z of (4.90)) with its input and output names.
+
+    Raises
+    ------
+    SpecError
+        The spec is invalid, or has a ``loop_design`` section (exit 2).
+    """
+    from dpdesign.files.observer_spec import simulated_observer_spec
+
+    return _designed(simulated_observer_spec(path, reader))
+
+
+def _designed(spec: ObserverSpec) -> ObserverMatrices:
+    from dpdesign.observer.linear import observer_matrices_from_system
+    from dpdesign.observer.synth import design_observer
+
+    return observer_matrices_from_system(design_observer(spec).system, spec.name)
+
+
+def with_designed_observer(scn: Scenario) -> Scenario:
+    """``scn`` with the observer of its ``estimator.observer_spec`` designed (parsing only parses it);
+    a scenario without one is returned as it is.
+
+    Parameters
+    ----------
+    scn : Scenario
+        A parsed scenario.
+
+    Returns
+    -------
+    Scenario
+        The scenario ready to simulate.
+    """
+    from dataclasses import replace
+
+    est = scn.estimator
+    if est.observer is not None or est.observer_design is None:
+        return scn
+    return replace(scn, estimator=replace(est, observer=_designed(est.observer_design), observer_design=None))
 
 
 def read_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaign:
@@ -179,6 +235,8 @@ def read_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaig
     Campaign
         The typed campaign.
     """
+    from dataclasses import replace
+
     from dpdesign.files.campaign_spec import load_campaign
     from dpdesign.files.scenario_spec import scenario_observer_gains
 
@@ -187,7 +245,7 @@ def read_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaig
     gf = scenario_observer_gains(c.scenario, reader)
     if gf is not None:
         verify_observer_gains(gf)
-    return c
+    return replace(c, scenario=with_designed_observer(c.scenario))
 
 
 def read_spec(path: str | Path, reader: SpecReader) -> DesignSpec:

@@ -155,6 +155,9 @@ def make_estimator(scn: Scenario):
     """The scenario's estimator (:mod:`.estimators`)."""
     if scn.estimator.kind == "perfect":
         return PerfectEstimator()
+    if scn.estimator.observer is None:   # parsed, not designed: the pipeline's reader designs it
+        raise ValueError(f"the observer of {scn.estimator.observer_spec} is not designed: read the scenario with "
+                         "dpdesign.pipeline.inputs.read_scenario (the files reader only parses the spec)")
     return LinearObserverEstimator(scn.estimator.observer, scn.step_s)
 
 

@@ -14,6 +14,7 @@ from dpdesign.modelling.environment import Current, DriftCoefficient, Wind
 from dpdesign.modelling.vessel import Vessel
 from dpdesign.modelling.waves import SeaState, WaveResponse
 from dpdesign.observer.linear import ObserverMatrices
+from dpdesign.observer.spec import ObserverSpec
 from dpdesign.sim.failures import FailureEvent
 from dpdesign.sim.sensors import ImuSpec, PositionSensorSpec
 from dpdesign.sim.thrusters import RateLimits
@@ -68,6 +69,8 @@ class EstimatorSettings:
     observer_spec: Path | None = None
     observer_gains: Path | None = None
     thrust_input: str = "commanded"
+    #: the parsed ``observer_spec`` the pipeline designs ``observer`` from (None once designed, or for gains)
+    observer_design: ObserverSpec | None = None
 
     @property
     def source(self) -> Path | None:
