@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from dpdesign.core.solvers import clarabel_status
+from dpdesign.core.solvers import clarabel_solve, clarabel_status
 
 try:  # pragma: no cover - import guard
     import clarabel
@@ -132,8 +132,7 @@ class DirectMarginProblem:
 
     def solve(self, r: float):
         """Return (status, P (n x n) or None, margin s or None)."""
-        solver = clarabel.DefaultSolver(self._P, self._q, self._A(r), self._b, self._cones, self.settings)
-        sol = solver.solve()
+        sol = clarabel_solve(self._P, self._q, self._A(r), self._b, self._cones, self.settings)
         status = clarabel_status(sol.status)
         x = np.asarray(sol.x)
         if x.size != self.m + 1 or not np.all(np.isfinite(x)):

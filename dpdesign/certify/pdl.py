@@ -70,7 +70,7 @@ from dpdesign.certify.margin_sdp import smat, svec, svec_indices
 from dpdesign.certify.rmax import CertificateCheck, check_certificate, frozen_rate_bound, max_eig_scaled, polished_rate
 from dpdesign.certify.scaling import commuting_balance, merge_groups, similarity
 from dpdesign.core.errors import InfeasibleError, NotCertifiedError
-from dpdesign.core.solvers import SolverStatus, clarabel_status
+from dpdesign.core.solvers import SolverStatus, clarabel_solve, clarabel_status
 
 try:  # pragma: no cover - import guard
     import clarabel
@@ -271,7 +271,7 @@ class PdlMarginProblem:
     def solve(self, r: float):
         """(status, the P_i in the problem's coordinates or None, margin s or None)."""
         A = sp.csc_matrix(np.vstack([self._top, self._R0 + r * self._R1]))
-        sol = clarabel.DefaultSolver(self._Pq, self._q, A, self._b, self._cones, self.settings).solve()
+        sol = clarabel_solve(self._Pq, self._q, A, self._b, self._cones, self.settings)
         status = clarabel_status(sol.status)
         x = np.asarray(sol.x)
         if x.size != self.m or not np.all(np.isfinite(x)):

@@ -49,7 +49,7 @@ import scipy.sparse as sp
 from dpdesign.certify.margin_sdp import smat, svec, svec_indices
 from dpdesign.certify.pdl import PdlCheck, pair_weight, reduced_basis, simplex_check
 from dpdesign.certify.scaling import commuting_balance
-from dpdesign.core.solvers import clarabel_status
+from dpdesign.core.solvers import clarabel_solve, clarabel_status
 
 try:  # pragma: no cover - import guard
     import clarabel
@@ -194,7 +194,7 @@ class HullBrlProblem:
         """(status, P_i (scaled coordinates) or None, g or None)."""
         # A x + s = b, s in PSD, s = -(Phi_lin x + Phi_const + w eps I)
         b = np.concatenate([-(cst + w * eps * self._sI) for cst, w in zip(self._consts, self._epsw)])
-        sol = clarabel.DefaultSolver(self._Pq, self._q, self._A, b, self._cones, self.settings).solve()
+        sol = clarabel_solve(self._Pq, self._q, self._A, b, self._cones, self.settings)
         status = clarabel_status(sol.status)
         x = np.asarray(sol.x)
         if x.size != self.m or not np.all(np.isfinite(x)):

@@ -76,6 +76,40 @@ def clarabel_status(status) -> str:
     return _CLARABEL_STATUS.get(str(status).split(".")[-1], f"solver_error ({status})")
 
 
+def is_solver_panic(exc: BaseException) -> bool:
+    """Whether ``exc`` is a Rust panic raised through pyo3 by a compiled solver (Clarabel):
+    ``pyo3_runtime.PanicException`` derives from ``BaseException``, so ``except Exception`` misses it."""
+    return type(exc).__name__ == "PanicException"
+
+
+@dataclass(frozen=True)
+class PanickedSolve:
+    """What a Clarabel solve that panicked gives instead of its solution: no point, and a status that
+    :func:`clarabel_status` maps to ``solver_error (Panic: ...)`` (a solver failure: retried, rescaled,
+    fallen back from, never success or infeasibility)."""
+
+    message: str
+    x: tuple = ()
+    iterations: int = 0
+
+    @property
+    def status(self) -> str:
+        return f"Panic: {self.message}"
+
+
+def clarabel_solve(P, q, A, b, cones, settings):
+    """``clarabel.DefaultSolver(P, q, A, b, cones, settings).solve()``, with a solver panic returned as a
+    :class:`PanickedSolve` (status ``solver_error``) instead of escaping as a ``BaseException``."""
+    import clarabel
+
+    try:
+        return clarabel.DefaultSolver(P, q, A, b, cones, settings).solve()
+    except BaseException as exc:   # only a solver panic is caught; the rest re-raised
+        if is_solver_panic(exc):
+            return PanickedSolve(str(exc) or "Clarabel panicked")
+        raise
+
+
 def time_limit_reached(status: str) -> bool:
     """True for Clarabel's MaxTime outcome (``solver_error (... MaxTime)``): the caller's time
     budget ran out, which is neither numerical trouble nor a reason to try another solver."""
@@ -164,4 +198,8 @@ def solve(problem, solver: str = "CLARABEL", time_limit: float | None = None,
             problem.solve(solver=solver, **opts)
     except (cp.error.SolverError, ValueError, ArithmeticError) as exc:
         return SolveOutcome(solver, SolverStatus.SOLVER_ERROR, None, failure_text(exc, solver))
+    except BaseException as exc:   # a solver panic (a BaseException) is a solver error
+        if is_solver_panic(exc):
+            return SolveOutcome(solver, SolverStatus.SOLVER_ERROR, None, f"{solver} panicked: {exc}")
+        raise
     return SolveOutcome(solver, SolverStatus.of(str(problem.status)), problem.value)

@@ -38,7 +38,7 @@ import scipy.sparse as sp
 
 from dpdesign.certify.margin_sdp import clarabel
 from dpdesign.control.lmi.plant import LtiPlant
-from dpdesign.core.solvers import SolverStatus, clarabel_status, scs_status, time_limit_reached
+from dpdesign.core.solvers import SolverStatus, clarabel_solve, clarabel_status, scs_status, time_limit_reached
 
 try:  # pragma: no cover - import guard
     import scs
@@ -497,7 +497,7 @@ class DirectLmiProblem:
                     setattr(st, key, val)
                 if np.isfinite(limit):
                     st.time_limit = left
-            sol = clarabel.DefaultSolver(P, q, A, b, cones, st).solve()
+            sol = clarabel_solve(P, q, A, b, cones, st)
             self.status = clarabel_status(sol.status)
             self.iterations += int(getattr(sol, "iterations", 0))
             if self.status in (SolverStatus.OPTIMAL, SolverStatus.INFEASIBLE) or time_limit_reached(self.status):
