@@ -2,8 +2,8 @@
 misses) is a solver failure like any other: returned as status ``solver_error`` (dpdesign.core.solvers
 ``clarabel_solve``, used by every direct Clarabel call: the margin SDPs of the r_max bisection, the
 parameter-dependent r_max and H-inf hull certificates, the LMI synthesis's conic problems), so the callers
-retry, fall back to SCS or say so, instead of ending the command with a traceback.  The panic is simulated: a class of that name raised
-from ``clarabel.DefaultSolver``."""
+retry, fall back to SCS or say so, instead of ending the command with a traceback.  The panic is
+simulated: a class of that name raised from ``clarabel.DefaultSolver``."""
 
 from __future__ import annotations
 
