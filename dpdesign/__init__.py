@@ -8,6 +8,8 @@ The library functions of :mod:`dpdesign.api` (``load_gains``, ``load_spec``, ``s
 first use (PEP 562), so that ``import dpdesign`` (and the command line) loads no numerics.
 """
 
+from dpdesign.core.lazy import lazy_attributes
+
 __version__ = "0.1.0"
 
 #: the names :mod:`dpdesign.api` offers as attributes of the package
@@ -15,15 +17,6 @@ API = ("load_gains", "load_spec", "synthesise", "closed_loop_ss", "observer_ss",
        "observer_system", "export")
 
 
-def __getattr__(name: str):
-    if name in API:
-        import importlib
-
-        # imported by name at first use: every module imports ``dpdesign`` (for __version__),
-        # the API imports the pipelines, which only the top layer may do (pyproject.toml)
-        return getattr(importlib.import_module("dpdesign.api"), name)
-    raise AttributeError(f"module 'dpdesign' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted([*globals(), *API])
+# imported by name at first use: every module imports ``dpdesign`` (for __version__), the API imports
+# the pipelines, which only the top layer may do (pyproject.toml)
+__getattr__, __dir__ = lazy_attributes(__name__, dict.fromkeys(API, "api"), globals())

@@ -155,10 +155,17 @@ def read_scenario(path: str | Path, reader: SpecReader | None = None) -> Scenari
     Scenario
         The typed scenario.
     """
-    from dpdesign.files.scenario_spec import load_scenario, scenario_observer_gains
+    from dpdesign.files.scenario_spec import load_scenario
 
     reader = reader or SpecReader()
-    scn = load_scenario(path, reader)
+    return _ready(load_scenario(path, reader), reader)
+
+
+def _ready(scn: Scenario, reader: SpecReader) -> Scenario:
+    """A parsed scenario ready to simulate: its observer gain file (as the parse read it) re-verified,
+    the observer of its observer spec designed."""
+    from dpdesign.files.scenario_spec import scenario_observer_gains
+
     gf = scenario_observer_gains(scn, reader)
     if gf is not None:
         verify_observer_gains(gf)
@@ -238,14 +245,10 @@ def read_campaign(path: str | Path, reader: SpecReader | None = None) -> Campaig
     from dataclasses import replace
 
     from dpdesign.files.campaign_spec import load_campaign
-    from dpdesign.files.scenario_spec import scenario_observer_gains
 
     reader = reader or SpecReader()
     c = load_campaign(path, reader)
-    gf = scenario_observer_gains(c.scenario, reader)
-    if gf is not None:
-        verify_observer_gains(gf)
-    return replace(c, scenario=with_designed_observer(c.scenario))
+    return replace(c, scenario=_ready(c.scenario, reader))
 
 
 def read_spec(path: str | Path, reader: SpecReader) -> DesignSpec:

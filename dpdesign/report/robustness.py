@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from dpdesign.certify.grid import grid_exponent
+from dpdesign.certify.grid import grid_exponent, grid_value
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
 from dpdesign.control.robust import CertifiedBy, check_pdl_of, loop_at, robust_certified_by, robust_rmax_of
@@ -92,7 +92,7 @@ def _on_grid(deg_s: float, direction) -> float:
     e = grid_exponent(deg_s, DEFAULT_RTOL)
     steps = deg_s / 10.0 ** e
     steps *= (1 - 1e-12) if direction is math.ceil else (1 + 1e-12)   # a value on the grid stays on it
-    return float(f"{direction(steps) * 10.0 ** e:.12g}")
+    return grid_value(direction(steps), e)
 
 
 def _significant_up(x: float, digits: int) -> float:

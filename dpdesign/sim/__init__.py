@@ -31,18 +31,10 @@ that importing one module of the package loads no other; they carry numpydoc sec
 runnable examples.
 """
 
+from dpdesign.core.lazy import lazy_attributes
+
 #: the module of each public function
 _HOME = {"simulate": "loop", "run_metrics": "metrics", "indicators": "metrics"}
 __all__ = sorted(_HOME)
 
-
-def __getattr__(name: str):
-    if name in _HOME:
-        import importlib
-
-        return getattr(importlib.import_module(f"dpdesign.sim.{_HOME[name]}"), name)
-    raise AttributeError(f"module 'dpdesign.sim' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted([*globals(), *__all__])
+__getattr__, __dir__ = lazy_attributes(__name__, _HOME, globals())
