@@ -8,7 +8,13 @@ The library functions of :mod:`dpdesign.api` (``load_gains``, ``load_spec``, ``s
 first use (PEP 562), so that ``import dpdesign`` (and the command line) loads no numerics.
 """
 
-from dpdesign.core.lazy import lazy_attributes
+# first, before anything loads numpy: the same BLAS kernel and numpy SIMD paths on every x86-64 machine, so
+# that a certificate decided at a borderline point is decided alike everywhere (dpdesign.core.kernels)
+from dpdesign.core.kernels import pin_kernels
+
+pin_kernels()
+
+from dpdesign.core.lazy import lazy_attributes  # noqa: E402
 
 __version__ = "0.1.0"
 

@@ -11,6 +11,11 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+# The kernels the command line computes with (dpdesign.core.kernels: OpenBLAS's Haswell kernel, numpy's
+# SIMD up to x86-64-v3 on x86-64 Linux with AVX2), pinned before numpy loads, so that the tests' numbers
+# are those of `dpdesign` on any such machine.
+import dpdesign  # noqa: E402, F401, I001  (before numpy: the pin)
+
 from pathlib import Path  # noqa: E402
 
 import pytest  # noqa: E402

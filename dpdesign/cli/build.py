@@ -29,6 +29,7 @@ def build(
     """Bring every gain file, simulation and report of the project up to date, skipping the
     steps whose inputs (by content hash), options and outputs are unchanged since the last build."""
     from dpdesign.core.errors import InputError
+    from dpdesign.core.kernels import kernel_state
     from dpdesign.pipeline import build as b
     from dpdesign.pipeline.inputs import load_project
     from dpdesign.pipeline.regress import drift_table
@@ -38,6 +39,7 @@ def build(
     if check and update_golden:
         raise InputError("--update-golden", None, "either --check or --update-golden", "both")
     proj = load_project(project)
+    kernels = kernel_state()
     if check or update_golden:
         res = b.check(proj, progress, update_golden=update_golden)
         if update_golden:
@@ -45,7 +47,7 @@ def build(
             raise typer.Exit(0)
         if json_:
             typer.echo(json.dumps({
-                "ok": res.ok, "missing_golden": [str(m) for m in res.missing],
+                "ok": res.ok, "kernels": kernels.as_dict(), "missing_golden": [str(m) for m in res.missing],
                 "skipped": [{"file": str(p), "kind": k.value} for p, k in res.skipped],
                 "comparisons": [{"design": c.design, "quantity": c.quantity, "golden": c.golden, "current": c.current,
                                  "rel_diff": c.rel_diff, "tol": c.tol, "ok": c.ok} for c in res.comparisons],
@@ -71,6 +73,7 @@ def build(
                     typer.echo(f"FAIL capability {c.output} {c.case} {c.direction_deg:g} deg: "
                                f"{c.current_m_s:.3f} m/s, committed "
                                f"{'none' if c.committed_m_s is None else f'{c.committed_m_s:.3f}'} m/s")
+            typer.echo(kernels.describe())
             if not res.ok:
                 typer.echo(f"check failed; if the change is intended: dpdesign build {project} --update-golden"
                            + (" (and `dpdesign build` for the capability analyses)" if res.capabilities else ""))
@@ -78,9 +81,12 @@ def build(
     res = b.build(proj, progress, workers=workers, force=force)
     built = [s for s in res.steps if s.outcome is b.Outcome.BUILT]
     if json_:
-        typer.echo(json.dumps({"steps": [{"step": s.step, "outcome": s.outcome.value, "seconds": s.seconds,
+        typer.echo(json.dumps({"kernels": kernels.as_dict(),
+                               "steps": [{"step": s.step, "outcome": s.outcome.value, "seconds": s.seconds,
                                           "outputs": [str(o) for o in s.outputs]} for s in res.steps],
                                "skipped": [{"file": str(p), "kind": k.value} for p, k in res.skipped]}, indent=2))
     else:
         typer.echo(f"{len(built)} step(s) built, {len(res.steps) - len(built)} up to date"
                    + (f" ({sum(s.seconds for s in built):.1f} s)" if built else ""))
+        if built:
+            typer.echo(kernels.describe())
