@@ -23,7 +23,8 @@ def reported_rmax(analysis: Analysis | None, certificate: RmaxResult | None = No
     """The certified r_max a design reports: its analysis's (the value its gain file's ``rmax``
     states, Corollary 5.1 on the closed loop) when it has one, else the synthesis certificate's
     (an LMI design of a general plant, ``kind: lti-plant``), else None.  The one place that choice is
-    made (the synthesis results' summaries, progress lines and ``build --check``'s limit check).
+    made (the synthesis results' summaries, progress lines and ``build --check``'s limit check); the
+    r_max an LMI design's analysis holds is decided by :func:`analysis_rmax`.
 
     Parameters
     ----------
@@ -40,6 +41,32 @@ def reported_rmax(analysis: Analysis | None, certificate: RmaxResult | None = No
     if analysis is not None:
         return analysis.rmax
     return certificate
+
+
+def analysis_rmax(cl: ClosedLoop, rtol: float, certificate: RmaxResult | None = None) -> RmaxResult:
+    """The certified r_max the analysis of an LMI design of a DP plant holds (so the value its gain
+    file's ``rmax`` states and :func:`reported_rmax` reports): the synthesis's own closed-loop
+    certificate (Corollary 5.1, verified with the synthesis) when it has one, else Corollary 5.1 solved
+    on ``cl`` (:class:`~dpdesign.certify.rmax.RmaxSolver`).  With :func:`reported_rmax`, the one place
+    deciding which r_max a design reports.
+
+    Parameters
+    ----------
+    cl : ClosedLoop
+        The design's closed loop (5.50).
+    rtol : float
+        The relative width of the r_max bracket when it is solved.
+    certificate : RmaxResult or None
+        The r_max of the synthesis's closed-loop certificate.
+
+    Returns
+    -------
+    RmaxResult
+        The r_max of the analysis.
+    """
+    if certificate is not None:
+        return certificate
+    return RmaxSolver(rtol=rtol).solve(cl.A, cl.S_T)
 
 
 def analyse(cl: ClosedLoop, channels, rtol: float, lmi_norms: bool = True) -> Analysis:

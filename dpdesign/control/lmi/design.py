@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from dpdesign.certify.norms import channel_norms
-from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
-from dpdesign.control.analysis import Analysis
+from dpdesign.certify.rmax import DEFAULT_RTOL
+from dpdesign.control.analysis import Analysis, analysis_rmax
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
@@ -121,7 +121,8 @@ def design_lti_lmi(spec: LtiPlantSpec) -> LtiLmiDesign:
 
 def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
     """Synthesise the DP plant's state feedback, split it into Ki, Kp, Kd, Ka and analyse the
-    closed loop (5.50) like a pole-placement design (the certificate's r_max when it has one)."""
+    closed loop (5.50) like a pole-placement design (its r_max: :func:`~dpdesign.control.analysis.analysis_rmax`,
+    the certificate's when it has one)."""
     vessel, filt, an = spec.vessel, spec.filter, spec.analysis
     hinf_w, h2_w = spec.hinf_weights, spec.h2_weights
     dp = dp_plant(vessel.M, vessel.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w, h2_w if hinf_w else None)
@@ -142,8 +143,7 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
         r = synthesise_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)
     gains = dp.split_gain(r.K)
     cl = closed_loop(vessel.M, vessel.D, gains["Ki"], gains["Kp"], gains["Kd"], gains["Ka"], filt, vessel.G)
-    rm = r.certificate.rmax if (r.certificate is not None and r.certificate.rmax is not None) else \
-        RmaxSolver(rtol=an.rmax_rtol).solve(cl.A, cl.S_T)
+    rm = analysis_rmax(cl, an.rmax_rtol, None if r.certificate is None else r.certificate.rmax)
     norms, norm_notes = {}, []
     for inp, out in an.channels:
         ch = cl.channel(inp, out)
