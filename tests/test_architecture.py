@@ -1,7 +1,8 @@
 """The layout of docs/architecture.md: the layer contract itself is checked by import-linter
 in .ci/run (``lint-imports``, contract in pyproject.toml); here the properties it does not
-cover: no import cycle between modules, no private name imported from another module, and
-one read per spec file on the way through ``synth``."""
+cover: no import cycle between modules, no private name imported from another module, no raw
+gain-file document read outside dpdesign/files, and one read per spec file on the way through
+``synth``."""
 
 from __future__ import annotations
 
@@ -93,6 +94,22 @@ def test_no_private_name_crosses_a_module_boundary():
                             if a.name.startswith("_") and a.name != "__version__"]
                 if (isinstance(node, ast.Attribute) and node.attr in private
                         and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"))):
+                    bad.append(f"{p.relative_to(ROOT)}:{node.lineno} {ast.unparse(node)}")
+    assert bad == []
+
+
+def test_a_gain_files_document_is_read_only_in_dpdesign_files():
+    """The document a gain file was read from (``GainFile.document()``, ``ObserverGainFile.document()``)
+    is called only in dpdesign/files (export, the observer's stored certificates): every other
+    reader, tests included, reads the reader's typed attributes."""
+    bad = []
+    for folder in ("dpdesign", "tests", "benchmarks"):
+        for p in sorted((ROOT / folder).rglob("*.py")):
+            if p.is_relative_to(ROOT / "dpdesign" / "files"):
+                continue
+            for node in ast.walk(ast.parse(p.read_text())):
+                if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                        and node.func.attr == "document" and not node.args and not node.keywords):
                     bad.append(f"{p.relative_to(ROOT)}:{node.lineno} {ast.unparse(node)}")
     assert bad == []
 

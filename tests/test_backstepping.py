@@ -176,8 +176,8 @@ def test_frozen_gains_lose_stability_above_rmax_backstepping_does_not(cs2_bs):
     909 deg/s by Corollary 5.1) are not Hurwitz at 5 r_max, the backstepping loop with the same
     r = 0 gains keeps every eigenvalue left of -rate/2 up to 20 r_max."""
     gf = load_gain_file(PID_GAINS)
-    rmax = gf.doc["rmax"]["rad_s"]
-    assert gf.doc["rmax"]["deg_s"] == pytest.approx(909.3, abs=0.5)
+    rmax = gf.stored_rmax_rad_s
+    assert gf.stored_rmax_deg_s == pytest.approx(909.3, abs=0.5)
     cl = gf.closed_loop()
     assert np.max(np.linalg.eigvals(cl.A + 5 * rmax * cl.S_T).real) > 1e-5
     rate = cs2_bs.diagnostics["lyapunov_rate_1_s"]
@@ -234,7 +234,7 @@ def test_converges_exponentially_at_five_times_rmax(cs2_bs, which, T):
     loop with the yaw-rate terms dropped violates the bound."""
     law = cs2_bs.law if which == "cs2-backstepping" else _fast_law(cs2_bs.M, cs2_bs.D_L)
     rate = lyapunov(law).rate
-    r_d = 5.0 * load_gain_file(PID_GAINS).doc["rmax"]["rad_s"]
+    r_d = 5.0 * load_gain_file(PID_GAINS).stored_rmax_rad_s
     rng = np.random.default_rng(11)
     x0 = np.concatenate([rng.uniform(-1, 1, 3) * [1.0, 1.0, 3.0], rng.uniform(-0.5, 0.5, 3) + [0, 0, r_d],
                          rng.uniform(-1, 1, 3)])
@@ -256,8 +256,8 @@ def test_gain_file_round_trip_and_r0_analysis(bs_gainfile, cs2_bs):
         assert np.allclose(getattr(gf.backstepping, k), getattr(cs2_bs, k), rtol=1e-15, atol=0)
     assert np.allclose(gf.Ki, cs2_bs.Ki0) and np.allclose(gf.Kp, cs2_bs.Kp0) and gf.Ka.shape == (3, 0)
     # the r = 0 linearisation has cs2-pid's gains, so its certified r_max is cs2-pid's
-    assert gf.doc["rmax"]["deg_s"] == pytest.approx(load_gain_file(PID_GAINS).doc["rmax"]["deg_s"], rel=3e-3)
-    assert "Theorem 5.5" in gf.doc["backstepping"]["certification"]
+    assert gf.stored_rmax_deg_s == pytest.approx(load_gain_file(PID_GAINS).stored_rmax_deg_s, rel=3e-3)
+    assert "Theorem 5.5" in gf.backstepping_certification
     res = runner.invoke(app, ["rmax", "check", str(bs_gainfile)])
     assert res.exit_code == 0 and "OK" in res.output
 

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from dpdesign.files.gain_views import GainFileKind
 from dpdesign.files.gainfile import load_gain_file
 
 
@@ -59,8 +60,7 @@ def test_gain_file_round_trip_rebuilds_the_closed_loop(cs2_gainfiles, cs2_result
     cl = gf.closed_loop()
     ref = cs2_results[name].design.closed_loop
     assert np.array_equal(cl.A, ref.A) and np.array_equal(cl.E, ref.E)
-    doc = gf.doc
-    assert doc["schema"] == "dpdesign.gains/1"
-    assert doc["rmax"]["deg_s"] == pytest.approx(np.rad2deg(doc["rmax"]["rad_s"]))
-    assert len(doc["provenance"]["spec_sha256"]) == 64
-    assert set(doc["gains"]) == {"Ki", "Kp", "Kd", "Ka"}
+    assert gf.kind is GainFileKind.CONTROLLER
+    assert gf.stored_rmax_deg_s == pytest.approx(np.rad2deg(gf.stored_rmax_rad_s))
+    assert len(gf.spec_sha256) == 64
+    assert gf.Ki.shape == gf.Kp.shape == gf.Kd.shape == (3, 3) and gf.Ka.shape == (3, gf.filter.n_a)

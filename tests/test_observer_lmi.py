@@ -96,8 +96,8 @@ def test_gain_step_certificate_and_structured_p(lmi):
 def test_gain_file_stores_and_rechecks_the_certificate(lmi, tmp_path):
     p = write_gain_file(tmp_path / "obs.yaml", lmi.document)
     gf = load_observer_gains(p)
-    fs = gf.doc["free_gain_synthesis"]
-    assert fs["rule"] == "lmi" and "LMI" in gf.doc["method"]
+    fs = gf.free_gain_synthesis
+    assert fs["rule"] == "lmi" and "LMI" in gf.method
     if fs["gain_step_certificate"] is None:
         return
     raw = yaml.safe_load(p.read_text())

@@ -121,7 +121,7 @@ def test_gain_file_certificates_are_rechecked_on_load(noise, tmp_path):
 
     p = write_gain_file(tmp_path / "obs.yaml", noise.document)
     gf = load_observer_gains(p)
-    det = gf.doc["free_gain_synthesis"]["details"]
+    det = gf.free_gain_synthesis["details"]
     assert det["channels"] == ["y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat"]
     doc = yaml.safe_load(p.read_text())
     P0 = np.array(doc["free_gain_synthesis"]["details"]["bounded_real_P"][0])

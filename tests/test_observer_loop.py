@@ -158,11 +158,9 @@ def test_shipped_gain_file_is_a_fixed_point_of_its_spec(name):
     the chosen point it stores (same spec bytes), and meets every target of the spec."""
     spec = load_observer_spec(SPECS / "observers" / f"{name}.yaml")
     gf = load_observer_gains(SPECS / "scenarios" / "gains" / f"{name}.gains.yaml")  # re-verifies r_max
-    doc = gf.doc
-    assert doc["provenance"]["spec_sha256"] == spec.sha256
-    ld = doc["loop_design"]
-    assert ld["outcome"] == LoopOutcome.CERTIFIED.value
-    chosen = ld["chosen"]
+    assert gf.spec_sha256 == spec.sha256
+    assert gf.loop is not None and gf.loop.outcome == LoopOutcome.CERTIFIED.value
+    chosen = gf.loop.chosen
     design = design_observer(observer_spec_at(spec.observer, chosen["params"]))
     assert np.allclose(design.system.A, gf.state_space.A, rtol=1e-12, atol=1e-12)
     point, _ = evaluate(spec, chosen["params"])
@@ -188,10 +186,10 @@ def test_shipped_gain_file_is_a_fixed_point_of_its_spec(name):
     assert point.notch_depth == pytest.approx(chosen["notch_depth"], rel=2e-2)
     assert point.notch_depth <= spec.targets.notch_depth_max
     assert point.status is PointStatus.FEASIBLE
-    assert doc["rmax"]["rad_s"] >= spec.vessel.yaw_rate_limit_rad_s
-    feasible = [p["cost"] for p in ld["explored"] if p["status"] == PointStatus.FEASIBLE.value]
+    assert gf.rmax.rad_s >= spec.vessel.yaw_rate_limit_rad_s
+    feasible = [cost for _, cost, ok in gf.loop.explored if ok]
     assert chosen["cost"] == min(feasible)
-    assert ld["tradeoff"], "the trade-off sweep is stored for the report"
+    assert gf.loop.sweep, "the trade-off sweep is stored for the report"
 
 
 # ---------------------------------------------------------------------------- bad input

@@ -9,8 +9,9 @@ import yaml
 
 from dpdesign.certify.rmax import check_certificate, frozen_rate_bound
 from dpdesign.core.errors import GainFileError
+from dpdesign.files.gain_views import GainFileKind
 from dpdesign.files.gainfile import write_gain_file
-from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, load_observer_gain_file
+from dpdesign.files.observer_gains import load_observer_gain_file
 from dpdesign.observer.consistent import check_structured
 from dpdesign.observer.plotdata import fig44_data, notch_depth, notch_sensitivity
 from dpdesign.observer.tuning import h_d
@@ -69,11 +70,10 @@ def test_structured_p_certificate(synth):
 def test_gain_file_round_trip_and_tamper(synth, tmp_path):
     p = write_gain_file(tmp_path / "obs.yaml", synth.document)
     gf = load_observer_gain_file(p)   # the reader verifies nothing: the pipeline does
-    assert gf.doc["schema"] == OBSERVER_GAINS_SCHEMA and verify_observer_gains(gf).ok
-    ss = gf.doc["state_space"]
-    assert ss["inputs"][:3] == ["y_x", "y_y", "y_psi"] and ss["outputs"][-1] == "b_psi_hat"
-    A = np.array(ss["A"])
-    assert np.allclose(A, synth.inner.design.system.A)
+    assert gf.kind is GainFileKind.OBSERVER and verify_observer_gains(gf).ok
+    ss = gf.state_space
+    assert list(ss.inputs[:3]) == ["y_x", "y_y", "y_psi"] and ss.outputs[-1] == "b_psi_hat"
+    assert np.allclose(ss.A, synth.inner.design.system.A)
     raw = yaml.safe_load(p.read_text())
     raw["rmax"]["rad_s"] *= 10  # claim more than the certificate proves
     bad = tmp_path / "bad.yaml"

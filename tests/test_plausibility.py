@@ -69,11 +69,9 @@ def test_no_shipped_design_has_impractical_gains(gains):
     gf = read_gain_file(gains)
     if not isinstance(gf, GainFile):
         pytest.skip("observer gain file")
-    name = "supply-vessel.yaml" if "Supply" in gf.doc["vessel"]["name"] else "cybership2.yaml"
+    name = "supply-vessel.yaml" if "Supply" in gf.vessel_name else "cybership2.yaml"
     vessel = load_vessel(VESSELS / name)
-    g = gf.doc["gains"]
-    Ka = np.array(g["Ka"], float) if g.get("Ka") else np.zeros((3, 0))
-    ng = pl.normalised_gain(vessel, *(np.array(g[k], float) for k in ("Ki", "Kp", "Kd")), Ka)
+    ng = pl.normalised_gain(vessel, gf.Ki, gf.Kp, gf.Kd, gf.Ka)
     assert max(ng.values()) < pl.GAIN_RATIO_MAX / 10     # a decade of margin (at most 93 today)
 
 

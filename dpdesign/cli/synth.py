@@ -80,17 +80,17 @@ def _one(spec: Path, parsed):
     res = synthesise(parsed)
     progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
     report_warnings(res.warnings, shown)      # the design's own (impractical gains)
-    rb = res.document.get("robust")
-    if rb:
-        w = rb["worst_case_norms"].get("w_surge->x")
-        progress(f"synth: {res.name}: robust r_max = {rb['rmax']['deg_s']:.1f} deg/s over "
-                 f"{len(rb['vertices'])} loading vertices (limiting: {rb['rmax']['limiting_vertex']})"
-                 + (f", worst-case H-inf w_surge->x {w['hinf']:.4g} at {w['hinf_at']}" if w else ""))
-        bk = rb.get("rmax_bracket")
+    rb = res.robust
+    if rb is not None:
+        w = rb.worst_case_norms.get("w_surge->x")
+        progress(f"synth: {res.name}: robust r_max = {rb.rmax.bracket.deg_s:.1f} deg/s over "
+                 f"{len(rb.vertices)} loading vertices (limiting: {rb.rmax.bracket.limiting_vertex})"
+                 + (f", worst-case H-inf w_surge->x {w.hinf:.4g} at {w.hinf_at}" if w else ""))
+        bk = rb.rmax_bracket
         if bk:
-            progress(f"synth: {res.name}: robust r_max bracket [{bk['certified_deg_s']:.1f}, {bk['upper_deg_s']:.1f}] "
-                     f"deg/s (certified {bk['certified_by']}, one P {rb['rmax']['deg_s']:.1f}; upper: Corollary 5.1 "
-                     f"at the frozen loading {bk['upper_at']}), ratio {bk['ratio']:.3f}")
+            progress(f"synth: {res.name}: robust r_max bracket [{bk.certified_deg_s:.1f}, {bk.upper_deg_s:.1f}] "
+                     f"deg/s (certified {bk.certified_by}, one P {rb.rmax.bracket.deg_s:.1f}; upper: Corollary 5.1 "
+                     f"at the frozen loading {bk.upper_at}), ratio {bk.ratio:.3f}")
     return res
 
 

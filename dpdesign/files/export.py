@@ -172,7 +172,7 @@ def export_document(gf: GainFile | ObserverGainFile) -> dict:
     if not isinstance(gf, (GainFile, ObserverGainFile)):
         raise InputError(str(getattr(gf, "path", None)), None, "a DP controller or an observer gain file "
                          f"({GAINS_SCHEMA} or {OBSERVER_GAINS_SCHEMA})", type(gf).__name__)
-    root = Node(gf.doc, str(gf.path), error=GainFileError)
+    root = Node(gf.document(), str(gf.path), error=GainFileError)
     name = design_name(root)
     common = {"schema": EXPORT_SCHEMA, "name": name}
     source = {"source_file": display_path(gf.path), "source_schema": root["schema"].string(),

@@ -29,8 +29,25 @@ class GainFileKind(str, enum.Enum):
 def stored_rmax_deg_s(doc: dict) -> float | None:
     """The r_max a gain document states: its ``rmax.deg_s`` when that is a finite number, else
     None (the section is not trusted: ``rmax check`` shows it beside the recomputed value only)."""
+    return _stated(doc, "deg_s")
+
+
+def stored_rmax_rad_s(doc: dict) -> float | None:
+    """:func:`stored_rmax_deg_s` in rad/s (``rmax.rad_s``)."""
+    return _stated(doc, "rad_s")
+
+
+def stated_spec_sha256(doc: dict) -> str | None:
+    """The SHA-256 of the spec a gain document says it was written from (``provenance.spec_sha256``),
+    None when it states none (compared with the spec by :func:`check_current`)."""
+    prov = doc.get("provenance")
+    value = prov.get("spec_sha256") if isinstance(prov, dict) else None
+    return None if value is None else str(value)
+
+
+def _stated(doc: dict, key: str) -> float | None:
     section = doc.get("rmax")
-    value = section.get("deg_s") if isinstance(section, dict) else None
+    value = section.get(key) if isinstance(section, dict) else None
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         return None
     return float(value)
@@ -92,5 +109,5 @@ def check_current(doc: dict, path: str | Path, spec_path: str | Path, spec_sha25
                           f"({vessel_sha256[:12]}...): the gain file is stale, re-run dpdesign synth", repr(vs.value))
 
 
-__all__ = ["GAINS_SCHEMA", "OBSERVER_GAINS_SCHEMA", "GainFileKind", "stored_rmax_deg_s", "comparable_document",
-           "load_golden", "check_current"]
+__all__ = ["GAINS_SCHEMA", "OBSERVER_GAINS_SCHEMA", "GainFileKind", "stored_rmax_deg_s", "stored_rmax_rad_s",
+           "stated_spec_sha256", "comparable_document", "load_golden", "check_current"]

@@ -15,14 +15,18 @@ A backstepping design (thesis 5.5, :mod:`dpdesign.control.backstepping`) adds a
 with ``method: backstepping`` and refused with any other method; its ``gains`` are the
 r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works on the r = 0
 linearisation.  :attr:`GainFile.backstepping` is None for other designs.  An LMI design
-(5.3.2) adds an ``lmi`` mapping (:func:`lmi_section`); a ``kind: lti-plant`` design is a
-document of its own (:func:`lti_document`).
+(5.3.2) adds an ``lmi`` mapping (:class:`LmiSection`); a ``kind: lti-plant`` design is a
+document of its own (:func:`lti_document`).  The ``tuning``, ``lmi`` and ``robust`` sections each
+have one schema (a frozen dataclass made from the computed result, written by its ``to_dict()`` and
+read back by its ``from_node()``: :class:`TuningSection`, :class:`LmiSection`,
+:class:`~dpdesign.files.robust_section.RobustSection`), so the writer and the reader cannot drift.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -56,16 +60,13 @@ from dpdesign.files.gain_views import (
     OBSERVER_GAINS_SCHEMA,
     GainFileKind,
     comparable_document,
+    stated_spec_sha256,
     stored_rmax_deg_s,
+    stored_rmax_rad_s,
 )
 from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
-from dpdesign.files.robust_section import (
-    RobustSection,
-    StoredPdl,
-    loading_from_section,
-    pdl_from_section,
-    robust_from_section,
-)
+from dpdesign.files.robust_section import RobustSection, StoredPdl
+from dpdesign.files.schema import optional_real, optional_record, record, strings
 from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
 from dpdesign.modelling.loading import LoadingSet
 
@@ -238,41 +239,226 @@ def backstepping_document(design: BacksteppingDesign, analysis: Analysis) -> dic
     return doc
 
 
-def lmi_section(r: LmiResult) -> dict:
-    """The ``lmi`` block of the gain document: goals, certified bounds, margins, solver."""
-    g = r.goals
-    cert = r.certificate
-    return plain({
-        "objective": g.objective, "objective_value": r.objective_value, "status": r.status,
-        "requested": {"hinf_bound": g.hinf_bound, "h2_bound": g.h2_bound, "rmax_rad_s": g.rmax_rad_s,
-                      "rmax_deg_s": None if g.rmax_rad_s is None else float(np.rad2deg(g.rmax_rad_s)),
-                      "region": [{"type": p.kind, "label": p.label, "alpha": mat(p.alpha), "beta": mat(p.beta)}
-                                 for p in g.region]},
-        "bounds": {"hinf": r.hinf_bound, "h2": r.h2_bound,
-                   **({} if r.hinf_bound_lmi is None else {"hinf_lmi": r.hinf_bound_lmi})},
-        "gain_norm": r.gain_norm,
-        "gain_bound": None if r.gain_bound is None else r.gain_bound.as_dict(),
-        "single_objective_optimum": r.single_objective_optimum,
-        "second_stage": None if r.second_stage is None else r.second_stage.as_dict(),
-        "rmax_design_rad_s": r.rmax_design_rad_s,
-        "certificate": {
-            "lmi_float64_checks": r.lmi_margins(),
-            "lmi_check_coordinates": "scaled (exact power-of-two congruence of the original LMIs)",
-            "independent": None if cert is None else cert.as_dict(),
-        },
-        "solver": {"name": r.solver, "status": r.solver_status, "version": r.solver_version,
-                   "attempts": [a.as_dict() for a in r.attempts]},
-        "scaling": r.scaling.as_dict(),
-        "note": r.note,
-    })
+#: the coordinates of ``lmi.certificate.lmi_float64_checks``
+LMI_CHECK_COORDINATES = "scaled (exact power-of-two congruence of the original LMIs)"
+
+
+@dataclass(frozen=True)
+class RegionPieceSection:
+    """One item of ``lmi.requested.region``: an LMI region {z : alpha + z beta + conj(z) beta^T < 0}
+    (5.34) with its type and readable label (:class:`~dpdesign.control.lmi.regions.RegionPiece`)."""
+
+    type: str
+    label: str
+    alpha: np.ndarray
+    beta: np.ndarray
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"type": self.type, "label": self.label, "alpha": mat(self.alpha), "beta": mat(self.beta)}
+
+    @classmethod
+    def from_node(cls, node: Node) -> RegionPieceSection:
+        """The item read back (validated, errors name the key)."""
+        return cls(node["type"].string(), node["label"].string(), node["alpha"].matrix(), node["beta"].matrix())
+
+
+@dataclass(frozen=True)
+class LmiRequested:
+    """``lmi.requested``: the goals of the synthesis as the spec gave them: the H-inf and H2 bounds,
+    the r_max to certify by (5.41) (rad/s and deg/s) and the pole region (None where not asked)."""
+
+    hinf_bound: float | None
+    h2_bound: float | None
+    rmax_rad_s: float | None
+    rmax_deg_s: float | None
+    region: tuple[RegionPieceSection, ...]
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"hinf_bound": self.hinf_bound, "h2_bound": self.h2_bound, "rmax_rad_s": self.rmax_rad_s,
+                "rmax_deg_s": self.rmax_deg_s, "region": [p.to_dict() for p in self.region]}
+
+    @classmethod
+    def from_node(cls, node: Node) -> LmiRequested:
+        """The section read back (validated, errors name the key)."""
+        return cls(optional_real(node, "hinf_bound"), optional_real(node, "h2_bound"),
+                   optional_real(node, "rmax_rad_s"), optional_real(node, "rmax_deg_s"),
+                   tuple(RegionPieceSection.from_node(p) for p in node["region"].list()))
+
+
+@dataclass(frozen=True)
+class LmiBounds:
+    """``lmi.bounds``: the certified H-inf bound on ||T_zw||_inf (5.31) and H2 bound on ||T_z2w||_2
+    (5.33), in the spec's units (None for an objective not posed), and the level the common-X LMIs
+    certify when the closed loop's own bounded-real certificate gave the lower ``hinf``."""
+
+    hinf: float | None
+    h2: float | None
+    hinf_lmi: float | None = None
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file (``hinf_lmi`` only when there is one)."""
+        return {"hinf": self.hinf, "h2": self.h2, **({} if self.hinf_lmi is None else {"hinf_lmi": self.hinf_lmi})}
+
+    @classmethod
+    def from_node(cls, node: Node) -> LmiBounds:
+        """The section read back (validated, errors name the key)."""
+        return cls(optional_real(node, "hinf"), optional_real(node, "h2"),
+                   optional_real(node, "hinf_lmi") if node.has("hinf_lmi") else None)
+
+    def of_objective(self, objective: str | None) -> float | None:
+        """The bound of the objective ``objective`` ("hinf" or "h2"; None for any other)."""
+        return {"hinf": self.hinf, "h2": self.h2}.get(objective) if objective else None
+
+
+@dataclass(frozen=True)
+class LmiCertificateSection:
+    """``lmi.certificate``: the float64 checks of every LMI at the solution (in the scaled
+    coordinates named by ``lmi_check_coordinates``) and the independent certificate of the closed
+    loop (poles, region margins, achieved norms, r_max), as written."""
+
+    lmi_float64_checks: dict[str, Any]
+    lmi_check_coordinates: str
+    independent: dict[str, Any] | None
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"lmi_float64_checks": dict(self.lmi_float64_checks),
+                "lmi_check_coordinates": self.lmi_check_coordinates,
+                "independent": None if self.independent is None else dict(self.independent)}
+
+    @classmethod
+    def from_node(cls, node: Node) -> LmiCertificateSection:
+        """The section read back (validated, errors name the key)."""
+        return cls(record(node["lmi_float64_checks"]), node["lmi_check_coordinates"].string(),
+                   optional_record(node, "independent"))
+
+
+@dataclass(frozen=True)
+class LmiSolverSection:
+    """``lmi.solver``: the solver of the accepted solution, its status and version, and every
+    attempt of the synthesis (each as written)."""
+
+    name: str
+    status: str | None
+    version: str | None
+    attempts: tuple[dict[str, Any], ...]
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"name": self.name, "status": self.status, "version": self.version,
+                "attempts": [dict(a) for a in self.attempts]}
+
+    @classmethod
+    def from_node(cls, node: Node) -> LmiSolverSection:
+        """The section read back (validated, errors name the key)."""
+        def text(key: str) -> str | None:
+            return None if node[key].value is None else str(node[key].value)
+
+        return cls(node["name"].string(), text("status"), text("version"),
+                   tuple(record(a) for a in node["attempts"].list()))
+
+
+@dataclass(frozen=True)
+class LmiSection:
+    """The gain file's ``lmi`` mapping of an LMI design (5.3.2): the objective minimised and its
+    value, the certification status, the goals requested, the certified bounds, ||K||_2 and the
+    gain bound imposed, the single-objective optimum, the second stage, the rate (5.41) was imposed
+    at, the certificates, the solver and the scaling, the conservatism note and, for a DP plant,
+    the performance weights, the notes on the norm table and the robust synthesis over the
+    loading set.  One schema for the writer (:meth:`of_result`, :meth:`of_dp_design`,
+    :meth:`to_dict`) and the reader (:meth:`from_node`); records other modules define
+    (``gain_bound``, ``second_stage``, ``scaling``, ...) are kept as written."""
+
+    objective: str | None
+    objective_value: float | None
+    status: str
+    requested: LmiRequested
+    bounds: LmiBounds
+    gain_norm: float | None
+    gain_bound: dict[str, Any] | None
+    single_objective_optimum: float | None
+    second_stage: dict[str, Any] | None
+    rmax_design_rad_s: float | None
+    certificate: LmiCertificateSection
+    solver: LmiSolverSection
+    scaling: dict[str, Any]
+    note: str | None
+    #: the DP plant's disturbance sizes and output weights, None for a general plant
+    performance: dict[str, Any] | None = None
+    #: why a norm of the DP design's table is not cross-checked, None for a general plant
+    norm_table_notes: tuple[str, ...] | None = None
+    #: the robust synthesis over the loading set (``design.robust: true``), None otherwise
+    robust_synthesis: dict[str, Any] | None = None
+
+    @classmethod
+    def of_result(cls, r: LmiResult) -> LmiSection:
+        """The section of a synthesis result (a general plant's: no performance weights)."""
+        g, cert = r.goals, r.certificate
+        requested = LmiRequested(g.hinf_bound, g.h2_bound, g.rmax_rad_s,
+                                 None if g.rmax_rad_s is None else float(np.rad2deg(g.rmax_rad_s)),
+                                 tuple(RegionPieceSection(p.kind, p.label, p.alpha, p.beta) for p in g.region))
+        return cls(g.objective, r.objective_value, plain(r.status), requested,
+                   LmiBounds(r.hinf_bound, r.h2_bound, r.hinf_bound_lmi), r.gain_norm,
+                   None if r.gain_bound is None else r.gain_bound.as_dict(), r.single_objective_optimum,
+                   None if r.second_stage is None else r.second_stage.as_dict(), r.rmax_design_rad_s,
+                   LmiCertificateSection(r.lmi_margins(), LMI_CHECK_COORDINATES,
+                                         None if cert is None else cert.as_dict()),
+                   LmiSolverSection(r.solver, r.solver_status, r.solver_version,
+                                    tuple(a.as_dict() for a in r.attempts)),
+                   r.scaling.as_dict(), r.note)
+
+    @classmethod
+    def of_dp_design(cls, d: DpLmiDesign) -> LmiSection:
+        """The section of a DP plant's design: the result's, with the performance weights, the
+        norm-table notes and the robust synthesis (when there is one)."""
+        return replace(cls.of_result(d.result), performance=plain(d.dp.weights),
+                       norm_table_notes=tuple(d.norm_notes),
+                       robust_synthesis=None if d.robust is None else plain(d.robust.as_dict()))
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file (plain Python)."""
+        return plain({
+            "objective": self.objective, "objective_value": self.objective_value, "status": self.status,
+            "requested": self.requested.to_dict(), "bounds": self.bounds.to_dict(), "gain_norm": self.gain_norm,
+            "gain_bound": self.gain_bound, "single_objective_optimum": self.single_objective_optimum,
+            "second_stage": self.second_stage, "rmax_design_rad_s": self.rmax_design_rad_s,
+            "certificate": self.certificate.to_dict(), "solver": self.solver.to_dict(), "scaling": self.scaling,
+            "note": self.note,
+            **({} if self.performance is None else {"performance": self.performance}),
+            **({} if self.norm_table_notes is None else {"norm_table_notes": list(self.norm_table_notes)}),
+            **({} if self.robust_synthesis is None else {"robust_synthesis": self.robust_synthesis}),
+        })
+
+    @classmethod
+    def from_node(cls, node: Node) -> LmiSection:
+        """The section read back (validated, errors name the key)."""
+        def text(key: str) -> str | None:
+            return None if node[key].value is None else str(node[key].value)
+
+        notes = node["norm_table_notes"] if isinstance(node.value, dict) and "norm_table_notes" in node.value \
+            else None
+        return cls(text("objective"), optional_real(node, "objective_value"), node["status"].string(),
+                   LmiRequested.from_node(node["requested"]), LmiBounds.from_node(node["bounds"]),
+                   optional_real(node, "gain_norm"), optional_record(node, "gain_bound"),
+                   optional_real(node, "single_objective_optimum"), optional_record(node, "second_stage"),
+                   optional_real(node, "rmax_design_rad_s"), LmiCertificateSection.from_node(node["certificate"]),
+                   LmiSolverSection.from_node(node["solver"]), record(node["scaling"]), text("note"),
+                   record(node["performance"]) if node.has("performance") else None,
+                   None if notes is None else strings(notes),
+                   record(node["robust_synthesis"]) if node.has("robust_synthesis") else None)
+
+    @property
+    def objective_bound(self) -> float | None:
+        """The certified bound of the minimised objective (None without an objective)."""
+        return self.bounds.of_objective(self.objective)
 
 
 def dp_lmi_document(d: DpLmiDesign) -> dict:
     """A DP plant's LMI design: the commutating design's document with the ``lmi`` block."""
     doc = gain_document(d.design, d.analysis)
-    doc["lmi"] = lmi_section(d.result)
-    doc["lmi"]["performance"] = plain(d.dp.weights)
-    doc["lmi"]["norm_table_notes"] = d.norm_notes
+    doc["lmi"] = LmiSection.of_dp_design(d).to_dict()
     return plain(doc)
 
 
@@ -291,7 +477,7 @@ def lti_document(d: LtiLmiDesign) -> dict:
         "closed_loop": {"A": mat(cl["A"]), "B": mat(cl["B"]), "C": mat(cl["C"]), "D": mat(cl["D"]),
                         "C_2": mat(cl["C2"]),
                         "poles": [[float(p.real), float(p.imag)] for p in r.poles]},
-        "lmi": lmi_section(r),
+        "lmi": LmiSection.of_result(r).to_dict(),
         "provenance": {"spec": str(spec.path), "spec_sha256": spec.sha256, "dpdesign_version": __version__,
                        "solver": r.solver, "solver_version": r.solver_version, **software_versions()},
     }
@@ -302,39 +488,15 @@ def write_gain_file(path: str | Path, doc: dict) -> Path:
     return write_text_atomic(path, dump_gain_document(doc))
 
 
-@dataclass(frozen=True)
-class LmiSummary:
-    """What the report reads of an LMI design's ``lmi`` mapping: the objective it minimised and the
-    certified bounds (``bounds.hinf``, ``bounds.h2``)."""
-
-    objective: str | None
-    bounds: dict[str, float | None]
-
-    @property
-    def objective_bound(self) -> float | None:
-        """The certified bound of the minimised objective (None without an objective)."""
-        return self.bounds.get(self.objective) if self.objective else None
-
-
-def lmi_summary_of(node: Node) -> LmiSummary | None:
-    """The :class:`LmiSummary` of an ``lmi`` mapping (None when the value is not a mapping); an
-    objective stated only under the older ``goals`` key is read there."""
-    sec = node.value
-    if not isinstance(sec, dict):
-        return None
-    objective = sec.get("objective") or (sec.get("goals") or {}).get("objective")
-    bounds = sec.get("bounds") or {}
-    return LmiSummary(None if objective is None else str(objective), dict(bounds))
-
-
 @dataclass(kw_only=True)
 class GainFile(ControlLaw):
     """A validated gain file: the control law with its design model (enough to rebuild the
-    closed loop), the vessel's yaw-rate limit, the r_max bracket tolerance, what the report reads
-    of the file (typed), and the document (``doc``, read only by :mod:`dpdesign.files`)."""
+    closed loop), the vessel's yaw-rate limit, the r_max bracket tolerance, and what the report,
+    regression, export, ``rmax check`` and the simulator read of the file, typed.  The document
+    as read is private to :mod:`dpdesign.files` (:meth:`document`)."""
 
     path: Path
-    doc: dict
+    _doc: dict
     yaw_rate_limit_deg_s: float
     rtol: float
     #: the loading set of the gain file's ``robust`` section (its vertices), or None
@@ -346,12 +508,19 @@ class GainFile(ControlLaw):
     vessel_name: str | None = None
     #: the pole-placement parameters (``tuning``), None for a design without them (LMI, hand-written)
     tuning: TuningSection | None = None
-    #: the LMI objective and certified bounds (``lmi``), None for other methods
-    lmi: LmiSummary | None = None
-    #: the grid check, hull bounds and frozen-loading bound of the ``robust`` section, or None
+    #: the LMI section (``lmi``: objective, certified bounds, certificates), None for other methods
+    lmi: LmiSection | None = None
+    #: the ``robust`` section (loading set, robust r_max, bracket, worst-case norms, grid check), or None
     robust: RobustSection | None = None
     #: the r_max the file states (:func:`stored_rmax_deg_s`; never trusted, only shown)
     stored_rmax_deg_s: float | None = None
+    #: the same in rad/s (``rmax.rad_s``; never trusted)
+    stored_rmax_rad_s: float | None = None
+    #: ``provenance.spec_sha256``: the SHA-256 of the spec the file was written from, None when not stated
+    spec_sha256: str | None = None
+    #: ``backstepping.certification``: what the certified r_max of a backstepping design's file
+    #: certifies (its r = 0 linearisation), None for other designs
+    backstepping_certification: str | None = None
 
     @property
     def kind(self) -> GainFileKind:
@@ -359,7 +528,12 @@ class GainFile(ControlLaw):
 
     def comparable(self) -> dict:
         """The document as the regression compares it (:func:`comparable_document`)."""
-        return comparable_document(self.doc, self.path)
+        return comparable_document(self._doc, self.path)
+
+    def document(self) -> dict:
+        """The document as read, for the writers of other formats in :mod:`dpdesign.files`
+        (:mod:`dpdesign.files.export`); every other reader reads the typed attributes."""
+        return self._doc
 
 
 def _read_backstepping(root: Node, M, D, G, Ki, Kp, Kd, n_a: int) -> BacksteppingLaw | None:
@@ -390,7 +564,7 @@ class LtiGainFile:
     loop A - B_u K and the plant's rotation structure S_T (None when the plant has none)."""
 
     path: Path
-    doc: dict
+    _doc: dict
     name: str
     A: np.ndarray
     S_T: np.ndarray | None
@@ -404,7 +578,7 @@ class LtiGainFile:
 
     def comparable(self) -> dict:
         """The document as the regression compares it (:func:`comparable_document`)."""
-        return comparable_document(self.doc, self.path)
+        return comparable_document(self._doc, self.path)
 
 
 def lti_gain_file(loaded: Loaded) -> LtiGainFile:
@@ -471,16 +645,23 @@ def gain_file(loaded: Loaded) -> GainFile:
     if root.has("rmax") and root["rmax"].has("rtol"):
         rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
-    loading = loading_from_section(root["robust"], M, D) if root.has("robust") else None
-    pdl = (pdl_from_section(root["robust"], [v.name for v in loading.vertices], 9 + n_a)
-           if loading is not None else None)
+    robust = RobustSection.from_node(root["robust"], 9 + n_a) if root.has("robust") else None
     tuning = TuningSection.from_node(root["tuning"]) if root.has("tuning") and root["tuning"].value else None
     vname = v.value.get("name")
-    return GainFile(path=Path(path), doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
+    return GainFile(path=Path(path), _doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
                     Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs,
-                    sha256=loaded.sha256, loading=loading, pdl=pdl,
+                    sha256=loaded.sha256, loading=None if robust is None else robust.loading_set(M, D),
+                    pdl=None if robust is None else robust.stored_pdl,
                     method=str(loaded.data["method"]) if loaded.data.get("method") is not None else None,
                     vessel_name=None if vname is None else str(vname), tuning=tuning,
-                    lmi=lmi_summary_of(root["lmi"]) if root.has("lmi") else None,
-                    robust=robust_from_section(root["robust"]) if root.has("robust") else None,
-                    stored_rmax_deg_s=stored_rmax_deg_s(loaded.data))
+                    lmi=LmiSection.from_node(root["lmi"]) if root.has("lmi") else None, robust=robust,
+                    stored_rmax_deg_s=stored_rmax_deg_s(loaded.data),
+                    stored_rmax_rad_s=stored_rmax_rad_s(loaded.data),
+                    spec_sha256=stated_spec_sha256(loaded.data),
+                    backstepping_certification=None if bs is None else _certification(root["backstepping"]))
+
+
+def _certification(node: Node) -> str | None:
+    """``backstepping.certification`` as stated (None when the file states none)."""
+    value = node.value.get("certification")
+    return None if value is None else str(value)

@@ -24,7 +24,13 @@ from dpdesign.control.observer_loop import LoopDesignResult
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.solvers import Certification, solver_version
 from dpdesign.core.validate import Loaded, Node, display_path, expect_schema, load_yaml
-from dpdesign.files.gain_views import OBSERVER_GAINS_SCHEMA, GainFileKind, comparable_document, stored_rmax_deg_s
+from dpdesign.files.gain_views import (
+    OBSERVER_GAINS_SCHEMA,
+    GainFileKind,
+    comparable_document,
+    stated_spec_sha256,
+    stored_rmax_deg_s,
+)
 from dpdesign.files.serialise import plain
 from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult
 from dpdesign.observer.linear import ObserverMatrices
@@ -165,11 +171,12 @@ class StoredObserverRmax:
 class ObserverGainFile:
     """A validated observer gain file: its linear observer, the design model (M, D, G) it was
     made for, the vessel's yaw-rate limit, the r_max bracket tolerance, the stored r_max and its
-    certificate (not verified here: :mod:`dpdesign.pipeline.gains`), what the report reads of the
-    file (typed), and the document (``doc``, read only by :mod:`dpdesign.files`)."""
+    certificate (not verified here: :mod:`dpdesign.pipeline.gains`), and what the report, export,
+    ``rmax check`` and the simulator read of the file, typed.  The document as read is private to
+    :mod:`dpdesign.files` (:meth:`document`)."""
 
     path: Path
-    doc: dict
+    _doc: dict
     name: str
     state_space: ObserverMatrices
     M: np.ndarray
@@ -194,6 +201,8 @@ class ObserverGainFile:
     free_gain_synthesis: dict | None = None
     #: the method's record of a ``loop_design`` observer, or None
     loop: LoopTradeoff | None = None
+    #: ``provenance.spec_sha256``: the SHA-256 of the spec the file was written from, None when not stated
+    spec_sha256: str | None = None
 
     @property
     def kind(self) -> GainFileKind:
@@ -202,7 +211,7 @@ class ObserverGainFile:
     @property
     def stored_rmax_deg_s(self) -> float | None:
         """The r_max the file states (never trusted, only shown: ``rmax check``)."""
-        return stored_rmax_deg_s(self.doc)
+        return stored_rmax_deg_s(self._doc)
 
     @property
     def structured(self) -> str | None:
@@ -212,7 +221,12 @@ class ObserverGainFile:
 
     def comparable(self) -> dict:
         """The document as the regression compares it (:func:`~dpdesign.files.gain_views.comparable_document`)."""
-        return comparable_document(self.doc, self.path)
+        return comparable_document(self._doc, self.path)
+
+    def document(self) -> dict:
+        """The document as read, for the readers of its certificates and the writers of other
+        formats in :mod:`dpdesign.files` (:func:`stored_gain_step`, :mod:`dpdesign.files.export`)."""
+        return self._doc
 
 
 class GainStepObjective(str, enum.Enum):
@@ -253,7 +267,7 @@ class StoredGainStep:
 def stored_gain_step(gf: ObserverGainFile) -> StoredGainStep | None:
     """The gain-step certificate of ``gf`` (validated, errors name the key), None when its
     ``free_gain_synthesis`` has none; read when it is to be verified."""
-    root = Node(gf.doc, str(gf.path), error=GainFileError)
+    root = Node(gf.document(), str(gf.path), error=GainFileError)
     if not (root.has("free_gain_synthesis") and root["free_gain_synthesis"].value):
         return None
     node = root["free_gain_synthesis"]
@@ -338,4 +352,5 @@ def observer_gain_file(loaded: Loaded) -> ObserverGainFile:
         omega0_rad_s=None if not sea or sea.get("omega0_rad_s") is None else float(sea["omega0_rad_s"]),
         structured_status=sp.get("status"), structured_classification=sp.get("classification"),
         has_acceleration_gain=any(len(row) for row in (data.get("gains") or {}).get("Ka") or []),
-        free_gain_synthesis=data.get("free_gain_synthesis"), loop=loop_tradeoff(data))
+        free_gain_synthesis=data.get("free_gain_synthesis"), loop=loop_tradeoff(data),
+        spec_sha256=stated_spec_sha256(data))

@@ -34,7 +34,7 @@ from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
 from dpdesign.files.observer_gains import loop_observer_document, observer_document
 from dpdesign.files.reader import SpecReader
-from dpdesign.files.robust_section import robust_document
+from dpdesign.files.robust_section import RobustSection
 from dpdesign.files.serialise import plain
 from dpdesign.files.specs import DesignSpec, read_spec
 from dpdesign.modelling.plausibility import gain_warnings
@@ -52,6 +52,8 @@ class SynthResult:
     document: dict
     #: the thesis conditions the spec's parameters break (printed by the CLI, listed by --json)
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
+    #: the gain file's ``robust`` section (:func:`robust_section`), None for a vessel without loading conditions
+    robust: RobustSection | None = field(default=None, kw_only=True)
 
     @property
     def name(self) -> str:
@@ -112,6 +114,8 @@ class LmiSynthResult:
     analysis: Analysis | None = None
     dp: DpPlant | None = None
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
+    #: the gain file's ``robust`` section (:func:`robust_section`), None without one
+    robust: RobustSection | None = field(default=None, kw_only=True)
 
     @property
     def rmax(self) -> RmaxResult | None:
@@ -174,6 +178,8 @@ class ObserverSynth:
     inner: ObserverSynthResult
     document: dict
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
+    #: an observer has no ``robust`` section
+    robust: None = field(default=None, kw_only=True)
 
     @property
     def name(self) -> str:
@@ -250,10 +256,7 @@ def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
 
 def _dp_lmi(spec: DpLmiSpec) -> LmiSynthResult:
     d = design_dp_lmi(spec)
-    doc = dp_lmi_document(d)
-    if d.robust is not None:
-        doc["lmi"]["robust_synthesis"] = plain(d.robust.as_dict())
-    return LmiSynthResult(spec.name, spec.path, "dp", d.result, doc, d.design, d.analysis, d.dp,
+    return LmiSynthResult(spec.name, spec.path, "dp", d.result, dp_lmi_document(d), d.design, d.analysis, d.dp,
                           warnings=spec.warnings)
 
 
@@ -309,7 +312,8 @@ def synthesise(spec: DesignSpec):
         res.warnings = unique(res.warnings + _gain_warnings(spec, res, design))
     if isinstance(design, Design) and vessel is not None and vessel.loading is not None \
             and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
-        res.document["robust"] = robust_section(design)
+        res.robust = robust_section(design)
+        res.document["robust"] = res.robust.to_dict()
     return res
 
 
@@ -321,13 +325,13 @@ def _gain_warnings(spec: DesignSpec, res, design: Design) -> tuple[SpecWarning, 
                          str(spec.path) if spec.path else None, gain_norm, bounded)
 
 
-def robust_section(design: Design) -> dict:
+def robust_section(design: Design) -> RobustSection:
     """The robust r_max, worst-case norms and grid check of ``design`` over its vessel's loading
-    set (:mod:`dpdesign.control.robust`), as the gain file's ``robust`` mapping."""
+    set (:mod:`dpdesign.control.robust`), as the gain file's ``robust`` section."""
     cl = design.closed_loop
     ra = robust_analysis(design.vessel.loading, cl, design.Ki, design.Kp, design.Kd, design.Ka, design.filter,
                          design.vessel.G, design.channels, design.rmax_rtol)
-    return plain(robust_document(ra))
+    return RobustSection.of_analysis(ra)
 
 
 def synthesise_file(path: str | Path, reader: SpecReader | None = None):

@@ -1,0 +1,76 @@
+"""The gain file's ``lmi`` and ``robust`` sections have one schema for the writer and the reader
+(:class:`~dpdesign.files.gainfile.LmiSection`, :class:`~dpdesign.files.robust_section.RobustSection`):
+a section written from a real result and read back gives the mapping that was written."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.plant import random_plant
+from dpdesign.control.lmi.regions import half_plane
+from dpdesign.control.lmi.synthesis import LmiSynthesiser
+from dpdesign.core.errors import GainFileError
+from dpdesign.core.validate import Node
+from dpdesign.files.gainfile import LmiSection, load_gain_file
+from dpdesign.files.robust_section import RobustSection
+from dpdesign.files.serialise import dump_gain_document
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = sorted((ROOT / "tests" / "golden").glob("*.gains.yaml"))
+
+
+def _node(value) -> Node:
+    return Node(value, "test.yaml", error=GainFileError)
+
+
+def _through_yaml(section: dict) -> dict:
+    """``section`` as a gain file stores it: dumped as the writer dumps it and parsed again."""
+    return yaml.safe_load(dump_gain_document({"section": section}))["section"]
+
+
+def test_lmi_section_of_a_synthesis_round_trips():
+    """An LMI result of a general plant (H-inf with a decay rate): the ``lmi`` mapping written,
+    read back by :meth:`LmiSection.from_node`, gives the same mapping and the same bounds."""
+    r = LmiSynthesiser(random_plant(6), DesignGoals("hinf", region=(half_plane(0.05),))).solve()
+    section = LmiSection.of_result(r)
+    written = _through_yaml(section.to_dict())
+    read = LmiSection.from_node(_node(written))
+    assert read.to_dict() == written
+    assert read.objective == "hinf" and read.objective_bound == pytest.approx(r.hinf_bound, rel=1e-15)
+    assert read.requested.region[0].label == r.goals.region[0].label and read.performance is None
+
+
+def test_robust_section_of_a_synthesis_round_trips(quick_synthesis):
+    """The ``robust`` section ``dpdesign synth`` wrote for cs2-pid (loading set, common-P and
+    parameter-dependent r_max, bracket, worst-case norms, grid check) read back gives the mapping
+    written; the gain file's loading set and stored P(lambda) are the section's."""
+    path = quick_synthesis.gains / "cs2-pid.gains.yaml"
+    written = yaml.safe_load(path.read_text())["robust"]
+    read = RobustSection.from_node(_node(written), 9)
+    assert read.to_dict() == written
+    assert read.rmax_parameter_dependent is not None and read.rmax_bracket is not None
+    gf = load_gain_file(path)
+    assert gf.robust is not None and gf.robust.to_dict() == written
+    assert [v.name for v in gf.loading.vertices] == [v["name"] for v in written["vertices"]]
+    assert gf.pdl.rmax_rad_s == written["rmax_parameter_dependent"]["rad_s"]
+
+
+@pytest.mark.parametrize("path", GOLDEN, ids=lambda p: p.name)
+def test_every_golden_section_reads_back_as_written(path):
+    """Each committed gain file's ``lmi`` and ``robust`` mapping (DP designs with and without the
+    robust LMI synthesis) is what its schema writes of what it read."""
+    doc = yaml.safe_load(path.read_text())
+    if "lmi" in doc:
+        assert LmiSection.from_node(_node(doc["lmi"])).to_dict() == doc["lmi"]
+    if "robust" in doc:
+        assert RobustSection.from_node(_node(doc["robust"])).to_dict() == doc["robust"]
+
+
+def test_a_robust_section_naming_its_vertices_out_of_order_is_refused(quick_synthesis):
+    written = yaml.safe_load((quick_synthesis.gains / "cs2-pid.gains.yaml").read_text())["robust"]
+    Ps = written["rmax_parameter_dependent"]["certificate"]["P"]
+    Ps[0], Ps[1] = Ps[1], Ps[0]
+    with pytest.raises(GainFileError, match=r"rmax_parameter_dependent\.certificate\.P\[0\]\.vertex"):
+        RobustSection.from_node(_node(written), 9)
