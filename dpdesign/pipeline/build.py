@@ -354,22 +354,22 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
         results.append(synthesise(read_spec(f, reader)))
     docs = [res.document for res in results]
     if update_golden:
-        for d in docs:
-            write_text_atomic(project.golden / f"{d['name']}.gains.yaml", dump_gain_document(d))
+        for res, d in zip(results, docs):
+            write_text_atomic(project.golden / f"{res.name}.gains.yaml", dump_gain_document(d))
         return CheckResult([], [], [], skipped)
     comps, missing, limits = [], [], []
     for res in results:
         d = res.document
-        g = project.golden / f"{d['name']}.gains.yaml"
+        g = project.golden / f"{res.name}.gains.yaml"
         if not g.is_file():
             missing.append(g)
         else:
             comps.extend(compare_any(load_golden(g), d))
         rm, limit = res.rmax, res.yaw_rate_limit_deg_s   # the r_max the design reports (its gain file's rmax)
         if rm is not None and limit is not None:
-            limits.append(LimitCheck(d["name"], float(rm.rmax_deg_s), float(limit)))
+            limits.append(LimitCheck(res.name, float(rm.rmax_deg_s), float(limit)))
         else:
-            raise InputError(d["name"], "rmax", "a certified r_max and the vessel's yaw-rate limit", "none")
+            raise InputError(res.name, "rmax", "a certified r_max and the vessel's yaw-rate limit", "none")
     return CheckResult(comps, missing, limits, skipped, check_capabilities(project, progress))
 
 
