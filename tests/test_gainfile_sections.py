@@ -13,6 +13,7 @@ from dpdesign.control.lmi.regions import half_plane
 from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.validate import Node
+from dpdesign.files.controller_sections import FilterSection, GainsSection, RmaxSection, VesselSection
 from dpdesign.files.gainfile import LmiSection, load_gain_file
 from dpdesign.files.robust_section import RobustSection
 from dpdesign.files.serialise import dump_gain_document
@@ -74,3 +75,35 @@ def test_a_robust_section_naming_its_vertices_out_of_order_is_refused(quick_synt
     Ps[0], Ps[1] = Ps[1], Ps[0]
     with pytest.raises(GainFileError, match=r"rmax_parameter_dependent\.certificate\.P\[0\]\.vertex"):
         RobustSection.from_node(_node(written), 9)
+
+
+@pytest.mark.parametrize("path", GOLDEN, ids=lambda p: p.name)
+def test_every_golden_controller_core_section_reads_back_as_written(path):
+    """``vessel``, ``gains``, ``acceleration_filter`` and ``rmax`` of each committed controller gain
+    file are what their schemas (files/controller_sections.py) write of what they read."""
+    doc = yaml.safe_load(path.read_text())
+    if doc.get("schema") != "dpdesign.gains/1" or doc.get("kind") == "lti-plant":
+        pytest.skip("not a DP controller gain file")
+    filt = FilterSection.from_node(_node(doc["acceleration_filter"]))
+    # n_a = 0 writes empty matrices, which the reader does not read (no filter): the no-filter mapping
+    assert filt.to_dict() == doc["acceleration_filter"] or filt.filter.n_a == 0
+    assert GainsSection.from_node(_node(doc["gains"]), filt.filter.n_a).to_dict() == doc["gains"]
+    assert VesselSection.from_node(_node(doc["vessel"])).to_dict() == doc["vessel"]
+    assert RmaxSection.from_node(_node(doc["rmax"])).to_dict() == doc["rmax"]
+
+
+def test_the_rmax_section_of_a_result_round_trips_and_a_partial_one_is_read(quick_synthesis):
+    """The ``rmax`` section written from a Corollary 5.1 result reads back as written and gives the
+    gain file's stated r_max; a hand-written file that states only r_max and its tolerance is read
+    (the section is never trusted, ``rmax check`` recomputes it), every other field None."""
+    path = quick_synthesis.gains / "cs2-pid.gains.yaml"
+    written = yaml.safe_load(path.read_text())["rmax"]
+    read = RmaxSection.from_node(_node(written))
+    assert read.to_dict() == written
+    gf = load_gain_file(path)
+    assert gf.rmax.to_dict() == written and gf.stored_rmax_deg_s == written["deg_s"] and gf.rtol == written["rtol"]
+    partial = RmaxSection.from_node(_node({"deg_s": 500.0, "rtol": 1e-3}))
+    assert partial.stated_deg_s == 500.0 and partial.P is None and partial.bracket_deg_s is None
+    assert RmaxSection.from_node(_node({"deg_s": float("inf")})).stated_deg_s is None
+    with pytest.raises(GainFileError, match=r"rtol"):
+        RmaxSection.from_node(_node({"rtol": 0.5}))

@@ -16,9 +16,10 @@ with ``method: backstepping`` and refused with any other method; its ``gains`` a
 r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works on the r = 0
 linearisation.  :attr:`GainFile.backstepping` is None for other designs.  An LMI design
 (5.3.2) adds an ``lmi`` mapping (:class:`LmiSection`); a ``kind: lti-plant`` design is a
-document of its own (:func:`lti_document`).  The ``tuning``, ``lmi`` and ``robust`` sections each
-have one schema (a frozen dataclass made from the computed result, written by its ``to_dict()`` and
-read back by its ``from_node()``: :class:`TuningSection`, :class:`LmiSection`,
+document of its own (:func:`lti_document`).  The ``vessel``, ``gains``, ``acceleration_filter``,
+``rmax``, ``tuning``, ``lmi`` and ``robust`` sections each have one schema (a frozen dataclass made from
+the computed result, written by its ``to_dict()`` and read back by its ``from_node()``:
+:mod:`dpdesign.files.controller_sections`, :class:`TuningSection`, :class:`LmiSection`,
 :class:`~dpdesign.files.robust_section.RobustSection`), so the writer and the reader cannot drift.
 """
 
@@ -45,7 +46,6 @@ from dpdesign.control.backstepping import (
 )
 from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.backstepping import UNITS as BACKSTEPPING_UNITS
-from dpdesign.control.closedloop import AccelerationFilter
 from dpdesign.control.design import Design
 from dpdesign.control.law import ControlLaw
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiDesign, LtiLmiDesign
@@ -53,7 +53,8 @@ from dpdesign.control.lmi.results import LmiResult
 from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.limits import MAX_STATES
-from dpdesign.core.validate import Loaded, Node, check_symmetric_pd, design_name, display_path, expect_schema, load_yaml
+from dpdesign.core.validate import Loaded, Node, design_name, display_path, expect_schema, load_yaml
+from dpdesign.files.controller_sections import FilterSection, GainsSection, RmaxSection, VesselSection
 from dpdesign.files.controller_spec import checked_law
 from dpdesign.files.gain_views import (
     GAINS_SCHEMA,
@@ -62,7 +63,6 @@ from dpdesign.files.gain_views import (
     comparable_document,
     stated_spec_sha256,
     stored_rmax_deg_s,
-    stored_rmax_rad_s,
 )
 from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
 from dpdesign.files.robust_section import RobustSection, StoredPdl
@@ -142,39 +142,16 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
         "description": design.description,
         "control_law": CONTROL_LAW,
         "units": UNITS,
-        "vessel": {
-            "name": design.vessel.name,
-            "M": mat(design.vessel.M), "D": mat(design.vessel.D), "G": mat(design.vessel.G),
-            "yaw_rate_limit_deg_s": design.vessel.yaw_rate_limit_deg_s,
-            "spec_sha256": design.vessel.sha256,
-        },
-        "gains": {"Ki": mat(design.Ki), "Kp": mat(design.Kp), "Kd": mat(design.Kd),
-                  "Ka": mat(design.Ka) if design.Ka.size else []},
-        "acceleration_filter": {
-            "type": f.kind, "T_f_s": f.T_f_s, "n_a": f.n_a,
-            "A_f": mat(f.A_f), "B_f": mat(f.B_f), "Pi": mat(f.Pi),
-        },
+        "vessel": VesselSection.of(design.vessel).to_dict(),
+        "gains": GainsSection(design.Ki, design.Kp, design.Kd, design.Ka).to_dict(),
+        "acceleration_filter": FilterSection(f).to_dict(),
         "tuning": None if tun is None else TuningSection.of_design(design).to_dict(),
         "closed_loop": {
             "n_states": design.closed_loop.n,
             "states": design.closed_loop.state_names,
             "poles": [[float(p.real), float(p.imag)] for p in analysis.poles],
         },
-        "rmax": {
-            "rad_s": r.rmax_rad_s,
-            "deg_s": r.rmax_deg_s,
-            "bracket_rad_s": [r.rmax_rad_s, r.upper_rad_s],
-            "bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
-            "bracket_rel_width": r.bracket_rel_width,
-            "rtol": r.rtol,
-            "upper_reason": r.upper_reason,
-            "upper_end": r.upper_end,
-            "frozen_rate_upper_bound_rad_s": (None if not np.isfinite(r.frozen_bound_rad_s)
-                                              else r.frozen_bound_rad_s),
-            "solver": r.solver, "solver_version": r.solver_version,
-            "solves": r.solves,
-            "certificate": {"P": mat(r.P), "check": r.check.as_dict()},
-        },
+        "rmax": RmaxSection.of(r).to_dict(),
         "norms": {
             label: {"input": inp, "output": out, **cn.as_dict()}
             for label, (inp, out, cn) in analysis.norms.items()
@@ -512,10 +489,12 @@ class GainFile(ControlLaw):
     lmi: LmiSection | None = None
     #: the ``robust`` section (loading set, robust r_max, bracket, worst-case norms, grid check), or None
     robust: RobustSection | None = None
-    #: the r_max the file states (:func:`stored_rmax_deg_s`; never trusted, only shown)
+    #: the r_max the file states (``rmax.deg_s`` when finite; never trusted, only shown)
     stored_rmax_deg_s: float | None = None
     #: the same in rad/s (``rmax.rad_s``; never trusted)
     stored_rmax_rad_s: float | None = None
+    #: the ``rmax`` section as stated (:class:`RmaxSection`; every field None where not stated)
+    rmax: RmaxSection = RmaxSection()
     #: ``provenance.spec_sha256``: the SHA-256 of the spec the file was written from, None when not stated
     spec_sha256: str | None = None
     #: ``backstepping.certification``: what the certified r_max of a backstepping design's file
@@ -619,44 +598,25 @@ def gain_file(loaded: Loaded) -> GainFile:
     for key in ("name", "vessel", "gains", "acceleration_filter"):
         root[key]
     name = design_name(root)
-    v = root["vessel"]
-    M = v["M"].matrix(3, 3)
-    check_symmetric_pd(v["M"], M, "the inertia matrix M")
-    D = v["D"].matrix(3, 3)
-    check_symmetric_pd(v["D"], 0.5 * (D + D.T), "the symmetric part of the damping D", definite=False)
-    G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
-    limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
-    g = root["gains"]
-    Ki, Kp, Kd = g["Ki"].matrix(3, 3), g["Kp"].matrix(3, 3), g["Kd"].matrix(3, 3)
-    af = root["acceleration_filter"]
-    n_a = af["n_a"].integer(minimum=0, maximum=MAX_STATES)
-    if n_a:
-        A_f = af["A_f"].matrix(n_a, n_a)
-        Pi = af["Pi"].matrix(cols=3)
-        B_f = af["B_f"].matrix(n_a, Pi.shape[0])
-        Ka = g["Ka"].matrix(3, n_a)
-        filt = AccelerationFilter(A_f, B_f, Pi, af["type"].string(), af["T_f_s"].number(positive=True)
-                                  if af.has("T_f_s") else None)
-    else:
-        if g.has("Ka") and g["Ka"].value not in ([], None):
-            raise g["Ka"].fail("an empty Ka for a design without acceleration feedback (n_a = 0)")
-        filt, Ka = AccelerationFilter.none(), np.zeros((3, 0))
-    rtol = DEFAULT_RTOL
-    if root.has("rmax") and root["rmax"].has("rtol"):
-        rtol = root["rmax"]["rtol"].number(minimum=1e-6, maximum=0.1)
+    vessel = VesselSection.from_node(root["vessel"])
+    M, D, G = vessel.M, vessel.D, vessel.G
+    filt = FilterSection.from_node(root["acceleration_filter"]).filter
+    n_a = filt.n_a
+    gains = GainsSection.from_node(root["gains"], n_a)
+    Ki, Kp, Kd, Ka = gains.Ki, gains.Kp, gains.Kd, gains.Ka
+    rmax = RmaxSection.from_node(root["rmax"]) if root.has("rmax") and root["rmax"].value is not None else RmaxSection()
+    rtol = DEFAULT_RTOL if rmax.rtol is None else rmax.rtol
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
     robust = RobustSection.from_node(root["robust"], 9 + n_a) if root.has("robust") else None
     tuning = TuningSection.from_node(root["tuning"]) if root.has("tuning") and root["tuning"].value else None
-    vname = v.value.get("name")
     return GainFile(path=Path(path), _doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
-                    Ka=Ka, filter=filt, yaw_rate_limit_deg_s=limit, rtol=rtol, backstepping=bs,
+                    Ka=Ka, filter=filt, yaw_rate_limit_deg_s=vessel.yaw_rate_limit_deg_s, rtol=rtol, backstepping=bs,
                     sha256=loaded.sha256, loading=None if robust is None else robust.loading_set(M, D),
                     pdl=None if robust is None else robust.stored_pdl,
                     method=str(loaded.data["method"]) if loaded.data.get("method") is not None else None,
-                    vessel_name=None if vname is None else str(vname), tuning=tuning,
+                    vessel_name=vessel.name, tuning=tuning,
                     lmi=LmiSection.from_node(root["lmi"]) if root.has("lmi") else None, robust=robust,
-                    stored_rmax_deg_s=stored_rmax_deg_s(loaded.data),
-                    stored_rmax_rad_s=stored_rmax_rad_s(loaded.data),
+                    stored_rmax_deg_s=rmax.stated_deg_s, stored_rmax_rad_s=rmax.stated_rad_s, rmax=rmax,
                     spec_sha256=stated_spec_sha256(loaded.data),
                     backstepping_certification=None if bs is None else _certification(root["backstepping"]))
 
