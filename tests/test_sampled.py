@@ -172,3 +172,46 @@ def test_backstepping_law_refused():
     g = load_gain_file(GOLDEN / "cs2-backstepping.gains.yaml")
     with pytest.raises(ValueError, match="backstepping"):
         sampled_loop(g)
+
+
+def test_transition_with_rotation_is_the_simulators_controller():
+    """The same at a constant yaw rate r = 0.4 rad/s, as Corollary 5.1 models it (psi(t) = psi_0 + r t in
+    R(psi), eta_e' = R(psi) nu_e, M nu_e' + D nu_e = tau): DiscreteController is given eta^ with the heading
+    psi(t_k) and eta_d = eta^ - eta_e, so it rotates by R^T(psi_k) and integrates the Earth-frame eta_e,k; the
+    plant is integrated between samples by an adaptive Runge-Kutta method (rtol 1e-11).  The exact ZOH
+    map of control.sampling (the held integrator input rotating as w' = r S^T w in z) matches it."""
+    from scipy.integrate import solve_ivp
+
+    law = _yaw_free_law()
+    T, r, psi0 = 0.2, 0.4, 0.3
+    loop = sampled_loop(law)
+    Phi = loop.transition(r, T)
+
+    def Rot(p):
+        return np.array([[np.cos(p), -np.sin(p), 0], [np.sin(p), np.cos(p), 0], [0, 0, 1]])
+
+    ctrl = DiscreteController(law, T)
+    ctrl.xi = np.array([[0.4], [-0.2], [0.05]])
+    ctrl.a_f = np.array([[0.01], [-0.02]])
+    eta_e, nu = np.array([0.5, 0.3, -0.1]), np.array([0.05, -0.1, 0.02])
+    Minv = np.linalg.inv(law.M)
+
+    def z_of(t):
+        Rt = Rot(psi0 + r * t).T
+        return np.concatenate([Rt @ ctrl.xi[:, 0], Rt @ eta_e, nu, ctrl.a_f[:, 0]])
+
+    z = z_of(0.0)
+    for k in range(15):
+        t = k * T
+        psi = psi0 + r * t
+        eta_hat = np.array([10.0, 20.0, psi])
+        tau = ctrl.output(eta_hat[:, None], nu[:, None], eta_hat - eta_e, np.zeros(3), np.zeros(3))[:, 0]
+        ctrl.advance((Minv @ (tau - law.D @ nu))[:, None])
+
+        def f(s, x, tau=tau):
+            return np.concatenate([Rot(psi0 + r * s) @ x[3:], Minv @ (tau - law.D @ x[3:])])
+
+        sol = solve_ivp(f, (t, t + T), np.concatenate([eta_e, nu]), rtol=1e-11, atol=1e-13)
+        eta_e, nu = sol.y[:3, -1], sol.y[3:, -1]
+        z = Phi @ z
+        assert np.allclose(z_of(t + T), z, rtol=1e-7, atol=1e-10)
