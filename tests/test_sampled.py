@@ -6,6 +6,7 @@ test docstrings), the exact ZOH discretisation of the same loops, and the simula
 
 import numpy as np
 import pytest
+from shipped import GOLDEN
 
 from dpdesign.certify.sampled import (
     SampledOutcome,
@@ -20,7 +21,6 @@ from dpdesign.control.sampling import sampled_loop
 from dpdesign.files.gainfile import load_gain_file
 from dpdesign.sim.controller import DiscreteController
 from dpdesign.sim.estimators import zoh
-from tests.shipped import GOLDEN
 
 J = np.array([[0.0, -1.0], [1.0, 0.0]])
 

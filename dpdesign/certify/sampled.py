@@ -437,7 +437,9 @@ class SampledSolver:
         return None, None
 
     def _bisect(self, test, hi: float):
-        """Largest x in (0, hi) with test(x) true (test monotone): (lo, hi, certificate, undecided, tried)."""
+        """Largest x in (0, hi) with test(x) true (test monotone): (lo, hi, certificate, undecided, tried).
+        The first trial is hi / 2; when it fails, :data:`SEARCH_FLOOR` * hi (when that fails too, nothing
+        is certified and the search ends), then geometric and arithmetic bisection."""
         lo, best, undecided, tried = 0.0, None, 0, 0
         floor = SEARCH_FLOOR * hi
         x = 0.5 * hi
@@ -452,9 +454,9 @@ class SampledSolver:
             if lo > 0 and hi - lo <= self.rtol * lo:
                 break
             if lo == 0.0:
-                x = 0.1 * x
-                if x < floor:
+                if x <= floor:
                     break
+                x = floor
             else:
                 x = float(np.sqrt(lo * hi)) if hi / lo > 2.0 else 0.5 * (lo + hi)
         return lo, hi, best, undecided, tried

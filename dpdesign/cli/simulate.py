@@ -51,7 +51,8 @@ def simulate(
     read_scenario(scenario, reader)           # its warnings (and its vessel's) before the runs
     listed = report_warnings(reader.warnings)
     sim, files = simulate_to_folder(scenario, design, seeds, out, workers or os.cpu_count() or 1, baseline,
-                                    not no_plots, not no_csv, progress, run_timeout, reader=reader)
+                                    not no_plots, not no_csv, progress, run_timeout, reader=reader,
+                                    on_warnings=lambda ws: listed.extend(report_warnings(ws)))
     scn = sim.scenario
     progress(f"simulate: wrote {len(files)} file(s) to {out} in {time.perf_counter() - t0:.1f} s")
     if json_:

@@ -22,6 +22,11 @@ def synth(
         help="Time budget of each LMI synthesis (overrides the spec's design.time_limit_s); when it runs out the "
              "command ends with exit 5 and the best certified bound found (no file written). Each solver call and "
              "bisection step prints a progress line on stderr (not with -q)."),
+    sampled: bool = typer.Option(
+        False, "--sampled",
+        help="Also certify the sampled-data loop (the controller run every T with zero-order hold): T_max, the "
+             "largest control period for which r_max (and the vessel's yaw-rate limit) stays certified, in the "
+             "gain file's sampled_data section; dpdesign simulate warns when a scenario's period exceeds it."),
 ):
     """Synthesise controllers (pole placement or LMI) and observers, certify r_max, write one gain file per spec.
 
@@ -38,7 +43,7 @@ def synth(
     progress_sink.set_sink(progress)   # the LMI synthesis' solver calls and bisection steps (not with -q)
     try:
         for spec, p in zip(specs, parsed, strict=True):
-            results.append(_one(spec, p))
+            results.append(_one(spec, p, sampled))
     finally:
         progress_sink.set_sink(None)
     _write(results, out, json_)
@@ -70,15 +75,25 @@ def _parse_all(specs: list[Path], out: Path, time_limit: float | None) -> list:
     return parsed
 
 
-def _one(spec: Path, parsed):
+def _one(spec: Path, parsed, sampled: bool = False):
     """Synthesise one parsed spec and print what it gave."""
-    from dpdesign.pipeline.synth import synthesise
+    from dpdesign.pipeline.synth import sampled_summary, synthesise
 
     t0 = time.perf_counter()
     progress(f"synth: {spec} ...")
     shown: set = set(parsed.warnings)       # printed when it was parsed
-    res = synthesise(parsed)
+    res = synthesise(parsed, sampled)
     progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
+    sd = sampled_summary(res.document)
+    if sd is not None:
+        for e in (sd["at_rmax"], sd["at_yaw_rate_limit"]):
+            if e is not None:
+                ex = e["exact_zoh_unstable_s"]
+                progress(f"synth: {res.name}: sampled-data certificate at {e['r_deg_s']:.1f} deg/s ({e['basis']}): "
+                         + (f"T_max = {e['T_max_s']:.4g} s" if e["outcome"] == "certified" else e["outcome"])
+                         + (f", exact ZOH loop unstable from T = {ex:.4g} s" if ex is not None else ""))
+    elif sampled:
+        progress(f"synth: {res.name}: no sampled-data certificate (not a commutating PID / acceleration-feedback law)")
     report_warnings(res.warnings, shown)      # the design's own (impractical gains)
     rb = res.document.get("robust")
     if rb:

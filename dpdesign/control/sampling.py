@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from dpdesign.certify.sampled import Channel, SampledLoop, SampledResult, SampledSolver, ScalingKind
+from dpdesign.control.design import Design
 from dpdesign.control.law import ControlLaw
 from dpdesign.modelling.kinematics import S
 
@@ -73,3 +74,22 @@ def sampled_certificate(law: ControlLaw, r_rad_s: float, rtol: float | None = No
     """T_max of the sampled certificate of ``law`` at the yaw rate ``r_rad_s`` (its reported r_max)."""
     solver = SampledSolver() if rtol is None else SampledSolver(rtol=rtol)
     return solver.solve(sampled_loop(law), r_rad_s)
+
+
+def design_law(design: Design) -> ControlLaw:
+    """The control law of a commutating design on its vessel's design model (what its gain file holds)."""
+    v = design.vessel
+    return ControlLaw(name=design.name, M=v.M, D=v.D, G=v.G, Ki=design.Ki, Kp=design.Kp, Kd=design.Kd,
+                      Ka=design.Ka, filter=design.filter, method=design.method)
+
+
+def sampled_certificates(law: ControlLaw, rmax_rad_s: float, yaw_rate_limit_deg_s: float | None,
+                         rtol: float | None = None) -> tuple[SampledResult, SampledResult | None]:
+    """T_max at the reported r_max and (when it is below r_max) at the vessel's yaw-rate limit."""
+    solver = SampledSolver() if rtol is None else SampledSolver(rtol=rtol)
+    loop = sampled_loop(law)
+    at_rmax = solver.solve(loop, rmax_rad_s)
+    at_limit = None
+    if yaw_rate_limit_deg_s is not None and np.deg2rad(yaw_rate_limit_deg_s) < rmax_rad_s:
+        at_limit = solver.solve(loop, float(np.deg2rad(yaw_rate_limit_deg_s)))
+    return at_rmax, at_limit

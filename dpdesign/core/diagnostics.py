@@ -26,6 +26,8 @@ class WarningCode(StrEnum):
     MASS = "implausible-mass"
     #: a certified design whose gains are many orders above the vessel's thrust per metre of error
     IMPRACTICAL_GAIN = "impractical-gain"
+    #: a scenario's control period beyond the T_max of its gain file's sampled-data certificate
+    SAMPLED_PERIOD = "sampled-period"
 
 
 #: the codes of unit-mistake checks on the values of a spec (an error after one of them is blamed on it)

@@ -66,6 +66,7 @@ from dpdesign.files.robust_section import (
     pdl_from_section,
     robust_from_section,
 )
+from dpdesign.files.sampled_section import SampledSection
 from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
 from dpdesign.modelling.loading import LoadingSet
 
@@ -352,6 +353,8 @@ class GainFile(ControlLaw):
     robust: RobustSection | None = None
     #: the r_max the file states (:func:`stored_rmax_deg_s`; never trusted, only shown)
     stored_rmax_deg_s: float | None = None
+    #: the sampled-data certificate (``sampled_data``, written by ``synth --sampled``), or None
+    sampled: SampledSection | None = None
 
     @property
     def kind(self) -> GainFileKind:
@@ -483,4 +486,6 @@ def gain_file(loaded: Loaded) -> GainFile:
                     vessel_name=None if vname is None else str(vname), tuning=tuning,
                     lmi=lmi_summary_of(root["lmi"]) if root.has("lmi") else None,
                     robust=robust_from_section(root["robust"]) if root.has("robust") else None,
-                    stored_rmax_deg_s=stored_rmax_deg_s(loaded.data))
+                    stored_rmax_deg_s=stored_rmax_deg_s(loaded.data),
+                    sampled=(SampledSection.from_node(root["sampled_data"])
+                             if root.has("sampled_data") and root["sampled_data"].value else None))

@@ -6,13 +6,14 @@ caller's (:mod:`dpdesign.files.scenario_spec`, :mod:`dpdesign.files.sim_results`
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from dpdesign.control.law import ControlLaw
+from dpdesign.core.diagnostics import SpecWarning, WarningCode
 from dpdesign.core.errors import InputError, NumericalError
 from dpdesign.files.sim_results import METRICS_SCHEMA
 from dpdesign.report.reproduction import thesis_design
@@ -37,6 +38,8 @@ class Simulation:
     power: dict
     figures: dict[str, bytes] = field(default_factory=dict)
     document: dict = field(default_factory=dict)
+    #: the gain files' sampled-data certificates against the scenario's control period (:func:`sampled_warnings`)
+    warnings: tuple[SpecWarning, ...] = ()
 
 
 def choose_baseline(names: list[str], requested: str | None, scenario_default: str | None) -> str:
@@ -171,6 +174,51 @@ def simulation_figures(scn: Scenario, names: list[str], results: list[SimResult]
     return extra
 
 
+def control_period_s(scn: Scenario) -> float:
+    """The scenario's control period T_c (its base step times the steps per control update)."""
+    return scn.timing.step_s * scn.timing.control_every
+
+
+def sampled_warnings(scn: Scenario, laws: Sequence[ControlLaw]) -> tuple[SpecWarning, ...]:
+    """A warning per gain file whose ``sampled_data`` certificate (:mod:`dpdesign.files.sampled_section`)
+    does not cover the scenario's control period T_c: T_c above T_max at the vessel's yaw-rate limit (the
+    sampled loop is not certified up to that limit), T_c above T_max at the reported r_max (the gain file's
+    continuous-loop r_max does not hold for the controller that runs), or an ``imu`` acceleration input that
+    the certificate does not model.  Gain files without the section give none."""
+    T_c = control_period_s(scn)
+    out = []
+    for law in laws:
+        sec = getattr(law, "sampled", None)
+        if sec is None:
+            continue
+        f = str(law.path) if law.path is not None else None
+        lim = sec.at_yaw_rate_limit
+        if lim is not None and not (lim.certified and T_c <= lim.T_max_s):
+            out.append(SpecWarning(
+                WarningCode.SAMPLED_PERIOD, f, "sampled_data.at_yaw_rate_limit.T_max_s", f"{lim.T_max_s:.4g} s",
+                f"the scenario's control period T_c = {T_c:.4g} s exceeds T_max = {lim.T_max_s:.4g} s of the "
+                f"sampled-data certificate at the vessel's yaw-rate limit {np.rad2deg(lim.r_rad_s):.4g} deg/s: the "
+                f"loop the simulator runs is not certified up to that yaw rate",
+                "run the controller faster (timing.control_rate_hz) or retune it"))
+        a = sec.at_rmax
+        if not (a.certified and T_c <= a.T_max_s):
+            covered = (f"; up to the yaw-rate limit it is certified (T_max = {lim.T_max_s:.4g} s)"
+                       if lim is not None and lim.certified and T_c <= lim.T_max_s else "")
+            out.append(SpecWarning(
+                WarningCode.SAMPLED_PERIOD, f, "sampled_data.T_max_s", f"{a.T_max_s:.4g} s",
+                f"the scenario's control period T_c = {T_c:.4g} s exceeds T_max = {a.T_max_s:.4g} s "
+                f"({a.outcome}) of the sampled-data certificate at the gain file's r_max "
+                f"{np.rad2deg(a.r_rad_s):.4g} deg/s: that r_max is the continuous loop's{covered}",
+                "read rmax as the continuous-time figure"))
+        if scn.controller.acceleration_input == "imu" and law.filter.n_a:
+            out.append(SpecWarning(
+                WarningCode.SAMPLED_PERIOD, f, "sampled_data.scope", "acceleration_input: imu",
+                "the sampled-data certificate models the acceleration estimate of the new period "
+                "(acceleration_input: estimate); the scenario feeds the filter the IMU's, sampled before tau_k acts",
+                "use acceleration_input: estimate for the certified loop"))
+    return tuple(out)
+
+
 def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers: int, baseline: str | None,
                      plots: bool, scenario_file: str, progress: Callable[[str], None],
                      run_timeout_s: float | None = None) -> Simulation:
@@ -215,15 +263,23 @@ def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers:
 
 def simulate_to_folder(scenario: Path, designs: list[Path], seeds: int, out: Path, workers: int,
                        baseline: str | None, plots: bool, csv: bool, progress: Callable[[str], None],
-                       run_timeout_s: float | None = None, reader=None) -> tuple[Simulation, list[Path]]:
+                       run_timeout_s: float | None = None, reader=None,
+                       on_warnings: Callable[[tuple[SpecWarning, ...]], None] | None = None,
+                       ) -> tuple[Simulation, list[Path]]:
     """Read the scenario and the gain files, run :func:`simulate_designs` and write its outputs
-    to ``out`` (all or nothing); shared by ``dpdesign simulate`` and ``dpdesign build``."""
+    to ``out`` (all or nothing); shared by ``dpdesign simulate`` and ``dpdesign build``.  The gain files'
+    :func:`sampled_warnings` go to ``on_warnings`` before the runs (which may raise, e.g. ``--strict``)
+    and into the result's ``warnings``."""
     from dpdesign.files.gainfile import load_gain_file
     from dpdesign.files.sim_results import write_outputs
     from dpdesign.pipeline.inputs import read_scenario
 
     scn = read_scenario(scenario, reader)
     laws = [load_gain_file(p) for p in designs]
+    warned = sampled_warnings(scn, laws)
+    if on_warnings is not None:
+        on_warnings(warned)
     sim = simulate_designs(scn, laws, seeds, workers, baseline, plots, str(scenario), progress, run_timeout_s)
+    sim.warnings = warned
     files = write_outputs(out, sim.results, sim.document, sim.table, scn.output.csv_every, sim.figures, csv=csv)
     return sim, files

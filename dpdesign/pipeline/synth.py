@@ -28,6 +28,7 @@ from dpdesign.control.lmi.results import LmiResult
 from dpdesign.control.observer_loop import LoopObserverSpec, LoopOutcome, design_loop_observer
 from dpdesign.control.pole_placement import PolePlacementSpec, design_pole_placement
 from dpdesign.control.robust import robust_analysis
+from dpdesign.control.sampling import design_law, sampled_certificates
 from dpdesign.core.diagnostics import PLAUSIBILITY_CODES, SpecWarning, unique
 from dpdesign.core.errors import ImplausibleInputError, InfeasibleError, InputError, NumericalError
 from dpdesign.core.solvers import Certification
@@ -35,6 +36,7 @@ from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain
 from dpdesign.files.observer_gains import loop_observer_document, observer_document
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.robust_section import robust_document
+from dpdesign.files.sampled_section import SampledEntry, SampledSection
 from dpdesign.files.serialise import plain
 from dpdesign.files.specs import DesignSpec, read_spec
 from dpdesign.modelling.plausibility import gain_warnings
@@ -81,6 +83,7 @@ class SynthResult:
             "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
             "poles": [[float(p.real), float(p.imag)] for p in self.analysis.poles],
             "norms": {k: cn.as_dict() for k, (_, _, cn) in self.analysis.norms.items()},
+            **({"sampled_data": sampled_summary(self.document)} if "sampled_data" in self.document else {}),
         })
 
     def progress_line(self) -> str:
@@ -164,6 +167,8 @@ class LmiSynthResult:
             out["rmax_deg_s"] = rm.rmax_deg_s
         if self.dp is not None:
             out["gains"] = {k: v.tolist() for k, v in self.dp.split_gain(r.K).items()}
+        if "sampled_data" in self.document:
+            out["sampled_data"] = sampled_summary(self.document)
         return plain(out)
 
 
@@ -285,10 +290,13 @@ DESIGNERS = {PolePlacementSpec: _pole_placement, BacksteppingSpec: _backstepping
              LoopObserverSpec: _loop_observer}
 
 
-def synthesise(spec: DesignSpec):
+def synthesise(spec: DesignSpec, sampled: bool = False):
     """Design, certify and document one parsed spec (see the module docstring); a controller for
     a vessel with loading conditions is also certified over them (the gain file's ``robust``
-    section, :func:`robust_section`).  A certified controller whose gains are impractical gets a
+    section, :func:`robust_section`); with ``sampled`` a commutating controller (pole placement or
+    an LMI design of a DP plant, not backstepping) also gets its sampled-data certificate (the
+    ``sampled_data`` section, :func:`sampled_section`; opt-in: the committed gain files have none).
+    A certified controller whose gains are impractical gets a
     warning (:func:`dpdesign.modelling.plausibility.gain_warnings`); a design that fails on a spec
     warned about as implausible is an :class:`ImplausibleInputError` naming that value (exit 2)."""
     designer = DESIGNERS.get(type(spec))
@@ -310,7 +318,31 @@ def synthesise(spec: DesignSpec):
     if isinstance(design, Design) and vessel is not None and vessel.loading is not None \
             and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
         res.document["robust"] = robust_section(design)
+    rm = getattr(res, "rmax", None)
+    if sampled and isinstance(design, Design) and not isinstance(res, BacksteppingSynth) and rm is not None \
+            and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
+        res.document["sampled_data"] = sampled_section(design, rm.rmax_rad_s)
     return res
+
+
+def sampled_section(design: Design, rmax_rad_s: float) -> dict:
+    """The sampled-data certificate of ``design`` at its reported r_max and at its vessel's yaw-rate
+    limit (:func:`dpdesign.control.sampling.sampled_certificates`), as the gain file's ``sampled_data``."""
+    at_rmax, at_limit = sampled_certificates(design_law(design), rmax_rad_s, design.vessel.yaw_rate_limit_deg_s)
+    sec = SampledSection(SampledEntry.of_result("reported-rmax", at_rmax),
+                         None if at_limit is None else SampledEntry.of_result("yaw-rate-limit", at_limit))
+    return plain(sec.to_dict())
+
+
+def sampled_summary(document: dict) -> dict | None:
+    """The ``sampled_data`` facts of a gain document for ``--json`` and the progress line (None without)."""
+    sec = document.get("sampled_data")
+    if not sec:
+        return None
+    keep = ("basis", "r_deg_s", "outcome", "T_max_s", "T_upper_s", "exact_zoh_unstable_s")
+    return {"T_max_s": sec["T_max_s"], "r_max_deg_s": sec["r_max_deg_s"],
+            **{k: None if sec.get(k) is None else {q: sec[k][q] for q in keep}
+               for k in ("at_rmax", "at_yaw_rate_limit")}}
 
 
 def _gain_warnings(spec: DesignSpec, res, design: Design) -> tuple[SpecWarning, ...]:
@@ -330,6 +362,6 @@ def robust_section(design: Design) -> dict:
     return plain(robust_document(ra))
 
 
-def synthesise_file(path: str | Path, reader: SpecReader | None = None):
+def synthesise_file(path: str | Path, reader: SpecReader | None = None, sampled: bool = False):
     """:func:`synthesise` of the spec in the file at ``path``."""
-    return synthesise(read_spec(path, reader))
+    return synthesise(read_spec(path, reader), sampled)
