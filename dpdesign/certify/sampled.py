@@ -19,13 +19,14 @@ structure of :class:`ScalingKind`, satisfy, at r = +r and r = -r,
             [g X C(r),           g X D,      -X        ]]  < 0,     g = 2 T / pi,     (S1)
 
 then for every sampling with intervals <= T and every yaw rate |r(t)| <= r the loop is
-stable: ||z||_{L2}^2 <= z(0)^T P z(0) / eps with eps > 0 the margin of (S1), so z -> 0.
+stable: ||z||_{L2}^2 + ||e||_{L2}^2 <= z(0)^T P z(0) / eps with eps > 0 the margin of (S1), so
+z' = A(r) z + B e is in L2 too and z -> 0.
 
 *Proof.*  (S1) is affine in r, so it holds on the whole interval [-r, r] (as (5.28)).  By
 Schur complements (the (3,3) block -X < 0) it is
 [[A^T P + P A, P B], [B^T P, -X]] + g^2 [C D]^T X [C D] < 0, i.e. along solutions
 
-    d/dt (z^T P z) + g^2 |X^1/2 q|^2 - |X^1/2 e|^2 <= -eps |z|^2.
+    d/dt (z^T P z) + g^2 |X^1/2 q|^2 - |X^1/2 e|^2 <= -eps (|z|^2 + |e|^2).
 
 On each interval X_i^1/2 e_i vanishes at t_k and has derivative -X_i^1/2 q_i (or, PLANAR,
 its norm is that of a signal which does, because X_i commutes with the rotation), so the
@@ -34,15 +35,20 @@ int |X^1/2 e|^2 <= g^2 int |X^1/2 q|^2 over every interval: the hold operator ha
 gain <= 2T/pi for any sampling with intervals <= T (L. Mirkin, "Some remarks on the use of
 time-varying delay to model sample-and-hold circuits", IEEE TAC 52(6):1109-1112, 2007;
 K. Liu, E. Fridman, "Wirtinger's inequality and Lyapunov-based sampled-data stabilization",
-Automatica 48(1):102-108, 2012; E. Fridman, "Introduction to Time-Delay Systems", 2014,
-sect. 7).  Integrating over [0, t_N] gives the bound.  (The exponential rate is not claimed
+Automatica 48(1):102-108, 2012; E. Fridman, "Introduction to Time-Delay Systems", Birkhauser
+2014, on sampled-data control).  Integrating over [0, t_N] gives the bound.  (The exponential rate is not claimed
 here; the certificate is the L2 bound.)  The scaling X is the usual D-scaling of the
 small-gain theorem: Delta acts identically on every component of a channel, so it commutes
 with any X_i (:attr:`ScalingKind.FULL`).
 
-**What is certified.**  The largest T for which (S1) holds at the design's reported r_max,
-``T_max`` (a bisection on T of the margin problem max s s.t. F(+/-r) <= -s I,
-trace(P) + trace(X) = n + m, the same well-posed form as :mod:`dpdesign.certify.rmax`); each
+**What is certified.**  The largest T for which (S1) holds at a rate r, ``T_max``
+(:meth:`SampledSolver.solve`; the gain file's ``sampled_data`` holds it at the design's reported
+r_max and at the vessel's yaw-rate limit), or the largest rate at a period
+(:meth:`SampledSolver.rate`).  The reported r_max is the edge of the continuous certificate (its
+margin is ~0), and (S1) at T > 0 is strictly harder than (5.28), so at that rate no positive T
+is certifiable at solver resolution; the yaw-rate limit is the rate that matters.  Both are
+bisections of the margin problem max s s.t. F(+/-r) <= -s I, trace(P) + trace(X) = n + m (the
+same well-posed form as :mod:`dpdesign.certify.rmax`); each
 accepted (P, X) is re-verified in float64 (:func:`check_sampled_certificate`, eigenvalues after
 an exact power-of-two congruence, as :func:`dpdesign.certify.rmax.check_certificate`).  An
 inaccurate solver status never certifies.  The independent sanity bound is the exact ZOH
