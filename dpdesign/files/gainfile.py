@@ -66,6 +66,7 @@ from dpdesign.files.gain_views import (
 )
 from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
 from dpdesign.files.robust_section import RobustSection, StoredPdl
+from dpdesign.files.sampled_section import SampledSection
 from dpdesign.files.schema import optional_real, optional_record, record, strings
 from dpdesign.files.serialise import dump_gain_document, mat, plain, software_versions
 from dpdesign.modelling.loading import LoadingSet
@@ -500,6 +501,8 @@ class GainFile(ControlLaw):
     #: ``backstepping.certification``: what the certified r_max of a backstepping design's file
     #: certifies (its r = 0 linearisation), None for other designs
     backstepping_certification: str | None = None
+    #: the sampled-data certificate (``sampled_data``, written by ``synth --sampled``), or None
+    sampled: SampledSection | None = None
 
     @property
     def kind(self) -> GainFileKind:
@@ -618,7 +621,9 @@ def gain_file(loaded: Loaded) -> GainFile:
                     lmi=LmiSection.from_node(root["lmi"]) if root.has("lmi") else None, robust=robust,
                     stored_rmax_deg_s=rmax.stated_deg_s, stored_rmax_rad_s=rmax.stated_rad_s, rmax=rmax,
                     spec_sha256=stated_spec_sha256(loaded.data),
-                    backstepping_certification=None if bs is None else _certification(root["backstepping"]))
+                    backstepping_certification=None if bs is None else _certification(root["backstepping"]),
+                    sampled=(SampledSection.from_node(root["sampled_data"])
+                             if root.has("sampled_data") and root["sampled_data"].value else None))
 
 
 def _certification(node: Node) -> str | None:
