@@ -48,7 +48,7 @@ def test_section_round_trip_reverifies_and_regress_ignores_it(tmp_path):
     loop = sampled_loop(g)
     r = float(np.deg2rad(g.yaw_rate_limit_deg_s))
     res = SampledSolver(rtol=5e-2).solve(loop, r)
-    sec = SampledSection(_entry("reported-rmax", g.doc["rmax"]["rad_s"], 0.0),
+    sec = SampledSection(_entry("reported-rmax", g.stored_rmax_rad_s, 0.0),
                          SampledEntry.of_result("yaw-rate-limit", res))
     back = load_gain_file(_with_section(tmp_path, sec)).sampled
     assert back is not None and back.at_yaw_rate_limit is not None
@@ -57,7 +57,7 @@ def test_section_round_trip_reverifies_and_regress_ignores_it(tmp_path):
     assert np.array_equal(lim.P, res.P) and np.array_equal(lim.X, res.X)
     assert check_sampled_certificate(loop, lim.P, lim.X, lim.r_rad_s, lim.T_max_s).ok
     golden = yaml.safe_load((GOLDEN / "cs2-pid.gains.yaml").read_text())
-    comps = compare_documents(golden, load_gain_file(tmp_path / "cs2-pid.gains.yaml").doc)
+    comps = compare_documents(golden, load_gain_file(tmp_path / "cs2-pid.gains.yaml").comparable())
     assert comps and all(c.ok for c in comps)
 
 
