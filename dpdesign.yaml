@@ -15,6 +15,9 @@ designs:
   - specs/observers/cs2-imu-dp.yaml
 gains: out/gains
 golden: tests/golden
+# certify every controller as the sampled loop the simulator runs too (the gain files' sampled_data
+# section: the largest control period T_max at the yaw-rate limit; `dpdesign simulate` warns above it)
+sampled_data: true
 simulations:
   # thesis 6.3, Table 6.3: head seas, the three designs with the IMU observer tuned for the loop
   - scenario: specs/scenarios/cs2-head-seas.yaml

@@ -63,14 +63,15 @@ def test_section_round_trip_reverifies_and_regress_ignores_it(tmp_path):
 
 def test_simulate_warns_when_the_control_period_exceeds_T_max(tmp_path):
     """cs2-sway-step runs the controller at 10 Hz (timing.control_rate_hz): T_c = 0.1 s.  Sections with T_max
-    on either side of it give a warning exactly for the entries it exceeds."""
+    at the yaw-rate limit on either side of it warn exactly when T_c exceeds it; T_max at the reported r_max
+    (the edge of the continuous certificate, 0 for the shipped designs) never warns."""
     scn = read_scenario(SWAY)
     T_c = control_period_s(scn)
     assert T_c == scn.timing.step_s * scn.timing.control_every
     lim, rm = np.deg2rad(60.0), 15.0
     cases = [((2 * T_c, 2 * T_c), set()),
-             ((2 * T_c, 0.5 * T_c), {"sampled_data.T_max_s"}),
-             ((0.5 * T_c, 0.5 * T_c), {"sampled_data.T_max_s", "sampled_data.at_yaw_rate_limit.T_max_s"})]
+             ((2 * T_c, 0.0), set()),
+             ((0.5 * T_c, 0.5 * T_c), {"sampled_data.at_yaw_rate_limit.T_max_s"})]
     for i, ((t_lim, t_rm), keys) in enumerate(cases):
         folder = tmp_path / str(i)
         folder.mkdir()
@@ -104,3 +105,33 @@ def test_synth_sampled_writes_the_section_and_json(tmp_path, monkeypatch):
     plain_out = tmp_path / "plain"
     assert runner.invoke(app, ["-q", "synth", str(spec), "-o", str(plain_out)]).exit_code == 0
     assert "sampled_data" not in yaml.safe_load((plain_out / "cs2-pid.gains.yaml").read_text())
+
+
+def test_the_report_section_rounds_bounds_outward_and_flags_periods_above_T_max(tmp_path):
+    """report/sampled.py: T_max (a certified lower end) is written rounded down to 3 significant digits and
+    the exact-ZOH instability period (an upper bound) rounded up, so both stay bounds; a simulation whose
+    control period exceeds T_max is flagged; at an r_max with no certified period the section says it is
+    the continuous-time figure.  Read from a gain file with the section, through the report's writer."""
+    from types import SimpleNamespace
+
+    from dpdesign.report.document import write_report
+    from dpdesign.report.sampled import sampled_rows
+
+    lim, T = np.deg2rad(60.0), 0.58381
+    sec = SampledSection(_entry("reported-rmax", 15.0, 0.0),
+                         SampledEntry("yaw-rate-limit", lim, SampledOutcome.CERTIFIED, T, 1.001 * T, 0.85894))
+    law = load_gain_file(_with_section(tmp_path, sec))
+    sims = [SimpleNamespace(scenario="fast", info={"designs": ["cs2-pid"], "control_period_s": 0.1}),
+            SimpleNamespace(scenario="slow", info={"designs": ["cs2-pid"], "control_period_s": 0.6}),
+            SimpleNamespace(scenario="other", info={"designs": ["x"], "control_period_s": 0.1})]
+    (row,) = sampled_rows([law, load_gain_file(GOLDEN / "cs2-afb-low.gains.yaml")], sims)
+    assert row.T_max_s == 0.583 <= T and row.exact_unstable_s == 0.859 >= 0.85894
+    assert row.simulated == (("fast", 0.1), ("slow", 0.6)) and row.covered is False
+    assert row.rmax_T_max_s == 0.0
+    out = tmp_path / "report"
+    write_report(None, out, sampled=[row])
+    text = (out / "report.md").read_text()
+    assert "| cs2-pid | 60 | 0.583 | 0.859 |" in text and "slow 0.6 (above T_max)" in text
+    assert "fast 0.1 |" not in text and "fast 0.1," in text
+    assert "continuous-time figure" in text
+    assert (out / "sampled_data.csv").read_text().splitlines()[1].startswith("cs2-pid,60,0.583,0.859,")

@@ -12,6 +12,10 @@ Keys (paths relative to the project file; docs/project.md has a worked example):
 ``gains``               folder of the gain files ``synth`` writes (default ``out/gains``)
 ``golden``              folder of the golden gain files that ``build --check`` compares with
                         (optional; ``build --update-golden`` writes them)
+``sampled_data``        true: every controller is also certified as the sampled loop the simulator
+                        runs (``dpdesign synth --sampled``: the gain file's ``sampled_data``
+                        section, T_max at the reported r_max and at the yaw-rate limit; default
+                        false)
 ``simulations``         list of {``scenario`` path, ``designs`` (names of designs above, or gain-file
                         paths), ``seeds`` (default 1), ``output`` folder, ``csv`` (default false),
                         ``plots`` (default true), ``baseline`` (a design name, optional)}
@@ -100,6 +104,8 @@ class Project:
     reports: tuple[ReportStep, ...]
     state: Path
     capabilities: tuple[CapabilityStep, ...] = ()
+    #: certify every controller's sampled-data loop too (``synth --sampled``)
+    sampled_data: bool = False
 
     def design_files(self) -> list[Path]:
         """Every file the ``designs`` patterns match, in order, each once."""
@@ -154,7 +160,7 @@ def parse_project(loaded: Loaded) -> Project:
     """A project document (keys in the module docstring)."""
     root_node = Node(loaded.data, str(loaded.path))
     root_node.mapping(["schema", "name", "description", "designs", "gains", "golden", "simulations", "reports",
-                       "capabilities", "state"], ["schema", "name", "designs"])
+                       "capabilities", "state", "sampled_data"], ["schema", "name", "designs"])
     expect_schema(root_node, PROJECT_SCHEMA)
     name = design_name(root_node, "project")
     root = Path(loaded.path).resolve().parent
@@ -211,7 +217,8 @@ def parse_project(loaded: Loaded) -> Project:
         (root / ".dpdesign" / "build-state.json").resolve()
     return Project(name=name, root=root, path=Path(loaded.path).resolve(), description=description_of(root_node),
                    design_patterns=patterns, gains=gains, golden=golden, simulations=tuple(sims),
-                   reports=tuple(reports), state=state, capabilities=tuple(caps))
+                   reports=tuple(reports), state=state, capabilities=tuple(caps),
+                   sampled_data=root_node["sampled_data"].boolean() if root_node.has("sampled_data") else False)
 
 
 def load_project(path: str | Path) -> Project:

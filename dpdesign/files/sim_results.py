@@ -108,6 +108,10 @@ def load_simulation(folder: str | Path) -> SimulationNumbers:
     for key in ("duration_s", "analysis_start_s"):
         if info_n.has(key):
             info_n[key].number(nonnegative=True, units="s")
+    if info_n.has("control_period_s"):
+        info_n["control_period_s"].number(positive=True, units="s")
+    if info_n.has("designs"):
+        [x.string() for x in info_n["designs"].list()]
     if info_n.has("seeds"):
         info_n["seeds"].number(positive=True)
     if info_n.has("observer"):

@@ -182,14 +182,15 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
         by_spec[f] = str(name)
     for f in specs:
         name, out, step = by_spec[f], _gain_path(project, by_spec[f]), f"synth:{by_spec[f]}"
-        if _skip_current(state, force, result, step, {}, [out], name, progress):
+        opts = {"sampled_data": True} if project.sampled_data else {}
+        if _skip_current(state, force, result, step, opts, [out], name, progress):
             continue
         t0 = time.perf_counter()
         progress(f"build: {name}: synthesising {f}")
         reader = SpecReader()
-        res = synthesise(read_spec(f, reader))
+        res = synthesise(read_spec(f, reader), project.sampled_data)
         write_text_atomic(out, dump_gain_document(res.document))
-        state.record(step, {}, reader.sources(), [out])
+        state.record(step, opts, reader.sources(), [out])
         result.steps.append(StepResult(step, Outcome.BUILT, [out], time.perf_counter() - t0))
         progress(f"build: {name}: {res.progress_line()}, wrote {out}")
     scenario_names: dict[str, Path] = {}
@@ -208,7 +209,9 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
         # the report quote it
         s, files = simulate_to_folder(Path(display_path(sim.scenario)), gains, sim.seeds, sim.output,
                                       workers or os.cpu_count() or 1, sim.baseline, sim.plots, sim.csv, progress,
-                                      reader=reader)
+                                      reader=reader,
+                                      on_warnings=lambda ws: [progress(f"build: WARNING: {w.file}: {w.message}")
+                                                              for w in ws])
         inputs = {**reader.sources(), sim.scenario.resolve(): sha256_file(sim.scenario)}
         est = s.scenario.estimator
         if est.source is not None:
@@ -351,7 +354,7 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
     results = []
     for f in specs:
         progress(f"check: synthesising {f}")
-        results.append(synthesise(read_spec(f, reader)))
+        results.append(synthesise(read_spec(f, reader), project.sampled_data))
     docs = [res.document for res in results]
     if update_golden:
         for res, d in zip(results, docs):

@@ -16,6 +16,7 @@ from dpdesign.report.controllers import compute_report
 from dpdesign.report.document import write_report
 from dpdesign.report.observers import observer_numbers
 from dpdesign.report.robustness import compute_robustness
+from dpdesign.report.sampled import sampled_rows
 from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
 
 
@@ -47,7 +48,7 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
     data = compute_report(gfs, baseline=baseline, tf_sweep=sweep, progress=progress) if gfs else None
     in_loop = in_loop_norms(gfs, obs_files, data.baseline if data is not None else None) if gfs and obs_files else []
     robust = compute_robustness(gfs, progress, {s.name: s.rmax_deg_s for s in data.summaries} if data else None)
-    return write_report(data, out, obs, in_loop, sims, robust, camps)
+    return write_report(data, out, obs, in_loop, sims, robust, camps, sampled_rows(gfs, sims))
 
 
 __all__ = ["report_to_folder"]

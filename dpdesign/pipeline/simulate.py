@@ -182,9 +182,11 @@ def control_period_s(scn: Scenario) -> float:
 def sampled_warnings(scn: Scenario, laws: Sequence[ControlLaw]) -> tuple[SpecWarning, ...]:
     """A warning per gain file whose ``sampled_data`` certificate (:mod:`dpdesign.files.sampled_section`)
     does not cover the scenario's control period T_c: T_c above T_max at the vessel's yaw-rate limit (the
-    sampled loop is not certified up to that limit), T_c above T_max at the reported r_max (the gain file's
-    continuous-loop r_max does not hold for the controller that runs), or an ``imu`` acceleration input that
-    the certificate does not model.  Gain files without the section give none."""
+    sampled loop is not certified up to that limit), or an ``imu`` acceleration input that the certificate
+    does not model.  Gain files without the section give none.  T_max at the reported r_max gives no
+    warning: that r_max is the edge of the continuous loop's certificate, where no positive period is
+    certified (0 for every shipped design), so it would warn for every scenario; the report and ``synth``
+    say so instead."""
     T_c = control_period_s(scn)
     out = []
     for law in laws:
@@ -200,16 +202,6 @@ def sampled_warnings(scn: Scenario, laws: Sequence[ControlLaw]) -> tuple[SpecWar
                 f"sampled-data certificate at the vessel's yaw-rate limit {np.rad2deg(lim.r_rad_s):.4g} deg/s: the "
                 f"loop the simulator runs is not certified up to that yaw rate",
                 "run the controller faster (timing.control_rate_hz) or retune it"))
-        a = sec.at_rmax
-        if not (a.certified and T_c <= a.T_max_s):
-            covered = (f"; up to the yaw-rate limit it is certified (T_max = {lim.T_max_s:.4g} s)"
-                       if lim is not None and lim.certified and T_c <= lim.T_max_s else "")
-            out.append(SpecWarning(
-                WarningCode.SAMPLED_PERIOD, f, "sampled_data.T_max_s", f"{a.T_max_s:.4g} s",
-                f"the scenario's control period T_c = {T_c:.4g} s exceeds T_max = {a.T_max_s:.4g} s "
-                f"({a.outcome}) of the sampled-data certificate at the gain file's r_max "
-                f"{np.rad2deg(a.r_rad_s):.4g} deg/s: that r_max is the continuous loop's{covered}",
-                "read rmax as the continuous-time figure"))
         if scn.controller.acceleration_input == "imu" and law.filter.n_a:
             out.append(SpecWarning(
                 WarningCode.SAMPLED_PERIOD, f, "sampled_data.scope", "acceleration_input: imu",
@@ -254,6 +246,7 @@ def simulate_designs(scn: Scenario, laws: list[ControlLaw], seeds: int, workers:
     info = {"description": scn.description, "scenario_file": scenario_file, "estimator": est.kind,
             "observer": str(est.source) if est.kind != "perfect" else None,
             "plant": scn.plant.kind, "duration_s": scn.duration_s, "analysis_start_s": scn.analysis_start_s,
+            "control_period_s": control_period_s(scn),
             "seeds": seeds, "designs": names, "alpha_max_deg": list(alphas), "figures": sorted(figures),
             "reproduces": scn.reproduces, "actuation": actuation_facts(scn), "device_limits": limits,
             "thesis_designs": {law.name: thesis_design(law) for law in laws if thesis_design(law)}}

@@ -23,6 +23,7 @@ from dpdesign.report.figures import (
 )
 from dpdesign.report.observers import render_observer_section
 from dpdesign.report.robustness import RobustReport, render_robust_section
+from dpdesign.report.sampled import SampledRow, render_sampled_section
 from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
 from dpdesign.report.thesis import THESIS
 
@@ -284,7 +285,8 @@ def _slug(vessel: str) -> str:
 
 def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None,
                  in_loop: list | None = None, simulations: list | None = None,
-                 robust: RobustReport | None = None, campaigns: list | None = None) -> list[Path]:
+                 robust: RobustReport | None = None, campaigns: list | None = None,
+                 sampled: list[SampledRow] | None = None) -> list[Path]:
     """Write report.md, PNGs and CSVs atomically (all or nothing).
 
     ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
@@ -292,7 +294,9 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     :class:`~dpdesign.report.simulation.InLoopRow` (output-feedback norms); ``simulations``:
     :class:`~dpdesign.files.sim_results.SimulationNumbers` (their figures are copied);
     ``campaigns``: (name, description, :class:`~dpdesign.report.capability.Capability`) of each
-    campaign folder (section, ``capability_<name>.png`` and ``.csv``).
+    campaign folder (section, ``capability_<name>.png`` and ``.csv``); ``sampled``:
+    :class:`~dpdesign.report.sampled.SampledRow` of the designs with a sampled-data certificate
+    (section and ``sampled_data.csv``).
     """
     out = Path(out_dir)
     observers = observers or []
@@ -301,6 +305,8 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     head = _title(data, observers, simulations)
     if data is not None:
         head += "\n" + render_markdown(data)
+    if sampled:
+        head += "\n" + render_sampled_section(sampled)
     if robust is not None and robust.rows:
         head += "\n" + render_robust_section(robust, lambda v: f"loading_{_slug(v)}.png")
     if observers:
@@ -337,6 +343,11 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 wr.stage_text(out / "observer_loop_tradeoff.csv", _csv(loop_rows))
         if in_loop:
             wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
+        if sampled:
+            wr.stage_text(out / "sampled_data.csv", _csv([
+                {"design": r.design, "yaw_rate_limit_deg_s": r.limit_deg_s, "T_max_s": r.T_max_s,
+                 "exact_zoh_unstable_s": r.exact_unstable_s, "T_max_at_rmax_s": r.rmax_T_max_s,
+                 "simulated": "; ".join(f"{n} {T:g}" for n, T in r.simulated)} for r in sampled]))
         if robust is not None and robust.rows:
             wr.stage_text(out / "loading.csv", _csv([r.csv_record() for r in robust.rows]))
             for vessel, path in robust.paths.items():
