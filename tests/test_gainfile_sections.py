@@ -13,7 +13,13 @@ from dpdesign.control.lmi.regions import half_plane
 from dpdesign.control.lmi.synthesis import LmiSynthesiser
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.validate import Node
-from dpdesign.files.controller_sections import FilterSection, GainsSection, RmaxSection, VesselSection
+from dpdesign.files.controller_sections import (
+    BacksteppingSection,
+    FilterSection,
+    GainsSection,
+    RmaxSection,
+    VesselSection,
+)
 from dpdesign.files.gainfile import LmiSection, load_gain_file
 from dpdesign.files.robust_section import RobustSection
 from dpdesign.files.serialise import dump_gain_document
@@ -90,6 +96,8 @@ def test_every_golden_controller_core_section_reads_back_as_written(path):
     assert GainsSection.from_node(_node(doc["gains"]), filt.filter.n_a).to_dict() == doc["gains"]
     assert VesselSection.from_node(_node(doc["vessel"])).to_dict() == doc["vessel"]
     assert RmaxSection.from_node(_node(doc["rmax"])).to_dict() == doc["rmax"]
+    if "backstepping" in doc:
+        assert BacksteppingSection.from_node(_node(doc["backstepping"])).to_dict() == doc["backstepping"]
 
 
 def test_the_rmax_section_of_a_result_round_trips_and_a_partial_one_is_read(quick_synthesis):

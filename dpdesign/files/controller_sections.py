@@ -1,7 +1,8 @@
 """The sections of a controller gain file that every design writes: ``vessel`` (the design model M,
 D, G and the yaw-rate limit), ``gains`` (Ki, Kp, Kd, Ka of (5.17)/(5.44)), ``acceleration_filter``
 (A_f, B_f, Pi of the filter a_f' = A_f a_f + B_f Pi nu', (5.39)) and ``rmax`` (the Corollary 5.1
-certificate: the bracket, its ends, P and its float64 check).
+certificate: the bracket, its ends, P and its float64 check); and the ``backstepping`` section of a
+backstepping design (the parameters of (5.76)-(5.78) and (5.89)-(5.91), thesis 5.5).
 
 One schema per section for the writer and the reader, like the ``tuning``, ``lmi`` and ``robust``
 sections: a frozen dataclass made from the computed result (``of``), written by ``to_dict()`` and
@@ -207,4 +208,58 @@ class RmaxSection:
                    text("solver_version"), None if solves is None else solves.integer(minimum=0), P, check)
 
 
-__all__ = ["FilterSection", "GainsSection", "RMAX_KEYS", "RmaxSection", "VesselSection"]
+#: the law's parameters stored in ``backstepping`` (3 x 3 each), in the order they are written
+BACKSTEPPING_MATRICES = ("Delta1", "Delta2", "C12", "C2", "Lambda", "D_L", "dKi_dr", "dKp_dr")
+
+
+@dataclass(frozen=True)
+class BacksteppingSection:
+    """``backstepping``: the control law and gain law it states, what its certified r_max certifies
+    (its r = 0 linearisation), the units, the parameters Delta1, Delta2, C12, C2, Lambda, D_L of the law
+    and the yaw-rate derivatives of its gains (3 x 3 each), the conditions (5.83)-(5.85) with the
+    Lyapunov rate, the r = 0 poles with the leak Lambda, and the PID design it was matched to (None when
+    not matched).  :func:`~dpdesign.files.gainfile.law_from_gain_section` builds the law from it and
+    checks it against the rest of the file."""
+
+    control_law: str
+    gain_law: str
+    certification: str | None
+    units: dict[str, Any]
+    matrices: dict[str, np.ndarray]
+    conditions: dict[str, Any] | None = None
+    poles_r0_with_leak: Any = None
+    match: dict[str, Any] | None = None
+
+    @classmethod
+    def of(cls, design: Any, control_law: str, gain_law: str, certification: str,
+           units: dict[str, Any]) -> BacksteppingSection:
+        """The section of a :class:`~dpdesign.control.backstepping.BacksteppingDesign`."""
+        law, d = design.law, design.diagnostics
+        return cls(control_law, gain_law, certification, dict(units),
+                   {k: getattr(law, k) for k in BACKSTEPPING_MATRICES},
+                   {k: d[k] for k in ("lambda_min_5_83", "lambda_min_5_84", "lambda_min_5_85", "lyapunov_rate_1_s")},
+                   d["poles_r0"], d["match"])
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"control_law": self.control_law, "gain_law": self.gain_law, "certification": self.certification,
+                "units": dict(self.units), **{k: mat(v) for k, v in self.matrices.items()},
+                "conditions": self.conditions, "poles_r0_with_leak": self.poles_r0_with_leak, "match": self.match}
+
+    @classmethod
+    def from_node(cls, node: Node) -> BacksteppingSection:
+        """The section read back: the law's parameters required (3 x 3), the derivatives where stated,
+        the rest as written (validated, errors name the key)."""
+        v = node.value if isinstance(node.value, dict) else {}
+        required = ("Delta1", "Delta2", "C12", "C2", "Lambda", "D_L")
+        mats = {k: node[k].matrix(3, 3) for k in BACKSTEPPING_MATRICES if k in required or node.has(k)}
+        cert = v.get("certification")
+        return cls(str(v.get("control_law", "")), str(v.get("gain_law", "")), None if cert is None else str(cert),
+                   record(node["units"]) if node.has("units") else {}, mats,
+                   record(node["conditions"]) if node.has("conditions") and v.get("conditions") is not None else None,
+                   v.get("poles_r0_with_leak"),
+                   record(node["match"]) if node.has("match") and v.get("match") is not None else None)
+
+
+__all__ = ["BACKSTEPPING_MATRICES", "BacksteppingSection", "FilterSection", "GainsSection", "RMAX_KEYS",
+           "RmaxSection", "VesselSection"]

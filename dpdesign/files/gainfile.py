@@ -17,7 +17,7 @@ r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works on the r = 
 linearisation.  :attr:`GainFile.backstepping` is None for other designs.  An LMI design
 (5.3.2) adds an ``lmi`` mapping (:class:`LmiSection`); a ``kind: lti-plant`` design is a
 document of its own (:func:`lti_document`).  The ``vessel``, ``gains``, ``acceleration_filter``,
-``rmax``, ``tuning``, ``lmi`` and ``robust`` sections each have one schema (a frozen dataclass made from
+``rmax``, ``backstepping``, ``tuning``, ``lmi``, ``robust`` and ``sampled_data`` sections each have one schema (a frozen dataclass made from
 the computed result, written by its ``to_dict()`` and read back by its ``from_node()``:
 :mod:`dpdesign.files.controller_sections`, :class:`TuningSection`, :class:`LmiSection`,
 :class:`~dpdesign.files.robust_section.RobustSection`), so the writer and the reader cannot drift.
@@ -54,7 +54,13 @@ from dpdesign.core.atomic import write_text_atomic
 from dpdesign.core.errors import GainFileError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, design_name, display_path, expect_schema, load_yaml
-from dpdesign.files.controller_sections import FilterSection, GainsSection, RmaxSection, VesselSection
+from dpdesign.files.controller_sections import (
+    BacksteppingSection,
+    FilterSection,
+    GainsSection,
+    RmaxSection,
+    VesselSection,
+)
 from dpdesign.files.controller_spec import checked_law
 from dpdesign.files.gain_views import (
     GAINS_SCHEMA,
@@ -171,28 +177,15 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
 
 
 def backstepping_section(design: BacksteppingDesign) -> dict:
-    """The ``backstepping`` mapping of the gain file (plain Python, no I/O)."""
-    law, d = design.law, design.diagnostics
-    return {
-        "control_law": BACKSTEPPING_LAW,
-        "gain_law": GAIN_LAW,
-        "certification": RMAX_SCOPE,
-        "units": dict(BACKSTEPPING_UNITS),
-        "Delta1": mat(law.Delta1), "Delta2": mat(law.Delta2), "C12": mat(law.C12), "C2": mat(law.C2),
-        "Lambda": mat(law.Lambda), "D_L": mat(law.D_L),
-        "dKi_dr": mat(law.dKi_dr), "dKp_dr": mat(law.dKp_dr),
-        "conditions": {k: d[k] for k in ("lambda_min_5_83", "lambda_min_5_84", "lambda_min_5_85",
-                                         "lyapunov_rate_1_s")},
-        "poles_r0_with_leak": d["poles_r0"],
-        "match": d["match"],
-    }
+    """The ``backstepping`` mapping of the gain file (:class:`BacksteppingSection`, plain Python, no I/O)."""
+    return BacksteppingSection.of(design, BACKSTEPPING_LAW, GAIN_LAW, RMAX_SCOPE, BACKSTEPPING_UNITS).to_dict()
 
 
 def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarray, Ki: np.ndarray,
                           Kp: np.ndarray, Kd: np.ndarray, n_a: int) -> BacksteppingLaw:
     """Read and validate a gain file's ``backstepping`` mapping against the rest of the file:
     D_L = vessel.D, G = 0, no acceleration feedback, and gains = (Ki(0), Kp(0), Kd)."""
-    mats = {k: node[k].matrix(3, 3) for k in PARAMETERS + ("D_L",)}
+    mats = BacksteppingSection.from_node(node).matrices
     if not np.allclose(mats["D_L"], D, rtol=GAIN_CONSISTENCY_RTOL, atol=0.0):
         raise node["D_L"].fail("the vessel's damping vessel.D", f"{mats['D_L'].tolist()}")
     if np.any(G != 0):
@@ -621,12 +614,7 @@ def gain_file(loaded: Loaded) -> GainFile:
                     lmi=LmiSection.from_node(root["lmi"]) if root.has("lmi") else None, robust=robust,
                     stored_rmax_deg_s=rmax.stated_deg_s, stored_rmax_rad_s=rmax.stated_rad_s, rmax=rmax,
                     spec_sha256=stated_spec_sha256(loaded.data),
-                    backstepping_certification=None if bs is None else _certification(root["backstepping"]),
+                    backstepping_certification=(None if bs is None else
+                                                BacksteppingSection.from_node(root["backstepping"]).certification),
                     sampled=(SampledSection.from_node(root["sampled_data"])
                              if root.has("sampled_data") and root["sampled_data"].value else None))
-
-
-def _certification(node: Node) -> str | None:
-    """``backstepping.certification`` as stated (None when the file states none)."""
-    value = node.value.get("certification")
-    return None if value is None else str(value)
