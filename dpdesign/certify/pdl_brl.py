@@ -108,6 +108,17 @@ def check_hull_bound(As, Bs, Cs, Ds, Ps, g: float) -> PdlCheck:
     return simplex_check(_blocks(As, Bs, Cs, Ds, [0.5 * (P + P.T) for P in Ps], g), Ps, g)
 
 
+def recheck_hull_bound(As, Bs, Cs, Ds, Ps, level: float, io_scale: tuple[float, float]) -> PdlCheck:
+    """A stated hull bound re-verified in float64 without solving: :func:`check_hull_bound` of the
+    channel scaled by the stated powers of two ``io_scale`` = (beta, kappa), as :func:`hull_hinf_bound`
+    certified it, at ``level`` / (beta kappa) with the stated P_i."""
+    beta, kappa = io_scale
+    return check_hull_bound([np.asarray(A, dtype=float) for A in As], [np.asarray(B, dtype=float) / beta for B in Bs],
+                            [np.asarray(C, dtype=float) / kappa for C in Cs],
+                            [np.asarray(D, dtype=float) / (beta * kappa) for D in Ds], list(Ps),
+                            level / (beta * kappa))
+
+
 def _mirror_signs(As, Bs, Cs, J):
     """(sigma_B, sigma_C) with J B_i = sigma_B B_i and C_i J = sigma_C C_i at every vertex (and
     J A_i J = A_i), or None: then P_i = J P_i J loses nothing (averaging with the mirror image)."""
@@ -252,4 +263,4 @@ def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = No
 
 
 __all__ = ["BoundOutcome", "HinfHullBound", "HullBrlProblem", "check_hull_bound", "hull_hinf_bound",
-           "EPS_REL", "LEVEL_BACKOFF"]
+           "recheck_hull_bound", "EPS_REL", "LEVEL_BACKOFF"]

@@ -37,7 +37,7 @@ def rmax_check(
     from dpdesign.control.robust import CertifiedBy, check_pdl_of, robust_certified_by, robust_rmax_of
     from dpdesign.core.errors import InfeasibleError, InputError
     from dpdesign.observer.model import mirror_from_state_names
-    from dpdesign.pipeline.inputs import GainFileKind, read_gains
+    from dpdesign.pipeline.inputs import GainFileKind, read_gains, stored_hull_checks
 
     if limit is not None and not limit > 0:
         raise InputError("--limit", None, "a positive yaw-rate limit in deg/s", f"{limit}")
@@ -120,6 +120,16 @@ def rmax_check(
                     elif (robust_certified_by(rr.rmax_deg_s, law.pdl.rmax_deg_s, chk.ok)
                           is CertifiedBy.PARAMETER_DEPENDENT):
                         rec["robust"]["ok"] = bool(rr.ok and law.pdl.rmax_deg_s >= lim)
+                hulls = stored_hull_checks(law)
+                if hulls:
+                    rec["robust"]["hull_hinf"] = {label: {"hinf_upper": level, "certificate_ok": hc.ok,
+                                                          "check": hc.as_dict()}
+                                                  for label, (level, hc) in hulls.items()}
+                    bad = [label for label, (_, hc) in hulls.items() if not hc.ok]
+                    if bad:
+                        rec["robust"]["ok"] = False
+                        rec["robust"]["reason"] = ("the stored hull H-inf certificate of " + ", ".join(bad)
+                                                   + " does not satisfy its vertex and pair inequalities in float64")
             except InfeasibleError as exc:
                 rec["robust"] = {"rmax_deg_s": 0.0, "ok": False, "reason": exc.message}
             rec["ok"] = bool(rec["ok"] and rec["robust"]["ok"])
@@ -150,5 +160,8 @@ def rmax_check(
                 if pd is not None and pd["certificate_ok"]:
                     typer.echo(f"     stored parameter-dependent certificate (one P_i per vertex) re-verified at "
                                f"r_max = {pd['rmax_deg_s']:.1f} deg/s")
+                for label, h in (rb.get("hull_hinf") or {}).items():
+                    typer.echo(f"     stored H-inf bound {h['hinf_upper']:.4g} of {label} over the loading hull: "
+                               f"certificate (one P_i per vertex) {'re-verified' if h['certificate_ok'] else 'FAILS'}")
     raise typer.Exit(0 if all_ok else 1)
 

@@ -20,7 +20,7 @@ import numpy as np
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.norms import h2, hinf_hamiltonian
 from dpdesign.certify.pdl import InteriorCheck, PdlCheck, PdlRmaxResult, check_pdl, interior_check, pdl_rmax
-from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
+from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound, recheck_hull_bound
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.certify.robust import GridCheck, RobustRmaxResult, frozen_grid_check, robust_on_grid, robust_rmax
 from dpdesign.control.closedloop import AccelerationFilter, ClosedLoop, closed_loop
@@ -264,7 +264,17 @@ def check_pdl_of(law, loading: LoadingSet, rate_rad_s: float, Ps) -> PdlCheck:
     return check_pdl([c.A for c in loops], loops[0].S_T, list(Ps), rate_rad_s)
 
 
-__all__ = ["check_pdl_of", "hull_bound", "RobustAnalysis", "WorstCase", "robust_analysis", "robust_rmax_of", "loop_at",
-           "FrozenPoint",
-           "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy", "robust_certified_by", "robust_bracket",
-           "hull_weighted_points"]
+def check_hull_of(law, loading: LoadingSet, channel: tuple[str, str], level: float, Ps,
+                  io_scale: tuple[float, float]) -> PdlCheck:
+    """Re-verify a stated hull H-inf bound (``level`` on the ``channel`` (input, output) over
+    ``loading``, with one P_i per vertex and the scaling it was certified with, e.g. a gain file's) for
+    the gains of ``law``, in float64, without solving (:func:`~dpdesign.certify.pdl_brl.recheck_hull_bound`)."""
+    inp, out = channel
+    chs = [loop_at(v, law.Ki, law.Kp, law.Kd, law.Ka, law.filter, law.G).channel(inp, out) for v in loading.vertices]
+    return recheck_hull_bound([c.A for c in chs], [c.B for c in chs], [c.C for c in chs], [c.D for c in chs],
+                              list(Ps), level, io_scale)
+
+
+__all__ = ["check_hull_of", "check_pdl_of", "hull_bound", "RobustAnalysis", "WorstCase", "robust_analysis",
+           "robust_rmax_of", "loop_at", "FrozenPoint", "FrozenLoadingBound", "frozen_loading_bound", "CertifiedBy",
+           "robust_certified_by", "robust_bracket", "hull_weighted_points"]

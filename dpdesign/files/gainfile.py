@@ -17,8 +17,9 @@ r = 0 gains Ki(0), Kp(0), Kd (Ka empty), so every other reader works on the r = 
 linearisation.  :attr:`GainFile.backstepping` is None for other designs.  An LMI design
 (5.3.2) adds an ``lmi`` mapping (:class:`LmiSection`); a ``kind: lti-plant`` design is a
 document of its own (:func:`lti_document`).  The ``vessel``, ``gains``, ``acceleration_filter``,
-``rmax``, ``backstepping``, ``tuning``, ``lmi``, ``robust`` and ``sampled_data`` sections each have one schema (a frozen dataclass made from
-the computed result, written by its ``to_dict()`` and read back by its ``from_node()``:
+``rmax``, ``backstepping``, ``tuning``, ``lmi``, ``robust`` and ``sampled_data`` sections each have one
+schema (a frozen dataclass made from the computed result, written by its ``to_dict()`` and read back by
+its ``from_node()``:
 :mod:`dpdesign.files.controller_sections`, :class:`TuningSection`, :class:`LmiSection`,
 :class:`~dpdesign.files.robust_section.RobustSection`), so the writer and the reader cannot drift.
 """

@@ -285,34 +285,72 @@ class RmaxBracketSection:
 
 
 @dataclass(frozen=True)
+class HullCertificateSection:
+    """``hinf_upper_certificate``: the certificate of a hull H-inf bound, one P_i per vertex (in the
+    order of ``robust.vertices``) of the bounded-real inequalities of
+    :func:`~dpdesign.certify.pdl_brl.check_hull_bound` for the channel scaled exactly by the powers of
+    two ``io_scale`` = (beta, kappa) (B / beta, C / kappa, D / (beta kappa), level / (beta kappa)), so
+    that ``rmax check`` re-verifies the bound in float64 without solving."""
+
+    io_scale: tuple[float, float]
+    P: tuple[tuple[str, np.ndarray], ...]
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"io_scale": list(self.io_scale), "P": [{"vertex": name, "P": mat(P)} for name, P in self.P]}
+
+    @classmethod
+    def from_node(cls, node: Node, vertices: list[str] | None = None) -> HullCertificateSection:
+        """The section read back (validated, errors name the key): square symmetric P_i named as the
+        ``vertices`` in their order (when given)."""
+        beta, kappa = (x.number(positive=True) for x in node["io_scale"].list(2, 2))
+        items = node["P"].list(len(vertices), len(vertices)) if vertices is not None else node["P"].list(1)
+        Ps = []
+        for k, item in enumerate(items):
+            got = item["vertex"].string()
+            if vertices is not None and got != vertices[k]:
+                raise item["vertex"].fail(f"the vertex '{vertices[k]}' (the order of robust.vertices)", got)
+            P = item["P"].matrix()
+            if P.shape[0] != P.shape[1] or not np.allclose(P, P.T, rtol=0,
+                                                           atol=1e-12 * max(1.0, float(np.max(np.abs(P))))):
+                raise item["P"].fail("a square symmetric matrix", f"shape {P.shape}")
+            Ps.append((got, 0.5 * (P + P.T)))
+        return cls((beta, kappa), tuple(Ps))
+
+
+@dataclass(frozen=True)
 class HullBoundSection:
     """The certified H-inf upper bound of one channel over the hull of the loading set
     (:class:`~dpdesign.certify.pdl_brl.HinfHullBound`): the level (None when not certified), the
     outcome, the ratio to the grid maximum, and the bound's check (or, without one, the solver
-    status)."""
+    status), with its certificate (the P_i, :class:`HullCertificateSection`) when certified."""
 
     hinf_upper: float | None
     hinf_upper_outcome: str
     hinf_ratio: float | None
     hinf_upper_check: dict[str, Any] | None = None
     hinf_upper_status: str | None = None
+    certificate: HullCertificateSection | None = None
 
     def to_dict(self) -> dict:
         """The keys written into the channel's ``worst_case_norms`` mapping."""
         return {"hinf_upper": self.hinf_upper, "hinf_upper_outcome": self.hinf_upper_outcome,
                 "hinf_ratio": self.hinf_ratio,
                 **({"hinf_upper_check": dict(self.hinf_upper_check)} if self.hinf_upper_check is not None
-                   else {"hinf_upper_status": self.hinf_upper_status})}
+                   else {"hinf_upper_status": self.hinf_upper_status}),
+                **({} if self.certificate is None else {"hinf_upper_certificate": self.certificate.to_dict()})}
 
     @classmethod
-    def from_node(cls, node: Node) -> HullBoundSection:
+    def from_node(cls, node: Node, vertices: list[str] | None = None) -> HullBoundSection:
         """The keys read back (validated, errors name the key)."""
         if node.has("hinf_upper_check"):
             check, status = record(node["hinf_upper_check"]), None
         else:
             check, status = None, node["hinf_upper_status"].value
+        cert = (HullCertificateSection.from_node(node["hinf_upper_certificate"], vertices)
+                if node.has("hinf_upper_certificate") else None)
         return cls(optional_real(node, "hinf_upper"), node["hinf_upper_outcome"].string(),
-                   optional_real(node, "hinf_ratio"), check, None if status is None else str(status))
+                   optional_real(node, "hinf_ratio"), check, None if status is None else str(status), cert)
 
 
 @dataclass(frozen=True)
@@ -330,12 +368,15 @@ class WorstCaseSection:
     hull: HullBoundSection | None = None
 
     @classmethod
-    def of(cls, w: WorstCase) -> WorstCaseSection:
-        """The section of one channel's worst case."""
+    def of(cls, w: WorstCase, vertices: list[str] | None = None) -> WorstCaseSection:
+        """The section of one channel's worst case (``vertices``: the names of the loading set's
+        vertices, for the hull bound's certificate; without them none is stored)."""
         b = w.hinf_upper
+        cert = (HullCertificateSection(b.io_scale, tuple(zip(vertices, b.P)))
+                if b is not None and b.ok and b.P and vertices is not None else None)
         hull = None if b is None else HullBoundSection(
             b.level if b.ok else None, b.outcome.value, w.hinf_ratio,
-            b.check.as_dict() if b.check is not None else None, None if b.check is not None else b.status)
+            b.check.as_dict() if b.check is not None else None, None if b.check is not None else b.status, cert)
         return cls(w.hinf, w.hinf_at, w.h2, w.h2_at, w.nominal_hinf, w.nominal_h2, hull)
 
     def to_dict(self) -> dict:
@@ -345,10 +386,10 @@ class WorstCaseSection:
                 **({} if self.hull is None else self.hull.to_dict())}
 
     @classmethod
-    def from_node(cls, node: Node) -> WorstCaseSection:
+    def from_node(cls, node: Node, vertices: list[str] | None = None) -> WorstCaseSection:
         """The section read back (validated, errors name the key)."""
-        hull = HullBoundSection.from_node(node) if isinstance(node.value, dict) and "hinf_upper_outcome" in node.value \
-            else None
+        hull = HullBoundSection.from_node(node, vertices) \
+            if isinstance(node.value, dict) and "hinf_upper_outcome" in node.value else None
         return cls(real(node["hinf"]), node["hinf_at"].string(), real(node["h2"]), node["h2_at"].string(),
                    real(node["nominal_hinf"]), real(node["nominal_h2"]), hull)
 
@@ -418,10 +459,11 @@ class RobustSection:
     def of_analysis(cls, ra: RobustAnalysis) -> RobustSection:
         """The section of a computed robust analysis."""
         ls = ra.loading
+        names = [v.name for v in ls.vertices]
         frozen = ra.frozen is not None       # no frozen-loading bound: no bracket, no P(lambda) written
         return cls(LoadingSection.of(ls), tuple(VertexSection(v.name, v.M, v.D) for v in ls.vertices),
                    RobustRmaxSection.of(ra), PdlSection.of(ra) if frozen else None,
-                   RmaxBracketSection.of(ra), {label: WorstCaseSection.of(w) for label, w in ra.worst.items()},
+                   RmaxBracketSection.of(ra), {label: WorstCaseSection.of(w, names) for label, w in ra.worst.items()},
                    GridCheckSection.of(ra.grid))
 
     def to_dict(self) -> dict:
@@ -449,7 +491,8 @@ class RobustSection:
             else None
         return cls(loading, vertices, RobustRmaxSection.from_node(node["rmax"]),
                    pdl, RmaxBracketSection.from_node(node["rmax_bracket"]) if node.has("rmax_bracket") else None,
-                   {label: WorstCaseSection.from_node(w) for label, w in node["worst_case_norms"].items()}, grid)
+                   {label: WorstCaseSection.from_node(w, [v.name for v in vertices])
+                    for label, w in node["worst_case_norms"].items()}, grid)
 
     def loading_set(self, M0: np.ndarray | None = None, D0: np.ndarray | None = None) -> LoadingSet:
         """The loading set of the section; ``M0``, ``D0``: the gain file's nominal model (the centre of

@@ -19,6 +19,7 @@ from dpdesign.files.serialise import dump_gain_document
 
 if TYPE_CHECKING:
     from dpdesign.allocation.allocator import AllocationResult
+    from dpdesign.certify.pdl import PdlCheck
     from dpdesign.files.allocation_csv import Demands
     from dpdesign.files.campaign_spec import Campaign
     from dpdesign.files.gainfile import GainFile, LtiGainFile
@@ -61,6 +62,27 @@ def verify_observer_gains(gf: ObserverGainFile) -> CertificateCheck:
     if step is not None:
         _verify_gain_step(gf, step)
     return chk
+
+
+def stored_hull_checks(gf: GainFile) -> dict[str, tuple[float, PdlCheck]]:
+    """The hull H-inf bounds a controller gain file's ``robust`` section states with their
+    certificates (``hinf_upper_certificate``: one P_i per vertex), each re-verified in float64 for the
+    file's gains over its loading vertices without solving
+    (:func:`~dpdesign.control.robust.check_hull_of`): {channel label: (bound, check)}; empty without a
+    loading set or stored certificates."""
+    from dpdesign.control.robust import check_hull_of
+
+    out: dict[str, tuple[float, PdlCheck]] = {}
+    if gf.robust is None or gf.loading is None:
+        return out
+    for label, w in gf.robust.worst_case_norms.items():
+        h = w.hull
+        if h is None or h.certificate is None or h.hinf_upper is None:
+            continue
+        inp, _, outp = label.partition("->")
+        out[label] = (h.hinf_upper, check_hull_of(gf, gf.loading, (inp, outp), h.hinf_upper,
+                                                  [P for _, P in h.certificate.P], h.certificate.io_scale))
+    return out
 
 
 def _verify_gain_step(gf: ObserverGainFile, step: StoredGainStep) -> None:
