@@ -427,7 +427,8 @@ def design_backstepping(spec: BacksteppingSpec) -> BacksteppingDesign:
     Ki0, Kp0, Kd = law.Ki(0.0), law.Kp(0.0), law.Kd
     lin = Design(name=spec.name, method=METHOD, vessel=vessel, Ki=Ki0, Kp=Kp0, Kd=Kd, Ka=np.zeros((3, 0)),
                  filter=filt, tuning=None, closed_loop=closed_loop(law.M, law.D_L, Ki0, Kp0, Kd, None, filt, vessel.G),
-                 channels=spec.analysis.channels, rmax_rtol=spec.analysis.rmax_rtol, description=spec.description,
+                 channels=spec.analysis.channels, rmax_rtol=spec.analysis.rmax_rtol,
+                 robust_lyapunov=spec.analysis.robust_lyapunov, description=spec.description,
                  spec_path=spec.path, spec_sha256=spec.sha256, M_a=None)
     return BacksteppingDesign(spec.name, vessel, law, diagnostics(law, spec.match), lin, spec.match,
                               spec.description, spec.path, spec.sha256)

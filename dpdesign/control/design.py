@@ -7,6 +7,7 @@ law (5.5, :mod:`.backstepping`) and the DP plant's LMI design (5.3.2, :mod:`.lmi
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,13 +25,25 @@ DEFAULT_CHANNELS = (
 )
 
 
+class RobustLyapunov(str, enum.Enum):
+    """The Lyapunov function of the robust certificates over a vessel's loading set
+    (:mod:`dpdesign.control.robust`): one P_i per vertex, P(lambda) affine over the hull (the default:
+    never below the common-P value, which it starts from), or one P for every loading (quadratic
+    stability: faster, more conservative)."""
+
+    PARAMETER_DEPENDENT = "parameter-dependent"
+    COMMON = "common"
+
+
 @dataclass(frozen=True)
 class AnalysisSettings:
-    """What to analyse: the relative width of the final r_max bracket and the norm channels
-    (input, output) (the ``analysis`` section of a controller spec)."""
+    """What to analyse: the relative width of the final r_max bracket, the norm channels
+    (input, output) and the Lyapunov function of the robust certificates (the ``analysis`` section of a
+    controller spec)."""
 
     rmax_rtol: float = DEFAULT_RTOL
     channels: tuple[tuple[str, str], ...] = DEFAULT_CHANNELS
+    robust_lyapunov: RobustLyapunov = RobustLyapunov.PARAMETER_DEPENDENT
 
 
 @dataclass(frozen=True)
@@ -60,6 +73,8 @@ class Design:
     closed_loop: ClosedLoop
     channels: tuple[tuple[str, str], ...] = DEFAULT_CHANNELS
     rmax_rtol: float = DEFAULT_RTOL
+    #: the Lyapunov function of the robust certificates over the vessel's loading set
+    robust_lyapunov: RobustLyapunov = RobustLyapunov.PARAMETER_DEPENDENT
     description: str = ""
     spec_path: Path | None = None
     spec_sha256: str = ""

@@ -55,5 +55,6 @@ def design_pole_placement(spec: PolePlacementSpec) -> Design:
     cl = closed_loop(v.M, v.D, tun.Ki, tun.Kp, tun.Kd, spec.Ka, spec.filter, v.G)
     return Design(name=spec.name, method=METHOD, vessel=v, Ki=tun.Ki, Kp=tun.Kp, Kd=tun.Kd, Ka=spec.Ka,
                   filter=spec.filter, tuning=t, closed_loop=cl, channels=spec.analysis.channels,
-                  rmax_rtol=spec.analysis.rmax_rtol, description=spec.description, spec_path=spec.path,
+                  rmax_rtol=spec.analysis.rmax_rtol, robust_lyapunov=spec.analysis.robust_lyapunov,
+                  description=spec.description, spec_path=spec.path,
                   spec_sha256=spec.sha256, M_a=M_a)

@@ -178,9 +178,11 @@ def loop_at(v: LoadingVertex, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G) -> Cl
 
 def robust_bracket(loading: LoadingSet, loops: list[ClosedLoop], grid: list[LoadingVertex],
                    grid_loops: list[ClosedLoop], S_T, mirror, rtol: float, rr: RobustRmaxResult,
-                   law_loop) -> tuple[PdlRmaxResult | None, FrozenLoadingBound, InteriorCheck | None]:
+                   law_loop, parameter_dependent: bool = True
+                   ) -> tuple[PdlRmaxResult | None, FrozenLoadingBound, InteriorCheck | None]:
     """The parameter-dependent certificate (started from the common P ``rr``, its first rate just
-    below the frozen-loading bound; None when none could be verified in float64), that bound over the
+    below the frozen-loading bound; None when none could be verified in float64, or not sought:
+    ``parameter_dependent`` False, the spec's ``analysis.robust_lyapunov: common``), that bound over the
     vertices and ``grid`` (vertices first, the grid's own copies of them skipped), and the interior
     check of the certificate."""
     verts = list(loading.vertices)
@@ -188,6 +190,8 @@ def robust_bracket(loading: LoadingSet, loops: list[ClosedLoop], grid: list[Load
     extra = [(v, c) for v, c in zip(grid, grid_loops) if (v.M.tobytes(), v.D.tobytes()) not in seen]
     frozen = frozen_loading_bound(loops + [c for _, c in extra], [v.name for v in verts] + [v.name for v, _ in extra],
                                   rtol)
+    if not parameter_dependent:
+        return None, frozen, None      # the common P is the certificate (the bracket says so)
     try:
         pdl = pdl_rmax([c.A for c in loops], [v.name for v in verts], S_T, rtol, mirror,
                        start=(rr.rmax_rad_s, rr.P), upper=frozen.upper_rad_s if frozen.decided else None)
@@ -216,8 +220,10 @@ def hull_bound(loading: LoadingSet, vertex_channels, scale: float, mirror, chann
 
 
 def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, filt: AccelerationFilter, G,
-                    channels, rtol: float) -> RobustAnalysis:
-    """Robust r_max bracket, worst-case norms of ``channels`` ((input, output) pairs) and the grid check."""
+                    channels, rtol: float, parameter_dependent: bool = True) -> RobustAnalysis:
+    """Robust r_max bracket, worst-case norms of ``channels`` ((input, output) pairs) and the grid check;
+    ``parameter_dependent`` False: the r_max certificate is the common P alone (no P(lambda) sought; the
+    hull H-inf bounds keep their P_i)."""
     verts = list(loading.vertices)
     loops = [loop_at(v, Ki, Kp, Kd, Ka, filt, G) for v in verts]
     rr = robust_rmax([c.A for c in loops], [v.name for v in verts], nominal.S_T, rtol, nominal.mirror)
@@ -225,7 +231,7 @@ def robust_analysis(loading: LoadingSet, nominal: ClosedLoop, Ki, Kp, Kd, Ka, fi
     grid_loops = [loop_at(v, Ki, Kp, Kd, Ka, filt, G) for v in grid]
     gc = frozen_grid_check([c.A for c in grid_loops], [v.name for v in grid], nominal.S_T, rr.P, rr.rmax_rad_s)
     pdl, frozen, ic = robust_bracket(loading, loops, grid, grid_loops, nominal.S_T, nominal.mirror, rtol, rr,
-                                     lambda v: loop_at(v, Ki, Kp, Kd, Ka, filt, G))
+                                     lambda v: loop_at(v, Ki, Kp, Kd, Ka, filt, G), parameter_dependent)
     worst = {}
     points = list(zip([v.name for v in verts], loops)) + [(v.name, c) for v, c in zip(grid, grid_loops)]
     for inp, out in channels:

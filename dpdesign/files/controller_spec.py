@@ -27,6 +27,8 @@ Keys and units of a ``pole-placement`` spec:
 ``  .filter.T_f_s``                 low-pass time constant T_f, s (5.54: T_f << min m_ii/d_ii)
 ``  .filter.A_f``, ``.B_f``          state-space filter matrices (n_a x n_a, n_a x n_ya), 1/s
 ``analysis.rmax_rtol``              relative width of the final r_max bracket (default 1e-3)
+``analysis.robust_lyapunov``        ``parameter-dependent`` (default) or ``common``: the Lyapunov function
+                                    of the r_max certificate over the vessel's loading set
 ``analysis.channels``               list of {input, output} for the norm table (default: per
                                     DOF w -> position and w -> tau)
 ==================================  ===============================================================
@@ -77,7 +79,7 @@ from dpdesign.control.backstepping import (
 )
 from dpdesign.control.backstepping import METHOD as BACKSTEPPING_METHOD
 from dpdesign.control.closedloop import DOF, INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter, filter_condition
-from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, Tuning
+from dpdesign.control.design import DEFAULT_CHANNELS, AnalysisSettings, RobustLyapunov, Tuning
 from dpdesign.control.pole_placement import METHOD as POLE_PLACEMENT_METHOD
 from dpdesign.control.pole_placement import PolePlacementSpec
 from dpdesign.core.diagnostics import SpecWarning, WarningCode
@@ -153,7 +155,7 @@ def parse_analysis(root: Node) -> AnalysisSettings:
     rtol = DEFAULT_RTOL
     channels: tuple[tuple[str, str], ...] = DEFAULT_CHANNELS
     if root.has("analysis"):
-        an = root["analysis"].mapping(["rmax_rtol", "channels"])
+        an = root["analysis"].mapping(["rmax_rtol", "channels", "robust_lyapunov"])
         if an.has("rmax_rtol"):
             rtol = an["rmax_rtol"].number(minimum=1e-6, maximum=0.1)
         if an.has("channels"):
@@ -162,6 +164,9 @@ def parse_analysis(root: Node) -> AnalysisSettings:
                 c.mapping(["input", "output"], ["input", "output"])
                 chs.append((c["input"].string(sorted(INPUT_ALIASES)), c["output"].string(sorted(OUTPUT_ALIASES))))
             channels = tuple(chs)
+        if an.has("robust_lyapunov"):
+            lyap = RobustLyapunov(an["robust_lyapunov"].string([k.value for k in RobustLyapunov]))
+            return AnalysisSettings(rtol, channels, lyap)
     return AnalysisSettings(rtol, channels)
 
 

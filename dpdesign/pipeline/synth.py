@@ -21,7 +21,7 @@ import numpy as np
 from dpdesign.certify.rmax import RmaxResult
 from dpdesign.control.analysis import Analysis, analyse, reported_rmax
 from dpdesign.control.backstepping import RMAX_SCOPE, BacksteppingSpec, design_backstepping, matched
-from dpdesign.control.design import Design
+from dpdesign.control.design import Design, RobustLyapunov
 from dpdesign.control.lmi.design import LTI_KIND, DpLmiSpec, LtiPlantSpec, design_dp_lmi, design_lti_lmi
 from dpdesign.control.lmi.plant import DpPlant
 from dpdesign.control.lmi.results import LmiResult
@@ -362,7 +362,8 @@ def robust_section(design: Design) -> RobustSection:
     set (:mod:`dpdesign.control.robust`), as the gain file's ``robust`` section."""
     cl = design.closed_loop
     ra = robust_analysis(design.vessel.loading, cl, design.Ki, design.Kp, design.Kd, design.Ka, design.filter,
-                         design.vessel.G, design.channels, design.rmax_rtol)
+                         design.vessel.G, design.channels, design.rmax_rtol,
+                         design.robust_lyapunov is RobustLyapunov.PARAMETER_DEPENDENT)
     return RobustSection.of_analysis(ra)
 
 

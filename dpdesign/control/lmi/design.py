@@ -156,6 +156,7 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
         norms[f"{inp}->{out}"] = (inp, out, cn)
     design = Design(name=spec.name, method=METHOD, vessel=vessel, Ki=gains["Ki"], Kp=gains["Kp"], Kd=gains["Kd"],
                     Ka=gains["Ka"], filter=filt, tuning=None, closed_loop=cl, channels=an.channels,
-                    rmax_rtol=an.rmax_rtol, description=spec.description, spec_path=spec.path,
+                    rmax_rtol=an.rmax_rtol, robust_lyapunov=an.robust_lyapunov, description=spec.description,
+                    spec_path=spec.path,
                     spec_sha256=spec.sha256, M_a=None)
     return DpLmiDesign(spec, r, dp, design, Analysis(cl.poles, rm, norms), norm_notes, rob)
