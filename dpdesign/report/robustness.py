@@ -15,7 +15,14 @@ from dataclasses import dataclass, field
 from dpdesign.certify.grid import grid_exponent, grid_value
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
-from dpdesign.control.robust import CertifiedBy, check_pdl_of, loop_at, robust_certified_by, robust_rmax_of
+from dpdesign.control.robust import (
+    CertifiedBy,
+    check_hull_of,
+    check_pdl_of,
+    loop_at,
+    robust_certified_by,
+    robust_rmax_of,
+)
 from dpdesign.files.gainfile import GainFile
 from dpdesign.modelling.loading import LoadingKind, loading_path
 
@@ -42,6 +49,8 @@ class RobustRow:
     upper_deg_s: float | None = None         # the frozen-loading upper bound the gain file states
     upper_at: str = ""
     hinf_x_upper: float | None = None        # the certified H-inf w1 -> x bound over the hull (gain file)
+    #: its stored certificate (one P_i per vertex) re-verified here; None: the file stores none
+    hinf_x_verified: bool | None = None
 
     @property
     def certified_deg_s(self) -> float:
@@ -61,6 +70,11 @@ class RobustRow:
         for k in ("worst_hinf_x", "nominal_hinf_x"):
             rec[k] = float(f"{rec[k]:.8g}")
         return rec
+
+
+#: below this certified / upper ratio the report says which part of the gap is the method's and which the
+#: vessel's (the target of the parameter-dependent certificate for the thesis designs is 0.9)
+GAP_RATIO = 0.9
 
 
 def certified_digits(pdl_rmax_deg_s: float | None, upper_deg_s: float | None,
@@ -140,6 +154,11 @@ def compute_robustness(gainfiles: list[GainFile], progress=None,
             row.pdl_verified = check_pdl_of(g, g.loading, g.pdl.rmax_rad_s, g.pdl.P).ok
         if g.robust is not None:
             row.hinf_x_upper = g.robust.hinf_upper.get("w_surge->x")
+            w = g.robust.worst_case_norms.get("w_surge->x")
+            hull = None if w is None else w.hull
+            if hull is not None and hull.certificate is not None and hull.hinf_upper is not None:
+                row.hinf_x_verified = check_hull_of(g, g.loading, ("w_surge", "x"), hull.hinf_upper,
+                                                    [P for _, P in hull.certificate.P], hull.certificate.io_scale).ok
             if g.robust.frozen_upper is not None:
                 row.upper_deg_s, row.upper_at = g.robust.frozen_upper.upper_deg_s, g.robust.frozen_upper.upper_at
         row.pdl_rmax_deg_s, row.upper_deg_s, row.hinf_x_upper = certified_digits(
@@ -197,19 +216,31 @@ def render_robust_section(rep: RobustReport, figure_name) -> str:
             L.append(f"| {r.design} | {r.robust_rmax_deg_s:.1f} | {pdl} | {ver} | {up} | {r.upper_at or '—'} | "
                      f"{ratio} |")
         L.append("")
+        gap = [r for r in rep.rows if r.ratio is not None and r.ratio < GAP_RATIO]
+        for r in gap:
+            L.append(f"{r.design}: the certified value is {r.ratio:.2f} of the frozen-loading upper bound. That "
+                     f"bound is the vessel's part: the smallest r_max of one constant loading of the grid, each "
+                     f"with its own P ({r.upper_deg_s:.1f} deg/s at {r.upper_at}); no certificate of Corollary "
+                     "5.1's form for the whole set can exceed it. The gap between it and the certified value is "
+                     "the method's: a P(lambda) affine in the hull weights"
+                     + (", here no better than one P" if r.pdl_rmax_deg_s is not None
+                        and r.pdl_rmax_deg_s <= r.robust_rmax_deg_s * (1 + 1e-3) else "")
+                     + " (a P(lambda) of higher degree in lambda, or the hull split into smaller pieces, may close "
+                       "it), plus what the grid of frozen loadings does not see between its points.\n")
     if any(r.hinf_x_upper is not None for r in rep.rows):
         L += ["### Worst-case H-inf w1→x as a bracket\n",
               "Below: the largest norm over the vertices (recomputed here; the gain file's grid maximum adds "
               "interior points), a lower bound of the worst case. Above: the bounded-real lemma with one P_i per "
               "vertex, P(lambda) affine over the hull, proven by the vertex and pair LMIs "
-              "(`dpdesign/certify/pdl_brl.py`, from the gain file, re-checked in float64 when it was written): the "
-              "norm at every loading of the set is below it.\n",
-              "| design | worst over vertices | certified upper over the hull | upper / lower |",
-              "|---|---:|---:|---:|"]
+              "(`dpdesign/certify/pdl_brl.py`, from the gain file, whose P_i are re-verified here in float64 without "
+              "solving): the norm at every loading of the set is below it.\n",
+              "| design | worst over vertices | certified upper over the hull | re-verified | upper / lower |",
+              "|---|---:|---:|---|---:|"]
         for r in rep.rows:
             up = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper:.4g}"
+            ver = "—" if r.hinf_x_verified is None else ("yes" if r.hinf_x_verified else "FAILED")
             ratio = "—" if r.hinf_x_upper is None else f"{r.hinf_x_upper / r.worst_hinf_x:.4f}"
-            L.append(f"| {r.design} | {r.worst_hinf_x:.5g} | {up} | {ratio} |")
+            L.append(f"| {r.design} | {r.worst_hinf_x:.5g} | {up} | {ver} | {ratio} |")
         L.append("")
     low = [r.design for r in rep.rows if r.certified_deg_s < r.limit_deg_s]
     L.append(("Below the physical yaw-rate limit over the loading set: " + ", ".join(low) + ".") if low else
