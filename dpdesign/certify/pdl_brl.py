@@ -124,12 +124,16 @@ def _mirror_signs(As, Bs, Cs, J):
 
 class HullBrlProblem:
     """min g s.t. Phi_ii <= -eps I, Phi_ij + Phi_ji <= 2 eps / (N - 1) I (scaled data), Clarabel directly;
-    x = [reduced svec(P_1), ..., reduced svec(P_N), g]."""
+    x = [reduced svec(P_1), ..., reduced svec(P_N), g].  ``common``: one P for every vertex (P_i = P,
+    x = [reduced svec(P), g]) and the vertex conditions only: for a common P, Phi_ij + Phi_ji =
+    Phi_ii + Phi_jj, so the pair conditions follow (quadratic H-inf bound, N cones instead of
+    N (N + 1) / 2 and one P instead of N: for large loops)."""
 
-    def __init__(self, As, Bs, Cs, Ds, J: np.ndarray | None):
+    def __init__(self, As, Bs, Cs, Ds, J: np.ndarray | None, common: bool = False):
         if clarabel is None:  # pragma: no cover
             raise ImportError("clarabel is not installed")
         n, N = As[0].shape[0], len(As)
+        self.common = common
         m, p = Bs[0].shape[1], Cs[0].shape[0]
         self.n, self.N = n, N
         K = n + m + p
@@ -151,7 +155,7 @@ class HullBrlProblem:
             return sv(X)
 
         gcol = svec(np.diag(np.r_[np.zeros(n), -np.ones(m + p)]))
-        self.m = N * nb + 1
+        self.m = (1 if common else N) * nb + 1
         c = pair_weight(N)
         L = [lin(A, B) for A, B in zip(As, Bs)]
 
@@ -166,12 +170,13 @@ class HullBrlProblem:
         rows, consts, eps_w = [], [], []
         for i in range(N):
             R = np.zeros((len(iK), self.m))
-            R[:, i * nb:(i + 1) * nb] = L[i]
+            k = 0 if common else i
+            R[:, k * nb:(k + 1) * nb] = L[i]
             R[:, -1] = gcol
             rows.append(R)
             consts.append(const(Cs[i], Ds[i]))
             eps_w.append(1.0)            # Phi_ii + eps I <= 0
-        for i, j in itertools.combinations(range(N), 2):
+        for i, j in [] if common else itertools.combinations(range(N), 2):
             R = np.zeros((len(iK), self.m))
             R[:, j * nb:(j + 1) * nb] += L[i]
             R[:, i * nb:(i + 1) * nb] += L[j]
@@ -201,20 +206,23 @@ class HullBrlProblem:
             return status, None, None
         n, nb = self.n, self._nb
         Ps = []
-        for i in range(self.N):
+        for i in range(1 if self.common else self.N):
             v = np.zeros(n * (n + 1) // 2)
             v[self._keep] = x[i * nb:(i + 1) * nb]
             Ps.append(smat(v, n))
-        return status, tuple(Ps), float(x[-1])
+        return status, tuple(Ps * self.N if self.common else Ps), float(x[-1])
 
 
 def _pow2(x: float) -> float:
     return float(2.0 ** np.round(np.log2(x))) if x > 0 and np.isfinite(x) else 1.0
 
 
-def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = None) -> HinfHullBound:
+def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = None,
+                    common: bool = False) -> HinfHullBound:
     """The certified H-inf bound over the hull of the vertex channels (A_i, B_i, C_i, D_i);
-    ``scale``: a norm of the order of the result (the grid's largest), which sets the margin."""
+    ``scale``: a norm of the order of the result (the grid's largest), which sets the margin;
+    ``common``: one P for every vertex (:class:`HullBrlProblem`; the same float64 check with every
+    P_i = P)."""
     t0 = time.perf_counter()
     As = [np.asarray(A, dtype=float) for A in As]
     Bs = [np.asarray(B, dtype=float) for B in Bs]
@@ -234,7 +242,7 @@ def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = No
     Cs_s = [C / d[None, :] for C in Cs]
     J = None if mirror is None else np.asarray(mirror, dtype=float)
     J = J if J is not None and _mirror_signs(As_s, Bs_s, Cs_s, J) is not None else None
-    prob = HullBrlProblem(As_s, Bs_s, Cs_s, Ds, J)
+    prob = HullBrlProblem(As_s, Bs_s, Cs_s, Ds, J, common)
     status, solves = "not solved", 0
     for rel in EPS_REL:
         status, Ps_s, g = prob.solve(rel * scale)

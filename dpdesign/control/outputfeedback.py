@@ -69,6 +69,9 @@ class OutputFeedbackLoop:
     n_a: int
     design: str
     observer: str
+    #: the estimates [eta^; nu^] = E_x x + E_w w (after the algebraic loop), for the estimation error
+    E_x: np.ndarray | None = None
+    E_w: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -96,12 +99,27 @@ class OutputFeedbackLoop:
             raise KeyError(f"unknown output '{out}' (known: x, y, psi, tau1, tau2, tau3)")
         return Channel((f"w{inp + 1}",), (out,), self.A, self.B[:, inp:inp + 1], C, D)
 
+    def error_channel(self) -> Channel:
+        """w (surge, sway, yaw) -> the estimation error e = [eta - eta^; nu - nu^] (6 outputs):
+        C = [I_6, 0] - E_x, D = -E_w."""
+        if self.E_x is None or self.E_w is None:
+            raise ValueError(f"loop '{self.design}' with '{self.observer}' was built without its estimate outputs")
+        C = -self.E_x.copy()
+        C[:, :6] += np.eye(6)
+        return Channel(("w1", "w2", "w3"), ("e_x", "e_y", "e_psi", "e_u", "e_v", "e_r"), self.A, self.B, C,
+                       -self.E_w)
 
-def output_feedback_loop(gains: ControlLaw, obs: ObserverMatrices) -> OutputFeedbackLoop:
+
+def output_feedback_loop(gains: ControlLaw, obs: ObserverMatrices,
+                         plant: tuple[np.ndarray, np.ndarray] | None = None) -> OutputFeedbackLoop:
     """Assemble the loop of the module docstring from a gain file and a linear observer.
 
-    The plant is the gain file's design model (M, D, and the mooring G as -G eta); the
-    observer must have been designed for the same vessel for the separation result to hold.
+    The plant is the gain file's design model (M, D, and the mooring G as -G eta), or, with
+    ``plant = (M_p, D_p)``, a vessel at another loading (:mod:`dpdesign.modelling.loading`) while the
+    observer and the controller keep their nominal model: the plant's eta', nu' and the measured
+    acceleration nu' = M_p^-1 (-D_p nu - G eta + tau + w) use (M_p, D_p), nothing else does.  The
+    observer must have been designed for the design model for the separation result to hold (at
+    the design model only: with another plant the error is driven by the vessel's motion too).
     Raises ValueError, naming the observer, for inputs that are not plant signals, missing
     estimate outputs (the acceleration outputs only when the controller has n_a > 0) and a
     singular algebraic loop.
@@ -110,7 +128,9 @@ def output_feedback_loop(gains: ControlLaw, obs: ObserverMatrices) -> OutputFeed
     if unknown:
         raise ValueError(f"observer '{obs.name}': inputs {unknown} are not plant signals "
                          f"(known: {sorted(_INPUTS)})")
-    M, Dm, G = gains.M, gains.D, gains.G
+    M, Dm = (gains.M, gains.D) if plant is None else (np.asarray(plant[0], dtype=float),
+                                                     np.asarray(plant[1], dtype=float))
+    G = gains.G
     Minv = np.linalg.inv(M)
     nz, f = obs.A.shape[0], gains.filter
     na = f.n_a
@@ -157,4 +177,6 @@ def output_feedback_loop(gains: ControlLaw, obs: ObserverMatrices) -> OutputFeed
     if na:
         rows.append(eliminate(f.A_f @ af + f.B_f @ f.Pi @ est["nud"]))
     big = np.vstack(rows)
-    return OutputFeedbackLoop(big[:, :nx], big[:, nx:], T[:, :nx], T[:, nx:], nz, na, gains.name, obs.name)
+    E = np.vstack([eliminate(est["eta"]), eliminate(est["nu"])])
+    return OutputFeedbackLoop(big[:, :nx], big[:, nx:], T[:, :nx], T[:, nx:], nz, na, gains.name, obs.name,
+                              E[:, :nx], E[:, nx:])

@@ -1,0 +1,188 @@
+"""Quadratic stability and a quadratic H-inf bound over a polytope of linear systems: ONE Lyapunov
+matrix P for every vertex (A_i, B_i, C_i, D_i), per exactly decoupled block, for systems too
+large for the parameter-dependent certificates of :mod:`dpdesign.certify.pdl` and
+:mod:`dpdesign.certify.pdl_brl` (their dense vertex-pair problems grow with N^2 n^4: the 40-state
+observer-controller loop over 8 vertices needs gigabytes).
+
+**Theorem** (quadratic stability and the bounded-real lemma on a polytope; Boyd, El Ghaoui, Feron
+and Balakrishnan, *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994, sections
+5.1 and 6.3.2; thesis (5.31)).  Let (A, B, C, D)(lambda) = sum_i lambda_i (A_i, B_i, C_i, D_i) over
+the unit simplex.  With P fixed, A^T P + P A and
+
+    Phi(A, B, C, D, P, g) = [[A^T P + P A, P B, C^T], [B^T P, -g I, D^T], [C, D, -g I]]
+
+are affine in (A, B, C, D), hence in lambda; so if P > 0 and A_i^T P + P A_i < 0 at every vertex,
+then A(lambda)^T P + P A(lambda) < 0 at every lambda (every A(lambda) Hurwitz, also for a parameter
+varying in time); and if P > 0 and Phi(A_i, B_i, C_i, D_i, P, g) < 0 at every vertex, then
+||C(lambda) (sI - A(lambda))^-1 B(lambda) + D(lambda)||_inf < g at every lambda.
+
+**Blocks.** The states, inputs and outputs are split into the connected components of the union
+over the vertices of the sparsity pattern of (A_i, B_i, C_i, D_i) (exact zeros: the system is
+exactly block-diagonal after a permutation, at every vertex and so at every lambda; for the DP loop
+at psi = 0: surge, and sway with yaw).  The norm of a block-diagonal system is the largest norm of
+its blocks, and it is stable iff every block is; so a certificate per block certifies the whole.
+One P per block (assembled block-diagonally for the stability check of the whole system).
+
+**The proof is the float64 check**: the theorem of :mod:`dpdesign.certify.pdl` with every P_i = P
+(for a common P the pair terms are Q_ij + Q_ji = Q_ii + Q_jj and Phi_ij + Phi_ji = Phi_ii + Phi_jj,
+so they follow from the vertex terms): :func:`~dpdesign.certify.pdl.check_pdl` of the whole system
+with the block-diagonal P, and :func:`~dpdesign.certify.pdl_brl.check_hull_bound` per block, with
+rounding bounds on the unsafe side, in the original coordinates.  The SDPs: the stacked margin SDP
+(:class:`~dpdesign.certify.margin_sdp.DirectMarginProblem` at r = 0) and the bound of
+:func:`~dpdesign.certify.pdl_brl.hull_hinf_bound` with ``common=True``, Clarabel directly in balanced
+coordinates.  Only a P that passes the float64 check counts: an inaccurate or failed solve is
+never a certificate on its own, and no solver status makes a result certified; a failure is
+:attr:`QuadraticOutcome.NOT_CERTIFIED` (a common P may still exist, and a parameter-dependent one
+for a loading constant in time is less demanding: this certificate is sufficient only).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from dpdesign.certify.margin_sdp import DirectMarginProblem
+from dpdesign.certify.pdl import PdlCheck, check_pdl
+from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
+from dpdesign.certify.scaling import commuting_balance, similarity
+
+
+class QuadraticOutcome(StrEnum):
+    CERTIFIED = "certified"
+    NOT_HURWITZ = "not-hurwitz"            # a vertex is not Hurwitz: no P can exist
+    NOT_CERTIFIED = "not-certified"        # no P found that passes the float64 check (sufficient only)
+
+
+@dataclass(frozen=True)
+class Block:
+    """One exactly decoupled part of the system: its states, inputs and outputs (indices)."""
+
+    states: tuple[int, ...]
+    inputs: tuple[int, ...]
+    outputs: tuple[int, ...]
+
+
+def decoupled_blocks(As, Bs=None, Cs=None, Ds=None) -> list[Block]:
+    """The connected components of the union sparsity pattern (module docstring), each with at least
+    one state; inputs and outputs that touch no state join the first block."""
+    n = As[0].shape[0]
+    m = 0 if Bs is None else Bs[0].shape[1]
+    p = 0 if Cs is None else Cs[0].shape[0]
+    N = n + m + p
+    G = np.zeros((N, N), dtype=bool)
+    G[:n, :n] = sum(np.abs(A) for A in As) > 0
+    if m:
+        G[:n, n:n + m] = sum(np.abs(B) for B in Bs) > 0
+    if p:
+        G[n + m:, :n] = sum(np.abs(C) for C in Cs) > 0
+    if m and p and Ds is not None:
+        G[n + m:, n:n + m] = sum(np.abs(D) for D in Ds) > 0
+    G = G | G.T
+    _, lab = connected_components(sp.csr_matrix(G), directed=False)
+    groups = []
+    for c in dict.fromkeys(lab[:n]):
+        idx = np.flatnonzero(lab == c)
+        groups.append([int(i) for i in idx])
+    blocks = []
+    for k, g in enumerate(groups):
+        st = tuple(i for i in g if i < n)
+        inp = [i - n for i in g if n <= i < n + m]
+        out = [i - n - m for i in g if i >= n + m]
+        if k == 0:   # inputs / outputs connected to no state
+            inp += [j for j in range(m) if lab[n + j] not in lab[:n]]
+            out += [j for j in range(p) if lab[n + m + j] not in lab[:n]]
+        blocks.append(Block(st, tuple(sorted(inp)), tuple(sorted(out))))
+    return blocks
+
+
+@dataclass(frozen=True)
+class QuadraticStability:
+    """One P (block-diagonal) with A_i^T P + P A_i < 0 at every vertex, checked in float64, or why
+    there is none."""
+
+    outcome: QuadraticOutcome
+    P: np.ndarray | None
+    check: PdlCheck | None
+    blocks: tuple[int, ...]            # the number of states of each block
+    statuses: tuple[str, ...]          # the solver's status per block (a record: the check decides)
+    elapsed_s: float
+    detail: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome is QuadraticOutcome.CERTIFIED
+
+
+def quadratic_stability(As: list[np.ndarray], names: list[str] | None = None) -> QuadraticStability:
+    """One P for the vertices ``As`` (module docstring), re-checked in float64 on the whole system."""
+    t0 = time.perf_counter()
+    As = [np.asarray(A, dtype=float) for A in As]
+    names = names or [f"vertex {k + 1}" for k in range(len(As))]
+    n = As[0].shape[0]
+    for A, nm in zip(As, names):
+        top = float(np.max(np.linalg.eigvals(A).real))
+        if not top < 0:
+            return QuadraticStability(QuadraticOutcome.NOT_HURWITZ, None, None, (), (), time.perf_counter() - t0,
+                                      f"at '{nm}' the loop has a pole with real part {top:.4g}")
+    blocks = decoupled_blocks(As)
+    P = np.zeros((n, n))
+    statuses = []
+    for b in blocks:
+        idx = np.array(b.states)
+        Ab = [A[np.ix_(idx, idx)] for A in As]
+        k = len(idx)
+        d = commuting_balance(Ab[0], None)
+        # the trivial signature (all +1) keeps every variable and imposes the inequality once (S_T = 0)
+        status, P_s, s = DirectMarginProblem([similarity(A, d) for A in Ab], np.zeros((k, k)), np.ones(k)).solve(0.0)
+        statuses.append(str(status))
+        if P_s is None or s is None or not s > 0:
+            return QuadraticStability(QuadraticOutcome.NOT_CERTIFIED, None, None, tuple(len(c.states) for c in blocks),
+                                      tuple(statuses), time.perf_counter() - t0,
+                                      f"no common P for the block of {k} states ({status}, margin {s})")
+        P[np.ix_(idx, idx)] = d[:, None] * (0.5 * (P_s + P_s.T)) * d[None, :]
+    chk = check_pdl(As, np.zeros((n, n)), [P] * len(As), 0.0)
+    out = QuadraticOutcome.CERTIFIED if chk.ok else QuadraticOutcome.NOT_CERTIFIED
+    return QuadraticStability(out, P if chk.ok else None, chk, tuple(len(c.states) for c in blocks), tuple(statuses),
+                              time.perf_counter() - t0, "" if chk.ok else "the common P failed the float64 check")
+
+
+@dataclass(frozen=True)
+class QuadraticBound:
+    """The certified H-inf bound over the polytope: the largest of the blocks' bounds (each
+    :func:`~dpdesign.certify.pdl_brl.hull_hinf_bound` with one P, re-checked in float64)."""
+
+    outcome: BoundOutcome
+    level: float                                   # nan when not certified
+    blocks: tuple[Block, ...]
+    bounds: tuple[HinfHullBound, ...]
+    elapsed_s: float
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome is BoundOutcome.CERTIFIED
+
+
+def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
+    """The certified H-inf bound of the vertex channels with one P per block; ``scales(block)``: a norm
+    of the order of that block's bound (e.g. its largest over the vertices), which sets the margin."""
+    t0 = time.perf_counter()
+    blocks = [b for b in decoupled_blocks(As, Bs, Cs, Ds) if b.inputs and b.outputs]
+    out = []
+    for b in blocks:
+        s, i, o = np.array(b.states), np.array(b.inputs), np.array(b.outputs)
+        out.append(hull_hinf_bound([A[np.ix_(s, s)] for A in As], [B[np.ix_(s, i)] for B in Bs],
+                                   [C[np.ix_(o, s)] for C in Cs], [D[np.ix_(o, i)] for D in Ds],
+                                   float(scales(b)), None, common=True))
+    ok = bool(out) and all(r.ok for r in out)
+    return QuadraticBound(BoundOutcome.CERTIFIED if ok else BoundOutcome.NOT_CERTIFIED,
+                          max(r.level for r in out) if ok else float("nan"), tuple(blocks), tuple(out),
+                          time.perf_counter() - t0)
+
+
+__all__ = ["QuadraticOutcome", "QuadraticStability", "QuadraticBound", "Block", "decoupled_blocks",
+           "quadratic_stability", "quadratic_hinf_bound"]
