@@ -218,11 +218,11 @@ def _pow2(x: float) -> float:
 
 
 def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = None,
-                    common: bool = False) -> HinfHullBound:
+                    common: bool = False, eps_rel: tuple[float, ...] = EPS_REL) -> HinfHullBound:
     """The certified H-inf bound over the hull of the vertex channels (A_i, B_i, C_i, D_i);
     ``scale``: a norm of the order of the result (the grid's largest), which sets the margin;
     ``common``: one P for every vertex (:class:`HullBrlProblem`; the same float64 check with every
-    P_i = P)."""
+    P_i = P); ``eps_rel``: the margins tried in turn (:data:`EPS_REL`)."""
     t0 = time.perf_counter()
     As = [np.asarray(A, dtype=float) for A in As]
     Bs = [np.asarray(B, dtype=float) for B in Bs]
@@ -244,7 +244,7 @@ def hull_hinf_bound(As, Bs, Cs, Ds, scale: float, mirror: np.ndarray | None = No
     J = J if J is not None and _mirror_signs(As_s, Bs_s, Cs_s, J) is not None else None
     prob = HullBrlProblem(As_s, Bs_s, Cs_s, Ds, J, common)
     status, solves = "not solved", 0
-    for rel in EPS_REL:
+    for rel in eps_rel:
         status, Ps_s, g = prob.solve(rel * scale)
         solves += 1
         if Ps_s is None or g is None or not g > 0:

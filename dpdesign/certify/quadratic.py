@@ -52,6 +52,12 @@ from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_boun
 from dpdesign.certify.scaling import commuting_balance, similarity
 
 
+#: the bound's SDP margins relative to the block's largest vertex norm, tried in turn: a larger margin
+#: is more conservative and better conditioned (the 25-state sway-yaw block of the Cybership II loop
+#: with its 1/1856 s bias pole fails at 1e-4 and passes at 1e-3)
+EPS_REL = (1e-6, 1e-4, 1e-3, 1e-2)
+
+
 class QuadraticOutcome(StrEnum):
     CERTIFIED = "certified"
     NOT_HURWITZ = "not-hurwitz"            # a vertex is not Hurwitz: no P can exist
@@ -177,7 +183,7 @@ def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
         s, i, o = np.array(b.states), np.array(b.inputs), np.array(b.outputs)
         out.append(hull_hinf_bound([A[np.ix_(s, s)] for A in As], [B[np.ix_(s, i)] for B in Bs],
                                    [C[np.ix_(o, s)] for C in Cs], [D[np.ix_(o, i)] for D in Ds],
-                                   float(scales(b)), None, common=True))
+                                   float(scales(b)), None, common=True, eps_rel=EPS_REL))
     ok = bool(out) and all(r.ok for r in out)
     return QuadraticBound(BoundOutcome.CERTIFIED if ok else BoundOutcome.NOT_CERTIFIED,
                           max(r.level for r in out) if ok else float("nan"), tuple(blocks), tuple(out),
@@ -185,4 +191,4 @@ def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
 
 
 __all__ = ["QuadraticOutcome", "QuadraticStability", "QuadraticBound", "Block", "decoupled_blocks",
-           "quadratic_stability", "quadratic_hinf_bound"]
+           "quadratic_stability", "quadratic_hinf_bound", "EPS_REL"]
