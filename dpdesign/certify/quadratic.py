@@ -51,7 +51,6 @@ from dpdesign.certify.pdl import PdlCheck, check_pdl
 from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
 from dpdesign.certify.scaling import commuting_balance, similarity
 
-
 #: the bound's SDP margins relative to the block's largest vertex norm, tried in turn: a larger margin
 #: is more conservative and better conditioned (the 25-state sway-yaw block of the Cybership II loop
 #: with its 1/1856 s bias pole fails at 1e-4 and passes at 1e-3)

@@ -183,7 +183,8 @@ def observer_loading_analysis(gains: ControlLaw, obs: ObserverMatrices, loading:
         stab, detail = LoopStability.NOT_HURWITZ, (f"the loop is not Hurwitz at '{worst.name}' (pole real part "
                                                    f"{worst.max_real_pole:.4g}) and {len(unstable) - 1} more point(s)")
     elif not affine:
-        stab, detail = LoopStability.NOT_CERTIFIED, "the loop is not affine over the hull: vertex and grid evidence only"
+        stab = LoopStability.NOT_CERTIFIED
+        detail = "the loop is not affine over the hull: vertex and grid evidence only"
     else:
         qs = quadratic_stability([lp.A for lp in loops], [v.name for v in verts])
         stab_s = qs.elapsed_s

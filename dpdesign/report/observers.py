@@ -16,6 +16,8 @@ import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd
 from dpdesign.certify.grid import grid_exponent, grid_value, resolution_limited_floor
+from dpdesign.control.observer_loading import ObserverLoadingAnalysis, observer_loading_analysis
+from dpdesign.files.gainfile import GainFile
 from dpdesign.files.observer_gains import LoopTradeoff, ObserverGainFile
 from dpdesign.observer.linear import ObserverMatrices
 from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity, fig44_data, notch_depth, notch_sensitivity
@@ -264,3 +266,49 @@ def render_observer_section(obs: list[ObserverNumbers], in_loop: list | None = N
         if o.loop is not None and o.loop.sweep:
             L.append(f"![loop design trade-off {o.name}](observer_{o.name}_tradeoff.png)\n")
     return "\n".join(L)
+
+
+def same_model(g: GainFile, o: ObserverGainFile) -> bool:
+    """The controller and the observer were designed on the same vessel model (M, D, G)."""
+    return all(np.allclose(a, b, rtol=1e-9, atol=1e-12 * max(1.0, float(np.max(np.abs(a)))))
+               for a, b in ((g.M, o.M), (g.D, o.D), (g.G, o.G)))
+
+
+def observer_loading_rows(controllers: list[GainFile],
+                          observers: list[ObserverGainFile]) -> list[ObserverLoadingAnalysis]:
+    """:func:`~dpdesign.control.observer_loading.observer_loading_analysis` of every observer with every
+    controller of its model that has a loading set (the pairs of the in-loop norms: backstepping left
+    out, an observer without the estimates a controller needs, e.g. accelerations, skipped).  About
+    5-50 s per pair on the 2-core machine (the SDPs of the 25-state sway-yaw block): not part of
+    ``dpdesign build``; :meth:`ObserverLoadingAnalysis.as_dict` is the JSON form."""
+    rows = []
+    for o in observers:
+        for g in controllers:
+            if g.backstepping is not None or g.loading is None or not same_model(g, o):
+                continue
+            try:
+                rows.append(observer_loading_analysis(g, o.state_space, g.loading))
+            except ValueError:
+                continue          # the observer lacks estimates this controller feeds back
+    return rows
+
+
+def render_observer_loading_section(rows: list[ObserverLoadingAnalysis]) -> str:
+    """The table of :func:`observer_loading_rows` (markdown)."""
+    if not rows:
+        return ""
+    L = ["## Observers over the loading set\n",
+         "The vessel at every loading of its set, the observer and the controller with the nominal model "
+         "(`dpdesign/control/observer_loading.py`). Stability over the hull: one Lyapunov matrix per decoupled "
+         "block at every vertex, checked in float64 (certified for every loading in the hull); the estimation "
+         "error e = (eta - eta^, nu - nu^) from the disturbance w: the largest H-inf norm over the vertices, the "
+         "grid and random interior loadings (a lower bound of the worst case) and the certified upper bound over "
+         "the hull with one P (bounded-real lemma at the vertices).\n",
+         "| observer | design | stability over the hull | w->e nominal | w->e grid max | hull bound | bound / grid |",
+         "|---|---|---|---:|---:|---:|---:|"]
+    for r in rows:
+        bound = f"{r.error_bound:.4g}" if np.isfinite(r.error_bound) else str(r.bound_outcome)
+        ratio = f"{r.ratio:.3g}" if np.isfinite(r.ratio) else "—"
+        L.append(f"| {r.observer} | {r.design} | {r.stability} | {r.nominal_error_hinf:.4g} | "
+                 f"{r.error_grid_max:.4g} | {bound} | {ratio} |")
+    return "\n".join(L) + "\n"
