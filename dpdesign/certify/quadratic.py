@@ -30,7 +30,12 @@ with the block-diagonal P, and :func:`~dpdesign.certify.pdl_brl.check_hull_bound
 rounding bounds on the unsafe side, in the original coordinates.  The SDPs: the stacked margin SDP
 (:class:`~dpdesign.certify.margin_sdp.DirectMarginProblem` at r = 0) and the bound of
 :func:`~dpdesign.certify.pdl_brl.hull_hinf_bound` with ``common=True``, Clarabel directly in balanced
-coordinates.  Only a P that passes the float64 check counts: an inaccurate or failed solve is
+coordinates.  For the bound, first in the balanced-realisation coordinates of the centre system
+(mean_i A_i, [B_1 ... B_N], mean_i C_i; Moore 1981: both Gramians diag(sigma)), in which the P of a
+loop with a slow bias pole (1/1856 s) and fast poles (10 rad/s) is well conditioned, its P mapped
+back (T^T P T) and re-checked in the original coordinates; when that does not pass, in the
+diagonally balanced coordinates alone (the Cybership II sway-yaw block: bound / grid maximum 1.16
+against 4 before).  Only a P that passes the float64 check counts: an inaccurate or failed solve is
 never a certificate on its own, and no solver status makes a result certified; a failure is
 :attr:`QuadraticOutcome.NOT_CERTIFIED` (a common P may still exist, and a parameter-dependent one
 for a loading constant in time is less demanding: this certificate is sufficient only).
@@ -43,12 +48,13 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from dpdesign.certify.margin_sdp import DirectMarginProblem
 from dpdesign.certify.pdl import PdlCheck, check_pdl
-from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, hull_hinf_bound
+from dpdesign.certify.pdl_brl import BoundOutcome, HinfHullBound, check_hull_bound, hull_hinf_bound
 from dpdesign.certify.scaling import commuting_balance, similarity
 
 #: the bound's SDP margins relative to the block's largest vertex norm, tried in turn: a larger margin
@@ -172,6 +178,47 @@ class QuadraticBound:
         return self.outcome is BoundOutcome.CERTIFIED
 
 
+def balancing_transform(A, B, C) -> tuple[np.ndarray, np.ndarray] | None:
+    """(T, T^-1) of the balanced realisation of a stable (A, B, C) (module docstring), or None; the
+    Gramians' tiny eigenvalues are clipped at 1e-14 of the largest (T only conditions the SDP: the
+    proof is the check in the original coordinates)."""
+    try:
+        Wc = sla.solve_continuous_lyapunov(A, -B @ B.T)
+        Wo = sla.solve_continuous_lyapunov(A.T, -C.T @ C)
+        lc, Vc = np.linalg.eigh(0.5 * (Wc + Wc.T))
+        lc = np.maximum(lc, max(float(lc.max()), 1e-300) * 1e-14)
+        R = Vc * np.sqrt(lc)[None, :]
+        lo, U = np.linalg.eigh(0.5 * (R.T @ Wo @ R + (R.T @ Wo @ R).T))
+        lo = np.maximum(lo, max(float(lo.max()), 1e-300) * 1e-14)
+        Tinv = (R @ U) / (lo ** 0.25)[None, :]
+        T = np.linalg.inv(Tinv)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    return (T, Tinv) if np.all(np.isfinite(T)) and np.all(np.isfinite(Tinv)) else None
+
+
+def balanced_bound(As, Bs, Cs, Ds, scale: float) -> HinfHullBound | None:
+    """:func:`hull_hinf_bound` (one P) in the balanced-realisation coordinates of the centre system,
+    P mapped back and the bound re-checked in the original coordinates; None when it does not pass."""
+    tr = balancing_transform(sum(As) / len(As), np.hstack(Bs), sum(Cs) / len(Cs))
+    if tr is None:
+        return None
+    T, Ti = tr
+    hb = hull_hinf_bound([T @ A @ Ti for A in As], [T @ B for B in Bs], [C @ Ti for C in Cs], Ds, scale, None,
+                         common=True, eps_rel=EPS_REL)
+    if not hb.ok:
+        return None
+    b, k = hb.io_scale
+    P = T.T @ hb.P[0] @ T
+    P = 0.5 * (P + P.T)
+    chk = check_hull_bound(As, [B / b for B in Bs], [C / k for C in Cs], [D / (b * k) for D in Ds], [P] * len(As),
+                           hb.level / (b * k))
+    if not chk.ok:
+        return None
+    return HinfHullBound(BoundOutcome.CERTIFIED, hb.level, chk, hb.status, hb.solves, hb.elapsed_s,
+                         tuple([P] * len(As)), hb.io_scale)
+
+
 def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
     """The certified H-inf bound of the vertex channels with one P per block; ``scales(block)``: a norm
     of the order of that block's bound (e.g. its largest over the vertices), which sets the margin."""
@@ -180,9 +227,11 @@ def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
     out = []
     for b in blocks:
         s, i, o = np.array(b.states), np.array(b.inputs), np.array(b.outputs)
-        out.append(hull_hinf_bound([A[np.ix_(s, s)] for A in As], [B[np.ix_(s, i)] for B in Bs],
-                                   [C[np.ix_(o, s)] for C in Cs], [D[np.ix_(o, i)] for D in Ds],
-                                   float(scales(b)), None, common=True, eps_rel=EPS_REL))
+        data = ([A[np.ix_(s, s)] for A in As], [B[np.ix_(s, i)] for B in Bs], [C[np.ix_(o, s)] for C in Cs],
+                [D[np.ix_(o, i)] for D in Ds])
+        sc = float(scales(b))
+        hb = balanced_bound(*data, sc)
+        out.append(hb if hb is not None else hull_hinf_bound(*data, sc, None, common=True, eps_rel=EPS_REL))
     ok = bool(out) and all(r.ok for r in out)
     return QuadraticBound(BoundOutcome.CERTIFIED if ok else BoundOutcome.NOT_CERTIFIED,
                           max(r.level for r in out) if ok else float("nan"), tuple(blocks), tuple(out),
@@ -190,4 +239,4 @@ def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
 
 
 __all__ = ["QuadraticOutcome", "QuadraticStability", "QuadraticBound", "Block", "decoupled_blocks",
-           "quadratic_stability", "quadratic_hinf_bound", "EPS_REL"]
+           "quadratic_stability", "quadratic_hinf_bound", "balancing_transform", "balanced_bound", "EPS_REL"]
