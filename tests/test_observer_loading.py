@@ -129,3 +129,14 @@ def test_far_off_loading_is_not_certified(pid, position):
     assert res.bound is None and np.isnan(res.error_bound)
     qs = quadratic_stability([loop_at(pid, position, v).A for v in light.vertices])
     assert qs.outcome is QuadraticOutcome.NOT_HURWITZ and not qs.ok
+
+
+def test_one_vertex_loop_bound_is_the_nominal_norm(pid, position):
+    """A one-vertex loading set (the nominal model): the certified bound is the nominal loop's
+    ||w -> e||_inf (independent Hamiltonian bisection) to the bounded-real lemma's tolerance (measured
+    5e-5 relative, 2026-12-24)."""
+    one = LoadingSet(LoadingKind.CONDITIONS, (LoadingVertex("nominal", pid.M, pid.D),))
+    res = observer_loading_analysis(pid, position, one, grid=False)
+    ref = hinf(output_feedback_loop(pid, position).error_channel())
+    assert res.stability is LoopStability.CERTIFIED and res.bound_outcome is BoundOutcome.CERTIFIED
+    assert ref <= res.error_bound <= ref * (1 + 1e-3)
