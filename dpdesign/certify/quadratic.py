@@ -238,5 +238,29 @@ def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
                           time.perf_counter() - t0)
 
 
-__all__ = ["QuadraticOutcome", "QuadraticStability", "QuadraticBound", "Block", "decoupled_blocks",
+def stability_from_bound(As, bound: QuadraticBound) -> QuadraticStability | None:
+    """The stability certificate read off a certified bound: the top-left block of the bounded-real
+    inequality is A_i^T P + P A_i < 0 (the io scaling leaves it alone), so the blocks' P, assembled
+    block-diagonally, are re-checked as a Lyapunov matrix of the whole system (float64); None when the
+    bound is not certified, its blocks miss a state, or the check fails (then
+    :func:`quadratic_stability` decides)."""
+    t0 = time.perf_counter()
+    As = [np.asarray(A, dtype=float) for A in As]
+    n = As[0].shape[0]
+    if not bound.ok or sorted(i for b in bound.blocks for i in b.states) != list(range(n)):
+        return None
+    P = np.zeros((n, n))
+    for b, r in zip(bound.blocks, bound.bounds):
+        idx = np.array(b.states)
+        P[np.ix_(idx, idx)] = 0.5 * (r.P[0] + r.P[0].T)
+    chk = check_pdl(As, np.zeros((n, n)), [P] * len(As), 0.0)
+    if not chk.ok:
+        return None
+    return QuadraticStability(QuadraticOutcome.CERTIFIED, P, chk, tuple(len(b.states) for b in bound.blocks),
+                              tuple(r.status for r in bound.bounds), time.perf_counter() - t0,
+                              "the bounded-real P of the error bound")
+
+
+__all__ = ["stability_from_bound", "QuadraticOutcome",
+           "QuadraticStability", "QuadraticBound", "Block", "decoupled_blocks",
            "quadratic_stability", "quadratic_hinf_bound", "balancing_transform", "balanced_bound", "EPS_REL"]

@@ -23,6 +23,8 @@ a loop that fails it gets the vertex and grid evidence only (``affine = False``,
 (surge; sway and yaw), A_i^T P + P A_i < 0 at every vertex proves every loop of the hull Hurwitz
 (also for a loading that varies in time), and the bounded-real inequality (5.31) at every vertex
 bounds ||w -> e||_inf at every loading of the hull.  Both re-checked in float64 with rounding bounds.
+The bound's P is tried first as the stability certificate (the top-left block of (5.31)); the
+stability SDP runs only when that check does not pass.
 
 **Certified** (over the whole hull): :attr:`ObserverLoadingAnalysis.stability` ``certified`` and
 :attr:`ObserverLoadingAnalysis.error_bound` (with ``bound_outcome`` certified).  **Grid evidence**
@@ -44,7 +46,13 @@ import numpy as np
 
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.certify.pdl_brl import BoundOutcome
-from dpdesign.certify.quadratic import QuadraticBound, QuadraticOutcome, quadratic_hinf_bound, quadratic_stability
+from dpdesign.certify.quadratic import (
+    QuadraticBound,
+    QuadraticOutcome,
+    quadratic_hinf_bound,
+    quadratic_stability,
+    stability_from_bound,
+)
 from dpdesign.control.closedloop import Channel
 from dpdesign.control.law import ControlLaw
 from dpdesign.control.outputfeedback import OutputFeedbackLoop, output_feedback_loop
@@ -186,24 +194,26 @@ def observer_loading_analysis(gains: ControlLaw, obs: ObserverMatrices, loading:
         stab = LoopStability.NOT_CERTIFIED
         detail = "the loop is not affine over the hull: vertex and grid evidence only"
     else:
-        qs = quadratic_stability([lp.A for lp in loops], [v.name for v in verts])
+
+        def scale(b) -> float:
+            s, i, o = np.array(b.states), np.array(b.inputs), np.array(b.outputs)
+            return max(hinf_hamiltonian(c.A[np.ix_(s, s)], c.B[np.ix_(s, i)], c.C[np.ix_(o, s)],
+                                        c.D[np.ix_(o, i)]).value for c in chans)
+
+        bound = quadratic_hinf_bound([c.A for c in chans], [c.B for c in chans], [c.C for c in chans],
+                                     [c.D for c in chans], scale)
+        qs = stability_from_bound([lp.A for lp in loops], bound)
+        if qs is None:
+            qs = quadratic_stability([lp.A for lp in loops], [v.name for v in verts])
         stab_s = qs.elapsed_s
         if qs.ok:
             stab, detail = LoopStability.CERTIFIED, (f"one P per block (blocks of {', '.join(map(str, qs.blocks))} "
-                                                     f"states) at the {len(verts)} vertices, float64-checked")
+                                                     f"states) at the {len(verts)} vertices, float64-checked"
+                                                     + (f" ({qs.detail})" if qs.detail else ""))
         elif qs.outcome is QuadraticOutcome.NOT_HURWITZ:
             stab, detail = LoopStability.NOT_HURWITZ, qs.detail
         else:
             stab, detail = LoopStability.NOT_CERTIFIED, qs.detail
-        if stab is not LoopStability.NOT_HURWITZ:
-
-            def scale(b) -> float:
-                s, i, o = np.array(b.states), np.array(b.inputs), np.array(b.outputs)
-                return max(hinf_hamiltonian(c.A[np.ix_(s, s)], c.B[np.ix_(s, i)], c.C[np.ix_(o, s)],
-                                            c.D[np.ix_(o, i)]).value for c in chans)
-
-            bound = quadratic_hinf_bound([c.A for c in chans], [c.B for c in chans], [c.C for c in chans],
-                                         [c.D for c in chans], scale)
     return ObserverLoadingAnalysis(obs.name, gains.name, loops[0].n, tuple(points), affine, stab, detail, nominal,
                                    bound, time.perf_counter() - t0, stab_s)
 
