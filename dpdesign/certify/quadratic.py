@@ -21,12 +21,14 @@ over the vertices of the sparsity pattern of (A_i, B_i, C_i, D_i) (exact zeros: 
 exactly block-diagonal after a permutation, at every vertex and so at every lambda; for the DP loop
 at psi = 0: surge, and sway with yaw).  The norm of a block-diagonal system is the largest norm of
 its blocks, and it is stable iff every block is; so a certificate per block certifies the whole.
-One P per block (assembled block-diagonally for the stability check of the whole system).
+One P per block (assembled block-diagonally for the result), each checked on its block: a check of
+the whole system at once would set its rounding tolerance by the largest block's entries (the
+supply vessel's blocks differ by orders of magnitude) and fail a small block that is fine.
 
 **The proof is the float64 check**: the theorem of :mod:`dpdesign.certify.pdl` with every P_i = P
 (for a common P the pair terms are Q_ij + Q_ji = Q_ii + Q_jj and Phi_ij + Phi_ji = Phi_ii + Phi_jj,
-so they follow from the vertex terms): :func:`~dpdesign.certify.pdl.check_pdl` of the whole system
-with the block-diagonal P, and :func:`~dpdesign.certify.pdl_brl.check_hull_bound` per block, with
+so they follow from the vertex terms): :func:`~dpdesign.certify.pdl.check_pdl` and
+:func:`~dpdesign.certify.pdl_brl.check_hull_bound` per block, with
 rounding bounds on the unsafe side, in the original coordinates.  The SDPs: the stacked margin SDP
 (:class:`~dpdesign.certify.margin_sdp.DirectMarginProblem` at r = 0) and the bound of
 :func:`~dpdesign.certify.pdl_brl.hull_hinf_bound` with ``common=True``, Clarabel directly in balanced
@@ -118,7 +120,7 @@ class QuadraticStability:
 
     outcome: QuadraticOutcome
     P: np.ndarray | None
-    check: PdlCheck | None
+    checks: tuple[PdlCheck, ...]       # per block, float64
     blocks: tuple[int, ...]            # the number of states of each block
     statuses: tuple[str, ...]          # the solver's status per block (a record: the check decides)
     elapsed_s: float
@@ -130,7 +132,7 @@ class QuadraticStability:
 
 
 def quadratic_stability(As: list[np.ndarray], names: list[str] | None = None) -> QuadraticStability:
-    """One P for the vertices ``As`` (module docstring), re-checked in float64 on the whole system."""
+    """One P for the vertices ``As`` (module docstring), re-checked in float64 on every block."""
     t0 = time.perf_counter()
     As = [np.asarray(A, dtype=float) for A in As]
     names = names or [f"vertex {k + 1}" for k in range(len(As))]
@@ -138,11 +140,12 @@ def quadratic_stability(As: list[np.ndarray], names: list[str] | None = None) ->
     for A, nm in zip(As, names):
         top = float(np.max(np.linalg.eigvals(A).real))
         if not top < 0:
-            return QuadraticStability(QuadraticOutcome.NOT_HURWITZ, None, None, (), (), time.perf_counter() - t0,
+            return QuadraticStability(QuadraticOutcome.NOT_HURWITZ, None, (), (), (), time.perf_counter() - t0,
                                       f"at '{nm}' the loop has a pole with real part {top:.4g}")
     blocks = decoupled_blocks(As)
     P = np.zeros((n, n))
-    statuses = []
+    statuses: list[str] = []
+    checks: list[PdlCheck] = []
     for b in blocks:
         idx = np.array(b.states)
         Ab = [A[np.ix_(idx, idx)] for A in As]
@@ -152,14 +155,18 @@ def quadratic_stability(As: list[np.ndarray], names: list[str] | None = None) ->
         status, P_s, s = DirectMarginProblem([similarity(A, d) for A in Ab], np.zeros((k, k)), np.ones(k)).solve(0.0)
         statuses.append(str(status))
         if P_s is None or s is None or not s > 0:
-            return QuadraticStability(QuadraticOutcome.NOT_CERTIFIED, None, None, tuple(len(c.states) for c in blocks),
+            return QuadraticStability(QuadraticOutcome.NOT_CERTIFIED, None, tuple(checks),
+                                      tuple(len(c.states) for c in blocks),
                                       tuple(statuses), time.perf_counter() - t0,
                                       f"no common P for the block of {k} states ({status}, margin {s})")
-        P[np.ix_(idx, idx)] = d[:, None] * (0.5 * (P_s + P_s.T)) * d[None, :]
-    chk = check_pdl(As, np.zeros((n, n)), [P] * len(As), 0.0)
-    out = QuadraticOutcome.CERTIFIED if chk.ok else QuadraticOutcome.NOT_CERTIFIED
-    return QuadraticStability(out, P if chk.ok else None, chk, tuple(len(c.states) for c in blocks), tuple(statuses),
-                              time.perf_counter() - t0, "" if chk.ok else "the common P failed the float64 check")
+        Pb = d[:, None] * (0.5 * (P_s + P_s.T)) * d[None, :]
+        P[np.ix_(idx, idx)] = Pb
+        checks.append(check_pdl(Ab, np.zeros((k, k)), [Pb] * len(Ab), 0.0))
+    ok = all(c.ok for c in checks)
+    out = QuadraticOutcome.CERTIFIED if ok else QuadraticOutcome.NOT_CERTIFIED
+    return QuadraticStability(out, P if ok else None, tuple(checks), tuple(len(c.states) for c in blocks),
+                              tuple(statuses), time.perf_counter() - t0,
+                              "" if ok else "the common P of a block failed the float64 check")
 
 
 @dataclass(frozen=True)
@@ -241,7 +248,7 @@ def quadratic_hinf_bound(As, Bs, Cs, Ds, scales) -> QuadraticBound:
 def stability_from_bound(As, bound: QuadraticBound) -> QuadraticStability | None:
     """The stability certificate read off a certified bound: the top-left block of the bounded-real
     inequality is A_i^T P + P A_i < 0 (the io scaling leaves it alone), so the blocks' P, assembled
-    block-diagonally, are re-checked as a Lyapunov matrix of the whole system (float64); None when the
+    block-diagonally, are re-checked as Lyapunov matrices of their blocks (float64); None when the
     bound is not certified, its blocks miss a state, or the check fails (then
     :func:`quadratic_stability` decides)."""
     t0 = time.perf_counter()
@@ -250,13 +257,16 @@ def stability_from_bound(As, bound: QuadraticBound) -> QuadraticStability | None
     if not bound.ok or sorted(i for b in bound.blocks for i in b.states) != list(range(n)):
         return None
     P = np.zeros((n, n))
+    checks = []
     for b, r in zip(bound.blocks, bound.bounds):
         idx = np.array(b.states)
-        P[np.ix_(idx, idx)] = 0.5 * (r.P[0] + r.P[0].T)
-    chk = check_pdl(As, np.zeros((n, n)), [P] * len(As), 0.0)
-    if not chk.ok:
+        Pb = 0.5 * (r.P[0] + r.P[0].T)
+        P[np.ix_(idx, idx)] = Pb
+        Ab = [A[np.ix_(idx, idx)] for A in As]
+        checks.append(check_pdl(Ab, np.zeros((len(idx), len(idx))), [Pb] * len(Ab), 0.0))
+    if not all(c.ok for c in checks):
         return None
-    return QuadraticStability(QuadraticOutcome.CERTIFIED, P, chk, tuple(len(b.states) for b in bound.blocks),
+    return QuadraticStability(QuadraticOutcome.CERTIFIED, P, tuple(checks), tuple(len(b.states) for b in bound.blocks),
                               tuple(r.status for r in bound.bounds), time.perf_counter() - t0,
                               "the bounded-real P of the error bound")
 
