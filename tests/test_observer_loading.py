@@ -140,3 +140,27 @@ def test_one_vertex_loop_bound_is_the_nominal_norm(pid, position):
     ref = hinf(output_feedback_loop(pid, position).error_channel())
     assert res.stability is LoopStability.CERTIFIED and res.bound_outcome is BoundOutcome.CERTIFIED
     assert ref <= res.error_bound <= ref * (1 + 1e-3)
+
+
+def test_the_report_section_rounds_the_bound_up_and_says_when_it_is_loose(tmp_path):
+    """report/observers.py: the certified error bound is written rounded UP to 4 significant digits (a bound
+    stays a bound, also in observer_loading.csv at 8), and a bound more than LOOSE_RATIO times the grid
+    maximum is called uninformative; rendered through the report's writer."""
+    from types import SimpleNamespace
+
+    from dpdesign.report.document import write_report
+    from dpdesign.report.observers import LOOSE_RATIO
+
+    def row(obs, bound, grid):
+        return SimpleNamespace(observer=obs, design="cs2-pid", stability="certified", nominal_error_hinf=2.0,
+                               error_bound=bound, error_grid_max=grid, ratio=bound / grid, bound_outcome="certified",
+                               worst=SimpleNamespace(name="mass+25%"))
+
+    rows = [row("tight", 2.3420218, 2.026), row("loose", 5.01e-3, 5.01e-3 / (2 * LOOSE_RATIO))]
+    out = tmp_path / "r"
+    write_report(None, out, observer_loading=rows)
+    text = (out / "report.md").read_text()
+    assert "| tight | cs2-pid | certified | 2 | 2.026 | 2.343 |" in text
+    assert "`loose` with `cs2-pid`" in text and "`tight`" not in text.split("For ")[-1]
+    csv = (out / "observer_loading.csv").read_text().splitlines()
+    assert csv[1].split(",")[6] == "2.3420218" and float(csv[2].split(",")[6]) >= 5.01e-3

@@ -25,6 +25,11 @@ def report(
     campaign: list[Path] = typer.Option([], "--campaign", metavar="DIR",
                                         help="A 'dpdesign campaign -o DIR' output folder "
                                              "to include (capability table and polar plot); repeatable."),
+    observer_loading: bool = typer.Option(False, "--observer-loading",
+                                          help="Add every observer with every controller of its model over the "
+                                               "controller's loading set: loop stability certified over the hull, "
+                                               "the estimation-error gain's grid maximum and certified bound "
+                                               "(about 10-20 s a pair)."),
 ):
     """Write the Markdown design report: certified r_max, induced gains, T_f sensitivity, Bode plots;
     thesis Tables 6.1-6.3 beside the designs that reproduce the thesis.
@@ -41,6 +46,7 @@ def report(
     if not gainfiles and not campaign:
         raise InputError("GAINFILE", None, "at least one gain file (or a --campaign folder)", "none")
     AtomicDirWriter(out).check_target(out / "report.md")   # an unusable folder refused before the work
-    files = report_to_folder(gainfiles, out, baseline, not no_sweep, simulation, progress, campaign)
+    files = report_to_folder(gainfiles, out, baseline, not no_sweep, simulation, progress, campaign,
+                             observer_loading=observer_loading)
     for f in files:
         progress(f"wrote {f}")

@@ -21,7 +21,8 @@ Keys (paths relative to the project file; docs/project.md has a worked example):
                         ``plots`` (default true), ``baseline`` (a design name, optional)}
 ``reports``             list of {``output`` folder, ``designs`` (``all`` or a list of names or
                         gain-file paths), ``simulations`` (scenario names of the simulations above),
-                        ``baseline``, ``sweep`` (T_f sweep, default true)}
+                        ``baseline``, ``sweep`` (T_f sweep, default true), ``observer_loading``
+                        (default false: the observers over the loading set, a few minutes)}
 ``capabilities``        list of {``vessel`` path, ``output`` folder, ``failures`` (``all``, default, or a
                         list of group / thruster names), ``directions_deg`` (step, default 10),
                         ``beaufort`` (table path, default the shipped WMO table), ``margin``
@@ -76,6 +77,8 @@ class ReportStep:
     sweep: bool = True
     #: ``dpdesign campaign -o DIR`` folders whose capability summary the report includes
     campaigns: tuple[Path, ...] = ()
+    #: the observers over the loading set (every observer with every controller of its model that has one)
+    observer_loading: bool = False
 
 
 @dataclass(frozen=True)
@@ -183,7 +186,8 @@ def parse_project(loaded: Loaded) -> Project:
             baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None))
     reports = []
     for n in (root_node["reports"].list() if root_node.has("reports") else []):
-        n.mapping(["output", "designs", "simulations", "baseline", "sweep", "campaigns"], ["output"])
+        n.mapping(["output", "designs", "simulations", "baseline", "sweep", "campaigns", "observer_loading"],
+                  ["output"])
         designs = None
         if n.has("designs") and n["designs"].value != ALL:
             designs = _design_refs(n["designs"], root)
@@ -193,7 +197,8 @@ def parse_project(loaded: Loaded) -> Project:
             if n.has("simulations") else (),
             baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None,
             sweep=n["sweep"].boolean() if n.has("sweep") else True,
-            campaigns=tuple(_existing_folder(c, root) for c in n["campaigns"].list()) if n.has("campaigns") else ()))
+            campaigns=tuple(_existing_folder(c, root) for c in n["campaigns"].list()) if n.has("campaigns") else (),
+            observer_loading=n["observer_loading"].boolean() if n.has("observer_loading") else False))
     caps = []
     for n in (root_node["capabilities"].list() if root_node.has("capabilities") else []):
         n.mapping(["vessel", "output", "failures", "directions_deg", "beaufort", "margin", "campaigns"],

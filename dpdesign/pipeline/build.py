@@ -230,7 +230,8 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
                                 f"names of the project's simulated scenarios {sorted(scenario_names)}", f"'{sname}'")
             sim_dirs.append(scenario_names[sname])
         opts = {"baseline": rep.baseline, "sweep": rep.sweep, "designs": [_rel(project, g) for g in gains],
-                "simulations": list(rep.simulations), "campaigns": [_rel(project, c) for c in rep.campaigns]}
+                "simulations": list(rep.simulations), "campaigns": [_rel(project, c) for c in rep.campaigns],
+                **({"observer_loading": True} if rep.observer_loading else {})}
         step = f"report:{_rel(project, rep.output)}"
         if _skip_current(state, force, result, step, opts, [rep.output], f"report {rep.output}", progress):
             continue
@@ -241,7 +242,8 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
                            and not f.name.startswith(".")})
         for c in rep.campaigns:
             inputs[(c / "results.parquet").resolve()] = sha256_file(c / "results.parquet")
-        files = report_to_folder(gains, rep.output, rep.baseline, rep.sweep, sim_dirs, progress, list(rep.campaigns))
+        files = report_to_folder(gains, rep.output, rep.baseline, rep.sweep, sim_dirs, progress, list(rep.campaigns),
+                                 observer_loading=rep.observer_loading)
         state.record(step, opts, inputs, files)
         result.steps.append(StepResult(step, Outcome.BUILT, files, time.perf_counter() - t0))
         progress(f"build: report: wrote {len(files)} file(s) to {rep.output}")

@@ -14,7 +14,7 @@ from dpdesign.pipeline.inputs import read_gains
 from dpdesign.report.capability import capability, criteria_from_meta
 from dpdesign.report.controllers import compute_report
 from dpdesign.report.document import write_report
-from dpdesign.report.observers import observer_numbers
+from dpdesign.report.observers import observer_loading_rows, observer_numbers
 from dpdesign.report.robustness import compute_robustness
 from dpdesign.report.sampled import sampled_rows
 from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
@@ -22,9 +22,11 @@ from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
 
 def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, sweep: bool,
                      simulations: list[Path], progress: Callable[[str], None],
-                     campaigns: list[Path] | None = None) -> list[Path]:
+                     campaigns: list[Path] | None = None, observer_loading: bool = False) -> list[Path]:
     """Read every gain file (observer certificates re-verified), simulation folder and campaign
-    folder, compute the report's numbers and write it to ``out`` (all or nothing); the files written."""
+    folder, compute the report's numbers and write it to ``out`` (all or nothing); the files written.
+    ``observer_loading``: add every observer with every controller of its model over the controller's
+    loading set (:func:`~dpdesign.report.observers.observer_loading_rows`, about 10-20 s a pair)."""
     gfs, obs, obs_files = [], [], []
     for p in gainfiles:
         gf = read_gains(p)
@@ -48,7 +50,11 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
     data = compute_report(gfs, baseline=baseline, tf_sweep=sweep, progress=progress) if gfs else None
     in_loop = in_loop_norms(gfs, obs_files, data.baseline if data is not None else None) if gfs and obs_files else []
     robust = compute_robustness(gfs, progress, {s.name: s.rmax_deg_s for s in data.summaries} if data else None)
-    return write_report(data, out, obs, in_loop, sims, robust, camps, sampled_rows(gfs, sims))
+    loading_rows = []
+    if observer_loading and gfs and obs_files:
+        progress(f"report: {len(obs_files)} observer(s) over the loading sets of {len(gfs)} controller(s)")
+        loading_rows = observer_loading_rows(gfs, obs_files, progress)
+    return write_report(data, out, obs, in_loop, sims, robust, camps, sampled_rows(gfs, sims), loading_rows)
 
 
 __all__ = ["report_to_folder"]

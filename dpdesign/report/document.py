@@ -21,7 +21,7 @@ from dpdesign.report.figures import (
     notch_sensitivity_png,
     tf_sweep_png,
 )
-from dpdesign.report.observers import render_observer_section
+from dpdesign.report.observers import observer_loading_csv, render_observer_loading_section, render_observer_section
 from dpdesign.report.robustness import RobustReport, render_robust_section
 from dpdesign.report.sampled import SampledRow, render_sampled_section
 from dpdesign.report.simulation import render_in_loop_section, render_simulation_section
@@ -286,7 +286,7 @@ def _slug(vessel: str) -> str:
 def write_report(data: ReportData | None, out_dir: str | Path, observers: list | None = None,
                  in_loop: list | None = None, simulations: list | None = None,
                  robust: RobustReport | None = None, campaigns: list | None = None,
-                 sampled: list[SampledRow] | None = None) -> list[Path]:
+                 sampled: list[SampledRow] | None = None, observer_loading: list | None = None) -> list[Path]:
     """Write report.md, PNGs and CSVs atomically (all or nothing).
 
     ``data``: the controller part (Tables 6.1-6.2); ``observers``: a list of
@@ -296,7 +296,9 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
     ``campaigns``: (name, description, :class:`~dpdesign.report.capability.Capability`) of each
     campaign folder (section, ``capability_<name>.png`` and ``.csv``); ``sampled``:
     :class:`~dpdesign.report.sampled.SampledRow` of the designs with a sampled-data certificate
-    (section and ``sampled_data.csv``).
+    (section and ``sampled_data.csv``); ``observer_loading``:
+    :class:`~dpdesign.control.observer_loading.ObserverLoadingAnalysis` of observer-controller pairs over
+    the loading set (section and ``observer_loading.csv``).
     """
     out = Path(out_dir)
     observers = observers or []
@@ -313,6 +315,8 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
         head += "\n" + render_observer_section(observers, in_loop)
     if in_loop:
         head += "\n" + render_in_loop_section(in_loop)
+    if observer_loading:
+        head += "\n" + render_observer_loading_section(observer_loading)
     copies: dict[str, bytes] = {}
     if simulations:
         head += "\n" + render_simulation_section(simulations, _sim_figure_name)
@@ -343,6 +347,8 @@ def write_report(data: ReportData | None, out_dir: str | Path, observers: list |
                 wr.stage_text(out / "observer_loop_tradeoff.csv", _csv(loop_rows))
         if in_loop:
             wr.stage_text(out / "in_loop_norms.csv", _csv([dict(r.__dict__) for r in in_loop]))
+        if observer_loading:
+            wr.stage_text(out / "observer_loading.csv", _csv(observer_loading_csv(observer_loading)))
         if sampled:
             wr.stage_text(out / "sampled_data.csv", _csv([
                 {"design": r.design, "yaw_rate_limit_deg_s": r.limit_deg_s, "T_max_s": r.T_max_s,

@@ -274,8 +274,8 @@ def same_model(g: GainFile, o: ObserverGainFile) -> bool:
                for a, b in ((g.M, o.M), (g.D, o.D), (g.G, o.G)))
 
 
-def observer_loading_rows(controllers: list[GainFile],
-                          observers: list[ObserverGainFile]) -> list[ObserverLoadingAnalysis]:
+def observer_loading_rows(controllers: list[GainFile], observers: list[ObserverGainFile],
+                          progress=None) -> list[ObserverLoadingAnalysis]:
     """:func:`~dpdesign.control.observer_loading.observer_loading_analysis` of every observer with every
     controller of its model that has a loading set (the pairs of the in-loop norms: backstepping left
     out, an observer without the estimates a controller needs, e.g. accelerations, skipped).  About
@@ -290,6 +290,9 @@ def observer_loading_rows(controllers: list[GainFile],
                 rows.append(observer_loading_analysis(g, o.state_space, g.loading))
             except ValueError:
                 continue          # the observer lacks estimates this controller feeds back
+            if progress:
+                progress(f"report: {o.name} with {g.name} over {len(g.loading.vertices)} loading vertices: "
+                         f"{rows[-1].stability}")
     return rows
 
 
@@ -307,8 +310,35 @@ def render_observer_loading_section(rows: list[ObserverLoadingAnalysis]) -> str:
          "| observer | design | stability over the hull | w->e nominal | w->e grid max | hull bound | bound / grid |",
          "|---|---|---|---:|---:|---:|---:|"]
     for r in rows:
-        bound = f"{r.error_bound:.4g}" if np.isfinite(r.error_bound) else str(r.bound_outcome)
+        bound = f"{_up(r.error_bound):.4g}" if np.isfinite(r.error_bound) else str(r.bound_outcome)
         ratio = f"{r.ratio:.3g}" if np.isfinite(r.ratio) else "—"
         L.append(f"| {r.observer} | {r.design} | {r.stability} | {r.nominal_error_hinf:.4g} | "
                  f"{r.error_grid_max:.4g} | {bound} | {ratio} |")
+    loose = sorted({f"`{r.observer}` with `{r.design}`" for r in rows
+                    if np.isfinite(r.ratio) and r.ratio > LOOSE_RATIO})
+    if loose:
+        L += ["", f"For {', '.join(loose)} the certified bound is more than {LOOSE_RATIO:g} times the grid maximum: "
+              "certified, but one Lyapunov matrix for the whole set is too conservative there to bound the worst "
+              "case usefully (read the grid maximum as the estimate, the bound only as a proof of finiteness)."]
     return "\n".join(L) + "\n"
+
+
+#: above this bound / grid ratio the section says the certified bound is too loose to be informative
+LOOSE_RATIO = 10.0
+
+
+def _up(x: float, digits: int = 4) -> float:
+    """``x`` rounded up to ``digits`` significant digits (a written upper bound stays an upper bound)."""
+    if not (np.isfinite(x) and x > 0):
+        return x
+    e = int(np.floor(np.log10(x))) - digits + 1
+    return float(np.ceil(x / 10.0 ** e * (1 - 1e-12)) * 10.0 ** e)
+
+
+def observer_loading_csv(rows: list[ObserverLoadingAnalysis]) -> list[dict]:
+    """The rows of ``observer_loading.csv`` (norms to 8 significant digits, the bound rounded up)."""
+    return [{"observer": r.observer, "design": r.design, "stability": str(r.stability),
+             "nominal_error_hinf": float(f"{r.nominal_error_hinf:.8g}"),
+             "error_grid_max": float(f"{r.error_grid_max:.8g}"), "error_grid_max_at": r.worst.name,
+             "error_bound": _up(r.error_bound, 8) if np.isfinite(r.error_bound) else None,
+             "bound_outcome": str(r.bound_outcome)} for r in rows]
