@@ -116,3 +116,36 @@ def test_goals_out_of_scope_are_refused_naming_the_key(goals, key):
     with pytest.raises(SpecError) as exc:
         pdl_lmi_synthesis(p, [], [], goals)
     assert exc.value.key == key and key in str(exc.value)
+
+
+def _spec_copy(tmp_path, robust: str, objective: str = "hinf"):
+    import shutil
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "specs"
+    (tmp_path / "controllers").mkdir(parents=True)
+    (tmp_path / "vessels").mkdir()
+    shutil.copy(root / "vessels" / "cybership2.yaml", tmp_path / "vessels" / "cybership2.yaml")
+    text = (root / "controllers" / "cs2-lmi-robust.yaml").read_text()
+    text = text.replace("robust: true ", f"robust: {robust} ").replace("objective: hinf", f"objective: {objective}")
+    if objective == "h2":
+        text = text.replace("performance:\n", "performance:\n  h2: {x: 1.0, y: 1.0, psi: 1.0}\n")
+    path = tmp_path / "controllers" / "cs2-lmi-robust.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_spec_opts_in_with_robust_parameter_dependent_and_true_stays_common_x(tmp_path):
+    """``design.robust: parameter_dependent`` selects the dilated synthesis; the shipped ``true`` stays
+    the common X; a goal out of its scope is refused at parse time naming the key."""
+    from dpdesign.files.specs import read_spec
+
+    assert read_spec(_spec_copy(tmp_path / "a", "true")).robust_lyapunov == "common"
+    spec = read_spec(_spec_copy(tmp_path / "b", "parameter_dependent"))
+    assert spec.robust and spec.robust_lyapunov == "parameter_dependent"
+    with pytest.raises(SpecError) as exc:
+        read_spec(_spec_copy(tmp_path / "c", "parameter_dependent", "h2"))
+    assert "design.objective" in str(exc.value.key)
+    with pytest.raises(SpecError) as exc:
+        read_spec(_spec_copy(tmp_path / "d", "pdl"))
+    assert "design.robust" in str(exc.value.key)

@@ -31,7 +31,11 @@
                                        per-vertex norms). ``hinf_bound`` / ``h2_bound`` beside
                                        either objective hold over the hull too (mixed design);
                                        region and r_max hold at every vertex. No second stage
-                                       (unique gain) for h2 or mixed designs
+                                       (unique gain) for h2 or mixed designs.
+                                       ``parameter_dependent`` (opt-in) designs the one gain with
+                                       one X_i per vertex in a dilated bounded-real lemma and a
+                                       common slack (:mod:`dpdesign.control.lmi.pdl_synthesis`):
+                                       ``objective: hinf`` only (no ``h2_bound``, ``max_gain``)
 =====================================  =========================================================
 
 ``method: lmi`` controller spec (``schema: dpdesign.controller/1``): ``name``, ``description``,
@@ -51,8 +55,16 @@ from __future__ import annotations
 import numpy as np
 
 from dpdesign.control.closedloop import INPUT_ALIASES, OUTPUT_ALIASES, AccelerationFilter
-from dpdesign.control.lmi.design import LTI_KIND, METHOD, DpLmiSpec, LtiPlantSpec
+from dpdesign.control.lmi.design import (
+    LTI_KIND,
+    LYAPUNOV_COMMON,
+    LYAPUNOV_PARAMETER_DEPENDENT,
+    METHOD,
+    DpLmiSpec,
+    LtiPlantSpec,
+)
 from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.pdl_synthesis import check_scope
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import (
     disk,
@@ -65,7 +77,7 @@ from dpdesign.control.lmi.regions import (
 )
 from dpdesign.control.lmi.robust_synthesis import ROBUST_OBJECTIVES
 from dpdesign.core.diagnostics import SpecWarning
-from dpdesign.core.errors import InfeasibleError
+from dpdesign.core.errors import InfeasibleError, SpecError
 from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, description_of, design_name, expect_schema, referenced_file
 from dpdesign.files.controller_spec import CONTROLLER_SCHEMA, filter_warnings, parse_analysis, parse_measured_filter
@@ -244,14 +256,26 @@ def parse_dp_lmi_spec(loaded: Loaded, reader: SpecReader) -> DpLmiSpec:
     goals = parse_design(root["design"], True)
     if goals.uses_hinf and hinf_w is None:
         raise perf.fail("a 'hinf' output mapping for an H-inf objective or bound", "none", key="performance.hinf")
-    robust = root["design"]["robust"].boolean() if root["design"].has("robust") else False
+    robust, lyapunov = False, LYAPUNOV_COMMON
+    if root["design"].has("robust"):
+        node = root["design"]["robust"]
+        if isinstance(node.value, str):
+            lyapunov = node.string([LYAPUNOV_PARAMETER_DEPENDENT])
+            robust = True
+        else:
+            robust = node.boolean()
     if robust and vessel.loading is None:
         raise root["design"]["robust"].fail("a vessel spec with a loading section (conditions or ranges) for "
                                             "robust: true", f"{vessel.source} without loading")
     if robust and goals.objective not in ROBUST_OBJECTIVES:
         raise root["design"]["objective"].fail("objective: hinf or h2 for a robust design over the loading set",
                                                f"objective: {goals.objective}")
+    if lyapunov == LYAPUNOV_PARAMETER_DEPENDENT:
+        try:
+            check_scope(goals)
+        except SpecError as exc:
+            raise root["design"][str(exc.key).split(".")[-1]].fail(exc.expected, exc.found) from None
     return DpLmiSpec(name=name, description=description_of(root),
                      vessel=vessel, filter=filt, disturbances=dist, hinf_weights=hinf_w, h2_weights=h2_w,
                      goals=goals, analysis=parse_analysis(root), path=path, sha256=loaded.sha256, warnings=warns,
-                     robust=robust)
+                     robust=robust, robust_lyapunov=lyapunov)

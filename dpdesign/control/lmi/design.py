@@ -18,6 +18,7 @@ from dpdesign.control.analysis import Analysis, analysis_rmax
 from dpdesign.control.closedloop import AccelerationFilter, closed_loop
 from dpdesign.control.design import AnalysisSettings, Design
 from dpdesign.control.lmi.objectives import DesignGoals
+from dpdesign.control.lmi.pdl_synthesis import pdl_lmi_synthesis
 from dpdesign.control.lmi.plant import DpPlant, LtiPlant, dp_plant
 from dpdesign.control.lmi.robust_synthesis import (
     INTERIOR_SAMPLES,
@@ -34,6 +35,9 @@ from dpdesign.modelling.vessel import Vessel
 METHOD = "lmi"
 #: the ``kind`` of a spec (and gain file) for any LTI plant (5.29)
 LTI_KIND = "lti-plant"
+#: the values of DpLmiSpec.robust_lyapunov (``design.robust: true`` / ``parameter_dependent``)
+LYAPUNOV_COMMON = "common"
+LYAPUNOV_PARAMETER_DEPENDENT = "parameter_dependent"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,6 +62,9 @@ class DpLmiSpec(TypedSpec):
     analysis: AnalysisSettings
     #: design one K for every vertex of the vessel's loading set (:mod:`.robust_synthesis`)
     robust: bool = False
+    #: the Lyapunov matrices of a robust design: one common X (``design.robust: true``), or one X_i per
+    #: vertex with a common slack (``design.robust: parameter_dependent``, :mod:`.pdl_synthesis`)
+    robust_lyapunov: str = "common"
 
 
 @dataclass
@@ -137,7 +144,11 @@ def design_dp_lmi(spec: DpLmiSpec) -> DpLmiDesign:
             inside = [(v.name, dp_plant(v.M, v.D, filt, vessel.G, spec.disturbances, hinf_w or h2_w,
                                         h2_w if hinf_w else None).plant)
                       for v, _ in interior_points(vessel.loading, INTERIOR_SAMPLES, INTERIOR_SEED)]
-        rob = robust_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals, an.rmax_rtol, inside)
+        if spec.robust_lyapunov == LYAPUNOV_PARAMETER_DEPENDENT:
+            rob = pdl_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals,
+                                    an.rmax_rtol).as_robust(dp.plant, spec.goals)
+        else:
+            rob = robust_lmi_synthesis(dp.plant, plants, [v.name for v in verts], spec.goals, an.rmax_rtol, inside)
         r = rob.result
     else:
         r = synthesise_goals(dp.plant, spec.goals, an.rmax_rtol, spec.path, DP_SCALING_ADVICE)

@@ -86,7 +86,7 @@ import numpy as np
 from dpdesign.certify.pdl import PdlRmaxResult, pdl_rmax
 from dpdesign.certify.robust import RobustRmaxResult, robust_rmax
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
-from dpdesign.control.lmi.conditioning import choose_scaling
+from dpdesign.control.lmi.conditioning import Scaling, choose_scaling
 from dpdesign.control.lmi.objectives import (
     DROP_X_CONE,
     EPS_LMI,
@@ -100,11 +100,16 @@ from dpdesign.control.lmi.objectives import (
 )
 from dpdesign.control.lmi.plant import LtiPlant
 from dpdesign.control.lmi.regions import RegionPiece
-from dpdesign.control.lmi.results import Attempt
+from dpdesign.control.lmi.results import Attempt, LmiResult
+from dpdesign.control.lmi.robust_synthesis import RobustLmiResult
+from dpdesign.control.lmi.unique import SecondStage, Uniqueness
 from dpdesign.core.errors import NumericalError, SpecError
-from dpdesign.core.solvers import SolverStatus, solve
+from dpdesign.core.solvers import SolverStatus, solve, solver_version
 
 SOLVERS = ("CLARABEL", "SCS")
+#: why a parameter-dependent design keeps its first-stage point
+NO_SECOND_STAGE = ("no second stage (unique gain) for the parameter-dependent synthesis: its gain is the solver's "
+                   "point and may depend on the BLAS kernel")
 #: the dilation parameter a tried, times 1 / ||A_nominal||_2 of the scaled nominal plant (fixed and
 #: deterministic; the smallest keeps the common-X point feasible up to O(a))
 ALPHA_GRID = (0.01, 0.1)
@@ -259,6 +264,9 @@ class PdlSynthesisResult:
     solve_s: float                                     # time in the SDP solves
     elapsed_s: float
     failures: tuple[str, ...] = ()                     # why an independent certificate did not pass
+    scaling: Scaling | None = None                     # the coordinates the LMIs were posed in
+    X_nominal: np.ndarray | None = None                # the nominal plant's X (scaled; sum l_i X_i inside the hull)
+    rmax_design_rad_s: float | None = None             # the rate at which (5.41) was imposed
 
     @property
     def ok(self) -> bool:
@@ -274,6 +282,24 @@ class PdlSynthesisResult:
     @property
     def worst_hinf_achieved(self) -> tuple[float, str]:
         return max((c.hinf_achieved or 0.0, n) for c, n in zip(self.vertex_certificates, self.vertices))
+
+    def as_robust(self, nominal: LtiPlant, goals: DesignGoals) -> RobustLmiResult:
+        """The design as the common-X synthesis reports one (:class:`.robust_synthesis.RobustLmiResult`,
+        what the gain file's ``lmi`` section holds), its nominal view with X the nominal plant's X_i and
+        Y = -K X; the dilated record in ``parameter_dependent``."""
+        sc, Xs = self.scaling, self.X_nominal
+        assert sc is not None and Xs is not None
+        Ks = (self.K / sc.S_u[:, None]) / sc.T[None, :]
+        Ys = -Ks @ Xs
+        res = LmiResult(nominal, goals, self.K, sc.unscale_X(Xs), (sc.S_u[:, None] * Ys) / sc.T[None, :],
+                        self.hinf_bound, None, self.rmax_design_rad_s,
+                        {c.name: c for c in self.vertex_checks[0].checks}, self.vertex_certificates[0], self.solver,
+                        self.status, solver_version(self.solver), sc, attempts=list(self.attempts),
+                        synthesis_s=self.elapsed_s)
+        res.second_stage = SecondStage(Uniqueness.FIRST_STAGE, reason=NO_SECOND_STAGE)
+        return RobustLmiResult(res, self.vertices, self.hinf_bound, self.vertex_certificates, self.robust_rmax,
+                               tuple(c.level for c in self.vertex_checks), list(self.attempts), self.elapsed_s,
+                               parameter_dependent=self.as_dict())
 
     def as_dict(self) -> dict:
         w = self.worst_hinf_achieved
@@ -417,7 +443,7 @@ def pdl_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names: l
             if goals.hinf_bound is not None and level > goals.hinf_bound:
                 reasons.append(f"a = {rel:g}, {solver}: certified level {level:.8g} exceeds the bound")
                 continue
-            found = (level, av, sc.unscale_gain(Ks), vc, solver, str(out.status))
+            found = (level, av, sc.unscale_gain(Ks), vc, solver, str(out.status), Xv[0])
             break
         grid.append((rel, float("nan") if found is None else found[0]))
         if found is not None and (best is None or found[0] < best[0]):
@@ -427,7 +453,7 @@ def pdl_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names: l
                              f"infeasibility): no grid point re-verified at every vertex ({'; '.join(reasons)}). "
                              "What to change in the spec: a smaller loading set, a looser design.rmax_deg_s or "
                              "design.hinf_bound, or design.robust: true (common X)")
-    level, av, K, vc, solver, status = best
+    level, av, K, vc, solver, status, X_nom = best
     certs = tuple(certify_closed_loop(p, goals, K, level, None, rmax_rtol) for p in plants)
     rr = pr = None
     if goals.rmax_rad_s is not None:
@@ -441,7 +467,8 @@ def pdl_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names: l
         fails.append(f"r_max over the set {set_r:.6g} rad/s below the prescribed {goals.rmax_rad_s:.6g} rad/s")
     outcome = PdlOutcome.NOT_CERTIFIED if fails else PdlOutcome.CERTIFIED
     return PdlSynthesisResult(outcome, K, float(level), av, tuple(labels), vc, certs, rr, pr, solver,
-                              status, tuple(attempts), tuple(grid), solve_s, time.perf_counter() - t0, tuple(fails))
+                              status, tuple(attempts), tuple(grid), solve_s, time.perf_counter() - t0, tuple(fails),
+                              sc, X_nom, r_design)
 
 
 __all__ = ["ALPHA_GRID", "PdlOutcome", "PdlScope", "PdlSynthesisResult", "VertexCheck", "check_scope", "dilated_brl",

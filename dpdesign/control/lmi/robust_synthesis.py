@@ -212,6 +212,9 @@ class RobustLmiResult:
     vertex_h2_levels: tuple[float, ...] = ()
     #: the H2 bound checked at plants inside the set (evidence), None without an H2 norm
     interior: InteriorH2 | None = None
+    #: the parameter-dependent synthesis' own record (:meth:`.pdl_synthesis.PdlSynthesisResult.as_dict`),
+    #: None for the common X (whose record is unchanged)
+    parameter_dependent: dict | None = None
 
     @property
     def ok(self) -> bool:
@@ -249,6 +252,8 @@ class RobustLmiResult:
         if self.robust_rmax is not None:
             d["robust_rmax_deg_s"] = self.robust_rmax.rmax_deg_s
             d["robust_rmax_limiting_vertex"] = self.robust_rmax.limiting_vertex
+        if self.parameter_dependent is not None:
+            d["parameter_dependent"] = self.parameter_dependent
         return d
 
 
