@@ -6,6 +6,8 @@ Hamiltonian norms at the vertices and inside the hull (evidence), and the goals 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -149,3 +151,24 @@ def test_spec_opts_in_with_robust_parameter_dependent_and_true_stays_common_x(tm
     with pytest.raises(SpecError) as exc:
         read_spec(_spec_copy(tmp_path / "d", "pdl"))
     assert "design.robust" in str(exc.value.key)
+
+
+@pytest.mark.slow
+def test_shipped_set_parameter_dependent_synth_end_to_end(tmp_path):
+    """``dpdesign synth`` of cs2-lmi-robust with ``robust: parameter_dependent`` (about a minute): the
+    gain file records the dilated synthesis, every vertex certificate passes, the bound is at most
+    the common-X bound of tests/golden/cs2-lmi-robust.gains.yaml up to the grid's O(a), and one P
+    proves r_max >= 600 deg/s over the set."""
+    import yaml
+    from typer.testing import CliRunner
+
+    from dpdesign.cli import app
+
+    spec = _spec_copy(tmp_path / "s", "parameter_dependent")
+    res = CliRunner().invoke(app, ["-q", "synth", str(spec), "-o", str(tmp_path / "out")])
+    assert res.exit_code == 0, res.output
+    rs = yaml.safe_load((tmp_path / "out" / "cs2-lmi-robust.gains.yaml").read_text())["lmi"]["robust_synthesis"]
+    golden = yaml.safe_load((Path(__file__).resolve().parent / "golden" / "cs2-lmi-robust.gains.yaml").read_text())
+    assert rs["ok"] and rs["parameter_dependent"]["outcome"] == "certified"
+    assert rs["hinf_bound"] <= golden["lmi"]["robust_synthesis"]["hinf_bound"] * (1 + 1e-4)
+    assert rs["worst_hinf_achieved"] <= rs["hinf_bound"] and rs["robust_rmax_deg_s"] >= 600.0
