@@ -73,6 +73,14 @@ ladder :data:`.objectives.LADDER`; the closed loop of K is certified independent
 region, r_max at least the prescribed value) and over the set by the robust r_max of one P
 (:func:`dpdesign.certify.robust.robust_rmax`), and when one P does not reach the prescribed rate,
 by one P_i per vertex (:func:`dpdesign.certify.pdl.pdl_rmax`, started from the one-P certificate).
+There is no second stage (:mod:`.unique`): the gain is the solver's point.
+
+Measured (benchmarks/bench_robust_synthesis.py, same run, min of 2, a loaded 2-core machine): on the
+shipped cs2-lmi-robust (nominal + 8 vertices; the nominal lies in the hull, so 8 vertex LMI sets)
+the default scope takes 27.0 s against 18.2 s for the common X (ratio 1.48; SDP solves 21.1 s
+against 13.2 s, 1.61), bound 0.064197295 against 0.064197311: the shipped level is not lowered
+(it is set by the thrust weight's DC floor and the common region and r_max), only certified with
+per-vertex Lyapunov matrices.
 """
 
 from __future__ import annotations
