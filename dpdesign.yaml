@@ -41,9 +41,10 @@ simulations:
     output: out/sim/sv-failure
 reports:
   - output: reports/cybership2
-    # every observer with every controller of its model over the controller's loading set (loop stability
-    # certified over the hull, the estimation-error gain bracketed: about 3 minutes)
-    observer_loading: true
+    # every observer over the loading set with the first controller of its model (loop stability
+    # certified over the hull, the estimation-error gain bracketed: about 3 minutes; `all` for every
+    # controller: about 20 minutes, the robust LMI design's loops being the slowest)
+    observer_loading: first
     # the designs in reading order (simplest first); `designs: all` takes every design above
     designs: [cs2-pid, cs2-afb-low, cs2-afb-high, cs2-backstepping, cs2-lmi-hinf-rmax, cs2-lmi-robust, sv-lmi-hinf-rmax,
               cs2-position, cs2-imu, cs2-imu-dp, specs/scenarios/gains/cs2-imu-loop.gains.yaml,

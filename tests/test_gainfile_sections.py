@@ -2,6 +2,7 @@
 (:class:`~dpdesign.files.gainfile.LmiSection`, :class:`~dpdesign.files.robust_section.RobustSection`):
 a section written from a real result and read back gives the mapping that was written."""
 
+import functools
 from pathlib import Path
 
 import pytest
@@ -26,6 +27,16 @@ from dpdesign.files.serialise import dump_gain_document
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = sorted((ROOT / "tests" / "golden").glob("*.gains.yaml"))
+
+
+@functools.cache
+def _golden_text(path: Path) -> str:
+    return path.read_text()
+
+
+def _golden(path: Path) -> dict:
+    """A committed gain file parsed (its text read once per module: the files are 0.1-0.2 MB of YAML)."""
+    return yaml.load(_golden_text(path), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
 def _node(value) -> Node:
@@ -68,7 +79,7 @@ def test_robust_section_of_a_synthesis_round_trips(quick_synthesis):
 def test_every_golden_section_reads_back_as_written(path):
     """Each committed gain file's ``lmi`` and ``robust`` mapping (DP designs with and without the
     robust LMI synthesis) is what its schema writes of what it read."""
-    doc = yaml.safe_load(path.read_text())
+    doc = _golden(path)
     if "lmi" in doc:
         assert LmiSection.from_node(_node(doc["lmi"])).to_dict() == doc["lmi"]
     if "robust" in doc:
@@ -87,7 +98,7 @@ def test_a_robust_section_naming_its_vertices_out_of_order_is_refused(quick_synt
 def test_every_golden_controller_core_section_reads_back_as_written(path):
     """``vessel``, ``gains``, ``acceleration_filter`` and ``rmax`` of each committed controller gain
     file are what their schemas (files/controller_sections.py) write of what they read."""
-    doc = yaml.safe_load(path.read_text())
+    doc = _golden(path)
     if doc.get("schema") != "dpdesign.gains/1" or doc.get("kind") == "lti-plant":
         pytest.skip("not a DP controller gain file")
     filt = FilterSection.from_node(_node(doc["acceleration_filter"]))

@@ -25,11 +25,11 @@ def report(
     campaign: list[Path] = typer.Option([], "--campaign", metavar="DIR",
                                         help="A 'dpdesign campaign -o DIR' output folder "
                                              "to include (capability table and polar plot); repeatable."),
-    observer_loading: bool = typer.Option(False, "--observer-loading",
-                                          help="Add every observer with every controller of its model over the "
-                                               "controller's loading set: loop stability certified over the hull, "
-                                               "the estimation-error gain's grid maximum and certified bound "
-                                               "(about 10-20 s a pair)."),
+    observer_loading: str | None = typer.Option(None, "--observer-loading", metavar="first|all",
+                                                help="Add each observer over the loading set with the first "
+                                                     "(first) or every (all) controller of its model: loop "
+                                                     "stability certified over the hull, the estimation-error "
+                                                     "gain's grid maximum and certified bound (10-60 s a pair)."),
 ):
     """Write the Markdown design report: certified r_max, induced gains, T_f sensitivity, Bode plots;
     thesis Tables 6.1-6.3 beside the designs that reproduce the thesis.
@@ -45,6 +45,8 @@ def report(
     gainfiles = list(gainfiles or [])
     if not gainfiles and not campaign:
         raise InputError("GAINFILE", None, "at least one gain file (or a --campaign folder)", "none")
+    if observer_loading not in (None, "first", "all"):
+        raise InputError("--observer-loading", None, "first or all", f"'{observer_loading}'")
     AtomicDirWriter(out).check_target(out / "report.md")   # an unusable folder refused before the work
     files = report_to_folder(gainfiles, out, baseline, not no_sweep, simulation, progress, campaign,
                              observer_loading=observer_loading)

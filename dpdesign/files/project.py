@@ -22,7 +22,8 @@ Keys (paths relative to the project file; docs/project.md has a worked example):
 ``reports``             list of {``output`` folder, ``designs`` (``all`` or a list of names or
                         gain-file paths), ``simulations`` (scenario names of the simulations above),
                         ``baseline``, ``sweep`` (T_f sweep, default true), ``observer_loading``
-                        (default false: the observers over the loading set, a few minutes)}
+                        (``first`` or ``all``: each observer over the loading set with the first /
+                        every controller of its model; default none)}
 ``capabilities``        list of {``vessel`` path, ``output`` folder, ``failures`` (``all``, default, or a
                         list of group / thruster names), ``directions_deg`` (step, default 10),
                         ``beaufort`` (table path, default the shipped WMO table), ``margin``
@@ -77,8 +78,13 @@ class ReportStep:
     sweep: bool = True
     #: ``dpdesign campaign -o DIR`` folders whose capability summary the report includes
     campaigns: tuple[Path, ...] = ()
-    #: the observers over the loading set (every observer with every controller of its model that has one)
-    observer_loading: bool = False
+    #: the observers over the loading set: each observer with the ``first`` or ``all`` controllers of its
+    #: model that have one (None: not in the report)
+    observer_loading: str | None = None
+
+
+#: the values of ``reports[].observer_loading``
+OBSERVER_LOADING = ("first", "all")
 
 
 @dataclass(frozen=True)
@@ -198,7 +204,8 @@ def parse_project(loaded: Loaded) -> Project:
             baseline=safe_name(n["baseline"], "design name") if n.has("baseline") else None,
             sweep=n["sweep"].boolean() if n.has("sweep") else True,
             campaigns=tuple(_existing_folder(c, root) for c in n["campaigns"].list()) if n.has("campaigns") else (),
-            observer_loading=n["observer_loading"].boolean() if n.has("observer_loading") else False))
+            observer_loading=n["observer_loading"].string(list(OBSERVER_LOADING)) if n.has("observer_loading")
+            else None))
     caps = []
     for n in (root_node["capabilities"].list() if root_node.has("capabilities") else []):
         n.mapping(["vessel", "output", "failures", "directions_deg", "beaufort", "margin", "campaigns"],

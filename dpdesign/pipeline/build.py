@@ -231,7 +231,7 @@ def build(project: Project, progress: Callable[[str], None], workers: int | None
             sim_dirs.append(scenario_names[sname])
         opts = {"baseline": rep.baseline, "sweep": rep.sweep, "designs": [_rel(project, g) for g in gains],
                 "simulations": list(rep.simulations), "campaigns": [_rel(project, c) for c in rep.campaigns],
-                **({"observer_loading": True} if rep.observer_loading else {})}
+                **({"observer_loading": rep.observer_loading} if rep.observer_loading else {})}
         step = f"report:{_rel(project, rep.output)}"
         if _skip_current(state, force, result, step, opts, [rep.output], f"report {rep.output}", progress):
             continue

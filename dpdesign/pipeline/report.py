@@ -22,11 +22,12 @@ from dpdesign.report.simulation import check_unique_scenarios, in_loop_norms
 
 def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, sweep: bool,
                      simulations: list[Path], progress: Callable[[str], None],
-                     campaigns: list[Path] | None = None, observer_loading: bool = False) -> list[Path]:
+                     campaigns: list[Path] | None = None, observer_loading: str | None = None) -> list[Path]:
     """Read every gain file (observer certificates re-verified), simulation folder and campaign
     folder, compute the report's numbers and write it to ``out`` (all or nothing); the files written.
-    ``observer_loading``: add every observer with every controller of its model over the controller's
-    loading set (:func:`~dpdesign.report.observers.observer_loading_rows`, about 10-20 s a pair)."""
+    ``observer_loading``: ``first`` or ``all``: add every observer with the first / every controller of its
+    model over the controller's loading set (:func:`~dpdesign.report.observers.observer_loading_rows`, about
+    10-60 s a pair); None: not."""
     gfs, obs, obs_files = [], [], []
     for p in gainfiles:
         gf = read_gains(p)
@@ -53,7 +54,7 @@ def report_to_folder(gainfiles: list[Path], out: Path, baseline: str | None, swe
     loading_rows = []
     if observer_loading and gfs and obs_files:
         progress(f"report: {len(obs_files)} observer(s) over the loading sets of {len(gfs)} controller(s)")
-        loading_rows = observer_loading_rows(gfs, obs_files, progress)
+        loading_rows = observer_loading_rows(gfs, obs_files, progress, observer_loading)
     return write_report(data, out, obs, in_loop, sims, robust, camps, sampled_rows(gfs, sims), loading_rows)
 
 

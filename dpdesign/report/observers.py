@@ -275,12 +275,15 @@ def same_model(g: GainFile, o: ObserverGainFile) -> bool:
 
 
 def observer_loading_rows(controllers: list[GainFile], observers: list[ObserverGainFile],
-                          progress=None) -> list[ObserverLoadingAnalysis]:
+                          progress=None, pairs: str = "all") -> list[ObserverLoadingAnalysis]:
     """:func:`~dpdesign.control.observer_loading.observer_loading_analysis` of every observer with every
     controller of its model that has a loading set (the pairs of the in-loop norms: backstepping left
     out, an observer without the estimates a controller needs, e.g. accelerations, skipped).  About
     5-50 s per pair on the 2-core machine (the SDPs of the 25-state sway-yaw block): not part of
-    ``dpdesign build``; :meth:`ObserverLoadingAnalysis.as_dict` is the JSON form."""
+    ``dpdesign build``; :meth:`ObserverLoadingAnalysis.as_dict` is the JSON form.  ``pairs``: ``all``, or
+    ``first``: each observer with the first such controller only (the estimation-error gain is nearly the
+    same for every controller, separation making it equal at the nominal loading; the other pairs' loop
+    stability is then not shown)."""
     rows = []
     for o in observers:
         for g in controllers:
@@ -293,6 +296,8 @@ def observer_loading_rows(controllers: list[GainFile], observers: list[ObserverG
             if progress:
                 progress(f"report: {o.name} with {g.name} over {len(g.loading.vertices)} loading vertices: "
                          f"{rows[-1].stability}")
+            if pairs == "first":
+                break
     return rows
 
 
@@ -306,7 +311,10 @@ def render_observer_loading_section(rows: list[ObserverLoadingAnalysis]) -> str:
          "block at every vertex, checked in float64 (certified for every loading in the hull); the estimation "
          "error e = (eta - eta^, nu - nu^) from the disturbance w: the largest H-inf norm over the vertices, the "
          "grid and random interior loadings (a lower bound of the worst case) and the certified upper bound over "
-         "the hull with one P (bounded-real lemma at the vertices).\n",
+         "the hull with one P (bounded-real lemma at the vertices). The pairs are those listed (the project's "
+         "`observer_loading: first`: each observer with the first controller of its model; `all`, or `dpdesign "
+         "report --observer-loading all`, for every pair): the error gain is nearly the same for every "
+         "controller, separation making it equal at the nominal loading.\n",
          "| observer | design | stability over the hull | w->e nominal | w->e grid max | hull bound | bound / grid |",
          "|---|---|---|---:|---:|---:|---:|"]
     for r in rows:
