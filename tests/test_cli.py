@@ -173,7 +173,9 @@ def test_report_writes_everything(tmp_path):
     written = ["report.md", "table61.csv", "table62.csv", "bode_w1_x.csv", "bode_w1_x.png",
                "bode_w1_tau1.csv", "bode_w1_tau1.png", "designs.csv",
                # the shipped Cybership II spec has a loading set: its section's table and figure
-               "loading.csv", "loading_cybership_ii.png"]
+               "loading.csv", "loading_cybership_ii.png",
+               # the committed gain files carry the sampled-data certificate (dpdesign.yaml sampled_data: true)
+               "sampled_data.csv"]
     assert names == sorted(written + [".dpdesign-report.manifest.json"])
     manifest = json.loads((tmp_path / ".dpdesign-report.manifest.json").read_text())
     assert manifest == {"schema": "dpdesign.manifest/1", "owner": "report", "files": sorted(written)}

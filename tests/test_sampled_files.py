@@ -124,7 +124,12 @@ def test_the_report_section_rounds_bounds_outward_and_flags_periods_above_T_max(
     sims = [SimpleNamespace(scenario="fast", info={"designs": ["cs2-pid"], "control_period_s": 0.1}),
             SimpleNamespace(scenario="slow", info={"designs": ["cs2-pid"], "control_period_s": 0.6}),
             SimpleNamespace(scenario="other", info={"designs": ["x"], "control_period_s": 0.1})]
-    (row,) = sampled_rows([law, load_gain_file(GOLDEN / "cs2-afb-low.gains.yaml")], sims)
+    (row,) = sampled_rows([law], sims)
+    # the committed cs2-afb-low gain file carries its section (the project's sampled_data: true): T_max written
+    # rounded down from the stored value
+    afb = load_gain_file(GOLDEN / "cs2-afb-low.gains.yaml")
+    (stored,) = sampled_rows([afb])
+    assert stored.T_max_s <= afb.sampled.at_yaw_rate_limit.T_max_s and stored.simulated == ()
     assert row.T_max_s == 0.583 <= T and row.exact_unstable_s == 0.859 >= 0.85894
     assert row.simulated == (("fast", 0.1), ("slow", 0.6)) and row.covered is False
     assert row.rmax_T_max_s == 0.0
