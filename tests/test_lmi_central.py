@@ -71,6 +71,7 @@ def test_the_search_returns_the_lowest_member_in_the_region():
     assert np.max(np.linalg.eigvals(p.A - p.B_u @ below).real) < 0 and not _in_region(p, below)
 
 
+@pytest.mark.slow      # 17 s (a 20-state LMI synthesis with its second stage): CI's slow tier runs it
 def test_below_40_states_the_lower_of_the_central_member_and_the_lmis_is_the_design():
     """At 20 states both run; the common-X LMIs (Clarabel, the same problem alone) certify a higher level
     here, so the central member stands and its note gives the LMI level."""

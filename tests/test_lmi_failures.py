@@ -139,6 +139,7 @@ def test_lti_plant_spec_document(tmp_path):
     assert res.document["kind"] == "lti-plant"
 
 
+@pytest.mark.slow      # 8 s: CI's slow tier runs it
 def test_an_undecided_prescribed_rmax_reports_the_largest_certified_rate():
     """A prescribed r_max beyond what the pole region allows over one common X is numerically
     undecided (exit 3, no proof of infeasibility); the error states the largest prescribed

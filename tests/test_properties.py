@@ -176,8 +176,14 @@ SCENARIO_BASE["allocation"] = {**SCENARIO_BASE["allocation"], "alpha_max_deg": [
 
 @pytest.fixture(scope="module")
 def pid_gain_doc() -> dict:
-    """The committed cs2-pid gain file, with its robust section (its P_i tampered with too)."""
-    return _load(GOLDEN / "cs2-pid.gains.yaml")
+    """The committed cs2-pid gain file, with its robust section (its P_i tampered with too), without the
+    hull bounds' certificates and the sampled-data section: 6 x 8 more matrices that make every drawn
+    text four times longer (the hull certificate's reader is the P(lambda) one's; tests/test_hull_certificate.py)."""
+    doc = _load(GOLDEN / "cs2-pid.gains.yaml")
+    doc.pop("sampled_data", None)
+    for w in doc["robust"]["worst_case_norms"].values():
+        w.pop("hinf_upper_certificate", None)
+    return doc
 
 
 # -- properties ---------------------------------------------------------------------------------
@@ -193,12 +199,14 @@ def test_malformed_controller_specs(text):
     run_case({"spec.yaml": text, "vessel.yaml": NOMINAL_VESSEL}, _synth, frozenset({0, 2, 3, 4}))
 
 
+@pytest.mark.slow      # 31 s: each valid vessel runs the robust analysis over its loading set (the slow tier runs it)
 @given(text=edited_text(VESSEL_BASE))
 def test_malformed_vessel_specs(text):
     spec = yaml.safe_dump(PID_BASE)
     run_case({"vessel.yaml": text, "spec.yaml": spec}, _synth, frozenset({0, 2, 3, 4}))
 
 
+@pytest.mark.slow      # 10-12 s: CI's slow tier runs it
 @given(data=st.data())
 def test_tampered_gain_files(pid_gain_doc, data):
     text = data.draw(edited_text(pid_gain_doc))
