@@ -34,6 +34,7 @@ def test_synth_json_and_files(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["cs2-afb-low.gains.yaml"]
 
 
+@pytest.mark.slow      # 8 s: CI's slow tier runs it
 def test_rmax_check_ok_and_fail_and_json():
     # the committed gain files of the three thesis designs, with their robust section
     files = [str(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-pid", "cs2-afb-low", "cs2-afb-high")]
@@ -112,6 +113,7 @@ def test_regress_refuses_a_golden_limit_that_is_not_a_number(tmp_path, shipped_g
     assert "cs2-pid.gains.yaml" in res.output and "vessel.yaw_rate_limit_deg_s" in res.output
 
 
+@pytest.mark.slow      # 6 s: CI's slow tier runs it
 def test_regress_resynthesises_by_default(tmp_path):
     """Without ``--gains`` regress synthesises the specs itself (the pole-placement PID: quick)."""
     folder = tmp_path / "controllers"
@@ -164,6 +166,7 @@ def test_regress_missing_golden(tmp_path, shipped_gains, quick_controllers):
     assert res.exit_code == 1 and "MISSING" in res.output
 
 
+@pytest.mark.slow      # 10 s: CI's slow tier runs it
 def test_report_writes_everything(tmp_path):
     # the committed gain files of the three thesis designs, with their robust section (loading.csv)
     files = [str(GOLDEN / f"{n}.gains.yaml") for n in ("cs2-pid", "cs2-afb-low", "cs2-afb-high")]
