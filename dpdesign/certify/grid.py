@@ -136,6 +136,21 @@ def grid_bound(lower: float, upper: float, rtol: float, test: Callable[[float], 
     return GridBound(grid_value(k_lo, e), grid_value(k_hi, e), float(Decimal(1).scaleb(e)), end, tests, proof)
 
 
+def significant(x: float, digits: int, up: bool) -> float:
+    """``x`` > 0 rounded up (an upper bound) or down (a lower bound) to ``digits`` significant digits, so
+    that a written bound stays a bound; a value already on those digits stays (1e-12 relative slack).
+    Non-positive or non-finite values are returned unchanged.
+
+    >>> significant(2.3420218, 4, up=True), significant(0.58381, 3, up=False), significant(0.25, 2, up=True)
+    (2.343, 0.583, 0.25)
+    """
+    if not (x > 0 and math.isfinite(x)):
+        return x
+    e = math.floor(math.log10(x)) - digits + 1
+    k = x / 10.0 ** e
+    return grid_value(math.ceil(k * (1 - 1e-12)) if up else math.floor(k * (1 + 1e-12)), e)
+
+
 def resolution_limited_floor(lower: float) -> float:
     """A lower bound cut at its first significant digit (rounded down), for a bound whose bracket ended
     below the solver's resolution: 26681.2 -> 20000."""
@@ -146,4 +161,4 @@ def resolution_limited_floor(lower: float) -> float:
 
 
 __all__ = ["GRID_MIN_MARGIN", "GridBound", "MAX_GRID_TESTS", "grid_bound", "grid_exponent", "grid_value",
-           "resolution_limited_floor"]
+           "resolution_limited_floor", "significant"]

@@ -15,7 +15,7 @@ from decimal import Decimal
 import numpy as np
 
 from dpdesign.certify.bracket import BracketEnd
-from dpdesign.certify.grid import grid_exponent, grid_value, resolution_limited_floor
+from dpdesign.certify.grid import grid_exponent, grid_value, resolution_limited_floor, significant
 from dpdesign.control.observer_loading import ObserverLoadingAnalysis, observer_loading_analysis
 from dpdesign.files.gainfile import GainFile
 from dpdesign.files.observer_gains import LoopTradeoff, ObserverGainFile
@@ -318,7 +318,7 @@ def render_observer_loading_section(rows: list[ObserverLoadingAnalysis]) -> str:
          "| observer | design | stability over the hull | w->e nominal | w->e grid max | hull bound | bound / grid |",
          "|---|---|---|---:|---:|---:|---:|"]
     for r in rows:
-        bound = f"{_up(r.error_bound):.4g}" if np.isfinite(r.error_bound) else str(r.bound_outcome)
+        bound = f"{significant(r.error_bound, 4, up=True):.4g}" if np.isfinite(r.error_bound) else str(r.bound_outcome)
         ratio = f"{r.ratio:.3g}" if np.isfinite(r.ratio) else "—"
         L.append(f"| {r.observer} | {r.design} | {r.stability} | {r.nominal_error_hinf:.4g} | "
                  f"{r.error_grid_max:.4g} | {bound} | {ratio} |")
@@ -335,18 +335,10 @@ def render_observer_loading_section(rows: list[ObserverLoadingAnalysis]) -> str:
 LOOSE_RATIO = 10.0
 
 
-def _up(x: float, digits: int = 4) -> float:
-    """``x`` rounded up to ``digits`` significant digits (a written upper bound stays an upper bound)."""
-    if not (np.isfinite(x) and x > 0):
-        return x
-    e = int(np.floor(np.log10(x))) - digits + 1
-    return float(np.ceil(x / 10.0 ** e * (1 - 1e-12)) * 10.0 ** e)
-
-
 def observer_loading_csv(rows: list[ObserverLoadingAnalysis]) -> list[dict]:
     """The rows of ``observer_loading.csv`` (norms to 8 significant digits, the bound rounded up)."""
     return [{"observer": r.observer, "design": r.design, "stability": str(r.stability),
              "nominal_error_hinf": float(f"{r.nominal_error_hinf:.8g}"),
              "error_grid_max": float(f"{r.error_grid_max:.8g}"), "error_grid_max_at": r.worst.name,
-             "error_bound": _up(r.error_bound, 8) if np.isfinite(r.error_bound) else None,
+             "error_bound": significant(r.error_bound, 8, up=True) if np.isfinite(r.error_bound) else None,
              "bound_outcome": str(r.bound_outcome)} for r in rows]

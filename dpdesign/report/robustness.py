@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from dpdesign.certify.grid import grid_exponent, grid_value
+from dpdesign.certify.grid import grid_exponent, grid_value, significant
 from dpdesign.certify.norms import hinf_hamiltonian
 from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxSolver
 from dpdesign.control.robust import (
@@ -98,7 +98,7 @@ def certified_digits(pdl_rmax_deg_s: float | None, upper_deg_s: float | None,
     """
     return (None if pdl_rmax_deg_s is None else _on_grid(pdl_rmax_deg_s, math.floor),
             None if upper_deg_s is None else _on_grid(upper_deg_s, math.ceil),
-            None if hinf_x_upper is None else _significant_up(hinf_x_upper, 4))
+            None if hinf_x_upper is None else significant(hinf_x_upper, 4, up=True))
 
 
 def _on_grid(deg_s: float, direction) -> float:
@@ -107,12 +107,6 @@ def _on_grid(deg_s: float, direction) -> float:
     steps = deg_s / 10.0 ** e
     steps *= (1 - 1e-12) if direction is math.ceil else (1 + 1e-12)   # a value on the grid stays on it
     return grid_value(direction(steps), e)
-
-
-def _significant_up(x: float, digits: int) -> float:
-    """``x`` > 0 rounded up to ``digits`` significant digits."""
-    e = math.floor(math.log10(x)) - digits + 1
-    return float(f"{math.ceil(x / 10.0 ** e * (1 - 1e-12)) * 10.0 ** e:.12g}")
 
 
 @dataclass

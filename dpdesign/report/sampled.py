@@ -12,11 +12,11 @@ bound stays a bound); the exact-ZOH period is an upper bound, rounded up."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from dpdesign.certify.grid import significant
 from dpdesign.files.gainfile import GainFile
 
 #: significant digits of the periods in the report
@@ -25,12 +25,7 @@ DIGITS = 3
 
 def _rounded(x: float | None, up: bool) -> float | None:
     """``x`` to :data:`DIGITS` significant digits, rounded up or down (None and 0 kept)."""
-    if x is None or x <= 0 or not math.isfinite(x):
-        return x
-    e = math.floor(math.log10(x)) - DIGITS + 1
-    k = x / 10.0 ** e
-    k = math.ceil(k - 1e-9) if up else math.floor(k + 1e-9)
-    return float(f"{k}e{e}")
+    return None if x is None else significant(x, DIGITS, up)
 
 
 @dataclass(frozen=True)
