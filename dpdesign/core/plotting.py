@@ -17,12 +17,18 @@ def pyplot():
     return plt
 
 
+#: no ``Software`` text chunk: matplotlib stamps its version there by default, so a committed figure
+#: would change bytes with every matplotlib release even where no pixel does
+PNG_METADATA = {"Software": None}
+
+
 def png_bytes(fig, bbox_tight: bool = False) -> bytes:
-    """The figure as PNG (110 dpi; ``bbox_tight``: cropped to its artists), then closed."""
+    """The figure as PNG (110 dpi; ``bbox_tight``: cropped to its artists; no version stamp,
+    :data:`PNG_METADATA`), then closed."""
     buf = io.BytesIO()
     if bbox_tight:
-        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight", metadata=PNG_METADATA)
     else:
-        fig.savefig(buf, format="png", dpi=110)
+        fig.savefig(buf, format="png", dpi=110, metadata=PNG_METADATA)
     pyplot().close(fig)
     return buf.getvalue()
