@@ -71,6 +71,15 @@ class Signature:
         (K = J_u K J_x), so that the closed loop keeps the mirror symmetry exactly."""
         return np.where(np.outer(self.u, self.x) > 0, K, 0.0)
 
+    def symmetric_X(self, X: np.ndarray) -> np.ndarray:
+        """(X + J X J) / 2: the entries of X that couple states of opposite signature set to exact
+        zeros (the average of X and its mirror image)."""
+        return np.where(np.outer(self.x, self.x) > 0, X, 0.0)
+
+    def symmetric_Z(self, Z: np.ndarray) -> np.ndarray:
+        """(Z + J_2 Z J_2) / 2 for the H2 slack Z (exact zeros, as :meth:`symmetric_X`)."""
+        return np.where(np.outer(self.z2, self.z2) > 0, Z, 0.0)
+
 
 def _parity_find(parent, parity, i):
     root, par = i, 0
@@ -140,6 +149,21 @@ def mirror_signature(p: LtiPlant) -> Signature | None:
         for i, par in members:
             sig[i] = 1.0 if (par ^ orient[r]) == 0 else -1.0
     return Signature(sig[:n], sig[off_u:off_w], sig[off_w:off_z], sig[off_z:off_2], sig[off_2:])
+
+
+def common_mirror_signature(plants) -> Signature | None:
+    """The mirror signature shared by every plant of ``plants`` (the vertices of a loading set), or
+    None when one has none or two differ: with it, the mirror image of a point feasible for the LMIs
+    of every plant is feasible for all of them, so their average (exact zeros where the signatures
+    differ) is too."""
+    sigs = [mirror_signature(p) for p in plants]
+    s0 = sigs[0] if sigs else None
+    if s0 is None:
+        return None
+    for s in sigs[1:]:
+        if s is None or not all(np.array_equal(getattr(s, k), getattr(s0, k)) for k in ("x", "u", "w", "z", "z2")):
+            return None
+    return s0
 
 
 # -- affine matrix expressions -------------------------------------------------------------

@@ -46,6 +46,13 @@ E = A_cl +/- r S_T for (5.41) (:func:`dilated_stability`): every goal then has i
 shipped problem its sector cones (4 n) make one Clarabel solve take minutes (``ALL`` is measured in
 benchmarks/bench_robust_synthesis.py only on request), hence the default.
 
+**Mirror symmetry.**  With one port-starboard signature J for every plant
+(:func:`.conic.common_mirror_signature`), the mirror image (J X_i J, J G J, J_u Y J, g) of a feasible
+point is feasible (each dilated inequality is mapped onto itself by the congruence with the signature
+of its rows, the two r_max inequalities onto each other), so the average, with exact zeros where the
+signatures differ, is feasible with the same level: the solver's point is replaced by it before the
+float64 re-check and K = -Y G^-1 has J_u K J = K exactly (as in :mod:`.robust_synthesis`).
+
 **Common X is a special case only as a -> 0.**  With G = X_i = X and Y the common-X point, M_brl is
 [[Phi, a V], [a V^T, -2 a X]] with Phi the common-X BRL matrix and V = [A_cl X; 0; C_cl X]; by the
 Schur complement it is negative iff Phi + (a / 2) V X^-1 V^T < 0, true for every a below some
@@ -95,6 +102,7 @@ from dpdesign.certify.pdl import PdlRmaxResult, pdl_rmax
 from dpdesign.certify.robust import RobustRmaxResult, robust_rmax
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import Scaling, choose_scaling
+from dpdesign.control.lmi.conic import common_mirror_signature
 from dpdesign.control.lmi.objectives import (
     DROP_X_CONE,
     EPS_LMI,
@@ -379,6 +387,11 @@ def pdl_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names: l
         raise SpecError(None, "design.rmax_deg_s", "a plant with the rotation structure S_T for a prescribed r_max")
     sc = choose_scaling(nominal)
     scaled = [sc.scale_plant(p) for p in plants]
+    # port-starboard symmetry of every plant: the solver's point averaged with its mirror image (the
+    # dilated, region and r_max LMIs map onto themselves or each other under the mirror congruence, so
+    # the average is feasible with the same level), the gain exactly symmetric
+    sig = common_mirror_signature(plants)
+    mirror = None if sig is None else sig.x
     # the nominal plant inside the hull of the vertices needs no LMIs of its own: X_nominal = sum l_i X_i
     w_nom = hull_weights(scaled[0], scaled[1:])
     lmi_plants = scaled if w_nom is None else scaled[1:]
@@ -430,15 +443,19 @@ def pdl_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names: l
                     X.value is None for X in Xs):
                 reasons.append(f"a = {rel:g}, {solver}: {out.status}")
                 continue
-            Gv = np.array(G.value)
+            Gv, Yv = np.array(G.value), np.array(Y.value)
+            Xv = [np.array(X.value) for X in Xs]
+            if sig is not None:
+                Gv, Yv, Xv = sig.symmetric_X(Gv), sig.symmetric_gain(Yv), [sig.symmetric_X(Xi) for Xi in Xv]
             try:
-                Ks = -np.linalg.solve(Gv.T, np.array(Y.value).T).T       # K_s = -Y G^-1
+                Ks = -np.linalg.solve(Gv.T, Yv.T).T       # K_s = -Y G^-1
             except np.linalg.LinAlgError:
                 reasons.append(f"a = {rel:g}, {solver}: G singular")
                 continue
+            if sig is not None:
+                Ks = sig.symmetric_gain(Ks)
             Yc = -Ks @ Gv
             gv = float(np.asarray(g.value))
-            Xv = [np.array(X.value) for X in Xs]
             if w_nom is not None:
                 Xv = [sum(wi * Xi for wi, Xi in zip(w_nom, Xv))] + Xv
             vc = tuple(recheck_vertex(lab, ps, goals, Xi, Gv, Yc, gv, av, r_design, sc.g_inf, scope)
@@ -462,13 +479,13 @@ def pdl_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names: l
                              "What to change in the spec: a smaller loading set, a looser design.rmax_deg_s or "
                              "design.hinf_bound, or design.robust: true (common X)")
     level, av, K, vc, solver, status, X_nom = best
-    certs = tuple(certify_closed_loop(p, goals, K, level, None, rmax_rtol) for p in plants)
+    certs = tuple(certify_closed_loop(p, goals, K, level, None, rmax_rtol, mirror) for p in plants)
     rr = pr = None
     if goals.rmax_rad_s is not None:
         As = [p.closed_loop(K)["A"] for p in plants]
-        rr = robust_rmax(As, labels, nominal.S_T, rmax_rtol)
+        rr = robust_rmax(As, labels, nominal.S_T, rmax_rtol, mirror)
         if rr.rmax_rad_s < goals.rmax_rad_s:
-            pr = pdl_rmax(As, labels, nominal.S_T, rmax_rtol, start=(rr.rmax_rad_s, rr.P))
+            pr = pdl_rmax(As, labels, nominal.S_T, rmax_rtol, mirror, start=(rr.rmax_rad_s, rr.P))
     fails = [f"{lab}: {f}" for lab, c in zip(labels, certs) for f in c.failures]
     set_r = None if rr is None else (pr.rmax_rad_s if pr is not None else rr.rmax_rad_s)
     if set_r is not None and goals.rmax_rad_s is not None and set_r < goals.rmax_rad_s:

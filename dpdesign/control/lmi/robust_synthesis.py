@@ -43,6 +43,17 @@ value) and by the robust r_max of one P.  The H2 bound is also checked, as evide
 inside the set (``interior`` plants, by default :data:`INTERIOR_SAMPLES` seeded Dirichlet
 combinations of the vertex plants, :func:`hull_plant`).
 
+Mirror symmetry.  When every plant has the same port-starboard signature J (J A_i J = A_i, J B_u,i J_u
+= B_u,i, ... and J S_T J = -S_T: :func:`.conic.common_mirror_signature`; Cybership II over its loading
+set), the mirror image (J X J, J_u Y J, g, J_2 Z J_2) of a feasible point is feasible for the LMIs of
+every vertex (the congruences of :mod:`.conic`, the two r_max LMIs exchanged), so by convexity their
+average, which has exact zeros where the signatures differ, is feasible with the same levels.  The
+solver's point is replaced by that average before the float64 re-check, and the gain has J_u K J = K
+exactly.  Then every vertex's closed loop keeps J A_cl J = A_cl exactly and the robust r_max and hull
+certificates use the symmetry reduction (:mod:`dpdesign.certify.robust`, :mod:`dpdesign.certify.pdl`,
+:mod:`dpdesign.certify.pdl_brl`: half-size cones; for the shipped ``cs2-lmi-robust`` the one-P and
+the P_i r_max certificates went from 2.8 s and 15.4 s to 0.7 s and 0.6 s).
+
 As for the nominal synthesis (:mod:`.unique`), the optimum over the common X is flat, so for an H-inf
 objective alone a second stage makes the gain unique and reproducible across BLAS kernels: the same
 LMIs at every vertex with the level capped at :func:`.unique.level_cap` of the first stage's
@@ -53,8 +64,8 @@ the first stage's point stands (``result.second_stage`` says why).  For the ship
 ``cs2-lmi-robust`` (nine plants) Clarabel ends the second stage "optimal_inaccurate" at the margin
 the rounding needs (also at margins down to 1e-6, a cap 1 % above the optimum, without the nominal
 plant's implied LMIs, with or without equilibration; with its gap tolerance loosened to 1e-7 it
-solves, but the two BLAS kernels' gains still differ by 2e-4), so its first-stage point stands and
-its gain depends on the BLAS kernel.  An H2 objective or a mixed design has no second stage (as in
+solves, but the two BLAS kernels' gains still differ by 2e-4), so its first-stage point (averaged with
+its mirror image) stands and its gain depends on the BLAS kernel.  An H2 objective or a mixed design has no second stage (as in
 the nominal synthesis, :func:`.second_stage.unique_gain`): its first-stage point stands and
 ``result.second_stage`` says so.
 """
@@ -71,6 +82,7 @@ from dpdesign.certify.norms import h2
 from dpdesign.certify.robust import RobustRmaxResult, robust_rmax
 from dpdesign.control.lmi.certificate import IndependentCertificate, certify_closed_loop
 from dpdesign.control.lmi.conditioning import choose_scaling
+from dpdesign.control.lmi.conic import common_mirror_signature
 from dpdesign.control.lmi.objectives import (EPS_LMI, RMAX_DESIGN_MARGIN, DesignGoals, brl_matrix, brl_sq_matrix,
                                              check_lmis, h2_matrices, hinf_form, region_matrix, rmax_matrices, sym)
 from dpdesign.control.lmi.plant import LtiPlant
@@ -298,6 +310,10 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
     form = hinf_form(use_hinf, use_h2)
     sc = choose_scaling(nominal)
     scaled = [sc.scale_plant(p) for p in plants]
+    # port-starboard symmetry shared by every plant: the solver's point is replaced by its average with
+    # its mirror image (feasible with the same levels, module docstring), so the gain is exactly symmetric
+    sig = common_mirror_signature(plants)
+    mirror = None if sig is None else sig.x
     n, m = nominal.n, nominal.m
     groups = goals.groups()
     r_design = None if goals.rmax_rad_s is None else goals.rmax_rad_s * (1 + RMAX_DESIGN_MARGIN)
@@ -364,10 +380,15 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
             return None, SecondStage(Uniqueness.FIRST_STAGE, cap, str(out2.status),
                                      f"second stage not solved to optimality (status {out2.status})")
         Xs2 = 0.5 * (X.value + X.value.T)
+        Ys2 = np.asarray(Y.value)
+        if sig is not None:
+            Xs2, Ys2 = sig.symmetric_X(Xs2), sig.symmetric_gain(Ys2)
         try:
-            Kq = quantise_gain(-np.linalg.solve(Xs2, np.asarray(Y.value).T).T)
+            Kq = quantise_gain(-np.linalg.solve(Xs2, Ys2.T).T)
         except np.linalg.LinAlgError:
             return None, SecondStage(Uniqueness.FIRST_STAGE, cap, str(out2.status), "second stage: X singular")
+        if sig is not None:
+            Kq = sig.symmetric_gain(Kq)
         Yq = -Kq @ Xs2
         levels2, _, bad2 = recheck(Xs2, Yq, cap_s, None)
         if bad2 or not np.all(np.isfinite(levels2)) or (goals.hinf_bound is not None
@@ -389,6 +410,9 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
         Xs, Ys = 0.5 * (X.value + X.value.T), np.array(Y.value)
         gv = None if g is None else float(np.asarray(g.value))
         Zs = None if Z is None else sym(np.asarray(Z.value))
+        if sig is not None:
+            Xs, Ys = sig.symmetric_X(Xs), sig.symmetric_gain(Ys)
+            Zs = None if Zs is None else sig.symmetric_Z(Zs)
         levels, levels_h2, bad = recheck(Xs, Ys, gv, Zs)
         if bad or not np.all(np.isfinite(levels)) or not np.all(np.isfinite(levels_h2)):
             reasons.append(f"{solver} ({out.status}): float64 re-check failed at " + ", ".join(bad[:4]))
@@ -401,7 +425,8 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
         if goals.h2_bound is not None and bound2 is not None and bound2 > goals.h2_bound:
             reasons.append(f"{solver}: certified H2 level {bound2:.8g} exceeds the bound after round-off")
             continue
-        K = sc.unscale_gain(-np.linalg.solve(Xs, Ys.T).T)
+        Ks = -np.linalg.solve(Xs, Ys.T).T
+        K = sc.unscale_gain(Ks if sig is None else sig.symmetric_gain(Ks))
         first = (Xs, Ys, gv, K, levels)
         if goals.objective == "hinf" and form == "linear" and bound is not None:
             unique, stage = second_stage(bound)
@@ -410,10 +435,10 @@ def robust_lmi_synthesis(nominal: LtiPlant, vertex_plants: list[LtiPlant], names
         found = None
         for Xc, Yc, gc, Kc, lv in ((unique, first) if unique is not None else (first,)):
             bc = float(max(lv)) if lv else None
-            certs = tuple(certify_closed_loop(p, goals, Kc, bc, bound2, rmax_rtol) for p in plants)
+            certs = tuple(certify_closed_loop(p, goals, Kc, bc, bound2, rmax_rtol, mirror) for p in plants)
             rr = None
             if goals.rmax_rad_s is not None:
-                rr = robust_rmax([p.closed_loop(Kc)["A"] for p in plants], labels, nominal.S_T, rmax_rtol)
+                rr = robust_rmax([p.closed_loop(Kc)["A"] for p in plants], labels, nominal.S_T, rmax_rtol, mirror)
             inside = None if bound2 is None else interior_h2(samples, Kc, bound2)
             if not all(c.ok for c in certs) or (rr is not None and rr.rmax_rad_s < goals.rmax_rad_s) or (
                     inside is not None and not inside.ok):
