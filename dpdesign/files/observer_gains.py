@@ -13,103 +13,44 @@ re-verifies in float64 (:mod:`dpdesign.pipeline.gains`).
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from dpdesign import __version__
 from dpdesign.certify.rmax import DEFAULT_RTOL, RmaxResult
 from dpdesign.control.observer_loop import LoopDesignResult
 from dpdesign.core.errors import GainFileError
-from dpdesign.core.solvers import Certification, solver_version
-from dpdesign.core.validate import Loaded, Node, display_path, expect_schema, load_yaml
+from dpdesign.core.solvers import Certification
+from dpdesign.core.validate import Loaded, Node, expect_schema, load_yaml
 from dpdesign.files.gain_views import (
     OBSERVER_GAINS_SCHEMA,
     GainFileKind,
     comparable_document,
-    stated_spec_sha256,
-    stored_rmax_deg_s,
 )
-from dpdesign.files.serialise import plain
+from dpdesign.files.observer_sections import OBSERVER_LAW, ObserverDocument
+from dpdesign.files.schema import real, record, strings
 from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult
 from dpdesign.observer.linear import ObserverMatrices
 from dpdesign.observer.synth import ObserverDesign
 
-OBSERVER_LAW = ("x^' = T^T A T x^ + B tau + K(psi) y~ + K_f a_f, a_f' = T_f^-1 (-a_f + y~3) "
-                "(thesis (4.76)-(4.80))")
-
-
-def _notch(designs) -> list[dict]:
-    return [{"omega0_rad_s": d.omega0_rad_s, "zeta": d.zeta, "delta": d.delta, "omega_c_rad_s": d.omega_c_rad_s,
-             "order": 2 * d.p, "lf_pole_rad_s": d.lf_pole, "k_lf": d.k_lf, "dc_gain": d.dc_gain} for d in designs]
+__all__ = ["OBSERVER_GAINS_SCHEMA", "OBSERVER_LAW", "BoundedRealChannel", "GainStepObjective", "LoopTradeoff",
+           "ObserverGainFile", "StoredGainStep", "StoredObserverRmax", "load_observer_gain_file",
+           "loop_observer_document", "loop_tradeoff", "observer_document", "observer_gain_file", "stored_gain_step"]
 
 
 def observer_document(design: ObserverDesign, rmax: RmaxResult, cons: ConsistentObserver | None,
                       struct: StructuredPResult | None) -> dict:
-    """The observer gain-file mapping (no I/O)."""
-    spec, sysm, tun = design.spec, design.system, design.tuning
-    v = spec.vessel
-    doc = {
-        "schema": OBSERVER_GAINS_SCHEMA,
-        "name": spec.name,
-        "kind": "simplified observer (thesis 4.4)",
-        "description": spec.description,
-        "observer_law": OBSERVER_LAW,
-        "vessel": {"name": v.name, "M": v.M, "D": v.D, "G": v.G, "yaw_rate_limit_deg_s": v.yaw_rate_limit_deg_s,
-                   "spec_sha256": v.sha256},
-        "sensors": {"velocity": [["surge", "sway", "yaw"][i] for i in spec.sensors.velocity],
-                    "acceleration": [["surge", "sway", "yaw"][i] for i in spec.sensors.acceleration]},
-        "bias_time_constant_inverse_1_s": spec.Tb_inv,
-        "sea_state": None if spec.sea_state is None else {
-            "spectrum": "jonswap", "peak_period_s": spec.sea_state.peak_period_s,
-            "significant_height_m": spec.sea_state.significant_height_m, "gamma": spec.sea_state.gamma,
-            "omega0_rad_s": spec.sea_state.omega0_rad_s, "fitted_zeta": spec.sea_state.zeta,
-            "hs_check_m": spec.sea_state.hs_check_m},
-        "tuning": {"position": _notch(tun.position), "velocity": _notch(tun.velocity),
-                   "acceleration": _notch(tun.acceleration), "acceleration_weight": tun.weights,
-                   "free_gains": [{"rule": "critical-lf", "omega_b_rad_s": f.omega_b_rad_s, "k_v": f.k_v,
-                                   "k_b": f.k_b} for f in tun.free]},
-        "method": design.method,
-        "free_gain_synthesis": None if design.lmi is None else design.lmi.as_dict(),
-        "gains": tun.gains.as_dict(),
-        "state_space": {"description": "linear observer at psi = 0, r = 0: z' = A z + B u, "
-                                       "estimates = C z + D u; A = A_z (4.90)",
-                        "states": sysm.states, "inputs": sysm.inputs, "outputs": sysm.outputs,
-                        "A": sysm.A, "B": sysm.B, "C": sysm.C, "D": sysm.D, "S_z": sysm.S_z},
-        "rmax": {"rad_s": rmax.rmax_rad_s, "deg_s": rmax.rmax_deg_s,
-                 "bracket_rad_s": [rmax.rmax_rad_s, rmax.upper_rad_s],
-                 "bracket_deg_s": [rmax.rmax_deg_s, rmax.upper_deg_s], "rtol": rmax.rtol,
-                 "upper_reason": rmax.upper_reason, "upper_end": rmax.upper_end,
-                 "frozen_rate_upper_bound_rad_s": (None if not np.isfinite(rmax.frozen_bound_rad_s)
-                                                   else rmax.frozen_bound_rad_s),
-                 "solver": rmax.solver, "solver_version": rmax.solver_version, "solves": rmax.solves,
-                 "certificate": {"P": rmax.P, "check": rmax.check.as_dict()}},
-        "consistent_observer": None if cons is None else {
-            "kind": "observer with consistent wave model (thesis 4.3)",
-            "gains": cons.gains.as_dict(), "bias_time_constant_inverse_1_s": cons.Tb_inv,
-            "structured_P": None if struct is None else {**struct.as_dict(),
-                                                         "P": struct.P if struct.P is not None else None}},
-        "provenance": {"spec": display_path(spec.path), "spec_sha256": spec.sha256,
-                       "vessel_spec": display_path(v.source), "dpdesign_version": __version__,
-                       "cvxpy": solver_version("cvxpy"), "clarabel": solver_version("CLARABEL")},
-    }
-    return plain(doc)
+    """The observer gain-file mapping (no I/O): :meth:`ObserverDocument.of` written."""
+    return ObserverDocument.of(design, rmax, cons, struct).to_dict()
 
 
 def loop_observer_document(res: LoopDesignResult) -> dict:
     """The gain-file mapping of an observer chosen for the loop (:mod:`dpdesign.control.observer_loop`):
-    the observer's document at the chosen point with the method's record under ``loop_design``
-    (targets, box, every explored point, the trade-off sweep) and ``method`` naming it."""
-    if res.design is None or res.rmax is None:
-        raise ValueError("a loop design without a certified observer has no gain file")
-    doc = observer_document(res.design, res.rmax, None, None)
-    doc["method"] = ("pole placement 4.4.3 with the free tuning parameters chosen for the loop: "
-                     "grid + compass search, cost max in-loop ||w1 -> x||_inf over "
-                     + ", ".join(g.name for g in res.spec.laws) + " (dpdesign.control.observer_loop)")
-    doc["description"] = res.spec.description
-    doc["loop_design"] = plain(res.as_dict())
-    return doc
+    :meth:`ObserverDocument.of_loop` written (the observer's document at the chosen point with the
+    method's record under ``loop_design`` and ``method`` naming it)."""
+    return ObserverDocument.of_loop(res).to_dict()
 
 
 @dataclass(frozen=True)
@@ -130,25 +71,31 @@ class LoopTradeoff:
     chosen_delta_zeta: float
 
 
-def loop_tradeoff(doc: dict) -> LoopTradeoff | None:
-    """The :class:`LoopTradeoff` of an observer gain document, None without ``loop_design``."""
-    ld = doc.get("loop_design")
-    if not ld:
-        return None
-    pos = (doc.get("tuning") or {}).get("position") or [{}]
-    dz0 = float(pos[0].get("delta", np.nan)) * float(pos[0].get("zeta", np.nan))
-    sweep = tuple((float(p["params"].get("position_delta_zeta", dz0)),
-                   float("nan") if p.get("rmax_deg_s") is None else float(p["rmax_deg_s"]),
-                   float("nan") if p.get("cost") is None else float(p["cost"]), p["status"]) for p in ld["tradeoff"])
-    explored = tuple((float("nan") if p.get("lf_gain") is None else float(p["lf_gain"]),
-                      float("nan") if p.get("cost") is None else float(p["cost"]), p["status"] == "feasible")
-                     for p in ld["explored"])
+def loop_tradeoff(node: Node, position_delta_zeta: float) -> LoopTradeoff:
+    """The :class:`LoopTradeoff` of a ``loop_design`` section (validated, errors name the key);
+    ``position_delta_zeta`` is the file's first position notch width (``tuning.position``), the
+    width of a point whose parameters do not state one."""
+    def stated(p: Node, key: str) -> float:   # nan when null or absent (not finite: not written)
+        return real(p[key]) if p.has(key) and p[key].value is not None else float("nan")
+
+    def delta_zeta(p: Node) -> float:
+        params = p["params"]
+        return real(params["position_delta_zeta"]) if params.has("position_delta_zeta") else position_delta_zeta
+
+    sweep = tuple((delta_zeta(p), stated(p, "rmax_deg_s"), stated(p, "cost"), p["status"].string())
+                  for p in node["tradeoff"].list())
+    explored_nodes = node["explored"].list()
+    explored = tuple((stated(p, "lf_gain"), stated(p, "cost"), p["status"].string() == "feasible")
+                     for p in explored_nodes)
     statuses: dict[str, int] = {}
-    for p in ld["explored"]:
-        statuses[p["status"]] = statuses.get(p["status"], 0) + 1
-    return LoopTradeoff(ld["outcome"], tuple(ld.get("controller_names") or ()), dict(ld["targets"]),
-                        dict(ld["chosen"] or {}), dict(ld.get("tau1_peaks") or {}), sweep, explored, statuses,
-                        float(ld["chosen"]["params"].get("position_delta_zeta", dz0)) if ld.get("chosen") else dz0)
+    for p in explored_nodes:
+        statuses[p["status"].string()] = statuses.get(p["status"].string(), 0) + 1
+    chosen = node["chosen"] if node.has("chosen") and node["chosen"].value else None
+    names = node["controller_names"] if node.has("controller_names") and node["controller_names"].value else None
+    peaks = node["tau1_peaks"] if node.has("tau1_peaks") and node["tau1_peaks"].value else None
+    return LoopTradeoff(node["outcome"].string(), () if names is None else strings(names), record(node["targets"]),
+                        {} if chosen is None else record(chosen), {} if peaks is None else record(peaks), sweep,
+                        explored, statuses, position_delta_zeta if chosen is None else delta_zeta(chosen))
 
 
 @dataclass(frozen=True)
@@ -185,6 +132,8 @@ class ObserverGainFile:
     yaw_rate_limit_deg_s: float
     rtol: float
     rmax: StoredObserverRmax
+    #: the file section by section (:class:`~dpdesign.files.observer_sections.ObserverDocument`)
+    sections: ObserverDocument
     states: tuple[str, ...] = ()  # the names of the observer's states z (``state_space.states``)
     sha256: str = ""              # of the file's bytes
     description: str = ""
@@ -211,7 +160,7 @@ class ObserverGainFile:
     @property
     def stored_rmax_deg_s(self) -> float | None:
         """The r_max the file states (never trusted, only shown: ``rmax check``)."""
-        return stored_rmax_deg_s(self._doc)
+        return self.rmax.deg_s if self.rmax.deg_s is not None and math.isfinite(self.rmax.deg_s) else None
 
     @property
     def structured(self) -> str | None:
@@ -267,10 +216,9 @@ class StoredGainStep:
 def stored_gain_step(gf: ObserverGainFile) -> StoredGainStep | None:
     """The gain-step certificate of ``gf`` (validated, errors name the key), None when its
     ``free_gain_synthesis`` has none; read when it is to be verified."""
-    root = Node(gf.document(), str(gf.path), error=GainFileError)
-    if not (root.has("free_gain_synthesis") and root["free_gain_synthesis"].value):
+    if not gf.free_gain_synthesis:
         return None
-    node = root["free_gain_synthesis"]
+    node = Node(gf.free_gain_synthesis, str(gf.path), "free_gain_synthesis", error=GainFileError)
     if not node.has("gain_step_certificate") or node["gain_step_certificate"].value is None:
         return None
     cert = node["gain_step_certificate"]
@@ -313,44 +261,26 @@ def load_observer_gain_file(path: str | Path) -> ObserverGainFile:
 def observer_gain_file(loaded: Loaded) -> ObserverGainFile:
     """:func:`load_observer_gain_file` of an already read document."""
     path = loaded.path
-    data = loaded.data
-    root = Node(data, str(path), error=GainFileError)
+    root = Node(loaded.data, str(path), error=GainFileError)
     expect_schema(root, OBSERVER_GAINS_SCHEMA, "")
-    ss = root["state_space"]
-    A = ss["A"].matrix()
-    n = A.shape[0]
-    if A.shape != (n, n):
-        raise ss["A"].fail("a square matrix", f"shape {A.shape}")
-    S_z = ss["S_z"].matrix(n, n)
-    rm = root["rmax"]
-    P = rm["certificate"]["P"].matrix(n, n)
-    r = rm["rad_s"].number(nonnegative=True, units="rad/s")
-    ins = [x.string() for x in ss["inputs"].list()]
-    outs = [x.string() for x in ss["outputs"].list()]
-    states = tuple(x.string() for x in ss["states"].list(n, n)) if ss.has("states") else ()
-    name = root["name"].string()
-    mats = ObserverMatrices(A, ss["B"].matrix(n, len(ins)), ss["C"].matrix(len(outs), n),
-                            ss["D"].matrix(len(outs), len(ins)), S_z, tuple(ins), tuple(outs), name)
-    v = root["vessel"]
-    M, D = v["M"].matrix(3, 3), v["D"].matrix(3, 3)
-    G = v["G"].matrix(3, 3) if v.has("G") else np.zeros((3, 3))
-    limit = v["yaw_rate_limit_deg_s"].number(positive=True, units="deg/s")
-    rtol = rm["rtol"].number(minimum=1e-6, maximum=0.1) if rm.has("rtol") else DEFAULT_RTOL
-    rd = rm.value
-    bracket = rd.get("bracket_deg_s")
-    stored = StoredObserverRmax(
-        r, P, deg_s=None if rd.get("deg_s") is None else float(rd["deg_s"]),
-        upper_deg_s=float(bracket[1]) if isinstance(bracket, list) and len(bracket) > 1 else None,
-        upper_end=str(rd.get("upper_end", "")), stated_rtol=float(rd.get("rtol", DEFAULT_RTOL)),
-        stated_check=(rd.get("certificate") or {}).get("check"))
-    sea = data.get("sea_state")
-    sp = (data.get("consistent_observer") or {}).get("structured_P") or {}
-    description = data.get("description", "")
+    doc = ObserverDocument.from_node(root)
+    rm = doc.rmax
+    stored = StoredObserverRmax(rm.rad_s, rm.P, deg_s=rm.deg_s, upper_deg_s=rm.upper_deg_s,
+                                upper_end=rm.upper_end or "", stated_rtol=DEFAULT_RTOL if rm.rtol is None else rm.rtol,
+                                stated_check=rm.check)
+    sp = doc.structured_P
+    ld = None
+    if doc.loop_design:
+        dz0 = doc.tuning.position_delta_zeta if doc.tuning is not None else float("nan")
+        ld = loop_tradeoff(root["loop_design"], dz0)
+    v, ss = doc.vessel, doc.state_space
     return ObserverGainFile(
-        Path(path), data, name, mats, M, D, G, limit, rtol, stored, states, loaded.sha256,
-        description="" if description is None else str(description), method=data.get("method"),
-        omega0_rad_s=None if not sea or sea.get("omega0_rad_s") is None else float(sea["omega0_rad_s"]),
-        structured_status=sp.get("status"), structured_classification=sp.get("classification"),
-        has_acceleration_gain=any(len(row) for row in (data.get("gains") or {}).get("Ka") or []),
-        free_gain_synthesis=data.get("free_gain_synthesis"), loop=loop_tradeoff(data),
-        spec_sha256=stated_spec_sha256(data))
+        Path(path), loaded.data, doc.name, ss.matrices(doc.name), v.M, v.D, v.G, v.yaw_rate_limit_deg_s,
+        DEFAULT_RTOL if rm.rtol is None else rm.rtol, stored, doc, ss.states, loaded.sha256,
+        description=doc.description or "", method=doc.method,
+        omega0_rad_s=None if doc.sea_state is None else doc.sea_state.omega0_rad_s,
+        structured_status=None if sp is None else sp.status,
+        structured_classification=None if sp is None else sp.classification,
+        has_acceleration_gain=doc.gains is not None and doc.gains.Ka.size > 0,
+        free_gain_synthesis=doc.free_gain_synthesis, loop=ld,
+        spec_sha256=None if doc.provenance is None else doc.provenance.spec_sha256)
