@@ -1,4 +1,5 @@
-"""The gain file's ``lmi`` and ``robust`` sections have one schema for the writer and the reader
+"""The gain file's sections (``lmi``, ``robust``, ``vessel`` ... ``closed_loop``, ``norms``, ``provenance``)
+have one schema for the writer and the reader
 (:class:`~dpdesign.files.gainfile.LmiSection`, :class:`~dpdesign.files.robust_section.RobustSection`):
 a section written from a real result and read back gives the mapping that was written."""
 
@@ -16,10 +17,14 @@ from dpdesign.core.errors import GainFileError
 from dpdesign.core.validate import Node
 from dpdesign.files.controller_sections import (
     BacksteppingSection,
+    ClosedLoopSection,
     FilterSection,
     GainsSection,
+    ProvenanceSection,
     RmaxSection,
     VesselSection,
+    norms_from_node,
+    norms_to_dict,
 )
 from dpdesign.files.gainfile import LmiSection, load_gain_file
 from dpdesign.files.robust_section import RobustSection
@@ -126,3 +131,53 @@ def test_the_rmax_section_of_a_result_round_trips_and_a_partial_one_is_read(quic
     assert RmaxSection.from_node(_node({"deg_s": float("inf")})).stated_deg_s is None
     with pytest.raises(GainFileError, match=r"rtol"):
         RmaxSection.from_node(_node({"rtol": 0.5}))
+
+
+@pytest.mark.parametrize("path", GOLDEN, ids=lambda p: p.name)
+def test_every_golden_closed_loop_norms_and_provenance_read_back_as_written(path):
+    """``closed_loop``, ``norms`` and ``provenance`` of each committed controller gain file are what
+    their schemas (:class:`ClosedLoopSection`, :class:`NormEntry`, :class:`ProvenanceSection`) write
+    of what they read, and the gain file's typed ``norms`` and ``provenance`` are the file's."""
+    doc = _golden(path)
+    if doc.get("schema") != "dpdesign.gains/1" or doc.get("kind") == "lti-plant":
+        pytest.skip("not a DP controller gain file")
+    cl = ClosedLoopSection.from_node(_node(doc["closed_loop"]))
+    assert cl.to_dict() == doc["closed_loop"] and len(cl.poles) == cl.n_states == len(cl.states)
+    assert all(p.real < 0 for p in cl.poles)
+    norms = norms_from_node(_node(doc["norms"]))
+    assert norms_to_dict(norms) == doc["norms"] and norms
+    prov = ProvenanceSection.from_node(_node(doc["provenance"]))
+    assert prov.to_dict() == doc["provenance"] and prov.software and "numpy" in prov.software
+    gf = load_gain_file(path)
+    assert gf.provenance == prov and gf.spec_sha256 == doc["provenance"]["spec_sha256"]
+    assert norms_to_dict(gf.norms) == doc["norms"]
+
+
+def test_closed_loop_norms_and_provenance_of_a_synthesis_round_trip(quick_synthesis):
+    """The sections ``synth`` wrote for cs2-pid, read back from the file, give the mappings written
+    and the numbers of the analysis (every channel's H-inf norm stated and positive)."""
+    path = quick_synthesis.gains / "cs2-pid.gains.yaml"
+    doc = yaml.safe_load(path.read_text())
+    for key, read in (("closed_loop", lambda v: ClosedLoopSection.from_node(_node(v)).to_dict()),
+                      ("norms", lambda v: norms_to_dict(norms_from_node(_node(v)))),
+                      ("provenance", lambda v: ProvenanceSection.from_node(_node(v)).to_dict())):
+        assert read(_through_yaml(doc[key])) == doc[key], key
+    gf = load_gain_file(path)
+    assert set(gf.norms) == set(doc["norms"]) and all(e.hinf > 0 for e in gf.norms.values())
+    assert gf.provenance is not None and gf.provenance.spec == "specs/controllers/cs2-pid.yaml"
+
+
+@pytest.mark.parametrize(("section", "value", "where"), [
+    ("closed_loop", {"n_states": 2, "states": ["x", "y"], "poles": [[-1.0, 0.0]]}, "closed_loop.poles"),
+    ("closed_loop", {"n_states": 1, "states": ["x"], "poles": [[-1.0]]}, "closed_loop.poles[0]"),
+    ("closed_loop", {"states": ["x"], "poles": [[-1.0, 0.0]]}, "closed_loop.n_states"),
+    ("norms", {"w1->x": {"output": "x", "hinf": 1.0}}, "norms.w1->x.input"),
+    ("norms", {"w1->x": {"input": "w1", "output": "x", "h2": "small"}}, "norms.w1->x.h2"),
+    ("provenance", {"spec": "a.yaml", "spec_sha256": ["not", "text"]}, "provenance.spec_sha256"),
+])
+def test_a_broken_closed_loop_norms_or_provenance_key_is_refused_naming_it(section, value, where):
+    read = {"closed_loop": ClosedLoopSection.from_node, "norms": norms_from_node,
+            "provenance": ProvenanceSection.from_node}[section]
+    with pytest.raises(GainFileError) as err:
+        read(Node(value, "test.yaml", section, error=GainFileError))
+    assert err.value.key == where, str(err.value)

@@ -2,7 +2,9 @@
 D, G and the yaw-rate limit), ``gains`` (Ki, Kp, Kd, Ka of (5.17)/(5.44)), ``acceleration_filter``
 (A_f, B_f, Pi of the filter a_f' = A_f a_f + B_f Pi nu', (5.39)) and ``rmax`` (the Corollary 5.1
 certificate: the bracket, its ends, P and its float64 check); and the ``backstepping`` section of a
-backstepping design (the parameters of (5.76)-(5.78) and (5.89)-(5.91), thesis 5.5).
+backstepping design (the parameters of (5.76)-(5.78) and (5.89)-(5.91), thesis 5.5); ``closed_loop``
+(the states and poles of the closed loop at r = 0), ``norms`` (the H-inf, H2 and energy-to-peak norms
+of each disturbance channel) and ``provenance`` (the specs, the solver and the software versions).
 
 One schema per section for the writer and the reader, like the ``tuning``, ``lmi`` and ``robust``
 sections: a frozen dataclass made from the computed result (``of``), written by ``to_dict()`` and
@@ -261,5 +263,128 @@ class BacksteppingSection:
                    record(node["match"]) if node.has("match") and v.get("match") is not None else None)
 
 
-__all__ = ["BACKSTEPPING_MATRICES", "BacksteppingSection", "FilterSection", "GainsSection", "RMAX_KEYS",
-           "RmaxSection", "VesselSection"]
+@dataclass(frozen=True)
+class ClosedLoopSection:
+    """``closed_loop``: the number of states of the closed loop at r = 0 (9 + n_a), their names and
+    its poles (each written [real part, imaginary part])."""
+
+    n_states: int
+    states: tuple[str, ...]
+    poles: tuple[complex, ...]
+
+    @classmethod
+    def of(cls, closed_loop: Any, poles: Any) -> ClosedLoopSection:
+        """The section of a design's closed loop (:class:`~dpdesign.control.closedloop.ClosedLoop`)
+        and its analysed poles."""
+        return cls(closed_loop.n, tuple(closed_loop.state_names), tuple(complex(p) for p in poles))
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"n_states": self.n_states, "states": list(self.states),
+                "poles": [[float(p.real), float(p.imag)] for p in self.poles]}
+
+    @classmethod
+    def from_node(cls, node: Node) -> ClosedLoopSection:
+        """The section read back: ``n_states`` states, as many names and poles (validated, errors
+        name the key)."""
+        n = node["n_states"].integer(minimum=1, maximum=MAX_STATES)
+        states = tuple(x.string() for x in node["states"].list(n, n))
+        poles = tuple(complex(*p.vector(2)) for p in node["poles"].list(n, n))
+        return cls(n, states, poles)
+
+
+#: the numbers of a ``norms`` entry, in the order they are written after its input and output
+NORM_NUMBERS = ("hinf", "hinf_lmi", "hinf_rel_diff", "hinf_peak_frequency_rad_s", "h2", "energy_to_peak")
+
+
+@dataclass(frozen=True)
+class NormEntry:
+    """One channel of ``norms``: its input (disturbance) and output, the H-inf norm by the
+    Hamiltonian and by the bounded-real LMI with their relative difference, the frequency of the
+    H-inf peak (rad/s), the H2 norm and the energy-to-peak gain
+    (:class:`~dpdesign.certify.norms.ChannelNorms`; None where a file does not state one)."""
+
+    input: str
+    output: str
+    hinf: float | None = None
+    hinf_lmi: float | None = None
+    hinf_rel_diff: float | None = None
+    hinf_peak_frequency_rad_s: float | None = None
+    h2: float | None = None
+    energy_to_peak: float | None = None
+
+    @classmethod
+    def of(cls, inp: str, out: str, cn: Any) -> NormEntry:
+        """The entry of a channel from ``inp`` to ``out`` with its
+        :class:`~dpdesign.certify.norms.ChannelNorms`."""
+        return cls(inp, out, cn.hinf, cn.hinf_lmi, cn.hinf_rel_diff, cn.hinf_peak_rad_s, cn.h2, cn.energy_to_peak)
+
+    def numbers(self) -> dict[str, float]:
+        """The norms stated, by key (``hinf``, ``h2``, ...)."""
+        return {k: v for k in NORM_NUMBERS if (v := getattr(self, k)) is not None}
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"input": self.input, "output": self.output, **{k: getattr(self, k) for k in NORM_NUMBERS}}
+
+    @classmethod
+    def from_node(cls, node: Node) -> NormEntry:
+        """The entry read back: input and output names, each number where stated (not null; infinite
+        allowed), validated, errors naming the key."""
+        def number(key: str) -> float | None:
+            return real(node[key]) if node.has(key) and node[key].value is not None else None
+
+        return cls(node["input"].string(), node["output"].string(), *(number(k) for k in NORM_NUMBERS))
+
+
+def norms_to_dict(norms: dict[str, NormEntry]) -> dict:
+    """The ``norms`` mapping written to the gain file: each channel's label to its entry."""
+    return {label: entry.to_dict() for label, entry in norms.items()}
+
+
+def norms_from_node(node: Node) -> dict[str, NormEntry]:
+    """The ``norms`` mapping read back (an empty or null one is no channels)."""
+    if node.value in (None, {}):
+        return {}
+    return {label: NormEntry.from_node(entry) for label, entry in node.items()}
+
+
+@dataclass(frozen=True)
+class ProvenanceSection:
+    """``provenance``: the spec the file was written from (path, SHA-256), the vessel spec (path,
+    SHA-256), the dpdesign version, the solver of r_max with its version, and the versions of Python
+    and the numerical packages (:func:`~dpdesign.files.serialise.software_versions`, by name).  A key
+    a file does not state is None (``software`` then holds only the versions stated)."""
+
+    spec: str | None = None
+    spec_sha256: str | None = None
+    vessel_spec: str | None = None
+    vessel_sha256: str | None = None
+    dpdesign_version: str | None = None
+    solver: str | None = None
+    solver_version: str | None = None
+    software: dict[str, str] | None = None
+
+    #: the keys before the software versions, in the order they are written
+    KEYS = ("spec", "spec_sha256", "vessel_spec", "vessel_sha256", "dpdesign_version", "solver", "solver_version")
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {**{k: getattr(self, k) for k in self.KEYS}, **(self.software or {})}
+
+    @classmethod
+    def from_node(cls, node: Node) -> ProvenanceSection:
+        """The section read back: each key where stated, as a string (a hand-written number is
+        read as its text); every other key a software version (errors name the key)."""
+        fields: dict[str, str | None] = {}
+        for key, child in node.items():
+            if isinstance(child.value, (dict, list)):
+                raise child.fail("a string")
+            fields[key] = None if child.value is None else str(child.value)
+        software = {k: v for k, v in fields.items() if k not in cls.KEYS and v is not None}
+        return cls(**{k: fields.get(k) for k in cls.KEYS}, software=software)
+
+
+__all__ = ["BACKSTEPPING_MATRICES", "NORM_NUMBERS", "RMAX_KEYS", "BacksteppingSection", "ClosedLoopSection",
+           "FilterSection", "GainsSection", "NormEntry", "ProvenanceSection", "RmaxSection", "VesselSection",
+           "norms_from_node", "norms_to_dict"]

@@ -29,6 +29,7 @@ from dpdesign.control.closedloop import INPUT_ALIASES, INPUTS, OUTPUT_ALIASES, T
 from dpdesign.core.atomic import AtomicDirWriter
 from dpdesign.core.errors import GainFileError, InputError
 from dpdesign.core.validate import Node, design_name, display_path
+from dpdesign.files.controller_sections import NORM_NUMBERS
 from dpdesign.files.gainfile import GAINS_SCHEMA, GainFile
 from dpdesign.files.observer_gains import OBSERVER_GAINS_SCHEMA, ObserverGainFile
 
@@ -36,7 +37,7 @@ EXPORT_SCHEMA = "dpdesign.export/1"
 #: the export formats and their file suffixes
 FORMATS = {"mat": ".mat", "json": ".json"}
 #: the numbers of a ``norms`` channel that are exported (those present in the gain file)
-NORM_KEYS = ("hinf", "hinf_lmi", "hinf_rel_diff", "hinf_peak_frequency_rad_s", "h2", "energy_to_peak")
+NORM_KEYS = NORM_NUMBERS
 #: the observer gains of (4.79)-(4.80), (4.109) as the observer gain file names them
 OBSERVER_GAIN_KEYS = ("K11", "K21", "K31", "K42", "K53", "K61", "K62", "Ka", "Tf_inv")
 #: MATLAB's limit on variable and field names

@@ -26,7 +26,7 @@ its ``from_node()``:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -57,10 +57,15 @@ from dpdesign.core.limits import MAX_STATES
 from dpdesign.core.validate import Loaded, Node, design_name, display_path, expect_schema, load_yaml
 from dpdesign.files.controller_sections import (
     BacksteppingSection,
+    ClosedLoopSection,
     FilterSection,
     GainsSection,
+    NormEntry,
+    ProvenanceSection,
     RmaxSection,
     VesselSection,
+    norms_from_node,
+    norms_to_dict,
 )
 from dpdesign.files.controller_spec import checked_law
 from dpdesign.files.gain_views import (
@@ -68,7 +73,6 @@ from dpdesign.files.gain_views import (
     OBSERVER_GAINS_SCHEMA,
     GainFileKind,
     comparable_document,
-    stated_spec_sha256,
     stored_rmax_deg_s,
 )
 from dpdesign.files.observer_gains import ObserverGainFile, observer_gain_file
@@ -154,25 +158,13 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
         "gains": GainsSection(design.Ki, design.Kp, design.Kd, design.Ka).to_dict(),
         "acceleration_filter": FilterSection(f).to_dict(),
         "tuning": None if tun is None else TuningSection.of_design(design).to_dict(),
-        "closed_loop": {
-            "n_states": design.closed_loop.n,
-            "states": design.closed_loop.state_names,
-            "poles": [[float(p.real), float(p.imag)] for p in analysis.poles],
-        },
+        "closed_loop": ClosedLoopSection.of(design.closed_loop, analysis.poles).to_dict(),
         "rmax": RmaxSection.of(r).to_dict(),
-        "norms": {
-            label: {"input": inp, "output": out, **cn.as_dict()}
-            for label, (inp, out, cn) in analysis.norms.items()
-        },
-        "provenance": {
-            "spec": display_path(design.spec_path),
-            "spec_sha256": design.spec_sha256,
-            "vessel_spec": display_path(design.vessel.source),
-            "vessel_sha256": design.vessel.sha256,
-            "dpdesign_version": __version__,
-            "solver": r.solver, "solver_version": r.solver_version,
-            **software_versions(),
-        },
+        "norms": norms_to_dict({label: NormEntry.of(inp, out, cn)
+                                for label, (inp, out, cn) in analysis.norms.items()}),
+        "provenance": ProvenanceSection(
+            display_path(design.spec_path), design.spec_sha256, display_path(design.vessel.source),
+            design.vessel.sha256, __version__, r.solver, r.solver_version, software_versions()).to_dict(),
     }
     return doc
 
@@ -492,6 +484,10 @@ class GainFile(ControlLaw):
     rmax: RmaxSection = RmaxSection()
     #: ``provenance.spec_sha256``: the SHA-256 of the spec the file was written from, None when not stated
     spec_sha256: str | None = None
+    #: the ``provenance`` section as stated (:class:`ProvenanceSection`), None without one
+    provenance: ProvenanceSection | None = None
+    #: the ``norms`` section: each disturbance channel's label to its norms (:class:`NormEntry`), as stated
+    norms: dict[str, NormEntry] = field(default_factory=dict)
     #: ``backstepping.certification``: what the certified r_max of a backstepping design's file
     #: certifies (its r = 0 linearisation), None for other designs
     backstepping_certification: str | None = None
@@ -606,6 +602,8 @@ def gain_file(loaded: Loaded) -> GainFile:
     bs = _read_backstepping(root, M, D, G, Ki, Kp, Kd, n_a)
     robust = RobustSection.from_node(root["robust"], 9 + n_a) if root.has("robust") else None
     tuning = TuningSection.from_node(root["tuning"]) if root.has("tuning") and root["tuning"].value else None
+    prov = (ProvenanceSection.from_node(root["provenance"])
+            if root.has("provenance") and isinstance(root["provenance"].value, dict) else None)
     return GainFile(path=Path(path), _doc=loaded.data, name=name, M=M, D=D, G=G, Ki=Ki, Kp=Kp, Kd=Kd,
                     Ka=Ka, filter=filt, yaw_rate_limit_deg_s=vessel.yaw_rate_limit_deg_s, rtol=rtol, backstepping=bs,
                     sha256=loaded.sha256, loading=None if robust is None else robust.loading_set(M, D),
@@ -614,7 +612,8 @@ def gain_file(loaded: Loaded) -> GainFile:
                     vessel_name=vessel.name, tuning=tuning,
                     lmi=LmiSection.from_node(root["lmi"]) if root.has("lmi") else None, robust=robust,
                     stored_rmax_deg_s=rmax.stated_deg_s, stored_rmax_rad_s=rmax.stated_rad_s, rmax=rmax,
-                    spec_sha256=stated_spec_sha256(loaded.data),
+                    spec_sha256=None if prov is None else prov.spec_sha256, provenance=prov,
+                    norms=norms_from_node(root["norms"]) if root.has("norms") else {},
                     backstepping_certification=(None if bs is None else
                                                 BacksteppingSection.from_node(root["backstepping"]).certification),
                     sampled=(SampledSection.from_node(root["sampled_data"])
