@@ -15,6 +15,7 @@ from dpdesign.certify.rmax import RmaxSolver, check_certificate
 from dpdesign.core.errors import GainFileError, SpecError
 from dpdesign.files.gainfile import write_gain_file
 from dpdesign.files.observer_spec import load_observer_spec
+from dpdesign.files.serialise import plain
 from dpdesign.observer.consistent import check_structured
 from dpdesign.observer.lmi_gains import LmiObjective, LmiOutcome
 from dpdesign.observer.plotdata import notch_depth
@@ -97,8 +98,12 @@ def test_gain_file_stores_and_rechecks_the_certificate(lmi, tmp_path):
     p = write_gain_file(tmp_path / "obs.yaml", lmi.document)
     gf = load_observer_gains(p)
     fs = gf.free_gain_synthesis
-    assert fs["rule"] == "lmi" and "LMI" in gf.method
-    if fs["gain_step_certificate"] is None:
+    assert fs is not None and fs.rule == "lmi" and "LMI" in gf.method
+    # the section read back is the synthesis' (one schema: FreeGainSynthesisSection), the file as written
+    res = lmi.inner.design.lmi
+    assert fs.to_dict() == yaml.safe_load(p.read_text())["free_gain_synthesis"] == plain(res.as_dict())
+    assert fs.objective == res.objective.value and fs.value == res.value and len(fs.steps) == len(res.steps)
+    if not fs.has_certificate:
         return
     raw = yaml.safe_load(p.read_text())
     raw["free_gain_synthesis"]["gain_step_certificate"]["check"]["value"] *= 100  # claim a faster decay

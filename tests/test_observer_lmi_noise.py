@@ -16,6 +16,7 @@ from dpdesign.certify.norms import hinf_sweep
 from dpdesign.certify.rmax import RmaxSolver
 from dpdesign.core.errors import SpecError
 from dpdesign.files.observer_spec import load_observer_spec
+from dpdesign.files.serialise import plain
 from dpdesign.observer.lmi_gains import LmiObjective, LmiOutcome, decay_check
 from dpdesign.observer.lmi_noise import CHANNELS, INTERIOR, brl_check
 from dpdesign.observer.plotdata import notch_depth
@@ -121,7 +122,9 @@ def test_gain_file_certificates_are_rechecked_on_load(noise, tmp_path):
 
     p = write_gain_file(tmp_path / "obs.yaml", noise.document)
     gf = load_observer_gains(p)
-    det = gf.free_gain_synthesis["details"]
+    fs = gf.free_gain_synthesis
+    assert fs is not None and fs.to_dict() == plain(noise.inner.design.lmi.as_dict())
+    det = fs.details
     assert det["channels"] == ["y_x->x_hat", "y_y->y_hat", "y_psi->psi_hat"]
     doc = yaml.safe_load(p.read_text())
     P0 = np.array(doc["free_gain_synthesis"]["details"]["bounded_real_P"][0])

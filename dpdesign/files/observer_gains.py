@@ -29,7 +29,7 @@ from dpdesign.files.gain_views import (
     GainFileKind,
     comparable_document,
 )
-from dpdesign.files.observer_sections import OBSERVER_LAW, ObserverDocument
+from dpdesign.files.observer_sections import OBSERVER_LAW, FreeGainSynthesisSection, ObserverDocument
 from dpdesign.files.schema import real, record, strings
 from dpdesign.observer.consistent import ConsistentObserver, StructuredPResult
 from dpdesign.observer.linear import ObserverMatrices
@@ -146,8 +146,8 @@ class ObserverGainFile:
     structured_classification: str | None = None
     #: the observer feeds back measured accelerations (a non-empty gain ``Ka``)
     has_acceleration_gain: bool = False
-    #: the LMI synthesis record of the free gains (``free_gain_synthesis``, as written), or None
-    free_gain_synthesis: dict | None = None
+    #: the LMI synthesis of the free gains (``free_gain_synthesis``), None by the critical-lf rule
+    free_gain_synthesis: FreeGainSynthesisSection | None = None
     #: the method's record of a ``loop_design`` observer, or None
     loop: LoopTradeoff | None = None
     #: ``provenance.spec_sha256``: the SHA-256 of the spec the file was written from, None when not stated
@@ -216,9 +216,9 @@ class StoredGainStep:
 def stored_gain_step(gf: ObserverGainFile) -> StoredGainStep | None:
     """The gain-step certificate of ``gf`` (validated, errors name the key), None when its
     ``free_gain_synthesis`` has none; read when it is to be verified."""
-    if not gf.free_gain_synthesis:
+    if gf.free_gain_synthesis is None:
         return None
-    node = Node(gf.free_gain_synthesis, str(gf.path), "free_gain_synthesis", error=GainFileError)
+    node = Node(gf.free_gain_synthesis.to_dict(), str(gf.path), "free_gain_synthesis", error=GainFileError)
     if not node.has("gain_step_certificate") or node["gain_step_certificate"].value is None:
         return None
     cert = node["gain_step_certificate"]

@@ -1,6 +1,7 @@
 """The sections of an observer gain file (``schema: dpdesign.observer-gains/1``): ``sensors`` (the
 velocities and accelerations measured), ``sea_state`` (the JONSWAP sea the notches are tuned to),
 ``tuning`` (every channel's notch of (4.79)-(4.80) and the free gains of the critical-lf rule),
+``free_gain_synthesis`` (the LMI synthesis of the free gains, Theorem 4.2),
 ``gains`` (the gain blocks of (4.79)-(4.80) and (4.109), or of (4.34) for the 4.3 observer),
 ``state_space`` (the linear observer at psi = 0, r = 0 with A = A_z of (4.90) and S_z of (4.91)),
 ``rmax`` (the Theorem 4.2 certificate: the bracket, its ends, P and its float64 check),
@@ -11,9 +12,9 @@ file's :class:`~dpdesign.files.controller_sections.VesselSection`.
 One schema per section for the writer and the reader, like the controller gain file's sections
 (:mod:`dpdesign.files.controller_sections`): a frozen dataclass made from the computed result
 (``of``), written by ``to_dict()`` and read back by ``from_node()`` (validated, errors naming the
-key), so the two cannot drift.  The records another module defines (the LMI synthesis of the free
-gains, the structured-P verdict, the loop design's search, a certificate's check) are stored as
-their ``as_dict()`` wrote them.  The reader accepts what earlier readers accepted: only ``name``,
+key), so the two cannot drift.  The records another module defines (the structured-P verdict, the
+loop design's search, a certificate's check, an LMI objective's own numbers) are stored as their
+``as_dict()`` wrote them.  The reader accepts what earlier readers accepted: only ``name``,
 ``vessel``, ``state_space`` and ``rmax`` (its ``rad_s`` and ``certificate.P``) are required; a
 section that is absent reads as None, one that is present is validated.
 """
@@ -476,6 +477,116 @@ class ConsistentObserverSection:
 
 
 @dataclass(frozen=True)
+class GainStepEntry:
+    """One gain step of ``free_gain_synthesis.steps``: the objective before and after it, the free
+    gains it reached (k_b of North/East and yaw, k_v of surge, sway, yaw), the solver and its
+    status, the float64 re-check (as written), whether its gains were kept, the value its point
+    proves at its gains (None when it proves none) and the solver attempts (as written)."""
+
+    value_before: float
+    value_after: float
+    k_b: tuple[float, ...]
+    k_v: tuple[float, ...]
+    solver: str | None
+    status: str
+    check: dict[str, Any] | None
+    accepted: bool = True
+    proposed: float | None = None
+    attempts: tuple[Any, ...] = ()
+
+    @classmethod
+    def of(cls, s: Any) -> GainStepEntry:
+        """The entry of a :class:`~dpdesign.observer.lmi_gains.LmiStep`."""
+        return cls(s.value_before, s.value_after, tuple(s.k_b), tuple(s.k_v), s.solver, s.status, s.check,
+                   s.accepted, None if not np.isfinite(s.proposed) else s.proposed, tuple(s.attempts))
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file."""
+        return {"value_before": self.value_before, "value_after": self.value_after, "k_b": list(self.k_b),
+                "k_v": list(self.k_v), "solver": self.solver, "status": self.status, "check": self.check,
+                "accepted": self.accepted, "proposed": self.proposed, "attempts": list(self.attempts)}
+
+    @classmethod
+    def from_node(cls, node: Node) -> GainStepEntry:
+        """The entry read back (validated, errors name the key); ``accepted`` true and no attempts
+        where not stated."""
+        check, proposed, attempts = _given(node, "check"), _given(node, "proposed"), _given(node, "attempts")
+        accepted = _given(node, "accepted")
+        return cls(real(node["value_before"]), real(node["value_after"]), tuple(real(x) for x in node["k_b"].list()),
+                   tuple(real(x) for x in node["k_v"].list()), _text(node, "solver"), node["status"].string(),
+                   None if check is None else record(check), True if accepted is None else accepted.boolean(),
+                   None if proposed is None else real(proposed),
+                   () if attempts is None else tuple(x.value for x in attempts.list()))
+
+
+@dataclass(frozen=True)
+class FreeGainSynthesisSection:
+    """``free_gain_synthesis``: the LMI synthesis of the observer's free gains (Theorem 4.2,
+    :mod:`dpdesign.observer.lmi_gains`): the rule (``lmi``), the objective optimised (rmax, decay or
+    noise) with its units, how the alternation ended, the objective by pole placement and at the
+    gains kept, those gains (k_b, k_v), a note, the certificate of the last accepted gain step (P and
+    its float64 check, as written; None without one), every gain step (:class:`GainStepEntry`), the
+    time taken and, for some objectives, their own numbers (``details``: for noise the decay rate
+    kept, the channels with their gains and bounded-real certificates; as written)."""
+
+    objective: str
+    outcome: str
+    units: str
+    pole_placement_value: float
+    value: float
+    k_b: tuple[float, ...]
+    k_v: tuple[float, ...]
+    steps: tuple[GainStepEntry, ...]
+    rule: str = "lmi"
+    note: str | None = ""
+    certificate_P: np.ndarray | None = None
+    certificate_check: dict[str, Any] | None = None
+    elapsed_s: float | None = None
+    details: dict[str, Any] | None = None
+
+    @classmethod
+    def of(cls, lmi: Any) -> FreeGainSynthesisSection:
+        """The section of a :class:`~dpdesign.observer.lmi_gains.LmiGainResult`."""
+        g = lmi.gains
+        return cls(lmi.objective.value, lmi.outcome.value, lmi.units, lmi.start_value, lmi.value,
+                   (float(g.K31[0, 0]), float(g.K31[2, 2])), tuple(np.diag(g.K61).tolist()),
+                   tuple(GainStepEntry.of(s) for s in lmi.steps), "lmi", lmi.note, lmi.P_gain_step,
+                   None if lmi.P_gain_step is None else plain(lmi.gain_step_check), lmi.elapsed_s,
+                   plain(lmi.extra) if lmi.extra else None)
+
+    @property
+    def has_certificate(self) -> bool:
+        """The file stores a gain-step certificate (``gain_step_certificate`` not null)."""
+        return self.certificate_P is not None
+
+    def to_dict(self) -> dict:
+        """The mapping written to the gain file (``details`` only when there are some)."""
+        cert = None if self.certificate_P is None else {"P": _rows(self.certificate_P), "check": self.certificate_check}
+        return {"rule": self.rule, "objective": self.objective, "outcome": self.outcome, "units": self.units,
+                "pole_placement_value": self.pole_placement_value, "value": self.value, "k_b": list(self.k_b),
+                "k_v": list(self.k_v), "note": self.note, "gain_step_certificate": cert,
+                "steps": [s.to_dict() for s in self.steps], "elapsed_s": self.elapsed_s,
+                **({"details": self.details} if self.details else {})}
+
+    @classmethod
+    def from_node(cls, node: Node) -> FreeGainSynthesisSection:
+        """The section read back (validated, errors name the key); the certificate's P is checked
+        against the observer's states by :func:`~dpdesign.files.observer_gains.stored_gain_step`."""
+        cert, details = _given(node, "gain_step_certificate"), _given(node, "details")
+        elapsed = _given(node, "elapsed_s")
+        check = None if cert is None else _given(cert, "check")
+        note = node["note"].value if node.has("note") else ""
+        return cls(node["objective"].string(), node["outcome"].string(), node["units"].string(),
+                   real(node["pole_placement_value"]), real(node["value"]),
+                   tuple(real(x) for x in node["k_b"].list()), tuple(real(x) for x in node["k_v"].list()),
+                   tuple(GainStepEntry.from_node(s) for s in node["steps"].list()),
+                   node["rule"].string() if node.has("rule") else "lmi", None if note is None else str(note),
+                   None if cert is None else cert["P"].matrix(),
+                   None if check is None else record(check),
+                   None if elapsed is None else real(elapsed), None if details is None else record(details))
+
+
+@dataclass(frozen=True)
 class ObserverProvenanceSection:
     """``provenance``: the spec the file was written from (path and SHA-256), its vessel spec, the
     dpdesign version and the cvxpy and Clarabel versions (None where a file does not state one)."""
@@ -518,7 +629,7 @@ class ObserverDocument:
     description and law, ``vessel`` (the design model M, D, G and the yaw-rate limit), ``sensors``,
     1/T_b per DOF (``bias_time_constant_inverse_1_s``), ``sea_state``, ``tuning``, ``method`` (how the
     gains were made), ``free_gain_synthesis`` (the LMI synthesis record of
-    :class:`~dpdesign.observer.lmi_gains.LmiGainResult`, None by the critical-lf rule), ``gains``,
+    :class:`FreeGainSynthesisSection`, None by the critical-lf rule), ``gains``,
     ``state_space``, ``rmax``, ``consistent_observer``, ``provenance`` and, for an observer chosen for
     the loop, ``loop_design`` (the record of
     :class:`~dpdesign.control.observer_loop.LoopDesignResult`: targets, box, every explored point,
@@ -536,7 +647,7 @@ class ObserverDocument:
     sea_state: SeaStateSection | None = None
     tuning: TuningSection | None = None
     method: str | None = None
-    free_gain_synthesis: dict[str, Any] | None = None
+    free_gain_synthesis: FreeGainSynthesisSection | None = None
     gains: GainMatricesSection | None = None
     consistent_observer: ConsistentObserverSection | None = None
     provenance: ObserverProvenanceSection | None = None
@@ -555,7 +666,7 @@ class ObserverDocument:
             bias_time_constant_inverse_1_s=tuple(float(x) for x in np.asarray(spec.Tb_inv).ravel()),
             sea_state=None if spec.sea_state is None else SeaStateSection.of(spec.sea_state),
             tuning=TuningSection.of(tun), method=design.method,
-            free_gain_synthesis=None if design.lmi is None else plain(design.lmi.as_dict()),
+            free_gain_synthesis=None if design.lmi is None else FreeGainSynthesisSection.of(design.lmi),
             gains=GainMatricesSection.of(tun.gains),
             consistent_observer=None if cons is None else ConsistentObserverSection.of(cons, struct),
             provenance=ObserverProvenanceSection.of(spec))
@@ -583,7 +694,8 @@ class ObserverDocument:
                                                else list(self.bias_time_constant_inverse_1_s)),
             "sea_state": None if self.sea_state is None else self.sea_state.to_dict(),
             "tuning": None if self.tuning is None else self.tuning.to_dict(),
-            "method": self.method, "free_gain_synthesis": self.free_gain_synthesis,
+            "method": self.method,
+            "free_gain_synthesis": None if self.free_gain_synthesis is None else self.free_gain_synthesis.to_dict(),
             "gains": None if self.gains is None else self.gains.to_dict(),
             "state_space": self.state_space.to_dict(), "rmax": self.rmax.to_dict(),
             "consistent_observer": None if self.consistent_observer is None else self.consistent_observer.to_dict(),
@@ -611,7 +723,8 @@ class ObserverDocument:
             bias_time_constant_inverse_1_s=section("bias_time_constant_inverse_1_s", _floats),
             sea_state=section("sea_state", SeaStateSection.from_node),
             tuning=section("tuning", TuningSection.from_node),
-            method=_text(root, "method"), free_gain_synthesis=section("free_gain_synthesis", record),
+            method=_text(root, "method"),
+            free_gain_synthesis=section("free_gain_synthesis", FreeGainSynthesisSection.from_node),
             gains=section("gains", GainMatricesSection.from_node),
             consistent_observer=section("consistent_observer", ConsistentObserverSection.from_node),
             provenance=section("provenance", ObserverProvenanceSection.from_node),
@@ -624,6 +737,7 @@ class ObserverDocument:
 
 
 __all__ = ["CONSISTENT_KIND", "DOFS", "OBSERVER_LAW", "OBSERVER_RMAX_KEYS", "SIMPLIFIED_KIND",
-           "STATE_SPACE_DESCRIPTION", "ConsistentObserverSection", "FreeGainEntry", "GainMatricesSection",
-           "NotchEntry", "ObserverDocument", "ObserverProvenanceSection", "ObserverRmaxSection", "SeaStateSection",
-           "SensorsSection", "StateSpaceSection", "StructuredPSection", "TuningSection", "stored_matrix"]
+           "STATE_SPACE_DESCRIPTION", "ConsistentObserverSection", "FreeGainEntry", "FreeGainSynthesisSection",
+           "GainMatricesSection", "GainStepEntry", "NotchEntry", "ObserverDocument", "ObserverProvenanceSection",
+           "ObserverRmaxSection", "SeaStateSection", "SensorsSection", "StateSpaceSection", "StructuredPSection",
+           "TuningSection", "stored_matrix"]

@@ -19,6 +19,7 @@ from dpdesign.certify.grid import grid_exponent, grid_value, resolution_limited_
 from dpdesign.control.observer_loading import ObserverLoadingAnalysis, observer_loading_analysis
 from dpdesign.files.gainfile import GainFile
 from dpdesign.files.observer_gains import LoopTradeoff, ObserverGainFile
+from dpdesign.files.observer_sections import FreeGainSynthesisSection
 from dpdesign.observer.linear import ObserverMatrices
 from dpdesign.observer.plotdata import Fig44Data, NotchSensitivity, fig44_data, notch_depth, notch_sensitivity
 
@@ -66,7 +67,7 @@ class ObserverNumbers:
     #: how the gains were made (the gain file's ``method``; older files: pole placement)
     method: str = "pole placement 4.4.3, free gains by the critical-lf rule"
     #: the LMI synthesis of the free gains (``free_gain_synthesis`` of the gain file) or None
-    free_gain_synthesis: dict | None = None
+    free_gain_synthesis: FreeGainSynthesisSection | None = None
     #: the method's record of a ``loop_design`` observer (:func:`dpdesign.files.observer_gains.loop_tradeoff`) or None
     loop: LoopTradeoff | None = None
     #: the float64 re-check of the stored r_max certificate (``rmax.certificate.check``)
@@ -183,20 +184,19 @@ def _lmi_lines(o: ObserverNumbers) -> list[str]:
     """The LMI synthesis of an observer's free gains: objective explored per gain step and the
     float64 re-check of the stored gain-step certificate."""
     fs = o.free_gain_synthesis
-    if not fs:
+    if fs is None:
         return []
-    obj, unit = fs["objective"], fs["units"]
+    obj, unit = fs.objective, fs.units
     scale = (180 / np.pi, "deg/s") if unit == "rad/s" else (1.0, unit)
-    kept = [s for s in fs["steps"] if s.get("accepted", True)]
-    path = " -> ".join(f"{scale[0] * v:.4g}" for v in [fs["pole_placement_value"]] + [s["value_after"] for s in kept])
-    tried = [s for s in fs["steps"] if not s.get("accepted", True) and s.get("proposed") is not None]
+    kept = [s for s in fs.steps if s.accepted]
+    path = " -> ".join(f"{scale[0] * v:.4g}" for v in [fs.pole_placement_value] + [s.value_after for s in kept])
+    tried = [s.proposed for s in fs.steps if not s.accepted and s.proposed is not None]
     L = [f"Free gains by LMI synthesis (Theorem 4.2, objective {obj}): {path} {scale[1]} over "
-         f"{len(kept)} accepted gain step(s), outcome {fs['outcome']}"
-         + "".join(f" (a last gain step proved {scale[0] * s['proposed']:.4g} {scale[1]} at its gains: not kept)"
-                   for s in tried)
-         + (f" ({fs['note']})" if fs.get("note") else "") + f"; K31 = diag({fs['k_b'][0]:.4g}, "
-         f"{fs['k_b'][0]:.4g}, {fs['k_b'][1]:.4g}), K61 = diag({', '.join(f'{k:.4g}' for k in fs['k_v'])})."]
-    det = fs.get("details") or {}
+         f"{len(kept)} accepted gain step(s), outcome {fs.outcome}"
+         + "".join(f" (a last gain step proved {scale[0] * p:.4g} {scale[1]} at its gains: not kept)" for p in tried)
+         + (f" ({fs.note})" if fs.note else "") + f"; K31 = diag({fs.k_b[0]:.4g}, "
+         f"{fs.k_b[0]:.4g}, {fs.k_b[1]:.4g}), K61 = diag({', '.join(f'{k:.4g}' for k in fs.k_v)})."]
+    det = fs.details or {}
     if obj == "noise" and det.get("channel_gains"):
         L.append("Largest gain from measurement to low-frequency estimate (" + ", ".join(det["channels"]) + "): "
                  + ", ".join(f"{g:.4g}" for g in det["pole_placement_channel_gains"]) + " with the critical-lf gains, "
@@ -204,9 +204,8 @@ def _lmi_lines(o: ObserverNumbers) -> list[str]:
                  f"channel, certified at {det['certificate_level_factor']:g} times each), keeping the decay rate "
                  f"{det['min_decay_rate_1_s']:.4g} 1/s "
                  f"certified at {np.rad2deg(det['yaw_rate_rad_s']):.4g} deg/s (Theorem 4.2).")
-    cert = fs.get("gain_step_certificate")
-    if cert:
-        c = cert["check"]
+    c = fs.certificate_check
+    if fs.has_certificate and c:
         what = ("Decay certificate of the kept gains (4.92) for A_z + alpha I" if obj == "noise" else
                 "Gain-step certificate (P fixed, decoded gains)")
         L.append(f"{what} re-checked in float64 at r = "
