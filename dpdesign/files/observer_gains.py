@@ -5,7 +5,9 @@ gains of (4.79)-(4.80) and (4.109), the linear observer at psi = 0, r = 0 as a
 state-space system from [y1, y2, y3, tau] to [eta^, nu^, nu^', b^] with named
 inputs and outputs (its A is A_z of (4.90), with S_z of (4.91)), the certified
 observer r_max of Theorem 4.2 with its certificate P, the optional 4.3
-structured-P certificate, and provenance.  Written atomically; the reader returns the stored
+structured-P certificate, and provenance.  The writer (:func:`observer_document`) and the reader
+(:func:`observer_gain_file`) share one schema per section (:mod:`dpdesign.files.observer_sections`,
+:class:`~dpdesign.files.observer_sections.ObserverDocument`).  Written atomically; the reader returns the stored
 certificates as data (:class:`ObserverGainFile`, :func:`stored_gain_step`), which the pipeline
 re-verifies in float64 (:mod:`dpdesign.pipeline.gains`).
 """
@@ -173,8 +175,9 @@ class ObserverGainFile:
         return comparable_document(self._doc, self.path)
 
     def document(self) -> dict:
-        """The document as read, for the readers of its certificates and the writers of other
-        formats in :mod:`dpdesign.files` (:func:`stored_gain_step`, :mod:`dpdesign.files.export`)."""
+        """The document as read, for the writers of other formats in :mod:`dpdesign.files`
+        (:mod:`dpdesign.files.export`); every other reader reads the typed attributes
+        (:attr:`sections`, section by section)."""
         return self._doc
 
 
