@@ -65,8 +65,8 @@ the first stage's point stands (``result.second_stage`` says why).  For the ship
 the rounding needs (also at margins down to 1e-6, a cap 1 % above the optimum, without the nominal
 plant's implied LMIs, with or without equilibration; with its gap tolerance loosened to 1e-7 it
 solves, but the two BLAS kernels' gains still differ by 2e-4), so its first-stage point (averaged with
-its mirror image) stands and its gain depends on the BLAS kernel.  An H2 objective or a mixed design has no second stage (as in
-the nominal synthesis, :func:`.second_stage.unique_gain`): its first-stage point stands and
+its mirror image) stands and its gain depends on the BLAS kernel.  An H2 objective or a mixed design
+has no second stage (as in the nominal synthesis, :func:`.second_stage.unique_gain`): its first-stage point stands and
 ``result.second_stage`` says so.
 """
 
