@@ -84,7 +84,7 @@ def _one(spec: Path, parsed, sampled: bool = False):
     shown: set = set(parsed.warnings)       # printed when it was parsed
     res = synthesise(parsed, sampled)
     progress(f"synth: {res.name}: {res.progress_line()}, {time.perf_counter() - t0:.2f} s")
-    sd = sampled_summary(res.document)
+    sd = sampled_summary(res.sampled)
     if sd is not None:
         for e in (sd["at_rmax"], sd["at_yaw_rate_limit"]):
             if e is not None:

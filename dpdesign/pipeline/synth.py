@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +34,7 @@ from dpdesign.core.diagnostics import PLAUSIBILITY_CODES, SpecWarning, unique
 from dpdesign.core.errors import ImplausibleInputError, InfeasibleError, InputError, NumericalError
 from dpdesign.core.solvers import Certification
 from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
-from dpdesign.files.observer_gains import loop_observer_document, observer_document
+from dpdesign.files.observer_sections import ObserverDocument
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.robust_section import RobustSection
 from dpdesign.files.sampled_section import SampledEntry, SampledSection
@@ -56,6 +57,8 @@ class SynthResult:
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
     #: the gain file's ``robust`` section (:func:`robust_section`), None for a vessel without loading conditions
     robust: RobustSection | None = field(default=None, kw_only=True)
+    #: the gain file's ``sampled_data`` section (:func:`sampled_section`), None when not asked for
+    sampled: SampledSection | None = field(default=None, kw_only=True)
 
     @property
     def name(self) -> str:
@@ -85,7 +88,7 @@ class SynthResult:
             "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
             "poles": [[float(p.real), float(p.imag)] for p in self.analysis.poles],
             "norms": {k: cn.as_dict() for k, (_, _, cn) in self.analysis.norms.items()},
-            **({"sampled_data": sampled_summary(self.document)} if "sampled_data" in self.document else {}),
+            **({"sampled_data": sampled_summary(self.sampled)} if self.sampled is not None else {}),
         })
 
     def progress_line(self) -> str:
@@ -119,6 +122,8 @@ class LmiSynthResult:
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
     #: the gain file's ``robust`` section (:func:`robust_section`), None without one
     robust: RobustSection | None = field(default=None, kw_only=True)
+    #: the gain file's ``sampled_data`` section (:func:`sampled_section`), None when not asked for
+    sampled: SampledSection | None = field(default=None, kw_only=True)
 
     @property
     def rmax(self) -> RmaxResult | None:
@@ -171,8 +176,8 @@ class LmiSynthResult:
             out["rmax_deg_s"] = rm.rmax_deg_s
         if self.dp is not None:
             out["gains"] = {k: v.tolist() for k, v in self.dp.split_gain(r.K).items()}
-        if "sampled_data" in self.document:
-            out["sampled_data"] = sampled_summary(self.document)
+        if self.sampled is not None:
+            out["sampled_data"] = sampled_summary(self.sampled)
         return plain(out)
 
 
@@ -181,10 +186,18 @@ class ObserverSynth:
     """An observer design (chapter 4) with its gain document."""
 
     inner: ObserverSynthResult
-    document: dict
+    #: the gain file, section by section (its ``to_dict()`` is :attr:`document`)
+    sections: ObserverDocument
     warnings: tuple[SpecWarning, ...] = field(default=(), kw_only=True)
     #: an observer has no ``robust`` section
     robust: None = field(default=None, kw_only=True)
+    #: nor a ``sampled_data`` one
+    sampled: None = field(default=None, kw_only=True)
+
+    @cached_property
+    def document(self) -> dict:
+        """The gain-file mapping written (:meth:`ObserverDocument.to_dict`)."""
+        return self.sections.to_dict()
 
     @property
     def name(self) -> str:
@@ -213,13 +226,14 @@ class ObserverSynth:
         return f"observer r_max = {r.rmax_deg_s:.1f} deg/s certified (bracket to {r.upper_deg_s:.1f}){extra}"
 
     def summary(self) -> dict:
-        d = self.document
+        d = self.sections
         r = self.inner.rmax
+        cons = d.consistent_observer
         return plain({"name": self.name, "spec": str(self.inner.spec.path), "kind": "observer",
                       "status": Certification.CERTIFIED,
-                      "gains": d.get("gains"), "rmax_rad_s": r.rmax_rad_s, "rmax_deg_s": r.rmax_deg_s,
-                      "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
-                      "structured_P": (d.get("consistent_observer") or {}).get("structured_P", {}).get("status"),
+                      "gains": None if d.gains is None else d.gains.to_dict(), "rmax_rad_s": r.rmax_rad_s,
+                      "rmax_deg_s": r.rmax_deg_s, "rmax_bracket_deg_s": [r.rmax_deg_s, r.upper_deg_s],
+                      "structured_P": None if cons is None or cons.structured_P is None else cons.structured_P.status,
                       "free_gain_synthesis": None if self.inner.design.lmi is None else {
                           k: v for k, v in self.inner.design.lmi.as_dict().items()
                           if k in ("objective", "outcome", "units", "pole_placement_value", "value", "k_b", "k_v")}})
@@ -278,12 +292,12 @@ def _loop_observer(spec: LoopObserverSpec) -> ObserverSynth:
                               f"{len(res.points)} points explored, {feasible} feasible before the r_max "
                               f"certification); widen loop_design.box or relax the targets")
     inner = ObserverSynthResult(spec.name, res.design, res.rmax, None, None)
-    return ObserverSynth(inner, loop_observer_document(res), warnings=spec.warnings)
+    return ObserverSynth(inner, ObserverDocument.of_loop(res), warnings=spec.warnings)
 
 
 def _observer(spec: ObserverSpec) -> ObserverSynth:
     res = synthesise_observer(spec)
-    return ObserverSynth(res, observer_document(res.design, res.rmax, res.consistent, res.structured),
+    return ObserverSynth(res, ObserverDocument.of(res.design, res.rmax, res.consistent, res.structured),
                          warnings=spec.warnings)
 
 
@@ -325,28 +339,32 @@ def synthesise(spec: DesignSpec, sampled: bool = False):
     rm = getattr(res, "rmax", None)
     if sampled and isinstance(design, Design) and not isinstance(res, BacksteppingSynth) and rm is not None \
             and not isinstance(spec, (ObserverSpec, LoopObserverSpec)):
-        res.document["sampled_data"] = sampled_section(design, rm.rmax_rad_s)
+        res.sampled = sampled_section(design, rm.rmax_rad_s)
+        res.document["sampled_data"] = plain(res.sampled.to_dict())
     return res
 
 
-def sampled_section(design: Design, rmax_rad_s: float) -> dict:
+def sampled_section(design: Design, rmax_rad_s: float) -> SampledSection:
     """The sampled-data certificate of ``design`` at its reported r_max and at its vessel's yaw-rate
-    limit (:func:`dpdesign.control.sampling.sampled_certificates`), as the gain file's ``sampled_data``."""
+    limit (:func:`dpdesign.control.sampling.sampled_certificates`): the gain file's ``sampled_data``."""
     at_rmax, at_limit = sampled_certificates(design_law(design), rmax_rad_s, design.vessel.yaw_rate_limit_deg_s)
-    sec = SampledSection(SampledEntry.of_result("reported-rmax", at_rmax),
-                         None if at_limit is None else SampledEntry.of_result("yaw-rate-limit", at_limit))
-    return plain(sec.to_dict())
+    return SampledSection(SampledEntry.of_result("reported-rmax", at_rmax),
+                          None if at_limit is None else SampledEntry.of_result("yaw-rate-limit", at_limit))
 
 
-def sampled_summary(document: dict) -> dict | None:
-    """The ``sampled_data`` facts of a gain document for ``--json`` and the progress line (None without)."""
-    sec = document.get("sampled_data")
-    if not sec:
+def sampled_summary(sec: SampledSection | None) -> dict | None:
+    """The ``sampled_data`` facts for ``--json`` and the progress line (None without the section)."""
+    if sec is None:
         return None
-    keep = ("basis", "r_deg_s", "outcome", "T_max_s", "T_upper_s", "exact_zoh_unstable_s")
-    return {"T_max_s": sec["T_max_s"], "r_max_deg_s": sec["r_max_deg_s"],
-            **{k: None if sec.get(k) is None else {q: sec[k][q] for q in keep}
-               for k in ("at_rmax", "at_yaw_rate_limit")}}
+
+    def entry(e: SampledEntry | None) -> dict | None:
+        if e is None:
+            return None
+        return {"basis": e.basis, "r_deg_s": float(np.rad2deg(e.r_rad_s)), "outcome": str(e.outcome),
+                "T_max_s": e.T_max_s, "T_upper_s": e.T_upper_s, "exact_zoh_unstable_s": e.exact_unstable_s}
+
+    return plain({"T_max_s": sec.T_max_s, "r_max_deg_s": float(np.rad2deg(sec.at_rmax.r_rad_s)),
+                  "at_rmax": entry(sec.at_rmax), "at_yaw_rate_limit": entry(sec.at_yaw_rate_limit)})
 
 
 def _gain_warnings(spec: DesignSpec, res, design: Design) -> tuple[SpecWarning, ...]:
