@@ -11,7 +11,14 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dpdesign.pipeline.regress import RESOLUTION_LIMITED_SHORTFALL, lmi_promises, resolution_limited, rmax_comparison
+from dpdesign.files.controller_sections import RmaxSection
+from dpdesign.pipeline.regress import (
+    RESOLUTION_LIMITED_SHORTFALL,
+    lmi_promises,
+    resolution_limited,
+    rmax_comparison,
+    synthesised_gain_file,
+)
 
 NUMERICAL = "not certified (numerical: solver failure or inaccurate result after rescaling and fall-back)"
 BELOW = "not certified (solver margin below the float64 verification resolution)"
@@ -20,13 +27,13 @@ PARTIAL = "certificate verified only up to 10.9086 rad/s (float64 re-check at r 
 
 
 def _doc(deg, reason):
-    return {"deg_s": deg, "upper_reason": reason}
+    return RmaxSection(deg_s=deg, upper_reason=reason)
 
 
 def test_resolution_limited_reasons():
     assert resolution_limited(_doc(1.0, NUMERICAL)) and resolution_limited(_doc(1.0, BELOW))
     assert not resolution_limited(_doc(1.0, DECIDED)) and not resolution_limited(_doc(1.0, PARTIAL))
-    assert not resolution_limited({"deg_s": 1.0})
+    assert not resolution_limited(RmaxSection(deg_s=1.0))
 
 
 @pytest.mark.parametrize("golden,current,ok", [
@@ -40,7 +47,7 @@ def test_one_sided_when_a_bracket_ended_on_resolution_without_a_vessel(golden, c
     c = rmax_comparison("d", golden, current, 3e-3)
     assert c.ok is ok
     assert c.tol == RESOLUTION_LIMITED_SHORTFALL and "one-sided" in c.quantity
-    assert c.rel_diff == pytest.approx(max(0.0, 1 - current["deg_s"] / golden["deg_s"]))
+    assert c.rel_diff == pytest.approx(max(0.0, 1 - current.deg_s / golden.deg_s))
 
 
 @pytest.mark.parametrize("golden,current,limit,ok", [
@@ -54,7 +61,7 @@ def test_a_resolution_limited_rmax_is_a_lower_bound_gated_against_the_limit(gold
     yaw-rate limit, not against a golden value it could not reproduce on another BLAS kernel."""
     c = rmax_comparison("d", golden, current, 3e-3, limit)
     assert c.ok is ok and c.golden == limit and c.tol == 0.0 and "lower bound" in c.quantity
-    assert c.rel_diff == pytest.approx(max(0.0, 1 - current["deg_s"] / limit))
+    assert c.rel_diff == pytest.approx(max(0.0, 1 - current.deg_s / limit))
 
 
 @pytest.mark.parametrize("current,ok", [(625.0 * (1 + 2.9e-3), True), (625.0 * (1 - 2.9e-3), True),
@@ -71,11 +78,11 @@ SV = yaml.safe_load((GOLDEN / "sv-lmi-hinf-rmax.gains.yaml").read_text())
 
 
 def _failed(doc):
-    return {c.quantity for c in lmi_promises("sv", doc) if not c.ok}
+    return {c.quantity for c in lmi_promises("sv", synthesised_gain_file(doc)) if not c.ok}
 
 
 def test_lmi_promises_hold_on_the_golden_design():
-    comps = lmi_promises("sv", SV)
+    comps = lmi_promises("sv", synthesised_gain_file(SV))
     assert len(comps) == 1 + 3 + 1 + 1                  # certified, 3 region pieces, r_max, H-inf
     assert all(c.ok for c in comps)
 
@@ -112,7 +119,7 @@ def test_a_golden_file_with_an_unknown_bracket_end_is_refused(tmp_path):
         with pytest.raises(GainFileError, match=f"rmax.{key}") as e:
             load_golden(f)
         assert e.value.exit_code == 2 and repr(value) in e.value.message
-    assert load_golden(GOLDEN / "cs2-pid.gains.yaml")["rmax"]["upper_reason"].startswith("not certifiable")
+    assert load_golden(GOLDEN / "cs2-pid.gains.yaml").rmax.upper_reason.startswith("not certifiable")
 
 
 @pytest.mark.parametrize("name", ["sv-lmi-hinf-rmax", "cs2-lmi-hinf-rmax"])
@@ -126,7 +133,8 @@ def test_a_one_percent_change_of_a_unique_lmi_gain_is_caught(name):
 
     gold = yaml.safe_load((GOLDEN / f"{name}.gains.yaml").read_text())
     assert gold["lmi"]["second_stage"]["uniqueness"] == "unique"
-    same = compare_documents(gold, copy.deepcopy(gold))
+    typed = synthesised_gain_file(gold)
+    same = compare_documents(typed, synthesised_gain_file(copy.deepcopy(gold)))
     assert all(c.ok for c in same)
     assert any(c.quantity.startswith("gain Kp") and c.tol == LMI_UNIQUE_GAIN_RTOL for c in same)
     assert all(c.tol < LMI_NORM_RTOL for c in same if c.quantity.startswith("poles"))
@@ -135,11 +143,11 @@ def test_a_one_percent_change_of_a_unique_lmi_gain_is_caught(name):
         M = cur["gains"][g]
         i, j = max(((i, j) for i in range(len(M)) for j in range(len(M[i]))), key=lambda ij: abs(M[ij[0]][ij[1]]))
         M[i][j] *= 1.01
-        bad = [c for c in compare_documents(gold, cur) if not c.ok]
+        bad = [c for c in compare_documents(typed, synthesised_gain_file(cur)) if not c.ok]
         assert [c.quantity for c in bad] == [f"gain {g}[{i}][{j}]"]
     rob = yaml.safe_load((GOLDEN / "cs2-lmi-robust.gains.yaml").read_text())
     assert rob["lmi"]["second_stage"]["uniqueness"] != "unique"
     cur = copy.deepcopy(rob)
     cur["gains"]["Kp"][0][0] *= 1.01
-    comps = compare_documents(rob, cur)
+    comps = compare_documents(synthesised_gain_file(rob), synthesised_gain_file(cur))
     assert all(c.ok for c in comps) and not any(c.quantity.startswith("gain") for c in comps)

@@ -17,7 +17,7 @@ from dpdesign.files.gainfile import load_gain_file
 from dpdesign.files.sampled_section import SampledEntry, SampledSection
 from dpdesign.files.serialise import plain
 from dpdesign.pipeline.inputs import read_scenario
-from dpdesign.pipeline.regress import compare_documents
+from dpdesign.pipeline.regress import compare_documents, load_golden
 from dpdesign.pipeline.simulate import control_period_s, sampled_warnings
 
 runner = CliRunner()
@@ -56,8 +56,8 @@ def test_section_round_trip_reverifies_and_regress_ignores_it(tmp_path):
     assert lim.certified and lim.T_max_s == res.T_max_s and lim.exact_unstable_s == res.exact_unstable_s
     assert np.array_equal(lim.P, res.P) and np.array_equal(lim.X, res.X)
     assert check_sampled_certificate(loop, lim.P, lim.X, lim.r_rad_s, lim.T_max_s).ok
-    golden = yaml.safe_load((GOLDEN / "cs2-pid.gains.yaml").read_text())
-    comps = compare_documents(golden, load_gain_file(tmp_path / "cs2-pid.gains.yaml").comparable())
+    comps = compare_documents(load_golden(GOLDEN / "cs2-pid.gains.yaml"),
+                              load_gain_file(tmp_path / "cs2-pid.gains.yaml").comparable())
     assert comps and all(c.ok for c in comps)
 
 

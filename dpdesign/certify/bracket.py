@@ -80,10 +80,16 @@ def bracket_end_of(rmax_section: dict) -> BracketEnd | None:
     """The bracket end of a gain file's ``rmax`` mapping: its ``upper_end`` key, or for files
     without one the outcome of its ``upper_reason`` prose; None when it states neither.
     ValueError for a value no version of dpdesign wrote."""
-    if rmax_section.get("upper_end") is not None:
-        return BracketEnd(str(rmax_section["upper_end"]))
-    if rmax_section.get("upper_reason") is not None:
-        return BracketEnd.from_reason(str(rmax_section["upper_reason"]))
+    return bracket_end_stated(rmax_section.get("upper_end"), rmax_section.get("upper_reason"))
+
+
+def bracket_end_stated(upper_end: object, upper_reason: object) -> BracketEnd | None:
+    """:func:`bracket_end_of` of an ``rmax`` section read into its ``upper_end`` and ``upper_reason``
+    (each None where not stated)."""
+    if upper_end is not None:
+        return BracketEnd(str(upper_end))
+    if upper_reason is not None:
+        return BracketEnd.from_reason(str(upper_reason))
     return None
 
 

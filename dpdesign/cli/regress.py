@@ -6,10 +6,14 @@ from __future__ import annotations
 import json
 import shlex
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
 from dpdesign.cli.common import progress, report_warnings, reports_errors
+
+if TYPE_CHECKING:
+    from dpdesign.pipeline.regress import ComparedFile
 
 
 @reports_errors
@@ -39,8 +43,10 @@ def regress(
         collect_design_specs,
         compare_any,
         drift_table,
+        dump_gain_file,
         load_golden,
         recorded_gain_file,
+        synthesised_gain_file,
     )
     from dpdesign.pipeline.synth import synthesise_file
 
@@ -48,40 +54,41 @@ def regress(
     specs, skipped = collect_design_specs(specdirs, reader)
     for path, kind in skipped:
         progress(f"regress: skipping {path} ({kind.value}, not a design spec)")
-    current: list[tuple[str, dict]] = []   # (design name, its gain-file document)
+    # (design name, its recorded gain file (--gains) or the document synthesised)
+    current: list[tuple[str, ComparedFile | dict]] = []
     design_warnings: list = []
     shown: set = set()
     for s in specs:
-        doc = None
         if gains is not None:
             progress(f"regress: reading the gain file of {s} from {gains}")
-            doc = recorded_gain_file(s, gains, reader)
-            if doc is not None:
+            recorded = recorded_gain_file(s, gains, reader)
+            if recorded is not None:
                 report_warnings(reader.warnings, shown)
-                current.append((doc["name"], doc))
-            else:
-                progress(f"regress: {s} reads other specs, whose SHA-256 its gain file does not record: "
-                         "re-synthesising it")
-        if doc is None:
-            progress(f"regress: synthesising {s}")
-            res = synthesise_file(s, reader)
-            report_warnings(reader.warnings + tuple(res.warnings), shown)
-            design_warnings.extend(res.warnings)
-            current.append((res.name, res.document))
+                current.append((recorded.name, recorded))
+                continue
+            progress(f"regress: {s} reads other specs, whose SHA-256 its gain file does not record: "
+                     "re-synthesising it")
+        progress(f"regress: synthesising {s}")
+        res = synthesise_file(s, reader)
+        report_warnings(reader.warnings + tuple(res.warnings), shown)
+        design_warnings.extend(res.warnings)
+        current.append((res.name, res.document))
     listed = [w.as_dict() for w in shown_in_order(reader.warnings, design_warnings)]
     if update:
         with AtomicDirWriter(golden) as w:
-            for name, doc in current:
-                w.stage_text(golden / f"{name}.gains.yaml", dump_gain_document(doc))
+            for name, design in current:
+                w.stage_text(golden / f"{name}.gains.yaml", dump_gain_document(design) if isinstance(design, dict)
+                             else dump_gain_file(design))
         typer.echo(f"updated {len(current)} golden file(s) in {golden}")
         raise typer.Exit(0)
     comps, missing = [], []
-    for name, doc in current:
+    for name, design in current:
         gpath = golden / f"{name}.gains.yaml"
         if not gpath.is_file():
             missing.append(str(gpath))
             continue
-        comps.extend(compare_any(load_golden(gpath), doc))
+        comps.extend(compare_any(load_golden(gpath),
+                                 synthesised_gain_file(design) if isinstance(design, dict) else design))
     bad = [c for c in comps if not c.ok]
     update_cmd = shlex.join(["dpdesign", "regress", *map(str, specdirs), "--golden", str(golden), "--update"])
     if json_:

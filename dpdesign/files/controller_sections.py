@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from dpdesign.certify.bracket import BracketEnd, bracket_end_stated
 from dpdesign.certify.rmax import RmaxResult
 from dpdesign.control.closedloop import AccelerationFilter
 from dpdesign.core.limits import MAX_STATES
@@ -163,6 +164,13 @@ class RmaxSection:
     def stated_rad_s(self) -> float | None:
         """:attr:`stated_deg_s` in rad/s (``rmax.rad_s``)."""
         return self.rad_s if self.rad_s is not None and math.isfinite(self.rad_s) else None
+
+    @property
+    def bracket_end(self) -> BracketEnd | None:
+        """How the bracket's upper end ended, from ``upper_end`` or else the ``upper_reason`` prose
+        (:func:`~dpdesign.certify.bracket.bracket_end_stated`), None where the section states neither;
+        ValueError for a value no version of dpdesign wrote."""
+        return bracket_end_stated(self.upper_end, self.upper_reason)
 
     def to_dict(self) -> dict:
         """The mapping written to the gain file."""

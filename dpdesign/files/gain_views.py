@@ -1,17 +1,19 @@
 """What the gain-file formats (:mod:`dpdesign.files.gainfile`, :mod:`dpdesign.files.observer_gains`)
-share: their schema names, the r_max a document states, and the document view the regression
-compares (:func:`comparable_document`, with the golden files' reader and the check that a recorded
-gain file is current)."""
+share: their schema names, the r_max a document states, the validation of what the regression
+compares (:func:`comparable_document`; the typed files it compares are read by
+:func:`dpdesign.files.gainfile.compared_gain_file`) and the check that a recorded gain file is
+current (:func:`check_current`)."""
 
 from __future__ import annotations
 
 import enum
 import math
 from pathlib import Path
+from typing import Protocol
 
 from dpdesign.certify.bracket import BracketEnd, bracket_end_of
 from dpdesign.core.errors import GainFileError
-from dpdesign.core.validate import Node, load_yaml
+from dpdesign.core.validate import Node
 
 GAINS_SCHEMA = "dpdesign.gains/1"
 OBSERVER_GAINS_SCHEMA = "dpdesign.observer-gains/1"
@@ -86,18 +88,23 @@ def comparable_document(data: dict, path: str | Path) -> dict:
     return data
 
 
-def load_golden(path: str | Path) -> dict:
-    """A golden gain file's document as the regression compares it (:func:`comparable_document`)."""
-    return comparable_document(load_yaml(path, error=GainFileError, kind="golden gain file").data, path)
+class ReadGainFile(Protocol):
+    """A gain file as its reader returned it (:class:`~dpdesign.files.gainfile.GainFile`,
+    :class:`~dpdesign.files.observer_gains.ObserverGainFile`): its path and the document read."""
+
+    @property
+    def path(self) -> Path: ...
+
+    def document(self) -> dict: ...
 
 
-def check_current(doc: dict, path: str | Path, spec_path: str | Path, spec_sha256: str,
+def check_current(gf: ReadGainFile, spec_path: str | Path, spec_sha256: str,
                   vessel_source: object = "", vessel_sha256: str = "") -> None:
-    """Refuse (exit 2, naming the file and the key) the gain document ``doc`` of the file at
-    ``path`` unless it was written from the spec at ``spec_path`` as it is now: its
-    ``provenance.spec_sha256`` must be ``spec_sha256`` and, for a design of a vessel
-    (``vessel_sha256`` given), its ``vessel.spec_sha256`` the vessel spec's."""
-    root = Node(doc, str(path), error=GainFileError)
+    """Refuse (exit 2, naming the file and the key) the gain file ``gf`` unless it was written from
+    the spec at ``spec_path`` as it is now: its ``provenance.spec_sha256`` must be ``spec_sha256``
+    and, for a design of a vessel (``vessel_sha256`` given), its ``vessel.spec_sha256`` the vessel
+    spec's."""
+    root = Node(gf.document(), str(gf.path), error=GainFileError)
     prov = root["provenance"]
     if prov["spec_sha256"].value != spec_sha256:
         raise prov["spec_sha256"].fail(f"the SHA-256 of {spec_path} as it is now ({spec_sha256[:12]}...): the gain "
@@ -110,4 +117,4 @@ def check_current(doc: dict, path: str | Path, spec_path: str | Path, spec_sha25
 
 
 __all__ = ["GAINS_SCHEMA", "OBSERVER_GAINS_SCHEMA", "GainFileKind", "stored_rmax_deg_s", "stored_rmax_rad_s",
-           "stated_spec_sha256", "comparable_document", "load_golden", "check_current"]
+           "stated_spec_sha256", "comparable_document", "ReadGainFile", "check_current"]

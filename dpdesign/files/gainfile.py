@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -298,6 +298,22 @@ class LmiCertificateSection:
         return cls(record(node["lmi_float64_checks"]), node["lmi_check_coordinates"].string(),
                    optional_record(node, "independent"))
 
+    @property
+    def float64_checks_passed(self) -> bool:
+        """Every LMI's float64 check is stated and passed (``lmi_float64_checks.<LMI>.ok``); False without any."""
+        return bool(self.lmi_float64_checks) and all(c.get("ok") for c in self.lmi_float64_checks.values())
+
+    @property
+    def independent_ok(self) -> bool:
+        """The independent certificate of the closed loop passed (``independent.ok``); False without one."""
+        return bool((self.independent or {}).get("ok"))
+
+    def achieved(self, norm: str) -> float | None:
+        """The norm ``norm`` ("hinf" or "h2") the independent certificate computed for the closed loop
+        (``independent.<norm>_achieved``), None where it states none."""
+        v = (self.independent or {}).get(f"{norm}_achieved")
+        return None if v is None else float(v)
+
 
 @dataclass(frozen=True)
 class LmiSolverSection:
@@ -418,6 +434,12 @@ class LmiSection:
         """The certified bound of the minimised objective (None without an objective)."""
         return self.bounds.of_objective(self.objective)
 
+    @property
+    def unique_gain(self) -> bool:
+        """The second stage made the gain unique (``second_stage.uniqueness: unique``: the strictly
+        convex second stage has one minimiser); False when it did not finish or did not run."""
+        return (self.second_stage or {}).get("uniqueness") == "unique"
+
 
 def dp_lmi_document(d: DpLmiDesign) -> dict:
     """A DP plant's LMI design: the commutating design's document with the ``lmi`` block."""
@@ -493,14 +515,21 @@ class GainFile(ControlLaw):
     backstepping_certification: str | None = None
     #: the sampled-data certificate (``sampled_data``, written by ``synth --sampled``), or None
     sampled: SampledSection | None = None
+    #: the ``closed_loop`` section (its states and poles), read for the regression (:meth:`comparable`);
+    #: None in a file as :func:`load_gain_file` reads it (:meth:`closed_loop` builds the closed loop)
+    closed_loop_section: ClosedLoopSection | None = None
 
     @property
     def kind(self) -> GainFileKind:
         return GainFileKind.CONTROLLER
 
-    def comparable(self) -> dict:
-        """The document as the regression compares it (:func:`comparable_document`)."""
-        return comparable_document(self._doc, self.path)
+    def comparable(self) -> GainFile:
+        """The file as the regression compares it (:mod:`dpdesign.pipeline.regress`): every value the
+        comparisons read validated (:func:`comparable_document`, exit 2 naming the key) and its
+        ``closed_loop`` section read (:attr:`closed_loop_section`)."""
+        data = comparable_document(self._doc, self.path)
+        root = Node(data, str(self.path), error=GainFileError)
+        return replace(self, closed_loop_section=ClosedLoopSection.from_node(root["closed_loop"]))
 
     def document(self) -> dict:
         """The document as read, for the writers of other formats in :mod:`dpdesign.files`
@@ -548,9 +577,13 @@ class LtiGainFile:
     def kind(self) -> GainFileKind:
         return GainFileKind.LTI
 
-    def comparable(self) -> dict:
-        """The document as the regression compares it (:func:`comparable_document`)."""
-        return comparable_document(self._doc, self.path)
+    def comparable(self) -> NoReturn:
+        """Refused (exit 2, naming the key): the regression compares the gain files of DP controllers
+        and observers; a ``kind: lti-plant`` file states no ``rmax`` (:func:`comparable_document` names
+        it), or if it did, its ``kind`` is named."""
+        comparable_document(self._doc, self.path)
+        raise Node(self._doc, str(self.path), error=GainFileError)["kind"].fail(
+            "the gain file of a DP controller or an observer for the regression", f"kind: {LTI_KIND}")
 
 
 def lti_gain_file(loaded: Loaded) -> LtiGainFile:
@@ -571,12 +604,43 @@ def read_gain_file(path: str | Path, allow_lti: bool = False) -> GainFile | Obse
     """A controller or an observer gain file, by its schema, read once; ``allow_lti``: read a
     ``kind: lti-plant`` file (else refused naming its ``kind``).  An observer's stored certificates
     are returned as data (:func:`dpdesign.pipeline.inputs.read_gains` re-verifies them)."""
-    loaded = load_yaml(path, error=GainFileError, kind="gain file")
+    return any_gain_file(load_yaml(path, error=GainFileError, kind="gain file"), allow_lti)
+
+
+def any_gain_file(loaded: Loaded, allow_lti: bool = False) -> GainFile | ObserverGainFile | LtiGainFile:
+    """:func:`read_gain_file` of an already read document."""
     if loaded.data.get("schema") == OBSERVER_GAINS_SCHEMA:
         return observer_gain_file(loaded)
     if allow_lti and loaded.data.get("kind") == LTI_KIND:
         return lti_gain_file(loaded)
     return gain_file(loaded)
+
+
+def compared_gain_file(loaded: Loaded) -> GainFile | ObserverGainFile:
+    """The gain file of an already read document as the regression compares it: the values the
+    comparisons read validated first (:func:`comparable_document`, exit 2 naming the key, as for every
+    golden file), then the file read by the reader of its schema (:meth:`GainFile.comparable`)."""
+    comparable_document(loaded.data, loaded.path)
+    return any_gain_file(loaded, allow_lti=True).comparable()
+
+
+def dump_gain_file(gf: GainFile | ObserverGainFile) -> str:
+    """The text of the gain file ``gf`` as ``synth`` writes it (its document as read,
+    :func:`~dpdesign.files.serialise.dump_gain_document`): ``regress --update`` from recorded gain files."""
+    return dump_gain_document(gf.document())
+
+
+def load_golden(path: str | Path) -> GainFile | ObserverGainFile:
+    """A golden gain file as the regression compares it (:func:`compared_gain_file`)."""
+    return compared_gain_file(load_yaml(path, error=GainFileError, kind="golden gain file"))
+
+
+def synthesised_gain_file(doc: dict) -> GainFile | ObserverGainFile:
+    """The gain file a synthesis' document ``doc`` (the mapping ``synth`` writes) would be, read back
+    as the regression compares it (:func:`compared_gain_file`) without writing it; errors name
+    ``<name>.gains.yaml (as synthesised)``."""
+    path = Path(f"{doc.get('name', '?')}.gains.yaml (as synthesised)")
+    return compared_gain_file(Loaded(path, doc, "", ""))
 
 
 def gain_file(loaded: Loaded) -> GainFile:

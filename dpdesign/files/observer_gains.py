@@ -170,9 +170,12 @@ class ObserverGainFile:
         return self.structured_classification if self.structured_status == Certification.CERTIFIED \
             else self.structured_status
 
-    def comparable(self) -> dict:
-        """The document as the regression compares it (:func:`~dpdesign.files.gain_views.comparable_document`)."""
-        return comparable_document(self._doc, self.path)
+    def comparable(self) -> ObserverGainFile:
+        """The file as the regression compares it (:mod:`dpdesign.pipeline.regress`): every value the
+        comparisons read validated (:func:`~dpdesign.files.gain_views.comparable_document`, exit 2 naming
+        the key)."""
+        comparable_document(self._doc, self.path)
+        return self
 
     def document(self) -> dict:
         """The document as read, for the writers of other formats in :mod:`dpdesign.files`

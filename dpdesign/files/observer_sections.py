@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from dpdesign import __version__
+from dpdesign.certify.bracket import BracketEnd, bracket_end_stated
 from dpdesign.certify.rmax import RmaxResult
 from dpdesign.control.observer_loop import LoopDesignResult
 from dpdesign.core.solvers import solver_version
@@ -361,6 +362,13 @@ class ObserverRmaxSection:
     def upper_deg_s(self) -> float | None:
         """The upper end of the bracket the file states (deg/s), None when it states none."""
         return None if self.bracket_deg_s is None else self.bracket_deg_s[1]
+
+    @property
+    def bracket_end(self) -> BracketEnd | None:
+        """How the bracket's upper end ended, from ``upper_end`` or else the ``upper_reason`` prose
+        (:func:`~dpdesign.certify.bracket.bracket_end_stated`), None where the section states neither;
+        ValueError for a value no version of dpdesign wrote."""
+        return bracket_end_stated(self.upper_end, self.upper_reason)
 
     def to_dict(self) -> dict:
         """The mapping written to the gain file."""

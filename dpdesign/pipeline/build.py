@@ -346,7 +346,7 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
     """Re-synthesise every design, compare with the golden files and check each certified r_max
     against the vessel's yaw-rate limit; writes nothing (``update_golden``: rewrite the golden files
     instead of comparing)."""
-    from dpdesign.pipeline.regress import compare_any, load_golden
+    from dpdesign.pipeline.regress import compare_any, load_golden, synthesised_gain_file
     from dpdesign.pipeline.synth import synthesise
 
     if project.golden is None:
@@ -369,7 +369,7 @@ def check(project: Project, progress: Callable[[str], None], update_golden: bool
         if not g.is_file():
             missing.append(g)
         else:
-            comps.extend(compare_any(load_golden(g), d))
+            comps.extend(compare_any(load_golden(g), synthesised_gain_file(d)))
         rm, limit = res.rmax, res.yaw_rate_limit_deg_s   # the r_max the design reports (its gain file's rmax)
         if rm is not None and limit is not None:
             limits.append(LimitCheck(res.name, float(rm.rmax_deg_s), float(limit)))

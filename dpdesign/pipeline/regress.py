@@ -35,16 +35,25 @@ from pathlib import Path
 
 import numpy as np
 
-from dpdesign.certify.bracket import bracket_end_of
 from dpdesign.control.lmi.regions import RegionPiece, check_poles
-from dpdesign.core.errors import InputError
+from dpdesign.core.errors import GainFileError, InputError
 from dpdesign.core.solvers import Certification
+from dpdesign.files.controller_sections import RmaxSection
+from dpdesign.files.gain_views import GAINS_SCHEMA, check_current
 from dpdesign.files.gain_views import OBSERVER_GAINS_SCHEMA as OBSERVER_SCHEMA
-from dpdesign.files.gain_views import check_current
-from dpdesign.files.gain_views import load_golden as load_golden  # the golden files, read as compared
+from dpdesign.files.gainfile import GainFile
+from dpdesign.files.gainfile import dump_gain_file as dump_gain_file  # a recorded file, for regress --update
+from dpdesign.files.gainfile import load_golden as load_golden  # the golden files, read as compared
+from dpdesign.files.gainfile import synthesised_gain_file as synthesised_gain_file  # a synthesis, read as compared
+from dpdesign.files.observer_gains import ObserverGainFile
+from dpdesign.files.observer_sections import ObserverRmaxSection
 from dpdesign.files.reader import SpecReader
+from dpdesign.files.robust_section import RobustSection
 from dpdesign.files.specs import FileKind, file_kind, read_spec
 from dpdesign.pipeline.inputs import read_gains
+
+#: a gain file as the regression compares it (:meth:`~dpdesign.files.gainfile.GainFile.comparable`)
+ComparedFile = GainFile | ObserverGainFile
 
 POLE_RTOL = 1e-7
 NORM_RTOL = 1e-6
@@ -74,22 +83,22 @@ def _rel(a: float, b: float, floor: float = 1e-300) -> float:
     return float(abs(a - b) / max(abs(a), abs(b), floor))
 
 
-def resolution_limited(rmax_doc: dict) -> bool:
+def resolution_limited(rmax: RmaxSection | ObserverRmaxSection) -> bool:
     """True if the r_max bracket's upper end was set by solver accuracy, not decided
     (:attr:`dpdesign.certify.bracket.BracketEnd.undecided`).  An end "certificate verified only
     up to rc" is decided: the solver found r feasible and the float64 re-check confirmed up to
     rc, so the bracket [rc, r] holds the solver's r_max."""
-    end = bracket_end_of(rmax_doc)
+    end = rmax.bracket_end
     return end is not None and end.undecided
 
 
-def rmax_comparison(name: str, golden: dict, current: dict, tol: float,
-                    limit_deg_s: float | None = None) -> Comparison:
+def rmax_comparison(name: str, golden: RmaxSection | ObserverRmaxSection, current: RmaxSection | ObserverRmaxSection,
+                    tol: float, limit_deg_s: float | None = None) -> Comparison:
     """Certified r_max: relative ``tol`` both ways; or, where either bracket ended on solver
     resolution (see the module docstring), the current value as what it is, a certified lower
     bound, gated against the vessel's yaw-rate limit ``limit_deg_s`` (golden column: the limit);
     without a limit (an ``lti-plant`` design has no vessel) one-sided against the golden value."""
-    g, c = float(golden["deg_s"]), float(current["deg_s"])
+    g, c = _stated(golden.deg_s), _stated(current.deg_s)
     if resolution_limited(golden) or resolution_limited(current):
         if limit_deg_s is not None and limit_deg_s > 0:
             return Comparison(name, "rmax_deg_s lower bound (bracket ended on solver resolution) >= yaw-rate limit",
@@ -99,10 +108,15 @@ def rmax_comparison(name: str, golden: dict, current: dict, tol: float,
     return Comparison(name, "rmax_deg_s", g, c, _rel(g, c), tol)
 
 
-def _limit_deg_s(doc: dict) -> float | None:
-    """The yaw-rate limit of the vessel a gain document was designed for (None without one)."""
-    v = (doc.get("vessel") or {}).get("yaw_rate_limit_deg_s")
-    return None if v is None else float(v)
+def _stated(value: float | None) -> float:
+    """A number the compared file states (:meth:`~dpdesign.files.gainfile.GainFile.comparable` validated
+    it is there; NaN otherwise, which no tolerance accepts)."""
+    return float("nan") if value is None else float(value)
+
+
+def _rtol(rmax: RmaxSection | ObserverRmaxSection) -> float:
+    """The bisection tolerance of a golden file's r_max bracket (``rmax.rtol``; 1e-3 where not stated)."""
+    return 1e-3 if rmax.rtol is None else float(rmax.rtol)
 
 
 #: LMI optima are not unique (any K meeting the bounds is optimal to solver accuracy, and a
@@ -134,18 +148,18 @@ LMI_UNIQUE_GAIN_FLOOR = 1e-6
 PROMISE_NORM_RTOL = 1e-6
 
 
-def compare_documents(golden: dict, current: dict) -> list[Comparison]:
-    """Compare a golden gain document with a freshly synthesised one."""
-    name = current.get("name", "?")
+def compare_documents(golden: GainFile, current: GainFile) -> list[Comparison]:
+    """Compare a golden controller gain file with a freshly synthesised one, each as the regression
+    reads it (:meth:`~dpdesign.files.gainfile.GainFile.comparable`)."""
+    name = current.name
     out: list[Comparison] = []
-    lmi = current.get("method") == "lmi"
-    unique = lmi and all(((d.get("lmi") or {}).get("second_stage") or {}).get("uniqueness") == "unique"
-                         for d in (golden, current))
+    lmi = current.method == "lmi"
+    unique = lmi and all(d.lmi is not None and d.lmi.unique_gain for d in (golden, current))
     loose = lmi and not unique
     pole_rtol = LMI_POLE_RTOL if loose else POLE_RTOL
     norm_rtol = LMI_NORM_RTOL if loose else NORM_RTOL
-    gp = sorted((complex(*p) for p in golden["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
-    cp_ = sorted((complex(*p) for p in current["closed_loop"]["poles"]), key=lambda z: (z.real, z.imag))
+    gp = sorted(_poles(golden), key=lambda z: (z.real, z.imag))
+    cp_ = sorted(_poles(current), key=lambda z: (z.real, z.imag))
     if len(gp) != len(cp_):
         out.append(Comparison(name, "number of poles", len(gp), len(cp_), float("inf"), 0.0))
     else:
@@ -153,32 +167,34 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
         k = int(np.argmax([abs(a - b) / max(1.0, abs(a)) for a, b in zip(gp, cp_)])) if gp else 0
         out.append(Comparison(name, f"poles (worst: #{k})", abs(gp[k]) if gp else 0.0,
                               abs(cp_[k]) if cp_ else 0.0, float(worst), pole_rtol))
-    rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(rmax_comparison(name, golden["rmax"], current["rmax"],
-                                LMI_NORM_RTOL if loose else RMAX_RTOL_FACTOR * rtol, _limit_deg_s(current)))
+    rtol = _rtol(golden.rmax)
+    out.append(rmax_comparison(name, golden.rmax, current.rmax,
+                               LMI_NORM_RTOL if loose else RMAX_RTOL_FACTOR * rtol, current.yaw_rate_limit_deg_s))
     if lmi:
-        gv = (golden.get("lmi") or {}).get("objective_value")
-        cv = (current.get("lmi") or {}).get("objective_value")
+        gv = None if golden.lmi is None else golden.lmi.objective_value
+        cv = None if current.lmi is None else current.lmi.objective_value
         if gv is not None or cv is not None:
-            ok = gv is not None and cv is not None
             out.append(Comparison(name, "LMI certified objective", gv if gv is not None else float("nan"),
                                   cv if cv is not None else float("nan"),
-                                  _rel(gv, cv) if ok else float("inf"), LMI_OBJECTIVE_RTOL))
+                                  _rel(gv, cv) if gv is not None and cv is not None else float("inf"),
+                                  LMI_OBJECTIVE_RTOL))
         out.extend(lmi_promises(name, current))
-    for label, gn in golden.get("norms", {}).items():
-        cn = current.get("norms", {}).get(label)
+    for label, gn in golden.norms.items():
+        cn = current.norms.get(label)
         for q in ("hinf", "h2", "energy_to_peak"):
+            gq = _stated(getattr(gn, q))
             if cn is None:
-                out.append(Comparison(name, f"{label} {q}", gn[q], float("nan"), float("inf"), norm_rtol))
+                out.append(Comparison(name, f"{label} {q}", gq, float("nan"), float("inf"), norm_rtol))
             else:
-                out.append(Comparison(name, f"{label} {q}", gn[q], cn[q], _rel(gn[q], cn[q]), norm_rtol))
-    out.extend(robust_comparisons(name, golden.get("robust"), current.get("robust"),
+                cq = _stated(getattr(cn, q))
+                out.append(Comparison(name, f"{label} {q}", gq, cq, _rel(gq, cq), norm_rtol))
+    out.extend(robust_comparisons(name, golden.robust, current.robust,
                                   LMI_NORM_RTOL if loose else RMAX_RTOL_FACTOR * rtol, norm_rtol))
-    if current.get("method") in DETERMINISTIC_METHODS or unique:
+    if current.method in DETERMINISTIC_METHODS or unique:
         gtol, gfloor = (LMI_UNIQUE_GAIN_RTOL, LMI_UNIQUE_GAIN_FLOOR) if unique else (GAIN_RTOL, 1e-9)
         for g in ("Ki", "Kp", "Kd", "Ka"):
-            a = np.array(golden["gains"].get(g) or [], dtype=float)
-            b = np.array(current["gains"].get(g) or [], dtype=float)
+            a = np.asarray(getattr(golden, g), dtype=float)
+            b = np.asarray(getattr(current, g), dtype=float)
             if a.shape != b.shape:
                 out.append(Comparison(name, f"gain {g} shape", a.size, b.size, float("inf"), 0.0))
                 continue
@@ -195,7 +211,12 @@ def compare_documents(golden: dict, current: dict) -> list[Comparison]:
     return out
 
 
-def robust_comparisons(name: str, golden: dict | None, current: dict | None, rmax_tol: float,
+def _poles(gf: GainFile) -> tuple[complex, ...]:
+    """The closed-loop poles a compared gain file states (``closed_loop.poles``)."""
+    return () if gf.closed_loop_section is None else gf.closed_loop_section.poles
+
+
+def robust_comparisons(name: str, golden: RobustSection | None, current: RobustSection | None, rmax_tol: float,
                        norm_tol: float) -> list[Comparison]:
     """The robust numbers over the loading set, gated as the nominal ones: the robust r_max, the
     worst-case H-inf and H2 of every channel, the number of vertices, the grid check, and the robust
@@ -207,19 +228,22 @@ def robust_comparisons(name: str, golden: dict | None, current: dict | None, rma
     if golden is None or current is None:
         return [Comparison(name, "robust section (loading set) " + ("added" if golden is None else "removed"),
                            float(golden is not None), float(current is not None), float("inf"), 0.0)]
-    gv, cv = len(golden.get("vertices") or []), len(current.get("vertices") or [])
+    gv, cv = len(golden.vertices), len(current.vertices)
+    gr, cr = golden.rmax.bracket.deg_s, current.rmax.bracket.deg_s
     out = [Comparison(name, "robust vertices", gv, cv, 0.0 if gv == cv else float("inf"), 0.0),
-           Comparison(name, "robust rmax_deg_s", golden["rmax"]["deg_s"], current["rmax"]["deg_s"],
-                      _rel(golden["rmax"]["deg_s"], current["rmax"]["deg_s"]), rmax_tol)]
-    for label, gw in (golden.get("worst_case_norms") or {}).items():
-        cw = (current.get("worst_case_norms") or {}).get(label)
+           Comparison(name, "robust rmax_deg_s", gr, cr, _rel(gr, cr), rmax_tol)]
+    for label, gw in golden.worst_case_norms.items():
+        cw = current.worst_case_norms.get(label)
         for q in ("hinf", "h2"):
+            gq = float(getattr(gw, q))
             if cw is None:
-                out.append(Comparison(name, f"robust {label} worst {q}", gw[q], float("nan"), float("inf"), norm_tol))
+                out.append(Comparison(name, f"robust {label} worst {q}", gq, float("nan"), float("inf"), norm_tol))
             else:
-                out.append(Comparison(name, f"robust {label} worst {q}", gw[q], cw[q], _rel(gw[q], cw[q]), norm_tol))
-        if cw is not None and ("hinf_upper" in gw or "hinf_upper" in cw):
-            gu, cu = gw.get("hinf_upper"), cw.get("hinf_upper")
+                cq = float(getattr(cw, q))
+                out.append(Comparison(name, f"robust {label} worst {q}", gq, cq, _rel(gq, cq), norm_tol))
+        if cw is not None and (gw.hull is not None or cw.hull is not None):
+            gu = None if gw.hull is None else gw.hull.hinf_upper
+            cu = None if cw.hull is None else cw.hull.hinf_upper
             if gu is None or cu is None:       # certified in one file only (or not stated in the golden one)
                 out.append(Comparison(name, f"robust {label} hinf upper bound over the hull",
                                       float("nan") if gu is None else gu, float("nan") if cu is None else cu,
@@ -227,51 +251,52 @@ def robust_comparisons(name: str, golden: dict | None, current: dict | None, rma
             else:
                 out.append(Comparison(name, f"robust {label} hinf upper bound over the hull", gu, cu, _rel(gu, cu),
                                       max(norm_tol, HULL_BOUND_RTOL)))
-    ok = bool((current.get("grid_check") or {}).get("ok"))
+    ok = bool(current.grid_ok)
     out.append(Comparison(name, "robust grid check (frozen parameters)", 1.0, 1.0 if ok else 0.0,
                           0.0 if ok else float("inf"), 0.0))
-    gb, cb = golden.get("rmax_bracket"), current.get("rmax_bracket")
+    gb, cb = golden.rmax_bracket, current.rmax_bracket
     if gb is not None or cb is not None:      # golden files written before the bracket existed carry neither
         if gb is None or cb is None:
             out.append(Comparison(name, "robust r_max bracket " + ("added" if gb is None else "removed"),
                                   float(gb is not None), float(cb is not None), float("inf"), 0.0))
         else:
             for q in ("certified_deg_s", "upper_deg_s"):
-                out.append(Comparison(name, f"robust bracket {q}", gb[q], cb[q], _rel(gb[q], cb[q]), rmax_tol))
-            ic = bool(((current.get("rmax_parameter_dependent") or {}).get("interior_check") or {}).get("ok"))
+                gq, cq = float(getattr(gb, q)), float(getattr(cb, q))
+                out.append(Comparison(name, f"robust bracket {q}", gq, cq, _rel(gq, cq), rmax_tol))
+            pdl = current.rmax_parameter_dependent
+            ic = pdl is not None and bool(pdl.interior_check.ok)
             out.append(Comparison(name, "robust parameter-dependent interior check", 1.0, 1.0 if ic else 0.0,
                                   0.0 if ic else float("inf"), 0.0))
     return out
 
 
-def lmi_promises(name: str, doc: dict) -> list[Comparison]:
-    """What an LMI design promises, checked on the re-synthesised document itself (these hold
+def lmi_promises(name: str, gf: GainFile) -> list[Comparison]:
+    """What an LMI design promises, checked on the re-synthesised gain file itself (these hold
     whichever optimal K the solver picked): status certified with every float64 LMI check and
     the independent closed-loop check passed; every closed-loop pole inside every requested
     region piece (5.34)-(5.35), recomputed here from the poles; certified r_max at least the
     requested one; achieved H-inf / H2 norms not above the certified bounds."""
-    sec = doc.get("lmi") or {}
-    cert = sec.get("certificate") or {}
-    checks = cert.get("lmi_float64_checks") or {}
-    indep = cert.get("independent") or {}
-    certified = (sec.get("status") == Certification.CERTIFIED and bool(checks)
-                 and all(c.get("ok") for c in checks.values()) and bool(indep.get("ok")))
+    sec = gf.lmi
+    cert = None if sec is None else sec.certificate
+    certified = (sec is not None and cert is not None and sec.status == Certification.CERTIFIED
+                 and cert.float64_checks_passed and cert.independent_ok)
     out = [Comparison(name, "LMI promise: certified (float64 LMI checks, independent check)", 1.0,
                       1.0 if certified else 0.0, 0.0 if certified else float("inf"), 0.0)]
-    poles = np.array([complex(*p) for p in doc["closed_loop"]["poles"]])
-    pieces = tuple(RegionPiece(str(pc.get("type")), str(pc.get("label")), np.array(pc["alpha"], dtype=float),
-                               np.array(pc["beta"], dtype=float))
-                   for pc in (sec.get("requested") or {}).get("region") or [])
+    poles = np.array(_poles(gf), dtype=complex)
+    pieces = () if sec is None else tuple(
+        RegionPiece(pc.type, pc.label, np.asarray(pc.alpha, dtype=float), np.asarray(pc.beta, dtype=float))
+        for pc in sec.requested.region)
     for label, worst in check_poles(poles, pieces).margins.items():
         out.append(Comparison(name, f"LMI promise: poles in {label} (lambda_max f_D <= 0)", 0.0, worst,
                               max(0.0, worst), 0.0))
-    want = (sec.get("requested") or {}).get("rmax_rad_s")
+    want = None if sec is None else sec.requested.rmax_rad_s
     if want is not None:
-        got = float(doc["rmax"]["rad_s"])
+        got = _stated(gf.rmax.rad_s)
         out.append(Comparison(name, "LMI promise: r_max >= requested [rad/s]", float(want), got,
                               max(0.0, (float(want) - got) / float(want)), 0.0))
     for q in ("hinf", "h2"):
-        bound, achieved = (sec.get("bounds") or {}).get(q), indep.get(f"{q}_achieved")
+        bound = None if sec is None else sec.bounds.of_objective(q)
+        achieved = None if cert is None else cert.achieved(q)
         if bound is not None and achieved is not None:
             out.append(Comparison(name, f"LMI promise: {q} achieved <= certified bound", float(bound),
                                   float(achieved), max(0.0, (float(achieved) - float(bound)) / float(bound)),
@@ -291,36 +316,38 @@ def _matrix_comparison(name: str, label: str, a, b, tol: float) -> Comparison:
                       float(np.max(np.abs(a - b)) / scale), tol)
 
 
-def compare_observer_documents(golden: dict, current: dict) -> list[Comparison]:
+def compare_observer_documents(golden: ObserverGainFile, current: ObserverGainFile) -> list[Comparison]:
     """Observer gain files: gains and the linear observer (deterministic tuning of 4.4.3), the
     certified observer r_max (bracket tolerance), and the structured-P verdict of Theorem 4.1."""
-    name = current.get("name", "?")
+    name = current.name
     out = []
-    for k in sorted(set(golden.get("gains", {})) | set(current.get("gains", {}))):
-        out.append(_matrix_comparison(name, f"gain {k}", _flat(golden["gains"].get(k)),
-                                      _flat(current["gains"].get(k)), GAIN_RTOL))
+    gg = {} if golden.sections.gains is None else golden.sections.gains.matrices
+    cg = {} if current.sections.gains is None else current.sections.gains.matrices
+    for k in sorted(set(gg) | set(cg)):
+        out.append(_matrix_comparison(name, f"gain {k}", gg.get(k), cg.get(k), GAIN_RTOL))
+    gs_, cs_ = golden.sections.state_space, current.sections.state_space
     for k in ("A", "B", "C", "D"):
-        out.append(_matrix_comparison(name, f"state_space {k}", golden["state_space"][k],
-                                      current["state_space"][k], GAIN_RTOL))
-    rtol = float(golden["rmax"].get("rtol", 1e-3))
-    out.append(rmax_comparison(name, golden["rmax"], current["rmax"], RMAX_RTOL_FACTOR * rtol,
-                               _limit_deg_s(current)))
-    gs = ((golden.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
-    cs = ((current.get("consistent_observer") or {}).get("structured_P") or {}).get("status")
+        out.append(_matrix_comparison(name, f"state_space {k}", getattr(gs_, k), getattr(cs_, k), GAIN_RTOL))
+    rtol = _rtol(golden.sections.rmax)
+    out.append(rmax_comparison(name, golden.sections.rmax, current.sections.rmax, RMAX_RTOL_FACTOR * rtol,
+                               current.yaw_rate_limit_deg_s))
+    gs, cs = golden.structured_status, current.structured_status
     out.append(Comparison(name, f"structured_P status ({gs} -> {cs})", 1.0, 1.0 if gs == cs else 0.0,
                           0.0 if gs == cs else float("inf"), 0.0))
     return out
 
 
-def _flat(x):
-    """Gains stored as nested lists, possibly ragged-empty ([[], [], []]): as a float array."""
-    return np.array(x if x is not None else [], dtype=float)
-
-
-def compare_any(golden: dict, current: dict) -> list[Comparison]:
-    """Dispatch on the gain file's schema."""
-    if current.get("schema") == OBSERVER_SCHEMA:
+def compare_any(golden: GainFile | ObserverGainFile, current: GainFile | ObserverGainFile) -> list[Comparison]:
+    """Dispatch on the gain file's schema (the current one's): an observer's or a controller's; a
+    golden file of the other schema is refused (exit 2, naming it)."""
+    if isinstance(current, ObserverGainFile):
+        if not isinstance(golden, ObserverGainFile):
+            raise GainFileError(str(golden.path), "schema", f"{OBSERVER_SCHEMA} (the design is an observer)",
+                                GAINS_SCHEMA)
         return compare_observer_documents(golden, current)
+    if not isinstance(golden, GainFile):
+        raise GainFileError(str(golden.path), "schema", f"{GAINS_SCHEMA} (the design is a controller)",
+                            OBSERVER_SCHEMA)
     return compare_documents(golden, current)
 
 
@@ -370,7 +397,7 @@ def drift_table(comps: list[Comparison]) -> str:
     return "\n".join(fmt.format(*r).rstrip() for r in [head] + rows)
 
 
-def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict | None:
+def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> GainFile | ObserverGainFile | None:
     """The gain file that ``dpdesign synth`` wrote for the design spec at ``spec_path`` into
     ``gains_dir`` (``<name>.gains.yaml``), validated like a golden file (:func:`load_golden`), as
     the current design of a regression that does not re-synthesise (``regress --gains``).
@@ -398,7 +425,7 @@ def recorded_gain_file(spec_path: Path, gains_dir: Path, reader) -> dict | None:
     if not path.is_file():
         raise InputError(str(path), None, f"the gain file of {spec_path} (dpdesign synth {spec_path} -o {gains_dir})",
                          "no such file")
-    doc = read_gains(path, allow_lti=True).comparable()   # the file read once
-    check_current(doc, path, spec_path, spec.sha256, getattr(vessel, "source", ""),
+    gf = read_gains(path, allow_lti=True).comparable()   # the file read once
+    check_current(gf, spec_path, spec.sha256, getattr(vessel, "source", ""),
                   getattr(vessel, "sha256", "") if vessel is not None else "")
-    return doc
+    return gf
