@@ -1,8 +1,8 @@
 """The layout of docs/architecture.md: the layer contract itself is checked by import-linter
 in .ci/run (``lint-imports``, contract in pyproject.toml); here the properties it does not
 cover: no import cycle between modules, no private name imported from another module, no raw
-gain-file document read outside dpdesign/files, and one read per spec file on the way through
-``synth``."""
+gain-file document read outside dpdesign/files (nor a mapping read by a string key in the
+regression), and one read per spec file on the way through ``synth``."""
 
 from __future__ import annotations
 
@@ -112,6 +112,36 @@ def test_a_gain_files_document_is_read_only_in_dpdesign_files():
                         and node.func.attr == "document" and not node.args and not node.keywords):
                     bad.append(f"{p.relative_to(ROOT)}:{node.lineno} {ast.unparse(node)}")
     assert bad == []
+
+
+def _string_key_reads(tree: ast.AST) -> list[ast.AST]:
+    """Every read of a mapping by a literal string key in ``tree``: ``x["key"]`` (not as an
+    assignment target) and ``x.get("key", ...)``."""
+    def literal(node: ast.AST) -> bool:
+        return isinstance(node, ast.Constant) and isinstance(node.value, str)
+
+    def read(node: ast.AST) -> bool:
+        if isinstance(node, ast.Subscript):
+            return isinstance(node.ctx, ast.Load) and literal(node.slice)
+        return (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "get"
+                and bool(node.args) and literal(node.args[0]))
+
+    return [node for node in ast.walk(tree) if read(node)]
+
+
+def test_the_regression_reads_no_gain_file_mapping():
+    """The regression (dpdesign/pipeline/regress.py, the ``regress`` command) compares the typed gain
+    files of dpdesign/files (``load_golden``, ``synthesised_gain_file``, ``comparable()``) by their
+    attributes: it reads no mapping by a literal string key (``doc["rmax"]``, ``doc.get("lmi")``)."""
+    bad = []
+    for rel in ("dpdesign/pipeline/regress.py", "dpdesign/cli/regress.py"):
+        for node in _string_key_reads(ast.parse((ROOT / rel).read_text())):
+            bad.append(f"{rel}:{node.lineno} {ast.unparse(node)}")
+    assert bad == []
+    # the detector sees both forms of a raw read (so the empty list above means something)
+    planted = ast.parse('doc["rmax"]["deg_s"]\ndoc.get("lmi")\nout["x"] = 1\nnorms.get(label)')
+    assert sorted(ast.unparse(n) for n in _string_key_reads(planted)) == ["doc.get('lmi')", "doc['rmax']",
+                                                                        "doc['rmax']['deg_s']"]
 
 
 def test_reading_every_spec_with_loop_designs_opens_each_file_once():
