@@ -169,9 +169,10 @@ def gain_document(design: Design, analysis: Analysis) -> dict:
     return doc
 
 
-def backstepping_section(design: BacksteppingDesign) -> dict:
-    """The ``backstepping`` mapping of the gain file (:class:`BacksteppingSection`, plain Python, no I/O)."""
-    return BacksteppingSection.of(design, BACKSTEPPING_LAW, GAIN_LAW, RMAX_SCOPE, BACKSTEPPING_UNITS).to_dict()
+def backstepping_section(design: BacksteppingDesign) -> BacksteppingSection:
+    """The ``backstepping`` section of the gain file of a backstepping design (no I/O; written by
+    its ``to_dict()``)."""
+    return BacksteppingSection.of(design, BACKSTEPPING_LAW, GAIN_LAW, RMAX_SCOPE, BACKSTEPPING_UNITS)
 
 
 def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarray, Ki: np.ndarray,
@@ -199,7 +200,7 @@ def law_from_gain_section(node: Node, M: np.ndarray, D: np.ndarray, G: np.ndarra
 def backstepping_document(design: BacksteppingDesign, analysis: Analysis) -> dict:
     """A backstepping design: the r = 0 linearisation's document with the law's section."""
     doc = gain_document(design.linearisation, analysis)
-    doc["backstepping"] = backstepping_section(design)
+    doc["backstepping"] = backstepping_section(design).to_dict()
     return doc
 
 

@@ -33,7 +33,14 @@ from dpdesign.control.sampling import design_law, sampled_certificates
 from dpdesign.core.diagnostics import PLAUSIBILITY_CODES, SpecWarning, unique
 from dpdesign.core.errors import ImplausibleInputError, InfeasibleError, InputError, NumericalError
 from dpdesign.core.solvers import Certification
-from dpdesign.files.gainfile import backstepping_document, dp_lmi_document, gain_document, lti_document
+from dpdesign.files.controller_sections import BacksteppingSection
+from dpdesign.files.gainfile import (
+    backstepping_document,
+    backstepping_section,
+    dp_lmi_document,
+    gain_document,
+    lti_document,
+)
 from dpdesign.files.observer_sections import ObserverDocument
 from dpdesign.files.reader import SpecReader
 from dpdesign.files.robust_section import RobustSection
@@ -97,11 +104,16 @@ class SynthResult:
                 f"{len(self.analysis.norms)} norm channels")
 
 
+@dataclass
 class BacksteppingSynth(SynthResult):
     """A backstepping design (thesis 5.5): analysis of its r = 0 linearisation, noted as such."""
 
+    #: the gain file's ``backstepping`` section (the law's parameters, its conditions, the PID match)
+    backstepping: BacksteppingSection | None = field(default=None, kw_only=True)
+
     def summary(self) -> dict:
-        return {**super().summary(), "backstepping": self.document["backstepping"], "rmax_scope": RMAX_SCOPE}
+        return {**super().summary(), "backstepping": None if self.backstepping is None else self.backstepping.to_dict(),
+                "rmax_scope": RMAX_SCOPE}
 
     def progress_line(self) -> str:
         return super().progress_line() + " (r = 0 linearisation; the backstepping law is UGES for any r, Theorem 5.5)"
@@ -270,7 +282,7 @@ def _backstepping(spec: BacksteppingSpec) -> BacksteppingSynth:
     design = bs.linearisation
     analysis = analyse(design.closed_loop, design.channels, design.rmax_rtol)
     return BacksteppingSynth(spec.path, design, analysis, backstepping_document(bs, analysis),
-                             warnings=spec.warnings)
+                             warnings=spec.warnings, backstepping=backstepping_section(bs))
 
 
 def _dp_lmi(spec: DpLmiSpec) -> LmiSynthResult:
