@@ -56,10 +56,11 @@ def _stated(doc: dict, key: str) -> float | None:
 
 
 def comparable_document(data: dict, path: str | Path) -> dict:
-    """``data``, the document of the gain file at ``path``, as the regression compares it
-    (:mod:`dpdesign.pipeline.regress`): the document itself, with every value the comparisons read
-    validated (exit 2 naming the key): the poles, r_max (its bracket end one dpdesign writes), the
-    norms and the gains, or for an observer the gains and the state space."""
+    """``data``, the document of the gain file at ``path``, with every value the regression
+    (:mod:`dpdesign.pipeline.regress`) compares validated (exit 2 naming the key): the poles, r_max
+    (its bracket end one dpdesign writes), the norms and the gains, or for an observer the gains and
+    the state space.  The regression compares the typed file read after this check
+    (:func:`dpdesign.files.gainfile.compared_gain_file`, the ``comparable()`` of a file read)."""
     root = Node(data, str(path), error=GainFileError)
     r = root["rmax"]
     r["deg_s"].number(nonnegative=True)
