@@ -68,7 +68,8 @@ class Signature:
 
     def symmetric_gain(self, K: np.ndarray) -> np.ndarray:
         """K with the entries that couple states and inputs of opposite signature set to exact zeros
-        (K = J_u K J_x), so that the closed loop keeps the mirror symmetry exactly."""
+        (K = J_u K J_x), so that the closed loop keeps the mirror symmetry exactly; also the mask of the
+        LMI variable Y (= -K X), which has the same signatures."""
         return np.where(np.outer(self.u, self.x) > 0, K, 0.0)
 
     def symmetric_X(self, X: np.ndarray) -> np.ndarray:

@@ -81,8 +81,7 @@ def second_stage(ctx: SynthesisContext, res: LmiResult, k: int, groups: tuple[st
         return stands(f"second stage not solved to optimality (status {out.status})")
     Xs = 0.5 * (v.X.value + v.X.value.T)
     if ctx.signature is not None:
-        sx = ctx.signature.x
-        Xs = np.where(np.outer(sx, sx) > 0, Xs, 0.0)
+        Xs = ctx.signature.symmetric_X(Xs)
     try:
         Ks = -np.linalg.solve(Xs, np.asarray(v.Y.value).T).T
     except np.linalg.LinAlgError:
